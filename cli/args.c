@@ -43,16 +43,20 @@ int cli_parse_long(const char *option, const char *text, long lo, long hi, long 
     long v;
     errno = 0;
     v = strtol(text, &end, 10);
-    if (end == text || *end != '\0' || errno == ERANGE) {
+    if (end == text || *end != '\0') {
         cli_error("%s: '%s' is not a whole number", option, text);
-        return -1;
+        return CLI_EXIT_USAGE;
+    }
+    if (errno == ERANGE) {
+        cli_error("%s: %s is out of range (%ld..%ld)", option, text, lo, hi);
+        return CLI_EXIT_INPUT;
     }
     if (v < lo || v > hi) {
         cli_error("%s: %ld is out of range (%ld..%ld)", option, v, lo, hi);
-        return -1;
+        return CLI_EXIT_INPUT;
     }
     *out = v;
-    return 0;
+    return CLI_EXIT_OK;
 }
 
 int cli_parse_double(const char *option, const char *text, double *out)

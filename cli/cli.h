@@ -29,7 +29,9 @@ void cli_error(const char *fmt, ...)
  * returns 1; returns 0 if it is another argument, -1 (message printed) if
  * the value is missing. */
 int cli_take(int argc, char **argv, int *i, const char *name, const char **value);
-/* Whole-string numbers within [lo, hi]; 0 on success, -1 with a message. */
+/* A whole-string integer within [lo, hi].  Returns CLI_EXIT_OK, or with a
+ * message CLI_EXIT_USAGE if TEXT is not a whole number, CLI_EXIT_INPUT if it
+ * is one beyond the limits (a well-formed request durer refuses). */
 int cli_parse_long(const char *option, const char *text, long lo, long hi, long *out);
 int cli_parse_double(const char *option, const char *text, double *out);
 /* none|bvh|grid|auto -> durer_accel; -1 with a message if unknown. */

@@ -20,8 +20,9 @@ static const char usage[] =
     "  durer --version         version and the image formats built in\n"
     "\n"
     "Scene warnings are printed on stderr as \"warning: ...\".\n"
-    "exit status: 0 ok, 1 usage error, 2 scene or input error (the message on\n"
-    "stderr), 3 output or I/O error\n";
+    "exit status: 0 ok, 1 usage error (an unknown option, a value that is not a\n"
+    "number), 2 scene or input error, or a well-formed value beyond a limit\n"
+    "(--size, --spp, ...; the message on stderr), 3 output or I/O error\n";
 
 int main(int argc, char **argv)
 {

@@ -59,7 +59,8 @@ static const char render_help[] =
     "delay).  Each file is written to a temporary file beside it and renamed\n"
     "when complete, so a failure never leaves a half-written file.\n"
     "\n"
-    "exit status: 0 ok, 1 usage error, 2 scene error, 3 output error\n";
+    "exit status: 0 ok, 1 usage error, 2 scene error or a value beyond its limit,\n"
+    "3 output error\n";
 
 typedef enum output_kind { OUTPUT_COLOR, OUTPUT_DEPTH, OUTPUT_NORMALS, OUTPUT_AOV } output_kind;
 
@@ -97,32 +98,37 @@ static int add_job(render_args *a, output_kind kind, const char *path)
 
 static int check_pixels(long width, long height)
 {
-    if (width * height <= MAX_PIXELS) return 0;
+    if (width * height <= MAX_PIXELS) return CLI_EXIT_OK;
     cli_error("--size: %ldx%ld is more than 2^26 pixels", width, height);
-    return -1;
+    return CLI_EXIT_INPUT;
 }
 
+/* Returns an exit code like cli_parse_long: CLI_EXIT_OK, CLI_EXIT_USAGE if
+ * TEXT is not W or WxH, CLI_EXIT_INPUT if it is a size beyond the limits. */
 static int parse_size(const char *text, long *width, long *height)
 {
     char *x = strpbrk(text, "xX");
     char w[32];
     size_t n = x ? (size_t)(x - text) : strlen(text);
+    int status;
     if (n == 0 || n >= sizeof w) {
         cli_error("--size: '%s' is not W or WxH", text);
-        return -1;
+        return CLI_EXIT_USAGE;
     }
     memcpy(w, text, n);
     w[n] = '\0';
-    if (cli_parse_long("--size width", w, 1, MAX_SIDE, width) != 0) return -1;
+    status = cli_parse_long("--size width", w, 1, MAX_SIDE, width);
+    if (status != CLI_EXIT_OK) return status;
     *height = 0;
-    if (x && cli_parse_long("--size height", x + 1, 1, MAX_SIDE, height) != 0) return -1;
-    return x ? check_pixels(*width, *height) : 0;
+    if (!x) return CLI_EXIT_OK;
+    status = cli_parse_long("--size height", x + 1, 1, MAX_SIDE, height);
+    return status != CLI_EXIT_OK ? status : check_pixels(*width, *height);
 }
 
 /* 0 to go on, or an exit code (CLI_EXIT_OK after --help). */
 static int parse_args(int argc, char **argv, render_args *a, int *done)
 {
-    int i, r;
+    int i, r, status;
     const char *v;
     *done = 0;
     for (i = 1; i < argc; i++) {
@@ -159,13 +165,17 @@ static int parse_args(int argc, char **argv, render_args *a, int *done)
         } else if ((r = cli_take(argc, argv, &i, "--aov", &v)) != 0) {
             if (r < 0 || add_job(a, OUTPUT_AOV, v) != 0) return CLI_EXIT_USAGE;
         } else if ((r = cli_take(argc, argv, &i, "--size", &v)) != 0) {
-            if (r < 0 || parse_size(v, &a->width, &a->height) != 0) return CLI_EXIT_USAGE;
+            if (r < 0) return CLI_EXIT_USAGE;
+            if ((status = parse_size(v, &a->width, &a->height)) != CLI_EXIT_OK) return status;
         } else if ((r = cli_take(argc, argv, &i, "--spp", &v)) != 0) {
-            if (r < 0 || cli_parse_long("--spp", v, 1, MAX_SAMPLES, &a->spp) != 0) return CLI_EXIT_USAGE;
+            if (r < 0) return CLI_EXIT_USAGE;
+            if ((status = cli_parse_long("--spp", v, 1, MAX_SAMPLES, &a->spp)) != CLI_EXIT_OK) return status;
         } else if ((r = cli_take(argc, argv, &i, "--seed", &v)) != 0) {
-            if (r < 0 || cli_parse_long("--seed", v, 0, 0xFFFFFFFFL, &a->seed) != 0) return CLI_EXIT_USAGE;
+            if (r < 0) return CLI_EXIT_USAGE;
+            if ((status = cli_parse_long("--seed", v, 0, 0xFFFFFFFFL, &a->seed)) != CLI_EXIT_OK) return status;
         } else if ((r = cli_take(argc, argv, &i, "--threads", &v)) != 0) {
-            if (r < 0 || cli_parse_long("--threads", v, 0, MAX_THREADS, &a->threads) != 0) return CLI_EXIT_USAGE;
+            if (r < 0) return CLI_EXIT_USAGE;
+            if ((status = cli_parse_long("--threads", v, 0, MAX_THREADS, &a->threads)) != CLI_EXIT_OK) return status;
         } else if ((r = cli_take(argc, argv, &i, "--accel", &v)) != 0) {
             if (r < 0 || cli_parse_accel(v, &a->accel) != 0) return CLI_EXIT_USAGE;
         } else if (arg[0] == '-' && arg[1] != '\0') {

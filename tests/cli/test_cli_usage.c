@@ -29,15 +29,15 @@ static void usage_errors_exit_1(void **state)
     expect_exit(1, ARGS("render", scene, "--bogus"), "unknown option");
     expect_exit(1, ARGS("render", scene, "extra.txt"), "unexpected argument");
     expect_exit(1, ARGS("render", scene, "--size"), "needs a value");
-    expect_exit(1, ARGS("render", scene, "--size", "0"), "out of range");
-    expect_exit(1, ARGS("render", scene, "--size", "65537"), "out of range");
-    expect_exit(1, ARGS("render", scene, "--size", "10x-3"), "out of range");
+    expect_exit(2, ARGS("render", scene, "--size", "0"), "out of range");
+    expect_exit(2, ARGS("render", scene, "--size", "65537"), "out of range");
+    expect_exit(2, ARGS("render", scene, "--size", "10x-3"), "out of range");
     expect_exit(1, ARGS("render", scene, "--size", "12y"), "not a whole number");
     /* each side allowed, but 65536 x 1025 > 2^26 pixels */
-    expect_exit(1, ARGS("render", scene, "--size", "65536x1025", "-o", "/tmp/never.ppm"), "2^26");
-    expect_exit(1, ARGS("render", scene, "--spp", "0"), "out of range");
-    expect_exit(1, ARGS("render", scene, "--spp", "65"), "out of range");
-    expect_exit(1, ARGS("render", scene, "--threads", "-1"), "out of range");
+    expect_exit(2, ARGS("render", scene, "--size", "65536x1025", "-o", "/tmp/never.ppm"), "2^26");
+    expect_exit(2, ARGS("render", scene, "--spp", "0"), "out of range");
+    expect_exit(2, ARGS("render", scene, "--spp", "65"), "out of range");
+    expect_exit(2, ARGS("render", scene, "--threads", "-1"), "out of range");
     expect_exit(1, ARGS("render", scene, "--accel", "octree"), "none, bvh, grid, auto");
     expect_exit(1, ARGS("render", scene, "-o", "out.jpg"), "unknown image format");
     expect_exit(1, ARGS("render", scene, "--aov", "aov.png"), ".exr");
