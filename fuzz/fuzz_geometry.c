@@ -312,18 +312,21 @@ static int ray_is_valid(const durer_ray *r)
 
 /* ----------------------------------------------------------------- main */
 
-/* Whether the hit of either answer is on a triangle or a mesh. */
-static int is_triangle_of(const durer_scene *s, int r, const durer_hit *h)
+/* Whether the hit of either answer is on an object of one of the types in
+ * `types` (a bit mask of 1 << durer_object_type). */
+static int is_hit_on(const durer_scene *s, int r, const durer_hit *h, unsigned types)
 {
     durer_object_info o;
     if (r != DURER_HIT || durer_scene_get_object(s, h->object_id, &o) != DURER_OK) return 0;
-    return o.type == DURER_OBJECT_TRIANGLE || o.type == DURER_OBJECT_MESH;
+    return (types >> o.type & 1) != 0;
 }
-static int is_triangle_hit(const durer_scene *a, int ra, const durer_hit *ha, const durer_scene *b, int rb,
-                           const durer_hit *hb)
+static int either_hit_on(const durer_scene *a, int ra, const durer_hit *ha, const durer_scene *b, int rb,
+                         const durer_hit *hb, unsigned types)
 {
-    return is_triangle_of(a, ra, ha) || is_triangle_of(b, rb, hb);
+    return is_hit_on(a, ra, ha, types) || is_hit_on(b, rb, hb, types);
 }
+#define ON_TRIANGLES (1u << DURER_OBJECT_TRIANGLE | 1u << DURER_OBJECT_MESH)
+#define ON_SPHERES (1u << DURER_OBJECT_SPHERE | 1u << DURER_OBJECT_CSG)
 
 static const int accels[] = {DURER_ACCEL_NONE, DURER_ACCEL_BVH, DURER_ACCEL_GRID, DURER_ACCEL_AUTO};
 #define ACCELS (int)(sizeof accels / sizeof accels[0])
@@ -390,7 +393,18 @@ static void run(const uint8_t *data, size_t size, unsigned methods)
              * whose inside tests can round a hit on a vertex or an edge to
              * just outside the triangle's bounds. */
             if (got != want && (methods >> 1 & 3) != DURER_TRIANGLE_WATERTIGHT &&
-                is_triangle_hit(scenes[a], got, &hit, scenes[0], want, &ref))
+                either_hit_on(scenes[a], got, &hit, scenes[0], want, &ref, ON_TRIANGLES))
+                continue;
+            /* The textbook sphere roots cancel catastrophically: far from
+             * the sphere they can give a hit that is not on it at all, and
+             * then outside its bounds (tests/regress/geometry/
+             * textbook-sphere-far-origin: a ray from x = -1.8e106 that
+             * misses by 7 units is "hit").  Brute force culls it by the
+             * sphere's box; the BVH keeps it when its float boxes cannot
+             * hold the origin.  So a difference on a sphere, or a CSG that
+             * may contain one, is not a failure there. */
+            if ((methods & 1) == DURER_SPHERE_TEXTBOOK &&
+                either_hit_on(scenes[a], got, &hit, scenes[0], want, &ref, ON_SPHERES))
                 continue;
             if (got != want || (want == DURER_HIT && hit.t != ref.t)) {
                 fprintf(stderr, "ray %d: accel %d gives %d t=%.17g, brute force %d t=%.17g\n", k, accels[a], got,
