@@ -332,6 +332,26 @@ static const int accels[] = {DURER_ACCEL_NONE, DURER_ACCEL_BVH, DURER_ACCEL_GRID
 #define ACCELS (int)(sizeof accels / sizeof accels[0])
 #define MAX_RAYS 32
 
+/* A hit at t is found again when tmax is t (the range is closed): no box
+ * test may cull what its kernel reports (accel/slab.h).  The box tests
+ * allow for the double kernels' error, not for the float ones'. */
+static void check_found_again(const durer_scene *s, const durer_ray *ray, int r, const durer_hit *h, unsigned methods)
+{
+    durer_ray again = *ray;
+    durer_hit h2;
+    if (r != DURER_HIT || (methods >> 5 & 1)) return;
+    /* nor for the methods whose hits can lie well outside the object (see
+     * below): the textbook sphere roots, and the triangle methods other than
+     * watertight (Moller-Trumbore "hits" a triangle with a vertex at 1e305
+     * 0.7 units outside its bounds: tests/regress/geometry/moller-trumbore-found-again) */
+    if ((methods & 1) == DURER_SPHERE_TEXTBOOK && is_hit_on(s, r, h, ON_SPHERES)) return;
+    if ((methods >> 1 & 3) != DURER_TRIANGLE_WATERTIGHT && is_hit_on(s, r, h, ON_TRIANGLES)) return;
+    again.tmax = h->t;
+    if (durer_cast(s, &again, &h2) == DURER_HIT && h2.t == h->t && h2.object_id == h->object_id) return;
+    fprintf(stderr, "hit t=%.17g on object %u is not found again with tmax = t\n", h->t, (unsigned)h->object_id);
+    FUZZ_CHECK(!"a hit is lost when tmax is its t");
+}
+
 /* The first byte picks the methods (bits: sphere, triangle x2, box,
  * transform, precision), the rest is the scene and the rays. */
 static void run(const uint8_t *data, size_t size, unsigned methods)
@@ -381,6 +401,7 @@ static void run(const uint8_t *data, size_t size, unsigned methods)
             continue;
         }
         fuzz_check_cast(scenes[0], &ray, want, &ref);
+        for (a = 0; a < ACCELS; a++) check_found_again(scenes[a], &ray, a == 0 ? want : durer_cast(scenes[a], &ray, &hit), a == 0 ? &ref : &hit, methods);
         for (a = 1; a < ACCELS; a++) {
             int got = durer_cast(scenes[a], &ray, &hit);
             fuzz_check_cast(scenes[a], &ray, got, &hit);

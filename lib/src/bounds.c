@@ -30,3 +30,16 @@ void dr_box_union(durer_box *b, const durer_box *o)
 }
 
 int dr_box_is_finite(const durer_box *b) { return dr_finite3(b->min) && dr_finite3(b->max); }
+
+double dr_box_magnitude(const durer_box *b)
+{
+    const double c[6] = {b->min.x, b->min.y, b->min.z, b->max.x, b->max.y, b->max.z};
+    double m = 0;
+    int k;
+    for (k = 0; k < 6; k++) {
+        double v = fabs(c[k]);
+        v = v < INFINITY ? v : 0;
+        m = v > m ? v : m;
+    }
+    return m;
+}

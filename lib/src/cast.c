@@ -53,8 +53,21 @@ static int instance_intersect(const durer_scene *s, uint32_t id, const dr_ray *r
         scale = dr_length(local.d);
         dr_ray_setup(&local, local.o, dr_scale(local.d, 1.0 / scale));
     }
-    if (!dr_group_intersect(s, in->child, &local, tmin * scale, tmax * scale, h, any)) return 0;
-    if (scale != 1) {
+    if (scale == 1) {
+        if (!dr_group_intersect(s, in->child, &local, tmin, tmax, h, any)) return 0;
+    } else {
+        /* Every local t whose world t (t / scale, rounded) is below tmax is
+         * below tmax * scale exactly, so below that product rounded up: a
+         * hit at t is then found again with tmax = t.  What the wider
+         * window lets in beyond tmax is refused in world units below; an
+         * any-hit query that found only such a hit asks for the closest. */
+        double tmax_local = nextafter(tmax * scale, INFINITY);
+        dr_hit first = *h;
+        if (!dr_group_intersect(s, in->child, &local, tmin * scale, tmax_local, h, any)) return 0;
+        if (!(h->t / scale < tmax) && any) {
+            *h = first;
+            if (!dr_group_intersect(s, in->child, &local, tmin * scale, tmax_local, h, 0)) return 0;
+        }
         h->t /= scale;
         if (!(h->t > tmin && h->t < tmax)) return 0; /* rescaling rounded it out */
     }

@@ -59,6 +59,7 @@ typedef struct dr_mesh {
     void *accel;   /* per-mesh acceleration, built at commit (NULL = loop) */
     int accel_kind;
     int closed;    /* every edge shared by exactly two triangles, set at commit */
+    double magnitude; /* dr_box_magnitude of its bounds (accel/slab.h) */
 } dr_mesh;
 typedef struct dr_csg { int op; uint32_t children; } dr_csg;
 
@@ -90,6 +91,7 @@ typedef struct dr_group {
     size_t count, cap;
     durer_box *member_bounds; /* one per member, computed at commit */
     durer_box bounds;         /* union of member bounds (may be infinite) */
+    double magnitude;         /* largest finite |coordinate| of the member bounds (slab.h) */
     int csg_owner;            /* 1 when the children group of a CSG object */
     int accel_kind;           /* durer_accel actually built */
     void *accel;
@@ -218,9 +220,6 @@ static inline int dr_triangle_flat(durer_vec3 v0, durer_vec3 v1, durer_vec3 v2)
     durer_vec3 n = dr_triangle_normal(v0, v1, v2);
     return n.x == 0 && n.y == 0 && n.z == 0;
 }
-/* Ray against an axis-aligned box: the entry/exit range clipped to
- * (tmin, tmax); 1 if not empty.  Zero direction components are exact. */
-int dr_box_range(const dr_ray *r, const durer_box *b, double tmin, double tmax, double *t0, double *t1);
 
 /* ------------------------------------------------------------- traversal */
 
@@ -316,5 +315,7 @@ durer_box dr_box_infinite(void);
 void dr_box_grow(durer_box *b, durer_vec3 p);
 void dr_box_union(durer_box *b, const durer_box *other);
 int dr_box_is_finite(const durer_box *b);
+/* The largest finite |coordinate| of a box (0 for an empty or infinite one). */
+double dr_box_magnitude(const durer_box *b);
 
 #endif /* DURER_INTERNAL_H */

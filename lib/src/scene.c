@@ -163,6 +163,7 @@ static durer_status finish_group(durer_scene *s, uint32_t gi)
     dr_group *g = &s->groups[gi];
     size_t k;
     g->bounds = dr_box_empty();
+    g->magnitude = 0;
     if (g->count) {
         g->member_bounds = (durer_box *)dr_alloc(s, g->count * sizeof *g->member_bounds);
         if (!g->member_bounds) return DURER_ERROR_OUT_OF_MEMORY;
@@ -178,6 +179,7 @@ static durer_status finish_group(durer_scene *s, uint32_t gi)
         }
         g->member_bounds[k] = member_bounds(s, m);
         dr_box_union(&g->bounds, &g->member_bounds[k]);
+        g->magnitude = fmax(g->magnitude, dr_box_magnitude(&g->member_bounds[k]));
     }
     return DURER_OK;
 }

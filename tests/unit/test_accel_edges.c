@@ -3,7 +3,8 @@
  * rebuilt here from the same boxes to learn where they are), and rays
  * through the shared edges and vertices of mesh triangles, which the
  * watertight test must still hit when the two triangles sit in different
- * BVH leaves or grid cells. */
+ * BVH leaves or grid cells.  And a hit at t must be found again when
+ * tmax is t: no structure's box test may cull what a kernel reports. */
 #include "accel_scenes.h"
 
 #include "../../lib/src/accel/grid.h"
@@ -124,11 +125,89 @@ static void test_shared_edges_are_hit(void **state)
     }
 }
 
+/* One triangle in the plane y = h (its bounds are flat there), 40 times. */
+static double flat_y;
+static void flat_triangle_scene(durer_scene *s, uint64_t seed)
+{
+    uint32_t id;
+    (void)seed;
+    assert_int_equal(durer_scene_add_triangle(s, 0, tv3(-3, flat_y, -3), tv3(3, flat_y, -3), tv3(0, flat_y, 4),
+                                              DURER_DEFAULT_MATERIAL, &id),
+                     DURER_OK);
+}
+static void mixed_scene(durer_scene *s, uint64_t seed) { build_mixed(s, seed, 120, 1); }
+/* The lecture's option 2: object-space directions normalised, t rescaled. */
+static void mixed_scene_normalized(durer_scene *s, uint64_t seed)
+{
+    assert_int_equal(durer_scene_set_option(s, DURER_OPTION_TRANSFORM_METHOD, DURER_TRANSFORM_NORMALIZED), DURER_OK);
+    build_mixed(s, seed, 120, 1);
+}
+
+/* Cast, then cast again with tmax = t: each structure must hit the same
+ * object at the same t, and agree with brute force both times. */
+static int expect_found_again(durer_scene *sc[3], durer_ray ray)
+{
+    durer_hit first, again;
+    int k;
+    if (!expect_agree(sc, &ray)) return 0;
+    assert_int_equal(durer_cast(sc[0], &ray, &first), DURER_HIT);
+    ray.tmax = first.t;
+    assert_true(expect_agree(sc, &ray));
+    for (k = 0; k < 3; k++) {
+        if (durer_cast(sc[k], &ray, &again) != DURER_HIT) {
+            print_error("%s loses the hit at t=%.17g when tmax is that t: o=(%.17g, %.17g, %.17g) "
+                        "d=(%.17g, %.17g, %.17g)\n",
+                        accel_names[k], first.t, ray.origin.x, ray.origin.y, ray.origin.z, ray.direction.x,
+                        ray.direction.y, ray.direction.z);
+            fail();
+        }
+        assert_true(again.t == first.t && again.object_id == first.object_id);
+    }
+    return 1;
+}
+
+static void test_hit_found_again_at_tmax(void **state)
+{
+    rng r;
+    int i, j, hits = 0;
+    (void)state;
+    /* A flat triangle's box has no thickness: the watertight t, good to a
+     * few ulps of |vertex - origin| rather than of t, falls outside it. */
+    r.s = 41;
+    for (i = 0; i < 40; i++) {
+        durer_scene *sc[3];
+        flat_y = rnd_in(&r, -5, 5);
+        build_all(sc, flat_triangle_scene, 0);
+        for (j = 0; j < 250; j++) {
+            /* at a point inside, from 1e-6 to 10 above the plane */
+            durer_vec3 at = tv3(rnd_in(&r, -1, 1), flat_y, rnd_in(&r, -2, 1));
+            double h = pow(10, rnd_in(&r, -6, 1));
+            durer_vec3 o = tv3(at.x + h * rnd_in(&r, -4, 4), flat_y + h, at.z + h * rnd_in(&r, -4, 4));
+            hits += expect_found_again(sc, tray(o, tv3(at.x - o.x, at.y - o.y, at.z - o.z)));
+        }
+        free_all(sc);
+    }
+    assert_true(hits == 40 * 250);
+    /* Every kind of object, instances and CSG, with both transform methods. */
+    for (j = 0; j < 2; j++) {
+        durer_scene *sc[3];
+        build_all(sc, j ? mixed_scene_normalized : mixed_scene, 23);
+        for (i = 0; i < 20000; i++) {
+            durer_vec3 o = tv3(rnd_in(&r, -14, 14), rnd_in(&r, -14, 14), rnd_in(&r, -14, 14));
+            durer_vec3 at = tv3(rnd_in(&r, -9, 9), rnd_in(&r, -9, 9), rnd_in(&r, -9, 9));
+            hits += expect_found_again(sc, tray(o, tv3(at.x - o.x, at.y - o.y, at.z - o.z)));
+        }
+        free_all(sc);
+    }
+    assert_true(hits > 20000);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_rays_on_cell_faces_and_corners),
         cmocka_unit_test(test_shared_edges_are_hit),
+        cmocka_unit_test(test_hit_found_again_at_tmax),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -2,6 +2,8 @@
  * left when the origin is inside; the box is closed. */
 #include "shape_cases.h"
 
+#include "../../lib/src/accel/slab.h"
+
 static const int methods[] = {DURER_BOX_ROBUST, DURER_BOX_LECTURE};
 static const char *const method_names[] = {"robust", "lecture"};
 #define METHODS (sizeof methods / sizeof methods[0])
@@ -91,8 +93,11 @@ static void test_lecture_flaw_on_slab_plane(void **state)
     durer_scene_free(s);
 }
 
+/* The culling range (accel/slab.h): the box met as if larger by
+ * DR_SLAB_SLACK (|origin| + |coordinates|) = 2^-30 (5 + 3) here. */
 static void test_box_range(void **state)
 {
+    const double slack = 0x1p-30 * 8;
     durer_box b, empty = dr_box_empty(), all = dr_box_infinite();
     dr_ray r;
     double t0, t1;
@@ -100,23 +105,28 @@ static void test_box_range(void **state)
     b.min = tv3(-1, -2, -3);
     b.max = tv3(1, 2, 3);
     dr_ray_setup(&r, tv3(-5, 0, 0), tv3(1, 0, 0));
-    assert_true(dr_box_range(&r, &b, 0, INFINITY, &t0, &t1));
-    assert_true(t0 == 4 && t1 >= 6 && t1 <= 6 * (1 + 1e-15)); /* far end conservative */
-    assert_true(dr_box_range(&r, &b, 0, 5, &t0, &t1));
-    assert_true(t0 == 4 && t1 == 5);
-    assert_true(dr_box_range(&r, &b, 4.5, 5, &t0, &t1));
+    assert_true(dr_box_range(&r, &b, 3, 0, INFINITY, &t0, &t1));
+    assert_true(t0 < 4 && t0 >= 4 - 1.01 * slack); /* both ends conservative */
+    assert_true(t1 > 6 && t1 <= 6 + 1.01 * slack);
+    assert_true(dr_box_range(&r, &b, 3, 0, 5, &t0, &t1));
+    assert_true(t0 < 4 && t1 == 5);
+    assert_true(dr_box_range(&r, &b, 3, 4.5, 5, &t0, &t1));
     assert_true(t0 == 4.5 && t1 == 5);
-    assert_false(dr_box_range(&r, &b, 7, INFINITY, &t0, &t1));
-    assert_false(dr_box_range(&r, &empty, -INFINITY, INFINITY, &t0, &t1));
-    assert_true(dr_box_range(&r, &all, -3, 8, &t0, &t1));
+    assert_false(dr_box_range(&r, &b, 3, 7, INFINITY, &t0, &t1));
+    assert_true(dr_box_range(&r, &b, 3, 6, INFINITY, &t0, &t1)); /* closed: the exit itself */
+    assert_false(dr_box_range(&r, &b, 3, 6 + 2 * slack, INFINITY, &t0, &t1));
+    assert_false(dr_box_range(&r, &b, 3, 0, 4 - 2 * slack, &t0, &t1));
+    assert_false(dr_box_range(&r, &empty, 0, -INFINITY, INFINITY, &t0, &t1));
+    assert_true(dr_box_range(&r, &all, 0, -3, 8, &t0, &t1));
     assert_true(t0 == -3 && t1 == 8);
     dr_ray_setup(&r, tv3(5, 0, 0), tv3(1, 0, 0));
-    assert_false(dr_box_range(&r, &b, 0, INFINITY, &t0, &t1));
+    assert_false(dr_box_range(&r, &b, 3, 0, INFINITY, &t0, &t1));
+    /* on the plane y = 2 of a zero component: inside the closed slab */
     dr_ray_setup(&r, tv3(-5, 2, 0), tv3(1, -0.0, 0));
-    assert_true(dr_box_range(&r, &b, 0, INFINITY, &t0, &t1));
-    assert_true(t0 == 4);
+    assert_true(dr_box_range(&r, &b, 3, 0, INFINITY, &t0, &t1));
+    assert_true(t0 < 4 && t0 >= 4 - 1.01 * slack);
     dr_ray_setup(&r, tv3(-5, 2.5, 0), tv3(1, 0, 0));
-    assert_false(dr_box_range(&r, &b, -INFINITY, INFINITY, &t0, &t1));
+    assert_false(dr_box_range(&r, &b, 3, -INFINITY, INFINITY, &t0, &t1));
 }
 
 static void test_refuses_bad_boxes(void **state)

@@ -277,7 +277,7 @@ static int cast_mesh(const durer_scene *s, const dr_object *o, const durer_ray *
         query_setup(&b.q[i], s, &o->u.mesh, &r[i], rays[i].tmin);
         dr_best_init(&b.best[i], &h, tmax);
         b.tmax[i] = dr_float_above(tmax);
-        if (dr_box_meets(&r[i], &o->bounds, rays[i].tmin, tmax)) b.live |= (uint64_t)1 << i;
+        if (dr_box_meets(&r[i], &o->bounds, o->u.mesh.magnitude, rays[i].tmin, tmax)) b.live |= (uint64_t)1 << i;
     }
     for (i = n; i % 4; i++) { /* lanes past n meet nothing */
         int k;

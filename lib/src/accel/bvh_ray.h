@@ -24,6 +24,7 @@
 #define DURER_ACCEL_BVH_RAY_H
 
 #include "../internal.h"
+#include "slab.h"
 
 #include <float.h>
 #include <string.h>
@@ -289,69 +290,6 @@ DR_AVX2 static inline int dr_box_hit_avx2(const float (*b)[DR_BVH_WIDTH], const 
     return mask;
 }
 #endif
-
-/* ------------------------------------------------- a double box, once */
-
-/* 2 gamma(3) in double (gamma(n) = n u / (1 - n u), u = 2^-53): each slab t
- * below is within gamma(3) of the exact value (pbrt 3.9.2). */
-#define DR_SLAB_WIDEN (2.0 * (3.0 * 0x1p-53) / (1.0 - 3.0 * 0x1p-53))
-
-/* Conservative test of a double box, in double: 0 only when the ray
- * misses it within [tmin, tmax] (closed).  Near and far planes are chosen
- * by the sign of 1/d, NaN slabs (an origin on a plane of a zero
- * component) are no constraint, and the interval is widened by
- * DR_SLAB_WIDEN on both sides (by multiplying: infinities stay).  The ray
- * part is set up once (dr_slab_ray) for loops over many boxes. */
-typedef struct dr_slab_ray {
-    double o[3], inv[3];
-    size_t near[3], far[3]; /* index of each axis's near and far plane in a durer_box's six doubles */
-} dr_slab_ray;
-
-/* durer_box is read as six doubles: min x y z, max x y z. */
-typedef char dr_box_is_six_doubles[sizeof(durer_box) == 6 * sizeof(double) ? 1 : -1];
-
-static inline void dr_slab_ray_setup(dr_slab_ray *sr, const dr_ray *r)
-{
-    size_t k;
-    sr->o[0] = r->o.x;
-    sr->o[1] = r->o.y;
-    sr->o[2] = r->o.z;
-    sr->inv[0] = r->inv_d.x;
-    sr->inv[1] = r->inv_d.y;
-    sr->inv[2] = r->inv_d.z;
-    for (k = 0; k < 3; k++) {
-        size_t neg = signbit(sr->inv[k]) != 0;
-        sr->near[k] = k + 3 * neg;
-        sr->far[k] = k + 3 - 3 * neg;
-        /* A subnormal 1/d (|d| past 2^1022) has too few bits for the
-         * widening above: that slab becomes NaN, no constraint. */
-        if (sr->inv[k] != 0 && fabs(sr->inv[k]) < DBL_MIN) sr->inv[k] = NAN;
-    }
-}
-
-static inline int dr_slab_meets(const dr_slab_ray *sr, const durer_box *box, double tmin, double tmax)
-{
-    const double *b = (const double *)(const void *)box;
-    size_t k;
-    /* Each slab value is widened (a monotonic map, so widening the max of
-     * the near values is widening each), which lets a miss return early. */
-    for (k = 0; k < 3; k++) {
-        double a = (b[sr->near[k]] - sr->o[k]) * sr->inv[k], c = (b[sr->far[k]] - sr->o[k]) * sr->inv[k];
-        a *= a > 0 ? 1 - DR_SLAB_WIDEN : 1 + DR_SLAB_WIDEN;
-        c *= c > 0 ? 1 + DR_SLAB_WIDEN : 1 - DR_SLAB_WIDEN;
-        tmin = a > tmin ? a : tmin;
-        tmax = c < tmax ? c : tmax;
-        if (!(tmin <= tmax)) return 0;
-    }
-    return 1;
-}
-
-static inline int dr_box_meets(const dr_ray *r, const durer_box *b, double tmin, double tmax)
-{
-    dr_slab_ray sr;
-    dr_slab_ray_setup(&sr, r);
-    return dr_slab_meets(&sr, b, tmin, tmax);
-}
 
 /* Whether to take the AVX2 walk on this machine (decided once per BVH). */
 static inline int dr_bvh_avx2(void)

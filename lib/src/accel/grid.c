@@ -1,6 +1,7 @@
 /* grid.c -- uniform grid: build by counting sort of item references into
  * cells, walk by the 3D-DDA of Amanatides & Woo. */
 #include "grid.h"
+#include "slab.h"
 
 #include <string.h>
 
@@ -114,7 +115,7 @@ void dr_grid_walk(const dr_grid *g, const dr_ray *r, double tmin, dr_best *best,
     if (g->cells == 0) return;
     box.min = dr_v3(g->lo[0], g->lo[1], g->lo[2]);
     box.max = dr_v3(g->hi[0], g->hi[1], g->hi[2]);
-    if (!dr_box_range(r, &box, tmin, best->t, &t0, &t1)) return;
+    if (!dr_box_range(r, &box, dr_box_magnitude(&box), tmin, best->t, &t0, &t1)) return;
     memset(mailbox, 0xFF, sizeof mailbox);
     for (k = 0; k < 3; k++) {
         double o = dr_axis(r->o, k), d = dr_axis(r->d, k);

@@ -140,7 +140,7 @@ int dr_mesh_accel_intersect(const durer_scene *s, const dr_object *o, const dr_r
     const mesh_accel *a = (const mesh_accel *)m->accel;
     mesh_query q;
     dr_best best;
-    if (!dr_box_meets(r, &o->bounds, tmin, tmax)) return 0; /* before any set-up */
+    if (!dr_box_meets(r, &o->bounds, m->magnitude, tmin, tmax)) return 0; /* before any set-up */
     query_setup(&q, s, m, r, tmin);
     dr_best_init(&best, h, tmax);
     if (a->kind == DURER_ACCEL_GRID) dr_grid_walk(&a->grid, r, tmin, &best, grid_item, &q);

@@ -1,8 +1,8 @@
 /* none.c -- no structure: a loop over a group's members, each culled by
  * its bounding box first (the lecture's bounding volumes), unless it culls
- * itself.  The box test is dr_slab_meets: conservative (widened by
- * 2 gamma(3)) and cheap, so a member is culled only when the ray surely
- * misses its box. */
+ * itself.  The box test is dr_slab_meets (slab.h): conservative
+ * (it allows for the slab arithmetic and for the kernels' own error) and
+ * cheap, so a member is culled only when the ray surely misses its box. */
 #include "bvh_ray.h"
 
 static durer_status none_build(durer_scene *s, dr_group *g)
@@ -29,7 +29,7 @@ static int none_intersect(const durer_scene *s, const dr_group *g, const dr_ray 
     for (k = 0; k < g->count; k++) {
         dr_hit tmp;
         if (!culls_itself(s, &g->members[k])) {
-            if (!ready) dr_slab_ray_setup(&sr, r); /* not for a lone mesh */
+            if (!ready) dr_slab_ray_setup(&sr, r, g->magnitude); /* not for a lone mesh */
             ready = 1;
             if (!dr_slab_meets(&sr, &g->member_bounds[k], tmin, tmax)) continue;
         }

@@ -3,7 +3,6 @@
  * is the slab entered, or the slab left when the origin is inside. */
 #include "internal.h"
 
-#include <float.h>
 
 durer_status dr_box_make(durer_scene *s, dr_object *o, durer_vec3 lo, durer_vec3 hi)
 {
@@ -141,20 +140,6 @@ static int box_spans(const durer_scene *s, const dr_object *o, const dr_ray *r, 
     span.out.n = slab_normal(r, g.a1, 1);
     span.in.leaf = span.out.leaf = (uint32_t)(o - s->objects);
     return dr_spans_push(out, &span);
-}
-
-int dr_box_range(const dr_ray *r, const durer_box *b, double tmin, double tmax, double *t0, double *t1)
-{
-    /* pbrt's conservative far t: both ends carry up to gamma(3) relative
-     * error, so widening the far one by 2 gamma(3) never culls a true hit. */
-    const double eps = DBL_EPSILON / 2, widen = 2 * (3 * eps / (1 - 3 * eps));
-    slab_range g;
-    if (b->min.x > b->max.x || b->min.y > b->max.y || b->min.z > b->max.z) return 0;
-    if (!slabs(slab_robust, r, b->min, b->max, &g)) return 0;
-    g.t1 += fabs(g.t1) * widen;
-    *t0 = g.t0 > tmin ? g.t0 : tmin;
-    *t1 = g.t1 < tmax ? g.t1 : tmax;
-    return *t0 <= *t1;
 }
 
 const dr_shape_ops dr_box_ops = {"box", box_intersect, box_spans, NULL, NULL};

@@ -12,6 +12,7 @@
  * Transformed children are intersected with the unnormalised object-space
  * ray, whatever DURER_OPTION_TRANSFORM_METHOD says, so t is shared by all. */
 #include "csg_sets.h"
+#include "../accel/slab.h"
 
 /* ------------------------------------------------------------ validation */
 
@@ -194,7 +195,7 @@ static int group_spans(const durer_scene *s, int op, uint32_t gi, const dr_ray *
     for (k = 0; k < g->count; k++) {
         double a, b;
         int st;
-        if (!dr_box_range(r, &g->member_bounds[k], t0, t1, &a, &b)) {
+        if (!dr_box_range(r, &g->member_bounds[k], g->magnitude, t0, t1, &a, &b)) {
             if (op == DURER_CSG_INTERSECTION || (op == DURER_CSG_DIFFERENCE && k == 0)) break;
             continue;
         }

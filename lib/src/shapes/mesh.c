@@ -50,6 +50,7 @@ durer_status dr_mesh_make(durer_scene *s, dr_object *o, const durer_vec3 *v, siz
     /* Bounds of the vertices the triangles use, not of stray ones. */
     o->bounds = dr_box_empty();
     for (k = 0; k < 3 * nt; k++) dr_box_grow(&o->bounds, v[idx[k]]);
+    o->u.mesh.magnitude = dr_box_magnitude(&o->bounds);
     return DURER_OK;
 }
 
