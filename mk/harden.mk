@@ -11,7 +11,7 @@ HARDEN_CC   ?= clang
 SAN_ASAN    := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 SAN_TSAN    := -fsanitize=thread
 FUZZ_TIME   ?= 60
-FUZZ_CHECK_TIME ?= 10
+FUZZ_CHECK_TIME ?= 30
 FUZZ_TARGETS := scene obj geometry
 COURSE_DIR  := $(CURDIR)/../shared/mit6837
 ASSIMP_OBJ  := /usr/share/assimp/models
