@@ -198,6 +198,35 @@ static void test_sliver_is_accepted(void **state)
     }
 }
 
+/* A vertex at -3.4e305: products overflow to inf and inf - inf is NaN.
+ * Every method must then miss or report finite barycentrics (Moller-
+ * Trumbore reported v = NaN at t = 0: tests/regress/geometry/moller-trumbore-nan-v). */
+static void test_huge_vertex_gives_no_nan(void **state)
+{
+    const durer_vec3 o = {-6.375, 9.875, -2}, d = {75.99609375, -6, -107.921875};
+    size_t m;
+    (void)state;
+    for (m = 0; m < METHODS; m++) {
+        /* in a mesh: a lone triangle this large is refused (its normal overflows) */
+        const durer_vec3 v[3] = {{-12, -12, -12}, {-5.5, -3.421969909894065e+305, -6.875}, {-5.5, -9.5, -11.875}};
+        const uint32_t idx[3] = {0, 1, 2};
+        durer_scene *s = scene_with(DURER_OPTION_TRIANGLE_METHOD, methods[m]);
+        durer_ray r = tray(o, d);
+        durer_hit h;
+        int k;
+        assert_int_equal(durer_scene_add_mesh(s, DURER_ROOT_GROUP, v, 3, idx, 1, DURER_DEFAULT_MATERIAL, NULL), DURER_OK);
+        assert_int_equal(durer_scene_commit(s), DURER_OK);
+        r.tmin = -12;
+        k = durer_cast(s, &r, &h);
+        assert_true(k == DURER_HIT || k == DURER_MISS);
+        if (k == DURER_HIT) {
+            assert_true(isfinite(h.u) && isfinite(h.v) && isfinite(h.t));
+            assert_true(h.t > r.tmin);
+        }
+        durer_scene_free(s);
+    }
+}
+
 static void test_bounds(void **state)
 {
     uint32_t id;
@@ -244,6 +273,7 @@ int main(void)
         cmocka_unit_test(test_watertight_shared_edge), cmocka_unit_test(test_exact_shared_edge),
         cmocka_unit_test(test_watertight_exact_edge_sign),
         cmocka_unit_test(test_sliver_is_accepted), cmocka_unit_test(test_bounds),
+        cmocka_unit_test(test_huge_vertex_gives_no_nan),
         cmocka_unit_test(test_refuses_bad_triangles), cmocka_unit_test(test_no_spans),
     };
     return cmocka_run_group_tests_name("triangle", tests, NULL, NULL);

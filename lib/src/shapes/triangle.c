@@ -55,11 +55,13 @@ static int tri_moller_trumbore(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, du
     if (det == 0) return 0;
     inv = 1.0 / det;
     sv = dr_sub(r->o, v0);
+    /* Written so that a NaN (inf - inf in a product, from vertices near
+     * DBL_MAX) is a miss. */
     uu = dr_dot(sv, p) * inv;
-    if (uu < 0 || uu > 1) return 0;
+    if (!(uu >= 0 && uu <= 1)) return 0;
     q = dr_cross(sv, e1);
     vv = dr_dot(r->d, q) * inv;
-    if (vv < 0 || uu + vv > 1) return 0;
+    if (!(vv >= 0 && uu + vv <= 1)) return 0;
     tt = dr_dot(e2, q) * inv;
     if (!(tt > tmin && tt < tmax)) return 0;
     *t = tt;
@@ -96,7 +98,7 @@ static int tri_plane_edges(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_
     w0 = dr_dot(ns, dr_cross(dr_sub(v2, v1), dr_sub(p, v1)));
     w1 = dr_dot(ns, dr_cross(dr_sub(v0, v2), dr_sub(p, v2)));
     w2 = dr_dot(ns, dr_cross(dr_sub(v1, v0), dr_sub(p, v0)));
-    if (w0 < 0 || w1 < 0 || w2 < 0) return 0;
+    if (!(w0 >= 0 && w1 >= 0 && w2 >= 0)) return 0; /* a NaN is a miss */
     nn = dr_dot(ns, n);
     *t = tt;
     *u = w1 / nn;
@@ -121,7 +123,8 @@ static int tri_project_2d(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_v
     w0 = (cx - bx) * (py - by) - (cy - by) * (px - bx);
     w1 = (ax - cx) * (py - cy) - (ay - cy) * (px - cx);
     w2 = (bx - ax) * (py - ay) - (by - ay) * (px - ax);
-    if (area > 0 ? (w0 < 0 || w1 < 0 || w2 < 0) : (w0 > 0 || w1 > 0 || w2 > 0)) return 0;
+    /* A NaN area or edge value is a miss. */
+    if (!(area > 0 ? (w0 >= 0 && w1 >= 0 && w2 >= 0) : area < 0 && (w0 <= 0 && w1 <= 0 && w2 <= 0))) return 0;
     *t = tt;
     *u = w1 / area;
     *v = w2 / area;
@@ -157,7 +160,9 @@ int dr_triangle_hit(const dr_methods *m, const dr_ray *r, durer_vec3 v0, durer_v
         *t = ldexp(*t, -e);
         hit = *t > tmin && *t < tmax;
     }
-    return hit && !dr_triangle_flat(v0, v1, v2); /* degenerate: never hit (its det may round to non-zero) */
+    /* Degenerate: never hit (its det may round to non-zero).  And whatever
+     * overflowed on the way, a hit has finite barycentrics. */
+    return hit && !dr_triangle_flat(v0, v1, v2) && isfinite(*u) && isfinite(*v);
 }
 
 durer_vec3 dr_triangle_normal(durer_vec3 v0, durer_vec3 v1, durer_vec3 v2)

@@ -44,10 +44,10 @@ static int tri_moller_trumbore_f(const dr_rayf *fr, dr_vec3f v0, dr_vec3f v1, dr
     inv = 1.0f / det;
     sv = dr_f3_sub(fr->o, v0);
     uu = dr_f3_dot(sv, p) * inv;
-    if (uu < 0 || uu > 1) return 0;
+    if (!(uu >= 0 && uu <= 1)) return 0; /* a NaN is a miss */
     q = dr_f3_cross(sv, e1);
     vv = dr_f3_dot(fr->d, q) * inv;
-    if (vv < 0 || uu + vv > 1) return 0;
+    if (!(vv >= 0 && uu + vv <= 1)) return 0;
     *t = dr_f3_dot(e2, q) * inv;
     *u = uu;
     *v = vv;
@@ -76,7 +76,7 @@ static int tri_plane_edges_f(const dr_rayf *fr, dr_vec3f v0, dr_vec3f v1, dr_vec
     w0 = dr_f3_dot(n, dr_f3_cross(dr_f3_sub(v2, v1), dr_f3_sub(p, v1)));
     w1 = dr_f3_dot(n, dr_f3_cross(dr_f3_sub(v0, v2), dr_f3_sub(p, v2)));
     w2 = dr_f3_dot(n, dr_f3_cross(dr_f3_sub(v1, v0), dr_f3_sub(p, v0)));
-    if (w0 < 0 || w1 < 0 || w2 < 0) return 0;
+    if (!(w0 >= 0 && w1 >= 0 && w2 >= 0)) return 0; /* a NaN is a miss */
     nn = dr_f3_dot(n, n);
     *u = w1 / nn;
     *v = w2 / nn;
@@ -99,7 +99,8 @@ static int tri_project_2d_f(const dr_rayf *fr, dr_vec3f v0, dr_vec3f v1, dr_vec3
     w0 = (cx - bx) * (py - by) - (cy - by) * (px - bx);
     w1 = (ax - cx) * (py - cy) - (ay - cy) * (px - cx);
     w2 = (bx - ax) * (py - ay) - (by - ay) * (px - ax);
-    if (area > 0 ? (w0 < 0 || w1 < 0 || w2 < 0) : (w0 > 0 || w1 > 0 || w2 > 0)) return 0;
+    /* A NaN area or edge value is a miss. */
+    if (!(area > 0 ? (w0 >= 0 && w1 >= 0 && w2 >= 0) : area < 0 && (w0 <= 0 && w1 <= 0 && w2 <= 0))) return 0;
     *u = w1 / area;
     *v = w2 / area;
     return 1;
