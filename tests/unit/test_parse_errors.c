@@ -254,6 +254,16 @@ static void transform_errors(void **state)
                        DURER_ERROR_PARSE, "t.txt:1:34: expected a non-zero axis in Rotate, found 0 0 0");
     expect_scene_error("Group { numObjects 1 Transform { Matrix { 1 0 0 0 } } }", DURER_ERROR_PARSE,
                        "t.txt:1:51: expected 16 numbers after '{', found '}'");
+    /* singular: located at the op that makes it so */
+    expect_scene_error("Group { numObjects 1 Transform { Translate 1 2 3\n"
+                       "  Matrix { 1 0 0 0  0 1 0 0  2 2 0 0  0 0 0 1 } Sphere { center 0 0 0 radius 1 } } }",
+                       DURER_ERROR_PARSE, "t.txt:2:3: 'Matrix' is singular (it has no inverse)");
+    expect_scene_error("Group { numObjects 1 Transform { YRotate 30 Scale 1 0 1 Sphere { center 0 0 0 radius 1 } } }",
+                       DURER_ERROR_PARSE, "t.txt:1:45: 'Scale' is singular (it has no inverse)");
+    expect_scene_error("Group { numObjects 1 Transform { UniformScale 1e-60 UniformScale 1e-60\n"
+                       "  Sphere { center 0 0 0 radius 1 } } }",
+                       DURER_ERROR_PARSE,
+                       "t.txt:1:53: the transform is singular (it has no inverse) once 'UniformScale' is applied");
 }
 
 /* Errors of the building calls come back located at their statement. */
@@ -275,10 +285,10 @@ static void building_errors_are_located(void **state)
     assert_int_equal(f.msgs.errors, 1);
     fixture_close(&f);
 
-    text = "Group { numObjects 1\n Transform { Scale 0 1 1 Sphere { center 0 0 0 radius 1 } } }";
+    text = "Group { numObjects 1\n Triangle { vertex0 0 0 0 vertex1 1 1 1 vertex2 3 3 3 } }";
     fixture_open(&f);
     assert_int_equal(durer_scene_load_memory(f.s, text, strlen(text), "t.txt", NULL), DURER_ERROR_INVALID_ARGUMENT);
-    assert_true(strncmp(durer_scene_error(f.s), "t.txt:2:2: Transform: ", 22) == 0);
+    assert_true(strncmp(durer_scene_error(f.s), "t.txt:2:2: Triangle: ", 21) == 0);
     fixture_close(&f);
 
     text = "PerspectiveCamera { center 0 0 1 direction 0 1 0 up 0 1 0 angle 30 }";

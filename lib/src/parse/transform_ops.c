@@ -120,18 +120,28 @@ static int parse_op(dr_parser *p, dr_token kw, double op[16])
 
 durer_status dr_parse_transform_ops(dr_parser *p, double m[16])
 {
-    double op[16];
+    double op[16], inv[16];
     dr_lexer before;
+    dr_token kw;
     int r;
     dr_mat_identity(m);
     for (;;) {
         before = p->lex;
-        r = parse_op(p, dr_lex_next(&p->lex), op);
+        kw = dr_lex_next(&p->lex);
+        r = parse_op(p, kw, op);
         if (r < 0) return (durer_status)r;
         if (r == 0) {
             p->lex = before; /* not an op: leave it for the caller */
             return DURER_OK;
         }
+        /* Instances need an inverse: say which op lost it, where it is. */
+        if (!dr_mat_inverse(op, inv))
+            return dr_parse_error(p, kw, DURER_ERROR_PARSE, "'%.*s' is singular (it has no inverse)",
+                                  (int)kw.len, kw.text);
         dr_mat_mul(m, op, m);
+        if (!dr_mat_inverse(m, inv))
+            return dr_parse_error(p, kw, DURER_ERROR_PARSE,
+                                  "the transform is singular (it has no inverse) once '%.*s' is applied",
+                                  (int)kw.len, kw.text);
     }
 }
