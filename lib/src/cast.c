@@ -24,9 +24,22 @@ void dr_ray_setup(dr_ray *r, durer_vec3 o, durer_vec3 d)
     r->sz = 1.0 / dz;
 }
 
-void dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out)
+int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double *scale)
 {
-    dr_ray_setup(out, dr_mat_point(in->inv, r->o), dr_mat_vector(in->inv, r->d));
+    durer_vec3 o = dr_mat_point(in->inv, r->o), d = dr_mat_vector(in->inv, r->d);
+    *scale = 1;
+    if (!dr_finite3(o)) return 0;
+    if (!dr_finite3(d) || (d.x == 0 && d.y == 0 && d.z == 0)) {
+        /* o + t d = o + (t 2^e) (d 2^-e), and scaling by 2^-e is exact */
+        int e;
+        frexp(fmax(fabs(r->d.x), fmax(fabs(r->d.y), fabs(r->d.z))), &e);
+        e -= 1; /* |d| 2^-e in [1, 2), and 2^e finite even for |d| near DBL_MAX */
+        d = dr_mat_vector(in->inv, dr_v3(ldexp(r->d.x, -e), ldexp(r->d.y, -e), ldexp(r->d.z, -e)));
+        *scale = ldexp(1.0, e);
+        if (!dr_finite3(d) || (d.x == 0 && d.y == 0 && d.z == 0)) return 0;
+    }
+    dr_ray_setup(out, o, d);
+    return 1;
 }
 
 int dr_object_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, double tmin, double tmax, dr_hit *h)
@@ -41,34 +54,39 @@ int dr_object_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, doub
 
 /* Through an instance: map the ray in, intersect the child group, map the
  * normal back out by M^-T.  With DURER_TRANSFORM_NORMALIZED (the lecture's
- * option 2) the object-space direction is normalised and t rescaled. */
+ * option 2) the object-space direction is normalised and t rescaled.  The
+ * child's t is the world t times pow2 (dr_instance_ray) times len (the
+ * normalised length), kept apart so that neither overflows alone. */
 static int instance_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, double tmin, double tmax, dr_hit *h,
                               int any)
 {
     const dr_instance *in = &s->instances[id];
     dr_ray local;
-    double scale = 1;
-    dr_instance_ray(in, r, &local);
+    double pow2, len = 1;
+    if (!dr_instance_ray(in, r, &local, &pow2)) return 0;
     if (s->methods.transform == DURER_TRANSFORM_NORMALIZED) {
-        scale = dr_length(local.d);
-        dr_ray_setup(&local, local.o, dr_scale(local.d, 1.0 / scale));
+        /* |d| by its largest component first, so that it cannot overflow */
+        double m = fmax(fabs(local.d.x), fmax(fabs(local.d.y), fabs(local.d.z)));
+        len = m * dr_length(dr_scale(local.d, 1.0 / m));
+        if (!(len > 0 && len < INFINITY)) return 0;
+        dr_ray_setup(&local, local.o, dr_scale(local.d, 1.0 / len));
     }
-    if (scale == 1) {
+    if (pow2 == 1 && len == 1) {
         if (!dr_group_intersect(s, in->child, &local, tmin, tmax, h, any)) return 0;
     } else {
-        /* Every local t whose world t (t / scale, rounded) is below tmax is
-         * below tmax * scale exactly, so below that product rounded up: a
-         * hit at t is then found again with tmax = t.  What the wider
-         * window lets in beyond tmax is refused in world units below; an
-         * any-hit query that found only such a hit asks for the closest. */
-        double tmax_local = nextafter(tmax * scale, INFINITY);
+        /* Every local t whose world t (rounded) is below tmax is below
+         * tmax pow2 len exactly, so below that product rounded up: a hit at
+         * t is then found again with tmax = t.  What the wider window lets
+         * in beyond tmax is refused in world units below; an any-hit query
+         * that found only such a hit asks for the closest. */
+        double lo = tmin * pow2 * len, hi = nextafter(tmax * pow2 * len, INFINITY);
         dr_hit first = *h;
-        if (!dr_group_intersect(s, in->child, &local, tmin * scale, tmax_local, h, any)) return 0;
-        if (!(h->t / scale < tmax) && any) {
+        if (!dr_group_intersect(s, in->child, &local, lo, hi, h, any)) return 0;
+        if (!(h->t / len / pow2 < tmax) && any) {
             *h = first;
-            if (!dr_group_intersect(s, in->child, &local, tmin * scale, tmax_local, h, 0)) return 0;
+            if (!dr_group_intersect(s, in->child, &local, lo, hi, h, 0)) return 0;
         }
-        h->t /= scale;
+        h->t = h->t / len / pow2;
         if (!(h->t > tmin && h->t < tmax)) return 0; /* rescaling rounded it out */
     }
     h->n = dr_mat_normal(in->inv, h->n);

@@ -231,8 +231,12 @@ int dr_member_intersect(const durer_scene *s, const durer_member *m, const dr_ra
                         dr_hit *h, int any);
 /* One object in its group's space; sets object, material. */
 int dr_object_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, double tmin, double tmax, dr_hit *h);
-/* Map a ray into an instance's child space. */
-void dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out);
+/* Map a ray into an instance's child space: origin by M^-1, direction by
+ * its linear part.  *scale is the child's t per parent t: 1, or a power of
+ * two when the direction over- or underflowed through M^-1 and was mapped
+ * from d 2^-e instead.  0 when no finite ray represents it there (an
+ * origin mapped past DBL_MAX): nothing is hit in that child. */
+int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double *scale);
 /* durer_cast's checks of a ray (DURER_OK or the error) and its output of a
  * hit, shared with bundles. */
 int dr_ray_problem(const durer_scene *s, const durer_ray *ray);

@@ -241,6 +241,50 @@ static void test_normalized_method(void **state)
     durer_scene_free(s);
 }
 
+/* A direction near DBL_MAX through M^-1 = 2 overflows to infinity in object
+ * space (a crash in the BVH walk before): the instance maps d 2^-e instead.
+ * World sphere radius 0.5 at the origin, ray from x = -1e10 along 2^1023 x:
+ * t = (1e10 - 0.5) / 2^1023, for every structure, both transform methods,
+ * and through a CSG child. */
+static void test_direction_overflowing_in_object_space(void **state)
+{
+    static const int accels[] = {DURER_ACCEL_NONE, DURER_ACCEL_BVH, DURER_ACCEL_GRID};
+    const double want = (1e10 - 0.5) / 0x1p1023;
+    double m[16];
+    int a, method, csg;
+    (void)state;
+    scale(m, 0.5, 0.5, 0.5);
+    for (csg = 0; csg < 2; csg++)
+        for (method = 0; method < 2; method++)
+            for (a = 0; a < 3; a++) {
+                durer_scene *s = durer_scene_create();
+                uint32_t g, kids, inst;
+                durer_ray r = tray(tv3(-1e10, 0, 0), tv3(0x1p1023, 0, 0));
+                durer_hit h;
+                assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, accels[a]), DURER_OK);
+                assert_int_equal(durer_scene_set_option(s, DURER_OPTION_TRANSFORM_METHOD, method), DURER_OK);
+                assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
+                assert_int_equal(durer_scene_add_sphere(s, g, tv3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, NULL), DURER_OK);
+                assert_int_equal(durer_scene_add_sphere(s, g, tv3(5, 5, 5), 1, DURER_DEFAULT_MATERIAL, NULL), DURER_OK);
+                if (csg) { /* union of the instance and a sphere the ray misses */
+                    assert_int_equal(durer_scene_add_group(s, &kids), DURER_OK);
+                    assert_int_equal(durer_scene_add_instance(s, kids, g, m, &inst), DURER_OK);
+                    assert_int_equal(durer_scene_add_sphere(s, kids, tv3(0, 9, 0), 1, DURER_DEFAULT_MATERIAL, NULL),
+                                     DURER_OK);
+                    assert_int_equal(durer_scene_add_csg(s, DURER_ROOT_GROUP, DURER_CSG_UNION, kids, NULL), DURER_OK);
+                } else {
+                    assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, &inst), DURER_OK);
+                }
+                assert_int_equal(durer_scene_commit(s), DURER_OK);
+                assert_int_equal(durer_cast(s, &r, &h), DURER_HIT);
+                assert_close(h.t, want, 1e-15, 0);
+                assert_vec_close(h.normal, -1, 0, 0, 1e-15, 1e-15);
+                r.tmax = h.t; /* and found again there */
+                assert_int_equal(durer_cast(s, &r, &h), DURER_HIT);
+                durer_scene_free(s);
+            }
+}
+
 static void test_bad_matrices(void **state)
 {
     double m[16];
@@ -318,6 +362,7 @@ int main(void)
         cmocka_unit_test(test_shear),            cmocka_unit_test(test_nested),
         cmocka_unit_test(test_instanced_mesh),   cmocka_unit_test(test_normalized_method),
         cmocka_unit_test(test_bad_matrices),     cmocka_unit_test(test_cycles_and_depth),
+        cmocka_unit_test(test_direction_overflowing_in_object_space),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

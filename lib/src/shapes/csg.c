@@ -149,12 +149,18 @@ static int member_spans(const durer_scene *s, const durer_member *m, const dr_ra
     if (m->kind == DURER_MEMBER_INSTANCE) {
         const dr_instance *in = &s->instances[m->id];
         dr_ray local;
+        double scale;
         size_t k;
-        dr_instance_ray(in, r, &local);
-        if ((st = group_spans(s, DURER_CSG_UNION, in->child, &local, t0, t1, out)) != 0) return st;
+        if (!dr_instance_ray(in, r, &local, &scale)) return 0;
+        /* The window only skips work: widened, it may hold a little more. */
+        if ((st = group_spans(s, DURER_CSG_UNION, in->child, &local, scale == 1 ? t0 : -INFINITY,
+                              scale == 1 ? t1 : INFINITY, out)) != 0)
+            return st;
         for (k = 0; k < out->n; k++) {
             out->v[k].in.n = dr_mat_normal(in->inv, out->v[k].in.n);
             out->v[k].out.n = dr_mat_normal(in->inv, out->v[k].out.n);
+            out->v[k].in.t /= scale; /* exact: a power of two, and the spans' t are finite or infinite */
+            out->v[k].out.t /= scale;
         }
         return 0;
     }
