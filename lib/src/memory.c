@@ -4,16 +4,19 @@
 #include <stdlib.h>
 #include <string.h>
 
-void *dr_alloc(durer_scene *s, size_t size)
+void *dr_try_alloc(durer_scene *s, size_t size)
 {
     void *p;
     if (size == 0) size = 1;
     p = s->alloc.alloc(s->alloc.user, size);
-    if (!p) {
-        dr_error(s, DURER_ERROR_OUT_OF_MEMORY, "out of memory allocating %lu bytes", (unsigned long)size);
-        return NULL;
-    }
-    s->memory += size;
+    if (p) s->memory += size;
+    return p;
+}
+
+void *dr_alloc(durer_scene *s, size_t size)
+{
+    void *p = dr_try_alloc(s, size);
+    if (!p) dr_error(s, DURER_ERROR_OUT_OF_MEMORY, "out of memory allocating %lu bytes", (unsigned long)(size ? size : 1));
     return p;
 }
 

@@ -116,6 +116,8 @@ static durer_status exercise(const durer_allocator *a, pool *p, int check_memory
     }
     if (check_memory) assert_int_equal(durer_scene_memory(s), p->live_bytes);
     if (st) assert_true(strlen(durer_scene_error(s)) > 0 || st == DURER_ERROR_OUT_OF_MEMORY);
+    /* What can do without an allocation (the BVH's tight copy) says nothing. */
+    if (st == DURER_OK) assert_string_equal(durer_scene_error(s), "");
     durer_scene_free(s);
     return st;
 }

@@ -375,10 +375,11 @@ static size_t build_nodes(builder *bd, build_task *stack, const build_task *root
 }
 
 /* Nodes live in a 64-byte aligned block: room for `count` of them. */
-static int alloc_nodes(durer_scene *s, dr_bvh *b, size_t count)
+/* `optional`: a failure is no error (the caller does without). */
+static int alloc_nodes(durer_scene *s, dr_bvh *b, size_t count, int optional)
 {
     b->block_size = count * sizeof(dr_bvh_node) + 64;
-    b->block = dr_alloc(s, b->block_size);
+    b->block = optional ? dr_try_alloc(s, b->block_size) : dr_alloc(s, b->block_size);
     if (!b->block) return 0;
     b->nodes = (dr_bvh_node *)((char *)b->block + (64 - (uintptr_t)b->block % 64) % 64);
     return 1;
@@ -400,7 +401,7 @@ static durer_status build_from_items(durer_scene *s, builder *bd, size_t n, dr_b
     decide(bd, &root);
     /* Every node but the root holds an inner node's range: at most n. */
     stack = (build_task *)dr_alloc(s, stack_size);
-    if (!stack || !alloc_nodes(s, out, n + 1)) {
+    if (!stack || !alloc_nodes(s, out, n + 1, 0)) {
         if (stack) dr_free(s, stack, stack_size);
         return DURER_ERROR_OUT_OF_MEMORY;
     }
@@ -416,7 +417,7 @@ static durer_status build_from_items(durer_scene *s, builder *bd, size_t n, dr_b
     dr_free(s, stack, stack_size);
     if (out->node_count < n + 1) { /* keep only what the tree uses */
         dr_bvh tight = *out;
-        if (alloc_nodes(s, &tight, out->node_count)) {
+        if (alloc_nodes(s, &tight, out->node_count, 1)) {
             memcpy(tight.nodes, out->nodes, out->node_count * sizeof *out->nodes);
             dr_free(s, out->block, out->block_size);
             *out = tight;
