@@ -412,8 +412,11 @@ static void run(const uint8_t *data, size_t size, unsigned methods)
             if (methods >> 5 & 1) continue;
             /* The same holds for the triangle methods other than watertight,
              * whose inside tests can round a hit on a vertex or an edge to
-             * just outside the triangle's bounds. */
-            if (got != want && (methods >> 1 & 3) != DURER_TRIANGLE_WATERTIGHT &&
+             * just outside the triangle's bounds, and which "hit" triangles
+             * with huge vertices well outside them (then one structure
+             * culls a hit that another returns: tests/regress/geometry/
+             * moller-trumbore-culled-differently). */
+            if ((methods >> 1 & 3) != DURER_TRIANGLE_WATERTIGHT &&
                 either_hit_on(scenes[a], got, &hit, scenes[0], want, &ref, ON_TRIANGLES))
                 continue;
             /* The textbook sphere roots cancel catastrophically: far from

@@ -202,12 +202,51 @@ static void test_hit_found_again_at_tmax(void **state)
     assert_true(hits > 20000);
 }
 
+static void point_csg_scene(durer_scene *s, uint64_t seed)
+{
+    uint32_t kids, id;
+    (void)seed;
+    assert_int_equal(durer_scene_add_group(s, &kids), DURER_OK);
+    assert_int_equal(durer_scene_add_box(s, kids, tv3(-6, -6, -6), tv3(0, 0, 0), DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+    assert_int_equal(durer_scene_add_sphere(s, kids, tv3(5, 5, 5), 5, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+    assert_int_equal(durer_scene_add_csg(s, 0, DURER_CSG_INTERSECTION, kids, &id), DURER_OK);
+}
+static void tiny_spheres_scene(durer_scene *s, uint64_t seed)
+{
+    uint32_t id;
+    int k;
+    (void)seed;
+    for (k = 0; k < 100; k++)
+        assert_int_equal(durer_scene_add_sphere(s, 0, tv3(k * 1e-300, 0, 0), 1e-300, DURER_DEFAULT_MATERIAL, &id),
+                         DURER_OK);
+}
+
+/* Bounds so small that their volume underflows: a CSG object whose bounds
+ * are a point, 100 spheres of radius 1e-300.  The grid's cells once had side
+ * 0, making it 512^3 cells (1 GiB); it must stay small, and still agree. */
+static void test_grid_of_tiny_bounds_is_small(void **state)
+{
+    int k, which;
+    (void)state;
+    for (which = 0; which < 2; which++) {
+        durer_scene *sc[3];
+        build_all(sc, which ? tiny_spheres_scene : point_csg_scene, 0);
+        assert_true(durer_scene_memory(sc[2]) < 100000);
+        for (k = 0; k < 50; k++) {
+            durer_ray ray = tray(tv3(-1, 0.01 * k, 0.5), tv3(1, -0.01 * k, -0.5));
+            expect_agree(sc, &ray);
+        }
+        free_all(sc);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_rays_on_cell_faces_and_corners),
         cmocka_unit_test(test_shared_edges_are_hit),
         cmocka_unit_test(test_hit_found_again_at_tmax),
+        cmocka_unit_test(test_grid_of_tiny_bounds_is_small),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -44,10 +44,15 @@ static void choose_resolution(dr_grid *g, const durer_box *bounds, size_t n)
         g->hi[k] = dr_axis(bounds->max, k) + pad + largest * MARGIN;
         ext[k] = g->hi[k] - g->lo[k];
     }
-    volume = ext[0] * ext[1] * ext[2];
+    /* In units of the largest extent: the volume of a box of tiny (even
+     * subnormal) extents would underflow to 0, and cells of side 0 would
+     * make every axis DR_GRID_MAX_RES long (512^3 cells, 1 GiB, for one
+     * CSG object whose bounds are a point). */
+    largest = fmax(ext[0], fmax(ext[1], ext[2]));
+    volume = largest > 0 ? (ext[0] / largest) * (ext[1] / largest) * (ext[2] / largest) : 1;
     h = cbrt(volume / (DR_GRID_LAMBDA * DR_GRID_LAMBDA * DR_GRID_LAMBDA * (double)n));
     for (k = 0; k < 3; k++) {
-        double r = ceil(ext[k] / h);
+        double r = ceil(largest > 0 ? ext[k] / largest / h : 1);
         g->res[k] = !(r >= 1) ? 1 : (r > DR_GRID_MAX_RES ? DR_GRID_MAX_RES : (int)r); /* NaN: inf/inf */
         g->cell[k] = ext[k] / g->res[k];
         g->inv_cell[k] = g->res[k] / ext[k];
