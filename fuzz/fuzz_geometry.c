@@ -430,7 +430,9 @@ static void run(const uint8_t *data, size_t size, unsigned methods)
             if ((methods & 1) == DURER_SPHERE_TEXTBOOK &&
                 either_hit_on(scenes[a], got, &hit, scenes[0], want, &ref, ON_SPHERES))
                 continue;
-            if (got != want || (want == DURER_HIT && hit.t != ref.t)) {
+            /* the same t, and on a tie the same (first) object */
+            if (got != want || (want == DURER_HIT && (hit.t != ref.t || hit.object_id != ref.object_id ||
+                                                      hit.instance_id != ref.instance_id))) {
                 fprintf(stderr, "ray %d: accel %d gives %d t=%.17g, brute force %d t=%.17g\n", k, accels[a], got,
                         got == DURER_HIT ? hit.t : 0.0, want, want == DURER_HIT ? ref.t : 0.0);
                 FUZZ_CHECK(!"accelerator disagrees with brute force");

@@ -221,6 +221,43 @@ static void tiny_spheres_scene(durer_scene *s, uint64_t seed)
                          DURER_OK);
 }
 
+/* Four identical spheres of radius 11.625 and a ray from 2.7e-11 below
+ * their bottom pole: the stable roots' t is good to a few ulps of the
+ * radius, 2e-5 of t here, so a box test tight to the pole plane z = 0 culled
+ * the BVH leaf holding the first spheres once tmax was t.  The BVH returned
+ * the third sphere (ties must keep the first) and lost the hit at tmax = t. */
+static void identical_spheres_scene(durer_scene *s, uint64_t seed)
+{
+    uint32_t id;
+    int k;
+    (void)seed;
+    assert_int_equal(durer_scene_add_sphere(s, 0, tv3(-5.5, -4.375, 0), 4.125, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+    for (k = 0; k < 4; k++)
+        assert_int_equal(durer_scene_add_sphere(s, 0, tv3(11.625, 11.625, 11.625), 11.625, DURER_DEFAULT_MATERIAL, &id),
+                         DURER_OK);
+}
+
+static void test_ties_near_a_pole(void **state)
+{
+    durer_scene *sc[3];
+    durer_hit h;
+    rng r;
+    int i;
+    (void)state;
+    build_all(sc, identical_spheres_scene, 0);
+    r.s = 3;
+    for (i = 0; i < 2000; i++) {
+        double below = i == 0 ? 2.7049442424493675e-11 : pow(10, rnd_in(&r, -14, -6));
+        durer_ray ray = tray(tv3(11.625 + rnd_in(&r, -1e-6, 1e-6), 11.625 + rnd_in(&r, -1e-6, 1e-6), -below),
+                             tv3(rnd_in(&r, -12, 12), rnd_in(&r, -12, 12), rnd_in(&r, 0.1, 12)));
+        ray.tmin = i % 2 ? 0 : -INFINITY;
+        if (!expect_found_again(sc, ray)) continue;
+        assert_int_equal(durer_cast(sc[0], &ray, &h), DURER_HIT);
+        assert_true(h.object_id <= 1); /* the first of the four (or the other sphere, behind) */
+    }
+    free_all(sc);
+}
+
 /* Bounds so small that their volume underflows: a CSG object whose bounds
  * are a point, 100 spheres of radius 1e-300.  The grid's cells once had side
  * 0, making it 512^3 cells (1 GiB); it must stay small, and still agree. */
@@ -247,6 +284,7 @@ int main(void)
         cmocka_unit_test(test_shared_edges_are_hit),
         cmocka_unit_test(test_hit_found_again_at_tmax),
         cmocka_unit_test(test_grid_of_tiny_bounds_is_small),
+        cmocka_unit_test(test_ties_near_a_pole),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -31,6 +31,7 @@ typedef struct bundle {
     dr_best best[N];
     dr_box_ray ray;     /* the last ray's set-up */
     durer_vec3 origin;  /* and the origin it was rounded from */
+    double magnitude;   /* the mesh's (slab.h) */
 } bundle;
 
 typedef struct bundle_entry {
@@ -57,7 +58,7 @@ static int join(bundle *b, int i, const dr_ray *r, double tmin)
     int k;
     /* a camera's rays share their origin: round it only when it changes */
     if (i == 0 || r->o.x != b->origin.x || r->o.y != b->origin.y || r->o.z != b->origin.z) {
-        dr_box_ray_origin(br, r);
+        dr_box_ray_origin(br, r, b->magnitude);
         b->origin = r->o;
     }
     dr_box_ray_direction(br, r, tmin);
@@ -265,6 +266,7 @@ static int cast_mesh(const durer_scene *s, const dr_object *o, const durer_ray *
     dr_hit h;
     int i;
     b.a = (const mesh_accel *)o->u.mesh.accel;
+    b.magnitude = o->u.mesh.magnitude;
     b.n = n;
     b.live = 0;
     h.u = h.v = 0;

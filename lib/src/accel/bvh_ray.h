@@ -93,14 +93,22 @@ typedef struct dr_box_ray {
 #endif
 } dr_box_ray;
 
-/* The origin part of the set-up: its components rounded down and up. */
-static inline void dr_box_ray_origin(dr_box_ray *br, const dr_ray *r)
+/* The origin part of the set-up: its components rounded down and up,
+ * after moving them by the kernels' error (slab.h: DR_SLAB_SLACK of the
+ * largest |coordinate| of the origin and of the boxes, `magnitude`).  A
+ * box's float rounding alone is tight where its planes are near 0, while
+ * a kernel's hit point can be a few ulps of the radius or the vertices
+ * off, and such a hit would then be culled once tmax is its t. */
+static inline void dr_box_ray_origin(dr_box_ray *br, const dr_ray *r, double magnitude)
 {
     const double ov[3] = {r->o.x, r->o.y, r->o.z};
+    double ax = fabs(ov[0]), ay = fabs(ov[1]), az = fabs(ov[2]), om = ax > ay ? ax : ay, slack;
     int k, unbounded = 0;
+    om = om > az ? om : az;
+    slack = DR_SLAB_SLACK * (om + magnitude);
     for (k = 0; k < 3; k++) {
-        br->olo[k] = dr_float_below(ov[k]);
-        br->ohi[k] = dr_float_above(ov[k]);
+        br->olo[k] = dr_float_below(ov[k] - slack);
+        br->ohi[k] = dr_float_above(ov[k] + slack);
         unbounded |= !(br->ohi[k] < INFINITY && br->olo[k] > -INFINITY);
     }
     br->unbounded = unbounded;
@@ -142,9 +150,9 @@ static inline void dr_box_ray_direction(dr_box_ray *br, const dr_ray *r, double 
     br->tmin = dr_float_below(tmin * br->tscale);
 }
 
-static inline void dr_box_ray_setup(dr_box_ray *br, const dr_ray *r, double tmin)
+static inline void dr_box_ray_setup(dr_box_ray *br, const dr_ray *r, double tmin, double magnitude)
 {
-    dr_box_ray_origin(br, r);
+    dr_box_ray_origin(br, r, magnitude);
     dr_box_ray_direction(br, r, tmin);
 }
 

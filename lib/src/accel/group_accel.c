@@ -118,7 +118,7 @@ static void bvh_walk(const dr_bvh *bvh, const group_query *q, dr_best *best)
     dr_box_ray br;
     dr_bvh_walk w;
     uint32_t first, count;
-    dr_box_ray_setup(&br, q->r, q->tmin);
+    dr_box_ray_setup(&br, q->r, q->tmin, q->g->magnitude);
     dr_box_ray_lanes(&br);
     dr_bvh_walk_init(&w, bvh);
     while (dr_bvh_next_leaf(&w, &br, dr_box_tmax(&br, best->t), &first, &count))

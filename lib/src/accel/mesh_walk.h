@@ -10,7 +10,7 @@ MESH_WALK_ATTR static void MESH_WALK_NAME(const mesh_accel *a, const mesh_query 
     dr_bvh_walk w;
     uint32_t first, count;
     float tmax;
-    dr_box_ray_setup(&br, q->r, q->tmin);
+    dr_box_ray_setup(&br, q->r, q->tmin, q->m->magnitude);
     MESH_WALK_LANES(&br);
     dr_bvh_walk_init(&w, &a->bvh);
     tmax = dr_box_tmax(&br, best->t);
