@@ -352,6 +352,53 @@ static void check_found_again(const durer_scene *s, const durer_ray *ray, int r,
     FUZZ_CHECK(!"a hit is lost when tmax is its t");
 }
 
+/* A small render from a camera the bytes give: each pixel's depth and
+ * object id must be durer_cast's on the pixel's centre ray (renders take
+ * other paths: 4x4 bundles of rays for a lone mesh, tiles). */
+#define VIEW 6
+static void check_render(const durer_scene *s, reader *r)
+{
+    durer_camera cam;
+    durer_render_options opt;
+    durer_framebuffer fb;
+    double depth[VIEW * VIEW];
+    uint32_t ids[VIEW * VIEW];
+    int i, j;
+    memset(&cam, 0, sizeof cam);
+    cam.kind = byte(r) & 1 ? DURER_CAMERA_ORTHOGRAPHIC : DURER_CAMERA_PERSPECTIVE;
+    cam.position = vec(r);
+    cam.direction = vec(r);
+    cam.up = vec(r);
+    cam.fov_degrees = 1 + byte(r) % 170;
+    cam.size = fabs(number(r));
+    memset(&fb, 0, sizeof fb);
+    fb.width = fb.height = VIEW;
+    fb.depth = depth;
+    fb.object_id = ids;
+    durer_render_options_default(&opt);
+    opt.threads = 1;
+    if (durer_render(s, &cam, &opt, &fb) != DURER_OK) { /* a camera it refuses */
+        trace("render: camera refused\n");
+        return;
+    }
+    for (j = 0; j < VIEW; j++)
+        for (i = 0; i < VIEW; i++) {
+            durer_ray ray;
+            durer_hit h;
+            int got;
+            FUZZ_CHECK(durer_camera_ray(&cam, VIEW, VIEW, i + 0.5, j + 0.5, &ray) == DURER_OK);
+            got = durer_cast(s, &ray, &h);
+            if (got == DURER_HIT ? (depth[j * VIEW + i] == h.t && ids[j * VIEW + i] == h.object_id)
+                                 : (depth[j * VIEW + i] == INFINITY && ids[j * VIEW + i] == DURER_INVALID_ID))
+                continue;
+            fprintf(stderr, "pixel (%d, %d): render depth %.17g id %u, cast %d t %.17g id %u\n", i, j,
+                    depth[j * VIEW + i], (unsigned)ids[j * VIEW + i], got, got == DURER_HIT ? h.t : 0.0,
+                    got == DURER_HIT ? (unsigned)h.object_id : 0u);
+            FUZZ_CHECK(!"render disagrees with cast");
+        }
+    trace("render: %d pixels agree with cast\n", VIEW * VIEW);
+}
+
 /* The first byte picks the methods (bits: sphere, triangle x2, box,
  * transform, precision), the rest is the scene and the rays. */
 static void run(const uint8_t *data, size_t size, unsigned methods)
@@ -437,6 +484,16 @@ static void run(const uint8_t *data, size_t size, unsigned methods)
                         got == DURER_HIT ? hit.t : 0.0, want, want == DURER_HIT ? ref.t : 0.0);
                 FUZZ_CHECK(!"accelerator disagrees with brute force");
             }
+        }
+    }
+    /* the camera from the last bytes (they also made rays: no matter) */
+    if (committed[0] && size > 48) {
+        for (a = 0; a < ACCELS; a++) {
+            reader cr;
+            cr.p = data + size - 48;
+            cr.n = 48;
+            cr.i = 0;
+            check_render(scenes[a], &cr);
         }
     }
     for (a = 0; a < ACCELS; a++) durer_scene_free(scenes[a]);
