@@ -480,8 +480,10 @@ static void run(const uint8_t *data, size_t size, unsigned methods)
             /* the same t, and on a tie the same (first) object */
             if (got != want || (want == DURER_HIT && (hit.t != ref.t || hit.object_id != ref.object_id ||
                                                       hit.instance_id != ref.instance_id))) {
-                fprintf(stderr, "ray %d: accel %d gives %d t=%.17g, brute force %d t=%.17g\n", k, accels[a], got,
-                        got == DURER_HIT ? hit.t : 0.0, want, want == DURER_HIT ? ref.t : 0.0);
+                fprintf(stderr, "ray %d: accel %d gives %d t=%.17g (object %u instance %u), brute force %d t=%.17g "
+                        "(object %u instance %u)\n", k, accels[a], got, got == DURER_HIT ? hit.t : 0.0,
+                        (unsigned)hit.object_id, (unsigned)hit.instance_id, want, want == DURER_HIT ? ref.t : 0.0,
+                        (unsigned)ref.object_id, (unsigned)ref.instance_id);
                 FUZZ_CHECK(!"accelerator disagrees with brute force");
             }
         }

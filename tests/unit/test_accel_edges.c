@@ -258,6 +258,29 @@ static void test_ties_near_a_pole(void **state)
     free_all(sc);
 }
 
+/* Rays from 1e6 .. 1e17 away: a cell face's t is then rounded by far more
+ * than the items' margin, and the grid once ended its walk before a cell
+ * holding a hit that ties with the best one (and comes first), or beats it. */
+static void test_far_origins_agree(void **state)
+{
+    durer_scene *sc[3];
+    rng r;
+    int i, hits = 0;
+    (void)state;
+    build_all(sc, mixed_scene, 31);
+    r.s = 77;
+    for (i = 0; i < 6000; i++) {
+        durer_vec3 at = tv3(rnd_half(&r, -9, 9), rnd_half(&r, -9, 9), rnd_half(&r, -9, 9));
+        durer_vec3 d = tv3(rnd_in(&r, -1, 1), rnd_in(&r, -1, 1), rnd_in(&r, -1, 1));
+        double far = pow(10, rnd_in(&r, 6, 17));
+        if (i % 3 == 0) d.x = d.y = 0; /* along an axis, through shared faces */
+        if (d.x == 0 && d.y == 0 && d.z == 0) continue;
+        hits += expect_agree(sc, &(durer_ray){tv3(at.x - far * d.x, at.y - far * d.y, at.z - far * d.z), d, 0, INFINITY});
+    }
+    assert_true(hits > 1000);
+    free_all(sc);
+}
+
 /* Bounds so small that their volume underflows: a CSG object whose bounds
  * are a point, 100 spheres of radius 1e-300.  The grid's cells once had side
  * 0, making it 512^3 cells (1 GiB); it must stay small, and still agree. */
@@ -285,6 +308,7 @@ int main(void)
         cmocka_unit_test(test_hit_found_again_at_tmax),
         cmocka_unit_test(test_grid_of_tiny_bounds_is_small),
         cmocka_unit_test(test_ties_near_a_pole),
+        cmocka_unit_test(test_far_origins_agree),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

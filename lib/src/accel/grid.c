@@ -71,6 +71,8 @@ durer_status dr_grid_build(durer_scene *s, const durer_box *boxes, size_t n, dr_
     for (i = 0; i < n; i++) dr_box_union(&bounds, &boxes[i]);
     choose_resolution(g, &bounds, n);
     margin = MARGIN * fmax(g->hi[0] - g->lo[0], fmax(g->hi[1] - g->lo[1], g->hi[2] - g->lo[2]));
+    g->items = n;
+    g->margin = margin;
     g->start = (uint32_t *)dr_calloc(s, g->cells + 1, sizeof *g->start);
     if (!g->start) return DURER_ERROR_OUT_OF_MEMORY;
     /* Count, prefix-sum so start[c] is the end of cell c, then fill backwards. */
@@ -106,24 +108,43 @@ void dr_grid_release(durer_scene *s, dr_grid *g)
 {
     if (g->start) dr_free(s, g->start, (g->cells + 1) * sizeof *g->start);
     if (g->refs) dr_free(s, g->refs, (g->ref_count ? g->ref_count : 1) * sizeof *g->refs);
+    if (g->ids) dr_free(s, g->ids, g->items * sizeof *g->ids);
     memset(g, 0, sizeof *g);
 }
 
-size_t dr_grid_bytes(const dr_grid *g) { return (g->cells + 1 + g->ref_count) * sizeof(uint32_t); }
+size_t dr_grid_bytes(const dr_grid *g) { return (g->cells + 1 + g->ref_count + (g->ids ? g->items : 0)) * sizeof(uint32_t); }
 
 void dr_grid_walk(const dr_grid *g, const dr_ray *r, double tmin, dr_best *best, dr_grid_item_fn fn, void *ctx)
 {
     uint32_t mailbox[MAILBOX];
-    double next[3], delta[3], t0, t1;
+    double next[3], delta[3], err[3], t0, t1, slack;
     int cell[3], step[3], stop[3], k;
     durer_box box;
     if (g->cells == 0) return;
     box.min = dr_v3(g->lo[0], g->lo[1], g->lo[2]);
     box.max = dr_v3(g->hi[0], g->hi[1], g->hi[2]);
-    if (!dr_box_range(r, &box, dr_box_magnitude(&box), tmin, best->t, &t0, &t1)) return;
+    slack = dr_box_magnitude(&box);
+    if (!dr_box_range(r, &box, slack, tmin, best->t, &t0, &t1)) return;
+    /* The cell faces' t are rounded (and summed cell after cell), by far
+     * less than DR_SLAB_SLACK of the coordinates involved; but that is more
+     * than the items' margin when the origin is far from the grid, so the
+     * walk ends only once the best hit is that much before a face. */
+    slack = DR_SLAB_SLACK * (fmax(fabs(r->o.x), fmax(fabs(r->o.y), fabs(r->o.z))) + slack);
+    /* Cells hold an item's box grown by the margin, enough for a kernel's
+     * error about the coordinates of the grid itself.  From an origin some
+     * 10^5 grid sizes away a kernel's hit point can be farther off than
+     * that (after an instance's M^-1, even sideways), so the cells cannot
+     * say which items the ray may hit: test them all, as brute force does. */
+    if (slack * 0x1p-10 > g->margin) {
+        size_t item;
+        for (item = 0; item < g->items; item++)
+            if (fn(ctx, g->ids ? g->ids[item] : (uint32_t)item, best)) return;
+        return;
+    }
     memset(mailbox, 0xFF, sizeof mailbox);
     for (k = 0; k < 3; k++) {
         double o = dr_axis(r->o, k), d = dr_axis(r->d, k);
+        err[k] = slack / fabs(d); /* infinite for d = 0, whose faces never come */
         cell[k] = clamp_cell(floor((o + t0 * d - g->lo[k]) * g->inv_cell[k]), g->res[k]);
         if (d > 0) {
             step[k] = 1;
@@ -154,8 +175,9 @@ void dr_grid_walk(const dr_grid *g, const dr_ray *r, double tmin, dr_best *best,
         k = next[0] < next[1] ? (next[0] < next[2] ? 0 : 2) : (next[1] < next[2] ? 1 : 2);
         exit = next[k];
         /* Hits up to the exit are in cells already walked: nothing later
-         * can be closer.  This also ends the walk at tmax. */
-        if (best->t <= exit || exit > t1) return;
+         * can be closer (nor tie and come first).  This also ends the walk
+         * at tmax. */
+        if (best->t <= exit - err[k] || exit > t1) return;
         cell[k] += step[k];
         if (cell[k] == stop[k]) return;
         next[k] += delta[k];

@@ -21,6 +21,9 @@ typedef struct dr_grid {
     uint32_t *start; /* cells + 1 offsets into refs, cell (x, y, z) = x + res0 (y + res1 z) */
     uint32_t *refs;  /* item indices, cell after cell */
     size_t cells, ref_count;
+    size_t items;    /* n */
+    uint32_t *ids;   /* what refs hold for item i (the caller's remap; NULL: i itself), owned by the grid */
+    double margin;   /* how far each item's box reaches past its own bounds into cells */
 } dr_grid;
 
 durer_status dr_grid_build(durer_scene *s, const durer_box *boxes, size_t n, dr_grid *g);

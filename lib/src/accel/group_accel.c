@@ -72,6 +72,9 @@ static durer_status group_build(durer_scene *s, dr_group *g, int grid)
     if (st == DURER_OK && nb > 0 && grid) {
         st = dr_grid_build(s, boxes, nb, &a->grid);
         if (st == DURER_OK) remap(a->grid.refs, a->grid.ref_count, bounded);
+        if (st == DURER_OK && (a->grid.ids = (uint32_t *)dr_alloc(s, nb * sizeof *a->grid.ids)) == NULL)
+            st = DURER_ERROR_OUT_OF_MEMORY;
+        if (st == DURER_OK) memcpy(a->grid.ids, bounded, nb * sizeof *a->grid.ids);
     } else if (st == DURER_OK && nb > 0) {
         st = dr_bvh_build(s, boxes, nb, GROUP_LEAF, &a->bvh);
         if (st == DURER_OK) remap(a->bvh.items, a->bvh.item_count, bounded);
