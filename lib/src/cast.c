@@ -27,9 +27,13 @@ void dr_ray_setup(dr_ray *r, durer_vec3 o, durer_vec3 d)
 int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double *scale)
 {
     durer_vec3 o = dr_mat_point(in->inv, r->o), d = dr_mat_vector(in->inv, r->d);
+    /* Sums of quarters: finite exactly when every component is (NaN and
+     * infinity carry through), one test each on the common path. */
+    double osum = 0.25 * fabs(o.x) + 0.25 * fabs(o.y) + 0.25 * fabs(o.z);
+    double dsum = 0.25 * fabs(d.x) + 0.25 * fabs(d.y) + 0.25 * fabs(d.z);
     *scale = 1;
-    if (!dr_finite3(o)) return 0;
-    if (!dr_finite3(d) || (d.x == 0 && d.y == 0 && d.z == 0)) {
+    if (!(osum < INFINITY)) return 0;
+    if (!(dsum < INFINITY && dsum > 0)) {
         /* o + t d = o + (t 2^e) (d 2^-e), and scaling by 2^-e is exact */
         int e;
         frexp(fmax(fabs(r->d.x), fmax(fabs(r->d.y), fabs(r->d.z))), &e);
