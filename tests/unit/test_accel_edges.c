@@ -281,6 +281,31 @@ static void test_far_origins_agree(void **state)
     free_all(sc);
 }
 
+/* Directions so small along their one axis that every cell face is at
+ * t = inf: the grid's walk must end in the cell it starts in (it looped
+ * forever once, when its end test became inf - inf). */
+static void test_tiny_directions_end(void **state)
+{
+    static const double tiny[] = {1e-300, 1e-308, 4e-320, 5e-324};
+    durer_scene *sc[3];
+    int i, k;
+    (void)state;
+    build_all(sc, mixed_scene, 5);
+    for (i = 0; i < 4; i++)
+        for (k = 0; k < 3; k++) {
+            durer_vec3 o = tv3(0.25, -0.25, 0.75), d = tv3(0, 0, 0);
+            durer_ray ray;
+            if (k == 0) d.x = tiny[i];
+            if (k == 1) d.y = -tiny[i];
+            if (k == 2) d.z = tiny[i];
+            ray = tray(o, d);
+            expect_agree(sc, &ray);
+            ray.tmin = -INFINITY;
+            expect_agree(sc, &ray);
+        }
+    free_all(sc);
+}
+
 /* Bounds so small that their volume underflows: a CSG object whose bounds
  * are a point, 100 spheres of radius 1e-300.  The grid's cells once had side
  * 0, making it 512^3 cells (1 GiB); it must stay small, and still agree. */
@@ -309,6 +334,7 @@ int main(void)
         cmocka_unit_test(test_grid_of_tiny_bounds_is_small),
         cmocka_unit_test(test_ties_near_a_pole),
         cmocka_unit_test(test_far_origins_agree),
+        cmocka_unit_test(test_tiny_directions_end),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -177,7 +177,7 @@ void dr_grid_walk(const dr_grid *g, const dr_ray *r, double tmin, dr_best *best,
         /* Hits up to the exit are in cells already walked: nothing later
          * can be closer (nor tie and come first).  This also ends the walk
          * at tmax. */
-        if (best->t <= exit - err[k] || exit > t1) return;
+        if (!(exit < INFINITY) || best->t <= exit - err[k] || exit > t1) return; /* no face ahead: the last cell */
         cell[k] += step[k];
         if (cell[k] == stop[k]) return;
         next[k] += delta[k];
