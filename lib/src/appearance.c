@@ -53,7 +53,7 @@ durer_status durer_scene_add_checker(durer_scene *s, const double matrix[16], ui
     if (matrix) memcpy(info.matrix, matrix, sizeof info.matrix);
     else dr_mat_identity(info.matrix);
     if (!dr_mat_inverse(info.matrix, inv))
-        return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "%s: the matrix is singular or not finite", call);
+        return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "%s: the matrix is singular or nearly so (condition number above 2^40), or not finite", call);
     if (a >= s->material_count || b >= s->material_count)
         return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "%s: materials %u and %u must exist (the scene has %lu)", call,
                         (unsigned)a, (unsigned)b, (unsigned long)s->material_count);

@@ -20,6 +20,15 @@ void dr_mat_mul(const double a[16], const double b[16], double out[16])
     for (i = 0; i < 16; i++) out[i] = r[i];
 }
 
+/* max over rows of |a| + |b| + |c|, of the linear part (the infinity norm) */
+static double row_norm(const double m[16])
+{
+    double n = 0;
+    int i;
+    for (i = 0; i < 3; i++) n = fmax(n, fabs(m[4 * i]) + fabs(m[4 * i + 1]) + fabs(m[4 * i + 2]));
+    return n;
+}
+
 /* Inverse of [A t; 0 1] is [A^-1, -A^-1 t; 0 1]; A^-1 by cofactors. */
 int dr_mat_inverse(const double m[16], double inv[16])
 {
@@ -46,10 +55,14 @@ int dr_mat_inverse(const double m[16], double inv[16])
     r[11] = -(r[8] * m[3] + r[9] * m[7] + r[10] * m[11]);
     r[12] = r[13] = r[14] = 0;
     r[15] = 1;
-    for (i = 0; i < 16; i++) {
+    for (i = 0; i < 16; i++)
         if (!isfinite(r[i])) return 0;
-        inv[i] = r[i];
-    }
+    /* Nearly singular is singular too: a ray mapped by an inverse of
+     * condition number c carries c times its rounding, and past
+     * DR_MAX_CONDITION object space holds nothing but that rounding (the
+     * fuzzer's 1e-81 scales "hit" boxes the ray passes 60 units from). */
+    if (!(row_norm(m) * row_norm(r) <= DR_MAX_CONDITION)) return 0;
+    for (i = 0; i < 16; i++) inv[i] = r[i];
     return 1;
 }
 

@@ -177,7 +177,8 @@ durer_status durer_scene_add_instance(durer_scene *s, uint32_t group, uint32_t c
     memcpy(in->m, matrix, sizeof in->m);
     if (!dr_mat_inverse(in->m, in->inv))
         return dr_error(s, DURER_ERROR_INVALID_ARGUMENT,
-                        "%s: the matrix is singular, not finite, or its last row is not 0 0 0 1", call);
+                        "%s: the matrix is singular or nearly so (condition number above 2^40), not finite, "
+                        "or its last row is not 0 0 0 1", call);
     in->group = group;
     in->child = child;
     add_member(s, group, DURER_MEMBER_INSTANCE, (uint32_t)s->instance_count);

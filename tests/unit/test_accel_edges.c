@@ -306,6 +306,63 @@ static void test_tiny_directions_end(void **state)
     free_all(sc);
 }
 
+/* A sphere squashed to a disc (condition number 5e11, near the 2^40 that
+ * instances may have) and turned, so that its object-space rays carry
+ * 5e11 times their rounding, seen through its thin world box: every
+ * structure still agrees, and finds each hit again at tmax = t. */
+static void mat3_mul(const double a[9], const double b[9], double out[9])
+{
+    int i, j;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) out[3 * i + j] = a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j];
+}
+
+static void disc_scene(durer_scene *s, uint64_t seed)
+{
+    /* M = S(1, 1, 2e-12) Rx(0.7) Rz(0.5): a world box 1e-11 thin in z,
+     * and an inverse that mixes the huge 5e11 into every object-space
+     * component */
+    const double rz[9] = {cos(0.5), -sin(0.5), 0, sin(0.5), cos(0.5), 0, 0, 0, 1};
+    const double rx[9] = {1, 0, 0, 0, cos(0.7), -sin(0.7), 0, sin(0.7), cos(0.7)};
+    const double sq[9] = {1, 0, 0, 0, 1, 0, 0, 0, 2e-12};
+    double a[9], c[9], m[16];
+    uint32_t g, id;
+    int k, i;
+    (void)seed;
+    mat3_mul(sq, rx, a);
+    mat3_mul(a, rz, c);
+    tidentity(m);
+    for (i = 0; i < 3; i++)
+        for (k = 0; k < 3; k++) m[4 * i + k] = c[3 * i + k];
+    m[3] = 1;
+    assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
+    assert_int_equal(durer_scene_add_sphere(s, g, tv3(0, 0, 0), 3, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+    assert_int_equal(durer_scene_add_instance(s, 0, g, m, &id), DURER_OK);
+    for (k = 0; k < 12; k++)
+        assert_int_equal(durer_scene_add_sphere(s, 0, tv3(k - 6, 8, 0), 0.4, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+}
+
+static void test_squashed_instance_found_again(void **state)
+{
+    durer_scene *sc[3];
+    rng r;
+    int i, hits = 0;
+    (void)state;
+    build_all(sc, disc_scene, 0);
+    r.s = 9;
+    for (i = 0; i < 30000; i++) {
+        durer_ray probe;
+        durer_hit h;
+        durer_vec3 at = tv3(1 + rnd_in(&r, -3, 3), rnd_in(&r, -3, 3), rnd_in(&r, -3, 3));
+        durer_vec3 o = tv3(rnd_in(&r, -60, 60), rnd_in(&r, -60, 60), rnd_in(&r, 1, 60) * (i % 2 ? 1 : -1));
+        probe = tray(o, tv3(at.x - o.x, at.y - o.y, at.z - o.z));
+        if (durer_cast(sc[0], &probe, &h) != DURER_HIT) continue;
+        hits += expect_found_again(sc, probe);
+    }
+    assert_true(hits > 300);
+    free_all(sc);
+}
+
 /* Bounds so small that their volume underflows: a CSG object whose bounds
  * are a point, 100 spheres of radius 1e-300.  The grid's cells once had side
  * 0, making it 512^3 cells (1 GiB); it must stay small, and still agree. */
@@ -335,6 +392,7 @@ int main(void)
         cmocka_unit_test(test_ties_near_a_pole),
         cmocka_unit_test(test_far_origins_agree),
         cmocka_unit_test(test_tiny_directions_end),
+        cmocka_unit_test(test_squashed_instance_found_again),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

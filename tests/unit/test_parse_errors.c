@@ -257,13 +257,15 @@ static void transform_errors(void **state)
     /* singular: located at the op that makes it so */
     expect_scene_error("Group { numObjects 1 Transform { Translate 1 2 3\n"
                        "  Matrix { 1 0 0 0  0 1 0 0  2 2 0 0  0 0 0 1 } Sphere { center 0 0 0 radius 1 } } }",
-                       DURER_ERROR_PARSE, "t.txt:2:3: 'Matrix' is singular (it has no inverse)");
+                       DURER_ERROR_PARSE, "t.txt:2:3: 'Matrix' is singular or nearly so (condition number above 2^40)");
+    expect_scene_error("Group { numObjects 1 Transform { Scale 1 1e-13 1 Sphere { center 0 0 0 radius 1 } } }",
+                       DURER_ERROR_PARSE, "t.txt:1:34: 'Scale' is singular or nearly so (condition number above 2^40)");
     expect_scene_error("Group { numObjects 1 Transform { YRotate 30 Scale 1 0 1 Sphere { center 0 0 0 radius 1 } } }",
-                       DURER_ERROR_PARSE, "t.txt:1:45: 'Scale' is singular (it has no inverse)");
+                       DURER_ERROR_PARSE, "t.txt:1:45: 'Scale' is singular or nearly so (condition number above 2^40)");
     expect_scene_error("Group { numObjects 1 Transform { UniformScale 1e-60 UniformScale 1e-60\n"
                        "  Sphere { center 0 0 0 radius 1 } } }",
                        DURER_ERROR_PARSE,
-                       "t.txt:1:53: the transform is singular (it has no inverse) once 'UniformScale' is applied");
+                       "t.txt:1:53: the transform is singular or nearly so (condition number above 2^40) once 'UniformScale' is applied");
 }
 
 /* Errors of the building calls come back located at their statement. */

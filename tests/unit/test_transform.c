@@ -285,6 +285,25 @@ static void test_direction_overflowing_in_object_space(void **state)
             }
 }
 
+/* Nearly singular is refused too: condition number above 2^40. */
+static void test_nearly_singular_refused(void **state)
+{
+    durer_scene *s = durer_scene_create();
+    uint32_t g;
+    double m[16];
+    (void)state;
+    assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
+    assert_int_equal(durer_scene_add_sphere(s, g, tv3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, NULL), DURER_OK);
+    scale(m, 1, 1e-11, 1); /* condition 1e11: thin, but fine */
+    assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, NULL), DURER_OK);
+    scale(m, 1, 1e-13, 1); /* 1e13 */
+    assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, NULL), DURER_ERROR_INVALID_ARGUMENT);
+    assert_non_null(strstr(durer_scene_error(s), "nearly so"));
+    scale(m, 1e-13, 1e-13, 1e-13); /* uniform: condition 1, fine */
+    assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, NULL), DURER_OK);
+    durer_scene_free(s);
+}
+
 static void test_bad_matrices(void **state)
 {
     double m[16];
@@ -363,6 +382,7 @@ int main(void)
         cmocka_unit_test(test_instanced_mesh),   cmocka_unit_test(test_normalized_method),
         cmocka_unit_test(test_bad_matrices),     cmocka_unit_test(test_cycles_and_depth),
         cmocka_unit_test(test_direction_overflowing_in_object_space),
+        cmocka_unit_test(test_nearly_singular_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -136,12 +136,12 @@ durer_status dr_parse_transform_ops(dr_parser *p, double m[16])
         }
         /* Instances need an inverse: say which op lost it, where it is. */
         if (!dr_mat_inverse(op, inv))
-            return dr_parse_error(p, kw, DURER_ERROR_PARSE, "'%.*s' is singular (it has no inverse)",
+            return dr_parse_error(p, kw, DURER_ERROR_PARSE, "'%.*s' is singular or nearly so (condition number above 2^40)",
                                   (int)kw.len, kw.text);
         dr_mat_mul(m, op, m);
         if (!dr_mat_inverse(m, inv))
             return dr_parse_error(p, kw, DURER_ERROR_PARSE,
-                                  "the transform is singular (it has no inverse) once '%.*s' is applied",
+                                  "the transform is singular or nearly so (condition number above 2^40) once '%.*s' is applied",
                                   (int)kw.len, kw.text);
     }
 }
