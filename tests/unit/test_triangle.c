@@ -227,6 +227,42 @@ static void test_huge_vertex_gives_no_nan(void **state)
     }
 }
 
+/* Edges of 1e294 overflow their cross product (inf - inf is NaN, a NaN
+ * normal came back: tests/regress/geometry/huge-triangle-normal).  The
+ * normal is checked against the cross product in long double (x87: range
+ * to 1e4932), for every method. */
+static void test_huge_triangle_normal(void **state)
+{
+    /* the ray starts on v[0] */
+    const durer_vec3 v[3] = {{8.875, 8.875, 8.875}, {-12, 2.5096985346378008e+284, -11.5},
+                             {-1.1571177679089165e+294, -1.635571948756961e+212, -6.875}};
+    const uint32_t idx[3] = {0, 1, 2};
+    long double ax = (long double)v[1].x - v[0].x, ay = (long double)v[1].y - v[0].y, az = (long double)v[1].z - v[0].z;
+    long double bx = (long double)v[2].x - v[0].x, by = (long double)v[2].y - v[0].y, bz = (long double)v[2].z - v[0].z;
+    long double nx = ay * bz - az * by, ny = az * bx - ax * bz, nz = ax * by - ay * bx;
+    long double len = sqrtl(nx * nx + ny * ny + nz * nz);
+    size_t m;
+    int hits = 0;
+    (void)state;
+    if (!(len > 0 && len < 1e4000L)) skip(); /* long double is not x87's here */
+    for (m = 0; m < METHODS; m++) {
+        durer_scene *s = scene_with(DURER_OPTION_TRIANGLE_METHOD, methods[m]);
+        durer_ray r = tray(tv3(8.875, 8.875, 8.875), tv3(-6.75, -12, 4.6388816430918692e-298));
+        durer_hit h;
+        assert_int_equal(durer_scene_add_mesh(s, DURER_ROOT_GROUP, v, 3, idx, 1, DURER_DEFAULT_MATERIAL, NULL), DURER_OK);
+        assert_int_equal(durer_scene_commit(s), DURER_OK);
+        r.tmin = -4.625;
+        if (durer_cast(s, &r, &h) == DURER_HIT) {
+            hits++; /* the geometric normal, of the winding */
+            assert_close(h.normal.x, (double)(nx / len), 1e-12, 1e-15);
+            assert_close(h.normal.y, (double)(ny / len), 1e-12, 1e-15);
+            assert_close(h.normal.z, (double)(nz / len), 1e-12, 1e-15);
+        }
+        durer_scene_free(s);
+    }
+    assert_true(hits > 0);
+}
+
 static void test_bounds(void **state)
 {
     uint32_t id;
@@ -273,7 +309,7 @@ int main(void)
         cmocka_unit_test(test_watertight_shared_edge), cmocka_unit_test(test_exact_shared_edge),
         cmocka_unit_test(test_watertight_exact_edge_sign),
         cmocka_unit_test(test_sliver_is_accepted), cmocka_unit_test(test_bounds),
-        cmocka_unit_test(test_huge_vertex_gives_no_nan),
+        cmocka_unit_test(test_huge_vertex_gives_no_nan), cmocka_unit_test(test_huge_triangle_normal),
         cmocka_unit_test(test_refuses_bad_triangles), cmocka_unit_test(test_no_spans),
     };
     return cmocka_run_group_tests_name("triangle", tests, NULL, NULL);

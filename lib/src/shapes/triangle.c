@@ -165,10 +165,37 @@ int dr_triangle_hit(const dr_methods *m, const dr_ray *r, durer_vec3 v0, durer_v
     return hit && !dr_triangle_flat(v0, v1, v2) && isfinite(*u) && isfinite(*v);
 }
 
+static double max_abs3(durer_vec3 a) { return fmax(fabs(a.x), fmax(fabs(a.y), fabs(a.z))); }
+
 durer_vec3 dr_triangle_normal(durer_vec3 v0, durer_vec3 v1, durer_vec3 v2)
 {
-    durer_vec3 e1 = dr_sub(v1, v0), e2 = dr_sub(v2, v0), n = dr_cross(e1, e2), e3;
-    double l1 = dr_dot(e1, e1), l2 = dr_dot(e2, e2), l3;
+    durer_vec3 e1 = dr_sub(v1, v0), e2 = dr_sub(v2, v0), n, e3;
+    double l1, l2, l3, m = fmax(max_abs3(e1), max_abs3(e2));
+    if (!(m < 0x1p500)) {
+        /* Products of edges this long overflow (inf - inf is NaN): work on
+         * the vertices and edges scaled by a power of two (exact), which
+         * keeps the normal's direction and what is compared below. */
+        int e;
+        double k;
+        if (!(m < INFINITY)) { /* an edge itself overflowed: halve the vertices first */
+            v0 = dr_scale(v0, 0.5);
+            v1 = dr_scale(v1, 0.5);
+            v2 = dr_scale(v2, 0.5);
+            e1 = dr_sub(v1, v0);
+            e2 = dr_sub(v2, v0);
+            m = fmax(max_abs3(e1), max_abs3(e2));
+        }
+        frexp(fmax(m, max_abs3(dr_sub(v2, v1))), &e);
+        k = ldexp(1.0, -e);
+        v0 = dr_scale(v0, k);
+        v1 = dr_scale(v1, k);
+        v2 = dr_scale(v2, k);
+        e1 = dr_sub(v1, v0);
+        e2 = dr_sub(v2, v0);
+    }
+    n = dr_cross(e1, e2);
+    l1 = dr_dot(e1, e1);
+    l2 = dr_dot(e2, e2);
     if (dr_dot(n, n) > 0x1p-40 * l1 * l2) return n; /* sin of the angle at v0 > 2^-20: as accurate as it gets */
     e3 = dr_sub(v2, v1);
     l3 = dr_dot(e3, e3);
