@@ -62,6 +62,16 @@ int dr_mat_inverse(const double m[16], double inv[16])
      * DR_MAX_CONDITION object space holds nothing but that rounding (the
      * fuzzer's 1e-81 scales "hit" boxes the ray passes 60 units from). */
     if (!(row_norm(m) * row_norm(r) <= DR_MAX_CONDITION)) return 0;
+    /* A rank-deficient A can give cofactors and det of rounding noise alike,
+     * and an "inverse" of moderate size: A A^-1 must be I to 2^-10 (a true
+     * inverse of condition c is good to about c 2^-53 <= 2^-13). */
+    for (i = 0; i < 3; i++) {
+        int j;
+        for (j = 0; j < 3; j++) {
+            double p = m[4 * i] * r[j] + m[4 * i + 1] * r[4 + j] + m[4 * i + 2] * r[8 + j];
+            if (!(fabs(p - (i == j)) <= 0x1p-10)) return 0;
+        }
+    }
     for (i = 0; i < 16; i++) inv[i] = r[i];
     return 1;
 }

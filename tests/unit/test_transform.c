@@ -301,6 +301,13 @@ static void test_nearly_singular_refused(void **state)
     assert_non_null(strstr(durer_scene_error(s), "nearly so"));
     scale(m, 1e-13, 1e-13, 1e-13); /* uniform: condition 1, fine */
     assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, NULL), DURER_OK);
+    {   /* rank 1 (rows 0 and 1 equal, row 2 = -0.104 row 0): its cofactors and
+         * det are rounding noise alike, giving an "inverse" of size 3 */
+        const double r1[16] = {-12, 13.857349499525824, 9.7966251764570131, -12, -12, 13.857349499525824,
+                               9.7966251764570131, 1.25, 1.25, -1.4434739062006066, -1.0204817892142724, 1,
+                               0, 0, 0, 1};
+        assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, r1, NULL), DURER_ERROR_INVALID_ARGUMENT);
+    }
     durer_scene_free(s);
 }
 
