@@ -332,6 +332,33 @@ static const int accels[] = {DURER_ACCEL_NONE, DURER_ACCEL_BVH, DURER_ACCEL_GRID
 #define ACCELS (int)(sizeof accels / sizeof accels[0])
 #define MAX_RAYS 32
 
+/* Whether a hit's point lies well outside its object's bounds: its kernel
+ * could not place t (a sliver triangle 1e13 long seen from its own long
+ * edge: the watertight t is off by 1e4 units there, as t interpolates
+ * z values of 1e13).  Which structure culls such a hit is then a matter
+ * of its boxes' slack, so they may differ on it.  Hits through instances
+ * are not judged (their bounds are in object space). */
+static int hit_outside_bounds(const durer_scene *s, const durer_ray *ray, int r, const durer_hit *h)
+{
+    durer_object_info o;
+    double p[3], lo[3], hi[3], om, slack;
+    int k;
+    if (r != DURER_HIT || h->instance_id != DURER_INVALID_ID) return 0;
+    if (durer_scene_get_object(s, h->object_id, &o) != DURER_OK) return 0;
+    p[0] = ray->origin.x + h->t * ray->direction.x;
+    p[1] = ray->origin.y + h->t * ray->direction.y;
+    p[2] = ray->origin.z + h->t * ray->direction.z;
+    lo[0] = o.bounds.min.x, lo[1] = o.bounds.min.y, lo[2] = o.bounds.min.z;
+    hi[0] = o.bounds.max.x, hi[1] = o.bounds.max.y, hi[2] = o.bounds.max.z;
+    om = fmax(fabs(ray->origin.x), fmax(fabs(ray->origin.y), fabs(ray->origin.z)));
+    for (k = 0; k < 3; k++) {
+        slack = 0x1p-30 * (om + fmax(fabs(lo[k]) < INFINITY ? fabs(lo[k]) : 0, fabs(hi[k]) < INFINITY ? fabs(hi[k]) : 0) +
+                           fabs(p[k]));
+        if (p[k] < lo[k] - slack || p[k] > hi[k] + slack) return 1;
+    }
+    return 0;
+}
+
 /* A hit at t is found again when tmax is t (the range is closed): no box
  * test may cull what its kernel reports (accel/slab.h).  The box tests
  * allow for the double kernels' error, not for the float ones'. */
@@ -339,7 +366,7 @@ static void check_found_again(const durer_scene *s, const durer_ray *ray, int r,
 {
     durer_ray again = *ray;
     durer_hit h2;
-    if (r != DURER_HIT || (methods >> 5 & 1)) return;
+    if (r != DURER_HIT || (methods >> 5 & 1) || hit_outside_bounds(s, ray, r, h)) return;
     /* nor for the methods whose hits can lie well outside the object (see
      * below): the textbook sphere roots, and the triangle methods other than
      * watertight (Moller-Trumbore "hits" a triangle with a vertex at 1e305
@@ -348,7 +375,8 @@ static void check_found_again(const durer_scene *s, const durer_ray *ray, int r,
     if ((methods >> 1 & 3) != DURER_TRIANGLE_WATERTIGHT && is_hit_on(s, r, h, ON_TRIANGLES)) return;
     again.tmax = h->t;
     if (durer_cast(s, &again, &h2) == DURER_HIT && h2.t == h->t && h2.object_id == h->object_id) return;
-    fprintf(stderr, "hit t=%.17g on object %u is not found again with tmax = t\n", h->t, (unsigned)h->object_id);
+    fprintf(stderr, "accel %d: hit t=%.17g on object %u is not found again with tmax = t\n",
+            durer_scene_get_option(s, DURER_OPTION_ACCEL), h->t, (unsigned)h->object_id);
     FUZZ_CHECK(!"a hit is lost when tmax is its t");
 }
 
@@ -476,6 +504,8 @@ static void run(const uint8_t *data, size_t size, unsigned methods)
              * may contain one, is not a failure there. */
             if ((methods & 1) == DURER_SPHERE_TEXTBOOK &&
                 either_hit_on(scenes[a], got, &hit, scenes[0], want, &ref, ON_SPHERES))
+                continue;
+            if (hit_outside_bounds(scenes[a], &ray, got, &hit) || hit_outside_bounds(scenes[0], &ray, want, &ref))
                 continue;
             /* the same t, and on a tie the same (first) object */
             if (got != want || (want == DURER_HIT && (hit.t != ref.t || hit.object_id != ref.object_id ||

@@ -284,6 +284,15 @@ static void test_far_origins_agree(void **state)
 /* Directions so small along their one axis that every cell face is at
  * t = inf: the grid's walk must end in the cell it starts in (it looped
  * forever once, when its end test became inf - inf). */
+static void box_and_far_polygon_scene(durer_scene *s, uint64_t seed)
+{
+    const durer_vec3 p[3] = {{170.25, 276.75, 265.125}, {9.0625, 11.125, 2.34375}, {-103.625, -177.078125, -183.140625}};
+    uint32_t id;
+    (void)seed;
+    assert_int_equal(durer_scene_add_polygon(s, 0, p, 3, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+    assert_int_equal(durer_scene_add_box(s, 0, tv3(-12, -12, -12), tv3(0, 0, 0), DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+}
+
 static void test_tiny_directions_end(void **state)
 {
     static const double tiny[] = {1e-300, 1e-308, 4e-320, 5e-324};
@@ -303,6 +312,15 @@ static void test_tiny_directions_end(void **state)
             ray.tmin = -INFINITY;
             expect_agree(sc, &ray);
         }
+    free_all(sc);
+    /* and where the cell faces lie beyond DBL_MAX in t: the box behind,
+     * at t = -4.7e307, was missed by the grid (a fuzz input) */
+    build_all(sc, box_and_far_polygon_scene, 0);
+    {
+        durer_ray ray = tray(tv3(-5.875, -5.25, -5.75), tv3(1.2925543555036139e-307, 0, 0));
+        ray.tmin = -INFINITY;
+        assert_true(expect_agree(sc, &ray));
+    }
     free_all(sc);
 }
 

@@ -114,17 +114,32 @@ void dr_grid_release(durer_scene *s, dr_grid *g)
 
 size_t dr_grid_bytes(const dr_grid *g) { return (g->cells + 1 + g->ref_count + (g->ids ? g->items : 0)) * sizeof(uint32_t); }
 
-void dr_grid_walk(const dr_grid *g, const dr_ray *r, double tmin, dr_best *best, dr_grid_item_fn fn, void *ctx)
+void dr_grid_walk(const dr_grid *g, const dr_ray *ray, double tmin, dr_best *best, dr_grid_item_fn fn, void *ctx)
 {
     uint32_t mailbox[MAILBOX];
-    double next[3], delta[3], err[3], t0, t1, slack;
+    double next[3], delta[3], err[3], t0, t1, slack, to_walk = 1, m;
     int cell[3], step[3], stop[3], k;
     durer_box box;
+    dr_ray scaled;
+    const dr_ray *r = ray;
     if (g->cells == 0) return;
+    /* The walk's t for a direction past 2^+-500 would over- or underflow
+     * (cell faces beyond DBL_MAX for |d| = 1e-307): it walks along d 2^-e,
+     * in t 2^e (exact), and compares the items' hits in those units. */
+    m = fmax(fabs(ray->d.x), fmax(fabs(ray->d.y), fabs(ray->d.z)));
+    if (!(m >= 0x1p-500 && m <= 0x1p500)) {
+        int e;
+        frexp(m, &e);
+        e -= 1;
+        dr_ray_setup(&scaled, ray->o, dr_v3(ldexp(ray->d.x, -e), ldexp(ray->d.y, -e), ldexp(ray->d.z, -e)));
+        r = &scaled;
+        to_walk = ldexp(1.0, e);
+        tmin *= to_walk;
+    }
     box.min = dr_v3(g->lo[0], g->lo[1], g->lo[2]);
     box.max = dr_v3(g->hi[0], g->hi[1], g->hi[2]);
     slack = dr_box_magnitude(&box);
-    if (!dr_box_range(r, &box, slack, tmin, best->t, &t0, &t1)) return;
+    if (!dr_box_range(r, &box, slack, tmin, best->t * to_walk, &t0, &t1)) return;
     /* The cell faces' t are rounded (and summed cell after cell), by far
      * less than DR_SLAB_SLACK of the coordinates involved; but that is more
      * than the items' margin when the origin is far from the grid, so the
@@ -177,7 +192,7 @@ void dr_grid_walk(const dr_grid *g, const dr_ray *r, double tmin, dr_best *best,
         /* Hits up to the exit are in cells already walked: nothing later
          * can be closer (nor tie and come first).  This also ends the walk
          * at tmax. */
-        if (!(exit < INFINITY) || best->t <= exit - err[k] || exit > t1) return; /* no face ahead: the last cell */
+        if (!(exit < INFINITY) || best->t * to_walk <= exit - err[k] || exit > t1) return; /* no face ahead: the last cell */
         cell[k] += step[k];
         if (cell[k] == stop[k]) return;
         next[k] += delta[k];
