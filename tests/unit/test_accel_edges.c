@@ -293,6 +293,21 @@ static void box_and_far_polygon_scene(durer_scene *s, uint64_t seed)
     assert_int_equal(durer_scene_add_box(s, 0, tv3(-12, -12, -12), tv3(0, 0, 0), DURER_DEFAULT_MATERIAL, &id), DURER_OK);
 }
 
+/* A mesh reaching x = -1.3e306 makes the box slack huge, so the grid's
+ * entry t0 is -inf; times the ray's d.x = 0 that was NaN and the walk
+ * started in the wrong column of cells (a fuzz input). */
+static void huge_mesh_and_triangle_scene(durer_scene *s, uint64_t seed)
+{
+    const durer_vec3 v[3] = {{6, -11, 7.875}, {-11.875, -12, -10.625}, {-1.325447749784629e+306, -9, -12}};
+    const uint32_t idx[3] = {1, 0, 2};
+    uint32_t id;
+    (void)seed;
+    assert_int_equal(durer_scene_add_mesh(s, 0, v, 3, idx, 1, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+    assert_int_equal(durer_scene_add_triangle(s, 0, tv3(-12, 127.15234375, -11.75), tv3(-12, -12, 6.125),
+                                              tv3(6.125, -12, -12), DURER_DEFAULT_MATERIAL, &id),
+                     DURER_OK);
+}
+
 static void test_tiny_directions_end(void **state)
 {
     static const double tiny[] = {1e-300, 1e-308, 4e-320, 5e-324};
@@ -318,6 +333,13 @@ static void test_tiny_directions_end(void **state)
     build_all(sc, box_and_far_polygon_scene, 0);
     {
         durer_ray ray = tray(tv3(-5.875, -5.25, -5.75), tv3(1.2925543555036139e-307, 0, 0));
+        ray.tmin = -INFINITY;
+        assert_true(expect_agree(sc, &ray));
+    }
+    free_all(sc);
+    build_all(sc, huge_mesh_and_triangle_scene, 0);
+    {
+        durer_ray ray = tray(tv3(4.625, -4, 0), tv3(0, 0, 9.0819881034350724e-130));
         ray.tmin = -INFINITY;
         assert_true(expect_agree(sc, &ray));
     }

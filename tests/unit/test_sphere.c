@@ -88,6 +88,31 @@ static void test_stable_far_root_near_surface(void **state)
     durer_scene_free(s);
 }
 
+/* The smallest radius there is, 5e-324, hit through its centre: r / 4
+ * underflows to 0, and a hit point that rounds onto the centre came back
+ * with a zero normal.  The normal must be unit and face back along the ray
+ * at the entry, for both methods. */
+static void test_smallest_radius_normal(void **state)
+{
+    int m;
+    (void)state;
+    for (m = 0; m < 2; m++) {
+        durer_scene *s = scene_with(DURER_OPTION_SPHERE_METHOD, m);
+        durer_ray r = tray(tv3(-7.875, -7.875, -7.875), tv3(-7.875, -7.875, -7.875));
+        durer_hit h;
+        const double k = 1 / sqrt(3.0);
+        assert_int_equal(durer_scene_add_sphere(s, DURER_ROOT_GROUP, tv3(-12, -12, -12), 0x1p-1074, DURER_DEFAULT_MATERIAL, NULL),
+                         DURER_OK);
+        assert_int_equal(durer_scene_commit(s), DURER_OK);
+        r.tmin = -INFINITY;
+        if (durer_cast(s, &r, &h) == DURER_HIT) {
+            assert_close(h.t, (12 - 7.875) / 7.875, 1e-15, 0);
+            assert_vec_close(h.normal, k, k, k, 1e-12, 1e-15); /* facing the ray, which comes along -(1,1,1) */
+        }
+        durer_scene_free(s);
+    }
+}
+
 static void test_bounds(void **state)
 {
     uint32_t id;
@@ -140,7 +165,7 @@ int main(void)
         cmocka_unit_test(test_cases_every_method), cmocka_unit_test(test_stable_far_away),
         cmocka_unit_test(test_stable_far_root_near_surface),
         cmocka_unit_test(test_bounds),             cmocka_unit_test(test_refuses_bad_spheres),
-        cmocka_unit_test(test_spans),
+        cmocka_unit_test(test_spans), cmocka_unit_test(test_smallest_radius_normal),
     };
     return cmocka_run_group_tests_name("sphere", tests, NULL, NULL);
 }

@@ -160,7 +160,9 @@ void dr_grid_walk(const dr_grid *g, const dr_ray *ray, double tmin, dr_best *bes
     for (k = 0; k < 3; k++) {
         double o = dr_axis(r->o, k), d = dr_axis(r->d, k);
         err[k] = slack / fabs(d); /* infinite for d = 0, whose faces never come */
-        cell[k] = clamp_cell(floor((o + t0 * d - g->lo[k]) * g->inv_cell[k]), g->res[k]);
+        /* where the walk starts; on an axis the ray does not move along,
+         * its origin's (an infinite t0 times 0 would be NaN) */
+        cell[k] = clamp_cell(floor(((d != 0 ? o + t0 * d : o) - g->lo[k]) * g->inv_cell[k]), g->res[k]);
         if (d > 0) {
             step[k] = 1;
             stop[k] = g->res[k];

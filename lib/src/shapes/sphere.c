@@ -83,11 +83,17 @@ static durer_vec3 sphere_normal(const dr_sphere *sp, const dr_ray *r, double t)
 {
     durer_vec3 f = dr_sub(r->o, sp->c), n = dr_add(f, dr_scale(r->d, t)), dn, perp;
     double along, fd;
-    if (fmax(fabs(n.x), fmax(fabs(n.y), fabs(n.z))) >= 0.25 * sp->r) return n; /* resolved: |n|max >= r / sqrt 3 */
+    /* resolved: |n|max >= r / 4 (written 4 |n| >= r: r / 4 underflows to 0
+     * for r = 5e-324, and a zero n passed) */
+    if (4 * fmax(fabs(n.x), fmax(fabs(n.y), fabs(n.z))) >= sp->r) return n;
     dn = dr_normalize(r->d);
     fd = dr_dot(f, dn);
     perp = dr_sub(f, dr_scale(dn, fd));
     perp = dr_v3(perp.x / sp->r, perp.y / sp->r, perp.z / sp->r);
+    /* an offset past r is the rounding of f - dn fd, not the geometry (the
+     * roots say the line meets the sphere): the line is then through the
+     * centre as far as can be told */
+    if (!(dr_dot(perp, perp) <= 1)) perp = dr_v3(0, 0, 0);
     along = sqrt(fmax(1 - dr_dot(perp, perp), 0));
     return dr_add(perp, dr_scale(dn, t * dr_length(r->d) <= -fd ? -along : along));
 }
