@@ -2,6 +2,8 @@
  * down through instances to the primitive kernels. */
 #include "internal.h"
 
+#include <float.h>
+
 void dr_ray_setup(dr_ray *r, durer_vec3 o, durer_vec3 d)
 {
     double ax = fabs(d.x), ay = fabs(d.y), az = fabs(d.z), dz;
@@ -84,7 +86,13 @@ static int instance_intersect(const durer_scene *s, uint32_t id, const dr_ray *r
          * in beyond tmax is refused in world units below; an any-hit query
          * that found only such a hit asks for the closest. */
         double lo = tmin * pow2 * len, hi = nextafter(tmax * pow2 * len, INFINITY);
+        /* Only local t whose world t is finite: a closest local hit past
+         * that (a direction of 1e-308 scaled up by 1e308) would be refused
+         * below and hide the hits behind it, which any-hit queries see. */
+        double edge = DBL_MAX * pow2 * len;
         dr_hit first = *h;
+        if (lo < -edge) lo = -edge;
+        if (hi > edge) hi = edge;
         if (!dr_group_intersect(s, in->child, &local, lo, hi, h, any)) return 0;
         if (!(h->t / len / pow2 < tmax) && any) {
             *h = first;

@@ -311,6 +311,35 @@ static void test_nearly_singular_refused(void **state)
     durer_scene_free(s);
 }
 
+/* Normalised transforms and a direction of 1.3e-308: local t are scaled by
+ * 1e308 on the way back, and the closest local hit (t in (-inf, inf], two
+ * planes) had no finite world t, so durer_cast missed what durer_occluded
+ * hit.  Both must agree, and the hit be there. */
+static void test_normalized_tiny_direction(void **state)
+{
+    const double m[16] = {1, 0, 0, 0, 0, 0.10379435721925297, 0.99459877911117611, 0,
+                          0, -0.99459877911117611, 0.10379435721925297, 0, 0, 0, 0, 1};
+    durer_scene *s = durer_scene_create();
+    durer_ray r = tray(tv3(4.625, -4, 0), tv3(0, 0, 1.3048409837109585e-308));
+    durer_hit h;
+    uint32_t g;
+    (void)state;
+    assert_int_equal(durer_scene_set_option(s, DURER_OPTION_TRANSFORM_METHOD, DURER_TRANSFORM_NORMALIZED), DURER_OK);
+    assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
+    assert_int_equal(durer_scene_add_plane(s, g, tv3(-1, -1, -1), -0.37096774193548387, DURER_DEFAULT_MATERIAL, NULL),
+                     DURER_OK);
+    assert_int_equal(durer_scene_add_plane(s, g, tv3(-0.60246725352930086, 0.64793648021075756, 0.46605957348493088),
+                                           0.46605957348493088, DURER_DEFAULT_MATERIAL, NULL),
+                     DURER_OK);
+    assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, NULL), DURER_OK);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    r.tmin = -INFINITY;
+    assert_int_equal(durer_occluded(s, &r), durer_cast(s, &r, &h));
+    assert_int_equal(durer_cast(s, &r, &h), DURER_HIT);
+    assert_true(isfinite(h.t));
+    durer_scene_free(s);
+}
+
 static void test_bad_matrices(void **state)
 {
     double m[16];
@@ -390,6 +419,7 @@ int main(void)
         cmocka_unit_test(test_bad_matrices),     cmocka_unit_test(test_cycles_and_depth),
         cmocka_unit_test(test_direction_overflowing_in_object_space),
         cmocka_unit_test(test_nearly_singular_refused),
+        cmocka_unit_test(test_normalized_tiny_direction),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
