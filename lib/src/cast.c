@@ -38,9 +38,7 @@ int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double 
     if (!(dsum < INFINITY && dsum > 0)) {
         /* o + t d = o + (t 2^e) (d 2^-e), and scaling by 2^-e is exact */
         int e;
-        frexp(fmax(fabs(r->d.x), fmax(fabs(r->d.y), fabs(r->d.z))), &e);
-        e -= 1; /* |d| 2^-e in [1, 2), and 2^e finite even for |d| near DBL_MAX */
-        d = dr_mat_vector(in->inv, dr_v3(ldexp(r->d.x, -e), ldexp(r->d.y, -e), ldexp(r->d.z, -e)));
+        d = dr_mat_vector(in->inv, dr_unit_pow2(r->d, &e));
         *scale = ldexp(1.0, e);
         if (!dr_finite3(d) || (d.x == 0 && d.y == 0 && d.z == 0)) return 0;
     }
@@ -72,7 +70,7 @@ static int instance_intersect(const durer_scene *s, uint32_t id, const dr_ray *r
     if (!dr_instance_ray(in, r, &local, &pow2)) return 0;
     if (s->methods.transform == DURER_TRANSFORM_NORMALIZED) {
         /* |d| by its largest component first, so that it cannot overflow */
-        double m = fmax(fabs(local.d.x), fmax(fabs(local.d.y), fabs(local.d.z)));
+        double m = dr_max_abs3(local.d);
         len = m * dr_length(dr_scale(local.d, 1.0 / m));
         if (!(len > 0 && len < INFINITY)) return 0;
         dr_ray_setup(&local, local.o, dr_scale(local.d, 1.0 / len));

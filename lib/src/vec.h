@@ -17,6 +17,17 @@ static inline durer_vec3 dr_cross(durer_vec3 a, durer_vec3 b)
     return dr_v3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
 }
 static inline double dr_length(durer_vec3 a) { return sqrt(dr_dot(a, a)); }
+/* The largest |component| (fmax: a NaN component is passed over). */
+static inline double dr_max_abs3(durer_vec3 a) { return fmax(fabs(a.x), fmax(fabs(a.y), fabs(a.z))); }
+/* d 2^-e with its largest |component| in [1, 2), and e: exact, and 2^e is
+ * finite for any finite non-zero d (t along d is t' 2^e along d 2^-e). */
+static inline durer_vec3 dr_unit_pow2(durer_vec3 d, int *e)
+{
+    frexp(dr_max_abs3(d), e);
+    *e -= 1;
+    return dr_v3(ldexp(d.x, -*e), ldexp(d.y, -*e), ldexp(d.z, -*e));
+}
+
 /* Unit vector; the zero vector stays zero.  When |a|^2 would over- or
  * underflow (components past about 1e+-150), a is first divided by its
  * largest component (infinite ones count as +-1, the others as 0). */
@@ -24,7 +35,7 @@ static inline durer_vec3 dr_normalize(durer_vec3 a)
 {
     double l = dr_length(a), m;
     if (l > 0x1p-500 && l < 0x1p500) return dr_scale(a, 1.0 / l);
-    m = fmax(fabs(a.x), fmax(fabs(a.y), fabs(a.z)));
+    m = dr_max_abs3(a);
     if (!(m > 0)) return a; /* zero, or NaN */
     if (isinf(m))
         a = dr_v3(isinf(a.x) ? copysign(1, a.x) : 0, isinf(a.y) ? copysign(1, a.y) : 0, isinf(a.z) ? copysign(1, a.z) : 0);

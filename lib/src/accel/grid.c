@@ -73,6 +73,12 @@ durer_status dr_grid_build(durer_scene *s, const durer_box *boxes, size_t n, dr_
     margin = MARGIN * fmax(g->hi[0] - g->lo[0], fmax(g->hi[1] - g->lo[1], g->hi[2] - g->lo[2]));
     g->items = n;
     g->margin = margin;
+    {
+        durer_box box;
+        box.min = dr_v3(g->lo[0], g->lo[1], g->lo[2]);
+        box.max = dr_v3(g->hi[0], g->hi[1], g->hi[2]);
+        g->magnitude = dr_box_magnitude(&box);
+    }
     g->start = (uint32_t *)dr_calloc(s, g->cells + 1, sizeof *g->start);
     if (!g->start) return DURER_ERROR_OUT_OF_MEMORY;
     /* Count, prefix-sum so start[c] is the end of cell c, then fill backwards. */
@@ -126,25 +132,22 @@ void dr_grid_walk(const dr_grid *g, const dr_ray *ray, double tmin, dr_best *bes
     /* The walk's t for a direction past 2^+-500 would over- or underflow
      * (cell faces beyond DBL_MAX for |d| = 1e-307): it walks along d 2^-e,
      * in t 2^e (exact), and compares the items' hits in those units. */
-    m = fmax(fabs(ray->d.x), fmax(fabs(ray->d.y), fabs(ray->d.z)));
+    m = dr_max_abs3(ray->d);
     if (!(m >= 0x1p-500 && m <= 0x1p500)) {
         int e;
-        frexp(m, &e);
-        e -= 1;
-        dr_ray_setup(&scaled, ray->o, dr_v3(ldexp(ray->d.x, -e), ldexp(ray->d.y, -e), ldexp(ray->d.z, -e)));
+        dr_ray_setup(&scaled, ray->o, dr_unit_pow2(ray->d, &e));
         r = &scaled;
         to_walk = ldexp(1.0, e);
         tmin *= to_walk;
     }
     box.min = dr_v3(g->lo[0], g->lo[1], g->lo[2]);
     box.max = dr_v3(g->hi[0], g->hi[1], g->hi[2]);
-    slack = dr_box_magnitude(&box);
-    if (!dr_box_range(r, &box, slack, tmin, best->t * to_walk, &t0, &t1)) return;
+    if (!dr_box_range(r, &box, g->magnitude, tmin, best->t * to_walk, &t0, &t1)) return;
     /* The cell faces' t are rounded (and summed cell after cell), by far
      * less than DR_SLAB_SLACK of the coordinates involved; but that is more
      * than the items' margin when the origin is far from the grid, so the
      * walk ends only once the best hit is that much before a face. */
-    slack = DR_SLAB_SLACK * (fmax(fabs(r->o.x), fmax(fabs(r->o.y), fabs(r->o.z))) + slack);
+    slack = DR_SLAB_SLACK * (dr_max_abs3(r->o) + g->magnitude);
     /* Cells hold an item's box grown by the margin, enough for a kernel's
      * error about the coordinates of the grid itself.  From an origin some
      * 10^5 grid sizes away a kernel's hit point can be farther off than

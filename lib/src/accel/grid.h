@@ -24,6 +24,7 @@ typedef struct dr_grid {
     size_t items;    /* n */
     uint32_t *ids;   /* what refs hold for item i (the caller's remap; NULL: i itself), owned by the grid */
     double margin;   /* how far each item's box reaches past its own bounds into cells */
+    double magnitude;/* dr_box_magnitude of [lo, hi] (accel/slab.h) */
 } dr_grid;
 
 durer_status dr_grid_build(durer_scene *s, const durer_box *boxes, size_t n, dr_grid *g);

@@ -45,7 +45,7 @@ typedef struct dr_rayf {
 static inline dr_rayf dr_rayf_of(const dr_ray *r)
 {
     dr_rayf f;
-    double m = fmax(fabs(r->d.x), fmax(fabs(r->d.y), fabs(r->d.z)));
+    double m = dr_max_abs3(r->d);
     f.o = dr_f3_of(r->o);
     f.shift = 0;
     if (m >= 0x1p-40 && m <= 0x1p40) { /* the usual case: float holds it as it is */

@@ -9,7 +9,7 @@ durer_status dr_plane_make(durer_scene *s, dr_object *o, durer_vec3 n, double of
         return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "plane: normal (%g, %g, %g) is not finite", n.x, n.y, n.z);
     if (!isfinite(offset)) return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "plane: offset %g is not finite", offset);
     /* Divide by the largest component first so |n| cannot overflow or underflow. */
-    m = fmax(fabs(n.x), fmax(fabs(n.y), fabs(n.z)));
+    m = dr_max_abs3(n);
     if (m == 0) return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "plane: normal must be non-zero, got (0, 0, 0)");
     n = dr_scale(n, 1.0 / m);
     len = dr_length(n);

@@ -58,7 +58,7 @@ static int sphere_roots(const durer_scene *s, const dr_sphere *sp, const dr_ray 
     if (s->methods.precision == DURER_PRECISION_FLOAT) /* sphere_float.c (accuracy lab) */
         return dr_sphere_roots_float(s->methods.sphere, sp, r, t0, t1);
     durer_vec3 f = dr_sub(r->o, sp->c), d = r->d;
-    double m = fmax(fabs(d.x), fmax(fabs(d.y), fabs(d.z)));
+    double m = dr_max_abs3(d);
     int e = 0, found;
     if (m < 0x1p-500 || m > 0x1p500) { /* d.d would over- or underflow: solve for d 2^-e (exact) */
         frexp(m, &e);
@@ -85,7 +85,7 @@ static durer_vec3 sphere_normal(const dr_sphere *sp, const dr_ray *r, double t)
     double along, fd;
     /* resolved: |n|max >= r / 4 (written 4 |n| >= r: r / 4 underflows to 0
      * for r = 5e-324, and a zero n passed) */
-    if (4 * fmax(fabs(n.x), fmax(fabs(n.y), fabs(n.z))) >= sp->r) return n;
+    if (4 * dr_max_abs3(n) >= sp->r) return n;
     dn = dr_normalize(r->d);
     fd = dr_dot(f, dn);
     perp = dr_sub(f, dr_scale(dn, fd));

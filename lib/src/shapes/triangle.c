@@ -94,7 +94,7 @@ static int tri_plane_edges(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_
     if (!support_plane(r, v0, v1, v2, tmin, tmax, &n, &tt, &p)) return 0;
     /* n scaled by a power of two near 1/|n| (exact), so that the w and nn,
      * of order |n|^2, cannot overflow; their signs and ratios are unchanged. */
-    ns = dr_scale(n, ldexp(1.0, -ilogb(fmax(fabs(n.x), fmax(fabs(n.y), fabs(n.z))))));
+    ns = dr_scale(n, ldexp(1.0, -ilogb(dr_max_abs3(n))));
     w0 = dr_dot(ns, dr_cross(dr_sub(v2, v1), dr_sub(p, v1)));
     w1 = dr_dot(ns, dr_cross(dr_sub(v0, v2), dr_sub(p, v2)));
     w2 = dr_dot(ns, dr_cross(dr_sub(v1, v0), dr_sub(p, v0)));
@@ -136,7 +136,7 @@ int dr_triangle_hit(const dr_methods *m, const dr_ray *r, durer_vec3 v0, durer_v
 {
     const dr_ray *rs = r;
     dr_ray scaled;
-    double lo = tmin, hi = tmax, dm = fmax(fabs(r->d.x), fmax(fabs(r->d.y), fabs(r->d.z)));
+    double lo = tmin, hi = tmax, dm = dr_max_abs3(r->d);
     int hit, e = 0;
     if (m->precision != DURER_PRECISION_FLOAT && m->triangle == DURER_TRIANGLE_WATERTIGHT)
         return tri_watertight(r, v0, v1, v2, tmin, tmax, t, u, v); /* checks flatness itself */
@@ -165,12 +165,10 @@ int dr_triangle_hit(const dr_methods *m, const dr_ray *r, durer_vec3 v0, durer_v
     return hit && !dr_triangle_flat(v0, v1, v2) && isfinite(*u) && isfinite(*v);
 }
 
-static double max_abs3(durer_vec3 a) { return fmax(fabs(a.x), fmax(fabs(a.y), fabs(a.z))); }
-
 durer_vec3 dr_triangle_normal(durer_vec3 v0, durer_vec3 v1, durer_vec3 v2)
 {
     durer_vec3 e1 = dr_sub(v1, v0), e2 = dr_sub(v2, v0), n, e3;
-    double l1, l2, l3, m = fmax(max_abs3(e1), max_abs3(e2));
+    double l1, l2, l3, m = fmax(dr_max_abs3(e1), dr_max_abs3(e2));
     if (!(m < 0x1p500)) {
         /* Products of edges this long overflow (inf - inf is NaN): work on
          * the vertices and edges scaled by a power of two (exact), which
@@ -183,9 +181,9 @@ durer_vec3 dr_triangle_normal(durer_vec3 v0, durer_vec3 v1, durer_vec3 v2)
             v2 = dr_scale(v2, 0.5);
             e1 = dr_sub(v1, v0);
             e2 = dr_sub(v2, v0);
-            m = fmax(max_abs3(e1), max_abs3(e2));
+            m = fmax(dr_max_abs3(e1), dr_max_abs3(e2));
         }
-        frexp(fmax(m, max_abs3(dr_sub(v2, v1))), &e);
+        frexp(fmax(m, dr_max_abs3(dr_sub(v2, v1))), &e);
         k = ldexp(1.0, -e);
         v0 = dr_scale(v0, k);
         v1 = dr_scale(v1, k);
