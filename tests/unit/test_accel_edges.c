@@ -49,7 +49,7 @@ static void test_rays_on_cell_faces_and_corners(void **state)
     assert_true(g.res[0] > 2 && g.res[1] > 2 && g.res[2] > 2);
     r.s = 17;
     for (i = 0; i < 6000; i++) {
-        int c[3], a = i % 3, b = (a + 1) % 3, kind = (i / 3) % 4, j;
+        int c[3], a = i % 3, b = (a + 1) % 3, kind = (i / 3) % 5, j;
         double o[3], d[3];
         durer_ray ray;
         for (j = 0; j < 3; j++) {
@@ -64,6 +64,9 @@ static void test_rays_on_cell_faces_and_corners(void **state)
             if (d[3 - a - b] == 0) d[3 - a - b] = 1;
         } else if (kind == 2) { /* from corner to corner, diagonally */
             for (j = 0; j < 3; j++) d[j] = (rnd(&r) < 0.5 ? -1 : 1) * g.cell[j] * (1 + (int)(rnd(&r) * 3));
+        } else if (kind == 3) { /* leaving a face plane by a subnormal drift, from an ulp off it */
+            o[a] = nextafter(o[a], rnd(&r) < 0.5 ? -INFINITY : INFINITY);
+            d[a] = (rnd(&r) < 0.5 ? -1 : 1) * 5e-324 * (1 + (int)(rnd(&r) * 3));
         } else { /* from outside the grid through a corner */
             double p[3];
             for (j = 0; j < 3; j++) p[j] = o[j], o[j] = o[j] + 40 * d[j];
@@ -308,6 +311,22 @@ static void huge_mesh_and_triangle_scene(durer_scene *s, uint64_t seed)
                      DURER_OK);
 }
 
+/* The same with the far vertex along z, the axis the ray moves on: the
+ * grid's cells are 1e304 long, so along d.z = 9e-130 every cell face is
+ * at t = -inf and each step inf; -inf + inf was NaN and ended the walk
+ * before the triangle behind (a fuzz input from CI). */
+static void deep_mesh_and_triangle_scene(durer_scene *s, uint64_t seed)
+{
+    const durer_vec3 v[3] = {{6, -11, 7.875}, {-11.875, -12, -10.625}, {-4.75, -4.75, -1.0221284926337498e+305}};
+    const uint32_t idx[3] = {1, 0, 2};
+    uint32_t id;
+    (void)seed;
+    assert_int_equal(durer_scene_add_mesh(s, 0, v, 3, idx, 1, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+    assert_int_equal(durer_scene_add_triangle(s, 0, tv3(0, -10, -12), tv3(10, -10, -12), tv3(5, 5, -11),
+                                              DURER_DEFAULT_MATERIAL, &id),
+                     DURER_OK);
+}
+
 static void test_tiny_directions_end(void **state)
 {
     static const double tiny[] = {1e-300, 1e-308, 4e-320, 5e-324};
@@ -342,6 +361,18 @@ static void test_tiny_directions_end(void **state)
         durer_ray ray = tray(tv3(4.625, -4, 0), tv3(0, 0, 9.0819881034350724e-130));
         ray.tmin = -INFINITY;
         assert_true(expect_agree(sc, &ray));
+    }
+    free_all(sc);
+    build_all(sc, deep_mesh_and_triangle_scene, 0);
+    {
+        durer_ray ray = tray(tv3(4.625, -4, 0), tv3(0, 0, 9.0819881034350724e-130));
+        durer_hit hit;
+        ray.tmin = -INFINITY;
+        assert_true(expect_agree(sc, &ray));
+        /* the triangle's plane is z = -12 + (y + 10) / 15 there: an
+         * independent t, to the rounding of a t of 1e130 */
+        assert_int_equal(durer_cast(sc[2], &ray, &hit), DURER_HIT);
+        assert_close(hit.t, (-12 + 6.0 / 15) / 9.0819881034350724e-130, 1e-12, 0);
     }
     free_all(sc);
 }

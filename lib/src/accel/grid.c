@@ -129,11 +129,13 @@ void dr_grid_walk(const dr_grid *g, const dr_ray *ray, double tmin, dr_best *bes
     dr_ray scaled;
     const dr_ray *r = ray;
     if (g->cells == 0) return;
-    /* The walk's t for a direction past 2^+-500 would over- or underflow
-     * (cell faces beyond DBL_MAX for |d| = 1e-307): it walks along d 2^-e,
-     * in t 2^e (exact), and compares the items' hits in those units. */
+    /* The walk's t for a direction past 2^+-500, or small beside the
+     * grid's coordinates, would over- or underflow (cell faces beyond
+     * DBL_MAX for |d| = 1e-307, or for d = 9e-130 along cells 1e304 long,
+     * where -inf + inf made the next face NaN): it walks along d 2^-e, in
+     * t 2^e (exact), and compares the items' hits in those units. */
     m = dr_max_abs3(ray->d);
-    if (!(m >= 0x1p-500 && m <= 0x1p500)) {
+    if (!(m >= 0x1p-500 && m <= 0x1p500 && dr_max_abs3(ray->o) + g->magnitude <= m * 0x1p500)) {
         int e;
         dr_ray_setup(&scaled, ray->o, dr_unit_pow2(ray->d, &e));
         r = &scaled;
@@ -181,6 +183,10 @@ void dr_grid_walk(const dr_grid *g, const dr_ray *ray, double tmin, dr_best *bes
             stop[k] = -1;
             next[k] = delta[k] = INFINITY;
         }
+        /* The start cell is rounded: its face ahead can be a little behind
+         * the start, and along a subnormal d at t = -inf (then -inf + inf
+         * is NaN).  Crossing it at t0 instead only walks that cell. */
+        if (next[k] < t0) next[k] = t0;
     }
     for (;;) {
         size_t c = (size_t)cell[0] + (size_t)g->res[0] * ((size_t)cell[1] + (size_t)g->res[1] * (size_t)cell[2]);
