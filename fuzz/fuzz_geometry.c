@@ -15,7 +15,12 @@
 
 /* FUZZ_TRACE=1 in the environment prints what an input builds and casts,
  * to read a saved crash: fuzz_geometry crash-FILE. */
-static int tracing = -1;
+static int tracing = -1; /* FUZZ_TRACE, read once */
+static int tracing_on(void)
+{
+    if (tracing < 0) tracing = getenv("FUZZ_TRACE") != NULL;
+    return tracing;
+}
 static void trace(const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 1, 2)))
@@ -24,8 +29,7 @@ static void trace(const char *fmt, ...)
 static void trace(const char *fmt, ...)
 {
     va_list ap;
-    if (tracing < 0) tracing = getenv("FUZZ_TRACE") != NULL;
-    if (!tracing) return;
+    if (!tracing_on()) return;
     va_start(ap, fmt);
     vfprintf(stderr, fmt, ap);
     va_end(ap);
@@ -247,7 +251,7 @@ static void trace_scene(const durer_scene *s)
     static const char *const types[] = {"sphere", "plane", "box", "triangle", "polygon", "mesh", "csg"};
     char a[80], b[80], c[80];
     size_t k, j;
-    if (!tracing) return;
+    if (!tracing_on()) return;
     for (k = 0; k < durer_scene_object_count(s); k++) {
         durer_object_info o;
         durer_scene_get_object(s, (uint32_t)k, &o);

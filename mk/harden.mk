@@ -11,9 +11,13 @@ HARDEN_CC   ?= clang
 SAN_ASAN    := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 SAN_TSAN    := -fsanitize=thread
 FUZZ_TIME   ?= 60
-FUZZ_CHECK_TIME ?= 30
+# make check fuzzes a fixed number of inputs per target, about 30 s each on
+# this project's machines, reproducibly (fuzz/run); FUZZ_CHECK_TIME caps it.
+FUZZ_CHECK_RUNS ?= scene:400000 obj:140000 geometry:25000
+FUZZ_CHECK_TIME ?= 120
 FUZZ_TARGETS := scene obj geometry
-COURSE_DIR  := $(CURDIR)/../shared/mit6837
+# relative, so the fuzz targets see the same names on every machine
+COURSE_DIR  := ../shared/mit6837
 ASSIMP_OBJ  := /usr/share/assimp/models
 
 DEB_PACKAGES += clang libclang-rt-14-dev valgrind assimp-testmodels
@@ -67,7 +71,7 @@ harden-valgrind-cli: $(CLI_TEST_BIN)
 	    sh tests/harden/valgrind-summary $(BUILD)/valgrind-logs
 
 CHECK_PREREQS += fuzz-build
-CHECK_SUITES  += 'FUZZ_SEED=1 sh fuzz/run "$(COURSE_DIR)" $(ASSIMP_OBJ) $(FUZZ_DIR) $(FUZZ_CHECK_TIME)' \
+CHECK_SUITES  += 'FUZZ_SEED=1 FUZZ_RUNS="$(FUZZ_CHECK_RUNS)" sh fuzz/run "$(COURSE_DIR)" $(ASSIMP_OBJ) $(FUZZ_DIR) $(FUZZ_CHECK_TIME)' \
                  'sh tests/bad/run $(CLI_BIN) $(BUILD)/bad' \
                  '$(call harden_make,asan,$(SAN_ASAN)) test' \
                  '$(call harden_make,asan,$(SAN_ASAN)) harden-cli' \
