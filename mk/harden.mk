@@ -31,15 +31,19 @@ harden_make = $(MAKE) --no-print-directory -s BUILD=$(BUILD)/$(1) CC=$(HARDEN_CC
 # targets link it.  fuzz/run seeds each target, fuzzes it, and replays the
 # regression corpus tests/regress/<target>/ (inputs that once failed).
 FUZZ_DIR := $(BUILD)/fuzz
+# No stack-depth feature: functions that realign their stack (the AVX2 BVH
+# walk) make the depth depend on where ASLR put the stack, so the same
+# input gave libFuzzer different features from run to run.
+FUZZ_COV := -fsanitize=fuzzer-no-link -fno-sanitize-coverage=stack-depth
 FUZZ_BIN := $(FUZZ_TARGETS:%=$(FUZZ_DIR)/bin/fuzz_%)
 
 .PHONY: fuzz fuzz-build fuzz-lib
 fuzz-lib:
-	@$(call harden_make,fuzz,-fsanitize=fuzzer-no-link $(SAN_ASAN)) $(FUZZ_DIR)/lib/libdurer.a
+	@$(call harden_make,fuzz,$(FUZZ_COV) $(SAN_ASAN)) $(FUZZ_DIR)/lib/libdurer.a
 
 $(FUZZ_DIR)/bin/fuzz_%: fuzz/fuzz_%.c $(wildcard fuzz/*.h) fuzz-lib
 	@mkdir -p $(dir $@)
-	$(HARDEN_CC) $(WARN) -O1 -g -Ilib/include -D_POSIX_C_SOURCE=200809L -fsanitize=fuzzer $(SAN_ASAN) \
+	$(HARDEN_CC) $(WARN) -O1 -g -Ilib/include -D_POSIX_C_SOURCE=200809L -fsanitize=fuzzer -fno-sanitize-coverage=stack-depth $(SAN_ASAN) \
 	    $< -o $@ $(FUZZ_DIR)/lib/libdurer.a -lm -lpthread
 
 fuzz-build: $(FUZZ_BIN)
