@@ -87,17 +87,29 @@ static int instance_intersect(const durer_scene *s, uint32_t id, const dr_ray *r
         /* Only local t whose world t is finite: a closest local hit past
          * that (a direction of 1e-308 scaled up by 1e308) would be refused
          * below and hide the hits behind it, which any-hit queries see. */
-        double edge = DBL_MAX * pow2 * len;
+        double edge = DBL_MAX * pow2 * len, t, local_t;
         dr_hit first = *h;
         if (lo < -edge) lo = -edge;
         if (hi > edge) hi = edge;
-        if (!dr_group_intersect(s, in->child, &local, lo, hi, h, any)) return 0;
-        if (!(h->t / len / pow2 < tmax) && any) {
+        for (;;) {
+            if (!dr_group_intersect(s, in->child, &local, lo, hi, h, any)) return 0;
+            t = h->t / len / pow2;
+            if (t > tmin && t < tmax) break;
+            local_t = h->t;
             *h = first;
-            if (!dr_group_intersect(s, in->child, &local, lo, hi, h, 0)) return 0;
+            if (!(t > tmin)) {
+                /* The rounded lo let in a hit whose world t is tmin or
+                 * less (a ray entering a box at tmin exactly): so is every
+                 * local t up to it (t/len/pow2 is monotone).  Look again
+                 * beyond it, or the exit behind it is lost. */
+                lo = local_t;
+            } else if (any) {
+                any = 0; /* an any-hit past tmax: ask for the closest */
+            } else {
+                return 0; /* the closest is past tmax, and so is all else */
+            }
         }
-        h->t = h->t / len / pow2;
-        if (!(h->t > tmin && h->t < tmax)) return 0; /* rescaling rounded it out */
+        h->t = t;
     }
     h->n = dr_mat_normal(in->inv, h->n);
     if (h->instance == DURER_INVALID_ID) h->instance = id;

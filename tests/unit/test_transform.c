@@ -340,6 +340,38 @@ static void test_normalized_tiny_direction(void **state)
     durer_scene_free(s);
 }
 
+/* A ray that enters a scaled box exactly at tmin (through its corner edge)
+ * and leaves it at t = 8.875 + 8.375 * 8.125 = 76.921875.  Under the
+ * normalised method the local window starts at tmin rounded down, so the
+ * box reported its entry, whose world t rounds to tmin and was refused:
+ * the exit behind it was lost (a fuzz input; durer_occluded saw it). */
+static void test_entry_at_tmin_keeps_the_exit(void **state)
+{
+    const durer_box_method boxes[] = {DURER_BOX_ROBUST, DURER_BOX_LECTURE};
+    double m[16];
+    int k;
+    (void)state;
+    scale(m, 8.125, 8.125, 8.125);
+    for (k = 0; k < 2; k++) {
+        durer_scene *s = durer_scene_create();
+        durer_ray r = tray(tv3(8.875, 8.875, -0.875), tv3(-1, -1, -0.75));
+        durer_hit h;
+        uint32_t g;
+        assert_int_equal(durer_scene_set_option(s, DURER_OPTION_TRANSFORM_METHOD, DURER_TRANSFORM_NORMALIZED), DURER_OK);
+        assert_int_equal(durer_scene_set_option(s, DURER_OPTION_BOX_METHOD, boxes[k]), DURER_OK);
+        assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
+        assert_int_equal(durer_scene_add_box(s, g, tv3(-8.375, -8.375, -8.375), tv3(0, 0, 0), DURER_DEFAULT_MATERIAL, NULL),
+                         DURER_OK);
+        assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, NULL), DURER_OK);
+        assert_int_equal(durer_scene_commit(s), DURER_OK);
+        r.tmin = 8.875;
+        assert_int_equal(durer_cast(s, &r, &h), DURER_HIT);
+        assert_close(h.t, 76.921875, 1e-14, 0);
+        assert_int_equal(durer_occluded(s, &r), DURER_HIT);
+        durer_scene_free(s);
+    }
+}
+
 static void test_bad_matrices(void **state)
 {
     double m[16];
@@ -420,6 +452,7 @@ int main(void)
         cmocka_unit_test(test_direction_overflowing_in_object_space),
         cmocka_unit_test(test_nearly_singular_refused),
         cmocka_unit_test(test_normalized_tiny_direction),
+        cmocka_unit_test(test_entry_at_tmin_keeps_the_exit),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
