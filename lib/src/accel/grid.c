@@ -123,7 +123,7 @@ size_t dr_grid_bytes(const dr_grid *g) { return (g->cells + 1 + g->ref_count + (
 void dr_grid_walk(const dr_grid *g, const dr_ray *ray, double tmin, dr_best *best, dr_grid_item_fn fn, void *ctx)
 {
     uint32_t mailbox[MAILBOX];
-    double next[3], delta[3], err[3], t0, t1, slack, to_walk = 1, m;
+    double next[3], delta[3], err[3], t0, t1, slack, to_walk = 1, m, reach;
     int cell[3], step[3], stop[3], k;
     durer_box box;
     dr_ray scaled;
@@ -135,7 +135,8 @@ void dr_grid_walk(const dr_grid *g, const dr_ray *ray, double tmin, dr_best *bes
      * where -inf + inf made the next face NaN): it walks along d 2^-e, in
      * t 2^e (exact), and compares the items' hits in those units. */
     m = dr_max_abs3(ray->d);
-    if (!(m >= 0x1p-500 && m <= 0x1p500 && dr_max_abs3(ray->o) + g->magnitude <= m * 0x1p500)) {
+    reach = dr_max_abs3(ray->o) + g->magnitude; /* the scaled ray keeps its origin */
+    if (!(m >= 0x1p-500 && m <= 0x1p500 && reach <= m * 0x1p500)) {
         int e;
         dr_ray_setup(&scaled, ray->o, dr_unit_pow2(ray->d, &e));
         r = &scaled;
@@ -149,7 +150,7 @@ void dr_grid_walk(const dr_grid *g, const dr_ray *ray, double tmin, dr_best *bes
      * less than DR_SLAB_SLACK of the coordinates involved; but that is more
      * than the items' margin when the origin is far from the grid, so the
      * walk ends only once the best hit is that much before a face. */
-    slack = DR_SLAB_SLACK * (dr_max_abs3(r->o) + g->magnitude);
+    slack = DR_SLAB_SLACK * reach;
     /* Cells hold an item's box grown by the margin, enough for a kernel's
      * error about the coordinates of the grid itself.  From an origin some
      * 10^5 grid sizes away a kernel's hit point can be farther off than
