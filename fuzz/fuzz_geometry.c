@@ -336,24 +336,66 @@ static const int accels[] = {DURER_ACCEL_NONE, DURER_ACCEL_BVH, DURER_ACCEL_GRID
 #define ACCELS (int)(sizeof accels / sizeof accels[0])
 #define MAX_RAYS 32
 
-/* Whether a hit's point lies well outside its object's bounds: its kernel
- * could not place t (a sliver triangle 1e13 long seen from its own long
- * edge: the watertight t is off by 1e4 units there, as t interpolates
- * z values of 1e13).  Which structure culls such a hit is then a matter
- * of its boxes' slack, so they may differ on it.  Hits through instances
- * are not judged (their bounds are in object space). */
-static int hit_outside_bounds(const durer_scene *s, const durer_ray *ray, int r, const durer_hit *h)
+/* The world box of what a hit is on: its object's bounds through the
+ * matrices of the instances above it.  0 when that path is not unique (a
+ * group placed by two instances) or an object is unknown. */
+static int hit_world_bounds(const durer_scene *s, const durer_hit *h, double lo[3], double hi[3])
 {
     durer_object_info o;
+    uint32_t inst = h->instance_id;
+    int depth;
+    if (durer_scene_get_object(s, h->object_id, &o) != DURER_OK) return 0;
+    lo[0] = o.bounds.min.x, lo[1] = o.bounds.min.y, lo[2] = o.bounds.min.z;
+    hi[0] = o.bounds.max.x, hi[1] = o.bounds.max.y, hi[2] = o.bounds.max.z;
+    for (depth = 0; inst != DURER_INVALID_ID; depth++) {
+        durer_instance_info in;
+        double nlo[3] = {INFINITY, INFINITY, INFINITY}, nhi[3] = {-INFINITY, -INFINITY, -INFINITY};
+        size_t k, found = 0;
+        int c, i;
+        if (depth > 64 || durer_scene_get_instance(s, inst, &in) != DURER_OK) return 0;
+        for (c = 0; c < 8; c++) {
+            double p[3] = {c & 1 ? hi[0] : lo[0], c & 2 ? hi[1] : lo[1], c & 4 ? hi[2] : lo[2]};
+            for (i = 0; i < 3; i++) {
+                double w = in.matrix[4 * i] * p[0] + in.matrix[4 * i + 1] * p[1] + in.matrix[4 * i + 2] * p[2] +
+                           in.matrix[4 * i + 3];
+                if (isnan(w)) { /* inf - inf or 0 inf: nothing known on this axis */
+                    nlo[i] = -INFINITY;
+                    nhi[i] = INFINITY;
+                } else {
+                    nlo[i] = fmin(nlo[i], w);
+                    nhi[i] = fmax(nhi[i], w);
+                }
+            }
+        }
+        for (i = 0; i < 3; i++) lo[i] = nlo[i], hi[i] = nhi[i];
+        if (in.group == DURER_ROOT_GROUP) return 1;
+        inst = DURER_INVALID_ID;
+        for (k = 0; k < durer_scene_instance_count(s); k++) {
+            durer_instance_info up;
+            if (durer_scene_get_instance(s, (uint32_t)k, &up) == DURER_OK && up.child == in.group) {
+                inst = (uint32_t)k;
+                found++;
+            }
+        }
+        if (found != 1) return 0;
+    }
+    return 1;
+}
+
+/* Whether a hit's point lies well outside what it is on (hit_world_bounds):
+ * its kernel could not place t (a sliver triangle 1e13 long seen from its
+ * own long edge: the watertight t is off by 1e4 units there, as t
+ * interpolates z values of 1e13; or an instance translated by 1e308, whose
+ * object-space ray is then all rounding).  Which structure culls such a hit
+ * is then a matter of its boxes' slack, so they may differ on it. */
+static int hit_outside_bounds(const durer_scene *s, const durer_ray *ray, int r, const durer_hit *h)
+{
     double p[3], lo[3], hi[3], om, slack;
     int k;
-    if (r != DURER_HIT || h->instance_id != DURER_INVALID_ID) return 0;
-    if (durer_scene_get_object(s, h->object_id, &o) != DURER_OK) return 0;
+    if (r != DURER_HIT || !hit_world_bounds(s, h, lo, hi)) return 0;
     p[0] = ray->origin.x + h->t * ray->direction.x;
     p[1] = ray->origin.y + h->t * ray->direction.y;
     p[2] = ray->origin.z + h->t * ray->direction.z;
-    lo[0] = o.bounds.min.x, lo[1] = o.bounds.min.y, lo[2] = o.bounds.min.z;
-    hi[0] = o.bounds.max.x, hi[1] = o.bounds.max.y, hi[2] = o.bounds.max.z;
     om = fmax(fabs(ray->origin.x), fmax(fabs(ray->origin.y), fabs(ray->origin.z)));
     for (k = 0; k < 3; k++) {
         slack = 0x1p-30 * (om + fmax(fabs(lo[k]) < INFINITY ? fabs(lo[k]) : 0, fabs(hi[k]) < INFINITY ? fabs(hi[k]) : 0) +
