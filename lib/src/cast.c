@@ -102,6 +102,7 @@ static int instance_intersect(const durer_scene *s, uint32_t id, const dr_ray *r
                  * less (a ray entering a box at tmin exactly): so is every
                  * local t up to it (t/len/pow2 is monotone).  Look again
                  * beyond it, or the exit behind it is lost. */
+                if (!(local_t > lo)) return 0; /* no progress: never loop */
                 lo = local_t;
             } else if (any) {
                 any = 0; /* an any-hit past tmax: ask for the closest */
