@@ -327,6 +327,40 @@ static void deep_mesh_and_triangle_scene(durer_scene *s, uint64_t seed)
                      DURER_OK);
 }
 
+/* A box turned by an instance, met by a ray whose every object-space
+ * component is below 2^-1024, so 1/d is infinite there: the box test read
+ * that as a ray that never moves sideways, yet by t = 1.6e308 it has moved
+ * 0.2 units.  With tmax = inf the test let the hit through (inf <= inf),
+ * with tmax = t it culled it: brute force lost its own hit (a fuzz input). */
+static const double turn[16] = {0.31532236239526867, -0.3475869965951307,  0.88303742138792929, 0,
+                                0,                   0.93050762191231429,  0.36627252908604757, 0,
+                                -0.9489846193555862, -0.11549391915190228, 0.29340986156819443, 0,
+                                0,                   0,                    0,                   1};
+static void turned_box_scene(durer_scene *s, uint64_t seed)
+{
+    uint32_t g;
+    (void)seed;
+    assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
+    assert_int_equal(durer_scene_add_box(s, g, tv3(-12, -12, 3.25), tv3(0, -0.875, 15.25), DURER_DEFAULT_MATERIAL, NULL),
+                     DURER_OK);
+    assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, turn, NULL), DURER_OK);
+}
+
+/* Where the line x = 4.625, y = -4 enters that box, in z: its object-space
+ * coordinate k is turn^T row k . (x, y, z) = a + b z, inside [lo, hi]. */
+static double turned_box_entry_z(void)
+{
+    const double lo[3] = {-12, -12, 3.25}, hi[3] = {0, -0.875, 15.25}, p[2] = {4.625, -4};
+    double z0 = -INFINITY;
+    int k;
+    for (k = 0; k < 3; k++) {
+        double a = turn[k] * p[0] + turn[4 + k] * p[1], b = turn[8 + k];
+        double e0 = (lo[k] - a) / b, e1 = (hi[k] - a) / b;
+        z0 = fmax(z0, fmin(e0, e1));
+    }
+    return z0;
+}
+
 static void test_tiny_directions_end(void **state)
 {
     static const double tiny[] = {1e-300, 1e-308, 4e-320, 5e-324};
@@ -360,6 +394,19 @@ static void test_tiny_directions_end(void **state)
     {
         durer_ray ray = tray(tv3(4.625, -4, 0), tv3(0, 0, 9.0819881034350724e-130));
         ray.tmin = -INFINITY;
+        assert_true(expect_agree(sc, &ray));
+    }
+    free_all(sc);
+    build_all(sc, turned_box_scene, 0);
+    {
+        const double dz = 1.3048409837109585e-308;
+        durer_ray ray = tray(tv3(4.625, -4, 0), tv3(0, 0, dz));
+        durer_hit hit;
+        ray.tmin = -INFINITY;
+        assert_true(expect_agree(sc, &ray));
+        assert_int_equal(durer_cast(sc[0], &ray, &hit), DURER_HIT);
+        assert_close(hit.t * dz, turned_box_entry_z(), 1e-12, 0);
+        ray.tmax = hit.t; /* found again: every structure, brute force too */
         assert_true(expect_agree(sc, &ray));
     }
     free_all(sc);

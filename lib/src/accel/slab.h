@@ -21,7 +21,9 @@
  * exact value.  Only an underflowing product has a larger (absolute) error:
  * each value moves out by DR_SLAB_TINY, a few subnormal ulps.  A subnormal
  * 1/d (|d| past 2^1022) has too few bits for any of this: its slab is no
- * constraint.
+ * constraint.  Nor is an infinite 1/d of a d that is not 0 (|d| below
+ * 2^-1024): it would read as a ray that never moves along that axis, but up
+ * to t = DBL_MAX it moves by up to one unit, far more than s.
  */
 #ifndef DURER_ACCEL_SLAB_H
 #define DURER_ACCEL_SLAB_H
@@ -50,7 +52,8 @@ typedef char dr_box_is_six_doubles[sizeof(durer_box) == 6 * sizeof(double) ? 1 :
 /* `magnitude`: the largest |coordinate| of the boxes this ray will meet. */
 static inline void dr_slab_ray_setup(dr_slab_ray *sr, const dr_ray *r, double magnitude)
 {
-    const double o[3] = {r->o.x, r->o.y, r->o.z}, inv[3] = {r->inv_d.x, r->inv_d.y, r->inv_d.z};
+    const double o[3] = {r->o.x, r->o.y, r->o.z}, inv[3] = {r->inv_d.x, r->inv_d.y, r->inv_d.z},
+                 d[3] = {r->d.x, r->d.y, r->d.z};
     double ax = fabs(o[0]), ay = fabs(o[1]), az = fabs(o[2]), om = ax > ay ? ax : ay, slack;
     size_t k;
     om = om > az ? om : az;
@@ -64,7 +67,8 @@ static inline void dr_slab_ray_setup(dr_slab_ray *sr, const dr_ray *r, double ma
          * infinite (or NaN), no constraint, which is conservative. */
         sr->on[k] = o[k] + toward_far;
         sr->of[k] = o[k] - toward_far;
-        sr->inv[k] = inv[k] != 0 && fabs(inv[k]) < DBL_MIN ? NAN : inv[k];
+        double a = fabs(inv[k]); /* normal and finite, or the inf of a d that is 0 */
+        sr->inv[k] = (a >= DBL_MIN && a <= DBL_MAX) || d[k] == 0 ? inv[k] : NAN;
     }
 }
 
