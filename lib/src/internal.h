@@ -306,9 +306,9 @@ int dr_online_cores(void);
 
 void dr_mat_identity(double m[16]);
 void dr_mat_mul(const double a[16], const double b[16], double out[16]); /* out = a b */
-/* Inverse of an affine matrix; 0 if singular or not finite. */
-/* 0 when singular, not finite, not affine, or nearly singular: condition
- * number ||A|| ||A^-1|| (infinity norm) above DR_MAX_CONDITION. */
+/* Inverse of an affine matrix; 0 when singular, not finite, not affine, or
+ * nearly singular: condition number ||A|| ||A^-1|| (infinity norm) above
+ * DR_MAX_CONDITION, or A A^-1 not I to 2^-10. */
 #define DR_MAX_CONDITION 0x1p40
 int dr_mat_inverse(const double m[16], double inv[16]);
 durer_vec3 dr_mat_point(const double m[16], durer_vec3 p);

@@ -27,6 +27,15 @@ static void cell_range(const dr_grid *g, const durer_box *b, double margin, int 
     }
 }
 
+/* The grid's own box, [lo, hi]. */
+static durer_box grid_box(const dr_grid *g)
+{
+    durer_box b;
+    b.min = dr_v3(g->lo[0], g->lo[1], g->lo[2]);
+    b.max = dr_v3(g->hi[0], g->hi[1], g->hi[2]);
+    return b;
+}
+
 /* Resolution: cubic cells of side h with lambda^3 N of them filling the box
  * (axes of zero extent are padded so the box has a volume). */
 static void choose_resolution(dr_grid *g, const durer_box *bounds, size_t n)
@@ -74,9 +83,7 @@ durer_status dr_grid_build(durer_scene *s, const durer_box *boxes, size_t n, dr_
     g->items = n;
     g->margin = margin;
     {
-        durer_box box;
-        box.min = dr_v3(g->lo[0], g->lo[1], g->lo[2]);
-        box.max = dr_v3(g->hi[0], g->hi[1], g->hi[2]);
+        durer_box box = grid_box(g);
         g->magnitude = dr_box_magnitude(&box);
     }
     g->start = (uint32_t *)dr_calloc(s, g->cells + 1, sizeof *g->start);
@@ -143,8 +150,7 @@ void dr_grid_walk(const dr_grid *g, const dr_ray *ray, double tmin, dr_best *bes
         to_walk = ldexp(1.0, e);
         tmin *= to_walk;
     }
-    box.min = dr_v3(g->lo[0], g->lo[1], g->lo[2]);
-    box.max = dr_v3(g->hi[0], g->hi[1], g->hi[2]);
+    box = grid_box(g);
     if (!dr_box_range(r, &box, g->magnitude, tmin, best->t * to_walk, &t0, &t1)) return;
     /* The cell faces' t are rounded (and summed cell after cell), by far
      * less than DR_SLAB_SLACK of the coordinates involved; but that is more
