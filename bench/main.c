@@ -18,7 +18,7 @@ typedef struct config {
     int quick, runs, povray, chart, course, course_res, threads[2];
     int coherent_res;
     size_t incoherent;
-    const char *out_dir, *shared_dir;
+    const char *out_dir, *course_dir;
     const char *objs[16];
     int obj_count;
     FILE *csv;
@@ -242,7 +242,7 @@ static void scaling_chart(const config *c)
 static int usage(void)
 {
     fprintf(stderr, "usage: durer-bench [--quick] [--runs N] [--threads 1|2|1,2] [--obj FILE]... [--out DIR]\n"
-                    "                   [--shared DIR] [--no-povray] [--no-chart] [--no-course] [--course-res N] [--no-builtin]\n");
+                    "                   [--course DIR] [--no-povray] [--no-chart] [--no-course] [--course-res N] [--no-builtin]\n");
     return 2;
 }
 
@@ -260,7 +260,7 @@ int main(int argc, char **argv)
     c.threads[0] = 1;
     c.threads[1] = 2;
     c.out_dir = "build/bench";
-    c.shared_dir = "../shared/mit6837";
+    c.course_dir = "scenes/mit6837";
     for (i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--quick")) c.quick = 1;
         else if (!strcmp(argv[i], "--no-povray")) c.povray = 0;
@@ -270,7 +270,7 @@ int main(int argc, char **argv)
         else if (!strcmp(argv[i], "--no-builtin")) builtin = 0;
         else if (!strcmp(argv[i], "--runs") && i + 1 < argc) c.runs = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--out") && i + 1 < argc) c.out_dir = argv[++i];
-        else if (!strcmp(argv[i], "--shared") && i + 1 < argc) c.shared_dir = argv[++i];
+        else if (!strcmp(argv[i], "--course") && i + 1 < argc) c.course_dir = argv[++i];
         else if (!strcmp(argv[i], "--obj") && i + 1 < argc && c.obj_count < 16) c.objs[c.obj_count++] = argv[++i];
         else if (!strcmp(argv[i], "--threads") && i + 1 < argc) {
             const char *v = argv[++i];
@@ -305,7 +305,7 @@ int main(int argc, char **argv)
         for (k = c.quick ? 2 : 0; k < 3; k++) {
             bench_mesh m;
             char name[64];
-            snprintf(path, sizeof path, "%s/%s", c.shared_dir, bunnies[k]);
+            snprintf(path, sizeof path, "%s/%s", c.course_dir, bunnies[k]);
             snprintf(name, sizeof name, "course_%.*s", (int)(strlen(bunnies[k]) - 4), bunnies[k]);
             if (access(path, R_OK) == 0 && bench_load_obj(&m, path, name) == 0) workload(&c, &m);
             else printf("skip %s (not found)\n", path);
@@ -326,7 +326,7 @@ int main(int argc, char **argv)
         else return 1;
         bench_mesh_free(&m);
     }
-    if (c.povray && c.course) bench_course(c.shared_dir, c.out_dir, c.course_res, c.quick ? 1 : 3, c.csv);
+    if (c.povray && c.course) bench_course(c.course_dir, c.out_dir, c.course_res, c.quick ? 1 : 3, c.csv);
     if (c.chart) scaling_chart(&c);
     fclose(c.csv);
     return 0;

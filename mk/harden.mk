@@ -17,7 +17,7 @@ FUZZ_CHECK_RUNS ?= scene:400000 obj:140000 geometry:25000
 FUZZ_CHECK_TIME ?= 120
 FUZZ_TARGETS := scene obj geometry
 # relative, so the fuzz targets see the same names on every machine
-COURSE_DIR  := ../shared/mit6837
+COURSE_DIR  := scenes/mit6837
 ASSIMP_OBJ  := /usr/share/assimp/models
 
 DEB_PACKAGES += clang libclang-rt-14-dev valgrind assimp-testmodels

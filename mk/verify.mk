@@ -33,8 +33,8 @@ $(VERIFY_TEST_BIN): $(BUILD)/tests/verify/%: tests/verify/%.c tests/unit/testuti
 	@mkdir -p $(dir $@)
 	$(CC) $(TEST_CPPFLAGS) -Iverify $(TEST_CFLAGS) $< -o $@ $(VERIFY_OBJ) $(LIB_A) $(TEST_LIBS) $(EXTRA_LDFLAGS)
 
-# The course scenes are verified when the course data sits beside the tree.
-VERIFY_COURSE := ../shared/mit6837
+# The course scenes, kept in the repository (scenes/mit6837/README.md).
+VERIFY_COURSE := scenes/mit6837
 VERIFY_SCENES := $(sort $(wildcard scenes/*.txt)) $(sort $(wildcard $(VERIFY_COURSE)/scene*.txt))
 # Shadow rays are off by default (durer's default, and the translation's
 # no_shadow); the course's shadow assignments and durer's lights are run

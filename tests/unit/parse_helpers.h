@@ -151,7 +151,6 @@ static inline durer_status render_square(durer_scene *s, int w, float *color, do
     return durer_render(s, &cam, &opt, &fb);
 }
 
-#define COURSE_DIR DURER_SOURCE_DIR "/../shared/mit6837"
 #define SCENES_DIR DURER_SOURCE_DIR "/scenes"
 
 #endif

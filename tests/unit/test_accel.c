@@ -92,7 +92,7 @@ static void inside_scene(durer_scene *s, uint64_t seed)
                                 &id),
             0);
     }
-    assert_int_equal(durer_scene_load_obj(s, 0, DURER_SOURCE_DIR "/../shared/mit6837/bunny_1k.obj",
+    assert_int_equal(durer_scene_load_obj(s, 0, test_data(COURSE_DIR "/bunny_1k.obj"),
                                           DURER_DEFAULT_MATERIAL, &id),
                      0);
 }
@@ -172,7 +172,7 @@ static void bunny_scene(durer_scene *s, uint64_t seed)
 {
     uint32_t id;
     (void)seed;
-    assert_int_equal(durer_scene_load_obj(s, 0, DURER_SOURCE_DIR "/../shared/mit6837/bunny_40k.obj",
+    assert_int_equal(durer_scene_load_obj(s, 0, test_data(COURSE_DIR "/bunny_40k.obj"),
                                           DURER_DEFAULT_MATERIAL, &id),
                      0);
 }

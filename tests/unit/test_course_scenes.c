@@ -10,6 +10,7 @@ static durer_scene *load_course(fixture *f, const char *name)
 {
     char path[512];
     snprintf(path, sizeof path, "%s/%s", COURSE_DIR, name);
+    test_data(path);
     fixture_open(f);
     if (durer_scene_load(f->s, path) != DURER_OK) {
         print_error("%s: %s\n", name, durer_scene_error(f->s));
@@ -27,7 +28,7 @@ static int is_scene_name(const char *n)
 /* All 67 scenes: load, commit, render 8x8 with every buffer. */
 static void every_course_scene_loads_and_renders(void **state)
 {
-    DIR *d = opendir(COURSE_DIR);
+    DIR *d = opendir(test_data(COURSE_DIR));
     struct dirent *e;
     int scenes = 0;
     (void)state;

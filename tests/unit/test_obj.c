@@ -162,7 +162,7 @@ static void course_cube_from_file(void **state)
     size_t i;
     (void)state;
     fixture_open(&f);
-    assert_int_equal(durer_scene_load_obj(f.s, DURER_ROOT_GROUP, COURSE_DIR "/cube.obj", DURER_DEFAULT_MATERIAL, &id),
+    assert_int_equal(durer_scene_load_obj(f.s, DURER_ROOT_GROUP, test_data(COURSE_DIR "/cube.obj"), DURER_DEFAULT_MATERIAL, &id),
                      DURER_OK);
     assert_int_equal(durer_scene_get_object(f.s, id, &info), DURER_OK);
     assert_int_equal(info.u.mesh.vertex_count, 8);

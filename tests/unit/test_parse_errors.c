@@ -412,7 +412,7 @@ static void out_of_memory_anywhere(void **state)
             a.free = failing_free;
             a.user = &f;
             if (durer_scene_create_with(&a, &s) != DURER_OK) continue;
-            st = durer_scene_load(s, files[k]);
+            st = durer_scene_load(s, test_data(files[k]));
             durer_scene_free(s);
             assert_int_equal(f.count.live, 0);
             if (st == DURER_OK) break;

@@ -2,6 +2,7 @@
 #ifndef DURER_TESTUTIL_H
 #define DURER_TESTUTIL_H
 
+#include <errno.h>
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -72,5 +73,22 @@ static inline void tidentity(double m[16])
 #ifndef DURER_BUILD_DIR
 #define DURER_BUILD_DIR "build"
 #endif
+
+/* The course's scenes and meshes, kept in the repository (scenes/mit6837/). */
+#define COURSE_DIR DURER_SOURCE_DIR "/scenes/mit6837"
+
+/* A data file (or folder) a test reads: its path, or a failure that names
+ * it, so a missing file never shows up as a bare status number. */
+#define test_data(path) test_data_at((path), __FILE__, __LINE__)
+static inline const char *test_data_at(const char *path, const char *file, int line)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        print_error("missing test data: %s (cannot open it: %s)\n", path, strerror(errno));
+        _fail(file, line);
+    }
+    fclose(f);
+    return path;
+}
 
 #endif
