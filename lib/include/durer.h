@@ -314,7 +314,8 @@ typedef struct durer_render_options {
     int threads;      /* 0 = online cores (default); 1 = the calling thread only */
     int shadows;      /* 1 to cast shadow rays (default 0) */
     double tmin, tmax;/* ray range; NaN tmin (default) = the camera's own */
-    /* Called after each finished tile with the fraction done, serialised. */
+    /* Called after each finished tile with the fraction of the pixels done
+     * (1 after the last tile), serialised. */
     void (*progress)(void *user, double fraction);
     void *progress_user;
 } durer_render_options;

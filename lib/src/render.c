@@ -16,6 +16,7 @@ typedef struct render_job {
     dr_camera_frame frame;
     double tmin, tmax;
     int tiles_x;
+    double pixels_done; /* of finished tiles; only tile_done (serialised) writes it */
 } render_job;
 
 /* splitmix64: a small, well-mixed generator; one stream per pixel. */
@@ -89,12 +90,20 @@ static void render_pixel(const render_job *j, int x, int y, durer_ray r, const d
     }
 }
 
+/* The pixels of tile `task`: [x0, x1) x [y0, y1). */
+static void tile_rect(const render_job *j, int task, int *x0, int *y0, int *x1, int *y1)
+{
+    *x0 = (task % j->tiles_x) * TILE;
+    *y0 = (task / j->tiles_x) * TILE;
+    *x1 = *x0 + TILE < j->fb->width ? *x0 + TILE : j->fb->width;
+    *y1 = *y0 + TILE < j->fb->height ? *y0 + TILE : j->fb->height;
+}
+
 static void render_tile(void *ctx, int task)
 {
     const render_job *j = (const render_job *)ctx;
-    int x0 = (task % j->tiles_x) * TILE, y0 = (task / j->tiles_x) * TILE, x, y, bx, by;
-    int x1 = x0 + TILE < j->fb->width ? x0 + TILE : j->fb->width;
-    int y1 = y0 + TILE < j->fb->height ? y0 + TILE : j->fb->height;
+    int x0, y0, x1, y1, x, y, bx, by;
+    tile_rect(j, task, &x0, &y0, &x1, &y1);
     /* Centre rays in blocks of BLOCK x BLOCK pixels, cast as one bundle. */
     for (by = y0; by < y1; by += BLOCK)
         for (bx = x0; bx < x1; bx += BLOCK) {
@@ -111,10 +120,17 @@ static void render_tile(void *ctx, int task)
         }
 }
 
-static void tile_done(void *ctx, int finished, int tasks)
+/* Progress counts pixels, not tiles, so that small edge tiles do not make
+ * it jump. */
+static void tile_done(void *ctx, int task, int finished, int tasks)
 {
-    const render_job *j = (const render_job *)ctx;
-    if (j->opt->progress) j->opt->progress(j->opt->progress_user, (double)finished / tasks);
+    render_job *j = (render_job *)ctx;
+    int x0, y0, x1, y1;
+    if (!j->opt->progress) return;
+    tile_rect(j, task, &x0, &y0, &x1, &y1);
+    j->pixels_done += (double)(x1 - x0) * (y1 - y0);
+    j->opt->progress(j->opt->progress_user,
+                     finished == tasks ? 1.0 : j->pixels_done / ((double)j->fb->width * j->fb->height));
 }
 
 void durer_render_options_default(durer_render_options *o)
@@ -151,6 +167,7 @@ durer_status durer_render(const durer_scene *s, const durer_camera *camera, cons
     j.tmin = options->tmin;
     j.tmax = options->tmax;
     j.tiles_x = (fb->width + TILE - 1) / TILE;
+    j.pixels_done = 0;
     tiles_y = (fb->height + TILE - 1) / TILE;
     threads = options->threads ? options->threads : dr_online_cores();
     return dr_parallel_for(threads, j.tiles_x * tiles_y, render_tile, tile_done, &j);

@@ -17,12 +17,12 @@ int dr_online_cores(void)
 #endif
 }
 
-static void run_serial(int tasks, void (*fn)(void *, int), void (*done)(void *, int, int), void *ctx)
+static void run_serial(int tasks, void (*fn)(void *, int), void (*done)(void *, int, int, int), void *ctx)
 {
     int i;
     for (i = 0; i < tasks; i++) {
         fn(ctx, i);
-        if (done) done(ctx, i + 1, tasks);
+        if (done) done(ctx, i, i + 1, tasks);
     }
 }
 
@@ -31,7 +31,7 @@ typedef struct pool {
     pthread_mutex_t lock;
     int next, finished, tasks;
     void (*fn)(void *, int);
-    void (*done)(void *, int, int);
+    void (*done)(void *, int, int, int);
     void *ctx;
 } pool;
 
@@ -47,13 +47,13 @@ static void *worker(void *arg)
         p->fn(p->ctx, task);
         pthread_mutex_lock(&p->lock);
         p->finished++;
-        if (p->done) p->done(p->ctx, p->finished, p->tasks);
+        if (p->done) p->done(p->ctx, task, p->finished, p->tasks);
         pthread_mutex_unlock(&p->lock);
     }
     return NULL;
 }
 
-durer_status dr_parallel_for(int threads, int tasks, void (*fn)(void *, int), void (*done)(void *, int, int),
+durer_status dr_parallel_for(int threads, int tasks, void (*fn)(void *, int), void (*done)(void *, int, int, int),
                              void *ctx)
 {
     enum { MAX_THREADS = 256 };
@@ -85,7 +85,7 @@ durer_status dr_parallel_for(int threads, int tasks, void (*fn)(void *, int), vo
     return DURER_OK;
 }
 #else
-durer_status dr_parallel_for(int threads, int tasks, void (*fn)(void *, int), void (*done)(void *, int, int),
+durer_status dr_parallel_for(int threads, int tasks, void (*fn)(void *, int), void (*done)(void *, int, int, int),
                              void *ctx)
 {
     (void)threads;

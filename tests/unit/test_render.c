@@ -368,6 +368,51 @@ static void count_progress(void *user, double f)
     *last = f;
 }
 
+typedef struct progress_log {
+    double f[64];
+    int n;
+} progress_log;
+static void log_progress(void *user, double f)
+{
+    progress_log *log = (progress_log *)user;
+    if (log->n < 64) log->f[log->n] = f;
+    log->n++;
+}
+
+/* On one thread the tiles finish in order, and each report is the share of
+ * pixels done: a 40 x 20 image in 16-pixel tiles has tiles of 256, 256, 128
+ * pixels in the first row and 64, 64, 32 in the second, so the fractions
+ * are their running sums over 800, not the tile counts 1/6, 2/6, ... */
+static void test_progress_counts_pixels(void **state)
+{
+    static const double tile_pixels[6] = {256, 256, 128, 64, 64, 32};
+    durer_scene *s = busy_scene();
+    durer_camera c = busy_camera();
+    durer_framebuffer fb;
+    durer_render_options o;
+    float rgb[3 * 40 * 20];
+    progress_log log;
+    double sum = 0;
+    int k;
+    (void)state;
+    memset(&fb, 0, sizeof fb);
+    memset(&log, 0, sizeof log);
+    fb.width = 40;
+    fb.height = 20;
+    fb.color = rgb;
+    durer_render_options_default(&o);
+    o.threads = 1;
+    o.progress = log_progress;
+    o.progress_user = &log;
+    assert_int_equal(durer_render(s, &c, &o, &fb), DURER_OK);
+    assert_int_equal(log.n, 6);
+    for (k = 0; k < 6; k++) {
+        sum += tile_pixels[k];
+        assert_close(log.f[k], sum / 800, 1e-15, 0);
+    }
+    durer_scene_free(s);
+}
+
 static void test_options_and_errors(void **state)
 {
     durer_scene *s = busy_scene();
@@ -421,7 +466,7 @@ int main(void)
         cmocka_unit_test(test_back_faces),        cmocka_unit_test(test_supersampling),
         cmocka_unit_test(test_shadows),           cmocka_unit_test(test_checker),
         cmocka_unit_test(test_buffers_match_cast), cmocka_unit_test(test_deterministic_threads),
-        cmocka_unit_test(test_options_and_errors),
+        cmocka_unit_test(test_options_and_errors), cmocka_unit_test(test_progress_counts_pixels),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
