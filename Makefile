@@ -69,6 +69,7 @@ install: lib
 	ln -sf libdurer.so.0 $(DESTDIR)$(PREFIX)/lib/libdurer.so
 	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|0.1.0|g' -e 's|@LIBS@|$(LIBS_CORE)|g' \
 	    tools/durer.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/durer.pc
+	@sh tools/install-ldconfig "$(PREFIX)" "$(DESTDIR)"
 
 clean:
 	rm -rf $(BUILD)

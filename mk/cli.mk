@@ -67,10 +67,12 @@ CHECK_PREREQS += $(CLI_BIN) $(CLI_TEST_BIN) lib
 CHECK_SUITES  += $(CLI_TEST_BIN) "sh tools/check-readme-example '$(MAKE)' '$(BUILD)' '$(CC)'"
 DEB_PACKAGES  += libpng-dev libopenexr-dev
 
-# `make demo`: render a course scene (or durer's own, without the course data).
-DEMO_SCENE := $(firstword $(wildcard ../shared/mit6837/scene2_07_sphere_triangles.txt) scenes/demo.txt)
+# `make demo`: durer's own demo scene, with shadows and 25 jittered samples
+# per pixel (the checkered floor's horizon turns to fine noise, not moire);
+# it builds only the library and the CLI.
+DEMO_SCENE := scenes/demo.txt
 DEMO_OUT   := $(BUILD)/demo.$(if $(CLI_WITH_PNG),png,ppm)
-demo: $(CLI_BIN)
-	@$(CLI_BIN) render $(DEMO_SCENE) --size 400 --spp 3 --quiet -o $(DEMO_OUT)
-	@echo "durer rendered $(DEMO_SCENE)"
-	@echo "wrote $(DEMO_OUT)"
+demo:
+	@$(MAKE) --no-print-directory -j2 $(CLI_BIN)
+	@$(CLI_BIN) render $(DEMO_SCENE) --size 640x400 --spp 25 --jitter --shadows --quiet -o $(DEMO_OUT)
+	@echo "durer rendered $(DEMO_SCENE) to $(DEMO_OUT)"
