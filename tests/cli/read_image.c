@@ -78,20 +78,106 @@ int read_pfm(const char *path, int *width, int *height, float **rgb)
     return 0;
 }
 
+/* PNG chunks by hand, not through libpng, so that a test sees exactly
+ * which chunks the file holds (libpng derives a gamma from sRGB). */
+static uint32_t be32(const unsigned char *b)
+{
+    return (uint32_t)b[0] << 24 | (uint32_t)b[1] << 16 | (uint32_t)b[2] << 8 | (uint32_t)b[3];
+}
+
+long read_png_chunk(const char *path, const char *type, unsigned char *data, size_t size)
+{
+    static const unsigned char signature[8] = {137, 'P', 'N', 'G', '\r', '\n', 26, '\n'};
+    unsigned char head[8];
+    long found = -1;
+    FILE *f = fopen(path, "rb");
+    if (!f) return -2;
+    if (fread(head, 1, 8, f) != 8 || memcmp(head, signature, 8) != 0) {
+        fclose(f);
+        return -2;
+    }
+    for (;;) {
+        uint32_t length;
+        if (fread(head, 1, 8, f) != 8) { /* no IEND: not a whole PNG */
+            found = -2;
+            break;
+        }
+        length = be32(head);
+        if (length > 0x7FFFFFFF) {
+            found = -2;
+            break;
+        }
+        if (memcmp(head + 4, type, 4) == 0 && found == -1) {
+            size_t n = length < size ? length : size;
+            if (fread(data, 1, n, f) != n || fseek(f, (long)(length - n) + 4, SEEK_CUR) != 0) {
+                found = -2;
+                break;
+            }
+            found = (long)length;
+        } else if (fseek(f, (long)length + 4, SEEK_CUR) != 0) { /* data and CRC */
+            found = -2;
+            break;
+        }
+        if (memcmp(head + 4, "IEND", 4) == 0) break;
+    }
+    fclose(f);
+    return found;
+}
+
 #ifdef DURER_HAVE_PNG
+static void on_read_error(png_structp png, png_const_charp message)
+{
+    (void)message;
+    png_longjmp(png, 1);
+}
+
+static void on_read_warning(png_structp png, png_const_charp message)
+{
+    (void)png, (void)message;
+}
+
+/* Outside the setjmp frame, so no local can be clobbered. */
+static void read_rows(png_structp png, unsigned char *rgb, int width, int height)
+{
+    int y;
+    for (y = 0; y < height; y++) png_read_row(png, rgb + (size_t)y * (size_t)width * 3, NULL);
+}
+
+/* The stored samples, untouched: the simplified API would convert a file
+ * with gAMA 1.0 to sRGB, which is exactly what the tests must not do.
+ * Only 8-bit RGB without interlacing is accepted (what durer writes). */
 int read_png(const char *path, int *width, int *height, unsigned char **rgb)
 {
-    png_image image;
-    memset(&image, 0, sizeof image);
-    image.version = PNG_IMAGE_VERSION;
-    if (!png_image_begin_read_from_file(&image, path)) return -1;
-    image.format = PNG_FORMAT_RGB;
-    *width = (int)image.width;
-    *height = (int)image.height;
-    *rgb = malloc(PNG_IMAGE_SIZE(image));
-    if (!*rgb || !png_image_finish_read(&image, NULL, *rgb, 0, NULL)) {
-        png_image_free(&image);
-        free(*rgb);
+    FILE *f = fopen(path, "rb");
+    png_structp png = NULL;
+    png_infop info = NULL;
+    unsigned char *pixels = NULL;
+    volatile int ok = 0; /* set after setjmp */
+    *rgb = NULL;
+    if (!f) return -1;
+    png = png_create_read_struct(PNG_LIBPNG_VER_STRING, NULL, on_read_error, on_read_warning);
+    if (png) info = png_create_info_struct(png);
+    if (png && info && setjmp(png_jmpbuf(png)) == 0) {
+        png_init_io(png, f);
+        png_read_info(png, info);
+        if (png_get_bit_depth(png, info) == 8 && png_get_color_type(png, info) == PNG_COLOR_TYPE_RGB &&
+            png_get_interlace_type(png, info) == PNG_INTERLACE_NONE) {
+            *width = (int)png_get_image_width(png, info);
+            *height = (int)png_get_image_height(png, info);
+            *rgb = malloc((size_t)*width * (size_t)*height * 3);
+            if (*rgb) {
+                read_rows(png, *rgb, *width, *height);
+                png_read_end(png, NULL);
+                ok = 1;
+            }
+        }
+    }
+    /* after a longjmp *rgb holds what was stored before it */
+    pixels = *rgb;
+    png_destroy_read_struct(&png, &info, NULL);
+    fclose(f);
+    if (!ok) {
+        free(pixels);
         *rgb = NULL;
         return -1;
     }

@@ -3,6 +3,7 @@
 #ifndef DURER_TEST_READ_IMAGE_H
 #define DURER_TEST_READ_IMAGE_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 /* Every reader returns 0 and a malloc'd buffer, row-major from the TOP-left
@@ -10,6 +11,11 @@
 int read_ppm(const char *path, int *width, int *height, unsigned char **rgb);
 int read_pfm(const char *path, int *width, int *height, float **rgb);
 int read_png(const char *path, int *width, int *height, unsigned char **rgb);
+
+/* The first chunk of a 4-letter type in a PNG, read by hand: its data
+ * length, with up to size bytes copied to data; -1 if the file has no such
+ * chunk, -2 if it is not a whole PNG. */
+long read_png_chunk(const char *path, const char *type, unsigned char *data, size_t size);
 
 /* One EXR channel: the values as float (FLOAT channels) or uint32 (UINT
  * channels); *is_uint says which was found.  Returns -1 if the channel is
