@@ -1,9 +1,17 @@
 /* image.h -- image files the durer command writes.
  *
  * Every writer gets an open stream (output.c stages it in a temporary
- * file) and pixel rows from the top-left pixel down.  8-bit formats (PNG,
- * PPM) write linear values clamped to [0,1], times 255, rounded: no gamma,
- * as the MIT 6.837 course did.  PFM and EXR keep linear floats unclamped. */
+ * file) and pixel rows from the top-left pixel down.
+ *
+ * 8-bit formats (PNG, PPM) write, by default, linear values clamped to
+ * [0,1], times 255, rounded: no transfer function, as the MIT 6.837 course
+ * did.  With image_rgb.srgb set they write the values encoded with the sRGB
+ * transfer function (IEC 61966-2-1) first, then clamped, times 255, rounded.
+ * A PNG says which it holds, so viewers show it right: linear PNGs carry a
+ * gAMA chunk of 1.0, sRGB PNGs the sRGB chunk (perceptual intent, with the
+ * gAMA and cHRM chunks the PNG specification asks to go with it).  PPM has
+ * no metadata: its reader must know.  PFM and EXR keep linear floats,
+ * unclamped, and ignore srgb: float formats are linear by convention. */
 #ifndef DURER_CLI_IMAGE_H
 #define DURER_CLI_IMAGE_H
 
@@ -13,10 +21,13 @@
 
 typedef enum image_format { IMAGE_PPM, IMAGE_PFM, IMAGE_PNG, IMAGE_EXR } image_format;
 
-/* Linear float RGB, 3 floats per pixel, row-major from the top-left. */
+/* Linear float RGB, 3 floats per pixel, row-major from the top-left, and
+ * how 8-bit formats encode it.  Zero-initialise it (memset or = {0}) so a
+ * field added later defaults to 0. */
 typedef struct image_rgb {
     int width, height;
     const float *rgb;
+    int srgb; /* 0: linear bytes (the default); 1: sRGB-encoded bytes */
 } image_rgb;
 
 /* One channel of a multi-channel EXR: pixel p's value is data[p * stride],
@@ -39,6 +50,11 @@ const char *image_formats_built_in(void);
 /* A linear value as an 8-bit sample: clamp to [0,1], scale by 255, round;
  * NaN gives 0. */
 unsigned char image_to_byte(float value);
+/* The same after the sRGB transfer function: 12.92 v below 0.0031308, else
+ * 1.055 v^(1/2.4) - 0.055; NaN gives 0. */
+unsigned char image_to_srgb_byte(float value);
+/* image_to_srgb_byte if srgb, else image_to_byte. */
+unsigned char image_encode_byte(float value, int srgb);
 
 /* Writers: 0 on success, -1 with a message in err. */
 int image_write_ppm(FILE *f, const image_rgb *image, char *err, size_t err_size);

@@ -54,6 +54,22 @@ unsigned char image_to_byte(float value)
     return (unsigned char)floor((double)value * 255.0 + 0.5);
 }
 
+unsigned char image_to_srgb_byte(float value)
+{
+    double v = value, e;
+    /* Clamping first is the same as after: the curve is increasing and
+     * maps 0 to 0 and 1 to 1; it also keeps pow away from negatives. */
+    if (!(v > 0.0)) return 0; /* also NaN */
+    if (v >= 1.0) return 255;
+    e = v < 0.0031308 ? 12.92 * v : 1.055 * pow(v, 1.0 / 2.4) - 0.055; /* < 1 */
+    return (unsigned char)floor(e * 255.0 + 0.5);
+}
+
+unsigned char image_encode_byte(float value, int srgb)
+{
+    return srgb ? image_to_srgb_byte(value) : image_to_byte(value);
+}
+
 /* Stand-ins for writers not built in; render refuses these formats first. */
 #ifndef DURER_HAVE_PNG
 int image_write_png(FILE *f, const image_rgb *image, char *err, size_t err_size)
@@ -84,7 +100,7 @@ int image_write_rgb(FILE *f, image_format format, const image_rgb *image, char *
     case IMAGE_PPM: return image_write_ppm(f, image, err, err_size);
     case IMAGE_PFM: return image_write_pfm(f, image, err, err_size);
     case IMAGE_PNG: return image_write_png(f, image, err, err_size);
-    case IMAGE_EXR: {
+    case IMAGE_EXR: { /* linear floats: srgb does not apply */
         const image_channel rgb[3] = {{"R", IMAGE_SOURCE_FLOAT, image->rgb, 3},
                                       {"G", IMAGE_SOURCE_FLOAT, image->rgb + 1, 3},
                                       {"B", IMAGE_SOURCE_FLOAT, image->rgb + 2, 3}};

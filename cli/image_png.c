@@ -1,4 +1,6 @@
-/* image_png.c -- 8-bit RGB PNG through libpng (built with DURER_HAVE_PNG). */
+/* image_png.c -- 8-bit RGB PNG through libpng (built with DURER_HAVE_PNG).
+ * The file says how its bytes encode light: gAMA 1.0 for linear bytes,
+ * sRGB (with its gAMA and cHRM) for sRGB-encoded ones. */
 #include "image.h"
 
 #include <png.h>
@@ -31,7 +33,7 @@ static void write_rows(png_structp png, const image_rgb *image, unsigned char *r
     int y;
     for (y = 0; y < image->height; y++) {
         const float *src = image->rgb + (size_t)y * row_bytes;
-        for (k = 0; k < row_bytes; k++) row[k] = image_to_byte(src[k]);
+        for (k = 0; k < row_bytes; k++) row[k] = image_encode_byte(src[k], image->srgb);
         png_write_row(png, row);
     }
 }
@@ -65,6 +67,13 @@ int image_write_png(FILE *f, const image_rgb *image, char *err, size_t err_size)
     png_init_io(png, f);
     png_set_IHDR(png, info, (png_uint_32)image->width, (png_uint_32)image->height, 8, PNG_COLOR_TYPE_RGB,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    /* Without a chunk, viewers take the bytes as sRGB and show linear
+     * images too dark.  The PNG specification asks sRGB writers to add the
+     * matching gAMA and cHRM for decoders that do not know sRGB. */
+    if (image->srgb)
+        png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+    else
+        png_set_gAMA_fixed(png, info, PNG_GAMMA_LINEAR); /* 100000: file gamma 1.0 */
     png_write_info(png, info);
     write_rows(png, image, row);
     png_write_end(png, info);

@@ -1,24 +1,27 @@
 /* image_ppm.c -- binary PPM (P6, 8-bit) and PFM (float) with no library.
- * PFM stores rows bottom-up, as little-endian floats (scale -1). */
+ * PFM stores rows bottom-up, as little-endian floats (scale -1).  PPM
+ * holds sRGB-encoded bytes when image->srgb is set (it has nowhere to say
+ * so); PFM is always linear. */
 #include "image.h"
 
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 
-/* Encodes `count` linear samples into `out`. */
-typedef void (*encode_fn)(unsigned char *out, const float *samples, size_t count);
+/* Encodes `count` linear samples into `out`; srgb as in image_rgb. */
+typedef void (*encode_fn)(unsigned char *out, const float *samples, size_t count, int srgb);
 
-static void encode_bytes(unsigned char *out, const float *samples, size_t count)
+static void encode_bytes(unsigned char *out, const float *samples, size_t count, int srgb)
 {
     size_t k;
-    for (k = 0; k < count; k++) out[k] = image_to_byte(samples[k]);
+    for (k = 0; k < count; k++) out[k] = image_encode_byte(samples[k], srgb);
 }
 
 /* Little-endian bytes of each float, whatever the host's byte order. */
-static void encode_floats_le(unsigned char *out, const float *samples, size_t count)
+static void encode_floats_le(unsigned char *out, const float *samples, size_t count, int srgb)
 {
     size_t k;
+    (void)srgb; /* floats stay linear */
     for (k = 0; k < count; k++, out += 4) {
         uint32_t bits;
         memcpy(&bits, &samples[k], sizeof bits);
@@ -44,7 +47,7 @@ static int write_netpbm(FILE *f, const image_rgb *image, const char *header, siz
     if (fprintf(f, header, image->width, image->height) < 0) status = -1;
     for (k = 0; k < image->height && status == 0; k++) {
         int y = bottom_up ? image->height - 1 - k : k;
-        encode(row, image->rgb + (size_t)y * samples, samples);
+        encode(row, image->rgb + (size_t)y * samples, samples, image->srgb);
         if (fwrite(row, sample_bytes, samples, f) != samples) status = -1;
     }
     free(row);

@@ -1,11 +1,23 @@
 /* test_cli_images.c -- files written by `durer render`, read back with
  * independent readers and compared with hand-computed pixels and with
- * durer_cast / durer_shade run in-process on the same scene. */
+ * durer_cast / durer_shade run in-process on the same scene; and the image
+ * writers called directly, for what the command line cannot ask yet. */
 #include "read_image.h"
 #include "spawn.h"
 #include "testutil.h"
 
 #include <stdlib.h>
+
+/* The writers under test, compiled in: mk/cli.mk links no cli/ objects
+ * into the tests. */
+#include "../../cli/image_format.c"
+#include "../../cli/image_ppm.c"
+#ifdef DURER_HAVE_PNG
+#include "../../cli/image_png.c"
+#endif
+#ifdef DURER_HAVE_EXR
+#include "../../cli/image_exr.c"
+#endif
 
 #define ARGS(...) ((const char *const[]){__VA_ARGS__, NULL})
 #define SIDE 9
@@ -278,6 +290,172 @@ static void default_output_name_follows_the_scene(void **state)
     run_result_free(&r);
 }
 
+/* ---- the writers, called directly ---- */
+
+/* Samples with known encodings: both sides of the sRGB curve's linear
+ * toe (0.0031308), mid-grey, the ends, and values that must clamp. */
+static const float known[] = {0.0f, 0.002f, 0.0031308f, 0.01f, 0.05f, 0.18f, 0.214f, 0.3f,
+                              0.5f, 0.7f, 0.9f,         0.99f, 1.0f,  1.6f,  -0.25f, 1e-6f};
+#define KNOWN_W 8
+#define KNOWN_H 2 /* 3 * 8 * 2 = 48 samples: `known` three times over */
+
+static image_rgb known_image(float *rgb, int srgb)
+{
+    image_rgb image;
+    size_t k;
+    memset(&image, 0, sizeof image);
+    for (k = 0; k < 3 * KNOWN_W * KNOWN_H; k++) rgb[k] = known[(k * 7) % 16]; /* every value in every channel */
+    image.width = KNOWN_W;
+    image.height = KNOWN_H;
+    image.rgb = rgb;
+    image.srgb = srgb;
+    return image;
+}
+
+/* The expected bytes, from the definitions: IEC 61966-2-1's curve, then
+ * clamp, x255, round; linear: clamp, x255, round. */
+static int expected_byte(double v, int srgb)
+{
+    double e;
+    if (!(v > 0)) return 0;
+    if (v > 1) v = 1;
+    e = !srgb ? v : v <= 0.0031308 ? 12.92 * v : 1.055 * pow(v, 1 / 2.4) - 0.055;
+    if (e > 1) e = 1;
+    return (int)floor(e * 255 + 0.5);
+}
+
+static void check_known_bytes(const unsigned char *bytes, int width, int height, const float *rgb, int srgb)
+{
+    int k;
+    assert_int_equal(width, KNOWN_W);
+    assert_int_equal(height, KNOWN_H);
+    for (k = 0; k < 3 * KNOWN_W * KNOWN_H; k++) {
+        if (bytes[k] != expected_byte(rgb[k], srgb))
+            print_error("sample %d: %g written as %d, expected %d\n", k, rgb[k], bytes[k], expected_byte(rgb[k], srgb));
+        assert_int_equal(bytes[k], expected_byte(rgb[k], srgb));
+    }
+}
+
+static void write_file(const char *path, image_format format, const image_rgb *image)
+{
+    char err[256] = "";
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    if (image_write_rgb(f, format, image, err, sizeof err) != 0) print_error("%s: %s\n", path, err);
+    assert_int_equal(fclose(f), 0);
+    assert_string_equal(err, "");
+}
+
+/* The byte encoders against the definitions, one by one, including NaN
+ * and values written out by hand (0.18 -> 118, 0.5 -> 188: no gamma
+ * would give 46 and 128). */
+static void byte_encoders_follow_the_definitions(void **state)
+{
+    size_t k;
+    (void)state;
+    for (k = 0; k < sizeof known / sizeof known[0]; k++) {
+        assert_int_equal(image_to_byte(known[k]), expected_byte(known[k], 0));
+        assert_int_equal(image_to_srgb_byte(known[k]), expected_byte(known[k], 1));
+        assert_int_equal(image_encode_byte(known[k], 0), expected_byte(known[k], 0));
+        assert_int_equal(image_encode_byte(known[k], 1), expected_byte(known[k], 1));
+    }
+    assert_int_equal(image_to_srgb_byte(0.002f), 7);  /* 12.92 * 0.002 * 255 = 6.59 */
+    assert_int_equal(image_to_srgb_byte(0.18f), 118); /* 117.65 */
+    assert_int_equal(image_to_srgb_byte(0.5f), 188);  /* 187.52 */
+    assert_int_equal(image_to_srgb_byte(1.6f), 255);
+    assert_int_equal(image_to_srgb_byte(-0.25f), 0);
+    assert_int_equal(image_to_srgb_byte(NAN), 0);
+    assert_int_equal(image_to_byte(0.18f), 46);
+}
+
+#ifdef DURER_HAVE_PNG
+/* Linear bytes, and a gAMA of exactly 1.0 (100000) and no sRGB chunk, so a
+ * viewer does not take them for sRGB. */
+static void linear_png_says_gamma_1(void **state)
+{
+    char *dir = *state;
+    const char *path = path_in(1, dir, "linear.png");
+    float rgb[3 * KNOWN_W * KNOWN_H];
+    image_rgb image = known_image(rgb, 0);
+    unsigned char chunk[8], *bytes;
+    int w, h;
+    write_file(path, IMAGE_PNG, &image);
+    assert_int_equal(read_png_chunk(path, "gAMA", chunk, sizeof chunk), 4);
+    assert_int_equal((long)chunk[0] << 24 | chunk[1] << 16 | chunk[2] << 8 | chunk[3], 100000);
+    assert_int_equal(read_png_chunk(path, "sRGB", chunk, sizeof chunk), -1);
+    assert_int_equal(read_png_chunk(path, "iCCP", chunk, sizeof chunk), -1);
+    assert_int_equal(read_png_chunk(path, "IHDR", chunk, sizeof chunk), 13); /* the reader reads chunks */
+    assert_int_equal(read_png(path, &w, &h, &bytes), 0);
+    check_known_bytes(bytes, w, h, rgb, 0);
+    free(bytes);
+}
+
+/* sRGB-encoded bytes, and the sRGB chunk (perceptual intent), with the
+ * gAMA of 1/2.2 (45455) and the cHRM that the PNG specification asks to
+ * go with it. */
+static void srgb_png_has_the_srgb_chunk(void **state)
+{
+    char *dir = *state;
+    const char *path = path_in(1, dir, "srgb.png");
+    float rgb[3 * KNOWN_W * KNOWN_H];
+    image_rgb image = known_image(rgb, 1);
+    unsigned char chunk[8], *bytes;
+    int w, h;
+    write_file(path, IMAGE_PNG, &image);
+    assert_int_equal(read_png_chunk(path, "sRGB", chunk, sizeof chunk), 1);
+    assert_int_equal(chunk[0], 0); /* perceptual */
+    assert_int_equal(read_png_chunk(path, "gAMA", chunk, sizeof chunk), 4);
+    assert_int_equal((long)chunk[0] << 24 | chunk[1] << 16 | chunk[2] << 8 | chunk[3], 45455);
+    assert_int_equal(read_png_chunk(path, "cHRM", chunk, sizeof chunk), 32);
+    assert_int_equal(read_png(path, &w, &h, &bytes), 0);
+    check_known_bytes(bytes, w, h, rgb, 1);
+    free(bytes);
+}
+#endif
+
+/* PPM has nowhere to say it: the bytes themselves are encoded. */
+static void ppm_writes_the_encoded_bytes(void **state)
+{
+    char *dir = *state;
+    float rgb[3 * KNOWN_W * KNOWN_H];
+    image_rgb linear = known_image(rgb, 0), srgb = known_image(rgb, 1);
+    unsigned char *bytes;
+    int w, h;
+    write_file(path_in(1, dir, "linear.ppm"), IMAGE_PPM, &linear);
+    write_file(path_in(2, dir, "srgb.ppm"), IMAGE_PPM, &srgb);
+    assert_int_equal(read_ppm(path_in(1, dir, "linear.ppm"), &w, &h, &bytes), 0);
+    check_known_bytes(bytes, w, h, rgb, 0);
+    free(bytes);
+    assert_int_equal(read_ppm(path_in(2, dir, "srgb.ppm"), &w, &h, &bytes), 0);
+    check_known_bytes(bytes, w, h, rgb, 1);
+    free(bytes);
+}
+
+/* Float formats stay linear and unclamped whatever srgb says. */
+static void float_formats_ignore_srgb(void **state)
+{
+    char *dir = *state;
+    float rgb[3 * KNOWN_W * KNOWN_H], *back;
+    image_rgb image = known_image(rgb, 1);
+    int w, h, k;
+    write_file(path_in(1, dir, "srgb.pfm"), IMAGE_PFM, &image);
+    assert_int_equal(read_pfm(path_in(1, dir, "srgb.pfm"), &w, &h, &back), 0);
+    assert_int_equal(w, KNOWN_W);
+    assert_int_equal(h, KNOWN_H);
+    for (k = 0; k < 3 * KNOWN_W * KNOWN_H; k++) assert_memory_equal(&back[k], &rgb[k], sizeof(float));
+    free(back);
+#ifdef DURER_HAVE_EXR
+    {
+        exr_channel_data ch;
+        write_file(path_in(2, dir, "srgb.exr"), IMAGE_EXR, &image);
+        assert_int_equal(read_exr_channel(path_in(2, dir, "srgb.exr"), "G", &ch), 0);
+        assert_int_equal(ch.width, KNOWN_W);
+        for (k = 0; k < KNOWN_W * KNOWN_H; k++) assert_memory_equal(&ch.f[k], &rgb[3 * k + 1], sizeof(float));
+        free(ch.f);
+    }
+#endif
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -290,6 +468,13 @@ int main(void)
         WITH_FOLDER(exr_colour_output_is_rgb),
 #endif
         WITH_FOLDER(default_output_name_follows_the_scene),
+        cmocka_unit_test(byte_encoders_follow_the_definitions),
+#ifdef DURER_HAVE_PNG
+        WITH_FOLDER(linear_png_says_gamma_1),
+        WITH_FOLDER(srgb_png_has_the_srgb_chunk),
+#endif
+        WITH_FOLDER(ppm_writes_the_encoded_bytes),
+        WITH_FOLDER(float_formats_ignore_srgb),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
