@@ -13,9 +13,14 @@
 #include <string.h>
 #include <unistd.h>
 
-static const char cast_help[] =
-    "usage: durer cast SCENE [--accel KIND] < rays\n"
-    "\n"
+static const cli_option cast_options[] = {
+    {NULL, 0, 0, NULL, "options:", 0},
+    CLI_OPTION_ACCEL,
+    CLI_OPTION_HELP,
+};
+
+static const cli_command cast_command = {
+    "cast", "SCENE [--accel KIND] < rays",
     "Read rays from stdin, one per line:  ox oy oz dx dy dz [tmin tmax]\n"
     "(tmin and tmax default to 0 and inf; 'inf' and '-inf' are accepted).\n"
     "Blank lines and lines starting with # are skipped.  For each ray print\n"
@@ -23,14 +28,11 @@ static const char cast_help[] =
     "    t object nx ny nz\n"
     "with t and the unit geometric normal as %.17g (exact doubles; the normal\n"
     "is not flipped toward the ray) and the object id as `durer info` numbers\n"
-    "objects, or the word  miss.\n"
-    "\n"
-    "options:\n"
-    "  --accel KIND   none, bvh, grid or auto (default auto)\n"
-    "  -h, --help     this help\n"
-    "\n"
-    "exit status: 0 ok, 1 usage error, 2 scene error or malformed input line\n"
-    "(reported with its line number), 3 output error\n";
+    "objects, or the word  miss.  SCENE is a file: stdin holds the rays, so\n"
+    "it cannot be - here.\n",
+    cast_options, sizeof cast_options / sizeof cast_options[0],
+    "\n" CLI_EXIT_HELP "A malformed ray line is an input error (exit 2), reported with its line\n"
+    "number.\n"};
 
 #define LINE_MAX_BYTES 65536
 
@@ -199,8 +201,13 @@ int cli_cast(int argc, char **argv)
     const char *scene_path;
     int accel, done, status;
     durer_scene *scene;
-    status = cli_scene_args(argc, argv, cast_help, &scene_path, &accel, &done);
+    status = cli_scene_args(&cast_command, argc, argv, &scene_path, &accel, &done);
     if (status != CLI_EXIT_OK || done) return status;
+    if (strcmp(scene_path, CLI_STDIN_SCENE) == 0) {
+        cli_error("cast: the scene cannot come from standard input ('-'): cast reads its rays from there; "
+                  "give the scene's file name");
+        return CLI_EXIT_USAGE;
+    }
     status = cli_open_scene(scene_path, accel, &scene);
     if (status != CLI_EXIT_OK) return status;
     status = answer_rays(scene);

@@ -4,21 +4,21 @@
 #include <stdio.h>
 #include <string.h>
 
-static const char info_help[] =
-    "usage: durer info SCENE [--accel KIND]\n"
-    "\n"
-    "Print what SCENE holds: object counts by type, world bounds (planes left\n"
-    "out), camera, background, materials, lights, every object with its id\n"
-    "(the ids `durer cast` prints: each object statement in file order, a\n"
-    "mesh being one object), instances, the acceleration structures built\n"
-    "(--accel chooses the one over the root group's members), and the\n"
-    "memory the scene uses.\n"
-    "\n"
-    "options:\n"
-    "  --accel KIND   none, bvh, grid or auto (default auto)\n"
-    "  -h, --help     this help\n"
-    "\n"
-    "exit status: 0 ok, 1 usage error, 2 scene error\n";
+static const cli_option info_options[] = {
+    {NULL, 0, 0, NULL, "options:", 0},
+    CLI_OPTION_ACCEL,
+    CLI_OPTION_HELP,
+};
+
+static const cli_command info_command = {
+    "info", "SCENE [--accel KIND]",
+    "Print what SCENE holds (- reads it from standard input): object counts\n"
+    "by type, world bounds (planes left out), camera, background, materials,\n"
+    "lights, every object with its id (the ids `durer cast` prints: each\n"
+    "object statement in file order, a mesh being one object), instances,\n"
+    "the acceleration structures built (--accel chooses the one over the root\n"
+    "group's members), and the memory the scene uses.\n",
+    info_options, sizeof info_options / sizeof info_options[0], "\n" CLI_EXIT_HELP};
 
 static const char *const type_names[] = {"sphere", "plane", "box", "triangle", "polygon", "mesh", "csg"};
 #define TYPE_COUNT (sizeof type_names / sizeof type_names[0])
@@ -195,11 +195,11 @@ int cli_info(int argc, char **argv)
     int accel, done, status;
     durer_scene *scene;
     size_t bytes;
-    status = cli_scene_args(argc, argv, info_help, &scene_path, &accel, &done);
+    status = cli_scene_args(&info_command, argc, argv, &scene_path, &accel, &done);
     if (status != CLI_EXIT_OK || done) return status;
     status = cli_open_scene(scene_path, accel, &scene);
     if (status != CLI_EXIT_OK) return status;
-    printf("scene: %s\n", scene_path);
+    printf("scene: %s\n", cli_scene_name(scene_path));
     print_counts(scene);
     print_view(scene);
     print_numbered(scene, "materials", durer_scene_material_count(scene), print_material);
@@ -209,7 +209,7 @@ int cli_info(int argc, char **argv)
     bytes = durer_scene_memory(scene);
     printf("memory: %lu bytes (%.1f KiB)\n", (unsigned long)bytes, (double)bytes / 1024.0);
     durer_scene_free(scene);
-    if (fflush(stdout) != 0) {
+    if (fflush(stdout) != 0 || ferror(stdout)) {
         cli_error("writing stdout failed");
         return CLI_EXIT_OUTPUT;
     }

@@ -19,10 +19,10 @@ static const char usage[] =
     "  durer --help            this help\n"
     "  durer --version         version and the image formats built in\n"
     "\n"
+    "SCENE - reads the scene from standard input (render, info).  Options take\n"
+    "their value as --name VALUE or --name=VALUE; -- ends the options.\n"
     "Scene warnings are printed on stderr as \"warning: ...\".\n"
-    "exit status: 0 ok, 1 usage error (an unknown option, a value that is not a\n"
-    "number), 2 scene or input error, or a well-formed value beyond a limit\n"
-    "(--size, --spp, ...; the message on stderr), 3 output or I/O error\n";
+    "\n" CLI_EXIT_HELP;
 
 int main(int argc, char **argv)
 {

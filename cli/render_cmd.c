@@ -4,6 +4,7 @@
 #include "output.h"
 #include "progress.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,60 +13,111 @@
 /* Refused before anything is allocated (documented in the help). */
 #define MAX_SIDE 65536L
 #define MAX_PIXELS (1L << 26)
-#define MAX_SAMPLES 64L
+#define MAX_GRID 64L                  /* durer_render_options.samples: an n x n grid, n <= 64 */
+#define MAX_SPP (MAX_GRID * MAX_GRID) /* --spp counts samples: n * n */
 #define MAX_THREADS 1024L
 #define DEFAULT_SIDE 512
+/* The default output's name when the scene is read from stdin. */
+#define STDIN_OUTPUT_STEM "stdin"
+/* -o's value that means standard output. */
+#define STDOUT_PATH "-"
 
-static const char render_help[] =
-    "usage: durer render SCENE [-o OUT] [options]\n"
+enum render_key {
+    KEY_OUTPUT = CLI_ACCEL + 1,
+    KEY_FORMAT,
+    KEY_DEPTH,
+    KEY_NORMALS,
+    KEY_AOV,
+    KEY_SIZE,
+    KEY_SPP,
+    KEY_JITTER,
+    KEY_SEED,
+    KEY_THREADS,
+    KEY_SHADOWS,
+    KEY_SRGB,
+    KEY_QUIET
+};
+
+static const cli_option render_options[] = {
+    {NULL, 0, 0, NULL, "outputs (the format follows the extension: .png, .ppm, .pfm, .exr):", 0},
+    {"output", 'o', 1, "OUT",
+     "the colour image; - writes it to standard output\n"
+     "(with --format).  Default, when no other output is\n"
+     "asked for: SCENE's name with .png (.ppm without\n"
+     "libpng, or --format's extension) in the current\n"
+     "folder; stdin.png for the scene -",
+     KEY_OUTPUT},
+    {"format", 0, 1, "FORMAT",
+     "png, ppm, pfm or exr: the colour image's format;\n"
+     "needed with -o -.  With a file name it must agree\n"
+     "with the extension, or gives the format of a name\n"
+     "without a known one",
+     KEY_FORMAT},
+    {"depth", 0, 3, "T0 T1 FILE",
+     "the course's depth image: t of the centre ray,\n"
+     "mapped linearly so t = T0 is white and t = T1 is\n"
+     "black, clamped; misses are black",
+     KEY_DEPTH},
+    {"normals", 0, 1, "FILE",
+     "the course's normal image: |n.x|, |n.y|, |n.z| of\n"
+     "the unit geometric normal as R, G, B; misses black",
+     KEY_NORMALS},
+    {"aov", 0, 1, "FILE.exr",
+     "one float OpenEXR with channels R, G, B (colour),\n"
+     "Z (t; +inf on a miss), N.x N.y N.z (normal),\n"
+     "P.x P.y P.z (hit point; 0 on a miss) and id (UINT\n"
+     "object id as `durer info` numbers objects;\n"
+     "4294967295 on a miss)",
+     KEY_AOV},
+    {NULL, 0, 0, NULL, "options:", 0},
+    {"size", 0, 1, "W[xH]",
+     "image size in pixels (default 512); H defaults to\n"
+     "W divided by the camera's aspect, or W.  Each side\n"
+     "at most 65536, at most 2^26 pixels in all",
+     KEY_SIZE},
+    {"spp", 0, 1, "N",
+     "samples per pixel, a square number: 1, 4, 9, 16,\n"
+     "... up to 4096 (an n x n grid, n = 1..64); default 1",
+     KEY_SPP},
+    {"jitter", 0, 0, NULL, "jitter samples within their cells (stratified)", KEY_JITTER},
+    {"seed", 0, 1, "S", "jitter seed (default 0); renders are deterministic", KEY_SEED},
+    {"threads", 0, 1, "N", "worker threads; 0 = every online core (default)", KEY_THREADS},
+    {"shadows", 0, 0, NULL, "cast shadow rays", KEY_SHADOWS},
+    {"srgb", 0, 0, NULL,
+     "8-bit outputs store sRGB-encoded values and say so\n"
+     "(PNG sRGB chunk); default is the course's linear,\n"
+     "clamped x255 with a gAMA 1.0 chunk",
+     KEY_SRGB},
+    CLI_OPTION_ACCEL,
+    {"quiet", 0, 0, NULL, "no progress bar and no report", KEY_QUIET},
+    CLI_OPTION_HELP,
+};
+
+static const cli_command render_command = {
+    "render", "SCENE [-o OUT] [options]",
+    "Render the camera of SCENE (a scene file, docs/scene-format.md; - reads\n"
+    "it from standard input, with OBJ paths relative to the current folder).\n",
+    render_options, sizeof render_options / sizeof render_options[0],
     "\n"
-    "Render the camera of SCENE (a scene file, docs/scene-format.md).\n"
-    "\n"
-    "outputs (the format follows the extension: .png, .ppm, .pfm, .exr):\n"
-    "  -o, --output OUT      the colour image; default SCENE's name with .png\n"
-    "                        (.ppm without libpng) in the current folder, when\n"
-    "                        no other output is asked for\n"
-    "  --depth T0 T1 FILE    the course's depth image: t of the centre ray,\n"
-    "                        mapped linearly so t = T0 is white and t = T1 is\n"
-    "                        black, clamped; misses are black\n"
-    "  --normals FILE        the course's normal image: |n.x|, |n.y|, |n.z| of\n"
-    "                        the unit geometric normal as R, G, B; misses black\n"
-    "  --aov FILE.exr        one float OpenEXR with channels R, G, B (colour),\n"
-    "                        Z (t; +inf on a miss), N.x N.y N.z (normal),\n"
-    "                        P.x P.y P.z (hit point; 0 on a miss) and id (UINT\n"
-    "                        object id as `durer info` numbers objects;\n"
-    "                        4294967295 on a miss)\n"
-    "\n"
-    "options:\n"
-    "  --size W[xH]          image size in pixels (default 512); H defaults to\n"
-    "                        W divided by the camera's aspect, or W.  Each side\n"
-    "                        at most 65536, at most 2^26 pixels in all\n"
-    "  --spp N               N x N samples per pixel, 1..64 (default 1)\n"
-    "  --jitter              jitter samples within their cells (stratified)\n"
-    "  --seed S              jitter seed (default 0); renders are deterministic\n"
-    "  --threads N           worker threads; 0 = every online core (default)\n"
-    "  --shadows             cast shadow rays\n"
-    "  --accel KIND          none, bvh, grid or auto (default auto)\n"
-    "  --quiet               no progress bar and no report\n"
-    "  -h, --help            this help\n"
+    "Options and SCENE come in any order; -- ends the options (a scene named\n"
+    "-x.txt: durer render -- -x.txt).\n"
     "\n"
     "Pixel values: colour is linear.  8-bit files (.png, .ppm) store it clamped\n"
-    "to [0,1], times 255, rounded, with no gamma, as the MIT 6.837 course did;\n"
-    ".pfm and .exr keep linear floats, unclamped.  .pfm rows run bottom-up as\n"
-    "the format says; every other format runs top-down.\n"
+    "to [0,1], times 255, rounded, with no gamma, as the MIT 6.837 course did\n"
+    "(--srgb encodes them instead); .pfm and .exr keep linear floats,\n"
+    "unclamped.  .pfm rows run bottom-up as the format says; every other\n"
+    "format runs top-down.\n"
     "\n"
     "A progress bar is drawn on stderr when stderr is a terminal and the\n"
     "render has taken over a second (DURER_PROGRESS_DELAY=SECONDS changes the\n"
     "delay).  Each file is written to a temporary file beside it and renamed\n"
     "when complete, so a failure never leaves a half-written file.\n"
-    "\n"
-    "exit status: 0 ok, 1 usage error, 2 scene error or a value beyond its limit,\n"
-    "3 output error\n";
+    "\n" CLI_EXIT_HELP};
 
 typedef enum output_kind { OUTPUT_COLOR, OUTPUT_DEPTH, OUTPUT_NORMALS, OUTPUT_AOV } output_kind;
 
 typedef struct output_job {
-    const char *path;
+    const char *path; /* STDOUT_PATH: standard output (colour only) */
     output_kind kind;
     image_format format;
 } output_job;
@@ -76,10 +128,46 @@ typedef struct render_args {
     int job_count;
     char *default_out; /* owned, when -o was not given */
     long width, height; /* height 0: from the camera's aspect */
-    long spp, threads, seed;
-    int jitter, shadows, quiet, accel;
+    long grid;          /* durer_render_options.samples: sqrt of --spp */
+    long threads, seed;
+    int jitter, shadows, srgb, quiet, accel;
+    int have_format; /* --format given: format */
+    image_format format;
     double t0, t1;
 } render_args;
+
+/* The formats by name, in --format and in default file names. */
+static const struct {
+    const char *name;
+    image_format format;
+} format_names[] = {{"png", IMAGE_PNG}, {"ppm", IMAGE_PPM}, {"pfm", IMAGE_PFM}, {"exr", IMAGE_EXR}};
+#define FORMAT_NAME_COUNT (sizeof format_names / sizeof format_names[0])
+
+static const char *format_name(image_format format)
+{
+    size_t k;
+    for (k = 0; k < FORMAT_NAME_COUNT; k++)
+        if (format_names[k].format == format) return format_names[k].name;
+    return "?";
+}
+
+static int parse_format(const char *text, image_format *format)
+{
+    size_t k;
+    for (k = 0; k < FORMAT_NAME_COUNT; k++) {
+        if (strcmp(text, format_names[k].name) == 0) {
+            *format = format_names[k].format;
+            return CLI_EXIT_OK;
+        }
+    }
+    cli_error("--format: '%s' is not one of png, ppm, pfm, exr", text);
+    return CLI_EXIT_USAGE;
+}
+
+static int is_stdout(const output_job *job)
+{
+    return strcmp(job->path, STDOUT_PATH) == 0;
+}
 
 static int add_job(render_args *a, output_kind kind, const char *path)
 {
@@ -87,13 +175,13 @@ static int add_job(render_args *a, output_kind kind, const char *path)
     for (k = 0; k < a->job_count; k++) {
         if (a->jobs[k].kind == kind) {
             cli_error("render: that output is given twice ('%s' and '%s')", a->jobs[k].path, path);
-            return -1;
+            return CLI_EXIT_USAGE;
         }
     }
     a->jobs[a->job_count].path = path;
     a->jobs[a->job_count].kind = kind;
     a->job_count++;
-    return 0;
+    return CLI_EXIT_OK;
 }
 
 static int check_pixels(long width, long height)
@@ -125,98 +213,124 @@ static int parse_size(const char *text, long *width, long *height)
     return status != CLI_EXIT_OK ? status : check_pixels(*width, *height);
 }
 
+/* --spp counts samples; the library takes the side of their square grid.
+ * A count that is not a square is refused rather than rounded, naming the
+ * squares either side. */
+static int parse_spp(const char *text, long *grid)
+{
+    long spp, n;
+    int status = cli_parse_long("--spp", text, 1, MAX_SPP, &spp);
+    if (status != CLI_EXIT_OK) return status;
+    for (n = 1; (n + 1) * (n + 1) <= spp; n++) continue;
+    if (n * n != spp) {
+        cli_error("--spp: %ld is not a square number of samples; the nearest are %ld and %ld", spp, n * n,
+                  (n + 1) * (n + 1));
+        return CLI_EXIT_INPUT;
+    }
+    *grid = n;
+    return CLI_EXIT_OK;
+}
+
+static int take_render_arg(void *user, int key, const char *const *v)
+{
+    render_args *a = user;
+    switch (key) {
+    case CLI_OPERAND:
+        if (a->scene) return cli_unexpected("render", v[0]);
+        a->scene = v[0];
+        return CLI_EXIT_OK;
+    case KEY_OUTPUT: return add_job(a, OUTPUT_COLOR, v[0]);
+    case KEY_FORMAT:
+        a->have_format = 1;
+        return parse_format(v[0], &a->format);
+    case KEY_DEPTH:
+        if (cli_parse_double("--depth T0", v[0], &a->t0) != 0 || cli_parse_double("--depth T1", v[1], &a->t1) != 0)
+            return CLI_EXIT_USAGE;
+        if (a->t0 == a->t1) {
+            cli_error("--depth: T0 and T1 must differ");
+            return CLI_EXIT_USAGE;
+        }
+        return add_job(a, OUTPUT_DEPTH, v[2]);
+    case KEY_NORMALS: return add_job(a, OUTPUT_NORMALS, v[0]);
+    case KEY_AOV: return add_job(a, OUTPUT_AOV, v[0]);
+    case KEY_SIZE: return parse_size(v[0], &a->width, &a->height);
+    case KEY_SPP: return parse_spp(v[0], &a->grid);
+    case KEY_SEED: return cli_parse_long("--seed", v[0], 0, 0xFFFFFFFFL, &a->seed);
+    case KEY_THREADS: return cli_parse_long("--threads", v[0], 0, MAX_THREADS, &a->threads);
+    case CLI_ACCEL: return cli_parse_accel(v[0], &a->accel) == 0 ? CLI_EXIT_OK : CLI_EXIT_USAGE;
+    case KEY_JITTER: a->jitter = 1; return CLI_EXIT_OK;
+    case KEY_SHADOWS: a->shadows = 1; return CLI_EXIT_OK;
+    case KEY_SRGB: a->srgb = 1; return CLI_EXIT_OK;
+    case KEY_QUIET: a->quiet = 1; return CLI_EXIT_OK;
+    }
+    return CLI_EXIT_USAGE; /* a key without a case: a bug in this file */
+}
+
 /* 0 to go on, or an exit code (CLI_EXIT_OK after --help). */
 static int parse_args(int argc, char **argv, render_args *a, int *done)
 {
-    int i, r, status;
-    const char *v;
-    *done = 0;
-    for (i = 1; i < argc; i++) {
-        const char *arg = argv[i];
-        if (strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0) {
-            fputs(render_help, stdout);
-            *done = 1;
-            return CLI_EXIT_OK;
-        } else if (strcmp(arg, "--jitter") == 0) {
-            a->jitter = 1;
-        } else if (strcmp(arg, "--shadows") == 0) {
-            a->shadows = 1;
-        } else if (strcmp(arg, "--quiet") == 0) {
-            a->quiet = 1;
-        } else if (strcmp(arg, "--depth") == 0) {
-            if (i + 3 >= argc) {
-                cli_error("--depth needs T0 T1 FILE (see durer render --help)");
-                return CLI_EXIT_USAGE;
-            }
-            if (cli_parse_double("--depth T0", argv[i + 1], &a->t0) != 0 ||
-                cli_parse_double("--depth T1", argv[i + 2], &a->t1) != 0)
-                return CLI_EXIT_USAGE;
-            if (a->t0 == a->t1) {
-                cli_error("--depth: T0 and T1 must differ");
-                return CLI_EXIT_USAGE;
-            }
-            if (add_job(a, OUTPUT_DEPTH, argv[i + 3]) != 0) return CLI_EXIT_USAGE;
-            i += 3;
-        } else if ((r = cli_take(argc, argv, &i, "-o", &v)) != 0 ||
-                   (r = cli_take(argc, argv, &i, "--output", &v)) != 0) {
-            if (r < 0 || add_job(a, OUTPUT_COLOR, v) != 0) return CLI_EXIT_USAGE;
-        } else if ((r = cli_take(argc, argv, &i, "--normals", &v)) != 0) {
-            if (r < 0 || add_job(a, OUTPUT_NORMALS, v) != 0) return CLI_EXIT_USAGE;
-        } else if ((r = cli_take(argc, argv, &i, "--aov", &v)) != 0) {
-            if (r < 0 || add_job(a, OUTPUT_AOV, v) != 0) return CLI_EXIT_USAGE;
-        } else if ((r = cli_take(argc, argv, &i, "--size", &v)) != 0) {
-            if (r < 0) return CLI_EXIT_USAGE;
-            if ((status = parse_size(v, &a->width, &a->height)) != CLI_EXIT_OK) return status;
-        } else if ((r = cli_take(argc, argv, &i, "--spp", &v)) != 0) {
-            if (r < 0) return CLI_EXIT_USAGE;
-            if ((status = cli_parse_long("--spp", v, 1, MAX_SAMPLES, &a->spp)) != CLI_EXIT_OK) return status;
-        } else if ((r = cli_take(argc, argv, &i, "--seed", &v)) != 0) {
-            if (r < 0) return CLI_EXIT_USAGE;
-            if ((status = cli_parse_long("--seed", v, 0, 0xFFFFFFFFL, &a->seed)) != CLI_EXIT_OK) return status;
-        } else if ((r = cli_take(argc, argv, &i, "--threads", &v)) != 0) {
-            if (r < 0) return CLI_EXIT_USAGE;
-            if ((status = cli_parse_long("--threads", v, 0, MAX_THREADS, &a->threads)) != CLI_EXIT_OK) return status;
-        } else if ((r = cli_take(argc, argv, &i, "--accel", &v)) != 0) {
-            if (r < 0 || cli_parse_accel(v, &a->accel) != 0) return CLI_EXIT_USAGE;
-        } else if (arg[0] == '-' && arg[1] != '\0') {
-            return cli_bad_argument("render", arg);
-        } else if (!a->scene) {
-            a->scene = arg;
-        } else {
-            return cli_bad_argument("render", arg);
-        }
-    }
+    int status = cli_parse(&render_command, argc, argv, take_render_arg, a, done);
+    if (status != CLI_EXIT_OK || *done) return status;
     if (!a->scene) {
-        cli_error("render: no scene file given (usage: durer render SCENE [-o OUT] [options])");
+        cli_error("render: no scene file given (usage: durer render %s)", render_command.synopsis);
         return CLI_EXIT_USAGE;
     }
     return CLI_EXIT_OK;
 }
 
-/* SCENE's file name, extension replaced by .png (or .ppm), in the current folder. */
-static char *default_output_name(const char *scene)
+/* SCENE's file name ("stdin" for -), extension replaced by EXT, in the
+ * current folder. */
+static char *default_output_name(const char *scene, const char *ext)
 {
     const char *base = strrchr(scene, '/');
     const char *dot;
-    const char *ext = image_format_missing_package(IMAGE_PNG) ? ".ppm" : ".png";
-    size_t n;
+    size_t n, e = strlen(ext);
     char *name;
+    if (strcmp(scene, CLI_STDIN_SCENE) == 0) scene = STDIN_OUTPUT_STEM;
     base = base ? base + 1 : scene;
     dot = strrchr(base, '.');
     n = dot && dot != base ? (size_t)(dot - base) : strlen(base);
-    name = malloc(n + 5);
+    name = malloc(n + e + 2);
     if (!name) return NULL;
     memcpy(name, base, n);
-    memcpy(name + n, ext, 5);
+    name[n] = '.';
+    memcpy(name + n + 1, ext, e + 1);
     return name;
+}
+
+/* The format of the colour image at job->path, with --format. */
+static int color_format(const render_args *a, output_job *job)
+{
+    image_format by_name;
+    int named = image_format_from_path(job->path, &by_name) == 0;
+    if (is_stdout(job)) {
+        if (!a->have_format) {
+            cli_error("-o -: give the format of standard output with --format png, ppm, pfm or exr");
+            return CLI_EXIT_USAGE;
+        }
+        job->format = a->format;
+    } else if (a->have_format && named && by_name != a->format) {
+        cli_error("-o %s: --format %s does not match the extension", job->path, format_name(a->format));
+        return CLI_EXIT_USAGE;
+    } else if (a->have_format) {
+        job->format = a->format;
+    } else if (named) {
+        job->format = by_name;
+    } else {
+        cli_error("%s: unknown image format; use .png, .ppm, .pfm or .exr (or --format)", job->path);
+        return CLI_EXIT_USAGE;
+    }
+    return CLI_EXIT_OK;
 }
 
 /* Usage and output checks that need no scene: formats, folders. */
 static int check_outputs(render_args *a)
 {
-    int k;
+    int k, has_color = 0;
     if (a->job_count == 0) {
-        a->default_out = default_output_name(a->scene);
+        const char *ext = a->have_format ? format_name(a->format)
+                                         : image_format_missing_package(IMAGE_PNG) ? "ppm" : "png";
+        a->default_out = default_output_name(a->scene, ext);
         if (!a->default_out) {
             cli_error("out of memory");
             return CLI_EXIT_OUTPUT;
@@ -226,7 +340,14 @@ static int check_outputs(render_args *a)
     for (k = 0; k < a->job_count; k++) {
         output_job *job = &a->jobs[k];
         const char *package;
-        if (image_format_from_path(job->path, &job->format) != 0) {
+        if (job->kind == OUTPUT_COLOR) {
+            int status = color_format(a, job);
+            if (status != CLI_EXIT_OK) return status;
+            has_color = 1;
+        } else if (is_stdout(job)) {
+            cli_error("render: only the colour image (-o -) can go to standard output");
+            return CLI_EXIT_USAGE;
+        } else if (image_format_from_path(job->path, &job->format) != 0) {
             cli_error("%s: unknown image format; use .png, .ppm, .pfm or .exr", job->path);
             return CLI_EXIT_USAGE;
         }
@@ -241,7 +362,11 @@ static int check_outputs(render_args *a)
                       job->path, job->format == IMAGE_PNG ? "PNG" : "OpenEXR", package, image_formats_built_in());
             return CLI_EXIT_OUTPUT;
         }
-        if (staged_check_folder(job->path) != 0) return CLI_EXIT_OUTPUT;
+        if (!is_stdout(job) && staged_check_folder(job->path) != 0) return CLI_EXIT_OUTPUT;
+    }
+    if (a->have_format && !has_color) {
+        cli_error("render: --format is the colour image's format, but no -o is given");
+        return CLI_EXIT_USAGE;
     }
     return CLI_EXIT_OK;
 }
@@ -325,8 +450,10 @@ static int write_job(const render_args *a, const render_buffers *b, const output
                      size_t err_size)
 {
     image_rgb image;
+    memset(&image, 0, sizeof image); /* every field, whatever image.h adds */
     image.width = (int)a->width;
     image.height = (int)a->height;
+    image.srgb = a->srgb;
     switch (job->kind) {
     case OUTPUT_COLOR:
         image.rgb = b->fb.color;
@@ -354,18 +481,51 @@ static int write_job(const render_args *a, const render_buffers *b, const output
     return image_write_rgb(f, job->format, &image, err, err_size);
 }
 
-/* Write every output to its temporary, then publish them all. */
+/* The colour image on standard output, flushed.  Bytes go straight to
+ * stdout, except OpenEXR's: its writer seeks back to fill in its offset
+ * table, which a pipe cannot, so they are staged in an anonymous file. */
+static int write_stdout(const render_args *a, const render_buffers *b, const output_job *job)
+{
+    char err[512];
+    FILE *f = stdout;
+    int failed;
+    err[0] = '\0';
+    if (job->format == IMAGE_EXR && (f = tmpfile()) == NULL) {
+        cli_error("cannot write standard output: a temporary file for the EXR: %s", strerror(errno));
+        return CLI_EXIT_OUTPUT;
+    }
+    failed = write_job(a, b, job, f, err, sizeof err) != 0;
+    if (!failed && f != stdout) {
+        char buf[65536];
+        size_t got;
+        rewind(f);
+        while (!failed && (got = fread(buf, 1, sizeof buf, f)) > 0) failed = fwrite(buf, 1, got, stdout) != got;
+        failed |= ferror(f) != 0;
+    }
+    if (f != stdout) fclose(f);
+    if (fflush(stdout) != 0 || ferror(stdout)) failed = 1;
+    if (failed) {
+        cli_error("cannot write standard output: %s", err[0] ? err : strerror(errno ? errno : EIO));
+        return CLI_EXIT_OUTPUT;
+    }
+    return CLI_EXIT_OK;
+}
+
+/* Write every file output to its temporary, then standard output's, then
+ * publish the files: all of them or none. */
 static int write_outputs(const render_args *a, const render_buffers *b)
 {
     staged_file staged[4];
+    int opened[4] = {0, 0, 0, 0};
     char err[512];
-    int k, opened = 0, status = CLI_EXIT_OK;
+    int k, status = CLI_EXIT_OK;
     for (k = 0; k < a->job_count && status == CLI_EXIT_OK; k++) {
+        if (is_stdout(&a->jobs[k])) continue;
         if (staged_open(&staged[k], a->jobs[k].path) != 0) {
             status = CLI_EXIT_OUTPUT;
             break;
         }
-        opened++;
+        opened[k] = 1;
         err[0] = '\0';
         if (write_job(a, b, &a->jobs[k], staged[k].f, err, sizeof err) != 0) {
             cli_error("cannot write %s: %s", a->jobs[k].path, err);
@@ -374,18 +534,23 @@ static int write_outputs(const render_args *a, const render_buffers *b)
             status = CLI_EXIT_OUTPUT;
         }
     }
-    for (k = 0; k < opened; k++) {
+    for (k = 0; k < a->job_count && status == CLI_EXIT_OK; k++)
+        if (is_stdout(&a->jobs[k])) status = write_stdout(a, b, &a->jobs[k]);
+    for (k = 0; k < a->job_count; k++) {
+        if (!opened[k]) continue;
         if (status == CLI_EXIT_OK && staged_publish(&staged[k]) != 0) {
             int j;
             status = CLI_EXIT_OUTPUT;
-            for (j = 0; j < k; j++) remove(a->jobs[j].path); /* all outputs or none */
+            for (j = 0; j < k; j++)
+                if (opened[j]) remove(a->jobs[j].path); /* all outputs or none */
         }
         staged_discard(&staged[k]);
     }
     return status;
 }
 
-/* The image height: given, or from the camera's aspect, or square. */
+/* The image height: given, or from the camera's aspect, or square.  An
+ * exit code: a size beyond the limits is refused input, as with --size WxH. */
 static int settle_size(render_args *a, const durer_camera *camera)
 {
     if (a->height == 0) {
@@ -394,7 +559,7 @@ static int settle_size(render_args *a, const durer_camera *camera)
         if (h > (double)MAX_SIDE) {
             cli_error("--size: a width of %ld at the camera's aspect %g makes the height over %ld", a->width,
                       camera->aspect, MAX_SIDE);
-            return -1;
+            return CLI_EXIT_INPUT;
         }
         a->height = (long)h;
     }
@@ -412,20 +577,21 @@ static int render_scene(render_args *a)
     int status = cli_open_scene(a->scene, a->accel, &scene);
     if (status != CLI_EXIT_OK) return status;
     if (durer_scene_get_camera(scene, &camera) != DURER_OK) {
-        cli_error("%s: the scene has no camera", a->scene);
+        cli_error("%s: the scene has no camera", cli_scene_name(a->scene));
         durer_scene_free(scene);
         return CLI_EXIT_INPUT;
     }
-    if (settle_size(a, &camera) != 0) {
+    status = settle_size(a, &camera);
+    if (status != CLI_EXIT_OK) {
         durer_scene_free(scene);
-        return CLI_EXIT_USAGE;
+        return status;
     }
     if (alloc_buffers(a, &buffers) != 0) {
         durer_scene_free(scene);
         return CLI_EXIT_OUTPUT;
     }
     durer_render_options_default(&options);
-    options.samples = (int)a->spp;
+    options.samples = (int)a->grid;
     options.jitter = a->jitter;
     options.seed = (uint32_t)a->seed;
     options.threads = (int)a->threads;
@@ -433,6 +599,7 @@ static int render_scene(render_args *a)
     options.progress = progress_update;
     options.progress_user = &bar;
     progress_start(&bar, a->quiet);
+    progress_set_total(&bar, (double)a->width * (double)a->height);
     st = durer_render(scene, &camera, &options, &buffers.fb);
     progress_finish(&bar);
     if (st != DURER_OK) {
@@ -445,7 +612,8 @@ static int render_scene(render_args *a)
     if (status == CLI_EXIT_OK && !a->quiet) {
         int k;
         for (k = 0; k < a->job_count; k++)
-            fprintf(stderr, "durer: wrote %s (%ldx%ld, %.2f s)\n", a->jobs[k].path, a->width, a->height,
+            fprintf(stderr, "durer: wrote %s (%ldx%ld, %.2f s)\n",
+                    is_stdout(&a->jobs[k]) ? "standard output" : a->jobs[k].path, a->width, a->height,
                     progress_now() - bar.start);
     }
     free_buffers(&buffers);
@@ -459,7 +627,7 @@ int cli_render(int argc, char **argv)
     int done, status;
     memset(&a, 0, sizeof a);
     a.width = DEFAULT_SIDE;
-    a.spp = 1;
+    a.grid = 1;
     a.accel = DURER_ACCEL_AUTO;
     status = parse_args(argc, argv, &a, &done);
     if (status == CLI_EXIT_OK && !done) status = check_outputs(&a);

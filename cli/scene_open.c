@@ -1,7 +1,10 @@
 /* scene_open.c -- load, configure and commit a scene for a command. */
 #include "cli.h"
 
+#include <errno.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 /* Errors are printed by the caller from durer_scene_error(), once. */
 static void print_warning(void *user, durer_severity severity, int status, const char *message)
@@ -9,6 +12,38 @@ static void print_warning(void *user, durer_severity severity, int status, const
     (void)user;
     (void)status;
     if (severity == DURER_SEVERITY_WARNING) fprintf(stderr, "warning: %s\n", message);
+}
+
+/* All of stdin in a new buffer (*length bytes, NUL-terminated); NULL with a
+ * message.  Unbounded, as reading a scene file is (docs/robustness.md). */
+static char *read_stdin(size_t *length)
+{
+    size_t used = 0, cap = 65536;
+    char *text = malloc(cap);
+    for (;;) {
+        size_t got;
+        if (text && used + 1 == cap) {
+            char *bigger = cap > ((size_t)-1) / 2 ? NULL : realloc(text, cap * 2);
+            if (!bigger) free(text);
+            text = bigger;
+            cap *= 2;
+        }
+        if (!text) {
+            cli_error("%s: out of memory reading the scene", CLI_STDIN_NAME);
+            return NULL;
+        }
+        got = fread(text + used, 1, cap - used - 1, stdin);
+        used += got;
+        if (got == 0) break; /* end of input, or an error */
+    }
+    if (ferror(stdin)) {
+        cli_error("%s: cannot read the scene: %s", CLI_STDIN_NAME, strerror(errno));
+        free(text);
+        return NULL;
+    }
+    text[used] = '\0';
+    *length = used;
+    return text;
 }
 
 int cli_open_scene(const char *path, int accel, durer_scene **out)
@@ -21,7 +56,19 @@ int cli_open_scene(const char *path, int accel, durer_scene **out)
         return CLI_EXIT_INPUT;
     }
     durer_scene_set_message_callback(scene, print_warning, NULL);
-    st = durer_scene_load(scene, path);
+    if (strcmp(path, CLI_STDIN_SCENE) == 0) {
+        size_t length;
+        char *text = read_stdin(&length);
+        if (!text) {
+            durer_scene_free(scene);
+            return CLI_EXIT_INPUT;
+        }
+        /* base_dir NULL: OBJ paths are relative to the current folder. */
+        st = durer_scene_load_memory(scene, text, length, CLI_STDIN_NAME, NULL);
+        free(text);
+    } else {
+        st = durer_scene_load(scene, path);
+    }
     if (st == DURER_OK) st = durer_scene_set_option(scene, DURER_OPTION_ACCEL, accel);
     if (st == DURER_OK) st = durer_scene_commit(scene);
     if (st != DURER_OK) {

@@ -35,8 +35,11 @@ static void usage_errors_exit_1(void **state)
     expect_exit(1, ARGS("render", scene, "--size", "12y"), "not a whole number");
     /* each side allowed, but 65536 x 1025 > 2^26 pixels */
     expect_exit(2, ARGS("render", scene, "--size", "65536x1025", "-o", "/tmp/never.ppm"), "2^26");
+    /* each side allowed, but the height from the aspect (none: square) makes 2^32 */
+    expect_exit(2, ARGS("render", scene, "--size", "65536", "-o", "/tmp/never.ppm"), "2^26");
     expect_exit(2, ARGS("render", scene, "--spp", "0"), "out of range");
-    expect_exit(2, ARGS("render", scene, "--spp", "65"), "out of range");
+    expect_exit(2, ARGS("render", scene, "--spp", "65"), "not a square number");
+    expect_exit(2, ARGS("render", scene, "--spp", "4097"), "out of range");
     expect_exit(2, ARGS("render", scene, "--threads", "-1"), "out of range");
     expect_exit(1, ARGS("render", scene, "--accel", "octree"), "none, bvh, grid, auto");
     expect_exit(1, ARGS("render", scene, "-o", "out.jpg"), "unknown image format");
