@@ -23,7 +23,7 @@ LIB_SO   := $(BUILD)/lib/libdurer.so
 # Unit tests: tests/unit/test_*.c, one binary each, linked statically.
 UNIT_SRC := $(sort $(wildcard tests/unit/test_*.c))
 UNIT_BIN := $(UNIT_SRC:tests/unit/%.c=$(BUILD)/tests/unit/%)
-TEST_CPPFLAGS = -Ilib/include -Itests/unit -D_POSIX_C_SOURCE=200809L -DDURER_SOURCE_DIR='"$(CURDIR)"' \
+TEST_CPPFLAGS = -Ilib/include -Itests/unit -Ilib/src -D_POSIX_C_SOURCE=200809L -DDURER_SOURCE_DIR='"$(CURDIR)"' \
                 -DDURER_BUILD_DIR='"$(abspath $(BUILD))"'
 TEST_CFLAGS   = -std=c99 -Wall -Wextra -Werror $(OPT) -g $(EXTRA_CFLAGS)
 TEST_LIBS     = -lcmocka -lm -lpthread
@@ -37,9 +37,12 @@ all: lib
 
 lib: $(LIB_A) $(LIB_SO)
 
-$(BUILD)/obj/%.o: %.c lib/include/durer.h $(wildcard lib/src/*.h lib/src/*/*.h)
+# -MMD -MP: each object lists the headers it includes (build/obj/**/*.d), so
+# a header edit rebuilds what uses it and nothing more.
+DEPFLAGS = -MMD -MP
+$(BUILD)/obj/%.o: %.c
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS_LIB) $(CFLAGS_LIB) -c $< -o $@
+	$(CC) $(CPPFLAGS_LIB) $(CFLAGS_LIB) $(DEPFLAGS) -c $< -o $@
 
 $(LIB_A): $(LIB_OBJ)
 	@mkdir -p $(dir $@)
@@ -50,9 +53,9 @@ $(LIB_SO): $(LIB_OBJ)
 	@mkdir -p $(dir $@)
 	$(CC) -shared -Wl,-soname,libdurer.so.0 -o $@ $^ $(LIBS_CORE) $(EXTRA_LDFLAGS)
 
-$(BUILD)/tests/unit/%: tests/unit/%.c $(wildcard tests/unit/*.h) $(LIB_A)
+$(BUILD)/tests/unit/%: tests/unit/%.c $(LIB_A)
 	@mkdir -p $(dir $@)
-	$(CC) $(TEST_CPPFLAGS) $(TEST_CFLAGS) $< -o $@ $(LIB_A) $(TEST_LIBS) $(EXTRA_LDFLAGS)
+	$(CC) $(TEST_CPPFLAGS) $(TEST_CFLAGS) $(DEPFLAGS) $< -o $@ $(LIB_A) $(TEST_LIBS) $(EXTRA_LDFLAGS)
 
 # Every suite prints cmocka's summary; tools/run-tests adds them all up.
 test: $(UNIT_BIN)
@@ -75,6 +78,7 @@ clean:
 	rm -rf $(BUILD)
 
 -include $(sort $(wildcard mk/*.mk))
+-include $(LIB_OBJ:.o=.d) $(UNIT_BIN:=.d)
 
 # `make check`: install what is missing, then every suite, then one total.
 check: deps

@@ -1,5 +1,8 @@
 /* appearance.c -- materials, lights, background and ambient light. */
-#include "internal.h"
+#include "matrix.h"
+#include "memory.h"
+#include "scene.h"
+#include "vec.h"
 
 #include <string.h>
 

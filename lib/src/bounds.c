@@ -1,5 +1,6 @@
 /* bounds.c -- axis-aligned bounding boxes (durer_box) used for culling. */
-#include "internal.h"
+#include "bounds.h"
+#include "vec.h"
 
 durer_box dr_box_empty(void)
 {

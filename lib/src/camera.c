@@ -1,5 +1,8 @@
 /* camera.c -- which ray each image point gets (see durer_camera in durer.h). */
-#include "internal.h"
+#include "camera.h"
+#include "memory.h"
+#include "scene.h"
+#include "vec.h"
 
 #include <string.h>
 

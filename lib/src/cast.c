@@ -1,6 +1,13 @@
 /* cast.c -- durer_cast and durer_occluded: the walk from the root group
  * down through instances to the primitive kernels. */
-#include "internal.h"
+#include "accel/accel.h"
+#include "bounds.h"
+#include "cast.h"
+#include "matrix.h"
+#include "ray.h"
+#include "scene.h"
+#include "shapes/shape.h"
+#include "vec.h"
 
 #include <float.h>
 

@@ -1,6 +1,6 @@
 /* introspect.c -- read-only views of a scene, for tools such as the
  * POV-Ray translator (verify/) and `durer info`. */
-#include "internal.h"
+#include "scene.h"
 
 #include <string.h>
 

@@ -1,5 +1,7 @@
 /* matrix.c -- affine 4x4 matrices, row-major, acting on column vectors. */
-#include "internal.h"
+#include "bounds.h"
+#include "matrix.h"
+#include "vec.h"
 
 void dr_mat_identity(double m[16])
 {

@@ -1,5 +1,6 @@
 /* memory.c -- every allocation of a scene goes through its allocator. */
-#include "internal.h"
+#include "memory.h"
+#include "scene.h"
 
 #include <stdlib.h>
 #include <string.h>

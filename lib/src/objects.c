@@ -1,5 +1,8 @@
 /* objects.c -- adding objects, groups and instances to a scene. */
-#include "internal.h"
+#include "matrix.h"
+#include "memory.h"
+#include "scene.h"
+#include "shapes/shape.h"
 
 #include <string.h>
 

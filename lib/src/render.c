@@ -1,7 +1,11 @@
 /* render.c -- a camera's rays through every pixel, in tiles over threads.
  * Each pixel depends only on its own index (jitter streams are seeded per
  * pixel), so the image is bit-identical for any thread count. */
-#include "internal.h"
+#include "camera.h"
+#include "cast.h"
+#include "scene.h"
+#include "shade.h"
+#include "threads.h"
 
 #include <string.h>
 

@@ -1,6 +1,13 @@
 /* scene.c -- scene lifecycle: create, options, errors, commit, free. */
-#include "internal.h"
+#include "accel/accel.h"
+#include "bounds.h"
+#include "matrix.h"
+#include "memory.h"
+#include "scene.h"
+#include "shapes/shape.h"
 
+#include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 

@@ -4,7 +4,10 @@
  *            (diffuse (N.L) + specular max(R.V, 0)^exponent) * light,
  * with N the geometric normal turned toward the viewer, R = 2(N.L)N - L and
  * V = -unit ray direction.  Lights behind the surface add nothing. */
-#include "internal.h"
+#include "matrix.h"
+#include "scene.h"
+#include "shade.h"
+#include "vec.h"
 
 static const durer_material default_material = {{1, 1, 1}, {0, 0, 0}, 0, 1};
 

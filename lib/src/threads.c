@@ -1,6 +1,6 @@
 /* threads.c -- a minimal fork-join pool for render tiles.  Built without
  * threads (make THREADS=0) it runs every task on the calling thread. */
-#include "internal.h"
+#include "threads.h"
 
 #if DURER_THREADS
 #include <pthread.h>

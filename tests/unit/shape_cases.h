@@ -6,7 +6,7 @@
 
 #include "testutil.h"
 
-#include "../../lib/src/internal.h"
+#include "internals.h"
 
 /* A ray with tmin < t <= tmax and what it must meet: a miss, or the hit t,
  * unit normal, point and front/back flag. */

@@ -7,7 +7,7 @@
  * tmax is t: no structure's box test may cull what a kernel reports. */
 #include "accel_scenes.h"
 
-#include "../../lib/src/accel/grid.h"
+#include "internals.h"
 
 /* Only objects in the root, so member bounds are object bounds. */
 static void boxes_scene(durer_scene *s, uint64_t seed)

@@ -2,7 +2,7 @@
  * left when the origin is inside; the box is closed. */
 #include "shape_cases.h"
 
-#include "../../lib/src/accel/slab.h"
+#include "internals.h"
 
 static const int methods[] = {DURER_BOX_ROBUST, DURER_BOX_LECTURE};
 static const char *const method_names[] = {"robust", "lecture"};

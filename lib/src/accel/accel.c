@@ -1,6 +1,7 @@
 /* accel.c -- which structure serves a group or a mesh: the dispatch table,
  * the automatic rule (docs/performance.md), and the calls that show it. */
-#include "internal.h"
+#include "accel/accel.h"
+#include "scene.h"
 
 /* Up to this many members or triangles a plain loop with bounding boxes is
  * as fast as any structure and costs nothing to build. */

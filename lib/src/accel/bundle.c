@@ -14,7 +14,8 @@
  * beyond every ray's best t.  Anything else (several members, instances,
  * directions of mixed signs, tmin < 0) goes ray by ray through
  * durer_cast. */
-#include "mesh_accel.h"
+#include "cast.h"
+#include "accel/mesh_accel.h"
 
 #define N DR_BUNDLE_MAX
 

@@ -9,7 +9,9 @@
 #ifndef DURER_ACCEL_BVH_H
 #define DURER_ACCEL_BVH_H
 
-#include "bvh_ray.h"
+#include "accel/bvh_ray.h"
+
+#include <math.h>
 
 /* Deepest path a build makes (it falls back to halving past 48 levels), and
  * so the traversal stack size. */
@@ -128,6 +130,6 @@ static inline void dr_bvh_push(dr_bvh_walk *w, const dr_bvh_node *n, int i, floa
 #define DR_WALK_NAME dr_bvh_next_leaf
 #define DR_WALK_BOX dr_box_hit
 #define DR_WALK_ATTR
-#include "bvh_walk.h"
+#include "accel/bvh_walk.h"
 
 #endif /* DURER_ACCEL_BVH_H */

@@ -8,7 +8,9 @@
  *
  * Boxes are held as four floats (x, y, z and a zero) so that growing one is
  * a min and a max of four lanes, which compilers vectorise. */
-#include "bvh.h"
+#include "vec.h"
+#include "memory.h"
+#include "accel/bvh.h"
 
 #include <float.h>
 #include <string.h>

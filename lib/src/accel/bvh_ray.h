@@ -23,9 +23,10 @@
 #ifndef DURER_ACCEL_BVH_RAY_H
 #define DURER_ACCEL_BVH_RAY_H
 
-#include "../internal.h"
-#include "slab.h"
+#include "ray.h"
+#include "accel/slab.h"
 
+#include <math.h>
 #include <float.h>
 #include <string.h>
 

@@ -1,7 +1,11 @@
 /* grid.c -- uniform grid: build by counting sort of item references into
  * cells, walk by the 3D-DDA of Amanatides & Woo. */
-#include "grid.h"
-#include "slab.h"
+#include "ray.h"
+#include "memory.h"
+#include "bounds.h"
+#include "vec.h"
+#include "accel/grid.h"
+#include "accel/slab.h"
 
 #include <string.h>
 

@@ -2,8 +2,13 @@
  * a group's members (objects and instances), each member a box.  Members
  * with unbounded boxes (planes, and instances of groups holding them) stay
  * out of the structure in a list tested on every ray. */
-#include "bvh.h"
-#include "grid.h"
+#include "accel/accel.h"
+#include "cast.h"
+#include "memory.h"
+#include "bounds.h"
+#include "scene.h"
+#include "accel/bvh.h"
+#include "accel/grid.h"
 
 #include <string.h>
 

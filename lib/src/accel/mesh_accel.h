@@ -4,9 +4,9 @@
 #ifndef DURER_ACCEL_MESH_ACCEL_H
 #define DURER_ACCEL_MESH_ACCEL_H
 
-#include "bvh.h"
-#include "grid.h"
-#include "../shapes/watertight.h"
+#include "accel/bvh.h"
+#include "accel/grid.h"
+#include "shapes/watertight.h"
 
 #define MESH_LEAF 4
 

@@ -3,7 +3,10 @@
  * itself.  The box test is dr_slab_meets (slab.h): conservative
  * (it allows for the slab arithmetic and for the kernels' own error) and
  * cheap, so a member is culled only when the ray surely misses its box. */
-#include "bvh_ray.h"
+#include "accel/accel.h"
+#include "cast.h"
+#include "scene.h"
+#include "accel/bvh_ray.h"
 
 static durer_status none_build(durer_scene *s, dr_group *g)
 {

@@ -28,8 +28,9 @@
 #ifndef DURER_ACCEL_SLAB_H
 #define DURER_ACCEL_SLAB_H
 
-#include "../internal.h"
+#include "ray.h"
 
+#include <math.h>
 #include <float.h>
 
 /* The kernels' error, relative to the largest coordinate involved: 2^23

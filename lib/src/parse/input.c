@@ -1,5 +1,6 @@
 /* input.c -- files and lines for the scene and OBJ parsers. */
-#include "input.h"
+#include "memory.h"
+#include "parse/input.h"
 
 #include <errno.h>
 #include <string.h>

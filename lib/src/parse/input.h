@@ -4,7 +4,7 @@
 #ifndef DR_PARSE_INPUT_H
 #define DR_PARSE_INPUT_H
 
-#include "internal.h"
+#include "durer.h"
 
 #include <stdio.h>
 

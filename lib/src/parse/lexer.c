@@ -1,5 +1,5 @@
 /* lexer.c -- splitting a scene file into tokens. */
-#include "lexer.h"
+#include "parse/lexer.h"
 
 #include <string.h>
 

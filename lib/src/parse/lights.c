@@ -1,6 +1,6 @@
 /* lights.c -- the Lights block: DirectionalLight { direction color } and
  * PointLight { position color [attenuation constant linear quadratic] }. */
-#include "parser.h"
+#include "parse/parser.h"
 
 static durer_status light_statement(dr_parser *p, void *ctx, dr_token t)
 {

@@ -4,7 +4,8 @@
  * Material and PhongMaterial are synonyms.  Reflection and refraction are
  * read and reported (durer casts rays, it does not trace them).  Noise,
  * Marble and Wood are read, reported, and shade with their first material. */
-#include "parser.h"
+#include "matrix.h"
+#include "parse/parser.h"
 
 #include <stdio.h>
 #include <string.h>

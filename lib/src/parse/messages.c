@@ -1,6 +1,9 @@
 /* messages.c -- one located message per failed load. */
-#include "messages.h"
+#include "memory.h"
+#include "scene.h"
+#include "parse/messages.h"
 
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 #include <strings.h>

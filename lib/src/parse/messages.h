@@ -7,7 +7,7 @@
 #ifndef DR_PARSE_MESSAGES_H
 #define DR_PARSE_MESSAGES_H
 
-#include "internal.h"
+#include "durer.h"
 
 typedef struct dr_message_scope {
     durer_scene *s;

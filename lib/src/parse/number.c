@@ -1,5 +1,5 @@
 /* number.c -- numbers of scene and OBJ files. */
-#include "number.h"
+#include "parse/number.h"
 
 #include <ctype.h>
 #include <errno.h>

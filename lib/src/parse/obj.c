@@ -7,10 +7,13 @@
  * blank lines, CRLF ends and every other statement (vt, vn, g, o, s,
  * usemtl, mtllib, ...) are skipped.  Files are read line by line and the
  * arrays grow geometrically, so memory is the mesh plus one buffer. */
-#include "input.h"
-#include "lexer.h"
-#include "messages.h"
-#include "number.h"
+#include "scene.h"
+#include "vec.h"
+#include "memory.h"
+#include "parse/input.h"
+#include "parse/lexer.h"
+#include "parse/messages.h"
+#include "parse/number.h"
 
 #include <errno.h>
 #include <stdio.h>

@@ -5,8 +5,11 @@
  * its statements: they go into the group being filled.  A Transform becomes
  * a new group holding its object, placed by an instance with the composed
  * matrix; nested Transforms nest instances. */
-#include "input.h"
-#include "parser.h"
+#include "shapes/shape.h"
+#include "matrix.h"
+#include "memory.h"
+#include "parse/input.h"
+#include "parse/parser.h"
 
 #include <stdio.h>
 #include <string.h>

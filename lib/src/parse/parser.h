@@ -7,8 +7,8 @@
 #ifndef DR_PARSE_PARSER_H
 #define DR_PARSE_PARSER_H
 
-#include "internal.h"
-#include "lexer.h"
+#include "vec.h"
+#include "parse/lexer.h"
 
 typedef struct dr_parser {
     durer_scene *scene;

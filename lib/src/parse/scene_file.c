@@ -1,9 +1,11 @@
 /* scene_file.c -- durer_scene_load and durer_scene_load_memory: the top
  * level of a scene file (cameras, Background, Lights, Materials, the Group)
  * and the scene-wide defaults the course applies. */
-#include "input.h"
-#include "messages.h"
-#include "parser.h"
+#include "memory.h"
+#include "scene.h"
+#include "parse/input.h"
+#include "parse/messages.h"
+#include "parse/parser.h"
 
 #include <errno.h>
 #include <string.h>

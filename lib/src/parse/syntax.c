@@ -1,9 +1,12 @@
 /* syntax.c -- the parser's reading and error helpers: every message says
  * where, what was expected and what was found. */
-#include "parser.h"
-#include "messages.h"
-#include "number.h"
+#include "memory.h"
+#include "scene.h"
+#include "parse/parser.h"
+#include "parse/messages.h"
+#include "parse/number.h"
 
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 

@@ -3,7 +3,8 @@
  * Matrix { 16 numbers, row-major }.  As in the course, each op multiplies
  * the matrix on the right, so the first op listed is outermost (applied
  * last to the object).  Matrices act on column vectors (durer.h). */
-#include "parser.h"
+#include "matrix.h"
+#include "parse/parser.h"
 
 #include <math.h>
 #include <string.h>

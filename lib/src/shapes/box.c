@@ -1,7 +1,11 @@
 /* box.c -- axis-aligned boxes by slabs: the entry and exit of the line
  * through the three pairs of planes.  The closed box is the solid; the hit
  * is the slab entered, or the slab left when the origin is inside. */
-#include "internal.h"
+#include "memory.h"
+#include "ray.h"
+#include "scene.h"
+#include "shapes/shape.h"
+#include "vec.h"
 
 
 durer_status dr_box_make(durer_scene *s, dr_object *o, durer_vec3 lo, durer_vec3 hi)

@@ -11,8 +11,13 @@
  * two children change at one t, the earlier child's surface is reported.
  * Transformed children are intersected with the unnormalised object-space
  * ray, whatever DURER_OPTION_TRANSFORM_METHOD says, so t is shared by all. */
-#include "csg_sets.h"
-#include "../accel/slab.h"
+#include "matrix.h"
+#include "cast.h"
+#include "vec.h"
+#include "bounds.h"
+#include "memory.h"
+#include "shapes/csg_sets.h"
+#include "accel/slab.h"
 
 /* ------------------------------------------------------------ validation */
 

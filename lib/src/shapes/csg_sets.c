@@ -1,6 +1,7 @@
 /* csg_sets.c -- union, intersection and difference of span lists along one
  * line: a sweep over the boundaries of both lists in t order. */
-#include "csg_sets.h"
+#include "vec.h"
+#include "shapes/csg_sets.h"
 
 void dr_spans_canonical(dr_span_list *l)
 {

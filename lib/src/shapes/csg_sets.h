@@ -8,7 +8,7 @@
 #ifndef DR_CSG_SETS_H
 #define DR_CSG_SETS_H
 
-#include "internal.h"
+#include "shapes/shape.h"
 
 /* Bring a solid's spans into canonical form, in place: drop empty and NaN
  * spans, sort, merge overlapping and touching spans. */

@@ -11,7 +11,9 @@
 #ifndef DURER_FLOAT_KERNELS_H
 #define DURER_FLOAT_KERNELS_H
 
-#include "internal.h"
+#include "ray.h"
+#include "scene.h"
+#include "vec.h"
 
 typedef struct dr_vec3f {
     float x, y, z;

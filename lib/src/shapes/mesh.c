@@ -1,7 +1,13 @@
 /* mesh.c -- triangle meshes: copied vertex and index arrays, the shared
  * triangle kernel over every triangle (until a per-mesh accelerator is
  * attached at commit), and spans for closed meshes. */
-#include "internal.h"
+#include "accel/accel.h"
+#include "bounds.h"
+#include "memory.h"
+#include "ray.h"
+#include "scene.h"
+#include "shapes/shape.h"
+#include "vec.h"
 
 #include <stdlib.h>
 #include <string.h>

@@ -1,6 +1,11 @@
 /* plane.c -- infinite planes n.P = d with a unit normal; for CSG the
  * half-space n.P < d is the solid. */
-#include "internal.h"
+#include "bounds.h"
+#include "memory.h"
+#include "ray.h"
+#include "scene.h"
+#include "shapes/shape.h"
+#include "vec.h"
 
 durer_status dr_plane_make(durer_scene *s, dr_object *o, durer_vec3 n, double offset)
 {

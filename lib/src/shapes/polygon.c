@@ -1,6 +1,11 @@
 /* polygon.c -- planar polygons, convex or not: the support plane, then the
  * even-odd rule in 2D with the normal's dominant axis dropped. */
-#include "internal.h"
+#include "bounds.h"
+#include "memory.h"
+#include "ray.h"
+#include "scene.h"
+#include "shapes/shape.h"
+#include "vec.h"
 
 #include <float.h>
 #include <string.h>

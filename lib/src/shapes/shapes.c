@@ -1,5 +1,5 @@
 /* shapes.c -- the table from durer_object_type to the primitive that serves it. */
-#include "internal.h"
+#include "shapes/shape.h"
 
 const dr_shape_ops *dr_shape_ops_of(int type)
 {

@@ -4,7 +4,8 @@
  * query it too, so they call the scene's allocator directly and are not
  * counted in s->memory (a shared counter, and the memory is gone when the
  * cast returns). */
-#include "internal.h"
+#include "scene.h"
+#include "shapes/shape.h"
 
 #include <string.h>
 

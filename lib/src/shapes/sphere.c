@@ -1,6 +1,8 @@
 /* sphere.c -- spheres: the smallest root above tmin, so an origin inside
  * hits the far side.  Two ways to find the roots (durer_sphere_method). */
-#include "float_kernels.h" /* internal.h, and the float kernels */
+#include "shapes/shape.h"
+#include "memory.h"
+#include "shapes/float_kernels.h"
 
 durer_status dr_sphere_make(durer_scene *s, dr_object *o, durer_vec3 c, double r)
 {

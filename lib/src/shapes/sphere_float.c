@@ -1,7 +1,7 @@
 /* sphere_float.c -- sphere roots in single precision (DURER_PRECISION_FLOAT),
  * both durer_sphere_methods, for the accuracy lab's speed/accuracy trade-off
  * (docs/accuracy.md).  Reached from sphere.c's one precision branch. */
-#include "float_kernels.h"
+#include "shapes/float_kernels.h"
 
 /* Textbook: a t^2 + b t + c = 0 with the discriminant b^2 - 4ac. */
 static int roots_textbook_f(dr_vec3f f, dr_vec3f d, float r, float *t0, float *t1)

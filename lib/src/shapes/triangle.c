@@ -1,7 +1,9 @@
 /* triangle.c -- single triangles, and the ray/triangle kernel that meshes
  * share, in four methods (durer_triangle_method). */
-#include "float_kernels.h" /* internal.h, and the float kernels */
-#include "watertight.h"
+#include "bounds.h"
+#include "memory.h"
+#include "shapes/float_kernels.h"
+#include "shapes/watertight.h"
 
 #include <float.h>
 

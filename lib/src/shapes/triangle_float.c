@@ -2,7 +2,7 @@
  * (DURER_PRECISION_FLOAT), for the accuracy lab's speed/accuracy trade-off
  * (docs/accuracy.md).  Reached from triangle.c's one precision branch; the
  * formulas are triangle.c's, the arithmetic float. */
-#include "float_kernels.h"
+#include "shapes/float_kernels.h"
 
 /* Watertight (Woop, Benthin & Wald, JCGT 2013) as the paper writes it for
  * float: shear to ray space, three edge functions, and when any of them is

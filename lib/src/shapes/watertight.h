@@ -8,7 +8,10 @@
 #ifndef DURER_SHAPES_WATERTIGHT_H
 #define DURER_SHAPES_WATERTIGHT_H
 
-#include "../internal.h"
+#include "ray.h"
+#include "scene.h"
+#include "shapes/shape.h"
+#include "vec.h"
 
 /* Inlined even where compilers would not (the mesh BVH's leaf loops). */
 #if defined(__GNUC__)

@@ -1,0 +1,33 @@
+/*
+ * cast.h -- traversal: groups, members, instances, objects, and bundles.
+ */
+#ifndef DURER_CAST_H
+#define DURER_CAST_H
+
+#include "ray.h"
+#include "scene.h"
+
+/* Closest (any = 0) or any (any = 1) hit of a member of group g. */
+int dr_group_intersect(const durer_scene *s, uint32_t g, const dr_ray *r, double tmin, double tmax, dr_hit *h,
+                       int any);
+/* One member of a group: an object, or an instance (the ray is mapped in). */
+int dr_member_intersect(const durer_scene *s, const durer_member *m, const dr_ray *r, double tmin, double tmax,
+                        dr_hit *h, int any);
+/* One object in its group's space; sets object, material. */
+int dr_object_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, double tmin, double tmax, dr_hit *h);
+/* Map a ray into an instance's child space: origin by M^-1, direction by
+ * its linear part.  *scale is the child's t per parent t: 1, or a power of
+ * two when the direction over- or underflowed through M^-1 and was mapped
+ * from d 2^-e instead.  0 when no finite ray represents it there (an
+ * origin mapped past DBL_MAX): nothing is hit in that child. */
+int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double *scale);
+/* durer_cast's checks of a ray (DURER_OK or the error) and its output of a
+ * hit, shared with bundles. */
+int dr_ray_problem(const durer_scene *s, const durer_ray *ray);
+void dr_hit_publish(const durer_ray *ray, const dr_hit *h, durer_hit *hit);
+/* durer_cast on n <= DR_BUNDLE_MAX rays at once (accel/bundle.c), with the
+ * very same results ray by ray; coherent rays (a camera's neighbouring
+ * pixels) are traced as one bundle where the scene allows. */
+#define DR_BUNDLE_MAX 64
+void dr_cast_bundle(const durer_scene *s, const durer_ray *rays, int n, durer_hit *hits, int *results);
+#endif

@@ -1,0 +1,80 @@
+/*
+ * shape.h -- the interface every primitive under shapes/ implements, CSG spans,
+ * and the triangle kernel triangles and meshes share.
+ */
+#ifndef DURER_SHAPE_H
+#define DURER_SHAPE_H
+
+#include "ray.h"
+#include "scene.h"
+
+/* CSG spans: where a line is inside a solid, from `in` to `out`.  Each
+ * boundary keeps its t, the outward normal of the solid there (in the ray's
+ * space, any length) and the leaf object it lies on. in.t may be -inf and
+ * out.t +inf (planes, origins inside). */
+typedef struct dr_boundary { double t; durer_vec3 n; uint32_t leaf; } dr_boundary;
+typedef struct dr_span { dr_boundary in, out; } dr_span;
+#define DR_SPAN_LOCAL 16
+typedef struct dr_span_list {
+    dr_span *v;       /* = local until it outgrows it, then heap */
+    size_t n, cap;
+    const durer_scene *s;
+    dr_span local[DR_SPAN_LOCAL];
+} dr_span_list;
+void dr_spans_init(dr_span_list *l, const durer_scene *s);
+void dr_spans_free(dr_span_list *l);
+/* Append a span; DURER_OK or DURER_ERROR_OUT_OF_MEMORY. */
+int dr_spans_push(dr_span_list *l, const dr_span *sp);
+
+/* One file per primitive under shapes/, each exporting one table. */
+typedef struct dr_shape_ops {
+    const char *name;
+    /* Closest hit with tmin < t < tmax; fills t, n, u, v, prim; returns 1 or 0. */
+    int (*intersect)(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax, dr_hit *h);
+    /* CSG: the sorted spans where the whole line o + t d is inside the solid.
+     * NULL for shapes that are not solids. Returns 0, or a negative status. */
+    int (*spans)(const durer_scene *s, const dr_object *o, const dr_ray *r, dr_span_list *out);
+    /* Called at commit (may be NULL), e.g. to build a mesh's BVH. */
+    durer_status (*commit)(durer_scene *s, dr_object *o);
+    /* Free what the object owns (may be NULL). */
+    void (*release)(durer_scene *s, dr_object *o);
+} dr_shape_ops;
+
+extern const dr_shape_ops dr_sphere_ops, dr_plane_ops, dr_box_ops, dr_triangle_ops, dr_polygon_ops, dr_mesh_ops,
+    dr_csg_ops;
+const dr_shape_ops *dr_shape_ops_of(int type);
+
+/* Constructors: validate, fill o->u and o->bounds, or set an error. */
+durer_status dr_sphere_make(durer_scene *s, dr_object *o, durer_vec3 center, double radius);
+durer_status dr_plane_make(durer_scene *s, dr_object *o, durer_vec3 normal, double offset);
+durer_status dr_box_make(durer_scene *s, dr_object *o, durer_vec3 lo, durer_vec3 hi);
+durer_status dr_triangle_make(durer_scene *s, dr_object *o, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2);
+durer_status dr_polygon_make(durer_scene *s, dr_object *o, const durer_vec3 *v, size_t n);
+durer_status dr_mesh_make(durer_scene *s, dr_object *o, const durer_vec3 *v, size_t nv, const uint32_t *idx,
+                          size_t nt);
+
+/* CSG objects (csg.c): validate and make; at commit, once the children
+ * group is finished (and every mesh knows whether it is closed), check that
+ * every child is a solid and set the bounds the operation implies. */
+durer_status dr_csg_make(durer_scene *s, dr_object *o, int op, uint32_t children);
+durer_status dr_csg_finish(durer_scene *s, dr_object *o);
+/* Check that members first.. of a CSG children group are solids, through
+ * instances (meshes are judged at commit); the parser calls it after each
+ * child it reads, so that the error has a line. */
+durer_status dr_csg_check_children(durer_scene *s, uint32_t children, size_t first);
+
+/* Triangle kernel shared by triangles and meshes, per scene method. */
+int dr_triangle_hit(const dr_methods *m, const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double tmin,
+                    double tmax, double *t, double *u, double *v);
+/* The geometric normal (v1-v0)x(v2-v0), any length; when rounding has
+ * cancelled most of it (one vertex far from the other two), the same vector
+ * from the vertex opposite the longest edge. */
+durer_vec3 dr_triangle_normal(durer_vec3 v0, durer_vec3 v1, durer_vec3 v2);
+/* 1 when that normal is the zero vector: a degenerate triangle (allowed in
+ * meshes), which the kernels never report as hit. */
+static inline int dr_triangle_flat(durer_vec3 v0, durer_vec3 v1, durer_vec3 v2)
+{
+    durer_vec3 n = dr_triangle_normal(v0, v1, v2);
+    return n.x == 0 && n.y == 0 && n.z == 0;
+}
+#endif
