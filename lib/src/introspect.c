@@ -1,6 +1,7 @@
 /* introspect.c -- read-only views of a scene, for tools such as the
  * POV-Ray translator (verify/) and `durer info`. */
 #include "scene.h"
+#include "shapes/shape.h"
 
 #include <string.h>
 
@@ -20,41 +21,7 @@ durer_status durer_scene_get_object(const durer_scene *s, uint32_t id, durer_obj
     info->group = o->group;
     info->material = o->material;
     info->bounds = o->bounds;
-    switch (o->type) {
-    case DURER_OBJECT_SPHERE:
-        info->u.sphere.center = o->u.sphere.c;
-        info->u.sphere.radius = o->u.sphere.r;
-        break;
-    case DURER_OBJECT_PLANE:
-        info->u.plane.normal = o->u.plane.n;
-        info->u.plane.offset = o->u.plane.d;
-        break;
-    case DURER_OBJECT_BOX:
-        info->u.box.min = o->u.box.lo;
-        info->u.box.max = o->u.box.hi;
-        break;
-    case DURER_OBJECT_TRIANGLE:
-        info->u.triangle.v[0] = o->u.tri.v0;
-        info->u.triangle.v[1] = o->u.tri.v1;
-        info->u.triangle.v[2] = o->u.tri.v2;
-        break;
-    case DURER_OBJECT_POLYGON:
-        info->u.polygon.vertices = o->u.poly.v;
-        info->u.polygon.count = o->u.poly.n;
-        break;
-    case DURER_OBJECT_MESH:
-        info->u.mesh.vertices = o->u.mesh.v;
-        info->u.mesh.vertex_count = o->u.mesh.nv;
-        info->u.mesh.indices = o->u.mesh.idx;
-        info->u.mesh.triangle_count = o->u.mesh.nt;
-        break;
-    case DURER_OBJECT_CSG:
-        info->u.csg.op = (durer_csg_op)o->u.csg.op;
-        info->u.csg.children = o->u.csg.children;
-        break;
-    default:
-        break;
-    }
+    dr_shape_ops_of(o->type)->describe(o, info);
     return DURER_OK;
 }
 

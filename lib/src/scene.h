@@ -76,7 +76,7 @@ typedef struct dr_methods {
     int sphere, triangle, box, transform, precision; /* durer_*_method values */
 } dr_methods;
 
-#define DR_OPTION_COUNT 7
+#define DR_OPTION_COUNT DURER_OPTION_COUNT
 #define DR_ERROR_SIZE 1024
 
 struct durer_scene {

@@ -168,6 +168,59 @@ static void test_options(void **state)
     durer_scene_free(s);
 }
 
+/* Every option's range, written out by hand from durer.h's documentation:
+ * the last value is taken, the one past it and -1 are refused with a
+ * message naming the option and its range. */
+static void test_option_ranges(void **state)
+{
+    static const struct {
+        durer_option option;
+        int last;
+        const char *message;
+    } want[] = {
+        {DURER_OPTION_ACCEL, DURER_ACCEL_GRID, "durer_scene_set_option: accel must be 0..3, got 4"},
+        {DURER_OPTION_SPHERE_METHOD, DURER_SPHERE_TEXTBOOK, "durer_scene_set_option: sphere method must be 0..1, got 2"},
+        {DURER_OPTION_TRIANGLE_METHOD, DURER_TRIANGLE_PROJECT_2D,
+         "durer_scene_set_option: triangle method must be 0..3, got 4"},
+        {DURER_OPTION_BOX_METHOD, DURER_BOX_LECTURE, "durer_scene_set_option: box method must be 0..1, got 2"},
+        {DURER_OPTION_TRANSFORM_METHOD, DURER_TRANSFORM_NORMALIZED,
+         "durer_scene_set_option: transform method must be 0..1, got 2"},
+        {DURER_OPTION_PRECISION, DURER_PRECISION_FLOAT, "durer_scene_set_option: precision must be 0..1, got 2"},
+    };
+    size_t k;
+    (void)state;
+    for (k = 0; k < sizeof want / sizeof want[0]; k++) {
+        durer_scene *s = durer_scene_create();
+        assert_int_equal(durer_scene_set_option(s, want[k].option, want[k].last), DURER_OK);
+        assert_int_equal(durer_scene_get_option(s, want[k].option), want[k].last);
+        assert_int_equal(durer_scene_set_option(s, want[k].option, want[k].last + 1), DURER_ERROR_INVALID_ARGUMENT);
+        assert_string_equal(durer_scene_error(s), want[k].message);
+        assert_int_equal(durer_scene_set_option(s, want[k].option, -1), DURER_ERROR_INVALID_ARGUMENT);
+        assert_int_equal(durer_scene_get_option(s, want[k].option), want[k].last);
+        durer_scene_free(s);
+    }
+}
+
+/* The public names of object types and accelerators, as the CLI and the
+ * docs spell them; NULL for values that are none. */
+static void test_names(void **state)
+{
+    static const char *const types[] = {"sphere", "plane", "box", "triangle", "polygon", "mesh", "csg"};
+    static const char *const accels[] = {"auto", "none", "bvh", "grid"};
+    int k;
+    (void)state;
+    assert_int_equal(DURER_OBJECT_TYPE_COUNT, 7);
+    assert_int_equal(DURER_ACCEL_COUNT, 4);
+    for (k = 0; k < 7; k++) assert_string_equal(durer_object_type_name((durer_object_type)k), types[k]);
+    assert_null(durer_object_type_name((durer_object_type)-1));
+    assert_null(durer_object_type_name((durer_object_type)7));
+    for (k = 0; k < 4; k++) assert_string_equal(durer_accel_name((durer_accel)k), accels[k]);
+    assert_null(durer_accel_name((durer_accel)-1));
+    assert_null(durer_accel_name((durer_accel)4));
+    assert_string_equal(durer_object_type_name(DURER_OBJECT_CSG), "csg");
+    assert_string_equal(durer_accel_name(DURER_ACCEL_GRID), "grid");
+}
+
 static void test_materials_and_lights(void **state)
 {
     durer_scene *s = durer_scene_create();
@@ -227,7 +280,8 @@ int main(void)
         cmocka_unit_test(test_bad_primitives), cmocka_unit_test(test_dense_ids),
         cmocka_unit_test(test_lifecycle),      cmocka_unit_test(test_bad_rays),
         cmocka_unit_test(test_options),        cmocka_unit_test(test_materials_and_lights),
-        cmocka_unit_test(test_status_strings),
+        cmocka_unit_test(test_status_strings), cmocka_unit_test(test_option_ranges),
+        cmocka_unit_test(test_names),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -7,13 +7,27 @@
  * as fast as any structure and costs nothing to build. */
 #define AUTO_FEW 8
 
+/* The one table of accelerators: the name users give (the CLI, the docs)
+ * and the structure that serves a group.  AUTO is a choice, not a
+ * structure (dr_accel_choose). */
+static const struct {
+    const char *name;
+    const dr_accel_ops *group;
+} accels[DURER_ACCEL_COUNT] = {
+    [DURER_ACCEL_AUTO] = {"auto", NULL},
+    [DURER_ACCEL_NONE] = {"none", &dr_accel_none_ops},
+    [DURER_ACCEL_BVH] = {"bvh", &dr_accel_bvh_ops},
+    [DURER_ACCEL_GRID] = {"grid", &dr_accel_grid_ops},
+};
+
 const dr_accel_ops *dr_accel_ops_of(int kind)
 {
-    switch (kind) {
-    case DURER_ACCEL_BVH: return &dr_accel_bvh_ops;
-    case DURER_ACCEL_GRID: return &dr_accel_grid_ops;
-    default: return &dr_accel_none_ops;
-    }
+    return kind >= 0 && kind < DURER_ACCEL_COUNT && accels[kind].group ? accels[kind].group : &dr_accel_none_ops;
+}
+
+const char *durer_accel_name(durer_accel kind)
+{
+    return (int)kind >= 0 && kind < DURER_ACCEL_COUNT ? accels[kind].name : NULL;
 }
 
 /* Auto: none for a few members, else a BVH (the grid is never chosen: on

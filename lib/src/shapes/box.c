@@ -146,4 +146,10 @@ static int box_spans(const durer_scene *s, const dr_object *o, const dr_ray *r, 
     return dr_spans_push(out, &span);
 }
 
-const dr_shape_ops dr_box_ops = {"box", box_intersect, box_spans, NULL, NULL};
+static void box_describe(const dr_object *o, durer_object_info *info)
+{
+    info->u.box.min = o->u.box.lo;
+    info->u.box.max = o->u.box.hi;
+}
+
+const dr_shape_ops dr_box_ops = {"box", box_intersect, box_spans, NULL, NULL, box_describe};

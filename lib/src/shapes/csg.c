@@ -261,4 +261,10 @@ static int csg_intersect(const durer_scene *s, const dr_object *o, const dr_ray 
     return b != NULL;
 }
 
-const dr_shape_ops dr_csg_ops = {"CSG object", csg_intersect, csg_spans, NULL, NULL};
+static void csg_describe(const dr_object *o, durer_object_info *info)
+{
+    info->u.csg.op = (durer_csg_op)o->u.csg.op;
+    info->u.csg.children = o->u.csg.children;
+}
+
+const dr_shape_ops dr_csg_ops = {"CSG object", csg_intersect, csg_spans, NULL, NULL, csg_describe};

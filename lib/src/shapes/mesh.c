@@ -236,4 +236,12 @@ static void mesh_release(durer_scene *s, dr_object *o)
     m->nv = m->nt = 0;
 }
 
-const dr_shape_ops dr_mesh_ops = {"mesh", mesh_intersect, mesh_spans, mesh_commit, mesh_release};
+static void mesh_describe(const dr_object *o, durer_object_info *info)
+{
+    info->u.mesh.vertices = o->u.mesh.v;
+    info->u.mesh.vertex_count = o->u.mesh.nv;
+    info->u.mesh.indices = o->u.mesh.idx;
+    info->u.mesh.triangle_count = o->u.mesh.nt;
+}
+
+const dr_shape_ops dr_mesh_ops = {"mesh", mesh_intersect, mesh_spans, mesh_commit, mesh_release, mesh_describe};

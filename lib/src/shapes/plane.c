@@ -62,4 +62,10 @@ static int plane_spans(const durer_scene *s, const dr_object *o, const dr_ray *r
     return dr_spans_push(out, &span);
 }
 
-const dr_shape_ops dr_plane_ops = {"plane", plane_intersect, plane_spans, NULL, NULL};
+static void plane_describe(const dr_object *o, durer_object_info *info)
+{
+    info->u.plane.normal = o->u.plane.n;
+    info->u.plane.offset = o->u.plane.d;
+}
+
+const dr_shape_ops dr_plane_ops = {"plane", plane_intersect, plane_spans, NULL, NULL, plane_describe};

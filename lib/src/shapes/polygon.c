@@ -127,4 +127,10 @@ static void polygon_release(durer_scene *s, dr_object *o)
     o->u.poly.n = 0;
 }
 
-const dr_shape_ops dr_polygon_ops = {"polygon", polygon_intersect, NULL, NULL, polygon_release};
+static void polygon_describe(const dr_object *o, durer_object_info *info)
+{
+    info->u.polygon.vertices = o->u.poly.v;
+    info->u.polygon.count = o->u.poly.n;
+}
+
+const dr_shape_ops dr_polygon_ops = {"polygon", polygon_intersect, NULL, NULL, polygon_release, polygon_describe};

@@ -7,6 +7,7 @@
 
 #include "ray.h"
 #include "scene.h"
+#include "shapes/shape_list.h"
 
 /* CSG spans: where a line is inside a solid, from `in` to `out`.  Each
  * boundary keeps its t, the outward normal of the solid there (in the ray's
@@ -38,10 +39,13 @@ typedef struct dr_shape_ops {
     durer_status (*commit)(durer_scene *s, dr_object *o);
     /* Free what the object owns (may be NULL). */
     void (*release)(durer_scene *s, dr_object *o);
+    /* Fill info->u, the public view of the object's own data. */
+    void (*describe)(const dr_object *o, durer_object_info *info);
 } dr_shape_ops;
 
-extern const dr_shape_ops dr_sphere_ops, dr_plane_ops, dr_box_ops, dr_triangle_ops, dr_polygon_ops, dr_mesh_ops,
-    dr_csg_ops;
+#define DR_SHAPE_EXTERN(TYPE, name, public_name) extern const dr_shape_ops dr_##name##_ops;
+DR_SHAPES(DR_SHAPE_EXTERN)
+#undef DR_SHAPE_EXTERN
 const dr_shape_ops *dr_shape_ops_of(int type);
 
 /* Constructors: validate, fill o->u and o->bounds, or set an error. */

@@ -1,16 +1,26 @@
-/* shapes.c -- the table from durer_object_type to the primitive that serves it. */
+/* shapes.c -- the table from durer_object_type to the primitive that serves
+ * it, built from the one list in shape_list.h. */
 #include "shapes/shape.h"
+
+#define DR_SHAPE_COUNT_ONE(TYPE, name, public_name) +1
+typedef char dr_shape_list_matches_durer_h[(0 DR_SHAPES(DR_SHAPE_COUNT_ONE)) == DURER_OBJECT_TYPE_COUNT ? 1 : -1];
+#undef DR_SHAPE_COUNT_ONE
+
+static const struct {
+    const dr_shape_ops *ops;
+    const char *name;
+} shapes[DURER_OBJECT_TYPE_COUNT] = {
+#define DR_SHAPE_ROW(TYPE, name, public_name) [DURER_OBJECT_##TYPE] = {&dr_##name##_ops, public_name},
+    DR_SHAPES(DR_SHAPE_ROW)
+#undef DR_SHAPE_ROW
+};
 
 const dr_shape_ops *dr_shape_ops_of(int type)
 {
-    switch (type) {
-    case DURER_OBJECT_SPHERE: return &dr_sphere_ops;
-    case DURER_OBJECT_PLANE: return &dr_plane_ops;
-    case DURER_OBJECT_BOX: return &dr_box_ops;
-    case DURER_OBJECT_TRIANGLE: return &dr_triangle_ops;
-    case DURER_OBJECT_POLYGON: return &dr_polygon_ops;
-    case DURER_OBJECT_MESH: return &dr_mesh_ops;
-    case DURER_OBJECT_CSG: return &dr_csg_ops;
-    default: return NULL;
-    }
+    return type >= 0 && type < DURER_OBJECT_TYPE_COUNT ? shapes[type].ops : NULL;
+}
+
+const char *durer_object_type_name(durer_object_type type)
+{
+    return (int)type >= 0 && type < DURER_OBJECT_TYPE_COUNT ? shapes[type].name : NULL;
 }

@@ -132,4 +132,10 @@ static int sphere_spans(const durer_scene *s, const dr_object *o, const dr_ray *
     return dr_spans_push(out, &span);
 }
 
-const dr_shape_ops dr_sphere_ops = {"sphere", sphere_intersect, sphere_spans, NULL, NULL};
+static void sphere_describe(const dr_object *o, durer_object_info *info)
+{
+    info->u.sphere.center = o->u.sphere.c;
+    info->u.sphere.radius = o->u.sphere.r;
+}
+
+const dr_shape_ops dr_sphere_ops = {"sphere", sphere_intersect, sphere_spans, NULL, NULL, sphere_describe};

@@ -214,4 +214,11 @@ static int triangle_intersect(const durer_scene *s, const dr_object *o, const dr
     return 1;
 }
 
-const dr_shape_ops dr_triangle_ops = {"triangle", triangle_intersect, NULL, NULL, NULL};
+static void triangle_describe(const dr_object *o, durer_object_info *info)
+{
+    info->u.triangle.v[0] = o->u.tri.v0;
+    info->u.triangle.v[1] = o->u.tri.v1;
+    info->u.triangle.v[2] = o->u.tri.v2;
+}
+
+const dr_shape_ops dr_triangle_ops = {"triangle", triangle_intersect, NULL, NULL, NULL, triangle_describe};
