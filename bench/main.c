@@ -179,23 +179,27 @@ static void workload(const config *c, bench_mesh *m)
 static void scaling_chart(const config *c)
 {
     static const size_t sizes[] = {10, 100, 1000, 10000, 100000, 1000000};
-    static const int kinds[] = {DURER_ACCEL_NONE, DURER_ACCEL_GRID, DURER_ACCEL_BVH};
+    /* Every structure (durer_accel from NONE on), then Embree. */
+    enum { STRUCTURES = DURER_ACCEL_COUNT - DURER_ACCEL_NONE, COLUMNS = STRUCTURES + 1 };
     char path[1024];
     FILE *dat;
     size_t si, count = c->quick ? 5 : 6;
+    int k;
     snprintf(path, sizeof path, "%s/scaling.dat", c->out_dir);
     dat = fopen(path, "w");
     if (!dat) return;
-    fprintf(dat, "# triangles none grid bvh embree (ns per incoherent ray, one thread)\n");
+    fprintf(dat, "triangles");
+    for (k = 0; k < STRUCTURES; k++) fprintf(dat, " %s", durer_accel_name((durer_accel)(DURER_ACCEL_NONE + k)));
+    fprintf(dat, " embree\n"); /* ns per incoherent ray, one thread; gnuplot reads the names as column heads */
     for (si = 0; si < count; si++) {
         bench_mesh m;
         bench_rays rays;
-        double ns[4];
-        int k;
+        double ns[COLUMNS];
         if (bench_height_field(&m, sizes[si], 11) != 0) return;
         bench_incoherent_rays(&m, c->quick ? 1 << 13 : 1 << 16, 5, &rays);
         fprintf(dat, "%lu", (unsigned long)m.nt);
-        for (k = 0; k < 4; k++) {
+        for (k = 0; k < COLUMNS; k++) {
+            const int kind = DURER_ACCEL_NONE + k;
             trace_job j;
             durer_side d;
             embree_peer *e = NULL;
@@ -203,9 +207,9 @@ static void scaling_chart(const config *c)
             size_t ebytes, n = rays.n;
             int r, runs = 3;
             memset(&d, 0, sizeof d);
-            if (k < 3) {
-                durer_side_build(&d, &m, kinds[k]);
-                if (kinds[k] == DURER_ACCEL_NONE) { /* O(N) per ray: fewer rays */
+            if (k < STRUCTURES) {
+                durer_side_build(&d, &m, kind);
+                if (kind == DURER_ACCEL_NONE) { /* O(N) per ray: fewer rays */
                     size_t limit = (size_t)(4e7 / (double)m.nt);
                     if (limit < 64) limit = 64;
                     if (n > limit) n = limit;
@@ -218,20 +222,23 @@ static void scaling_chart(const config *c)
             j.d = &d;
             j.e = e;
             j.rays = &rays;
-            bench_parallel(1, n, k < 3 ? run_durer : run_embree, &j, NULL);
-            for (r = 0; r < runs; r++) v[r] = bench_parallel(1, n, k < 3 ? run_durer : run_embree, &j, NULL) / n;
+            bench_parallel(1, n, k < STRUCTURES ? run_durer : run_embree, &j, NULL);
+            for (r = 0; r < runs; r++)
+                v[r] = bench_parallel(1, n, k < STRUCTURES ? run_durer : run_embree, &j, NULL) / n;
             best = bench_stats(v, runs).median;
             ns[k] = 1e9 * best;
             fprintf(dat, " %.2f", ns[k]);
             fprintf(c->csv, "scaling_%s,%lu,incoherent,1,%.4f,0,0,0,0,0,0,0,0,0,0,0,1\n",
-                    k < 3 ? (k == 0 ? "none" : (k == 1 ? "grid" : "bvh")) : "embree", (unsigned long)m.nt,
+                    k < STRUCTURES ? durer_accel_name((durer_accel)kind) : "embree", (unsigned long)m.nt,
                     1e3 / ns[k]);
             if (e) embree_free(e);
             else durer_side_free(&d);
         }
         fprintf(dat, "\n");
-        printf("scaling tris=%lu ns/ray none=%.1f grid=%.1f bvh=%.1f embree=%.1f\n", (unsigned long)m.nt, ns[0], ns[1],
-               ns[2], ns[3]);
+        printf("scaling tris=%lu ns/ray", (unsigned long)m.nt);
+        for (k = 0; k < COLUMNS; k++)
+            printf(" %s=%.1f", k < STRUCTURES ? durer_accel_name((durer_accel)(DURER_ACCEL_NONE + k)) : "embree", ns[k]);
+        printf("\n");
         fflush(stdout);
         bench_rays_free(&rays);
         bench_mesh_free(&m);

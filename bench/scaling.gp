@@ -1,5 +1,5 @@
 # scaling.gp -- ns per incoherent ray against triangle count, log-log,
-# for durer's three structures and Embree (gnuplot -e "data=...; out=...").
+# for each of durer's structures and Embree (gnuplot -e "data=...; out=...").
 set terminal svg size 720,480 dynamic font "sans,12"
 set output out
 set logscale xy
@@ -8,7 +8,7 @@ set xlabel "triangles in the mesh (N)"
 set ylabel "ns per ray (one thread, incoherent)"
 set key top left
 set grid
-plot data using 1:2 with linespoints title "none (brute force)", \
-     data using 1:3 with linespoints title "grid", \
-     data using 1:4 with linespoints title "bvh", \
-     data using 1:5 with linespoints title "Embree 3"
+# The first line of the data names the columns: triangles, then durer's
+# structures in durer_accel order, then embree.
+set key autotitle columnhead
+plot for [c=2:*] data using 1:c with linespoints

@@ -248,14 +248,13 @@ static void build(builder *b, reader *r)
 /* What was built, through the introspection API (FUZZ_TRACE only). */
 static void trace_scene(const durer_scene *s)
 {
-    static const char *const types[] = {"sphere", "plane", "box", "triangle", "polygon", "mesh", "csg"};
     char a[80], b[80], c[80];
     size_t k, j;
     if (!tracing_on()) return;
     for (k = 0; k < durer_scene_object_count(s); k++) {
         durer_object_info o;
         durer_scene_get_object(s, (uint32_t)k, &o);
-        trace("object %lu: %s in group %u", (unsigned long)k, types[o.type], (unsigned)o.group);
+        trace("object %lu: %s in group %u", (unsigned long)k, durer_object_type_name(o.type), (unsigned)o.group);
         if (o.type == DURER_OBJECT_SPHERE) trace(" c %s r %.17g", vs(o.u.sphere.center, a), o.u.sphere.radius);
         if (o.type == DURER_OBJECT_PLANE) trace(" n %s d %.17g", vs(o.u.plane.normal, a), o.u.plane.offset);
         if (o.type == DURER_OBJECT_BOX) trace(" %s %s", vs(o.u.box.min, a), vs(o.u.box.max, b));
@@ -332,8 +331,10 @@ static int either_hit_on(const durer_scene *a, int ra, const durer_hit *ha, cons
 #define ON_TRIANGLES (1u << DURER_OBJECT_TRIANGLE | 1u << DURER_OBJECT_MESH)
 #define ON_SPHERES (1u << DURER_OBJECT_SPHERE | 1u << DURER_OBJECT_CSG)
 
-static const int accels[] = {DURER_ACCEL_NONE, DURER_ACCEL_BVH, DURER_ACCEL_GRID, DURER_ACCEL_AUTO};
-#define ACCELS (int)(sizeof accels / sizeof accels[0])
+/* Every durer_accel: the structures from NONE (brute force, the reference)
+ * on, then AUTO last. */
+#define ACCELS DURER_ACCEL_COUNT
+static int accel_of(int a) { return DURER_ACCEL_NONE + a < DURER_ACCEL_COUNT ? DURER_ACCEL_NONE + a : DURER_ACCEL_AUTO; }
 #define MAX_RAYS 32
 
 /* The world box of what a hit is on: its object's bounds through the
@@ -487,7 +488,7 @@ static void run(const uint8_t *data, size_t size, unsigned methods)
         builder b;
         scenes[a] = durer_scene_create();
         FUZZ_CHECK(scenes[a] != NULL);
-        FUZZ_CHECK(durer_scene_set_option(scenes[a], DURER_OPTION_ACCEL, accels[a]) == DURER_OK);
+        FUZZ_CHECK(durer_scene_set_option(scenes[a], DURER_OPTION_ACCEL, accel_of(a)) == DURER_OK);
         durer_scene_set_option(scenes[a], DURER_OPTION_SPHERE_METHOD, (int)(methods & 1));
         durer_scene_set_option(scenes[a], DURER_OPTION_TRIANGLE_METHOD, (int)(methods >> 1 & 3));
         durer_scene_set_option(scenes[a], DURER_OPTION_BOX_METHOD, (int)(methods >> 3 & 1));
@@ -556,8 +557,8 @@ static void run(const uint8_t *data, size_t size, unsigned methods)
             /* the same t, and on a tie the same (first) object */
             if (got != want || (want == DURER_HIT && (hit.t != ref.t || hit.object_id != ref.object_id ||
                                                       hit.instance_id != ref.instance_id))) {
-                fprintf(stderr, "ray %d: accel %d gives %d t=%.17g (object %u instance %u), brute force %d t=%.17g "
-                        "(object %u instance %u)\n", k, accels[a], got, got == DURER_HIT ? hit.t : 0.0,
+                fprintf(stderr, "ray %d: accel %s gives %d t=%.17g (object %u instance %u), brute force %d t=%.17g "
+                        "(object %u instance %u)\n", k, durer_accel_name((durer_accel)accel_of(a)), got, got == DURER_HIT ? hit.t : 0.0,
                         (unsigned)hit.object_id, (unsigned)hit.instance_id, want, want == DURER_HIT ? ref.t : 0.0,
                         (unsigned)ref.object_id, (unsigned)ref.instance_id);
                 FUZZ_CHECK(!"accelerator disagrees with brute force");

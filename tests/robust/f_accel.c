@@ -123,8 +123,6 @@ static durer_scene *lattice(const lattice_scene *ls, int accel)
 
 void lab_f11_accelerators(lab *L)
 {
-    static const int accels[] = {DURER_ACCEL_BVH, DURER_ACCEL_GRID};
-    static const char *const accel_names[] = {"bvh", "grid"};
     lattice_scene ls;
     lab_rng rng = lab_seed(0xF11 + 1);
     lab_cases rays[RAY_KINDS] = {{0}};
@@ -140,16 +138,17 @@ void lab_f11_accelerators(lab *L)
             lab_cases_add(&rays[kind], &ray, &none);
         }
     brute = lattice(&ls, DURER_ACCEL_NONE);
-    for (a = 0; a < 2; a++) {
-        durer_scene *fast = lattice(&ls, accels[a]);
+    /* every structure but brute force itself */
+    for (a = DURER_ACCEL_NONE + 1; a < DURER_ACCEL_COUNT; a++) {
+        const char *name = durer_accel_name((durer_accel)a);
+        durer_scene *fast = lattice(&ls, a);
         long bad = 0, total = 0;
         int built = durer_scene_group_accel(fast, DURER_ROOT_GROUP);
         for (kind = 0; kind < RAY_KINDS; kind++) {
             lab_tally t;
-            lab_method m = {LAB_TRIANGLE, accel_names[a], "double", DURER_OPTION_ACCEL, accels[a],
-                            DURER_PRECISION_DOUBLE, 0};
+            lab_method m = {LAB_TRIANGLE, name, "double", DURER_OPTION_ACCEL, a, DURER_PRECISION_DOUBLE, 0};
             char what[64];
-            snprintf(what, sizeof what, "%s %s", accel_names[a], ray_names[kind]);
+            snprintf(what, sizeof what, "%s %s", name, ray_names[kind]);
             lab_tally_init(&t);
             t.rays = (long)rays[kind].n;
             t.wrong = compare(L, brute, fast, &rays[kind], what, 1);
@@ -157,11 +156,10 @@ void lab_f11_accelerators(lab *L)
             bad += t.wrong;
             total += t.rays;
         }
-        if (built != accels[a])
-            lab_note(L, "F11 %s: this build of durer made %d instead (the comparison is then trivial)",
-                     accel_names[a], built);
+        if (built != a)
+            lab_note(L, "F11 %s: this build of durer made %d instead (the comparison is then trivial)", name, built);
         lab_check(L, bad == 0, "F11 %s = brute force on %ld rays (axis-aligned, lattice, random): %ld mismatches",
-                  accel_names[a], total, bad);
+                  name, total, bad);
         durer_scene_free(fast);
     }
     /* Teeth: one object fewer must show. */

@@ -98,16 +98,19 @@ typedef struct mesh_totals {
     int unbuilt;            /* accelerators the build did not make */
 } mesh_totals;
 
-/* Cast one method's rays through brute force, BVH and grid. */
+/* Every structure, in durer_accel order from NONE: brute force first, the
+ * reference the others must equal. */
+enum { STRUCTURES = DURER_ACCEL_COUNT - DURER_ACCEL_NONE };
+
+/* Cast one method's rays through every structure. */
 static void run_method(lab *L, const lab_method *m, int mi, const ico *mesh, const lab_cases rays[RAY_KINDS],
                        double translation, mesh_totals *tot)
 {
-    static const int accels[3] = {DURER_ACCEL_NONE, DURER_ACCEL_BVH, DURER_ACCEL_GRID};
-    durer_scene *s[3];
+    durer_scene *s[STRUCTURES];
     int a, kind;
-    for (a = 0; a < 3; a++) {
-        s[a] = mesh_scene(m, accels[a], mesh);
-        if (a && durer_scene_object_accel(s[a], 0) != accels[a]) tot->unbuilt |= 1 << a;
+    for (a = 0; a < STRUCTURES; a++) {
+        s[a] = mesh_scene(m, DURER_ACCEL_NONE + a, mesh);
+        if (a && durer_scene_object_accel(s[a], 0) != DURER_ACCEL_NONE + a) tot->unbuilt |= 1 << a;
     }
     for (kind = 0; kind < RAY_KINDS; kind++) {
         lab_tally t;
@@ -115,15 +118,15 @@ static void run_method(lab *L, const lab_method *m, int mi, const ico *mesh, con
         lab_tally_init(&t);
         for (k = 0; k < rays[kind].n; k++) {
             const lab_case *c = &rays[kind].v[k];
-            durer_hit h[3];
-            int got[3];
-            for (a = 0; a < 3; a++) got[a] = durer_cast(s[a], &c->ray, &h[a]);
-            for (a = 1; a < 3; a++)
+            durer_hit h[STRUCTURES];
+            int got[STRUCTURES];
+            for (a = 0; a < STRUCTURES; a++) got[a] = durer_cast(s[a], &c->ray, &h[a]);
+            for (a = 1; a < STRUCTURES; a++)
                 if (got[a] != got[0] || (got[0] == DURER_HIT && memcmp(&h[a].t, &h[0].t, sizeof h[0].t))) {
                     if (tot->mismatches[mi]++ < 10)
-                        lab_note(L, "F3 %s accel %d differs from brute force: %s t %a triangle %u, brute %s t %a "
+                        lab_note(L, "F3 %s accel %s differs from brute force: %s t %a triangle %u, brute %s t %a "
                                  "triangle %u; %s",
-                                 lab_label(m), accels[a], got[a] == DURER_HIT ? "hit" : "miss", h[a].t,
+                                 lab_label(m), durer_accel_name((durer_accel)(DURER_ACCEL_NONE + a)), got[a] == DURER_HIT ? "hit" : "miss", h[a].t,
                                  h[a].primitive_index, got[0] == DURER_HIT ? "hit" : "miss", h[0].t,
                                  h[0].primitive_index, lab_hex_ray(&c->ray));
                 }
@@ -148,7 +151,7 @@ static void run_method(lab *L, const lab_method *m, int mi, const ico *mesh, con
         lab_row(L, "f3_closed_mesh", ray_names[kind], m, "translation", translation, &t);
         lab_tally_free(&t);
     }
-    for (a = 0; a < 3; a++) durer_scene_free(s[a]);
+    for (a = 0; a < STRUCTURES; a++) durer_scene_free(s[a]);
 }
 
 void lab_f3_closed_mesh(lab *L)

@@ -21,8 +21,11 @@ static inline double rnd_in(rng *r, double lo, double hi) { return lo + (hi - lo
 /* Multiples of 1/2 in [lo, hi]: boxes share faces, rays run along them. */
 static inline double rnd_half(rng *r, int lo, int hi) { return 0.5 * (2 * lo + (int)(rnd(r) * (2 * (hi - lo) + 1))); }
 
-static const int accel_kinds[3] = {DURER_ACCEL_NONE, DURER_ACCEL_BVH, DURER_ACCEL_GRID};
-static const char *const accel_names[3] = {"none", "bvh", "grid"};
+/* Every structure, in durer_accel order from NONE (brute force: the
+ * reference the others must equal). */
+#define ACCEL_STRUCTURES (DURER_ACCEL_COUNT - DURER_ACCEL_NONE)
+#define accel_kind(k) ((durer_accel)(DURER_ACCEL_NONE + (k)))
+#define accel_name(k) durer_accel_name(accel_kind(k))
 
 /* An n x n noisy height field over [0, size]^2 in z, 2 n^2 triangles. */
 static inline uint32_t add_height_field(durer_scene *s, uint32_t group, int n, double size, double noise, uint64_t seed)
@@ -142,38 +145,38 @@ static inline void build_mixed(durer_scene *s, uint64_t seed, int objects, int w
 
 typedef void (*scene_fn)(durer_scene *s, uint64_t seed);
 
-/* The scene three times: brute force, BVH, grid (committed). */
-static inline void build_all(durer_scene *sc[3], scene_fn fn, uint64_t seed)
+/* The scene once per structure (committed), brute force first. */
+static inline void build_all(durer_scene *sc[ACCEL_STRUCTURES], scene_fn fn, uint64_t seed)
 {
     int k;
-    for (k = 0; k < 3; k++) {
+    for (k = 0; k < ACCEL_STRUCTURES; k++) {
         sc[k] = durer_scene_create();
         assert_non_null(sc[k]);
-        assert_int_equal(durer_scene_set_option(sc[k], DURER_OPTION_ACCEL, accel_kinds[k]), DURER_OK);
+        assert_int_equal(durer_scene_set_option(sc[k], DURER_OPTION_ACCEL, accel_kind(k)), DURER_OK);
         fn(sc[k], seed);
         assert_int_equal(durer_scene_commit(sc[k]), DURER_OK);
     }
 }
 
-static inline void free_all(durer_scene *sc[3])
+static inline void free_all(durer_scene *sc[ACCEL_STRUCTURES])
 {
     int k;
-    for (k = 0; k < 3; k++) durer_scene_free(sc[k]);
+    for (k = 0; k < ACCEL_STRUCTURES; k++) durer_scene_free(sc[k]);
 }
 
 /* Every structure gives brute force's first hit: same t to the bit, same
  * object, triangle and instance; and the occlusion query agrees. Returns
  * 1 for a hit. */
-static inline int expect_agree(durer_scene *sc[3], const durer_ray *ray)
+static inline int expect_agree(durer_scene *sc[ACCEL_STRUCTURES], const durer_ray *ray)
 {
-    durer_hit h[3];
-    int res[3], k;
-    for (k = 0; k < 3; k++) {
+    durer_hit h[ACCEL_STRUCTURES];
+    int res[ACCEL_STRUCTURES], k;
+    for (k = 0; k < ACCEL_STRUCTURES; k++) {
         res[k] = durer_cast(sc[k], ray, &h[k]);
         assert_true(res[k] == DURER_HIT || res[k] == DURER_MISS);
         assert_int_equal(durer_occluded(sc[k], ray), res[k]);
     }
-    for (k = 1; k < 3; k++) {
+    for (k = 1; k < ACCEL_STRUCTURES; k++) {
         int same = res[k] == res[0];
         if (same && res[0] == DURER_HIT)
             same = h[k].t == h[0].t && h[k].object_id == h[0].object_id &&
@@ -181,9 +184,9 @@ static inline int expect_agree(durer_scene *sc[3], const durer_ray *ray)
         if (!same) {
             print_error("%s disagrees with brute force on ray o=(%.17g, %.17g, %.17g) d=(%.17g, %.17g, %.17g) "
                         "tmin=%g: %s t=%.17g obj=%u prim=%u inst=%u vs %s t=%.17g obj=%u prim=%u inst=%u\n",
-                        accel_names[k], ray->origin.x, ray->origin.y, ray->origin.z, ray->direction.x,
-                        ray->direction.y, ray->direction.z, ray->tmin, accel_names[k], res[k] ? h[k].t : 0,
-                        h[k].object_id, h[k].primitive_index, h[k].instance_id, "none", res[0] ? h[0].t : 0,
+                        accel_name(k), ray->origin.x, ray->origin.y, ray->origin.z, ray->direction.x,
+                        ray->direction.y, ray->direction.z, ray->tmin, accel_name(k), res[k] ? h[k].t : 0,
+                        h[k].object_id, h[k].primitive_index, h[k].instance_id, accel_name(0), res[0] ? h[0].t : 0,
                         h[0].object_id, h[0].primitive_index, h[0].instance_id);
             fail();
         }

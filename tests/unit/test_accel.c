@@ -26,7 +26,7 @@ static durer_vec3 lattice_dir(rng *r)
     return d;
 }
 
-static void random_rays(durer_scene *sc[3], uint64_t seed, int count, int *hits)
+static void random_rays(durer_scene *sc[ACCEL_STRUCTURES], uint64_t seed, int count, int *hits)
 {
     rng r;
     int k;
@@ -57,7 +57,7 @@ static int agree_on_seeds(scene_fn fn, uint64_t first, uint64_t last)
     uint64_t seed;
     int hits = 0;
     for (seed = first; seed <= last; seed++) {
-        durer_scene *sc[3];
+        durer_scene *sc[ACCEL_STRUCTURES];
         build_all(sc, fn, seed);
         random_rays(sc, seed * 77, 3000, &hits);
         free_all(sc);
@@ -99,7 +99,7 @@ static void inside_scene(durer_scene *s, uint64_t seed)
 
 static void test_rays_from_inside_agree(void **state)
 {
-    durer_scene *sc[3];
+    durer_scene *sc[ACCEL_STRUCTURES];
     durer_box bunny;
     durer_object_info info;
     rng r;
@@ -148,7 +148,7 @@ static void tie_scene(durer_scene *s, uint64_t seed)
 
 static void test_exact_ties_keep_the_first(void **state)
 {
-    durer_scene *sc[3];
+    durer_scene *sc[ACCEL_STRUCTURES];
     int k, j;
     (void)state;
     build_all(sc, tie_scene, 0);
@@ -179,7 +179,7 @@ static void bunny_scene(durer_scene *s, uint64_t seed)
 
 static void test_big_mesh_agrees(void **state)
 {
-    durer_scene *sc[3];
+    durer_scene *sc[ACCEL_STRUCTURES];
     durer_box b;
     rng r;
     int k, hits = 0;
@@ -230,14 +230,14 @@ static void test_forced_choice(void **state)
 {
     int k;
     (void)state;
-    for (k = 1; k < 3; k++) {
+    for (k = 1; k < ACCEL_STRUCTURES; k++) {
         durer_scene *s = durer_scene_create();
         uint32_t id;
-        assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, accel_kinds[k]), 0);
+        assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, accel_kind(k)), 0);
         id = add_height_field(s, 0, 4, 1, 0.1, 3);
         assert_int_equal(durer_scene_commit(s), DURER_OK);
-        assert_int_equal(durer_scene_group_accel(s, 0), accel_kinds[k]);
-        assert_int_equal(durer_scene_object_accel(s, id), accel_kinds[k]);
+        assert_int_equal(durer_scene_group_accel(s, 0), accel_kind(k));
+        assert_int_equal(durer_scene_object_accel(s, id), accel_kind(k));
         durer_scene_free(s);
     }
 }
@@ -262,7 +262,7 @@ static void test_sparse_groups_agree(void **state)
     uint64_t seed;
     (void)state;
     for (seed = 0; seed < 2; seed++) {
-        durer_scene *sc[3];
+        durer_scene *sc[ACCEL_STRUCTURES];
         int hits = 0;
         build_all(sc, sparse_scene, seed);
         random_rays(sc, 5 + seed, 400, &hits);

@@ -30,7 +30,7 @@ static void boxes_scene(durer_scene *s, uint64_t seed)
 
 static void test_rays_on_cell_faces_and_corners(void **state)
 {
-    durer_scene *sc[3];
+    durer_scene *sc[ACCEL_STRUCTURES];
     durer_box *boxes;
     dr_grid g;
     size_t n, k;
@@ -98,7 +98,7 @@ static void test_shared_edges_are_hit(void **state)
     int flat;
     (void)state;
     for (flat = 1; flat >= 0; flat--) {
-        durer_scene *sc[3];
+        durer_scene *sc[ACCEL_STRUCTURES];
         rng r;
         int i, j, q, k;
         field_noise = flat ? 0 : 2;
@@ -118,7 +118,7 @@ static void test_shared_edges_are_hit(void **state)
                     ray = tray(tv3(px - 5 * d.x, py - 5 * d.y, 5), d);
                     assert_true(expect_agree(sc, &ray));
                     if (flat)
-                        for (k = 0; k < 3; k++) {
+                        for (k = 0; k < ACCEL_STRUCTURES; k++) {
                             durer_hit h;
                             assert_int_equal(durer_cast(sc[k], &ray, &h), DURER_HIT);
                             assert_close(h.t, 5, 1e-14, 0);
@@ -148,7 +148,7 @@ static void mixed_scene_normalized(durer_scene *s, uint64_t seed)
 
 /* Cast, then cast again with tmax = t: each structure must hit the same
  * object at the same t, and agree with brute force both times. */
-static int expect_found_again(durer_scene *sc[3], durer_ray ray)
+static int expect_found_again(durer_scene *sc[ACCEL_STRUCTURES], durer_ray ray)
 {
     durer_hit first, again;
     int k;
@@ -156,11 +156,11 @@ static int expect_found_again(durer_scene *sc[3], durer_ray ray)
     assert_int_equal(durer_cast(sc[0], &ray, &first), DURER_HIT);
     ray.tmax = first.t;
     assert_true(expect_agree(sc, &ray));
-    for (k = 0; k < 3; k++) {
+    for (k = 0; k < ACCEL_STRUCTURES; k++) {
         if (durer_cast(sc[k], &ray, &again) != DURER_HIT) {
             print_error("%s loses the hit at t=%.17g when tmax is that t: o=(%.17g, %.17g, %.17g) "
                         "d=(%.17g, %.17g, %.17g)\n",
-                        accel_names[k], first.t, ray.origin.x, ray.origin.y, ray.origin.z, ray.direction.x,
+                        accel_name(k), first.t, ray.origin.x, ray.origin.y, ray.origin.z, ray.direction.x,
                         ray.direction.y, ray.direction.z);
             fail();
         }
@@ -178,7 +178,7 @@ static void test_hit_found_again_at_tmax(void **state)
      * few ulps of |vertex - origin| rather than of t, falls outside it. */
     r.s = 41;
     for (i = 0; i < 40; i++) {
-        durer_scene *sc[3];
+        durer_scene *sc[ACCEL_STRUCTURES];
         flat_y = rnd_in(&r, -5, 5);
         build_all(sc, flat_triangle_scene, 0);
         for (j = 0; j < 250; j++) {
@@ -193,7 +193,7 @@ static void test_hit_found_again_at_tmax(void **state)
     assert_true(hits == 40 * 250);
     /* Every kind of object, instances and CSG, with both transform methods. */
     for (j = 0; j < 2; j++) {
-        durer_scene *sc[3];
+        durer_scene *sc[ACCEL_STRUCTURES];
         build_all(sc, j ? mixed_scene_normalized : mixed_scene, 23);
         for (i = 0; i < 20000; i++) {
             durer_vec3 o = tv3(rnd_in(&r, -14, 14), rnd_in(&r, -14, 14), rnd_in(&r, -14, 14));
@@ -242,7 +242,7 @@ static void identical_spheres_scene(durer_scene *s, uint64_t seed)
 
 static void test_ties_near_a_pole(void **state)
 {
-    durer_scene *sc[3];
+    durer_scene *sc[ACCEL_STRUCTURES];
     durer_hit h;
     rng r;
     int i;
@@ -266,7 +266,7 @@ static void test_ties_near_a_pole(void **state)
  * holding a hit that ties with the best one (and comes first), or beats it. */
 static void test_far_origins_agree(void **state)
 {
-    durer_scene *sc[3];
+    durer_scene *sc[ACCEL_STRUCTURES];
     rng r;
     int i, hits = 0;
     (void)state;
@@ -364,7 +364,7 @@ static double turned_box_entry_z(void)
 static void test_tiny_directions_end(void **state)
 {
     static const double tiny[] = {1e-300, 1e-308, 4e-320, 5e-324};
-    durer_scene *sc[3];
+    durer_scene *sc[ACCEL_STRUCTURES];
     int i, k;
     (void)state;
     build_all(sc, mixed_scene, 5);
@@ -462,7 +462,7 @@ static void disc_scene(durer_scene *s, uint64_t seed)
 
 static void test_squashed_instance_found_again(void **state)
 {
-    durer_scene *sc[3];
+    durer_scene *sc[ACCEL_STRUCTURES];
     rng r;
     int i, hits = 0;
     (void)state;
@@ -489,7 +489,7 @@ static void test_grid_of_tiny_bounds_is_small(void **state)
     int k, which;
     (void)state;
     for (which = 0; which < 2; which++) {
-        durer_scene *sc[3];
+        durer_scene *sc[ACCEL_STRUCTURES];
         build_all(sc, which ? tiny_spheres_scene : point_csg_scene, 0);
         assert_true(durer_scene_memory(sc[2]) < 100000);
         for (k = 0; k < 50; k++) {
