@@ -2,6 +2,7 @@
  * driven by the command's own table, which also makes its help text. */
 #define _GNU_SOURCE /* getopt_long's declaration in <getopt.h> */
 #include "cli.h"
+#include "image.h"
 
 #include <errno.h>
 #include <getopt.h>
@@ -28,6 +29,37 @@ void cli_error(const char *fmt, ...)
     fputc('\n', stderr);
 }
 
+/* Help text with the lists that come from tables: {accels} ("none, bvh,
+ * grid or auto"), {formats} ("png, ppm, pfm or exr") and {extensions}
+ * (".png, .ppm, .pfm or .exr"). */
+static void put_help(FILE *f, const char *text, size_t n)
+{
+    static const char *const keys[] = {"{accels}", "{formats}", "{extensions}"};
+    const char *end = text + n;
+    while (text < end) {
+        const char *brace = memchr(text, '{', (size_t)(end - text));
+        char list[256];
+        size_t k, len;
+        if (!brace) brace = end;
+        fwrite(text, 1, (size_t)(brace - text), f);
+        text = brace;
+        if (text == end) break;
+        for (k = 0; k < sizeof keys / sizeof keys[0]; k++) {
+            len = strlen(keys[k]);
+            if ((size_t)(end - text) >= len && strncmp(text, keys[k], len) == 0) break;
+        }
+        if (k == 0) fputs(cli_accel_list(list, sizeof list, ", ", " or "), f);
+        else if (k == 1) fputs(image_format_list(list, sizeof list, "", ", ", " or ", 0), f);
+        else if (k == 2) fputs(image_format_list(list, sizeof list, ".", ", ", " or ", 0), f);
+        else {
+            fputc('{', f);
+            text++;
+            continue;
+        }
+        text += len;
+    }
+}
+
 void cli_print_help(const cli_command *command, FILE *f)
 {
     size_t k;
@@ -37,7 +69,9 @@ void cli_print_help(const cli_command *command, FILE *f)
         const char *line = o->help;
         int used;
         if (!o->name) {
-            fprintf(f, "\n%s\n", o->help);
+            fputc('\n', f);
+            put_help(f, o->help, strlen(o->help));
+            fputc('\n', f);
             continue;
         }
         if (o->short_name)
@@ -51,7 +85,9 @@ void cli_print_help(const cli_command *command, FILE *f)
         }
         for (;;) {
             size_t n = strcspn(line, "\n");
-            fprintf(f, "%*s%.*s\n", HELP_COLUMN - used, "", (int)n, line);
+            fprintf(f, "%*s", HELP_COLUMN - used, "");
+            put_help(f, line, n);
+            fputc('\n', f);
             used = 0;
             if (line[n] == '\0') break;
             line += n + 1;
@@ -258,32 +294,44 @@ int cli_parse_double(const char *option, const char *text, double *out)
     return 0;
 }
 
-static const struct {
-    const char *name;
-    int value;
-} accel_names[] = {{"auto", DURER_ACCEL_AUTO}, {"none", DURER_ACCEL_NONE}, {"bvh", DURER_ACCEL_BVH},
-                   {"grid", DURER_ACCEL_GRID}};
-#define ACCEL_NAME_COUNT (sizeof accel_names / sizeof accel_names[0])
+/* The accelerators in the order the help lists them: the structures from
+ * NONE on, then AUTO (the default, a choice among them). */
+static durer_accel accel_at(int k)
+{
+    return DURER_ACCEL_NONE + k < DURER_ACCEL_COUNT ? (durer_accel)(DURER_ACCEL_NONE + k) : DURER_ACCEL_AUTO;
+}
+
+const char *cli_accel_list(char *buf, size_t size, const char *sep, const char *last_sep)
+{
+    size_t used = 0;
+    int k;
+    if (size) buf[0] = '\0';
+    for (k = 0; k < DURER_ACCEL_COUNT && used < size; k++) {
+        int n = snprintf(buf + used, size - used, "%s%s", k == 0 ? "" : (k + 1 == DURER_ACCEL_COUNT ? last_sep : sep),
+                         durer_accel_name(accel_at(k)));
+        if (n > 0) used += (size_t)n;
+    }
+    return buf;
+}
 
 int cli_parse_accel(const char *text, int *accel)
 {
-    size_t k;
-    for (k = 0; k < ACCEL_NAME_COUNT; k++) {
-        if (strcmp(text, accel_names[k].name) == 0) {
-            *accel = accel_names[k].value;
+    char list[128];
+    int k;
+    for (k = 0; k < DURER_ACCEL_COUNT; k++) {
+        if (strcmp(text, durer_accel_name((durer_accel)k)) == 0) {
+            *accel = k;
             return 0;
         }
     }
-    cli_error("--accel: '%s' is not one of none, bvh, grid, auto", text);
+    cli_error("--accel: '%s' is not one of %s", text, cli_accel_list(list, sizeof list, ", ", ", "));
     return -1;
 }
 
 const char *cli_accel_name(int accel)
 {
-    size_t k;
-    for (k = 0; k < ACCEL_NAME_COUNT; k++)
-        if (accel_names[k].value == accel) return accel_names[k].name;
-    return "unknown";
+    const char *name = durer_accel_name((durer_accel)accel);
+    return name ? name : "unknown";
 }
 
 int cli_unexpected(const char *command, const char *arg)

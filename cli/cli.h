@@ -37,7 +37,8 @@ void cli_error(const char *fmt, ...)
 
 /* One option of a command.  A command's table of these is the one place
  * its options are listed: getopt_long's table and the help text are both
- * made from it (args.c). */
+ * made from it (args.c).  Help text may name the lists that come from the
+ * library's and the CLI's tables: {accels}, {formats}, {extensions}. */
 typedef struct cli_option {
     const char *name;   /* long name without "--"; NULL: a heading in the help */
     char short_name;    /* -x, or 0 */
@@ -55,7 +56,7 @@ typedef struct cli_option {
 #define CLI_ACCEL 1
 
 /* Table entries more than one command has. */
-#define CLI_OPTION_ACCEL {"accel", 0, 1, "KIND", "none, bvh, grid or auto (default auto)", CLI_ACCEL}
+#define CLI_OPTION_ACCEL {"accel", 0, 1, "KIND", "{accels} (default auto)", CLI_ACCEL}
 #define CLI_OPTION_HELP {"help", 'h', 0, NULL, "this help", CLI_HELP}
 
 typedef struct cli_command {
@@ -85,10 +86,14 @@ void cli_print_help(const cli_command *command, FILE *f);
 int cli_parse_long(const char *option, const char *text, long lo, long hi, long *out);
 /* A finite number: 0, or -1 with a message (a usage error). */
 int cli_parse_double(const char *option, const char *text, double *out);
-/* none|bvh|grid|auto -> durer_accel; -1 with a message if unknown. */
+/* An accelerator's name (durer_accel_name) -> durer_accel; -1 with a
+ * message if unknown. */
 int cli_parse_accel(const char *text, int *accel);
 /* The name of a durer_accel value ("unknown" for anything else). */
 const char *cli_accel_name(int accel);
+/* Every accelerator's name, structures first and auto last, joined by sep
+ * and by last_sep before the last one ("none, bvh, grid or auto"). */
+const char *cli_accel_list(char *buf, size_t size, const char *sep, const char *last_sep);
 /* The message for a stray argument; returns CLI_EXIT_USAGE. */
 int cli_unexpected(const char *command, const char *arg);
 

@@ -40,12 +40,33 @@ typedef struct image_channel {
     size_t stride;       /* elements from one pixel to the next */
 } image_channel;
 
-/* The format named by the path's extension (case-insensitive); -1 if none. */
+/* One row of the format table (image_format.c): the name, which is also the
+ * extension after the dot; the writer of a colour image; the Debian package
+ * that brings the format when it is not built in (NULL: always built in). */
+typedef struct image_format_info {
+    image_format format;
+    const char *name;  /* "png"; the extension is ".png", case-insensitive */
+    const char *title; /* "PNG", for messages */
+    int (*write_rgb)(FILE *f, const image_rgb *image, char *err, size_t err_size);
+    const char *package;
+    int built_in;
+} image_format_info;
+
+/* The row of a format; NULL for a value that is none. */
+const image_format_info *image_format_get(image_format format);
+/* The format named NAME ("png"), or by the path's extension; -1 if none. */
+int image_format_from_name(const char *name, image_format *format);
 int image_format_from_path(const char *path, image_format *format);
+/* The first built-in format of the table: PNG, or PPM without libpng. */
+image_format image_format_default(void);
 /* NULL if the format is built in, else the Debian package that provides it. */
 const char *image_format_missing_package(image_format format);
-/* A short list of the formats built in, for --version and messages. */
-const char *image_formats_built_in(void);
+/* The formats' names in table order, each after prefix ("." for
+ * extensions), joined by sep and by last_sep before the last one: e.g.
+ * "png, ppm, pfm or exr".  built_in_only leaves out what is not built in.
+ * Returns buf (truncated to size). */
+const char *image_format_list(char *buf, size_t size, const char *prefix, const char *sep, const char *last_sep,
+                              int built_in_only);
 
 /* A linear value as an 8-bit sample: clamp to [0,1], scale by 255, round;
  * NaN gives 0. */
@@ -62,7 +83,7 @@ int image_write_pfm(FILE *f, const image_rgb *image, char *err, size_t err_size)
 int image_write_png(FILE *f, const image_rgb *image, char *err, size_t err_size);
 int image_write_exr(FILE *f, int width, int height, const image_channel *channels, int channel_count, char *err,
                     size_t err_size);
-/* Any format: EXR gets the channels R, G, B. */
+/* Any format, through its table row: EXR gets the channels R, G, B. */
 int image_write_rgb(FILE *f, image_format format, const image_rgb *image, char *err, size_t err_size);
 
 #endif

@@ -1,50 +1,105 @@
-/* image_format.c -- choosing a format by extension, and what is built in. */
+/* image_format.c -- the one table of image formats: names, extensions,
+ * writers and what is built in; everything else loops over it. */
 #include "image.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 #include <strings.h>
 
-int image_format_from_path(const char *path, image_format *format)
+/* EXR gets the channels R, G, B; linear floats, so srgb does not apply. */
+static int write_exr_rgb(FILE *f, const image_rgb *image, char *err, size_t err_size)
 {
-    static const struct {
-        const char *ext;
-        image_format format;
-    } known[] = {{".ppm", IMAGE_PPM}, {".pfm", IMAGE_PFM}, {".png", IMAGE_PNG}, {".exr", IMAGE_EXR}};
-    const char *dot = strrchr(path, '.');
+    const image_channel rgb[3] = {{"R", IMAGE_SOURCE_FLOAT, image->rgb, 3},
+                                  {"G", IMAGE_SOURCE_FLOAT, image->rgb + 1, 3},
+                                  {"B", IMAGE_SOURCE_FLOAT, image->rgb + 2, 3}};
+    return image_write_exr(f, image->width, image->height, rgb, 3, err, err_size);
+}
+
+#ifdef DURER_HAVE_PNG
+#define PNG_BUILT_IN 1
+#else
+#define PNG_BUILT_IN 0
+#endif
+#ifdef DURER_HAVE_EXR
+#define EXR_BUILT_IN 1
+#else
+#define EXR_BUILT_IN 0
+#endif
+
+/* The one table of formats; the first built-in one is the default. */
+static const image_format_info formats[] = {
+    {IMAGE_PNG, "png", "PNG", image_write_png, "libpng-dev", PNG_BUILT_IN},
+    {IMAGE_PPM, "ppm", "PPM", image_write_ppm, NULL, 1},
+    {IMAGE_PFM, "pfm", "PFM", image_write_pfm, NULL, 1},
+    {IMAGE_EXR, "exr", "OpenEXR", write_exr_rgb, "libopenexr-dev", EXR_BUILT_IN},
+};
+#define FORMAT_COUNT (sizeof formats / sizeof formats[0])
+
+const image_format_info *image_format_get(image_format format)
+{
     size_t k;
-    if (!dot || strchr(dot, '/')) return -1;
-    for (k = 0; k < sizeof known / sizeof known[0]; k++) {
-        if (strcasecmp(dot, known[k].ext) == 0) {
-            *format = known[k].format;
+    for (k = 0; k < FORMAT_COUNT; k++)
+        if (formats[k].format == format) return &formats[k];
+    return NULL;
+}
+
+int image_format_from_name(const char *name, image_format *format)
+{
+    size_t k;
+    for (k = 0; k < FORMAT_COUNT; k++) {
+        if (strcmp(name, formats[k].name) == 0) {
+            *format = formats[k].format;
             return 0;
         }
     }
     return -1;
 }
 
-const char *image_format_missing_package(image_format format)
+int image_format_from_path(const char *path, image_format *format)
 {
-#ifndef DURER_HAVE_PNG
-    if (format == IMAGE_PNG) return "libpng-dev";
-#endif
-#ifndef DURER_HAVE_EXR
-    if (format == IMAGE_EXR) return "libopenexr-dev";
-#endif
-    (void)format;
-    return NULL;
+    const char *dot = strrchr(path, '.');
+    size_t k;
+    if (!dot || strchr(dot, '/')) return -1;
+    for (k = 0; k < FORMAT_COUNT; k++) {
+        if (strcasecmp(dot + 1, formats[k].name) == 0) {
+            *format = formats[k].format;
+            return 0;
+        }
+    }
+    return -1;
 }
 
-const char *image_formats_built_in(void)
+image_format image_format_default(void)
 {
-    return "ppm pfm"
-#ifdef DURER_HAVE_PNG
-           " png"
-#endif
-#ifdef DURER_HAVE_EXR
-           " exr"
-#endif
-        ;
+    size_t k;
+    for (k = 0; k < FORMAT_COUNT; k++)
+        if (formats[k].built_in) return formats[k].format;
+    return IMAGE_PPM;
+}
+
+const char *image_format_missing_package(image_format format)
+{
+    const image_format_info *info = image_format_get(format);
+    return info && !info->built_in ? info->package : NULL;
+}
+
+const char *image_format_list(char *buf, size_t size, const char *prefix, const char *sep, const char *last_sep,
+                              int built_in_only)
+{
+    size_t k, used = 0, listed = 0, total = 0;
+    for (k = 0; k < FORMAT_COUNT; k++) total += !built_in_only || formats[k].built_in;
+    if (size) buf[0] = '\0';
+    for (k = 0; k < FORMAT_COUNT; k++) {
+        int n;
+        if (built_in_only && !formats[k].built_in) continue;
+        n = snprintf(buf + used, used < size ? size - used : 0, "%s%s%s",
+                     listed == 0 ? "" : (listed + 1 == total ? last_sep : sep), prefix, formats[k].name);
+        if (n > 0) used += (size_t)n;
+        if (used >= size) break;
+        listed++;
+    }
+    return buf;
 }
 
 unsigned char image_to_byte(float value)
@@ -96,16 +151,10 @@ int image_write_exr(FILE *f, int width, int height, const image_channel *channel
 
 int image_write_rgb(FILE *f, image_format format, const image_rgb *image, char *err, size_t err_size)
 {
-    switch (format) {
-    case IMAGE_PPM: return image_write_ppm(f, image, err, err_size);
-    case IMAGE_PFM: return image_write_pfm(f, image, err, err_size);
-    case IMAGE_PNG: return image_write_png(f, image, err, err_size);
-    case IMAGE_EXR: { /* linear floats: srgb does not apply */
-        const image_channel rgb[3] = {{"R", IMAGE_SOURCE_FLOAT, image->rgb, 3},
-                                      {"G", IMAGE_SOURCE_FLOAT, image->rgb + 1, 3},
-                                      {"B", IMAGE_SOURCE_FLOAT, image->rgb + 2, 3}};
-        return image_write_exr(f, image->width, image->height, rgb, 3, err, err_size);
+    const image_format_info *info = image_format_get(format);
+    if (!info) {
+        snprintf(err, err_size, "unknown image format %d", (int)format);
+        return -1;
     }
-    }
-    return -1;
+    return info->write_rgb(f, image, err, err_size);
 }

@@ -20,8 +20,6 @@ static const cli_command info_command = {
     "group's members), and the memory the scene uses.\n",
     info_options, sizeof info_options / sizeof info_options[0], "\n" CLI_EXIT_HELP};
 
-static const char *const type_names[] = {"sphere", "plane", "box", "triangle", "polygon", "mesh", "csg"};
-#define TYPE_COUNT (sizeof type_names / sizeof type_names[0])
 
 static void print_vec(const char *label, durer_vec3 v)
 {
@@ -43,20 +41,20 @@ static void print_material_ref(uint32_t id)
 
 static void print_counts(const durer_scene *scene)
 {
-    size_t counts[TYPE_COUNT], triangles = 0, n = durer_scene_object_count(scene), k;
+    size_t counts[DURER_OBJECT_TYPE_COUNT], triangles = 0, n = durer_scene_object_count(scene), k;
     uint32_t id;
     int first = 1;
     memset(counts, 0, sizeof counts);
     for (id = 0; id < n; id++) {
         durer_object_info info;
-        if (durer_scene_get_object(scene, id, &info) != DURER_OK || (size_t)info.type >= TYPE_COUNT) continue;
+        if (durer_scene_get_object(scene, id, &info) != DURER_OK || (size_t)info.type >= DURER_OBJECT_TYPE_COUNT) continue;
         counts[info.type]++;
         if (info.type == DURER_OBJECT_MESH) triangles += info.u.mesh.triangle_count;
     }
     printf("objects: %lu (", (unsigned long)n);
-    for (k = 0; k < TYPE_COUNT; k++) {
+    for (k = 0; k < DURER_OBJECT_TYPE_COUNT; k++) {
         if (!counts[k]) continue;
-        printf("%s%lu %s", first ? "" : ", ", (unsigned long)counts[k], type_names[k]);
+        printf("%s%lu %s", first ? "" : ", ", (unsigned long)counts[k], durer_object_type_name((durer_object_type)k));
         if (k == DURER_OBJECT_MESH) printf(" of %lu triangles", (unsigned long)triangles);
         first = 0;
     }
@@ -143,7 +141,7 @@ static void print_object(const durer_scene *scene, uint32_t id)
     durer_object_info info;
     const durer_object_info *o = &info;
     if (durer_scene_get_object(scene, id, &info) != DURER_OK) return;
-    printf(" %s", (size_t)o->type < TYPE_COUNT ? type_names[o->type] : "unknown");
+    printf(" %s", durer_object_type_name(o->type) ? durer_object_type_name(o->type) : "unknown");
     switch (o->type) {
     case DURER_OBJECT_SPHERE:
         print_vec("center", o->u.sphere.center);

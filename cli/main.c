@@ -42,8 +42,9 @@ int main(int argc, char **argv)
         return CLI_EXIT_OK;
     }
     if (strcmp(command, "--version") == 0 || strcmp(command, "-V") == 0) {
+        char formats[128];
         printf("durer %s (library %s; image formats: %s)\n", DURER_VERSION_STRING, durer_version(),
-               image_formats_built_in());
+               image_format_list(formats, sizeof formats, "", " ", " ", 1));
         return CLI_EXIT_OK;
     }
     for (k = 0; k < sizeof commands / sizeof commands[0]; k++)

@@ -39,7 +39,7 @@ enum render_key {
 };
 
 static const cli_option render_options[] = {
-    {NULL, 0, 0, NULL, "outputs (the format follows the extension: .png, .ppm, .pfm, .exr):", 0},
+    {NULL, 0, 0, NULL, "outputs (the format follows the extension: {extensions}):", 0},
     {"output", 'o', 1, "OUT",
      "the colour image; - writes it to standard output\n"
      "(with --format).  Default, when no other output is\n"
@@ -48,7 +48,7 @@ static const cli_option render_options[] = {
      "folder; stdin.png for the scene -",
      KEY_OUTPUT},
     {"format", 0, 1, "FORMAT",
-     "png, ppm, pfm or exr: the colour image's format;\n"
+     "{formats}: the colour image's format;\n"
      "needed with -o -.  With a file name it must agree\n"
      "with the extension, or gives the format of a name\n"
      "without a known one",
@@ -136,31 +136,17 @@ typedef struct render_args {
     double t0, t1;
 } render_args;
 
-/* The formats by name, in --format and in default file names. */
-static const struct {
-    const char *name;
-    image_format format;
-} format_names[] = {{"png", IMAGE_PNG}, {"ppm", IMAGE_PPM}, {"pfm", IMAGE_PFM}, {"exr", IMAGE_EXR}};
-#define FORMAT_NAME_COUNT (sizeof format_names / sizeof format_names[0])
-
 static const char *format_name(image_format format)
 {
-    size_t k;
-    for (k = 0; k < FORMAT_NAME_COUNT; k++)
-        if (format_names[k].format == format) return format_names[k].name;
-    return "?";
+    const image_format_info *info = image_format_get(format);
+    return info ? info->name : "?";
 }
 
 static int parse_format(const char *text, image_format *format)
 {
-    size_t k;
-    for (k = 0; k < FORMAT_NAME_COUNT; k++) {
-        if (strcmp(text, format_names[k].name) == 0) {
-            *format = format_names[k].format;
-            return CLI_EXIT_OK;
-        }
-    }
-    cli_error("--format: '%s' is not one of png, ppm, pfm, exr", text);
+    char list[128];
+    if (image_format_from_name(text, format) == 0) return CLI_EXIT_OK;
+    cli_error("--format: '%s' is not one of %s", text, image_format_list(list, sizeof list, "", ", ", ", ", 0));
     return CLI_EXIT_USAGE;
 }
 
@@ -303,9 +289,11 @@ static int color_format(const render_args *a, output_job *job)
 {
     image_format by_name;
     int named = image_format_from_path(job->path, &by_name) == 0;
+    char list[128];
     if (is_stdout(job)) {
         if (!a->have_format) {
-            cli_error("-o -: give the format of standard output with --format png, ppm, pfm or exr");
+            cli_error("-o -: give the format of standard output with --format %s",
+                      image_format_list(list, sizeof list, "", ", ", " or ", 0));
             return CLI_EXIT_USAGE;
         }
         job->format = a->format;
@@ -317,7 +305,8 @@ static int color_format(const render_args *a, output_job *job)
     } else if (named) {
         job->format = by_name;
     } else {
-        cli_error("%s: unknown image format; use .png, .ppm, .pfm or .exr (or --format)", job->path);
+        cli_error("%s: unknown image format; use %s (or --format)", job->path,
+                  image_format_list(list, sizeof list, ".", ", ", " or ", 0));
         return CLI_EXIT_USAGE;
     }
     return CLI_EXIT_OK;
@@ -328,8 +317,7 @@ static int check_outputs(render_args *a)
 {
     int k, has_color = 0;
     if (a->job_count == 0) {
-        const char *ext = a->have_format ? format_name(a->format)
-                                         : image_format_missing_package(IMAGE_PNG) ? "ppm" : "png";
+        const char *ext = format_name(a->have_format ? a->format : image_format_default());
         a->default_out = default_output_name(a->scene, ext);
         if (!a->default_out) {
             cli_error("out of memory");
@@ -340,6 +328,7 @@ static int check_outputs(render_args *a)
     for (k = 0; k < a->job_count; k++) {
         output_job *job = &a->jobs[k];
         const char *package;
+        char list[128];
         if (job->kind == OUTPUT_COLOR) {
             int status = color_format(a, job);
             if (status != CLI_EXIT_OK) return status;
@@ -348,7 +337,8 @@ static int check_outputs(render_args *a)
             cli_error("render: only the colour image (-o -) can go to standard output");
             return CLI_EXIT_USAGE;
         } else if (image_format_from_path(job->path, &job->format) != 0) {
-            cli_error("%s: unknown image format; use .png, .ppm, .pfm or .exr", job->path);
+            cli_error("%s: unknown image format; use %s", job->path,
+                      image_format_list(list, sizeof list, ".", ", ", " or ", 0));
             return CLI_EXIT_USAGE;
         }
         if (job->kind == OUTPUT_AOV && job->format != IMAGE_EXR) {
@@ -359,7 +349,8 @@ static int check_outputs(render_args *a)
         if (package) {
             cli_error("%s: this durer was built without %s output; install the Debian package %s and rebuild "
                       "(formats built in: %s)",
-                      job->path, job->format == IMAGE_PNG ? "PNG" : "OpenEXR", package, image_formats_built_in());
+                      job->path, image_format_get(job->format)->title, package,
+                      image_format_list(list, sizeof list, "", " ", " ", 1));
             return CLI_EXIT_OUTPUT;
         }
         if (!is_stdout(job) && staged_check_folder(job->path) != 0) return CLI_EXIT_OUTPUT;

@@ -57,7 +57,7 @@ CLI_TEST_SRC    := $(sort $(wildcard tests/cli/test_*.c))
 CLI_TEST_HELPER := $(filter-out $(CLI_TEST_SRC),$(sort $(wildcard tests/cli/*.c)))
 CLI_TEST_BIN    := $(CLI_TEST_SRC:tests/cli/%.c=$(BUILD)/tests/cli/%)
 
-$(CLI_TEST_BIN): $(BUILD)/tests/cli/%: tests/cli/%.c $(CLI_TEST_HELPER) $(wildcard tests/cli/*.h) \
+$(CLI_TEST_BIN): $(BUILD)/tests/cli/%: tests/cli/%.c $(CLI_TEST_HELPER) $(wildcard tests/cli/*.h cli/*.c cli/*.h) \
                  tests/unit/testutil.h $(LIB_A) $(CLI_FEATURES)
 	@mkdir -p $(dir $@)
 	$(CC) $(TEST_CPPFLAGS) -Itests/cli $(CLI_DEFS) $(CLI_PNG_CFLAGS) $(CLI_EXR_CFLAGS) $(TEST_CFLAGS) \

@@ -161,44 +161,40 @@ typedef enum durer_option {
     DURER_OPTION_TRIANGLE_METHOD = 3, /* durer_triangle_method */
     DURER_OPTION_BOX_METHOD = 4,      /* durer_box_method */
     DURER_OPTION_TRANSFORM_METHOD = 5,/* durer_transform_method */
-    DURER_OPTION_PRECISION = 6,       /* durer_precision */
-    DURER_OPTION_COUNT = 7            /* one past the last option */
+    DURER_OPTION_PRECISION = 6        /* durer_precision */
 } durer_option;
-/* Each value enum ends with its COUNT: the values are 0 .. COUNT - 1, and
- * durer_scene_set_option refuses any other. */
+/* How many values each enum has: they are 0 .. COUNT - 1 (options 1 ..
+ * COUNT - 1), and durer_scene_set_option refuses any other.  Macros, not
+ * enumerators, so that a switch over an enum need not name them. */
+#define DURER_OPTION_COUNT 7
 typedef enum durer_accel {
     DURER_ACCEL_AUTO = 0,
     DURER_ACCEL_NONE = 1,
     DURER_ACCEL_BVH = 2,
-    DURER_ACCEL_GRID = 3,
-    DURER_ACCEL_COUNT = 4
+    DURER_ACCEL_GRID = 3
 } durer_accel;
+#define DURER_ACCEL_COUNT 4
 /* The name of an accelerator ("auto", "none", "bvh", "grid"), as the CLI
  * and the docs call it; NULL for a value that is none. */
 DURER_API const char *durer_accel_name(durer_accel kind);
 typedef enum durer_sphere_method {
     DURER_SPHERE_STABLE = 0,
-    DURER_SPHERE_TEXTBOOK = 1,
-    DURER_SPHERE_METHOD_COUNT = 2
+    DURER_SPHERE_TEXTBOOK = 1
 } durer_sphere_method;
+#define DURER_SPHERE_METHOD_COUNT 2
 typedef enum durer_triangle_method {
     DURER_TRIANGLE_WATERTIGHT = 0,      /* Woop, Benthin & Wald 2013 */
     DURER_TRIANGLE_MOLLER_TRUMBORE = 1,
     DURER_TRIANGLE_PLANE_EDGES = 2,     /* support plane + 3D edge tests */
-    DURER_TRIANGLE_PROJECT_2D = 3,      /* support plane + 2D inclusion */
-    DURER_TRIANGLE_METHOD_COUNT = 4
+    DURER_TRIANGLE_PROJECT_2D = 3       /* support plane + 2D inclusion */
 } durer_triangle_method;
-typedef enum durer_box_method { DURER_BOX_ROBUST = 0, DURER_BOX_LECTURE = 1, DURER_BOX_METHOD_COUNT = 2 } durer_box_method;
-typedef enum durer_transform_method {
-    DURER_TRANSFORM_UNNORMALIZED = 0,
-    DURER_TRANSFORM_NORMALIZED = 1,
-    DURER_TRANSFORM_METHOD_COUNT = 2
-} durer_transform_method;
-typedef enum durer_precision {
-    DURER_PRECISION_DOUBLE = 0,
-    DURER_PRECISION_FLOAT = 1,
-    DURER_PRECISION_COUNT = 2
-} durer_precision;
+#define DURER_TRIANGLE_METHOD_COUNT 4
+typedef enum durer_box_method { DURER_BOX_ROBUST = 0, DURER_BOX_LECTURE = 1 } durer_box_method;
+#define DURER_BOX_METHOD_COUNT 2
+typedef enum durer_transform_method { DURER_TRANSFORM_UNNORMALIZED = 0, DURER_TRANSFORM_NORMALIZED = 1 } durer_transform_method;
+#define DURER_TRANSFORM_METHOD_COUNT 2
+typedef enum durer_precision { DURER_PRECISION_DOUBLE = 0, DURER_PRECISION_FLOAT = 1 } durer_precision;
+#define DURER_PRECISION_COUNT 2
 /* Set an option (before commit). Unknown options or values: INVALID_ARGUMENT. */
 DURER_API durer_status durer_scene_set_option(durer_scene *scene, durer_option option, int value);
 /* Read an option's current value (its default if never set); -1 if unknown. */
@@ -382,9 +378,9 @@ typedef enum durer_object_type {
     DURER_OBJECT_TRIANGLE = 3,
     DURER_OBJECT_POLYGON = 4,
     DURER_OBJECT_MESH = 5,
-    DURER_OBJECT_CSG = 6,
-    DURER_OBJECT_TYPE_COUNT = 7 /* how many types there are, for loops over them */
+    DURER_OBJECT_CSG = 6
 } durer_object_type;
+#define DURER_OBJECT_TYPE_COUNT 7 /* types are 0 .. COUNT - 1 */
 /* The lower-case name of an object type ("sphere", "plane", "box",
  * "triangle", "polygon", "mesh", "csg"); NULL for a value that is none. */
 DURER_API const char *durer_object_type_name(durer_object_type type);
