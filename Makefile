@@ -15,7 +15,7 @@ CPPFLAGS_LIB = -Ilib/include -Ilib/src -D_POSIX_C_SOURCE=200809L -DDURER_THREADS
 CFLAGS_LIB   = $(WARN) $(OPT) -g -fPIC -fvisibility=hidden -DDURER_BUILD $(EXTRA_CFLAGS)
 LIBS_CORE    = -lm $(if $(filter 1,$(THREADS)),-lpthread,)
 
-LIB_SRC  := $(sort $(wildcard lib/src/*.c lib/src/*/*.c))
+LIB_SRC  := $(sort $(wildcard lib/src/*.c lib/src/*/*.c lib/src/*/*/*.c))
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 LIB_A    := $(BUILD)/lib/libdurer.a
 LIB_SO   := $(BUILD)/lib/libdurer.so

@@ -5,7 +5,7 @@
 #ifndef DURER_TEST_INTERNALS_H
 #define DURER_TEST_INTERNALS_H
 
-#include "accel/grid.h"
+#include "accel/grid/grid.h"
 #include "accel/slab.h"
 #include "bounds.h"
 #include "matrix.h"

@@ -15,7 +15,7 @@
  * directions of mixed signs, tmin < 0) goes ray by ray through
  * durer_cast. */
 #include "cast.h"
-#include "accel/mesh_accel.h"
+#include "accel/mesh.h"
 
 #define N DR_BUNDLE_MAX
 

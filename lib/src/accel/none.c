@@ -6,7 +6,7 @@
 #include "accel/accel.h"
 #include "cast.h"
 #include "scene.h"
-#include "accel/bvh_ray.h"
+#include "accel/bvh/ray.h"
 
 static durer_status none_build(durer_scene *s, dr_group *g)
 {

@@ -9,7 +9,7 @@
 #ifndef DURER_ACCEL_BVH_H
 #define DURER_ACCEL_BVH_H
 
-#include "accel/bvh_ray.h"
+#include "accel/bvh/ray.h"
 
 #include <math.h>
 
@@ -130,6 +130,6 @@ static inline void dr_bvh_push(dr_bvh_walk *w, const dr_bvh_node *n, int i, floa
 #define DR_WALK_NAME dr_bvh_next_leaf
 #define DR_WALK_BOX dr_box_hit
 #define DR_WALK_ATTR
-#include "accel/bvh_walk.h"
+#include "accel/bvh/walk.h"
 
 #endif /* DURER_ACCEL_BVH_H */

@@ -11,7 +11,7 @@
 #include "accel/accel.h"
 #include "bounds.h"
 #include "memory.h"
-#include "accel/mesh_accel.h"
+#include "accel/mesh.h"
 
 #include <string.h>
 
@@ -113,18 +113,18 @@ size_t dr_mesh_accel_bytes(const dr_mesh *m)
 #define MESH_WALK_ATTR
 #define MESH_WALK_LANES dr_box_ray_lanes
 #define MESH_WALK_LEAF leaf
-#include "accel/mesh_walk.h"
+#include "accel/bvh/mesh_walk.h"
 #ifdef DR_BVH_AVX2
 #define DR_WALK_NAME dr_bvh_next_leaf_avx2
 #define DR_WALK_BOX dr_box_hit_avx2
 #define DR_WALK_ATTR DR_AVX2
-#include "accel/bvh_walk.h"
+#include "accel/bvh/walk.h"
 #define MESH_WALK_NAME bvh_walk_avx2
 #define MESH_WALK_NEXT dr_bvh_next_leaf_avx2
 #define MESH_WALK_ATTR DR_AVX2
 #define MESH_WALK_LANES dr_box_ray_lanes_avx2
 #define MESH_WALK_LEAF leaf
-#include "accel/mesh_walk.h"
+#include "accel/bvh/mesh_walk.h"
 #else
 #define bvh_walk_avx2 bvh_walk
 #endif

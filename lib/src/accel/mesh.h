@@ -4,8 +4,8 @@
 #ifndef DURER_ACCEL_MESH_ACCEL_H
 #define DURER_ACCEL_MESH_ACCEL_H
 
-#include "accel/bvh.h"
-#include "accel/grid.h"
+#include "accel/bvh/bvh.h"
+#include "accel/grid/grid.h"
 #include "shapes/watertight.h"
 
 #define MESH_LEAF 4

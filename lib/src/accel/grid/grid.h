@@ -6,7 +6,7 @@
 #ifndef DURER_ACCEL_GRID_H
 #define DURER_ACCEL_GRID_H
 
-#include "accel/bvh.h" /* dr_best */
+#include "accel/bvh/bvh.h" /* dr_best */
 
 /* Cells per axis are about DR_GRID_LAMBDA * N^(1/3) for a cubic box (about
  * lambda^3 N cells in all, shaped to the box), each axis clamped to

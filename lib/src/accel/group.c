@@ -7,8 +7,8 @@
 #include "memory.h"
 #include "bounds.h"
 #include "scene.h"
-#include "accel/bvh.h"
-#include "accel/grid.h"
+#include "accel/bvh/bvh.h"
+#include "accel/grid/grid.h"
 
 #include <string.h>
 

@@ -10,7 +10,7 @@
  * a min and a max of four lanes, which compilers vectorise. */
 #include "vec.h"
 #include "memory.h"
-#include "accel/bvh.h"
+#include "accel/bvh/bvh.h"
 
 #include <float.h>
 #include <string.h>

@@ -4,7 +4,7 @@
 #include "memory.h"
 #include "bounds.h"
 #include "vec.h"
-#include "accel/grid.h"
+#include "accel/grid/grid.h"
 #include "accel/slab.h"
 
 #include <string.h>
