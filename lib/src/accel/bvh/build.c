@@ -1,16 +1,12 @@
-/* bvh_build.c -- binned SAH construction (Wald 2007), O(N log N).  At each
- * node the item centroids are dropped into bins along all three axes in one
- * pass, the surface area heuristic is swept over the bin boundaries, and
- * the items are partitioned in place; the partition also gathers both
- * children's bounds and centroid bounds, so no node needs a pass of its
- * own.  Work goes through an explicit task stack, and the wide nodes that
- * traversal walks are made straight from the binary splits.
- *
- * Boxes are held as four floats (x, y, z and a zero) so that growing one is
- * a min and a max of four lanes, which compilers vectorise. */
+/* build.c -- binned SAH construction (Wald 2007), O(N log N), behind the
+ * task interface of build.h.  At each task the item centroids are dropped
+ * into bins along all three axes in one pass, the surface area heuristic
+ * is swept over the bin boundaries, and the items are partitioned in
+ * place; the partition also gathers both children's bounds and centroid
+ * bounds, so no task needs a pass of its own. */
 #include "vec.h"
 #include "memory.h"
-#include "accel/bvh/bvh.h"
+#include "accel/bvh/build.h"
 
 #include <float.h>
 #include <string.h>
@@ -19,35 +15,15 @@
 /* SAH costs relative to one item test. */
 #define COST_NODE 3.0f
 #define COST_ITEM 1.2f
-/* Past this depth nodes are halved by count, so no walk exceeds
+/* Past this depth tasks are halved by count, so no walk exceeds
  * DR_BVH_MAX_DEPTH (pathological inputs only). */
 #define SAH_DEPTH 48
 
-typedef struct fbox { float lo[4], hi[4]; } fbox;
-
-/* One item while building: its box; ids[] moves along with it. */
-typedef struct build_item { fbox b; } build_item;
-
-typedef struct split {
-    int axis, bin; /* items with bin < `bin` go left; axis -1 = no split */
-    float cost;
-} split;
-
-/* A node to build: items [begin, end), their bounds and centroid bounds
- * (centroids are doubled: lo + hi), and once decided, its split. */
-typedef struct build_task {
-    fbox bounds, centroids;
-    uint32_t node, begin, end, depth;
-    split s;
-    int leaf;
-} build_task;
-
-typedef struct builder {
-    build_item *items;
-    uint32_t *ids;
-    dr_bvh_node *out;
-    int max_leaf;
-} builder;
+typedef dr_fbox fbox;
+typedef dr_bvh_split split;
+typedef dr_bvh_task build_task;
+typedef dr_bvh_item build_item;
+typedef dr_bvh_builder builder;
 
 /* --------------------------------------------------------------- boxes */
 
@@ -97,7 +73,7 @@ static void fbox_grow_centroid(fbox *b, const fbox *p)
 }
 #endif
 
-static float half_area(const fbox *b)
+float dr_fbox_half_area(const fbox *b)
 {
     float dx = b->hi[0] - b->lo[0], dy = b->hi[1] - b->lo[1], dz = b->hi[2] - b->lo[2];
     return dx * dy + dy * dz + dz * dx;
@@ -169,7 +145,7 @@ static split best_split(const builder *bd, const build_task *t)
     split best;
     uint32_t i, count = t->end - t->begin;
     int k, b, nb = bins_for(count);
-    float node_area = half_area(&t->bounds), raw_best = FLT_MAX;
+    float node_area = dr_fbox_half_area(&t->bounds), raw_best = FLT_MAX;
     best.axis = -1;
     best.bin = 0;
     best.cost = FLT_MAX;
@@ -197,7 +173,7 @@ static split best_split(const builder *bd, const build_task *t)
         for (b = nb - 1; b > 0; b--) {
             fbox_grow(&acc, &bins[k][b].b);
             n += bins[k][b].count;
-            right_area[b] = half_area(&acc);
+            right_area[b] = dr_fbox_half_area(&acc);
             right_count[b] = n;
         }
         fbox_empty(&acc);
@@ -207,7 +183,7 @@ static split best_split(const builder *bd, const build_task *t)
             fbox_grow(&acc, &bins[k][b - 1].b);
             n += bins[k][b - 1].count;
             if (n == 0 || right_count[b] == 0) continue;
-            raw = half_area(&acc) * (float)n + right_area[b] * (float)right_count[b];
+            raw = dr_fbox_half_area(&acc) * (float)n + right_area[b] * (float)right_count[b];
             if (raw < raw_best) {
                 raw_best = raw;
                 best.axis = k;
@@ -290,211 +266,52 @@ static void decide(const builder *bd, build_task *t)
     t->leaf = count <= (uint32_t)bd->max_leaf && (t->s.axis < 0 || t->s.cost >= COST_ITEM * (float)count);
 }
 
-static void set_child(dr_bvh_node *q, int k, const fbox *b, uint32_t ref, uint32_t count)
-{
-    int j;
-    for (j = 0; j < 3; j++) {
-        q->b[j][k] = b->lo[j];
-        q->b[3 + j][k] = b->hi[j];
-    }
-    q->ref[k] = ref;
-    q->count[k] = count;
-}
-
-static void set_empty(dr_bvh_node *q, int k)
-{
-    int j;
-    for (j = 0; j < 3; j++) {
-        q->b[j][k] = INFINITY;
-        q->b[3 + j][k] = -INFINITY;
-    }
-    q->ref[k] = DR_BVH_EMPTY;
-    q->count[k] = 0;
-}
-
-/* The child to split next: the inner one (leaves = 0), or the leaf of two
- * or more items (leaves = 1), of largest area; -1 if none. */
-static int pick(const build_task *kids, int nk, int leaves)
-{
-    int k, best = -1;
-    float area = -1;
-    for (k = 0; k < nk; k++) {
-        float a = half_area(&kids[k].bounds);
-        if (kids[k].leaf == leaves && (!leaves || kids[k].end - kids[k].begin > 1) && a > area) {
-            area = a;
-            best = k;
-        }
-    }
-    return best;
-}
-
-/* The wide tree over the root task, straight from the binary splits (Wald
- * et al. 2008's collapse done on the fly): a node starts with one inner
- * child and keeps splitting the inner child of largest area until it has
- * DR_BVH_WIDTH children; leaves are items, inner children become nodes of
- * their own.  Slots still free then go to halves of the largest leaves:
- * smaller boxes in a node that is visited anyway.  Returns the number of
- * nodes. */
-static size_t build_nodes(builder *bd, build_task *stack, const build_task *root)
-{
-    size_t next = 1;
-    int top = 1;
-    stack[0] = *root;
-    stack[0].node = 0;
-    while (top > 0) {
-        build_task kids[DR_BVH_WIDTH];
-        dr_bvh_node *q;
-        int nk = 1, k;
-        kids[0] = stack[--top];
-        q = &bd->out[kids[0].node];
-        while (nk < DR_BVH_WIDTH) {
-            int open = pick(kids, nk, 0), leaf = 0;
-            if (open < 0) { /* no inner child left: split leaves into the free slots */
-                open = pick(kids, nk, 1);
-                leaf = 1;
-            }
-            if (open < 0) break;
-            partition(bd, &kids[open], &kids[open], &kids[nk]);
-            decide(bd, &kids[open]);
-            decide(bd, &kids[nk]);
-            kids[open].leaf |= leaf;
-            kids[nk].leaf |= leaf;
-            nk++;
-        }
-        for (k = 0; k < DR_BVH_WIDTH; k++) {
-            if (k >= nk) {
-                set_empty(q, k);
-            } else if (kids[k].leaf) {
-                set_child(q, k, &kids[k].bounds, kids[k].begin, kids[k].end - kids[k].begin);
-            } else {
-                set_child(q, k, &kids[k].bounds, (uint32_t)next, 0);
-                stack[top] = kids[k];
-                stack[top++].node = (uint32_t)next++;
-            }
-        }
-    }
-    return next;
-}
-
-/* Nodes live in a 64-byte aligned block: room for `count` of them. */
-/* `optional`: a failure is no error (the caller does without). */
-static int alloc_nodes(durer_scene *s, dr_bvh *b, size_t count, int optional)
-{
-    b->block_size = count * sizeof(dr_bvh_node) + 64;
-    b->block = optional ? dr_try_alloc(s, b->block_size) : dr_alloc(s, b->block_size);
-    if (!b->block) return 0;
-    b->nodes = (dr_bvh_node *)((char *)b->block + (64 - (uintptr_t)b->block % 64) % 64);
-    return 1;
-}
-
 /* ----------------------------------------------------------- the calls */
 
-/* Items filled by the caller: build, and keep the leaf order.  A root that
- * is a leaf still gets a node (one child). */
-static durer_status build_from_items(durer_scene *s, builder *bd, size_t n, dr_bvh *out)
+void dr_bvh_split_task(builder *bd, const build_task *t, build_task *left, build_task *right)
 {
-    build_task root, *stack;
-    size_t i, stack_size = ((DR_BVH_WIDTH - 1) * DR_BVH_MAX_DEPTH + DR_BVH_WIDTH) * sizeof *stack;
-    task_empty(&root);
-    for (i = 0; i < n; i++) task_grow(&root, &bd->items[i].b);
-    root.begin = 0;
-    root.end = (uint32_t)n;
-    root.depth = 0;
-    decide(bd, &root);
-    /* Every node but the root holds an inner node's range: at most n. */
-    stack = (build_task *)dr_alloc(s, stack_size);
-    if (!stack || !alloc_nodes(s, out, n + 1, 0)) {
-        if (stack) dr_free(s, stack, stack_size);
-        return DURER_ERROR_OUT_OF_MEMORY;
-    }
-    bd->out = out->nodes;
-    if (root.leaf) {
-        set_child(out->nodes, 0, &root.bounds, 0, (uint32_t)n);
-        for (i = 1; i < DR_BVH_WIDTH; i++) set_empty(out->nodes, (int)i);
-        out->node_count = 1;
-    } else {
-        root.leaf = 0;
-        out->node_count = build_nodes(bd, stack, &root);
-    }
-    dr_free(s, stack, stack_size);
-    if (out->node_count < n + 1) { /* keep only what the tree uses */
-        dr_bvh tight = *out;
-        if (alloc_nodes(s, &tight, out->node_count, 1)) {
-            memcpy(tight.nodes, out->nodes, out->node_count * sizeof *out->nodes);
-            dr_free(s, out->block, out->block_size);
-            *out = tight;
-        }
-    }
-    return DURER_OK;
+    partition(bd, t, left, right);
+    decide(bd, left);
+    decide(bd, right);
 }
 
-/* Allocate the items and the item map (out->items doubles as ids). */
-static durer_status builder_init(durer_scene *s, builder *bd, size_t n, int max_leaf, dr_bvh *out)
+void dr_bvh_root(const builder *bd, build_task *root)
 {
-    memset(out, 0, sizeof *out);
+    size_t i;
+    task_empty(root);
+    for (i = 0; i < bd->n; i++) task_grow(root, &bd->items[i].b);
+    root->begin = 0;
+    root->end = (uint32_t)bd->n;
+    root->depth = 0;
+    decide(bd, root);
+}
+
+durer_status dr_bvh_builder_init(durer_scene *s, builder *bd, const durer_box *boxes, const durer_vec3 *v,
+                                 const uint32_t *idx, size_t n, int max_leaf, uint32_t *ids)
+{
+    size_t i;
     memset(bd, 0, sizeof *bd);
     if (n > 0x7FFFFFFFu) return dr_error(s, DURER_ERROR_LIMIT, "bvh: more than 2^31 items");
     bd->items = (build_item *)dr_alloc(s, n * sizeof *bd->items);
-    out->items = (uint32_t *)dr_alloc(s, n * sizeof *out->items);
-    out->item_count = out->items ? n : 0;
-    bd->ids = out->items;
+    if (!bd->items) return DURER_ERROR_OUT_OF_MEMORY;
+    bd->ids = ids;
+    bd->n = n;
     bd->max_leaf = max_leaf;
-    if (!bd->items || !out->items) {
-        if (bd->items) dr_free(s, bd->items, n * sizeof *bd->items);
-        dr_bvh_release(s, out);
-        return DURER_ERROR_OUT_OF_MEMORY;
+    for (i = 0; i < n; i++) {
+        if (boxes) {
+            fbox_outward(&bd->items[i].b, boxes[i].min, boxes[i].max);
+        } else {
+            const uint32_t *t = idx + 3 * i;
+            durer_vec3 a = v[t[0]], b = v[t[1]], c = v[t[2]];
+            fbox_outward(&bd->items[i].b, dr_vmin(a, dr_vmin(b, c)), dr_vmax(a, dr_vmax(b, c)));
+        }
+        ids[i] = (uint32_t)i;
     }
     return DURER_OK;
 }
 
-/* Items from double boxes (boxes) or from triangles (v, idx). */
-static durer_status build(durer_scene *s, const durer_box *boxes, const durer_vec3 *v, const uint32_t *idx, size_t n,
-                          int max_leaf, dr_bvh *out)
+void dr_bvh_builder_free(durer_scene *s, builder *bd)
 {
-    builder bd;
-    size_t i;
-    durer_status st;
-    if (n == 0) {
-        memset(out, 0, sizeof *out);
-        return DURER_OK;
-    }
-    st = builder_init(s, &bd, n, max_leaf, out);
-    if (st != DURER_OK) return st;
-    for (i = 0; i < n; i++) {
-        if (boxes) {
-            fbox_outward(&bd.items[i].b, boxes[i].min, boxes[i].max);
-        } else {
-            const uint32_t *t = idx + 3 * i;
-            durer_vec3 a = v[t[0]], b = v[t[1]], c = v[t[2]];
-            fbox_outward(&bd.items[i].b, dr_vmin(a, dr_vmin(b, c)), dr_vmax(a, dr_vmax(b, c)));
-        }
-        bd.ids[i] = (uint32_t)i;
-    }
-    st = build_from_items(s, &bd, n, out);
-    dr_free(s, bd.items, n * sizeof *bd.items);
-    if (st != DURER_OK) dr_bvh_release(s, out);
-    return st;
-}
-
-durer_status dr_bvh_build(durer_scene *s, const durer_box *boxes, size_t n, int max_leaf, dr_bvh *out)
-{
-    return build(s, boxes, NULL, NULL, n, max_leaf, out);
-}
-
-durer_status dr_bvh_build_triangles(durer_scene *s, const durer_vec3 *v, const uint32_t *idx, size_t n,
-                                     int max_leaf, dr_bvh *out)
-{
-    return build(s, NULL, v, idx, n, max_leaf, out);
-}
-
-void dr_bvh_release(durer_scene *s, dr_bvh *b)
-{
-    if (b->block) dr_free(s, b->block, b->block_size);
-    if (b->items) dr_free(s, b->items, b->item_count * sizeof *b->items);
-    memset(b, 0, sizeof *b);
-}
-
-size_t dr_bvh_bytes(const dr_bvh *b)
-{
-    return b->node_count * sizeof(dr_bvh_node) + b->item_count * sizeof(uint32_t);
+    if (bd->items) dr_free(s, bd->items, bd->n * sizeof *bd->items);
+    bd->items = NULL;
 }

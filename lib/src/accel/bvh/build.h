@@ -1,0 +1,55 @@
+/* build.h -- the BVH builder, apart from the node layout: binned SAH
+ * splits over items (Wald 2007), handed out one task at a time.  A layout
+ * (layout.c: the wide nodes traversal walks) asks for the root task, then
+ * splits the tasks it chooses; the builder never sees a node.  Items move
+ * in place as tasks split, so a leaf is a run [begin, end) of the final
+ * item order, ids[] holding each item's index in the caller's array.
+ *
+ * Boxes are held as four floats (x, y, z and a zero) so that growing one is
+ * a min and a max of four lanes, which compilers vectorise. */
+#ifndef DURER_ACCEL_BVH_BUILD_H
+#define DURER_ACCEL_BVH_BUILD_H
+
+#include "accel/bvh/bvh.h"
+
+typedef struct dr_fbox { float lo[4], hi[4]; } dr_fbox;
+
+typedef struct dr_bvh_split {
+    int axis, bin; /* items with bin < `bin` go left; axis -1 = no split */
+    float cost;
+} dr_bvh_split;
+
+/* A node to build: items [begin, end), their bounds and centroid bounds
+ * (centroids are doubled: lo + hi), its split once decided, and whether it
+ * is a leaf.  node is the layout's, untouched by the builder. */
+typedef struct dr_bvh_task {
+    dr_fbox bounds, centroids;
+    uint32_t node, begin, end, depth;
+    dr_bvh_split s;
+    int leaf;
+} dr_bvh_task;
+
+typedef struct dr_bvh_item { dr_fbox b; } dr_bvh_item;
+
+typedef struct dr_bvh_builder {
+    dr_bvh_item *items;
+    uint32_t *ids; /* the caller's; moves along with items */
+    size_t n;
+    int max_leaf;
+} dr_bvh_builder;
+
+/* Items from n double boxes (boxes) or n triangles (v, idx), rounded
+ * outward to floats; ids[i] = i.  Fails only for lack of memory or past
+ * 2^31 items. */
+durer_status dr_bvh_builder_init(durer_scene *s, dr_bvh_builder *bd, const durer_box *boxes, const durer_vec3 *v,
+                                 const uint32_t *idx, size_t n, int max_leaf, uint32_t *ids);
+void dr_bvh_builder_free(durer_scene *s, dr_bvh_builder *bd);
+/* The task of all items, decided. */
+void dr_bvh_root(const dr_bvh_builder *bd, dr_bvh_task *root);
+/* Split t by its split (halved by count when it has none) into left and
+ * right, each decided; left may be t itself. */
+void dr_bvh_split_task(dr_bvh_builder *bd, const dr_bvh_task *t, dr_bvh_task *left, dr_bvh_task *right);
+/* Half the surface area of a box: the SAH's measure, and the layout's. */
+float dr_fbox_half_area(const dr_fbox *b);
+
+#endif
