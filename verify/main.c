@@ -1,189 +1,208 @@
-/* main.c -- durer-verify SCENE... [--size WxH] [--report DIR] [options]:
- * each scene rendered by durer and by POV-Ray, one line of figures each,
- * then "N passed, N failed".  Exit 0 when every scene meets the thresholds,
- * 1 when one does not (or cannot be run), 2 on a usage error. */
+/* main.c -- durer-verify SCENE... [options]: each scene rendered by durer and
+ * by POV-Ray, one line of figures each, then "N passed, N failed"
+ * (options.c has the options and their help).
+ *
+ * Exit status: 0 every scene ok; 1 usage; 2 input (a scene that cannot be
+ * loaded, a wrong thresholds file, a value beyond a limit); 3 output or
+ * system (the report, the work folder, POV-Ray); 4 every scene ran and one
+ * FAILed.  When several apply the smallest wins (vf_exit_combine): an error
+ * means the verdict is incomplete, which matters more than a FAIL. */
 #include "verify.h"
 
 #include <stdlib.h>
 #include <string.h>
 
+/* The installed binary is built with the installed file's path. */
 #ifndef VF_THRESHOLDS_FILE
 #define VF_THRESHOLDS_FILE "verify/thresholds.conf"
 #endif
 
-static const char usage[] =
-    "usage: durer-verify SCENE... [options]\n"
-    "  --size WxH          image size (default 96x96)\n"
-    "  --report DIR        write DIR/index.html with images and heat-maps\n"
-    "  --thresholds FILE   limits (default " VF_THRESHOLDS_FILE ")\n"
-    "  --povray PROGRAM    POV-Ray to run (default povray)\n"
-    "  --work DIR          where run folders are made (default /tmp)\n"
-    "  --jobs N            POV-Ray runs at once (default 4; they mostly sleep)\n"
-    "  --keep              keep each run's folder (SDL, POV-Ray log, frames)\n"
-    "  --shadows           cast shadow rays in both (scenes are named NAME+shadows)\n"
-    "  --verbose           say what does not map and why, on stderr\n";
-
-static const char *base_name(const char *path)
-{
-    const char *slash = strrchr(path, '/');
-    return slash ? slash + 1 : path;
-}
-
 /* One scene on its way: loaded and started, or failed with a message. */
 typedef struct scene_job {
-    const char *path;
-    char name[256]; /* what the line and the report call it */
+    char name[512]; /* what the line and the report call it */
     durer_scene *scene;
     vf_outcome out;
-    int failed;
+    int status;     /* VF_EXIT_INPUT or _OUTPUT once it cannot go on */
     char err[2048];
 } scene_job;
 
 typedef struct settings {
-    int width, height, shadows, verbose;
+    const vf_args *args;
     vf_run_options opt;
     vf_report *report;
 } settings;
 
-static void start_scene(scene_job *job, const char *path, const settings *set)
+/* The last `parts` components of path ("a/b/c.txt", 2: "b/c.txt"). */
+static const char *path_tail(const char *path, int parts)
 {
+    const char *p = path + strlen(path);
+    while (p > path) {
+        if (p[-1] == '/' && --parts == 0) return p;
+        p--;
+    }
+    return path;
+}
+
+/* A scene's name: its file name, or as much of its path as tells it apart
+ * from the other scenes' (a/sphere.txt, b/sphere.txt). */
+static void scene_name(const vf_args *a, int index, char *out, size_t size)
+{
+    const char *mine = NULL;
+    int parts, k, clash = 1;
+    for (parts = 1; clash; parts++) {
+        mine = path_tail(a->scenes[index], parts);
+        clash = 0;
+        for (k = 0; k < a->scene_count && !clash; k++)
+            clash = k != index && strcmp(path_tail(a->scenes[k], parts), mine) == 0 &&
+                    strcmp(a->scenes[k], a->scenes[index]) != 0;
+        if (mine == a->scenes[index]) break; /* the whole path */
+    }
+    snprintf(out, size, "%s%s", mine, a->shadows ? "+shadows" : "");
+}
+
+static void start_scene(scene_job *job, int index, const settings *set)
+{
+    const vf_args *a = set->args;
+    const char *path = a->scenes[index];
     vf_view view;
+    durer_status st;
+    long height = a->height;
     memset(job, 0, sizeof *job);
-    job->path = path;
-    snprintf(job->name, sizeof job->name, "%s%s", base_name(path), set->shadows ? "+shadows" : "");
+    scene_name(a, index, job->name, sizeof job->name);
+    job->status = VF_EXIT_INPUT;
     job->scene = durer_scene_create();
-    job->failed = 1;
     if (!job->scene) {
         snprintf(job->err, sizeof job->err, "out of memory");
         return;
     }
-    if (durer_scene_load(job->scene, path) != DURER_OK || durer_scene_commit(job->scene) != DURER_OK) {
-        snprintf(job->err, sizeof job->err, "%s", durer_scene_error(job->scene));
+    st = durer_scene_load(job->scene, path);
+    if (st == DURER_OK) st = durer_scene_set_option(job->scene, DURER_OPTION_ACCEL, a->accel);
+    if (st == DURER_OK) st = durer_scene_commit(job->scene);
+    if (st != DURER_OK) {
+        const char *msg = durer_scene_error(job->scene);
+        /* durer's messages name the file and line already. */
+        if (msg[0]) snprintf(job->err, sizeof job->err, "%s", msg);
+        else snprintf(job->err, sizeof job->err, "%s: %s", path, durer_status_string(st));
         return;
     }
     memset(&view, 0, sizeof view);
     view.scene = job->scene;
-    view.width = set->width;
-    view.height = set->height;
-    view.shadows = set->shadows;
+    view.shadows = a->shadows;
     if (durer_scene_get_camera(job->scene, &view.camera) != DURER_OK) {
-        snprintf(job->err, sizeof job->err, "the scene has no camera");
+        snprintf(job->err, sizeof job->err, "%s: the scene has no camera", path);
         return;
     }
-    job->failed = vf_run_start(&view, &view, &set->opt, &job->out, job->err, sizeof job->err) != 0;
+    if (height == 0 && vf_height_for(a->width, view.camera.aspect, &height, job->err, sizeof job->err) != 0) return;
+    view.width = (int)a->width;
+    view.height = (int)height;
+    job->status = VF_EXIT_OK;
+    if (vf_run_start(&view, &view, &set->opt, &job->out, job->err, sizeof job->err) != 0)
+        job->status = VF_EXIT_OUTPUT;
 }
 
-/* Wait for a started scene, print its line; 1 if it passes. */
+/* Wait for a started scene, print its line; its VF_EXIT_ code. */
 static int finish_scene(scene_job *job, const settings *set)
 {
     const char *name = job->name;
-    char line[512];
-    int ok = 0;
-    if (!job->failed) job->failed = vf_run_finish(&set->opt, &job->out, job->err, sizeof job->err) != 0;
-    if (job->failed) {
+    const vf_outcome *o = &job->out;
+    char line[512], err[1024];
+    int status = job->status;
+    if (status == VF_EXIT_OK && vf_run_finish(&set->opt, &job->out, job->err, sizeof job->err) != 0)
+        status = VF_EXIT_OUTPUT;
+    if (status != VF_EXIT_OK) {
         printf("%s error: %s status=FAIL\n", name, job->err);
-        if (set->report) vf_report_add(set->report, name, NULL, NULL, NULL, NULL, job->err);
+        if (set->report && vf_report_add(set->report, name, NULL, NULL, NULL, NULL, job->err, err, sizeof err) != 0) {
+            fprintf(stderr, "durer-verify: %s: report: %s\n", name, err);
+            status = vf_exit_combine(status, VF_EXIT_OUTPUT);
+        }
     } else {
-        const vf_outcome *o = &job->out;
         vf_result_line(&o->result, name, line, sizeof line);
         printf("%s\n", line);
-        if (set->verbose && !o->mapping.lighting_exact)
+        if (set->args->verbose && !o->mapping.lighting_exact)
             fprintf(stderr, "%s: lighting not exact: %s\n", name, o->mapping.why);
-        if (set->verbose && !o->result.status_ok) fprintf(stderr, "%s: %s\n", name, o->result.why);
-        if (set->verbose && o->folder[0]) fprintf(stderr, "%s: kept %s\n", name, o->folder);
-        if (set->report && vf_report_add(set->report, name, &o->durer, &o->pov, &o->result, &o->mapping, NULL) != 0)
-            fprintf(stderr, "durer-verify: %s: cannot write the report's images\n", name);
-        ok = o->result.status_ok;
+        if (set->args->verbose && !o->result.status_ok) fprintf(stderr, "%s: %s\n", name, o->result.why);
+        status = o->result.status_ok ? VF_EXIT_OK : VF_EXIT_FAIL;
+        if (set->report &&
+            vf_report_add(set->report, name, &o->durer, &o->pov, &o->result, &o->mapping, NULL, err, sizeof err) != 0) {
+            fprintf(stderr, "durer-verify: %s: report: %s\n", name, err);
+            status = vf_exit_combine(status, VF_EXIT_OUTPUT);
+        }
     }
+    if (set->opt.keep && o->folder[0]) fprintf(stderr, "%s: kept %s\n", name, o->folder);
     fflush(stdout);
     vf_outcome_free(&job->out, &set->opt);
     durer_scene_free(job->scene);
-    return ok;
+    return status;
 }
 
 int main(int argc, char **argv)
 {
     settings set;
-    const char *report_dir = NULL, *thresholds = VF_THRESHOLDS_FILE;
-    char err[1024];
-    int i, scenes = 0, passed = 0, jobs = 4, head = 0, running = 0;
+    vf_args args;
+    char err[1024], line[1024];
+    int i, passed = 0, head = 0, running = 0, jobs, status, exit_code = VF_EXIT_OK;
     scene_job *ring;
     memset(&set, 0, sizeof set);
-    set.width = set.height = 96;
-    for (i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        int has_value = i + 1 < argc;
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            fputs(usage, stdout);
-            return 0;
-        } else if (strcmp(a, "--size") == 0 && has_value) {
-            char tail;
-            if (sscanf(argv[++i], "%dx%d%c", &set.width, &set.height, &tail) != 2 || set.width < 1 ||
-                set.height < 1 || set.width > 4096 || set.height > 4096) {
-                fprintf(stderr, "durer-verify: --size wants WxH, e.g. 64x64\n");
-                return 2;
-            }
-        } else if (strcmp(a, "--jobs") == 0 && has_value) {
-            jobs = atoi(argv[++i]);
-            if (jobs < 1 || jobs > 64) {
-                fprintf(stderr, "durer-verify: --jobs wants 1 to 64\n");
-                return 2;
-            }
-        } else if (strcmp(a, "--report") == 0 && has_value) {
-            report_dir = argv[++i];
-        } else if (strcmp(a, "--thresholds") == 0 && has_value) {
-            thresholds = argv[++i];
-        } else if (strcmp(a, "--povray") == 0 && has_value) {
-            set.opt.povray = argv[++i];
-        } else if (strcmp(a, "--work") == 0 && has_value) {
-            set.opt.work_dir = argv[++i];
-        } else if (strcmp(a, "--keep") == 0) {
-            set.opt.keep = 1;
-        } else if (strcmp(a, "--shadows") == 0) {
-            set.shadows = 1;
-        } else if (strcmp(a, "--verbose") == 0) {
-            set.verbose = 1;
-        } else if (a[0] == '-' && a[1] == '-') {
-            fprintf(stderr, "durer-verify: unknown or incomplete option '%s'\n%s", a, usage);
-            return 2;
-        }
+    status = vf_parse_args(argc, argv, VF_THRESHOLDS_FILE, &args, err, sizeof err);
+    if (status != VF_EXIT_OK || args.help) {
+        if (args.help && status == VF_EXIT_OK) vf_print_help(stdout, VF_THRESHOLDS_FILE);
+        else fprintf(stderr, "durer-verify: %s (see durer-verify --help)\n", err);
+        free(args.scenes);
+        return status;
     }
-    if (vf_thresholds_load(thresholds, &set.opt.thresholds, err, sizeof err) != 0) {
-        fprintf(stderr, "durer-verify: %s\n", err);
-        return 2;
-    }
-    if (report_dir && !(set.report = vf_report_open(report_dir, &set.opt.thresholds, err, sizeof err))) {
-        fprintf(stderr, "durer-verify: %s\n", err);
-        return 2;
-    }
+    set.args = &args;
+    set.opt.povray = args.povray;
+    set.opt.work_dir = args.work_dir;
+    set.opt.keep = args.keep;
+    jobs = (int)args.jobs;
+    status = VF_EXIT_INPUT;
+    if (vf_thresholds_load(args.thresholds, &set.opt.thresholds, err, sizeof err) != 0) goto fail;
+    status = VF_EXIT_OUTPUT;
+    if (args.work_dir && vf_make_dirs(args.work_dir, err, sizeof err) != 0) goto fail;
+    if (args.report_dir &&
+        !(set.report = vf_report_open(args.report_dir, &set.opt.thresholds, args.link_report, err, sizeof err)))
+        goto fail;
     ring = calloc((size_t)jobs, sizeof *ring);
-    if (!ring) return 2;
-    for (i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (strcmp(a, "--size") == 0 || strcmp(a, "--report") == 0 || strcmp(a, "--thresholds") == 0 ||
-            strcmp(a, "--povray") == 0 || strcmp(a, "--work") == 0 || strcmp(a, "--jobs") == 0) {
-            i++;
-            continue;
-        }
-        if (a[0] == '-' && a[1] == '-') continue;
+    if (!ring) {
+        snprintf(err, sizeof err, "out of memory");
+        if (set.report) vf_report_close(set.report, line, sizeof line); /* the first error is the one */
+        goto fail;
+    }
+    for (i = 0; i < args.scene_count; i++) {
         /* Up to `jobs` POV-Ray runs at once; lines come out in order. */
         if (running == jobs) {
-            passed += finish_scene(&ring[head], &set);
+            status = finish_scene(&ring[head], &set);
+            passed += status == VF_EXIT_OK;
+            exit_code = vf_exit_combine(exit_code, status);
             head = (head + 1) % jobs;
             running--;
         }
-        start_scene(&ring[(head + running) % jobs], a, &set);
+        start_scene(&ring[(head + running) % jobs], i, &set);
         running++;
-        scenes++;
     }
-    for (; running > 0; running--, head = (head + 1) % jobs) passed += finish_scene(&ring[head], &set);
+    for (; running > 0; running--, head = (head + 1) % jobs) {
+        status = finish_scene(&ring[head], &set);
+        passed += status == VF_EXIT_OK;
+        exit_code = vf_exit_combine(exit_code, status);
+    }
     free(ring);
-    if (set.report && vf_report_close(set.report) != 0) fprintf(stderr, "durer-verify: cannot finish the report\n");
-    if (scenes == 0) {
-        fputs(usage, stderr);
-        return 2;
+    if (set.report) {
+        if (vf_report_close(set.report, err, sizeof err) != 0) {
+            fprintf(stderr, "durer-verify: report: %s\n", err);
+            exit_code = vf_exit_combine(exit_code, VF_EXIT_OUTPUT);
+        } else {
+            printf("report: %s/index.html\n", args.report_dir);
+        }
     }
-    if (report_dir) printf("report: %s/index.html\n", report_dir);
-    printf("%d passed, %d failed\n", passed, scenes - passed);
-    return passed == scenes ? 0 : 1;
+    printf("%d passed, %d failed\n", passed, args.scene_count - passed);
+    free(args.scenes);
+    if (fflush(stdout) != 0) {
+        perror("durer-verify: stdout");
+        exit_code = vf_exit_combine(exit_code, VF_EXIT_OUTPUT);
+    }
+    return exit_code;
+fail:
+    fprintf(stderr, "durer-verify: %s\n", err);
+    free(args.scenes);
+    return status;
 }

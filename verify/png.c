@@ -1,92 +1,82 @@
-/* png.c -- 8-bit RGB PNG files for the report, with no library: the image
- * data goes into zlib "stored" (uncompressed) deflate blocks, which every
- * PNG reader accepts.  Report images are small, so size does not matter. */
+/* png.c -- 8-bit RGB PNG files for the report, through libpng. */
 #include "verify.h"
 
-#include <stdlib.h>
+#include <errno.h>
+#include <png.h>
+#include <setjmp.h>
 #include <string.h>
 
-static uint32_t crc32_update(uint32_t crc, const unsigned char *p, size_t n)
-{
-    size_t i;
-    int b;
-    for (i = 0; i < n; i++) {
-        crc ^= p[i];
-        for (b = 0; b < 8; b++) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
-    }
-    return crc;
-}
-
-static void put32(unsigned char *p, uint32_t v)
-{
-    p[0] = (unsigned char)(v >> 24);
-    p[1] = (unsigned char)(v >> 16);
-    p[2] = (unsigned char)(v >> 8);
-    p[3] = (unsigned char)v;
-}
-
-static int write_chunk(FILE *f, const char *type, const unsigned char *data, size_t n)
-{
-    unsigned char head[8], tail[4];
-    uint32_t crc;
-    put32(head, (uint32_t)n);
-    memcpy(head + 4, type, 4);
-    crc = crc32_update(0xFFFFFFFFu, head + 4, 4);
-    crc = crc32_update(crc, data, n) ^ 0xFFFFFFFFu;
-    put32(tail, crc);
-    return fwrite(head, 1, 8, f) == 8 && (n == 0 || fwrite(data, 1, n, f) == n) && fwrite(tail, 1, 4, f) == 4 ? 0
-                                                                                                                : -1;
-}
-
-int vf_png_write(const char *path, int width, int height, const unsigned char *rgb)
-{
-    static const unsigned char signature[8] = {137, 'P', 'N', 'G', '\r', '\n', 26, '\n'};
-    size_t row = (size_t)width * 3 + 1, raw_size = row * (size_t)height, blocks = raw_size / 65535 + 1;
-    size_t z_size = 2 + raw_size + 5 * blocks + 4, at = 0, done = 0, y;
-    unsigned char ihdr[13], *raw = malloc(raw_size), *z = malloc(z_size);
-    uint32_t s1 = 1, s2 = 0;
+typedef struct png_failure {
+    const char *path;
     FILE *f;
-    int rc = -1;
-    if (!raw || !z) goto out;
-    for (y = 0; y < (size_t)height; y++) {
-        raw[y * row] = 0; /* filter: none */
-        memcpy(raw + y * row + 1, rgb + y * (row - 1), row - 1);
+    char *err;
+    size_t err_size;
+} png_failure;
+
+static void on_png_error(png_structp png, png_const_charp message)
+{
+    png_failure *failure = png_get_error_ptr(png);
+    /* libpng writes through stdio: a failed write leaves errno set. */
+    if (ferror(failure->f) && errno)
+        snprintf(failure->err, failure->err_size, "%s: %s: %s", failure->path, message, strerror(errno));
+    else
+        snprintf(failure->err, failure->err_size, "%s: %s", failure->path, message);
+    png_longjmp(png, 1);
+}
+
+static void on_png_warning(png_structp png, png_const_charp message)
+{
+    (void)png;
+    (void)message;
+}
+
+/* Outside the setjmp frame, so that no local of it changes after setjmp. */
+static void write_rows(png_structp png, int width, int height, const unsigned char *rgb)
+{
+    int y;
+    for (y = 0; y < height; y++) png_write_row(png, rgb + (size_t)y * (size_t)width * 3);
+}
+
+int vf_png_write(const char *path, int width, int height, const unsigned char *rgb, char *err, size_t err_size)
+{
+    png_failure failure;
+    png_structp png;
+    png_infop info = NULL;
+    FILE *f = fopen(path, "wb");
+    if (!f) {
+        snprintf(err, err_size, "%s: %s", path, strerror(errno));
+        return -1;
     }
-    z[at++] = 0x78; /* deflate, 32K window */
-    z[at++] = 0x01; /* no preset dictionary; (0x78 << 8 | 0x01) % 31 == 0 */
-    do {
-        size_t len = raw_size - done > 65535 ? 65535 : raw_size - done;
-        z[at++] = done + len == raw_size ? 1 : 0; /* BFINAL, BTYPE 00 */
-        z[at++] = (unsigned char)(len & 0xFF);
-        z[at++] = (unsigned char)(len >> 8);
-        z[at++] = (unsigned char)(~len & 0xFF);
-        z[at++] = (unsigned char)((~len >> 8) & 0xFF);
-        memcpy(z + at, raw + done, len);
-        at += len;
-        done += len;
-    } while (done < raw_size);
-    for (y = 0; y < raw_size; y++) {
-        s1 = (s1 + raw[y]) % 65521u;
-        s2 = (s2 + s1) % 65521u;
+    failure.path = path;
+    failure.f = f;
+    failure.err = err;
+    failure.err_size = err_size;
+    /* Everything the error path frees exists before setjmp: no local
+     * needs to be volatile. */
+    png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &failure, on_png_error, on_png_warning);
+    if (png) info = png_create_info_struct(png);
+    if (!png || !info) {
+        png_destroy_write_struct(&png, NULL);
+        fclose(f);
+        snprintf(err, err_size, "%s: out of memory", path);
+        return -1;
     }
-    put32(z + at, s2 << 16 | s1);
-    at += 4;
-    put32(ihdr, (uint32_t)width);
-    put32(ihdr + 4, (uint32_t)height);
-    ihdr[8] = 8;  /* bits per sample */
-    ihdr[9] = 2;  /* RGB */
-    ihdr[10] = 0; /* deflate */
-    ihdr[11] = 0; /* adaptive filtering */
-    ihdr[12] = 0; /* no interlace */
-    f = fopen(path, "wb");
-    if (!f) goto out;
-    rc = fwrite(signature, 1, 8, f) == 8 && write_chunk(f, "IHDR", ihdr, 13) == 0 &&
-                 write_chunk(f, "IDAT", z, at) == 0 && write_chunk(f, "IEND", NULL, 0) == 0
-             ? 0
-             : -1;
-    if (fclose(f) != 0) rc = -1;
-out:
-    free(raw);
-    free(z);
-    return rc;
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_write_struct(&png, &info);
+        fclose(f);
+        return -1;
+    }
+    errno = 0;
+    png_init_io(png, f);
+    png_set_IHDR(png, info, (png_uint_32)width, (png_uint_32)height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_write_info(png, info);
+    write_rows(png, width, height, rgb);
+    png_write_end(png, info);
+    png_destroy_write_struct(&png, &info);
+    if (fclose(f) != 0) {
+        snprintf(err, err_size, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    return 0;
 }

@@ -98,30 +98,74 @@ static void log_tail(const char *path, char *out, size_t size)
     fclose(f);
 }
 
+/* What the child reports through the pipe when it cannot become POV-Ray. */
+typedef struct child_failure {
+    int stage; /* 0 opening the log, 1 entering the folder, 2 exec */
+    int error; /* errno */
+} child_failure;
+
 int vf_povray_start(const char *povray, const char *dir, int width, int height, long *pid_out, char *err,
                     size_t err_size)
 {
+    static const char *stages[] = {"cannot open POV-Ray's log", "cannot enter the run's folder", "cannot run"};
     char w_arg[32], h_arg[32], last_arg[32], path[4096];
+    child_failure failure;
+    int fds[2], status;
+    ssize_t got;
     pid_t pid;
     snprintf(w_arg, sizeof w_arg, "+W%d", width);
     snprintf(h_arg, sizeof h_arg, "+H%d", height);
     snprintf(last_arg, sizeof last_arg, "+KFF%d", VF_PASS_COUNT - 1);
     snprintf(path, sizeof path, "%s/povray.log", dir);
+    /* The pipe closes on a successful exec; otherwise the child writes why. */
+    if (pipe(fds) != 0) {
+        snprintf(err, err_size, "pipe: %s", strerror(errno));
+        return -1;
+    }
+    if (fcntl(fds[1], F_SETFD, FD_CLOEXEC) != 0) {
+        snprintf(err, err_size, "fcntl: %s", strerror(errno));
+        close(fds[0]);
+        close(fds[1]);
+        return -1;
+    }
     fflush(NULL);
     pid = fork();
     if (pid < 0) {
         snprintf(err, err_size, "fork: %s", strerror(errno));
+        close(fds[0]);
+        close(fds[1]);
         return -1;
     }
     if (pid == 0) {
-        int log = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (log < 0 || chdir(dir) != 0) _exit(126);
-        dup2(log, 1);
-        dup2(log, 2);
-        /* One thread: the images are small, and runs go side by side. */
-        execlp(povray, povray, "+Iscene.pov", "+Oframe.ppm", w_arg, h_arg, "+FP16", "File_Gamma=1.0", "-A", "-D",
-               "-P", "+KFI0", last_arg, "+WT1", (char *)NULL);
+        int log;
+        close(fds[0]);
+        failure.stage = 0;
+        log = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (log >= 0) failure.stage = chdir(dir) == 0 ? 2 : 1;
+        if (failure.stage == 2) {
+            dup2(log, 1);
+            dup2(log, 2);
+            /* One thread: the images are small, and runs go side by side. */
+            execlp(povray, povray, "+Iscene.pov", "+Oframe.ppm", w_arg, h_arg, "+FP16", "File_Gamma=1.0", "-A",
+                   "-D", "-P", "+KFI0", last_arg, "+WT1", (char *)NULL);
+        }
+        failure.error = errno;
+        if (write(fds[1], &failure, sizeof failure) < 0) _exit(126);
         _exit(127);
+    }
+    close(fds[1]);
+    do
+        got = read(fds[0], &failure, sizeof failure);
+    while (got < 0 && errno == EINTR);
+    close(fds[0]);
+    if (got == (ssize_t)sizeof failure) {
+        const char *what;
+        while (waitpid(pid, &status, 0) < 0 && errno == EINTR) continue;
+        if (failure.stage < 0 || failure.stage > 2) failure.stage = 2;
+        what = failure.stage == 0 ? path : failure.stage == 1 ? dir : povray;
+        snprintf(err, err_size, "%s '%s': %s%s", stages[failure.stage], what, strerror(failure.error),
+                 failure.stage == 2 && failure.error == ENOENT ? " (Debian package povray)" : "");
+        return -1;
     }
     *pid_out = (long)pid;
     return 0;
@@ -141,10 +185,12 @@ int vf_povray_finish(const char *povray, long pid, const char *dir, int width, i
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
         snprintf(path, sizeof path, "%s/povray.log", dir);
         log_tail(path, tail, sizeof tail);
-        if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
-            snprintf(err, err_size, "cannot run '%s' (Debian package povray)", povray);
+        if (WIFSIGNALED(status))
+            snprintf(err, err_size, "'%s' was killed by signal %d (see %s):\n%s", povray, WTERMSIG(status), path,
+                     tail);
         else
-            snprintf(err, err_size, "POV-Ray failed (see %s):\n%s", path, tail);
+            snprintf(err, err_size, "'%s' failed with exit status %d (see %s):\n%s", povray, WEXITSTATUS(status),
+                     path, tail);
         return -1;
     }
     fr->width = width;

@@ -2,6 +2,7 @@
  * a folder of its own, and the two are compared. */
 #include "verify.h"
 
+#include <errno.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
@@ -38,22 +39,24 @@ int vf_run_start(const vf_view *durer_view, const vf_view *pov_view, const vf_ru
     vf_encoding_from_hits(&out->durer, &out->encoding);
     snprintf(out->folder, sizeof out->folder, "%s/durer-verify-XXXXXX", opt->work_dir ? opt->work_dir : "/tmp");
     if (!mkdtemp(out->folder)) {
-        snprintf(err, err_size, "%s: cannot make a folder", out->folder);
+        snprintf(err, err_size, "%s: cannot make the run's folder: %s", out->folder, strerror(errno));
         out->folder[0] = 0;
         return -1;
     }
     snprintf(path, sizeof path, "%s/scene.pov", out->folder);
     f = fopen(path, "w");
     if (!f) {
-        snprintf(err, err_size, "%s: cannot write", path);
+        snprintf(err, err_size, "%s: %s", path, strerror(errno));
         return -1;
     }
     if (vf_translate(f, pov_view, &out->encoding, &out->mapping, err, err_size) != 0) {
         fclose(f);
         return -1;
     }
-    if (fclose(f) != 0) {
-        snprintf(err, err_size, "%s: write error", path);
+    /* fclose flushes: a full disk shows here, or in ferror. */
+    errno = 0;
+    if (ferror(f) | (fclose(f) != 0)) {
+        snprintf(err, err_size, "%s: cannot write: %s", path, errno ? strerror(errno) : "write error");
         return -1;
     }
     return vf_povray_start(opt->povray ? opt->povray : "povray", out->folder, durer_view->width, durer_view->height,
@@ -76,6 +79,8 @@ int vf_run_finish(const vf_run_options *opt, vf_outcome *out, char *err, size_t 
     }
     rc = 0;
 done:
+    /* The folder an error may point into goes, unless it is kept. */
+    if (rc != 0 && !opt->keep && strlen(err) + 40 < err_size) strcat(err, " (--keep keeps the run's folder)");
     vf_frames_free(&frames);
     remove_run_folder(out, opt);
     return rc;

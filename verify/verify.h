@@ -10,7 +10,8 @@
  *   decode      (decode.c)      16-bit frames -> vf_image
  *   compare     (compare.c)     figures, per-pixel errors, edge probes
  *   report      (report.c)      index.html with images and heat-maps
- * Only lib/include/durer.h is used: verify/ is a client of the library.
+ * Only lib/include/durer.h is used: verify/ is a client of the library
+ * (and of libc, libm and libpng).
  */
 #ifndef DURER_VERIFY_H
 #define DURER_VERIFY_H
@@ -218,15 +219,62 @@ void vf_outcome_free(vf_outcome *out, const vf_run_options *opt);
 
 /* ------------------------------------------------------------- report */
 
-/* Write PNG files (8-bit RGB, uncompressed deflate: no library needed). */
-int vf_png_write(const char *path, int width, int height, const unsigned char *rgb);
+/* Write an 8-bit RGB PNG through libpng.  0, or -1 with a message. */
+int vf_png_write(const char *path, int width, int height, const unsigned char *rgb, char *err, size_t err_size);
+
+/* mkdir -p: 0, or -1 with a message naming the folder and the cause. */
+int vf_make_dirs(const char *dir, char *err, size_t err_size);
 
 typedef struct vf_report vf_report;
-vf_report *vf_report_open(const char *dir, const vf_thresholds *t, char *err, size_t err_size);
-/* Add one scene: its images and figures. */
+/* Make DIR (with parents) and start DIR/index.html.  link_url, when not
+ * NULL, is a related report (e.g. "shadows/index.html") linked at the top. */
+vf_report *vf_report_open(const char *dir, const vf_thresholds *t, const char *link_url, char *err,
+                          size_t err_size);
+/* Add one scene: its images and figures (the PNGs are named after the
+ * row number, so scenes of the same file name keep their own), or the
+ * error that stopped it.  0, or -1 with a message. */
 int vf_report_add(vf_report *rep, const char *name, const vf_image *durer, const vf_image *pov,
-                  const vf_result *r, const vf_mapping *m, const char *error);
-/* Finish index.html and free. 0 or -1. */
-int vf_report_close(vf_report *rep);
+                  const vf_result *r, const vf_mapping *m, const char *error, char *err, size_t err_size);
+/* Write index.html (totals and failures first, then the rows) and free.
+ * 0, or -1 with a message. */
+int vf_report_close(vf_report *rep, char *err, size_t err_size);
+
+/* ------------------------------------------------------------ options */
+
+/* Exit codes, as the durer command's, plus FAIL.  When several apply, the
+ * smallest non-zero one is the exit status (vf_exit_combine): an error
+ * means the verdict is incomplete, which matters more than a FAIL. */
+enum {
+    VF_EXIT_OK = 0,
+    VF_EXIT_USAGE = 1,  /* unknown option, a value that is not a number */
+    VF_EXIT_INPUT = 2,  /* a scene or thresholds file that cannot be used, a value beyond a limit */
+    VF_EXIT_OUTPUT = 3, /* the report, the work folder, POV-Ray: output or system errors */
+    VF_EXIT_FAIL = 4    /* every scene ran, and one missed its thresholds */
+};
+int vf_exit_combine(int a, int b);
+
+#define VF_MAX_SIDE 4096L
+#define VF_MAX_JOBS 64L
+
+typedef struct vf_args {
+    long width, height; /* height 0: from each camera's aspect */
+    long jobs;
+    int accel;          /* durer_accel */
+    int shadows, keep, verbose, help;
+    const char *report_dir, *link_report, *thresholds, *povray, *work_dir;
+    char **scenes;      /* into argv, in the order given; free() the array */
+    int scene_count;
+} vf_args;
+
+/* Parse durer-verify's command line (getopt_long: --opt VALUE, --opt=VALUE,
+ * scenes between options, "--" ends the options).  thresholds is the
+ * default file.  Returns a VF_EXIT_ code, with a message in err. */
+int vf_parse_args(int argc, char **argv, const char *thresholds, vf_args *a, char *err, size_t err_size);
+/* "W" or "WxH" (H 0 when not given), each side 1..VF_MAX_SIDE. */
+int vf_parse_size(const char *text, long *width, long *height, char *err, size_t err_size);
+/* The height for a width at a camera's aspect (or square): 0, or
+ * VF_EXIT_INPUT when it is beyond VF_MAX_SIDE. */
+int vf_height_for(long width, double aspect, long *height, char *err, size_t err_size);
+void vf_print_help(FILE *f, const char *thresholds);
 
 #endif

@@ -2,11 +2,15 @@
  * writes, the silhouette classifier on geometry built for it, and its teeth:
  * POV-Ray given a perturbed scene (a radius off by 1e-3, a transform applied
  * the wrong way round) must make the comparison FAIL, while the same scene
- * passes. */
+ * passes.  Then the command line (parsed in-process) and the built
+ * durer-verify itself: exit codes, --keep and --work, and the report. */
 #include "testutil.h"
 #include "verify.h"
 
+#include <png.h>
 #include <stdlib.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 static vf_thresholds thresholds(void)
@@ -355,30 +359,50 @@ static void test_ppm_read(void **state)
     unlink(path);
 }
 
-/* The bytes of a 2x1 PNG, checked against the PNG and zlib specifications. */
-static void test_png_bytes(void **state)
+/* Read a PNG back with libpng: what the report writes is what a reader sees. */
+static unsigned char *read_png(const char *path, int *width, int *height)
 {
-    static const unsigned char rgb[6] = {1, 2, 3, 4, 5, 6};
-    static const unsigned char iend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
-    unsigned char b[256];
-    char path[1024];
-    size_t n;
-    FILE *f;
+    png_image im;
+    unsigned char *rgb;
+    memset(&im, 0, sizeof im);
+    im.version = PNG_IMAGE_VERSION;
+    if (!png_image_begin_read_from_file(&im, path)) {
+        print_error("%s: %s\n", path, im.message);
+        return NULL;
+    }
+    im.format = PNG_FORMAT_RGB;
+    rgb = malloc(PNG_IMAGE_SIZE(im));
+    assert_non_null(rgb);
+    if (!png_image_finish_read(&im, NULL, rgb, 0, NULL)) {
+        print_error("%s: %s\n", path, im.message);
+        free(rgb);
+        return NULL;
+    }
+    *width = (int)im.width;
+    *height = (int)im.height;
+    return rgb;
+}
+
+static void test_png_reads_back(void **state)
+{
+    unsigned char rgb[3 * 5 * 3], *back;
+    char path[1024], err[512];
+    int w = 0, h = 0, k;
     (void)state;
+    for (k = 0; k < (int)sizeof rgb; k++) rgb[k] = (unsigned char)(k * 37 + 11);
     temp_path(path, sizeof path, "a.png");
-    assert_int_equal(vf_png_write(path, 2, 1, rgb), 0);
-    f = fopen(path, "rb");
-    assert_non_null(f);
-    n = fread(b, 1, sizeof b, f);
-    fclose(f);
+    assert_int_equal(vf_png_write(path, 5, 3, rgb, err, sizeof err), 0);
+    back = read_png(path, &w, &h);
+    assert_non_null(back);
+    assert_int_equal(w, 5);
+    assert_int_equal(h, 3);
+    assert_memory_equal(back, rgb, sizeof rgb);
+    free(back);
     unlink(path);
-    assert_memory_equal(b, "\x89PNG\r\n\x1a\n", 8);
-    assert_memory_equal(b + 8, "\0\0\0\x0dIHDR\0\0\0\x02\0\0\0\x01\x08\x02\0\0\0", 21);
-    /* IDAT: zlib header 78 01, one final stored block of 7 bytes (filter 0
-     * and six samples), then adler32: a = 1+0+1+...+6 = 22, b = 63. */
-    assert_memory_equal(b + 33, "\0\0\0\x12IDAT\x78\x01\x01\x07\0\xf8\xff\0\x01\x02\x03\x04\x05\x06\0\x3f\0\x16", 26);
-    assert_int_equal(n, 33 + 26 + 4 + 12);
-    assert_memory_equal(b + n - 12, iend, 12); /* IEND's CRC is a constant */
+    /* A folder that does not exist: the message names the file and why. */
+    temp_path(path, sizeof path, "no-such-folder/a.png");
+    assert_int_equal(vf_png_write(path, 5, 3, rgb, err, sizeof err), -1);
+    assert_non_null(strstr(err, "no-such-folder/a.png: No such file or directory"));
 }
 
 static void test_thresholds_file(void **state)
@@ -449,13 +473,387 @@ static void test_lighting_that_does_not_map(void **state)
     assert_true(map.lighting_exact);
 }
 
+/* ------------------------------------------------------ command line */
+
+/* vf_parse_args on a command line given as one string of words. */
+static int parse_words(const char *line, vf_args *a, char *err, size_t err_size)
+{
+    static char buf[512];
+    char *argv[32], *p;
+    int argc = 0, rc;
+    snprintf(buf, sizeof buf, "durer-verify %s", line);
+    for (p = strtok(buf, " "); p && argc < 31; p = strtok(NULL, " ")) argv[argc++] = p;
+    argv[argc] = NULL;
+    rc = vf_parse_args(argc, argv, "default.conf", a, err, err_size);
+    return rc;
+}
+
+static void test_size_is_as_durer_render(void **state)
+{
+    vf_args a;
+    char err[512];
+    long h;
+    (void)state;
+    /* `durer render --size 64`: the height comes from the camera later. */
+    assert_int_equal(parse_words("--size 64 s.txt", &a, err, sizeof err), VF_EXIT_OK);
+    assert_int_equal(a.width, 64);
+    assert_int_equal(a.height, 0);
+    assert_int_equal(a.scene_count, 1);
+    free(a.scenes);
+    assert_int_equal(parse_words("a.txt --size=64x32 b.txt --shadows --accel=grid -- --c.txt", &a, err, sizeof err),
+                     VF_EXIT_OK);
+    assert_int_equal(a.width, 64);
+    assert_int_equal(a.height, 32);
+    assert_true(a.shadows);
+    assert_int_equal(a.accel, DURER_ACCEL_GRID);
+    assert_string_equal(a.thresholds, "default.conf");
+    /* Scenes in the order given, between options and after "--". */
+    assert_int_equal(a.scene_count, 3);
+    assert_string_equal(a.scenes[0], "a.txt");
+    assert_string_equal(a.scenes[1], "b.txt");
+    assert_string_equal(a.scenes[2], "--c.txt");
+    free(a.scenes);
+    /* Not a number: usage.  A number beyond a limit: input. */
+    assert_int_equal(parse_words("--size 6x4y s.txt", &a, err, sizeof err), VF_EXIT_USAGE);
+    free(a.scenes);
+    assert_int_equal(parse_words("--size abc s.txt", &a, err, sizeof err), VF_EXIT_USAGE);
+    assert_non_null(strstr(err, "'abc' is not a whole number"));
+    free(a.scenes);
+    assert_int_equal(parse_words("--size 0 s.txt", &a, err, sizeof err), VF_EXIT_INPUT);
+    free(a.scenes);
+    assert_int_equal(parse_words("--size 64x5000 s.txt", &a, err, sizeof err), VF_EXIT_INPUT);
+    free(a.scenes);
+    assert_int_equal(parse_words("--jobs 65 s.txt", &a, err, sizeof err), VF_EXIT_INPUT);
+    free(a.scenes);
+    assert_int_equal(parse_words("--bogus s.txt", &a, err, sizeof err), VF_EXIT_USAGE);
+    assert_non_null(strstr(err, "unknown option '--bogus'"));
+    free(a.scenes);
+    assert_int_equal(parse_words("s.txt --size", &a, err, sizeof err), VF_EXIT_USAGE);
+    assert_non_null(strstr(err, "'--size' needs a value"));
+    free(a.scenes);
+    assert_int_equal(parse_words("--keep", &a, err, sizeof err), VF_EXIT_USAGE); /* no scene */
+    free(a.scenes);
+    /* H = W / aspect, rounded, or W. */
+    assert_int_equal(vf_height_for(64, 0, &h, err, sizeof err), VF_EXIT_OK);
+    assert_int_equal(h, 64);
+    assert_int_equal(vf_height_for(64, 1.5, &h, err, sizeof err), VF_EXIT_OK);
+    assert_int_equal(h, 43);
+    assert_int_equal(vf_height_for(4096, 0.5, &h, err, sizeof err), VF_EXIT_INPUT);
+}
+
+/* The smallest non-zero code wins: an error before a FAIL. */
+static void test_exit_precedence(void **state)
+{
+    (void)state;
+    assert_int_equal(vf_exit_combine(VF_EXIT_OK, VF_EXIT_OK), VF_EXIT_OK);
+    assert_int_equal(vf_exit_combine(VF_EXIT_OK, VF_EXIT_FAIL), VF_EXIT_FAIL);
+    assert_int_equal(vf_exit_combine(VF_EXIT_FAIL, VF_EXIT_OK), VF_EXIT_FAIL);
+    assert_int_equal(vf_exit_combine(VF_EXIT_FAIL, VF_EXIT_INPUT), VF_EXIT_INPUT);
+    assert_int_equal(vf_exit_combine(VF_EXIT_OUTPUT, VF_EXIT_INPUT), VF_EXIT_INPUT);
+    assert_int_equal(vf_exit_combine(VF_EXIT_OUTPUT, VF_EXIT_FAIL), VF_EXIT_OUTPUT);
+}
+
+/* ------------------------------------------------ the built binary */
+
+/* A fresh folder for one test, under the build folder. */
+static void temp_dir(char *path, size_t size, const char *name)
+{
+    char cmd[2200];
+    temp_path(path, size, name);
+    snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", path, path);
+    assert_int_equal(system(cmd), 0);
+}
+
+static void remove_tree(const char *path)
+{
+    char cmd[2200];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", path);
+    assert_int_equal(system(cmd), 0);
+}
+
+static char *slurp(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    char *text;
+    long n;
+    if (!f) {
+        print_error("%s: %s\n", path, strerror(errno));
+        return NULL;
+    }
+    fseek(f, 0, SEEK_END);
+    n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    text = malloc((size_t)n + 1);
+    assert_non_null(text);
+    assert_int_equal(fread(text, 1, (size_t)n, f), (size_t)n);
+    text[n] = 0;
+    fclose(f);
+    return text;
+}
+
+/* Run durer-verify with `args` in folder dir and check its exit status;
+ * what it said (stdout and stderr) is in *said (free it), and is shown
+ * only when the status is not the one expected: its summary lines would
+ * count in tools/run-tests' totals. */
+static void run_verify(const char *dir, const char *args, int expected, char **said)
+{
+    char cmd[4096], out[2100];
+    int rc;
+    snprintf(out, sizeof out, "%s/said.txt", dir);
+    snprintf(cmd, sizeof cmd, "cd '%s' && '%s/bin/durer-verify' %s >said.txt 2>&1", dir, DURER_BUILD_DIR, args);
+    rc = system(cmd);
+    assert_true(WIFEXITED(rc));
+    *said = slurp(out);
+    assert_non_null(*said);
+    if (WEXITSTATUS(rc) != expected) print_error("durer-verify %s: exit %d, said:\n%s", args, WEXITSTATUS(rc), *said);
+    assert_int_equal(WEXITSTATUS(rc), expected);
+}
+
+/* One red-ish or blue-ish sphere filling the middle of the view. */
+static void write_sphere(const char *path, const char *diffuse)
+{
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f,
+            "PerspectiveCamera { center 0 0 5 direction 0 0 -1 up 0 1 0 angle 30 }\n"
+            "Lights { numLights 1 DirectionalLight { direction 0 0 -1 color 0.9 0.9 0.9 } }\n"
+            "Background { color 0 0 0 ambientLight 0.1 0.1 0.1 }\n"
+            "Materials { numMaterials 1 PhongMaterial { diffuseColor %s } }\n"
+            "Group { numObjects 1 MaterialIndex 0 Sphere { center 0 0 0 radius 1 } }\n",
+            diffuse);
+    assert_int_equal(fclose(f), 0);
+}
+
+/* Thresholds no scene can meet: every run that completes FAILs. */
+static void write_impossible_thresholds(const char *path)
+{
+    char *base = slurp(DURER_SOURCE_DIR "/verify/thresholds.conf");
+    FILE *f = fopen(path, "w");
+    assert_non_null(base);
+    assert_non_null(f);
+    fprintf(f, "%s\ndepth_rel_max -1\n", base); /* the last value counts */
+    assert_int_equal(fclose(f), 0);
+    free(base);
+}
+
+static void test_exit_codes(void **state)
+{
+    char dir[1024], *said;
+    (void)state;
+    temp_dir(dir, sizeof dir, "exit");
+    {
+        char p[1100];
+        FILE *f;
+        snprintf(p, sizeof p, "%s/s.txt", dir);
+        write_sphere(p, "0.8 0.2 0.2");
+        snprintf(p, sizeof p, "%s/impossible.conf", dir);
+        write_impossible_thresholds(p);
+        snprintf(p, sizeof p, "%s/file", dir);
+        f = fopen(p, "w");
+        assert_non_null(f);
+        fclose(f);
+    }
+    run_verify(dir, "--size 16 s.txt", 0, &said);
+    assert_non_null(strstr(said, "1 passed, 0 failed"));
+    free(said);
+    run_verify(dir, "--size=16 s.txt --bogus", 1, &said);
+    assert_non_null(strstr(said, "unknown option '--bogus'"));
+    free(said);
+    run_verify(dir, "--size sixteen s.txt", 1, &said);
+    free(said);
+    run_verify(dir, "--size 16 missing.txt", 2, &said);
+    assert_non_null(strstr(said, "missing.txt"));
+    assert_non_null(strstr(said, "0 passed, 1 failed"));
+    free(said);
+    run_verify(dir, "--size 16 --thresholds s.txt s.txt", 2, &said);
+    free(said);
+    run_verify(dir, "--size 9999 s.txt", 2, &said);
+    free(said);
+    /* The report folder cannot be made under a file: output, with why. */
+    run_verify(dir, "--size 16 --report file/r s.txt", 3, &said);
+    assert_non_null(strstr(said, "Not a directory"));
+    free(said);
+    run_verify(dir, "--size 16 --work file/w s.txt", 3, &said);
+    assert_non_null(strstr(said, "Not a directory"));
+    free(said);
+    run_verify(dir, "--size 16 --povray ./no-povray s.txt", 3, &said);
+    assert_non_null(strstr(said, "No such file or directory"));
+    free(said);
+    /* Every scene ran, and one FAILed: 4, still as a suite's summary. */
+    run_verify(dir, "--size 16 --thresholds impossible.conf s.txt", 4, &said);
+    assert_non_null(strstr(said, "status=FAIL"));
+    assert_non_null(strstr(said, "0 passed, 1 failed"));
+    free(said);
+    /* A scene that cannot be loaded beside one that FAILs: input wins. */
+    run_verify(dir, "--size 16 --thresholds impossible.conf s.txt missing.txt", 2, &said);
+    free(said);
+    remove_tree(dir);
+}
+
+/* --work makes its folder with parents; --keep keeps the run and says where. */
+static void test_keep_and_work(void **state)
+{
+    char dir[1024], p[2600], *said, *at, kept[1200];
+    struct stat st;
+    (void)state;
+    temp_dir(dir, sizeof dir, "keep");
+    snprintf(p, sizeof p, "%s/s.txt", dir);
+    write_sphere(p, "0.8 0.2 0.2");
+    run_verify(dir, "--size 16 --keep --work w/x/y s.txt", 0, &said);
+    at = strstr(said, "s.txt: kept ");
+    assert_non_null(at);
+    assert_int_equal(sscanf(at, "s.txt: kept %1199s", kept), 1);
+    assert_non_null(strstr(kept, "w/x/y/durer-verify-"));
+    snprintf(p, sizeof p, "%s/%s/scene.pov", dir, kept);
+    assert_int_equal(stat(p, &st), 0);
+    free(said);
+    remove_tree(dir);
+}
+
+/* The src of the first image after `label` in the report. */
+static void image_after(const char *html, const char *label, char *src, size_t size)
+{
+    const char *at = strstr(html, label), *end;
+    assert_non_null(at);
+    at = strstr(at, "src=\"");
+    assert_non_null(at);
+    at += 5;
+    end = strchr(at, '"');
+    assert_non_null(end);
+    assert_true((size_t)(end - at) < size);
+    memcpy(src, at, (size_t)(end - at));
+    src[end - at] = 0;
+}
+
+/* The middle pixel of a report image. */
+static void middle_pixel(const char *dir, const char *src, unsigned char out[3])
+{
+    char path[2200];
+    unsigned char *rgb;
+    int w, h;
+    snprintf(path, sizeof path, "%s/r/%s", dir, src);
+    rgb = read_png(path, &w, &h);
+    assert_non_null(rgb);
+    memcpy(out, rgb + 3 * ((size_t)(h / 2) * (size_t)w + (size_t)(w / 2)), 3);
+    free(rgb);
+}
+
+/* Two scenes called sphere.txt in different folders keep their own images
+ * and rows that tell them apart. */
+static void test_report_same_names(void **state)
+{
+    char dir[1024], p[1200], a_src[256], b_src[256], *said, *html;
+    unsigned char a[3], b[3];
+    (void)state;
+    temp_dir(dir, sizeof dir, "same");
+    snprintf(p, sizeof p, "%s/a", dir);
+    assert_int_equal(mkdir(p, 0755), 0);
+    snprintf(p, sizeof p, "%s/b", dir);
+    assert_int_equal(mkdir(p, 0755), 0);
+    snprintf(p, sizeof p, "%s/a/sphere.txt", dir);
+    write_sphere(p, "0.9 0.1 0.1");
+    snprintf(p, sizeof p, "%s/b/sphere.txt", dir);
+    write_sphere(p, "0.1 0.1 0.9");
+    run_verify(dir, "--size 16 a/sphere.txt b/sphere.txt --report r", 0, &said);
+    assert_non_null(strstr(said, "a/sphere.txt id="));
+    assert_non_null(strstr(said, "b/sphere.txt id="));
+    free(said);
+    snprintf(p, sizeof p, "%s/r/index.html", dir);
+    html = slurp(p);
+    assert_non_null(html);
+    image_after(html, "<b>a/sphere.txt</b>", a_src, sizeof a_src);
+    image_after(html, "<b>b/sphere.txt</b>", b_src, sizeof b_src);
+    assert_string_not_equal(a_src, b_src);
+    middle_pixel(dir, a_src, a);
+    middle_pixel(dir, b_src, b);
+    print_message("a %s: %d %d %d; b %s: %d %d %d\n", a_src, a[0], a[1], a[2], b_src, b[0], b[1], b[2]);
+    assert_true(a[0] > 4 * a[2]); /* red */
+    assert_true(b[2] > 4 * b[0]); /* blue */
+    free(html);
+    remove_tree(dir);
+}
+
+/* Totals and every FAIL at the top, linked to its row; the linked report;
+ * a colour scale under every heat-map. */
+static void test_report_top(void **state)
+{
+    char dir[1024], p[1200], *said, *html, *list, *table, *link, *anchor;
+    int scales = 0;
+    (void)state;
+    temp_dir(dir, sizeof dir, "top");
+    snprintf(p, sizeof p, "%s/s.txt", dir);
+    write_sphere(p, "0.8 0.2 0.2");
+    run_verify(dir, "--size 16 s.txt missing.txt --report r --link-report shadows/index.html", 2, &said);
+    free(said);
+    snprintf(p, sizeof p, "%s/r/index.html", dir);
+    html = slurp(p);
+    assert_non_null(html);
+    assert_non_null(strstr(html, "2 scenes: <span class=\"ok\">1 ok</span>, <span class=\"FAIL\">1 FAIL</span>"));
+    assert_non_null(strstr(html, "<a href=\"shadows/index.html\">"));
+    list = strstr(html, "<a href=\"#row-2\">missing.txt</a>");
+    table = strstr(html, "<table");
+    anchor = strstr(html, "<tr id=\"row-2\">");
+    assert_non_null(list);
+    assert_non_null(table);
+    assert_non_null(anchor);
+    assert_true(list < table);
+    for (link = html; (link = strstr(link, "class=\"scale\"")) != NULL; link++) scales++;
+    assert_int_equal(scales, 3); /* image, depth, normal of the one scene that ran */
+    assert_non_null(strstr(html, "degrees; limit 0.01"));
+    free(html);
+    /* Every scene FAILs its thresholds: listed with the reason. */
+    snprintf(p, sizeof p, "%s/impossible.conf", dir);
+    write_impossible_thresholds(p);
+    run_verify(dir, "--size 16 s.txt --thresholds impossible.conf --report r", 4, &said);
+    free(said);
+    snprintf(p, sizeof p, "%s/r/index.html", dir);
+    html = slurp(p);
+    assert_non_null(html);
+    assert_non_null(strstr(html, "0 ok</span>, <span class=\"FAIL\">1 FAIL</span>"));
+    list = strstr(html, "<a href=\"#row-1\">s.txt</a>: depth error above the limit");
+    assert_non_null(list);
+    assert_true(list < strstr(html, "<table"));
+    free(html);
+    remove_tree(dir);
+}
+
+/* Lighting that does not map is not thresholded: its image map is grey and
+ * says why, never red beside a green "ok". */
+static void test_report_untested_figure_is_grey(void **state)
+{
+    char dir[1024], p[1400], src[256], *said, *html, *cell;
+    unsigned char *rgb;
+    size_t k;
+    int w, h, coloured = 0;
+    (void)state;
+    temp_dir(dir, sizeof dir, "grey");
+    run_verify(dir, "--size 24 " DURER_SOURCE_DIR "/scenes/lights_point.txt --report r", 0, &said);
+    free(said);
+    snprintf(p, sizeof p, "%s/r/index.html", dir);
+    html = slurp(p);
+    assert_non_null(html);
+    cell = strstr(html, "<td class=\"nt\">");
+    assert_non_null(cell);
+    assert_non_null(strstr(cell, "not thresholded: the lighting does not map to POV-Ray exactly (light 1"));
+    image_after(cell, "<td", src, sizeof src);
+    assert_non_null(strstr(src, ".image.png"));
+    snprintf(p, sizeof p, "%s/r/%s", dir, src);
+    rgb = read_png(p, &w, &h);
+    assert_non_null(rgb);
+    for (k = 0; k < (size_t)w * (size_t)h; k++) coloured += rgb[3 * k] != rgb[3 * k + 1] || rgb[3 * k] != rgb[3 * k + 2];
+    assert_int_equal(coloured, 0);
+    free(rgb);
+    free(html);
+    remove_tree(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fine_passes_decode),
         cmocka_unit_test(test_slope_inverse),
         cmocka_unit_test(test_ppm_read),
-        cmocka_unit_test(test_png_bytes),
+        cmocka_unit_test(test_png_reads_back),
         cmocka_unit_test(test_thresholds_file),
         cmocka_unit_test(test_lighting_that_does_not_map),
         cmocka_unit_test(test_silhouette_is_computed),
@@ -463,6 +861,13 @@ int main(void)
         cmocka_unit_test(test_orthographic_from_inside_passes),
         cmocka_unit_test(test_radius_off_by_1e3_fails),
         cmocka_unit_test(test_transform_wrong_way_round_fails),
+        cmocka_unit_test(test_size_is_as_durer_render),
+        cmocka_unit_test(test_exit_precedence),
+        cmocka_unit_test(test_exit_codes),
+        cmocka_unit_test(test_keep_and_work),
+        cmocka_unit_test(test_report_same_names),
+        cmocka_unit_test(test_report_top),
+        cmocka_unit_test(test_report_untested_figure_is_grey),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
