@@ -7,23 +7,32 @@
  * as fast as any structure and costs nothing to build. */
 #define AUTO_FEW 8
 
-/* The one table of accelerators: the name users give (the CLI, the docs)
- * and the structure that serves a group.  AUTO is a choice, not a
- * structure (dr_accel_choose). */
+/* The one table of accelerators: the name users give (the CLI, the docs),
+ * what serves a group, the box index the levels walk, and the mesh level.
+ * AUTO is a choice, not a structure (dr_accel_choose); NONE has no index:
+ * groups loop over their members, meshes over their triangles. */
 static const struct {
     const char *name;
     const dr_accel_ops *group;
+    const dr_index_ops *index;
+    const dr_mesh_accel_ops *mesh;
 } accels[DURER_ACCEL_COUNT] = {
-    [DURER_ACCEL_AUTO] = {"auto", NULL},
-    [DURER_ACCEL_NONE] = {"none", &dr_accel_none_ops},
-    [DURER_ACCEL_BVH] = {"bvh", &dr_accel_bvh_ops},
-    [DURER_ACCEL_GRID] = {"grid", &dr_accel_grid_ops},
+    [DURER_ACCEL_AUTO] = {"auto", NULL, NULL, NULL},
+    [DURER_ACCEL_NONE] = {"none", &dr_accel_none_ops, NULL, NULL},
+    [DURER_ACCEL_BVH] = {"bvh", &dr_accel_index_ops, &dr_bvh_index_ops, &dr_mesh_bvh_ops},
+    [DURER_ACCEL_GRID] = {"grid", &dr_accel_index_ops, &dr_grid_index_ops, &dr_mesh_index_ops},
 };
+
+static int is_structure(int kind) { return kind > DURER_ACCEL_AUTO && kind < DURER_ACCEL_COUNT; }
 
 const dr_accel_ops *dr_accel_ops_of(int kind)
 {
-    return kind >= 0 && kind < DURER_ACCEL_COUNT && accels[kind].group ? accels[kind].group : &dr_accel_none_ops;
+    return is_structure(kind) ? accels[kind].group : &dr_accel_none_ops;
 }
+
+const dr_index_ops *dr_accel_index_of(int kind) { return is_structure(kind) ? accels[kind].index : NULL; }
+
+const dr_mesh_accel_ops *dr_accel_mesh_of(int kind) { return is_structure(kind) ? accels[kind].mesh : NULL; }
 
 const char *durer_accel_name(durer_accel kind)
 {

@@ -1,32 +1,55 @@
 /*
- * accel.h -- the acceleration structures behind groups and meshes.
+ * accel.h -- the acceleration structures behind groups and meshes, and the
+ * one table that names them (accel.c).  Each structure is a folder under
+ * accel/ offering a box index (index.h); the group level (group.c) and the
+ * mesh level (mesh.c) work over any index, and a structure may bring a
+ * faster mesh level of its own (bvh/mesh.c).
  */
 #ifndef DURER_ACCEL_H
 #define DURER_ACCEL_H
 
+#include "accel/index.h"
 #include "ray.h"
 #include "scene.h"
 
-/* One file per structure under accel/, each exporting one table. */
+/* What serves a group: build at commit, the closest (any = 0) or any hit,
+ * release. */
 typedef struct dr_accel_ops {
-    const char *name;
     durer_status (*build)(durer_scene *s, dr_group *g);
     int (*intersect)(const durer_scene *s, const dr_group *g, const dr_ray *r, double tmin, double tmax, dr_hit *h,
                      int any);
     void (*release)(durer_scene *s, dr_group *g);
 } dr_accel_ops;
 
-extern const dr_accel_ops dr_accel_none_ops;
-/* The structure that serves kind (durer_accel, never AUTO). */
+/* What serves a mesh: built once per mesh from its commit hook, over the
+ * structure's index; intersect is the mesh's closest hit (fills t, n, u,
+ * v, prim). */
+typedef struct dr_mesh_accel_ops {
+    durer_status (*build)(durer_scene *s, dr_object *o, const dr_index_ops *index);
+    int (*intersect)(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax,
+                     dr_hit *h);
+    size_t (*bytes)(const dr_mesh *m);
+    void (*release)(durer_scene *s, dr_object *o);
+} dr_mesh_accel_ops;
+
+/* The group levels: a loop over the members (none.c), any index over them
+ * (group.c). */
+extern const dr_accel_ops dr_accel_none_ops, dr_accel_index_ops;
+/* The mesh levels: any index over the triangles (mesh.c), and the BVH's
+ * own, with the watertight test inlined in its leaves (bvh/mesh.c). */
+extern const dr_mesh_accel_ops dr_mesh_index_ops, dr_mesh_bvh_ops;
+
+/* The table's rows for kind (durer_accel, never AUTO). */
 const dr_accel_ops *dr_accel_ops_of(int kind);
+const dr_index_ops *dr_accel_index_of(int kind);
+const dr_mesh_accel_ops *dr_accel_mesh_of(int kind);
 /* The automatic choice for a group (documented in docs/performance.md). */
 int dr_accel_choose(const durer_scene *s, const dr_group *g);
-extern const dr_accel_ops dr_accel_bvh_ops, dr_accel_grid_ops;
 size_t dr_group_accel_bytes(const dr_group *g);
-/* Per-mesh structure over its triangles (accel/mesh_accel.c), built from the
- * mesh's commit hook once per mesh: sets m->accel and m->accel_kind (accel
- * NULL = the mesh's own loop).  intersect is the mesh's closest hit through
- * it (fills t, n, u, v, prim); release frees it (NULL-safe). */
+
+/* Per-mesh structure over its triangles, built from the mesh's commit hook
+ * once per mesh: sets m->accel and m->accel_kind (accel NULL = the mesh's
+ * own loop) through the table's mesh level.  release is NULL-safe. */
 int dr_mesh_accel_choose(const durer_scene *s, const dr_mesh *m);
 durer_status dr_mesh_accel_build(durer_scene *s, dr_object *o);
 int dr_mesh_accel_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax,

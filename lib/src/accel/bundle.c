@@ -15,12 +15,12 @@
  * directions of mixed signs, tmin < 0) goes ray by ray through
  * durer_cast. */
 #include "cast.h"
-#include "accel/mesh.h"
+#include "accel/bvh/mesh.h"
 
 #define N DR_BUNDLE_MAX
 
 typedef struct bundle {
-    const mesh_accel *a;
+    const dr_mesh_bvh *a;
     int n;
     uint64_t live; /* rays that meet the mesh's bounds */
     size_t rn[3], rf[3];
@@ -211,7 +211,7 @@ static void test_leaf(bundle *b, const dr_bvh_node *n, uint32_t slot, uint32_t f
     while (rays) {
         int i = dr_lowest_bit64(rays);
         rays &= rays - 1;
-        if (leaf(&b->q[i], tri, count, &b->best[i])) {
+        if (dr_mesh_bvh_leaf(&b->q[i], tri, count, &b->best[i])) {
             b->tmax[i] = dr_float_above(b->best[i].t);
             better = 1;
         }
@@ -266,7 +266,7 @@ static int cast_mesh(const durer_scene *s, const dr_object *o, const durer_ray *
     dr_ray r[N];
     dr_hit h;
     int i;
-    b.a = (const mesh_accel *)o->u.mesh.accel;
+    b.a = (const dr_mesh_bvh *)o->u.mesh.accel;
     b.magnitude = o->u.mesh.magnitude;
     b.n = n;
     b.live = 0;

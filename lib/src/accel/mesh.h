@@ -1,23 +1,17 @@
-/* mesh_accel.h -- what the mesh structure's files share (mesh_accel.c for
- * single rays, bundle.c for bundles): the structure, one ray's query, and
- * the leaf test.  Private to accel/. */
-#ifndef DURER_ACCEL_MESH_ACCEL_H
-#define DURER_ACCEL_MESH_ACCEL_H
+/* mesh.h -- what the mesh level's files share (mesh.c over any index,
+ * bvh/mesh.c for the BVH's own walk, bundle.c for bundles): one ray's
+ * query of a mesh, the triangle test, and the mesh's hit.  Private to
+ * accel/. */
+#ifndef DURER_ACCEL_MESH_H
+#define DURER_ACCEL_MESH_H
 
-#include "accel/bvh/bvh.h"
-#include "accel/grid/grid.h"
+#include "accel/best.h"
+#include "scene.h"
+#include "shapes/shape.h"
 #include "shapes/watertight.h"
 
+/* Triangles per leaf, for structures with leaves. */
 #define MESH_LEAF 4
-
-typedef struct mesh_accel {
-    int kind; /* DURER_ACCEL_BVH or DURER_ACCEL_GRID */
-    int avx2; /* walk the BVH with AVX2 */
-    dr_bvh bvh;
-    uint32_t *tris; /* BVH: 4 per triangle in leaf order: v0, v1, v2 indices, triangle number */
-    dr_grid grid;
-    size_t bytes;
-} mesh_accel;
 
 typedef struct mesh_query {
     const dr_methods *methods;
@@ -61,16 +55,6 @@ DR_FORCE_INLINE int test_triangle(const mesh_query *q, const uint32_t *tri, uint
     return 1;
 }
 
-/* A leaf's `count` triangles, records tri[0..], one after the other; 1 if
- * the best hit changed. */
-DR_FORCE_INLINE int leaf(const mesh_query *q, const uint32_t *tri, uint32_t count, dr_best *best)
-{
-    const uint32_t *end = tri + 4 * (size_t)count;
-    int better = 0;
-    for (; tri < end; tri += 4) better |= test_triangle(q, tri, tri[3], best);
-    return better;
-}
-
 /* The mesh's hit from the best one found (normal, triangle). */
 static inline int mesh_hit(const dr_mesh *m, const dr_best *best, dr_hit *h)
 {
@@ -83,4 +67,4 @@ static inline int mesh_hit(const dr_mesh *m, const dr_best *best, dr_hit *h)
     return 1;
 }
 
-#endif /* DURER_ACCEL_MESH_ACCEL_H */
+#endif

@@ -6,7 +6,7 @@
 #include "accel/accel.h"
 #include "cast.h"
 #include "scene.h"
-#include "accel/bvh/ray.h"
+#include "accel/bvh/box_ray.h"
 
 static durer_status none_build(durer_scene *s, dr_group *g)
 {
@@ -53,4 +53,4 @@ static void none_release(durer_scene *s, dr_group *g)
     g->accel = NULL;
 }
 
-const dr_accel_ops dr_accel_none_ops = {"none", none_build, none_intersect, none_release};
+const dr_accel_ops dr_accel_none_ops = {none_build, none_intersect, none_release};

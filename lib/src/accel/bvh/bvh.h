@@ -1,6 +1,7 @@
 /*
- * bvh.h -- the bounding volume hierarchy shared by the per-mesh structure
- * (mesh_accel.c) and the top level over a group's members (group_accel.c).
+ * bvh.h -- the bounding volume hierarchy: its wide nodes and their walk.
+ * Built by layout.c from the builder's tasks (build.h); a box index for
+ * both levels (index.c), and the mesh level's own fast path (mesh.c).
  *
  * Boxes are floats rounded outward from the double bounds, so they are
  * conservative.  Leaves name a run of items in leaf order; items[] maps it
@@ -9,7 +10,8 @@
 #ifndef DURER_ACCEL_BVH_H
 #define DURER_ACCEL_BVH_H
 
-#include "accel/bvh/ray.h"
+#include "accel/best.h"
+#include "accel/bvh/box_ray.h"
 
 #include <math.h>
 
@@ -47,39 +49,6 @@ durer_status dr_bvh_build_triangles(durer_scene *s, const durer_vec3 *v, const u
 void dr_bvh_release(durer_scene *s, dr_bvh *b);
 /* Bytes held by the hierarchy (nodes and item map). */
 size_t dr_bvh_bytes(const dr_bvh *b);
-
-/* The closest hit so far, and the rule that makes every structure agree
- * with the brute-force loop: a hit replaces the best one when it is closer,
- * or exactly as close and of a lower item (the loop keeps the first). */
-typedef struct dr_best {
-    dr_hit hit;
-    double t;      /* the given tmax until something is hit */
-    double pass;   /* tmax for the kernels: nextafter(t, +inf) once hit, so an equal t is still reported */
-    uint32_t rank; /* item index of the best hit */
-    int found;
-} dr_best;
-
-static inline void dr_best_init(dr_best *b, const dr_hit *h, double tmax)
-{
-    b->hit = *h;
-    b->t = tmax;
-    b->pass = tmax;
-    b->rank = 0xFFFFFFFFu;
-    b->found = 0;
-}
-
-/* Record (t, rank) if it beats the best; the caller then fills b->hit. */
-static inline int dr_best_take(dr_best *b, double t, uint32_t rank)
-{
-    if (!(t < b->t || (t == b->t && rank < b->rank))) return 0;
-    if (t < b->t) {
-        b->t = t;
-        b->pass = dr_next_up(t);
-    }
-    b->rank = rank;
-    b->found = 1;
-    return 1;
-}
 
 /* ------------------------------------------------------------ the walk */
 

@@ -4,7 +4,7 @@
  * with MESH_WALK_ATTR on the function; MESH_WALK_LANES prepares the ray for
  * that walk's box test.  No include guard. */
 
-MESH_WALK_ATTR static void MESH_WALK_NAME(const mesh_accel *a, const mesh_query *q, dr_best *best)
+MESH_WALK_ATTR static void MESH_WALK_NAME(const dr_mesh_bvh *a, const mesh_query *q, dr_best *best)
 {
     dr_box_ray br;
     dr_bvh_walk w;

@@ -125,13 +125,12 @@ void dr_grid_release(durer_scene *s, dr_grid *g)
 {
     if (g->start) dr_free(s, g->start, (g->cells + 1) * sizeof *g->start);
     if (g->refs) dr_free(s, g->refs, (g->ref_count ? g->ref_count : 1) * sizeof *g->refs);
-    if (g->ids) dr_free(s, g->ids, g->items * sizeof *g->ids);
     memset(g, 0, sizeof *g);
 }
 
-size_t dr_grid_bytes(const dr_grid *g) { return (g->cells + 1 + g->ref_count + (g->ids ? g->items : 0)) * sizeof(uint32_t); }
+size_t dr_grid_bytes(const dr_grid *g) { return (g->cells + 1 + g->ref_count) * sizeof(uint32_t); }
 
-void dr_grid_walk(const dr_grid *g, const dr_ray *ray, double tmin, dr_best *best, dr_grid_item_fn fn, void *ctx)
+void dr_grid_walk(const dr_grid *g, const dr_ray *ray, double tmin, dr_best *best, dr_item_fn fn, void *ctx)
 {
     uint32_t mailbox[MAILBOX];
     double next[3], delta[3], err[3], t0, t1, slack, to_walk = 1, m, reach;
@@ -169,7 +168,7 @@ void dr_grid_walk(const dr_grid *g, const dr_ray *ray, double tmin, dr_best *bes
     if (slack * 0x1p-10 > g->margin) {
         size_t item;
         for (item = 0; item < g->items; item++)
-            if (fn(ctx, g->ids ? g->ids[item] : (uint32_t)item, best)) return;
+            if (fn(ctx, (uint32_t)item, best)) return;
         return;
     }
     memset(mailbox, 0xFF, sizeof mailbox);
@@ -220,3 +219,40 @@ void dr_grid_walk(const dr_grid *g, const dr_ray *ray, double tmin, dr_best *bes
         next[k] += delta[k];
     }
 }
+
+/* ------------------------------------------------------ the box index */
+
+static durer_status grid_index_build(durer_scene *s, const durer_box *boxes, size_t n, int max_leaf, void **index)
+{
+    dr_grid *g = (dr_grid *)dr_calloc(s, 1, sizeof *g);
+    durer_status st;
+    (void)max_leaf; /* cells, not leaves */
+    *index = g;
+    if (!g) return DURER_ERROR_OUT_OF_MEMORY;
+    st = dr_grid_build(s, boxes, n, g);
+    if (st != DURER_OK) {
+        dr_free(s, g, sizeof *g);
+        *index = NULL;
+    }
+    return st;
+}
+
+/* The grid keeps its own magnitude (of its [lo, hi] box). */
+static void grid_index_walk(const void *index, const dr_ray *r, double tmin, double magnitude, dr_best *best,
+                            dr_item_fn fn, void *ctx)
+{
+    (void)magnitude;
+    dr_grid_walk((const dr_grid *)index, r, tmin, best, fn, ctx);
+}
+
+static size_t grid_index_bytes(const void *index) { return dr_grid_bytes((const dr_grid *)index); }
+
+static void grid_index_release(durer_scene *s, void *index)
+{
+    dr_grid *g = (dr_grid *)index;
+    if (!g) return;
+    dr_grid_release(s, g);
+    dr_free(s, g, sizeof *g);
+}
+
+const dr_index_ops dr_grid_index_ops = {grid_index_build, grid_index_walk, grid_index_bytes, grid_index_release};

@@ -1,12 +1,14 @@
 /*
  * grid.h -- a uniform grid over items with finite boxes, walked cell by
- * cell with the 3D-DDA of Amanatides & Woo (1987).  Shared by the top
- * level over a group's members and the per-mesh structure.
+ * cell with the 3D-DDA of Amanatides & Woo (1987); a box index (index.h)
+ * for both levels, dr_grid_index_ops.
  */
 #ifndef DURER_ACCEL_GRID_H
 #define DURER_ACCEL_GRID_H
 
-#include "accel/bvh/bvh.h" /* dr_best */
+#include "accel/index.h"
+#include "bounds.h"
+#include "scene.h"
 
 /* Cells per axis are about DR_GRID_LAMBDA * N^(1/3) for a cubic box (about
  * lambda^3 N cells in all, shaped to the box), each axis clamped to
@@ -22,7 +24,6 @@ typedef struct dr_grid {
     uint32_t *refs;  /* item indices, cell after cell */
     size_t cells, ref_count;
     size_t items;    /* n */
-    uint32_t *ids;   /* what refs hold for item i (the caller's remap; NULL: i itself), owned by the grid */
     double margin;   /* how far each item's box reaches past its own bounds into cells */
     double magnitude;/* dr_box_magnitude of [lo, hi] (accel/slab.h) */
 } dr_grid;
@@ -31,12 +32,10 @@ durer_status dr_grid_build(durer_scene *s, const durer_box *boxes, size_t n, dr_
 void dr_grid_release(durer_scene *s, dr_grid *g);
 size_t dr_grid_bytes(const dr_grid *g);
 
-/* Test one item and offer its hit to best; nonzero stops the walk. */
-typedef int (*dr_grid_item_fn)(void *ctx, uint32_t item, dr_best *best);
 
 /* Closest-hit walk from tmin: the cells along the ray in order, each
  * item tested once (a per-call mailbox), and the walk stops once the best
  * hit lies within the cells already visited. */
-void dr_grid_walk(const dr_grid *g, const dr_ray *r, double tmin, dr_best *best, dr_grid_item_fn fn, void *ctx);
+void dr_grid_walk(const dr_grid *g, const dr_ray *r, double tmin, dr_best *best, dr_item_fn fn, void *ctx);
 
 #endif /* DURER_ACCEL_GRID_H */

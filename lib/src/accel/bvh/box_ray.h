@@ -59,18 +59,6 @@ static inline float dr_float_below(double x)
 }
 static inline float dr_float_above(double x) { return -dr_float_below(-x); }
 
-/* nextafter(t, +inf) for t not NaN, without the libm call. */
-static inline double dr_next_up(double t)
-{
-    uint64_t u;
-    if (t == INFINITY) return t;
-    if (t == 0) return 0x1p-1074;
-    memcpy(&u, &t, sizeof u);
-    u = t > 0 ? u + 1 : u - 1;
-    memcpy(&t, &u, sizeof t);
-    return t;
-}
-
 /* ------------------------------------------------------ the box ray */
 
 /* Relative widening of the tmin < 0 path: the inverses' own rounding

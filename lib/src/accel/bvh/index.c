@@ -1,0 +1,48 @@
+/* index.c -- the BVH as a box index (index.h): what the group level walks
+ * over its members, and the mesh level over triangles for methods without
+ * the BVH's own fast path (bvh/mesh.c). */
+#include "memory.h"
+#include "accel/index.h"
+#include "accel/bvh/bvh.h"
+
+static durer_status bvh_build(durer_scene *s, const durer_box *boxes, size_t n, int max_leaf, void **index)
+{
+    dr_bvh *b = (dr_bvh *)dr_calloc(s, 1, sizeof *b);
+    durer_status st;
+    *index = b;
+    if (!b) return DURER_ERROR_OUT_OF_MEMORY;
+    st = dr_bvh_build(s, boxes, n, max_leaf, b);
+    if (st != DURER_OK) {
+        dr_free(s, b, sizeof *b);
+        *index = NULL;
+    }
+    return st;
+}
+
+static void bvh_walk(const void *index, const dr_ray *r, double tmin, double magnitude, dr_best *best, dr_item_fn fn,
+                     void *ctx)
+{
+    const dr_bvh *bvh = (const dr_bvh *)index;
+    dr_box_ray br;
+    dr_bvh_walk w;
+    uint32_t first, count, i;
+    if (!bvh->node_count) return;
+    dr_box_ray_setup(&br, r, tmin, magnitude);
+    dr_box_ray_lanes(&br);
+    dr_bvh_walk_init(&w, bvh);
+    while (dr_bvh_next_leaf(&w, &br, dr_box_tmax(&br, best->t), &first, &count))
+        for (i = first; i < first + count; i++)
+            if (fn(ctx, bvh->items[i], best)) return;
+}
+
+static size_t bvh_bytes(const void *index) { return dr_bvh_bytes((const dr_bvh *)index); }
+
+static void bvh_release(durer_scene *s, void *index)
+{
+    dr_bvh *b = (dr_bvh *)index;
+    if (!b) return;
+    dr_bvh_release(s, b);
+    dr_free(s, b, sizeof *b);
+}
+
+const dr_index_ops dr_bvh_index_ops = {bvh_build, bvh_walk, bvh_bytes, bvh_release};
