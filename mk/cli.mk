@@ -41,6 +41,14 @@ $(CLI_BIN): $(CLI_OBJ) $(LIB_A)
 	@mkdir -p $(dir $@)
 	$(CC) $(OPT) -o $@ $(CLI_OBJ) $(LIB_A) $(CLI_LIBS) $(EXTRA_LDFLAGS)
 
+# The command's objects but main, for the tests that call its writers and
+# its progress bar directly.
+CLI_ARCHIVE := $(BUILD)/lib/libdurer-cli.a
+$(CLI_ARCHIVE): $(filter-out $(BUILD)/obj/cli/main.o,$(CLI_OBJ))
+	@mkdir -p $(dir $@)
+	rm -f $@
+	$(AR) rcs $@ $^
+
 .PHONY: cli install-cli
 cli: $(CLI_BIN)
 all: $(CLI_BIN)
@@ -52,16 +60,17 @@ install-cli: $(CLI_BIN)
 	install -m 755 $(CLI_BIN) $(DESTDIR)$(PREFIX)/bin/durer
 
 # CLI tests: tests/cli/test_*.c, one cmocka binary each, sharing the other
-# tests/cli/*.c (spawning the command, reading images back).
+# tests/cli/*.c (spawning the command, reading images back) and linked with
+# the command's own objects (its writers, its progress bar).
 CLI_TEST_SRC    := $(sort $(wildcard tests/cli/test_*.c))
 CLI_TEST_HELPER := $(filter-out $(CLI_TEST_SRC),$(sort $(wildcard tests/cli/*.c)))
 CLI_TEST_BIN    := $(CLI_TEST_SRC:tests/cli/%.c=$(BUILD)/tests/cli/%)
 
-$(CLI_TEST_BIN): $(BUILD)/tests/cli/%: tests/cli/%.c $(CLI_TEST_HELPER) $(wildcard tests/cli/*.h cli/*.c cli/*.h) \
-                 tests/unit/testutil.h $(LIB_A) $(CLI_FEATURES)
+$(CLI_TEST_BIN): $(BUILD)/tests/cli/%: tests/cli/%.c $(CLI_TEST_HELPER) $(wildcard tests/cli/*.h cli/*.h) \
+                 tests/unit/testutil.h $(CLI_ARCHIVE) $(LIB_A) $(CLI_FEATURES)
 	@mkdir -p $(dir $@)
-	$(CC) $(TEST_CPPFLAGS) -Itests/cli $(CLI_DEFS) $(CLI_PNG_CFLAGS) $(CLI_EXR_CFLAGS) $(TEST_CFLAGS) \
-	    $< $(CLI_TEST_HELPER) -o $@ $(LIB_A) $(CLI_PNG_LIBS) $(CLI_EXR_LIBS) $(TEST_LIBS) $(EXTRA_LDFLAGS)
+	$(CC) $(TEST_CPPFLAGS) -Itests/cli -Icli $(CLI_DEFS) $(CLI_PNG_CFLAGS) $(CLI_EXR_CFLAGS) $(TEST_CFLAGS) \
+	    $< $(CLI_TEST_HELPER) -o $@ $(CLI_ARCHIVE) $(LIB_A) $(CLI_PNG_LIBS) $(CLI_EXR_LIBS) $(TEST_LIBS) $(EXTRA_LDFLAGS)
 
 CHECK_PREREQS += $(CLI_BIN) $(CLI_TEST_BIN) lib
 CHECK_SUITES  += $(CLI_TEST_BIN) "sh tools/check-readme-example '$(MAKE)' '$(BUILD)' '$(CC)'"

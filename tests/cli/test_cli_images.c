@@ -8,16 +8,9 @@
 
 #include <stdlib.h>
 
-/* The writers under test, compiled in: mk/cli.mk links no cli/ objects
- * into the tests. */
-#include "../../cli/image_format.c"
-#include "../../cli/image_ppm.c"
-#ifdef DURER_HAVE_PNG
-#include "../../cli/image_png.c"
-#endif
-#ifdef DURER_HAVE_EXR
-#include "../../cli/image_exr.c"
-#endif
+/* The writers under test, from the CLI's own objects (mk/cli.mk links them
+ * into the tests). */
+#include "image.h"
 
 #define ARGS(...) ((const char *const[]){__VA_ARGS__, NULL})
 #define SIDE 9

@@ -6,9 +6,9 @@
 
 #include <stdlib.h>
 
-/* The code under test, compiled in: mk/cli.mk links no cli/ objects into
- * the tests. */
-#include "../../cli/progress.c"
+/* The code under test, from the CLI's own objects (mk/cli.mk links them
+ * into the tests). */
+#include "progress.h"
 
 #define ARGS(...) ((const char *const[]){__VA_ARGS__, NULL})
 

@@ -41,7 +41,12 @@ static void usage_errors_exit_1(void **state)
     expect_exit(2, ARGS("render", scene, "--spp", "65"), "not a square number");
     expect_exit(2, ARGS("render", scene, "--spp", "4097"), "out of range");
     expect_exit(2, ARGS("render", scene, "--threads", "-1"), "out of range");
-    expect_exit(1, ARGS("render", scene, "--accel", "octree"), "none, bvh, grid, auto");
+    expect_exit(1, ARGS("render", scene, "--accel", "octree"), "'octree' is not one of none, ");
+    { /* and it names every accelerator the library has */
+        int k;
+        for (k = 0; k < DURER_ACCEL_COUNT; k++)
+            expect_exit(1, ARGS("render", scene, "--accel", "octree"), durer_accel_name((durer_accel)k));
+    }
     expect_exit(1, ARGS("render", scene, "-o", "out.jpg"), "unknown image format");
     expect_exit(1, ARGS("render", scene, "--aov", "aov.png"), ".exr");
     expect_exit(1, ARGS("render", scene, "--depth", "1", "2"), "T0 T1 FILE");
