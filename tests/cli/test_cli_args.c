@@ -122,7 +122,7 @@ static void spp_matches_the_library_grid(void **state)
     durer_scene_free(scene);
 }
 
-static void spp_refuses_what_is_not_a_square(void **state)
+static void test_spp_refuses_what_is_not_a_square(void **state)
 {
     const char *scene = fixture(0, "flat.txt");
     (void)state;
@@ -352,7 +352,7 @@ static void stdin_scene_objs_are_relative_to_the_working_folder(void **state)
     free(scene);
 }
 
-static void cast_refuses_a_scene_from_stdin(void **state)
+static void test_cast_refuses_a_scene_from_stdin(void **state)
 {
     (void)state;
     expect_exit(1, ARGS("cast", "-"), "cast reads its rays from there");
@@ -433,7 +433,7 @@ static void srgb_option_reaches_the_writer(void **state)
 }
 
 /* Help lines fit 80 columns, and the new options are documented. */
-static void help_documents_the_conventions(void **state)
+static void test_help_documents_the_conventions(void **state)
 {
     static const char *const mentions[] = {"--spp N", "square number", "4096", "--srgb", "sRGB chunk",
                                            "gAMA 1.0", "--format", "standard output", "stdin.png", "--", "- reads"};
@@ -460,16 +460,16 @@ int main(void)
     const struct CMUnitTest tests[] = {
         WITH_FOLDER(spp_counts_samples),
         WITH_FOLDER(spp_matches_the_library_grid),
-        cmocka_unit_test(spp_refuses_what_is_not_a_square),
+        cmocka_unit_test(test_spp_refuses_what_is_not_a_square),
         WITH_FOLDER(spp_limit_is_accepted),
         WITH_FOLDER(one_exit_code_rule),
         WITH_FOLDER(getopt_conventions),
         WITH_FOLDER(scene_from_stdin),
         WITH_FOLDER(stdin_scene_objs_are_relative_to_the_working_folder),
-        cmocka_unit_test(cast_refuses_a_scene_from_stdin),
+        cmocka_unit_test(test_cast_refuses_a_scene_from_stdin),
         WITH_FOLDER(image_to_stdout),
         WITH_FOLDER(srgb_option_reaches_the_writer),
-        cmocka_unit_test(help_documents_the_conventions),
+        cmocka_unit_test(test_help_documents_the_conventions),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -62,7 +62,7 @@ static int cast_text(const char *input, char **out, char **err)
 }
 
 /* cast.txt: ellipsoid (semi-axes 2,1,1 at (1,2,3)) = 0, triangle = 1, plane y = -5 = 2. */
-static void hand_computed_hits(void **state)
+static void test_hand_computed_hits(void **state)
 {
     static const char input[] =
         "# comments and blank lines are skipped\n"
@@ -143,7 +143,7 @@ static int compare_with_in_process(const char *name, int accel, const durer_ray 
 /* Pseudo-random rays aimed at the scene, printed with %.17g: parsing the
  * output gives back exactly the doubles durer_cast returns in-process,
  * whichever acceleration structure is asked for. */
-static void output_round_trips_exactly(void **state)
+static void test_output_round_trips_exactly(void **state)
 {
     durer_ray rays[RAYS];
     char *input = malloc(RAYS * 256);
@@ -175,7 +175,7 @@ static void output_round_trips_exactly(void **state)
 }
 
 /* One ray in, one answer out, before the next ray is written. */
-static void streams_through_pipes(void **state)
+static void test_streams_through_pipes(void **state)
 {
     coprocess c;
     char line[256];
@@ -206,7 +206,7 @@ static void expect_input_error(const char *input, const char *message, int answe
     free(err);
 }
 
-static void malformed_lines_exit_2_with_line_number(void **state)
+static void test_malformed_lines_exit_2_with_line_number(void **state)
 {
     (void)state;
     expect_input_error("0 0 0 0 -1 0\n\n1 2 3\n", "<stdin>:3: expected 6 or 8 numbers", 1);
@@ -219,7 +219,7 @@ static void malformed_lines_exit_2_with_line_number(void **state)
     expect_input_error("0 0 0 0 -1 0 2 1\n", "<stdin>:1: bad ray", 0);
 }
 
-static void infinite_bounds_are_accepted(void **state)
+static void test_infinite_bounds_are_accepted(void **state)
 {
     char *out, *err;
     answer a[2];
@@ -238,11 +238,11 @@ static void infinite_bounds_are_accepted(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(hand_computed_hits),
-        cmocka_unit_test(output_round_trips_exactly),
-        cmocka_unit_test(streams_through_pipes),
-        cmocka_unit_test(malformed_lines_exit_2_with_line_number),
-        cmocka_unit_test(infinite_bounds_are_accepted),
+        cmocka_unit_test(test_hand_computed_hits),
+        cmocka_unit_test(test_output_round_trips_exactly),
+        cmocka_unit_test(test_streams_through_pipes),
+        cmocka_unit_test(test_malformed_lines_exit_2_with_line_number),
+        cmocka_unit_test(test_infinite_bounds_are_accepted),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -342,7 +342,7 @@ static void write_file(const char *path, image_format format, const image_rgb *i
 /* The byte encoders against the definitions, one by one, including NaN
  * and values written out by hand (0.18 -> 118, 0.5 -> 188: no gamma
  * would give 46 and 128). */
-static void byte_encoders_follow_the_definitions(void **state)
+static void test_byte_encoders_follow_the_definitions(void **state)
 {
     size_t k;
     (void)state;
@@ -461,7 +461,7 @@ int main(void)
         WITH_FOLDER(exr_colour_output_is_rgb),
 #endif
         WITH_FOLDER(default_output_name_follows_the_scene),
-        cmocka_unit_test(byte_encoders_follow_the_definitions),
+        cmocka_unit_test(test_byte_encoders_follow_the_definitions),
 #ifdef DURER_HAVE_PNG
         WITH_FOLDER(linear_png_says_gamma_1),
         WITH_FOLDER(srgb_png_has_the_srgb_chunk),

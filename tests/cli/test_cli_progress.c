@@ -40,7 +40,7 @@ static void expect_line(const char *got, const char *bar, const char *text)
 }
 
 /* The brief's example: a wide terminal gives the bar its 40 cells. */
-static void the_whole_line(void **state)
+static void test_the_whole_line(void **state)
 {
     (void)state;
     /* 47% of 640x400 pixels in 0.1 s: 1.2032 Mpixel/s; 3.5 s elapsed shows
@@ -51,7 +51,7 @@ static void the_whole_line(void **state)
     expect_line(line_of(0.29, 1, 0, 200), bar_of(40, 11), " 29%  0:01 elapsed, 0:03 left"); /* 0.29*100 < 29 */
 }
 
-static void nothing_done_has_no_time_left(void **state)
+static void test_nothing_done_has_no_time_left(void **state)
 {
     (void)state;
     expect_line(line_of(0, 2, 1000, 200), bar_of(40, 0), "  0%  0:02 elapsed, --:-- left, 0 pixel/s");
@@ -67,7 +67,7 @@ static void nothing_done_has_no_time_left(void **state)
 }
 
 /* m:ss under an hour, h:mm:ss from it; elapsed rounds down, left up. */
-static void times_are_clock_readings(void **state)
+static void test_times_are_clock_readings(void **state)
 {
     (void)state;
     expect_line(line_of(0.5, 59.99, 0, 200), bar_of(40, 20), " 50%  0:59 elapsed, 1:00 left");
@@ -84,7 +84,7 @@ static const char *rate_of(double pixels_per_second)
     return rate + 6;
 }
 
-static void rates_have_a_unit(void **state)
+static void test_rates_have_a_unit(void **state)
 {
     (void)state;
     assert_string_equal(rate_of(1), "1 pixel/s");
@@ -102,7 +102,7 @@ static void rates_have_a_unit(void **state)
 /* The line fits the terminal (one column spare) at every width, the bar
  * shrinking first; an 80-column terminal keeps a bar even for the
  * longest text. */
-static void the_line_fits_the_terminal(void **state)
+static void test_the_line_fits_the_terminal(void **state)
 {
     const char *longest = " 50%  99:59:59 elapsed, 99:59:59 left, 999.9 Gpixel/s";
     const double pixels = 999.9e9 * 359999 / 0.5;
@@ -121,7 +121,7 @@ static void the_line_fits_the_terminal(void **state)
     assert_string_equal(line_of(0.5, 3, 0, 20), " 50%  0:03 elapsed,"); /* 19 characters */
 }
 
-static void small_buffers_are_cut_safely(void **state)
+static void test_small_buffers_are_cut_safely(void **state)
 {
     char buf[8];
     (void)state;
@@ -166,12 +166,12 @@ static void render_draws_the_bar_on_a_terminal(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(the_whole_line),
-        cmocka_unit_test(nothing_done_has_no_time_left),
-        cmocka_unit_test(times_are_clock_readings),
-        cmocka_unit_test(rates_have_a_unit),
-        cmocka_unit_test(the_line_fits_the_terminal),
-        cmocka_unit_test(small_buffers_are_cut_safely),
+        cmocka_unit_test(test_the_whole_line),
+        cmocka_unit_test(test_nothing_done_has_no_time_left),
+        cmocka_unit_test(test_times_are_clock_readings),
+        cmocka_unit_test(test_rates_have_a_unit),
+        cmocka_unit_test(test_the_line_fits_the_terminal),
+        cmocka_unit_test(test_small_buffers_are_cut_safely),
         WITH_FOLDER(render_draws_the_bar_on_a_terminal),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

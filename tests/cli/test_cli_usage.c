@@ -20,7 +20,7 @@ static void expect_exit(int code, const char *const *args, const char *stderr_ha
     run_result_free(&r);
 }
 
-static void usage_errors_exit_1(void **state)
+static void test_usage_errors_exit_1(void **state)
 {
     const char *scene = fixture(0, "flat.txt");
     (void)state;
@@ -59,7 +59,7 @@ static void usage_errors_exit_1(void **state)
     expect_exit(1, ARGS("info", scene, scene), "unexpected argument");
 }
 
-static void no_arguments_is_a_usage_error(void **state)
+static void test_no_arguments_is_a_usage_error(void **state)
 {
     run_result r;
     const char *const none[] = {NULL};
@@ -69,7 +69,7 @@ static void no_arguments_is_a_usage_error(void **state)
     run_result_free(&r);
 }
 
-static void bad_scenes_exit_2(void **state)
+static void test_bad_scenes_exit_2(void **state)
 {
     (void)state;
     expect_exit(2, ARGS("render", fixture(0, "no-such-scene.txt"), "-o", "/tmp/never.ppm"), "no-such-scene.txt");
@@ -102,7 +102,7 @@ static void unwritable_output_exits_3_and_leaves_nothing(void **state)
 
 /* A format whose library was not found at build time is refused before
  * rendering, naming the Debian package to install. */
-static void missing_formats_name_their_package(void **state)
+static void test_missing_formats_name_their_package(void **state)
 {
     const char *scene = fixture(0, "flat.txt");
     (void)state;
@@ -115,7 +115,7 @@ static void missing_formats_name_their_package(void **state)
     (void)scene;
 }
 
-static void help_lists_every_option(void **state)
+static void test_help_lists_every_option(void **state)
 {
     static const char *const options[] = {"-o", "--output", "--size", "--spp", "--jitter", "--seed", "--threads",
                                           "--shadows", "--quiet", "--accel", "--aov", "--depth", "--normals", "--help",
@@ -149,7 +149,7 @@ static void help_lists_every_option(void **state)
     run_result_free(&r);
 }
 
-static void version_names_the_library_version(void **state)
+static void test_version_names_the_library_version(void **state)
 {
     run_result r;
     (void)state;
@@ -165,7 +165,7 @@ static void version_names_the_library_version(void **state)
 }
 
 /* The fixture info.txt: counts, bounds and numbering worked out by hand. */
-static void info_counts_and_numbers_objects(void **state)
+static void test_info_counts_and_numbers_objects(void **state)
 {
     static const char *const expected[] = {
         "objects: 6 (3 sphere, 1 plane, 1 triangle, 1 mesh of 2 triangles)",
@@ -197,7 +197,7 @@ static void info_counts_and_numbers_objects(void **state)
 }
 
 /* --accel reaches the scene before commit: info reports what was built. */
-static void accel_option_chooses_the_structure(void **state)
+static void test_accel_option_chooses_the_structure(void **state)
 {
     static const char *const kinds[] = {"none", "bvh", "grid"};
     char expected[64];
@@ -266,15 +266,15 @@ static void warnings_are_prefixed(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(usage_errors_exit_1),
-        cmocka_unit_test(no_arguments_is_a_usage_error),
-        cmocka_unit_test(bad_scenes_exit_2),
+        cmocka_unit_test(test_usage_errors_exit_1),
+        cmocka_unit_test(test_no_arguments_is_a_usage_error),
+        cmocka_unit_test(test_bad_scenes_exit_2),
         WITH_FOLDER(unwritable_output_exits_3_and_leaves_nothing),
-        cmocka_unit_test(missing_formats_name_their_package),
-        cmocka_unit_test(help_lists_every_option),
-        cmocka_unit_test(version_names_the_library_version),
-        cmocka_unit_test(info_counts_and_numbers_objects),
-        cmocka_unit_test(accel_option_chooses_the_structure),
+        cmocka_unit_test(test_missing_formats_name_their_package),
+        cmocka_unit_test(test_help_lists_every_option),
+        cmocka_unit_test(test_version_names_the_library_version),
+        cmocka_unit_test(test_info_counts_and_numbers_objects),
+        cmocka_unit_test(test_accel_option_chooses_the_structure),
         WITH_FOLDER(progress_bar_only_on_a_terminal),
         WITH_FOLDER(warnings_are_prefixed),
     };

@@ -26,7 +26,7 @@ static int is_scene_name(const char *n)
 }
 
 /* All 67 scenes: load, commit, render 8x8 with every buffer. */
-static void every_course_scene_loads_and_renders(void **state)
+static void test_every_course_scene_loads_and_renders(void **state)
 {
     DIR *d = opendir(test_data(COURSE_DIR));
     struct dirent *e;
@@ -53,7 +53,7 @@ static void every_course_scene_loads_and_renders(void **state)
 }
 
 /* Object, group and instance counts worked out from the files. */
-static void counts_match_the_files(void **state)
+static void test_counts_match_the_files(void **state)
 {
     static const struct {
         const char *name;
@@ -69,7 +69,7 @@ static void counts_match_the_files(void **state)
         /* outer Transform; then 1, 2 and 3 nested Transforms around 3 meshes */
         {"scene6_10_nested_transformations.txt", 3, 8, 7, 3, 1},
         {"scene6_13_checkerboard.txt", 2, 1, 0, 6, 2},         /* sphere, plane; 4 Phong + 2 checkers */
-        {"scene6_15_marble_cubes.txt", 4, 5, 4, 12, 1},        /* 4 transformed meshes; 8 Phong + 4 textures */
+        {"scene6_15_marble_cubes.txt", 4, 5, 4, 12, 1},        /* 4 transformed meshes; 8 Phong + 4 test_textures */
     };
     size_t i;
     (void)state;
@@ -85,7 +85,7 @@ static void counts_match_the_files(void **state)
     }
 }
 
-static void object_types_and_values(void **state)
+static void test_object_types_and_values(void **state)
 {
     fixture f;
     durer_object_info o;
@@ -123,7 +123,7 @@ static void object_types_and_values(void **state)
     fixture_close(&f);
 }
 
-static void cameras_match_the_files(void **state)
+static void test_cameras_match_the_files(void **state)
 {
     fixture f;
     durer_camera c;
@@ -153,7 +153,7 @@ static void cameras_match_the_files(void **state)
     fixture_close(&f);
 }
 
-static void materials_lights_and_background(void **state)
+static void test_materials_lights_and_background(void **state)
 {
     static const double exponents[9] = {1, 1, 2, 4, 8, 16, 32, 64, 128};
     fixture f;
@@ -201,7 +201,7 @@ static void materials_lights_and_background(void **state)
     fixture_close(&f);
 }
 
-static void textures(void **state)
+static void test_textures(void **state)
 {
     fixture f;
     durer_material_info m, first;
@@ -241,7 +241,7 @@ static void textures(void **state)
  * the origin.  Pixel (i, j) of a W x W image looks along -z from
  * x = (i + 0.5) 5 / W - 2.5, y = 2.5 - (j + 0.5) 5 / W, and meets the
  * sphere at t = 10 - sqrt(1 - x^2 - y^2). */
-static void scene1_01_depth(void **state)
+static void test_scene1_01_depth(void **state)
 {
     enum { W = 40 };
     static const int pixels[][2] = {{20, 20}, {19, 19}, {14, 22}, {25, 15}, {12, 20}, {0, 0}, {39, 20}, {25, 9}};
@@ -291,7 +291,7 @@ static void scene1_01_depth(void **state)
 /* scene1_07 puts the camera between the spheres: the orthographic camera
  * casts from t = -inf, so the ray at x = 1 first meets the sphere centred
  * at (1, 0, 1) behind the camera, at z = 2, t = -2. */
-static void scene1_07_orthographic_sees_behind(void **state)
+static void test_scene1_07_orthographic_sees_behind(void **state)
 {
     fixture f;
     durer_camera cam;
@@ -315,7 +315,7 @@ static void scene1_07_orthographic_sees_behind(void **state)
  * z = sqrt(0.66), so t = 10 - sqrt(0.66).  The normal is
  * M^-T n = R S^-1 (0.3, 0.5, sqrt .66) = R (0.3, 2.5, sqrt .66)
  *        = ((0.3 - 2.5)/sqrt 2, (0.3 + 2.5)/sqrt 2, sqrt .66), normalised. */
-static void scene2_13_transformed_sphere(void **state)
+static void test_scene2_13_transformed_sphere(void **state)
 {
     fixture f;
     durer_ray ray;
@@ -336,15 +336,15 @@ static void scene2_13_transformed_sphere(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(every_course_scene_loads_and_renders),
-        cmocka_unit_test(counts_match_the_files),
-        cmocka_unit_test(object_types_and_values),
-        cmocka_unit_test(cameras_match_the_files),
-        cmocka_unit_test(materials_lights_and_background),
-        cmocka_unit_test(textures),
-        cmocka_unit_test(scene1_01_depth),
-        cmocka_unit_test(scene1_07_orthographic_sees_behind),
-        cmocka_unit_test(scene2_13_transformed_sphere),
+        cmocka_unit_test(test_every_course_scene_loads_and_renders),
+        cmocka_unit_test(test_counts_match_the_files),
+        cmocka_unit_test(test_object_types_and_values),
+        cmocka_unit_test(test_cameras_match_the_files),
+        cmocka_unit_test(test_materials_lights_and_background),
+        cmocka_unit_test(test_textures),
+        cmocka_unit_test(test_scene1_01_depth),
+        cmocka_unit_test(test_scene1_07_orthographic_sees_behind),
+        cmocka_unit_test(test_scene2_13_transformed_sphere),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

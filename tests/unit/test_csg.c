@@ -1,12 +1,12 @@
 /* test_csg.c -- CSG hits against hand-computed values: the three operations,
- * rays starting inside, holes, tangents, coincident faces, planes, nesting
+ * rays starting inside, holes, test_tangents, test_coincident faces, test_planes, nesting
  * and transforms (docs/scene-format.md, section CSG, states the rules). */
 #include "csg_helpers.h"
 
 static const double REL = 1e-12, ABS = 1e-12;
 
 /* Box [-1,1]^3 minus a sphere of radius 0.5 centred on its top face. */
-static void bite(void **state)
+static void test_bite(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t kids = group(s), b, sp, c;
@@ -14,22 +14,22 @@ static void bite(void **state)
     sp = sphere(s, kids, 0, 0, 1, 0.5);
     c = csg(s, DURER_ROOT_GROUP, DURER_CSG_DIFFERENCE, kids);
     commit(s);
-    /* Down the axis: the bite's bottom at z = 0.5, facing up (flipped). */
+    /* Down the axis: the test_bite's bottom at z = 0.5, facing up (flipped). */
     expect_hit(s, tv3(0, 0, 5), tv3(0, 0, -1), 4.5, tv3(0, 0, 1), c, sp);
-    /* At x = 0.3 the bite is at z = 1 - sqrt(0.25 - 0.09) = 0.6; the sphere's
+    /* At x = 0.3 the test_bite is at z = 1 - sqrt(0.25 - 0.09) = 0.6; the sphere's
      * outward normal (0.3, 0, -0.4)/0.5 flipped. */
     expect_hit(s, tv3(0.3, 0, 5), tv3(0, 0, -1), 4.4, tv3(-0.6, 0, 0.8), c, sp);
-    /* Outside the bite the box top is untouched. */
+    /* Outside the test_bite the box top is untouched. */
     expect_hit(s, tv3(0.7, 0, 5), tv3(0, 0, -1), 4, tv3(0, 0, 1), c, b);
     /* From below: the box bottom. */
     expect_hit(s, tv3(0, 0, -5), tv3(0, 0, 1), 4, tv3(0, 0, -1), c, b);
-    /* Starting in the bite (outside the result), going down: the bite floor. */
+    /* Starting in the test_bite (outside the result), going down: the test_bite floor. */
     expect_hit(s, tv3(0, 0, 0.9), tv3(0, 0, -1), 0.4, tv3(0, 0, 1), c, sp);
 }
 
-/* Box [-1,1]^3 minus an ellipsoid (unit sphere scaled 0.5, 0.5, 2) that
- * pierces it along z: a hole through the box. */
-static void hole(void **state)
+/* Box [-1,1]^3 minus an ellipsoid (unit sphere test_scaled 0.5, 0.5, 2) that
+ * pierces it along z: a test_hole through the box. */
+static void test_hole(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t kids = group(s), cutter = group(s), b, sp, c;
@@ -41,7 +41,7 @@ static void hole(void **state)
     assert_int_equal(durer_scene_add_instance(s, kids, cutter, m, NULL), DURER_OK);
     c = csg(s, DURER_ROOT_GROUP, DURER_CSG_DIFFERENCE, kids);
     commit(s);
-    /* Through the hole along its axis, and off axis where the ellipsoid at
+    /* Through the test_hole along its axis, and off axis where the ellipsoid at
      * x = 0.25 still reaches z = 2 sqrt(0.75) > 1. */
     expect_miss(s, tv3(0, 0, 5), tv3(0, 0, -1));
     expect_miss(s, tv3(0.25, 0, 5), tv3(0, 0, -1));
@@ -49,19 +49,19 @@ static void hole(void **state)
     assert_int_equal(durer_occluded(s, &r), DURER_MISS);
     /* At x = 0.45 the ellipsoid stops at z = 2 sqrt(0.19) < 1: the box top. */
     expect_hit(s, tv3(0.45, 0, 5), tv3(0, 0, -1), 4, tv3(0, 0, 1), c, b);
-    /* From inside the hole at z = 0.5 toward +x: the hole's wall at
+    /* From inside the test_hole at z = 0.5 toward +x: the test_hole's wall at
      * x = 0.5 sqrt(1 - 1/16) = sqrt(15)/8, where the ellipsoid's gradient
-     * (8x, 0, z/2) = (sqrt 15, 0, 1/4) is flipped to face into the hole. */
+     * (8x, 0, z/2) = (sqrt 15, 0, 1/4) is flipped to face into the test_hole. */
     expect_hit(s, tv3(0, 0, 0.5), tv3(1, 0, 0), sqrt(15) / 8, unit(-sqrt(15), 0, -0.25), c, sp);
-    /* From the box's material toward the hole: the same wall, entered. */
+    /* From the box's material toward the test_hole: the same wall, entered. */
     expect_hit(s, tv3(0.8, 0, 0.5), tv3(-1, 0, 0), 0.8 - sqrt(15) / 8, unit(-sqrt(15), 0, -0.25), c, sp);
     /* From outside along x: the box's face first. */
     expect_hit(s, tv3(-5, 0, 0), tv3(1, 0, 0), 4, tv3(-1, 0, 0), c, b);
 }
 
-/* Two unit spheres at x = +-0.5: the lens x^2 <= ..., edge circle at x = 0
+/* Two unit spheres at x = +-0.5: the test_lens x^2 <= ..., edge circle at x = 0
  * of radius sqrt(0.75). */
-static void lens(void **state)
+static void test_lens(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t kids = group(s), left, right, c;
@@ -81,7 +81,7 @@ static void lens(void **state)
      * (0.3^2 < 0.7^2), so the left sphere's surface, z = sqrt(1 - 0.49). */
     z = sqrt(1 - 0.49);
     expect_hit(s, tv3(0.2, 0, 5), tv3(0, 0, -1), 5 - z, tv3(0.7, 0, z), c, left);
-    /* Grazing the edge circle: just inside it the ray meets the lens at
+    /* Grazing the edge circle: just inside it the ray meets the test_lens at
      * z = sqrt(0.75 - y^2) on both spheres at once; just outside it misses
      * although it passes through both spheres. */
     y = edge * (1 - 1e-6);
@@ -99,8 +99,8 @@ static void lens(void **state)
 }
 
 /* A unit sphere and the box [0.5,2]x[0.5,2]x[-1,1]: their bounds overlap
- * in [0.5,1]^2 x [-1,1], the solids only near the corner x, y >= 0.5. */
-static void corner(void **state)
+ * in [0.5,1]^2 x [-1,1], the solids only near the test_corner x, y >= 0.5. */
+static void test_corner(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t kids = group(s), sp, b, c;
@@ -118,7 +118,7 @@ static void corner(void **state)
 }
 
 /* Three spheres of radius 0.75 at x = 0, 1, 2 overlap into one solid. */
-static void union_inside(void **state)
+static void test_union_inside(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t kids = group(s), a, b, c3, c;
@@ -148,7 +148,7 @@ static void union_inside(void **state)
 }
 
 /* Tangent rays add nothing: a zero-length span is no solid. */
-static void tangents(void **state)
+static void test_tangents(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t uni = group(s), dif = group(s), touch = group(s), join = group(s), cd, cj, b, second, lone;
@@ -189,7 +189,7 @@ static void tangents(void **state)
 
 /* Coincident faces: spans are closed, the operations regularised, and where
  * two children change at one t the earlier child's surface is reported. */
-static void coincident(void **state)
+static void test_coincident(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t uni = group(s), cut = group(s), touch = group(s), meet = group(s);
@@ -234,7 +234,7 @@ static void coincident(void **state)
 }
 
 /* Each operation with the half-space n.P < offset. */
-static void planes(void **state)
+static void test_planes(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t uni = group(s), inter = group(s), diff = group(s);
@@ -278,7 +278,7 @@ static void planes(void **state)
  *   A = box [-2,2]^3, B = sphere (3,0,0) r 1.5   -> A u B = [-2, 4.5]
  *   C = unit sphere                               -> minus C = [-2,-1] u [1,4.5]
  *   E = box [-1.5,10]x[-1,1]^2                    -> n E = [-1.5,-1] u [1,4.5] */
-static void nested(void **state)
+static void test_nested(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t g1 = group(s), g2 = group(s), g3 = group(s), a, b, c, e, top, mid, low;
@@ -302,10 +302,10 @@ static void nested(void **state)
     expect_miss(s, tv3(-10, 1.5, 0), tv3(1, 0, 0));
 }
 
-/* The bite scaled by diag(2, 1, 0.5) and moved by (0, 0, 3).  In world space
- * the bite is the ellipsoid (x/2)^2 + y^2 + ((z - 3.5)/0.5)^2 = 1, whose
+/* The test_bite test_scaled by diag(2, 1, 0.5) and moved by (0, 0, 3).  In world space
+ * the test_bite is the ellipsoid (x/2)^2 + y^2 + ((z - 3.5)/0.5)^2 = 1, whose
  * gradient (x/2, 2y, 8(z - 3.5)) flipped is the normal there. */
-static void scaled(void **state)
+static void test_scaled(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t kids = group(s), holder = group(s), b, sp, c, inst;
@@ -339,7 +339,7 @@ static void scaled(void **state)
 }
 
 /* A CSG's hit carries its leaf's material. */
-static void leaf_material(void **state)
+static void test_leaf_material(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     durer_material mat = {{1, 0, 0}, {0, 0, 0}, 1, 0};
@@ -366,7 +366,7 @@ static void leaf_material(void **state)
 }
 
 /* A closed mesh (the cube [-1,1]^3, outward triangles) minus a sphere. */
-static void closed_mesh(void **state)
+static void test_closed_mesh(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     static const uint32_t idx[36] = {0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
@@ -386,7 +386,7 @@ static void closed_mesh(void **state)
 }
 
 /* Render's hit buffers report the CSG node. */
-static void render_ids(void **state)
+static void test_render_ids(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t kids = group(s), c, ids[9];
@@ -404,9 +404,9 @@ static void render_ids(void **state)
     cam.size = 3; /* pixels 1 apart: centre (0,0), left (-1,0), top (0,1) */
     render_buffers(s, &cam, 3, NULL, ids, depth);
     assert_int_equal(ids[4], c);
-    assert_close(depth[4], 5 - sqrt(0.75), REL, ABS); /* the lens surface at x = 0: z = sqrt(1 - 0.25) */
+    assert_close(depth[4], 5 - sqrt(0.75), REL, ABS); /* the test_lens surface at x = 0: z = sqrt(1 - 0.25) */
     assert_int_equal(ids[3], DURER_INVALID_ID);       /* x = -1: outside the right sphere */
-    assert_int_equal(ids[1], DURER_INVALID_ID);       /* y = 1 at x = 0: outside the lens edge sqrt(0.75) */
+    assert_int_equal(ids[1], DURER_INVALID_ID);       /* y = 1 at x = 0: outside the test_lens edge sqrt(0.75) */
 }
 
 /* Deterministic pseudo-random numbers in [0, 1). */
@@ -449,7 +449,7 @@ static durer_scene *scattered(int accel)
     return s;
 }
 
-static void accelerated(void **state)
+static void test_accelerated(void **state)
 {
     durer_scene *loop = scattered(DURER_ACCEL_NONE), *bvh = scattered(DURER_ACCEL_BVH),
                 *grid = scattered(DURER_ACCEL_GRID);
@@ -482,20 +482,20 @@ static void accelerated(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test_setup_teardown(bite, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(hole, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(lens, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(corner, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(union_inside, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(tangents, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(coincident, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(planes, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(nested, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(scaled, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(leaf_material, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(closed_mesh, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(render_ids, scene_setup, scene_teardown),
-        cmocka_unit_test(accelerated),
+        cmocka_unit_test_setup_teardown(test_bite, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_hole, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_lens, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_corner, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_union_inside, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_tangents, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_coincident, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_planes, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_nested, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_scaled, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_leaf_material, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_closed_mesh, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_render_ids, scene_setup, scene_teardown),
+        cmocka_unit_test(test_accelerated),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,5 +1,5 @@
 /* test_csg_build.c -- building CSG objects: what is refused and with which
- * message, the bounds each operation implies, and deep nesting. */
+ * message, the test_bounds each operation implies, and deep nesting. */
 #include "csg_helpers.h"
 
 static void triangle(durer_scene *s, uint32_t g)
@@ -15,7 +15,7 @@ static void expect_error(durer_scene *s, int got, int status, const char *messag
     assert_string_equal(durer_scene_error(s), message);
 }
 
-static void triangle_refused(void **state)
+static void test_triangle_refused(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t kids = group(s), id = 77;
@@ -28,7 +28,7 @@ static void triangle_refused(void **state)
 }
 
 /* Members added after the CSG object are checked at commit. */
-static void polygon_at_commit(void **state)
+static void test_polygon_at_commit(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t kids = group(s), id;
@@ -43,7 +43,7 @@ static void polygon_at_commit(void **state)
 }
 
 /* A tetrahedron without its base is open. */
-static void open_mesh(void **state)
+static void test_open_mesh(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     const durer_vec3 v[4] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
@@ -61,7 +61,7 @@ static void open_mesh(void **state)
                  "commit: CSG object 2: object 1 is a mesh that is not closed, which is not a solid");
 }
 
-static void closed_mesh_accepted(void **state)
+static void test_closed_mesh_accepted(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     const durer_vec3 v[4] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
@@ -75,7 +75,7 @@ static void closed_mesh_accepted(void **state)
 
 /* A triangle reached through an instance inside the CSG: found when the
  * CSG object is made, or at commit when it comes later. */
-static void triangle_through_instance(void **state)
+static void test_triangle_through_instance(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t inner = group(s), kids = group(s), late = group(s), later_kids = group(s);
@@ -95,7 +95,7 @@ static void triangle_through_instance(void **state)
 }
 
 /* Instances of groups of solids are solids, however deep and shared. */
-static void instanced_solids(void **state)
+static void test_instanced_solids(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t leaf = group(s), mid = group(s), kids = group(s);
@@ -111,7 +111,7 @@ static void instanced_solids(void **state)
 }
 
 /* Fewer than two children, in a scene each (commit stops at the first). */
-static void child_count(void **state)
+static void test_child_count(void **state)
 {
     static const char *const expected[2] = {
         "commit: CSG object 0: its children group 1 has 0 members; CSG needs two or more",
@@ -130,7 +130,7 @@ static void child_count(void **state)
     }
 }
 
-static void bad_operation(void **state)
+static void test_bad_operation(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t kids = group(s);
@@ -139,7 +139,7 @@ static void bad_operation(void **state)
                  "durer_scene_add_csg: operation 7 is not union (0), intersection (1) or difference (2)");
 }
 
-static void children_used_twice(void **state)
+static void test_children_used_twice(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t kids = group(s), other = group(s);
@@ -148,7 +148,7 @@ static void children_used_twice(void **state)
                  "durer_scene_add_csg: group 1 already holds the children of another CSG object");
 }
 
-static void children_instanced(void **state)
+static void test_children_instanced(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t kids = group(s), other = group(s);
@@ -165,7 +165,7 @@ static void children_instanced(void **state)
     assert_non_null(strstr(durer_scene_error(s), "CSG"));
 }
 
-static void unusable_groups(void **state)
+static void test_unusable_groups(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t g = group(s);
@@ -178,7 +178,7 @@ static void unusable_groups(void **state)
 }
 
 /* A CSG whose children contain the group it sits in. */
-static void cycle(void **state)
+static void test_cycle(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t holder = group(s), kids = group(s);
@@ -192,7 +192,7 @@ static void cycle(void **state)
     assert_non_null(strstr(durer_scene_error(s), "contains itself"));
 }
 
-static void after_commit(void **state)
+static void test_after_commit(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t kids = group(s);
@@ -202,12 +202,12 @@ static void after_commit(void **state)
 
 static void expect_box(durer_box b, double x0, double y0, double z0, double x1, double y1, double z1)
 {
-    /* Sphere bounds are widened by one ulp. */
+    /* Sphere test_bounds are widened by one ulp. */
     assert_vec_close(b.min, x0, y0, z0, 1e-15, 1e-300);
     assert_vec_close(b.max, x1, y1, z1, 1e-15, 1e-300);
 }
 
-static void bounds(void **state)
+static void test_bounds(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t u = group(s), in = group(s), d = group(s), far = group(s), cu, ci, cd, cf;
@@ -222,7 +222,7 @@ static void bounds(void **state)
     sphere(s, in, 0.5, 0, 0, 1);
     assert_int_equal(durer_scene_add_plane(s, in, tv3(0, 0, 1), 5, DURER_DEFAULT_MATERIAL, NULL), DURER_OK);
     assert_int_equal(durer_scene_add_csg(s, DURER_ROOT_GROUP, DURER_CSG_INTERSECTION, in, &ci), DURER_OK);
-    /* A sphere of radius 2 at x = 10 minus a large one: A's bounds. */
+    /* A sphere of radius 2 at x = 10 minus a large one: A's test_bounds. */
     sphere(s, d, 10, 0, 0, 2);
     sphere(s, d, 10, 0, 0, 5);
     assert_int_equal(durer_scene_add_csg(s, DURER_ROOT_GROUP, DURER_CSG_DIFFERENCE, d, &cd), DURER_OK);
@@ -243,7 +243,7 @@ static void bounds(void **state)
     expect_box(info.bounds, 8, -2, -2, 12, 2, 2);
     assert_int_equal(durer_scene_get_object(s, cf, &info), DURER_OK);
     assert_true(info.bounds.min.x > info.bounds.max.x);
-    /* The scene's bounds take the CSG objects' (the empty one adds nothing). */
+    /* The scene's test_bounds take the CSG objects' (the empty one adds nothing). */
     assert_int_equal(durer_scene_bounds(s, &all), DURER_OK);
     expect_box(all, -1, -2, -2, 12, 2, 2);
 }
@@ -267,7 +267,7 @@ static int nest(durer_scene *s, int levels, uint32_t *top)
     return st;
 }
 
-static void deep_nesting(void **state)
+static void test_deep_nesting(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t top;
@@ -288,7 +288,7 @@ static void deep_nesting(void **state)
     assert_close(h.t, 0.5, 1e-12, 0);
 }
 
-static void too_deep(void **state)
+static void test_too_deep(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t top;
@@ -299,22 +299,22 @@ static void too_deep(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test_setup_teardown(triangle_refused, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(polygon_at_commit, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(open_mesh, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(closed_mesh_accepted, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(triangle_through_instance, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(instanced_solids, scene_setup, scene_teardown),
-        cmocka_unit_test(child_count),
-        cmocka_unit_test_setup_teardown(bad_operation, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(children_used_twice, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(children_instanced, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(unusable_groups, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(cycle, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(after_commit, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(bounds, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(deep_nesting, scene_setup, scene_teardown),
-        cmocka_unit_test_setup_teardown(too_deep, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_triangle_refused, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_polygon_at_commit, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_open_mesh, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_closed_mesh_accepted, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_triangle_through_instance, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_instanced_solids, scene_setup, scene_teardown),
+        cmocka_unit_test(test_child_count),
+        cmocka_unit_test_setup_teardown(test_bad_operation, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_children_used_twice, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_children_instanced, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_unusable_groups, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_cycle, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_after_commit, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_bounds, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_deep_nesting, scene_setup, scene_teardown),
+        cmocka_unit_test_setup_teardown(test_too_deep, scene_setup, scene_teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -105,7 +105,7 @@ static void cast_at(fixture *f, durer_vec3 o, durer_vec3 d, int expect, double t
 
 /* Along the row every sphere makes a span: lists move to the heap, and
  * give it all back. */
-static void long_lists(void **state)
+static void test_long_lists(void **state)
 {
     fixture *f = (fixture *)*state;
     long before = f->c.allocs, live = f->c.live;
@@ -121,7 +121,7 @@ static void long_lists(void **state)
 /* A ray that misses the row's bounds never asks for its spans: not off
  * the row, and not along it when the row lies behind the origin (where the
  * whole line would meet every sphere). */
-static void culled_child(void **state)
+static void test_culled_child(void **state)
 {
     fixture *f = (fixture *)*state;
     long before = f->c.allocs;
@@ -137,7 +137,7 @@ static void culled_child(void **state)
 }
 
 /* Without memory, the long lists cannot be built: a miss, and no leak. */
-static void out_of_memory(void **state)
+static void test_out_of_memory(void **state)
 {
     fixture *f = (fixture *)*state;
     durer_ray r = tray(tv3(100, 100, 0), tv3(-1, 0, 0));
@@ -153,9 +153,9 @@ static void out_of_memory(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test_setup_teardown(long_lists, setup, teardown),
-        cmocka_unit_test_setup_teardown(culled_child, setup, teardown),
-        cmocka_unit_test_setup_teardown(out_of_memory, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_long_lists, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_culled_child, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_out_of_memory, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

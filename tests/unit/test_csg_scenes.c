@@ -28,7 +28,7 @@ static durer_scene *load_scene(fixture *f, const char *name)
 static const char MATERIALS[] = "Materials { numMaterials 2 Material { diffuseColor 1 0 0 } "
                                 "Material { diffuseColor 0 1 0 } }\n";
 
-static void structure(void **state)
+static void test_structure(void **state)
 {
     char text[1024];
     fixture f;
@@ -74,7 +74,7 @@ static void structure(void **state)
     fixture_close(&f);
 }
 
-static void errors(void **state)
+static void test_errors(void **state)
 {
     (void)state;
     expect_scene_error("Group { numObjects 1 CSG { operation xor } }", DURER_ERROR_PARSE,
@@ -105,7 +105,7 @@ static void errors(void **state)
 
 /* An octahedron |x| + |y| + |z| <= 1 read from OBJ, its tip bitten off by
  * a sphere of radius 0.5 at (0, 0, 1). */
-static void closed_obj(void **state)
+static void test_closed_obj(void **state)
 {
     fixture f;
     const char *text = "Group { numObjects 1 CSG { operation difference\n"
@@ -115,7 +115,7 @@ static void closed_obj(void **state)
     (void)state;
     load_ok(&f, text, SCENES_DIR);
     assert_int_equal(durer_scene_commit(f.s), DURER_OK);
-    /* At (0.1, 0.05) the bite's floor z = 1 - sqrt(0.25 - 0.0125) lies
+    /* At (0.1, 0.05) the test_bite's floor z = 1 - sqrt(0.25 - 0.0125) lies
      * below the face z = 0.85: the sphere, facing its centre. */
     expect_leaf(f.s, tv3(0.1, 0.05, 5), tv3(0, 0, -1), 5 - z, tv3(-0.2, -0.1, 2 * (1 - z)), 0, 2,
                DURER_DEFAULT_MATERIAL);
@@ -127,33 +127,33 @@ static void closed_obj(void **state)
 
 /* --------------------------------------------------------------- scenes */
 
-static void lens(void **state)
+static void test_lens(void **state)
 {
     fixture f;
     durer_scene *s = load_scene(&f, "csg_lens.txt");
     (void)state;
-    /* Along the axis the lens is [-0.5, 0.5]; its +x face is the left sphere's. */
+    /* Along the axis the test_lens is [-0.5, 0.5]; its +x face is the left sphere's. */
     expect_leaf(s, tv3(5, 0, 0), tv3(-1, 0, 0), 4.5, tv3(1, 0, 0), 0, 1, 0);
     expect_leaf(s, tv3(-5, 0, 0), tv3(1, 0, 0), 4.5, tv3(-1, 0, 0), 0, 2, 1);
     expect_miss(s, tv3(0, 0.9, 5), tv3(0, 0, -1)); /* outside the edge circle, radius sqrt(0.75) */
     fixture_close(&f);
 }
 
-static void bite(void **state)
+static void test_bite(void **state)
 {
     fixture f;
     durer_scene *s = load_scene(&f, "csg_bite.txt");
     double r3 = sqrt(3);
     (void)state;
-    /* Down the diagonal toward the bitten corner: the bite's surface 1.2
+    /* Down the diagonal toward the bitten corner: the test_bite's surface 1.2
      * before the centre (1,1,1), facing out of the box along the diagonal. */
     expect_leaf(s, tv3(5, 5, 5), tv3(-1, -1, -1), 4 + 1.2 / r3, tv3(1 / r3, 1 / r3, 1 / r3), 0, 2, 1);
-    /* Far from the bite: the box top. */
+    /* Far from the test_bite: the box top. */
     expect_leaf(s, tv3(-0.5, 5, -0.5), tv3(0, -1, 0), 4, tv3(0, 1, 0), 0, 1, 0);
     fixture_close(&f);
 }
 
-static void three_spheres(void **state)
+static void test_three_spheres(void **state)
 {
     fixture f;
     durer_scene *s = load_scene(&f, "csg_union.txt");
@@ -166,7 +166,7 @@ static void three_spheres(void **state)
 
 /* The outer Transform is YRotate 20 after Scale 1 0.8 1: vertical lines
  * stay vertical, object y = world y / 0.8. */
-static void nested(void **state)
+static void test_nested(void **state)
 {
     fixture f;
     durer_scene *s = load_scene(&f, "csg_nested.txt");
@@ -182,7 +182,7 @@ static void nested(void **state)
     fixture_close(&f);
 }
 
-static void plane_cut(void **state)
+static void test_plane_cut(void **state)
 {
     fixture f;
     durer_scene *s = load_scene(&f, "csg_plane_cut.txt");
@@ -203,7 +203,7 @@ static void plane_cut(void **state)
 
 /* Every CSG scene renders through its own camera; every object in them
  * is a CSG node, so every pixel that hits reports one, and many hit. */
-static void render_all(void **state)
+static void test_render_all(void **state)
 {
     static const char *const names[] = {"csg_lens.txt", "csg_bite.txt", "csg_union.txt", "csg_nested.txt",
                                         "csg_plane_cut.txt"};
@@ -233,9 +233,9 @@ static void render_all(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(structure),     cmocka_unit_test(errors), cmocka_unit_test(closed_obj),
-        cmocka_unit_test(lens),          cmocka_unit_test(bite),   cmocka_unit_test(three_spheres),
-        cmocka_unit_test(nested),        cmocka_unit_test(plane_cut), cmocka_unit_test(render_all),
+        cmocka_unit_test(test_structure),     cmocka_unit_test(test_errors), cmocka_unit_test(test_closed_obj),
+        cmocka_unit_test(test_lens),          cmocka_unit_test(test_bite),   cmocka_unit_test(test_three_spheres),
+        cmocka_unit_test(test_nested),        cmocka_unit_test(test_plane_cut), cmocka_unit_test(test_render_all),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

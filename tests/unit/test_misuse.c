@@ -144,7 +144,7 @@ static counts counts_of(const durer_scene *s)
     return c;
 }
 
-static void null_scene_is_invalid_for_every_building_call(void **state)
+static void test_null_scene_is_invalid_for_every_building_call(void **state)
 {
     size_t k;
     (void)state;
@@ -155,7 +155,7 @@ static void null_scene_is_invalid_for_every_building_call(void **state)
     }
 }
 
-static void every_building_call_works_on_the_fixture(void **state)
+static void test_every_building_call_works_on_the_fixture(void **state)
 {
     /* The calls above are valid: each succeeds on an uncommitted scene (the
      * loads need an empty one).  Otherwise the COMMITTED test proves nothing. */
@@ -170,7 +170,7 @@ static void every_building_call_works_on_the_fixture(void **state)
     }
 }
 
-static void building_after_commit_is_refused_and_changes_nothing(void **state)
+static void test_building_after_commit_is_refused_and_changes_nothing(void **state)
 {
     durer_scene *s = fixture(1);
     counts before = counts_of(s), after;
@@ -194,7 +194,7 @@ static void building_after_commit_is_refused_and_changes_nothing(void **state)
     durer_scene_free(s);
 }
 
-static void double_commit_is_committed_and_the_scene_still_answers(void **state)
+static void test_double_commit_is_committed_and_the_scene_still_answers(void **state)
 {
     durer_scene *s = fixture(1);
     durer_ray r = tray(tv3(0, 0, 5), tv3(0, 0, -1));
@@ -221,7 +221,7 @@ static durer_camera camera(void)
     return c;
 }
 
-static void queries_before_commit_are_not_committed(void **state)
+static void test_queries_before_commit_are_not_committed(void **state)
 {
     durer_scene *s = fixture(0);
     durer_ray r = tray(tv3(0, 0, 5), tv3(0, 0, -1));
@@ -245,7 +245,7 @@ static void queries_before_commit_are_not_committed(void **state)
     durer_scene_free(s);
 }
 
-static void null_arguments_of_queries_and_introspection(void **state)
+static void test_null_arguments_of_queries_and_introspection(void **state)
 {
     durer_scene *s = fixture(1);
     durer_ray r = tray(tv3(0, 0, 5), tv3(0, 0, -1)), out;
@@ -303,7 +303,7 @@ static void null_arguments_of_queries_and_introspection(void **state)
     durer_scene_free(s);
 }
 
-static void null_pointers_inside_building_calls(void **state)
+static void test_null_pointers_inside_building_calls(void **state)
 {
     durer_scene *s = fixture(0);
     durer_scene *out = (durer_scene *)&out;
@@ -334,7 +334,7 @@ static void null_pointers_inside_building_calls(void **state)
     durer_scene_free(s);
 }
 
-static void loading_into_a_scene_with_content_is_invalid(void **state)
+static void test_loading_into_a_scene_with_content_is_invalid(void **state)
 {
     durer_scene *s = fixture(0);
     (void)state;
@@ -365,7 +365,7 @@ static void expect_ray(const durer_scene *s, durer_ray r, int want)
     assert_int_equal(durer_occluded(s, &r), want);
 }
 
-static void bad_rays_are_invalid(void **state)
+static void test_bad_rays_are_invalid(void **state)
 {
     static const double bad[] = {NAN, INFINITY, -INFINITY};
     durer_scene *s = sphere_scene();
@@ -406,7 +406,7 @@ static void bad_rays_are_invalid(void **state)
     durer_scene_free(s);
 }
 
-static void empty_and_extreme_ranges_are_valid(void **state)
+static void test_empty_and_extreme_ranges_are_valid(void **state)
 {
     durer_scene *s = sphere_scene();
     durer_ray r = tray(tv3(0, 0, 5), tv3(0, 0, -1));
@@ -434,7 +434,7 @@ static void empty_and_extreme_ranges_are_valid(void **state)
  * 1e100 the hit is exact (t scales inversely with the length); beyond, where
  * the squared length over- or underflows, t may not even fit in a double
  * (4 / 1e-310), so the contract is only: a finite t, or a miss. */
-static void extreme_direction_lengths(void **state)
+static void test_extreme_direction_lengths(void **state)
 {
     static const double lengths[] = {1e-100, 1e-30, 1e30, 1e100};
     static const double beyond[] = {1e-310, 1e-300, 1e-200, 1e200, 1e300, 1.7e308};
@@ -459,7 +459,7 @@ static void extreme_direction_lengths(void **state)
     durer_scene_free(s);
 }
 
-static void bad_render_arguments(void **state)
+static void test_bad_render_arguments(void **state)
 {
     durer_scene *s = sphere_scene();
     durer_camera c = camera(), bad_cam = camera();
@@ -506,7 +506,7 @@ static void bad_render_arguments(void **state)
     durer_scene_free(s);
 }
 
-static void status_strings_name_every_code(void **state)
+static void test_status_strings_name_every_code(void **state)
 {
     (void)state;
     assert_string_equal(durer_status_string(DURER_OK), "ok");
@@ -527,19 +527,19 @@ static void status_strings_name_every_code(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(null_scene_is_invalid_for_every_building_call),
-        cmocka_unit_test(every_building_call_works_on_the_fixture),
-        cmocka_unit_test(building_after_commit_is_refused_and_changes_nothing),
-        cmocka_unit_test(double_commit_is_committed_and_the_scene_still_answers),
-        cmocka_unit_test(queries_before_commit_are_not_committed),
-        cmocka_unit_test(null_arguments_of_queries_and_introspection),
-        cmocka_unit_test(null_pointers_inside_building_calls),
-        cmocka_unit_test(loading_into_a_scene_with_content_is_invalid),
-        cmocka_unit_test(bad_rays_are_invalid),
-        cmocka_unit_test(empty_and_extreme_ranges_are_valid),
-        cmocka_unit_test(extreme_direction_lengths),
-        cmocka_unit_test(bad_render_arguments),
-        cmocka_unit_test(status_strings_name_every_code),
+        cmocka_unit_test(test_null_scene_is_invalid_for_every_building_call),
+        cmocka_unit_test(test_every_building_call_works_on_the_fixture),
+        cmocka_unit_test(test_building_after_commit_is_refused_and_changes_nothing),
+        cmocka_unit_test(test_double_commit_is_committed_and_the_scene_still_answers),
+        cmocka_unit_test(test_queries_before_commit_are_not_committed),
+        cmocka_unit_test(test_null_arguments_of_queries_and_introspection),
+        cmocka_unit_test(test_null_pointers_inside_building_calls),
+        cmocka_unit_test(test_loading_into_a_scene_with_content_is_invalid),
+        cmocka_unit_test(test_bad_rays_are_invalid),
+        cmocka_unit_test(test_empty_and_extreme_ranges_are_valid),
+        cmocka_unit_test(test_extreme_direction_lengths),
+        cmocka_unit_test(test_bad_render_arguments),
+        cmocka_unit_test(test_status_strings_name_every_code),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

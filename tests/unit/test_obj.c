@@ -30,7 +30,7 @@ static void expect_triangles(const durer_object_info *info, const uint32_t *want
     for (i = 0; i < 3 * triangles; i++) assert_int_equal(info->u.mesh.indices[i], want[i]);
 }
 
-static void one_triangle(void **state)
+static void test_one_triangle(void **state)
 {
     fixture f;
     durer_object_info info = load_mesh(&f, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
@@ -43,7 +43,7 @@ static void one_triangle(void **state)
     fixture_close(&f);
 }
 
-static void polygons_are_fanned(void **state)
+static void test_polygons_are_fanned(void **state)
 {
     fixture f;
     durer_object_info info;
@@ -57,7 +57,7 @@ static void polygons_are_fanned(void **state)
     fixture_close(&f);
 }
 
-static void negative_indices_count_back_from_the_line(void **state)
+static void test_negative_indices_count_back_from_the_line(void **state)
 {
     fixture f;
     durer_object_info info;
@@ -69,7 +69,7 @@ static void negative_indices_count_back_from_the_line(void **state)
     fixture_close(&f);
 }
 
-static void texture_and_normal_forms(void **state)
+static void test_texture_and_normal_forms(void **state)
 {
     fixture f;
     durer_object_info info;
@@ -85,7 +85,7 @@ static void texture_and_normal_forms(void **state)
     fixture_close(&f);
 }
 
-static void comments_blanks_crlf_and_other_statements(void **state)
+static void test_comments_blanks_crlf_and_other_statements(void **state)
 {
     fixture f;
     durer_object_info info;
@@ -114,7 +114,7 @@ static void comments_blanks_crlf_and_other_statements(void **state)
     fixture_close(&f);
 }
 
-static void index_errors(void **state)
+static void test_index_errors(void **state)
 {
     (void)state;
     expect_obj_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 0 2\n", DURER_ERROR_PARSE,
@@ -138,7 +138,7 @@ static void index_errors(void **state)
                      "m.obj:4:3: expected at least 3 vertex indices after 'f', found 2");
 }
 
-static void vertex_errors(void **state)
+static void test_vertex_errors(void **state)
 {
     (void)state;
     expect_obj_error("v 0 0\n", DURER_ERROR_PARSE, "m.obj:1:6: expected 3 numbers after 'v', found end of line");
@@ -151,7 +151,7 @@ static void vertex_errors(void **state)
 }
 
 /* A mesh from the course, read from its file: 8 corners of [-1,1]^3. */
-static void course_cube_from_file(void **state)
+static void test_course_cube_from_file(void **state)
 {
     fixture f;
     durer_object_info info;
@@ -186,7 +186,7 @@ static void course_cube_from_file(void **state)
     fixture_close(&f);
 }
 
-static void file_errors(void **state)
+static void test_file_errors(void **state)
 {
     fixture f;
     char message[1024];
@@ -211,7 +211,7 @@ static void file_errors(void **state)
 
 /* Streaming: a generated file larger than the reader's buffer, with long
  * lines, loads whole; counts and a few values are known by construction. */
-static void large_file_streams(void **state)
+static void test_large_file_streams(void **state)
 {
     fixture f;
     durer_object_info info;
@@ -247,16 +247,16 @@ static void large_file_streams(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(one_triangle),
-        cmocka_unit_test(polygons_are_fanned),
-        cmocka_unit_test(negative_indices_count_back_from_the_line),
-        cmocka_unit_test(texture_and_normal_forms),
-        cmocka_unit_test(comments_blanks_crlf_and_other_statements),
-        cmocka_unit_test(index_errors),
-        cmocka_unit_test(vertex_errors),
-        cmocka_unit_test(course_cube_from_file),
-        cmocka_unit_test(file_errors),
-        cmocka_unit_test(large_file_streams),
+        cmocka_unit_test(test_one_triangle),
+        cmocka_unit_test(test_polygons_are_fanned),
+        cmocka_unit_test(test_negative_indices_count_back_from_the_line),
+        cmocka_unit_test(test_texture_and_normal_forms),
+        cmocka_unit_test(test_comments_blanks_crlf_and_other_statements),
+        cmocka_unit_test(test_index_errors),
+        cmocka_unit_test(test_vertex_errors),
+        cmocka_unit_test(test_course_cube_from_file),
+        cmocka_unit_test(test_file_errors),
+        cmocka_unit_test(test_large_file_streams),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -12,7 +12,7 @@
 static const char *const sphere_group_open = "Group {\n"
                                              " numObjects 1\n";
 
-static void unknown_keywords(void **state)
+static void test_unknown_keywords(void **state)
 {
     (void)state;
     expect_scene_error("Grop {\n", DURER_ERROR_PARSE,
@@ -57,7 +57,7 @@ static void expect_sphere_error(const char *sphere, durer_status status, const c
     expect_scene_error(text, status, message);
 }
 
-static void missing_and_bad_numbers(void **state)
+static void test_missing_and_bad_numbers(void **state)
 {
     (void)state;
     expect_sphere_error("Sphere {\n  center 0 0 0\n  radius }\n}\n", DURER_ERROR_PARSE,
@@ -70,7 +70,7 @@ static void missing_and_bad_numbers(void **state)
                         "t.txt:4:23: expected a number after 'radius', found '1.5x'");
 }
 
-static void non_finite_and_out_of_range_numbers(void **state)
+static void test_non_finite_and_out_of_range_numbers(void **state)
 {
     (void)state;
     expect_sphere_error("Sphere {\n  center 0 0 0 radius nan }", DURER_ERROR_PARSE,
@@ -91,7 +91,7 @@ static void non_finite_and_out_of_range_numbers(void **state)
                        "t.txt:1:44: number '1000001' after 'numVertices' is out of range (at most 1000000)");
 }
 
-static void count_mismatches(void **state)
+static void test_count_mismatches(void **state)
 {
     (void)state;
     expect_scene_error("Group {\n"
@@ -133,7 +133,7 @@ static void count_mismatches(void **state)
                        DURER_ERROR_PARSE, "t.txt:4:1: expected 4 vertices (numVertices 4 at 2:2), found '}' after 3");
 }
 
-static void counts_do_not_preallocate(void **state)
+static void test_counts_do_not_preallocate(void **state)
 {
     fixture f;
     const char *text = "Group { numObjects 2147483647 Sphere { center 0 0 0 radius 1 } }";
@@ -146,7 +146,7 @@ static void counts_do_not_preallocate(void **state)
     fixture_close(&f);
 }
 
-static void obj_files_missing_or_unreadable(void **state)
+static void test_obj_files_missing_or_unreadable(void **state)
 {
     char text[256], message[1024];
     (void)state;
@@ -161,7 +161,7 @@ static void obj_files_missing_or_unreadable(void **state)
     expect_scene_error_in(DURER_SOURCE_DIR, text, DURER_ERROR_IO, message);
 }
 
-static void obj_errors_carry_both_locations(void **state)
+static void test_obj_errors_carry_both_locations(void **state)
 {
     char text[256], path[512], message[1024];
     FILE *f;
@@ -179,7 +179,7 @@ static void obj_errors_carry_both_locations(void **state)
     remove(path);
 }
 
-static void bad_material_indices(void **state)
+static void test_bad_material_indices(void **state)
 {
     (void)state;
     expect_scene_error("Materials {\n"
@@ -202,7 +202,7 @@ static void bad_material_indices(void **state)
                        "t.txt:2:27: expected 2 'materialIndex' in Noise (opened at 2:9), found '}' after 1");
 }
 
-static void unterminated_blocks(void **state)
+static void test_unterminated_blocks(void **state)
 {
     (void)state;
     expect_scene_error("Group {\n"
@@ -219,7 +219,7 @@ static void unterminated_blocks(void **state)
                        "t.txt:1:79: expected '}' to close Transform (opened at 1:32), found 'Sphere'");
 }
 
-static void structure_errors(void **state)
+static void test_structure_errors(void **state)
 {
     (void)state;
     expect_scene_error("Group { numObjects 1 Sphere center 0 0 0 }", DURER_ERROR_PARSE,
@@ -243,7 +243,7 @@ static void structure_errors(void **state)
                        "t.txt:1:46: expected a name after 'obj_file', found '}'");
 }
 
-static void transform_errors(void **state)
+static void test_transform_errors(void **state)
 {
     (void)state;
     expect_scene_error("Group { numObjects 1 Transform { Matrix { 1 0 0 0 0 1 0 0 0 0 1 0 0 0 1 1 }\n"
@@ -269,7 +269,7 @@ static void transform_errors(void **state)
 }
 
 /* Errors of the building calls come back located at their statement. */
-static void building_errors_are_located(void **state)
+static void test_building_errors_are_located(void **state)
 {
     fixture f;
     const char *text = "Group {\n"
@@ -312,7 +312,7 @@ static char *repeat(const char *head, const char *unit, size_t times)
 }
 
 /* 100000 levels must stop at DURER_MAX_NESTING, not overflow the stack. */
-static void nesting_is_limited(void **state)
+static void test_nesting_is_limited(void **state)
 {
     char *text;
     (void)state;
@@ -328,7 +328,7 @@ static void nesting_is_limited(void **state)
     free(text);
 }
 
-static void crlf_positions(void **state)
+static void test_crlf_positions(void **state)
 {
     (void)state;
     expect_scene_error("Group {\r\n numObjects 1\r\n Sphere { center 0 0 0 radius x }\r\n}\r\n", DURER_ERROR_PARSE,
@@ -342,7 +342,7 @@ static void crlf_positions(void **state)
                        "PerspectiveCamera, Background, Lights, Materials or Group");
 }
 
-static void files_and_arguments(void **state)
+static void test_files_and_arguments(void **state)
 {
     fixture f;
     char message[1024];
@@ -392,7 +392,7 @@ static void failing_free(void *user, void *ptr, size_t size) { counting_free(&((
 
 /* Out of memory at every allocation of a load: an error, never a crash
  * or a leak; with enough memory the load succeeds. */
-static void out_of_memory_anywhere(void **state)
+static void test_out_of_memory_anywhere(void **state)
 {
     static const char *const files[] = {COURSE_DIR "/scene2_15_crazy_transforms.txt",
                                         SCENES_DIR "/polygon_concave.txt", COURSE_DIR "/scene6_13_checkerboard.txt"};
@@ -425,22 +425,22 @@ static void out_of_memory_anywhere(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(unknown_keywords),
-        cmocka_unit_test(missing_and_bad_numbers),
-        cmocka_unit_test(non_finite_and_out_of_range_numbers),
-        cmocka_unit_test(count_mismatches),
-        cmocka_unit_test(counts_do_not_preallocate),
-        cmocka_unit_test(obj_files_missing_or_unreadable),
-        cmocka_unit_test(obj_errors_carry_both_locations),
-        cmocka_unit_test(bad_material_indices),
-        cmocka_unit_test(unterminated_blocks),
-        cmocka_unit_test(structure_errors),
-        cmocka_unit_test(transform_errors),
-        cmocka_unit_test(building_errors_are_located),
-        cmocka_unit_test(nesting_is_limited),
-        cmocka_unit_test(crlf_positions),
-        cmocka_unit_test(files_and_arguments),
-        cmocka_unit_test(out_of_memory_anywhere),
+        cmocka_unit_test(test_unknown_keywords),
+        cmocka_unit_test(test_missing_and_bad_numbers),
+        cmocka_unit_test(test_non_finite_and_out_of_range_numbers),
+        cmocka_unit_test(test_count_mismatches),
+        cmocka_unit_test(test_counts_do_not_preallocate),
+        cmocka_unit_test(test_obj_files_missing_or_unreadable),
+        cmocka_unit_test(test_obj_errors_carry_both_locations),
+        cmocka_unit_test(test_bad_material_indices),
+        cmocka_unit_test(test_unterminated_blocks),
+        cmocka_unit_test(test_structure_errors),
+        cmocka_unit_test(test_transform_errors),
+        cmocka_unit_test(test_building_errors_are_located),
+        cmocka_unit_test(test_nesting_is_limited),
+        cmocka_unit_test(test_crlf_positions),
+        cmocka_unit_test(test_files_and_arguments),
+        cmocka_unit_test(test_out_of_memory_anywhere),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,6 +1,6 @@
 /* test_parser.c -- the scene format's grammar and semantics on small texts:
- * comments, CRLF, defaults, object and instance numbering, sticky
- * MaterialIndex, transform order and ops, primitives, textures, warnings;
+ * comments, CRLF, test_defaults, object and instance numbering, sticky
+ * MaterialIndex, transform order and ops, test_primitives, textures, warnings;
  * then durer's own scenes.  Expected values are worked out by hand. */
 #include "parse_helpers.h"
 
@@ -14,7 +14,7 @@ static int cast(durer_scene *s, durer_vec3 o, durer_vec3 d, durer_hit *hit)
 
 static void commit(fixture *f) { assert_int_equal(durer_scene_commit(f->s), DURER_OK); }
 
-static void comments_crlf_and_glued_braces(void **state)
+static void test_comments_crlf_and_glued_braces(void **state)
 {
     fixture f;
     durer_object_info o;
@@ -35,7 +35,7 @@ static void comments_crlf_and_glued_braces(void **state)
     fixture_close(&f);
 }
 
-static void defaults(void **state)
+static void test_defaults(void **state)
 {
     fixture f;
     durer_material_info m;
@@ -56,7 +56,7 @@ static void defaults(void **state)
     assert_close(m.phong.exponent, 5, 0, 0);
     assert_close(m.phong.ambient, 1, 0, 0);
     assert_int_equal(durer_scene_get_material(f.s, 1, &m), DURER_OK);
-    assert_close(m.phong.diffuse.r, 1, 0, 0); /* the course's defaults: white diffuse, */
+    assert_close(m.phong.diffuse.r, 1, 0, 0); /* the course's test_defaults: white diffuse, */
     assert_close(m.phong.diffuse.g, 1, 0, 0);
     assert_close(m.phong.specular.r, 0, 0, 0); /* no specular, exponent 1 */
     assert_close(m.phong.exponent, 1, 0, 0);
@@ -90,7 +90,7 @@ static void defaults(void **state)
     fixture_close(&f);
 }
 
-static void lights_and_cameras(void **state)
+static void test_lights_and_cameras(void **state)
 {
     fixture f;
     durer_light_info l;
@@ -136,7 +136,7 @@ static void lights_and_cameras(void **state)
 
 /* Ids count object statements in file order, whatever the nesting; each
  * Transform adds a group and an instance, in file order too. */
-static void ids_follow_file_order(void **state)
+static void test_ids_follow_file_order(void **state)
 {
     static const durer_object_type types[] = {DURER_OBJECT_SPHERE,  DURER_OBJECT_PLANE,   DURER_OBJECT_TRIANGLE,
                                               DURER_OBJECT_BOX,     DURER_OBJECT_POLYGON, DURER_OBJECT_MESH};
@@ -188,7 +188,7 @@ static void ids_follow_file_order(void **state)
 
 /* MaterialIndex holds until the next one, through and out of nested groups,
  * and does not count toward numObjects. */
-static void material_index_is_sticky(void **state)
+static void test_material_index_is_sticky(void **state)
 {
     fixture f;
     durer_object_info o;
@@ -227,7 +227,7 @@ static void material_index_is_sticky(void **state)
 /* Transform { Translate 1 0 0  Scale 2 2 2  unit sphere }: M = T S, the
  * first op outermost: centre (1, 0, 0), radius 2.  Listed the other way,
  * M = S T: centre (2, 0, 0), radius 2. */
-static void first_op_is_outermost(void **state)
+static void test_first_op_is_outermost(void **state)
 {
     fixture f;
     durer_instance_info in;
@@ -265,8 +265,8 @@ static void expect_instance_matrix(durer_scene *s, uint32_t id, const double *wa
     assert_close(in.matrix[15], 1, 0, 0);
 }
 
-/* Right-handed rotations, exact at multiples of 90 degrees. */
-static void rotations(void **state)
+/* Right-handed test_rotations, exact at multiples of 90 degrees. */
+static void test_rotations(void **state)
 {
     fixture f;
     double c30 = sqrt(3.0) / 2;
@@ -309,7 +309,7 @@ static void rotations(void **state)
  * sphere: a ray at y = 0.6 along -x from x = 10 is, in object space, at
  * x = 10 - 0.3 and meets the sphere at x = 0.8: t = 8.9.  Its normal is
  * M^-T (0.8, 0.6, 0) = (0.8, -0.4 + 0.6, 0) = (0.8, 0.2, 0), normalised. */
-static void matrix_rows_and_shear(void **state)
+static void test_matrix_rows_and_shear(void **state)
 {
     fixture f;
     durer_hit hit;
@@ -340,7 +340,7 @@ static void matrix_rows_and_shear(void **state)
 /* Anisotropic and nested: Scale 1 0.2 1 puts the top of the unit sphere at
  * y = 0.2; Translate 0 0 5 around UniformScale 2 gives a sphere of radius
  * 2 at z = 5, met from the origin along +z at t = 3. */
-static void anisotropic_and_nested(void **state)
+static void test_anisotropic_and_nested(void **state)
 {
     fixture f;
     durer_hit hit;
@@ -364,7 +364,7 @@ static void anisotropic_and_nested(void **state)
 
 /* Plane n.P = offset with n not unit: normal 0 2 0, offset 2 is y = 1.
  * The U-shaped polygon (concave) has a notch over 1 < x < 2, y > 1. */
-static void primitives(void **state)
+static void test_primitives(void **state)
 {
     fixture f;
     durer_hit hit;
@@ -424,7 +424,7 @@ static void primitives(void **state)
     fixture_close(&f);
 }
 
-static void checkerboard_and_texture_stand_ins(void **state)
+static void test_checkerboard_and_texture_stand_ins(void **state)
 {
     fixture f;
     durer_material_info m;
@@ -463,7 +463,7 @@ static void checkerboard_and_texture_stand_ins(void **state)
 }
 
 /* One warning per material, at the first of its untraced fields. */
-static void reflection_and_refraction_warn_once(void **state)
+static void test_reflection_and_refraction_warn_once(void **state)
 {
     fixture f;
     (void)state;
@@ -491,7 +491,7 @@ static void reflection_and_refraction_warn_once(void **state)
 
 /* OBJ names resolve against the scene file's folder, and the loads of a
  * file count objects as its statements. */
-static void obj_paths_resolve_against_the_scene(void **state)
+static void test_obj_paths_resolve_against_the_scene(void **state)
 {
     fixture f;
     durer_object_info o;
@@ -515,7 +515,7 @@ static void obj_paths_resolve_against_the_scene(void **state)
 
 /* cube_quads.obj winds every quad counter-clockwise from outside: each
  * face's normal points away from the centre. */
-static void scene_suite_cube_faces_point_out(void **state)
+static void test_scene_suite_cube_faces_point_out(void **state)
 {
     static const double dirs[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
     fixture f;
@@ -540,7 +540,7 @@ static void scene_suite_cube_faces_point_out(void **state)
 
 /* durer's own scenes (the suite this parser ships): each loads without
  * warnings, commits and renders.  Scenes of later features test themselves. */
-static void scene_suite_loads_and_renders(void **state)
+static void test_scene_suite_loads_and_renders(void **state)
 {
     static const char *const suite[] = {
         "sphere.txt",          "plane.txt",           "box.txt",
@@ -572,21 +572,21 @@ static void scene_suite_loads_and_renders(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(comments_crlf_and_glued_braces),
-        cmocka_unit_test(defaults),
-        cmocka_unit_test(lights_and_cameras),
-        cmocka_unit_test(ids_follow_file_order),
-        cmocka_unit_test(material_index_is_sticky),
-        cmocka_unit_test(first_op_is_outermost),
-        cmocka_unit_test(rotations),
-        cmocka_unit_test(matrix_rows_and_shear),
-        cmocka_unit_test(anisotropic_and_nested),
-        cmocka_unit_test(primitives),
-        cmocka_unit_test(checkerboard_and_texture_stand_ins),
-        cmocka_unit_test(reflection_and_refraction_warn_once),
-        cmocka_unit_test(obj_paths_resolve_against_the_scene),
-        cmocka_unit_test(scene_suite_cube_faces_point_out),
-        cmocka_unit_test(scene_suite_loads_and_renders),
+        cmocka_unit_test(test_comments_crlf_and_glued_braces),
+        cmocka_unit_test(test_defaults),
+        cmocka_unit_test(test_lights_and_cameras),
+        cmocka_unit_test(test_ids_follow_file_order),
+        cmocka_unit_test(test_material_index_is_sticky),
+        cmocka_unit_test(test_first_op_is_outermost),
+        cmocka_unit_test(test_rotations),
+        cmocka_unit_test(test_matrix_rows_and_shear),
+        cmocka_unit_test(test_anisotropic_and_nested),
+        cmocka_unit_test(test_primitives),
+        cmocka_unit_test(test_checkerboard_and_texture_stand_ins),
+        cmocka_unit_test(test_reflection_and_refraction_warn_once),
+        cmocka_unit_test(test_obj_paths_resolve_against_the_scene),
+        cmocka_unit_test(test_scene_suite_cube_faces_point_out),
+        cmocka_unit_test(test_scene_suite_loads_and_renders),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
