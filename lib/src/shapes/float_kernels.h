@@ -37,6 +37,7 @@ static inline dr_vec3f dr_f3_cross(dr_vec3f a, dr_vec3f b)
     return dr_f3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
 }
 static inline float dr_f3_axis(dr_vec3f a, int k) { return k == 0 ? a.x : (k == 1 ? a.y : a.z); }
+static inline float dr_f3_max_abs3(dr_vec3f a) { return fmaxf(fabsf(a.x), fmaxf(fabsf(a.y), fabsf(a.z))); }
 
 /* A ray as the float kernels see it: o + t_f d with t = ldexp(t_f, -shift). */
 typedef struct dr_rayf {

@@ -18,41 +18,17 @@ durer_status dr_sphere_make(durer_scene *s, dr_object *o, durer_vec3 c, double r
     return DURER_OK;
 }
 
-/* Textbook: a t^2 + b t + c = 0 with the discriminant b^2 - 4ac. */
-static int roots_textbook(durer_vec3 f, durer_vec3 d, double r, double *t0, double *t1)
-{
-    double a = dr_dot(d, d), b = 2 * dr_dot(f, d), c = dr_dot(f, f) - r * r;
-    double disc = b * b - 4 * a * c, sq;
-    if (disc < 0) return 0;
-    sq = sqrt(disc);
-    *t0 = (-b - sq) / (2 * a);
-    *t1 = (-b + sq) / (2 * a);
-    return 1;
-}
-
-/* Stable (Ray Tracing Gems ch. 7): the discriminant as r^2 minus the squared
- * distance from the centre to the line, which does not cancel far away, and
- * the larger-magnitude root first, q = -(b' + sign(b') |d| sqrt(delta)), so
- * neither root subtracts nearly equal numbers.  b' = f.d is half of b. */
-static int roots_stable(durer_vec3 f, durer_vec3 d, double r, double *t0, double *t1)
-{
-    double a = dr_dot(d, d), len = sqrt(a), b = dr_dot(f, d);
-    durer_vec3 dn = dr_scale(d, 1.0 / len);
-    durer_vec3 perp = dr_sub(f, dr_scale(dn, dr_dot(f, dn)));
-    double delta = r * r - dr_dot(perp, perp), q, c, x, y;
-    if (delta < 0) return 0;
-    q = -(b + copysign(len * sqrt(delta), b));
-    if (q == 0) { /* b' = 0 and delta = 0: the origin touches the sphere */
-        *t0 = *t1 = 0;
-        return 1;
-    }
-    c = dr_dot(f, f) - r * r;
-    x = c / q;
-    y = q / a;
-    *t0 = x < y ? x : y;
-    *t1 = x < y ? y : x;
-    return 1;
-}
+/* The root finders in double (sphere_roots.h; sphere_float.c has them in
+ * float from the same body). */
+#define SR_REAL double
+#define SR_VEC durer_vec3
+#define SR_NAME
+#define SR_DOT dr_dot
+#define SR_SUB dr_sub
+#define SR_SCALE dr_scale
+#define SR_SQRT sqrt
+#define SR_COPYSIGN copysign
+#include "shapes/sphere_roots.h"
 
 /* Both roots t0 <= t1 of |o + t d - c| = r along the whole line. */
 static int sphere_roots(const durer_scene *s, const dr_sphere *sp, const dr_ray *r, double *t0, double *t1)

@@ -48,90 +48,25 @@ static int tri_watertight(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_v
     return dr_watertight(&sh, p0, p1, p2, tmin, tmax, t, u, v);
 }
 
-/* Moller & Trumbore 1997, without culling and without an epsilon. */
-static int tri_moller_trumbore(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double tmin,
-                               double tmax, double *t, double *u, double *v)
-{
-    durer_vec3 e1 = dr_sub(v1, v0), e2 = dr_sub(v2, v0), p = dr_cross(r->d, e2), sv, q;
-    double det = dr_dot(e1, p), inv, uu, vv, tt;
-    if (det == 0) return 0;
-    inv = 1.0 / det;
-    sv = dr_sub(r->o, v0);
-    /* Written so that a NaN (inf - inf in a product, from vertices near
-     * DBL_MAX) is a miss. */
-    uu = dr_dot(sv, p) * inv;
-    if (!(uu >= 0 && uu <= 1)) return 0;
-    q = dr_cross(sv, e1);
-    vv = dr_dot(r->d, q) * inv;
-    if (!(vv >= 0 && uu + vv <= 1)) return 0;
-    tt = dr_dot(e2, q) * inv;
-    if (!(tt > tmin && tt < tmax)) return 0;
-    *t = tt;
-    *u = uu;
-    *v = vv;
-    return 1;
-}
-
-/* The lecture's first step of both plane methods: t on the support plane
- * n.P = n.v0 with n = (v1-v0)x(v2-v0), and the point there. */
-static int support_plane(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double tmin, double tmax,
-                         durer_vec3 *n, double *t, durer_vec3 *p)
-{
-    double denom;
-    *n = dr_cross(dr_sub(v1, v0), dr_sub(v2, v0));
-    denom = dr_dot(*n, r->d);
-    if (denom == 0) return 0;
-    *t = dr_dot(*n, dr_sub(v0, r->o)) / denom;
-    if (!(*t > tmin && *t < tmax)) return 0;
-    *p = dr_add(r->o, dr_scale(r->d, *t));
-    return 1;
-}
-
-/* Support plane, then P must lie left of every edge seen along n. */
-static int tri_plane_edges(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double tmin, double tmax,
-                           double *t, double *u, double *v)
-{
-    durer_vec3 n, ns, p;
-    double tt, w0, w1, w2, nn;
-    if (!support_plane(r, v0, v1, v2, tmin, tmax, &n, &tt, &p)) return 0;
-    /* n scaled by a power of two near 1/|n| (exact), so that the w and nn,
-     * of order |n|^2, cannot overflow; their signs and ratios are unchanged. */
-    ns = dr_scale(n, ldexp(1.0, -ilogb(dr_max_abs3(n))));
-    w0 = dr_dot(ns, dr_cross(dr_sub(v2, v1), dr_sub(p, v1)));
-    w1 = dr_dot(ns, dr_cross(dr_sub(v0, v2), dr_sub(p, v2)));
-    w2 = dr_dot(ns, dr_cross(dr_sub(v1, v0), dr_sub(p, v0)));
-    if (!(w0 >= 0 && w1 >= 0 && w2 >= 0)) return 0; /* a NaN is a miss */
-    nn = dr_dot(ns, n);
-    *t = tt;
-    *u = w1 / nn;
-    *v = w2 / nn;
-    return 1;
-}
-
-/* Support plane, then drop n's dominant axis and test inclusion in 2D. */
-static int tri_project_2d(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double tmin, double tmax,
-                          double *t, double *u, double *v)
-{
-    durer_vec3 n, p;
-    double tt, ax, ay, bx, by, cx, cy, px, py, area, w0, w1, w2;
-    int k, i, j;
-    if (!support_plane(r, v0, v1, v2, tmin, tmax, &n, &tt, &p)) return 0;
-    k = fabs(n.x) > fabs(n.y) ? (fabs(n.x) > fabs(n.z) ? 0 : 2) : (fabs(n.y) > fabs(n.z) ? 1 : 2);
-    i = (k + 1) % 3; /* (i, j, k) cyclic, so the 2D area is n[k] */
-    j = (k + 2) % 3;
-    ax = dr_axis(v0, i), ay = dr_axis(v0, j), bx = dr_axis(v1, i), by = dr_axis(v1, j);
-    cx = dr_axis(v2, i), cy = dr_axis(v2, j), px = dr_axis(p, i), py = dr_axis(p, j);
-    area = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
-    w0 = (cx - bx) * (py - by) - (cy - by) * (px - bx);
-    w1 = (ax - cx) * (py - cy) - (ay - cy) * (px - cx);
-    w2 = (bx - ax) * (py - ay) - (by - ay) * (px - ax);
-    /* A NaN area or edge value is a miss. */
-    if (!(area > 0 ? (w0 >= 0 && w1 >= 0 && w2 >= 0) : area < 0 && (w0 <= 0 && w1 <= 0 && w2 <= 0))) return 0;
-    *t = tt;
-    *u = w1 / area;
-    *v = w2 / area;
-    return 1;
-}
+/* Moller-Trumbore and the two plane methods in double
+ * (triangle_methods.h; triangle_float.c has them in float from the same
+ * body). */
+#define TM_REAL double
+#define TM_VEC durer_vec3
+#define TM_RAY dr_ray
+#define TM_NAME
+#define TM_SUB dr_sub
+#define TM_ADD dr_add
+#define TM_SCALE dr_scale
+#define TM_DOT dr_dot
+#define TM_CROSS dr_cross
+#define TM_AXIS dr_axis
+#define TM_MAX_ABS3 dr_max_abs3
+#define TM_FABS fabs
+#define TM_LDEXP ldexp
+#define TM_ILOGB ilogb
+#define TM_T(r, t) (t)
+#include "shapes/triangle_methods.h"
 
 int dr_triangle_hit(const dr_methods *m, const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double tmin,
                     double tmax, double *t, double *u, double *v)

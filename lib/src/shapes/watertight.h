@@ -57,39 +57,23 @@ static inline double dr_exact_sign_det2(double a, double b, double c, double d)
     return f + e;
 }
 
-/* Shear and scale so the ray runs along +z from the origin, then three 2D
- * edge functions.  Two triangles sharing an edge compute its function from
- * the same numbers with opposite sign, so no ray slips between them.
- * Rounding is monotonic, so a rounded edge function has the exact sign or
- * is 0; a 0 is recomputed with the exact sign (the paper's fallback to
- * higher precision), and a value that stays 0 counts as inside.  p0, p1, p2
- * point at x, y, z of each vertex. */
-DR_FORCE_INLINE int dr_watertight(const dr_shear *s, const double *p0, const double *p1, const double *p2, double tmin,
-                                double tmax, double *t, double *u, double *v)
-{
-    double az = p0[s->kz] - s->oz, bz = p1[s->kz] - s->oz, cz = p2[s->kz] - s->oz;
-    double ax = (p0[s->kx] - s->ox) - s->sx * az, ay = (p0[s->ky] - s->oy) - s->sy * az;
-    double bx = (p1[s->kx] - s->ox) - s->sx * bz, by = (p1[s->ky] - s->oy) - s->sy * bz;
-    double cx = (p2[s->kx] - s->ox) - s->sx * cz, cy = (p2[s->ky] - s->oy) - s->sy * cz;
-    double eu = cx * by - cy * bx, ev = ax * cy - ay * cx, ew = bx * ay - by * ax, det, tt;
-    /* The tests below combine comparisons with | and & rather than || and
-     * &&: one branch each, which matters where outcomes are random. */
-    if ((eu == 0) | (ev == 0) | (ew == 0)) {
-        if (eu == 0) eu = dr_exact_sign_det2(cx, by, cy, bx);
-        if (ev == 0) ev = dr_exact_sign_det2(ax, cy, ay, cx);
-        if (ew == 0) ew = dr_exact_sign_det2(bx, ay, by, ax);
-    }
-    if (((eu < 0) | (ev < 0) | (ew < 0)) & ((eu > 0) | (ev > 0) | (ew > 0))) return 0;
-    det = eu + ev + ew;
-    if (det == 0) return 0;
-    tt = (eu * (s->sz * az) + ev * (s->sz * bz) + ew * (s->sz * cz)) / det;
-    if (!((tt > tmin) & (tt < tmax))) return 0;
-    /* a degenerate triangle's det can round to non-zero; it has no normal */
-    if (dr_triangle_flat(dr_v3(p0[0], p0[1], p0[2]), dr_v3(p1[0], p1[1], p1[2]), dr_v3(p2[0], p2[1], p2[2]))) return 0;
-    *t = tt;
-    *u = ev / det;
-    *v = ew / det;
-    return 1;
-}
+/* The test in double (watertight_body.h, where it is described): a zero
+ * edge function is recomputed with its exact sign by
+ * dr_exact_sign_det2, one by one; t must lie in (tmin, tmax), and a
+ * degenerate triangle is never hit. */
+#define WT_REAL double
+#define WT_SHEAR dr_shear
+#define WT_NAME dr_watertight
+#define WT_T(s, t) (t)
+#define WT_EXACT(eu, ev, ew, ax, ay, bx, by, cx, cy)                                                                \
+    do {                                                                                                           \
+        if (eu == 0) eu = dr_exact_sign_det2(cx, by, cy, bx);                                                     \
+        if (ev == 0) ev = dr_exact_sign_det2(ax, cy, ay, cx);                                                     \
+        if (ew == 0) ew = dr_exact_sign_det2(bx, ay, by, ax);                                                     \
+    } while (0)
+/* a degenerate triangle's det can round to non-zero; it has no normal */
+#define WT_FLAT(p0, p1, p2)                                                                                        \
+    dr_triangle_flat(dr_v3(p0[0], p0[1], p0[2]), dr_v3(p1[0], p1[1], p1[2]), dr_v3(p2[0], p2[1], p2[2]))
+#include "shapes/watertight_body.h"
 
-#endif /* DURER_SHAPES_WATERTIGHT_H */
+#endif

@@ -1,0 +1,50 @@
+/* watertight_body.h -- the watertight ray/triangle test (Woop, Benthin &
+ * Wald, JCGT 2013), one body for both precisions: watertight.h includes it
+ * for double (the triangle kernel and the mesh BVH's inlined leaves),
+ * triangle_float.c for float.  Define first:
+ *   WT_REAL    the number type
+ *   WT_SHEAR   the ray's shear: kx, ky, kz, and ox, oy, oz, sx, sy, sz of
+ *              type WT_REAL
+ *   WT_NAME    the function's name
+ *   WT_T(s, t) a kernel t as a double t along the caller's ray
+ *   WT_EXACT(eu, ev, ew, ax, ay, bx, by, cx, cy)  the fallback when an edge
+ *              function rounded to 0: the paper's higher precision
+ *   WT_FLAT(p0, p1, p2)  1 for a degenerate triangle (never hit)
+ * No include guard; the macros are undefined at the end.
+ *
+ * Shear and scale so the ray runs along +z from the origin, then three 2D
+ * edge functions.  Two triangles sharing an edge compute its function from
+ * the same numbers with opposite sign, so no ray slips between them.
+ * Rounding is monotonic, so a rounded edge function has the exact sign or
+ * is 0; a 0 is recomputed by WT_EXACT, and a value that stays 0 counts as
+ * inside.  p0, p1, p2 point at x, y, z of each vertex; a hit has WT_T(t)
+ * in (tmin, tmax). */
+DR_FORCE_INLINE int WT_NAME(const WT_SHEAR *s, const WT_REAL *p0, const WT_REAL *p1, const WT_REAL *p2, double tmin,
+                            double tmax, WT_REAL *t, WT_REAL *u, WT_REAL *v)
+{
+    WT_REAL az = p0[s->kz] - s->oz, bz = p1[s->kz] - s->oz, cz = p2[s->kz] - s->oz;
+    WT_REAL ax = (p0[s->kx] - s->ox) - s->sx * az, ay = (p0[s->ky] - s->oy) - s->sy * az;
+    WT_REAL bx = (p1[s->kx] - s->ox) - s->sx * bz, by = (p1[s->ky] - s->oy) - s->sy * bz;
+    WT_REAL cx = (p2[s->kx] - s->ox) - s->sx * cz, cy = (p2[s->ky] - s->oy) - s->sy * cz;
+    WT_REAL eu = cx * by - cy * bx, ev = ax * cy - ay * cx, ew = bx * ay - by * ax, det, tt;
+    /* The tests below combine comparisons with | and & rather than || and
+     * &&: one branch each, which matters where outcomes are random. */
+    if ((eu == 0) | (ev == 0) | (ew == 0)) WT_EXACT(eu, ev, ew, ax, ay, bx, by, cx, cy);
+    if (((eu < 0) | (ev < 0) | (ew < 0)) & ((eu > 0) | (ev > 0) | (ew > 0))) return 0;
+    det = eu + ev + ew;
+    if (det == 0) return 0;
+    tt = (eu * (s->sz * az) + ev * (s->sz * bz) + ew * (s->sz * cz)) / det;
+    if (!((int)(WT_T(s, tt) > tmin) & (int)(WT_T(s, tt) < tmax))) return 0;
+    if (WT_FLAT(p0, p1, p2)) return 0;
+    *t = tt;
+    *u = ev / det;
+    *v = ew / det;
+    return 1;
+}
+
+#undef WT_REAL
+#undef WT_SHEAR
+#undef WT_NAME
+#undef WT_T
+#undef WT_EXACT
+#undef WT_FLAT
