@@ -56,8 +56,11 @@ typedef struct cli_option {
 #define CLI_ACCEL 1
 
 /* Table entries more than one command has. */
+/* (clang-format would break a braced initialiser in a macro over lines) */
+/* clang-format off */
 #define CLI_OPTION_ACCEL {"accel", 0, 1, "KIND", "{accels} (default auto)", CLI_ACCEL}
 #define CLI_OPTION_HELP {"help", 'h', 0, NULL, "this help", CLI_HELP}
+/* clang-format on */
 
 typedef struct cli_command {
     const char *name;     /* "render" */

@@ -23,7 +23,10 @@ typedef struct dr_parser {
 } dr_parser;
 
 /* A dr_field initialiser, and a field's numbers as a colour. */
+/* (clang-format would break a braced initialiser in a macro over lines) */
+/* clang-format off */
 #define DR_NO_TOKEN {NULL, 0, 0, 0}
+/* clang-format on */
 #define DR_FIELD(name, count, required, values) {name, count, required, values, NULL, DR_NO_TOKEN}
 static inline durer_color dr_color3(const double v[3])
 {
