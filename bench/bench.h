@@ -15,7 +15,7 @@ typedef struct bench_mesh {
     size_t nv;
     uint32_t *idx; /* 3 per triangle */
     size_t nt;
-    int up;        /* axis that is up for the camera: 1 (y) or 2 (z) */
+    int up; /* axis that is up for the camera: 1 (y) or 2 (z) */
 } bench_mesh;
 
 typedef struct bench_rays {
@@ -41,7 +41,9 @@ double bench_now(void);
 /* Run fn over [0, n) in chunks on `threads` threads; returns seconds. */
 typedef size_t (*bench_range_fn)(void *ctx, size_t begin, size_t end); /* returns hits */
 double bench_parallel(int threads, size_t n, bench_range_fn fn, void *ctx, size_t *hits);
-typedef struct bench_stat { double median, min, max; } bench_stat;
+typedef struct bench_stat {
+    double median, min, max;
+} bench_stat;
 bench_stat bench_stats(double *v, int n); /* sorts v */
 
 /* durer_side.c */

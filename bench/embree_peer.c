@@ -42,8 +42,8 @@ embree_peer *embree_build(const bench_mesh *m, int robust, double *build_s, size
     if (robust) rtcSetSceneFlags(e->scene, RTC_SCENE_FLAG_ROBUST);
     g = rtcNewGeometry(e->device, RTC_GEOMETRY_TYPE_TRIANGLE);
     v = (float *)rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m->nv);
-    idx = (unsigned *)rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
-                                              m->nt);
+    idx =
+        (unsigned *)rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m->nt);
     for (k = 0; k < m->nv; k++) {
         v[3 * k] = (float)m->v[k].x;
         v[3 * k + 1] = (float)m->v[k].y;

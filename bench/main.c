@@ -58,9 +58,9 @@ static void measure(const config *c, trace_job *j, int threads, bench_stat *dure
     *embree = bench_stats(ev, runs);
 }
 
-static void csv_row(const config *c, const char *workload, size_t tris, const char *rays, int threads,
-                    bench_stat d, bench_stat e, double durer_build, double embree_build, double durer_bpt,
-                    double embree_bpt, double agree)
+static void csv_row(const config *c, const char *workload, size_t tris, const char *rays, int threads, bench_stat d,
+                    bench_stat e, double durer_build, double embree_build, double durer_bpt, double embree_bpt,
+                    double agree)
 {
     fprintf(c->csv, "%s,%lu,%s,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.2f,%.1f,%.1f,%.4f\n", workload,
             (unsigned long)tris, rays, threads, d.median, d.min, d.max, e.median, e.min, e.max,
@@ -69,8 +69,8 @@ static void csv_row(const config *c, const char *workload, size_t tris, const ch
     fflush(c->csv);
 }
 
-static void median_build(const config *c, const bench_mesh *m, durer_side *d, embree_peer **e, double *db,
-                         double *eb, size_t *ebytes)
+static void median_build(const config *c, const bench_mesh *m, durer_side *d, embree_peer **e, double *db, double *eb,
+                         size_t *ebytes)
 {
     double dv[8], ev[8];
     int k, n = c->quick ? 1 : 3;
@@ -107,14 +107,14 @@ static void workload(const config *c, bench_mesh *m)
     ebpt = (double)ebytes / m->nt;
     printf("build %s tris=%lu durer=%.1fms (%.2f Mtris/s, %.1f B/tri) embree=%.1fms (%.2f Mtris/s, %.1f B/tri) "
            "ratio=%.2f\n",
-           m->name, (unsigned long)m->nt, 1e3 * db, m->nt / db / 1e6, dbpt, 1e3 * eb, m->nt / eb / 1e6, ebpt,
-           eb / db);
+           m->name, (unsigned long)m->nt, 1e3 * db, m->nt / db / 1e6, dbpt, 1e3 * eb, m->nt / eb / 1e6, ebpt, eb / db);
     for (kind = 0; kind < 2; kind++) {
         bench_rays rays;
         trace_job j;
         size_t same, stride;
         double agree;
-        if (kind == 0 ? bench_coherent_rays(m, c->coherent_res, &rays) : bench_incoherent_rays(m, c->incoherent, 7, &rays)) {
+        if (kind == 0 ? bench_coherent_rays(m, c->coherent_res, &rays)
+                      : bench_incoherent_rays(m, c->incoherent, 7, &rays)) {
             fprintf(stderr, "durer-bench: out of memory for rays\n");
             exit(1);
         }
@@ -131,8 +131,8 @@ static void workload(const config *c, bench_mesh *m)
             measure(c, &j, c->threads[t], &ds, &es);
             printf("bench %s tris=%lu rays=%s threads=%d durer=%.3f embree=%.3f ratio=%.3f "
                    "(Mrays/s; durer %.3f-%.3f, embree %.3f-%.3f; agree %.2f%%)\n",
-                   m->name, (unsigned long)m->nt, kind ? "incoherent" : "coherent", c->threads[t], ds.median,
-                   es.median, ds.median / es.median, ds.min, ds.max, es.min, es.max, 100 * agree);
+                   m->name, (unsigned long)m->nt, kind ? "incoherent" : "coherent", c->threads[t], ds.median, es.median,
+                   ds.median / es.median, ds.min, ds.max, es.min, es.max, 100 * agree);
             csv_row(c, m->name, m->nt, kind ? "incoherent" : "coherent", c->threads[t], ds, es, db, eb, dbpt, ebpt,
                     agree);
         }
@@ -229,15 +229,15 @@ static void scaling_chart(const config *c)
             ns[k] = 1e9 * best;
             fprintf(dat, " %.2f", ns[k]);
             fprintf(c->csv, "scaling_%s,%lu,incoherent,1,%.4f,0,0,0,0,0,0,0,0,0,0,0,1\n",
-                    k < STRUCTURES ? durer_accel_name((durer_accel)kind) : "embree", (unsigned long)m.nt,
-                    1e3 / ns[k]);
+                    k < STRUCTURES ? durer_accel_name((durer_accel)kind) : "embree", (unsigned long)m.nt, 1e3 / ns[k]);
             if (e) embree_free(e);
             else durer_side_free(&d);
         }
         fprintf(dat, "\n");
         printf("scaling tris=%lu ns/ray", (unsigned long)m.nt);
         for (k = 0; k < COLUMNS; k++)
-            printf(" %s=%.1f", k < STRUCTURES ? durer_accel_name((durer_accel)(DURER_ACCEL_NONE + k)) : "embree", ns[k]);
+            printf(" %s=%.1f", k < STRUCTURES ? durer_accel_name((durer_accel)(DURER_ACCEL_NONE + k)) : "embree",
+                   ns[k]);
         printf("\n");
         fflush(stdout);
         bench_rays_free(&rays);
@@ -248,8 +248,10 @@ static void scaling_chart(const config *c)
 
 static int usage(void)
 {
-    fprintf(stderr, "usage: durer-bench [--quick] [--runs N] [--threads 1|2|1,2] [--obj FILE]... [--out DIR]\n"
-                    "                   [--course DIR] [--no-povray] [--no-chart] [--no-course] [--course-res N] [--no-builtin]\n");
+    fprintf(
+        stderr,
+        "usage: durer-bench [--quick] [--runs N] [--threads 1|2|1,2] [--obj FILE]... [--out DIR]\n"
+        "                   [--course DIR] [--no-povray] [--no-chart] [--no-course] [--course-res N] [--no-builtin]\n");
     return 2;
 }
 

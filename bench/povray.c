@@ -14,8 +14,8 @@ static int write_scene(const char *path, const bench_mesh *m, const durer_camera
     size_t k;
     if (!f) return -1;
     fprintf(f, "#version 3.7;\nglobal_settings { assumed_gamma 1 }\n");
-    fprintf(f, "camera { perspective location <%.9g, %.9g, %.9g> sky <%g, %g, %g>\n", cam->position.x,
-            cam->position.y, cam->position.z, cam->up.x, cam->up.y, cam->up.z);
+    fprintf(f, "camera { perspective location <%.9g, %.9g, %.9g> sky <%g, %g, %g>\n", cam->position.x, cam->position.y,
+            cam->position.z, cam->up.x, cam->up.y, cam->up.z);
     fprintf(f, "  right x up y angle %g look_at <%.9g, %.9g, %.9g> }\n", cam->fov_degrees,
             cam->position.x + cam->direction.x, cam->position.y + cam->direction.y, cam->position.z + cam->direction.z);
     fprintf(f, "mesh2 {\n vertex_vectors { %lu", (unsigned long)m->nv);

@@ -39,8 +39,12 @@ int bench_height_field(bench_mesh *m, size_t triangles, uint64_t seed)
     for (j = 0; j < n; j++)
         for (i = 0; i < n; i++) {
             uint32_t a = (uint32_t)(j * (n + 1) + i), b = a + 1, c = a + (uint32_t)(n + 1), d = c + 1;
-            m->idx[k++] = a; m->idx[k++] = b; m->idx[k++] = d;
-            m->idx[k++] = a; m->idx[k++] = d; m->idx[k++] = c;
+            m->idx[k++] = a;
+            m->idx[k++] = b;
+            m->idx[k++] = d;
+            m->idx[k++] = a;
+            m->idx[k++] = d;
+            m->idx[k++] = c;
         }
     m->up = 2;
     if (m->nt >= 1000000) snprintf(m->name, sizeof m->name, "heightfield_%.0fM", m->nt / 1e6);
@@ -118,10 +122,19 @@ durer_camera bench_camera(const bench_mesh *m)
     double r, dist, l;
     sphere_of(m, &c, &r);
     /* Seen from above at an angle: the view direction leans on the up axis. */
-    if (m->up == 2) { d.x = -0.35; d.y = 0.55; d.z = -0.75; }
-    else { d.x = -0.35; d.y = -0.45; d.z = -0.8; }
+    if (m->up == 2) {
+        d.x = -0.35;
+        d.y = 0.55;
+        d.z = -0.75;
+    } else {
+        d.x = -0.35;
+        d.y = -0.45;
+        d.z = -0.8;
+    }
     l = sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
-    d.x /= l; d.y /= l; d.z /= l;
+    d.x /= l;
+    d.y /= l;
+    d.z /= l;
     memset(&cam, 0, sizeof cam);
     cam.kind = DURER_CAMERA_PERSPECTIVE;
     cam.fov_degrees = 40;

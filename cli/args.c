@@ -74,10 +74,8 @@ void cli_print_help(const cli_command *command, FILE *f)
             fputc('\n', f);
             continue;
         }
-        if (o->short_name)
-            used = fprintf(f, "  -%c, --%s", o->short_name, o->name);
-        else
-            used = fprintf(f, "  --%s", o->name);
+        if (o->short_name) used = fprintf(f, "  -%c, --%s", o->short_name, o->name);
+        else used = fprintf(f, "  --%s", o->name);
         if (o->metavar) used += fprintf(f, " %s", o->metavar);
         if (used > HELP_COLUMN - 2) {
             fputc('\n', f);
@@ -157,8 +155,7 @@ static int refused_option(const cli_command *command, const char *arg, int short
         cli_error("%s: unknown option '-%c' in '%s' (see durer %s --help; a file whose name starts with '-' "
                   "goes after --)",
                   name, short_char, arg, name);
-    else
-        cli_error("%s: unknown option '%s' (see durer %s --help)", name, arg, name);
+    else cli_error("%s: unknown option '%s' (see durer %s --help)", name, arg, name);
     return CLI_EXIT_USAGE;
 }
 
@@ -170,10 +167,8 @@ static int missing_value(const cli_command *command, const char *arg, int short_
     const char *name = command->name;
     if (!o) return refused_option(command, arg, short_char);
     if (o->values > 1)
-        cli_error("%s: --%s needs %d values, %s (see durer %s --help)", name, o->name, o->values, o->metavar,
-                  name);
-    else
-        cli_error("%s: --%s needs a value, %s (see durer %s --help)", name, o->name, o->metavar, name);
+        cli_error("%s: --%s needs %d values, %s (see durer %s --help)", name, o->name, o->values, o->metavar, name);
+    else cli_error("%s: --%s needs a value, %s (see durer %s --help)", name, o->name, o->metavar, name);
     return CLI_EXIT_USAGE;
 }
 
@@ -340,10 +335,7 @@ int cli_unexpected(const char *command, const char *arg)
     return CLI_EXIT_USAGE;
 }
 
-const char *cli_scene_name(const char *path)
-{
-    return strcmp(path, CLI_STDIN_SCENE) == 0 ? CLI_STDIN_NAME : path;
-}
+const char *cli_scene_name(const char *path) { return strcmp(path, CLI_STDIN_SCENE) == 0 ? CLI_STDIN_NAME : path; }
 
 typedef struct scene_args {
     const char *command;

@@ -19,20 +19,22 @@ static const cli_option cast_options[] = {
     CLI_OPTION_HELP,
 };
 
-static const cli_command cast_command = {
-    "cast", "SCENE [--accel KIND] < rays",
-    "Read rays from stdin, one per line:  ox oy oz dx dy dz [tmin tmax]\n"
-    "(tmin and tmax default to 0 and inf; 'inf' and '-inf' are accepted).\n"
-    "Blank lines and lines starting with # are skipped.  For each ray print\n"
-    "one line: the closest hit with tmin < t <= tmax as\n"
-    "    t object nx ny nz\n"
-    "with t and the unit geometric normal as %.17g (exact doubles; the normal\n"
-    "is not flipped toward the ray) and the object id as `durer info` numbers\n"
-    "objects, or the word  miss.  SCENE is a file: stdin holds the rays, so\n"
-    "it cannot be - here.\n",
-    cast_options, sizeof cast_options / sizeof cast_options[0],
-    "\n" CLI_EXIT_HELP "A malformed ray line is an input error (exit 2), reported with its line\n"
-    "number.\n"};
+static const cli_command cast_command = {"cast",
+                                         "SCENE [--accel KIND] < rays",
+                                         "Read rays from stdin, one per line:  ox oy oz dx dy dz [tmin tmax]\n"
+                                         "(tmin and tmax default to 0 and inf; 'inf' and '-inf' are accepted).\n"
+                                         "Blank lines and lines starting with # are skipped.  For each ray print\n"
+                                         "one line: the closest hit with tmin < t <= tmax as\n"
+                                         "    t object nx ny nz\n"
+                                         "with t and the unit geometric normal as %.17g (exact doubles; the normal\n"
+                                         "is not flipped toward the ray) and the object id as `durer info` numbers\n"
+                                         "objects, or the word  miss.  SCENE is a file: stdin holds the rays, so\n"
+                                         "it cannot be - here.\n",
+                                         cast_options,
+                                         sizeof cast_options / sizeof cast_options[0],
+                                         "\n" CLI_EXIT_HELP
+                                         "A malformed ray line is an input error (exit 2), reported with its line\n"
+                                         "number.\n"};
 
 #define LINE_MAX_BYTES 65536
 
@@ -147,8 +149,8 @@ static int answer_rays(const durer_scene *scene)
         if (skip_line(line)) continue;
         n = parse_numbers(line, v, &column);
         if (n < 0) {
-            cli_error("<stdin>:%lu:%d: not a number: '%.*s'", line_no, column,
-                      (int)strcspn(line + column - 1, " \t"), line + column - 1);
+            cli_error("<stdin>:%lu:%d: not a number: '%.*s'", line_no, column, (int)strcspn(line + column - 1, " \t"),
+                      line + column - 1);
             status = CLI_EXIT_INPUT;
             break;
         }
@@ -157,8 +159,7 @@ static int answer_rays(const durer_scene *scene)
                 cli_error("<stdin>:%lu:%d: expected 6 or 8 numbers (ox oy oz dx dy dz [tmin tmax]), found more",
                           line_no, column);
             else
-                cli_error("<stdin>:%lu: expected 6 or 8 numbers (ox oy oz dx dy dz [tmin tmax]), found %d",
-                          line_no, n);
+                cli_error("<stdin>:%lu: expected 6 or 8 numbers (ox oy oz dx dy dz [tmin tmax]), found %d", line_no, n);
             status = CLI_EXIT_INPUT;
             break;
         }
@@ -177,8 +178,7 @@ static int answer_rays(const durer_scene *scene)
         if (rc == DURER_HIT)
             printf("%.17g %lu %.17g %.17g %.17g\n", hit.t, (unsigned long)hit.object_id, hit.normal.x, hit.normal.y,
                    hit.normal.z);
-        else
-            fputs("miss\n", stdout);
+        else fputs("miss\n", stdout);
     }
     if (status == CLI_EXIT_OK && too_long) {
         cli_error("<stdin>:%lu: line longer than %d bytes", line_no + 1, LINE_MAX_BYTES);

@@ -10,17 +10,17 @@
 /* Exit codes: one rule for every command, said by CLI_EXIT_HELP. */
 enum {
     CLI_EXIT_OK = 0,
-    CLI_EXIT_USAGE = 1,  /* bad command line */
-    CLI_EXIT_INPUT = 2,  /* scene or input that cannot be used, a value beyond a limit */
-    CLI_EXIT_OUTPUT = 3  /* output file or I/O failure */
+    CLI_EXIT_USAGE = 1, /* bad command line */
+    CLI_EXIT_INPUT = 2, /* scene or input that cannot be used, a value beyond a limit */
+    CLI_EXIT_OUTPUT = 3 /* output file or I/O failure */
 };
 
 /* The rule as `durer --help` and every command's help print it. */
-#define CLI_EXIT_HELP                                                                 \
-    "exit status: 0 ok; 1 usage error (an unknown option, a missing value, a\n"      \
-    "value that is not a number); 2 input error (a scene or input that cannot\n"     \
-    "be read or used, or a well-formed value beyond its limit: --size, --spp,\n"     \
-    "...); 3 output error (a file or standard output that cannot be written).\n"     \
+#define CLI_EXIT_HELP                                                            \
+    "exit status: 0 ok; 1 usage error (an unknown option, a missing value, a\n"  \
+    "value that is not a number); 2 input error (a scene or input that cannot\n" \
+    "be read or used, or a well-formed value beyond its limit: --size, --spp,\n" \
+    "...); 3 output error (a file or standard output that cannot be written).\n" \
     "The message on stderr says what and where.\n"
 
 /* The commands: argv[0] is the command's own name. Each returns an exit code. */
@@ -40,12 +40,12 @@ void cli_error(const char *fmt, ...)
  * made from it (args.c).  Help text may name the lists that come from the
  * library's and the CLI's tables: {accels}, {formats}, {extensions}. */
 typedef struct cli_option {
-    const char *name;   /* long name without "--"; NULL: a heading in the help */
-    char short_name;    /* -x, or 0 */
-    int values;         /* values that follow: 0 (a flag), 1, or more (--depth T0 T1 FILE) */
+    const char *name;    /* long name without "--"; NULL: a heading in the help */
+    char short_name;     /* -x, or 0 */
+    int values;          /* values that follow: 0 (a flag), 1, or more (--depth T0 T1 FILE) */
     const char *metavar; /* the values' names in the help ("N", "T0 T1 FILE") */
-    const char *help;   /* help lines, '\n' between them (54 columns at most); a heading's text */
-    int key;            /* what the command's take function gets */
+    const char *help;    /* help lines, '\n' between them (54 columns at most); a heading's text */
+    int key;             /* what the command's take function gets */
 } cli_option;
 
 /* The key of an operand (an argument that is not an option). */
@@ -68,7 +68,7 @@ typedef struct cli_command {
     const char *about;    /* text between the usage line and the options */
     const cli_option *options;
     size_t option_count;
-    const char *notes;    /* text after the options */
+    const char *notes; /* text after the options */
 } cli_command;
 
 /* Called for each option (values[0..values-1]) and each operand (values[0])

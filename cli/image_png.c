@@ -70,10 +70,8 @@ int image_write_png(FILE *f, const image_rgb *image, char *err, size_t err_size)
     /* Without a chunk, viewers take the bytes as sRGB and show linear
      * images too dark.  The PNG specification asks sRGB writers to add the
      * matching gAMA and cHRM for decoders that do not know sRGB. */
-    if (image->srgb)
-        png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
-    else
-        png_set_gAMA_fixed(png, info, PNG_GAMMA_LINEAR); /* 100000: file gamma 1.0 */
+    if (image->srgb) png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+    else png_set_gAMA_fixed(png, info, PNG_GAMMA_LINEAR); /* 100000: file gamma 1.0 */
     png_write_info(png, info);
     write_rows(png, image, row);
     png_write_end(png, info);

@@ -10,33 +10,26 @@ static const cli_option info_options[] = {
     CLI_OPTION_HELP,
 };
 
-static const cli_command info_command = {
-    "info", "SCENE [--accel KIND]",
-    "Print what SCENE holds (- reads it from standard input): object counts\n"
-    "by type, world bounds (planes left out), camera, background, materials,\n"
-    "lights, every object with its id (the ids `durer cast` prints: each\n"
-    "object statement in file order, a mesh being one object), instances,\n"
-    "the acceleration structures built (--accel chooses the one over the root\n"
-    "group's members), and the memory the scene uses.\n",
-    info_options, sizeof info_options / sizeof info_options[0], "\n" CLI_EXIT_HELP};
+static const cli_command info_command = {"info",
+                                         "SCENE [--accel KIND]",
+                                         "Print what SCENE holds (- reads it from standard input): object counts\n"
+                                         "by type, world bounds (planes left out), camera, background, materials,\n"
+                                         "lights, every object with its id (the ids `durer cast` prints: each\n"
+                                         "object statement in file order, a mesh being one object), instances,\n"
+                                         "the acceleration structures built (--accel chooses the one over the root\n"
+                                         "group's members), and the memory the scene uses.\n",
+                                         info_options,
+                                         sizeof info_options / sizeof info_options[0],
+                                         "\n" CLI_EXIT_HELP};
 
+static void print_vec(const char *label, durer_vec3 v) { printf(" %s (%g, %g, %g)", label, v.x, v.y, v.z); }
 
-static void print_vec(const char *label, durer_vec3 v)
-{
-    printf(" %s (%g, %g, %g)", label, v.x, v.y, v.z);
-}
-
-static void print_color(const char *label, durer_color c)
-{
-    printf(" %s (%g, %g, %g)", label, c.r, c.g, c.b);
-}
+static void print_color(const char *label, durer_color c) { printf(" %s (%g, %g, %g)", label, c.r, c.g, c.b); }
 
 static void print_material_ref(uint32_t id)
 {
-    if (id == DURER_DEFAULT_MATERIAL)
-        printf(" material default");
-    else
-        printf(" material %lu", (unsigned long)id);
+    if (id == DURER_DEFAULT_MATERIAL) printf(" material default");
+    else printf(" material %lu", (unsigned long)id);
 }
 
 static void print_counts(const durer_scene *scene)
@@ -47,7 +40,8 @@ static void print_counts(const durer_scene *scene)
     memset(counts, 0, sizeof counts);
     for (id = 0; id < n; id++) {
         durer_object_info info;
-        if (durer_scene_get_object(scene, id, &info) != DURER_OK || (size_t)info.type >= DURER_OBJECT_TYPE_COUNT) continue;
+        if (durer_scene_get_object(scene, id, &info) != DURER_OK || (size_t)info.type >= DURER_OBJECT_TYPE_COUNT)
+            continue;
         counts[info.type]++;
         if (info.type == DURER_OBJECT_MESH) triangles += info.u.mesh.triangle_count;
     }
@@ -71,17 +65,14 @@ static void print_view(const durer_scene *scene)
     if (durer_scene_bounds(scene, &bounds) == DURER_OK && bounds.min.x <= bounds.max.x)
         printf("bounds: (%g, %g, %g) to (%g, %g, %g)\n", bounds.min.x, bounds.min.y, bounds.min.z, bounds.max.x,
                bounds.max.y, bounds.max.z);
-    else
-        printf("bounds: empty\n");
+    else printf("bounds: empty\n");
     if (durer_scene_get_camera(scene, &cam) == DURER_OK) {
         printf("camera: %s", cam.kind == DURER_CAMERA_PERSPECTIVE ? "perspective" : "orthographic");
         print_vec("position", cam.position);
         print_vec("direction", cam.direction);
         print_vec("up", cam.up);
-        if (cam.kind == DURER_CAMERA_PERSPECTIVE)
-            printf(" fov %g", cam.fov_degrees);
-        else
-            printf(" size %g", cam.size);
+        if (cam.kind == DURER_CAMERA_PERSPECTIVE) printf(" fov %g", cam.fov_degrees);
+        else printf(" size %g", cam.size);
         if (cam.aspect > 0) printf(" aspect %g", cam.aspect);
         printf("\n");
     } else {
@@ -160,17 +151,16 @@ static void print_object(const durer_scene *scene, uint32_t id)
         print_vec("v1", o->u.triangle.v[1]);
         print_vec("v2", o->u.triangle.v[2]);
         break;
-    case DURER_OBJECT_POLYGON:
-        printf(" %lu vertices", (unsigned long)o->u.polygon.count);
-        break;
+    case DURER_OBJECT_POLYGON: printf(" %lu vertices", (unsigned long)o->u.polygon.count); break;
     case DURER_OBJECT_MESH:
         printf(" %lu triangles %lu vertices accel %s", (unsigned long)o->u.mesh.triangle_count,
                (unsigned long)o->u.mesh.vertex_count, cli_accel_name(durer_scene_object_accel(scene, id)));
         break;
     case DURER_OBJECT_CSG:
         printf(" %s of group %lu",
-               o->u.csg.op == DURER_CSG_UNION ? "union" : o->u.csg.op == DURER_CSG_INTERSECTION ? "intersection"
-                                                                                                 : "difference",
+               o->u.csg.op == DURER_CSG_UNION          ? "union"
+               : o->u.csg.op == DURER_CSG_INTERSECTION ? "intersection"
+                                                       : "difference",
                (unsigned long)o->u.csg.children);
         break;
     }

@@ -5,24 +5,23 @@
 #include <stdio.h>
 #include <string.h>
 
-static const char usage[] =
-    "usage: durer COMMAND [options]\n"
-    "\n"
-    "durer is a ray caster for the MIT 6.837 course's scene files.\n"
-    "\n"
-    "commands:\n"
-    "  render SCENE [-o OUT]   render the scene's camera to an image\n"
-    "  cast SCENE < rays       answer rays read from stdin, one line each\n"
-    "  info SCENE              what the scene holds, numbered as cast numbers it\n"
-    "\n"
-    "  durer COMMAND --help    the options of a command\n"
-    "  durer --help            this help\n"
-    "  durer --version         version and the image formats built in\n"
-    "\n"
-    "SCENE - reads the scene from standard input (render, info).  Options take\n"
-    "their value as --name VALUE or --name=VALUE; -- ends the options.\n"
-    "Scene warnings are printed on stderr as \"warning: ...\".\n"
-    "\n" CLI_EXIT_HELP;
+static const char usage[] = "usage: durer COMMAND [options]\n"
+                            "\n"
+                            "durer is a ray caster for the MIT 6.837 course's scene files.\n"
+                            "\n"
+                            "commands:\n"
+                            "  render SCENE [-o OUT]   render the scene's camera to an image\n"
+                            "  cast SCENE < rays       answer rays read from stdin, one line each\n"
+                            "  info SCENE              what the scene holds, numbered as cast numbers it\n"
+                            "\n"
+                            "  durer COMMAND --help    the options of a command\n"
+                            "  durer --help            this help\n"
+                            "  durer --version         version and the image formats built in\n"
+                            "\n"
+                            "SCENE - reads the scene from standard input (render, info).  Options take\n"
+                            "their value as --name VALUE or --name=VALUE; -- ends the options.\n"
+                            "Scene warnings are printed on stderr as \"warning: ...\".\n"
+                            "\n" CLI_EXIT_HELP;
 
 int main(int argc, char **argv)
 {

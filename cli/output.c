@@ -16,10 +16,8 @@ static char *folder_of(const char *path)
     size_t n = slash ? (size_t)(slash - path) : 1;
     char *dir = malloc(n + 1);
     if (!dir) return NULL;
-    if (!slash)
-        memcpy(dir, ".", 2);
-    else if (n == 0)
-        memcpy(dir, "/", 2);
+    if (!slash) memcpy(dir, ".", 2);
+    else if (n == 0) memcpy(dir, "/", 2);
     else {
         memcpy(dir, path, n);
         dir[n] = '\0';
@@ -36,12 +34,9 @@ int staged_check_folder(const char *path)
         cli_error("out of memory");
         return -1;
     }
-    if (stat(dir, &st) != 0)
-        why = strerror(errno);
-    else if (!S_ISDIR(st.st_mode))
-        why = "not a folder";
-    else if (access(dir, W_OK | X_OK) != 0)
-        why = strerror(errno);
+    if (stat(dir, &st) != 0) why = strerror(errno);
+    else if (!S_ISDIR(st.st_mode)) why = "not a folder";
+    else if (access(dir, W_OK | X_OK) != 0) why = strerror(errno);
     if (why) cli_error("cannot write %s: folder %s: %s", path, dir, why);
     free(dir);
     return why ? -1 : 0;

@@ -11,9 +11,9 @@
 
 #define BAR_MAX 40
 #define BAR_MIN 10
-#define NO_TIME 360000.0  /* 100 hours: a time left past it means nothing */
-#define REDRAW_GAP 0.25   /* seconds between redraws at the same percentage */
-#define FUZZ 1e-9         /* so that 0.29 * 100 counts as 29, not 28 */
+#define NO_TIME 360000.0 /* 100 hours: a time left past it means nothing */
+#define REDRAW_GAP 0.25  /* seconds between redraws at the same percentage */
+#define FUZZ 1e-9        /* so that 0.29 * 100 counts as 29, not 28 */
 
 double progress_now(void)
 {
@@ -50,10 +50,7 @@ void progress_start(progress_bar *bar, int quiet)
     bar->last_draw = 0;
 }
 
-void progress_set_total(progress_bar *bar, double pixels)
-{
-    bar->pixels = pixels > 0 ? pixels : 0;
-}
+void progress_set_total(progress_bar *bar, double pixels) { bar->pixels = pixels > 0 ? pixels : 0; }
 
 static double clamp_fraction(double fraction)
 {
@@ -61,32 +58,23 @@ static double clamp_fraction(double fraction)
     return fraction < 1 ? fraction : 1;
 }
 
-static int percent_of(double fraction)
-{
-    return (int)floor(clamp_fraction(fraction) * 100 + FUZZ);
-}
+static int percent_of(double fraction) { return (int)floor(clamp_fraction(fraction) * 100 + FUZZ); }
 
 /* m:ss, or h:mm:ss from an hour. */
 static void format_clock(char *out, size_t size, double seconds)
 {
     long s = (long)seconds;
-    if (s >= 3600)
-        snprintf(out, size, "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
-    else
-        snprintf(out, size, "%ld:%02ld", s / 60, s % 60);
+    if (s >= 3600) snprintf(out, size, "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
+    else snprintf(out, size, "%ld:%02ld", s / 60, s % 60);
 }
 
 /* Pixels per second with a unit that keeps it under 1000 as printed. */
 static void format_rate(char *out, size_t size, double rate)
 {
-    if (rate < 999.5)
-        snprintf(out, size, "%.0f pixel/s", rate);
-    else if (rate < 999.95e3)
-        snprintf(out, size, "%.1f kpixel/s", rate / 1e3);
-    else if (rate < 999.95e6)
-        snprintf(out, size, "%.1f Mpixel/s", rate / 1e6);
-    else
-        snprintf(out, size, "%.1f Gpixel/s", rate / 1e9);
+    if (rate < 999.5) snprintf(out, size, "%.0f pixel/s", rate);
+    else if (rate < 999.95e3) snprintf(out, size, "%.1f kpixel/s", rate / 1e3);
+    else if (rate < 999.95e6) snprintf(out, size, "%.1f Mpixel/s", rate / 1e6);
+    else snprintf(out, size, "%.1f Gpixel/s", rate / 1e9);
 }
 
 size_t progress_format(char *buf, size_t size, double fraction, double elapsed, double pixels, int width)
@@ -99,8 +87,7 @@ size_t progress_format(char *buf, size_t size, double fraction, double elapsed, 
     format_clock(elapsed_text, sizeof elapsed_text, elapsed < NO_TIME ? floor(elapsed) : NO_TIME);
     if (f > 0 && elapsed * (1 - f) / f < NO_TIME)
         format_clock(left_text, sizeof left_text, ceil(elapsed * (1 - f) / f - FUZZ));
-    else
-        snprintf(left_text, sizeof left_text, "--:--");
+    else snprintf(left_text, sizeof left_text, "--:--");
     if (pixels > 0 && elapsed > 0 && isfinite(f * pixels / elapsed))
         format_rate(rate_text, sizeof rate_text, f * pixels / elapsed);
     snprintf(text, sizeof text, "%3d%%  %s elapsed, %s left%s%s", percent_of(f), elapsed_text, left_text,

@@ -94,10 +94,12 @@ static const cli_option render_options[] = {
 };
 
 static const cli_command render_command = {
-    "render", "SCENE [-o OUT] [options]",
+    "render",
+    "SCENE [-o OUT] [options]",
     "Render the camera of SCENE (a scene file, docs/scene-format.md; - reads\n"
     "it from standard input, with OBJ paths relative to the current folder).\n",
-    render_options, sizeof render_options / sizeof render_options[0],
+    render_options,
+    sizeof render_options / sizeof render_options[0],
     "\n"
     "Options and SCENE come in any order; -- ends the options (a scene named\n"
     "-x.txt: durer render -- -x.txt).\n"
@@ -126,7 +128,7 @@ typedef struct render_args {
     const char *scene;
     output_job jobs[4];
     int job_count;
-    char *default_out; /* owned, when -o was not given */
+    char *default_out;  /* owned, when -o was not given */
     long width, height; /* height 0: from the camera's aspect */
     long grid;          /* durer_render_options.samples: sqrt of --spp */
     long threads, seed;
@@ -150,10 +152,7 @@ static int parse_format(const char *text, image_format *format)
     return CLI_EXIT_USAGE;
 }
 
-static int is_stdout(const output_job *job)
-{
-    return strcmp(job->path, STDOUT_PATH) == 0;
-}
+static int is_stdout(const output_job *job) { return strcmp(job->path, STDOUT_PATH) == 0; }
 
 static int add_job(render_args *a, output_kind kind, const char *path)
 {
@@ -226,9 +225,7 @@ static int take_render_arg(void *user, int key, const char *const *v)
         a->scene = v[0];
         return CLI_EXIT_OK;
     case KEY_OUTPUT: return add_job(a, OUTPUT_COLOR, v[0]);
-    case KEY_FORMAT:
-        a->have_format = 1;
-        return parse_format(v[0], &a->format);
+    case KEY_FORMAT: a->have_format = 1; return parse_format(v[0], &a->format);
     case KEY_DEPTH:
         if (cli_parse_double("--depth T0", v[0], &a->t0) != 0 || cli_parse_double("--depth T1", v[1], &a->t1) != 0)
             return CLI_EXIT_USAGE;
@@ -414,10 +411,7 @@ static int alloc_buffers(const render_args *a, render_buffers *b)
     return 0;
 }
 
-static float clamp01(double v)
-{
-    return (float)(v > 0 ? (v < 1 ? v : 1) : 0);
-}
+static float clamp01(double v) { return (float)(v > 0 ? (v < 1 ? v : 1) : 0); }
 
 /* The course's depth image: t0 white, t1 black, clamped (misses: t = inf, black). */
 static void make_depth_image(const render_args *a, const render_buffers *b)
@@ -446,9 +440,7 @@ static int write_job(const render_args *a, const render_buffers *b, const output
     image.height = (int)a->height;
     image.srgb = a->srgb;
     switch (job->kind) {
-    case OUTPUT_COLOR:
-        image.rgb = b->fb.color;
-        break;
+    case OUTPUT_COLOR: image.rgb = b->fb.color; break;
     case OUTPUT_DEPTH:
         make_depth_image(a, b);
         image.rgb = b->rgb;
@@ -460,10 +452,10 @@ static int write_job(const render_args *a, const render_buffers *b, const output
     case OUTPUT_AOV: {
         const durer_framebuffer *fb = &b->fb;
         const image_channel channels[11] = {
-            {"R", IMAGE_SOURCE_FLOAT, fb->color, 3},        {"G", IMAGE_SOURCE_FLOAT, fb->color + 1, 3},
-            {"B", IMAGE_SOURCE_FLOAT, fb->color + 2, 3},    {"Z", IMAGE_SOURCE_DOUBLE, fb->depth, 1},
-            {"N.x", IMAGE_SOURCE_DOUBLE, fb->normal, 3},    {"N.y", IMAGE_SOURCE_DOUBLE, fb->normal + 1, 3},
-            {"N.z", IMAGE_SOURCE_DOUBLE, fb->normal + 2, 3}, {"P.x", IMAGE_SOURCE_DOUBLE, fb->position, 3},
+            {"R", IMAGE_SOURCE_FLOAT, fb->color, 3},           {"G", IMAGE_SOURCE_FLOAT, fb->color + 1, 3},
+            {"B", IMAGE_SOURCE_FLOAT, fb->color + 2, 3},       {"Z", IMAGE_SOURCE_DOUBLE, fb->depth, 1},
+            {"N.x", IMAGE_SOURCE_DOUBLE, fb->normal, 3},       {"N.y", IMAGE_SOURCE_DOUBLE, fb->normal + 1, 3},
+            {"N.z", IMAGE_SOURCE_DOUBLE, fb->normal + 2, 3},   {"P.x", IMAGE_SOURCE_DOUBLE, fb->position, 3},
             {"P.y", IMAGE_SOURCE_DOUBLE, fb->position + 1, 3}, {"P.z", IMAGE_SOURCE_DOUBLE, fb->position + 2, 3},
             {"id", IMAGE_SOURCE_UINT32, fb->object_id, 1}};
         return image_write_exr(f, image.width, image.height, channels, 11, err, err_size);

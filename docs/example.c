@@ -21,8 +21,8 @@ int main(void)
     if (durer_scene_commit(scene) != DURER_OK) return fprintf(stderr, "%s\n", durer_scene_error(scene)), 1;
 
     if (durer_cast(scene, &ray, &hit) == DURER_HIT) /* t = 4, normal (0, 0, 1) */
-        printf("hit object %u at t = %g, normal (%g, %g, %g)\n", hit.object_id, hit.t, hit.normal.x,
-               hit.normal.y, hit.normal.z);
+        printf("hit object %u at t = %g, normal (%g, %g, %g)\n", hit.object_id, hit.t, hit.normal.x, hit.normal.y,
+               hit.normal.z);
 
     fb.color = malloc(sizeof(float) * 3 * 64 * 64);
     if (durer_render(scene, &camera, NULL, &fb) == DURER_OK)

@@ -10,12 +10,12 @@
 
 #include "durer.h"
 
-#define FUZZ_CHECK(cond)                                                                                           \
-    do {                                                                                                           \
-        if (!(cond)) {                                                                                             \
-            fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond);                               \
-            abort();                                                                                               \
-        }                                                                                                          \
+#define FUZZ_CHECK(cond)                                                             \
+    do {                                                                             \
+        if (!(cond)) {                                                               \
+            fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond); \
+            abort();                                                                 \
+        }                                                                            \
     } while (0)
 
 /* After a failed building call: a negative status and a message. */
@@ -32,16 +32,17 @@ static inline void fuzz_cast_failed(const durer_ray *ray, int r, const durer_hit
 {
     fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, line, what);
     fprintf(stderr, "ray (%.17g %.17g %.17g) + t (%.17g %.17g %.17g), t in (%.17g, %.17g]: %d\n", ray->origin.x,
-            ray->origin.y, ray->origin.z, ray->direction.x, ray->direction.y, ray->direction.z, ray->tmin, ray->tmax, r);
+            ray->origin.y, ray->origin.z, ray->direction.x, ray->direction.y, ray->direction.z, ray->tmin, ray->tmax,
+            r);
     if (r == DURER_HIT)
         fprintf(stderr, "hit t %.17g normal (%.17g %.17g %.17g) object %u prim %u instance %u u %.17g v %.17g\n", h->t,
                 h->normal.x, h->normal.y, h->normal.z, (unsigned)h->object_id, (unsigned)h->primitive_index,
                 (unsigned)h->instance_id, h->u, h->v);
     abort();
 }
-#define FUZZ_CHECK_HIT(cond)                                                                                       \
-    do {                                                                                                           \
-        if (!(cond)) fuzz_cast_failed(ray, r, h, #cond, __LINE__);                                                 \
+#define FUZZ_CHECK_HIT(cond)                                       \
+    do {                                                           \
+        if (!(cond)) fuzz_cast_failed(ray, r, h, #cond, __LINE__); \
     } while (0)
 
 /* What durer_cast returned for a valid ray on a committed scene: a hit or a

@@ -226,21 +226,16 @@ static void build(builder *b, reader *r)
             durer_scene_add_polygon(b->s, g, v, n, DURER_DEFAULT_MATERIAL, NULL);
             break;
         }
-        case 5:
-            add_mesh(b, r, g);
-            break;
+        case 5: add_mesh(b, r, g); break;
         case 6:
-            if (b->group_count < MAX_GROUPS &&
-                durer_scene_add_group(b->s, &b->groups[b->group_count]) == DURER_OK)
+            if (b->group_count < MAX_GROUPS && durer_scene_add_group(b->s, &b->groups[b->group_count]) == DURER_OK)
                 b->group_count++;
             break;
         case 7:
             matrix(r, m);
             durer_scene_add_instance(b->s, g, child_group(b, r), m, NULL);
             break;
-        default:
-            durer_scene_add_csg(b->s, g, (durer_csg_op)(byte(r) % 3), child_group(b, r), NULL);
-            break;
+        default: durer_scene_add_csg(b->s, g, (durer_csg_op)(byte(r) % 3), child_group(b, r), NULL); break;
         }
     }
 }
@@ -263,7 +258,8 @@ static void trace_scene(const durer_scene *s)
         if (o.type == DURER_OBJECT_POLYGON)
             for (j = 0; j < o.u.polygon.count; j++) trace(" %s", vs(o.u.polygon.vertices[j], a));
         if (o.type == DURER_OBJECT_MESH) {
-            for (j = 0; j < o.u.mesh.vertex_count; j++) trace(" v%lu %s", (unsigned long)j, vs(o.u.mesh.vertices[j], a));
+            for (j = 0; j < o.u.mesh.vertex_count; j++)
+                trace(" v%lu %s", (unsigned long)j, vs(o.u.mesh.vertices[j], a));
             for (j = 0; j < 3 * o.u.mesh.triangle_count; j++) trace(" %u", (unsigned)o.u.mesh.indices[j]);
         }
         if (o.type == DURER_OBJECT_CSG) trace(" op %d of group %u", (int)o.u.csg.op, (unsigned)o.u.csg.children);
@@ -334,7 +330,10 @@ static int either_hit_on(const durer_scene *a, int ra, const durer_hit *ha, cons
 /* Every durer_accel: the structures from NONE (brute force, the reference)
  * on, then AUTO last. */
 #define ACCELS DURER_ACCEL_COUNT
-static int accel_of(int a) { return DURER_ACCEL_NONE + a < DURER_ACCEL_COUNT ? DURER_ACCEL_NONE + a : DURER_ACCEL_AUTO; }
+static int accel_of(int a)
+{
+    return DURER_ACCEL_NONE + a < DURER_ACCEL_COUNT ? DURER_ACCEL_NONE + a : DURER_ACCEL_AUTO;
+}
 #define MAX_RAYS 32
 
 /* The world box of what a hit is on: its object's bounds through the
@@ -399,8 +398,9 @@ static int hit_outside_bounds(const durer_scene *s, const durer_ray *ray, int r,
     p[2] = ray->origin.z + h->t * ray->direction.z;
     om = fmax(fabs(ray->origin.x), fmax(fabs(ray->origin.y), fabs(ray->origin.z)));
     for (k = 0; k < 3; k++) {
-        slack = 0x1p-30 * (om + fmax(fabs(lo[k]) < INFINITY ? fabs(lo[k]) : 0, fabs(hi[k]) < INFINITY ? fabs(hi[k]) : 0) +
-                           fabs(p[k]));
+        slack =
+            0x1p-30 * (om + fmax(fabs(lo[k]) < INFINITY ? fabs(lo[k]) : 0, fabs(hi[k]) < INFINITY ? fabs(hi[k]) : 0) +
+                       fabs(p[k]));
         if (p[k] < lo[k] - slack || p[k] > hi[k] + slack) return 1;
     }
     return 0;
@@ -523,7 +523,9 @@ static void run(const uint8_t *data, size_t size, unsigned methods)
             continue;
         }
         fuzz_check_cast(scenes[0], &ray, want, &ref);
-        for (a = 0; a < ACCELS; a++) check_found_again(scenes[a], &ray, a == 0 ? want : durer_cast(scenes[a], &ray, &hit), a == 0 ? &ref : &hit, methods);
+        for (a = 0; a < ACCELS; a++)
+            check_found_again(scenes[a], &ray, a == 0 ? want : durer_cast(scenes[a], &ray, &hit), a == 0 ? &ref : &hit,
+                              methods);
         for (a = 1; a < ACCELS; a++) {
             int got = durer_cast(scenes[a], &ray, &hit);
             fuzz_check_cast(scenes[a], &ray, got, &hit);
@@ -557,8 +559,10 @@ static void run(const uint8_t *data, size_t size, unsigned methods)
             /* the same t, and on a tie the same (first) object */
             if (got != want || (want == DURER_HIT && (hit.t != ref.t || hit.object_id != ref.object_id ||
                                                       hit.instance_id != ref.instance_id))) {
-                fprintf(stderr, "ray %d: accel %s gives %d t=%.17g (object %u instance %u), brute force %d t=%.17g "
-                        "(object %u instance %u)\n", k, durer_accel_name((durer_accel)accel_of(a)), got, got == DURER_HIT ? hit.t : 0.0,
+                fprintf(stderr,
+                        "ray %d: accel %s gives %d t=%.17g (object %u instance %u), brute force %d t=%.17g "
+                        "(object %u instance %u)\n",
+                        k, durer_accel_name((durer_accel)accel_of(a)), got, got == DURER_HIT ? hit.t : 0.0,
                         (unsigned)hit.object_id, (unsigned)hit.instance_id, want, want == DURER_HIT ? ref.t : 0.0,
                         (unsigned)ref.object_id, (unsigned)ref.instance_id);
                 FUZZ_CHECK(!"accelerator disagrees with brute force");

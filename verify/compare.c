@@ -53,8 +53,7 @@ static int probe(const vf_view *view, const vf_thresholds *t, int i, int j, vf_i
         one.normal = samples->normal + 3 * k;
         one.depth = samples->depth + k;
         one.color = samples->color + 3 * k;
-        if (vf_durer_sample(view, i + 0.5 + t->probe_px * cos(a), j + 0.5 + t->probe_px * sin(a), &one) != 0)
-            return -1;
+        if (vf_durer_sample(view, i + 0.5 + t->probe_px * cos(a), j + 0.5 + t->probe_px * sin(a), &one) != 0) return -1;
     }
     return 0;
 }
@@ -90,8 +89,8 @@ static double depth_scale(const vf_image *d, double fraction)
     return diag2 > 0 ? fraction * sqrt(diag2) : 1e-300;
 }
 
-int vf_compare(const vf_view *view, const vf_image *d, const vf_image *p, const vf_mapping *m,
-               const vf_thresholds *t, vf_result *r)
+int vf_compare(const vf_view *view, const vf_image *d, const vf_image *p, const vf_mapping *m, const vf_thresholds *t,
+               vf_result *r)
 {
     size_t n = (size_t)d->width * (size_t)d->height, px, agree = 0, compared = 0, colored = 0;
     double *sorted, sq = 0, depth_limit;

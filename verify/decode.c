@@ -29,9 +29,9 @@ int vf_decode(const vf_frames *fr, const vf_encoding *enc, const vf_view *view, 
               size_t err_size)
 {
     size_t n = (size_t)fr->width * (size_t)fr->height, p;
-    double len = sqrt(view->camera.direction.x * view->camera.direction.x +
-                      view->camera.direction.y * view->camera.direction.y +
-                      view->camera.direction.z * view->camera.direction.z);
+    double len =
+        sqrt(view->camera.direction.x * view->camera.direction.x + view->camera.direction.y * view->camera.direction.y +
+             view->camera.direction.z * view->camera.direction.z);
     double w[3], eye[3];
     int a, level;
     if (fr->count != VF_PASS_COUNT) {

@@ -32,7 +32,4 @@ void vf_image_free(vf_image *im)
     memset(im, 0, sizeof *im);
 }
 
-int vf_ids_equal(vf_ids a, vf_ids b)
-{
-    return a.object == b.object && a.instance == b.instance && a.leaf == b.leaf;
-}
+int vf_ids_equal(vf_ids a, vf_ids b) { return a.object == b.object && a.instance == b.instance && a.leaf == b.leaf; }

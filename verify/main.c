@@ -22,7 +22,7 @@ typedef struct scene_job {
     char name[512]; /* what the line and the report call it */
     durer_scene *scene;
     vf_outcome out;
-    int status;     /* VF_EXIT_INPUT or _OUTPUT once it cannot go on */
+    int status; /* VF_EXIT_INPUT or _OUTPUT once it cannot go on */
     char err[2048];
 } scene_job;
 
@@ -96,8 +96,7 @@ static void start_scene(scene_job *job, int index, const settings *set)
     view.width = (int)a->width;
     view.height = (int)height;
     job->status = VF_EXIT_OK;
-    if (vf_run_start(&view, &view, &set->opt, &job->out, job->err, sizeof job->err) != 0)
-        job->status = VF_EXIT_OUTPUT;
+    if (vf_run_start(&view, &view, &set->opt, &job->out, job->err, sizeof job->err) != 0) job->status = VF_EXIT_OUTPUT;
 }
 
 /* Wait for a started scene, print its line; its VF_EXIT_ code. */

@@ -102,8 +102,7 @@ int vf_exit_combine(int a, int b)
 
 /* A whole-string integer: VF_EXIT_USAGE if it is not one, VF_EXIT_INPUT if
  * it is beyond [lo, hi] (a well-formed request that is refused). */
-static int parse_long(const char *option, const char *text, long lo, long hi, long *out, char *err,
-                      size_t err_size)
+static int parse_long(const char *option, const char *text, long lo, long hi, long *out, char *err, size_t err_size)
 {
     char *end;
     long v;
@@ -157,8 +156,8 @@ static int parse_accel(const char *text, int *accel, char *err, size_t err_size)
     static const struct {
         const char *name;
         int value;
-    } kinds[] = {{"auto", DURER_ACCEL_AUTO}, {"none", DURER_ACCEL_NONE}, {"bvh", DURER_ACCEL_BVH},
-                 {"grid", DURER_ACCEL_GRID}};
+    } kinds[] = {
+        {"auto", DURER_ACCEL_AUTO}, {"none", DURER_ACCEL_NONE}, {"bvh", DURER_ACCEL_BVH}, {"grid", DURER_ACCEL_GRID}};
     size_t k;
     for (k = 0; k < sizeof kinds / sizeof kinds[0]; k++)
         if (strcmp(text, kinds[k].name) == 0) {
@@ -200,18 +199,10 @@ int vf_parse_args(int argc, char **argv, const char *thresholds, vf_args *a, cha
     opterr = 0;
     while (status == VF_EXIT_OK && (c = getopt_long(argc, argv, "-:h", longs, NULL)) != -1) {
         switch (c) {
-        case 1:
-            a->scenes[a->scene_count++] = optarg;
-            break;
-        case OPT_SIZE:
-            status = vf_parse_size(optarg, &a->width, &a->height, err, err_size);
-            break;
-        case OPT_JOBS:
-            status = parse_long("--jobs", optarg, 1, VF_MAX_JOBS, &a->jobs, err, err_size);
-            break;
-        case OPT_ACCEL:
-            status = parse_accel(optarg, &a->accel, err, err_size);
-            break;
+        case 1: a->scenes[a->scene_count++] = optarg; break;
+        case OPT_SIZE: status = vf_parse_size(optarg, &a->width, &a->height, err, err_size); break;
+        case OPT_JOBS: status = parse_long("--jobs", optarg, 1, VF_MAX_JOBS, &a->jobs, err, err_size); break;
+        case OPT_ACCEL: status = parse_accel(optarg, &a->accel, err, err_size); break;
         case OPT_SHADOWS: a->shadows = 1; break;
         case OPT_KEEP: a->keep = 1; break;
         case OPT_VERBOSE: a->verbose = 1; break;

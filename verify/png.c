@@ -19,8 +19,7 @@ static void on_png_error(png_structp png, png_const_charp message)
     /* libpng writes through stdio: a failed write leaves errno set. */
     if (ferror(failure->f) && errno)
         snprintf(failure->err, failure->err_size, "%s: %s: %s", failure->path, message, strerror(errno));
-    else
-        snprintf(failure->err, failure->err_size, "%s: %s", failure->path, message);
+    else snprintf(failure->err, failure->err_size, "%s: %s", failure->path, message);
     png_longjmp(png, 1);
 }
 

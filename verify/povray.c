@@ -21,8 +21,7 @@ static int ppm_token(FILE *f, char *tok, size_t size)
         ch = fgetc(f);
         if (ch == '#')
             while (ch != '\n' && ch != EOF) ch = fgetc(f);
-        else if (ch != ' ' && ch != '\t' && ch != '\n' && ch != '\r')
-            break;
+        else if (ch != ' ' && ch != '\t' && ch != '\n' && ch != '\r') break;
     }
     while (ch != EOF && ch != ' ' && ch != '\t' && ch != '\n' && ch != '\r' && n + 1 < size) {
         tok[n++] = (char)ch;
@@ -45,8 +44,8 @@ int vf_ppm_read(const char *path, int *width, int *height, uint16_t **rgb, char 
     }
     if (ppm_token(f, tok, sizeof tok) || strcmp(tok, "P6") || ppm_token(f, tok, sizeof tok) ||
         (w = strtol(tok, NULL, 10)) <= 0 || ppm_token(f, tok, sizeof tok) || (h = strtol(tok, NULL, 10)) <= 0 ||
-        ppm_token(f, tok, sizeof tok) || ((maxval = strtol(tok, NULL, 10)) != 255 && maxval != 65535) ||
-        w > 1 << 16 || h > 1 << 16) {
+        ppm_token(f, tok, sizeof tok) || ((maxval = strtol(tok, NULL, 10)) != 255 && maxval != 65535) || w > 1 << 16 ||
+        h > 1 << 16) {
         fclose(f);
         snprintf(err, err_size, "%s: not a binary PPM of maxval 255 or 65535", path);
         return -1;
@@ -146,16 +145,15 @@ int vf_povray_start(const char *povray, const char *dir, int width, int height, 
             dup2(log, 1);
             dup2(log, 2);
             /* One thread: the images are small, and runs go side by side. */
-            execlp(povray, povray, "+Iscene.pov", "+Oframe.ppm", w_arg, h_arg, "+FP16", "File_Gamma=1.0", "-A",
-                   "-D", "-P", "+KFI0", last_arg, "+WT1", (char *)NULL);
+            execlp(povray, povray, "+Iscene.pov", "+Oframe.ppm", w_arg, h_arg, "+FP16", "File_Gamma=1.0", "-A", "-D",
+                   "-P", "+KFI0", last_arg, "+WT1", (char *)NULL);
         }
         failure.error = errno;
         if (write(fds[1], &failure, sizeof failure) < 0) _exit(126);
         _exit(127);
     }
     close(fds[1]);
-    do
-        got = read(fds[0], &failure, sizeof failure);
+    do got = read(fds[0], &failure, sizeof failure);
     while (got < 0 && errno == EINTR);
     close(fds[0]);
     if (got == (ssize_t)sizeof failure) {
@@ -171,8 +169,8 @@ int vf_povray_start(const char *povray, const char *dir, int width, int height, 
     return 0;
 }
 
-int vf_povray_finish(const char *povray, long pid, const char *dir, int width, int height, vf_frames *fr,
-                     char *err, size_t err_size)
+int vf_povray_finish(const char *povray, long pid, const char *dir, int width, int height, vf_frames *fr, char *err,
+                     size_t err_size)
 {
     char path[4096], tail[1200];
     int status, k;
@@ -186,11 +184,10 @@ int vf_povray_finish(const char *povray, long pid, const char *dir, int width, i
         snprintf(path, sizeof path, "%s/povray.log", dir);
         log_tail(path, tail, sizeof tail);
         if (WIFSIGNALED(status))
-            snprintf(err, err_size, "'%s' was killed by signal %d (see %s):\n%s", povray, WTERMSIG(status), path,
-                     tail);
+            snprintf(err, err_size, "'%s' was killed by signal %d (see %s):\n%s", povray, WTERMSIG(status), path, tail);
         else
-            snprintf(err, err_size, "'%s' failed with exit status %d (see %s):\n%s", povray, WEXITSTATUS(status),
-                     path, tail);
+            snprintf(err, err_size, "'%s' failed with exit status %d (see %s):\n%s", povray, WEXITSTATUS(status), path,
+                     tail);
         return -1;
     }
     fr->width = width;

@@ -32,8 +32,8 @@ typedef struct fail_entry {
 struct vf_report {
     char dir[2048], link[1024];
     char tmp_path[4200], path[4200];
-    FILE *html;       /* index.html's temporary, open from the start */
-    FILE *rows;       /* the table's rows, in memory */
+    FILE *html; /* index.html's temporary, open from the start */
+    FILE *rows; /* the table's rows, in memory */
     char *rows_text;
     size_t rows_size;
     vf_thresholds t;
@@ -87,8 +87,7 @@ static void image_bytes(const vf_image *im, unsigned char *out)
 }
 
 /* The heat-map of one error buffer. */
-static void heat_bytes(const vf_result *r, const double *err, double limit, int edge_bit, int grey,
-                       unsigned char *out)
+static void heat_bytes(const vf_result *r, const double *err, double limit, int edge_bit, int grey, unsigned char *out)
 {
     size_t n = (size_t)r->width * (size_t)r->height, px;
     for (px = 0; px < n; px++) {
@@ -137,8 +136,7 @@ static void put_scale(FILE *f, double limit, const char *unit, int grey)
             limit);
 }
 
-vf_report *vf_report_open(const char *dir, const vf_thresholds *t, const char *link_url, char *err,
-                          size_t err_size)
+vf_report *vf_report_open(const char *dir, const vf_thresholds *t, const char *link_url, char *err, size_t err_size)
 {
     vf_report *rep;
     if (strlen(dir) >= sizeof rep->dir || (link_url && strlen(link_url) >= sizeof rep->link)) {
@@ -188,8 +186,8 @@ static int add_fail(vf_report *rep, const char *name, const char *why)
 
 /* Write dir/base.what.png; *rc becomes -1 on failure, and err keeps the
  * first message while the other files are still tried. */
-static void write_png(const vf_report *rep, const char *base, const char *what, int w, int h,
-                      const unsigned char *rgb, int *rc, char *err, size_t err_size)
+static void write_png(const vf_report *rep, const char *base, const char *what, int w, int h, const unsigned char *rgb,
+                      int *rc, char *err, size_t err_size)
 {
     char path[4200], later[512];
     snprintf(path, sizeof path, "%s/%s.%s.png", rep->dir, base, what);
@@ -200,8 +198,7 @@ static void write_png(const vf_report *rep, const char *base, const char *what, 
 static void put_heat_cell(FILE *f, const char *base, const char *what, double limit, const char *unit,
                           const char *not_thresholded)
 {
-    fprintf(f, "<td%s><img src=\"%s.%s.png\" alt=\"%s\">", not_thresholded ? " class=\"nt\"" : "", base, what,
-            what);
+    fprintf(f, "<td%s><img src=\"%s.%s.png\" alt=\"%s\">", not_thresholded ? " class=\"nt\"" : "", base, what, what);
     put_scale(f, limit, unit, not_thresholded != NULL);
     if (not_thresholded) {
         fputs("<div class=\"why\">not thresholded: ", f);
@@ -223,8 +220,8 @@ int vf_report_add(vf_report *rep, const char *name, const vf_image *d, const vf_
     at = (size_t)snprintf(base, sizeof base, "%03d-", rep->scenes);
     for (k = 0; name[k] && at + 1 < sizeof base; k++) {
         char ch = name[k];
-        base[at++] = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
-                             ch == '-' || ch == '_' || ch == '.' || ch == '+'
+        base[at++] = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '-' ||
+                             ch == '_' || ch == '.' || ch == '+'
                          ? ch
                          : '_';
     }
@@ -264,14 +261,13 @@ int vf_report_add(vf_report *rep, const char *name, const vf_image *d, const vf_
                   "depth error, relative", NULL);
     put_heat_cell(f, base, "normal", rep->t.normal_deg_max, "normal error, degrees", NULL);
     vf_result_line(r, name, line, sizeof line);
-    fprintf(f, "<td><span class=\"%s\">%s</span><br>id agreement %.4f%%<br>depth rel max %.3g, p99 %.3g<br>"
-               "position rel max %.3g<br>normal max %.3g&deg;<br>",
+    fprintf(f,
+            "<td><span class=\"%s\">%s</span><br>id agreement %.4f%%<br>depth rel max %.3g, p99 %.3g<br>"
+            "position rel max %.3g<br>normal max %.3g&deg;<br>",
             r->status_ok ? "ok" : "FAIL", r->status_ok ? "ok" : "FAIL", r->id_agreement, r->depth_rel_max,
             r->depth_rel_p99, r->position_rel_max, r->normal_deg_max);
-    if (m->lighting_exact)
-        fprintf(f, "image PSNR %.1f dB", r->image_psnr);
-    else
-        fprintf(f, "<span class=\"nt\">image PSNR %.1f dB: not thresholded</span>", r->image_psnr);
+    if (m->lighting_exact) fprintf(f, "image PSNR %.1f dB", r->image_psnr);
+    else fprintf(f, "<span class=\"nt\">image PSNR %.1f dB: not thresholded</span>", r->image_psnr);
     fprintf(f, "<br>silhouette px %lu, edge px %lu, disagreeing px %lu<br>%dx%d", (unsigned long)r->silhouette_px,
             (unsigned long)r->edge_px, (unsigned long)r->disagree_px, w, h);
     if (!r->status_ok) {
@@ -309,7 +305,8 @@ static void put_head(const vf_report *rep)
           ".sw{display:inline-block;width:10px;height:10px;border:1px solid #999;vertical-align:middle}"
           ".totals{font-size:18px}</style></head><body>\n<h1>durer against POV-Ray 3.7</h1>\n",
           f);
-    fprintf(f, "<p class=\"totals\">%d scenes: <span class=\"ok\">%d ok</span>, <span class=\"%s\">%d FAIL</span></p>\n",
+    fprintf(f,
+            "<p class=\"totals\">%d scenes: <span class=\"ok\">%d ok</span>, <span class=\"%s\">%d FAIL</span></p>\n",
             rep->scenes, rep->ok, rep->fail_count ? "FAIL" : "ok", rep->fail_count);
     if (rep->link[0]) {
         fputs("<p>See also: <a href=\"", f);

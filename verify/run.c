@@ -86,8 +86,8 @@ done:
     return rc;
 }
 
-int vf_run(const vf_view *durer_view, const vf_view *pov_view, const vf_run_options *opt, vf_outcome *out,
-           char *err, size_t err_size)
+int vf_run(const vf_view *durer_view, const vf_view *pov_view, const vf_run_options *opt, vf_outcome *out, char *err,
+           size_t err_size)
 {
     if (vf_run_start(durer_view, pov_view, opt, out, err, err_size) != 0) return -1;
     return vf_run_finish(opt, out, err, err_size);

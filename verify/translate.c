@@ -142,8 +142,7 @@ static void put_material_name(FILE *f, uint32_t material)
 }
 
 /* The end of every leaf: world matrix, then the pass's texture. */
-static void put_leaf_tail(tr_ctx *c, const double w[16], uint32_t top, uint32_t inst, uint32_t leaf,
-                          uint32_t material)
+static void put_leaf_tail(tr_ctx *c, const double w[16], uint32_t top, uint32_t inst, uint32_t leaf, uint32_t material)
 {
     if (plus_one(top) > 65535 || plus_one(inst) > 65535 || plus_one(leaf) > 65535)
         fail(c, "ids above 65534 do not fit the 16-bit id pass");
@@ -206,8 +205,7 @@ static void put_phong(tr_ctx *c, const durer_material *m)
     put_color(f, m->diffuse);
     fprintf(f, " } finish { ambient %.17g diffuse 1 emission 0", m->ambient);
     if (m->specular.r != 0 || m->specular.g != 0 || m->specular.b != 0)
-        fprintf(f, " phong %.17g phong_size %.17g", (m->specular.r + m->specular.g + m->specular.b) / 3,
-                m->exponent);
+        fprintf(f, " phong %.17g phong_size %.17g", (m->specular.r + m->specular.g + m->specular.b) / 3, m->exponent);
     fputs(" } }", f);
 }
 
@@ -282,8 +280,8 @@ static void camera_frame_of(const vf_view *v, camera_frame *cf)
 {
     const durer_camera *cam = &v->camera;
     double aspect = cam->aspect > 0 ? cam->aspect : (double)v->width / (double)v->height;
-    double height = cam->kind == DURER_CAMERA_PERSPECTIVE ? 2 * tan(cam->fov_degrees * 3.14159265358979323846 / 360.0)
-                                                          : cam->size;
+    double height =
+        cam->kind == DURER_CAMERA_PERSPECTIVE ? 2 * tan(cam->fov_degrees * 3.14159265358979323846 / 360.0) : cam->size;
     durer_vec3 r;
     cf->eye = cam->position;
     cf->w = normalize(cam->direction);
@@ -470,8 +468,7 @@ static void mark_meshes(tr_ctx *c, uint32_t group, int in_csg, int depth)
     }
 }
 
-static void emit_object(tr_ctx *c, uint32_t id, const double w[16], uint32_t inst, uint32_t top, int in_csg,
-                        int depth)
+static void emit_object(tr_ctx *c, uint32_t id, const double w[16], uint32_t inst, uint32_t top, int in_csg, int depth)
 {
     FILE *f = c->f;
     durer_object_info o;
@@ -499,9 +496,7 @@ static void emit_object(tr_ctx *c, uint32_t id, const double w[16], uint32_t ins
         fputs(", ", f);
         put_vec(f, o.u.box.max);
         break;
-    case DURER_OBJECT_TRIANGLE:
-        put_triangle(f, o.u.triangle.v[0], o.u.triangle.v[1], o.u.triangle.v[2]);
-        break;
+    case DURER_OBJECT_TRIANGLE: put_triangle(f, o.u.triangle.v[0], o.u.triangle.v[1], o.u.triangle.v[2]); break;
     case DURER_OBJECT_POLYGON:
         /* POV-Ray closes a polygon by repeating its first vertex. */
         fprintf(f, "polygon { %lu", (unsigned long)o.u.polygon.count + 1);
@@ -510,9 +505,7 @@ static void emit_object(tr_ctx *c, uint32_t id, const double w[16], uint32_t ins
             put_vec(f, o.u.polygon.vertices[k % o.u.polygon.count]);
         }
         break;
-    case DURER_OBJECT_MESH:
-        fprintf(f, "object { VF_%s%lu", in_csg ? "Solid" : "Mesh", (unsigned long)id);
-        break;
+    case DURER_OBJECT_MESH: fprintf(f, "object { VF_%s%lu", in_csg ? "Solid" : "Mesh", (unsigned long)id); break;
     case DURER_OBJECT_CSG: {
         static const char *op[3] = {"merge", "intersection", "difference"};
         uint32_t csg_top = in_csg ? top : id;
@@ -541,9 +534,7 @@ static void emit_object(tr_ctx *c, uint32_t id, const double w[16], uint32_t ins
         fputs(c->view->shadows ? "}\n" : "no_shadow }\n", f);
         return;
     }
-    default:
-        fail(c, "object %lu: unknown type %d", (unsigned long)id, (int)o.type);
-        return;
+    default: fail(c, "object %lu: unknown type %d", (unsigned long)id, (int)o.type); return;
     }
     put_leaf_tail(c, w, top, inst, leaf, o.material);
 }
@@ -576,8 +567,7 @@ static void emit_members(tr_ctx *c, uint32_t group, const double w[16], uint32_t
     }
 }
 
-int vf_translate(FILE *f, const vf_view *view, const vf_encoding *enc, vf_mapping *mapping, char *err,
-                 size_t err_size)
+int vf_translate(FILE *f, const vf_view *view, const vf_encoding *enc, vf_mapping *mapping, char *err, size_t err_size)
 {
     tr_ctx c;
     camera_frame cf;

@@ -95,8 +95,7 @@ typedef struct vf_mapping {
 
 /* Write the POV-Ray SDL of the view (all VF_PASS_COUNT passes, switched on
  * frame_number) to f.  0, or -1 with a message. */
-int vf_translate(FILE *f, const vf_view *view, const vf_encoding *enc, vf_mapping *mapping, char *err,
-                 size_t err_size);
+int vf_translate(FILE *f, const vf_view *view, const vf_encoding *enc, vf_mapping *mapping, char *err, size_t err_size);
 
 /* ------------------------------------------------------------ POV-Ray */
 
@@ -109,10 +108,9 @@ typedef struct vf_frames {
 /* Start POV-Ray on dir/scene.pov (`povray` is the program to run), its log
  * in dir/povray.log; then wait for it and read the frames back.  0, or -1
  * with a message (and the log's tail). */
-int vf_povray_start(const char *povray, const char *dir, int width, int height, long *pid, char *err,
-                    size_t err_size);
-int vf_povray_finish(const char *povray, long pid, const char *dir, int width, int height, vf_frames *frames,
-                     char *err, size_t err_size);
+int vf_povray_start(const char *povray, const char *dir, int width, int height, long *pid, char *err, size_t err_size);
+int vf_povray_finish(const char *povray, long pid, const char *dir, int width, int height, vf_frames *frames, char *err,
+                     size_t err_size);
 /* Where POV-Ray writes frame k in dir. */
 void vf_frame_path(const char *dir, int frame, char *path, size_t size);
 void vf_frames_free(vf_frames *frames);
@@ -136,14 +134,14 @@ int vf_decode(const vf_frames *frames, const vf_encoding *enc, const vf_view *vi
 /* --------------------------------------------------------- thresholds */
 
 typedef struct vf_thresholds {
-    double id_agreement_min;       /* percent of pixels */
-    double depth_rel_max;          /* hit position and depth, relative */
-    double depth_rel_max_single;   /* the same when a mesh is single precision */
+    double id_agreement_min;     /* percent of pixels */
+    double depth_rel_max;        /* hit position and depth, relative */
+    double depth_rel_max_single; /* the same when a mesh is single precision */
     double normal_deg_max;
-    double image_psnr_min;         /* dB, when the lighting maps exactly */
-    double image_pixel_tol;        /* a colour further off than this is probed */
-    double probe_px;               /* edge probe distance, in pixels */
-    double depth_scale_floor;      /* fraction of the hit box diagonal */
+    double image_psnr_min;    /* dB, when the lighting maps exactly */
+    double image_pixel_tol;   /* a colour further off than this is probed */
+    double probe_px;          /* edge probe distance, in pixels */
+    double depth_scale_floor; /* fraction of the hit box diagonal */
 } vf_thresholds;
 
 /* Read "name value" lines ('#' comments).  Every name must be known and
@@ -162,18 +160,18 @@ typedef enum vf_pixel_class {
 
 typedef struct vf_result {
     int width, height;
-    unsigned char *cls;    /* vf_pixel_class per pixel */
-    unsigned char *edge;   /* bit 1: normal, bit 2: colour excused by a probe */
-    double *depth_err;     /* relative, NaN where not compared */
-    double *position_err;  /* relative */
-    double *normal_err;    /* degrees */
-    double *image_err;     /* max channel |difference| */
-    double id_agreement;   /* percent */
+    unsigned char *cls;   /* vf_pixel_class per pixel */
+    unsigned char *edge;  /* bit 1: normal, bit 2: colour excused by a probe */
+    double *depth_err;    /* relative, NaN where not compared */
+    double *position_err; /* relative */
+    double *normal_err;   /* degrees */
+    double *image_err;    /* max channel |difference| */
+    double id_agreement;  /* percent */
     size_t disagree_px, silhouette_px, edge_px;
     double depth_rel_max, depth_rel_p99, position_rel_max, normal_deg_max, image_psnr;
-    double depth_scale;    /* the floor of depth denominators */
+    double depth_scale; /* the floor of depth denominators */
     int status_ok;
-    char why[512];         /* the thresholds missed */
+    char why[512]; /* the thresholds missed */
 } vf_result;
 
 /* Compare POV-Ray's buffers with durer's; probes cast rays in view. */
@@ -198,9 +196,9 @@ typedef struct vf_outcome {
     vf_mapping mapping;
     vf_result result;
     vf_encoding encoding;
-    vf_view view;       /* durer's view, which the comparison probes */
-    long pid;           /* POV-Ray, while it runs; 0 after */
-    char folder[4096];  /* the run's folder ("" once removed) */
+    vf_view view;      /* durer's view, which the comparison probes */
+    long pid;          /* POV-Ray, while it runs; 0 after */
+    char folder[4096]; /* the run's folder ("" once removed) */
 } vf_outcome;
 
 /* Render `durer_view` with durer and start POV-Ray on `pov_view` (normally
@@ -212,8 +210,8 @@ int vf_run_start(const vf_view *durer_view, const vf_view *pov_view, const vf_ru
                  char *err, size_t err_size);
 int vf_run_finish(const vf_run_options *opt, vf_outcome *out, char *err, size_t err_size);
 /* Both in one. */
-int vf_run(const vf_view *durer_view, const vf_view *pov_view, const vf_run_options *opt, vf_outcome *out,
-           char *err, size_t err_size);
+int vf_run(const vf_view *durer_view, const vf_view *pov_view, const vf_run_options *opt, vf_outcome *out, char *err,
+           size_t err_size);
 /* Frees the buffers, and stops and cleans up a run that was not finished. */
 void vf_outcome_free(vf_outcome *out, const vf_run_options *opt);
 
@@ -228,13 +226,12 @@ int vf_make_dirs(const char *dir, char *err, size_t err_size);
 typedef struct vf_report vf_report;
 /* Make DIR (with parents) and start DIR/index.html.  link_url, when not
  * NULL, is a related report (e.g. "shadows/index.html") linked at the top. */
-vf_report *vf_report_open(const char *dir, const vf_thresholds *t, const char *link_url, char *err,
-                          size_t err_size);
+vf_report *vf_report_open(const char *dir, const vf_thresholds *t, const char *link_url, char *err, size_t err_size);
 /* Add one scene: its images and figures (the PNGs are named after the
  * row number, so scenes of the same file name keep their own), or the
  * error that stopped it.  0, or -1 with a message. */
-int vf_report_add(vf_report *rep, const char *name, const vf_image *durer, const vf_image *pov,
-                  const vf_result *r, const vf_mapping *m, const char *error, char *err, size_t err_size);
+int vf_report_add(vf_report *rep, const char *name, const vf_image *durer, const vf_image *pov, const vf_result *r,
+                  const vf_mapping *m, const char *error, char *err, size_t err_size);
 /* Write index.html (totals and failures first, then the rows) and free.
  * 0, or -1 with a message. */
 int vf_report_close(vf_report *rep, char *err, size_t err_size);
@@ -259,10 +256,10 @@ int vf_exit_combine(int a, int b);
 typedef struct vf_args {
     long width, height; /* height 0: from each camera's aspect */
     long jobs;
-    int accel;          /* durer_accel */
+    int accel; /* durer_accel */
     int shadows, keep, verbose, help;
     const char *report_dir, *link_report, *thresholds, *povray, *work_dir;
-    char **scenes;      /* into argv, in the order given; free() the array */
+    char **scenes; /* into argv, in the order given; free() the array */
     int scene_count;
 } vf_args;
 

@@ -51,12 +51,12 @@ typedef enum durer_status {
     DURER_OK = 0,
     DURER_ERROR_INVALID_ARGUMENT = -1, /* NULL, NaN/inf, degenerate, out of range */
     DURER_ERROR_OUT_OF_MEMORY = -2,
-    DURER_ERROR_NOT_COMMITTED = -3,    /* a query on a scene not yet committed */
-    DURER_ERROR_COMMITTED = -4,        /* a change to a scene already committed */
-    DURER_ERROR_PARSE = -5,            /* scene or OBJ text that does not parse */
-    DURER_ERROR_IO = -6,               /* a file that cannot be opened or read */
-    DURER_ERROR_LIMIT = -7,            /* a documented limit exceeded */
-    DURER_ERROR_UNSUPPORTED = -8       /* valid, but not something durer does */
+    DURER_ERROR_NOT_COMMITTED = -3, /* a query on a scene not yet committed */
+    DURER_ERROR_COMMITTED = -4,     /* a change to a scene already committed */
+    DURER_ERROR_PARSE = -5,         /* scene or OBJ text that does not parse */
+    DURER_ERROR_IO = -6,            /* a file that cannot be opened or read */
+    DURER_ERROR_LIMIT = -7,         /* a documented limit exceeded */
+    DURER_ERROR_UNSUPPORTED = -8    /* valid, but not something durer does */
 } durer_status;
 
 /* Results of durer_cast and durer_occluded (errors are negative). */
@@ -69,8 +69,8 @@ typedef enum durer_status {
 #define DURER_DEFAULT_MATERIAL DURER_INVALID_ID
 
 /* Documented limits (see docs/robustness.md). */
-#define DURER_MAX_NESTING 128           /* instance/CSG levels below the root */
-#define DURER_MAX_OBJECTS 0x7FFFFFFFu   /* ids of any kind */
+#define DURER_MAX_NESTING 128         /* instance/CSG levels below the root */
+#define DURER_MAX_OBJECTS 0x7FFFFFFFu /* ids of any kind */
 #define DURER_MAX_POLYGON_VERTICES 1000000u
 
 /* A short English name for a status code ("invalid argument", ...). */
@@ -102,15 +102,15 @@ typedef struct durer_ray {
 
 /* The closest hit of a ray. */
 typedef struct durer_hit {
-    double t;                  /* parametric, along the given direction */
-    uint32_t object_id;        /* the object added (a CSG node for CSG) */
-    uint32_t primitive_index;  /* triangle of a mesh, leaf object id of a CSG; else 0 */
-    uint32_t instance_id;      /* innermost instance the hit was found through, or DURER_INVALID_ID */
-    uint32_t material_id;      /* material that shades it (DURER_DEFAULT_MATERIAL if none) */
-    durer_vec3 point;          /* origin + t*direction, world space */
-    durer_vec3 normal;         /* unit world-space geometric normal (see below) */
-    double u, v;               /* barycentrics of v1 and v2 for triangles; else 0 */
-    int front_face;            /* 1 if the ray meets the side the normal points to */
+    double t;                 /* parametric, along the given direction */
+    uint32_t object_id;       /* the object added (a CSG node for CSG) */
+    uint32_t primitive_index; /* triangle of a mesh, leaf object id of a CSG; else 0 */
+    uint32_t instance_id;     /* innermost instance the hit was found through, or DURER_INVALID_ID */
+    uint32_t material_id;     /* material that shades it (DURER_DEFAULT_MATERIAL if none) */
+    durer_vec3 point;         /* origin + t*direction, world space */
+    durer_vec3 normal;        /* unit world-space geometric normal (see below) */
+    double u, v;              /* barycentrics of v1 and v2 for triangles; else 0 */
+    int front_face;           /* 1 if the ray meets the side the normal points to */
 } durer_hit;
 /* Normals: outward for closed solids (sphere, box, closed CSG); the plane's
  * own normal for planes; (v1-v0)x(v2-v0) normalised for triangles and mesh
@@ -156,12 +156,12 @@ DURER_API size_t durer_scene_memory(const durer_scene *scene);
 
 /* Options, set before commit.  Defaults are listed first in each enum. */
 typedef enum durer_option {
-    DURER_OPTION_ACCEL = 1,           /* durer_accel */
-    DURER_OPTION_SPHERE_METHOD = 2,   /* durer_sphere_method */
-    DURER_OPTION_TRIANGLE_METHOD = 3, /* durer_triangle_method */
-    DURER_OPTION_BOX_METHOD = 4,      /* durer_box_method */
-    DURER_OPTION_TRANSFORM_METHOD = 5,/* durer_transform_method */
-    DURER_OPTION_PRECISION = 6        /* durer_precision */
+    DURER_OPTION_ACCEL = 1,            /* durer_accel */
+    DURER_OPTION_SPHERE_METHOD = 2,    /* durer_sphere_method */
+    DURER_OPTION_TRIANGLE_METHOD = 3,  /* durer_triangle_method */
+    DURER_OPTION_BOX_METHOD = 4,       /* durer_box_method */
+    DURER_OPTION_TRANSFORM_METHOD = 5, /* durer_transform_method */
+    DURER_OPTION_PRECISION = 6         /* durer_precision */
 } durer_option;
 /* How many values each enum has: they are 0 .. COUNT - 1 (options 1 ..
  * COUNT - 1), and durer_scene_set_option refuses any other.  Macros, not
@@ -177,21 +177,21 @@ typedef enum durer_accel {
 /* The name of an accelerator ("auto", "none", "bvh", "grid"), as the CLI
  * and the docs call it; NULL for a value that is none. */
 DURER_API const char *durer_accel_name(durer_accel kind);
-typedef enum durer_sphere_method {
-    DURER_SPHERE_STABLE = 0,
-    DURER_SPHERE_TEXTBOOK = 1
-} durer_sphere_method;
+typedef enum durer_sphere_method { DURER_SPHERE_STABLE = 0, DURER_SPHERE_TEXTBOOK = 1 } durer_sphere_method;
 #define DURER_SPHERE_METHOD_COUNT 2
 typedef enum durer_triangle_method {
-    DURER_TRIANGLE_WATERTIGHT = 0,      /* Woop, Benthin & Wald 2013 */
+    DURER_TRIANGLE_WATERTIGHT = 0, /* Woop, Benthin & Wald 2013 */
     DURER_TRIANGLE_MOLLER_TRUMBORE = 1,
-    DURER_TRIANGLE_PLANE_EDGES = 2,     /* support plane + 3D edge tests */
-    DURER_TRIANGLE_PROJECT_2D = 3       /* support plane + 2D inclusion */
+    DURER_TRIANGLE_PLANE_EDGES = 2, /* support plane + 3D edge tests */
+    DURER_TRIANGLE_PROJECT_2D = 3   /* support plane + 2D inclusion */
 } durer_triangle_method;
 #define DURER_TRIANGLE_METHOD_COUNT 4
 typedef enum durer_box_method { DURER_BOX_ROBUST = 0, DURER_BOX_LECTURE = 1 } durer_box_method;
 #define DURER_BOX_METHOD_COUNT 2
-typedef enum durer_transform_method { DURER_TRANSFORM_UNNORMALIZED = 0, DURER_TRANSFORM_NORMALIZED = 1 } durer_transform_method;
+typedef enum durer_transform_method {
+    DURER_TRANSFORM_UNNORMALIZED = 0,
+    DURER_TRANSFORM_NORMALIZED = 1
+} durer_transform_method;
 #define DURER_TRANSFORM_METHOD_COUNT 2
 typedef enum durer_precision { DURER_PRECISION_DOUBLE = 0, DURER_PRECISION_FLOAT = 1 } durer_precision;
 #define DURER_PRECISION_COUNT 2
@@ -205,8 +205,8 @@ DURER_API int durer_scene_get_option(const durer_scene *scene, durer_option opti
 typedef struct durer_material {
     durer_color diffuse;
     durer_color specular;
-    double exponent;  /* Phong exponent, >= 0 */
-    double ambient;   /* ambient factor: ambient term = ambient * ambient_light * diffuse */
+    double exponent; /* Phong exponent, >= 0 */
+    double ambient;  /* ambient factor: ambient term = ambient * ambient_light * diffuse */
 } durer_material;
 
 /* Add a Phong material. */
@@ -215,13 +215,14 @@ DURER_API durer_status durer_scene_add_material(durer_scene *scene, const durer_
  * mapped by `matrix` (NULL = identity) to q; q's cell floor(qx)+floor(qy)+
  * floor(qz) even shades with material_a, odd with material_b. */
 DURER_API durer_status durer_scene_add_checker(durer_scene *scene, const double matrix[16], uint32_t material_a,
-                                     uint32_t material_b, uint32_t *id);
+                                               uint32_t material_b, uint32_t *id);
 
 /* A directional light shining along `direction` (toward the scene). */
-DURER_API durer_status durer_scene_add_directional_light(durer_scene *scene, durer_vec3 direction, durer_color color, uint32_t *id);
+DURER_API durer_status durer_scene_add_directional_light(durer_scene *scene, durer_vec3 direction, durer_color color,
+                                                         uint32_t *id);
 /* A point light; intensity at distance d is color / (constant + linear d + quadratic d^2). */
-DURER_API durer_status durer_scene_add_point_light(durer_scene *scene, durer_vec3 position, durer_color color, double constant,
-                                         double linear, double quadratic, uint32_t *id);
+DURER_API durer_status durer_scene_add_point_light(durer_scene *scene, durer_vec3 position, durer_color color,
+                                                   double constant, double linear, double quadratic, uint32_t *id);
 /* Colour of rays that hit nothing (default 0.5 grey). */
 DURER_API durer_status durer_scene_set_background(durer_scene *scene, durer_color color);
 /* Ambient light (default black). */
@@ -257,7 +258,8 @@ DURER_API durer_status durer_scene_get_camera(const durer_scene *scene, durer_ca
  * pixel (i, j) (column i, row j from the top) has its centre at
  * (i + 0.5, j + 0.5).  tmin/tmax: perspective 0..inf, orthographic -inf..inf
  * (the course's convention).  The direction is unit length. */
-DURER_API durer_status durer_camera_ray(const durer_camera *camera, int width, int height, double px, double py, durer_ray *ray);
+DURER_API durer_status durer_camera_ray(const durer_camera *camera, int width, int height, double px, double py,
+                                        durer_ray *ray);
 
 /* ---------------------------------------------------------------- objects */
 
@@ -268,28 +270,29 @@ DURER_API durer_status durer_camera_ray(const durer_camera *camera, int width, i
 DURER_API durer_status durer_scene_add_group(durer_scene *scene, uint32_t *group);
 
 DURER_API durer_status durer_scene_add_sphere(durer_scene *scene, uint32_t group, durer_vec3 center, double radius,
-                                    uint32_t material, uint32_t *id);
+                                              uint32_t material, uint32_t *id);
 /* The plane n.P = offset (n need not be unit; it is normalised, offset scaled). */
 DURER_API durer_status durer_scene_add_plane(durer_scene *scene, uint32_t group, durer_vec3 normal, double offset,
-                                   uint32_t material, uint32_t *id);
+                                             uint32_t material, uint32_t *id);
 /* An axis-aligned box; min < max on every axis. */
 DURER_API durer_status durer_scene_add_box(durer_scene *scene, uint32_t group, durer_vec3 min, durer_vec3 max,
-                                 uint32_t material, uint32_t *id);
-DURER_API durer_status durer_scene_add_triangle(durer_scene *scene, uint32_t group, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2,
-                                      uint32_t material, uint32_t *id);
+                                           uint32_t material, uint32_t *id);
+DURER_API durer_status durer_scene_add_triangle(durer_scene *scene, uint32_t group, durer_vec3 v0, durer_vec3 v1,
+                                                durer_vec3 v2, uint32_t material, uint32_t *id);
 /* A planar polygon of n >= 3 vertices, convex or not (even-odd inside rule).
  * Vertices must be coplanar within a relative 1e-9 of the polygon's size. */
 DURER_API durer_status durer_scene_add_polygon(durer_scene *scene, uint32_t group, const durer_vec3 *vertices, size_t n,
-                                     uint32_t material, uint32_t *id);
+                                               uint32_t material, uint32_t *id);
 /* A triangle mesh: vertices and 3 indices per triangle, copied.  Degenerate
  * triangles (zero area) are allowed in meshes and never hit. */
-DURER_API durer_status durer_scene_add_mesh(durer_scene *scene, uint32_t group, const durer_vec3 *vertices, size_t vertex_count,
-                                  const uint32_t *indices, size_t triangle_count, uint32_t material, uint32_t *id);
+DURER_API durer_status durer_scene_add_mesh(durer_scene *scene, uint32_t group, const durer_vec3 *vertices,
+                                            size_t vertex_count, const uint32_t *indices, size_t triangle_count,
+                                            uint32_t material, uint32_t *id);
 /* Place `child` group inside `group` with transform `matrix` (object -> parent
  * space).  The matrix must be finite and invertible; cycles are refused at
  * commit, as is nesting deeper than DURER_MAX_NESTING. */
-DURER_API durer_status durer_scene_add_instance(durer_scene *scene, uint32_t group, uint32_t child, const double matrix[16],
-                                      uint32_t *instance_id);
+DURER_API durer_status durer_scene_add_instance(durer_scene *scene, uint32_t group, uint32_t child,
+                                                const double matrix[16], uint32_t *instance_id);
 
 typedef enum durer_csg_op { DURER_CSG_UNION = 0, DURER_CSG_INTERSECTION = 1, DURER_CSG_DIFFERENCE = 2 } durer_csg_op;
 /* A CSG object over the members of `children` (a group of two or more solids:
@@ -297,7 +300,7 @@ typedef enum durer_csg_op { DURER_CSG_UNION = 0, DURER_CSG_INTERSECTION = 1, DUR
  * objects and instances of such groups).  Difference is A - B - C ...  The
  * children group is consumed: it cannot also be instanced. */
 DURER_API durer_status durer_scene_add_csg(durer_scene *scene, uint32_t group, durer_csg_op op, uint32_t children,
-                                 uint32_t *id);
+                                           uint32_t *id);
 
 /* ----------------------------------------------------------------- queries */
 
@@ -329,12 +332,12 @@ typedef struct durer_framebuffer {
 } durer_framebuffer;
 
 typedef struct durer_render_options {
-    int samples;      /* n: an n x n grid of samples per pixel (default 1) */
-    int jitter;       /* 0 regular grid at sub-cell centres, 1 stratified jitter */
-    uint32_t seed;    /* jitter seed; each pixel draws from its own stream */
-    int threads;      /* 0 = online cores (default); 1 = the calling thread only */
-    int shadows;      /* 1 to cast shadow rays (default 0) */
-    double tmin, tmax;/* ray range; NaN tmin (default) = the camera's own */
+    int samples;       /* n: an n x n grid of samples per pixel (default 1) */
+    int jitter;        /* 0 regular grid at sub-cell centres, 1 stratified jitter */
+    uint32_t seed;     /* jitter seed; each pixel draws from its own stream */
+    int threads;       /* 0 = online cores (default); 1 = the calling thread only */
+    int shadows;       /* 1 to cast shadow rays (default 0) */
+    double tmin, tmax; /* ray range; NaN tmin (default) = the camera's own */
     /* Called after each finished tile with the fraction of the pixels done
      * (1 after the last tile), serialised. */
     void (*progress)(void *user, double fraction);
@@ -345,11 +348,11 @@ typedef struct durer_render_options {
 DURER_API void durer_render_options_default(durer_render_options *options);
 /* Render the camera's view of a committed scene into fb.  The result is
  * bit-identical for any thread count.  Thread-safe on a committed scene. */
-DURER_API durer_status durer_render(const durer_scene *scene, const durer_camera *camera, const durer_render_options *options,
-                          durer_framebuffer *fb);
+DURER_API durer_status durer_render(const durer_scene *scene, const durer_camera *camera,
+                                    const durer_render_options *options, durer_framebuffer *fb);
 /* Shade one hit as render does (for tools): the colour seen along `ray`. */
 DURER_API durer_status durer_shade(const durer_scene *scene, const durer_ray *ray, const durer_hit *hit, int shadows,
-                         durer_color *color);
+                                   durer_color *color);
 
 /* ------------------------------------------------------------ scene files */
 
@@ -361,13 +364,13 @@ DURER_API durer_status durer_scene_load(durer_scene *scene, const char *path);
 /* The same from memory; `name` is used in messages and `base_dir` resolves
  * OBJ paths (NULL = current directory). */
 DURER_API durer_status durer_scene_load_memory(durer_scene *scene, const char *text, size_t length, const char *name,
-                                     const char *base_dir);
+                                               const char *base_dir);
 /* Load an OBJ file's v and f lines as a mesh into `group`. */
 DURER_API durer_status durer_scene_load_obj(durer_scene *scene, uint32_t group, const char *path, uint32_t material,
-                                  uint32_t *id);
+                                            uint32_t *id);
 /* The same from memory; `name` is used in messages. */
 DURER_API durer_status durer_scene_load_obj_memory(durer_scene *scene, uint32_t group, const char *text, size_t length,
-                                         const char *name, uint32_t material, uint32_t *id);
+                                                   const char *name, uint32_t material, uint32_t *id);
 
 /* ---------------------------------------------------------- introspection */
 
@@ -388,17 +391,38 @@ DURER_API const char *durer_object_type_name(durer_object_type type);
 /* A read-only view of an object; pointers stay valid while the scene lives. */
 typedef struct durer_object_info {
     durer_object_type type;
-    uint32_t group;    /* the group it was added to */
+    uint32_t group; /* the group it was added to */
     uint32_t material;
-    durer_box bounds;  /* in its group's space; infinite for planes */
+    durer_box bounds; /* in its group's space; infinite for planes */
     union {
-        struct { durer_vec3 center; double radius; } sphere;
-        struct { durer_vec3 normal; double offset; } plane;  /* unit normal */
-        struct { durer_vec3 min, max; } box;
-        struct { durer_vec3 v[3]; } triangle;
-        struct { const durer_vec3 *vertices; size_t count; } polygon;
-        struct { const durer_vec3 *vertices; size_t vertex_count; const uint32_t *indices; size_t triangle_count; } mesh;
-        struct { durer_csg_op op; uint32_t children; } csg;
+        struct {
+            durer_vec3 center;
+            double radius;
+        } sphere;
+        struct {
+            durer_vec3 normal;
+            double offset;
+        } plane; /* unit normal */
+        struct {
+            durer_vec3 min, max;
+        } box;
+        struct {
+            durer_vec3 v[3];
+        } triangle;
+        struct {
+            const durer_vec3 *vertices;
+            size_t count;
+        } polygon;
+        struct {
+            const durer_vec3 *vertices;
+            size_t vertex_count;
+            const uint32_t *indices;
+            size_t triangle_count;
+        } mesh;
+        struct {
+            durer_csg_op op;
+            uint32_t children;
+        } csg;
     } u;
 } durer_object_info;
 
@@ -418,8 +442,8 @@ typedef struct durer_instance_info {
 typedef enum durer_material_kind { DURER_MATERIAL_PHONG = 0, DURER_MATERIAL_CHECKER = 1 } durer_material_kind;
 typedef struct durer_material_info {
     durer_material_kind kind;
-    durer_material phong;        /* PHONG */
-    double matrix[16];           /* CHECKER */
+    durer_material phong; /* PHONG */
+    double matrix[16];    /* CHECKER */
     uint32_t material_a, material_b;
 } durer_material_info;
 

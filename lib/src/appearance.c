@@ -56,7 +56,8 @@ durer_status durer_scene_add_checker(durer_scene *s, const double matrix[16], ui
     if (matrix) memcpy(info.matrix, matrix, sizeof info.matrix);
     else dr_mat_identity(info.matrix);
     if (!dr_mat_inverse(info.matrix, inv))
-        return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "%s: the matrix is singular or nearly so (condition number above 2^40), or not finite", call);
+        return dr_error(s, DURER_ERROR_INVALID_ARGUMENT,
+                        "%s: the matrix is singular or nearly so (condition number above 2^40), or not finite", call);
     if (a >= s->material_count || b >= s->material_count)
         return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "%s: materials %u and %u must exist (the scene has %lu)", call,
                         (unsigned)a, (unsigned)b, (unsigned long)s->material_count);
@@ -122,7 +123,8 @@ durer_status durer_scene_set_background(durer_scene *s, durer_color c)
 {
     durer_status st = dr_check_mutable(s, "durer_scene_set_background");
     if (st) return st;
-    if (!color_ok(c)) return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "durer_scene_set_background: colour must be finite");
+    if (!color_ok(c))
+        return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "durer_scene_set_background: colour must be finite");
     s->background = c;
     return DURER_OK;
 }
@@ -131,7 +133,8 @@ durer_status durer_scene_set_ambient(durer_scene *s, durer_color c)
 {
     durer_status st = dr_check_mutable(s, "durer_scene_set_ambient");
     if (st) return st;
-    if (!color_ok(c)) return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "durer_scene_set_ambient: colour must be finite");
+    if (!color_ok(c))
+        return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "durer_scene_set_ambient: colour must be finite");
     s->ambient = c;
     return DURER_OK;
 }

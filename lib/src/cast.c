@@ -131,8 +131,7 @@ int dr_member_intersect(const durer_scene *s, const durer_member *m, const dr_ra
     return instance_intersect(s, m->id, r, tmin, tmax, h, any);
 }
 
-int dr_group_intersect(const durer_scene *s, uint32_t gi, const dr_ray *r, double tmin, double tmax, dr_hit *h,
-                       int any)
+int dr_group_intersect(const durer_scene *s, uint32_t gi, const dr_ray *r, double tmin, double tmax, dr_hit *h, int any)
 {
     const dr_group *g = &s->groups[gi];
     return dr_accel_ops_of(g->accel_kind)->intersect(s, g, r, tmin, tmax, h, any);
@@ -188,7 +187,7 @@ int durer_occluded(const durer_scene *s, const durer_ray *ray)
     if (bad) return bad;
     dr_ray_setup(&r, ray->origin, ray->direction);
     return dr_group_intersect(s, DURER_ROOT_GROUP, &r, ray->tmin, nextafter(ray->tmax, INFINITY), &h, 1) ? DURER_HIT
-                                                                                                        : DURER_MISS;
+                                                                                                         : DURER_MISS;
 }
 
 durer_status durer_scene_bounds(const durer_scene *s, durer_box *out)

@@ -8,8 +8,7 @@
 #include "scene.h"
 
 /* Closest (any = 0) or any (any = 1) hit of a member of group g. */
-int dr_group_intersect(const durer_scene *s, uint32_t g, const dr_ray *r, double tmin, double tmax, dr_hit *h,
-                       int any);
+int dr_group_intersect(const durer_scene *s, uint32_t g, const dr_ray *r, double tmin, double tmax, dr_hit *h, int any);
 /* One member of a group: an object, or an instance (the ray is mapped in). */
 int dr_member_intersect(const durer_scene *s, const durer_member *m, const dr_ray *r, double tmin, double tmax,
                         dr_hit *h, int any);

@@ -17,7 +17,8 @@ void *dr_try_alloc(durer_scene *s, size_t size)
 void *dr_alloc(durer_scene *s, size_t size)
 {
     void *p = dr_try_alloc(s, size);
-    if (!p) dr_error(s, DURER_ERROR_OUT_OF_MEMORY, "out of memory allocating %lu bytes", (unsigned long)(size ? size : 1));
+    if (!p)
+        dr_error(s, DURER_ERROR_OUT_OF_MEMORY, "out of memory allocating %lu bytes", (unsigned long)(size ? size : 1));
     return p;
 }
 
@@ -74,13 +75,23 @@ durer_status dr_reserve(durer_scene *s, void **array, size_t *cap, size_t need, 
 }
 
 /* The default allocator: malloc and free. */
-static void *std_alloc(void *user, size_t size) { (void)user; return malloc(size); }
+static void *std_alloc(void *user, size_t size)
+{
+    (void)user;
+    return malloc(size);
+}
 static void *std_realloc(void *user, void *p, size_t old_size, size_t new_size)
 {
-    (void)user; (void)old_size;
+    (void)user;
+    (void)old_size;
     return realloc(p, new_size);
 }
-static void std_free(void *user, void *p, size_t size) { (void)user; (void)size; free(p); }
+static void std_free(void *user, void *p, size_t size)
+{
+    (void)user;
+    (void)size;
+    free(p);
+}
 
 durer_allocator dr_default_allocator(void)
 {

@@ -42,8 +42,7 @@ static durer_status begin_object(durer_scene *s, uint32_t group, uint32_t materi
     if ((st = check_group(s, group, call)) || (st = check_material(s, material, call))) return st;
     if (s->object_count >= DURER_MAX_OBJECTS)
         return dr_error(s, DURER_ERROR_LIMIT, "%s: more than %u objects", call, (unsigned)DURER_MAX_OBJECTS);
-    if ((st = dr_reserve(s, (void **)&s->objects, &s->object_cap, s->object_count + 1, sizeof *s->objects)))
-        return st;
+    if ((st = dr_reserve(s, (void **)&s->objects, &s->object_cap, s->object_count + 1, sizeof *s->objects))) return st;
     /* Reserve the member slot now, so that linking in cannot fail later. */
     if ((st = dr_reserve(s, (void **)&s->groups[group].members, &s->groups[group].cap, s->groups[group].count + 1,
                          sizeof(durer_member))))
@@ -67,8 +66,8 @@ static durer_status finish_object(durer_scene *s, durer_status made, int type, u
     return DURER_OK;
 }
 
-durer_status durer_scene_add_sphere(durer_scene *s, uint32_t group, durer_vec3 center, double radius,
-                                    uint32_t material, uint32_t *id)
+durer_status durer_scene_add_sphere(durer_scene *s, uint32_t group, durer_vec3 center, double radius, uint32_t material,
+                                    uint32_t *id)
 {
     dr_object *o;
     durer_status st = begin_object(s, group, material, "durer_scene_add_sphere", &o);
@@ -76,8 +75,8 @@ durer_status durer_scene_add_sphere(durer_scene *s, uint32_t group, durer_vec3 c
     return finish_object(s, dr_sphere_make(s, o, center, radius), DURER_OBJECT_SPHERE, id);
 }
 
-durer_status durer_scene_add_plane(durer_scene *s, uint32_t group, durer_vec3 normal, double offset,
-                                   uint32_t material, uint32_t *id)
+durer_status durer_scene_add_plane(durer_scene *s, uint32_t group, durer_vec3 normal, double offset, uint32_t material,
+                                   uint32_t *id)
 {
     dr_object *o;
     durer_status st = begin_object(s, group, material, "durer_scene_add_plane", &o);
@@ -103,8 +102,8 @@ durer_status durer_scene_add_triangle(durer_scene *s, uint32_t group, durer_vec3
     return finish_object(s, dr_triangle_make(s, o, v0, v1, v2), DURER_OBJECT_TRIANGLE, id);
 }
 
-durer_status durer_scene_add_polygon(durer_scene *s, uint32_t group, const durer_vec3 *v, size_t n,
-                                     uint32_t material, uint32_t *id)
+durer_status durer_scene_add_polygon(durer_scene *s, uint32_t group, const durer_vec3 *v, size_t n, uint32_t material,
+                                     uint32_t *id)
 {
     dr_object *o;
     durer_status st = begin_object(s, group, material, "durer_scene_add_polygon", &o);
@@ -116,8 +115,8 @@ durer_status durer_scene_add_polygon(durer_scene *s, uint32_t group, const durer
     return finish_object(s, dr_polygon_make(s, o, v, n), DURER_OBJECT_POLYGON, id);
 }
 
-durer_status durer_scene_add_mesh(durer_scene *s, uint32_t group, const durer_vec3 *v, size_t nv,
-                                  const uint32_t *idx, size_t nt, uint32_t material, uint32_t *id)
+durer_status durer_scene_add_mesh(durer_scene *s, uint32_t group, const durer_vec3 *v, size_t nv, const uint32_t *idx,
+                                  size_t nt, uint32_t material, uint32_t *id)
 {
     dr_object *o;
     durer_status st = begin_object(s, group, material, "durer_scene_add_mesh", &o);
@@ -146,7 +145,8 @@ durer_status durer_scene_add_group(durer_scene *s, uint32_t *group)
     durer_status st = dr_check_mutable(s, "durer_scene_add_group");
     if (st) return st;
     if (s->group_count >= DURER_MAX_OBJECTS)
-        return dr_error(s, DURER_ERROR_LIMIT, "durer_scene_add_group: more than %u groups", (unsigned)DURER_MAX_OBJECTS);
+        return dr_error(s, DURER_ERROR_LIMIT, "durer_scene_add_group: more than %u groups",
+                        (unsigned)DURER_MAX_OBJECTS);
     if ((st = dr_reserve(s, (void **)&s->groups, &s->group_cap, s->group_count + 1, sizeof *s->groups))) return st;
     memset(&s->groups[s->group_count], 0, sizeof s->groups[0]);
     if (group) *group = (uint32_t)s->group_count;
@@ -165,7 +165,8 @@ durer_status durer_scene_add_instance(durer_scene *s, uint32_t group, uint32_t c
     if (child >= s->group_count || child == DURER_ROOT_GROUP)
         return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "%s: %u is not a group that can be instanced", call,
                         (unsigned)child);
-    if (child == group) return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "%s: group %u cannot contain itself", call, (unsigned)child);
+    if (child == group)
+        return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "%s: group %u cannot contain itself", call, (unsigned)child);
     if (s->groups[child].csg_owner)
         return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "%s: group %u holds a CSG object's children", call,
                         (unsigned)child);
@@ -181,7 +182,8 @@ durer_status durer_scene_add_instance(durer_scene *s, uint32_t group, uint32_t c
     if (!dr_mat_inverse(in->m, in->inv))
         return dr_error(s, DURER_ERROR_INVALID_ARGUMENT,
                         "%s: the matrix is singular or nearly so (condition number above 2^40), not finite, "
-                        "or its last row is not 0 0 0 1", call);
+                        "or its last row is not 0 0 0 1",
+                        call);
     in->group = group;
     in->child = child;
     add_member(s, group, DURER_MEMBER_INSTANCE, (uint32_t)s->instance_count);

@@ -11,9 +11,9 @@
 #include <stdio.h>
 #include <string.h>
 
-static const char *const status_names[] = {"ok",         "invalid argument", "out of memory",
-                                           "scene not committed", "scene already committed", "parse error",
-                                           "I/O error",  "limit exceeded",   "unsupported"};
+static const char *const status_names[] = {
+    "ok",          "invalid argument", "out of memory",  "scene not committed", "scene already committed",
+    "parse error", "I/O error",        "limit exceeded", "unsupported"};
 
 const char *durer_status_string(int status)
 {
@@ -120,7 +120,8 @@ size_t durer_scene_memory(const durer_scene *s) { return s ? s->memory : 0; }
 durer_status dr_check_mutable(durer_scene *s, const char *call)
 {
     if (!s) return DURER_ERROR_INVALID_ARGUMENT;
-    if (s->committed) return dr_error(s, DURER_ERROR_COMMITTED, "%s: the scene is committed and can no longer change", call);
+    if (s->committed)
+        return dr_error(s, DURER_ERROR_COMMITTED, "%s: the scene is committed and can no longer change", call);
     return DURER_OK;
 }
 
@@ -200,7 +201,10 @@ static durer_status finish_group(durer_scene *s, uint32_t gi)
     return DURER_OK;
 }
 
-typedef struct walk_frame { uint32_t group; size_t next; } walk_frame;
+typedef struct walk_frame {
+    uint32_t group;
+    size_t next;
+} walk_frame;
 
 static durer_status walk_groups(durer_scene *s, uint32_t root, unsigned char *mark)
 {

@@ -13,12 +13,22 @@
 
 #include "durer.h"
 
-typedef struct dr_sphere { durer_vec3 c; double r; } dr_sphere;
-typedef struct dr_plane { durer_vec3 n; double d; } dr_plane; /* unit n, n.P = d */
-typedef struct dr_aabb { durer_vec3 lo, hi; } dr_aabb;
-typedef struct dr_triangle { durer_vec3 v0, v1, v2; } dr_triangle;
+typedef struct dr_sphere {
+    durer_vec3 c;
+    double r;
+} dr_sphere;
+typedef struct dr_plane {
+    durer_vec3 n;
+    double d;
+} dr_plane; /* unit n, n.P = d */
+typedef struct dr_aabb {
+    durer_vec3 lo, hi;
+} dr_aabb;
+typedef struct dr_triangle {
+    durer_vec3 v0, v1, v2;
+} dr_triangle;
 typedef struct dr_polygon {
-    durer_vec3 *v;     /* n vertices */
+    durer_vec3 *v; /* n vertices */
     size_t n;
     durer_vec3 normal; /* unit Newell normal */
     double d;          /* normal . P = d */
@@ -29,12 +39,15 @@ typedef struct dr_mesh {
     size_t nv;
     uint32_t *idx; /* 3 per triangle */
     size_t nt;
-    void *accel;   /* per-mesh acceleration, built at commit (NULL = loop) */
+    void *accel; /* per-mesh acceleration, built at commit (NULL = loop) */
     int accel_kind;
-    int closed;    /* every edge shared by exactly two triangles, set at commit */
+    int closed;       /* every edge shared by exactly two triangles, set at commit */
     double magnitude; /* dr_box_magnitude of its bounds (accel/slab.h) */
 } dr_mesh;
-typedef struct dr_csg { int op; uint32_t children; } dr_csg;
+typedef struct dr_csg {
+    int op;
+    uint32_t children;
+} dr_csg;
 
 typedef struct dr_object {
     int type; /* durer_object_type */
@@ -54,9 +67,9 @@ typedef struct dr_object {
 
 typedef struct dr_instance {
     uint32_t group, child;
-    double m[16];    /* child -> parent */
-    double inv[16];  /* parent -> child */
-    durer_box bounds;/* in the parent's space, computed at commit */
+    double m[16];     /* child -> parent */
+    double inv[16];   /* parent -> child */
+    durer_box bounds; /* in the parent's space, computed at commit */
 } dr_instance;
 
 typedef struct dr_group {

@@ -5,7 +5,14 @@
 #include "durer.h"
 #include <math.h>
 
-static inline durer_vec3 dr_v3(double x, double y, double z) { durer_vec3 v; v.x = x; v.y = y; v.z = z; return v; }
+static inline durer_vec3 dr_v3(double x, double y, double z)
+{
+    durer_vec3 v;
+    v.x = x;
+    v.y = y;
+    v.z = z;
+    return v;
+}
 static inline durer_vec3 dr_add(durer_vec3 a, durer_vec3 b) { return dr_v3(a.x + b.x, a.y + b.y, a.z + b.z); }
 static inline durer_vec3 dr_sub(durer_vec3 a, durer_vec3 b) { return dr_v3(a.x - b.x, a.y - b.y, a.z - b.z); }
 static inline durer_vec3 dr_scale(durer_vec3 a, double s) { return dr_v3(a.x * s, a.y * s, a.z * s); }
@@ -38,9 +45,9 @@ static inline durer_vec3 dr_normalize(durer_vec3 a)
     m = dr_max_abs3(a);
     if (!(m > 0)) return a; /* zero, or NaN */
     if (isinf(m))
-        a = dr_v3(isinf(a.x) ? copysign(1, a.x) : 0, isinf(a.y) ? copysign(1, a.y) : 0, isinf(a.z) ? copysign(1, a.z) : 0);
-    else
-        a = dr_v3(a.x / m, a.y / m, a.z / m);
+        a = dr_v3(isinf(a.x) ? copysign(1, a.x) : 0, isinf(a.y) ? copysign(1, a.y) : 0,
+                  isinf(a.z) ? copysign(1, a.z) : 0);
+    else a = dr_v3(a.x / m, a.y / m, a.z / m);
     return dr_scale(a, 1.0 / dr_length(a));
 }
 static inline double dr_axis(durer_vec3 a, int k) { return k == 0 ? a.x : (k == 1 ? a.y : a.z); }

@@ -131,10 +131,7 @@ static void on_read_error(png_structp png, png_const_charp message)
     png_longjmp(png, 1);
 }
 
-static void on_read_warning(png_structp png, png_const_charp message)
-{
-    (void)png, (void)message;
-}
+static void on_read_warning(png_structp png, png_const_charp message) { (void)png, (void)message; }
 
 /* Outside the setjmp frame, so no local can be clobbered. */
 static void read_rows(png_structp png, unsigned char *rgb, int width, int height)
@@ -192,10 +189,7 @@ int read_png(const char *path, int *width, int *height, unsigned char **rgb)
 #endif
 
 #ifdef DURER_HAVE_EXR
-static void quiet(exr_const_context_t ctxt, exr_result_t code, const char *msg)
-{
-    (void)ctxt, (void)code, (void)msg;
-}
+static void quiet(exr_const_context_t ctxt, exr_result_t code, const char *msg) { (void)ctxt, (void)code, (void)msg; }
 
 static int open_exr(const char *path, exr_context_t *ctxt)
 {

@@ -27,10 +27,7 @@ static void die(const char *what)
     exit(99);
 }
 
-const char *durer_binary(void)
-{
-    return DURER_BUILD_DIR "/bin/durer";
-}
+const char *durer_binary(void) { return DURER_BUILD_DIR "/bin/durer"; }
 
 /* argv for execv: the binary, then args. */
 static char **make_argv(const char *const *args)
@@ -97,10 +94,8 @@ void run_durer(const run_spec *spec, run_result *r)
     r->out = calloc(1, 1);
     r->err = calloc(1, 1);
     if (pipe(in) != 0 || pipe(out) != 0) die("pipe");
-    if (spec->stderr_tty)
-        err[0] = open_pty(&err[1]);
-    else if (pipe(err) != 0)
-        die("pipe");
+    if (spec->stderr_tty) err[0] = open_pty(&err[1]);
+    else if (pipe(err) != 0) die("pipe");
     fflush(NULL);
     pid = fork();
     if (pid < 0) die("fork");

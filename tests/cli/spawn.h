@@ -12,7 +12,7 @@ typedef struct run_result {
     int exit_code; /* -1 if it did not exit normally */
     char *out;     /* NUL-terminated stdout */
     size_t out_len;
-    char *err;     /* NUL-terminated stderr */
+    char *err; /* NUL-terminated stderr */
     size_t err_len;
 } run_result;
 

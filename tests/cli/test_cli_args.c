@@ -93,9 +93,8 @@ static void spp_matches_the_library_grid(void **state)
     float *rgb;
     int w, h, differs_from_16x16 = 0;
     size_t p;
-    assert_int_equal(run_args(&r, ARGS("render", fixture(0, "bright.txt"), "--size", "24", "--spp", "16", "--quiet",
-                                       "-o", out)),
-                     0);
+    assert_int_equal(
+        run_args(&r, ARGS("render", fixture(0, "bright.txt"), "--size", "24", "--spp", "16", "--quiet", "-o", out)), 0);
     run_result_free(&r);
     assert_int_equal(read_pfm(out, &w, &h, &rgb), 0);
     assert_int_equal(w, 24);
@@ -143,8 +142,9 @@ static void test_spp_refuses_what_is_not_a_square(void **state)
 static void spp_limit_is_accepted(void **state)
 {
     char *dir = *state;
-    expect_exit(0, ARGS("render", fixture(0, "flat.txt"), "--size", "1", "--spp", "4096", "--quiet", "-o",
-                        path_in(1, dir, "max.ppm")),
+    expect_exit(0,
+                ARGS("render", fixture(0, "flat.txt"), "--size", "1", "--spp", "4096", "--quiet", "-o",
+                     path_in(1, dir, "max.ppm")),
                 NULL);
     assert_true(file_exists(path_in(1, dir, "max.ppm")));
 }
@@ -176,10 +176,8 @@ static void one_exit_code_rule(void **state)
         size_t k;
         for (k = 0; k < 4; k++) {
             run_result r;
-            if (k < 3)
-                assert_int_equal(run_args(&r, ARGS(commands[k], "--help")), 0);
-            else
-                assert_int_equal(run_args(&r, ARGS("--help")), 0);
+            if (k < 3) assert_int_equal(run_args(&r, ARGS(commands[k], "--help")), 0);
+            else assert_int_equal(run_args(&r, ARGS("--help")), 0);
             assert_non_null(strstr(r.out, "exit status: 0 ok; 1 usage error"));
             assert_non_null(strstr(r.out, "2 input error"));
             assert_non_null(strstr(r.out, "3 output error"));
@@ -241,11 +239,13 @@ static void getopt_conventions(void **state)
     run_result_free(&r);
 
     /* negative values stay values */
-    expect_exit(0, ARGS("render", scene, "--size", "3", "--quiet", "--depth", "-1", "-20", path_in(1, dir, "d.pfm"),
-                        "-o", path_in(2, dir, "c.ppm")),
+    expect_exit(0,
+                ARGS("render", scene, "--size", "3", "--quiet", "--depth", "-1", "-20", path_in(1, dir, "d.pfm"), "-o",
+                     path_in(2, dir, "c.ppm")),
                 NULL);
     assert_true(file_exists(path_in(1, dir, "d.pfm")));
-    expect_exit(1, ARGS("render", scene, "--depth", "-1", "--quiet", "d.pfm"), "--depth T1: '--quiet' is not a finite number");
+    expect_exit(1, ARGS("render", scene, "--depth", "-1", "--quiet", "d.pfm"),
+                "--depth T1: '--quiet' is not a finite number");
 }
 
 /* Writes NAME in DIR from the fixture's text. */
@@ -371,8 +371,9 @@ static void expect_stdout_equals_file(const char *dir, const char *format, const
     assert_int_equal(
         run_args(&r, ARGS("render", fixture(0, "bright.txt"), "--size", "10x7", "-o", "-", "--format", format)), 0);
     file = slurp(path_in(1, dir, name), &n);
-    if (r.out_len != n) print_error("--format %s: %lu bytes on stdout, %lu in the file\n", format,
-                                    (unsigned long)r.out_len, (unsigned long)n);
+    if (r.out_len != n)
+        print_error("--format %s: %lu bytes on stdout, %lu in the file\n", format, (unsigned long)r.out_len,
+                    (unsigned long)n);
     assert_true(n > 20);
     assert_int_equal(r.out_len, n);
     assert_memory_equal(r.out, file, n);
@@ -398,11 +399,10 @@ static void image_to_stdout(void **state)
     expect_exit(1, ARGS("render", scene, "--normals", "-", "-o", "x.ppm"), "only the colour image");
     expect_exit(1, ARGS("render", scene, "-o", "-", "-o", "-", "--format", "ppm"), "twice");
     expect_exit(1, ARGS("render", scene, "-o", path_in(1, dir, "y.png"), "--format", "ppm"), "does not match");
-    expect_exit(1, ARGS("render", scene, "--depth", "0", "1", path_in(1, dir, "d.ppm"), "--format", "ppm"),
-                "no -o");
+    expect_exit(1, ARGS("render", scene, "--depth", "0", "1", path_in(1, dir, "d.ppm"), "--format", "ppm"), "no -o");
     /* --format names the format of a file without a known extension */
-    expect_exit(0, ARGS("render", scene, "--size", "3", "--quiet", "-o", path_in(1, dir, "image.data"), "--format",
-                        "pfm"),
+    expect_exit(0,
+                ARGS("render", scene, "--size", "3", "--quiet", "-o", path_in(1, dir, "image.data"), "--format", "pfm"),
                 NULL);
     {
         char *text = slurp(path_in(1, dir, "image.data"), NULL);
@@ -420,9 +420,9 @@ static void srgb_option_reaches_the_writer(void **state)
     int w, h;
     expect_exit(0, ARGS("render", fixture(0, "flat.txt"), "--size", "4", "--quiet", "-o", path_in(1, dir, "l.ppm")),
                 NULL);
-    expect_exit(0, ARGS("render", fixture(0, "flat.txt"), "--size", "4", "--quiet", "--srgb", "-o",
-                        path_in(1, dir, "s.ppm")),
-                NULL);
+    expect_exit(
+        0, ARGS("render", fixture(0, "flat.txt"), "--size", "4", "--quiet", "--srgb", "-o", path_in(1, dir, "s.ppm")),
+        NULL);
     assert_int_equal(read_ppm(path_in(1, dir, "l.ppm"), &w, &h, &linear), 0);
     assert_int_equal(read_ppm(path_in(1, dir, "s.ppm"), &w, &h, &srgb), 0);
     /* pixel (0, 0), a corner: background */
@@ -435,8 +435,9 @@ static void srgb_option_reaches_the_writer(void **state)
 /* Help lines fit 80 columns, and the new options are documented. */
 static void test_help_documents_the_conventions(void **state)
 {
-    static const char *const mentions[] = {"--spp N", "square number", "4096", "--srgb", "sRGB chunk",
-                                           "gAMA 1.0", "--format", "standard output", "stdin.png", "--", "- reads"};
+    static const char *const mentions[] = {
+        "--spp N",  "square number",   "4096",      "--srgb", "sRGB chunk", "gAMA 1.0",
+        "--format", "standard output", "stdin.png", "--",     "- reads"};
     run_result r;
     const char *line;
     size_t k;

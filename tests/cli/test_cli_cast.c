@@ -56,24 +56,20 @@ static int cast_text_with(const char *accel, const char *input, char **out, char
     return r.exit_code;
 }
 
-static int cast_text(const char *input, char **out, char **err)
-{
-    return cast_text_with("auto", input, out, err);
-}
+static int cast_text(const char *input, char **out, char **err) { return cast_text_with("auto", input, out, err); }
 
 /* cast.txt: ellipsoid (semi-axes 2,1,1 at (1,2,3)) = 0, triangle = 1, plane y = -5 = 2. */
 static void test_hand_computed_hits(void **state)
 {
-    static const char input[] =
-        "# comments and blank lines are skipped\n"
-        "\n"
-        "2 2 13 0 0 -1\n"        /* ellipsoid, off-axis: anisotropic normal */
-        "-10 2 3 2 0 0\n"        /* ellipsoid along x with |d| = 2: t = 9 / 2 */
-        "   \t\n"
-        "10.5 0.5 5 0 0 -1\r\n" /* triangle, CRLF line */
-        "0 0 0 0 -1 0\n"         /* plane below */
-        "100 0 100 0 1 0\n"      /* nothing above */
-        "2 2 13 0 0 -1 0 5\n";   /* the first ray with tmax 5 < t: miss */
+    static const char input[] = "# comments and blank lines are skipped\n"
+                                "\n"
+                                "2 2 13 0 0 -1\n" /* ellipsoid, off-axis: anisotropic normal */
+                                "-10 2 3 2 0 0\n" /* ellipsoid along x with |d| = 2: t = 9 / 2 */
+                                "   \t\n"
+                                "10.5 0.5 5 0 0 -1\r\n" /* triangle, CRLF line */
+                                "0 0 0 0 -1 0\n"        /* plane below */
+                                "100 0 100 0 1 0\n"     /* nothing above */
+                                "2 2 13 0 0 -1 0 5\n";  /* the first ray with tmax 5 < t: miss */
     char *out, *err;
     answer a[8];
     double z = sqrt(0.75), len = sqrt(0.25 * 0.25 + 0.75);
@@ -162,9 +158,9 @@ static void test_output_round_trips_exactly(void **state)
         rays[k].direction = tv3(0.3 * v[3], 0.3 * v[4], -1 + 0.1 * v[5]);
         rays[k].tmin = 0;
         rays[k].tmax = INFINITY;
-        used += (size_t)sprintf(input + used, "%.17g %.17g %.17g %.17g %.17g %.17g\n", rays[k].origin.x,
-                                rays[k].origin.y, rays[k].origin.z, rays[k].direction.x, rays[k].direction.y,
-                                rays[k].direction.z);
+        used +=
+            (size_t)sprintf(input + used, "%.17g %.17g %.17g %.17g %.17g %.17g\n", rays[k].origin.x, rays[k].origin.y,
+                            rays[k].origin.z, rays[k].direction.x, rays[k].direction.y, rays[k].direction.z);
     }
     hits = compare_with_in_process("auto", DURER_ACCEL_AUTO, rays, input);
     assert_true(hits > RAYS / 10 && hits < RAYS); /* the sample has both */

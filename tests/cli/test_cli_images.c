@@ -85,10 +85,7 @@ static void ppm_and_png_hold_clamped_linear_bytes(void **state)
 #endif
 }
 
-static const float *pixel(const float *rgb, int i, int j)
-{
-    return rgb + 3 * (j * SIDE + i);
-}
+static const float *pixel(const float *rgb, int i, int j) { return rgb + 3 * (j * SIDE + i); }
 
 /* PFM keeps floats; the reader turns its bottom-up rows over, so a sphere
  * above the centre must come out at the top. */
@@ -288,7 +285,7 @@ static void default_output_name_follows_the_scene(void **state)
 /* Samples with known encodings: both sides of the sRGB curve's linear
  * toe (0.0031308), mid-grey, the ends, and values that must clamp. */
 static const float known[] = {0.0f, 0.002f, 0.0031308f, 0.01f, 0.05f, 0.18f, 0.214f, 0.3f,
-                              0.5f, 0.7f, 0.9f,         0.99f, 1.0f,  1.6f,  -0.25f, 1e-6f};
+                              0.5f, 0.7f,   0.9f,       0.99f, 1.0f,  1.6f,  -0.25f, 1e-6f};
 #define KNOWN_W 8
 #define KNOWN_H 2 /* 3 * 8 * 2 = 48 samples: `known` three times over */
 

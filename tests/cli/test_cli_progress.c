@@ -143,8 +143,8 @@ static void render_draws_the_bar_on_a_terminal(void **state)
     run_spec spec;
     run_result r;
     memset(&spec, 0, sizeof spec);
-    spec.args = ARGS("render", fixture(0, "flat.txt"), "--size", "300", "--threads", "1", "-o",
-                     path_in(1, dir, "p.ppm"));
+    spec.args =
+        ARGS("render", fixture(0, "flat.txt"), "--size", "300", "--threads", "1", "-o", path_in(1, dir, "p.ppm"));
     spec.env = env;
     spec.stderr_tty = 1;
     run_durer(&spec, &r);

@@ -117,10 +117,11 @@ static void test_missing_formats_name_their_package(void **state)
 
 static void test_help_lists_every_option(void **state)
 {
-    static const char *const options[] = {"-o", "--output", "--size", "--spp", "--jitter", "--seed", "--threads",
-                                          "--shadows", "--quiet", "--accel", "--aov", "--depth", "--normals", "--help",
-                                          "none", "bvh", "grid", "auto", "R, G, B", "Z", "N.x", "P.x", "id",
-                                          "2^26", "65536", "1..64", "white", "black", "|n.x|", "no gamma"};
+    static const char *const options[] = {"-o",        "--output",  "--size",  "--spp",   "--jitter", "--seed",
+                                          "--threads", "--shadows", "--quiet", "--accel", "--aov",    "--depth",
+                                          "--normals", "--help",    "none",    "bvh",     "grid",     "auto",
+                                          "R, G, B",   "Z",         "N.x",     "P.x",     "id",       "2^26",
+                                          "65536",     "1..64",     "white",   "black",   "|n.x|",    "no gamma"};
     run_result r;
     size_t k;
     (void)state;
@@ -172,18 +173,13 @@ static void test_info_counts_and_numbers_objects(void **state)
         /* planes left out: triangle x -2, spheres y -1 and 3.5, the
          * translated sphere x 11, the square z -4, spheres z 1 */
         "bounds: (-2, -1, -4) to (11, 3.5, 1)",
-        "camera: perspective position (0, 0, 10) direction (0, 0, -1) up (0, 1, 0) fov 30",
-        "materials: 2",
-        "lights: 2",
+        "camera: perspective position (0, 0, 10) direction (0, 0, -1) up (0, 1, 0) fov 30", "materials: 2", "lights: 2",
         "  0: directional direction (0, 0, -1) color (0.5, 0.5, 0.5)",
         "  1: point position (0, 5, 5) color (1, 1, 1) attenuation 1 0 0.5",
-        "  0: sphere center (0, 0, 0) radius 1 material 0",
-        "  1: sphere center (0, 3, 0) radius 0.5 material 0",
+        "  0: sphere center (0, 0, 0) radius 1 material 0", "  1: sphere center (0, 3, 0) radius 0.5 material 0",
         "  2: triangle v0 (-2, 0, 0) v1 (2, 0, 0) v2 (0, 2, 0) material 1",
-        "  3: plane normal (0, 1, 0) offset -10 material 1",
-        "  4: sphere center (0, 0, 0) radius 1 material 1",
-        "  5: mesh 2 triangles 4 vertices accel ",
-        "memory: "};
+        "  3: plane normal (0, 1, 0) offset -10 material 1", "  4: sphere center (0, 0, 0) radius 1 material 1",
+        "  5: mesh 2 triangles 4 vertices accel ", "memory: "};
     run_result r;
     size_t k;
     (void)state;

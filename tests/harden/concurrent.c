@@ -122,7 +122,7 @@ static int same_answer(const answer *a, const answer *b)
 typedef struct caster {
     pthread_t thread;
     const durer_scene *s;
-    int first;      /* each thread starts at its own ray and wraps around */
+    int first; /* each thread starts at its own ray and wraps around */
     int mismatches;
 } caster;
 

@@ -158,8 +158,8 @@ void lab_f11_accelerators(lab *L)
         }
         if (built != a)
             lab_note(L, "F11 %s: this build of durer made %d instead (the comparison is then trivial)", name, built);
-        lab_check(L, bad == 0, "F11 %s = brute force on %ld rays (axis-aligned, lattice, random): %ld mismatches",
-                  name, total, bad);
+        lab_check(L, bad == 0, "F11 %s = brute force on %ld rays (axis-aligned, lattice, random): %ld mismatches", name,
+                  total, bad);
         durer_scene_free(fast);
     }
     /* Teeth: one object fewer must show. */

@@ -73,7 +73,8 @@ static void make_rays(lab_shape *box, box_rays *rays, long *unrepresentable)
     if (!rays->kind || !rays->on_planes) lab_fatal("out of memory");
     for (k = 0; k < 3; k++) {
         double lo = dr_axis(box->v[0], k), hi = dr_axis(box->v[1], k);
-        coords[k][0] = lo - 1, coords[k][1] = lo, coords[k][2] = (lo + hi) / 2, coords[k][3] = hi, coords[k][4] = hi + 1;
+        coords[k][0] = lo - 1, coords[k][1] = lo, coords[k][2] = (lo + hi) / 2, coords[k][3] = hi,
+        coords[k][4] = hi + 1;
     }
     for (i = 0; i < 125; i++) {
         durer_vec3 o = dr_v3(coords[0][i % 5], coords[1][i / 5 % 5], coords[2][i / 25]);

@@ -37,13 +37,12 @@ static int csg_available(void)
 {
     durer_scene *s = durer_scene_create();
     uint32_t children;
-    int ok = s && durer_scene_add_group(s, &children) == DURER_OK &&
-             durer_scene_add_box(s, children, dr_v3(0, 0, 0), dr_v3(1, 1, 1), DURER_DEFAULT_MATERIAL, NULL) ==
-                 DURER_OK &&
-             durer_scene_add_box(s, children, dr_v3(0, 0, 0.5), dr_v3(1, 1, 2), DURER_DEFAULT_MATERIAL, NULL) ==
-                 DURER_OK &&
-             durer_scene_add_csg(s, DURER_ROOT_GROUP, DURER_CSG_UNION, children, NULL) == DURER_OK &&
-             durer_scene_commit(s) == DURER_OK;
+    int ok =
+        s && durer_scene_add_group(s, &children) == DURER_OK &&
+        durer_scene_add_box(s, children, dr_v3(0, 0, 0), dr_v3(1, 1, 1), DURER_DEFAULT_MATERIAL, NULL) == DURER_OK &&
+        durer_scene_add_box(s, children, dr_v3(0, 0, 0.5), dr_v3(1, 1, 2), DURER_DEFAULT_MATERIAL, NULL) == DURER_OK &&
+        durer_scene_add_csg(s, DURER_ROOT_GROUP, DURER_CSG_UNION, children, NULL) == DURER_OK &&
+        durer_scene_commit(s) == DURER_OK;
     durer_scene_free(s);
     return ok;
 }
@@ -98,8 +97,8 @@ void lab_f10_csg(lab *L)
                 cases.v[cases.n - 1].want_prim = want.hit == 1 ? (uint32_t)want.leaf : DURER_INVALID_ID;
                 ties += want.boundary;
             }
-            lab_sweep_point(L, LAB_BOX, build_pair, &p, sizeof p, &cases, GEOMS, "f10_csg", names[op], "gap", pow(10, -e),
-                            t);
+            lab_sweep_point(L, LAB_BOX, build_pair, &p, sizeof p, &cases, GEOMS, "f10_csg", names[op], "gap",
+                            pow(10, -e), t);
             if (e <= 6) {
                 wide_wrong += t[0].wrong;
                 wide_rays += t[0].rays;

@@ -24,8 +24,9 @@ static void build_soup(durer_scene *s, const void *ctx)
     const soup *g = (const soup *)ctx;
     int k;
     for (k = 0; k < g->n; k++)
-        lab_must(s, durer_scene_add_triangle(s, DURER_ROOT_GROUP, g->v[k][0], g->v[k][1], g->v[k][2],
-                                             DURER_DEFAULT_MATERIAL, NULL),
+        lab_must(s,
+                 durer_scene_add_triangle(s, DURER_ROOT_GROUP, g->v[k][0], g->v[k][1], g->v[k][2],
+                                          DURER_DEFAULT_MATERIAL, NULL),
                  "add triangle");
 }
 
@@ -139,8 +140,7 @@ static void crack_assertions(lab *L, const char *family, const crack_totals *tot
             lab_check(L, tot->cracks[k] * 1000 >= tot->rays[k],
                       "%s baseline still caught: moller-trumbore/double cracks on %s (%ld of %ld rays, >= 0.1%%)",
                       family, baseline_what, tot->cracks[k], tot->rays[k]);
-        else
-            lab_note(L, "%s %s: %ld of %ld rays cracked", family, lab_label(m), tot->cracks[k], tot->rays[k]);
+        else lab_note(L, "%s %s: %ld of %ld rays cracked", family, lab_label(m), tot->cracks[k], tot->rays[k]);
     }
 }
 

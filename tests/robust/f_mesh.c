@@ -62,8 +62,8 @@ static void icosphere(lab_rng *rng, durer_vec3 centre, ico *m)
                                           {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
                                           {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
     const double p = (1 + sqrt(5.0)) / 2;
-    const durer_vec3 base[12] = {{-1, p, 0}, {1, p, 0}, {-1, -p, 0}, {1, -p, 0}, {0, -1, p}, {0, 1, p},
-                                 {0, -1, -p}, {0, 1, -p}, {p, 0, -1}, {p, 0, 1}, {-p, 0, -1}, {-p, 0, 1}};
+    const durer_vec3 base[12] = {{-1, p, 0},  {1, p, 0},  {-1, -p, 0}, {1, -p, 0}, {0, -1, p},  {0, 1, p},
+                                 {0, -1, -p}, {0, 1, -p}, {p, 0, -1},  {p, 0, 1},  {-p, 0, -1}, {-p, 0, 1}};
     size_t k;
     m->nv = m->nt = 0;
     for (k = 0; k < 12; k++) m->v[m->nv++] = dr_normalize(base[k]);
@@ -124,11 +124,13 @@ static void run_method(lab *L, const lab_method *m, int mi, const ico *mesh, con
             for (a = 1; a < STRUCTURES; a++)
                 if (got[a] != got[0] || (got[0] == DURER_HIT && memcmp(&h[a].t, &h[0].t, sizeof h[0].t))) {
                     if (tot->mismatches[mi]++ < 10)
-                        lab_note(L, "F3 %s accel %s differs from brute force: %s t %a triangle %u, brute %s t %a "
+                        lab_note(L,
+                                 "F3 %s accel %s differs from brute force: %s t %a triangle %u, brute %s t %a "
                                  "triangle %u; %s",
-                                 lab_label(m), durer_accel_name((durer_accel)(DURER_ACCEL_NONE + a)), got[a] == DURER_HIT ? "hit" : "miss", h[a].t,
-                                 h[a].primitive_index, got[0] == DURER_HIT ? "hit" : "miss", h[0].t,
-                                 h[0].primitive_index, lab_hex_ray(&c->ray));
+                                 lab_label(m), durer_accel_name((durer_accel)(DURER_ACCEL_NONE + a)),
+                                 got[a] == DURER_HIT ? "hit" : "miss", h[a].t, h[a].primitive_index,
+                                 got[0] == DURER_HIT ? "hit" : "miss", h[0].t, h[0].primitive_index,
+                                 lab_hex_ray(&c->ray));
                 }
             if (got[0] == DURER_HIT) { /* judge t on the triangle reported */
                 lab_case judged = *c;
@@ -141,7 +143,8 @@ static void run_method(lab *L, const lab_method *m, int mi, const ico *mesh, con
             } else {
                 lab_tally_cast(&t, m, c, got[0], &h[0]);
                 tot->misses[mi][kind]++;
-                if (m->value == DURER_TRIANGLE_WATERTIGHT && (m->prec == DURER_PRECISION_DOUBLE || translation <= 1e3)) {
+                if (m->value == DURER_TRIANGLE_WATERTIGHT &&
+                    (m->prec == DURER_PRECISION_DOUBLE || translation <= 1e3)) {
                     if (m->prec == DURER_PRECISION_FLOAT) tot->float_near_misses++;
                     lab_note(L, "F3 %s miss from inside: %s", lab_label(m), lab_hex_ray(&c->ray));
                 }
@@ -196,8 +199,7 @@ void lab_f3_closed_mesh(lab *L)
     lab_check(L, wt_double == 0, "F3 watertight/double: 0 misses from inside a closed mesh (%ld)", wt_double);
     lab_check(L, tot.float_near_misses == 0, "F3 watertight/float: 0 misses up to 1e3 from the origin (%ld)",
               tot.float_near_misses);
-    lab_check(L, mismatches == 0, "F3 BVH and grid = brute force for every double method (%ld mismatches)",
-              mismatches);
+    lab_check(L, mismatches == 0, "F3 BVH and grid = brute force for every double method (%ld mismatches)", mismatches);
     /* The structures widen their boxes by double's rounding (docs/performance.md), less than a float
      * kernel's t error, so a float hit just outside a node can be pruned: data, not a guarantee. */
     lab_note(L, "F3 float kernels: BVH/grid differ from brute force on %ld rays (boxes widened for double only)",

@@ -139,8 +139,8 @@ static void run_point(lab *L, lab_rng *rng, int n, int concave, size_t rays, pol
         lab_tally t[LAB_MAX_METHODS];
         snprintf(variant, sizeof variant, "%s %s", concave ? "concave" : "convex", kind_names[kind]);
         L->print_wrong = kind == DEEP; /* asserted: each failure in hex, with its polygon below */
-        lab_sweep_point(L, LAB_POLYGON, build_poly, geoms, sizeof *geoms, cases[kind], ngeoms, "f12_polygons",
-                        variant, "vertices", n, t);
+        lab_sweep_point(L, LAB_POLYGON, build_poly, geoms, sizeof *geoms, cases[kind], ngeoms, "f12_polygons", variant,
+                        "vertices", n, t);
         L->print_wrong = 0;
         if (kind == DEEP && t[0].wrong)
             for (i = 0; i < ngeoms; i++) print_poly(L, &geoms[i]);

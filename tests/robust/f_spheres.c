@@ -166,9 +166,10 @@ void lab_f5_spheres(lab *L)
         lab_tallies_free(core);
         lab_tallies_free(sil);
     }
-    lab_check(L, worst <= SPHERE_ULP_BOUND && judged > 0,
-              "F5 stable/double (default): t within %d ulps in the core, distance/radius 10..1e8 (max %g over %ld hits)",
-              SPHERE_ULP_BOUND, worst, judged);
+    lab_check(
+        L, worst <= SPHERE_ULP_BOUND && judged > 0,
+        "F5 stable/double (default): t within %d ulps in the core, distance/radius 10..1e8 (max %g over %ld hits)",
+        SPHERE_ULP_BOUND, worst, judged);
     lab_check(L, baseline >= 0.10,
               "F5 baseline still caught: textbook/float misclassifies the silhouette band at distance/radius 1e3 "
               "(%.1f%%, >= 10%%)",

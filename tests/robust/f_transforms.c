@@ -114,8 +114,8 @@ static durer_vec3 core_point(lab_rng *rng, const placed *p)
     }
     {
         double a = lab_uniform(rng, 0.05, 0.9), b = lab_uniform(rng, 0.05, 0.95 - a);
-        return dr_add(p->tri[0], dr_add(dr_scale(dr_sub(p->tri[1], p->tri[0]), a),
-                                         dr_scale(dr_sub(p->tri[2], p->tri[0]), b)));
+        return dr_add(p->tri[0],
+                      dr_add(dr_scale(dr_sub(p->tri[1], p->tri[0]), a), dr_scale(dr_sub(p->tri[2], p->tri[0]), b)));
     }
 }
 
@@ -136,8 +136,8 @@ static double run_point(lab *L, lab_rng *rng, int sphere, double k, size_t rays,
             durer_vec3 target = map_point(p->m, core_point(rng, p));
             durer_vec3 eye = dr_add(target, dr_scale(lab_unit_vector(rng), 4));
             durer_ray ray = lab_ray(eye, dr_sub(target, eye));
-            or_answer want = sphere ? or_sphere_affine(&ray, p->m, dr_v3(0, 0, 0), 1)
-                                    : or_triangle_affine(&ray, p->m, p->tri);
+            or_answer want =
+                sphere ? or_sphere_affine(&ray, p->m, dr_v3(0, 0, 0), 1) : or_triangle_affine(&ray, p->m, p->tri);
             lab_cases_add(&cases[i], &ray, &want);
         }
     }

@@ -89,10 +89,10 @@ typedef struct family {
 } family;
 
 static const family families[] = {
-    {"F1", lab_f1_shared_edge},      {"F2", lab_f2_vertex_fans},        {"F3", lab_f3_closed_mesh},
-    {"F4", lab_f4_hard_triangles},   {"F5", lab_f5_spheres},            {"F6", lab_f6_self_intersection},
-    {"F7", lab_f7_box_specials},     {"F8", lab_f8_far_from_origin},    {"F9", lab_f9_transforms},
-    {"F10", lab_f10_csg},            {"F11", lab_f11_accelerators},     {"F12", lab_f12_polygons},
+    {"F1", lab_f1_shared_edge},    {"F2", lab_f2_vertex_fans},     {"F3", lab_f3_closed_mesh},
+    {"F4", lab_f4_hard_triangles}, {"F5", lab_f5_spheres},         {"F6", lab_f6_self_intersection},
+    {"F7", lab_f7_box_specials},   {"F8", lab_f8_far_from_origin}, {"F9", lab_f9_transforms},
+    {"F10", lab_f10_csg},          {"F11", lab_f11_accelerators},  {"F12", lab_f12_polygons},
     {"speed", lab_speed_accuracy},
 };
 
@@ -149,8 +149,7 @@ int main(int argc, char **argv)
         families[k].run(&L);
         alarm(0);
     }
-    lab_check(&L, L.nan_hits == 0, "no method returned a NaN or infinite t or normal on a hit (%ld did)",
-              L.nan_hits);
+    lab_check(&L, L.nan_hits == 0, "no method returned a NaN or infinite t or normal on a hit (%ld did)", L.nan_hits);
     lab_close_files(&L);
     if (L.cases) fclose(L.cases);
     printf("robust: %ld passed, %ld failed\n", L.passed, L.failed);

@@ -32,13 +32,13 @@ typedef struct lab_csv {
 } lab_csv;
 
 typedef struct lab {
-    int quick;        /* make check: small sweeps, assertions only, no CSV */
-    const char *out;  /* folder for CSV (NULL: none) */
+    int quick;       /* make check: small sweeps, assertions only, no CSV */
+    const char *out; /* folder for CSV (NULL: none) */
     long passed, failed;
-    long nan_hits;    /* hits with a non-finite t or normal, every method */
+    long nan_hits;      /* hits with a non-finite t or normal, every method */
     double time_budget; /* ns spent timing each cast_all (more for the speed chart) */
     int print_wrong;    /* misclassifications fail an assertion: print each in hex */
-    FILE *cases;      /* examples of misclassified rays (cases.txt) */
+    FILE *cases;        /* examples of misclassified rays (cases.txt) */
     lab_csv files[LAB_MAX_FILES];
     int nfiles;
 } lab;
@@ -58,7 +58,9 @@ const char *lab_hex_ray(const durer_ray *r);
 
 /* --------------------------------------------------------------- random */
 
-typedef struct lab_rng { uint64_t s; } lab_rng;
+typedef struct lab_rng {
+    uint64_t s;
+} lab_rng;
 lab_rng lab_seed(uint64_t seed);
 double lab_uniform(lab_rng *g, double lo, double hi);
 /* 10^uniform(lo, hi). */
@@ -121,7 +123,10 @@ or_answer lab_exact(const lab_shape *shape, const durer_ray *ray);
 void *lab_grow(void *v, size_t *cap, size_t n, size_t elem);
 
 /* A sample of values with percentiles. */
-typedef struct lab_stat { double *v; size_t n, cap; } lab_stat;
+typedef struct lab_stat {
+    double *v;
+    size_t n, cap;
+} lab_stat;
 void lab_stat_add(lab_stat *s, double x);
 double lab_stat_pct(lab_stat *s, double p); /* 0 if empty; sorts */
 double lab_stat_max(const lab_stat *s);
@@ -139,7 +144,10 @@ typedef struct lab_case {
     uint32_t want_prim; /* the hit's primitive_index must be this (DURER_INVALID_ID: any) */
 } lab_case;
 
-typedef struct lab_cases { lab_case *v; size_t n, cap; } lab_cases;
+typedef struct lab_cases {
+    lab_case *v;
+    size_t n, cap;
+} lab_cases;
 void lab_cases_add(lab_cases *c, const durer_ray *ray, const or_answer *want);
 void lab_cases_clear(lab_cases *c);
 void lab_cases_append(lab_cases *to, const lab_cases *from);
@@ -148,10 +156,10 @@ void lab_cases_free(lab_cases *c);
 typedef struct lab_tally {
     long rays, wrong, boundary, nan, cracks, errors;
     long false_hits, false_misses, wrong_prim; /* wrong_prim: hit, but another surface */
-    lab_stat ulps, rel, angle; /* over rays both durer and the oracle hit */
-    double ns_sum;             /* timed rays' total ns, and their count */
+    lab_stat ulps, rel, angle;                 /* over rays both durer and the oracle hit */
+    double ns_sum;                             /* timed rays' total ns, and their count */
     long ns_rays;
-    double worst_ulps;         /* the largest t error: its ray, t and exact t */
+    double worst_ulps; /* the largest t error: its ray, t and exact t */
     durer_ray worst_ray;
     double worst_t, worst_want;
 } lab_tally;
@@ -183,8 +191,8 @@ void lab_close_files(lab *L);
  * and the tallies in out[method] for the caller's assertions (the caller
  * frees them). */
 void lab_sweep_point(lab *L, lab_prim prim, lab_build_fn build, const void *geoms, size_t geom_size,
-                     const lab_cases *cases, int n, const char *file, const char *variant, const char *param,
-                     double x, lab_tally out[LAB_MAX_METHODS]);
+                     const lab_cases *cases, int n, const char *file, const char *variant, const char *param, double x,
+                     lab_tally out[LAB_MAX_METHODS]);
 void lab_tallies_free(lab_tally t[LAB_MAX_METHODS]);
 
 /* Append a tally as a CSV row of <out>/<file>.csv (header on first use):

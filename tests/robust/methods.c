@@ -88,21 +88,22 @@ durer_scene *lab_scene(const lab_method *m)
     return s;
 }
 
-void lab_commit(durer_scene *s)
-{
-    lab_must(s, durer_scene_commit(s), "commit");
-}
+void lab_commit(durer_scene *s) { lab_must(s, durer_scene_commit(s), "commit"); }
 
 void lab_build_shape(durer_scene *s, const void *ctx)
 {
     const lab_shape *g = (const lab_shape *)ctx;
     durer_status st;
     switch (g->type) {
-    case DURER_OBJECT_SPHERE: st = durer_scene_add_sphere(s, DURER_ROOT_GROUP, g->v[0], g->r, DURER_DEFAULT_MATERIAL, NULL); break;
+    case DURER_OBJECT_SPHERE:
+        st = durer_scene_add_sphere(s, DURER_ROOT_GROUP, g->v[0], g->r, DURER_DEFAULT_MATERIAL, NULL);
+        break;
     case DURER_OBJECT_TRIANGLE:
         st = durer_scene_add_triangle(s, DURER_ROOT_GROUP, g->v[0], g->v[1], g->v[2], DURER_DEFAULT_MATERIAL, NULL);
         break;
-    case DURER_OBJECT_BOX: st = durer_scene_add_box(s, DURER_ROOT_GROUP, g->v[0], g->v[1], DURER_DEFAULT_MATERIAL, NULL); break;
+    case DURER_OBJECT_BOX:
+        st = durer_scene_add_box(s, DURER_ROOT_GROUP, g->v[0], g->v[1], DURER_DEFAULT_MATERIAL, NULL);
+        break;
     default: st = DURER_ERROR_UNSUPPORTED; break;
     }
     lab_must(s, st, "add shape");

@@ -30,7 +30,8 @@
 
 #include "oracle.h"
 
-namespace {
+namespace
+{
 
 typedef CGAL::Exact_predicates_exact_constructions_kernel K;
 typedef K::FT FT;
@@ -121,17 +122,14 @@ struct ExactRay {
 
 ExactRay exact_ray(const durer_ray *r)
 {
-    ExactRay e{point_of(r->origin), vector_of(r->direction), FT(0), FT(0), std::isinf(r->tmin) != 0,
-               std::isinf(r->tmax) != 0};
+    ExactRay e{point_of(r->origin),      vector_of(r->direction), FT(0), FT(0),
+               std::isinf(r->tmin) != 0, std::isinf(r->tmax) != 0};
     if (!e.tmin_inf) e.tmin = FT(r->tmin);
     if (!e.tmax_inf) e.tmax = FT(r->tmax);
     return e;
 }
 
-bool in_range(const ExactRay &r, const FT &t)
-{
-    return (r.tmin_inf || t > r.tmin) && (r.tmax_inf || t <= r.tmax);
-}
+bool in_range(const ExactRay &r, const FT &t) { return (r.tmin_inf || t > r.tmin) && (r.tmax_inf || t <= r.tmax); }
 
 bool at_range_end(const ExactRay &r, const FT &t)
 {
@@ -355,7 +353,11 @@ or_answer box_pair_csg_exact(const ExactRay &ray, int op, const Point lo[2], con
     or_answer ans = no_hit();
     SlabRange g[2] = {slab_range(ray, lo[0], hi[0]), slab_range(ray, lo[1], hi[1])};
     // Candidates: the ends of both ranges, each with its box and face.
-    struct Candidate { FT t; int leaf, axes; bool enter; };
+    struct Candidate {
+        FT t;
+        int leaf, axes;
+        bool enter;
+    };
     std::vector<Candidate> cands;
     for (int i = 0; i < 2; i++) {
         if (g[i].empty || g[i].enter == g[i].leave) continue; // regularised: a touch is nothing
@@ -385,8 +387,7 @@ or_answer box_pair_csg_exact(const ExactRay &ray, int op, const Point lo[2], con
 
 // -------------------------------------------------------------- polygons
 
-template <class Traits>
-CGAL::Bounded_side side_2(const std::vector<Point> &v, const Point &p)
+template <class Traits> CGAL::Bounded_side side_2(const std::vector<Point> &v, const Point &p)
 {
     return CGAL::bounded_side_2(v.begin(), v.end(), p, Traits());
 }
@@ -471,8 +472,7 @@ Vector apply_vector(const Affine &a, const Vector &v)
 }
 
 // Report the failure of an exception from CGAL as what it is.
-template <class F>
-or_answer guarded(const char *what, F f)
+template <class F> or_answer guarded(const char *what, F f)
 {
     try {
         return f();

@@ -108,10 +108,7 @@ double lab_ulps(double a, double b)
     return x > y ? (double)((uint64_t)x - (uint64_t)y) : (double)((uint64_t)y - (uint64_t)x);
 }
 
-double lab_angle(durer_vec3 a, durer_vec3 b)
-{
-    return atan2(dr_length(dr_cross(a, b)), dr_dot(a, b));
-}
+double lab_angle(durer_vec3 a, durer_vec3 b) { return atan2(dr_length(dr_cross(a, b)), dr_dot(a, b)); }
 
 /* Through a volatile float: GCC 12's SLP vectorizer drops the rounding of
  * (double)(float)x when it pairs two of them (seen with -O2, x86-64). */
@@ -121,10 +118,7 @@ static double to_float(double x)
     return f;
 }
 
-durer_vec3 lab_to_float(durer_vec3 v)
-{
-    return dr_v3(to_float(v.x), to_float(v.y), to_float(v.z));
-}
+durer_vec3 lab_to_float(durer_vec3 v) { return dr_v3(to_float(v.x), to_float(v.y), to_float(v.z)); }
 
 durer_ray lab_ray_to_float(const durer_ray *r)
 {
@@ -171,10 +165,7 @@ void lab_tally_free(lab_tally *t)
     lab_stat_free(&t->angle);
 }
 
-static int finite_hit(const durer_hit *h)
-{
-    return isfinite(h->t) && dr_finite3(h->normal);
-}
+static int finite_hit(const durer_hit *h) { return isfinite(h->t) && dr_finite3(h->normal); }
 
 void lab_tally_cast(lab_tally *t, const lab_method *m, const lab_case *c, int got, const durer_hit *h)
 {
@@ -217,8 +208,8 @@ void lab_tally_cast(lab_tally *t, const lab_method *m, const lab_case *c, int go
 void lab_print_worst(lab *L, const char *what, const lab_tally *t)
 {
     if (!t->ulps.n) return;
-    lab_note(L, "%s: t %a, exact %a (%g ulps); %s", what, t->worst_t, t->worst_want, lab_ulps(t->worst_t, t->worst_want),
-             lab_hex_ray(&t->worst_ray));
+    lab_note(L, "%s: t %a, exact %a (%g ulps); %s", what, t->worst_t, t->worst_want,
+             lab_ulps(t->worst_t, t->worst_want), lab_hex_ray(&t->worst_ray));
 }
 
 static double now_ns(void)
@@ -296,8 +287,8 @@ void lab_run(lab *L, const lab_method *m, lab_build_fn build, const void *ctx, c
 }
 
 void lab_sweep_point(lab *L, lab_prim prim, lab_build_fn build, const void *geoms, size_t geom_size,
-                     const lab_cases *cases, int n, const char *file, const char *variant, const char *param,
-                     double x, lab_tally out[LAB_MAX_METHODS])
+                     const lab_cases *cases, int n, const char *file, const char *variant, const char *param, double x,
+                     lab_tally out[LAB_MAX_METHODS])
 {
     const lab_method *methods;
     size_t nm = lab_methods(prim, &methods), k;

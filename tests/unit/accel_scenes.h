@@ -9,7 +9,9 @@
 #include <stdlib.h>
 
 /* A small deterministic generator (xorshift64*), so failures repeat. */
-typedef struct rng { uint64_t s; } rng;
+typedef struct rng {
+    uint64_t s;
+} rng;
 static inline double rnd(rng *r)
 {
     r->s ^= r->s >> 12;
@@ -36,13 +38,16 @@ static inline uint32_t add_height_field(durer_scene *s, uint32_t group, int n, d
     int i, j, k = 0;
     r.s = seed * 0x9E3779B97F4A7C15ull + 1;
     for (j = 0; j <= n; j++)
-        for (i = 0; i <= n; i++)
-            v[j * (n + 1) + i] = tv3(size * i / n, size * j / n, noise * (rnd(&r) - 0.5));
+        for (i = 0; i <= n; i++) v[j * (n + 1) + i] = tv3(size * i / n, size * j / n, noise * (rnd(&r) - 0.5));
     for (j = 0; j < n; j++)
         for (i = 0; i < n; i++) {
             uint32_t a = (uint32_t)(j * (n + 1) + i), b = a + 1, c = a + (uint32_t)(n + 1), d = c + 1;
-            idx[k++] = a; idx[k++] = b; idx[k++] = d;
-            idx[k++] = a; idx[k++] = d; idx[k++] = c;
+            idx[k++] = a;
+            idx[k++] = b;
+            idx[k++] = d;
+            idx[k++] = a;
+            idx[k++] = d;
+            idx[k++] = c;
         }
     assert_int_equal(durer_scene_add_mesh(s, group, v, (size_t)(n + 1) * (n + 1), idx, (size_t)2 * n * n,
                                           DURER_DEFAULT_MATERIAL, &id),
@@ -59,11 +64,23 @@ static inline void random_matrix(rng *r, double m[16])
     double a = rnd_in(r, 0, 6.283), c = cos(a), s = sin(a), C = 1 - c, sc[3];
     double R[9];
     int i, j;
-    if (l < 1e-3) { ax = 1; ay = az = 0; l = 1; }
-    ax /= l; ay /= l; az /= l;
-    R[0] = c + ax * ax * C;      R[1] = ax * ay * C - az * s; R[2] = ax * az * C + ay * s;
-    R[3] = ay * ax * C + az * s; R[4] = c + ay * ay * C;      R[5] = ay * az * C - ax * s;
-    R[6] = az * ax * C - ay * s; R[7] = az * ay * C + ax * s; R[8] = c + az * az * C;
+    if (l < 1e-3) {
+        ax = 1;
+        ay = az = 0;
+        l = 1;
+    }
+    ax /= l;
+    ay /= l;
+    az /= l;
+    R[0] = c + ax * ax * C;
+    R[1] = ax * ay * C - az * s;
+    R[2] = ax * az * C + ay * s;
+    R[3] = ay * ax * C + az * s;
+    R[4] = c + ay * ay * C;
+    R[5] = ay * az * C - ax * s;
+    R[6] = az * ax * C - ay * s;
+    R[7] = az * ay * C + ax * s;
+    R[8] = c + az * az * C;
     for (i = 0; i < 3; i++) sc[i] = rnd_in(r, 0.3, 2);
     for (i = 0; i < 3; i++) {
         for (j = 0; j < 3; j++) m[4 * i + j] = R[3 * i + j] * sc[j];
@@ -88,12 +105,12 @@ static inline void build_mixed(durer_scene *s, uint64_t seed, int objects, int w
         int kind = (int)(rnd(&r) * 4);
         durer_vec3 c = tv3(rnd_half(&r, -9, 9), rnd_half(&r, -9, 9), rnd_half(&r, -9, 9));
         if (kind == 0) {
-            assert_int_equal(durer_scene_add_sphere(s, 0, c, rnd_half(&r, 0, 2) + 0.25, DURER_DEFAULT_MATERIAL, &id), 0);
+            assert_int_equal(durer_scene_add_sphere(s, 0, c, rnd_half(&r, 0, 2) + 0.25, DURER_DEFAULT_MATERIAL, &id),
+                             0);
         } else if (kind == 1) {
             durer_vec3 e = tv3(rnd_half(&r, 0, 2) + 0.5, rnd_half(&r, 0, 2) + 0.5, rnd_half(&r, 0, 2) + 0.5);
-            assert_int_equal(durer_scene_add_box(s, 0, c, tv3(c.x + e.x, c.y + e.y, c.z + e.z), DURER_DEFAULT_MATERIAL,
-                                                 &id),
-                             0);
+            assert_int_equal(
+                durer_scene_add_box(s, 0, c, tv3(c.x + e.x, c.y + e.y, c.z + e.z), DURER_DEFAULT_MATERIAL, &id), 0);
         } else if (kind == 2) {
             durer_vec3 b = tv3(c.x + rnd_half(&r, -2, 2), c.y + rnd_half(&r, -2, 2), c.z + 1);
             durer_vec3 d = tv3(c.x + 1, c.y + rnd_half(&r, -2, 2), c.z + rnd_half(&r, -2, 2));
@@ -121,9 +138,8 @@ static inline void build_mixed(durer_scene *s, uint64_t seed, int objects, int w
         assert_int_equal(durer_scene_add_group(s, &kids), 0);
         assert_int_equal(durer_scene_add_box(s, kids, c, tv3(c.x + 2, c.y + 2, c.z + 2), DURER_DEFAULT_MATERIAL, &id),
                          0);
-        assert_int_equal(durer_scene_add_sphere(s, kids, tv3(c.x + 2, c.y + 1, c.z + 1), 1.2, DURER_DEFAULT_MATERIAL,
-                                                &id),
-                         0);
+        assert_int_equal(
+            durer_scene_add_sphere(s, kids, tv3(c.x + 2, c.y + 1, c.z + 1), 1.2, DURER_DEFAULT_MATERIAL, &id), 0);
         assert_int_equal(durer_scene_add_csg(s, 0, (durer_csg_op)(k % 3), kids, &id), 0);
     }
     assert_int_equal(durer_scene_add_group(s, &inner), 0);
@@ -184,10 +200,10 @@ static inline int expect_agree(durer_scene *sc[ACCEL_STRUCTURES], const durer_ra
         if (!same) {
             print_error("%s disagrees with brute force on ray o=(%.17g, %.17g, %.17g) d=(%.17g, %.17g, %.17g) "
                         "tmin=%g: %s t=%.17g obj=%u prim=%u inst=%u vs %s t=%.17g obj=%u prim=%u inst=%u\n",
-                        accel_name(k), ray->origin.x, ray->origin.y, ray->origin.z, ray->direction.x,
-                        ray->direction.y, ray->direction.z, ray->tmin, accel_name(k), res[k] ? h[k].t : 0,
-                        h[k].object_id, h[k].primitive_index, h[k].instance_id, accel_name(0), res[0] ? h[0].t : 0,
-                        h[0].object_id, h[0].primitive_index, h[0].instance_id);
+                        accel_name(k), ray->origin.x, ray->origin.y, ray->origin.z, ray->direction.x, ray->direction.y,
+                        ray->direction.z, ray->tmin, accel_name(k), res[k] ? h[k].t : 0, h[k].object_id,
+                        h[k].primitive_index, h[k].instance_id, accel_name(0), res[0] ? h[0].t : 0, h[0].object_id,
+                        h[0].primitive_index, h[0].instance_id);
             fail();
         }
     }

@@ -66,8 +66,8 @@ static inline void scaling(double m[16], double sx, double sy, double sz)
 
 /* Render a size x size image on two threads into the buffers given (any
  * may be NULL). */
-static inline void render_buffers(const durer_scene *s, const durer_camera *cam, int size, float *color,
-                                  uint32_t *ids, double *depth)
+static inline void render_buffers(const durer_scene *s, const durer_camera *cam, int size, float *color, uint32_t *ids,
+                                  double *depth)
 {
     durer_render_options opt;
     durer_framebuffer fb;
@@ -89,8 +89,8 @@ static inline durer_vec3 unit(double x, double y, double z)
 
 /* Cast and expect a hit at t (to 1e-12) with the unit normal n, on the CSG
  * node `object` at its leaf `leaf`; the hit is returned for more checks. */
-static inline durer_hit expect_hit(durer_scene *s, durer_vec3 o, durer_vec3 d, double t, durer_vec3 n,
-                                   uint32_t object, uint32_t leaf)
+static inline durer_hit expect_hit(durer_scene *s, durer_vec3 o, durer_vec3 d, double t, durer_vec3 n, uint32_t object,
+                                   uint32_t leaf)
 {
     durer_ray r = tray(o, d);
     durer_hit h;

@@ -113,9 +113,9 @@ static inline void expect_obj_error(const char *text, durer_status status, const
 {
     fixture f;
     fixture_open(&f);
-    assert_int_equal(durer_scene_load_obj_memory(f.s, DURER_ROOT_GROUP, text, strlen(text), "m.obj",
-                                                 DURER_DEFAULT_MATERIAL, NULL),
-                     status);
+    assert_int_equal(
+        durer_scene_load_obj_memory(f.s, DURER_ROOT_GROUP, text, strlen(text), "m.obj", DURER_DEFAULT_MATERIAL, NULL),
+        status);
     assert_string_equal(durer_scene_error(f.s), message);
     assert_int_equal(f.msgs.errors, 1);
     fixture_close(&f);

@@ -87,14 +87,11 @@ static void inside_scene(durer_scene *s, uint64_t seed)
     for (k = 0; k < 40; k++) {
         durer_vec3 c = tv3(rnd_half(&r, -8, 8), rnd_half(&r, -8, 8), rnd_half(&r, -8, 8));
         assert_int_equal(durer_scene_add_sphere(s, 0, c, 1.5, DURER_DEFAULT_MATERIAL, &id), 0);
-        assert_int_equal(
-            durer_scene_add_box(s, 0, tv3(c.x + 2, c.y, c.z), tv3(c.x + 3, c.y + 1, c.z + 1), DURER_DEFAULT_MATERIAL,
-                                &id),
-            0);
+        assert_int_equal(durer_scene_add_box(s, 0, tv3(c.x + 2, c.y, c.z), tv3(c.x + 3, c.y + 1, c.z + 1),
+                                             DURER_DEFAULT_MATERIAL, &id),
+                         0);
     }
-    assert_int_equal(durer_scene_load_obj(s, 0, test_data(COURSE_DIR "/bunny_1k.obj"),
-                                          DURER_DEFAULT_MATERIAL, &id),
-                     0);
+    assert_int_equal(durer_scene_load_obj(s, 0, test_data(COURSE_DIR "/bunny_1k.obj"), DURER_DEFAULT_MATERIAL, &id), 0);
 }
 
 static void test_rays_from_inside_agree(void **state)
@@ -172,8 +169,7 @@ static void bunny_scene(durer_scene *s, uint64_t seed)
 {
     uint32_t id;
     (void)seed;
-    assert_int_equal(durer_scene_load_obj(s, 0, test_data(COURSE_DIR "/bunny_40k.obj"),
-                                          DURER_DEFAULT_MATERIAL, &id),
+    assert_int_equal(durer_scene_load_obj(s, 0, test_data(COURSE_DIR "/bunny_40k.obj"), DURER_DEFAULT_MATERIAL, &id),
                      0);
 }
 
@@ -208,8 +204,10 @@ static void test_automatic_choice(void **state)
     (void)state;
     assert_int_equal(durer_scene_add_group(s, &small), 0);
     assert_int_equal(durer_scene_add_group(s, &big), 0);
-    for (k = 0; k < 3; k++) assert_int_equal(durer_scene_add_sphere(s, small, tv3(k, 0, 0), 0.5, DURER_DEFAULT_MATERIAL, &id), 0);
-    for (k = 0; k < 50; k++) assert_int_equal(durer_scene_add_sphere(s, big, tv3(k, 0, 0), 0.5, DURER_DEFAULT_MATERIAL, &id), 0);
+    for (k = 0; k < 3; k++)
+        assert_int_equal(durer_scene_add_sphere(s, small, tv3(k, 0, 0), 0.5, DURER_DEFAULT_MATERIAL, &id), 0);
+    for (k = 0; k < 50; k++)
+        assert_int_equal(durer_scene_add_sphere(s, big, tv3(k, 0, 0), 0.5, DURER_DEFAULT_MATERIAL, &id), 0);
     assert_int_equal(durer_scene_add_mesh(s, 0, quad, 4, two, 2, DURER_DEFAULT_MATERIAL, &few_tris), 0);
     id = add_height_field(s, 0, 8, 1, 0.1, 3);
     assert_int_equal(durer_scene_group_accel(s, 0), DURER_ERROR_NOT_COMMITTED);
@@ -274,7 +272,7 @@ static void test_sparse_groups_agree(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_mixed_scenes_agree),    cmocka_unit_test(test_scenes_without_planes_agree),
+        cmocka_unit_test(test_mixed_scenes_agree),     cmocka_unit_test(test_scenes_without_planes_agree),
         cmocka_unit_test(test_rays_from_inside_agree), cmocka_unit_test(test_exact_ties_keep_the_first),
         cmocka_unit_test(test_big_mesh_agrees),        cmocka_unit_test(test_automatic_choice),
         cmocka_unit_test(test_forced_choice),          cmocka_unit_test(test_sparse_groups_agree),

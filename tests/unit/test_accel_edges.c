@@ -19,12 +19,11 @@ static void boxes_scene(durer_scene *s, uint64_t seed)
     for (k = 0; k < 300; k++) {
         durer_vec3 c = tv3(rnd_in(&r, -10, 10), rnd_in(&r, -10, 10), rnd_in(&r, -10, 10));
         double e = rnd_in(&r, 0.2, 2.5);
-        if (k % 3 == 0)
-            assert_int_equal(durer_scene_add_sphere(s, 0, c, e / 2, DURER_DEFAULT_MATERIAL, &id), 0);
+        if (k % 3 == 0) assert_int_equal(durer_scene_add_sphere(s, 0, c, e / 2, DURER_DEFAULT_MATERIAL, &id), 0);
         else
-            assert_int_equal(durer_scene_add_box(s, 0, c, tv3(c.x + e, c.y + e * 0.7, c.z + e * 1.3),
-                                                 DURER_DEFAULT_MATERIAL, &id),
-                             0);
+            assert_int_equal(
+                durer_scene_add_box(s, 0, c, tv3(c.x + e, c.y + e * 0.7, c.z + e * 1.3), DURER_DEFAULT_MATERIAL, &id),
+                0);
     }
 }
 
@@ -85,10 +84,7 @@ static void test_rays_on_cell_faces_and_corners(void **state)
 
 /* A 48 x 48 flat or noisy field of 4608 triangles with integer xy. */
 static uint64_t field_noise;
-static void field_scene(durer_scene *s, uint64_t seed)
-{
-    add_height_field(s, 0, 48, 48, (double)field_noise, seed);
-}
+static void field_scene(durer_scene *s, uint64_t seed) { add_height_field(s, 0, 48, 48, (double)field_noise, seed); }
 
 /* Each ray aims at a vertex, an edge midpoint or a diagonal midpoint
  * strictly inside the field: the surface is closed there, so it is hit,
@@ -114,7 +110,7 @@ static void test_shared_edges_are_hit(void **state)
                     /* within 0.6 of the open border, a tilted ray can pass under the noisy surface */
                     if (px > 47 || py > 47) continue;
                     if (q == 0 && (i + j) % 3 == 0) d.x = d.y = 0; /* straight down onto a vertex */
-                    if (q == 1 && (i + j) % 3 == 1) d.y = 0;         /* in the plane of an edge */
+                    if (q == 1 && (i + j) % 3 == 1) d.y = 0;       /* in the plane of an edge */
                     ray = tray(tv3(px - 5 * d.x, py - 5 * d.y, 5), d);
                     assert_true(expect_agree(sc, &ray));
                     if (flat)
@@ -210,7 +206,8 @@ static void point_csg_scene(durer_scene *s, uint64_t seed)
     uint32_t kids, id;
     (void)seed;
     assert_int_equal(durer_scene_add_group(s, &kids), DURER_OK);
-    assert_int_equal(durer_scene_add_box(s, kids, tv3(-6, -6, -6), tv3(0, 0, 0), DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+    assert_int_equal(durer_scene_add_box(s, kids, tv3(-6, -6, -6), tv3(0, 0, 0), DURER_DEFAULT_MATERIAL, &id),
+                     DURER_OK);
     assert_int_equal(durer_scene_add_sphere(s, kids, tv3(5, 5, 5), 5, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
     assert_int_equal(durer_scene_add_csg(s, 0, DURER_CSG_INTERSECTION, kids, &id), DURER_OK);
 }
@@ -278,7 +275,8 @@ static void test_far_origins_agree(void **state)
         double far = pow(10, rnd_in(&r, 6, 17));
         if (i % 3 == 0) d.x = d.y = 0; /* along an axis, through shared faces */
         if (d.x == 0 && d.y == 0 && d.z == 0) continue;
-        hits += expect_agree(sc, &(durer_ray){tv3(at.x - far * d.x, at.y - far * d.y, at.z - far * d.z), d, 0, INFINITY});
+        hits +=
+            expect_agree(sc, &(durer_ray){tv3(at.x - far * d.x, at.y - far * d.y, at.z - far * d.z), d, 0, INFINITY});
     }
     assert_true(hits > 1000);
     free_all(sc);
@@ -289,11 +287,13 @@ static void test_far_origins_agree(void **state)
  * forever once, when its end test became inf - inf). */
 static void box_and_far_polygon_scene(durer_scene *s, uint64_t seed)
 {
-    const durer_vec3 p[3] = {{170.25, 276.75, 265.125}, {9.0625, 11.125, 2.34375}, {-103.625, -177.078125, -183.140625}};
+    const durer_vec3 p[3] = {
+        {170.25, 276.75, 265.125}, {9.0625, 11.125, 2.34375}, {-103.625, -177.078125, -183.140625}};
     uint32_t id;
     (void)seed;
     assert_int_equal(durer_scene_add_polygon(s, 0, p, 3, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
-    assert_int_equal(durer_scene_add_box(s, 0, tv3(-12, -12, -12), tv3(0, 0, 0), DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+    assert_int_equal(durer_scene_add_box(s, 0, tv3(-12, -12, -12), tv3(0, 0, 0), DURER_DEFAULT_MATERIAL, &id),
+                     DURER_OK);
 }
 
 /* A mesh reaching x = -1.3e306 makes the box slack huge, so the grid's
@@ -332,17 +332,29 @@ static void deep_mesh_and_triangle_scene(durer_scene *s, uint64_t seed)
  * that as a ray that never moves sideways, yet by t = 1.6e308 it has moved
  * 0.2 units.  With tmax = inf the test let the hit through (inf <= inf),
  * with tmax = t it culled it: brute force lost its own hit (a fuzz input). */
-static const double turn[16] = {0.31532236239526867, -0.3475869965951307,  0.88303742138792929, 0,
-                                0,                   0.93050762191231429,  0.36627252908604757, 0,
-                                -0.9489846193555862, -0.11549391915190228, 0.29340986156819443, 0,
-                                0,                   0,                    0,                   1};
+static const double turn[16] = {0.31532236239526867,
+                                -0.3475869965951307,
+                                0.88303742138792929,
+                                0,
+                                0,
+                                0.93050762191231429,
+                                0.36627252908604757,
+                                0,
+                                -0.9489846193555862,
+                                -0.11549391915190228,
+                                0.29340986156819443,
+                                0,
+                                0,
+                                0,
+                                0,
+                                1};
 static void turned_box_scene(durer_scene *s, uint64_t seed)
 {
     uint32_t g;
     (void)seed;
     assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
-    assert_int_equal(durer_scene_add_box(s, g, tv3(-12, -12, 3.25), tv3(0, -0.875, 15.25), DURER_DEFAULT_MATERIAL, NULL),
-                     DURER_OK);
+    assert_int_equal(
+        durer_scene_add_box(s, g, tv3(-12, -12, 3.25), tv3(0, -0.875, 15.25), DURER_DEFAULT_MATERIAL, NULL), DURER_OK);
     assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, turn, NULL), DURER_OK);
 }
 

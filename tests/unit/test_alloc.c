@@ -15,7 +15,12 @@ typedef struct pool {
 
 /* A header before each block records its size so that the sizes the
  * library passes back to realloc and free can be checked. */
-typedef union header { size_t size; long double ld; void *p; long long ll; } header;
+typedef union header {
+    size_t size;
+    long double ld;
+    void *p;
+    long long ll;
+} header;
 
 static void *p_alloc(void *user, size_t size)
 {

@@ -24,28 +24,40 @@ static void test_bad_primitives(void **state)
     (void)state;
     memset(&log, 0, sizeof log);
     durer_scene_set_message_callback(s, on_message, &log);
-    assert_int_equal(durer_scene_add_sphere(s, 0, tv3(0, 0, 0), 0, DURER_DEFAULT_MATERIAL, NULL), DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_scene_add_sphere(s, 0, tv3(0, 0, 0), 0, DURER_DEFAULT_MATERIAL, NULL),
+                     DURER_ERROR_INVALID_ARGUMENT);
     assert_int_equal(log.errors, 1);
     assert_string_equal(log.last, durer_scene_error(s));
-    assert_int_equal(durer_scene_add_sphere(s, 0, tv3(0, 0, 0), -1, DURER_DEFAULT_MATERIAL, NULL), DURER_ERROR_INVALID_ARGUMENT);
-    assert_int_equal(durer_scene_add_sphere(s, 0, tv3(NAN, 0, 0), 1, DURER_DEFAULT_MATERIAL, NULL), DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_scene_add_sphere(s, 0, tv3(0, 0, 0), -1, DURER_DEFAULT_MATERIAL, NULL),
+                     DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_scene_add_sphere(s, 0, tv3(NAN, 0, 0), 1, DURER_DEFAULT_MATERIAL, NULL),
+                     DURER_ERROR_INVALID_ARGUMENT);
     assert_int_equal(durer_scene_add_sphere(s, 0, tv3(0, INFINITY, 0), 1, DURER_DEFAULT_MATERIAL, NULL),
                      DURER_ERROR_INVALID_ARGUMENT);
-    assert_int_equal(durer_scene_add_sphere(s, 0, tv3(0, 0, 0), NAN, DURER_DEFAULT_MATERIAL, NULL), DURER_ERROR_INVALID_ARGUMENT);
-    assert_int_equal(durer_scene_add_triangle(s, 0, tv3(0, 0, 0), tv3(1, 1, 1), tv3(2, 2, 2), DURER_DEFAULT_MATERIAL, NULL),
+    assert_int_equal(durer_scene_add_sphere(s, 0, tv3(0, 0, 0), NAN, DURER_DEFAULT_MATERIAL, NULL),
                      DURER_ERROR_INVALID_ARGUMENT);
-    assert_int_equal(durer_scene_add_triangle(s, 0, tv3(0, 0, 0), tv3(0, 0, 0), tv3(1, 0, 0), DURER_DEFAULT_MATERIAL, NULL),
+    assert_int_equal(
+        durer_scene_add_triangle(s, 0, tv3(0, 0, 0), tv3(1, 1, 1), tv3(2, 2, 2), DURER_DEFAULT_MATERIAL, NULL),
+        DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(
+        durer_scene_add_triangle(s, 0, tv3(0, 0, 0), tv3(0, 0, 0), tv3(1, 0, 0), DURER_DEFAULT_MATERIAL, NULL),
+        DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_scene_add_box(s, 0, tv3(1, 0, 0), tv3(0, 1, 1), DURER_DEFAULT_MATERIAL, NULL),
                      DURER_ERROR_INVALID_ARGUMENT);
-    assert_int_equal(durer_scene_add_box(s, 0, tv3(1, 0, 0), tv3(0, 1, 1), DURER_DEFAULT_MATERIAL, NULL), DURER_ERROR_INVALID_ARGUMENT);
-    assert_int_equal(durer_scene_add_plane(s, 0, tv3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, NULL), DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_scene_add_plane(s, 0, tv3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, NULL),
+                     DURER_ERROR_INVALID_ARGUMENT);
     line[0] = tv3(0, 0, 0);
     line[1] = tv3(1, 0, 0);
     line[2] = tv3(2, 0, 0);
-    assert_int_equal(durer_scene_add_polygon(s, 0, line, 3, DURER_DEFAULT_MATERIAL, NULL), DURER_ERROR_INVALID_ARGUMENT);
-    assert_int_equal(durer_scene_add_polygon(s, 0, line, 2, DURER_DEFAULT_MATERIAL, NULL), DURER_ERROR_INVALID_ARGUMENT);
-    assert_int_equal(durer_scene_add_polygon(s, 0, NULL, 3, DURER_DEFAULT_MATERIAL, NULL), DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_scene_add_polygon(s, 0, line, 3, DURER_DEFAULT_MATERIAL, NULL),
+                     DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_scene_add_polygon(s, 0, line, 2, DURER_DEFAULT_MATERIAL, NULL),
+                     DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_scene_add_polygon(s, 0, NULL, 3, DURER_DEFAULT_MATERIAL, NULL),
+                     DURER_ERROR_INVALID_ARGUMENT);
     /* unknown group or material */
-    assert_int_equal(durer_scene_add_sphere(s, 7, tv3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, NULL), DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_scene_add_sphere(s, 7, tv3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, NULL),
+                     DURER_ERROR_INVALID_ARGUMENT);
     assert_non_null(strstr(durer_scene_error(s), "no group 7"));
     assert_int_equal(durer_scene_add_sphere(s, 0, tv3(0, 0, 0), 1, 3, NULL), DURER_ERROR_INVALID_ARGUMENT);
     assert_non_null(strstr(durer_scene_error(s), "no material 3"));
@@ -63,7 +75,8 @@ static void test_dense_ids(void **state)
     (void)state;
     assert_int_equal(durer_scene_add_sphere(s, 0, tv3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
     assert_int_equal(id, 0);
-    assert_int_equal(durer_scene_add_sphere(s, 0, tv3(0, 0, 0), -1, DURER_DEFAULT_MATERIAL, &id), DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_scene_add_sphere(s, 0, tv3(0, 0, 0), -1, DURER_DEFAULT_MATERIAL, &id),
+                     DURER_ERROR_INVALID_ARGUMENT);
     assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
     assert_int_equal(g, 1);
     assert_int_equal(durer_scene_add_box(s, g, tv3(0, 0, 0), tv3(1, 1, 1), DURER_DEFAULT_MATERIAL, &id), DURER_OK);
@@ -100,7 +113,8 @@ static void test_lifecycle(void **state)
     assert_int_equal(durer_scene_commit(s), DURER_OK);
     assert_true(durer_scene_is_committed(s));
     assert_int_equal(durer_scene_commit(s), DURER_ERROR_COMMITTED);
-    assert_int_equal(durer_scene_add_sphere(s, 0, tv3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, NULL), DURER_ERROR_COMMITTED);
+    assert_int_equal(durer_scene_add_sphere(s, 0, tv3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, NULL),
+                     DURER_ERROR_COMMITTED);
     assert_non_null(strstr(durer_scene_error(s), "committed"));
     assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, DURER_ACCEL_NONE), DURER_ERROR_COMMITTED);
     assert_int_equal(durer_scene_set_background(s, tcol(0, 0, 0)), DURER_ERROR_COMMITTED);
@@ -179,7 +193,8 @@ static void test_option_ranges(void **state)
         const char *message;
     } want[] = {
         {DURER_OPTION_ACCEL, DURER_ACCEL_GRID, "durer_scene_set_option: accel must be 0..3, got 4"},
-        {DURER_OPTION_SPHERE_METHOD, DURER_SPHERE_TEXTBOOK, "durer_scene_set_option: sphere method must be 0..1, got 2"},
+        {DURER_OPTION_SPHERE_METHOD, DURER_SPHERE_TEXTBOOK,
+         "durer_scene_set_option: sphere method must be 0..1, got 2"},
         {DURER_OPTION_TRIANGLE_METHOD, DURER_TRIANGLE_PROJECT_2D,
          "durer_scene_set_option: triangle method must be 0..3, got 4"},
         {DURER_OPTION_BOX_METHOD, DURER_BOX_LECTURE, "durer_scene_set_option: box method must be 0..1, got 2"},
@@ -244,14 +259,18 @@ static void test_materials_and_lights(void **state)
     assert_int_equal(durer_scene_add_checker(s, NULL, 0, 4, &id), DURER_ERROR_INVALID_ARGUMENT);
     assert_int_equal(durer_scene_add_checker(s, NULL, 0, 0, &id), DURER_OK);
     assert_int_equal(id, 1);
-    assert_int_equal(durer_scene_add_checker(s, NULL, 1, 0, &id), DURER_ERROR_INVALID_ARGUMENT); /* checker of checker */
+    assert_int_equal(durer_scene_add_checker(s, NULL, 1, 0, &id),
+                     DURER_ERROR_INVALID_ARGUMENT); /* checker of checker */
     assert_int_equal(durer_scene_get_material(s, 0, &mi), DURER_OK);
     assert_int_equal(mi.kind, DURER_MATERIAL_PHONG);
     assert_close(mi.phong.diffuse.g, 0.5, 0, 0);
-    assert_int_equal(durer_scene_add_directional_light(s, tv3(0, 0, 0), tcol(1, 1, 1), NULL), DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_scene_add_directional_light(s, tv3(0, 0, 0), tcol(1, 1, 1), NULL),
+                     DURER_ERROR_INVALID_ARGUMENT);
     assert_int_equal(durer_scene_add_directional_light(s, tv3(0, 0, -2), tcol(1, 1, 1), &id), DURER_OK);
-    assert_int_equal(durer_scene_add_point_light(s, tv3(0, 0, 0), tcol(1, 1, 1), 0, 0, 0, NULL), DURER_ERROR_INVALID_ARGUMENT);
-    assert_int_equal(durer_scene_add_point_light(s, tv3(0, 0, 0), tcol(1, 1, 1), -1, 1, 0, NULL), DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_scene_add_point_light(s, tv3(0, 0, 0), tcol(1, 1, 1), 0, 0, 0, NULL),
+                     DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_scene_add_point_light(s, tv3(0, 0, 0), tcol(1, 1, 1), -1, 1, 0, NULL),
+                     DURER_ERROR_INVALID_ARGUMENT);
     assert_int_equal(durer_scene_add_point_light(s, tv3(1, 2, 3), tcol(1, 1, 1), 1, 0, 0, &id), DURER_OK);
     assert_int_equal(durer_scene_light_count(s), 2);
     assert_int_equal(durer_scene_get_light(s, 0, &li), DURER_OK);

@@ -49,7 +49,15 @@ static const ray_case robust_cases[] = {
     {"subnormal component", {-5, 0, 0}, {1, 1e-310, 0}, 0, INFINITY, HIT, 4, {-1, 0, 0}, {-1, 0, 0}, FRONT},
     /* y = 2 + t 1e-310 > 2 for every t > 0 */
     {"subnormal component leaving y = max", {-5, 2, 0}, {1, 1e-310, 0}, 0, INFINITY, MISS},
-    {"subnormal component into y = max", {-5, 2, 0}, {1, -1e-310, 0}, 0, INFINITY, HIT, 4, {-1, 0, 0}, {-1, 2, 0},
+    {"subnormal component into y = max",
+     {-5, 2, 0},
+     {1, -1e-310, 0},
+     0,
+     INFINITY,
+     HIT,
+     4,
+     {-1, 0, 0},
+     {-1, 2, 0},
      FRONT},
     {"huge direction", {-5, 0, 0}, {1e308, 0, 0}, 0, INFINITY, HIT, 4e-308, {-1, 0, 0}, {-1, 0, 0}, FRONT},
     /* at x = -1, y = 3.5 */
@@ -59,8 +67,8 @@ static const ray_case robust_cases[] = {
 static uint32_t add_box(durer_scene *s)
 {
     uint32_t id;
-    assert_int_equal(durer_scene_add_box(s, DURER_ROOT_GROUP, tv3(-1, -2, -3), tv3(1, 2, 3), DURER_DEFAULT_MATERIAL, &id),
-                     DURER_OK);
+    assert_int_equal(
+        durer_scene_add_box(s, DURER_ROOT_GROUP, tv3(-1, -2, -3), tv3(1, 2, 3), DURER_DEFAULT_MATERIAL, &id), DURER_OK);
     return id;
 }
 
@@ -160,9 +168,9 @@ static void test_spans(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_cases_every_method), cmocka_unit_test(test_robust_ieee_cases),
+        cmocka_unit_test(test_cases_every_method),         cmocka_unit_test(test_robust_ieee_cases),
         cmocka_unit_test(test_lecture_flaw_on_slab_plane), cmocka_unit_test(test_box_range),
-        cmocka_unit_test(test_refuses_bad_boxes), cmocka_unit_test(test_spans),
+        cmocka_unit_test(test_refuses_bad_boxes),          cmocka_unit_test(test_spans),
     };
     return cmocka_run_group_tests_name("box", tests, NULL, NULL);
 }

@@ -122,9 +122,9 @@ static void test_bunny_views_match(void **state)
     uint32_t id;
     int side;
     (void)state;
-    assert_int_equal(durer_scene_load_obj(s, DURER_ROOT_GROUP, test_data(COURSE_DIR "/bunny_1k.obj"),
-                                          DURER_DEFAULT_MATERIAL, &id),
-                     DURER_OK);
+    assert_int_equal(
+        durer_scene_load_obj(s, DURER_ROOT_GROUP, test_data(COURSE_DIR "/bunny_1k.obj"), DURER_DEFAULT_MATERIAL, &id),
+        DURER_OK);
     assert_int_equal(durer_scene_commit(s), DURER_OK);
     assert_int_equal(durer_scene_bounds(s, &b), DURER_OK);
     for (side = 0; side < 4; side++) {

@@ -54,8 +54,8 @@ static void test_perspective_basis(void **state)
     durer_ray r;
     (void)state;
     c.position = tv3(1, 2, 3);
-    c.direction = tv3(2, 0, 0); /* any length */
-    c.up = tv3(0, 0, 5);        /* right = (1,0,0)x(0,0,1) = (0,-1,0) */
+    c.direction = tv3(2, 0, 0);                                       /* any length */
+    c.up = tv3(0, 0, 5);                                              /* right = (1,0,0)x(0,0,1) = (0,-1,0) */
     assert_int_equal(durer_camera_ray(&c, 2, 2, 2, 0, &r), DURER_OK); /* top-right corner */
     assert_vec_close(r.origin, 1, 2, 3, 0, 0);
     assert_dir(&r, 1, -1, 1);

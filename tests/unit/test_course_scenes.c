@@ -59,17 +59,17 @@ static void test_counts_match_the_files(void **state)
         const char *name;
         size_t objects, groups, instances, materials, lights;
     } want[] = {
-        {"scene1_01.txt", 1, 1, 0, 1, 0},                      /* one sphere */
-        {"scene1_07.txt", 3, 1, 0, 3, 0},                      /* three spheres */
-        {"scene2_07_sphere_triangles.txt", 3, 1, 0, 3, 1},     /* sphere, two triangles */
+        {"scene1_01.txt", 1, 1, 0, 1, 0},                  /* one sphere */
+        {"scene1_07.txt", 3, 1, 0, 3, 0},                  /* three spheres */
+        {"scene2_07_sphere_triangles.txt", 3, 1, 0, 3, 1}, /* sphere, two triangles */
         {"scene2_13_rotated_squashed_sphere.txt", 1, 2, 1, 1, 1},
         /* Transform { Group { Transform { Transform { mesh } } x 2 } } */
         {"scene2_15_crazy_transforms.txt", 2, 6, 5, 2, 1},
         {"scene3_09_exponent_variations.txt", 9, 1, 0, 9, 1},
         /* outer Transform; then 1, 2 and 3 nested Transforms around 3 meshes */
         {"scene6_10_nested_transformations.txt", 3, 8, 7, 3, 1},
-        {"scene6_13_checkerboard.txt", 2, 1, 0, 6, 2},         /* sphere, plane; 4 Phong + 2 checkers */
-        {"scene6_15_marble_cubes.txt", 4, 5, 4, 12, 1},        /* 4 transformed meshes; 8 Phong + 4 test_textures */
+        {"scene6_13_checkerboard.txt", 2, 1, 0, 6, 2},  /* sphere, plane; 4 Phong + 2 checkers */
+        {"scene6_15_marble_cubes.txt", 4, 5, 4, 12, 1}, /* 4 transformed meshes; 8 Phong + 4 test_textures */
     };
     size_t i;
     (void)state;

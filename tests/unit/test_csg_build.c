@@ -4,9 +4,9 @@
 
 static void triangle(durer_scene *s, uint32_t g)
 {
-    assert_int_equal(durer_scene_add_triangle(s, g, tv3(0, 0, 0), tv3(1, 0, 0), tv3(0, 1, 0), DURER_DEFAULT_MATERIAL,
-                                              NULL),
-                     DURER_OK);
+    assert_int_equal(
+        durer_scene_add_triangle(s, g, tv3(0, 0, 0), tv3(1, 0, 0), tv3(0, 1, 0), DURER_DEFAULT_MATERIAL, NULL),
+        DURER_OK);
 }
 
 static void expect_error(durer_scene *s, int got, int status, const char *message)
@@ -21,8 +21,8 @@ static void test_triangle_refused(void **state)
     uint32_t kids = group(s), id = 77;
     sphere(s, kids, 0, 0, 0, 1);
     triangle(s, kids);
-    expect_error(s, durer_scene_add_csg(s, DURER_ROOT_GROUP, DURER_CSG_UNION, kids, &id),
-                 DURER_ERROR_INVALID_ARGUMENT, "durer_scene_add_csg: object 1 is a triangle, which is not a solid");
+    expect_error(s, durer_scene_add_csg(s, DURER_ROOT_GROUP, DURER_CSG_UNION, kids, &id), DURER_ERROR_INVALID_ARGUMENT,
+                 "durer_scene_add_csg: object 1 is a triangle, which is not a solid");
     assert_int_equal(id, 77);
     assert_int_equal(durer_scene_object_count(s), 2); /* no id was used */
 }
@@ -134,8 +134,7 @@ static void test_bad_operation(void **state)
 {
     durer_scene *s = (durer_scene *)*state;
     uint32_t kids = group(s);
-    expect_error(s, durer_scene_add_csg(s, DURER_ROOT_GROUP, (durer_csg_op)7, kids, NULL),
-                 DURER_ERROR_INVALID_ARGUMENT,
+    expect_error(s, durer_scene_add_csg(s, DURER_ROOT_GROUP, (durer_csg_op)7, kids, NULL), DURER_ERROR_INVALID_ARGUMENT,
                  "durer_scene_add_csg: operation 7 is not union (0), intersection (1) or difference (2)");
 }
 
@@ -156,8 +155,7 @@ static void test_children_instanced(void **state)
     tidentity(m);
     /* Instanced first, then offered as children. */
     assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, kids, m, NULL), DURER_OK);
-    expect_error(s, durer_scene_add_csg(s, DURER_ROOT_GROUP, DURER_CSG_UNION, kids, NULL),
-                 DURER_ERROR_INVALID_ARGUMENT,
+    expect_error(s, durer_scene_add_csg(s, DURER_ROOT_GROUP, DURER_CSG_UNION, kids, NULL), DURER_ERROR_INVALID_ARGUMENT,
                  "durer_scene_add_csg: group 1 is drawn by instance 0, so it cannot hold a CSG object's children");
     /* Children first, then instanced: refused by add_instance. */
     assert_int_equal(durer_scene_add_csg(s, DURER_ROOT_GROUP, DURER_CSG_UNION, other, NULL), DURER_OK);
@@ -172,8 +170,7 @@ static void test_unusable_groups(void **state)
     assert_int_equal(durer_scene_add_csg(s, DURER_ROOT_GROUP, DURER_CSG_UNION, DURER_ROOT_GROUP, NULL),
                      DURER_ERROR_INVALID_ARGUMENT);
     assert_int_equal(durer_scene_add_csg(s, g, DURER_CSG_UNION, g, NULL), DURER_ERROR_INVALID_ARGUMENT);
-    assert_int_equal(durer_scene_add_csg(s, DURER_ROOT_GROUP, DURER_CSG_UNION, 99, NULL),
-                     DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_scene_add_csg(s, DURER_ROOT_GROUP, DURER_CSG_UNION, 99, NULL), DURER_ERROR_INVALID_ARGUMENT);
     assert_int_equal(durer_scene_object_count(s), 0);
 }
 

@@ -88,12 +88,13 @@ static void test_errors(void **state)
                        "} }",
                        DURER_ERROR_INVALID_ARGUMENT, "t.txt:4:1: CSG: object 2 is a triangle, which is not a solid");
     /* Inside a Transform: located at the Transform, the child of the CSG. */
-    expect_scene_error("Group { numObjects 1\n"
-                       "CSG { operation difference\n"
-                       "Sphere { center 0 0 0 radius 1 }\n"
-                       "  Transform { Translate 1 0 0 Polygon { numVertices 3 vertex 0 0 0 vertex 1 0 0 vertex 0 1 0 } }\n"
-                       "} }",
-                       DURER_ERROR_INVALID_ARGUMENT, "t.txt:4:3: CSG: object 2 is a polygon, which is not a solid");
+    expect_scene_error(
+        "Group { numObjects 1\n"
+        "CSG { operation difference\n"
+        "Sphere { center 0 0 0 radius 1 }\n"
+        "  Transform { Translate 1 0 0 Polygon { numVertices 3 vertex 0 0 0 vertex 1 0 0 vertex 0 1 0 } }\n"
+        "} }",
+        DURER_ERROR_INVALID_ARGUMENT, "t.txt:4:3: CSG: object 2 is a polygon, which is not a solid");
     expect_scene_error("Group { numObjects 1\nCSG { operation union Sphere { center 0 0 0 radius 1 } } }",
                        DURER_ERROR_PARSE, "t.txt:2:56: expected two or more objects in CSG (opened at 2:5), found 1");
     expect_scene_error("Group { numObjects 1\nCSG { operation union Sphere { center 0 0 0 radius 1 }",
@@ -118,10 +119,10 @@ static void test_closed_obj(void **state)
     /* At (0.1, 0.05) the test_bite's floor z = 1 - sqrt(0.25 - 0.0125) lies
      * below the face z = 0.85: the sphere, facing its centre. */
     expect_leaf(f.s, tv3(0.1, 0.05, 5), tv3(0, 0, -1), 5 - z, tv3(-0.2, -0.1, 2 * (1 - z)), 0, 2,
-               DURER_DEFAULT_MATERIAL);
+                DURER_DEFAULT_MATERIAL);
     /* At (0.6, 0.1) the sphere is not reached: the face z = 0.3. */
     expect_leaf(f.s, tv3(0.6, 0.1, 5), tv3(0, 0, -1), 4.7, tv3(1 / sqrt(3), 1 / sqrt(3), 1 / sqrt(3)), 0, 1,
-               DURER_DEFAULT_MATERIAL);
+                DURER_DEFAULT_MATERIAL);
     fixture_close(&f);
 }
 
@@ -190,8 +191,7 @@ static void test_plane_cut(void **state)
     (void)state;
     /* Sphere (-1.5, 0, 0) n {(x + y + z)/sqrt 3 < -0.5}: from the centre
      * along the plane's normal, the flat face at distance 1.5/sqrt3 - 0.5. */
-    expect_leaf(s, tv3(-1.5, 0, 0), tv3(1 / r3, 1 / r3, 1 / r3), r3 / 2 - 0.5, tv3(1 / r3, 1 / r3, 1 / r3), 0, 2,
-               1);
+    expect_leaf(s, tv3(-1.5, 0, 0), tv3(1 / r3, 1 / r3, 1 / r3), r3 / 2 - 0.5, tv3(1 / r3, 1 / r3, 1 / r3), 0, 2, 1);
     /* Down x = -1.5, z = 0: the cap is gone above y = 1.5 - sqrt3/2. */
     expect_leaf(s, tv3(-1.5, 5, 0), tv3(0, -1, 0), 5 - y, tv3(1 / r3, 1 / r3, 1 / r3), 0, 2, 1);
     /* Box minus {x + y > 2.5}: down x = 2, the cut at y = 0.5, facing
@@ -233,9 +233,9 @@ static void test_render_all(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_structure),     cmocka_unit_test(test_errors), cmocka_unit_test(test_closed_obj),
-        cmocka_unit_test(test_lens),          cmocka_unit_test(test_bite),   cmocka_unit_test(test_three_spheres),
-        cmocka_unit_test(test_nested),        cmocka_unit_test(test_plane_cut), cmocka_unit_test(test_render_all),
+        cmocka_unit_test(test_structure), cmocka_unit_test(test_errors),    cmocka_unit_test(test_closed_obj),
+        cmocka_unit_test(test_lens),      cmocka_unit_test(test_bite),      cmocka_unit_test(test_three_spheres),
+        cmocka_unit_test(test_nested),    cmocka_unit_test(test_plane_cut), cmocka_unit_test(test_render_all),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -39,8 +39,7 @@ static const ray_case cube_cases[] = {
     {"|d| = 1/2", {-5, 0.2, 0.3}, {0.5, 0, 0}, 0, INFINITY, HIT, 8, {-1, 0, 0}, {-1, 0.2, 0.3}, FRONT},
 };
 
-static durer_scene *mesh_scene(int method, const durer_vec3 *v, size_t nv, const uint32_t *idx, size_t nt,
-                               uint32_t *id)
+static durer_scene *mesh_scene(int method, const durer_vec3 *v, size_t nv, const uint32_t *idx, size_t nt, uint32_t *id)
 {
     durer_scene *s = scene_with(DURER_OPTION_TRIANGLE_METHOD, method);
     assert_int_equal(durer_scene_add_mesh(s, DURER_ROOT_GROUP, v, nv, idx, nt, DURER_DEFAULT_MATERIAL, id), DURER_OK);
@@ -88,8 +87,16 @@ static void test_degenerate_triangles_never_hit(void **state)
     idx[36] = 8, idx[37] = 9, idx[38] = 10; /* collinear along x = y */
     idx[39] = 8, idx[40] = 8, idx[41] = 9;  /* repeats a vertex */
     for (m = 0; m < METHODS; m++) {
-        static const ray_case c = {"through the degenerate ones", {0.1, 0.1, -0.5}, {0, 0, 1}, 0, INFINITY, HIT, 1.5,
-                                   {0, 0, 1}, {0.1, 0.1, 1}, BACK};
+        static const ray_case c = {"through the degenerate ones",
+                                   {0.1, 0.1, -0.5},
+                                   {0, 0, 1},
+                                   0,
+                                   INFINITY,
+                                   HIT,
+                                   1.5,
+                                   {0, 0, 1},
+                                   {0.1, 0.1, 1},
+                                   BACK};
         durer_scene *s = mesh_scene(methods[m], v, 11, idx, 14, &id);
         check_case(s, &c, id, method_names[m]);
         durer_scene_free(s);
@@ -272,10 +279,14 @@ static void test_refuses_bad_meshes(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_cube_every_method),    cmocka_unit_test(test_degenerate_triangles_never_hit),
-        cmocka_unit_test(test_copies_and_bounds),    cmocka_unit_test(test_closedness),
-        cmocka_unit_test(test_spans),                cmocka_unit_test(test_spans_many),
-        cmocka_unit_test(test_open_mesh_has_no_spans), cmocka_unit_test(test_refuses_bad_meshes),
+        cmocka_unit_test(test_cube_every_method),
+        cmocka_unit_test(test_degenerate_triangles_never_hit),
+        cmocka_unit_test(test_copies_and_bounds),
+        cmocka_unit_test(test_closedness),
+        cmocka_unit_test(test_spans),
+        cmocka_unit_test(test_spans_many),
+        cmocka_unit_test(test_open_mesh_has_no_spans),
+        cmocka_unit_test(test_refuses_bad_meshes),
     };
     return cmocka_run_group_tests_name("mesh", tests, NULL, NULL);
 }

@@ -40,7 +40,10 @@ static int b_directional(durer_scene *s)
 {
     return durer_scene_add_directional_light(s, tv3(0, 0, -1), tcol(1, 1, 1), NULL);
 }
-static int b_point(durer_scene *s) { return durer_scene_add_point_light(s, tv3(0, 0, 5), tcol(1, 1, 1), 1, 0, 0, NULL); }
+static int b_point(durer_scene *s)
+{
+    return durer_scene_add_point_light(s, tv3(0, 0, 5), tcol(1, 1, 1), 1, 0, 0, NULL);
+}
 static int b_background(durer_scene *s) { return durer_scene_set_background(s, tcol(0, 0, 0)); }
 static int b_ambient(durer_scene *s) { return durer_scene_set_ambient(s, tcol(0.1, 0.1, 0.1)); }
 static int b_camera(durer_scene *s)
@@ -98,13 +101,27 @@ static const struct {
     const char *name;
     build_fn fn;
 } building[] = {
-    {"add_material", b_material},   {"add_checker", b_checker},       {"add_directional_light", b_directional},
-    {"add_point_light", b_point},   {"set_background", b_background}, {"set_ambient", b_ambient},
-    {"set_camera", b_camera},       {"set_option", b_option},         {"add_group", b_group},
-    {"add_sphere", b_sphere},       {"add_plane", b_plane},           {"add_box", b_box},
-    {"add_triangle", b_triangle},   {"add_polygon", b_polygon},       {"add_mesh", b_mesh},
-    {"add_instance", b_instance},   {"add_csg", b_csg},               {"load_memory", b_load_memory},
-    {"load_obj_memory", b_load_obj_memory}, {"load", b_load},         {"load_obj", b_load_obj},
+    {"add_material", b_material},
+    {"add_checker", b_checker},
+    {"add_directional_light", b_directional},
+    {"add_point_light", b_point},
+    {"set_background", b_background},
+    {"set_ambient", b_ambient},
+    {"set_camera", b_camera},
+    {"set_option", b_option},
+    {"add_group", b_group},
+    {"add_sphere", b_sphere},
+    {"add_plane", b_plane},
+    {"add_box", b_box},
+    {"add_triangle", b_triangle},
+    {"add_polygon", b_polygon},
+    {"add_mesh", b_mesh},
+    {"add_instance", b_instance},
+    {"add_csg", b_csg},
+    {"load_memory", b_load_memory},
+    {"load_obj_memory", b_load_obj_memory},
+    {"load", b_load},
+    {"load_obj", b_load_obj},
     {"commit", b_commit},
 };
 #define BUILDING (sizeof building / sizeof building[0])

@@ -162,8 +162,9 @@ static void test_course_cube_from_file(void **state)
     size_t i;
     (void)state;
     fixture_open(&f);
-    assert_int_equal(durer_scene_load_obj(f.s, DURER_ROOT_GROUP, test_data(COURSE_DIR "/cube.obj"), DURER_DEFAULT_MATERIAL, &id),
-                     DURER_OK);
+    assert_int_equal(
+        durer_scene_load_obj(f.s, DURER_ROOT_GROUP, test_data(COURSE_DIR "/cube.obj"), DURER_DEFAULT_MATERIAL, &id),
+        DURER_OK);
     assert_int_equal(durer_scene_get_object(f.s, id, &info), DURER_OK);
     assert_int_equal(info.u.mesh.vertex_count, 8);
     assert_int_equal(info.u.mesh.triangle_count, 12);
@@ -192,8 +193,9 @@ static void test_file_errors(void **state)
     char message[1024];
     (void)state;
     fixture_open(&f);
-    assert_int_equal(durer_scene_load_obj(f.s, DURER_ROOT_GROUP, SCENES_DIR "/no_such.obj", DURER_DEFAULT_MATERIAL, NULL),
-                     DURER_ERROR_IO);
+    assert_int_equal(
+        durer_scene_load_obj(f.s, DURER_ROOT_GROUP, SCENES_DIR "/no_such.obj", DURER_DEFAULT_MATERIAL, NULL),
+        DURER_ERROR_IO);
     snprintf(message, sizeof message, "cannot open OBJ file '%s': %s", SCENES_DIR "/no_such.obj", strerror(ENOENT));
     assert_string_equal(durer_scene_error(f.s), message);
     assert_int_equal(f.msgs.errors, 1);

@@ -31,11 +31,12 @@ static void test_unknown_keywords(void **state)
                        "  centre 0 0 0\n",
                        DURER_ERROR_PARSE,
                        "t.txt:4:3: unknown keyword 'centre' in Sphere: expected 'center', 'radius' or '}'");
-    expect_scene_error("Lights {\n"
-                       " numLights 1\n"
-                       " SpotLight { }\n",
-                       DURER_ERROR_PARSE,
-                       "t.txt:3:2: unknown keyword 'SpotLight' in Lights: expected DirectionalLight, PointLight or '}'");
+    expect_scene_error(
+        "Lights {\n"
+        " numLights 1\n"
+        " SpotLight { }\n",
+        DURER_ERROR_PARSE,
+        "t.txt:3:2: unknown keyword 'SpotLight' in Lights: expected DirectionalLight, PointLight or '}'");
     expect_scene_error("Materials { numMaterials 1 Glass { } }", DURER_ERROR_PARSE,
                        "t.txt:1:28: unknown keyword 'Glass' in Materials: expected Material, PhongMaterial, "
                        "Checkerboard, Noise, Marble, Wood or '}'");
@@ -43,10 +44,11 @@ static void test_unknown_keywords(void **state)
                        DURER_ERROR_PARSE,
                        "t.txt:1:34: unknown keyword 'Shear' in Transform: expected a transform (Scale, UniformScale, "
                        "Translate, XRotate, YRotate, ZRotate, Rotate, Matrix) or an object (" OBJECTS ")");
-    expect_scene_error("Materials { numMaterials 3 Material { } Material { }\n"
-                       "  Checkerboard { materialIndex 0 materialIndex 1 octaves 2 } }",
-                       DURER_ERROR_PARSE,
-                       "t.txt:2:50: unknown keyword 'octaves' in Checkerboard: expected 'Transform', 'materialIndex' or '}'");
+    expect_scene_error(
+        "Materials { numMaterials 3 Material { } Material { }\n"
+        "  Checkerboard { materialIndex 0 materialIndex 1 octaves 2 } }",
+        DURER_ERROR_PARSE,
+        "t.txt:2:50: unknown keyword 'octaves' in Checkerboard: expected 'Transform', 'materialIndex' or '}'");
 }
 
 /* A scene of one Sphere statement, which starts at line 3, column 2. */
@@ -151,8 +153,8 @@ static void test_obj_files_missing_or_unreadable(void **state)
     char text[256], message[1024];
     (void)state;
     snprintf(text, sizeof text, "%s TriangleMesh { obj_file nothere.obj }\n}\n", sphere_group_open);
-    snprintf(message, sizeof message,
-             "t.txt:3:26: TriangleMesh: cannot open OBJ file '%s/nothere.obj': %s", SCENES_DIR, strerror(ENOENT));
+    snprintf(message, sizeof message, "t.txt:3:26: TriangleMesh: cannot open OBJ file '%s/nothere.obj': %s", SCENES_DIR,
+             strerror(ENOENT));
     expect_scene_error_in(SCENES_DIR, text, DURER_ERROR_IO, message);
     /* A folder opens but cannot be read. */
     snprintf(text, sizeof text, "%s TriangleMesh { obj_file scenes }\n}\n", sphere_group_open);
@@ -182,20 +184,22 @@ static void test_obj_errors_carry_both_locations(void **state)
 static void test_bad_material_indices(void **state)
 {
     (void)state;
-    expect_scene_error("Materials {\n"
-                       " numMaterials 1\n"
-                       " Material { }\n"
-                       "}\n"
-                       "Group {\n"
-                       " numObjects 0\n"
-                       " MaterialIndex 1\n"
-                       "}\n",
-                       DURER_ERROR_PARSE,
-                       "t.txt:7:16: material index 1 is out of range: 1 material is declared before it (indices 0 to 0)");
-    expect_scene_error("Materials { numMaterials 3 Material { } Material { }\n"
-                       "  Checkerboard { materialIndex 0 materialIndex 2 } }",
-                       DURER_ERROR_PARSE,
-                       "t.txt:2:48: material index 2 is out of range: 2 materials are declared before it (indices 0 to 1)");
+    expect_scene_error(
+        "Materials {\n"
+        " numMaterials 1\n"
+        " Material { }\n"
+        "}\n"
+        "Group {\n"
+        " numObjects 0\n"
+        " MaterialIndex 1\n"
+        "}\n",
+        DURER_ERROR_PARSE,
+        "t.txt:7:16: material index 1 is out of range: 1 material is declared before it (indices 0 to 0)");
+    expect_scene_error(
+        "Materials { numMaterials 3 Material { } Material { }\n"
+        "  Checkerboard { materialIndex 0 materialIndex 2 } }",
+        DURER_ERROR_PARSE,
+        "t.txt:2:48: material index 2 is out of range: 2 materials are declared before it (indices 0 to 1)");
     expect_scene_error("Materials { numMaterials 2 Material { }\n"
                        "  Noise { materialIndex 0 } }",
                        DURER_ERROR_PARSE,
@@ -212,8 +216,7 @@ static void test_unterminated_blocks(void **state)
     expect_scene_error("Background { color 1 1 1", DURER_ERROR_PARSE,
                        "t.txt:1:25: expected '}' to close Background (opened at 1:12), found end of file");
     expect_scene_error("Group { numObjects 1 Transform { Rotate { 0 0 1 90 5 } Sphere { center 0 0 0 radius 1 } } }",
-                       DURER_ERROR_PARSE,
-                       "t.txt:1:52: expected '}' to close Rotate (opened at 1:41), found '5'");
+                       DURER_ERROR_PARSE, "t.txt:1:52: expected '}' to close Rotate (opened at 1:41), found '5'");
     expect_scene_error("Group { numObjects 1 Transform { Scale 1 1 1 Sphere { center 0 0 0 radius 1 } Sphere",
                        DURER_ERROR_PARSE,
                        "t.txt:1:79: expected '}' to close Transform (opened at 1:32), found 'Sphere'");
@@ -265,7 +268,8 @@ static void test_transform_errors(void **state)
     expect_scene_error("Group { numObjects 1 Transform { UniformScale 1e-60 UniformScale 1e-60\n"
                        "  Sphere { center 0 0 0 radius 1 } } }",
                        DURER_ERROR_PARSE,
-                       "t.txt:1:53: the transform is singular or nearly so (condition number above 2^40) once 'UniformScale' is applied");
+                       "t.txt:1:53: the transform is singular or nearly so (condition number above 2^40) once "
+                       "'UniformScale' is applied");
 }
 
 /* Errors of the building calls come back located at their statement. */
@@ -318,8 +322,9 @@ static void test_nesting_is_limited(void **state)
     (void)state;
     text = repeat("", "Group {\nnumObjects 1\n", 100000);
     /* the 129th Group opens line 2 * 128 + 1 */
-    expect_scene_error(text, DURER_ERROR_LIMIT,
-                       "t.txt:257:1: 'Group' nested too deeply: at most 128 Group/Transform levels (DURER_MAX_NESTING)");
+    expect_scene_error(
+        text, DURER_ERROR_LIMIT,
+        "t.txt:257:1: 'Group' nested too deeply: at most 128 Group/Transform levels (DURER_MAX_NESTING)");
     free(text);
     text = repeat("Group { numObjects 1\n", "Transform {\n", 100000);
     expect_scene_error(text, DURER_ERROR_LIMIT,
@@ -394,8 +399,8 @@ static void failing_free(void *user, void *ptr, size_t size) { counting_free(&((
  * or a leak; with enough memory the load succeeds. */
 static void test_out_of_memory_anywhere(void **state)
 {
-    static const char *const files[] = {COURSE_DIR "/scene2_15_crazy_transforms.txt",
-                                        SCENES_DIR "/polygon_concave.txt", COURSE_DIR "/scene6_13_checkerboard.txt"};
+    static const char *const files[] = {COURSE_DIR "/scene2_15_crazy_transforms.txt", SCENES_DIR "/polygon_concave.txt",
+                                        COURSE_DIR "/scene6_13_checkerboard.txt"};
     size_t k;
     (void)state;
     for (k = 0; k < sizeof files / sizeof files[0]; k++) {

@@ -81,7 +81,8 @@ static void test_defaults(void **state)
     assert_close(c.g, 0.5, 0, 0);
     fixture_close(&f);
 
-    load_ok(&f, "Lights { numLights 1 DirectionalLight { direction 0 -1 0 color 1 1 1 } }\nBackground { color 0 0.25 1 }",
+    load_ok(&f,
+            "Lights { numLights 1 DirectionalLight { direction 0 -1 0 color 1 1 1 } }\nBackground { color 0 0.25 1 }",
             NULL);
     c = durer_scene_get_ambient(f.s);
     assert_close(c.r, 0, 0, 0);
@@ -138,8 +139,8 @@ static void test_lights_and_cameras(void **state)
  * Transform adds a group and an instance, in file order too. */
 static void test_ids_follow_file_order(void **state)
 {
-    static const durer_object_type types[] = {DURER_OBJECT_SPHERE,  DURER_OBJECT_PLANE,   DURER_OBJECT_TRIANGLE,
-                                              DURER_OBJECT_BOX,     DURER_OBJECT_POLYGON, DURER_OBJECT_MESH};
+    static const durer_object_type types[] = {DURER_OBJECT_SPHERE, DURER_OBJECT_PLANE,   DURER_OBJECT_TRIANGLE,
+                                              DURER_OBJECT_BOX,    DURER_OBJECT_POLYGON, DURER_OBJECT_MESH};
     fixture f;
     durer_object_info o;
     durer_instance_info in;
@@ -235,12 +236,13 @@ static void test_first_op_is_outermost(void **state)
     static const double ts[16] = {2, 0, 0, 1, 0, 2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 1};
     int i;
     (void)state;
-    load_ok(&f,
-            "Group { numObjects 2\n"
-            "  Transform { Translate 1 0 0 Scale 2 2 2 Sphere { center 0 0 0 radius 1 } }\n"
-            "  Transform { Scale 2 2 2 Translate 1 0 0 Transform { Translate 0 0 10 Sphere { center 0 0 0 radius 1 } } }\n"
-            "}\n",
-            NULL);
+    load_ok(
+        &f,
+        "Group { numObjects 2\n"
+        "  Transform { Translate 1 0 0 Scale 2 2 2 Sphere { center 0 0 0 radius 1 } }\n"
+        "  Transform { Scale 2 2 2 Translate 1 0 0 Transform { Translate 0 0 10 Sphere { center 0 0 0 radius 1 } } }\n"
+        "}\n",
+        NULL);
     assert_int_equal(durer_scene_get_instance(f.s, 0, &in), DURER_OK);
     for (i = 0; i < 16; i++) assert_close(in.matrix[i], ts[i], 0, 0);
     commit(&f);
@@ -274,7 +276,7 @@ static void test_rotations(void **state)
     const double ry90[12] = {0, 0, 1, 0, 0, 1, 0, 0, -1, 0, 0, 0};
     const double rz90[12] = {0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0};
     const double rz30[12] = {c30, -0.5, 0, 0, 0.5, c30, 0, 0, 0, 0, 1, 0};
-    const double cyc[12] = {0, 0, 1, 0, 1, 0, 0, 0, 0, 1, 0, 0}; /* 120 degrees about (1,1,1): x -> y -> z */
+    const double cyc[12] = {0, 0, 1, 0, 1, 0, 0, 0, 0, 1, 0, 0};     /* 120 degrees about (1,1,1): x -> y -> z */
     const double rxm450[12] = {1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0}; /* -450 = -90 */
     const double *want[6];
     int i;
@@ -428,14 +430,15 @@ static void test_checkerboard_and_texture_stand_ins(void **state)
 {
     fixture f;
     durer_material_info m;
-    const char *text = "Materials { numMaterials 5\n"
-                       "  Material { diffuseColor 1 0 0 }\n"
-                       "  Material { diffuseColor 0 0 1 }\n"
-                       "  Checkerboard { materialIndex 1 materialIndex 0 Transform { Translate 1 2 3 UniformScale 4 } }\n"
-                       "  Wood { Transform { XRotate 10 } materialIndex 2 materialIndex 0\n"
-                       "         octaves 3 frequency 2 amplitude 1 }\n"
-                       "  Marble { materialIndex 1 materialIndex 2 }\n"
-                       "}\n";
+    const char *text =
+        "Materials { numMaterials 5\n"
+        "  Material { diffuseColor 1 0 0 }\n"
+        "  Material { diffuseColor 0 0 1 }\n"
+        "  Checkerboard { materialIndex 1 materialIndex 0 Transform { Translate 1 2 3 UniformScale 4 } }\n"
+        "  Wood { Transform { XRotate 10 } materialIndex 2 materialIndex 0\n"
+        "         octaves 3 frequency 2 amplitude 1 }\n"
+        "  Marble { materialIndex 1 materialIndex 2 }\n"
+        "}\n";
     (void)state;
     load_ok(&f, text, NULL);
     assert_int_equal(durer_scene_get_material(f.s, 2, &m), DURER_OK);
@@ -455,10 +458,12 @@ static void test_checkerboard_and_texture_stand_ins(void **state)
     assert_int_equal(m.kind, DURER_MATERIAL_PHONG);
     assert_close(m.phong.diffuse.b, 1, 0, 0);
     assert_int_equal(f.msgs.warnings, 2);
-    assert_string_equal(f.msgs.warning[0],
-                        "t.txt:5:3: Wood is read but not rendered: it shades with its first material (materialIndex 2)");
-    assert_string_equal(f.msgs.warning[1],
-                        "t.txt:7:3: Marble is read but not rendered: it shades with its first material (materialIndex 1)");
+    assert_string_equal(
+        f.msgs.warning[0],
+        "t.txt:5:3: Wood is read but not rendered: it shades with its first material (materialIndex 2)");
+    assert_string_equal(
+        f.msgs.warning[1],
+        "t.txt:7:3: Marble is read but not rendered: it shades with its first material (materialIndex 1)");
     fixture_close(&f);
 }
 
@@ -523,14 +528,15 @@ static void test_scene_suite_cube_faces_point_out(void **state)
     int k;
     (void)state;
     fixture_open(&f);
-    assert_int_equal(durer_scene_load_obj(f.s, DURER_ROOT_GROUP, SCENES_DIR "/cube_quads.obj", DURER_DEFAULT_MATERIAL,
-                                          NULL),
-                     DURER_OK);
+    assert_int_equal(
+        durer_scene_load_obj(f.s, DURER_ROOT_GROUP, SCENES_DIR "/cube_quads.obj", DURER_DEFAULT_MATERIAL, NULL),
+        DURER_OK);
     commit(&f);
     for (k = 0; k < 6; k++) {
         durer_vec3 d = tv3(dirs[k][0], dirs[k][1], dirs[k][2]);
         /* from 5 d, off the face's centre sideways (no part along d) */
-        durer_vec3 o = tv3(5 * d.x + 0.1 * (1 - fabs(d.x)), 5 * d.y + 0.2 * (1 - fabs(d.y)), 5 * d.z + 0.3 * (1 - fabs(d.z)));
+        durer_vec3 o =
+            tv3(5 * d.x + 0.1 * (1 - fabs(d.x)), 5 * d.y + 0.2 * (1 - fabs(d.y)), 5 * d.z + 0.3 * (1 - fabs(d.z)));
         assert_int_equal(cast(f.s, o, tv3(-d.x, -d.y, -d.z), &hit), DURER_HIT);
         assert_close(hit.t, 4, EPS, 0);
         assert_vec_close(hit.normal, d.x, d.y, d.z, EPS, EPS);
@@ -543,11 +549,21 @@ static void test_scene_suite_cube_faces_point_out(void **state)
 static void test_scene_suite_loads_and_renders(void **state)
 {
     static const char *const suite[] = {
-        "sphere.txt",          "plane.txt",           "box.txt",
-        "triangle.txt",        "polygon_convex.txt",  "polygon_concave.txt",
-        "mesh.txt",            "mesh_instanced.txt",  "camera_orthographic.txt",
-        "camera_perspective.txt", "transform_anisotropic.txt", "transform_nested.txt",
-        "transform_shear.txt", "lights_point.txt",    "lights_directional.txt",
+        "sphere.txt",
+        "plane.txt",
+        "box.txt",
+        "triangle.txt",
+        "polygon_convex.txt",
+        "polygon_concave.txt",
+        "mesh.txt",
+        "mesh_instanced.txt",
+        "camera_orthographic.txt",
+        "camera_perspective.txt",
+        "transform_anisotropic.txt",
+        "transform_nested.txt",
+        "transform_shear.txt",
+        "lights_point.txt",
+        "lights_directional.txt",
         "checkerboard.txt",
     };
     size_t k;

@@ -25,7 +25,16 @@ static const ray_case z2_cases[] = {
 /* x + y = 2, given as normal (1, 1, 0) and offset 2 (so n.P = sqrt 2). */
 static const ray_case diagonal_cases[] = {
     {"along x", {0, 0, 0}, {1, 0, 0}, 0, INFINITY, HIT, 2, {1 / S2, 1 / S2, 0}, {2, 0, 0}, BACK},
-    {"along -y from the normal's side", {0, 5, 7}, {0, -1, 0}, 0, INFINITY, HIT, 3, {1 / S2, 1 / S2, 0}, {0, 2, 7}, FRONT},
+    {"along -y from the normal's side",
+     {0, 5, 7},
+     {0, -1, 0},
+     0,
+     INFINITY,
+     HIT,
+     3,
+     {1 / S2, 1 / S2, 0},
+     {0, 2, 7},
+     FRONT},
     {"along z: parallel", {0, 0, 0}, {0, 0, 1}, -INFINITY, INFINITY, MISS},
 };
 

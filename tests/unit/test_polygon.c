@@ -21,7 +21,8 @@ static const ray_case square_cases[] = {
 };
 
 /* A U: the notch is 1 < x < 2, 1 < y <= 3. */
-static const durer_vec3 u_shape[] = {{0, 0, 0}, {3, 0, 0}, {3, 3, 0}, {2, 3, 0}, {2, 1, 0}, {1, 1, 0}, {1, 3, 0}, {0, 3, 0}};
+static const durer_vec3 u_shape[] = {{0, 0, 0}, {3, 0, 0}, {3, 3, 0}, {2, 3, 0},
+                                     {2, 1, 0}, {1, 1, 0}, {1, 3, 0}, {0, 3, 0}};
 static const ray_case u_cases[] = {
     {"notch", {1.5, 2, 1}, {0, 0, -1}, 0, INFINITY, MISS},
     {"notch, near its floor", {1.5, 1.01, 1}, {0, 0, -1}, 0, INFINITY, MISS},
@@ -156,8 +157,9 @@ static void test_refuses_bad_polygons(void **state)
     check_refused(s, durer_scene_add_polygon(s, 0, line, 4, DURER_DEFAULT_MATERIAL, NULL), "degenerate");
     check_refused(s, durer_scene_add_polygon(s, 0, bad, 4, DURER_DEFAULT_MATERIAL, NULL), "not finite");
     check_refused(s, durer_scene_add_polygon(s, 0, NULL, 4, DURER_DEFAULT_MATERIAL, NULL), "NULL");
-    assert_int_equal(durer_scene_add_polygon(s, 0, square, DURER_MAX_POLYGON_VERTICES + 1, DURER_DEFAULT_MATERIAL, NULL),
-                     DURER_ERROR_LIMIT);
+    assert_int_equal(
+        durer_scene_add_polygon(s, 0, square, DURER_MAX_POLYGON_VERTICES + 1, DURER_DEFAULT_MATERIAL, NULL),
+        DURER_ERROR_LIMIT);
     assert_int_equal(durer_scene_object_count(s), 0);
     durer_scene_free(s);
 }
@@ -172,10 +174,14 @@ static void test_no_spans(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_square),          cmocka_unit_test(test_concave),
-        cmocka_unit_test(test_tilted),          cmocka_unit_test(test_star_even_odd),
-        cmocka_unit_test(test_vertices_copied), cmocka_unit_test(test_coplanarity_is_relative),
-        cmocka_unit_test(test_refuses_bad_polygons), cmocka_unit_test(test_no_spans),
+        cmocka_unit_test(test_square),
+        cmocka_unit_test(test_concave),
+        cmocka_unit_test(test_tilted),
+        cmocka_unit_test(test_star_even_odd),
+        cmocka_unit_test(test_vertices_copied),
+        cmocka_unit_test(test_coplanarity_is_relative),
+        cmocka_unit_test(test_refuses_bad_polygons),
+        cmocka_unit_test(test_no_spans),
     };
     return cmocka_run_group_tests_name("polygon", tests, NULL, NULL);
 }

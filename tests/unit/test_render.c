@@ -105,8 +105,9 @@ static void test_back_faces(void **state)
     (void)state;
     assert_int_equal(durer_scene_add_material(s, &m, &mat), DURER_OK);
     /* normal (v1-v0)x(v2-v0) = -z: facing away from the camera */
-    assert_int_equal(durer_scene_add_triangle(s, DURER_ROOT_GROUP, tv3(-1, -1, 0), tv3(0, 1, 0), tv3(1, -1, 0), mat, NULL),
-                     DURER_OK);
+    assert_int_equal(
+        durer_scene_add_triangle(s, DURER_ROOT_GROUP, tv3(-1, -1, 0), tv3(0, 1, 0), tv3(1, -1, 0), mat, NULL),
+        DURER_OK);
     assert_int_equal(durer_scene_add_directional_light(s, tv3(0, 0, -1), tcol(1, 1, 1), NULL), DURER_OK);
     assert_int_equal(durer_scene_add_directional_light(s, tv3(0, 0, 1), tcol(5, 5, 5), NULL), DURER_OK); /* behind */
     assert_int_equal(durer_scene_commit(s), DURER_OK);
@@ -229,8 +230,9 @@ static durer_scene *busy_scene(void)
     assert_int_equal(durer_scene_add_sphere(s, DURER_ROOT_GROUP, tv3(0, 0, 0), 1, mat, NULL), DURER_OK);
     assert_int_equal(durer_scene_add_plane(s, DURER_ROOT_GROUP, tv3(0, 1, 0), -1.5, mat, NULL), DURER_OK);
     assert_int_equal(durer_scene_add_box(s, DURER_ROOT_GROUP, tv3(-2, -1, -1), tv3(-1.2, 0.5, 0), mat, NULL), DURER_OK);
-    assert_int_equal(durer_scene_add_triangle(s, DURER_ROOT_GROUP, tv3(1, -1, 0), tv3(2, -1, 0), tv3(1.5, 0, 0.5), mat, NULL),
-                     DURER_OK);
+    assert_int_equal(
+        durer_scene_add_triangle(s, DURER_ROOT_GROUP, tv3(1, -1, 0), tv3(2, -1, 0), tv3(1.5, 0, 0.5), mat, NULL),
+        DURER_OK);
     assert_int_equal(durer_scene_add_polygon(s, DURER_ROOT_GROUP, poly, 5, mat, NULL), DURER_OK);
     assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
     assert_int_equal(durer_scene_add_mesh(s, g, quad, 4, idx, 2, mat, NULL), DURER_OK);
@@ -462,11 +464,16 @@ static void test_options_and_errors(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_phong_directional), cmocka_unit_test(test_phong_point_light),
-        cmocka_unit_test(test_back_faces),        cmocka_unit_test(test_supersampling),
-        cmocka_unit_test(test_shadows),           cmocka_unit_test(test_checker),
-        cmocka_unit_test(test_buffers_match_cast), cmocka_unit_test(test_deterministic_threads),
-        cmocka_unit_test(test_options_and_errors), cmocka_unit_test(test_progress_counts_pixels),
+        cmocka_unit_test(test_phong_directional),
+        cmocka_unit_test(test_phong_point_light),
+        cmocka_unit_test(test_back_faces),
+        cmocka_unit_test(test_supersampling),
+        cmocka_unit_test(test_shadows),
+        cmocka_unit_test(test_checker),
+        cmocka_unit_test(test_buffers_match_cast),
+        cmocka_unit_test(test_deterministic_threads),
+        cmocka_unit_test(test_options_and_errors),
+        cmocka_unit_test(test_progress_counts_pixels),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -16,8 +16,16 @@ static const ray_case cases[] = {
     /* (x-1)^2 + 1 = 4: x = 1 + sqrt(3); the normal is (sqrt(3), 1, 0) / 2 */
     {"inside off centre", {1, 3, 3}, {1, 0, 0}, 0, INFINITY, HIT, R3, {R3 / 2, 0.5, 0}, {1 + R3, 3, 3}, BACK},
     /* the centre is 5 sqrt(3) away along the unit diagonal, |d| = sqrt(3) */
-    {"diagonal", {-4, -3, -2}, {1, 1, 1}, 0, INFINITY, HIT, 5 - 2 / R3, {-1 / R3, -1 / R3, -1 / R3},
-     {1 - 2 / R3, 2 - 2 / R3, 3 - 2 / R3}, FRONT},
+    {"diagonal",
+     {-4, -3, -2},
+     {1, 1, 1},
+     0,
+     INFINITY,
+     HIT,
+     5 - 2 / R3,
+     {-1 / R3, -1 / R3, -1 / R3},
+     {1 - 2 / R3, 2 - 2 / R3, 3 - 2 / R3},
+     FRONT},
     /* touches at (1, 4, 3); d.n = 0 is not the front */
     {"tangent", {-5, 4, 3}, {1, 0, 0}, 0, INFINITY, HIT, 6, {0, 1, 0}, {1, 4, 3}, BACK},
     {"just past the tangent", {-5, 4 + 1e-9, 3}, {1, 0, 0}, 0, INFINITY, MISS},
@@ -101,8 +109,9 @@ static void test_smallest_radius_normal(void **state)
         durer_ray r = tray(tv3(-7.875, -7.875, -7.875), tv3(-7.875, -7.875, -7.875));
         durer_hit h;
         const double k = 1 / sqrt(3.0);
-        assert_int_equal(durer_scene_add_sphere(s, DURER_ROOT_GROUP, tv3(-12, -12, -12), 0x1p-1074, DURER_DEFAULT_MATERIAL, NULL),
-                         DURER_OK);
+        assert_int_equal(
+            durer_scene_add_sphere(s, DURER_ROOT_GROUP, tv3(-12, -12, -12), 0x1p-1074, DURER_DEFAULT_MATERIAL, NULL),
+            DURER_OK);
         assert_int_equal(durer_scene_commit(s), DURER_OK);
         r.tmin = -INFINITY;
         if (durer_cast(s, &r, &h) == DURER_HIT) {
@@ -162,10 +171,10 @@ static void test_spans(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_cases_every_method), cmocka_unit_test(test_stable_far_away),
-        cmocka_unit_test(test_stable_far_root_near_surface),
-        cmocka_unit_test(test_bounds),             cmocka_unit_test(test_refuses_bad_spheres),
-        cmocka_unit_test(test_spans), cmocka_unit_test(test_smallest_radius_normal),
+        cmocka_unit_test(test_cases_every_method),           cmocka_unit_test(test_stable_far_away),
+        cmocka_unit_test(test_stable_far_root_near_surface), cmocka_unit_test(test_bounds),
+        cmocka_unit_test(test_refuses_bad_spheres),          cmocka_unit_test(test_spans),
+        cmocka_unit_test(test_smallest_radius_normal),
     };
     return cmocka_run_group_tests_name("sphere", tests, NULL, NULL);
 }

@@ -108,10 +108,13 @@ static void test_rotate(void **state)
     durer_ray r = tray(tv3(0, 10, 0), tv3(0, -1, 0));
     (void)state;
     tidentity(m);
-    m[0] = 0; m[1] = -1; /* x' = -y */
-    m[4] = 1; m[5] = 0;  /* y' =  x */
+    m[0] = 0;
+    m[1] = -1; /* x' = -y */
+    m[4] = 1;
+    m[5] = 0; /* y' =  x */
     assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
-    assert_int_equal(durer_scene_add_box(s, g, tv3(-1, -.5, -.5), tv3(1, .5, .5), DURER_DEFAULT_MATERIAL, &bid), DURER_OK);
+    assert_int_equal(durer_scene_add_box(s, g, tv3(-1, -.5, -.5), tv3(1, .5, .5), DURER_DEFAULT_MATERIAL, &bid),
+                     DURER_OK);
     assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, NULL), DURER_OK);
     assert_int_equal(durer_scene_commit(s), DURER_OK);
     assert_int_equal(durer_cast(s, &r, &h), DURER_HIT);
@@ -301,11 +304,24 @@ static void test_nearly_singular_refused(void **state)
     assert_non_null(strstr(durer_scene_error(s), "nearly so"));
     scale(m, 1e-13, 1e-13, 1e-13); /* uniform: condition 1, fine */
     assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, NULL), DURER_OK);
-    {   /* rank 1 (rows 0 and 1 equal, row 2 = -0.104 row 0): its cofactors and
+    { /* rank 1 (rows 0 and 1 equal, row 2 = -0.104 row 0): its cofactors and
          * det are rounding noise alike, giving an "inverse" of size 3 */
-        const double r1[16] = {-12, 13.857349499525824, 9.7966251764570131, -12, -12, 13.857349499525824,
-                               9.7966251764570131, 1.25, 1.25, -1.4434739062006066, -1.0204817892142724, 1,
-                               0, 0, 0, 1};
+        const double r1[16] = {-12,
+                               13.857349499525824,
+                               9.7966251764570131,
+                               -12,
+                               -12,
+                               13.857349499525824,
+                               9.7966251764570131,
+                               1.25,
+                               1.25,
+                               -1.4434739062006066,
+                               -1.0204817892142724,
+                               1,
+                               0,
+                               0,
+                               0,
+                               1};
         assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, r1, NULL), DURER_ERROR_INVALID_ARGUMENT);
     }
     durer_scene_free(s);
@@ -317,8 +333,9 @@ static void test_nearly_singular_refused(void **state)
  * hit.  Both must agree, and the hit be there. */
 static void test_normalized_tiny_direction(void **state)
 {
-    const double m[16] = {1, 0, 0, 0, 0, 0.10379435721925297, 0.99459877911117611, 0,
-                          0, -0.99459877911117611, 0.10379435721925297, 0, 0, 0, 0, 1};
+    const double m[16] = {
+        1, 0, 0, 0, 0, 0.10379435721925297, 0.99459877911117611, 0, 0, -0.99459877911117611, 0.10379435721925297,
+        0, 0, 0, 0, 1};
     durer_scene *s = durer_scene_create();
     durer_ray r = tray(tv3(4.625, -4, 0), tv3(0, 0, 1.3048409837109585e-308));
     durer_hit h;
@@ -357,11 +374,13 @@ static void test_entry_at_tmin_keeps_the_exit(void **state)
         durer_ray r = tray(tv3(8.875, 8.875, -0.875), tv3(-1, -1, -0.75));
         durer_hit h;
         uint32_t g;
-        assert_int_equal(durer_scene_set_option(s, DURER_OPTION_TRANSFORM_METHOD, DURER_TRANSFORM_NORMALIZED), DURER_OK);
+        assert_int_equal(durer_scene_set_option(s, DURER_OPTION_TRANSFORM_METHOD, DURER_TRANSFORM_NORMALIZED),
+                         DURER_OK);
         assert_int_equal(durer_scene_set_option(s, DURER_OPTION_BOX_METHOD, boxes[k]), DURER_OK);
         assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
-        assert_int_equal(durer_scene_add_box(s, g, tv3(-8.375, -8.375, -8.375), tv3(0, 0, 0), DURER_DEFAULT_MATERIAL, NULL),
-                         DURER_OK);
+        assert_int_equal(
+            durer_scene_add_box(s, g, tv3(-8.375, -8.375, -8.375), tv3(0, 0, 0), DURER_DEFAULT_MATERIAL, NULL),
+            DURER_OK);
         assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, NULL), DURER_OK);
         assert_int_equal(durer_scene_commit(s), DURER_OK);
         r.tmin = 8.875;
@@ -444,11 +463,16 @@ static void test_cycles_and_depth(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_translate),        cmocka_unit_test(test_uniform_scale_keeps_world_t),
-        cmocka_unit_test(test_anisotropic_normal), cmocka_unit_test(test_rotate),
-        cmocka_unit_test(test_shear),            cmocka_unit_test(test_nested),
-        cmocka_unit_test(test_instanced_mesh),   cmocka_unit_test(test_normalized_method),
-        cmocka_unit_test(test_bad_matrices),     cmocka_unit_test(test_cycles_and_depth),
+        cmocka_unit_test(test_translate),
+        cmocka_unit_test(test_uniform_scale_keeps_world_t),
+        cmocka_unit_test(test_anisotropic_normal),
+        cmocka_unit_test(test_rotate),
+        cmocka_unit_test(test_shear),
+        cmocka_unit_test(test_nested),
+        cmocka_unit_test(test_instanced_mesh),
+        cmocka_unit_test(test_normalized_method),
+        cmocka_unit_test(test_bad_matrices),
+        cmocka_unit_test(test_cycles_and_depth),
         cmocka_unit_test(test_direction_overflowing_in_object_space),
         cmocka_unit_test(test_nearly_singular_refused),
         cmocka_unit_test(test_normalized_tiny_direction),

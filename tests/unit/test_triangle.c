@@ -30,11 +30,12 @@ static const ray_case cases[] = {
 
 /* Barycentrics (u of v1, v) of v2 of the hits above: P = u v1 + v v2 with
  * v1 = (2,0,0), v2 = (0,2,0), so u = x/2, v = y/2. */
-static const struct { durer_vec3 o, d; double u, v; } uv_cases[] = {
-    {{0.5, 0.5, 3}, {0, 0, -1}, 0.25, 0.25},
-    {{0, 0, 2}, {0.25, 0.5, -1}, 0.25, 0.5},
-    {{-2, 0.5, -0.5}, {1, 0, 0.2}, 0.25, 0.25},
-    {{0.5, 3, 1}, {0, -1, -0.5}, 0.25, 0.5},
+static const struct {
+    durer_vec3 o, d;
+    double u, v;
+} uv_cases[] = {
+    {{0.5, 0.5, 3}, {0, 0, -1}, 0.25, 0.25},    {{0, 0, 2}, {0.25, 0.5, -1}, 0.25, 0.5},
+    {{-2, 0.5, -0.5}, {1, 0, 0.2}, 0.25, 0.25}, {{0.5, 3, 1}, {0, -1, -0.5}, 0.25, 0.5},
     {{1.5, 0.25, -1}, {0, 0, 1}, 0.75, 0.125},
 };
 
@@ -69,8 +70,8 @@ static void test_cases_every_method(void **state)
 /* In the plane x = 0: (0,2,0) x (0,0,2) = (4,0,0). */
 static void test_other_orientation(void **state)
 {
-    static const ray_case c = {"x = 0 plane", {3, 0.5, 0.5}, {-1, 0.1, 0.1}, 0, INFINITY, HIT, 3, {1, 0, 0},
-                               {0, 0.8, 0.8}, FRONT};
+    static const ray_case c = {"x = 0 plane", {3, 0.5, 0.5}, {-1, 0.1, 0.1}, 0, INFINITY, HIT, 3,
+                               {1, 0, 0},     {0, 0.8, 0.8}, FRONT};
     size_t m;
     (void)state;
     for (m = 0; m < METHODS; m++) {
@@ -143,12 +144,12 @@ static void test_exact_shared_edge(void **state)
     durer_ray r = tray(tv3(0.5, 0.5, 1), tv3(0, 0, -1));
     durer_hit h;
     (void)state;
-    assert_int_equal(durer_scene_add_triangle(s, 0, tv3(0, 0, 0), tv3(1, 0, 0), tv3(0, 1, 0), DURER_DEFAULT_MATERIAL,
-                                              NULL),
-                     DURER_OK);
-    assert_int_equal(durer_scene_add_triangle(s, 0, tv3(1, 0, 0), tv3(1, 1, 0), tv3(0, 1, 0), DURER_DEFAULT_MATERIAL,
-                                              NULL),
-                     DURER_OK);
+    assert_int_equal(
+        durer_scene_add_triangle(s, 0, tv3(0, 0, 0), tv3(1, 0, 0), tv3(0, 1, 0), DURER_DEFAULT_MATERIAL, NULL),
+        DURER_OK);
+    assert_int_equal(
+        durer_scene_add_triangle(s, 0, tv3(1, 0, 0), tv3(1, 1, 0), tv3(0, 1, 0), DURER_DEFAULT_MATERIAL, NULL),
+        DURER_OK);
     assert_int_equal(durer_scene_commit(s), DURER_OK);
     assert_int_equal(durer_cast(s, &r, &h), DURER_HIT);
     assert_true(h.t == 1 && h.object_id == 0);
@@ -214,7 +215,8 @@ static void test_huge_vertex_gives_no_nan(void **state)
         durer_ray r = tray(o, d);
         durer_hit h;
         int k;
-        assert_int_equal(durer_scene_add_mesh(s, DURER_ROOT_GROUP, v, 3, idx, 1, DURER_DEFAULT_MATERIAL, NULL), DURER_OK);
+        assert_int_equal(durer_scene_add_mesh(s, DURER_ROOT_GROUP, v, 3, idx, 1, DURER_DEFAULT_MATERIAL, NULL),
+                         DURER_OK);
         assert_int_equal(durer_scene_commit(s), DURER_OK);
         r.tmin = -12;
         k = durer_cast(s, &r, &h);
@@ -234,7 +236,8 @@ static void test_huge_vertex_gives_no_nan(void **state)
 static void test_huge_triangle_normal(void **state)
 {
     /* the ray starts on v[0] */
-    const durer_vec3 v[3] = {{8.875, 8.875, 8.875}, {-12, 2.5096985346378008e+284, -11.5},
+    const durer_vec3 v[3] = {{8.875, 8.875, 8.875},
+                             {-12, 2.5096985346378008e+284, -11.5},
                              {-1.1571177679089165e+294, -1.635571948756961e+212, -6.875}};
     const uint32_t idx[3] = {0, 1, 2};
     long double ax = (long double)v[1].x - v[0].x, ay = (long double)v[1].y - v[0].y, az = (long double)v[1].z - v[0].z;
@@ -249,7 +252,8 @@ static void test_huge_triangle_normal(void **state)
         durer_scene *s = scene_with(DURER_OPTION_TRIANGLE_METHOD, methods[m]);
         durer_ray r = tray(tv3(8.875, 8.875, 8.875), tv3(-6.75, -12, 4.6388816430918692e-298));
         durer_hit h;
-        assert_int_equal(durer_scene_add_mesh(s, DURER_ROOT_GROUP, v, 3, idx, 1, DURER_DEFAULT_MATERIAL, NULL), DURER_OK);
+        assert_int_equal(durer_scene_add_mesh(s, DURER_ROOT_GROUP, v, 3, idx, 1, DURER_DEFAULT_MATERIAL, NULL),
+                         DURER_OK);
         assert_int_equal(durer_scene_commit(s), DURER_OK);
         r.tmin = -4.625;
         if (durer_cast(s, &r, &h) == DURER_HIT) {
@@ -283,12 +287,11 @@ static void test_refuses_bad_triangles(void **state)
     check_refused(s, durer_scene_add_triangle(s, 0, o, tv3(1, 1, 1), tv3(2, 2, 2), DURER_DEFAULT_MATERIAL, NULL),
                   "degenerate");
     /* collinear only up to rounding: (0.1,0.2,0.3) x (0.3,0.6,0.9) is not exactly 0 */
-    check_refused(s, durer_scene_add_triangle(s, 0, o, tv3(0.1, 0.2, 0.3), tv3(0.3, 0.6, 0.9), DURER_DEFAULT_MATERIAL,
-                                              NULL),
-                  "collinear");
+    check_refused(
+        s, durer_scene_add_triangle(s, 0, o, tv3(0.1, 0.2, 0.3), tv3(0.3, 0.6, 0.9), DURER_DEFAULT_MATERIAL, NULL),
+        "collinear");
     check_refused(s, durer_scene_add_triangle(s, 0, x, x, y, DURER_DEFAULT_MATERIAL, NULL), "zero area");
-    check_refused(s, durer_scene_add_triangle(s, 0, o, tv3(NAN, 0, 0), y, DURER_DEFAULT_MATERIAL, NULL),
-                  "vertex 1");
+    check_refused(s, durer_scene_add_triangle(s, 0, o, tv3(NAN, 0, 0), y, DURER_DEFAULT_MATERIAL, NULL), "vertex 1");
     check_refused(s, durer_scene_add_triangle(s, 0, o, x, tv3(0, 0, INFINITY), DURER_DEFAULT_MATERIAL, NULL),
                   "not finite");
     assert_true(strstr(durer_scene_error(s), "triangle") != NULL);
@@ -305,12 +308,17 @@ static void test_no_spans(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_cases_every_method), cmocka_unit_test(test_other_orientation),
-        cmocka_unit_test(test_watertight_shared_edge), cmocka_unit_test(test_exact_shared_edge),
+        cmocka_unit_test(test_cases_every_method),
+        cmocka_unit_test(test_other_orientation),
+        cmocka_unit_test(test_watertight_shared_edge),
+        cmocka_unit_test(test_exact_shared_edge),
         cmocka_unit_test(test_watertight_exact_edge_sign),
-        cmocka_unit_test(test_sliver_is_accepted), cmocka_unit_test(test_bounds),
-        cmocka_unit_test(test_huge_vertex_gives_no_nan), cmocka_unit_test(test_huge_triangle_normal),
-        cmocka_unit_test(test_refuses_bad_triangles), cmocka_unit_test(test_no_spans),
+        cmocka_unit_test(test_sliver_is_accepted),
+        cmocka_unit_test(test_bounds),
+        cmocka_unit_test(test_huge_vertex_gives_no_nan),
+        cmocka_unit_test(test_huge_triangle_normal),
+        cmocka_unit_test(test_refuses_bad_triangles),
+        cmocka_unit_test(test_no_spans),
     };
     return cmocka_run_group_tests_name("triangle", tests, NULL, NULL);
 }

@@ -27,12 +27,12 @@ static inline void assert_close_at(double a, double b, double rel, double abs_to
         _fail(file, line);
     }
 }
-#define assert_vec_close(v, ex, ey, ez, rel, abs_tol)                                                              \
-    do {                                                                                                           \
-        durer_vec3 v_ = (v);                                                                                       \
-        assert_close(v_.x, (ex), (rel), (abs_tol));                                                                \
-        assert_close(v_.y, (ey), (rel), (abs_tol));                                                                \
-        assert_close(v_.z, (ez), (rel), (abs_tol));                                                                \
+#define assert_vec_close(v, ex, ey, ez, rel, abs_tol) \
+    do {                                              \
+        durer_vec3 v_ = (v);                          \
+        assert_close(v_.x, (ex), (rel), (abs_tol));   \
+        assert_close(v_.y, (ey), (rel), (abs_tol));   \
+        assert_close(v_.z, (ez), (rel), (abs_tol));   \
     } while (0)
 
 static inline durer_vec3 tv3(double x, double y, double z)

@@ -65,9 +65,9 @@ static durer_scene *mixed_scene(double radius, int swapped)
     assert_int_equal(durer_scene_add_sphere(s, DURER_ROOT_GROUP, tv3(0, 0, 0), radius, mr, &id), DURER_OK);
     assert_int_equal(durer_scene_add_plane(s, DURER_ROOT_GROUP, tv3(0, 1, 0), -1.5, mg, &id), DURER_OK);
     assert_int_equal(durer_scene_add_box(s, DURER_ROOT_GROUP, tv3(1.2, -1, -1), tv3(2, 0, 0), mg, &id), DURER_OK);
-    assert_int_equal(durer_scene_add_triangle(s, DURER_ROOT_GROUP, tv3(-2.2, 1, 0), tv3(-0.9, 1, 0), tv3(-1.5, 2.2, 0.5),
-                                              mr, &id),
-                     DURER_OK);
+    assert_int_equal(
+        durer_scene_add_triangle(s, DURER_ROOT_GROUP, tv3(-2.2, 1, 0), tv3(-0.9, 1, 0), tv3(-1.5, 2.2, 0.5), mr, &id),
+        DURER_OK);
     assert_int_equal(durer_scene_add_polygon(s, DURER_ROOT_GROUP, poly, 5, mg, &id), DURER_OK);
     assert_int_equal(durer_scene_add_group(s, &mesh_group), DURER_OK);
     assert_int_equal(durer_scene_add_mesh(s, mesh_group, tet, 4, tet_idx, 4, mr, &id), DURER_OK);
@@ -236,9 +236,9 @@ static void test_silhouette_is_computed(void **state)
     uint32_t id;
     size_t edge = 3 * 8 + 4, inside = 3 * 8 + 6, k;
     (void)state;
-    assert_int_equal(durer_scene_add_box(s, DURER_ROOT_GROUP, tv3(0.5, -10, -1), tv3(10, 10, 1),
-                                         DURER_DEFAULT_MATERIAL, &id),
-                     DURER_OK);
+    assert_int_equal(
+        durer_scene_add_box(s, DURER_ROOT_GROUP, tv3(0.5, -10, -1), tv3(10, 10, 1), DURER_DEFAULT_MATERIAL, &id),
+        DURER_OK);
     assert_int_equal(durer_scene_commit(s), DURER_OK);
     memset(&v, 0, sizeof v);
     v.scene = s;
@@ -290,7 +290,7 @@ static void test_fine_passes_decode(void **state)
         double v, k = 1, got;
         int level;
         x = x * 6364136223846793005ull + 1442695040888963407ull;
-        v = (double)(x >> 11) / 9007199254740992.0; /* [0, 1) */
+        v = (double)(x >> 11) / 9007199254740992.0;                               /* [0, 1) */
         if (n < 4) v = n == 0 ? 0 : n == 1 ? 1 : n == 2 ? 1 - 1e-12 : 0.5 / 4096; /* ends and wraps */
         for (level = 0; level < VF_FINE_LEVELS; level++) {
             double value = level == 0 ? v : k * v - floor(k * v);
@@ -323,8 +323,9 @@ static void temp_path(char *path, size_t size, const char *name)
 static void test_ppm_read(void **state)
 {
     char path[1024], err[256];
-    static const unsigned char p16[] = {'P', '6', '\n', '#', ' ', 'c', '\n', '2', ' ', '1', '\n', '6', '5', '5',
-                                        '3', '5', '\n', 0x12, 0x34, 0, 1, 0xFF, 0xFF, 0, 0, 0x80, 0, 0xAB, 0xCD};
+    static const unsigned char p16[] = {'P',  '6',  '\n', '#', ' ', 'c',  '\n', '2',  ' ',  '1',
+                                        '\n', '6',  '5',  '5', '3', '5',  '\n', 0x12, 0x34, 0,
+                                        1,    0xFF, 0xFF, 0,   0,   0x80, 0,    0xAB, 0xCD};
     static const unsigned char p8[] = {'P', '6', ' ', '1', ' ', '1', ' ', '2', '5', '5', '\n', 0, 128, 255};
     int w, h;
     uint16_t *rgb;
@@ -840,7 +841,8 @@ static void test_report_untested_figure_is_grey(void **state)
     snprintf(p, sizeof p, "%s/r/%s", dir, src);
     rgb = read_png(p, &w, &h);
     assert_non_null(rgb);
-    for (k = 0; k < (size_t)w * (size_t)h; k++) coloured += rgb[3 * k] != rgb[3 * k + 1] || rgb[3 * k] != rgb[3 * k + 2];
+    for (k = 0; k < (size_t)w * (size_t)h; k++)
+        coloured += rgb[3 * k] != rgb[3 * k + 1] || rgb[3 * k] != rgb[3 * k + 2];
     assert_int_equal(coloured, 0);
     free(rgb);
     free(html);

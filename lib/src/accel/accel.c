@@ -25,10 +25,7 @@ static const struct {
 
 static int is_structure(int kind) { return kind > DURER_ACCEL_AUTO && kind < DURER_ACCEL_COUNT; }
 
-const dr_accel_ops *dr_accel_ops_of(int kind)
-{
-    return is_structure(kind) ? accels[kind].group : &dr_accel_none_ops;
-}
+const dr_accel_ops *dr_accel_ops_of(int kind) { return is_structure(kind) ? accels[kind].group : &dr_accel_none_ops; }
 
 const dr_index_ops *dr_accel_index_of(int kind) { return is_structure(kind) ? accels[kind].index : NULL; }
 

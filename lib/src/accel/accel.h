@@ -26,8 +26,7 @@ typedef struct dr_accel_ops {
  * v, prim). */
 typedef struct dr_mesh_accel_ops {
     durer_status (*build)(durer_scene *s, dr_object *o, const dr_index_ops *index);
-    int (*intersect)(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax,
-                     dr_hit *h);
+    int (*intersect)(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax, dr_hit *h);
     size_t (*bytes)(const dr_mesh *m);
     void (*release)(durer_scene *s, dr_object *o);
 } dr_mesh_accel_ops;

@@ -30,9 +30,9 @@ typedef struct bundle {
     float bon[3], bof[3], in_lo[3], in_hi[3], if_lo[3], if_hi[3], btmin, btmax;
     mesh_query q[N];
     dr_best best[N];
-    dr_box_ray ray;     /* the last ray's set-up */
-    durer_vec3 origin;  /* and the origin it was rounded from */
-    double magnitude;   /* the mesh's (slab.h) */
+    dr_box_ray ray;    /* the last ray's set-up */
+    durer_vec3 origin; /* and the origin it was rounded from */
+    double magnitude;  /* the mesh's (slab.h) */
 } bundle;
 
 typedef struct bundle_entry {
@@ -131,8 +131,10 @@ static unsigned bundle_hit(const bundle *b, const dr_bvh_node *n, float *tnear)
             __m128 x = _mm_sub_ps(_mm_load_ps(DR_ROW(n->b, b->rn[k]) + c), _mm_set1_ps(b->bon[k]));
             __m128 y = _mm_sub_ps(_mm_load_ps(DR_ROW(n->b, b->rf[k]) + c), _mm_set1_ps(b->bof[k]));
             __m128 px = _mm_cmpge_ps(x, zero), py = _mm_cmpge_ps(y, zero);
-            __m128 ix = _mm_or_ps(_mm_and_ps(px, _mm_set1_ps(b->in_lo[k])), _mm_andnot_ps(px, _mm_set1_ps(b->in_hi[k])));
-            __m128 iy = _mm_or_ps(_mm_and_ps(py, _mm_set1_ps(b->if_hi[k])), _mm_andnot_ps(py, _mm_set1_ps(b->if_lo[k])));
+            __m128 ix =
+                _mm_or_ps(_mm_and_ps(px, _mm_set1_ps(b->in_lo[k])), _mm_andnot_ps(px, _mm_set1_ps(b->in_hi[k])));
+            __m128 iy =
+                _mm_or_ps(_mm_and_ps(py, _mm_set1_ps(b->if_hi[k])), _mm_andnot_ps(py, _mm_set1_ps(b->if_lo[k])));
             tn = _mm_max_ps(_mm_mul_ps(x, ix), tn);
             tf = _mm_min_ps(_mm_mul_ps(y, iy), tf);
         }
@@ -156,8 +158,10 @@ static uint64_t rays_meeting(const bundle *b, const dr_bvh_node *n, uint32_t slo
     for (i = 0; i < b->n; i += 4) {
         __m128 tn = _mm_loadu_ps(b->tmin + i), tf = _mm_loadu_ps(b->tmax + i);
         for (k = 0; k < 3; k++) {
-            tn = _mm_max_ps(_mm_mul_ps(_mm_sub_ps(near[k], _mm_loadu_ps(b->on[k] + i)), _mm_loadu_ps(b->in[k] + i)), tn);
-            tf = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(far[k], _mm_loadu_ps(b->of[k] + i)), _mm_loadu_ps(b->ifar[k] + i)), tf);
+            tn =
+                _mm_max_ps(_mm_mul_ps(_mm_sub_ps(near[k], _mm_loadu_ps(b->on[k] + i)), _mm_loadu_ps(b->in[k] + i)), tn);
+            tf = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(far[k], _mm_loadu_ps(b->of[k] + i)), _mm_loadu_ps(b->ifar[k] + i)),
+                            tf);
         }
         mask |= (uint64_t)_mm_movemask_ps(_mm_cmple_ps(tn, tf)) << i;
     }

@@ -19,7 +19,7 @@ typedef struct mesh_query {
     const double *v; /* the mesh's vertices, x y z each */
     const dr_ray *r;
     double tmin;
-    int watertight;  /* the default method: inlined below */
+    int watertight; /* the default method: inlined below */
     dr_shear sh;
 } mesh_query;
 
@@ -46,8 +46,8 @@ DR_FORCE_INLINE int test_triangle(const mesh_query *q, const uint32_t *tri, uint
         hit = dr_watertight(&q->sh, q->v + 3 * (size_t)tri[0], q->v + 3 * (size_t)tri[1], q->v + 3 * (size_t)tri[2],
                             q->tmin, best->pass, &t, &u, &w);
     else
-        hit = dr_triangle_hit(q->methods, q->r, q->m->v[tri[0]], q->m->v[tri[1]], q->m->v[tri[2]], q->tmin,
-                              best->pass, &t, &u, &w);
+        hit = dr_triangle_hit(q->methods, q->r, q->m->v[tri[0]], q->m->v[tri[1]], q->m->v[tri[2]], q->tmin, best->pass,
+                              &t, &u, &w);
     if (!hit || !dr_best_take(best, t, number)) return 0;
     best->hit.t = t;
     best->hit.u = u;

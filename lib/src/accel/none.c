@@ -23,8 +23,8 @@ static int culls_itself(const durer_scene *s, const durer_member *m)
            s->objects[m->id].u.mesh.accel != NULL;
 }
 
-static int none_intersect(const durer_scene *s, const dr_group *g, const dr_ray *r, double tmin, double tmax,
-                          dr_hit *h, int any)
+static int none_intersect(const durer_scene *s, const dr_group *g, const dr_ray *r, double tmin, double tmax, dr_hit *h,
+                          int any)
 {
     dr_slab_ray sr;
     size_t k;

@@ -17,12 +17,12 @@ durer_status dr_read_file(durer_scene *s, const char *path, char **text, size_t 
  * without a '\r' before it. */
 typedef struct dr_lines {
     durer_scene *s;
-    FILE *f;                  /* NULL: reading memory */
+    FILE *f; /* NULL: reading memory */
     const char *mem, *mem_end;
-    char *buf;                /* FILE: bytes read but not yet returned are buf[pos, len) */
+    char *buf; /* FILE: bytes read but not yet returned are buf[pos, len) */
     size_t cap, len, pos;
     int eof;
-    long line;                /* number of the line last returned */
+    long line; /* number of the line last returned */
 } dr_lines;
 
 void dr_lines_from_memory(dr_lines *r, durer_scene *s, const char *text, size_t length);

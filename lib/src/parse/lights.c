@@ -14,11 +14,12 @@ static durer_status light_statement(dr_parser *p, void *ctx, dr_token t)
                               durer_scene_add_directional_light(p->scene, dr_vec3_of(a), dr_color3(color), NULL));
     }
     if (dr_token_is(t, "PointLight")) {
-        dr_field f[3] = {DR_FIELD("position", 3, 1, a), DR_FIELD("color", 3, 1, color), DR_FIELD("attenuation", 3, 0, att)};
+        dr_field f[3] = {DR_FIELD("position", 3, 1, a), DR_FIELD("color", 3, 1, color),
+                         DR_FIELD("attenuation", 3, 0, att)};
         if ((st = dr_parse_fields(p, t, f, 3))) return st;
-        return dr_parse_relay(p, t, t,
-                              durer_scene_add_point_light(p->scene, dr_vec3_of(a), dr_color3(color), att[0],
-                                                          att[1], att[2], NULL));
+        return dr_parse_relay(
+            p, t, t,
+            durer_scene_add_point_light(p->scene, dr_vec3_of(a), dr_color3(color), att[0], att[1], att[2], NULL));
     }
     return dr_parse_unknown(p, t, "in Lights", "DirectionalLight, PointLight or '}'");
 }

@@ -48,8 +48,8 @@ static durer_status parse_phong(dr_parser *p, dr_token kw)
 {
     double diffuse[3] = {1, 1, 1}, specular[3] = {0, 0, 0}, exponent = 1;
     double reflective[3] = {0, 0, 0}, transparent[3] = {0, 0, 0}, ior = 1;
-    dr_field f[6] = {OPTIONAL("diffuseColor", 3, diffuse),        OPTIONAL("specularColor", 3, specular),
-                     OPTIONAL("exponent", 1, &exponent),          OPTIONAL("reflectiveColor", 3, reflective),
+    dr_field f[6] = {OPTIONAL("diffuseColor", 3, diffuse),         OPTIONAL("specularColor", 3, specular),
+                     OPTIONAL("exponent", 1, &exponent),           OPTIONAL("reflectiveColor", 3, reflective),
                      OPTIONAL("transparentColor", 3, transparent), OPTIONAL("indexOfRefraction", 1, &ior)};
     durer_material m;
     durer_status st = dr_parse_fields(p, kw, f, 6);
@@ -109,17 +109,20 @@ static durer_status parse_texture(dr_parser *p, dr_token kw)
                                       (int)kw.len, kw.text);
             if ((st = dr_parse_material_index(p, t, &index[indices]))) return st;
             indices++;
-        } else if (!checker && (dr_token_is(t, "octaves") || dr_token_is(t, "frequency") || dr_token_is(t, "amplitude"))) {
+        } else if (!checker &&
+                   (dr_token_is(t, "octaves") || dr_token_is(t, "frequency") || dr_token_is(t, "amplitude"))) {
             if ((st = dr_parse_numbers(p, t, &extra, 1))) return st;
         } else {
             return dr_parse_unknown(p, t, where,
-                                    checker ? "'Transform', 'materialIndex' or '}'"
-                                            : "'Transform', 'materialIndex', 'octaves', 'frequency', 'amplitude' or '}'");
+                                    checker
+                                        ? "'Transform', 'materialIndex' or '}'"
+                                        : "'Transform', 'materialIndex', 'octaves', 'frequency', 'amplitude' or '}'");
         }
     }
     if (indices < 2)
-        return dr_parse_error(p, t, DURER_ERROR_PARSE, "expected 2 'materialIndex' in %.*s (opened at %ld:%ld), found '}' after %d",
-                              (int)kw.len, kw.text, open.line, open.col, indices);
+        return dr_parse_error(p, t, DURER_ERROR_PARSE,
+                              "expected 2 'materialIndex' in %.*s (opened at %ld:%ld), found '}' after %d", (int)kw.len,
+                              kw.text, open.line, open.col, indices);
     if (checker) return dr_parse_relay(p, kw, kw, durer_scene_add_checker(p->scene, m, index[0], index[1], NULL));
     dr_parse_warning(p, kw, "%.*s is read but not rendered: it shades with its first material (materialIndex %lu)",
                      (int)kw.len, kw.text, (unsigned long)index[0]);
@@ -131,10 +134,12 @@ static durer_status material_statement(dr_parser *p, void *ctx, dr_token t)
     durer_status st;
     (void)ctx;
     if (dr_token_is(t, "Material") || dr_token_is(t, "PhongMaterial")) st = parse_phong(p, t);
-    else if (dr_token_is(t, "Checkerboard") || dr_token_is(t, "Noise") || dr_token_is(t, "Marble") || dr_token_is(t, "Wood"))
+    else if (dr_token_is(t, "Checkerboard") || dr_token_is(t, "Noise") || dr_token_is(t, "Marble") ||
+             dr_token_is(t, "Wood"))
         st = parse_texture(p, t);
     else
-        return dr_parse_unknown(p, t, "in Materials", "Material, PhongMaterial, Checkerboard, Noise, Marble, Wood or '}'");
+        return dr_parse_unknown(p, t, "in Materials",
+                                "Material, PhongMaterial, Checkerboard, Noise, Marble, Wood or '}'");
     if (st == DURER_OK) p->materials++;
     return st;
 }

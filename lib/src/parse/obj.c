@@ -62,14 +62,11 @@ static durer_status vertex_line(obj_reader *r, const char *line, size_t n, size_
         if (!next_word(line, n, &i, &start, &len))
             return obj_error(r, start, "expected 3 numbers after 'v', found %s", NULL, 0);
         switch (dr_number_double(line + start, len, &c[k])) {
-        case DR_NUMBER_OK:
-            break;
+        case DR_NUMBER_OK: break;
         case DR_NUMBER_NONFINITE:
             return obj_error(r, start, "expected finite numbers after 'v', found %s", line + start, len);
-        case DR_NUMBER_RANGE:
-            return obj_error(r, start, "number %s after 'v' is out of range", line + start, len);
-        default:
-            return obj_error(r, start, "expected 3 numbers after 'v', found %s", line + start, len);
+        case DR_NUMBER_RANGE: return obj_error(r, start, "number %s after 'v' is out of range", line + start, len);
+        default: return obj_error(r, start, "expected 3 numbers after 'v', found %s", line + start, len);
         }
     }
     if (r->nv >= 0xFFFFFFFFu)
@@ -125,8 +122,9 @@ static durer_status resolve(obj_reader *r, long long a, const char *word, size_t
     if (a == 0)
         return dr_error(r->s, DURER_ERROR_PARSE, "%s:%ld:%lu: face index 0 is invalid: OBJ indices start at 1", r->name,
                         r->lines.line, (unsigned long)col0 + 1);
-    return dr_error(r->s, DURER_ERROR_PARSE, "%s:%ld:%lu: face index %.*s is out of range: %lu vertices are defined before it",
-                    r->name, r->lines.line, (unsigned long)col0 + 1, (int)digits, word, (unsigned long)r->nv);
+    return dr_error(r->s, DURER_ERROR_PARSE,
+                    "%s:%ld:%lu: face index %.*s is out of range: %lu vertices are defined before it", r->name,
+                    r->lines.line, (unsigned long)col0 + 1, (int)digits, word, (unsigned long)r->nv);
 }
 
 static durer_status face_line(obj_reader *r, const char *line, size_t n, size_t i, size_t f_col)

@@ -40,8 +40,9 @@ static durer_status parse_triangle(dr_parser *p, uint32_t group, dr_token kw)
     dr_field f[3] = {FIELD("vertex0", 3, a), FIELD("vertex1", 3, b), FIELD("vertex2", 3, c)};
     durer_status st = dr_parse_fields(p, kw, f, 3);
     if (st) return st;
-    return dr_parse_relay(p, kw, kw,
-                          durer_scene_add_triangle(p->scene, group, dr_vec3_of(a), dr_vec3_of(b), dr_vec3_of(c), p->material, NULL));
+    return dr_parse_relay(
+        p, kw, kw,
+        durer_scene_add_triangle(p->scene, group, dr_vec3_of(a), dr_vec3_of(b), dr_vec3_of(c), p->material, NULL));
 }
 
 static durer_status parse_box(dr_parser *p, uint32_t group, dr_token kw)
@@ -50,7 +51,8 @@ static durer_status parse_box(dr_parser *p, uint32_t group, dr_token kw)
     dr_field f[2] = {FIELD("min", 3, lo), FIELD("max", 3, hi)};
     durer_status st = dr_parse_fields(p, kw, f, 2);
     if (st) return st;
-    return dr_parse_relay(p, kw, kw, durer_scene_add_box(p->scene, group, dr_vec3_of(lo), dr_vec3_of(hi), p->material, NULL));
+    return dr_parse_relay(p, kw, kw,
+                          durer_scene_add_box(p->scene, group, dr_vec3_of(lo), dr_vec3_of(hi), p->material, NULL));
 }
 
 static durer_status parse_triangle_mesh(dr_parser *p, uint32_t group, dr_token kw)
@@ -215,8 +217,9 @@ static durer_status csg_body(dr_parser *p, uint32_t group, dr_token kw)
             return st;
     }
     if (durer_scene_group_size(p->scene, children) < 2)
-        return dr_parse_error(p, t, DURER_ERROR_PARSE, "expected two or more objects in CSG (opened at %ld:%ld), found %lu",
-                              open.line, open.col, (unsigned long)durer_scene_group_size(p->scene, children));
+        return dr_parse_error(p, t, DURER_ERROR_PARSE,
+                              "expected two or more objects in CSG (opened at %ld:%ld), found %lu", open.line, open.col,
+                              (unsigned long)durer_scene_group_size(p->scene, children));
     return DURER_OK;
 }
 
@@ -228,9 +231,9 @@ static const struct object_keyword {
     const char *name;
     dr_object_fn parse;
 } object_keywords[] = {
-    {"Group", parse_group},       {"Transform", parse_transform},         {"Sphere", parse_sphere},
-    {"Plane", parse_plane},       {"Triangle", parse_triangle},           {"TriangleMesh", parse_triangle_mesh},
-    {"Box", parse_box},           {"Polygon", parse_polygon},             {"CSG", parse_csg},
+    {"Group", parse_group}, {"Transform", parse_transform}, {"Sphere", parse_sphere},
+    {"Plane", parse_plane}, {"Triangle", parse_triangle},   {"TriangleMesh", parse_triangle_mesh},
+    {"Box", parse_box},     {"Polygon", parse_polygon},     {"CSG", parse_csg},
 };
 #define OBJECT_KEYWORDS (sizeof object_keywords / sizeof object_keywords[0])
 

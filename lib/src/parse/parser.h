@@ -27,7 +27,10 @@ typedef struct dr_parser {
 /* clang-format off */
 #define DR_NO_TOKEN {NULL, 0, 0, 0}
 /* clang-format on */
-#define DR_FIELD(name, count, required, values) {name, count, required, values, NULL, DR_NO_TOKEN}
+#define DR_FIELD(name, count, required, values)          \
+    {                                                    \
+        name, count, required, values, NULL, DR_NO_TOKEN \
+    }
 static inline durer_color dr_color3(const double v[3])
 {
     durer_color c;

@@ -75,8 +75,8 @@ static durer_status parse_file(dr_parser *p)
                                     "OrthographicCamera, PerspectiveCamera, Background, Lights, Materials or Group");
         if (seen[top_blocks[i].slot].text)
             return dr_parse_error(p, t, DURER_ERROR_PARSE, "a second %s: a scene has one (the first is at %ld:%ld)",
-                                  top_blocks[i].slot == 0 ? "camera" : top_blocks[i].name, seen[top_blocks[i].slot].line,
-                                  seen[top_blocks[i].slot].col);
+                                  top_blocks[i].slot == 0 ? "camera" : top_blocks[i].name,
+                                  seen[top_blocks[i].slot].line, seen[top_blocks[i].slot].col);
         seen[top_blocks[i].slot] = t;
         if ((st = top_blocks[i].parse(p, t))) return st;
     }

@@ -65,7 +65,8 @@ durer_status dr_parse_open(dr_parser *p, dr_token keyword, dr_token *open)
 
 durer_status dr_parse_unterminated(dr_parser *p, dr_token keyword, dr_token open, dr_token at)
 {
-    return dr_parse_error(p, at, DURER_ERROR_PARSE, "expected '}' to close " TOKEN_FMT " (opened at %ld:%ld), found end of file",
+    return dr_parse_error(p, at, DURER_ERROR_PARSE,
+                          "expected '}' to close " TOKEN_FMT " (opened at %ld:%ld), found end of file",
                           TOKEN_ARG(keyword), open.line, open.col);
 }
 
@@ -86,10 +87,8 @@ durer_status dr_parse_numbers(dr_parser *p, dr_token after, double *out, int n)
     for (i = 0; i < n; i++) {
         dr_token t = dr_lex_next(&p->lex);
         switch (t.text ? dr_number_double(t.text, t.len, &out[i]) : DR_NUMBER_SYNTAX) {
-        case DR_NUMBER_OK:
-            break;
-        case DR_NUMBER_NONFINITE:
-            return dr_parse_expected(p, t, n == 1 ? "a finite number" : "finite numbers", after);
+        case DR_NUMBER_OK: break;
+        case DR_NUMBER_NONFINITE: return dr_parse_expected(p, t, n == 1 ? "a finite number" : "finite numbers", after);
         case DR_NUMBER_RANGE:
             return dr_parse_error(p, t, DURER_ERROR_PARSE, "number %s after '" TOKEN_FMT "' is out of range",
                                   dr_token_quote(t, q, sizeof q), TOKEN_ARG(after));
@@ -115,8 +114,7 @@ durer_status dr_parse_count(dr_parser *p, dr_token after, uint32_t max, uint32_t
     char q[DR_QUOTE_SIZE], what[96];
     dr_token t = dr_lex_next(&p->lex);
     switch (t.text ? dr_number_count(t.text, t.len, max, out) : DR_NUMBER_SYNTAX) {
-    case DR_NUMBER_OK:
-        return DURER_OK;
+    case DR_NUMBER_OK: return DURER_OK;
     case DR_NUMBER_RANGE:
         return dr_parse_error(p, t, DURER_ERROR_PARSE, "number %s after '" TOKEN_FMT "' is out of range (at most %lu)",
                               dr_token_quote(t, q, sizeof q), TOKEN_ARG(after), (unsigned long)max);
@@ -192,8 +190,9 @@ durer_status dr_parse_fields(dr_parser *p, dr_token keyword, dr_field *f, size_t
     }
     for (i = 0; i < n; i++)
         if (f[i].required && !f[i].at.text)
-            return dr_parse_error(p, t, DURER_ERROR_PARSE, "expected '%s' in " TOKEN_FMT " (opened at %ld:%ld), found '}'",
-                                  f[i].name, TOKEN_ARG(keyword), open.line, open.col);
+            return dr_parse_error(p, t, DURER_ERROR_PARSE,
+                                  "expected '%s' in " TOKEN_FMT " (opened at %ld:%ld), found '}'", f[i].name,
+                                  TOKEN_ARG(keyword), open.line, open.col);
     return DURER_OK;
 }
 
@@ -222,15 +221,15 @@ durer_status dr_parse_counted(dr_parser *p, dr_token keyword, const char *count_
         counts = !(uncounted && dr_token_is(t, uncounted));
         if (counts && have == want)
             return dr_parse_error(p, t, DURER_ERROR_PARSE, "expected '}' after %lu %s (%s %lu at %ld:%ld), found %s",
-                                  (unsigned long)want, noun_for(want, nouns), count_name, (unsigned long)want, count_at.line,
-                                  count_at.col, dr_token_quote(t, q, sizeof q));
+                                  (unsigned long)want, noun_for(want, nouns), count_name, (unsigned long)want,
+                                  count_at.line, count_at.col, dr_token_quote(t, q, sizeof q));
         if ((st = item(p, ctx, t))) return st;
         if (counts) have++;
     }
     if (have != want)
         return dr_parse_error(p, t, DURER_ERROR_PARSE, "expected %lu %s (%s %lu at %ld:%ld), found '}' after %lu",
-                              (unsigned long)want, noun_for(want, nouns), count_name, (unsigned long)want, count_at.line, count_at.col,
-                              (unsigned long)have);
+                              (unsigned long)want, noun_for(want, nouns), count_name, (unsigned long)want,
+                              count_at.line, count_at.col, (unsigned long)have);
     return DURER_OK;
 }
 
@@ -238,7 +237,8 @@ durer_status dr_parse_enter(dr_parser *p, dr_token keyword)
 {
     if (p->depth >= DURER_MAX_NESTING)
         return dr_parse_error(p, keyword, DURER_ERROR_LIMIT,
-                              "'" TOKEN_FMT "' nested too deeply: at most %d Group/Transform levels (DURER_MAX_NESTING)",
+                              "'" TOKEN_FMT
+                              "' nested too deeply: at most %d Group/Transform levels (DURER_MAX_NESTING)",
                               TOKEN_ARG(keyword), DURER_MAX_NESTING);
     p->depth++;
     return DURER_OK;

@@ -19,11 +19,19 @@ static void sin_cos_degrees(double degrees, double *s, double *c)
 {
     double r = fmod(degrees, 360.0);
     if (r < 0) r += 360.0;
-    if (r == 0.0) { *s = 0; *c = 1; }
-    else if (r == 90.0) { *s = 1; *c = 0; }
-    else if (r == 180.0) { *s = 0; *c = -1; }
-    else if (r == 270.0) { *s = -1; *c = 0; }
-    else {
+    if (r == 0.0) {
+        *s = 0;
+        *c = 1;
+    } else if (r == 90.0) {
+        *s = 1;
+        *c = 0;
+    } else if (r == 180.0) {
+        *s = 0;
+        *c = -1;
+    } else if (r == 270.0) {
+        *s = -1;
+        *c = 0;
+    } else {
         *s = sin(r * (DR_PI / 180.0));
         *c = cos(r * (DR_PI / 180.0));
     }
@@ -36,9 +44,15 @@ static void axis_rotation(double x, double y, double z, double degrees, double m
     sin_cos_degrees(degrees, &s, &c);
     t = 1 - c;
     dr_mat_identity(m);
-    m[0] = t * x * x + c;     m[1] = t * x * y - z * s; m[2] = t * x * z + y * s;
-    m[4] = t * x * y + z * s; m[5] = t * y * y + c;     m[6] = t * y * z - x * s;
-    m[8] = t * x * z - y * s; m[9] = t * y * z + x * s; m[10] = t * z * z + c;
+    m[0] = t * x * x + c;
+    m[1] = t * x * y - z * s;
+    m[2] = t * x * z + y * s;
+    m[4] = t * x * y + z * s;
+    m[5] = t * y * y + c;
+    m[6] = t * y * z - x * s;
+    m[8] = t * x * z - y * s;
+    m[9] = t * y * z + x * s;
+    m[10] = t * z * z + c;
 }
 
 /* Rotation about coordinate axis k; exact zeros off the rotation plane. */
@@ -64,8 +78,8 @@ static durer_status parse_rotate(dr_parser *p, dr_token kw, double op[16])
         return st;
     len = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     if (!(len > 0) || !isfinite(len))
-        return dr_parse_error(p, kw, DURER_ERROR_PARSE, "expected a non-zero axis in Rotate, found %g %g %g", v[0], v[1],
-                              v[2]);
+        return dr_parse_error(p, kw, DURER_ERROR_PARSE, "expected a non-zero axis in Rotate, found %g %g %g", v[0],
+                              v[1], v[2]);
     axis_rotation(v[0] / len, v[1] / len, v[2] / len, v[3], op);
     return DURER_OK;
 }
@@ -79,8 +93,8 @@ static durer_status parse_matrix(dr_parser *p, dr_token kw, double op[16])
         return st;
     if (op[12] != 0 || op[13] != 0 || op[14] != 0 || op[15] != 1)
         return dr_parse_error(p, kw, DURER_ERROR_UNSUPPORTED,
-                              "expected an affine Matrix with last row 0 0 0 1, found %g %g %g %g", op[12], op[13], op[14],
-                              op[15]);
+                              "expected an affine Matrix with last row 0 0 0 1, found %g %g %g %g", op[12], op[13],
+                              op[14], op[15]);
     return DURER_OK;
 }
 
@@ -137,12 +151,14 @@ durer_status dr_parse_transform_ops(dr_parser *p, double m[16])
         }
         /* Instances need an inverse: say which op lost it, where it is. */
         if (!dr_mat_inverse(op, inv))
-            return dr_parse_error(p, kw, DURER_ERROR_PARSE, "'%.*s' is singular or nearly so (condition number above 2^40)",
-                                  (int)kw.len, kw.text);
+            return dr_parse_error(p, kw, DURER_ERROR_PARSE,
+                                  "'%.*s' is singular or nearly so (condition number above 2^40)", (int)kw.len,
+                                  kw.text);
         dr_mat_mul(m, op, m);
         if (!dr_mat_inverse(m, inv))
-            return dr_parse_error(p, kw, DURER_ERROR_PARSE,
-                                  "the transform is singular or nearly so (condition number above 2^40) once '%.*s' is applied",
-                                  (int)kw.len, kw.text);
+            return dr_parse_error(
+                p, kw, DURER_ERROR_PARSE,
+                "the transform is singular or nearly so (condition number above 2^40) once '%.*s' is applied",
+                (int)kw.len, kw.text);
     }
 }

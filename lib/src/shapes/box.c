@@ -7,7 +7,6 @@
 #include "shapes/shape.h"
 #include "vec.h"
 
-
 durer_status dr_box_make(durer_scene *s, dr_object *o, durer_vec3 lo, durer_vec3 hi)
 {
     if (!dr_finite3(lo) || !dr_finite3(hi))
@@ -15,8 +14,8 @@ durer_status dr_box_make(durer_scene *s, dr_object *o, durer_vec3 lo, durer_vec3
                         lo.x, lo.y, lo.z, hi.x, hi.y, hi.z);
     if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z))
         return dr_error(s, DURER_ERROR_INVALID_ARGUMENT,
-                        "box: min (%g, %g, %g) must be < max (%g, %g, %g) on every axis", lo.x, lo.y, lo.z, hi.x,
-                        hi.y, hi.z);
+                        "box: min (%g, %g, %g) must be < max (%g, %g, %g) on every axis", lo.x, lo.y, lo.z, hi.x, hi.y,
+                        hi.z);
     o->u.box.lo = lo;
     o->u.box.hi = hi;
     o->bounds.min = lo;
@@ -114,8 +113,7 @@ static int box_slabs(const durer_scene *s, const dr_aabb *b, const dr_ray *r, sl
     return slabs(slab, r, b->lo, b->hi, g) && g->t0 <= g->t1;
 }
 
-static int box_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax,
-                         dr_hit *h)
+static int box_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax, dr_hit *h)
 {
     slab_range g;
     if (!box_slabs(s, &o->u.box, r, &g)) return 0;

@@ -33,8 +33,9 @@ static durer_status check_solid(durer_scene *s, uint32_t id, uint32_t csg)
                         (unsigned)csg, (unsigned)id);
     if (ops->spans) return DURER_OK;
     if (csg != DURER_INVALID_ID)
-        return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "commit: CSG object %u: object %u is a %s, which is not a solid",
-                        (unsigned)csg, (unsigned)id, ops->name);
+        return dr_error(s, DURER_ERROR_INVALID_ARGUMENT,
+                        "commit: CSG object %u: object %u is a %s, which is not a solid", (unsigned)csg, (unsigned)id,
+                        ops->name);
     return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "durer_scene_add_csg: object %u is a %s, which is not a solid",
                     (unsigned)id, ops->name);
 }
@@ -210,10 +211,8 @@ static int group_spans(const durer_scene *s, int op, uint32_t gi, const dr_ray *
             if (op == DURER_CSG_INTERSECTION || (op == DURER_CSG_DIFFERENCE && k == 0)) break;
             continue;
         }
-        if (out->n == 0 && (k == 0 || op == DURER_CSG_UNION))
-            st = member_spans(s, &g->members[k], r, t0, t1, out);
-        else
-            st = fold_member(s, op, &g->members[k], r, t0, t1, out);
+        if (out->n == 0 && (k == 0 || op == DURER_CSG_UNION)) st = member_spans(s, &g->members[k], r, t0, t1, out);
+        else st = fold_member(s, op, &g->members[k], r, t0, t1, out);
         if (st != 0) {
             out->n = 0;
             return st;
@@ -237,8 +236,7 @@ static int csg_spans(const durer_scene *s, const dr_object *o, const dr_ray *r, 
 /* The first boundary of the result in (tmin, tmax): an entry, or the exit
  * of a span the ray starts inside.  Running out of memory for the spans
  * can only be reported as a miss. */
-static int csg_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax,
-                         dr_hit *h)
+static int csg_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax, dr_hit *h)
 {
     dr_span_list l;
     const dr_boundary *b = NULL;

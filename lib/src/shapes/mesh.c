@@ -16,8 +16,7 @@ static durer_status mesh_check(durer_scene *s, const durer_vec3 *v, size_t nv, c
 {
     size_t k;
     if (nt == 0) return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "mesh: no triangles");
-    if (!v || !idx)
-        return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "mesh: %s array is NULL", v ? "index" : "vertex");
+    if (!v || !idx) return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "mesh: %s array is NULL", v ? "index" : "vertex");
     if (nv > (size_t)-1 / sizeof *v || nt > (size_t)-1 / (3 * sizeof *idx))
         return dr_error(s, DURER_ERROR_LIMIT, "mesh: %lu vertices and %lu triangles do not fit in memory",
                         (unsigned long)nv, (unsigned long)nt);
@@ -33,8 +32,7 @@ static durer_status mesh_check(durer_scene *s, const durer_vec3 *v, size_t nv, c
     return DURER_OK;
 }
 
-durer_status dr_mesh_make(durer_scene *s, dr_object *o, const durer_vec3 *v, size_t nv, const uint32_t *idx,
-                          size_t nt)
+durer_status dr_mesh_make(durer_scene *s, dr_object *o, const durer_vec3 *v, size_t nv, const uint32_t *idx, size_t nt)
 {
     dr_mesh *m = &o->u.mesh;
     durer_status st = mesh_check(s, v, nv, idx, nt);

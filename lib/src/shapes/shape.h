@@ -13,11 +13,17 @@
  * boundary keeps its t, the outward normal of the solid there (in the ray's
  * space, any length) and the leaf object it lies on. in.t may be -inf and
  * out.t +inf (planes, origins inside). */
-typedef struct dr_boundary { double t; durer_vec3 n; uint32_t leaf; } dr_boundary;
-typedef struct dr_span { dr_boundary in, out; } dr_span;
+typedef struct dr_boundary {
+    double t;
+    durer_vec3 n;
+    uint32_t leaf;
+} dr_boundary;
+typedef struct dr_span {
+    dr_boundary in, out;
+} dr_span;
 #define DR_SPAN_LOCAL 16
 typedef struct dr_span_list {
-    dr_span *v;       /* = local until it outgrows it, then heap */
+    dr_span *v; /* = local until it outgrows it, then heap */
     size_t n, cap;
     const durer_scene *s;
     dr_span local[DR_SPAN_LOCAL];
@@ -54,8 +60,7 @@ durer_status dr_plane_make(durer_scene *s, dr_object *o, durer_vec3 normal, doub
 durer_status dr_box_make(durer_scene *s, dr_object *o, durer_vec3 lo, durer_vec3 hi);
 durer_status dr_triangle_make(durer_scene *s, dr_object *o, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2);
 durer_status dr_polygon_make(durer_scene *s, dr_object *o, const durer_vec3 *v, size_t n);
-durer_status dr_mesh_make(durer_scene *s, dr_object *o, const durer_vec3 *v, size_t nv, const uint32_t *idx,
-                          size_t nt);
+durer_status dr_mesh_make(durer_scene *s, dr_object *o, const durer_vec3 *v, size_t nv, const uint32_t *idx, size_t nt);
 
 /* CSG objects (csg.c): validate and make; at commit, once the children
  * group is finished (and every mesh knows whether it is closed), check that

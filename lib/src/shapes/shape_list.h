@@ -6,13 +6,13 @@
 #ifndef DURER_SHAPE_LIST_H
 #define DURER_SHAPE_LIST_H
 
-#define DR_SHAPES(X)                                                                                               \
-    X(SPHERE, sphere, "sphere")                                                                                    \
-    X(PLANE, plane, "plane")                                                                                       \
-    X(BOX, box, "box")                                                                                             \
-    X(TRIANGLE, triangle, "triangle")                                                                              \
-    X(POLYGON, polygon, "polygon")                                                                                 \
-    X(MESH, mesh, "mesh")                                                                                          \
+#define DR_SHAPES(X)                  \
+    X(SPHERE, sphere, "sphere")       \
+    X(PLANE, plane, "plane")          \
+    X(BOX, box, "box")                \
+    X(TRIANGLE, triangle, "triangle") \
+    X(POLYGON, polygon, "polygon")    \
+    X(MESH, mesh, "mesh")             \
     X(CSG, csg, "csg")
 
 #endif

@@ -19,8 +19,8 @@ int dr_sphere_roots_float(int method, const dr_sphere *sp, const dr_ray *r, doub
     dr_rayf fr = dr_rayf_of(r);
     dr_vec3f f = dr_f3_sub(fr.o, dr_f3_of(sp->c));
     float r32 = (float)sp->r, a, b;
-    int ok = method == DURER_SPHERE_TEXTBOOK ? roots_textbook_f(f, fr.d, r32, &a, &b)
-                                              : roots_stable_f(f, fr.d, r32, &a, &b);
+    int ok =
+        method == DURER_SPHERE_TEXTBOOK ? roots_textbook_f(f, fr.d, r32, &a, &b) : roots_stable_f(f, fr.d, r32, &a, &b);
     if (!ok) return 0;
     *t0 = dr_rayf_t(&fr, a);
     *t1 = dr_rayf_t(&fr, b);

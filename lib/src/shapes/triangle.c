@@ -87,12 +87,9 @@ int dr_triangle_hit(const dr_methods *m, const dr_ray *r, durer_vec3 v0, durer_v
     }
     if (m->precision == DURER_PRECISION_FLOAT) /* triangle_float.c (accuracy lab) */
         hit = dr_triangle_hit_float(m->triangle, r, v0, v1, v2, tmin, tmax, t, u, v);
-    else if (m->triangle == DURER_TRIANGLE_MOLLER_TRUMBORE)
-        hit = tri_moller_trumbore(rs, v0, v1, v2, lo, hi, t, u, v);
-    else if (m->triangle == DURER_TRIANGLE_PLANE_EDGES)
-        hit = tri_plane_edges(rs, v0, v1, v2, lo, hi, t, u, v);
-    else
-        hit = tri_project_2d(rs, v0, v1, v2, lo, hi, t, u, v);
+    else if (m->triangle == DURER_TRIANGLE_MOLLER_TRUMBORE) hit = tri_moller_trumbore(rs, v0, v1, v2, lo, hi, t, u, v);
+    else if (m->triangle == DURER_TRIANGLE_PLANE_EDGES) hit = tri_plane_edges(rs, v0, v1, v2, lo, hi, t, u, v);
+    else hit = tri_project_2d(rs, v0, v1, v2, lo, hi, t, u, v);
     if (hit && e) {
         *t = ldexp(*t, -e);
         hit = *t > tmin && *t < tmax;
@@ -135,8 +132,8 @@ durer_vec3 dr_triangle_normal(durer_vec3 v0, durer_vec3 v1, durer_vec3 v2)
     e3 = dr_sub(v2, v1);
     l3 = dr_dot(e3, e3);
     if (l1 >= l2 && l1 >= l3) return dr_cross(dr_sub(v0, v2), dr_sub(v1, v2)); /* v0v1 longest: from v2 */
-    if (l3 >= l2) return n;                                                     /* v1v2 longest: from v0 */
-    return dr_cross(e3, dr_sub(v0, v1));                                        /* v2v0 longest: from v1 */
+    if (l3 >= l2) return n;                                                    /* v1v2 longest: from v0 */
+    return dr_cross(e3, dr_sub(v0, v1));                                       /* v2v0 longest: from v1 */
 }
 
 static int triangle_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax,

@@ -35,11 +35,11 @@ static void shearf_setup(dr_shearf *s, const dr_ray *r, const dr_rayf *fr)
 #define WT_SHEAR dr_shearf
 #define WT_NAME tri_watertight_f
 #define WT_T(s, t) ((s)->shift ? ldexp((double)(t), -(s)->shift) : (double)(t))
-#define WT_EXACT(eu, ev, ew, ax, ay, bx, by, cx, cy)                                                                \
-    do {                                                                                                           \
-        eu = (float)((double)cx * by - (double)cy * bx);                                                          \
-        ev = (float)((double)ax * cy - (double)ay * cx);                                                          \
-        ew = (float)((double)bx * ay - (double)by * ax);                                                          \
+#define WT_EXACT(eu, ev, ew, ax, ay, bx, by, cx, cy)     \
+    do {                                                 \
+        eu = (float)((double)cx * by - (double)cy * bx); \
+        ev = (float)((double)ax * cy - (double)ay * cx); \
+        ew = (float)((double)bx * ay - (double)by * ax); \
     } while (0)
 #define WT_FLAT(p0, p1, p2) 0
 #include "shapes/watertight_body.h"

@@ -54,8 +54,8 @@ static int TM_CAT(support_plane, TM_NAME)(const TM_RAY *r, TM_VEC v0, TM_VEC v1,
 }
 
 /* Support plane, then P must lie left of every edge seen along n. */
-static int TM_CAT(tri_plane_edges, TM_NAME)(const TM_RAY *r, TM_VEC v0, TM_VEC v1, TM_VEC v2, double tmin,
-                                            double tmax, TM_REAL *t, TM_REAL *u, TM_REAL *v)
+static int TM_CAT(tri_plane_edges, TM_NAME)(const TM_RAY *r, TM_VEC v0, TM_VEC v1, TM_VEC v2, double tmin, double tmax,
+                                            TM_REAL *t, TM_REAL *u, TM_REAL *v)
 {
     TM_VEC n, ns, p;
     TM_REAL tt, w0, w1, w2, nn;
@@ -75,8 +75,8 @@ static int TM_CAT(tri_plane_edges, TM_NAME)(const TM_RAY *r, TM_VEC v0, TM_VEC v
 }
 
 /* Support plane, then drop n's dominant axis and test inclusion in 2D. */
-static int TM_CAT(tri_project_2d, TM_NAME)(const TM_RAY *r, TM_VEC v0, TM_VEC v1, TM_VEC v2, double tmin,
-                                           double tmax, TM_REAL *t, TM_REAL *u, TM_REAL *v)
+static int TM_CAT(tri_project_2d, TM_NAME)(const TM_RAY *r, TM_VEC v0, TM_VEC v1, TM_VEC v2, double tmin, double tmax,
+                                           TM_REAL *t, TM_REAL *u, TM_REAL *v)
 {
     TM_VEC n, p;
     TM_REAL tt, ax, ay, bx, by, cx, cy, px, py, area, w0, w1, w2;

@@ -65,14 +65,14 @@ static inline double dr_exact_sign_det2(double a, double b, double c, double d)
 #define WT_SHEAR dr_shear
 #define WT_NAME dr_watertight
 #define WT_T(s, t) (t)
-#define WT_EXACT(eu, ev, ew, ax, ay, bx, by, cx, cy)                                                                \
-    do {                                                                                                           \
-        if (eu == 0) eu = dr_exact_sign_det2(cx, by, cy, bx);                                                     \
-        if (ev == 0) ev = dr_exact_sign_det2(ax, cy, ay, cx);                                                     \
-        if (ew == 0) ew = dr_exact_sign_det2(bx, ay, by, ax);                                                     \
+#define WT_EXACT(eu, ev, ew, ax, ay, bx, by, cx, cy)          \
+    do {                                                      \
+        if (eu == 0) eu = dr_exact_sign_det2(cx, by, cy, bx); \
+        if (ev == 0) ev = dr_exact_sign_det2(ax, cy, ay, cx); \
+        if (ew == 0) ew = dr_exact_sign_det2(bx, ay, by, ax); \
     } while (0)
 /* a degenerate triangle's det can round to non-zero; it has no normal */
-#define WT_FLAT(p0, p1, p2)                                                                                        \
+#define WT_FLAT(p0, p1, p2) \
     dr_triangle_flat(dr_v3(p0[0], p0[1], p0[2]), dr_v3(p1[0], p1[1], p1[2]), dr_v3(p2[0], p2[1], p2[2]))
 #include "shapes/watertight_body.h"
 

@@ -155,7 +155,6 @@ static inline float dr_widen_up(float t) { return t * (t > 0 ? 1 + DR_BOX_WIDEN 
 
 /* --------------------------------------------------- the node test */
 
-
 /* Row `offset` (bytes, dr_box_ray rn/rf) of a node's boxes. */
 #define DR_ROW(b, offset) ((const float *)(const void *)((const char *)(b) + (offset)))
 
@@ -196,7 +195,7 @@ static inline int dr_box_hit(const float (*b)[DR_BVH_WIDTH], const dr_box_ray *b
     int c, mask = 0;
     for (c = 0; c < DR_BVH_WIDTH; c += 4) {
         __m128 tn = _mm_set1_ps(br->general ? -INFINITY : br->tmin), tf = _mm_set1_ps(br->general ? INFINITY : tmax);
-#define DR_SLABS(k)                                                                                             \
+#define DR_SLABS(k)                                                                                                 \
     tn = _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(DR_ROW(b, br->rn[k]) + c), br->v4[0][k]), br->v4[2][k]), tn); \
     tf = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_load_ps(DR_ROW(b, br->rf[k]) + c), br->v4[1][k]), br->v4[3][k]), tf)
         DR_SLABS(0); /* a NaN slab value leaves tn, tf */
@@ -265,10 +264,10 @@ DR_AVX2 static inline int dr_box_hit_avx2(const float (*b)[DR_BVH_WIDTH], const 
     for (c = 0; c < DR_BVH_WIDTH; c += 8) {
         __m256 tn = _mm256_set1_ps(br->general ? -INFINITY : br->tmin);
         __m256 tf = _mm256_set1_ps(br->general ? INFINITY : tmax);
-#define DR_SLABS(k)                                                                                             \
-    tn = _mm256_max_ps(                                                                                         \
+#define DR_SLABS(k)                                                                                              \
+    tn = _mm256_max_ps(                                                                                          \
         _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(DR_ROW(b, br->rn[k]) + c), br->v8[0][k]), br->v8[2][k]), tn); \
-    tf = _mm256_min_ps(                                                                                         \
+    tf = _mm256_min_ps(                                                                                          \
         _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(DR_ROW(b, br->rf[k]) + c), br->v8[1][k]), br->v8[3][k]), tf)
         DR_SLABS(0); /* a NaN slab value leaves tn, tf */
         DR_SLABS(1);

@@ -104,7 +104,9 @@ static int bins_for(uint32_t count) { return count >= BINS ? BINS : (count < 4 ?
 /* The bin of each axis for a (doubled) centroid: (c - cmin) * scale,
  * clamped in float to [0, nb - 1] (a NaN, from boxes reaching FLT_MAX,
  * lands in the last bin), then truncated. */
-typedef struct binner { float cmin[4], scale[4], top; } binner;
+typedef struct binner {
+    float cmin[4], scale[4], top;
+} binner;
 
 static void binner_init(binner *bn, const fbox *centroids, int nb)
 {

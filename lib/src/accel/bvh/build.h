@@ -12,7 +12,9 @@
 
 #include "accel/bvh/bvh.h"
 
-typedef struct dr_fbox { float lo[4], hi[4]; } dr_fbox;
+typedef struct dr_fbox {
+    float lo[4], hi[4];
+} dr_fbox;
 
 typedef struct dr_bvh_split {
     int axis, bin; /* items with bin < `bin` go left; axis -1 = no split */
@@ -29,7 +31,9 @@ typedef struct dr_bvh_task {
     int leaf;
 } dr_bvh_task;
 
-typedef struct dr_bvh_item { dr_fbox b; } dr_bvh_item;
+typedef struct dr_bvh_item {
+    dr_fbox b;
+} dr_bvh_item;
 
 typedef struct dr_bvh_builder {
     dr_bvh_item *items;

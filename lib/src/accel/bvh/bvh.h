@@ -34,7 +34,7 @@ typedef struct dr_bvh_node {
 typedef struct dr_bvh {
     dr_bvh_node *nodes; /* node 0 is the root */
     size_t node_count;
-    uint32_t *items;     /* leaf order -> caller's item index */
+    uint32_t *items; /* leaf order -> caller's item index */
     size_t item_count;
     void *block;
     size_t block_size;
@@ -44,8 +44,8 @@ typedef struct dr_bvh {
  * max_leaf items.  Fails only for lack of memory or past 2^31 items. */
 durer_status dr_bvh_build(durer_scene *s, const durer_box *boxes, size_t n, int max_leaf, dr_bvh *out);
 /* The same over the n triangles idx[3i..3i+2] of vertices v. */
-durer_status dr_bvh_build_triangles(durer_scene *s, const durer_vec3 *v, const uint32_t *idx, size_t n,
-                                     int max_leaf, dr_bvh *out);
+durer_status dr_bvh_build_triangles(durer_scene *s, const durer_vec3 *v, const uint32_t *idx, size_t n, int max_leaf,
+                                    dr_bvh *out);
 void dr_bvh_release(durer_scene *s, dr_bvh *b);
 /* Bytes held by the hierarchy (nodes and item map). */
 size_t dr_bvh_bytes(const dr_bvh *b);
@@ -55,7 +55,10 @@ size_t dr_bvh_bytes(const dr_bvh *b);
 /* An iterator over the leaves a ray meets, nearest child first: callers
  * test each leaf's items and lower tmax (box units, dr_box_tmax) as hits
  * are found, so that subtrees entered beyond it are skipped. */
-typedef struct dr_bvh_entry { uint32_t ref, count; float t; } dr_bvh_entry;
+typedef struct dr_bvh_entry {
+    uint32_t ref, count;
+    float t;
+} dr_bvh_entry;
 typedef struct dr_bvh_walk {
     const dr_bvh_node *nodes;
     int top;

@@ -158,8 +158,8 @@ durer_status dr_bvh_build(durer_scene *s, const durer_box *boxes, size_t n, int 
     return build(s, boxes, NULL, NULL, n, max_leaf, out);
 }
 
-durer_status dr_bvh_build_triangles(durer_scene *s, const durer_vec3 *v, const uint32_t *idx, size_t n,
-                                     int max_leaf, dr_bvh *out)
+durer_status dr_bvh_build_triangles(durer_scene *s, const durer_vec3 *v, const uint32_t *idx, size_t n, int max_leaf,
+                                    dr_bvh *out)
 {
     return build(s, NULL, v, idx, n, max_leaf, out);
 }
@@ -171,7 +171,4 @@ void dr_bvh_release(durer_scene *s, dr_bvh *b)
     memset(b, 0, sizeof *b);
 }
 
-size_t dr_bvh_bytes(const dr_bvh *b)
-{
-    return b->node_count * sizeof(dr_bvh_node) + b->item_count * sizeof(uint32_t);
-}
+size_t dr_bvh_bytes(const dr_bvh *b) { return b->node_count * sizeof(dr_bvh_node) + b->item_count * sizeof(uint32_t); }

@@ -213,7 +213,8 @@ void dr_grid_walk(const dr_grid *g, const dr_ray *ray, double tmin, dr_best *bes
         /* Hits up to the exit are in cells already walked: nothing later
          * can be closer (nor tie and come first).  This also ends the walk
          * at tmax. */
-        if (!(exit < INFINITY) || best->t * to_walk <= exit - err[k] || exit > t1) return; /* no face ahead: the last cell */
+        if (!(exit < INFINITY) || best->t * to_walk <= exit - err[k] || exit > t1)
+            return; /* no face ahead: the last cell */
         cell[k] += step[k];
         if (cell[k] == stop[k]) return;
         next[k] += delta[k];

@@ -23,15 +23,14 @@ typedef struct dr_grid {
     uint32_t *start; /* cells + 1 offsets into refs, cell (x, y, z) = x + res0 (y + res1 z) */
     uint32_t *refs;  /* item indices, cell after cell */
     size_t cells, ref_count;
-    size_t items;    /* n */
-    double margin;   /* how far each item's box reaches past its own bounds into cells */
-    double magnitude;/* dr_box_magnitude of [lo, hi] (accel/slab.h) */
+    size_t items;     /* n */
+    double margin;    /* how far each item's box reaches past its own bounds into cells */
+    double magnitude; /* dr_box_magnitude of [lo, hi] (accel/slab.h) */
 } dr_grid;
 
 durer_status dr_grid_build(durer_scene *s, const durer_box *boxes, size_t n, dr_grid *g);
 void dr_grid_release(durer_scene *s, dr_grid *g);
 size_t dr_grid_bytes(const dr_grid *g);
-
 
 /* Closest-hit walk from tmin: the cells along the ray in order, each
  * item tested once (a per-call mailbox), and the walk stops once the best
