@@ -1,6 +1,6 @@
 /* watertight.h -- the watertight ray/triangle test (Woop, Benthin & Wald,
  * JCGT 2013), shared by the triangle kernel (triangle.c) and the mesh BVH's
- * leaf loop (accel/mesh_accel.c), which inlines it.  Both run these very
+ * leaf loop (accel/bvh/mesh.c), which inlines it.  Both run these very
  * operations in this order, so they give the same bits.
  *
  * The per-ray part (the permuted origin and the shear constants) is set up

@@ -1,5 +1,5 @@
 /*
- * bvh_ray.h -- the conservative ray/box test of BVH traversal, in single
+ * box_ray.h -- the conservative ray/box test of BVH traversal, in single
  * precision, four child boxes at a time: SSE on x86-64, a portable C loop
  * elsewhere (or with -DDR_ACCEL_PORTABLE).  Both compute the same IEEE
  * operations, so they give the same mask; the hits never depend on it

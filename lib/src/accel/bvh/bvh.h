@@ -23,7 +23,7 @@
 
 /* What traversal walks: DR_BVH_WIDTH children per node (Wald et al. 2008's
  * QBVH, widened), the children's boxes stored axis by axis so the slab
- * tests of all children run side by side (bvh_ray.h).  64-byte aligned. */
+ * tests of all children run side by side (box_ray.h).  64-byte aligned. */
 typedef struct dr_bvh_node {
     float b[6][DR_BVH_WIDTH];     /* [lo x, lo y, lo z, hi x, hi y, hi z][child] */
     uint32_t ref[DR_BVH_WIDTH];   /* inner: node index; leaf: first item */
@@ -98,7 +98,7 @@ static inline void dr_bvh_push(dr_bvh_walk *w, const dr_bvh_node *n, int i, floa
 }
 
 /* dr_bvh_next_leaf with the default box test (SSE or portable); mesh
- * BVHs instantiate an AVX2 one too (bvh_walk.h). */
+ * BVHs instantiate an AVX2 one too (walk.h). */
 #define DR_WALK_NAME dr_bvh_next_leaf
 #define DR_WALK_BOX dr_box_hit
 #define DR_WALK_ATTR

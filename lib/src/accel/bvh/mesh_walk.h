@@ -1,5 +1,5 @@
 /* mesh_walk.h -- the walk of a mesh BVH as a template, included by
- * mesh_accel.c once per instruction set: MESH_WALK_NAME visits the leaves
+ * bvh/mesh.c once per instruction set: MESH_WALK_NAME visits the leaves
  * MESH_WALK_NEXT yields and tests their triangles with MESH_WALK_LEAF,
  * with MESH_WALK_ATTR on the function; MESH_WALK_LANES prepares the ray for
  * that walk's box test.  No include guard. */

@@ -1,4 +1,4 @@
-/* bvh_walk.h -- the BVH walk as a template: each inclusion defines one
+/* walk.h -- the BVH walk as a template: each inclusion defines one
  * leaf iterator, DR_WALK_NAME, testing nodes with DR_WALK_BOX and compiled
  * with DR_WALK_ATTR (empty, or an instruction-set target), so that the
  * AVX2 build of the walk inlines its own box test.  No include guard. */
