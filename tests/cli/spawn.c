@@ -1,6 +1,7 @@
 /* spawn.c -- fork/exec the durer binary with pipes or a pseudo-terminal. */
 #define _XOPEN_SOURCE 700 /* posix_openpt, grantpt, mkdtemp */
 #include "spawn.h"
+#include "testutil.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -274,4 +275,18 @@ const char *fixture(int slot, const char *name)
     static char paths[4][4096];
     snprintf(paths[slot & 3], sizeof paths[0], "%s/tests/cli/%s", DURER_SOURCE_DIR, name);
     return paths[slot & 3];
+}
+
+/* Run `durer ARGS...` and check its exit code, and that stderr holds
+ * stderr_has (unless NULL); a failure prints what the command said. */
+void expect_exit(int code, const char *const *args, const char *stderr_has)
+{
+    run_result r;
+    int got = run_args(&r, args);
+    if (got != code || (stderr_has && !strstr(r.err, stderr_has)))
+        print_error("durer %s ...: exit %d (expected %d)\nstderr: %s\n", args[0], got, code, r.err);
+    assert_int_equal(got, code);
+    if (stderr_has) assert_non_null(strstr(r.err, stderr_has));
+    if (code != 0) assert_true(r.err_len > 0); /* every failure says why */
+    run_result_free(&r);
 }

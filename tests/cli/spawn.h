@@ -59,4 +59,8 @@ const char *path_in(int slot, const char *folder, const char *name);
 /* A source file's path: DURER_SOURCE_DIR/tests/cli/NAME (slot 0..3 as above). */
 const char *fixture(int slot, const char *name);
 
+/* Run `durer ARGS...` and check its exit code, and that stderr holds
+ * stderr_has (unless NULL); a failure prints what the command said. */
+void expect_exit(int code, const char *const *args, const char *stderr_has);
+
 #endif

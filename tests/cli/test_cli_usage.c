@@ -8,18 +8,6 @@
 
 #define ARGS(...) ((const char *const[]){__VA_ARGS__, NULL})
 
-static void expect_exit(int code, const char *const *args, const char *stderr_has)
-{
-    run_result r;
-    int got = run_args(&r, args);
-    if (got != code || (stderr_has && !strstr(r.err, stderr_has)))
-        print_error("durer %s ...: exit %d (expected %d)\nstderr: %s\n", args[0], got, code, r.err);
-    assert_int_equal(got, code);
-    if (stderr_has) assert_non_null(strstr(r.err, stderr_has));
-    if (code != 0) assert_true(r.err_len > 0); /* every failure says why */
-    run_result_free(&r);
-}
-
 static void test_usage_errors_exit_1(void **state)
 {
     const char *scene = fixture(0, "flat.txt");
