@@ -32,6 +32,16 @@ static void print_material_ref(uint32_t id)
     else printf(" material %lu", (unsigned long)id);
 }
 
+/* A structure's shape: " (N nodes)" for a BVH, " (XxYxZ cells, R
+ * references)" for a grid, nothing for none. */
+static void print_accel_shape(const durer_accel_stats *st)
+{
+    if (st->nodes) printf(" (%lu nodes)", (unsigned long)st->nodes);
+    if (st->cells[0])
+        printf(" (%dx%dx%d cells, %lu references)", st->cells[0], st->cells[1], st->cells[2],
+               (unsigned long)st->references);
+}
+
 static void print_counts(const durer_scene *scene)
 {
     size_t counts[DURER_OBJECT_TYPE_COUNT], triangles = 0, n = durer_scene_object_count(scene), k;
@@ -55,7 +65,10 @@ static void print_counts(const durer_scene *scene)
     printf(")\n");
     printf("groups: %lu, instances: %lu\n", (unsigned long)durer_scene_group_count(scene),
            (unsigned long)durer_scene_instance_count(scene));
-    printf("accel: %s (the root group's)\n", cli_accel_name(durer_scene_group_accel(scene, DURER_ROOT_GROUP)));
+    durer_accel_stats st;
+    printf("accel: %s (the root group's)", cli_accel_name(durer_scene_group_accel(scene, DURER_ROOT_GROUP)));
+    if (durer_scene_group_accel_stats(scene, DURER_ROOT_GROUP, &st) == DURER_OK) print_accel_shape(&st);
+    printf("\n");
 }
 
 static void print_view(const durer_scene *scene)
@@ -152,10 +165,13 @@ static void print_object(const durer_scene *scene, uint32_t id)
         print_vec("v2", o->u.triangle.v[2]);
         break;
     case DURER_OBJECT_POLYGON: printf(" %lu vertices", (unsigned long)o->u.polygon.count); break;
-    case DURER_OBJECT_MESH:
+    case DURER_OBJECT_MESH: {
+        durer_accel_stats st;
         printf(" %lu triangles %lu vertices accel %s", (unsigned long)o->u.mesh.triangle_count,
                (unsigned long)o->u.mesh.vertex_count, cli_accel_name(durer_scene_object_accel(scene, id)));
+        if (durer_scene_object_accel_stats(scene, id, &st) == DURER_OK) print_accel_shape(&st);
         break;
+    }
     case DURER_OBJECT_CSG:
         printf(" %s of group %lu",
                o->u.csg.op == DURER_CSG_UNION          ? "union"

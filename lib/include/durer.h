@@ -477,6 +477,20 @@ DURER_API durer_color durer_scene_get_ambient(const durer_scene *scene);
  * status for an unknown id or a scene not committed. */
 DURER_API int durer_scene_group_accel(const durer_scene *scene, uint32_t group);
 DURER_API int durer_scene_object_accel(const durer_scene *scene, uint32_t object);
+/* What a structure holds: its kind, its own memory, and its shape. */
+typedef struct durer_accel_stats {
+    int kind;          /* the durer_accel built (NONE: no structure) */
+    size_t bytes;      /* the structure's own memory, part of durer_scene_memory */
+    size_t nodes;      /* BVH: nodes; else 0 */
+    int cells[3];      /* grid: cells per axis (coarsened where items overlap many cells); else 0 */
+    size_t references; /* grid: item references in all cells, at most 8 per item plus one per cell; else 0 */
+} durer_accel_stats;
+/* The stats of the structure over a group's members, or over a mesh's
+ * triangles (kind NONE and zeros for other objects); INVALID_ARGUMENT for
+ * an unknown id or NULL, NOT_COMMITTED before commit. */
+DURER_API durer_status durer_scene_group_accel_stats(const durer_scene *scene, uint32_t group, durer_accel_stats *out);
+DURER_API durer_status durer_scene_object_accel_stats(const durer_scene *scene, uint32_t object,
+                                                      durer_accel_stats *out);
 
 #ifdef __cplusplus
 }

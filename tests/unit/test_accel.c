@@ -5,6 +5,8 @@
  * from inside objects and unbounded rays; plus the automatic choice. */
 #include "accel_scenes.h"
 
+#include <stdlib.h>
+
 static void mixed_scene(durer_scene *s, uint64_t seed) { build_mixed(s, seed, 150, 1); }
 static void mixed_no_planes(durer_scene *s, uint64_t seed) { build_mixed(s, seed, 60, 0); }
 
@@ -269,13 +271,138 @@ static void test_sparse_groups_agree(void **state)
     }
 }
 
+/* 10 000 copies of one triangle (a mesh), all meeting every cell of a
+ * grid: every structure reports the first copy, and the grid stays O(N). */
+#define COPIES 10000
+static void copies_scene(durer_scene *s, uint64_t seed)
+{
+    const durer_vec3 v[3] = {{-8, -8, 0.25}, {8, -8, 0.25}, {-8, 8, 0.25}};
+    uint32_t *idx = (uint32_t *)malloc(3 * COPIES * sizeof *idx), id;
+    int k;
+    (void)seed;
+    assert_non_null(idx);
+    for (k = 0; k < 3 * COPIES; k++) idx[k] = (uint32_t)(k % 3);
+    assert_int_equal(durer_scene_add_mesh(s, 0, v, 3, idx, COPIES, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+    free(idx);
+}
+
+/* 600 small spheres in one tiny corner of a large box (a far sphere sets
+ * the box): all of them in one cell. */
+static void one_cell_scene(durer_scene *s, uint64_t seed)
+{
+    rng r;
+    uint32_t id;
+    int k;
+    r.s = seed + 1;
+    for (k = 0; k < 600; k++)
+        assert_int_equal(durer_scene_add_sphere(s, 0,
+                                                tv3(rnd_in(&r, 0, 1e-3), rnd_in(&r, 0, 1e-3), rnd_in(&r, 0, 1e-3)),
+                                                2e-5, DURER_DEFAULT_MATERIAL, &id),
+                         DURER_OK);
+    assert_int_equal(durer_scene_add_sphere(s, 0, tv3(10, 10, 10), 1, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+}
+
+/* One box spanning every cell among 500 small spheres. */
+static void huge_among_small_scene(durer_scene *s, uint64_t seed)
+{
+    rng r;
+    uint32_t id;
+    int k;
+    r.s = seed + 2;
+    assert_int_equal(durer_scene_add_box(s, 0, tv3(-9, -9, -9), tv3(9, 9, 9), DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+    for (k = 0; k < 500; k++)
+        assert_int_equal(durer_scene_add_sphere(s, 0,
+                                                tv3(rnd_in(&r, -12, 12), rnd_in(&r, -12, 12), rnd_in(&r, -12, 12)), 0.2,
+                                                DURER_DEFAULT_MATERIAL, &id),
+                         DURER_OK);
+}
+
+/* The grid's references are at most 8 per item plus one per cell (the
+ * bound durer.h documents), and its bytes follow. */
+static void expect_grid_bounded(const durer_accel_stats *st, size_t items)
+{
+    size_t cells = (size_t)st->cells[0] * (size_t)st->cells[1] * (size_t)st->cells[2];
+    assert_int_equal(st->kind, DURER_ACCEL_GRID);
+    assert_true(cells >= 1);
+    if (st->references > 8 * items + cells)
+        print_error("%lu references for %lu items in %lu cells\n", (unsigned long)st->references, (unsigned long)items,
+                    (unsigned long)cells);
+    assert_true(st->references <= 8 * items + cells);
+    assert_true(st->bytes <= 4 * (st->references + cells + 1) + 4 * items + 1024); /* + a group's member lists */
+}
+
+static void test_overlapping_items_keep_the_grid_small(void **state)
+{
+    durer_scene *sc[ACCEL_STRUCTURES];
+    durer_accel_stats st;
+    rng r;
+    int k, hits = 0, grid = DURER_ACCEL_GRID - DURER_ACCEL_NONE;
+    size_t cells;
+    (void)state;
+    build_all(sc, copies_scene, 0);
+    assert_int_equal(durer_scene_object_accel_stats(sc[grid], 0, &st), DURER_OK);
+    expect_grid_bounded(&st, COPIES);
+    cells = (size_t)st.cells[0] * (size_t)st.cells[1] * (size_t)st.cells[2];
+    /* the whole scene: the mesh's own arrays and the grid, under 64 bytes a
+     * triangle plus 4 a cell */
+    assert_true(durer_scene_memory(sc[grid]) <= 64 * COPIES + 4 * cells + 4096);
+    r.s = 3;
+    for (k = 0; k < 300; k++) {
+        durer_ray ray =
+            tray(tv3(rnd_in(&r, -6, 6), rnd_in(&r, -6, 6), 5), tv3(rnd_in(&r, -1, 1), rnd_in(&r, -1, 1), -1));
+        if (expect_agree(sc, &ray)) {
+            durer_hit h;
+            hits++;
+            assert_int_equal(durer_cast(sc[grid], &ray, &h), DURER_HIT);
+            assert_int_equal(h.primitive_index, 0); /* the first of equal hits */
+        }
+    }
+    assert_true(hits > 100);
+    random_rays(sc, 17, 1000, &hits);
+    free_all(sc);
+}
+
+static void test_crowded_and_huge_items_agree(void **state)
+{
+    durer_scene *sc[ACCEL_STRUCTURES];
+    durer_accel_stats st;
+    rng r;
+    int k, hits = 0, grid = DURER_ACCEL_GRID - DURER_ACCEL_NONE;
+    (void)state;
+    build_all(sc, one_cell_scene, 0);
+    assert_int_equal(durer_scene_group_accel_stats(sc[grid], DURER_ROOT_GROUP, &st), DURER_OK);
+    expect_grid_bounded(&st, 601);
+    r.s = 9;
+    for (k = 0; k < 2000; k++) { /* toward the crowded corner */
+        durer_vec3 o = tv3(rnd_in(&r, -3, 3), rnd_in(&r, -3, 3), rnd_in(&r, -3, 3));
+        durer_vec3 p = tv3(rnd_in(&r, 0, 1e-3), rnd_in(&r, 0, 1e-3), rnd_in(&r, 0, 1e-3));
+        durer_ray ray = tray(o, tv3(p.x - o.x, p.y - o.y, p.z - o.z));
+        hits += expect_agree(sc, &ray);
+    }
+    assert_true(hits > 20);
+    free_all(sc);
+    hits = 0;
+    build_all(sc, huge_among_small_scene, 0);
+    assert_int_equal(durer_scene_group_accel_stats(sc[grid], DURER_ROOT_GROUP, &st), DURER_OK);
+    expect_grid_bounded(&st, 501);
+    random_rays(sc, 23, 2000, &hits);
+    assert_true(hits > 500);
+    free_all(sc);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_mixed_scenes_agree),     cmocka_unit_test(test_scenes_without_planes_agree),
-        cmocka_unit_test(test_rays_from_inside_agree), cmocka_unit_test(test_exact_ties_keep_the_first),
-        cmocka_unit_test(test_big_mesh_agrees),        cmocka_unit_test(test_automatic_choice),
-        cmocka_unit_test(test_forced_choice),          cmocka_unit_test(test_sparse_groups_agree),
+        cmocka_unit_test(test_mixed_scenes_agree),
+        cmocka_unit_test(test_scenes_without_planes_agree),
+        cmocka_unit_test(test_rays_from_inside_agree),
+        cmocka_unit_test(test_exact_ties_keep_the_first),
+        cmocka_unit_test(test_big_mesh_agrees),
+        cmocka_unit_test(test_automatic_choice),
+        cmocka_unit_test(test_forced_choice),
+        cmocka_unit_test(test_sparse_groups_agree),
+        cmocka_unit_test(test_overlapping_items_keep_the_grid_small),
+        cmocka_unit_test(test_crowded_and_huge_items_agree),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -236,6 +236,35 @@ static void test_names(void **state)
     assert_string_equal(durer_accel_name(DURER_ACCEL_GRID), "grid");
 }
 
+/* durer_scene_*_accel_stats: what was built, and bad calls refused. */
+static void test_accel_stats(void **state)
+{
+    durer_scene *s = durer_scene_create();
+    const durer_vec3 v[4] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+    const uint32_t idx[6] = {0, 1, 2, 1, 3, 2};
+    durer_accel_stats st;
+    uint32_t sphere, mesh;
+    (void)state;
+    assert_int_equal(durer_scene_add_sphere(s, DURER_ROOT_GROUP, tv3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, &sphere), 0);
+    assert_int_equal(durer_scene_add_mesh(s, DURER_ROOT_GROUP, v, 4, idx, 2, DURER_DEFAULT_MATERIAL, &mesh), 0);
+    assert_int_equal(durer_scene_group_accel_stats(s, DURER_ROOT_GROUP, &st), DURER_ERROR_NOT_COMMITTED);
+    assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, DURER_ACCEL_BVH), DURER_OK);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    assert_int_equal(durer_scene_group_accel_stats(s, DURER_ROOT_GROUP, &st), DURER_OK);
+    assert_int_equal(st.kind, DURER_ACCEL_BVH);
+    assert_true(st.nodes >= 1 && st.bytes > 0 && st.cells[0] == 0 && st.references == 0);
+    assert_int_equal(durer_scene_object_accel_stats(s, mesh, &st), DURER_OK);
+    assert_int_equal(st.kind, DURER_ACCEL_BVH);
+    assert_true(st.nodes >= 1 && st.bytes > 0);
+    assert_int_equal(durer_scene_object_accel_stats(s, sphere, &st), DURER_OK);
+    assert_true(st.kind == DURER_ACCEL_NONE && st.bytes == 0 && st.nodes == 0);
+    assert_int_equal(durer_scene_object_accel_stats(s, 99, &st), DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_scene_group_accel_stats(s, 99, &st), DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_scene_group_accel_stats(s, DURER_ROOT_GROUP, NULL), DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_scene_object_accel_stats(NULL, mesh, &st), DURER_ERROR_INVALID_ARGUMENT);
+    durer_scene_free(s);
+}
+
 static void test_materials_and_lights(void **state)
 {
     durer_scene *s = durer_scene_create();
@@ -300,7 +329,7 @@ int main(void)
         cmocka_unit_test(test_lifecycle),      cmocka_unit_test(test_bad_rays),
         cmocka_unit_test(test_options),        cmocka_unit_test(test_materials_and_lights),
         cmocka_unit_test(test_status_strings), cmocka_unit_test(test_option_ranges),
-        cmocka_unit_test(test_names),
+        cmocka_unit_test(test_names),          cmocka_unit_test(test_accel_stats),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

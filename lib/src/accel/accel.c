@@ -3,6 +3,8 @@
 #include "accel/accel.h"
 #include "scene.h"
 
+#include <string.h>
+
 /* Up to this many members or triangles a plain loop with bounding boxes is
  * as fast as any structure and costs nothing to build. */
 #define AUTO_FEW 8
@@ -66,4 +68,26 @@ int durer_scene_object_accel(const durer_scene *s, uint32_t id)
     if (id >= s->object_count) return DURER_ERROR_INVALID_ARGUMENT;
     if (s->objects[id].type != DURER_OBJECT_MESH) return DURER_ACCEL_NONE;
     return s->objects[id].u.mesh.accel_kind ? s->objects[id].u.mesh.accel_kind : DURER_ACCEL_NONE;
+}
+
+durer_status durer_scene_group_accel_stats(const durer_scene *s, uint32_t group, durer_accel_stats *out)
+{
+    if (!s || !out) return DURER_ERROR_INVALID_ARGUMENT;
+    if (!s->committed) return DURER_ERROR_NOT_COMMITTED;
+    if (group >= s->group_count) return DURER_ERROR_INVALID_ARGUMENT;
+    memset(out, 0, sizeof *out);
+    out->kind = s->groups[group].accel_kind;
+    dr_group_accel_stats(&s->groups[group], out);
+    return DURER_OK;
+}
+
+durer_status durer_scene_object_accel_stats(const durer_scene *s, uint32_t id, durer_accel_stats *out)
+{
+    if (!s || !out) return DURER_ERROR_INVALID_ARGUMENT;
+    if (!s->committed) return DURER_ERROR_NOT_COMMITTED;
+    if (id >= s->object_count) return DURER_ERROR_INVALID_ARGUMENT;
+    memset(out, 0, sizeof *out);
+    out->kind = durer_scene_object_accel(s, id);
+    if (s->objects[id].type == DURER_OBJECT_MESH) dr_mesh_accel_stats(&s->objects[id].u.mesh, out);
+    return DURER_OK;
 }

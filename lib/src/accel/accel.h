@@ -27,7 +27,7 @@ typedef struct dr_accel_ops {
 typedef struct dr_mesh_accel_ops {
     durer_status (*build)(durer_scene *s, dr_object *o, const dr_index_ops *index);
     int (*intersect)(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax, dr_hit *h);
-    size_t (*bytes)(const dr_mesh *m);
+    void (*stats)(const dr_mesh *m, durer_accel_stats *out); /* bytes and shape */
     void (*release)(durer_scene *s, dr_object *o);
 } dr_mesh_accel_ops;
 
@@ -44,7 +44,8 @@ const dr_index_ops *dr_accel_index_of(int kind);
 const dr_mesh_accel_ops *dr_accel_mesh_of(int kind);
 /* The automatic choice for a group (documented in docs/performance.md). */
 int dr_accel_choose(const durer_scene *s, const dr_group *g);
-size_t dr_group_accel_bytes(const dr_group *g);
+/* A group's structure's bytes and shape (group.c; out zeroed by the caller). */
+void dr_group_accel_stats(const dr_group *g, durer_accel_stats *out);
 
 /* Per-mesh structure over its triangles, built from the mesh's commit hook
  * once per mesh: sets m->accel and m->accel_kind (accel NULL = the mesh's
@@ -54,5 +55,5 @@ durer_status dr_mesh_accel_build(durer_scene *s, dr_object *o);
 int dr_mesh_accel_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax,
                             dr_hit *h);
 void dr_mesh_accel_release(durer_scene *s, dr_object *o);
-size_t dr_mesh_accel_bytes(const dr_mesh *m);
+void dr_mesh_accel_stats(const dr_mesh *m, durer_accel_stats *out);
 #endif

@@ -125,12 +125,12 @@ static int group_intersect(const durer_scene *s, const dr_group *g, const dr_ray
     return best.found;
 }
 
-size_t dr_group_accel_bytes(const dr_group *g)
+void dr_group_accel_stats(const dr_group *g, durer_accel_stats *out)
 {
     const group_accel *a = (const group_accel *)g->accel;
-    if (!a) return 0;
-    return sizeof *a + (a->unbounded_count + a->bounded_count) * sizeof(uint32_t) +
-           (a->ops ? a->ops->bytes(a->index) : 0);
+    if (!a) return;
+    if (a->ops) a->ops->stats(a->index, out);
+    out->bytes += sizeof *a + (a->unbounded_count + a->bounded_count) * sizeof(uint32_t);
 }
 
 const dr_accel_ops dr_accel_index_ops = {group_build, group_intersect, group_release};

@@ -21,7 +21,8 @@ typedef struct dr_index_ops {
      * once.  magnitude is dr_box_magnitude of all the boxes (slab.h). */
     void (*walk)(const void *index, const dr_ray *r, double tmin, double magnitude, dr_best *best, dr_item_fn fn,
                  void *ctx);
-    size_t (*bytes)(const void *index);
+    /* Its bytes and shape (the caller has set kind and zeroed the rest). */
+    void (*stats)(const void *index, durer_accel_stats *out);
     void (*release)(durer_scene *s, void *index); /* NULL-safe */
 } dr_index_ops;
 

@@ -57,10 +57,11 @@ static durer_status index_build(durer_scene *s, dr_object *o, const dr_index_ops
     return st;
 }
 
-static size_t index_bytes(const dr_mesh *m)
+static void index_stats(const dr_mesh *m, durer_accel_stats *out)
 {
     const mesh_index *a = (const mesh_index *)m->accel;
-    return a->ops->bytes(a->index);
+    a->ops->stats(a->index, out);
+    out->bytes += sizeof *a;
 }
 
 static int triangle_item(void *ctx, uint32_t item, dr_best *best)
@@ -84,7 +85,7 @@ static int index_intersect(const durer_scene *s, const dr_object *o, const dr_ra
     return mesh_hit(m, &best, h);
 }
 
-const dr_mesh_accel_ops dr_mesh_index_ops = {index_build, index_intersect, index_bytes, index_release};
+const dr_mesh_accel_ops dr_mesh_index_ops = {index_build, index_intersect, index_stats, index_release};
 
 /* -------------------------------------------- through the table's row */
 
@@ -111,7 +112,10 @@ void dr_mesh_accel_release(durer_scene *s, dr_object *o)
     m->accel_kind = DURER_ACCEL_NONE;
 }
 
-size_t dr_mesh_accel_bytes(const dr_mesh *m) { return m->accel ? dr_accel_mesh_of(m->accel_kind)->bytes(m) : 0; }
+void dr_mesh_accel_stats(const dr_mesh *m, durer_accel_stats *out)
+{
+    if (m->accel) dr_accel_mesh_of(m->accel_kind)->stats(m, out);
+}
 
 int dr_mesh_accel_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax,
                             dr_hit *h)

@@ -35,7 +35,12 @@ static void bvh_walk(const void *index, const dr_ray *r, double tmin, double mag
             if (fn(ctx, bvh->items[i], best)) return;
 }
 
-static size_t bvh_bytes(const void *index) { return dr_bvh_bytes((const dr_bvh *)index); }
+static void bvh_stats(const void *index, durer_accel_stats *out)
+{
+    const dr_bvh *b = (const dr_bvh *)index;
+    out->bytes = sizeof *b + dr_bvh_bytes(b);
+    out->nodes = b->node_count;
+}
 
 static void bvh_release(durer_scene *s, void *index)
 {
@@ -45,4 +50,4 @@ static void bvh_release(durer_scene *s, void *index)
     dr_free(s, b, sizeof *b);
 }
 
-const dr_index_ops dr_bvh_index_ops = {bvh_build, bvh_walk, bvh_bytes, bvh_release};
+const dr_index_ops dr_bvh_index_ops = {bvh_build, bvh_walk, bvh_stats, bvh_release};

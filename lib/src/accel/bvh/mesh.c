@@ -54,7 +54,12 @@ static durer_status mesh_bvh_build(durer_scene *s, dr_object *o, const dr_index_
     return st;
 }
 
-static size_t mesh_bvh_bytes(const dr_mesh *m) { return ((const dr_mesh_bvh *)m->accel)->bytes; }
+static void mesh_bvh_stats(const dr_mesh *m, durer_accel_stats *out)
+{
+    const dr_mesh_bvh *a = (const dr_mesh_bvh *)m->accel;
+    out->bytes = sizeof *a + a->bytes;
+    out->nodes = a->bvh.node_count;
+}
 
 /* The walk with the default box test, and with AVX2 where the machine has
  * it (the same walk, compiled twice). */
@@ -94,4 +99,4 @@ static int mesh_bvh_intersect(const durer_scene *s, const dr_object *o, const dr
     return mesh_hit(m, &best, h);
 }
 
-const dr_mesh_accel_ops dr_mesh_bvh_ops = {mesh_bvh_build, mesh_bvh_intersect, mesh_bvh_bytes, mesh_bvh_release};
+const dr_mesh_accel_ops dr_mesh_bvh_ops = {mesh_bvh_build, mesh_bvh_intersect, mesh_bvh_stats, mesh_bvh_release};

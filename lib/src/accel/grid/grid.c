@@ -73,6 +73,32 @@ static void choose_resolution(dr_grid *g, const durer_box *bounds, size_t n)
     g->cells = (size_t)g->res[0] * (size_t)g->res[1] * (size_t)g->res[2];
 }
 
+/* References the items' boxes make at the grid's resolution (each box in
+ * every cell it reaches), counted without walking the cells. */
+static double count_refs(const dr_grid *g, const durer_box *boxes, size_t n, double margin)
+{
+    double total = 0;
+    size_t i;
+    int lo[3], hi[3];
+    for (i = 0; i < n; i++) {
+        cell_range(g, &boxes[i], margin, lo, hi);
+        total += (double)(hi[0] - lo[0] + 1) * (double)(hi[1] - lo[1] + 1) * (double)(hi[2] - lo[2] + 1);
+    }
+    return total;
+}
+
+/* Halve every axis of more than one cell (the box stays the same). */
+static void coarsen(dr_grid *g)
+{
+    int k;
+    for (k = 0; k < 3; k++) {
+        g->res[k] = (g->res[k] + 1) / 2;
+        g->cell[k] = (g->hi[k] - g->lo[k]) / g->res[k];
+        g->inv_cell[k] = g->res[k] / (g->hi[k] - g->lo[k]);
+    }
+    g->cells = (size_t)g->res[0] * (size_t)g->res[1] * (size_t)g->res[2];
+}
+
 durer_status dr_grid_build(durer_scene *s, const durer_box *boxes, size_t n, dr_grid *g)
 {
     durer_box bounds = dr_box_empty();
@@ -84,6 +110,12 @@ durer_status dr_grid_build(durer_scene *s, const durer_box *boxes, size_t n, dr_
     for (i = 0; i < n; i++) dr_box_union(&bounds, &boxes[i]);
     choose_resolution(g, &bounds, n);
     margin = MARGIN * fmax(g->hi[0] - g->lo[0], fmax(g->hi[1] - g->lo[1], g->hi[2] - g->lo[2]));
+    /* Items that overlap many cells (many copies of one large triangle, a
+     * huge item among small ones) would put each in thousands of cells:
+     * coarsen until the references fit DR_GRID_REFS_PER_ITEM per item plus
+     * one per cell (one cell holds any n items in n references). */
+    while (g->cells > 1 && count_refs(g, boxes, n, margin) > DR_GRID_REFS_PER_ITEM * (double)n + (double)g->cells)
+        coarsen(g);
     g->items = n;
     g->margin = margin;
     {
@@ -246,7 +278,14 @@ static void grid_index_walk(const void *index, const dr_ray *r, double tmin, dou
     dr_grid_walk((const dr_grid *)index, r, tmin, best, fn, ctx);
 }
 
-static size_t grid_index_bytes(const void *index) { return dr_grid_bytes((const dr_grid *)index); }
+static void grid_index_stats(const void *index, durer_accel_stats *out)
+{
+    const dr_grid *g = (const dr_grid *)index;
+    int k;
+    out->bytes = sizeof *g + dr_grid_bytes(g);
+    for (k = 0; k < 3; k++) out->cells[k] = g->res[k];
+    out->references = g->ref_count;
+}
 
 static void grid_index_release(durer_scene *s, void *index)
 {
@@ -256,4 +295,4 @@ static void grid_index_release(durer_scene *s, void *index)
     dr_free(s, g, sizeof *g);
 }
 
-const dr_index_ops dr_grid_index_ops = {grid_index_build, grid_index_walk, grid_index_bytes, grid_index_release};
+const dr_index_ops dr_grid_index_ops = {grid_index_build, grid_index_walk, grid_index_stats, grid_index_release};

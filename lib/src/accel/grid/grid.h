@@ -15,6 +15,10 @@
  * 1..DR_GRID_MAX_RES. */
 #define DR_GRID_LAMBDA 2.0
 #define DR_GRID_MAX_RES 512
+/* At most this many references per item, plus one per cell: past it the
+ * build halves the resolution until the references fit, so memory stays
+ * O(N) whatever the items' overlap (4 bytes a reference, 4 a cell). */
+#define DR_GRID_REFS_PER_ITEM 8
 
 typedef struct dr_grid {
     double lo[3], hi[3];
