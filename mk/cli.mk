@@ -82,6 +82,6 @@ DEB_PACKAGES  += libpng-dev libopenexr-dev
 DEMO_SCENE := scenes/demo.txt
 DEMO_OUT   := $(BUILD)/demo.$(if $(CLI_WITH_PNG),png,ppm)
 demo:
-	@$(MAKE) --no-print-directory -j2 $(CLI_BIN)
+	@$(MAKE) --no-print-directory -s -j2 $(CLI_BIN)
 	@$(CLI_BIN) render $(DEMO_SCENE) --size 640x400 --spp 25 --jitter --shadows --quiet -o $(DEMO_OUT)
 	@echo "durer rendered $(DEMO_SCENE) to $(DEMO_OUT)"
