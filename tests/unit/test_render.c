@@ -93,6 +93,89 @@ static void test_phong_point_light(void **state)
     durer_scene_free(s);
 }
 
+/* A viewer off the normal, so that R.V and N.L differ: N = (0,0,1) on the
+ * plane z = 0, V = L = (0, 0.6, 0.8).  N.L = 0.8, R = 2(N.L)N - L =
+ * (0, -0.6, 0.8), R.V = 0.28: diffuse 0.5 * 0.8, specular 1 * 0.28^2. */
+static void test_phong_off_the_normal(void **state)
+{
+    durer_scene *s = durer_scene_create();
+    durer_material m = phong(tcol(0.5, 0.5, 0.5), tcol(1, 1, 1), 2);
+    durer_ray ray = tray(tv3(0, 3, 4), tv3(0, -0.6, -0.8));
+    durer_hit hit;
+    durer_color col;
+    uint32_t mat;
+    (void)state;
+    assert_int_equal(durer_scene_add_material(s, &m, &mat), DURER_OK);
+    assert_int_equal(durer_scene_add_plane(s, DURER_ROOT_GROUP, tv3(0, 0, 1), 0, mat, NULL), DURER_OK);
+    assert_int_equal(durer_scene_add_directional_light(s, tv3(0, -0.6, -0.8), tcol(1, 1, 1), NULL), DURER_OK);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    assert_int_equal(durer_cast(s, &ray, &hit), DURER_HIT);
+    assert_close(hit.t, 5, 1e-15, 0);
+    assert_int_equal(durer_shade(s, &ray, &hit, 0, &col), DURER_OK);
+    assert_close(col.r, 0.5 * 0.8 + 0.28 * 0.28, 1e-12, 0);
+    assert_close(col.g, 0.5 * 0.8 + 0.28 * 0.28, 1e-12, 0);
+    durer_scene_free(s);
+}
+
+/* Uniform in [0, 1): a 64-bit LCG's top 53 bits. */
+static double rnd01(uint64_t *z)
+{
+    *z = *z * 6364136223846793005ull + 1442695040888963407ull;
+    return (double)(*z >> 11) * 0x1p-53;
+}
+static durer_vec3 rnd_vec(uint64_t *z, double lo, double hi)
+{
+    double x = lo + (hi - lo) * rnd01(z), y = lo + (hi - lo) * rnd01(z);
+    return tv3(x, y, lo + (hi - lo) * rnd01(z));
+}
+
+/* A lone convex object or plane casts no shadow on its own lit side: on
+ * random tilted planes and spheres (hit points that are not exactly
+ * representable), every hit shades the same with shadow rays as without. */
+static void test_no_shadow_without_an_occluder(void **state)
+{
+    uint64_t z = 0x9E3779B97F4A7C15ull;
+    int scene, shadowed = 0, lit = 0;
+    (void)state;
+    for (scene = 0; scene < 40; scene++) {
+        durer_scene *s = durer_scene_create();
+        durer_vec3 n = rnd_vec(&z, -0.5, 0.5), l = rnd_vec(&z, -0.5, 0.5), c = rnd_vec(&z, -2, 2),
+                   p = rnd_vec(&z, -3, 3);
+        double offset = 3 * rnd01(&z) - 1.5, radius = 0.3 + 2 * rnd01(&z);
+        int k;
+        n.z += 0.7; /* facing up, roughly */
+        l.z -= 0.7; /* the light from above */
+        p.z = 9;
+        if (scene % 2)
+            assert_int_equal(durer_scene_add_plane(s, DURER_ROOT_GROUP, n, offset, DURER_DEFAULT_MATERIAL, NULL),
+                             DURER_OK);
+        else
+            assert_int_equal(durer_scene_add_sphere(s, DURER_ROOT_GROUP, c, radius, DURER_DEFAULT_MATERIAL, NULL),
+                             DURER_OK);
+        assert_int_equal(durer_scene_add_directional_light(s, l, tcol(1, 1, 1), NULL), DURER_OK);
+        assert_int_equal(durer_scene_add_point_light(s, p, tcol(1, 1, 1), 1, 0, 0, NULL), DURER_OK);
+        assert_int_equal(durer_scene_commit(s), DURER_OK);
+        for (k = 0; k < 500; k++) {
+            durer_vec3 o = rnd_vec(&z, -4, 4), d = rnd_vec(&z, -0.5, 0.5);
+            durer_ray ray;
+            durer_hit hit;
+            durer_color with, without;
+            o.z = 8;
+            d.z = -1;
+            ray = tray(o, d);
+            if (durer_cast(s, &ray, &hit) != DURER_HIT) continue;
+            assert_int_equal(durer_shade(s, &ray, &hit, 1, &with), DURER_OK);
+            assert_int_equal(durer_shade(s, &ray, &hit, 0, &without), DURER_OK);
+            lit += without.r > 0;
+            if (with.r != without.r || with.g != without.g || with.b != without.b) shadowed++;
+        }
+        durer_scene_free(s);
+    }
+    if (shadowed) print_error("%d of the hits were shadowed by nothing\n", shadowed);
+    assert_int_equal(shadowed, 0);
+    assert_true(lit > 5000); /* the test looked at lit points */
+}
+
 /* A light behind the surface adds nothing; a surface seen from behind is
  * shaded with its flipped normal. */
 static void test_back_faces(void **state)
@@ -474,6 +557,8 @@ int main(void)
         cmocka_unit_test(test_deterministic_threads),
         cmocka_unit_test(test_options_and_errors),
         cmocka_unit_test(test_progress_counts_pixels),
+        cmocka_unit_test(test_phong_off_the_normal),
+        cmocka_unit_test(test_no_shadow_without_an_occluder),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
