@@ -54,6 +54,10 @@ VERIFY_CHECK_SCENES := $(sort $(wildcard scenes/*.txt)) \
         scene2_15_crazy_transforms.txt scene3_04_bunny_mesh_1k.txt scene3_09_exponent_variations.txt \
         scene4_02_colored_shadows.txt scene6_13_checkerboard.txt))
 
+# ... and the shadow pass over durer's lights and the course's shadow
+# assignment (shadow rays start on surfaces: where self-hits would show).
+VERIFY_CHECK_SHADOW_SCENES := $(sort $(wildcard scenes/lights_*.txt $(VERIFY_COURSE)/scene4_0*.txt))
+
 # Harness tests: tests/verify/test_*.c, cmocka, linked with verify's objects;
 # they also run the built durer-verify (exit codes, the report).
 VERIFY_TEST_SRC := $(sort $(wildcard tests/verify/test_*.c))
@@ -108,7 +112,8 @@ install-verify: $(VERIFY_INST_BIN)
 	install -m 644 $(VERIFY_THRESHOLDS) $(DESTDIR)$(VERIFY_SHARE)/thresholds.conf
 
 CHECK_PREREQS += $(VERIFY_BIN) $(VERIFY_TEST_BIN)
-CHECK_SUITES  += $(VERIFY_TEST_BIN) "$(VERIFY_BIN) --size 64x64 $(VERIFY_CHECK_SCENES)"
+CHECK_SUITES  += $(VERIFY_TEST_BIN) "$(VERIFY_BIN) --size 64x64 $(VERIFY_CHECK_SCENES)" \
+                 "$(VERIFY_BIN) --size 64x64 --shadows $(VERIFY_CHECK_SHADOW_SCENES)"
 
 else
 
