@@ -6,7 +6,13 @@
  * pixels around its centre.  If one of them sees what POV-Ray saw (the same
  * ids; the normal within normal_deg_max; the colour within image_pixel_tol),
  * the centre lies within probe_px of an outline or crease, and the pixel is
- * an edge pixel: counted, and left out of the figures.  Anything else fails. */
+ * an edge pixel: counted, and left out of the figures.  Anything else fails.
+ *
+ * A pixel whose ids differ but where both renderers hit the same point (the
+ * depth within its limit) with the same normal is a tie between surfaces
+ * that meet there: a ray through an edge or vertex two triangles share.
+ * Either answer is right, so it counts as agreeing (tie_px); a ray that
+ * slips between them (a crack) misses in one renderer and is no tie. */
 #include "verify.h"
 
 #include <math.h>
@@ -17,6 +23,19 @@
 #define RAD_TO_DEG (180.0 / 3.14159265358979323846)
 
 enum { EDGE_NORMAL = 1, EDGE_COLOR = 2 };
+
+static double angle_deg(const double *a, const double *b);
+
+/* Both hit, at the same depth (relative to the scene's depth scale) with
+ * the same normal. */
+static int is_tie(const vf_result *r, const vf_image *d, const vf_image *p, size_t px, double depth_limit,
+                  double normal_deg_max)
+{
+    double den = fabs(d->depth[px]) > r->depth_scale ? fabs(d->depth[px]) : r->depth_scale;
+    if (d->ids[px].object == DURER_INVALID_ID || p->ids[px].object == DURER_INVALID_ID) return 0;
+    return fabs(p->depth[px] - d->depth[px]) / den <= depth_limit &&
+           angle_deg(d->normal + 3 * px, p->normal + 3 * px) <= normal_deg_max;
+}
 
 static double angle_deg(const double *a, const double *b)
 {
@@ -113,12 +132,15 @@ int vf_compare(const vf_view *view, const vf_image *d, const vf_image *p, const 
         return -1;
     }
     r->depth_scale = depth_scale(d, t->depth_scale_floor);
+    depth_limit = m->single_precision ? t->depth_rel_max_single : t->depth_rel_max;
     for (j = 0; j < d->height; j++)
         for (i = 0; i < d->width; i++) {
             int probed = 0;
             px = (size_t)j * (size_t)d->width + (size_t)i;
             r->depth_err[px] = r->position_err[px] = r->normal_err[px] = r->image_err[px] = NAN;
-            if (!vf_ids_equal(d->ids[px], p->ids[px])) {
+            if (!vf_ids_equal(d->ids[px], p->ids[px]) && is_tie(r, d, p, px, depth_limit, t->normal_deg_max))
+                r->tie_px++;
+            else if (!vf_ids_equal(d->ids[px], p->ids[px])) {
                 if (probe(view, t, i, j, &samples) != 0) goto fail;
                 r->cls[px] = VF_PX_DISAGREE;
                 for (k = 0; k < PROBES; k++)
@@ -178,7 +200,6 @@ int vf_compare(const vf_view *view, const vf_image *d, const vf_image *p, const 
     vf_image_free(&samples);
 
     r->status_ok = 1;
-    depth_limit = m->single_precision ? t->depth_rel_max_single : t->depth_rel_max;
     if (r->id_agreement < t->id_agreement_min) fail_why(r, "id agreement below id_agreement_min");
     if (r->disagree_px) fail_why(r, "pixels whose ids differ away from any outline");
     if (r->depth_rel_max > depth_limit) fail_why(r, "depth error above the limit");

@@ -168,6 +168,7 @@ typedef struct vf_result {
     double *image_err;    /* max channel |difference| */
     double id_agreement;  /* percent */
     size_t disagree_px, silhouette_px, edge_px;
+    size_t tie_px; /* ids differ, but both hit the same point with the same normal (a shared edge) */
     double depth_rel_max, depth_rel_p99, position_rel_max, normal_deg_max, image_psnr;
     double depth_scale; /* the floor of depth denominators */
     int status_ok;

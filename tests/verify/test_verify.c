@@ -277,6 +277,65 @@ static void test_silhouette_is_computed(void **state)
     durer_scene_free(s);
 }
 
+/* Two triangles sharing the diagonal x = y of an 8x8 orthographic view:
+ * the pixel centres (i + 0.5 - 4, 3.5 - j) lie on it where i + j = 7.
+ * The other renderer giving such a pixel to the other triangle (same
+ * point, same normal) is a tie, and agrees; a pixel the other renderer
+ * sees but durer does not (a crack) is not. */
+static void test_shared_edge_ties_agree(void **state)
+{
+    durer_scene *s = durer_scene_create();
+    vf_thresholds t = thresholds();
+    vf_image d, p;
+    vf_mapping map;
+    vf_result r;
+    vf_view v;
+    char err[256];
+    uint32_t a, b;
+    size_t on_edge = 3 * 8 + 4, k; /* i = 4, j = 3 */
+    (void)state;
+    assert_int_equal(durer_scene_add_triangle(s, DURER_ROOT_GROUP, tv3(-4, -4, 0), tv3(4, -4, 0), tv3(4, 4, 0),
+                                              DURER_DEFAULT_MATERIAL, &a),
+                     DURER_OK);
+    assert_int_equal(durer_scene_add_triangle(s, DURER_ROOT_GROUP, tv3(-4, -4, 0), tv3(4, 4, 0), tv3(-4, 4, 0),
+                                              DURER_DEFAULT_MATERIAL, &b),
+                     DURER_OK);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    memset(&v, 0, sizeof v);
+    v.scene = s;
+    v.width = v.height = 8;
+    v.camera.kind = DURER_CAMERA_ORTHOGRAPHIC;
+    v.camera.position = tv3(0, 0, 5);
+    v.camera.direction = tv3(0, 0, -1);
+    v.camera.up = tv3(0, 1, 0);
+    v.camera.size = 8;
+    assert_int_equal(vf_durer_render(&v, &d, err, sizeof err), 0);
+    assert_true(d.ids[on_edge].object == a || d.ids[on_edge].object == b);
+    copy_image(&d, &p);
+    memset(&map, 0, sizeof map);
+    map.lighting_exact = 1;
+    for (k = 0; k < 8; k++) { /* every diagonal pixel to the other triangle */
+        size_t px = (7 - k) * 8 + k;
+        p.ids[px].object = d.ids[px].object == a ? b : a;
+    }
+    assert_int_equal(vf_compare(&v, &d, &p, &map, &t, &r), 0);
+    assert_true(r.status_ok);
+    assert_int_equal(r.tie_px, 8);
+    assert_close(r.id_agreement, 100, 0, 0);
+    vf_result_free(&r);
+    /* durer missing there while the other renderer hits is no tie */
+    d.ids[on_edge].object = DURER_INVALID_ID;
+    d.depth[on_edge] = INFINITY;
+    assert_int_equal(vf_compare(&v, &d, &p, &map, &t, &r), 0);
+    assert_int_equal(r.tie_px, 7);
+    assert_true(r.cls[on_edge] == VF_PX_SILHOUETTE || r.cls[on_edge] == VF_PX_DISAGREE);
+    assert_true(r.id_agreement < 100);
+    vf_result_free(&r);
+    vf_image_free(&d);
+    vf_image_free(&p);
+    durer_scene_free(s);
+}
+
 /* --------------------------------------------------------- arithmetic */
 
 /* POV-Ray writes round(65535 value); the fine passes hold frac(K^l v). */
@@ -859,6 +918,7 @@ int main(void)
         cmocka_unit_test(test_thresholds_file),
         cmocka_unit_test(test_lighting_that_does_not_map),
         cmocka_unit_test(test_silhouette_is_computed),
+        cmocka_unit_test(test_shared_edge_ties_agree),
         cmocka_unit_test(test_same_scene_passes),
         cmocka_unit_test(test_orthographic_from_inside_passes),
         cmocka_unit_test(test_radius_off_by_1e3_fails),
