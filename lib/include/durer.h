@@ -288,6 +288,29 @@ DURER_API durer_status durer_scene_add_polygon(durer_scene *scene, uint32_t grou
 DURER_API durer_status durer_scene_add_mesh(durer_scene *scene, uint32_t group, const durer_vec3 *vertices,
                                             size_t vertex_count, const uint32_t *indices, size_t triangle_count,
                                             uint32_t material, uint32_t *id);
+/* A triangle mesh over the caller's own buffers, not copied (as Embree's
+ * rtcSetSharedGeometryBuffer): vertex k is vertices[vertex_stride * k],
+ * [.. + 1] and [.. + 2] (x y z; vertex_stride >= 3 doubles, 3 when packed),
+ * and triangle i is indices[3 * i .. 3 * i + 2].  They are checked as
+ * durer_scene_add_mesh checks its arrays, and the indices again at commit.
+ * The caller keeps both buffers alive and unchanged until durer_scene_free.
+ * If they change anyway, the answers (hits, bounds, closedness) are
+ * undefined, but the library never reads or writes past the arrays it
+ * owns: its structures keep their own copy of what they index, and an
+ * index changed out of range before commit makes the commit fail.  Only what
+ * the library allocates counts in durer_scene_memory, not these buffers. */
+DURER_API durer_status durer_scene_add_mesh_shared(durer_scene *scene, uint32_t group, const double *vertices,
+                                                   size_t vertex_count, size_t vertex_stride, const uint32_t *indices,
+                                                   size_t triangle_count, uint32_t material, uint32_t *id);
+/* Add an object into `group` that draws the mesh of object `mesh` again (a
+ * mesh object, added before): the same vertices, indices and structure,
+ * built once at commit and freed once, with an id, a group and a material
+ * of its own.  Hits on it report its own id; primitive_index is the
+ * triangle, as for the mesh itself.  It costs a few hundred bytes at most
+ * whatever the mesh's size.  A scene file's TriangleMesh statements of one
+ * OBJ file are such objects. */
+DURER_API durer_status durer_scene_share_mesh(durer_scene *scene, uint32_t group, uint32_t mesh, uint32_t material,
+                                              uint32_t *id);
 /* Place `child` group inside `group` with transform `matrix` (object -> parent
  * space).  The matrix must be finite and invertible; cycles are refused at
  * commit, as is nesting deeper than DURER_MAX_NESTING. */
@@ -414,10 +437,15 @@ typedef struct durer_object_info {
             size_t count;
         } polygon;
         struct {
-            const durer_vec3 *vertices;
+            const durer_vec3 *vertices; /* NULL when vertex_stride is not 3 */
             size_t vertex_count;
             const uint32_t *indices;
             size_t triangle_count;
+            const double *vertex_data; /* vertex k at vertex_data[vertex_stride * k .. + 2] */
+            size_t vertex_stride;      /* 3, or what durer_scene_add_mesh_shared was given */
+            uint32_t mesh;             /* the object whose mesh it draws: its own id, or the first of a shared mesh */
+            uint32_t users;            /* objects drawing that mesh, this one included (1 unless shared) */
+            int caller_buffers;        /* 1: the caller's buffers (durer_scene_add_mesh_shared), not copies */
         } mesh;
         struct {
             durer_csg_op op;

@@ -22,6 +22,7 @@ durer_status durer_scene_get_object(const durer_scene *s, uint32_t id, durer_obj
     info->material = o->material;
     info->bounds = o->bounds;
     dr_shape_ops_of(o->type)->describe(o, info);
+    if (o->type == DURER_OBJECT_MESH) info->u.mesh.users = s->objects[o->u.mesh.owner].u.mesh.users;
     return DURER_OK;
 }
 

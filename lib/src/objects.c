@@ -126,7 +126,28 @@ durer_status durer_scene_add_mesh(durer_scene *s, uint32_t group, const durer_ve
     if (nt > 0x55555555u)
         return dr_error(s, DURER_ERROR_LIMIT, "durer_scene_add_mesh: %lu triangles is more than the limit",
                         (unsigned long)nt);
-    return finish_object(s, dr_mesh_make(s, o, v, nv, idx, nt), DURER_OBJECT_MESH, id);
+    return finish_object(s, dr_mesh_make(s, o, (const double *)(const void *)v, 3, nv, idx, nt, 0), DURER_OBJECT_MESH,
+                         id);
+}
+
+durer_status durer_scene_add_mesh_shared(durer_scene *s, uint32_t group, const double *v, size_t nv, size_t stride,
+                                         const uint32_t *idx, size_t nt, uint32_t material, uint32_t *id)
+{
+    dr_object *o;
+    durer_status st = begin_object(s, group, material, "durer_scene_add_mesh_shared", &o);
+    if (st) return st;
+    if (nt > 0x55555555u)
+        return dr_error(s, DURER_ERROR_LIMIT, "durer_scene_add_mesh_shared: %lu triangles is more than the limit",
+                        (unsigned long)nt);
+    return finish_object(s, dr_mesh_make(s, o, v, stride, nv, idx, nt, 1), DURER_OBJECT_MESH, id);
+}
+
+durer_status durer_scene_share_mesh(durer_scene *s, uint32_t group, uint32_t mesh, uint32_t material, uint32_t *id)
+{
+    dr_object *o;
+    durer_status st = begin_object(s, group, material, "durer_scene_share_mesh", &o);
+    if (st) return st;
+    return finish_object(s, dr_mesh_share(s, o, mesh), DURER_OBJECT_MESH, id);
 }
 
 durer_status durer_scene_add_csg(durer_scene *s, uint32_t group, durer_csg_op op, uint32_t children, uint32_t *id)

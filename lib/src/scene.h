@@ -34,16 +34,37 @@ typedef struct dr_polygon {
     double d;          /* normal . P = d */
     int drop;          /* axis dropped for the 2D inside test */
 } dr_polygon;
+/* A mesh's payload (vertices, indices, structure) belongs to one object,
+ * its owner; objects that share it (durer_scene_share_mesh, a scene file's
+ * TriangleMesh statements of one OBJ) copy these fields and name the owner,
+ * so each costs one dr_object.  Commit builds the structure for the owner
+ * only and copies it to the others; release frees it with the owner. */
 typedef struct dr_mesh {
-    durer_vec3 *v;
+    const double *v; /* vertex k is v[stride * k .. + 2] */
+    size_t stride;   /* doubles from one vertex to the next, >= 3 */
     size_t nv;
-    uint32_t *idx; /* 3 per triangle */
+    const uint32_t *idx; /* 3 per triangle */
     size_t nt;
     void *accel; /* per-mesh acceleration, built at commit (NULL = loop) */
     int accel_kind;
     int closed;       /* every edge shared by exactly two triangles, set at commit */
     double magnitude; /* dr_box_magnitude of its bounds (accel/slab.h) */
+    uint32_t owner;   /* the object that owns the payload: itself, or the first object of a shared mesh */
+    uint32_t users;   /* owner: objects drawing the payload, itself included */
+    int borrowed;     /* v and idx are the caller's (durer_scene_add_mesh_shared): never freed */
 } dr_mesh;
+
+/* Vertex k of vertices v laid out `stride` doubles apart. */
+static inline durer_vec3 dr_vertex_at(const double *v, size_t stride, size_t k)
+{
+    durer_vec3 p;
+    v += stride * k;
+    p.x = v[0];
+    p.y = v[1];
+    p.z = v[2];
+    return p;
+}
+static inline durer_vec3 dr_mesh_vertex(const dr_mesh *m, size_t k) { return dr_vertex_at(m->v, m->stride, k); }
 typedef struct dr_csg {
     int op;
     uint32_t children;

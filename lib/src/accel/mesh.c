@@ -18,9 +18,9 @@ static durer_box *triangle_boxes(durer_scene *s, const dr_mesh *m)
     if (!boxes) return NULL;
     for (k = 0; k < m->nt; k++) {
         const uint32_t *t = m->idx + 3 * k;
-        boxes[k].min = boxes[k].max = m->v[t[0]];
-        dr_box_grow(&boxes[k], m->v[t[1]]);
-        dr_box_grow(&boxes[k], m->v[t[2]]);
+        boxes[k].min = boxes[k].max = dr_mesh_vertex(m, t[0]);
+        dr_box_grow(&boxes[k], dr_mesh_vertex(m, t[1]));
+        dr_box_grow(&boxes[k], dr_mesh_vertex(m, t[2]));
     }
     return boxes;
 }

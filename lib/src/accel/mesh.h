@@ -16,21 +16,23 @@
 typedef struct mesh_query {
     const dr_methods *methods;
     const dr_mesh *m;
-    const double *v; /* the mesh's vertices, x y z each */
+    const double *v; /* the mesh's vertices, x y z each, stride doubles apart */
+    size_t stride;
     const dr_ray *r;
     double tmin;
     int watertight; /* the default method: inlined below */
     dr_shear sh;
 } mesh_query;
 
-/* durer_vec3 arrays are read as doubles, three per vertex. */
+/* durer_vec3 arrays are read as doubles, three per vertex (stride 3). */
 typedef char dr_vec3_is_three_doubles[sizeof(durer_vec3) == 3 * sizeof(double) ? 1 : -1];
 
 static inline void query_setup(mesh_query *q, const durer_scene *s, const dr_mesh *m, const dr_ray *r, double tmin)
 {
     q->methods = &s->methods;
     q->m = m;
-    q->v = (const double *)(const void *)m->v;
+    q->v = m->v;
+    q->stride = m->stride;
     q->r = r;
     q->tmin = tmin;
     q->watertight = dr_watertight_is_method(&s->methods);
@@ -43,11 +45,11 @@ DR_FORCE_INLINE int test_triangle(const mesh_query *q, const uint32_t *tri, uint
     double t, u, w;
     int hit;
     if (q->watertight)
-        hit = dr_watertight(&q->sh, q->v + 3 * (size_t)tri[0], q->v + 3 * (size_t)tri[1], q->v + 3 * (size_t)tri[2],
+        hit = dr_watertight(&q->sh, q->v + q->stride * tri[0], q->v + q->stride * tri[1], q->v + q->stride * tri[2],
                             q->tmin, best->pass, &t, &u, &w);
     else
-        hit = dr_triangle_hit(q->methods, q->r, q->m->v[tri[0]], q->m->v[tri[1]], q->m->v[tri[2]], q->tmin, best->pass,
-                              &t, &u, &w);
+        hit = dr_triangle_hit(q->methods, q->r, dr_mesh_vertex(q->m, tri[0]), dr_mesh_vertex(q->m, tri[1]),
+                              dr_mesh_vertex(q->m, tri[2]), q->tmin, best->pass, &t, &u, &w);
     if (!hit || !dr_best_take(best, t, number)) return 0;
     best->hit.t = t;
     best->hit.u = u;
@@ -62,7 +64,7 @@ static inline int mesh_hit(const dr_mesh *m, const dr_best *best, dr_hit *h)
     if (!best->found) return 0;
     *h = best->hit;
     tri = m->idx + 3 * (size_t)best->rank;
-    h->n = dr_triangle_normal(m->v[tri[0]], m->v[tri[1]], m->v[tri[2]]);
+    h->n = dr_triangle_normal(dr_mesh_vertex(m, tri[0]), dr_mesh_vertex(m, tri[1]), dr_mesh_vertex(m, tri[2]));
     h->prim = best->rank;
     return 1;
 }

@@ -1,4 +1,5 @@
-/* mesh.c -- triangle meshes: copied vertex and index arrays, the shared
+/* mesh.c -- triangle meshes: copied vertex and index arrays or the
+ * caller's (any vertex stride), objects sharing another's mesh, the shared
  * triangle kernel over every triangle (until a per-mesh accelerator is
  * attached at commit), and spans for closed meshes. */
 #include "accel/accel.h"
@@ -12,18 +13,31 @@
 #include <stdlib.h>
 #include <string.h>
 
-static durer_status mesh_check(durer_scene *s, const durer_vec3 *v, size_t nv, const uint32_t *idx, size_t nt)
+/* The vertices must be finite and every index name one of them. */
+static durer_status mesh_check(durer_scene *s, const double *v, size_t stride, size_t nv, const uint32_t *idx,
+                               size_t nt)
 {
     size_t k;
     if (nt == 0) return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "mesh: no triangles");
     if (!v || !idx) return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "mesh: %s array is NULL", v ? "index" : "vertex");
-    if (nv > (size_t)-1 / sizeof *v || nt > (size_t)-1 / (3 * sizeof *idx))
+    if (stride < 3)
+        return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "mesh: vertex stride %lu is less than 3 doubles",
+                        (unsigned long)stride);
+    if (nv > (size_t)-1 / (stride * sizeof *v) || nt > (size_t)-1 / (3 * sizeof *idx))
         return dr_error(s, DURER_ERROR_LIMIT, "mesh: %lu vertices and %lu triangles do not fit in memory",
                         (unsigned long)nv, (unsigned long)nt);
-    for (k = 0; k < nv; k++)
-        if (!dr_finite3(v[k]))
+    for (k = 0; k < nv; k++) {
+        durer_vec3 p = dr_vertex_at(v, stride, k);
+        if (!dr_finite3(p))
             return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "mesh: vertex %lu (%g, %g, %g) is not finite",
-                            (unsigned long)k, v[k].x, v[k].y, v[k].z);
+                            (unsigned long)k, p.x, p.y, p.z);
+    }
+    return dr_mesh_check_indices(s, idx, nt, nv);
+}
+
+durer_status dr_mesh_check_indices(durer_scene *s, const uint32_t *idx, size_t nt, size_t nv)
+{
+    size_t k;
     for (k = 0; k < 3 * nt; k++)
         if (idx[k] >= nv)
             return dr_error(s, DURER_ERROR_INVALID_ARGUMENT,
@@ -32,29 +46,56 @@ static durer_status mesh_check(durer_scene *s, const durer_vec3 *v, size_t nv, c
     return DURER_OK;
 }
 
-durer_status dr_mesh_make(durer_scene *s, dr_object *o, const durer_vec3 *v, size_t nv, const uint32_t *idx, size_t nt)
+durer_status dr_mesh_make(durer_scene *s, dr_object *o, const double *v, size_t stride, size_t nv, const uint32_t *idx,
+                          size_t nt, int borrow)
 {
     dr_mesh *m = &o->u.mesh;
-    durer_status st = mesh_check(s, v, nv, idx, nt);
+    durer_status st = mesh_check(s, v, stride, nv, idx, nt);
     size_t k;
     if (st != DURER_OK) return st;
     memset(m, 0, sizeof *m);
-    m->v = (durer_vec3 *)dr_alloc(s, nv * sizeof *v);
-    if (!m->v) return DURER_ERROR_OUT_OF_MEMORY;
-    m->idx = (uint32_t *)dr_alloc(s, 3 * nt * sizeof *idx);
-    if (!m->idx) {
-        dr_free(s, m->v, nv * sizeof *v);
-        m->v = NULL;
-        return DURER_ERROR_OUT_OF_MEMORY;
+    if (borrow) {
+        m->v = v;
+        m->idx = idx;
+        m->stride = stride;
+        m->borrowed = 1;
+    } else { /* a copy, three doubles a vertex */
+        double *vc = (double *)dr_alloc(s, 3 * nv * sizeof *vc);
+        uint32_t *ic;
+        if (!vc) return DURER_ERROR_OUT_OF_MEMORY;
+        ic = (uint32_t *)dr_alloc(s, 3 * nt * sizeof *idx);
+        if (!ic) {
+            dr_free(s, vc, 3 * nv * sizeof *vc);
+            return DURER_ERROR_OUT_OF_MEMORY;
+        }
+        for (k = 0; k < nv; k++) memcpy(vc + 3 * k, v + stride * k, 3 * sizeof *vc);
+        memcpy(ic, idx, 3 * nt * sizeof *idx);
+        m->v = vc;
+        m->idx = ic;
+        m->stride = 3;
     }
-    memcpy(m->v, v, nv * sizeof *v);
-    memcpy(m->idx, idx, 3 * nt * sizeof *idx);
     m->nv = nv;
     m->nt = nt;
+    m->owner = (uint32_t)(o - s->objects);
+    m->users = 1;
     /* Bounds of the vertices the triangles use, not of stray ones. */
     o->bounds = dr_box_empty();
-    for (k = 0; k < 3 * nt; k++) dr_box_grow(&o->bounds, v[idx[k]]);
+    for (k = 0; k < 3 * nt; k++) dr_box_grow(&o->bounds, dr_mesh_vertex(m, idx[k]));
     o->u.mesh.magnitude = dr_box_magnitude(&o->bounds);
+    return DURER_OK;
+}
+
+durer_status dr_mesh_share(durer_scene *s, dr_object *o, uint32_t mesh)
+{
+    dr_object *owner;
+    if (mesh >= s->object_count || s->objects[mesh].type != DURER_OBJECT_MESH)
+        return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "mesh: object %u is not a mesh", (unsigned)mesh);
+    owner = &s->objects[s->objects[mesh].u.mesh.owner];
+    if (owner->u.mesh.users == 0xFFFFFFFFu)
+        return dr_error(s, DURER_ERROR_LIMIT, "mesh: object %u is drawn by too many objects", (unsigned)mesh);
+    o->u.mesh = owner->u.mesh;
+    o->bounds = owner->bounds;
+    owner->u.mesh.users++;
     return DURER_OK;
 }
 
@@ -69,7 +110,8 @@ static int mesh_intersect(const durer_scene *s, const dr_object *o, const dr_ray
     if (m->accel) return dr_mesh_accel_intersect(s, o, r, tmin, tmax, h);
     for (k = 0; k < m->nt; k++) {
         const uint32_t *tri = m->idx + 3 * k;
-        if (dr_triangle_hit(&s->methods, r, m->v[tri[0]], m->v[tri[1]], m->v[tri[2]], tmin, tmax, &t, &u, &v)) {
+        if (dr_triangle_hit(&s->methods, r, dr_mesh_vertex(m, tri[0]), dr_mesh_vertex(m, tri[1]),
+                            dr_mesh_vertex(m, tri[2]), tmin, tmax, &t, &u, &v)) {
             tmax = t;
             h->t = t;
             h->u = u;
@@ -80,7 +122,7 @@ static int mesh_intersect(const durer_scene *s, const dr_object *o, const dr_ray
     }
     if (found) {
         const uint32_t *tri = m->idx + 3 * best;
-        h->n = dr_triangle_normal(m->v[tri[0]], m->v[tri[1]], m->v[tri[2]]);
+        h->n = dr_triangle_normal(dr_mesh_vertex(m, tri[0]), dr_mesh_vertex(m, tri[1]), dr_mesh_vertex(m, tri[2]));
         h->prim = (uint32_t)best;
     }
     return found;
@@ -119,7 +161,18 @@ static durer_status mesh_commit(durer_scene *s, dr_object *o)
     size_t *start, k, e, total = 0;
     uint32_t *other;
     int closed = 1;
+    durer_status st;
+    if (m->owner != (uint32_t)(o - s->objects)) { /* the owner, an earlier object, has built it */
+        const dr_mesh *p = &s->objects[m->owner].u.mesh;
+        m->accel = p->accel;
+        m->accel_kind = p->accel_kind;
+        m->closed = p->closed;
+        return DURER_OK;
+    }
     m->closed = 0;
+    /* The caller's indices may have changed since they were added; the
+     * arrays below are indexed by them. */
+    if (m->borrowed && (st = dr_mesh_check_indices(s, m->idx, m->nt, m->nv)) != DURER_OK) return st;
     start = (size_t *)dr_calloc(s, m->nv + 1, sizeof *start);
     if (!start) return DURER_ERROR_OUT_OF_MEMORY;
     other = (uint32_t *)dr_alloc(s, 3 * m->nt * sizeof *other);
@@ -190,7 +243,7 @@ static int mesh_spans(const durer_scene *s, const dr_object *o, const dr_ray *r,
     if (!m->closed) return DURER_ERROR_UNSUPPORTED;
     for (k = 0; k < m->nt; k++) {
         const uint32_t *tri = m->idx + 3 * k;
-        durer_vec3 v0 = m->v[tri[0]], v1 = m->v[tri[1]], v2 = m->v[tri[2]];
+        durer_vec3 v0 = dr_mesh_vertex(m, tri[0]), v1 = dr_mesh_vertex(m, tri[1]), v2 = dr_mesh_vertex(m, tri[2]);
         double t, u, v, dn;
         if (!dr_triangle_hit(&s->methods, r, v0, v1, v2, -INFINITY, INFINITY, &t, &u, &v)) continue;
         cross.in.t = t;
@@ -226,20 +279,27 @@ static int mesh_spans(const durer_scene *s, const dr_object *o, const dr_ray *r,
 static void mesh_release(durer_scene *s, dr_object *o)
 {
     dr_mesh *m = &o->u.mesh;
-    dr_mesh_accel_release(s, o);
-    dr_free(s, m->v, m->nv * sizeof *m->v);
-    dr_free(s, m->idx, 3 * m->nt * sizeof *m->idx);
-    m->v = NULL;
-    m->idx = NULL;
-    m->nv = m->nt = 0;
+    if (m->owner == (uint32_t)(o - s->objects)) {
+        dr_mesh_accel_release(s, o);
+        if (!m->borrowed) {
+            dr_free(s, (void *)m->v, 3 * m->nv * sizeof *m->v);
+            dr_free(s, (void *)m->idx, 3 * m->nt * sizeof *m->idx);
+        }
+    }
+    memset(m, 0, sizeof *m);
 }
 
 static void mesh_describe(const dr_object *o, durer_object_info *info)
 {
-    info->u.mesh.vertices = o->u.mesh.v;
-    info->u.mesh.vertex_count = o->u.mesh.nv;
-    info->u.mesh.indices = o->u.mesh.idx;
-    info->u.mesh.triangle_count = o->u.mesh.nt;
+    const dr_mesh *m = &o->u.mesh;
+    info->u.mesh.vertices = m->stride == 3 ? (const durer_vec3 *)(const void *)m->v : NULL;
+    info->u.mesh.vertex_count = m->nv;
+    info->u.mesh.indices = m->idx;
+    info->u.mesh.triangle_count = m->nt;
+    info->u.mesh.vertex_data = m->v;
+    info->u.mesh.vertex_stride = m->stride;
+    info->u.mesh.mesh = m->owner;
+    info->u.mesh.caller_buffers = m->borrowed;
 }
 
 const dr_shape_ops dr_mesh_ops = {"mesh", mesh_intersect, mesh_spans, mesh_commit, mesh_release, mesh_describe};

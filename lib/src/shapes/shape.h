@@ -60,7 +60,14 @@ durer_status dr_plane_make(durer_scene *s, dr_object *o, durer_vec3 normal, doub
 durer_status dr_box_make(durer_scene *s, dr_object *o, durer_vec3 lo, durer_vec3 hi);
 durer_status dr_triangle_make(durer_scene *s, dr_object *o, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2);
 durer_status dr_polygon_make(durer_scene *s, dr_object *o, const durer_vec3 *v, size_t n);
-durer_status dr_mesh_make(durer_scene *s, dr_object *o, const durer_vec3 *v, size_t nv, const uint32_t *idx, size_t nt);
+/* A mesh of nv vertices `stride` doubles apart and nt triangles: copied
+ * (to stride 3), or borrowed (the caller's arrays, never freed). */
+durer_status dr_mesh_make(durer_scene *s, dr_object *o, const double *v, size_t stride, size_t nv, const uint32_t *idx,
+                          size_t nt, int borrow);
+/* o draws the mesh of object `mesh` (its owner's payload), counted there. */
+durer_status dr_mesh_share(durer_scene *s, dr_object *o, uint32_t mesh);
+/* Every index below nv, or an error naming the first that is not. */
+durer_status dr_mesh_check_indices(durer_scene *s, const uint32_t *idx, size_t nt, size_t nv);
 
 /* CSG objects (csg.c): validate and make; at commit, once the children
  * group is finished (and every mesh knows whether it is closed), check that

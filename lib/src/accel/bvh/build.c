@@ -7,6 +7,7 @@
 #include "vec.h"
 #include "memory.h"
 #include "accel/bvh/build.h"
+#include "scene.h"
 
 #include <float.h>
 #include <string.h>
@@ -288,7 +289,7 @@ void dr_bvh_root(const builder *bd, build_task *root)
     decide(bd, root);
 }
 
-durer_status dr_bvh_builder_init(durer_scene *s, builder *bd, const durer_box *boxes, const durer_vec3 *v,
+durer_status dr_bvh_builder_init(durer_scene *s, builder *bd, const durer_box *boxes, const double *v, size_t stride,
                                  const uint32_t *idx, size_t n, int max_leaf, uint32_t *ids)
 {
     size_t i;
@@ -304,7 +305,8 @@ durer_status dr_bvh_builder_init(durer_scene *s, builder *bd, const durer_box *b
             fbox_outward(&bd->items[i].b, boxes[i].min, boxes[i].max);
         } else {
             const uint32_t *t = idx + 3 * i;
-            durer_vec3 a = v[t[0]], b = v[t[1]], c = v[t[2]];
+            durer_vec3 a = dr_vertex_at(v, stride, t[0]), b = dr_vertex_at(v, stride, t[1]),
+                       c = dr_vertex_at(v, stride, t[2]);
             fbox_outward(&bd->items[i].b, dr_vmin(a, dr_vmin(b, c)), dr_vmax(a, dr_vmax(b, c)));
         }
         ids[i] = (uint32_t)i;

@@ -42,11 +42,11 @@ typedef struct dr_bvh_builder {
     int max_leaf;
 } dr_bvh_builder;
 
-/* Items from n double boxes (boxes) or n triangles (v, idx), rounded
+/* Items from n double boxes (boxes) or n triangles (v, stride, idx), rounded
  * outward to floats; ids[i] = i.  Fails only for lack of memory or past
  * 2^31 items. */
-durer_status dr_bvh_builder_init(durer_scene *s, dr_bvh_builder *bd, const durer_box *boxes, const durer_vec3 *v,
-                                 const uint32_t *idx, size_t n, int max_leaf, uint32_t *ids);
+durer_status dr_bvh_builder_init(durer_scene *s, dr_bvh_builder *bd, const durer_box *boxes, const double *v,
+                                 size_t stride, const uint32_t *idx, size_t n, int max_leaf, uint32_t *ids);
 void dr_bvh_builder_free(durer_scene *s, dr_bvh_builder *bd);
 /* The task of all items, decided. */
 void dr_bvh_root(const dr_bvh_builder *bd, dr_bvh_task *root);

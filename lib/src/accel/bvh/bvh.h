@@ -43,9 +43,10 @@ typedef struct dr_bvh {
 /* Binned SAH build over n finite boxes, then collapse; leaves hold at most
  * max_leaf items.  Fails only for lack of memory or past 2^31 items. */
 durer_status dr_bvh_build(durer_scene *s, const durer_box *boxes, size_t n, int max_leaf, dr_bvh *out);
-/* The same over the n triangles idx[3i..3i+2] of vertices v. */
-durer_status dr_bvh_build_triangles(durer_scene *s, const durer_vec3 *v, const uint32_t *idx, size_t n, int max_leaf,
-                                    dr_bvh *out);
+/* The same over the n triangles idx[3i..3i+2] of vertices v, `stride`
+ * doubles apart. */
+durer_status dr_bvh_build_triangles(durer_scene *s, const double *v, size_t stride, const uint32_t *idx, size_t n,
+                                    int max_leaf, dr_bvh *out);
 void dr_bvh_release(durer_scene *s, dr_bvh *b);
 /* Bytes held by the hierarchy (nodes and item map). */
 size_t dr_bvh_bytes(const dr_bvh *b);

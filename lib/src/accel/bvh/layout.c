@@ -135,8 +135,8 @@ static durer_status lay_out(durer_scene *s, dr_bvh_builder *bd, dr_bvh *out)
 }
 
 /* Items from double boxes (boxes) or from triangles (v, idx). */
-static durer_status build(durer_scene *s, const durer_box *boxes, const durer_vec3 *v, const uint32_t *idx, size_t n,
-                          int max_leaf, dr_bvh *out)
+static durer_status build(durer_scene *s, const durer_box *boxes, const double *v, size_t stride, const uint32_t *idx,
+                          size_t n, int max_leaf, dr_bvh *out)
 {
     dr_bvh_builder bd;
     durer_status st;
@@ -146,7 +146,7 @@ static durer_status build(durer_scene *s, const durer_box *boxes, const durer_ve
     out->items = (uint32_t *)dr_alloc(s, n * sizeof *out->items);
     if (!out->items) return DURER_ERROR_OUT_OF_MEMORY;
     out->item_count = n;
-    st = dr_bvh_builder_init(s, &bd, boxes, v, idx, n, max_leaf, out->items);
+    st = dr_bvh_builder_init(s, &bd, boxes, v, stride, idx, n, max_leaf, out->items);
     if (st == DURER_OK) st = lay_out(s, &bd, out);
     dr_bvh_builder_free(s, &bd);
     if (st != DURER_OK) dr_bvh_release(s, out);
@@ -155,13 +155,13 @@ static durer_status build(durer_scene *s, const durer_box *boxes, const durer_ve
 
 durer_status dr_bvh_build(durer_scene *s, const durer_box *boxes, size_t n, int max_leaf, dr_bvh *out)
 {
-    return build(s, boxes, NULL, NULL, n, max_leaf, out);
+    return build(s, boxes, NULL, 0, NULL, n, max_leaf, out);
 }
 
-durer_status dr_bvh_build_triangles(durer_scene *s, const durer_vec3 *v, const uint32_t *idx, size_t n, int max_leaf,
-                                    dr_bvh *out)
+durer_status dr_bvh_build_triangles(durer_scene *s, const double *v, size_t stride, const uint32_t *idx, size_t n,
+                                    int max_leaf, dr_bvh *out)
 {
-    return build(s, NULL, v, idx, n, max_leaf, out);
+    return build(s, NULL, v, stride, idx, n, max_leaf, out);
 }
 
 void dr_bvh_release(durer_scene *s, dr_bvh *b)

@@ -47,7 +47,7 @@ static durer_status mesh_bvh_build(durer_scene *s, dr_object *o, const dr_index_
     if (!a) return DURER_ERROR_OUT_OF_MEMORY;
     m->accel = a;
     a->avx2 = dr_bvh_avx2();
-    st = dr_bvh_build_triangles(s, m->v, m->idx, m->nt, MESH_LEAF, &a->bvh);
+    st = dr_bvh_build_triangles(s, m->v, m->stride, m->idx, m->nt, MESH_LEAF, &a->bvh);
     if (st == DURER_OK) st = fold_items(s, m, a);
     a->bytes = dr_bvh_bytes(&a->bvh) + 4 * m->nt * sizeof *a->tris;
     if (st != DURER_OK) mesh_bvh_release(s, o);
