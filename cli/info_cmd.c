@@ -35,6 +35,7 @@ static void print_material_ref(uint32_t id)
 static void print_counts(const durer_scene *scene)
 {
     size_t counts[DURER_OBJECT_TYPE_COUNT], triangles = 0, n = durer_scene_object_count(scene), k;
+    size_t meshes = 0, shared = 0, sharers = 0, held = 0;
     uint32_t id;
     int first = 1;
     memset(counts, 0, sizeof counts);
@@ -43,7 +44,12 @@ static void print_counts(const durer_scene *scene)
         if (durer_scene_get_object(scene, id, &info) != DURER_OK || (size_t)info.type >= DURER_OBJECT_TYPE_COUNT)
             continue;
         counts[info.type]++;
-        if (info.type == DURER_OBJECT_MESH) triangles += info.u.mesh.triangle_count;
+        if (info.type != DURER_OBJECT_MESH) continue;
+        triangles += info.u.mesh.triangle_count;
+        if (info.u.mesh.mesh != id) continue;
+        meshes++;
+        if (info.u.mesh.users > 1) shared++, sharers += info.u.mesh.users;
+        held += info.u.mesh.triangle_count;
     }
     printf("objects: %lu (", (unsigned long)n);
     for (k = 0; k < DURER_OBJECT_TYPE_COUNT; k++) {
@@ -53,6 +59,9 @@ static void print_counts(const durer_scene *scene)
         first = 0;
     }
     printf(")\n");
+    if (shared) /* only when objects share meshes (durer_scene_share_mesh, one OBJ placed many times) */
+        printf("meshes: %lu distinct of %lu triangles, %lu of them drawn by %lu objects\n", (unsigned long)meshes,
+               (unsigned long)held, (unsigned long)shared, (unsigned long)sharers);
     printf("groups: %lu, instances: %lu\n", (unsigned long)durer_scene_group_count(scene),
            (unsigned long)durer_scene_instance_count(scene));
     printf("accel: %s (the root group's)\n", cli_accel_name(durer_scene_group_accel(scene, DURER_ROOT_GROUP)));
@@ -155,6 +164,9 @@ static void print_object(const durer_scene *scene, uint32_t id)
     case DURER_OBJECT_MESH:
         printf(" %lu triangles %lu vertices accel %s", (unsigned long)o->u.mesh.triangle_count,
                (unsigned long)o->u.mesh.vertex_count, cli_accel_name(durer_scene_object_accel(scene, id)));
+        if (o->u.mesh.mesh != id) printf(" shares the mesh of object %lu", (unsigned long)o->u.mesh.mesh);
+        else if (o->u.mesh.users > 1) printf(" mesh shared by %lu objects", (unsigned long)o->u.mesh.users);
+        if (o->u.mesh.caller_buffers) printf(" caller's buffers stride %lu", (unsigned long)o->u.mesh.vertex_stride);
         break;
     case DURER_OBJECT_CSG:
         printf(" %s of group %lu",

@@ -4,7 +4,10 @@
  * count the statements (a TriangleMesh is one object).  A Group only scopes
  * its statements: they go into the group being filled.  A Transform becomes
  * a new group holding its object, placed by an instance with the composed
- * matrix; nested Transforms nest instances. */
+ * matrix; nested Transforms nest instances.  Each OBJ file is read and
+ * built once: later TriangleMesh statements of the same file (the same
+ * device, inode, size and modification time, however the path is spelt)
+ * add objects that share the first one's mesh (durer_scene_share_mesh). */
 #include "shapes/shape.h"
 #include "matrix.h"
 #include "memory.h"
@@ -13,6 +16,7 @@
 
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #define FIELD(name, count, values) DR_FIELD(name, count, 1, values)
 
@@ -55,18 +59,56 @@ static durer_status parse_box(dr_parser *p, uint32_t group, dr_token kw)
                           durer_scene_add_box(p->scene, group, dr_vec3_of(lo), dr_vec3_of(hi), p->material, NULL));
 }
 
+/* The file at path as the OBJ cache knows it; 0 when it cannot be stat'ed
+ * (the load then reports why). */
+static int obj_identity(const char *path, dr_obj_seen *id)
+{
+    struct stat sb;
+    if (stat(path, &sb) != 0) return 0;
+    memset(id, 0, sizeof *id);
+    id->dev = (unsigned long long)sb.st_dev;
+    id->ino = (unsigned long long)sb.st_ino;
+    id->size = (unsigned long long)sb.st_size;
+    id->mtime = (long long)sb.st_mtim.tv_sec;
+    id->mtime_ns = (long long)sb.st_mtim.tv_nsec;
+    return 1;
+}
+
+static const dr_obj_seen *obj_seen(const dr_parser *p, const dr_obj_seen *id)
+{
+    size_t k;
+    for (k = 0; k < p->obj_count; k++) {
+        const dr_obj_seen *e = &p->objs[k];
+        if (e->dev == id->dev && e->ino == id->ino && e->size == id->size && e->mtime == id->mtime &&
+            e->mtime_ns == id->mtime_ns)
+            return e;
+    }
+    return NULL;
+}
+
 static durer_status parse_triangle_mesh(dr_parser *p, uint32_t group, dr_token kw)
 {
     dr_token file;
     dr_field f[1] = {{"obj_file", 0, 1, NULL, NULL, DR_NO_TOKEN}};
+    dr_obj_seen id;
+    const dr_obj_seen *seen = NULL;
+    int known;
     char *path;
     durer_status st;
     f[0].word = &file;
     if ((st = dr_parse_fields(p, kw, f, 1))) return st;
-    /* Each statement loads its file again: instancing one load is left to a later version. */
     path = dr_path_join(p->scene, p->base_dir, file.text, file.len);
     if (!path) return DURER_ERROR_OUT_OF_MEMORY;
-    st = durer_scene_load_obj(p->scene, group, path, p->material, NULL);
+    known = obj_identity(path, &id);
+    if (known) seen = obj_seen(p, &id);
+    if (seen) {
+        st = durer_scene_share_mesh(p->scene, group, seen->object, p->material, NULL);
+    } else {
+        st = durer_scene_load_obj(p->scene, group, path, p->material, &id.object);
+        if (st == DURER_OK && known &&
+            (st = dr_reserve(p->scene, (void **)&p->objs, &p->obj_cap, p->obj_count + 1, sizeof *p->objs)) == DURER_OK)
+            p->objs[p->obj_count++] = id;
+    }
     dr_free(p->scene, path, strlen(path) + 1);
     return dr_parse_relay(p, file, kw, st);
 }

@@ -10,6 +10,14 @@
 #include "vec.h"
 #include "parse/lexer.h"
 
+/* An OBJ file this parse has loaded, known by its device, inode, size and
+ * modification time; `object` is the mesh object made of it. */
+typedef struct dr_obj_seen {
+    unsigned long long dev, ino, size;
+    long long mtime, mtime_ns;
+    uint32_t object;
+} dr_obj_seen;
+
 typedef struct dr_parser {
     durer_scene *scene;
     dr_lexer lex;
@@ -20,6 +28,8 @@ typedef struct dr_parser {
     int depth;            /* Group/Transform blocks open */
     durer_vec3 *scratch;  /* Polygon vertices, reused */
     size_t scratch_cap;
+    dr_obj_seen *objs; /* OBJ files loaded so far: each is read and built once */
+    size_t obj_count, obj_cap;
 } dr_parser;
 
 /* A dr_field initialiser, and a field's numbers as a colour. */

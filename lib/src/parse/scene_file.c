@@ -111,6 +111,7 @@ static durer_status parse_text(durer_scene *s, const char *text, size_t length, 
     dr_lexer_init(&p.lex, text, length);
     st = parse_file(&p);
     dr_free(s, p.scratch, p.scratch_cap * sizeof *p.scratch);
+    dr_free(s, p.objs, p.obj_cap * sizeof *p.objs);
     return st;
 }
 
