@@ -81,5 +81,10 @@ double povray_run(const char *pov, const char *log, const char *options, int res
  * thread each; prints a line per scene and adds CSV rows.  Returns the
  * number measured. */
 int bench_course(const char *dir, const char *work_dir, int res, int runs, FILE *csv);
+/* instances.c: 32 x 32 Transforms of dir/bunny_5k.obj, one TriangleMesh
+ * statement each, loaded and committed in a child (time, peak RSS) and
+ * rendered; and the memory of 1, 1024 and 65536 objects sharing a mesh.
+ * Prints a course-style line and adds a CSV row; 0 when skipped. */
+int bench_instances(const char *dir, const char *work_dir, FILE *csv);
 
 #endif
