@@ -153,6 +153,31 @@ static void test_version_names_the_library_version(void **state)
     run_result_free(&r);
 }
 
+/* scenes/mesh_instanced.txt places octahedron.obj (8 triangles, 6
+ * vertices) by three TriangleMesh statements: one mesh, three objects; and
+ * info.txt, whose one mesh is not shared, has no "meshes:" line. */
+static void test_info_shows_shared_meshes(void **state)
+{
+    static const char *const expected[] = {
+        "objects: 3 (3 mesh of 24 triangles)\nmeshes: 1 distinct of 8 triangles, 1 of them drawn by 3 objects\n",
+        "  0: mesh 8 triangles 6 vertices accel none mesh shared by 3 objects material 0",
+        "  1: mesh 8 triangles 6 vertices accel none shares the mesh of object 0 material 1",
+        "  2: mesh 8 triangles 6 vertices accel none shares the mesh of object 0 material 2"};
+    run_result r;
+    size_t k;
+    (void)state;
+    assert_int_equal(run_args(&r, ARGS("info", fixture(0, "../../scenes/mesh_instanced.txt"))), 0);
+    for (k = 0; k < sizeof expected / sizeof expected[0]; k++) {
+        if (!strstr(r.out, expected[k])) print_error("info lacks \"%s\"; it printed:\n%s\n", expected[k], r.out);
+        assert_non_null(strstr(r.out, expected[k]));
+    }
+    run_result_free(&r);
+    assert_int_equal(run_args(&r, ARGS("info", fixture(0, "info.txt"))), 0);
+    assert_null(strstr(r.out, "meshes:"));
+    assert_null(strstr(r.out, "share"));
+    run_result_free(&r);
+}
+
 /* The fixture info.txt: counts, bounds and numbering worked out by hand. */
 static void test_info_counts_and_numbers_objects(void **state)
 {
@@ -258,6 +283,7 @@ int main(void)
         cmocka_unit_test(test_help_lists_every_option),
         cmocka_unit_test(test_version_names_the_library_version),
         cmocka_unit_test(test_info_counts_and_numbers_objects),
+        cmocka_unit_test(test_info_shows_shared_meshes),
         cmocka_unit_test(test_accel_option_chooses_the_structure),
         WITH_FOLDER(progress_bar_only_on_a_terminal),
         WITH_FOLDER(warnings_are_prefixed),
