@@ -84,7 +84,7 @@ int bench_course(const char *dir, const char *work_dir, int res, int runs, FILE 
 /* instances.c: 32 x 32 Transforms of dir/bunny_5k.obj, one TriangleMesh
  * statement each, loaded and committed in a child (time, peak RSS) and
  * rendered; and the memory of 1, 1024 and 65536 objects sharing a mesh.
- * Prints a course-style line and adds a CSV row; 0 when skipped. */
-int bench_instances(const char *dir, const char *work_dir, FILE *csv);
+ * Prints a course-style line (no CSV row: it has no peer); 0 when skipped. */
+int bench_instances(const char *dir, const char *work_dir);
 
 #endif

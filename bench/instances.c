@@ -112,7 +112,7 @@ static size_t shared_bytes(const bench_mesh *m, size_t n)
     return bytes;
 }
 
-int bench_instances(const char *dir, const char *work, FILE *csv)
+int bench_instances(const char *dir, const char *work)
 {
     static const size_t counts[3] = {1, 1024, 65536};
     char obj[1024], scene[1024], abs_obj[2048], cwd[1024];
@@ -146,9 +146,6 @@ int bench_instances(const char *dir, const char *work, FILE *csv)
                "render%d=%.1fms (one thread)\n",
                (unsigned long)f[0].objects, 1e3 * st.median, 1e3 * st.min, 1e3 * st.max, peak / 1024.0,
                (double)f[0].bytes / (1024.0 * 1024.0), RES, 1e3 * f[0].render_s);
-        fprintf(csv, "course_bunnies_1024,%lu,course,1,%.4f,%.4f,%.4f,0,0,0,0,%.4f,0,0,0,0,1\n",
-                (unsigned long)(5000 * f[0].objects), (double)RES * RES / f[0].render_s / 1e6,
-                (double)RES * RES / f[0].render_s / 1e6, (double)RES * RES / f[0].render_s / 1e6, st.median);
     }
     if (bench_load_obj(&m, obj, "bunny_5k") != 0) return 1;
     for (k = 0; k < 3; k++) bytes[k] = shared_bytes(&m, counts[k]);
@@ -157,6 +154,5 @@ int bench_instances(const char *dir, const char *work, FILE *csv)
            "(%.1f B per extra)\n",
            (unsigned long)bytes[0], (unsigned long)bytes[1], (double)(bytes[1] - bytes[0]) / 1023.0,
            (unsigned long)bytes[2], (double)(bytes[2] - bytes[0]) / 65535.0);
-    fflush(csv);
     return 1;
 }

@@ -336,7 +336,7 @@ int main(int argc, char **argv)
         bench_mesh_free(&m);
     }
     if (c.povray && c.course) bench_course(c.course_dir, c.out_dir, c.course_res, c.quick ? 1 : 3, c.csv);
-    if (c.course) bench_instances(c.course_dir, c.out_dir, c.csv);
+    if (c.course) bench_instances(c.course_dir, c.out_dir);
     if (c.chart) scaling_chart(&c);
     fclose(c.csv);
     return 0;
