@@ -302,6 +302,8 @@ int main(int argc, char **argv)
                    "embree_max,ratio,durer_build_s,embree_build_s,build_ratio,durer_bytes_per_tri,"
                    "embree_bytes_per_tri,agree\n");
     setvbuf(stdout, NULL, _IOLBF, 0);
+    /* first, while this process is small: its child's peak RSS starts from ours */
+    if (c.course) bench_instances(c.course_dir, c.out_dir);
     if (builtin) {
         static const size_t sizes[] = {1000, 10000, 100000, 1000000};
         static const char *const bunnies[] = {"bunny_1k.obj", "bunny_5k.obj", "bunny_40k.obj"};
@@ -336,7 +338,6 @@ int main(int argc, char **argv)
         bench_mesh_free(&m);
     }
     if (c.povray && c.course) bench_course(c.course_dir, c.out_dir, c.course_res, c.quick ? 1 : 3, c.csv);
-    if (c.course) bench_instances(c.course_dir, c.out_dir);
     if (c.chart) scaling_chart(&c);
     fclose(c.csv);
     return 0;
