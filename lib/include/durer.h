@@ -151,7 +151,8 @@ DURER_API void durer_scene_set_message_callback(durer_scene *scene, durer_messag
 DURER_API durer_status durer_scene_commit(durer_scene *scene);
 /* 1 once committed, else 0. */
 DURER_API int durer_scene_is_committed(const durer_scene *scene);
-/* Bytes currently allocated by the scene. */
+/* Bytes currently allocated by the scene (through its allocator): not the
+ * caller's buffers that durer_scene_add_mesh_shared meshes draw. */
 DURER_API size_t durer_scene_memory(const durer_scene *scene);
 
 /* Options, set before commit.  Defaults are listed first in each enum. */

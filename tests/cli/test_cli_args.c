@@ -10,26 +10,6 @@
 
 #define ARGS(...) ((const char *const[]){__VA_ARGS__, NULL})
 
-/* The whole of a file, NUL-terminated; *length without the NUL. */
-static char *slurp(const char *path, size_t *length)
-{
-    FILE *f = fopen(path, "rb");
-    char *text;
-    long n;
-    assert_non_null(f);
-    assert_int_equal(fseek(f, 0, SEEK_END), 0);
-    n = ftell(f);
-    assert_true(n >= 0);
-    rewind(f);
-    text = malloc((size_t)n + 1);
-    assert_non_null(text);
-    assert_int_equal(fread(text, 1, (size_t)n, f), (size_t)n);
-    text[n] = '\0';
-    fclose(f);
-    if (length) *length = (size_t)n;
-    return text;
-}
-
 static int file_exists(const char *path)
 {
     struct stat st;
@@ -200,7 +180,7 @@ static void getopt_conventions(void **state)
     free(rgb);
 
     /* a scene named -x.txt */
-    text = slurp(scene, NULL);
+    text = slurp_file(scene, NULL);
     f = fopen(path_in(1, dir, "-x.txt"), "w");
     assert_non_null(f);
     fputs(text, f);
@@ -239,7 +219,7 @@ static void getopt_conventions(void **state)
 /* Writes NAME in DIR from the fixture's text. */
 static void copy_fixture(const char *dir, const char *fixture_name, const char *name)
 {
-    char *text = slurp(fixture(0, fixture_name), NULL);
+    char *text = slurp_file(fixture(0, fixture_name), NULL);
     FILE *f = fopen(path_in(3, dir, name), "w");
     assert_non_null(f);
     fputs(text, f);
@@ -250,7 +230,7 @@ static void copy_fixture(const char *dir, const char *fixture_name, const char *
 static void scene_from_stdin(void **state)
 {
     char *dir = *state;
-    char *scene = slurp(fixture(0, "flat.txt"), NULL);
+    char *scene = slurp_file(fixture(0, "flat.txt"), NULL);
     char *from_stdin, *from_file;
     size_t n_stdin, n_file;
     run_spec spec;
@@ -264,8 +244,8 @@ static void scene_from_stdin(void **state)
     run_result_free(&r);
     expect_exit(0, ARGS("render", fixture(0, "flat.txt"), "--size", "6", "--quiet", "-o", path_in(2, dir, "f.ppm")),
                 NULL);
-    from_stdin = slurp(path_in(1, dir, "s.ppm"), &n_stdin);
-    from_file = slurp(path_in(2, dir, "f.ppm"), &n_file);
+    from_stdin = slurp_file(path_in(1, dir, "s.ppm"), &n_stdin);
+    from_file = slurp_file(path_in(2, dir, "f.ppm"), &n_file);
     assert_true(n_stdin > 15);
     assert_int_equal(n_stdin, n_file);
     assert_memory_equal(from_stdin, from_file, n_file);
@@ -319,7 +299,7 @@ static void scene_from_stdin(void **state)
 static void stdin_scene_objs_are_relative_to_the_working_folder(void **state)
 {
     char *dir = *state;
-    char *scene = slurp(fixture(0, "info.txt"), NULL);
+    char *scene = slurp_file(fixture(0, "info.txt"), NULL);
     run_spec spec;
     run_result r;
     memset(&spec, 0, sizeof spec);
@@ -358,7 +338,7 @@ static void expect_stdout_equals_file(const char *dir, const char *format, const
     run_result_free(&r);
     assert_int_equal(
         run_args(&r, ARGS("render", fixture(0, "bright.txt"), "--size", "10x7", "-o", "-", "--format", format)), 0);
-    file = slurp(path_in(1, dir, name), &n);
+    file = slurp_file(path_in(1, dir, name), &n);
     if (r.out_len != n)
         print_error("--format %s: %lu bytes on stdout, %lu in the file\n", format, (unsigned long)r.out_len,
                     (unsigned long)n);
@@ -393,7 +373,7 @@ static void image_to_stdout(void **state)
                 ARGS("render", scene, "--size", "3", "--quiet", "-o", path_in(1, dir, "image.data"), "--format", "pfm"),
                 NULL);
     {
-        char *text = slurp(path_in(1, dir, "image.data"), NULL);
+        char *text = slurp_file(path_in(1, dir, "image.data"), NULL);
         assert_memory_equal(text, "PF\n3 3\n", 7);
         free(text);
     }

@@ -153,6 +153,18 @@ static void test_version_names_the_library_version(void **state)
     run_result_free(&r);
 }
 
+/* `durer info SCENE` into *r, which must exit 0 and print every line of
+ * expected (n of them). */
+static void run_info(run_result *r, const char *scene, const char *const *expected, size_t n)
+{
+    size_t k;
+    assert_int_equal(run_args(r, ARGS("info", scene)), 0);
+    for (k = 0; k < n; k++) {
+        if (!strstr(r->out, expected[k])) print_error("info lacks \"%s\"; it printed:\n%s\n", expected[k], r->out);
+        assert_non_null(strstr(r->out, expected[k]));
+    }
+}
+
 /* scenes/mesh_instanced.txt places octahedron.obj (8 triangles, 6
  * vertices) by three TriangleMesh statements: one mesh, three objects; and
  * info.txt, whose one mesh is not shared, has no "meshes:" line. */
@@ -164,13 +176,8 @@ static void test_info_shows_shared_meshes(void **state)
         "  1: mesh 8 triangles 6 vertices accel none shares the mesh of object 0 material 1",
         "  2: mesh 8 triangles 6 vertices accel none shares the mesh of object 0 material 2"};
     run_result r;
-    size_t k;
     (void)state;
-    assert_int_equal(run_args(&r, ARGS("info", fixture(0, "../../scenes/mesh_instanced.txt"))), 0);
-    for (k = 0; k < sizeof expected / sizeof expected[0]; k++) {
-        if (!strstr(r.out, expected[k])) print_error("info lacks \"%s\"; it printed:\n%s\n", expected[k], r.out);
-        assert_non_null(strstr(r.out, expected[k]));
-    }
+    run_info(&r, fixture(0, "../../scenes/mesh_instanced.txt"), expected, sizeof expected / sizeof expected[0]);
     run_result_free(&r);
     assert_int_equal(run_args(&r, ARGS("info", fixture(0, "info.txt"))), 0);
     assert_null(strstr(r.out, "meshes:"));
@@ -194,13 +201,8 @@ static void test_info_counts_and_numbers_objects(void **state)
         "  3: plane normal (0, 1, 0) offset -10 material 1", "  4: sphere center (0, 0, 0) radius 1 material 1",
         "  5: mesh 2 triangles 4 vertices accel ", "memory: "};
     run_result r;
-    size_t k;
     (void)state;
-    assert_int_equal(run_args(&r, ARGS("info", fixture(0, "info.txt"))), 0);
-    for (k = 0; k < sizeof expected / sizeof expected[0]; k++) {
-        if (!strstr(r.out, expected[k])) print_error("info lacks \"%s\"; it printed:\n%s\n", expected[k], r.out);
-        assert_non_null(strstr(r.out, expected[k]));
-    }
+    run_info(&r, fixture(0, "info.txt"), expected, sizeof expected / sizeof expected[0]);
     assert_true(atol(strstr(r.out, "memory: ") + 8) > 0);
     run_result_free(&r);
 }

@@ -17,24 +17,6 @@
 
 /* ------------------------------------------------------------- helpers */
 
-static char *read_all(const char *path, size_t *n)
-{
-    FILE *f = fopen(path, "rb");
-    char *text;
-    long len;
-    assert_non_null(f);
-    assert_int_equal(fseek(f, 0, SEEK_END), 0);
-    len = ftell(f);
-    assert_true(len > 0);
-    rewind(f);
-    text = (char *)malloc((size_t)len);
-    assert_non_null(text);
-    assert_int_equal(fread(text, 1, (size_t)len, f), (size_t)len);
-    fclose(f);
-    *n = (size_t)len;
-    return text;
-}
-
 static void write_all(const char *path, const char *text, size_t n)
 {
     FILE *f = fopen(path, "wb");
@@ -94,6 +76,20 @@ static void render_all(durer_scene *s, buffers *b)
     assert_int_equal(durer_render(s, &cam, &opt, &fb), DURER_OK);
 }
 
+/* Two scenes, fs to share and fc to copy, with the same options. */
+static void open_pair(fixture *fs, fixture *fc, int accel, int method)
+{
+    fixture *f[2];
+    int k;
+    f[0] = fs;
+    f[1] = fc;
+    for (k = 0; k < 2; k++) {
+        fixture_open(f[k]);
+        assert_int_equal(durer_scene_set_option(f[k]->s, DURER_OPTION_ACCEL, accel), DURER_OK);
+        assert_int_equal(durer_scene_set_option(f[k]->s, DURER_OPTION_TRIANGLE_METHOD, method), DURER_OK);
+    }
+}
+
 static void load_and_commit(fixture *f, const char *text, const char *dir, int accel)
 {
     load_ok(f, text, dir);
@@ -117,7 +113,7 @@ static void test_one_load_per_obj_file(void **state)
     int k, accel;
     (void)state;
     assert_non_null(mkdtemp(dir));
-    obj = read_all(MIT_DIR "/bunny_1k.obj", &n);
+    obj = slurp_file(MIT_DIR "/bunny_1k.obj", &n);
     snprintf(path, sizeof path, "%s/one.obj", dir);
     write_all(path, obj, n);
     snprintf(sub, sizeof sub, "%s/sub", dir);
@@ -299,10 +295,7 @@ static void test_shared_objects_equal_copies(void **state)
         fixture fs, fc;
         durer_object_info o;
         uint32_t id;
-        fixture_open(&fs);
-        fixture_open(&fc);
-        assert_int_equal(durer_scene_set_option(fs.s, DURER_OPTION_ACCEL, accel), DURER_OK);
-        assert_int_equal(durer_scene_set_option(fc.s, DURER_OPTION_ACCEL, accel), DURER_OK);
+        open_pair(&fs, &fc, accel, DURER_TRIANGLE_WATERTIGHT);
         build_cubes(fs.s, 1);
         build_cubes(fc.s, 0);
         assert_int_equal(durer_scene_commit(fs.s), DURER_OK); /* the CSG children are closed */
@@ -405,12 +398,7 @@ static void test_caller_buffers_equal_copies(void **state)
             fixture fs, fc;
             durer_object_info o;
             uint32_t id;
-            fixture_open(&fs);
-            fixture_open(&fc);
-            assert_int_equal(durer_scene_set_option(fs.s, DURER_OPTION_ACCEL, accel), DURER_OK);
-            assert_int_equal(durer_scene_set_option(fc.s, DURER_OPTION_ACCEL, accel), DURER_OK);
-            assert_int_equal(durer_scene_set_option(fs.s, DURER_OPTION_TRIANGLE_METHOD, methods[m]), DURER_OK);
-            assert_int_equal(durer_scene_set_option(fc.s, DURER_OPTION_TRIANGLE_METHOD, methods[m]), DURER_OK);
+            open_pair(&fs, &fc, accel, methods[m]);
             assert_int_equal(
                 durer_scene_add_mesh_shared(fs.s, DURER_ROOT_GROUP, buf, 8, 5, idx, 12, DURER_DEFAULT_MATERIAL, &id),
                 DURER_OK);

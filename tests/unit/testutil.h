@@ -9,6 +9,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cmocka.h>
@@ -89,6 +90,27 @@ static inline const char *test_data_at(const char *path, const char *file, int l
     }
     fclose(f);
     return path;
+}
+
+/* The whole of a file, NUL-terminated; *length without the NUL (freed
+ * with free). */
+static inline char *slurp_file(const char *path, size_t *length)
+{
+    FILE *f = fopen(path, "rb");
+    char *text;
+    long n;
+    assert_non_null(f);
+    assert_int_equal(fseek(f, 0, SEEK_END), 0);
+    n = ftell(f);
+    assert_true(n >= 0);
+    rewind(f);
+    text = (char *)malloc((size_t)n + 1);
+    assert_non_null(text);
+    assert_int_equal(fread(text, 1, (size_t)n, f), (size_t)n);
+    text[n] = '\0';
+    fclose(f);
+    if (length) *length = (size_t)n;
+    return text;
 }
 
 #endif
