@@ -296,10 +296,12 @@ DURER_API durer_status durer_scene_add_mesh(durer_scene *scene, uint32_t group, 
  * durer_scene_add_mesh checks its arrays, and the indices again at commit.
  * The caller keeps both buffers alive and unchanged until durer_scene_free.
  * If they change anyway, the answers (hits, bounds, closedness) are
- * undefined, but the library never reads or writes past the arrays it
- * owns: its structures keep their own copy of what they index, and an
- * index changed out of range before commit makes the commit fail.  Only what
- * the library allocates counts in durer_scene_memory, not these buffers. */
+ * undefined, but the library never reads or writes past the arrays it owns:
+ * an index changed out of range before commit makes the commit fail, and
+ * after it the caller's indices only ever address the caller's vertices
+ * (so an index the caller then changes out of range reads outside the
+ * caller's own buffer, as any wrong index into it would).  Only what the
+ * library allocates counts in durer_scene_memory, not these buffers. */
 DURER_API durer_status durer_scene_add_mesh_shared(durer_scene *scene, uint32_t group, const double *vertices,
                                                    size_t vertex_count, size_t vertex_stride, const uint32_t *indices,
                                                    size_t triangle_count, uint32_t material, uint32_t *id);
