@@ -151,7 +151,8 @@ DURER_API void durer_scene_set_message_callback(durer_scene *scene, durer_messag
 DURER_API durer_status durer_scene_commit(durer_scene *scene);
 /* 1 once committed, else 0. */
 DURER_API int durer_scene_is_committed(const durer_scene *scene);
-/* Bytes currently allocated by the scene. */
+/* Bytes currently allocated by the scene (through its allocator): not the
+ * caller's buffers that durer_scene_add_mesh_shared meshes draw. */
 DURER_API size_t durer_scene_memory(const durer_scene *scene);
 
 /* Options, set before commit.  Defaults are listed first in each enum. */
@@ -288,6 +289,31 @@ DURER_API durer_status durer_scene_add_polygon(durer_scene *scene, uint32_t grou
 DURER_API durer_status durer_scene_add_mesh(durer_scene *scene, uint32_t group, const durer_vec3 *vertices,
                                             size_t vertex_count, const uint32_t *indices, size_t triangle_count,
                                             uint32_t material, uint32_t *id);
+/* A triangle mesh over the caller's own buffers, not copied (as Embree's
+ * rtcSetSharedGeometryBuffer): vertex k is vertices[vertex_stride * k],
+ * [.. + 1] and [.. + 2] (x y z; vertex_stride >= 3 doubles, 3 when packed),
+ * and triangle i is indices[3 * i .. 3 * i + 2].  They are checked as
+ * durer_scene_add_mesh checks its arrays, and the indices again at commit.
+ * The caller keeps both buffers alive and unchanged until durer_scene_free.
+ * If they change anyway, the answers (hits, bounds, closedness) are
+ * undefined, but the library never reads or writes past the arrays it owns:
+ * an index changed out of range before commit makes the commit fail, and
+ * after it the caller's indices only ever address the caller's vertices
+ * (so an index the caller then changes out of range reads outside the
+ * caller's own buffer, as any wrong index into it would).  Only what the
+ * library allocates counts in durer_scene_memory, not these buffers. */
+DURER_API durer_status durer_scene_add_mesh_shared(durer_scene *scene, uint32_t group, const double *vertices,
+                                                   size_t vertex_count, size_t vertex_stride, const uint32_t *indices,
+                                                   size_t triangle_count, uint32_t material, uint32_t *id);
+/* Add an object into `group` that draws the mesh of object `mesh` again (a
+ * mesh object, added before): the same vertices, indices and structure,
+ * built once at commit and freed once, with an id, a group and a material
+ * of its own.  Hits on it report its own id; primitive_index is the
+ * triangle, as for the mesh itself.  It costs a few hundred bytes at most
+ * whatever the mesh's size.  A scene file's TriangleMesh statements of one
+ * OBJ file are such objects. */
+DURER_API durer_status durer_scene_share_mesh(durer_scene *scene, uint32_t group, uint32_t mesh, uint32_t material,
+                                              uint32_t *id);
 /* Place `child` group inside `group` with transform `matrix` (object -> parent
  * space).  The matrix must be finite and invertible; cycles are refused at
  * commit, as is nesting deeper than DURER_MAX_NESTING. */
@@ -414,10 +440,15 @@ typedef struct durer_object_info {
             size_t count;
         } polygon;
         struct {
-            const durer_vec3 *vertices;
+            const durer_vec3 *vertices; /* NULL when vertex_stride is not 3 */
             size_t vertex_count;
             const uint32_t *indices;
             size_t triangle_count;
+            const double *vertex_data; /* vertex k at vertex_data[vertex_stride * k .. + 2] */
+            size_t vertex_stride;      /* 3, or what durer_scene_add_mesh_shared was given */
+            uint32_t mesh;             /* the object whose mesh it draws: its own id, or the first of a shared mesh */
+            uint32_t users;            /* objects drawing that mesh, this one included (1 unless shared) */
+            int caller_buffers;        /* 1: the caller's buffers (durer_scene_add_mesh_shared), not copies */
         } mesh;
         struct {
             durer_csg_op op;
