@@ -696,9 +696,22 @@ static void write_impossible_thresholds(const char *path)
     free(base);
 }
 
+/* Run durer-verify ARGS in dir, expect exit `code` and every text in says
+ * (NULL-terminated) in what it printed. */
+static void expect_verify(const char *dir, const char *args, int code, const char *const *says)
+{
+    char *said;
+    run_verify(dir, args, code, &said);
+    for (; *says; says++) {
+        if (!strstr(said, *says)) print_error("durer-verify %s: no '%s' in:\n%s\n", args, *says, said);
+        assert_non_null(strstr(said, *says));
+    }
+    free(said);
+}
+
 static void test_exit_codes(void **state)
 {
-    char dir[1024], *said;
+    char dir[1024];
     (void)state;
     temp_dir(dir, sizeof dir, "exit");
     {
@@ -713,40 +726,22 @@ static void test_exit_codes(void **state)
         assert_non_null(f);
         fclose(f);
     }
-    run_verify(dir, "--size 16 s.txt", 0, &said);
-    assert_non_null(strstr(said, "1 passed, 0 failed"));
-    free(said);
-    run_verify(dir, "--size=16 s.txt --bogus", 1, &said);
-    assert_non_null(strstr(said, "unknown option '--bogus'"));
-    free(said);
-    run_verify(dir, "--size sixteen s.txt", 1, &said);
-    free(said);
-    run_verify(dir, "--size 16 missing.txt", 2, &said);
-    assert_non_null(strstr(said, "missing.txt"));
-    assert_non_null(strstr(said, "0 passed, 1 failed"));
-    free(said);
-    run_verify(dir, "--size 16 --thresholds s.txt s.txt", 2, &said);
-    free(said);
-    run_verify(dir, "--size 9999 s.txt", 2, &said);
-    free(said);
+    expect_verify(dir, "--size 16 s.txt", 0, (const char *const[]){"1 passed, 0 failed", NULL});
+    expect_verify(dir, "--size=16 s.txt --bogus", 1, (const char *const[]){"unknown option '--bogus'", NULL});
+    expect_verify(dir, "--size sixteen s.txt", 1, (const char *const[]){NULL});
+    expect_verify(dir, "--size 16 missing.txt", 2, (const char *const[]){"missing.txt", "0 passed, 1 failed", NULL});
+    expect_verify(dir, "--size 16 --thresholds s.txt s.txt", 2, (const char *const[]){NULL});
+    expect_verify(dir, "--size 9999 s.txt", 2, (const char *const[]){NULL});
     /* The report folder cannot be made under a file: output, with why. */
-    run_verify(dir, "--size 16 --report file/r s.txt", 3, &said);
-    assert_non_null(strstr(said, "Not a directory"));
-    free(said);
-    run_verify(dir, "--size 16 --work file/w s.txt", 3, &said);
-    assert_non_null(strstr(said, "Not a directory"));
-    free(said);
-    run_verify(dir, "--size 16 --povray ./no-povray s.txt", 3, &said);
-    assert_non_null(strstr(said, "No such file or directory"));
-    free(said);
+    expect_verify(dir, "--size 16 --report file/r s.txt", 3, (const char *const[]){"Not a directory", NULL});
+    expect_verify(dir, "--size 16 --work file/w s.txt", 3, (const char *const[]){"Not a directory", NULL});
+    expect_verify(dir, "--size 16 --povray ./no-povray s.txt", 3,
+                  (const char *const[]){"No such file or directory", NULL});
     /* Every scene ran, and one FAILed: 4, still as a suite's summary. */
-    run_verify(dir, "--size 16 --thresholds impossible.conf s.txt", 4, &said);
-    assert_non_null(strstr(said, "status=FAIL"));
-    assert_non_null(strstr(said, "0 passed, 1 failed"));
-    free(said);
+    expect_verify(dir, "--size 16 --thresholds impossible.conf s.txt", 4,
+                  (const char *const[]){"status=FAIL", "0 passed, 1 failed", NULL});
     /* A scene that cannot be loaded beside one that FAILs: input wins. */
-    run_verify(dir, "--size 16 --thresholds impossible.conf s.txt missing.txt", 2, &said);
-    free(said);
+    expect_verify(dir, "--size 16 --thresholds impossible.conf s.txt missing.txt", 2, (const char *const[]){NULL});
     remove_tree(dir);
 }
 
@@ -802,7 +797,7 @@ static void middle_pixel(const char *dir, const char *src, unsigned char out[3])
  * and rows that tell them apart. */
 static void test_report_same_names(void **state)
 {
-    char dir[1024], p[1200], a_src[256], b_src[256], *said, *html;
+    char dir[1024], p[1200], a_src[256], b_src[256], *html;
     unsigned char a[3], b[3];
     (void)state;
     temp_dir(dir, sizeof dir, "same");
@@ -814,10 +809,8 @@ static void test_report_same_names(void **state)
     write_sphere(p, "0.9 0.1 0.1");
     snprintf(p, sizeof p, "%s/b/sphere.txt", dir);
     write_sphere(p, "0.1 0.1 0.9");
-    run_verify(dir, "--size 16 a/sphere.txt b/sphere.txt --report r", 0, &said);
-    assert_non_null(strstr(said, "a/sphere.txt id="));
-    assert_non_null(strstr(said, "b/sphere.txt id="));
-    free(said);
+    expect_verify(dir, "--size 16 a/sphere.txt b/sphere.txt --report r", 0,
+                  (const char *const[]){"a/sphere.txt id=", "b/sphere.txt id=", NULL});
     snprintf(p, sizeof p, "%s/r/index.html", dir);
     html = slurp(p);
     assert_non_null(html);
@@ -837,14 +830,14 @@ static void test_report_same_names(void **state)
  * a colour scale under every heat-map. */
 static void test_report_top(void **state)
 {
-    char dir[1024], p[1200], *said, *html, *list, *table, *link, *anchor;
+    char dir[1024], p[1200], *html, *list, *table, *link, *anchor;
     int scales = 0;
     (void)state;
     temp_dir(dir, sizeof dir, "top");
     snprintf(p, sizeof p, "%s/s.txt", dir);
     write_sphere(p, "0.8 0.2 0.2");
-    run_verify(dir, "--size 16 s.txt missing.txt --report r --link-report shadows/index.html", 2, &said);
-    free(said);
+    expect_verify(dir, "--size 16 s.txt missing.txt --report r --link-report shadows/index.html", 2,
+                  (const char *const[]){NULL});
     snprintf(p, sizeof p, "%s/r/index.html", dir);
     html = slurp(p);
     assert_non_null(html);
@@ -864,8 +857,7 @@ static void test_report_top(void **state)
     /* Every scene FAILs its thresholds: listed with the reason. */
     snprintf(p, sizeof p, "%s/impossible.conf", dir);
     write_impossible_thresholds(p);
-    run_verify(dir, "--size 16 s.txt --thresholds impossible.conf --report r", 4, &said);
-    free(said);
+    expect_verify(dir, "--size 16 s.txt --thresholds impossible.conf --report r", 4, (const char *const[]){NULL});
     snprintf(p, sizeof p, "%s/r/index.html", dir);
     html = slurp(p);
     assert_non_null(html);
