@@ -12,7 +12,13 @@ BUILD   ?= build
 
 WARN      = -std=c99 -pedantic -Wall -Wextra -Werror
 CPPFLAGS_LIB = -Ilib/include -Ilib/src -D_POSIX_C_SOURCE=200809L -DDURER_THREADS=$(THREADS)
-CFLAGS_LIB   = $(WARN) $(OPT) -g -fPIC -fvisibility=hidden -DDURER_BUILD $(EXTRA_CFLAGS)
+# Floating point as written, for the same bits on every machine (tests/cross/):
+# no contraction, since an FMA rounds a*b+c once where the source rounds
+# twice (GCC contracts by default outside ISO mode, clang within
+# expressions, on arm64, s390x, x86 with FMA); and with GCC on s390x, float
+# arithmetic in float, not double (lib/src/ray.h refuses excess precision).
+FP_FLAGS    := -ffp-contract=off $(if $(findstring s390,$(shell $(CC) -dumpmachine 2>/dev/null)),-fexcess-precision=fast)
+CFLAGS_LIB   = $(WARN) $(OPT) -g -fPIC -fvisibility=hidden -DDURER_BUILD $(FP_FLAGS) $(EXTRA_CFLAGS)
 LIBS_CORE    = -lm $(if $(filter 1,$(THREADS)),-lpthread,)
 
 LIB_SRC  := $(sort $(wildcard lib/src/*.c lib/src/*/*.c lib/src/*/*/*.c))
@@ -21,12 +27,17 @@ LIB_A    := $(BUILD)/lib/libdurer.a
 LIB_SO   := $(BUILD)/lib/libdurer.so
 
 # Unit tests: tests/unit/test_*.c, one binary each, linked statically.
+# _FILE_OFFSET_BITS=64: on a 32-bit machine readdir fails (EOVERFLOW) on a
+# file system with 64-bit inode numbers, and test_course_scenes found no scene.
 UNIT_SRC := $(sort $(wildcard tests/unit/test_*.c))
 UNIT_BIN := $(UNIT_SRC:tests/unit/%.c=$(BUILD)/tests/unit/%)
-TEST_CPPFLAGS = -Ilib/include -Itests/unit -Ilib/src -D_POSIX_C_SOURCE=200809L -DDURER_SOURCE_DIR='"$(CURDIR)"' \
+TEST_CPPFLAGS = -Ilib/include -Itests/unit -Ilib/src -D_POSIX_C_SOURCE=200809L -D_FILE_OFFSET_BITS=64 -DDURER_SOURCE_DIR='"$(CURDIR)"' \
                 -DDURER_BUILD_DIR='"$(abspath $(BUILD))"'
-TEST_CFLAGS   = -std=c99 -Wall -Wextra -Werror $(OPT) -g $(EXTRA_CFLAGS)
+TEST_CFLAGS   = -std=c99 -Wall -Wextra -Werror $(OPT) -g $(FP_FLAGS) $(EXTRA_CFLAGS)
 TEST_LIBS     = -lcmocka -lm -lpthread
+# The unit tests' compiler: the library's unless told (make cross builds
+# tcc's library but compiles the tests with gcc: tests/cross/README.md).
+TEST_CC      ?= $(CC)
 
 # The embedded build (no pthreads) runs the unit suite once more.
 CHECK_SUITES := 'sh tools/check-embedded "$(MAKE)" $(BUILD)'
@@ -55,7 +66,7 @@ $(LIB_SO): $(LIB_OBJ)
 
 $(BUILD)/tests/unit/%: tests/unit/%.c $(LIB_A)
 	@mkdir -p $(dir $@)
-	$(CC) $(TEST_CPPFLAGS) $(TEST_CFLAGS) $(DEPFLAGS) $< -o $@ $(LIB_A) $(TEST_LIBS) $(EXTRA_LDFLAGS)
+	$(TEST_CC) $(TEST_CPPFLAGS) $(TEST_CFLAGS) $(DEPFLAGS) $< -o $@ $(LIB_A) $(TEST_LIBS) $(EXTRA_LDFLAGS)
 
 # Every suite prints cmocka's summary; tools/run-tests adds them all up.
 test: $(UNIT_BIN)

@@ -6,6 +6,23 @@
 
 #include "durer.h"
 
+#include <float.h>
+
+/* Arithmetic must be the type's own: every kernel, and the BVH's and the
+ * grid's conservative box tests, are written for IEEE double and single
+ * operations each rounded to their type, so that every machine gives the
+ * same bits and every structure the same hits as brute force.  Where C
+ * evaluates float (and double) expressions wider, FLT_EVAL_METHOD is not 0:
+ * x87 (i686 without -mfpmath=sse: 2) and s390x with GCC's default
+ * -fexcess-precision=standard (float in double: 1; the BVH then disagreed
+ * with brute force on the ray corpus, tests/cross/README.md).  The Makefile
+ * adds -fexcess-precision=fast for s390x; on i686 build with -msse2
+ * -mfpmath=sse.  DURER_ALLOW_EXCESS_PRECISION builds anyway (make cross's
+ * i686-x87 evidence build does, to count the answers that change). */
+#if defined(FLT_EVAL_METHOD) && FLT_EVAL_METHOD != 0 && !defined(DURER_ALLOW_EXCESS_PRECISION)
+#error "durer needs FLT_EVAL_METHOD 0 (no excess precision): on i686 add -msse2 -mfpmath=sse, with GCC on s390x -fexcess-precision=fast"
+#endif
+
 /* A ray prepared for the kernels of one space. */
 typedef struct dr_ray {
     durer_vec3 o, d;
