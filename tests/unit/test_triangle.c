@@ -2,6 +2,7 @@
  * of v1 and v2, and no cracks along a shared edge for the watertight one. */
 #include "shape_cases.h"
 
+#include <float.h>
 #include <stdint.h>
 
 static const int methods[] = {DURER_TRIANGLE_WATERTIGHT, DURER_TRIANGLE_MOLLER_TRUMBORE, DURER_TRIANGLE_PLANE_EDGES,
@@ -247,7 +248,7 @@ static void test_huge_triangle_normal(void **state)
     size_t m;
     int hits = 0;
     (void)state;
-    if (!(len > 0 && len < 1e4000L)) skip(); /* long double is not x87's here */
+    if (!(len > 0 && len <= LDBL_MAX)) skip(); /* long double has no more range here (armhf) */
     for (m = 0; m < METHODS; m++) {
         durer_scene *s = scene_with(DURER_OPTION_TRIANGLE_METHOD, methods[m]);
         durer_ray r = tray(tv3(8.875, 8.875, 8.875), tv3(-6.75, -12, 4.6388816430918692e-298));
