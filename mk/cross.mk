@@ -6,6 +6,7 @@
 #
 #   make cross                     every target (CROSS_TARGETS)
 #   make cross CROSS_TARGETS=s390x one of them
+#   make check                     includes the s390x (big-endian) line
 #
 # The cross builds link statically (but tcc's) and use the cmocka shim
 # tests/cross/cmocka_shim.h: Debian has no cmocka for musl, nor a static one.
@@ -31,3 +32,10 @@ $(BUILD)/tests/cross/corpus: tests/cross/corpus.c $(LIB_A)
 cross:
 	@sh tools/ensure-packages $(CROSS_PACKAGES)
 	@sh tools/check-cross "$(MAKE)" $(BUILD) $(CROSS_TARGETS)
+
+# make check's s390x line leaves out the two randomised structure-against-
+# brute-force tests (several minutes under qemu-s390x); the corpus still
+# compares the BVH and the grid with brute force on every scene there.
+CROSS_CHECK_SKIP := test_accel test_accel_edges
+CHECK_SUITES += 'CROSS_SKIP="$(CROSS_CHECK_SKIP)" sh tools/check-cross "$(MAKE)" $(BUILD) s390x'
+DEB_PACKAGES += qemu-user gcc-s390x-linux-gnu
