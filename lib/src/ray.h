@@ -20,7 +20,8 @@
  * -mfpmath=sse.  DURER_ALLOW_EXCESS_PRECISION builds anyway (make cross's
  * i686-x87 evidence build does, to count the answers that change). */
 #if defined(FLT_EVAL_METHOD) && FLT_EVAL_METHOD != 0 && !defined(DURER_ALLOW_EXCESS_PRECISION)
-#error "durer needs FLT_EVAL_METHOD 0 (no excess precision): on i686 add -msse2 -mfpmath=sse, with GCC on s390x -fexcess-precision=fast"
+#error \
+    "durer needs FLT_EVAL_METHOD 0 (no excess precision): on i686 add -msse2 -mfpmath=sse, with GCC on s390x -fexcess-precision=fast"
 #endif
 
 /* A ray prepared for the kernels of one space. */
