@@ -121,6 +121,9 @@ static inline void cm_shim_memory_equal(const void *a, const void *b, size_t n, 
     cm_shim_int_equal((LargestIntegralType)(a), (LargestIntegralType)(b), 1, __FILE__, __LINE__)
 #define assert_int_not_equal(a, b) \
     cm_shim_int_equal((LargestIntegralType)(a), (LargestIntegralType)(b), 0, __FILE__, __LINE__)
+#define assert_ptr_equal(a, b) cm_shim_check((const void *)(a) == (const void *)(b), #a " != " #b, __FILE__, __LINE__)
+#define assert_ptr_not_equal(a, b) \
+    cm_shim_check((const void *)(a) != (const void *)(b), #a " == " #b, __FILE__, __LINE__)
 #define assert_string_equal(a, b) cm_shim_string_equal((a), (b), __FILE__, __LINE__)
 #define assert_memory_equal(a, b, n) cm_shim_memory_equal((a), (b), (size_t)(n), __FILE__, __LINE__)
 #define fail() _fail(__FILE__, __LINE__)
