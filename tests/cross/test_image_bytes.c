@@ -34,6 +34,17 @@ static size_t written(int (*write)(FILE *, const image_rgb *, char *, size_t), c
  * subnormal), so a byte swap shows; row 0 (top) differs from row 1. */
 static const float pixels[12] = {1.0f, -2.5f, 0.15625f, 0.0f, 0.5f, 1.0f, 3e38f, 0.25f, 0.75f, 1e-40f, 1.0f, 0.0f};
 
+/* The 2x2 image of `pixels`, row 0 first. */
+static image_rgb two_by_two(void)
+{
+    image_rgb image;
+    memset(&image, 0, sizeof image);
+    image.width = 2;
+    image.height = 2;
+    image.rgb = pixels;
+    return image;
+}
+
 static void test_pfm_is_little_endian_bottom_up(void **state)
 {
     static const unsigned char header[] = "PF\n2 2\n-1.0\n";
@@ -44,14 +55,10 @@ static void test_pfm_is_little_endian_bottom_up(void **state)
         0x00, 0x00, 0x80, 0x3f, 0x00, 0x00, 0x20, 0xc0, 0x00, 0x00, 0x20, 0x3e, /* 1 -2.5 0.15625 */
         0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x3f, 0x00, 0x00, 0x80, 0x3f, /* 0 0.5 1 */
     };
-    image_rgb image;
+    image_rgb image = two_by_two();
     unsigned char out[256];
     size_t n;
     (void)state;
-    memset(&image, 0, sizeof image);
-    image.width = 2;
-    image.height = 2;
-    image.rgb = pixels;
     n = written(image_write_pfm, &image, out, sizeof out);
     assert_int_equal(n, sizeof header - 1 + sizeof body);
     assert_memory_equal(out, header, sizeof header - 1);
@@ -63,14 +70,10 @@ static void test_ppm_bytes_top_down(void **state)
     static const unsigned char want[] = "P6\n2 2\n255\n"
                                         "\xff\x00\x28\x00\x80\xff"  /* 1 -2.5 0.15625 | 0 0.5 1 */
                                         "\xff\x40\xbf\x00\xff\x00"; /* 3e38 0.25 0.75 | 1e-40 1 0 */
-    image_rgb image;
+    image_rgb image = two_by_two();
     unsigned char out[256];
     size_t n;
     (void)state;
-    memset(&image, 0, sizeof image);
-    image.width = 2;
-    image.height = 2;
-    image.rgb = pixels;
     n = written(image_write_ppm, &image, out, sizeof out);
     assert_int_equal(n, sizeof want - 1);
     assert_memory_equal(out, want, sizeof want - 1);

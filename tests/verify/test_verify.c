@@ -221,6 +221,22 @@ static void copy_image(const vf_image *from, vf_image *to)
     memcpy(to->color, from->color, 3 * n * sizeof(float));
 }
 
+/* An 8x8 orthographic view 8 units wide from z = 5, looking down -z:
+ * pixel centres at x = -3.5 ... 3.5, y = 3.5 ... -3.5. */
+static vf_view ortho_view_8(const durer_scene *s)
+{
+    vf_view v;
+    memset(&v, 0, sizeof v);
+    v.scene = s;
+    v.width = v.height = 8;
+    v.camera.kind = DURER_CAMERA_ORTHOGRAPHIC;
+    v.camera.position = tv3(0, 0, 5);
+    v.camera.direction = tv3(0, 0, -1);
+    v.camera.up = tv3(0, 1, 0);
+    v.camera.size = 8;
+    return v;
+}
+
 /* An 8x8 orthographic view 8 units wide: pixel centres at x = -3.5 ... 3.5.
  * The box's left face is x = 0.5, exactly under the centres of column 4,
  * so those pixels are on an outline; column 6 (x = 2.5) is well inside. */
@@ -240,14 +256,7 @@ static void test_silhouette_is_computed(void **state)
         durer_scene_add_box(s, DURER_ROOT_GROUP, tv3(0.5, -10, -1), tv3(10, 10, 1), DURER_DEFAULT_MATERIAL, &id),
         DURER_OK);
     assert_int_equal(durer_scene_commit(s), DURER_OK);
-    memset(&v, 0, sizeof v);
-    v.scene = s;
-    v.width = v.height = 8;
-    v.camera.kind = DURER_CAMERA_ORTHOGRAPHIC;
-    v.camera.position = tv3(0, 0, 5);
-    v.camera.direction = tv3(0, 0, -1);
-    v.camera.up = tv3(0, 1, 0);
-    v.camera.size = 8;
+    v = ortho_view_8(s);
     assert_int_equal(vf_durer_render(&v, &d, err, sizeof err), 0);
     assert_int_equal(d.ids[inside].object, id);
     copy_image(&d, &p);
@@ -301,14 +310,7 @@ static void test_shared_edge_ties_agree(void **state)
                                               DURER_DEFAULT_MATERIAL, &b),
                      DURER_OK);
     assert_int_equal(durer_scene_commit(s), DURER_OK);
-    memset(&v, 0, sizeof v);
-    v.scene = s;
-    v.width = v.height = 8;
-    v.camera.kind = DURER_CAMERA_ORTHOGRAPHIC;
-    v.camera.position = tv3(0, 0, 5);
-    v.camera.direction = tv3(0, 0, -1);
-    v.camera.up = tv3(0, 1, 0);
-    v.camera.size = 8;
+    v = ortho_view_8(s);
     assert_int_equal(vf_durer_render(&v, &d, err, sizeof err), 0);
     assert_true(d.ids[on_edge].object == a || d.ids[on_edge].object == b);
     copy_image(&d, &p);
