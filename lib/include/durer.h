@@ -200,6 +200,14 @@ typedef enum durer_precision { DURER_PRECISION_DOUBLE = 0, DURER_PRECISION_FLOAT
 DURER_API durer_status durer_scene_set_option(durer_scene *scene, durer_option option, int value);
 /* Read an option's current value (its default if never set); -1 if unknown. */
 DURER_API int durer_scene_get_option(const durer_scene *scene, durer_option option);
+/* An option's key as the CLI (--method KEY=VALUE) and the docs spell it:
+ * "accel", "sphere", "triangle", "box", "transform", "precision"; NULL for
+ * an unknown option.  Loop option = 1 .. DURER_OPTION_COUNT - 1. */
+DURER_API const char *durer_option_name(durer_option option);
+/* The name of one of an option's values ("watertight", "moller-trumbore",
+ * "normalized", "float", "bvh", ...); NULL when `value` is out of range, so
+ * a loop over value = 0, 1, ... until NULL lists them, the default first. */
+DURER_API const char *durer_option_value_name(durer_option option, int value);
 
 /* ------------------------------------------------------- appearance, lights */
 

@@ -2,6 +2,7 @@
 #include "accel/accel.h"
 #include "bounds.h"
 #include "matrix.h"
+#include "options.h"
 #include "memory.h"
 #include "scene.h"
 #include "shapes/shape.h"
@@ -125,28 +126,15 @@ durer_status dr_check_mutable(durer_scene *s, const char *call)
     return DURER_OK;
 }
 
-/* Each option's name and number of values (durer.h's COUNT enumerators). */
-static const struct {
-    const char *name;
-    int values;
-} options[DR_OPTION_COUNT] = {
-    [DURER_OPTION_ACCEL] = {"accel", DURER_ACCEL_COUNT},
-    [DURER_OPTION_SPHERE_METHOD] = {"sphere method", DURER_SPHERE_METHOD_COUNT},
-    [DURER_OPTION_TRIANGLE_METHOD] = {"triangle method", DURER_TRIANGLE_METHOD_COUNT},
-    [DURER_OPTION_BOX_METHOD] = {"box method", DURER_BOX_METHOD_COUNT},
-    [DURER_OPTION_TRANSFORM_METHOD] = {"transform method", DURER_TRANSFORM_METHOD_COUNT},
-    [DURER_OPTION_PRECISION] = {"precision", DURER_PRECISION_COUNT},
-};
-
 durer_status durer_scene_set_option(durer_scene *s, durer_option option, int value)
 {
     durer_status st = dr_check_mutable(s, "durer_scene_set_option");
     if (st) return st;
     if ((int)option <= 0 || (int)option >= DR_OPTION_COUNT)
         return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "durer_scene_set_option: unknown option %d", (int)option);
-    if (value < 0 || value >= options[option].values)
+    if (value < 0 || value >= dr_option_value_count(option))
         return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "durer_scene_set_option: %s must be 0..%d, got %d",
-                        options[option].name, options[option].values - 1, value);
+                        dr_option_label(option), dr_option_value_count(option) - 1, value);
     s->options[option] = value;
     s->methods.sphere = s->options[DURER_OPTION_SPHERE_METHOD];
     s->methods.triangle = s->options[DURER_OPTION_TRIANGLE_METHOD];

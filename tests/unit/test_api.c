@@ -236,6 +236,40 @@ static void test_names(void **state)
     assert_string_equal(durer_accel_name(DURER_ACCEL_GRID), "grid");
 }
 
+/* The option registry: every option's key and value names, written out here
+ * from docs/accuracy.md's table, and each name's value accepted by
+ * durer_scene_set_option while the one past the end is refused. */
+static void test_option_names(void **state)
+{
+    static const char *const keys[] = {NULL, "accel", "sphere", "triangle", "box", "transform", "precision"};
+    static const char *const values[][5] = {
+        {NULL},
+        {"auto", "none", "bvh", "grid", NULL},
+        {"stable", "textbook", NULL},
+        {"watertight", "moller-trumbore", "plane-edges", "project-2d", NULL},
+        {"robust", "lecture", NULL},
+        {"unnormalized", "normalized", NULL},
+        {"double", "float", NULL},
+    };
+    int option, v;
+    (void)state;
+    assert_int_equal(DURER_OPTION_COUNT, 7);
+    assert_null(durer_option_name((durer_option)0));
+    assert_null(durer_option_name((durer_option)DURER_OPTION_COUNT));
+    for (option = 1; option < DURER_OPTION_COUNT; option++) {
+        durer_scene *s = durer_scene_create();
+        assert_string_equal(durer_option_name((durer_option)option), keys[option]);
+        for (v = 0; values[option][v]; v++) {
+            assert_string_equal(durer_option_value_name((durer_option)option, v), values[option][v]);
+            assert_int_equal(durer_scene_set_option(s, (durer_option)option, v), DURER_OK);
+        }
+        assert_null(durer_option_value_name((durer_option)option, v));
+        assert_null(durer_option_value_name((durer_option)option, -1));
+        assert_int_equal(durer_scene_set_option(s, (durer_option)option, v), DURER_ERROR_INVALID_ARGUMENT);
+        durer_scene_free(s);
+    }
+}
+
 /* durer_scene_*_accel_stats: what was built, and bad calls refused. */
 static void test_accel_stats(void **state)
 {
@@ -329,7 +363,7 @@ int main(void)
         cmocka_unit_test(test_lifecycle),      cmocka_unit_test(test_bad_rays),
         cmocka_unit_test(test_options),        cmocka_unit_test(test_materials_and_lights),
         cmocka_unit_test(test_status_strings), cmocka_unit_test(test_option_ranges),
-        cmocka_unit_test(test_names),          cmocka_unit_test(test_accel_stats),
+        cmocka_unit_test(test_names), cmocka_unit_test(test_option_names),          cmocka_unit_test(test_accel_stats),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
