@@ -16,29 +16,13 @@ set format y "%.0e"
 
 # ------------------------------------------------ speed against accuracy
 speed = dir . "/speed_accuracy.csv"
-lift(y, f) = y < f ? f : y
-label(a, b, d) = a . "/" . b . (d == 1 ? " (default)" : "")
-do for [what in "wrong ulps"] {
-    ycol = what eq "wrong" ? 9 : 19
-    fl = what eq "wrong" ? 1e-6 : 0.5
-    set output dir . "/speed_accuracy_" . what . ".svg"
-    set multiplot layout 2,2 title (what eq "wrong" ? \
-        "Speed against misclassification (0 drawn at 1e-6); ringed: the default" : \
-        "Speed against t error, p99 ulps (0 drawn at 0.5); ringed: the default")
-    do for [prim in "sphere triangle box transform"] {
-        set title prim
-        set xlabel "ns per ray (durer_cast, same run)"
-        set ylabel what eq "wrong" ? "misclassified rays" : "t error p99 (ulps)"
-        unset key
-        set yrange [fl / 3:*]
-        plot speed skip 1 using (strcol(1) eq prim ? $24 : NaN):(lift(column(ycol), fl)) with points pt 7 ps 1, \
-             speed skip 1 using (strcol(1) eq prim ? $24 : NaN):(lift(column(ycol), fl)): \
-                 (label(strcol(2), strcol(3), $4)) with labels offset 0,0.8 font ",7", \
-             speed skip 1 using ((strcol(1) eq prim) && $4 == 1 ? $24 : NaN):(lift(column(ycol), fl)) \
-                 with points pt 6 ps 2.5 lw 2
-    }
-    unset multiplot
-}
+speedchart = here . "/speed.gp"
+set terminal svg size 1200,800 dynamic noenhanced font "sans,12"
+call (speedchart) (speed) 9 (dir."/speed_accuracy_wrong.svg") "Speed against misclassification" "misclassified rays (rate)"
+call (speedchart) (speed) 19 (dir."/speed_accuracy_ulps.svg") "Speed against t error" "t error p99 (ulps)"
+set terminal svg size 760,480 dynamic noenhanced font "sans,11"
+set ytics autofreq
+set key outside right top vertical Right noreverse spacing 1 samplen 4 font ",11"
 set key outside right top
 set autoscale y
 

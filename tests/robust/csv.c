@@ -8,7 +8,7 @@
 
 static const char header[] =
     "variant,method,precision,default,param,x,rays,wrong,wrong_rate,false_hits,false_misses,wrong_surface,boundary,nan,"
-    "cracks,crack_rate,errors,ulp_p50,ulp_p99,ulp_max,rel_max,angle_p50,angle_max,ns_per_ray\n";
+    "cracks,crack_rate,errors,ulp_p50,ulp_p99,ulp_max,rel_max,angle_p50,angle_max,ns_per_ray,ns_per_ray_slowest_round\n";
 
 static char *copy(const char *s)
 {
@@ -50,12 +50,12 @@ void lab_row(lab *L, const char *file, const char *variant, const lab_method *m,
     if (!L->out || L->quick) return;
     if (judged < 1) judged = 1;
     snprintf(row, sizeof row,
-             "%s,%s,%s,%d,%s,%.17g,%ld,%ld,%.9g,%ld,%ld,%ld,%ld,%ld,%ld,%.9g,%ld,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.6g\n",
+             "%s,%s,%s,%d,%s,%.17g,%ld,%ld,%.9g,%ld,%ld,%ld,%ld,%ld,%ld,%.9g,%ld,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.6g,%.6g\n",
              variant, name, prec, m ? m->is_default : 1, param, x, t->rays, t->wrong, (double)t->wrong / judged,
              t->false_hits, t->false_misses, t->wrong_prim, t->boundary, t->nan, t->cracks, (double)t->cracks / n,
              t->errors, lab_stat_pct(&t->ulps, 50), lab_stat_pct(&t->ulps, 99), lab_stat_max(&t->ulps),
              lab_stat_max(&t->rel), lab_stat_pct(&t->angle, 50), lab_stat_max(&t->angle),
-             t->ns_rays ? t->ns_sum / (double)t->ns_rays : 0.0);
+             t->ns_rays ? t->ns_sum / (double)t->ns_rays : 0.0, t->ns_rays ? t->ns_slow_sum / (double)t->ns_rays : 0.0);
     snprintf(key, sizeof key, "%s|%s|%s", variant, name, prec);
     csv_add(csv_file(L, file), key, row);
 }

@@ -158,6 +158,7 @@ typedef struct lab_tally {
     long false_hits, false_misses, wrong_prim; /* wrong_prim: hit, but another surface */
     lab_stat ulps, rel, angle;                 /* over rays both durer and the oracle hit */
     double ns_sum;                             /* timed rays' total ns, and their count */
+    double ns_slow_sum;                        /* the same, from each timing's slowest round */
     long ns_rays;
     double worst_ulps; /* the largest t error: its ray, t and exact t */
     durer_ray worst_ray;

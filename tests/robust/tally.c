@@ -219,22 +219,37 @@ static double now_ns(void)
     return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
 }
 
-/* The fastest of several passes, so that other work on a shared machine
- * shows up as little as possible. */
-static double time_per_ray(const durer_scene *s, const lab_cases *cases, double budget)
+/* Timing in LAB_TIME_ROUNDS rounds of several passes each.  The figure is
+ * the fastest pass, so that other work on a shared machine shows up as
+ * little as possible; the chart's error bar spans the rounds' own fastest
+ * passes, from the quickest round to the slowest, which is how far apart
+ * two runs of the lab may land on this machine. */
+#define LAB_TIME_ROUNDS 5
+typedef struct ray_time {
+    double best, slowest_round; /* ns per ray */
+} ray_time;
+
+static ray_time time_per_ray(const durer_scene *s, const lab_cases *cases, double budget)
 {
-    double best = INFINITY, total = 0;
-    int pass;
-    durer_hit h;
-    for (pass = 0; pass < 3 || (total < budget && pass < 1000); pass++) {
-        double t0 = now_ns(), dt;
-        size_t k;
-        for (k = 0; k < cases->n; k++) (void)durer_cast(s, &cases->v[k].ray, &h);
-        dt = now_ns() - t0;
-        total += dt;
-        if (dt < best) best = dt;
+    ray_time rt = {INFINITY, 0};
+    int round;
+    for (round = 0; round < LAB_TIME_ROUNDS; round++) {
+        double best = INFINITY, total = 0;
+        int pass;
+        durer_hit h;
+        for (pass = 0; pass < 3 || (total < budget / LAB_TIME_ROUNDS && pass < 1000); pass++) {
+            double t0 = now_ns(), dt;
+            size_t k;
+            for (k = 0; k < cases->n; k++) (void)durer_cast(s, &cases->v[k].ray, &h);
+            dt = now_ns() - t0;
+            total += dt;
+            if (dt < best) best = dt;
+        }
+        best /= (double)cases->n;
+        if (best < rt.best) rt.best = best;
+        if (best > rt.slowest_round) rt.slowest_round = best;
     }
-    return best / (double)cases->n;
+    return rt;
 }
 
 /* Up to two misclassified rays per method and sweep point go to cases.txt. */
@@ -271,7 +286,9 @@ void lab_cast_all(lab *L, const durer_scene *s, const lab_method *m, const lab_c
         }
     }
     if (!L->quick && cases->n) {
-        t->ns_sum += time_per_ray(s, cases, L->time_budget) * (double)cases->n;
+        ray_time rt = time_per_ray(s, cases, L->time_budget);
+        t->ns_sum += rt.best * (double)cases->n;
+        t->ns_slow_sum += rt.slowest_round * (double)cases->n;
         t->ns_rays += (long)cases->n;
     }
 }
