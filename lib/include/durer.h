@@ -364,6 +364,16 @@ typedef struct durer_render_options {
     int threads;       /* 0 = online cores (default); 1 = the calling thread only */
     int shadows;       /* 1 to cast shadow rays (default 0) */
     double tmin, tmax; /* ray range; NaN tmin (default) = the camera's own */
+    /* A sub-rectangle of the fb->width x fb->height image, pbrt's
+     * --pixelbounds: only the pixels x0 <= x < x1, y0 <= y < y1 are
+     * rendered, and the buffers hold only them, row-major, x1 - x0 pixels a
+     * row.  Each pixel is bit-identical to the same pixel of the whole
+     * image (the jitter stream is the absolute pixel's).  All zero (the
+     * default) is the whole image; otherwise 0 <= x0 < x1 <= width and
+     * 0 <= y0 < y1 <= height, or INVALID_ARGUMENT. */
+    struct {
+        int x0, x1, y0, y1;
+    } region;
     /* Called after each finished tile with the fraction of the pixels done
      * (1 after the last tile), serialised. */
     void (*progress)(void *user, double fraction);
@@ -372,8 +382,9 @@ typedef struct durer_render_options {
 
 /* Fill *options with the defaults. */
 DURER_API void durer_render_options_default(durer_render_options *options);
-/* Render the camera's view of a committed scene into fb.  The result is
- * bit-identical for any thread count.  Thread-safe on a committed scene. */
+/* Render the camera's view of a committed scene into fb (or only the
+ * options' region of it).  The result is bit-identical for any thread
+ * count and any region.  Thread-safe on a committed scene. */
 DURER_API durer_status durer_render(const durer_scene *scene, const durer_camera *camera,
                                     const durer_render_options *options, durer_framebuffer *fb);
 /* Shade one hit as render does (for tools): the colour seen along `ray`. */

@@ -1,6 +1,9 @@
 /* render.c -- a camera's rays through every pixel, in tiles over threads.
- * Each pixel depends only on its own index (jitter streams are seeded per
- * pixel), so the image is bit-identical for any thread count. */
+ * Each pixel depends only on its own absolute index (jitter streams are
+ * seeded per pixel of the whole image), so the image is bit-identical for
+ * any thread count, and a region's pixels are those of the whole image.
+ * Tiles and bundles sit on a grid of the whole image, clipped to the
+ * region, so a region casts the same bundles' rays as the whole image. */
 #include "camera.h"
 #include "cast.h"
 #include "scene.h"
@@ -19,7 +22,8 @@ typedef struct render_job {
     durer_framebuffer *fb;
     dr_camera_frame frame;
     double tmin, tmax;
-    int tiles_x;
+    int x0, x1, y0, y1; /* the region */
+    int tile_x0, tile_y0, tiles_x; /* its first tile, on the whole image's grid */
     double pixels_done; /* of finished tiles; only tile_done (serialised) writes it */
 } render_job;
 
@@ -51,7 +55,8 @@ static durer_color sample(const render_job *j, const durer_ray *r)
 static void render_pixel(const render_job *j, int x, int y, durer_ray r, const durer_hit *hp, int hit)
 {
     const durer_framebuffer *fb = j->fb;
-    size_t idx = (size_t)y * (size_t)fb->width + (size_t)x;
+    size_t idx = (size_t)(y - j->y0) * (size_t)(j->x1 - j->x0) + (size_t)(x - j->x0);
+    size_t absolute = (size_t)y * (size_t)fb->width + (size_t)x; /* keys the jitter stream */
     const durer_hit h = *hp;
     if (fb->depth) fb->depth[idx] = hit ? h.t : INFINITY;
     if (fb->object_id) fb->object_id[idx] = hit ? h.object_id : DURER_INVALID_ID;
@@ -71,7 +76,7 @@ static void render_pixel(const render_job *j, int x, int y, durer_ray r, const d
         if (n == 1 && !j->opt->jitter) {
             c = hit ? dr_shade(j->s, &r, &h, j->opt->shadows) : j->s->background;
         } else {
-            uint64_t state = ((uint64_t)j->opt->seed << 32) ^ (uint64_t)idx;
+            uint64_t state = ((uint64_t)j->opt->seed << 32) ^ (uint64_t)absolute;
             mix64(&state);
             for (b = 0; b < n; b++)
                 for (a = 0; a < n; a++) {
@@ -94,14 +99,21 @@ static void render_pixel(const render_job *j, int x, int y, durer_ray r, const d
     }
 }
 
-/* The pixels of tile `task`: [x0, x1) x [y0, y1). */
+static int max_int(int a, int b) { return a > b ? a : b; }
+static int min_int(int a, int b) { return a < b ? a : b; }
+
+/* The pixels of tile `task`: [x0, x1) x [y0, y1), clipped to the region. */
 static void tile_rect(const render_job *j, int task, int *x0, int *y0, int *x1, int *y1)
 {
-    *x0 = (task % j->tiles_x) * TILE;
-    *y0 = (task / j->tiles_x) * TILE;
-    *x1 = *x0 + TILE < j->fb->width ? *x0 + TILE : j->fb->width;
-    *y1 = *y0 + TILE < j->fb->height ? *y0 + TILE : j->fb->height;
+    int tx = (j->tile_x0 + task % j->tiles_x) * TILE, ty = (j->tile_y0 + task / j->tiles_x) * TILE;
+    *x0 = max_int(tx, j->x0);
+    *y0 = max_int(ty, j->y0);
+    *x1 = min_int(tx + TILE, j->x1);
+    *y1 = min_int(ty + TILE, j->y1);
 }
+
+/* The first multiple of BLOCK at or before v (v >= 0). */
+static int block_start(int v) { return v - v % BLOCK; }
 
 static void render_tile(void *ctx, int task)
 {
@@ -109,17 +121,17 @@ static void render_tile(void *ctx, int task)
     int x0, y0, x1, y1, x, y, bx, by;
     tile_rect(j, task, &x0, &y0, &x1, &y1);
     /* Centre rays in blocks of BLOCK x BLOCK pixels, cast as one bundle. */
-    for (by = y0; by < y1; by += BLOCK)
-        for (bx = x0; bx < x1; bx += BLOCK) {
+    for (by = block_start(y0); by < y1; by += BLOCK)
+        for (bx = block_start(x0); bx < x1; bx += BLOCK) {
             durer_ray rays[BLOCK * BLOCK];
             durer_hit hits[BLOCK * BLOCK];
             int results[BLOCK * BLOCK], n = 0;
-            for (y = by; y < by + BLOCK && y < y1; y++)
-                for (x = bx; x < bx + BLOCK && x < x1; x++) camera_ray(j, x + 0.5, y + 0.5, &rays[n++]);
+            for (y = max_int(by, y0); y < by + BLOCK && y < y1; y++)
+                for (x = max_int(bx, x0); x < bx + BLOCK && x < x1; x++) camera_ray(j, x + 0.5, y + 0.5, &rays[n++]);
             dr_cast_bundle(j->s, rays, n, hits, results);
             n = 0;
-            for (y = by; y < by + BLOCK && y < y1; y++)
-                for (x = bx; x < bx + BLOCK && x < x1; x++, n++)
+            for (y = max_int(by, y0); y < by + BLOCK && y < y1; y++)
+                for (x = max_int(bx, x0); x < bx + BLOCK && x < x1; x++, n++)
                     render_pixel(j, x, y, rays[n], &hits[n], results[n] == DURER_HIT);
         }
 }
@@ -134,7 +146,7 @@ static void tile_done(void *ctx, int task, int finished, int tasks)
     tile_rect(j, task, &x0, &y0, &x1, &y1);
     j->pixels_done += (double)(x1 - x0) * (y1 - y0);
     j->opt->progress(j->opt->progress_user,
-                     finished == tasks ? 1.0 : j->pixels_done / ((double)j->fb->width * j->fb->height));
+                     finished == tasks ? 1.0 : j->pixels_done / ((double)(j->x1 - j->x0) * (j->y1 - j->y0)));
 }
 
 void durer_render_options_default(durer_render_options *o)
@@ -144,6 +156,25 @@ void durer_render_options_default(durer_render_options *o)
     o->samples = 1;
     o->tmin = NAN;
     o->tmax = INFINITY;
+}
+
+/* The options' region, all zero meaning the whole image; -1 if it is
+ * empty or leaves the image. */
+static int settle_region(render_job *j, const durer_render_options *o, int width, int height)
+{
+    j->x0 = o->region.x0;
+    j->x1 = o->region.x1;
+    j->y0 = o->region.y0;
+    j->y1 = o->region.y1;
+    if (!j->x0 && !j->x1 && !j->y0 && !j->y1) {
+        j->x1 = width;
+        j->y1 = height;
+    }
+    if (j->x0 < 0 || j->x0 >= j->x1 || j->x1 > width || j->y0 < 0 || j->y0 >= j->y1 || j->y1 > height) return -1;
+    j->tile_x0 = j->x0 / TILE;
+    j->tile_y0 = j->y0 / TILE;
+    j->tiles_x = (j->x1 + TILE - 1) / TILE - j->tile_x0;
+    return 0;
 }
 
 durer_status durer_render(const durer_scene *s, const durer_camera *camera, const durer_render_options *options,
@@ -164,15 +195,15 @@ durer_status durer_render(const durer_scene *s, const durer_camera *camera, cons
         return DURER_ERROR_INVALID_ARGUMENT;
     if (isnan(options->tmax) || (!isnan(options->tmin) && options->tmin > options->tmax))
         return DURER_ERROR_INVALID_ARGUMENT;
+    if (settle_region(&j, options, fb->width, fb->height) != 0) return DURER_ERROR_INVALID_ARGUMENT;
     if (dr_camera_frame_init(&j.frame, camera, fb->width, fb->height) != DURER_OK) return DURER_ERROR_INVALID_ARGUMENT;
     j.s = s;
     j.opt = options;
     j.fb = fb;
     j.tmin = options->tmin;
     j.tmax = options->tmax;
-    j.tiles_x = (fb->width + TILE - 1) / TILE;
     j.pixels_done = 0;
-    tiles_y = (fb->height + TILE - 1) / TILE;
+    tiles_y = (j.y1 + TILE - 1) / TILE - j.tile_y0;
     threads = options->threads ? options->threads : dr_online_cores();
     return dr_parallel_for(threads, j.tiles_x * tiles_y, render_tile, tile_done, &j);
 }

@@ -544,6 +544,106 @@ static void test_options_and_errors(void **state)
     durer_scene_free(open);
 }
 
+/* A region's buffers hold exactly the same pixels of the whole image, bit
+ * for bit, for every option that changes pixels: the jitter stream is the
+ * absolute pixel's, and tiles and bundles sit on the whole image's grid. */
+static void expect_region_is_crop(durer_scene *s, const durer_camera *c, const durer_render_options *base,
+                                  const buffers *whole, int w, int h, int x0, int x1, int y0, int y1)
+{
+    durer_framebuffer fb;
+    buffers b;
+    durer_render_options o = *base;
+    int rw = x1 - x0, y;
+    size_t n = (size_t)rw * (y1 - y0);
+    fb_alloc(&fb, &b, rw, y1 - y0);
+    /* NaN and 0xFFFFFFFF in every pixel the render would forget */
+    memset(b.color, 0xFF, 3 * n * sizeof(float));
+    memset(b.depth, 0xFF, n * sizeof(double));
+    memset(b.normal, 0xFF, 3 * n * sizeof(double));
+    memset(b.position, 0xFF, 3 * n * sizeof(double));
+    memset(b.id, 0xFF, n * sizeof(uint32_t));
+    fb.width = w;
+    fb.height = h;
+    o.region.x0 = x0;
+    o.region.x1 = x1;
+    o.region.y0 = y0;
+    o.region.y1 = y1;
+    assert_int_equal(durer_render(s, c, &o, &fb), DURER_OK);
+    for (y = y0; y < y1; y++) {
+        size_t from = (size_t)y * w + x0, to = (size_t)(y - y0) * rw;
+        assert_memory_equal(whole->color + 3 * from, b.color + 3 * to, 3 * rw * sizeof(float));
+        assert_memory_equal(whole->depth + from, b.depth + to, rw * sizeof(double));
+        assert_memory_equal(whole->normal + 3 * from, b.normal + 3 * to, 3 * rw * sizeof(double));
+        assert_memory_equal(whole->position + 3 * from, b.position + 3 * to, 3 * rw * sizeof(double));
+        assert_memory_equal(whole->id + from, b.id + to, rw * sizeof(uint32_t));
+    }
+    fb_free(&b);
+}
+
+static void test_region_is_crop(void **state)
+{
+    enum { W = 45, H = 37 };
+    /* odd corners, one pixel, a band, a column, the last corner, the whole */
+    static const int regions[][4] = {{5, 23, 3, 30}, {17, 18, 9, 10}, {0, W, 16, 32}, {44, 45, 0, H},
+                                     {31, 45, 29, 37}, {0, W, 0, H}};
+    static const int options[][4] = {/* samples, jitter, seed, shadows */
+                                     {1, 0, 0, 0}, {3, 0, 0, 0}, {1, 1, 7, 0}, {4, 1, 99, 1}, {1, 0, 0, 1}};
+    durer_scene *s = busy_scene();
+    durer_camera c = busy_camera();
+    size_t k, r;
+    (void)state;
+    for (k = 0; k < sizeof options / sizeof options[0]; k++) {
+        durer_framebuffer fb;
+        buffers whole;
+        durer_render_options o;
+        durer_render_options_default(&o);
+        o.samples = options[k][0];
+        o.jitter = options[k][1];
+        o.seed = (uint32_t)options[k][2];
+        o.shadows = options[k][3];
+        o.threads = 2;
+        fb_alloc(&fb, &whole, W, H);
+        assert_int_equal(durer_render(s, &c, &o, &fb), DURER_OK);
+        for (r = 0; r < sizeof regions / sizeof regions[0]; r++)
+            expect_region_is_crop(s, &c, &o, &whole, W, H, regions[r][0], regions[r][1], regions[r][2],
+                                  regions[r][3]);
+        fb_free(&whole);
+    }
+    durer_scene_free(s);
+}
+
+/* Bounds that are empty, reversed or outside the image are refused. */
+static void test_region_bounds(void **state)
+{
+    static const int bad[][4] = {{-1, 4, 0, 4}, {0, 41, 0, 4}, {4, 4, 0, 4}, {5, 4, 0, 4},
+                                 {0, 4, -1, 4}, {0, 4, 0, 41}, {0, 4, 3, 3}, {0, 0, 0, 4}};
+    durer_scene *s = busy_scene();
+    durer_camera c = busy_camera();
+    durer_framebuffer fb;
+    durer_render_options o;
+    float rgb[3 * 40 * 40];
+    size_t k;
+    (void)state;
+    memset(&fb, 0, sizeof fb);
+    fb.width = fb.height = 40;
+    fb.color = rgb;
+    durer_render_options_default(&o);
+    assert_true(o.region.x0 == 0 && o.region.x1 == 0 && o.region.y0 == 0 && o.region.y1 == 0);
+    for (k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        o.region.x0 = bad[k][0];
+        o.region.x1 = bad[k][1];
+        o.region.y0 = bad[k][2];
+        o.region.y1 = bad[k][3];
+        assert_int_equal(durer_render(s, &c, &o, &fb), DURER_ERROR_INVALID_ARGUMENT);
+    }
+    o.region.x0 = 0;
+    o.region.x1 = 40;
+    o.region.y0 = 39;
+    o.region.y1 = 40;
+    assert_int_equal(durer_render(s, &c, &o, &fb), DURER_OK);
+    durer_scene_free(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -556,6 +656,8 @@ int main(void)
         cmocka_unit_test(test_buffers_match_cast),
         cmocka_unit_test(test_deterministic_threads),
         cmocka_unit_test(test_options_and_errors),
+        cmocka_unit_test(test_region_is_crop),
+        cmocka_unit_test(test_region_bounds),
         cmocka_unit_test(test_progress_counts_pixels),
         cmocka_unit_test(test_phong_off_the_normal),
         cmocka_unit_test(test_no_shadow_without_an_occluder),
