@@ -5,6 +5,7 @@
 #include "durer.h"
 
 #include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 
 /* Exit codes: one rule for every command, said by CLI_EXIT_HELP. */
@@ -116,5 +117,8 @@ const char *cli_scene_name(const char *path);
  * to stderr as "warning: ...".  Returns CLI_EXIT_OK with *out set, or an
  * exit code after printing the error. */
 int cli_open_scene(const char *path, int accel, durer_scene **out);
+/* The same, and *hash the FNV-1a 64-bit hash of the scene file's bytes
+ * (what a tile records of its scene). */
+int cli_open_scene_hashed(const char *path, int accel, durer_scene **out, uint64_t *hash);
 
 #endif

@@ -40,14 +40,55 @@ typedef struct image_channel {
     size_t stride;       /* elements from one pixel to the next */
 } image_channel;
 
+/* A string attribute of an EXR header (other formats have nowhere to
+ * keep one). */
+typedef struct image_attribute {
+    const char *name, *value;
+} image_attribute;
+
+/* What a file holds: width x height pixels, which sit at (x0, y0) of a
+ * full_width x full_height image.  EXR keeps both (its data window and
+ * display window); the other formats hold the pixels alone.  full_width 0
+ * means the file is the whole image.  EXR gets every channel; the other
+ * formats take channels 0, 1, 2 as R, G, B.  The channels' data pointers
+ * are not used here: each band of rows brings its own. */
+typedef struct image_layout {
+    int width, height;
+    int x0, y0, full_width, full_height;
+    int srgb;
+    const image_channel *channels;
+    int channel_count;
+    const image_attribute *attributes; /* EXR only */
+    int attribute_count;
+} image_layout;
+
+/* A file being written band by band, top row first (image_writer_begin). */
+typedef struct image_writer {
+    FILE *f;
+    image_layout layout;
+    int rows_done;
+    int failed;
+    char *err;
+    size_t err_size;
+    const struct image_format_info *info;
+    void *state; /* the format's own */
+} image_writer;
+
 /* One row of the format table (image_format.c): the name, which is also the
- * extension after the dot; the writer of a colour image; the Debian package
- * that brings the format when it is not built in (NULL: always built in). */
+ * extension after the dot; the writer's three steps (begin after the
+ * header's fields are set, rows for each band, end to finish the file when
+ * `complete`, and always to free the state); whether the writer seeks in
+ * its stream (standard output is then staged in a temporary file); the
+ * Debian package that brings the format when it is not built in (NULL:
+ * always built in). */
 typedef struct image_format_info {
     image_format format;
     const char *name;  /* "png"; the extension is ".png", case-insensitive */
     const char *title; /* "PNG", for messages */
-    int (*write_rgb)(FILE *f, const image_rgb *image, char *err, size_t err_size);
+    int (*begin)(image_writer *w);
+    int (*rows)(image_writer *w, const image_channel *channels, int lines);
+    int (*end)(image_writer *w, int complete);
+    int seeks;
     const char *package;
     int built_in;
 } image_format_info;
@@ -77,13 +118,39 @@ unsigned char image_to_srgb_byte(float value);
 /* image_to_srgb_byte if srgb, else image_to_byte. */
 unsigned char image_encode_byte(float value, int srgb);
 
-/* Writers: 0 on success, -1 with a message in err. */
+/* Start a file: NULL with a message in err (which must outlive the
+ * writer: later steps write their messages there too). */
+image_writer *image_writer_begin(FILE *f, image_format format, const image_layout *layout, char *err,
+                                 size_t err_size);
+/* The next `lines` rows: channels as the layout's, in its order, each
+ * data pointer at the band's first pixel, `width` pixels a row.  0, or -1
+ * with the message in err. */
+int image_writer_rows(image_writer *w, const image_channel *channels, int lines);
+/* Finish the file (when every row was written and nothing failed) and
+ * free the writer; 0, or -1 with the message.  A writer given up after a
+ * failure elsewhere is ended the same way: its file is then discarded. */
+int image_writer_end(image_writer *w);
+/* The value of a FLOAT or DOUBLE channel at pixel p, as a float. */
+float image_channel_float(const image_channel *ch, size_t p);
+/* Row `row` of a band's channels 0, 1, 2 as 3 floats a pixel. */
+void image_band_rgb_row(const image_channel *channels, int width, int row, float *out);
+
+/* Whole images in one band (the writers above). */
+int image_write_rgb(FILE *f, image_format format, const image_rgb *image, char *err, size_t err_size);
 int image_write_ppm(FILE *f, const image_rgb *image, char *err, size_t err_size);
 int image_write_pfm(FILE *f, const image_rgb *image, char *err, size_t err_size);
-int image_write_png(FILE *f, const image_rgb *image, char *err, size_t err_size);
-int image_write_exr(FILE *f, int width, int height, const image_channel *channels, int channel_count, char *err,
-                    size_t err_size);
-/* Any format, through its table row: EXR gets the channels R, G, B. */
-int image_write_rgb(FILE *f, image_format format, const image_rgb *image, char *err, size_t err_size);
+
+/* The formats' steps, for the table. */
+int image_ppm_begin(image_writer *w);
+int image_ppm_rows(image_writer *w, const image_channel *channels, int lines);
+int image_pfm_begin(image_writer *w);
+int image_pfm_rows(image_writer *w, const image_channel *channels, int lines);
+int image_netpbm_end(image_writer *w, int complete);
+int image_png_begin(image_writer *w);
+int image_png_rows(image_writer *w, const image_channel *channels, int lines);
+int image_png_end(image_writer *w, int complete);
+int image_exr_begin(image_writer *w);
+int image_exr_rows(image_writer *w, const image_channel *channels, int lines);
+int image_exr_end(image_writer *w, int complete);
 
 #endif

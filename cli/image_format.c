@@ -4,17 +4,9 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-
-/* EXR gets the channels R, G, B; linear floats, so srgb does not apply. */
-static int write_exr_rgb(FILE *f, const image_rgb *image, char *err, size_t err_size)
-{
-    const image_channel rgb[3] = {{"R", IMAGE_SOURCE_FLOAT, image->rgb, 3},
-                                  {"G", IMAGE_SOURCE_FLOAT, image->rgb + 1, 3},
-                                  {"B", IMAGE_SOURCE_FLOAT, image->rgb + 2, 3}};
-    return image_write_exr(f, image->width, image->height, rgb, 3, err, err_size);
-}
 
 #ifdef DURER_HAVE_PNG
 #define PNG_BUILT_IN 1
@@ -29,10 +21,10 @@ static int write_exr_rgb(FILE *f, const image_rgb *image, char *err, size_t err_
 
 /* The one table of formats; the first built-in one is the default. */
 static const image_format_info formats[] = {
-    {IMAGE_PNG, "png", "PNG", image_write_png, "libpng-dev", PNG_BUILT_IN},
-    {IMAGE_PPM, "ppm", "PPM", image_write_ppm, NULL, 1},
-    {IMAGE_PFM, "pfm", "PFM", image_write_pfm, NULL, 1},
-    {IMAGE_EXR, "exr", "OpenEXR", write_exr_rgb, "libopenexr-dev", EXR_BUILT_IN},
+    {IMAGE_PNG, "png", "PNG", image_png_begin, image_png_rows, image_png_end, 0, "libpng-dev", PNG_BUILT_IN},
+    {IMAGE_PPM, "ppm", "PPM", image_ppm_begin, image_ppm_rows, image_netpbm_end, 0, NULL, 1},
+    {IMAGE_PFM, "pfm", "PFM", image_pfm_begin, image_pfm_rows, image_netpbm_end, 1, NULL, 1},
+    {IMAGE_EXR, "exr", "OpenEXR", image_exr_begin, image_exr_rows, image_exr_end, 1, "libopenexr-dev", EXR_BUILT_IN},
 };
 #define FORMAT_COUNT (sizeof formats / sizeof formats[0])
 
@@ -126,35 +118,142 @@ unsigned char image_encode_byte(float value, int srgb)
 }
 
 /* Stand-ins for writers not built in; render refuses these formats first. */
-#ifndef DURER_HAVE_PNG
-int image_write_png(FILE *f, const image_rgb *image, char *err, size_t err_size)
+#if !defined(DURER_HAVE_PNG) || !defined(DURER_HAVE_EXR)
+static int not_built_in(image_writer *w)
 {
-    (void)f;
-    (void)image;
-    snprintf(err, err_size, "PNG support is not built in (install libpng-dev and rebuild)");
+    snprintf(w->err, w->err_size, "%s support is not built in (install %s and rebuild)", w->info->title,
+             w->info->package);
     return -1;
 }
+static int no_rows(image_writer *w, const image_channel *channels, int lines)
+{
+    (void)channels;
+    (void)lines;
+    return not_built_in(w);
+}
+static int no_end(image_writer *w, int complete)
+{
+    (void)w;
+    (void)complete;
+    return 0;
+}
+#endif
+#ifndef DURER_HAVE_PNG
+int image_png_begin(image_writer *w) { return not_built_in(w); }
+int image_png_rows(image_writer *w, const image_channel *channels, int lines) { return no_rows(w, channels, lines); }
+int image_png_end(image_writer *w, int complete) { return no_end(w, complete); }
 #endif
 #ifndef DURER_HAVE_EXR
-int image_write_exr(FILE *f, int width, int height, const image_channel *channels, int channel_count, char *err,
-                    size_t err_size)
-{
-    (void)f;
-    (void)width;
-    (void)height;
-    (void)channels;
-    (void)channel_count;
-    snprintf(err, err_size, "OpenEXR support is not built in (install libopenexr-dev and rebuild)");
-    return -1;
-}
+int image_exr_begin(image_writer *w) { return not_built_in(w); }
+int image_exr_rows(image_writer *w, const image_channel *channels, int lines) { return no_rows(w, channels, lines); }
+int image_exr_end(image_writer *w, int complete) { return no_end(w, complete); }
 #endif
+
+image_writer *image_writer_begin(FILE *f, image_format format, const image_layout *layout, char *err,
+                                 size_t err_size)
+{
+    const image_format_info *info = image_format_get(format);
+    image_writer *w;
+    if (!info) {
+        snprintf(err, err_size, "unknown image format %d", (int)format);
+        return NULL;
+    }
+    if (format != IMAGE_EXR && layout->channel_count < 3) {
+        snprintf(err, err_size, "%s needs the channels R, G, B", info->title);
+        return NULL;
+    }
+    w = calloc(1, sizeof *w);
+    if (!w) {
+        snprintf(err, err_size, "out of memory");
+        return NULL;
+    }
+    w->f = f;
+    w->layout = *layout;
+    if (w->layout.full_width == 0) {
+        w->layout.x0 = w->layout.y0 = 0;
+        w->layout.full_width = layout->width;
+        w->layout.full_height = layout->height;
+    }
+    w->err = err;
+    w->err_size = err_size;
+    w->info = info;
+    if (info->begin(w) != 0) {
+        info->end(w, 0);
+        free(w);
+        return NULL;
+    }
+    return w;
+}
+
+int image_writer_rows(image_writer *w, const image_channel *channels, int lines)
+{
+    if (w->failed) return -1;
+    if (lines < 0 || lines > w->layout.height - w->rows_done) {
+        snprintf(w->err, w->err_size, "%d rows given, %d left to write", lines, w->layout.height - w->rows_done);
+        w->failed = 1;
+        return -1;
+    }
+    if (lines > 0 && w->info->rows(w, channels, lines) != 0) {
+        w->failed = 1;
+        return -1;
+    }
+    w->rows_done += lines;
+    return 0;
+}
+
+int image_writer_end(image_writer *w)
+{
+    int complete = !w->failed && w->rows_done == w->layout.height;
+    int status = w->info->end(w, complete);
+    if (!w->failed && !complete) {
+        snprintf(w->err, w->err_size, "only %d of %d rows were written", w->rows_done, w->layout.height);
+        status = -1;
+    }
+    status = w->failed ? -1 : status;
+    free(w);
+    return status;
+}
+
+float image_channel_float(const image_channel *ch, size_t p)
+{
+    size_t at = p * ch->stride;
+    return ch->source == IMAGE_SOURCE_FLOAT ? ((const float *)ch->data)[at] : (float)((const double *)ch->data)[at];
+}
+
+void image_band_rgb_row(const image_channel *channels, int width, int row, float *out)
+{
+    size_t first = (size_t)row * (size_t)width, x;
+    int c;
+    for (x = 0; x < (size_t)width; x++)
+        for (c = 0; c < 3; c++) out[3 * x + (size_t)c] = image_channel_float(&channels[c], first + x);
+}
 
 int image_write_rgb(FILE *f, image_format format, const image_rgb *image, char *err, size_t err_size)
 {
-    const image_format_info *info = image_format_get(format);
-    if (!info) {
-        snprintf(err, err_size, "unknown image format %d", (int)format);
-        return -1;
-    }
-    return info->write_rgb(f, image, err, err_size);
+    const image_channel rgb[3] = {{"R", IMAGE_SOURCE_FLOAT, image->rgb, 3},
+                                  {"G", IMAGE_SOURCE_FLOAT, image->rgb + 1, 3},
+                                  {"B", IMAGE_SOURCE_FLOAT, image->rgb + 2, 3}};
+    image_layout layout;
+    image_writer *w;
+    int status;
+    memset(&layout, 0, sizeof layout);
+    layout.width = image->width;
+    layout.height = image->height;
+    layout.srgb = image->srgb;
+    layout.channels = rgb;
+    layout.channel_count = 3;
+    w = image_writer_begin(f, format, &layout, err, err_size);
+    if (!w) return -1;
+    status = image_writer_rows(w, rgb, image->height);
+    return image_writer_end(w) != 0 || status != 0 ? -1 : 0;
+}
+
+int image_write_ppm(FILE *f, const image_rgb *image, char *err, size_t err_size)
+{
+    return image_write_rgb(f, IMAGE_PPM, image, err, err_size);
+}
+
+int image_write_pfm(FILE *f, const image_rgb *image, char *err, size_t err_size)
+{
+    return image_write_rgb(f, IMAGE_PFM, image, err, err_size);
 }

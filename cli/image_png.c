@@ -26,56 +26,88 @@ static void on_png_warning(png_structp png, png_const_charp message)
     (void)message;
 }
 
+/* A PNG's state: libpng's structures, one row of floats and one of bytes. */
+typedef struct png_state {
+    png_failure failure;
+    png_structp png;
+    png_infop info;
+    float *samples;
+    unsigned char *row;
+} png_state;
+
 /* Separate from the setjmp frame so that no loop counter can be clobbered. */
-static void write_rows(png_structp png, const image_rgb *image, unsigned char *row)
+static void write_rows(png_state *p, const image_writer *w, const image_channel *channels, int lines)
 {
-    size_t row_bytes = (size_t)image->width * 3, k;
+    size_t row_bytes = (size_t)w->layout.width * 3, k;
     int y;
-    for (y = 0; y < image->height; y++) {
-        const float *src = image->rgb + (size_t)y * row_bytes;
-        for (k = 0; k < row_bytes; k++) row[k] = image_encode_byte(src[k], image->srgb);
-        png_write_row(png, row);
+    for (y = 0; y < lines; y++) {
+        image_band_rgb_row(channels, w->layout.width, y, p->samples);
+        for (k = 0; k < row_bytes; k++) p->row[k] = image_encode_byte(p->samples[k], w->layout.srgb);
+        png_write_row(p->png, p->row);
     }
 }
 
-int image_write_png(FILE *f, const image_rgb *image, char *err, size_t err_size)
+int image_png_begin(image_writer *w)
 {
-    png_failure failure;
-    png_structp png;
-    png_infop info = NULL;
-    unsigned char *row = NULL;
-    size_t row_bytes = (size_t)image->width * 3;
-
-    failure.err = err;
-    failure.err_size = err_size;
+    size_t row_bytes = (size_t)w->layout.width * 3;
+    png_state *p = calloc(1, sizeof *p);
+    w->state = p;
+    if (!p) {
+        snprintf(w->err, w->err_size, "out of memory");
+        return -1;
+    }
+    p->failure.err = w->err;
+    p->failure.err_size = w->err_size;
     /* Everything that the error path frees exists before setjmp, so no
      * local needs to be volatile. */
-    row = malloc(row_bytes);
-    png = row ? png_create_write_struct(PNG_LIBPNG_VER_STRING, &failure, on_png_error, on_png_warning) : NULL;
-    if (png) info = png_create_info_struct(png);
-    if (!png || !info) {
-        png_destroy_write_struct(&png, NULL);
-        free(row);
-        snprintf(err, err_size, "out of memory");
+    p->row = malloc(row_bytes);
+    p->samples = malloc(row_bytes * sizeof(float));
+    p->png = p->row && p->samples
+                 ? png_create_write_struct(PNG_LIBPNG_VER_STRING, &p->failure, on_png_error, on_png_warning)
+                 : NULL;
+    if (p->png) p->info = png_create_info_struct(p->png);
+    if (!p->png || !p->info) {
+        snprintf(w->err, w->err_size, "out of memory");
         return -1;
     }
-    if (setjmp(png_jmpbuf(png))) {
-        png_destroy_write_struct(&png, &info);
-        free(row);
-        return -1;
-    }
-    png_init_io(png, f);
-    png_set_IHDR(png, info, (png_uint_32)image->width, (png_uint_32)image->height, 8, PNG_COLOR_TYPE_RGB,
+    if (setjmp(png_jmpbuf(p->png))) return -1;
+    png_init_io(p->png, w->f);
+    png_set_IHDR(p->png, p->info, (png_uint_32)w->layout.width, (png_uint_32)w->layout.height, 8, PNG_COLOR_TYPE_RGB,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     /* Without a chunk, viewers take the bytes as sRGB and show linear
      * images too dark.  The PNG specification asks sRGB writers to add the
      * matching gAMA and cHRM for decoders that do not know sRGB. */
-    if (image->srgb) png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
-    else png_set_gAMA_fixed(png, info, PNG_GAMMA_LINEAR); /* 100000: file gamma 1.0 */
-    png_write_info(png, info);
-    write_rows(png, image, row);
-    png_write_end(png, info);
-    png_destroy_write_struct(&png, &info);
-    free(row);
+    if (w->layout.srgb) png_set_sRGB_gAMA_and_cHRM(p->png, p->info, PNG_sRGB_INTENT_PERCEPTUAL);
+    else png_set_gAMA_fixed(p->png, p->info, PNG_GAMMA_LINEAR); /* 100000: file gamma 1.0 */
+    png_write_info(p->png, p->info);
     return 0;
+}
+
+int image_png_rows(image_writer *w, const image_channel *channels, int lines)
+{
+    png_state *p = w->state;
+    if (setjmp(png_jmpbuf(p->png))) return -1;
+    write_rows(p, w, channels, lines);
+    return 0;
+}
+
+static int write_end(png_state *p)
+{
+    if (setjmp(png_jmpbuf(p->png))) return -1;
+    png_write_end(p->png, p->info);
+    return 0;
+}
+
+int image_png_end(image_writer *w, int complete)
+{
+    png_state *p = w->state;
+    int status;
+    if (!p) return 0;
+    status = complete ? write_end(p) : 0;
+    png_destroy_write_struct(&p->png, &p->info);
+    free(p->row);
+    free(p->samples);
+    free(p);
+    w->state = NULL;
+    return status;
 }

@@ -35,6 +35,8 @@ enum render_key {
     KEY_THREADS,
     KEY_SHADOWS,
     KEY_SRGB,
+    KEY_PIXELBOUNDS,
+    KEY_CROPWINDOW,
     KEY_QUIET
 };
 
@@ -88,6 +90,17 @@ static const cli_option render_options[] = {
      "(PNG sRGB chunk); default is the course's linear,\n"
      "clamped x255 with a gAMA 1.0 chunk",
      KEY_SRGB},
+    {"pixelbounds", 0, 1, "X0,X1,Y0,Y1",
+     "render only the pixels X0 <= x < X1, Y0 <= y < Y1\n"
+     "of the image (pbrt's order), each bit-identical to\n"
+     "the whole render's; the outputs hold just them, and\n"
+     "an EXR says where they sit (data and display\n"
+     "windows) for durer merge",
+     KEY_PIXELBOUNDS},
+    {"cropwindow", 0, 1, "X0,X1,Y0,Y1",
+     "the same in fractions of the image in [0,1],\n"
+     "rounded up to pixels as pbrt does",
+     KEY_CROPWINDOW},
     CLI_OPTION_ACCEL,
     {"quiet", 0, 0, NULL, "no progress bar and no report", KEY_QUIET},
     CLI_OPTION_HELP,
@@ -124,8 +137,13 @@ typedef struct output_job {
     image_format format;
 } output_job;
 
+typedef enum bounds_kind { BOUNDS_NONE, BOUNDS_PIXELS, BOUNDS_CROP } bounds_kind;
+
 typedef struct render_args {
     const char *scene;
+    bounds_kind bounds;
+    long pixel_bounds[4];  /* x0, x1, y0, y1 */
+    double crop_window[4]; /* the same in [0,1] */
     output_job jobs[4];
     int job_count;
     char *default_out;  /* owned, when -o was not given */
@@ -216,6 +234,52 @@ static int parse_spp(const char *text, long *grid)
     return CLI_EXIT_OK;
 }
 
+/* Four comma-separated values X0,X1,Y0,Y1 with X0 < X1 and Y0 < Y1:
+ * integers >= 0 (pixels), or else fractions in [0,1]. */
+static int parse_bounds(render_args *a, bounds_kind kind, const char *option, const char *text)
+{
+    char copy[128], *part, *rest;
+    double v[4];
+    int k;
+    if (a->bounds != BOUNDS_NONE) {
+        cli_error("%s: give --pixelbounds or --cropwindow, once", option);
+        return CLI_EXIT_USAGE;
+    }
+    if (strlen(text) >= sizeof copy) {
+        cli_error("%s: '%s' is not X0,X1,Y0,Y1", option, text);
+        return CLI_EXIT_USAGE;
+    }
+    strcpy(copy, text);
+    for (k = 0, rest = copy; k < 4; k++) {
+        int status;
+        part = rest;
+        rest = strchr(part, ',');
+        if ((rest == NULL) != (k == 3)) {
+            cli_error("%s: '%s' is not X0,X1,Y0,Y1", option, text);
+            return CLI_EXIT_USAGE;
+        }
+        if (rest) *rest++ = '\0';
+        if (kind == BOUNDS_PIXELS) {
+            status = cli_parse_long(option, part, 0, MAX_SIDE, &a->pixel_bounds[k]);
+            v[k] = (double)a->pixel_bounds[k];
+        } else {
+            status = cli_parse_double(option, part, &v[k]) == 0 ? CLI_EXIT_OK : CLI_EXIT_USAGE;
+            if (status == CLI_EXIT_OK && !(v[k] >= 0 && v[k] <= 1)) {
+                cli_error("%s: %s is not in [0,1]", option, part);
+                status = CLI_EXIT_INPUT;
+            }
+            a->crop_window[k] = v[k];
+        }
+        if (status != CLI_EXIT_OK) return status;
+    }
+    if (!(v[0] < v[1] && v[2] < v[3])) {
+        cli_error("%s: '%s' needs X0 < X1 and Y0 < Y1", option, text);
+        return CLI_EXIT_INPUT;
+    }
+    a->bounds = kind;
+    return CLI_EXIT_OK;
+}
+
 static int take_render_arg(void *user, int key, const char *const *v)
 {
     render_args *a = user;
@@ -245,6 +309,8 @@ static int take_render_arg(void *user, int key, const char *const *v)
     case KEY_SHADOWS: a->shadows = 1; return CLI_EXIT_OK;
     case KEY_SRGB: a->srgb = 1; return CLI_EXIT_OK;
     case KEY_QUIET: a->quiet = 1; return CLI_EXIT_OK;
+    case KEY_PIXELBOUNDS: return parse_bounds(a, BOUNDS_PIXELS, "--pixelbounds", v[0]);
+    case KEY_CROPWINDOW: return parse_bounds(a, BOUNDS_CROP, "--cropwindow", v[0]);
     }
     return CLI_EXIT_USAGE; /* a key without a case: a bug in this file */
 }
@@ -359,6 +425,24 @@ static int check_outputs(render_args *a)
     return CLI_EXIT_OK;
 }
 
+/* Rows rendered and written at a time: about this many pixels, in whole
+ * 16-row steps (OpenEXR's ZIP chunk), so that memory is bounded by the
+ * band, not the image. */
+#define BAND_PIXELS (1L << 20)
+#define BAND_STEP 16
+
+/* The pixels this run renders and writes: the region, and the rows of a
+ * band. */
+typedef struct render_plan {
+    int x0, x1, y0, y1;
+    int band_lines;
+    int tile; /* --pixelbounds or --cropwindow given: the outputs are a tile */
+    char scene_hash[64], options[256]; /* a tile's header attributes */
+} render_plan;
+
+static int plan_width(const render_plan *p) { return p->x1 - p->x0; }
+static int plan_height(const render_plan *p) { return p->y1 - p->y0; }
+
 typedef struct render_buffers {
     durer_framebuffer fb;
     float *rgb; /* scratch for depth and normal images */
@@ -382,10 +466,10 @@ static void free_buffers(render_buffers *b)
     free(b->rgb);
 }
 
-/* Only the buffers some output needs. */
-static int alloc_buffers(const render_args *a, render_buffers *b)
+/* Only the buffers some output needs, for one band. */
+static int alloc_buffers(const render_args *a, const render_plan *plan, render_buffers *b)
 {
-    size_t n = (size_t)a->width * (size_t)a->height;
+    size_t n = (size_t)plan_width(plan) * (size_t)plan->band_lines;
     int aov = 0, k, ok = 1;
     for (k = 0; k < a->job_count; k++) aov |= a->jobs[k].kind == OUTPUT_AOV;
     memset(b, 0, sizeof *b);
@@ -404,7 +488,7 @@ static int alloc_buffers(const render_args *a, render_buffers *b)
             break;
         }
     if (!ok) {
-        cli_error("out of memory for a %ldx%ld image", a->width, a->height);
+        cli_error("out of memory for a band of %dx%d pixels", plan_width(plan), plan->band_lines);
         free_buffers(b);
         return -1;
     }
@@ -414,9 +498,9 @@ static int alloc_buffers(const render_args *a, render_buffers *b)
 static float clamp01(double v) { return (float)(v > 0 ? (v < 1 ? v : 1) : 0); }
 
 /* The course's depth image: t0 white, t1 black, clamped (misses: t = inf, black). */
-static void make_depth_image(const render_args *a, const render_buffers *b)
+static void make_depth_image(const render_args *a, const render_buffers *b, size_t n)
 {
-    size_t n = (size_t)a->width * (size_t)a->height, p;
+    size_t p;
     for (p = 0; p < n; p++) {
         double t = b->fb.depth[p];
         float g = isinf(t) ? 0.0f : clamp01(1.0 - (t - a->t0) / (a->t1 - a->t0));
@@ -425,111 +509,169 @@ static void make_depth_image(const render_args *a, const render_buffers *b)
 }
 
 /* The course's normal image: |n| per component (misses have n = 0). */
-static void make_normal_image(const render_args *a, const render_buffers *b)
+static void make_normal_image(const render_buffers *b, size_t n)
 {
-    size_t n = (size_t)a->width * (size_t)a->height * 3, k;
-    for (k = 0; k < n; k++) b->rgb[k] = (float)fabs(b->fb.normal[k]);
+    size_t k;
+    for (k = 0; k < 3 * n; k++) b->rgb[k] = (float)fabs(b->fb.normal[k]);
 }
 
-static int write_job(const render_args *a, const render_buffers *b, const output_job *job, FILE *f, char *err,
-                     size_t err_size)
+#define AOV_CHANNELS 11
+#define MAX_CHANNELS AOV_CHANNELS
+
+/* A job's channels over the band buffers (their data at the band's first
+ * pixel); returns how many. */
+static int job_channels(const output_job *job, const render_buffers *b, image_channel *ch)
 {
-    image_rgb image;
-    memset(&image, 0, sizeof image); /* every field, whatever image.h adds */
-    image.width = (int)a->width;
-    image.height = (int)a->height;
-    image.srgb = a->srgb;
-    switch (job->kind) {
-    case OUTPUT_COLOR: image.rgb = b->fb.color; break;
-    case OUTPUT_DEPTH:
-        make_depth_image(a, b);
-        image.rgb = b->rgb;
-        break;
-    case OUTPUT_NORMALS:
-        make_normal_image(a, b);
-        image.rgb = b->rgb;
-        break;
-    case OUTPUT_AOV: {
-        const durer_framebuffer *fb = &b->fb;
-        const image_channel channels[11] = {
+    const durer_framebuffer *fb = &b->fb;
+    const float *rgb = job->kind == OUTPUT_COLOR ? fb->color : b->rgb;
+    if (job->kind == OUTPUT_AOV) {
+        const image_channel aov[AOV_CHANNELS] = {
             {"R", IMAGE_SOURCE_FLOAT, fb->color, 3},           {"G", IMAGE_SOURCE_FLOAT, fb->color + 1, 3},
             {"B", IMAGE_SOURCE_FLOAT, fb->color + 2, 3},       {"Z", IMAGE_SOURCE_DOUBLE, fb->depth, 1},
             {"N.x", IMAGE_SOURCE_DOUBLE, fb->normal, 3},       {"N.y", IMAGE_SOURCE_DOUBLE, fb->normal + 1, 3},
             {"N.z", IMAGE_SOURCE_DOUBLE, fb->normal + 2, 3},   {"P.x", IMAGE_SOURCE_DOUBLE, fb->position, 3},
             {"P.y", IMAGE_SOURCE_DOUBLE, fb->position + 1, 3}, {"P.z", IMAGE_SOURCE_DOUBLE, fb->position + 2, 3},
             {"id", IMAGE_SOURCE_UINT32, fb->object_id, 1}};
-        return image_write_exr(f, image.width, image.height, channels, 11, err, err_size);
+        memcpy(ch, aov, sizeof aov);
+        return AOV_CHANNELS;
+    } else {
+        const image_channel three[3] = {{"R", IMAGE_SOURCE_FLOAT, rgb, 3},
+                                        {"G", IMAGE_SOURCE_FLOAT, rgb + 1, 3},
+                                        {"B", IMAGE_SOURCE_FLOAT, rgb + 2, 3}};
+        memcpy(ch, three, sizeof three);
+        return 3;
     }
-    }
-    return image_write_rgb(f, job->format, &image, err, err_size);
 }
 
-/* The colour image on standard output, flushed.  Bytes go straight to
- * stdout, except OpenEXR's: its writer seeks back to fill in its offset
- * table, which a pipe cannot, so they are staged in an anonymous file. */
-static int write_stdout(const render_args *a, const render_buffers *b, const output_job *job)
-{
+/* One output being written: its staged file (or standard output, through
+ * a temporary file when the format seeks), and its writer. */
+typedef struct open_output {
+    staged_file staged;
+    int opened;
+    FILE *f;
+    image_writer *writer;
     char err[512];
-    FILE *f = stdout;
-    int failed;
-    err[0] = '\0';
-    if (job->format == IMAGE_EXR && (f = tmpfile()) == NULL) {
-        cli_error("cannot write standard output: a temporary file for the EXR: %s", strerror(errno));
-        return CLI_EXIT_OUTPUT;
+} open_output;
+
+static const char *job_name(const output_job *job) { return is_stdout(job) ? "standard output" : job->path; }
+
+static int open_job(const render_args *a, const render_plan *plan, const render_buffers *b, const output_job *job,
+                    open_output *out)
+{
+    image_channel channels[MAX_CHANNELS];
+    const image_attribute attributes[2] = {{"durerScene", plan->scene_hash}, {"durerOptions", plan->options}};
+    image_layout layout;
+    memset(&layout, 0, sizeof layout);
+    layout.width = plan_width(plan);
+    layout.height = plan_height(plan);
+    if (plan->tile) {
+        layout.x0 = plan->x0;
+        layout.y0 = plan->y0;
+        layout.full_width = (int)a->width;
+        layout.full_height = (int)a->height;
+        layout.attributes = attributes;
+        layout.attribute_count = 2;
     }
-    failed = write_job(a, b, job, f, err, sizeof err) != 0;
-    if (!failed && f != stdout) {
-        char buf[65536];
-        size_t got;
-        rewind(f);
-        while (!failed && (got = fread(buf, 1, sizeof buf, f)) > 0) failed = fwrite(buf, 1, got, stdout) != got;
-        failed |= ferror(f) != 0;
+    layout.srgb = a->srgb;
+    layout.channel_count = job_channels(job, b, channels);
+    layout.channels = channels;
+    out->err[0] = '\0';
+    if (!is_stdout(job)) {
+        if (staged_open(&out->staged, job->path) != 0) return CLI_EXIT_OUTPUT;
+        out->opened = 1;
+        out->f = out->staged.f;
+    } else if (image_format_get(job->format)->seeks) {
+        if ((out->f = tmpfile()) == NULL) {
+            cli_error("cannot write standard output: a temporary file for the %s: %s",
+                      image_format_get(job->format)->title, strerror(errno));
+            return CLI_EXIT_OUTPUT;
+        }
+    } else {
+        out->f = stdout;
     }
-    if (f != stdout) fclose(f);
-    if (fflush(stdout) != 0 || ferror(stdout)) failed = 1;
-    if (failed) {
-        cli_error("cannot write standard output: %s", err[0] ? err : strerror(errno ? errno : EIO));
+    out->writer = image_writer_begin(out->f, job->format, &layout, out->err, sizeof out->err);
+    if (!out->writer) {
+        cli_error("cannot write %s: %s", job_name(job), out->err);
         return CLI_EXIT_OUTPUT;
     }
     return CLI_EXIT_OK;
 }
 
-/* Write every file output to its temporary, then standard output's, then
- * publish the files: all of them or none. */
-static int write_outputs(const render_args *a, const render_buffers *b)
+static int write_band(const render_args *a, const render_buffers *b, int lines, open_output *outs)
 {
-    staged_file staged[4];
-    int opened[4] = {0, 0, 0, 0};
-    char err[512];
-    int k, status = CLI_EXIT_OK;
-    for (k = 0; k < a->job_count && status == CLI_EXIT_OK; k++) {
-        if (is_stdout(&a->jobs[k])) continue;
-        if (staged_open(&staged[k], a->jobs[k].path) != 0) {
-            status = CLI_EXIT_OUTPUT;
-            break;
-        }
-        opened[k] = 1;
-        err[0] = '\0';
-        if (write_job(a, b, &a->jobs[k], staged[k].f, err, sizeof err) != 0) {
-            cli_error("cannot write %s: %s", a->jobs[k].path, err);
-            status = CLI_EXIT_OUTPUT;
-        } else if (staged_close(&staged[k]) != 0) {
-            status = CLI_EXIT_OUTPUT;
+    int k;
+    for (k = 0; k < a->job_count; k++) {
+        const output_job *job = &a->jobs[k];
+        image_channel channels[MAX_CHANNELS];
+        size_t pixels = (size_t)lines * (size_t)(outs[k].writer->layout.width);
+        if (job->kind == OUTPUT_DEPTH) make_depth_image(a, b, pixels);
+        if (job->kind == OUTPUT_NORMALS) make_normal_image(b, pixels);
+        job_channels(job, b, channels);
+        if (image_writer_rows(outs[k].writer, channels, lines) != 0) {
+            cli_error("cannot write %s: %s", job_name(job), outs[k].err);
+            return CLI_EXIT_OUTPUT;
         }
     }
-    for (k = 0; k < a->job_count && status == CLI_EXIT_OK; k++)
-        if (is_stdout(&a->jobs[k])) status = write_stdout(a, b, &a->jobs[k]);
+    return CLI_EXIT_OK;
+}
+
+/* Standard output's temporary file copied out. */
+static int copy_to_stdout(FILE *f)
+{
+    char buf[65536];
+    size_t got;
+    int failed = 0;
+    rewind(f);
+    while (!failed && (got = fread(buf, 1, sizeof buf, f)) > 0) failed = fwrite(buf, 1, got, stdout) != got;
+    return failed || ferror(f) ? -1 : 0;
+}
+
+/* Finish every writer, then standard output, then publish the files: all
+ * of them or none (status is the run's so far: anything but OK discards
+ * them). */
+static int close_outputs(const render_args *a, open_output *outs, int status)
+{
+    int k;
     for (k = 0; k < a->job_count; k++) {
-        if (!opened[k]) continue;
-        if (status == CLI_EXIT_OK && staged_publish(&staged[k]) != 0) {
+        const output_job *job = &a->jobs[k];
+        if (outs[k].writer && image_writer_end(outs[k].writer) != 0 && status == CLI_EXIT_OK) {
+            cli_error("cannot write %s: %s", job_name(job), outs[k].err);
+            status = CLI_EXIT_OUTPUT;
+        }
+        outs[k].writer = NULL;
+        if (outs[k].opened && status == CLI_EXIT_OK && staged_close(&outs[k].staged) != 0) status = CLI_EXIT_OUTPUT;
+    }
+    for (k = 0; k < a->job_count; k++) {
+        if (!is_stdout(&a->jobs[k]) || !outs[k].f) continue;
+        if (status == CLI_EXIT_OK && outs[k].f != stdout && copy_to_stdout(outs[k].f) != 0) status = CLI_EXIT_OUTPUT;
+        if (outs[k].f != stdout) fclose(outs[k].f);
+        if (fflush(stdout) != 0 || ferror(stdout)) status = CLI_EXIT_OUTPUT;
+        if (status == CLI_EXIT_OUTPUT && outs[k].err[0] == '\0')
+            cli_error("cannot write standard output: %s", strerror(errno ? errno : EIO));
+    }
+    for (k = 0; k < a->job_count; k++) {
+        if (!outs[k].opened) continue;
+        if (status == CLI_EXIT_OK && staged_publish(&outs[k].staged) != 0) {
             int j;
             status = CLI_EXIT_OUTPUT;
             for (j = 0; j < k; j++)
-                if (opened[j]) remove(a->jobs[j].path); /* all outputs or none */
+                if (outs[j].opened) remove(a->jobs[j].path); /* all outputs or none */
         }
-        staged_discard(&staged[k]);
+        staged_discard(&outs[k].staged);
     }
     return status;
+}
+
+/* Progress over the whole run from each band's own fractions. */
+typedef struct band_progress {
+    progress_bar *bar;
+    double done, band, total; /* pixels */
+} band_progress;
+
+static void band_progress_update(void *user, double fraction)
+{
+    band_progress *p = user;
+    progress_update(p->bar, (p->done + fraction * p->band) / p->total);
 }
 
 /* The image height: given, or from the camera's aspect, or square.  An
@@ -549,15 +691,101 @@ static int settle_size(render_args *a, const durer_camera *camera)
     return check_pixels(a->width, a->height);
 }
 
+/* The region (--pixelbounds, --cropwindow with pbrt's rounding up, or the
+ * whole image), a band's rows, and a tile's header attributes.  An exit
+ * code: bounds outside the image are refused input. */
+static int settle_plan(const render_args *a, uint64_t scene_hash, render_plan *p)
+{
+    memset(p, 0, sizeof *p);
+    p->x1 = (int)a->width;
+    p->y1 = (int)a->height;
+    if (a->bounds == BOUNDS_PIXELS) {
+        p->x0 = (int)a->pixel_bounds[0];
+        p->x1 = (int)a->pixel_bounds[1];
+        p->y0 = (int)a->pixel_bounds[2];
+        p->y1 = (int)a->pixel_bounds[3];
+        if (a->pixel_bounds[1] > a->width || a->pixel_bounds[3] > a->height) {
+            cli_error("--pixelbounds: %ld,%ld,%ld,%ld leaves the %ldx%ld image", a->pixel_bounds[0],
+                      a->pixel_bounds[1], a->pixel_bounds[2], a->pixel_bounds[3], a->width, a->height);
+            return CLI_EXIT_INPUT;
+        }
+    } else if (a->bounds == BOUNDS_CROP) {
+        p->x0 = (int)ceil(a->crop_window[0] * (double)a->width);
+        p->x1 = (int)ceil(a->crop_window[1] * (double)a->width);
+        p->y0 = (int)ceil(a->crop_window[2] * (double)a->height);
+        p->y1 = (int)ceil(a->crop_window[3] * (double)a->height);
+        if (p->x0 >= p->x1 || p->y0 >= p->y1) {
+            cli_error("--cropwindow: %g,%g,%g,%g holds no pixel of the %ldx%ld image", a->crop_window[0],
+                      a->crop_window[1], a->crop_window[2], a->crop_window[3], a->width, a->height);
+            return CLI_EXIT_INPUT;
+        }
+    }
+    p->tile = a->bounds != BOUNDS_NONE;
+    p->band_lines = (int)(BAND_PIXELS / plan_width(p)) / BAND_STEP * BAND_STEP;
+    if (p->band_lines < BAND_STEP) p->band_lines = BAND_STEP;
+    if (p->band_lines > plan_height(p)) p->band_lines = plan_height(p);
+    snprintf(p->scene_hash, sizeof p->scene_hash, "fnv1a64:%016llx", (unsigned long long)scene_hash);
+    snprintf(p->options, sizeof p->options, "durer %s; size %ldx%ld; spp %ld; jitter %d; seed %ld; shadows %d",
+             durer_version(), a->width, a->height, a->grid * a->grid, a->jitter, a->seed, a->shadows);
+    return CLI_EXIT_OK;
+}
+
+/* Render the plan band by band, each band written to every output as it
+ * completes. */
+static int render_bands(const render_args *a, const durer_scene *scene, const durer_camera *camera,
+                        const render_plan *plan, progress_bar *bar)
+{
+    open_output outs[4];
+    render_buffers buffers;
+    durer_render_options options;
+    band_progress progress;
+    int status = CLI_EXIT_OK, k, y;
+    memset(outs, 0, sizeof outs);
+    if (alloc_buffers(a, plan, &buffers) != 0) return CLI_EXIT_OUTPUT;
+    for (k = 0; k < a->job_count && status == CLI_EXIT_OK; k++) status = open_job(a, plan, &buffers, &a->jobs[k], &outs[k]);
+    durer_render_options_default(&options);
+    options.samples = (int)a->grid;
+    options.jitter = a->jitter;
+    options.seed = (uint32_t)a->seed;
+    options.threads = (int)a->threads;
+    options.shadows = a->shadows;
+    options.progress = band_progress_update;
+    options.progress_user = &progress;
+    progress.bar = bar;
+    progress.done = 0;
+    progress.total = (double)plan_width(plan) * plan_height(plan);
+    for (y = plan->y0; y < plan->y1 && status == CLI_EXIT_OK; y += plan->band_lines) {
+        int lines = plan->y1 - y < plan->band_lines ? plan->y1 - y : plan->band_lines;
+        durer_status st;
+        options.region.x0 = plan->x0;
+        options.region.x1 = plan->x1;
+        options.region.y0 = y;
+        options.region.y1 = y + lines;
+        progress.band = (double)plan_width(plan) * lines;
+        st = durer_render(scene, camera, &options, &buffers.fb);
+        progress.done += progress.band;
+        if (st != DURER_OK) {
+            const char *msg = durer_scene_error(scene);
+            cli_error("render failed: %s", msg[0] ? msg : durer_status_string(st));
+            status = CLI_EXIT_INPUT;
+        } else {
+            status = write_band(a, &buffers, lines, outs);
+        }
+    }
+    progress_finish(bar);
+    status = close_outputs(a, outs, status);
+    free_buffers(&buffers);
+    return status;
+}
+
 static int render_scene(render_args *a)
 {
     durer_scene *scene = NULL;
     durer_camera camera;
-    durer_render_options options;
-    render_buffers buffers;
+    render_plan plan;
     progress_bar bar;
-    durer_status st;
-    int status = cli_open_scene(a->scene, a->accel, &scene);
+    uint64_t scene_hash = 0;
+    int status = cli_open_scene_hashed(a->scene, a->accel, &scene, &scene_hash);
     if (status != CLI_EXIT_OK) return status;
     if (durer_scene_get_camera(scene, &camera) != DURER_OK) {
         cli_error("%s: the scene has no camera", cli_scene_name(a->scene));
@@ -565,41 +793,20 @@ static int render_scene(render_args *a)
         return CLI_EXIT_INPUT;
     }
     status = settle_size(a, &camera);
+    if (status == CLI_EXIT_OK) status = settle_plan(a, scene_hash, &plan);
     if (status != CLI_EXIT_OK) {
         durer_scene_free(scene);
         return status;
     }
-    if (alloc_buffers(a, &buffers) != 0) {
-        durer_scene_free(scene);
-        return CLI_EXIT_OUTPUT;
-    }
-    durer_render_options_default(&options);
-    options.samples = (int)a->grid;
-    options.jitter = a->jitter;
-    options.seed = (uint32_t)a->seed;
-    options.threads = (int)a->threads;
-    options.shadows = a->shadows;
-    options.progress = progress_update;
-    options.progress_user = &bar;
     progress_start(&bar, a->quiet);
-    progress_set_total(&bar, (double)a->width * (double)a->height);
-    st = durer_render(scene, &camera, &options, &buffers.fb);
-    progress_finish(&bar);
-    if (st != DURER_OK) {
-        const char *msg = durer_scene_error(scene);
-        cli_error("render failed: %s", msg[0] ? msg : durer_status_string(st));
-        status = CLI_EXIT_INPUT;
-    } else {
-        status = write_outputs(a, &buffers);
-    }
+    progress_set_total(&bar, (double)plan_width(&plan) * (double)plan_height(&plan));
+    status = render_bands(a, scene, &camera, &plan, &bar);
     if (status == CLI_EXIT_OK && !a->quiet) {
         int k;
         for (k = 0; k < a->job_count; k++)
-            fprintf(stderr, "durer: wrote %s (%ldx%ld, %.2f s)\n",
-                    is_stdout(&a->jobs[k]) ? "standard output" : a->jobs[k].path, a->width, a->height,
-                    progress_now() - bar.start);
+            fprintf(stderr, "durer: wrote %s (%dx%d, %.2f s)\n", job_name(&a->jobs[k]), plan_width(&plan),
+                    plan_height(&plan), progress_now() - bar.start);
     }
-    free_buffers(&buffers);
     durer_scene_free(scene);
     return status;
 }

@@ -46,7 +46,35 @@ static char *read_stdin(size_t *length)
     return text;
 }
 
+/* FNV-1a, 64 bits, over `length` bytes, continuing from `hash`. */
+static uint64_t fnv1a64(uint64_t hash, const unsigned char *bytes, size_t length)
+{
+    size_t k;
+    for (k = 0; k < length; k++) hash = (hash ^ bytes[k]) * 0x100000001B3ull;
+    return hash;
+}
+#define FNV1A64_START 0xCBF29CE484222325ull
+
+/* The hash of a file's bytes; 0 (and the load then fails with its own
+ * message) if it cannot be read. */
+static uint64_t hash_file(const char *path)
+{
+    unsigned char buf[65536];
+    uint64_t hash = FNV1A64_START;
+    size_t got;
+    FILE *f = fopen(path, "rb");
+    if (!f) return 0;
+    while ((got = fread(buf, 1, sizeof buf, f)) > 0) hash = fnv1a64(hash, buf, got);
+    fclose(f);
+    return hash;
+}
+
 int cli_open_scene(const char *path, int accel, durer_scene **out)
+{
+    return cli_open_scene_hashed(path, accel, out, NULL);
+}
+
+int cli_open_scene_hashed(const char *path, int accel, durer_scene **out, uint64_t *hash)
 {
     durer_scene *scene = durer_scene_create();
     durer_status st;
@@ -63,10 +91,12 @@ int cli_open_scene(const char *path, int accel, durer_scene **out)
             durer_scene_free(scene);
             return CLI_EXIT_INPUT;
         }
+        if (hash) *hash = fnv1a64(FNV1A64_START, (const unsigned char *)text, length);
         /* base_dir NULL: OBJ paths are relative to the current folder. */
         st = durer_scene_load_memory(scene, text, length, CLI_STDIN_NAME, NULL);
         free(text);
     } else {
+        if (hash) *hash = hash_file(path);
         st = durer_scene_load(scene, path);
     }
     if (st == DURER_OK) st = durer_scene_set_option(scene, DURER_OPTION_ACCEL, accel);
