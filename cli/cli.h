@@ -28,6 +28,7 @@ enum {
 int cli_render(int argc, char **argv);
 int cli_cast(int argc, char **argv);
 int cli_info(int argc, char **argv);
+int cli_merge(int argc, char **argv);
 
 /* "durer: " + message + newline on stderr. */
 void cli_error(const char *fmt, ...)

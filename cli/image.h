@@ -140,6 +140,34 @@ int image_write_rgb(FILE *f, image_format format, const image_rgb *image, char *
 int image_write_ppm(FILE *f, const image_rgb *image, char *err, size_t err_size);
 int image_write_pfm(FILE *f, const image_rgb *image, char *err, size_t err_size);
 
+/* A tile's header attributes: the scene file's hash and the options that
+ * change its pixels (durer render --pixelbounds writes them). */
+#define IMAGE_ATTRIBUTE_SCENE "durerScene"
+#define IMAGE_ATTRIBUTE_OPTIONS "durerOptions"
+#define IMAGE_MAX_CHANNELS 16
+
+/* An EXR file read back (image_exr_read.c, for durer merge): its data
+ * window (x0, y0, width, height), display window, channels in the file's
+ * order and the tile attributes ("" when absent). */
+typedef struct image_tile_info {
+    int x0, y0, width, height;
+    int full_width, full_height;
+    int channel_count;
+    char channel_names[IMAGE_MAX_CHANNELS][32];
+    image_source sources[IMAGE_MAX_CHANNELS]; /* FLOAT or UINT32 */
+    char scene[128], options[256];
+} image_tile_info;
+typedef struct image_reader image_reader;
+/* Open and check a file: a scanline EXR of float or uint channels whose
+ * every chunk lies within the file (a truncated one does not).  NULL with
+ * the message (naming the path) in err, which must outlive the reader. */
+image_reader *image_reader_open(const char *path, image_tile_info *info, char *err, size_t err_size);
+/* Rows y0 <= y < y1 (absolute, within the data window) of every channel,
+ * 4 bytes a sample: channel c's row y goes to planes[c] + (y - y0) *
+ * line_bytes.  0, or -1 with the message. */
+int image_reader_rows(image_reader *r, int y0, int y1, unsigned char *const *planes, size_t line_bytes);
+void image_reader_close(image_reader *r);
+
 /* The formats' steps, for the table. */
 int image_ppm_begin(image_writer *w);
 int image_ppm_rows(image_writer *w, const image_channel *channels, int lines);

@@ -147,6 +147,22 @@ int image_png_end(image_writer *w, int complete) { return no_end(w, complete); }
 int image_exr_begin(image_writer *w) { return not_built_in(w); }
 int image_exr_rows(image_writer *w, const image_channel *channels, int lines) { return no_rows(w, channels, lines); }
 int image_exr_end(image_writer *w, int complete) { return no_end(w, complete); }
+image_reader *image_reader_open(const char *path, image_tile_info *info, char *err, size_t err_size)
+{
+    (void)info;
+    snprintf(err, err_size, "%s: OpenEXR support is not built in (install libopenexr-dev and rebuild)", path);
+    return NULL;
+}
+int image_reader_rows(image_reader *r, int y0, int y1, unsigned char *const *planes, size_t line_bytes)
+{
+    (void)r;
+    (void)y0;
+    (void)y1;
+    (void)planes;
+    (void)line_bytes;
+    return -1;
+}
+void image_reader_close(image_reader *r) { (void)r; }
 #endif
 
 image_writer *image_writer_begin(FILE *f, image_format format, const image_layout *layout, char *err,

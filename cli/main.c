@@ -13,6 +13,7 @@ static const char usage[] = "usage: durer COMMAND [options]\n"
                             "  render SCENE [-o OUT]   render the scene's camera to an image\n"
                             "  cast SCENE < rays       answer rays read from stdin, one line each\n"
                             "  info SCENE              what the scene holds, numbered as cast numbers it\n"
+                            "  merge -o OUT TILE.exr.. the tiles of --pixelbounds renders as one image\n"
                             "\n"
                             "  durer COMMAND --help    the options of a command\n"
                             "  durer --help            this help\n"
@@ -28,7 +29,7 @@ int main(int argc, char **argv)
     static const struct {
         const char *name;
         int (*run)(int argc, char **argv);
-    } commands[] = {{"render", cli_render}, {"cast", cli_cast}, {"info", cli_info}};
+    } commands[] = {{"render", cli_render}, {"cast", cli_cast}, {"info", cli_info}, {"merge", cli_merge}};
     const char *command;
     size_t k;
     if (argc < 2) {

@@ -559,7 +559,8 @@ static int open_job(const render_args *a, const render_plan *plan, const render_
                     open_output *out)
 {
     image_channel channels[MAX_CHANNELS];
-    const image_attribute attributes[2] = {{"durerScene", plan->scene_hash}, {"durerOptions", plan->options}};
+    const image_attribute attributes[2] = {{IMAGE_ATTRIBUTE_SCENE, plan->scene_hash},
+                                               {IMAGE_ATTRIBUTE_OPTIONS, plan->options}};
     image_layout layout;
     memset(&layout, 0, sizeof layout);
     layout.width = plan_width(plan);

@@ -23,15 +23,15 @@ CLI_FEATURES_NOW := png=$(CLI_WITH_PNG) exr=$(CLI_WITH_EXR)
 $(shell mkdir -p $(BUILD)/obj/cli && [ "$$(cat $(CLI_FEATURES) 2>/dev/null)" = "$(CLI_FEATURES_NOW)" ] || \
         echo "$(CLI_FEATURES_NOW)" > $(CLI_FEATURES))
 
-CLI_OPTIONAL := cli/image_png.c cli/image_exr.c
+CLI_OPTIONAL := cli/image_png.c cli/image_exr.c cli/image_exr_read.c
 CLI_SRC := $(sort $(filter-out $(CLI_OPTIONAL),$(wildcard cli/*.c)) \
-                  $(if $(CLI_WITH_PNG),cli/image_png.c) $(if $(CLI_WITH_EXR),cli/image_exr.c))
+                  $(if $(CLI_WITH_PNG),cli/image_png.c) $(if $(CLI_WITH_EXR),cli/image_exr.c cli/image_exr_read.c))
 CLI_OBJ := $(CLI_SRC:cli/%.c=$(BUILD)/obj/cli/%.o)
 CLI_BIN := $(BUILD)/bin/durer
 CLI_CFLAGS = $(WARN) $(OPT) -g -Ilib/include -D_POSIX_C_SOURCE=200809L $(CLI_DEFS) $(EXTRA_CFLAGS)
 
 $(BUILD)/obj/cli/image_png.o: CLI_EXTRA = $(CLI_PNG_CFLAGS)
-$(BUILD)/obj/cli/image_exr.o: CLI_EXTRA = $(CLI_EXR_CFLAGS)
+$(BUILD)/obj/cli/image_exr.o $(BUILD)/obj/cli/image_exr_read.o: CLI_EXTRA = $(CLI_EXR_CFLAGS)
 
 $(CLI_OBJ): $(BUILD)/obj/cli/%.o: cli/%.c $(wildcard cli/*.h) lib/include/durer.h $(CLI_FEATURES)
 	@mkdir -p $(dir $@)
