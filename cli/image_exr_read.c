@@ -4,11 +4,9 @@
  * file, and rows decoded on demand, one chunk kept decoded. */
 #include "image.h"
 
-#include <limits.h>
 #include <openexr.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 struct image_reader {
     exr_context_t ctxt;
@@ -50,25 +48,18 @@ static void copy_attribute(exr_const_context_t ctxt, const char *name, char *out
         snprintf(out, size, "%.*s", (int)length, value);
 }
 
-/* Every chunk's offset and size within the file: a truncated file ends
- * before its last chunk's bytes. */
+/* Every chunk's place in the file: OpenEXRCore refuses the chunk info of
+ * one whose offset or size goes past the end, as a truncated file's do. */
 static int check_chunks(image_reader *r, const char *path)
 {
-    struct stat st;
     int32_t lines = 0, y;
     exr_result_t rv = exr_get_scanlines_per_chunk(r->ctxt, 0, &lines);
     if (rv != EXR_ERR_SUCCESS || lines <= 0) return read_failed(r, path, rv);
-    if (stat(path, &st) != 0) return read_failed(r, path, EXR_ERR_FILE_ACCESS);
     for (y = r->info.y0; y < r->info.y0 + r->info.height; y += lines) {
         exr_chunk_info_t chunk;
         rv = exr_read_scanline_chunk_info(r->ctxt, 0, y, &chunk);
         if (rv != EXR_ERR_SUCCESS) {
             snprintf(r->err, r->err_size, "%s: truncated or damaged: the chunk of row %d cannot be read", path, y);
-            return -1;
-        }
-        if (chunk.data_offset + chunk.packed_size > (uint64_t)st.st_size) {
-            snprintf(r->err, r->err_size, "%s: truncated: the chunk of row %d ends at byte %llu of %lld", path, y,
-                     (unsigned long long)(chunk.data_offset + chunk.packed_size), (long long)st.st_size);
             return -1;
         }
     }

@@ -198,6 +198,33 @@ static int open_exr(const char *path, exr_context_t *ctxt)
     return exr_start_read(ctxt, path, &init) == EXR_ERR_SUCCESS ? 0 : -1;
 }
 
+static void exr_string(exr_context_t ctxt, const char *name, char *out, size_t size)
+{
+    const char *value = NULL;
+    int32_t length = 0;
+    out[0] = '\0';
+    if (exr_attr_get_string(ctxt, 0, name, &length, &value) == EXR_ERR_SUCCESS && value)
+        snprintf(out, size, "%.*s", (int)length, value);
+}
+
+int read_exr_windows(const char *path, int data[4], int display[4], char *scene, char *options, size_t size)
+{
+    exr_context_t ctxt;
+    exr_attr_box2i_t dw, disp;
+    if (open_exr(path, &ctxt) != 0) return -1;
+    if (exr_get_data_window(ctxt, 0, &dw) != EXR_ERR_SUCCESS ||
+        exr_get_display_window(ctxt, 0, &disp) != EXR_ERR_SUCCESS) {
+        exr_finish(&ctxt);
+        return -1;
+    }
+    data[0] = dw.min.x, data[1] = dw.min.y, data[2] = dw.max.x, data[3] = dw.max.y;
+    display[0] = disp.min.x, display[1] = disp.min.y, display[2] = disp.max.x, display[3] = disp.max.y;
+    exr_string(ctxt, "durerScene", scene, size);
+    exr_string(ctxt, "durerOptions", options, size);
+    exr_finish(&ctxt);
+    return 0;
+}
+
 int read_exr_channel_names(const char *path, char *buf, int size)
 {
     exr_context_t ctxt;
@@ -278,6 +305,12 @@ int read_exr_channel_names(const char *path, char *buf, int size)
     buf[0] = '\0';
     return -1;
 }
+int read_exr_windows(const char *path, int data[4], int display[4], char *scene, char *options, size_t size)
+{
+    (void)path, (void)data, (void)display, (void)scene, (void)options, (void)size;
+    return -1;
+}
+
 int read_exr_channel(const char *path, const char *name, exr_channel_data *out)
 {
     (void)path, (void)name;

@@ -27,6 +27,9 @@ typedef struct exr_channel_data {
     uint32_t *u; /* width*height, when is_uint */
 } exr_channel_data;
 int read_exr_channel(const char *path, const char *name, exr_channel_data *out);
+/* The data and display windows (min x, min y, max x, max y, inclusive) and
+ * the durerScene and durerOptions attributes ("" when absent). */
+int read_exr_windows(const char *path, int data[4], int display[4], char *scene, char *options, size_t size);
 /* The channel names in the file, comma-separated, into buf. */
 int read_exr_channel_names(const char *path, char *buf, int size);
 
