@@ -12,7 +12,7 @@
 
 /* Refused before anything is allocated (documented in the help). */
 #define MAX_SIDE 65536L
-#define MAX_PIXELS (1L << 26)
+#define MAX_PIXELS (1L << 28) /* 16384 x 16384: memory is a band's, but a file of hours */
 #define MAX_GRID 64L                  /* durer_render_options.samples: an n x n grid, n <= 64 */
 #define MAX_SPP (MAX_GRID * MAX_GRID) /* --spp counts samples: n * n */
 #define MAX_THREADS 1024L
@@ -75,7 +75,7 @@ static const cli_option render_options[] = {
     {"size", 0, 1, "W[xH]",
      "image size in pixels (default 512); H defaults to\n"
      "W divided by the camera's aspect, or W.  Each side\n"
-     "at most 65536, at most 2^26 pixels in all",
+     "at most 65536, at most 2^28 pixels in all",
      KEY_SIZE},
     {"spp", 0, 1, "N",
      "samples per pixel, a square number: 1, 4, 9, 16,\n"
@@ -190,7 +190,7 @@ static int add_job(render_args *a, output_kind kind, const char *path)
 static int check_pixels(long width, long height)
 {
     if (width * height <= MAX_PIXELS) return CLI_EXIT_OK;
-    cli_error("--size: %ldx%ld is more than 2^26 pixels", width, height);
+    cli_error("--size: %ldx%ld is more than 2^28 pixels", width, height);
     return CLI_EXIT_INPUT;
 }
 

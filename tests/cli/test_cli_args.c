@@ -122,10 +122,10 @@ static void one_exit_code_rule(void **state)
 {
     char *dir = *state;
     const char *scene = fixture(0, "flat.txt");
-    /* flat.txt leaves the aspect to the image: 65536 x 65536 > 2^26 */
+    /* flat.txt leaves the aspect to the image: 65536 x 65536 > 2^28 */
     expect_exit(2, ARGS("render", scene, "--size", "65536", "-o", path_in(1, dir, "big.ppm")),
-                "--size: 65536x65536 is more than 2^26 pixels");
-    expect_exit(2, ARGS("render", scene, "--size", "65536", "-o", "-", "--format", "ppm"), "2^26");
+                "--size: 65536x65536 is more than 2^28 pixels");
+    expect_exit(2, ARGS("render", scene, "--size", "65536", "-o", "-", "--format", "ppm"), "2^28");
     expect_exit(2, ARGS("render", scene, "--threads", "-1"), "out of range");
     expect_exit(2, ARGS("render", fixture(0, "broken.txt"), "-o", path_in(1, dir, "x.ppm")), "broken.txt:9:");
     expect_exit(1, ARGS("render", scene, "--foo"), "durer: render: unknown option '--foo' (see durer render --help)");

@@ -21,10 +21,10 @@ static void test_usage_errors_exit_1(void **state)
     expect_exit(2, ARGS("render", scene, "--size", "65537"), "out of range");
     expect_exit(2, ARGS("render", scene, "--size", "10x-3"), "out of range");
     expect_exit(1, ARGS("render", scene, "--size", "12y"), "not a whole number");
-    /* each side allowed, but 65536 x 1025 > 2^26 pixels */
-    expect_exit(2, ARGS("render", scene, "--size", "65536x1025", "-o", "/tmp/never.ppm"), "2^26");
+    /* each side allowed, but 65536 x 4097 > 2^28 pixels */
+    expect_exit(2, ARGS("render", scene, "--size", "65536x4097", "-o", "/tmp/never.ppm"), "2^28");
     /* each side allowed, but the height from the aspect (none: square) makes 2^32 */
-    expect_exit(2, ARGS("render", scene, "--size", "65536", "-o", "/tmp/never.ppm"), "2^26");
+    expect_exit(2, ARGS("render", scene, "--size", "65536", "-o", "/tmp/never.ppm"), "2^28");
     expect_exit(2, ARGS("render", scene, "--spp", "0"), "out of range");
     expect_exit(2, ARGS("render", scene, "--spp", "65"), "not a square number");
     expect_exit(2, ARGS("render", scene, "--spp", "4097"), "out of range");
@@ -108,7 +108,7 @@ static void test_help_lists_every_option(void **state)
     static const char *const options[] = {"-o",        "--output",  "--size",  "--spp",   "--jitter", "--seed",
                                           "--threads", "--shadows", "--quiet", "--accel", "--aov",    "--depth",
                                           "--normals", "--help",    "none",    "bvh",     "grid",     "auto",
-                                          "R, G, B",   "Z",         "N.x",     "P.x",     "id",       "2^26",
+                                          "R, G, B",   "Z",         "N.x",     "P.x",     "id",       "2^28",
                                           "65536",     "1..64",     "white",   "black",   "|n.x|",    "no gamma"};
     run_result r;
     size_t k;
