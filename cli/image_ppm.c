@@ -66,6 +66,7 @@ static int netpbm_begin(image_writer *w, const char *header, size_t sample_bytes
     p->bottom_up = bottom_up;
     errno = 0;
     if (fprintf(w->f, header, w->layout.width, w->layout.height) < 0) return failed_write(w);
+    if (!bottom_up) return 0; /* the stream may be a pipe */
     p->header_bytes = ftell(w->f);
     return p->header_bytes < 0 ? failed_write(w) : 0;
 }
