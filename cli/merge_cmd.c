@@ -190,6 +190,10 @@ static int open_tiles(const merge_args *a, tile_set *t)
         }
         t->count++;
         status = check_alike(a, t, k);
+        /* open again when its rows are written: one file at a time per
+         * band, so the open-file limit does not bound the tile count */
+        image_reader_close(t->readers[k]);
+        t->readers[k] = NULL;
     }
     return status == CLI_EXIT_OK ? check_cover(a, t) : status;
 }
@@ -225,7 +229,27 @@ static int output_channels(const merge_args *a, const image_tile_info *info, uns
     return n;
 }
 
-/* Rows [y0, y1) of every tile that crosses them into the band's planes. */
+/* Tile k open again, and still what it was when checked; 0 after a
+ * message if not. */
+static int reopen(const merge_args *a, tile_set *t, int k)
+{
+    image_tile_info now;
+    t->readers[k] = image_reader_open(a->tiles[k], &now, t->err, sizeof t->err);
+    if (!t->readers[k]) {
+        cli_error("%s", t->err);
+        return 0;
+    }
+    if (!same_channels(&now, &t->info[k]) || now.x0 != t->info[k].x0 || now.y0 != t->info[k].y0 ||
+        now.width != t->info[k].width || now.height != t->info[k].height || strcmp(now.scene, t->info[k].scene) != 0 ||
+        strcmp(now.options, t->info[k].options) != 0) {
+        cli_error("%s: changed while being merged", a->tiles[k]);
+        return 0;
+    }
+    return 1;
+}
+
+/* Rows [y0, y1) of every tile that crosses them into the band's planes;
+ * a tile is open from its first band to its last. */
 static int fill_band(const merge_args *a, tile_set *t, int y0, int y1, unsigned char *const *planes)
 {
     const image_tile_info *info = t->info;
@@ -237,9 +261,14 @@ static int fill_band(const merge_args *a, tile_set *t, int y0, int y1, unsigned 
         if (from >= to) continue;
         for (c = 0; c < info[k].channel_count; c++)
             at[c] = planes[c] + (size_t)(from - y0) * line_bytes + (size_t)info[k].x0 * 4;
+        if (!t->readers[k] && !reopen(a, t, k)) return CLI_EXIT_INPUT;
         if (image_reader_rows(t->readers[k], from, to, at, line_bytes) != 0) {
             cli_error("%s: %s", a->tiles[k], t->err);
             return CLI_EXIT_INPUT;
+        }
+        if (to == info[k].y0 + info[k].height) { /* its last rows */
+            image_reader_close(t->readers[k]);
+            t->readers[k] = NULL;
         }
     }
     return CLI_EXIT_OK;

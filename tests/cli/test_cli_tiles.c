@@ -10,6 +10,7 @@
 #include "testutil.h"
 
 #include <stdlib.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #define ARGS(...) ((const char *const[]){__VA_ARGS__, NULL})
@@ -209,6 +210,38 @@ static void merge_is_the_whole_render(void **state)
     }
 }
 
+/* A row a tile, 29 tiles, merged with at most 16 files open: merge opens a
+ * tile for its rows only. */
+static void merge_opens_a_tile_at_a_time(void **state)
+{
+    const char *dir = *state;
+    const char *args[H + 8] = {"merge", "--quiet", "-o", NULL};
+    static char names[H][512];
+    struct rlimit saved, low;
+    run_result r;
+    int y;
+    for (y = 0; y < H; y++) {
+        char bounds[32];
+        snprintf(bounds, sizeof bounds, "0,37,%d,%d", y, y + 1);
+        snprintf(names[y], sizeof names[y], "%s/row%02d.exr", dir, y);
+        render(SCENE, option_sets[2], ARGS("--aov", names[y], "--pixelbounds", bounds));
+        args[4 + y] = names[y];
+    }
+    args[3] = path_in(1, dir, "merged.exr");
+    args[4 + H] = NULL;
+    render(SCENE, option_sets[2], ARGS("--aov", path_in(2, dir, "whole.exr")));
+    assert_int_equal(getrlimit(RLIMIT_NOFILE, &saved), 0);
+    low = saved;
+    low.rlim_cur = 16; /* the spawned merge inherits it */
+    assert_int_equal(setrlimit(RLIMIT_NOFILE, &low), 0);
+    y = run_args(&r, args);
+    assert_int_equal(setrlimit(RLIMIT_NOFILE, &saved), 0);
+    if (y != 0) print_error("merge: %s\n", r.err);
+    assert_int_equal(y, 0);
+    run_result_free(&r);
+    expect_same_file(path_in(2, dir, "whole.exr"), path_in(1, dir, "merged.exr"));
+}
+
 /* merge with tiles 0..4 but `replace`'s path for tile `at` (NULL: left
  * out); exit 2, `says` in the message, and no output nor temporary left. */
 static void expect_refused(const char *dir, int at, const char *replace, const char *says)
@@ -273,6 +306,7 @@ int main(void)
         WITH_FOLDER(exr_tile_says_where_and_what),
         WITH_FOLDER(merge_is_the_whole_render),
         WITH_FOLDER(merge_refuses_bad_tiles),
+        WITH_FOLDER(merge_opens_a_tile_at_a_time),
 #endif
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
