@@ -210,29 +210,30 @@ static void merge_is_the_whole_render(void **state)
     }
 }
 
-/* A row a tile, 29 tiles, merged with at most 16 files open: merge opens a
- * tile for its rows only. */
+/* 20 tiles (19 rows of one row, and the rest) merged with at most 12
+ * files open: merge opens a tile for its rows only. */
+#define ROW_TILES 20
 static void merge_opens_a_tile_at_a_time(void **state)
 {
     const char *dir = *state;
-    const char *args[H + 8] = {"merge", "--quiet", "-o", NULL};
-    static char names[H][512];
+    const char *args[ROW_TILES + 8] = {"merge", "--quiet", "-o", NULL};
+    static char names[ROW_TILES][512];
     struct rlimit saved, low;
     run_result r;
     int y;
-    for (y = 0; y < H; y++) {
+    for (y = 0; y < ROW_TILES; y++) {
         char bounds[32];
-        snprintf(bounds, sizeof bounds, "0,37,%d,%d", y, y + 1);
+        snprintf(bounds, sizeof bounds, "0,37,%d,%d", y, y + 1 < ROW_TILES ? y + 1 : H);
         snprintf(names[y], sizeof names[y], "%s/row%02d.exr", dir, y);
         render(SCENE, option_sets[2], ARGS("--aov", names[y], "--pixelbounds", bounds));
         args[4 + y] = names[y];
     }
     args[3] = path_in(1, dir, "merged.exr");
-    args[4 + H] = NULL;
+    args[4 + ROW_TILES] = NULL;
     render(SCENE, option_sets[2], ARGS("--aov", path_in(2, dir, "whole.exr")));
     assert_int_equal(getrlimit(RLIMIT_NOFILE, &saved), 0);
     low = saved;
-    low.rlim_cur = 16; /* the spawned merge inherits it */
+    low.rlim_cur = 12; /* the spawned merge inherits it */
     assert_int_equal(setrlimit(RLIMIT_NOFILE, &low), 0);
     y = run_args(&r, args);
     assert_int_equal(setrlimit(RLIMIT_NOFILE, &saved), 0);
