@@ -62,10 +62,14 @@ typedef struct image_layout {
     int attribute_count;
 } image_layout;
 
-/* A file being written band by band, top row first (image_writer_begin). */
+#define IMAGE_MAX_CHANNELS 16
+
+/* A file being written band by band, top row first (image_writer_begin).
+ * Its layout's channels are its own copy (their names must outlive it). */
 typedef struct image_writer {
     FILE *f;
     image_layout layout;
+    image_channel channels[IMAGE_MAX_CHANNELS];
     int rows_done;
     int failed;
     char *err;
@@ -144,7 +148,6 @@ int image_write_pfm(FILE *f, const image_rgb *image, char *err, size_t err_size)
  * change its pixels (durer render --pixelbounds writes them). */
 #define IMAGE_ATTRIBUTE_SCENE "durerScene"
 #define IMAGE_ATTRIBUTE_OPTIONS "durerOptions"
-#define IMAGE_MAX_CHANNELS 16
 
 /* An EXR file read back (image_exr_read.c, for durer merge): its data
  * window (x0, y0, width, height), display window, channels in the file's

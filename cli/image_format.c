@@ -174,8 +174,8 @@ image_writer *image_writer_begin(FILE *f, image_format format, const image_layou
         snprintf(err, err_size, "unknown image format %d", (int)format);
         return NULL;
     }
-    if (format != IMAGE_EXR && layout->channel_count < 3) {
-        snprintf(err, err_size, "%s needs the channels R, G, B", info->title);
+    if ((format != IMAGE_EXR && layout->channel_count < 3) || layout->channel_count > IMAGE_MAX_CHANNELS) {
+        snprintf(err, err_size, "%s takes R, G, B, or up to %d channels for EXR", info->title, IMAGE_MAX_CHANNELS);
         return NULL;
     }
     w = calloc(1, sizeof *w);
@@ -185,6 +185,8 @@ image_writer *image_writer_begin(FILE *f, image_format format, const image_layou
     }
     w->f = f;
     w->layout = *layout;
+    memcpy(w->channels, layout->channels, (size_t)layout->channel_count * sizeof *w->channels);
+    w->layout.channels = w->channels;
     if (w->layout.full_width == 0) {
         w->layout.x0 = w->layout.y0 = 0;
         w->layout.full_width = layout->width;
@@ -198,6 +200,8 @@ image_writer *image_writer_begin(FILE *f, image_format format, const image_layou
         free(w);
         return NULL;
     }
+    w->layout.attributes = NULL; /* written by begin; the caller's may go */
+    w->layout.attribute_count = 0;
     return w;
 }
 

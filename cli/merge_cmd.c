@@ -20,9 +20,10 @@ enum merge_key { KEY_OUTPUT = CLI_ACCEL + 1, KEY_SRGB, KEY_QUIET };
 
 static const cli_option merge_options[] = {
     {"output", 'o', 1, "OUT",
-     "the whole image; the format follows the extension:\n"
-     "{extensions}.  An .exr keeps every channel of the\n"
-     "tiles; the others take R, G, B",
+     "the whole image; the format follows the\n"
+     "extension: {extensions}.\n"
+     "An .exr keeps every channel of the tiles; the\n"
+     "others take R, G, B",
      KEY_OUTPUT},
     {"srgb", 0, 0, NULL, "8-bit outputs store sRGB-encoded values (as render)", KEY_SRGB},
     {"quiet", 0, 0, NULL, "no report", KEY_QUIET},

@@ -12,7 +12,7 @@
 
 /* Refused before anything is allocated (documented in the help). */
 #define MAX_SIDE 65536L
-#define MAX_PIXELS (1L << 28) /* 16384 x 16384: memory is a band's, but a file of hours */
+#define MAX_PIXELS (1L << 28) /* 16384^2: memory is one band's; this bounds the time and the file */
 #define MAX_GRID 64L                  /* durer_render_options.samples: an n x n grid, n <= 64 */
 #define MAX_SPP (MAX_GRID * MAX_GRID) /* --spp counts samples: n * n */
 #define MAX_THREADS 1024L
