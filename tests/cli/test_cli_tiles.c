@@ -38,7 +38,9 @@ static const char *const *const option_sets[] = {
     ARGS("--jitter", "--spp", "16", "--seed", "77", "--shadows")};
 #define OPTION_SETS (sizeof option_sets / sizeof option_sets[0])
 
+#ifdef DURER_HAVE_EXR
 static const char *const aov_channels[] = {"R", "G", "B", "Z", "N.x", "N.y", "N.z", "P.x", "P.y", "P.z", "id"};
+#endif
 
 /* The tile's files hold the whole files' pixels [x0, x1) x [y0, y1). */
 static void expect_crop(const char *dir, int x0, int x1, int y0, int y1)
