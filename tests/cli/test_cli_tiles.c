@@ -32,10 +32,12 @@ static void render(const char *scene, const char *const *options, const char *co
     run_result_free(&r);
 }
 
-/* Every option that changes pixels, alone and together. */
-static const char *const *const option_sets[] = {
-    ARGS("--spp", "1"), ARGS("--spp", "9"), ARGS("--jitter", "--seed", "5", "--spp", "4"), ARGS("--shadows"),
-    ARGS("--jitter", "--spp", "16", "--seed", "77", "--shadows")};
+/* Every option that changes pixels: none, a regular grid with shadows,
+ * jitter with a seed, and all of them (few: make check runs this file
+ * under valgrind too). */
+static const char *const *const option_sets[] = {ARGS("--spp", "1"), ARGS("--spp", "9", "--shadows"),
+                                                 ARGS("--jitter", "--seed", "5", "--spp", "4"),
+                                                 ARGS("--jitter", "--spp", "16", "--seed", "77", "--shadows")};
 #define OPTION_SETS (sizeof option_sets / sizeof option_sets[0])
 
 #ifdef DURER_HAVE_EXR
@@ -139,7 +141,7 @@ static void exr_tile_says_where_and_what(void **state)
     const char *dir = *state;
     int data[4], display[4];
     char scene[256], options[256], expected[64];
-    render(SCENE, option_sets[4], ARGS("--aov", path_in(0, dir, "t.exr"), "--pixelbounds", "5,23,3,27"));
+    render(SCENE, option_sets[3], ARGS("--aov", path_in(0, dir, "t.exr"), "--pixelbounds", "5,23,3,27"));
     assert_int_equal(read_exr_windows(path_in(0, dir, "t.exr"), data, display, scene, options, sizeof scene), 0);
     assert_true(data[0] == 5 && data[1] == 3 && data[2] == 22 && data[3] == 26);
     assert_true(display[0] == 0 && display[1] == 0 && display[2] == W - 1 && display[3] == H - 1);
@@ -151,7 +153,7 @@ static void exr_tile_says_where_and_what(void **state)
     assert_non_null(strstr(options, "seed 77"));
     assert_non_null(strstr(options, "shadows 1"));
     /* a whole render is no tile: nothing is added to its header */
-    render(SCENE, option_sets[4], ARGS("--aov", path_in(0, dir, "w.exr")));
+    render(SCENE, option_sets[3], ARGS("--aov", path_in(0, dir, "w.exr")));
     assert_int_equal(read_exr_windows(path_in(0, dir, "w.exr"), data, display, scene, options, sizeof scene), 0);
     assert_string_equal(scene, "");
     assert_true(data[2] == W - 1 && display[2] == W - 1);
@@ -188,7 +190,7 @@ static void merge_is_the_whole_render(void **state)
     static const char *const formats[] = {"exr", "pfm", "ppm", "png"};
     const char *dir = *state;
     size_t f;
-    render_tiles(dir, option_sets[4]);
+    render_tiles(dir, option_sets[3]);
     for (f = 0; f < sizeof formats / sizeof formats[0]; f++) {
         char whole[32], merged[32];
         const char *args[12] = {"merge", "--quiet", "-o", NULL};
@@ -198,7 +200,7 @@ static void merge_is_the_whole_render(void **state)
 #endif
         snprintf(whole, sizeof whole, "whole.%s", formats[f]);
         snprintf(merged, sizeof merged, "merged.%s", formats[f]);
-        render(SCENE, option_sets[4],
+        render(SCENE, option_sets[3],
                strcmp(formats[f], "exr") == 0 ? ARGS("--aov", path_in(1, dir, whole)) : ARGS("-o", path_in(1, dir, whole)));
         args[3] = path_in(2, dir, merged);
         for (k = 0; k < TILES; k++) {
@@ -212,9 +214,9 @@ static void merge_is_the_whole_render(void **state)
     }
 }
 
-/* 20 tiles (19 rows of one row, and the rest) merged with at most 12
- * files open: merge opens a tile for its rows only. */
-#define ROW_TILES 20
+/* 16 tiles (15 of one row, and the rest) merged with at most 12 files
+ * open: merge opens a tile for its rows only. */
+#define ROW_TILES 16
 static void merge_opens_a_tile_at_a_time(void **state)
 {
     const char *dir = *state;
