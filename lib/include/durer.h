@@ -344,8 +344,9 @@ DURER_API durer_status durer_scene_bounds(const durer_scene *scene, durer_box *b
 /* ----------------------------------------------------------------- render */
 
 /* Buffers the caller owns, row-major from the top-left pixel (of the
- * render options' region, when one is given); any may be NULL.  Misses: colour = background, depth = +INFINITY, normal and
- * position = 0, object_id = DURER_INVALID_ID.  Hit buffers (depth, normal,
+ * render options' region, when one is given); any may be NULL.  Misses:
+ * colour = background, depth = +INFINITY, normal and position = 0,
+ * object_id = DURER_INVALID_ID.  Hit buffers (depth, normal,
  * object_id, position) come from the ray through the pixel centre, whatever
  * the sampling; colour is the mean of the samples. */
 typedef struct durer_framebuffer {
