@@ -5,6 +5,7 @@
 #include "durer.h"
 
 #include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 
 /* Exit codes: one rule for every command, said by CLI_EXIT_HELP. */
@@ -27,6 +28,7 @@ enum {
 int cli_render(int argc, char **argv);
 int cli_cast(int argc, char **argv);
 int cli_info(int argc, char **argv);
+int cli_merge(int argc, char **argv);
 
 /* "durer: " + message + newline on stderr. */
 void cli_error(const char *fmt, ...)
@@ -116,5 +118,8 @@ const char *cli_scene_name(const char *path);
  * to stderr as "warning: ...".  Returns CLI_EXIT_OK with *out set, or an
  * exit code after printing the error. */
 int cli_open_scene(const char *path, int accel, durer_scene **out);
+/* The same, and *hash the FNV-1a 64-bit hash of the scene file's bytes
+ * (what a tile records of its scene). */
+int cli_open_scene_hashed(const char *path, int accel, durer_scene **out, uint64_t *hash);
 
 #endif
