@@ -200,6 +200,12 @@ typedef enum durer_precision { DURER_PRECISION_DOUBLE = 0, DURER_PRECISION_FLOAT
 DURER_API durer_status durer_scene_set_option(durer_scene *scene, durer_option option, int value);
 /* Read an option's current value (its default if never set); -1 if unknown. */
 DURER_API int durer_scene_get_option(const durer_scene *scene, durer_option option);
+/* Threads the commit builds BVHs with (before commit): 0 = online cores
+ * (the default), 1 = the calling thread only, at most
+ * DURER_MAX_BUILD_THREADS; others: INVALID_ARGUMENT.  The structures built
+ * are the same, to the byte, for any count. */
+#define DURER_MAX_BUILD_THREADS 256
+DURER_API durer_status durer_scene_set_build_threads(durer_scene *scene, int threads);
 
 /* ------------------------------------------------------- appearance, lights */
 

@@ -156,6 +156,17 @@ durer_status durer_scene_set_option(durer_scene *s, durer_option option, int val
     return DURER_OK;
 }
 
+durer_status durer_scene_set_build_threads(durer_scene *s, int threads)
+{
+    durer_status st = dr_check_mutable(s, "durer_scene_set_build_threads");
+    if (st) return st;
+    if (threads < 0 || threads > DURER_MAX_BUILD_THREADS)
+        return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "durer_scene_set_build_threads: threads must be 0..%d, got %d",
+                        DURER_MAX_BUILD_THREADS, threads);
+    s->build_threads = threads;
+    return DURER_OK;
+}
+
 int durer_scene_get_option(const durer_scene *s, durer_option option)
 {
     if (!s || (int)option <= 0 || (int)option >= DR_OPTION_COUNT) return -1;

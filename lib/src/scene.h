@@ -122,6 +122,7 @@ struct durer_scene {
     int committed;
     int options[DR_OPTION_COUNT];
     dr_methods methods;
+    int build_threads; /* durer_scene_set_build_threads: 0 = online cores */
 
     dr_object *objects;
     size_t object_count, object_cap;

@@ -1,10 +1,11 @@
 /* internals.h -- the one door through which unit tests reach the library's
  * internals (lib/src, on the include path of the unit tests): CSG spans,
- * the slab test's error bound and the grid's cell layout, which the public
+ * the slab test's error bound, the grid's cell layout and the BVH's nodes, which the public
  * API does not show.  Everything else is tested through durer.h alone. */
 #ifndef DURER_TEST_INTERNALS_H
 #define DURER_TEST_INTERNALS_H
 
+#include "accel/bvh/build.h"
 #include "accel/grid/grid.h"
 #include "accel/slab.h"
 #include "bounds.h"

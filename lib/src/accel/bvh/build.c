@@ -1,13 +1,16 @@
 /* build.c -- binned SAH construction (Wald 2007), O(N log N), behind the
  * task interface of build.h.  At each task the item centroids are dropped
  * into bins along all three axes in one pass, the surface area heuristic
- * is swept over the bin boundaries, and the items are partitioned in
- * place; the partition also gathers both children's bounds and centroid
- * bounds, so no task needs a pass of its own. */
+ * is swept over the bin boundaries, and the items are partitioned; the
+ * partition also gathers both children's bounds and centroid bounds, so no
+ * task needs a pass of its own.  Large tasks do both passes in fixed
+ * chunks over threads (build.h); bins merge exactly (counts and min/max),
+ * so they equal one pass's. */
 #include "vec.h"
 #include "memory.h"
 #include "accel/bvh/build.h"
 #include "scene.h"
+#include "threads.h"
 
 #include <float.h>
 #include <string.h>
@@ -99,6 +102,13 @@ typedef struct bin {
     uint32_t count;
 } bin;
 
+struct dr_bvh_chunk {
+    bin bins[3][BINS];
+    build_task left, right; /* a chunk's share of both sides' bounds */
+    uint32_t left_count;      /* of its items, how many go left */
+    uint32_t left_to, right_to; /* where its two runs go in items */
+};
+
 /* Bins per axis: fewer for small nodes, where the sweep would dominate. */
 static int bins_for(uint32_t count) { return count >= BINS ? BINS : (count < 4 ? 4 : (int)count); }
 
@@ -141,32 +151,90 @@ static void bins_of(const binner *bn, const fbox *b, int out[4])
 }
 #endif
 
-static split best_split(const builder *bd, const build_task *t)
+static void bins_empty(bin bins[3][BINS], int nb)
+{
+    int k, b;
+    for (k = 0; k < 3; k++)
+        for (b = 0; b < nb; b++) {
+            fbox_empty(&bins[k][b].b);
+            bins[k][b].count = 0;
+        }
+}
+
+static void bin_items(const builder *bd, const binner *bn, uint32_t begin, uint32_t end, bin bins[3][BINS])
+{
+    uint32_t i;
+    int k;
+    for (i = begin; i < end; i++) {
+        const fbox *ib = &bd->items[i].b;
+        int at[4];
+        bins_of(bn, ib, at);
+        for (k = 0; k < 3; k++) {
+            bins[k][at[k]].count++;
+            fbox_grow(&bins[k][at[k]].b, ib);
+        }
+    }
+}
+
+/* A chunked pass over task t: chunk c is items [t->begin + c * DR_BVH_CHUNK, ...). */
+typedef struct chunk_pass {
+    builder *bd;
+    const build_task *t;
+    binner bn;
+    int nb;
+} chunk_pass;
+
+static uint32_t chunk_begin(const build_task *t, int c) { return t->begin + (uint32_t)c * DR_BVH_CHUNK; }
+static uint32_t chunk_end(const build_task *t, int c)
+{
+    uint32_t e = chunk_begin(t, c) + DR_BVH_CHUNK;
+    return e < t->end ? e : t->end;
+}
+static int chunks_of(const build_task *t) { return (int)((t->end - t->begin + DR_BVH_CHUNK - 1) / DR_BVH_CHUNK); }
+
+static void bin_chunk(void *ctx, int c)
+{
+    const chunk_pass *p = (const chunk_pass *)ctx;
+    bins_empty(p->bd->chunks[c].bins, p->nb);
+    bin_items(p->bd, &p->bn, chunk_begin(p->t, c), chunk_end(p->t, c), p->bd->chunks[c].bins);
+}
+
+/* The bins of t: one pass, or chunks over threads merged in order. */
+static void bin_task(builder *bd, const build_task *t, const binner *bn, int nb, bin bins[3][BINS])
+{
+    bins_empty(bins, nb);
+    if (t->end - t->begin < DR_BVH_CHUNKED) {
+        bin_items(bd, bn, t->begin, t->end, bins);
+    } else {
+        chunk_pass p;
+        int c, k, b, n = chunks_of(t);
+        p.bd = bd;
+        p.t = t;
+        p.bn = *bn;
+        p.nb = nb;
+        dr_parallel_for(bd->threads, n, bin_chunk, NULL, &p);
+        for (c = 0; c < n; c++)
+            for (k = 0; k < 3; k++)
+                for (b = 0; b < nb; b++) {
+                    bins[k][b].count += bd->chunks[c].bins[k][b].count;
+                    fbox_grow(&bins[k][b].b, &bd->chunks[c].bins[k][b].b);
+                }
+    }
+}
+
+static split best_split(builder *bd, const build_task *t)
 {
     bin bins[3][BINS];
     binner bn;
     split best;
-    uint32_t i, count = t->end - t->begin;
+    uint32_t count = t->end - t->begin;
     int k, b, nb = bins_for(count);
     float node_area = dr_fbox_half_area(&t->bounds), raw_best = FLT_MAX;
     best.axis = -1;
     best.bin = 0;
     best.cost = FLT_MAX;
     binner_init(&bn, &t->centroids, nb);
-    for (k = 0; k < 3; k++)
-        for (b = 0; b < nb; b++) {
-            fbox_empty(&bins[k][b].b);
-            bins[k][b].count = 0;
-        }
-    for (i = t->begin; i < t->end; i++) {
-        const fbox *ib = &bd->items[i].b;
-        int at[4];
-        bins_of(&bn, ib, at);
-        for (k = 0; k < 3; k++) {
-            bins[k][at[k]].count++;
-            fbox_grow(&bins[k][at[k]].b, ib);
-        }
-    }
+    bin_task(bd, t, &bn, nb, bins);
     for (k = 0; k < 3; k++) {
         float right_area[BINS];
         uint32_t right_count[BINS], n = 0;
@@ -200,16 +268,6 @@ static split best_split(const builder *bd, const build_task *t)
 
 /* ----------------------------------------------------------- partition */
 
-static void swap_items(builder *bd, uint32_t i, uint32_t j)
-{
-    build_item t = bd->items[i];
-    uint32_t id = bd->ids[i];
-    bd->items[i] = bd->items[j];
-    bd->items[j] = t;
-    bd->ids[i] = bd->ids[j];
-    bd->ids[j] = id;
-}
-
 static void task_empty(build_task *t)
 {
     fbox_empty(&t->bounds);
@@ -222,32 +280,121 @@ static void task_grow(build_task *t, const fbox *b)
     fbox_grow_centroid(&t->centroids, b);
 }
 
+static void task_merge(build_task *t, const build_task *part)
+{
+    fbox_grow(&t->bounds, &part->bounds);
+    fbox_grow(&t->centroids, &part->centroids);
+}
+
+/* Lomuto's scheme with the swap always done and the boundary moved by the
+ * outcome: [j, i) holds right items, so swapping a right item with
+ * items[j] keeps that true, and nothing depends on a branch the geometry
+ * would make random.  Returns the boundary. */
+static uint32_t partition_in_place(builder *bd, const build_task *t, const binner *bn, build_task *left,
+                                   build_task *right)
+{
+    uint32_t i, j = t->begin;
+    for (i = t->begin; i < t->end; i++) {
+        build_item x = bd->items[i];
+        uint32_t id = bd->ids[i];
+        int at[4], goes_left;
+        bins_of(bn, &x.b, at);
+        goes_left = at[t->s.axis] < t->s.bin;
+        bd->items[i] = bd->items[j];
+        bd->ids[i] = bd->ids[j];
+        bd->items[j] = x;
+        bd->ids[j] = id;
+        task_grow(goes_left ? left : right, &x.b);
+        j += (uint32_t)goes_left;
+    }
+    return j;
+}
+
+/* A chunked partition, first pass: each chunk's items go to the same
+ * range of scratch, left ones from its start up and right ones from its
+ * end down. */
+static void split_chunk(void *ctx, int c)
+{
+    const chunk_pass *p = (const chunk_pass *)ctx;
+    builder *bd = p->bd;
+    dr_bvh_chunk *ch = &bd->chunks[c];
+    uint32_t i, begin = chunk_begin(p->t, c), end = chunk_end(p->t, c), lo = begin, hi = end;
+    task_empty(&ch->left);
+    task_empty(&ch->right);
+    for (i = begin; i < end; i++) {
+        const build_item *x = &bd->items[i];
+        int at[4];
+        bins_of(&p->bn, &x->b, at);
+        if (at[p->t->s.axis] < p->t->s.bin) {
+            bd->scratch[lo] = *x;
+            bd->scratch_ids[lo++] = bd->ids[i];
+            task_grow(&ch->left, &x->b);
+        } else {
+            bd->scratch[--hi] = *x;
+            bd->scratch_ids[hi] = bd->ids[i];
+            task_grow(&ch->right, &x->b);
+        }
+    }
+    ch->left_count = lo - begin;
+}
+
+/* Second pass: each chunk's two runs back to their places in items. */
+static void place_chunk(void *ctx, int c)
+{
+    const chunk_pass *p = (const chunk_pass *)ctx;
+    builder *bd = p->bd;
+    const dr_bvh_chunk *ch = &bd->chunks[c];
+    uint32_t begin = chunk_begin(p->t, c), end = chunk_end(p->t, c), nl = ch->left_count;
+    memcpy(bd->items + ch->left_to, bd->scratch + begin, nl * sizeof *bd->items);
+    memcpy(bd->ids + ch->left_to, bd->scratch_ids + begin, nl * sizeof *bd->ids);
+    memcpy(bd->items + ch->right_to, bd->scratch + begin + nl, (end - begin - nl) * sizeof *bd->items);
+    memcpy(bd->ids + ch->right_to, bd->scratch_ids + begin + nl, (end - begin - nl) * sizeof *bd->ids);
+}
+
+static uint32_t partition_chunked(builder *bd, const build_task *t, const binner *bn, build_task *left,
+                                  build_task *right)
+{
+    chunk_pass p;
+    uint32_t to_left = t->begin, to_right = t->begin;
+    int c, n = chunks_of(t);
+    p.bd = bd;
+    p.t = t;
+    p.bn = *bn;
+    p.nb = 0;
+    dr_parallel_for(bd->threads, n, split_chunk, NULL, &p);
+    for (c = 0; c < n; c++) to_right += bd->chunks[c].left_count;
+    for (c = 0; c < n; c++) {
+        dr_bvh_chunk *ch = &bd->chunks[c];
+        uint32_t nl = ch->left_count, size = chunk_end(t, c) - chunk_begin(t, c);
+        task_merge(left, &ch->left);
+        task_merge(right, &ch->right);
+        ch->left_to = to_left;
+        ch->right_to = to_right;
+        to_left += nl;
+        to_right += size - nl;
+    }
+    dr_parallel_for(bd->threads, n, place_chunk, NULL, &p);
+    return to_left;
+}
+
 /* Split a task's items by its split: bin < s.bin to the front (the first half when
  * s.axis is -1), gathering both sides' bounds on the way. */
 static void partition(builder *bd, const build_task *task, build_task *left, build_task *right)
 {
     const build_task copy = *task, *t = &copy; /* left may be task itself */
-    uint32_t i = t->begin, j = t->end;
+    uint32_t i, j;
     task_empty(left);
     task_empty(right);
     if (t->s.axis >= 0) {
-        /* Lomuto's scheme with the swap always done and the boundary moved
-         * by the outcome: [j, i) holds right items, so swapping a right
-         * item with items[j] keeps that true, and nothing depends on a
-         * branch the geometry would make random. */
         binner bn;
         binner_init(&bn, &t->centroids, bins_for(t->end - t->begin));
-        for (j = i; i < t->end; i++) {
-            int at[4];
-            bins_of(&bn, &bd->items[i].b, at);
-            swap_items(bd, i, j);
-            j += at[t->s.axis] < t->s.bin;
-        }
+        j = t->end - t->begin < DR_BVH_CHUNKED ? partition_in_place(bd, t, &bn, left, right)
+                                                 : partition_chunked(bd, t, &bn, left, right);
     } else {
         j = t->begin + (t->end - t->begin) / 2;
+        for (i = t->begin; i < j; i++) task_grow(left, &bd->items[i].b);
+        for (; i < t->end; i++) task_grow(right, &bd->items[i].b);
     }
-    for (i = t->begin; i < j; i++) task_grow(left, &bd->items[i].b);
-    for (; i < t->end; i++) task_grow(right, &bd->items[i].b);
     left->begin = t->begin;
     left->end = right->begin = j;
     right->end = t->end;
@@ -260,7 +407,7 @@ static void partition(builder *bd, const build_task *task, build_task *left, bui
  * a leaf: few enough items, and no split the SAH finds cheaper.  A node
  * that must split without an SAH split (all centroids equal, or too deep)
  * is halved by count. */
-static void decide(const builder *bd, build_task *t)
+static void decide(builder *bd, build_task *t)
 {
     uint32_t count = t->end - t->begin;
     t->s.axis = -1;
@@ -278,44 +425,85 @@ void dr_bvh_split_task(builder *bd, const build_task *t, build_task *left, build
     decide(bd, right);
 }
 
-void dr_bvh_root(const builder *bd, build_task *root)
+/* The items of one chunk of all n, and their share of the root's bounds. */
+typedef struct item_source {
+    builder *bd;
+    const durer_box *boxes;
+    const double *v;
+    size_t stride;
+    const uint32_t *idx;
+    build_task *parts;
+} item_source;
+
+static void make_items(void *ctx, int c)
 {
-    size_t i;
-    task_empty(root);
-    for (i = 0; i < bd->n; i++) task_grow(root, &bd->items[i].b);
-    root->begin = 0;
-    root->end = (uint32_t)bd->n;
-    root->depth = 0;
-    decide(bd, root);
+    const item_source *src = (const item_source *)ctx;
+    builder *bd = src->bd;
+    size_t i, begin = (size_t)c * DR_BVH_CHUNK, end = begin + DR_BVH_CHUNK < bd->n ? begin + DR_BVH_CHUNK : bd->n;
+    build_task *part = &src->parts[c];
+    task_empty(part);
+    for (i = begin; i < end; i++) {
+        if (src->boxes) {
+            fbox_outward(&bd->items[i].b, src->boxes[i].min, src->boxes[i].max);
+        } else {
+            const uint32_t *t = src->idx + 3 * i;
+            durer_vec3 a = dr_vertex_at(src->v, src->stride, t[0]), b = dr_vertex_at(src->v, src->stride, t[1]),
+                       c3 = dr_vertex_at(src->v, src->stride, t[2]);
+            fbox_outward(&bd->items[i].b, dr_vmin(a, dr_vmin(b, c3)), dr_vmax(a, dr_vmax(b, c3)));
+        }
+        bd->ids[i] = (uint32_t)i;
+        task_grow(part, &bd->items[i].b);
+    }
 }
 
 durer_status dr_bvh_builder_init(durer_scene *s, builder *bd, const durer_box *boxes, const double *v, size_t stride,
-                                 const uint32_t *idx, size_t n, int max_leaf, uint32_t *ids)
+                                 const uint32_t *idx, size_t n, int max_leaf, int threads, uint32_t *ids)
 {
-    size_t i;
+    item_source src;
+    size_t c, chunks = (n + DR_BVH_CHUNK - 1) / DR_BVH_CHUNK, parts_size = chunks * sizeof *src.parts;
     memset(bd, 0, sizeof *bd);
     if (n > 0x7FFFFFFFu) return dr_error(s, DURER_ERROR_LIMIT, "bvh: more than 2^31 items");
-    bd->items = (build_item *)dr_alloc(s, n * sizeof *bd->items);
-    if (!bd->items) return DURER_ERROR_OUT_OF_MEMORY;
     bd->ids = ids;
     bd->n = n;
     bd->max_leaf = max_leaf;
-    for (i = 0; i < n; i++) {
-        if (boxes) {
-            fbox_outward(&bd->items[i].b, boxes[i].min, boxes[i].max);
-        } else {
-            const uint32_t *t = idx + 3 * i;
-            durer_vec3 a = dr_vertex_at(v, stride, t[0]), b = dr_vertex_at(v, stride, t[1]),
-                       c = dr_vertex_at(v, stride, t[2]);
-            fbox_outward(&bd->items[i].b, dr_vmin(a, dr_vmin(b, c)), dr_vmax(a, dr_vmax(b, c)));
-        }
-        ids[i] = (uint32_t)i;
+    bd->threads = threads > 0 ? threads : 1;
+    bd->items = (build_item *)dr_alloc(s, n * sizeof *bd->items);
+    src.parts = (build_task *)dr_alloc(s, parts_size);
+    if (n >= DR_BVH_CHUNKED) {
+        bd->chunk_count = chunks;
+        bd->chunks = (dr_bvh_chunk *)dr_alloc(s, chunks * sizeof *bd->chunks);
+        bd->scratch = (build_item *)dr_alloc(s, n * sizeof *bd->scratch);
+        bd->scratch_ids = (uint32_t *)dr_alloc(s, n * sizeof *bd->scratch_ids);
     }
+    if (!bd->items || !src.parts || (n >= DR_BVH_CHUNKED && (!bd->chunks || !bd->scratch || !bd->scratch_ids))) {
+        if (src.parts) dr_free(s, src.parts, parts_size);
+        dr_bvh_builder_free(s, bd);
+        return DURER_ERROR_OUT_OF_MEMORY;
+    }
+    src.bd = bd;
+    src.boxes = boxes;
+    src.v = v;
+    src.stride = stride;
+    src.idx = idx;
+    dr_parallel_for(n >= DR_BVH_CHUNKED ? bd->threads : 1, (int)chunks, make_items, NULL, &src);
+    task_empty(&bd->root);
+    for (c = 0; c < chunks; c++) task_merge(&bd->root, &src.parts[c]);
+    dr_free(s, src.parts, parts_size);
+    bd->root.begin = 0;
+    bd->root.end = (uint32_t)n;
+    bd->root.depth = 0;
+    decide(bd, &bd->root);
     return DURER_OK;
 }
 
 void dr_bvh_builder_free(durer_scene *s, builder *bd)
 {
     if (bd->items) dr_free(s, bd->items, bd->n * sizeof *bd->items);
+    if (bd->chunks) dr_free(s, bd->chunks, bd->chunk_count * sizeof *bd->chunks);
+    if (bd->scratch) dr_free(s, bd->scratch, bd->n * sizeof *bd->scratch);
+    if (bd->scratch_ids) dr_free(s, bd->scratch_ids, bd->n * sizeof *bd->scratch_ids);
     bd->items = NULL;
+    bd->chunks = NULL;
+    bd->scratch = NULL;
+    bd->scratch_ids = NULL;
 }

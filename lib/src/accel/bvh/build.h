@@ -6,11 +6,23 @@
  * item order, ids[] holding each item's index in the caller's array.
  *
  * Boxes are held as four floats (x, y, z and a zero) so that growing one is
- * a min and a max of four lanes, which compilers vectorise. */
+ * a min and a max of four lanes, which compilers vectorise.
+ *
+ * Threads: a task of DR_BVH_CHUNKED items or more is binned and partitioned
+ * in fixed chunks of items, the chunks spread over bd->threads threads;
+ * smaller tasks are done by the calling thread.  Which algorithm a task
+ * gets depends on its size only, never on the thread count, so the tree is
+ * the same, to the byte, for any number of threads.  Only the thread that
+ * owns the builder may split such large tasks; smaller tasks over disjoint
+ * item ranges may be split by several threads at once. */
 #ifndef DURER_ACCEL_BVH_BUILD_H
 #define DURER_ACCEL_BVH_BUILD_H
 
 #include "accel/bvh/bvh.h"
+
+/* Items per chunk of a chunked pass, and the smallest chunked task. */
+#define DR_BVH_CHUNK 16384u
+#define DR_BVH_CHUNKED (4u * DR_BVH_CHUNK)
 
 typedef struct dr_fbox {
     float lo[4], hi[4];
@@ -35,21 +47,30 @@ typedef struct dr_bvh_item {
     dr_fbox b;
 } dr_bvh_item;
 
+typedef struct dr_bvh_chunk dr_bvh_chunk; /* one chunk's bins or partition (build.c) */
+
 typedef struct dr_bvh_builder {
     dr_bvh_item *items;
     uint32_t *ids; /* the caller's; moves along with items */
     size_t n;
-    int max_leaf;
+    int max_leaf, threads;
+    dr_bvh_task root; /* all items, decided */
+    /* Only when n >= DR_BVH_CHUNKED: where chunked partitions put items
+     * before they go back, and each chunk's results. */
+    dr_bvh_item *scratch;
+    uint32_t *scratch_ids;
+    dr_bvh_chunk *chunks;
+    size_t chunk_count;
 } dr_bvh_builder;
 
 /* Items from n double boxes (boxes) or n triangles (v, stride, idx), rounded
- * outward to floats; ids[i] = i.  Fails only for lack of memory or past
- * 2^31 items. */
+ * outward to floats; ids[i] = i; the root task decided.  Uses up to
+ * `threads` threads (>= 1) here and in every chunked task.  Fails only for
+ * lack of memory or past 2^31 items. */
 durer_status dr_bvh_builder_init(durer_scene *s, dr_bvh_builder *bd, const durer_box *boxes, const double *v,
-                                 size_t stride, const uint32_t *idx, size_t n, int max_leaf, uint32_t *ids);
+                                 size_t stride, const uint32_t *idx, size_t n, int max_leaf, int threads,
+                                 uint32_t *ids);
 void dr_bvh_builder_free(durer_scene *s, dr_bvh_builder *bd);
-/* The task of all items, decided. */
-void dr_bvh_root(const dr_bvh_builder *bd, dr_bvh_task *root);
 /* Split t by its split (halved by count when it has none) into left and
  * right, each decided; left may be t itself. */
 void dr_bvh_split_task(dr_bvh_builder *bd, const dr_bvh_task *t, dr_bvh_task *left, dr_bvh_task *right);

@@ -1,9 +1,18 @@
 /* layout.c -- the wide nodes traversal walks (bvh.h), laid out from the
  * builder's tasks (build.h): Wald et al. 2008's collapse of the binary
  * splits into DR_BVH_WIDTH-wide nodes, done on the fly.  A second layout
- * can take the same builder without touching it. */
+ * can take the same builder without touching it.
+ *
+ * Threads: the nodes over DR_BVH_CHUNKED items or more (the top) are laid
+ * out first by the calling thread, their splits chunked over threads
+ * (build.h); each smaller inner child is a subtree built on its own, the
+ * subtrees spread over threads, then put after the top in the order they
+ * were found.  None of that depends on the thread count, so neither does
+ * the tree. */
 #include "memory.h"
 #include "accel/bvh/build.h"
+#include "scene.h"
+#include "threads.h"
 
 #include <string.h>
 
@@ -45,13 +54,33 @@ static int pick(const dr_bvh_task *kids, int nk, int leaves)
     return best;
 }
 
-/* The wide tree over the root task: a node starts with one inner child and
- * keeps splitting the inner child of largest area until it has
- * DR_BVH_WIDTH children; leaves are items, inner children become nodes of
- * their own.  Slots still free then go to halves of the largest leaves:
- * smaller boxes in a node that is visited anyway.  Returns the number of
- * nodes. */
-static size_t build_nodes(dr_bvh_builder *bd, dr_bvh_node *out, dr_bvh_task *stack, const dr_bvh_task *root)
+/* A node's children from its task kids[0]: keep splitting the inner child
+ * of largest area until there are DR_BVH_WIDTH children; leaves are items,
+ * inner children become nodes of their own.  Slots still free then go to
+ * halves of the largest leaves: smaller boxes in a node that is visited
+ * anyway.  Returns the number of children. */
+static int open_node(dr_bvh_builder *bd, dr_bvh_task kids[DR_BVH_WIDTH])
+{
+    int nk = 1;
+    while (nk < DR_BVH_WIDTH) {
+        int open = pick(kids, nk, 0), leaf = 0;
+        if (open < 0) { /* no inner child left: split leaves into the free slots */
+            open = pick(kids, nk, 1);
+            leaf = 1;
+        }
+        if (open < 0) break;
+        dr_bvh_split_task(bd, &kids[open], &kids[open], &kids[nk]);
+        kids[open].leaf |= leaf;
+        kids[nk].leaf |= leaf;
+        nk++;
+    }
+    return nk;
+}
+
+/* The wide tree over an inner task, depth first, its root at out[0];
+ * inner children are numbered as they are found.  Returns the number of
+ * nodes (at most subtree_bound). */
+static size_t build_subtree(dr_bvh_builder *bd, dr_bvh_node *out, dr_bvh_task *stack, const dr_bvh_task *root)
 {
     size_t next = 1;
     int top = 1;
@@ -60,21 +89,10 @@ static size_t build_nodes(dr_bvh_builder *bd, dr_bvh_node *out, dr_bvh_task *sta
     while (top > 0) {
         dr_bvh_task kids[DR_BVH_WIDTH];
         dr_bvh_node *q;
-        int nk = 1, k;
+        int nk, k;
         kids[0] = stack[--top];
         q = &out[kids[0].node];
-        while (nk < DR_BVH_WIDTH) {
-            int open = pick(kids, nk, 0), leaf = 0;
-            if (open < 0) { /* no inner child left: split leaves into the free slots */
-                open = pick(kids, nk, 1);
-                leaf = 1;
-            }
-            if (open < 0) break;
-            dr_bvh_split_task(bd, &kids[open], &kids[open], &kids[nk]);
-            kids[open].leaf |= leaf;
-            kids[nk].leaf |= leaf;
-            nk++;
-        }
+        nk = open_node(bd, kids);
         for (k = 0; k < DR_BVH_WIDTH; k++) {
             if (k >= nk) {
                 set_empty(q, k);
@@ -90,6 +108,88 @@ static size_t build_nodes(dr_bvh_builder *bd, dr_bvh_node *out, dr_bvh_task *sta
     return next;
 }
 
+/* Nodes a subtree of `items` items can need: every node has two children
+ * or more, and one with fewer than DR_BVH_WIDTH has single items only, so
+ * with A full nodes and B others, 7A + B < items and B <= 7A + 1: fewer
+ * than 4/7 of the items. */
+static size_t subtree_bound(size_t items) { return items / 5 * 3 + 3; }
+
+/* Tasks a depth-first stack holds at once: at most 7 per level and the
+ * last node's children, and the pending inner tasks hold 2 items or more
+ * each. */
+static size_t stack_bound(size_t items)
+{
+    size_t deep = (DR_BVH_WIDTH - 1) * DR_BVH_MAX_DEPTH + DR_BVH_WIDTH, by_items = items / 2 + DR_BVH_WIDTH;
+    return deep < by_items ? deep : by_items;
+}
+
+/* A subtree under the top: its task, the slot of the top node that points
+ * at it, and where its nodes go (base in the shared block, then count). */
+typedef struct subtree {
+    dr_bvh_task task;
+    uint32_t parent;
+    int slot;
+    size_t base, count;
+    dr_bvh_task *stack;
+} subtree;
+
+typedef struct layout {
+    durer_scene *s;
+    dr_bvh_builder *bd;
+    dr_bvh_node *nodes; /* the top, growing, then the shared block */
+    size_t node_count, node_cap;
+    subtree *subtrees;
+    size_t subtree_count, subtree_cap;
+} layout;
+
+/* The top: nodes of DR_BVH_CHUNKED items or more, depth first from the
+ * root; smaller inner children become subtrees. */
+static durer_status build_top(layout *L, dr_bvh_task *stack)
+{
+    int top = 1;
+    stack[0] = L->bd->root;
+    stack[0].node = 0;
+    L->node_count = 1;
+    while (top > 0) {
+        dr_bvh_task kids[DR_BVH_WIDTH];
+        dr_bvh_node *q;
+        int nk, k;
+        durer_status st;
+        kids[0] = stack[--top];
+        nk = open_node(L->bd, kids);
+        if ((st = dr_reserve(L->s, (void **)&L->nodes, &L->node_cap, L->node_count + DR_BVH_WIDTH, sizeof *L->nodes)) ||
+            (st = dr_reserve(L->s, (void **)&L->subtrees, &L->subtree_cap, L->subtree_count + DR_BVH_WIDTH,
+                             sizeof *L->subtrees)))
+            return st;
+        q = &L->nodes[kids[0].node];
+        for (k = 0; k < DR_BVH_WIDTH; k++) {
+            if (k >= nk) {
+                set_empty(q, k);
+            } else if (kids[k].leaf) {
+                set_child(q, k, &kids[k].bounds, kids[k].begin, kids[k].end - kids[k].begin);
+            } else if (kids[k].end - kids[k].begin >= DR_BVH_CHUNKED) {
+                set_child(q, k, &kids[k].bounds, (uint32_t)L->node_count, 0);
+                stack[top] = kids[k];
+                stack[top++].node = (uint32_t)L->node_count++;
+            } else {
+                subtree *t = &L->subtrees[L->subtree_count++];
+                set_child(q, k, &kids[k].bounds, DR_BVH_EMPTY, 0); /* set once the subtree has its place */
+                t->task = kids[k];
+                t->parent = kids[0].node;
+                t->slot = k;
+            }
+        }
+    }
+    return DURER_OK;
+}
+
+static void run_subtree(void *ctx, int i)
+{
+    layout *L = (layout *)ctx;
+    subtree *t = &L->subtrees[i];
+    t->count = build_subtree(L->bd, L->nodes + t->base, t->stack, &t->task);
+}
+
 /* Nodes live in a 64-byte aligned block: room for `count` of them.
  * `optional`: a failure is no error (the caller does without). */
 static int alloc_nodes(durer_scene *s, dr_bvh *b, size_t count, int optional)
@@ -101,29 +201,80 @@ static int alloc_nodes(durer_scene *s, dr_bvh *b, size_t count, int optional)
     return 1;
 }
 
+/* The subtrees, each in its own room of one block after the top, then
+ * moved down to follow each other, their inner refs and their parents'
+ * slots pointing at where they end up. */
+static durer_status build_subtrees(layout *L, dr_bvh *out)
+{
+    size_t i, next, rooms = L->node_count, stacks = 0, stack_size;
+    dr_bvh_task *stack;
+    durer_status st = DURER_OK;
+    for (i = 0; i < L->subtree_count; i++) {
+        size_t items = L->subtrees[i].task.end - L->subtrees[i].task.begin;
+        L->subtrees[i].base = rooms;
+        rooms += subtree_bound(items);
+        stacks += stack_bound(items);
+    }
+    stack_size = stacks * sizeof *stack;
+    stack = (dr_bvh_task *)dr_alloc(L->s, stack_size);
+    if (!stack || !alloc_nodes(L->s, out, rooms, 0)) {
+        if (stack) dr_free(L->s, stack, stack_size);
+        return DURER_ERROR_OUT_OF_MEMORY;
+    }
+    memcpy(out->nodes, L->nodes, L->node_count * sizeof *L->nodes);
+    dr_free(L->s, L->nodes, L->node_cap * sizeof *L->nodes);
+    L->nodes = out->nodes;
+    L->node_cap = 0;
+    for (stacks = 0, i = 0; i < L->subtree_count; i++) {
+        L->subtrees[i].stack = stack + stacks;
+        stacks += stack_bound(L->subtrees[i].task.end - L->subtrees[i].task.begin);
+    }
+    st = dr_parallel_for(L->bd->n >= DR_BVH_CHUNKED ? L->bd->threads : 1, (int)L->subtree_count, run_subtree, NULL,
+                         L);
+    dr_free(L->s, stack, stack_size);
+    for (next = L->node_count, i = 0; i < L->subtree_count; i++) {
+        const subtree *t = &L->subtrees[i];
+        size_t k;
+        memmove(out->nodes + next, out->nodes + t->base, t->count * sizeof *out->nodes);
+        for (k = next; k < next + t->count; k++) {
+            int c;
+            for (c = 0; c < DR_BVH_WIDTH; c++)
+                if (out->nodes[k].count[c] == 0 && out->nodes[k].ref[c] != DR_BVH_EMPTY)
+                    out->nodes[k].ref[c] += (uint32_t)next;
+        }
+        out->nodes[t->parent].ref[t->slot] = (uint32_t)next;
+        next += t->count;
+    }
+    out->node_count = next;
+    return st;
+}
+
 /* Lay out the nodes over the builder's items, keeping the leaf order in
  * out->items.  A root that is a leaf still gets a node (one child). */
 static durer_status lay_out(durer_scene *s, dr_bvh_builder *bd, dr_bvh *out)
 {
-    dr_bvh_task root, *stack;
-    size_t i, n = bd->n, stack_size = ((DR_BVH_WIDTH - 1) * DR_BVH_MAX_DEPTH + DR_BVH_WIDTH) * sizeof *stack;
-    dr_bvh_root(bd, &root);
-    /* Every node but the root holds an inner node's range: at most n. */
-    stack = (dr_bvh_task *)dr_alloc(s, stack_size);
-    if (!stack || !alloc_nodes(s, out, n + 1, 0)) {
-        if (stack) dr_free(s, stack, stack_size);
-        return DURER_ERROR_OUT_OF_MEMORY;
-    }
-    if (root.leaf) {
-        set_child(out->nodes, 0, &root.bounds, 0, (uint32_t)n);
+    const dr_bvh_task *root = &bd->root;
+    size_t i, n = bd->n, stack_size = stack_bound(n) * sizeof(dr_bvh_task);
+    dr_bvh_task *stack;
+    layout L;
+    durer_status st;
+    if (root->leaf) {
+        if (!alloc_nodes(s, out, 1, 0)) return DURER_ERROR_OUT_OF_MEMORY;
+        set_child(out->nodes, 0, &root->bounds, 0, (uint32_t)n);
         for (i = 1; i < DR_BVH_WIDTH; i++) set_empty(out->nodes, (int)i);
         out->node_count = 1;
-    } else {
-        root.leaf = 0;
-        out->node_count = build_nodes(bd, out->nodes, stack, &root);
+        return DURER_OK;
     }
-    dr_free(s, stack, stack_size);
-    if (out->node_count < n + 1) { /* keep only what the tree uses */
+    memset(&L, 0, sizeof L);
+    L.s = s;
+    L.bd = bd;
+    stack = (dr_bvh_task *)dr_alloc(s, stack_size);
+    st = stack ? build_top(&L, stack) : DURER_ERROR_OUT_OF_MEMORY;
+    if (stack) dr_free(s, stack, stack_size);
+    if (st == DURER_OK) st = build_subtrees(&L, out);
+    if (L.node_cap) dr_free(s, L.nodes, L.node_cap * sizeof *L.nodes);
+    if (L.subtrees) dr_free(s, L.subtrees, L.subtree_cap * sizeof *L.subtrees);
+    if (st == DURER_OK && out->block_size > out->node_count * sizeof(dr_bvh_node) + 64) { /* keep only what the tree uses */
         dr_bvh tight = *out;
         if (alloc_nodes(s, &tight, out->node_count, 1)) {
             memcpy(tight.nodes, out->nodes, out->node_count * sizeof *out->nodes);
@@ -131,7 +282,13 @@ static durer_status lay_out(durer_scene *s, dr_bvh_builder *bd, dr_bvh *out)
             *out = tight;
         }
     }
-    return DURER_OK;
+    return st;
+}
+
+/* The thread count a scene's commit builds with. */
+static int build_threads(const durer_scene *s)
+{
+    return s->build_threads ? s->build_threads : dr_online_cores();
 }
 
 /* Items from double boxes (boxes) or from triangles (v, idx). */
@@ -146,7 +303,7 @@ static durer_status build(durer_scene *s, const durer_box *boxes, const double *
     out->items = (uint32_t *)dr_alloc(s, n * sizeof *out->items);
     if (!out->items) return DURER_ERROR_OUT_OF_MEMORY;
     out->item_count = n;
-    st = dr_bvh_builder_init(s, &bd, boxes, v, stride, idx, n, max_leaf, out->items);
+    st = dr_bvh_builder_init(s, &bd, boxes, v, stride, idx, n, max_leaf, build_threads(s), out->items);
     if (st == DURER_OK) st = lay_out(s, &bd, out);
     dr_bvh_builder_free(s, &bd);
     if (st != DURER_OK) dr_bvh_release(s, out);

@@ -1,0 +1,249 @@
+/* test_bvh_build.c -- the BVH build is the same for any thread count: the
+ * node arrays and leaf order of builds on 1, 2, 3 and 8 threads are equal
+ * byte for byte (meshes and box sets both below and above the size where
+ * tasks are split in chunks over threads), every tree holds each item once
+ * in a leaf whose box holds the item's box, and committed scenes built on
+ * different thread counts cast brute force's answers.  Plus the option's
+ * bad values. */
+#include "accel_scenes.h"
+#include "internals.h"
+
+static const int thread_counts[] = {1, 2, 3, 8};
+#define THREAD_COUNTS ((int)(sizeof thread_counts / sizeof thread_counts[0]))
+
+/* A noisy n x n height field's vertices and indices (2 n^2 triangles). */
+typedef struct field {
+    double *v; /* xyz */
+    uint32_t *idx;
+    size_t nv, nt;
+} field;
+
+static field make_field(int n, uint64_t seed)
+{
+    field f;
+    rng r;
+    int i, j;
+    size_t k = 0;
+    r.s = seed * 0x9E3779B97F4A7C15ull + 1;
+    f.nv = (size_t)(n + 1) * (n + 1);
+    f.nt = (size_t)2 * n * n;
+    f.v = (double *)malloc(3 * f.nv * sizeof *f.v);
+    f.idx = (uint32_t *)malloc(3 * f.nt * sizeof *f.idx);
+    assert_non_null(f.v);
+    assert_non_null(f.idx);
+    for (j = 0; j <= n; j++)
+        for (i = 0; i <= n; i++) {
+            double *p = f.v + 3 * ((size_t)j * (n + 1) + i);
+            p[0] = (double)i / n;
+            p[1] = (double)j / n;
+            p[2] = 0.05 * sin(9.0 * i / n) + 0.01 * rnd(&r);
+        }
+    for (j = 0; j < n; j++)
+        for (i = 0; i < n; i++) {
+            uint32_t a = (uint32_t)(j * (n + 1) + i), b = a + 1, c = a + (uint32_t)(n + 1), d = c + 1;
+            uint32_t t[6] = {a, b, d, a, d, c};
+            memcpy(f.idx + k, t, sizeof t);
+            k += 6;
+        }
+    return f;
+}
+
+static void free_field(field *f)
+{
+    free(f->v);
+    free(f->idx);
+}
+
+/* The double box of item i: a given box, or triangle i's vertices. */
+static durer_box item_box(const durer_box *boxes, const field *f, uint32_t i)
+{
+    durer_box b;
+    int k;
+    if (boxes) return boxes[i];
+    b.min = b.max = tv3(f->v[3 * f->idx[3 * i]], f->v[3 * f->idx[3 * i] + 1], f->v[3 * f->idx[3 * i] + 2]);
+    for (k = 1; k < 3; k++) {
+        const double *p = f->v + 3 * f->idx[3 * i + k];
+        b.min = tv3(fmin(b.min.x, p[0]), fmin(b.min.y, p[1]), fmin(b.min.z, p[2]));
+        b.max = tv3(fmax(b.max.x, p[0]), fmax(b.max.y, p[1]), fmax(b.max.z, p[2]));
+    }
+    return b;
+}
+
+/* Child c of node q holds box b (float bounds are rounded outward). */
+static void expect_holds(const dr_bvh_node *q, int c, durer_box b)
+{
+    assert_true(q->b[0][c] <= b.min.x && q->b[1][c] <= b.min.y && q->b[2][c] <= b.min.z);
+    assert_true(q->b[3][c] >= b.max.x && q->b[4][c] >= b.max.y && q->b[5][c] >= b.max.z);
+}
+
+/* Every item in exactly one leaf, inside its leaf's box; every inner
+ * child's box holds its node's boxes; every node reached once. */
+static void expect_sound(const dr_bvh *t, const durer_box *boxes, const field *f, size_t n)
+{
+    unsigned char *seen = (unsigned char *)calloc(n, 1), *reached = (unsigned char *)calloc(t->node_count, 1);
+    size_t k, items = 0;
+    assert_non_null(seen);
+    assert_non_null(reached);
+    assert_int_equal(t->item_count, n);
+    reached[0] = 1;
+    for (k = 0; k < t->node_count; k++) {
+        const dr_bvh_node *q = &t->nodes[k];
+        int c;
+        for (c = 0; c < DR_BVH_WIDTH; c++) {
+            uint32_t i;
+            if (q->ref[c] == DR_BVH_EMPTY) continue;
+            if (q->count[c] == 0) { /* inner: children come after their parent */
+                const dr_bvh_node *kid = &t->nodes[q->ref[c]];
+                int g;
+                assert_true(q->ref[c] > k && q->ref[c] < t->node_count && !reached[q->ref[c]]);
+                reached[q->ref[c]] = 1;
+                for (g = 0; g < DR_BVH_WIDTH; g++) {
+                    durer_box b;
+                    if (kid->ref[g] == DR_BVH_EMPTY) continue;
+                    b.min = tv3(kid->b[0][g], kid->b[1][g], kid->b[2][g]);
+                    b.max = tv3(kid->b[3][g], kid->b[4][g], kid->b[5][g]);
+                    expect_holds(q, c, b);
+                }
+                continue;
+            }
+            assert_true((size_t)q->ref[c] + q->count[c] <= n);
+            for (i = q->ref[c]; i < q->ref[c] + q->count[c]; i++) {
+                uint32_t item = t->items[i];
+                assert_true(item < n && !seen[item]);
+                seen[item] = 1;
+                items++;
+                expect_holds(q, c, item_box(boxes, f, item));
+            }
+        }
+    }
+    for (k = 0; k < t->node_count; k++) assert_true(reached[k]);
+    assert_int_equal(items, n);
+    free(seen);
+    free(reached);
+}
+
+/* Builds on every thread count equal the one-thread build, byte for byte. */
+static void expect_same_trees(const durer_box *boxes, const field *f, size_t n, int max_leaf)
+{
+    dr_bvh trees[THREAD_COUNTS];
+    durer_scene *s[THREAD_COUNTS];
+    int k;
+    for (k = 0; k < THREAD_COUNTS; k++) {
+        s[k] = durer_scene_create();
+        assert_non_null(s[k]);
+        assert_int_equal(durer_scene_set_build_threads(s[k], thread_counts[k]), DURER_OK);
+        if (boxes) assert_int_equal(dr_bvh_build(s[k], boxes, n, max_leaf, &trees[k]), DURER_OK);
+        else assert_int_equal(dr_bvh_build_triangles(s[k], f->v, 3, f->idx, n, max_leaf, &trees[k]), DURER_OK);
+    }
+    expect_sound(&trees[0], boxes, f, n);
+    for (k = 1; k < THREAD_COUNTS; k++) {
+        assert_int_equal(trees[k].node_count, trees[0].node_count);
+        assert_int_equal(trees[k].item_count, trees[0].item_count);
+        assert_memory_equal(trees[k].nodes, trees[0].nodes, trees[0].node_count * sizeof *trees[0].nodes);
+        assert_memory_equal(trees[k].items, trees[0].items, trees[0].item_count * sizeof *trees[0].items);
+    }
+    for (k = 0; k < THREAD_COUNTS; k++) {
+        dr_bvh_release(s[k], &trees[k]);
+        durer_scene_free(s[k]);
+    }
+}
+
+static void test_mesh_trees_equal_for_any_thread_count(void **state)
+{
+    static const int sides[] = {3, 40, 120, 330}; /* 18 .. 217800 triangles: the last is chunked */
+    size_t k;
+    (void)state;
+    for (k = 0; k < sizeof sides / sizeof sides[0]; k++) {
+        field f = make_field(sides[k], k + 1);
+        expect_same_trees(NULL, &f, f.nt, 4);
+        free_field(&f);
+    }
+}
+
+/* Boxes, as the group level builds over members: random sizes, many
+ * crowded together and many equal (so some tasks halve by count). */
+static void test_box_trees_equal_for_any_thread_count(void **state)
+{
+    static const size_t counts[] = {1, 9, 5000, 3 * DR_BVH_CHUNKED / 2};
+    size_t k, i;
+    (void)state;
+    for (k = 0; k < sizeof counts / sizeof counts[0]; k++) {
+        durer_box *boxes = (durer_box *)malloc(counts[k] * sizeof *boxes);
+        rng r;
+        assert_non_null(boxes);
+        r.s = 77 + k;
+        for (i = 0; i < counts[k]; i++) {
+            double size = rnd(&r) < 0.1 ? rnd_in(&r, 1, 50) : rnd_in(&r, 0, 0.1);
+            durer_vec3 c = i % 5 == 0 ? tv3(1, 2, 3) : tv3(rnd_in(&r, -100, 100), rnd_in(&r, -10, 10), rnd(&r));
+            boxes[i].min = tv3(c.x - size, c.y - size, c.z - size);
+            boxes[i].max = tv3(c.x + size, c.y + 2 * size, c.z + size);
+        }
+        expect_same_trees(boxes, NULL, counts[k], 1);
+        free(boxes);
+    }
+}
+
+/* A committed mesh of 2 x 200^2 triangles, built on 1 and on 3 threads,
+ * casts brute force's answers. */
+static void big_field(durer_scene *s, uint64_t seed) { add_height_field(s, DURER_ROOT_GROUP, 200, 10, 0.5, seed); }
+
+static void test_casts_agree_for_any_thread_count(void **state)
+{
+    durer_scene *sc[3];
+    rng r;
+    int k, hits = 0;
+    (void)state;
+    sc[0] = durer_scene_create();
+    assert_int_equal(durer_scene_set_option(sc[0], DURER_OPTION_ACCEL, DURER_ACCEL_NONE), DURER_OK);
+    for (k = 1; k < 3; k++) {
+        sc[k] = durer_scene_create();
+        assert_int_equal(durer_scene_set_option(sc[k], DURER_OPTION_ACCEL, DURER_ACCEL_BVH), DURER_OK);
+        assert_int_equal(durer_scene_set_build_threads(sc[k], k == 1 ? 1 : 3), DURER_OK);
+    }
+    for (k = 0; k < 3; k++) {
+        big_field(sc[k], 5);
+        assert_int_equal(durer_scene_commit(sc[k]), DURER_OK);
+    }
+    r.s = 99;
+    for (k = 0; k < 300; k++) {
+        durer_ray ray = tray(tv3(rnd_in(&r, -2, 12), rnd_in(&r, -2, 12), rnd_in(&r, 1, 5)),
+                             tv3(rnd_in(&r, -1, 1), rnd_in(&r, -1, 1), rnd_in(&r, -1, -0.05)));
+        durer_hit h[3];
+        int res[3], j;
+        memset(h, 0, sizeof h); /* the padding after front_face too */
+        for (j = 0; j < 3; j++) res[j] = durer_cast(sc[j], &ray, &h[j]);
+        for (j = 1; j < 3; j++) {
+            assert_int_equal(res[j], res[0]);
+            if (res[0] == DURER_HIT) assert_memory_equal(&h[j], &h[0], sizeof h[0]);
+        }
+        hits += res[0] == DURER_HIT;
+    }
+    assert_true(hits > 100);
+    for (k = 0; k < 3; k++) durer_scene_free(sc[k]);
+}
+
+static void test_bad_thread_counts(void **state)
+{
+    durer_scene *s = durer_scene_create();
+    (void)state;
+    assert_int_equal(durer_scene_set_build_threads(NULL, 1), DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_scene_set_build_threads(s, -1), DURER_ERROR_INVALID_ARGUMENT);
+    assert_non_null(strstr(durer_scene_error(s), "durer_scene_set_build_threads"));
+    assert_int_equal(durer_scene_set_build_threads(s, DURER_MAX_BUILD_THREADS + 1), DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_scene_set_build_threads(s, 0), DURER_OK);
+    assert_int_equal(durer_scene_set_build_threads(s, DURER_MAX_BUILD_THREADS), DURER_OK);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    assert_int_equal(durer_scene_set_build_threads(s, 2), DURER_ERROR_COMMITTED);
+    durer_scene_free(s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_mesh_trees_equal_for_any_thread_count),
+        cmocka_unit_test(test_box_trees_equal_for_any_thread_count),
+        cmocka_unit_test(test_casts_agree_for_any_thread_count),
+        cmocka_unit_test(test_bad_thread_counts),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
