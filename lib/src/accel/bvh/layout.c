@@ -77,37 +77,6 @@ static int open_node(dr_bvh_builder *bd, dr_bvh_task kids[DR_BVH_WIDTH])
     return nk;
 }
 
-/* The wide tree over an inner task, depth first, its root at out[0];
- * inner children are numbered as they are found.  Returns the number of
- * nodes (at most subtree_bound). */
-static size_t build_subtree(dr_bvh_builder *bd, dr_bvh_node *out, dr_bvh_task *stack, const dr_bvh_task *root)
-{
-    size_t next = 1;
-    int top = 1;
-    stack[0] = *root;
-    stack[0].node = 0;
-    while (top > 0) {
-        dr_bvh_task kids[DR_BVH_WIDTH];
-        dr_bvh_node *q;
-        int nk, k;
-        kids[0] = stack[--top];
-        q = &out[kids[0].node];
-        nk = open_node(bd, kids);
-        for (k = 0; k < DR_BVH_WIDTH; k++) {
-            if (k >= nk) {
-                set_empty(q, k);
-            } else if (kids[k].leaf) {
-                set_child(q, k, &kids[k].bounds, kids[k].begin, kids[k].end - kids[k].begin);
-            } else {
-                set_child(q, k, &kids[k].bounds, (uint32_t)next, 0);
-                stack[top] = kids[k];
-                stack[top++].node = (uint32_t)next++;
-            }
-        }
-    }
-    return next;
-}
-
 /* Nodes a subtree of `items` items can need: every node has two children
  * or more, and one with fewer than DR_BVH_WIDTH has single items only, so
  * with A full nodes and B others, 7A + B < items and B <= 7A + 1: fewer
@@ -141,6 +110,47 @@ typedef struct layout {
     subtree *subtrees;
     size_t subtree_count, subtree_cap;
 } layout;
+
+/* The wide tree over an inner task, depth first, its root at room[0];
+ * inner children are numbered as they are found.  room holds
+ * subtree_bound nodes, or, with grow set, is grow's node array from
+ * grow->node_count on, grown as needed (only the builder's own thread
+ * allocates).  Sets *count to the number of nodes. */
+static durer_status build_subtree(dr_bvh_builder *bd, layout *grow, dr_bvh_node *room, dr_bvh_task *stack,
+                                  const dr_bvh_task *root, size_t *count)
+{
+    size_t next = 1;
+    int top = 1;
+    stack[0] = *root;
+    stack[0].node = 0;
+    while (top > 0) {
+        dr_bvh_task kids[DR_BVH_WIDTH];
+        dr_bvh_node *q;
+        int nk, k;
+        kids[0] = stack[--top];
+        nk = open_node(bd, kids);
+        if (grow) {
+            durer_status st = dr_reserve(grow->s, (void **)&grow->nodes, &grow->node_cap,
+                                         grow->node_count + next + DR_BVH_WIDTH, sizeof *grow->nodes);
+            if (st) return st;
+            room = grow->nodes + grow->node_count;
+        }
+        q = &room[kids[0].node];
+        for (k = 0; k < DR_BVH_WIDTH; k++) {
+            if (k >= nk) {
+                set_empty(q, k);
+            } else if (kids[k].leaf) {
+                set_child(q, k, &kids[k].bounds, kids[k].begin, kids[k].end - kids[k].begin);
+            } else {
+                set_child(q, k, &kids[k].bounds, (uint32_t)next, 0);
+                stack[top] = kids[k];
+                stack[top++].node = (uint32_t)next++;
+            }
+        }
+    }
+    *count = next;
+    return DURER_OK;
+}
 
 /* The top: nodes of DR_BVH_CHUNKED items or more, depth first from the
  * root; smaller inner children become subtrees. */
@@ -187,7 +197,7 @@ static void run_subtree(void *ctx, int i)
 {
     layout *L = (layout *)ctx;
     subtree *t = &L->subtrees[i];
-    t->count = build_subtree(L->bd, L->nodes + t->base, t->stack, &t->task);
+    build_subtree(L->bd, NULL, L->nodes + t->base, t->stack, &t->task, &t->count); /* a fixed room: cannot fail */
 }
 
 /* Nodes live in a 64-byte aligned block: room for `count` of them.
@@ -201,14 +211,49 @@ static int alloc_nodes(durer_scene *s, dr_bvh *b, size_t count, int optional)
     return 1;
 }
 
-/* The subtrees, each in its own room of one block after the top, then
- * moved down to follow each other, their inner refs and their parents'
- * slots pointing at where they end up. */
-static durer_status build_subtrees(layout *L, dr_bvh *out)
+/* Subtree t, its nodes at `at` with refs local to it, placed there. */
+static void place_subtree(dr_bvh_node *nodes, const subtree *t, size_t at)
 {
-    size_t i, next, rooms = L->node_count, stacks = 0, stack_size;
+    size_t k;
+    for (k = at; k < at + t->count; k++) {
+        int c;
+        for (c = 0; c < DR_BVH_WIDTH; c++)
+            if (nodes[k].count[c] == 0 && nodes[k].ref[c] != DR_BVH_EMPTY) nodes[k].ref[c] += (uint32_t)at;
+    }
+    nodes[t->parent].ref[t->slot] = (uint32_t)at;
+}
+
+/* One thread: each subtree after the last, in the growing array. */
+static durer_status subtrees_in_turn(layout *L)
+{
+    size_t i, stack_size = 0;
     dr_bvh_task *stack;
     durer_status st = DURER_OK;
+    for (i = 0; i < L->subtree_count; i++) {
+        size_t need = stack_bound(L->subtrees[i].task.end - L->subtrees[i].task.begin) * sizeof *stack;
+        stack_size = need > stack_size ? need : stack_size;
+    }
+    stack = (dr_bvh_task *)dr_alloc(L->s, stack_size);
+    if (!stack) return DURER_ERROR_OUT_OF_MEMORY;
+    for (i = 0; i < L->subtree_count && st == DURER_OK; i++) {
+        subtree *t = &L->subtrees[i];
+        st = build_subtree(L->bd, L, NULL, stack, &t->task, &t->count);
+        if (st == DURER_OK) {
+            place_subtree(L->nodes, t, L->node_count);
+            L->node_count += t->count;
+        }
+    }
+    dr_free(L->s, stack, stack_size);
+    return st;
+}
+
+/* Threads: each subtree in its own room of one block after the top, then
+ * moved down to follow the one before; the same nodes as in turn. */
+static durer_status subtrees_at_once(layout *L, int threads)
+{
+    size_t i, next, rooms = L->node_count, stacks = 0, stack_size, block_size;
+    dr_bvh_task *stack;
+    dr_bvh_node *block;
     for (i = 0; i < L->subtree_count; i++) {
         size_t items = L->subtrees[i].task.end - L->subtrees[i].task.begin;
         L->subtrees[i].base = rooms;
@@ -216,37 +261,29 @@ static durer_status build_subtrees(layout *L, dr_bvh *out)
         stacks += stack_bound(items);
     }
     stack_size = stacks * sizeof *stack;
+    block_size = rooms * sizeof *block;
     stack = (dr_bvh_task *)dr_alloc(L->s, stack_size);
-    if (!stack || !alloc_nodes(L->s, out, rooms, 0)) {
+    block = stack ? (dr_bvh_node *)dr_realloc(L->s, L->nodes, L->node_cap * sizeof *L->nodes, block_size) : NULL;
+    if (!block) {
         if (stack) dr_free(L->s, stack, stack_size);
         return DURER_ERROR_OUT_OF_MEMORY;
     }
-    memcpy(out->nodes, L->nodes, L->node_count * sizeof *L->nodes);
-    dr_free(L->s, L->nodes, L->node_cap * sizeof *L->nodes);
-    L->nodes = out->nodes;
-    L->node_cap = 0;
+    L->nodes = block;
+    L->node_cap = rooms;
     for (stacks = 0, i = 0; i < L->subtree_count; i++) {
         L->subtrees[i].stack = stack + stacks;
         stacks += stack_bound(L->subtrees[i].task.end - L->subtrees[i].task.begin);
     }
-    st = dr_parallel_for(L->bd->n >= DR_BVH_CHUNKED ? L->bd->threads : 1, (int)L->subtree_count, run_subtree, NULL,
-                         L);
+    dr_parallel_for(threads, (int)L->subtree_count, run_subtree, NULL, L);
     dr_free(L->s, stack, stack_size);
     for (next = L->node_count, i = 0; i < L->subtree_count; i++) {
         const subtree *t = &L->subtrees[i];
-        size_t k;
-        memmove(out->nodes + next, out->nodes + t->base, t->count * sizeof *out->nodes);
-        for (k = next; k < next + t->count; k++) {
-            int c;
-            for (c = 0; c < DR_BVH_WIDTH; c++)
-                if (out->nodes[k].count[c] == 0 && out->nodes[k].ref[c] != DR_BVH_EMPTY)
-                    out->nodes[k].ref[c] += (uint32_t)next;
-        }
-        out->nodes[t->parent].ref[t->slot] = (uint32_t)next;
+        memmove(L->nodes + next, L->nodes + t->base, t->count * sizeof *L->nodes);
+        place_subtree(L->nodes, t, next);
         next += t->count;
     }
-    out->node_count = next;
-    return st;
+    L->node_count = next;
+    return DURER_OK;
 }
 
 /* Lay out the nodes over the builder's items, keeping the leaf order in
@@ -271,17 +308,15 @@ static durer_status lay_out(durer_scene *s, dr_bvh_builder *bd, dr_bvh *out)
     stack = (dr_bvh_task *)dr_alloc(s, stack_size);
     st = stack ? build_top(&L, stack) : DURER_ERROR_OUT_OF_MEMORY;
     if (stack) dr_free(s, stack, stack_size);
-    if (st == DURER_OK) st = build_subtrees(&L, out);
-    if (L.node_cap) dr_free(s, L.nodes, L.node_cap * sizeof *L.nodes);
-    if (L.subtrees) dr_free(s, L.subtrees, L.subtree_cap * sizeof *L.subtrees);
-    if (st == DURER_OK && out->block_size > out->node_count * sizeof(dr_bvh_node) + 64) { /* keep only what the tree uses */
-        dr_bvh tight = *out;
-        if (alloc_nodes(s, &tight, out->node_count, 1)) {
-            memcpy(tight.nodes, out->nodes, out->node_count * sizeof *out->nodes);
-            dr_free(s, out->block, out->block_size);
-            *out = tight;
-        }
+    if (st == DURER_OK)
+        st = n >= DR_BVH_CHUNKED && bd->threads > 1 ? subtrees_at_once(&L, bd->threads) : subtrees_in_turn(&L);
+    if (st == DURER_OK && !alloc_nodes(s, out, L.node_count, 0)) st = DURER_ERROR_OUT_OF_MEMORY;
+    if (st == DURER_OK) {
+        memcpy(out->nodes, L.nodes, L.node_count * sizeof *L.nodes);
+        out->node_count = L.node_count;
     }
+    if (L.nodes) dr_free(s, L.nodes, L.node_cap * sizeof *L.nodes);
+    if (L.subtrees) dr_free(s, L.subtrees, L.subtree_cap * sizeof *L.subtrees);
     return st;
 }
 
