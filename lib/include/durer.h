@@ -347,6 +347,26 @@ DURER_API int durer_occluded(const durer_scene *scene, const durer_ray *ray);
 /* World-space bounds of every finite object (planes are left out). */
 DURER_API durer_status durer_scene_bounds(const durer_scene *scene, durer_box *bounds);
 
+/* Streams: many rays at once, in any order.  The library sorts them into
+ * coherent bundles itself (by direction octant, then origin and direction
+ * along a Morton curve) and casts the bundles on `threads` threads; each
+ * ray's answer is durer_cast's (or durer_occluded's) for it, to the bit:
+ * results[i] is DURER_HIT, DURER_MISS or that ray's negative status, and
+ * hits[i] is written for a hit only, as durer_cast does.  Return DURER_OK,
+ * or INVALID_ARGUMENT (NULL arrays with n > 0, NULL scene, threads < 0),
+ * NOT_COMMITTED, OUT_OF_MEMORY; n = 0 does nothing.  Memory: about 24
+ * bytes per ray up to 65536 rays, through the scene's allocator, once per
+ * call.  Thread-safe. */
+typedef struct durer_stream_options {
+    int threads; /* 0 = online cores (default); 1 = the calling thread only */
+} durer_stream_options;
+/* Fill *options with the defaults. */
+DURER_API void durer_stream_options_default(durer_stream_options *options);
+DURER_API durer_status durer_cast_stream(const durer_scene *scene, const durer_ray *rays, size_t n, durer_hit *hits,
+                                         int *results, const durer_stream_options *options);
+DURER_API durer_status durer_occluded_stream(const durer_scene *scene, const durer_ray *rays, size_t n, int *results,
+                                             const durer_stream_options *options);
+
 /* ----------------------------------------------------------------- render */
 
 /* Buffers the caller owns, row-major from the top-left pixel; any may be

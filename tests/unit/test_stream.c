@@ -1,0 +1,173 @@
+/* test_stream.c -- durer_cast_stream and durer_occluded_stream give
+ * durer_cast's and durer_occluded's answers ray by ray, to the bit (every
+ * byte of every hit, misses left untouched): randomized mixed scenes under
+ * every structure, a lone mesh (the bundle path), rays coherent and not,
+ * shuffled, with bad rays among them, on one and on three threads, and a
+ * stream longer than one sorted block.  Plus the calls' bad arguments. */
+#include "accel_scenes.h"
+
+#define UNTOUCHED 0xA5 /* the byte every hit starts as */
+
+static durer_vec3 random_dir(rng *r)
+{
+    durer_vec3 d;
+    do d = tv3(rnd_in(r, -1, 1), rnd_in(r, -1, 1), rnd_in(r, -1, 1));
+    while (d.x * d.x + d.y * d.y + d.z * d.z < 1e-4);
+    return d;
+}
+
+/* n rays: a quarter from one eye through a grid (coherent), the rest
+ * random, every 97th bad; then shuffled. */
+static durer_ray *make_rays(size_t n, uint64_t seed, double extent)
+{
+    durer_ray *rays = (durer_ray *)malloc(n * sizeof *rays);
+    rng r;
+    size_t k;
+    assert_non_null(rays);
+    r.s = seed;
+    for (k = 0; k < n; k++) {
+        durer_ray *ray = &rays[k];
+        if (k < n / 4) {
+            size_t side = 64, i = k % side, j = k / side % side;
+            *ray = tray(tv3(0.3 * extent, 0.4 * extent, 2.5 * extent),
+                        tv3(((double)i + 0.5) / side - 0.5, ((double)j + 0.5) / side - 0.5, -1));
+        } else {
+            *ray = tray(tv3(rnd_in(&r, -extent, extent), rnd_in(&r, -extent, extent), rnd_in(&r, -extent, extent)),
+                        random_dir(&r));
+            if (k % 5 == 1) ray->tmin = -INFINITY;
+            if (k % 7 == 3) ray->tmax = rnd_in(&r, 0.5, 2 * extent);
+        }
+        if (k % 97 == 5) ray->direction = tv3(0, 0, 0);
+        if (k % 97 == 11) ray->origin.y = NAN;
+        if (k % 97 == 13) ray->tmin = ray->tmax + 1;
+    }
+    for (k = n; k > 1; k--) {
+        size_t j = (size_t)(rnd(&r) * (double)k);
+        durer_ray t = rays[k - 1];
+        rays[k - 1] = rays[j < k ? j : k - 1];
+        rays[j < k ? j : k - 1] = t;
+    }
+    return rays;
+}
+
+/* The streams against ray-by-ray calls on scene s; returns the hits. */
+static size_t expect_stream_agrees(const durer_scene *s, const durer_ray *rays, size_t n, int threads)
+{
+    durer_hit *hits = (durer_hit *)malloc(n * sizeof *hits), one;
+    int *results = (int *)malloc(n * sizeof *results), *occluded = (int *)malloc(n * sizeof *occluded);
+    durer_stream_options o;
+    size_t k, hit_count = 0;
+    assert_non_null(hits);
+    assert_non_null(results);
+    assert_non_null(occluded);
+    durer_stream_options_default(&o);
+    o.threads = threads;
+    memset(hits, UNTOUCHED, n * sizeof *hits);
+    assert_int_equal(durer_cast_stream(s, rays, n, hits, results, &o), DURER_OK);
+    assert_int_equal(durer_occluded_stream(s, rays, n, occluded, &o), DURER_OK);
+    for (k = 0; k < n; k++) {
+        int res;
+        memset(&one, UNTOUCHED, sizeof one);
+        res = durer_cast(s, &rays[k], &one);
+        if (results[k] != res || memcmp(&hits[k], &one, sizeof one) != 0) {
+            print_error("ray %lu o=(%.17g, %.17g, %.17g) d=(%.17g, %.17g, %.17g): stream %d t=%.17g, cast %d t=%.17g\n",
+                        (unsigned long)k, rays[k].origin.x, rays[k].origin.y, rays[k].origin.z, rays[k].direction.x,
+                        rays[k].direction.y, rays[k].direction.z, results[k], hits[k].t, res, one.t);
+            fail();
+        }
+        assert_int_equal(occluded[k], durer_occluded(s, &rays[k]));
+        hit_count += res == DURER_HIT;
+    }
+    free(hits);
+    free(results);
+    free(occluded);
+    return hit_count;
+}
+
+static void mixed_scene(durer_scene *s, uint64_t seed) { build_mixed(s, seed, 80, 1); }
+
+static void test_streams_equal_casts_on_every_structure(void **state)
+{
+    uint64_t seed;
+    (void)state;
+    for (seed = 1; seed <= 3; seed++) {
+        durer_scene *sc[ACCEL_STRUCTURES];
+        durer_ray *rays = make_rays(3000, seed, 14);
+        int k;
+        build_all(sc, mixed_scene, seed);
+        for (k = 0; k < ACCEL_STRUCTURES; k++) {
+            assert_true(expect_stream_agrees(sc[k], rays, 3000, 1) > 100);
+            expect_stream_agrees(sc[k], rays, 1000, 3);
+        }
+        free_all(sc);
+        free(rays);
+    }
+}
+
+/* One mesh alone in the root: the stream's bundles take the bundle walk;
+ * 70000 rays span two sorted blocks. */
+static void test_streams_equal_casts_on_a_lone_mesh(void **state)
+{
+    durer_scene *s = durer_scene_create();
+    durer_ray *rays = make_rays(70000, 9, 1);
+    size_t k;
+    (void)state;
+    add_height_field(s, DURER_ROOT_GROUP, 60, 1, 0.2, 4);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    for (k = 0; k < 70000; k++) /* most rays toward the field */
+        if (k % 3) rays[k].direction.z = -fabs(rays[k].direction.z) - 0.1;
+    assert_true(expect_stream_agrees(s, rays, 70000, 2) > 5000);
+    assert_true(expect_stream_agrees(s, rays, 100, 1) > 10);
+    durer_scene_free(s);
+    free(rays);
+}
+
+static void test_stream_bad_arguments(void **state)
+{
+    durer_scene *s = durer_scene_create(), *open = durer_scene_create();
+    durer_ray ray = tray(tv3(0, 0, 5), tv3(0, 0, -1));
+    durer_hit hit;
+    durer_stream_options o;
+    int result = 12345;
+    (void)state;
+    durer_scene_add_sphere(s, DURER_ROOT_GROUP, tv3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, NULL);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    durer_stream_options_default(&o);
+    assert_int_equal(o.threads, 0);
+    assert_int_equal(durer_cast_stream(NULL, &ray, 1, &hit, &result, NULL), DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_occluded_stream(NULL, &ray, 1, &result, NULL), DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_cast_stream(open, &ray, 1, &hit, &result, NULL), DURER_ERROR_NOT_COMMITTED);
+    assert_int_equal(durer_occluded_stream(open, &ray, 1, &result, NULL), DURER_ERROR_NOT_COMMITTED);
+    assert_int_equal(durer_cast_stream(s, NULL, 1, &hit, &result, NULL), DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_cast_stream(s, &ray, 1, NULL, &result, NULL), DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_cast_stream(s, &ray, 1, &hit, NULL, NULL), DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_occluded_stream(s, NULL, 1, &result, NULL), DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_occluded_stream(s, &ray, 1, NULL, NULL), DURER_ERROR_INVALID_ARGUMENT);
+    o.threads = -1;
+    assert_int_equal(durer_cast_stream(s, &ray, 1, &hit, &result, &o), DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_occluded_stream(s, &ray, 1, &result, &o), DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(result, 12345);
+    /* nothing to do: no array is read or written */
+    assert_int_equal(durer_cast_stream(s, NULL, 0, NULL, NULL, NULL), DURER_OK);
+    assert_int_equal(durer_occluded_stream(s, NULL, 0, NULL, NULL), DURER_OK);
+    /* a bad ray is that ray's status, as durer_cast's */
+    ray.direction = tv3(0, 0, 0);
+    assert_int_equal(durer_cast_stream(s, &ray, 1, &hit, &result, NULL), DURER_OK);
+    assert_int_equal(result, DURER_ERROR_INVALID_ARGUMENT);
+    ray.direction = tv3(0, 0, -1);
+    assert_int_equal(durer_cast_stream(s, &ray, 1, &hit, &result, NULL), DURER_OK);
+    assert_int_equal(result, DURER_HIT);
+    assert_true(hit.t == 4);
+    durer_scene_free(s);
+    durer_scene_free(open);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_streams_equal_casts_on_every_structure),
+        cmocka_unit_test(test_streams_equal_casts_on_a_lone_mesh),
+        cmocka_unit_test(test_stream_bad_arguments),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
