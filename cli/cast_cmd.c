@@ -1,8 +1,9 @@
 /* cast_cmd.c -- `durer cast`: answer rays read from stdin, one line each.
  *
- * It streams: each answer is computed as its line arrives, and stdout is
- * flushed whenever no further input is waiting, so a program can talk to
- * it through two pipes one ray at a time, while a batch still gets large
+ * It streams: the rays of the lines read so far are answered (through
+ * durer_cast_stream, in input order) and stdout is flushed whenever no
+ * further input is waiting, so a program can talk to it through two pipes
+ * one ray at a time, while a batch is cast as a stream and gets large
  * writes. */
 #include "cli.h"
 
@@ -37,13 +38,50 @@ static const cli_command cast_command = {"cast",
                                          "number.\n"};
 
 #define LINE_MAX_BYTES 65536
+#define BATCH_RAYS 4096
 
-/* Lines from a file descriptor; stdout is flushed before any read that may block. */
+/* Rays parsed and not yet answered, with their line numbers. */
+typedef struct ray_batch {
+    const durer_scene *scene;
+    size_t n;
+    int status; /* CLI_EXIT_INPUT once a bad ray was found: nothing after it is answered */
+    durer_ray rays[BATCH_RAYS];
+    unsigned long lines[BATCH_RAYS];
+    durer_hit hits[BATCH_RAYS];
+    int results[BATCH_RAYS];
+} ray_batch;
+
+/* Answer the batch in order, up to its first bad ray. */
+static void answer_batch(ray_batch *b)
+{
+    size_t i;
+    int st = b->n ? durer_cast_stream(b->scene, b->rays, b->n, b->hits, b->results, NULL) : DURER_OK;
+    for (i = 0; i < b->n && b->status == CLI_EXIT_OK; i++) {
+        int rc = st != DURER_OK ? st : b->results[i];
+        if (rc < 0) {
+            cli_error("<stdin>:%lu: bad ray (%s): the origin and direction must be finite, the direction "
+                      "non-zero, and tmin <= tmax",
+                      b->lines[i], durer_status_string(rc));
+            b->status = CLI_EXIT_INPUT;
+        } else if (rc == DURER_HIT) {
+            const durer_hit *hit = &b->hits[i];
+            printf("%.17g %lu %.17g %.17g %.17g\n", hit->t, (unsigned long)hit->object_id, hit->normal.x,
+                   hit->normal.y, hit->normal.z);
+        } else {
+            fputs("miss\n", stdout);
+        }
+    }
+    b->n = 0;
+}
+
+/* Lines from a file descriptor; before any read that may block, the batch
+ * is answered and stdout flushed. */
 typedef struct line_reader {
     int fd;
     char buf[LINE_MAX_BYTES + 1];
     size_t start, end;
     int eof;
+    ray_batch *batch;
 } line_reader;
 
 /* The next line without its end (CR LF or LF), NUL-terminated; NULL at end
@@ -72,7 +110,9 @@ static char *next_line(line_reader *r, int *too_long, int *read_error)
             *too_long = 1;
             return NULL;
         }
+        answer_batch(r->batch);
         fflush(stdout);
+        if (r->batch->status != CLI_EXIT_OK) return NULL;
         {
             ssize_t got = read(r->fd, r->buf + r->end, LINE_MAX_BYTES - r->end);
             if (got < 0 && errno == EINTR) continue;
@@ -129,25 +169,35 @@ static durer_vec3 vec_of(const double *v)
 static int answer_rays(const durer_scene *scene)
 {
     line_reader *reader = malloc(sizeof *reader);
+    ray_batch *batch = malloc(sizeof *batch);
     unsigned long line_no = 0;
     int status = CLI_EXIT_OK;
     char *line;
     int too_long, read_error;
-    if (!reader) {
+    if (!reader || !batch) {
+        free(reader);
+        free(batch);
         cli_error("out of memory");
         return CLI_EXIT_INPUT;
     }
+    batch->scene = scene;
+    batch->n = 0;
+    batch->status = CLI_EXIT_OK;
     reader->fd = STDIN_FILENO;
     reader->start = reader->end = 0;
     reader->eof = 0;
+    reader->batch = batch;
     while ((line = next_line(reader, &too_long, &read_error)) != NULL) {
         double v[8];
-        int n, column = 0, rc;
-        durer_ray ray;
-        durer_hit hit;
+        int n, column = 0;
+        durer_ray *ray;
         line_no++;
         if (skip_line(line)) continue;
         n = parse_numbers(line, v, &column);
+        if (n < 0 || (n != 6 && n != 8)) {
+            answer_batch(batch); /* the lines before it come first, and a bad ray among them is the error */
+            if (batch->status != CLI_EXIT_OK) break;
+        }
         if (n < 0) {
             cli_error("<stdin>:%lu:%d: not a number: '%.*s'", line_no, column, (int)strcspn(line + column - 1, " \t"),
                       line + column - 1);
@@ -163,23 +213,17 @@ static int answer_rays(const durer_scene *scene)
             status = CLI_EXIT_INPUT;
             break;
         }
-        ray.origin = vec_of(v);
-        ray.direction = vec_of(v + 3);
-        ray.tmin = n == 8 ? v[6] : 0.0;
-        ray.tmax = n == 8 ? v[7] : INFINITY;
-        rc = durer_cast(scene, &ray, &hit);
-        if (rc < 0) {
-            cli_error("<stdin>:%lu: bad ray (%s): the origin and direction must be finite, the direction "
-                      "non-zero, and tmin <= tmax",
-                      line_no, durer_status_string(rc));
-            status = CLI_EXIT_INPUT;
-            break;
-        }
-        if (rc == DURER_HIT)
-            printf("%.17g %lu %.17g %.17g %.17g\n", hit.t, (unsigned long)hit.object_id, hit.normal.x, hit.normal.y,
-                   hit.normal.z);
-        else fputs("miss\n", stdout);
+        ray = &batch->rays[batch->n];
+        ray->origin = vec_of(v);
+        ray->direction = vec_of(v + 3);
+        ray->tmin = n == 8 ? v[6] : 0.0;
+        ray->tmax = n == 8 ? v[7] : INFINITY;
+        batch->lines[batch->n++] = line_no;
+        if (batch->n == BATCH_RAYS) answer_batch(batch);
+        if (batch->status != CLI_EXIT_OK) break;
     }
+    if (status == CLI_EXIT_OK) answer_batch(batch);
+    if (batch->status != CLI_EXIT_OK) status = batch->status;
     if (status == CLI_EXIT_OK && too_long) {
         cli_error("<stdin>:%lu: line longer than %d bytes", line_no + 1, LINE_MAX_BYTES);
         status = CLI_EXIT_INPUT;
@@ -189,6 +233,7 @@ static int answer_rays(const durer_scene *scene)
         status = CLI_EXIT_INPUT;
     }
     free(reader);
+    free(batch);
     if (fflush(stdout) != 0 || ferror(stdout)) {
         cli_error("writing stdout: %s", strerror(errno));
         if (status == CLI_EXIT_OK) status = CLI_EXIT_OUTPUT;
