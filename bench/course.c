@@ -51,7 +51,8 @@ static double durer_whole(const char *path, int res, durer_scene **out, durer_ca
     fb.color = (float *)malloc((size_t)res * res * 3 * sizeof *fb.color);
     durer_render_options_default(&opt);
     opt.threads = 1;
-    ok = s && fb.color && durer_scene_load(s, path) == DURER_OK && durer_scene_commit(s) == DURER_OK &&
+    ok = s && fb.color && durer_scene_set_build_threads(s, 1) == DURER_OK && durer_scene_load(s, path) == DURER_OK &&
+         durer_scene_commit(s) == DURER_OK &&
          durer_scene_get_camera(s, cam) == DURER_OK && durer_render(s, cam, &opt, &fb) == DURER_OK;
     t0 = bench_now() - t0;
     free(fb.color);

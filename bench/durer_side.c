@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-int durer_side_build(durer_side *d, const bench_mesh *m, int accel)
+int durer_side_build(durer_side *d, const bench_mesh *m, int accel, int threads)
 {
     uint32_t id;
     size_t before;
@@ -12,6 +12,7 @@ int durer_side_build(durer_side *d, const bench_mesh *m, int accel)
     memset(d, 0, sizeof *d);
     d->scene = durer_scene_create();
     if (!d->scene || durer_scene_set_option(d->scene, DURER_OPTION_ACCEL, accel) != DURER_OK ||
+        durer_scene_set_build_threads(d->scene, threads) != DURER_OK ||
         durer_scene_add_mesh(d->scene, DURER_ROOT_GROUP, m->v, m->nv, m->idx, m->nt, DURER_DEFAULT_MATERIAL, &id) !=
             DURER_OK)
         return -1;
@@ -46,6 +47,33 @@ double durer_side_render(const durer_side *d, const durer_camera *cam, int res, 
     if (durer_render(d->scene, cam, &opt, &fb) != DURER_OK) t0 = bench_now() + 1;
     t0 = bench_now() - t0;
     free(fb.depth);
+    return t0;
+}
+
+double durer_side_stream(const durer_side *d, const durer_camera *cam, int res, int threads)
+{
+    size_t n = (size_t)res * res, k;
+    durer_ray *rays = (durer_ray *)malloc(n * sizeof *rays);
+    durer_hit *hits = (durer_hit *)malloc(n * sizeof *hits);
+    int *results = (int *)malloc(n * sizeof *results);
+    durer_stream_options opt;
+    double t0 = -1;
+    if (rays && hits && results) {
+        /* the caller's buffers exist already: their first touch is not the stream's */
+        memset(rays, 0, n * sizeof *rays);
+        memset(hits, 0, n * sizeof *hits);
+        memset(results, 0, n * sizeof *results);
+        durer_stream_options_default(&opt);
+        opt.threads = threads;
+        t0 = bench_now();
+        for (k = 0; k < n; k++)
+            durer_camera_ray(cam, res, res, (double)(k % (size_t)res) + 0.5, (double)(k / (size_t)res) + 0.5, &rays[k]);
+        if (durer_cast_stream(d->scene, rays, n, hits, results, &opt) != DURER_OK) t0 = bench_now() + 1;
+        t0 = bench_now() - t0;
+    }
+    free(rays);
+    free(hits);
+    free(results);
     return t0;
 }
 

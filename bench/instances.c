@@ -54,7 +54,7 @@ static void measure(const char *path, child_figures *out)
     struct rusage ru;
     double t0 = bench_now();
     memset(out, 0, sizeof *out);
-    if (!s || durer_scene_load(s, path) != DURER_OK) return;
+    if (!s || durer_scene_set_build_threads(s, 1) != DURER_OK || durer_scene_load(s, path) != DURER_OK) return;
     out->load_s = bench_now() - t0;
     t0 = bench_now();
     if (durer_scene_commit(s) != DURER_OK) return;

@@ -1,7 +1,8 @@
 /* main.c -- durer-bench: for each mesh, durer's durer_cast (default
  * watertight triangles, auto structure = BVH) against Embree 3's
  * rtcIntersect1 on the same rays in the same run, 1 and 2 threads; build
- * times and memory; durer_render against rtcIntersect8 packets; POV-Ray's
+ * times (durer on 1 and 2 threads, Embree on 1) and memory; durer_render
+ * and durer_cast_stream against rtcIntersect8 packets; POV-Ray's
  * trace time; every course scene rendered whole against POV-Ray; and the
  * cost per ray against N for none/grid/bvh/Embree.
  * Every figure is the median of several runs after a warm-up. */
@@ -69,17 +70,24 @@ static void csv_row(const config *c, const char *workload, size_t tris, const ch
     fflush(c->csv);
 }
 
-static void median_build(const config *c, const bench_mesh *m, durer_side *d, embree_peer **e, double *db, double *eb,
-                         size_t *ebytes)
+/* Median build times: durer on one thread (db) and two (db2), Embree on one. */
+static void median_build(const config *c, const bench_mesh *m, durer_side *d, embree_peer **e, double *db, double *db2,
+                         double *eb, size_t *ebytes)
 {
-    double dv[8], ev[8];
+    double dv[8], dv2[8], ev[8];
     int k, n = c->quick ? 1 : 3;
     for (k = 0; k < n; k++) {
         if (k) {
             durer_side_free(d);
             embree_free(*e);
         }
-        if (durer_side_build(d, m, DURER_ACCEL_AUTO) != 0) {
+        if (durer_side_build(d, m, DURER_ACCEL_AUTO, 2) != 0) {
+            fprintf(stderr, "durer-bench: %s: %s\n", m->name, durer_scene_error(d->scene));
+            exit(1);
+        }
+        dv2[k] = d->build_s;
+        durer_side_free(d);
+        if (durer_side_build(d, m, DURER_ACCEL_AUTO, 1) != 0) {
             fprintf(stderr, "durer-bench: %s: %s\n", m->name, durer_scene_error(d->scene));
             exit(1);
         }
@@ -91,6 +99,7 @@ static void median_build(const config *c, const bench_mesh *m, durer_side *d, em
         dv[k] = d->build_s;
     }
     *db = bench_stats(dv, n).median;
+    *db2 = bench_stats(dv2, n).median;
     *eb = bench_stats(ev, n).median;
 }
 
@@ -99,15 +108,17 @@ static void workload(const config *c, bench_mesh *m)
     durer_side d;
     embree_peer *e = NULL;
     durer_camera cam = bench_camera(m);
-    double db, eb, dbpt, ebpt;
+    double db, db2, eb, dbpt, ebpt;
     size_t ebytes = 0;
     int kind, t;
-    median_build(c, m, &d, &e, &db, &eb, &ebytes);
+    median_build(c, m, &d, &e, &db, &db2, &eb, &ebytes);
     dbpt = (double)d.bytes / m->nt;
     ebpt = (double)ebytes / m->nt;
     printf("build %s tris=%lu durer=%.1fms (%.2f Mtris/s, %.1f B/tri) embree=%.1fms (%.2f Mtris/s, %.1f B/tri) "
            "ratio=%.2f\n",
            m->name, (unsigned long)m->nt, 1e3 * db, m->nt / db / 1e6, dbpt, 1e3 * eb, m->nt / eb / 1e6, ebpt, eb / db);
+    printf("build2 %s tris=%lu durer_1_thread=%.1fms durer_2_threads=%.1fms speedup=%.2f\n", m->name,
+           (unsigned long)m->nt, 1e3 * db, 1e3 * db2, db / db2);
     for (kind = 0; kind < 2; kind++) {
         bench_rays rays;
         trace_job j;
@@ -156,6 +167,17 @@ static void workload(const config *c, bench_mesh *m)
                "(durer_render vs rtcIntersect8, Mrays/s)\n",
                m->name, (unsigned long)m->nt, c->threads[t], ds.median, es.median, ds.median / es.median);
         csv_row(c, m->name, m->nt, "render8", c->threads[t], ds, es, db, eb, dbpt, ebpt, 1);
+        durer_side_stream(&d, &cam, c->coherent_res, c->threads[t]);
+        for (k = 0; k < c->runs; k++) {
+            dv[k] = n / durer_side_stream(&d, &cam, c->coherent_res, c->threads[t]) / 1e6;
+            ev[k] = n / embree_render8(e, &cam, c->coherent_res, c->threads[t]) / 1e6;
+        }
+        ds = bench_stats(dv, c->runs);
+        es = bench_stats(ev, c->runs);
+        printf("bench %s tris=%lu rays=stream8 threads=%d durer=%.3f embree=%.3f ratio=%.3f "
+               "(durer_cast_stream of row-order primary rays vs rtcIntersect8, ray making included, Mrays/s)\n",
+               m->name, (unsigned long)m->nt, c->threads[t], ds.median, es.median, ds.median / es.median);
+        csv_row(c, m->name, m->nt, "stream8", c->threads[t], ds, es, db, eb, dbpt, ebpt, 1);
     }
     if (c->povray) {
         double pt = povray_trace_time(m, &cam, c->coherent_res, c->out_dir);
@@ -208,7 +230,7 @@ static void scaling_chart(const config *c)
             int r, runs = 3;
             memset(&d, 0, sizeof d);
             if (k < STRUCTURES) {
-                durer_side_build(&d, &m, kind);
+                durer_side_build(&d, &m, kind, 1);
                 if (kind == DURER_ACCEL_NONE) { /* O(N) per ray: fewer rays */
                     size_t limit = (size_t)(4e7 / (double)m.nt);
                     if (limit < 64) limit = 64;

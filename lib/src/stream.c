@@ -26,13 +26,15 @@ void durer_stream_options_default(durer_stream_options *o)
     if (o) memset(o, 0, sizeof *o);
 }
 
-/* The bits of v (< 2^bits) spread to every third bit. */
-static uint64_t spread3(uint32_t v, int bits)
+/* The 10 low bits of v spread to every third bit (Morton's interleave). */
+static uint64_t spread3(uint32_t v)
 {
-    uint64_t r = 0;
-    int b;
-    for (b = 0; b < bits; b++) r |= (uint64_t)(v >> b & 1) << (3 * b);
-    return r;
+    uint64_t x = v & 0x3FFu;
+    x = (x | x << 16) & 0x30000FFull;
+    x = (x | x << 8) & 0x300F00Full;
+    x = (x | x << 4) & 0x30C30C3ull;
+    x = (x | x << 2) & 0x9249249ull;
+    return x;
 }
 
 /* x in [lo, lo + 1 / scale] to 0 .. 2^bits - 1 (anything else clamped). */
@@ -53,11 +55,10 @@ static uint64_t ray_key(const durer_ray *r, const double lo[3], const double sca
     uint64_t octant = (uint64_t)(signbit(d.x) != 0) << 2 | (uint64_t)(signbit(d.y) != 0) << 1 | (signbit(d.z) != 0);
     uint64_t origin = 0, dir = 0;
     if (!finite3(r->origin) || !finite3(d) || !(m > 0)) return 0; /* a bad ray: durer_cast says so */
-    origin = spread3(quantise(r->origin.x, lo[0], scale[0], 8), 8) << 2 |
-             spread3(quantise(r->origin.y, lo[1], scale[1], 8), 8) << 1 |
-             spread3(quantise(r->origin.z, lo[2], scale[2], 8), 8);
-    dir = spread3(quantise(d.x / m, -1, 0.5, 7), 7) << 2 | spread3(quantise(d.y / m, -1, 0.5, 7), 7) << 1 |
-          spread3(quantise(d.z / m, -1, 0.5, 7), 7);
+    origin = spread3(quantise(r->origin.x, lo[0], scale[0], 8)) << 2 |
+             spread3(quantise(r->origin.y, lo[1], scale[1], 8)) << 1 | spread3(quantise(r->origin.z, lo[2], scale[2], 8));
+    dir = spread3(quantise(d.x / m, -1, 0.5, 7)) << 2 | spread3(quantise(d.y / m, -1, 0.5, 7)) << 1 |
+          spread3(quantise(d.z / m, -1, 0.5, 7));
     return octant << 45 | origin << 21 | dir;
 }
 
