@@ -1,9 +1,16 @@
 /* memory.c -- every allocation of a scene goes through its allocator. */
+#if defined(__linux__) && !defined(_DEFAULT_SOURCE)
+#define _DEFAULT_SOURCE /* madvise's MADV_HUGEPAGE */
+#endif
 #include "memory.h"
 #include "scene.h"
 
 #include <stdlib.h>
 #include <string.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
 
 void *dr_try_alloc(durer_scene *s, size_t size)
 {
@@ -35,17 +42,22 @@ void *dr_calloc(durer_scene *s, size_t count, size_t size)
     return p;
 }
 
-void *dr_realloc(durer_scene *s, void *p, size_t old_size, size_t new_size)
+void *dr_try_realloc(durer_scene *s, void *p, size_t old_size, size_t new_size)
 {
     void *q;
-    if (!p) return dr_alloc(s, new_size);
+    if (!p) return dr_try_alloc(s, new_size);
     if (new_size == 0) new_size = 1;
     q = s->alloc.realloc(s->alloc.user, p, old_size ? old_size : 1, new_size);
-    if (!q) {
-        dr_error(s, DURER_ERROR_OUT_OF_MEMORY, "out of memory growing to %lu bytes", (unsigned long)new_size);
-        return NULL;
-    }
-    s->memory = s->memory - (old_size ? old_size : 1) + new_size;
+    if (q) s->memory = s->memory - (old_size ? old_size : 1) + new_size;
+    return q;
+}
+
+void *dr_realloc(durer_scene *s, void *p, size_t old_size, size_t new_size)
+{
+    void *q = dr_try_realloc(s, p, old_size, new_size);
+    if (!q)
+        dr_error(s, DURER_ERROR_OUT_OF_MEMORY, "out of memory growing to %lu bytes",
+                 (unsigned long)(new_size ? new_size : 1));
     return q;
 }
 
@@ -74,17 +86,37 @@ durer_status dr_reserve(durer_scene *s, void **array, size_t *cap, size_t need, 
     return DURER_OK;
 }
 
+/* Large blocks (a BVH build's items, nodes, a mesh's arrays) ask Linux for
+ * transparent huge pages where it gives them on request: first touching a
+ * 1M-triangle build's memory 4 KB at a time took a third of its time on a
+ * virtual machine.  Only advice: nothing changes if it is refused. */
+#define HUGE_BLOCK ((size_t)4 << 20)
+static void *advise_huge(void *p, size_t size)
+{
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    long page = sysconf(_SC_PAGESIZE);
+    if (p && size >= HUGE_BLOCK && page > 0) {
+        uintptr_t start = ((uintptr_t)p + (uintptr_t)page - 1) / (uintptr_t)page * (uintptr_t)page;
+        uintptr_t end = ((uintptr_t)p + size) / (uintptr_t)page * (uintptr_t)page;
+        if (end > start) madvise((void *)start, end - start, MADV_HUGEPAGE);
+    }
+#else
+    (void)size;
+#endif
+    return p;
+}
+
 /* The default allocator: malloc and free. */
 static void *std_alloc(void *user, size_t size)
 {
     (void)user;
-    return malloc(size);
+    return advise_huge(malloc(size), size);
 }
 static void *std_realloc(void *user, void *p, size_t old_size, size_t new_size)
 {
     (void)user;
     (void)old_size;
-    return realloc(p, new_size);
+    return advise_huge(realloc(p, new_size), new_size);
 }
 static void std_free(void *user, void *p, size_t size)
 {

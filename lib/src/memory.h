@@ -11,6 +11,7 @@ void *dr_alloc(durer_scene *s, size_t size);                /* NULL on failure (
 void *dr_try_alloc(durer_scene *s, size_t size);            /* NULL on failure, no message: for what can do without */
 void *dr_calloc(durer_scene *s, size_t count, size_t size); /* zeroed, overflow-checked */
 void *dr_realloc(durer_scene *s, void *p, size_t old_size, size_t new_size);
+void *dr_try_realloc(durer_scene *s, void *p, size_t old_size, size_t new_size); /* NULL on failure, no message */
 void dr_free(durer_scene *s, void *p, size_t size);
 durer_allocator dr_default_allocator(void);
 /* Grow *array (element size elem) so that it holds at least need elements. */

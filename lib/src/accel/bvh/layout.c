@@ -93,27 +93,76 @@ static size_t stack_bound(size_t items)
 }
 
 /* A subtree under the top: its task, the slot of the top node that points
- * at it, and where its nodes go (base in the shared block, then count). */
+ * at it, and its node count. */
 typedef struct subtree {
     dr_bvh_task task;
     uint32_t parent;
     int slot;
-    size_t base, count;
+    size_t count;
+    dr_bvh_node *room; /* built on threads: subtree_bound nodes of its own */
     dr_bvh_task *stack;
 } subtree;
 
+/* The nodes go straight into the tree's own aligned block (out), grown as
+ * needed from a first guess and trimmed at the end. */
 typedef struct layout {
     durer_scene *s;
     dr_bvh_builder *bd;
-    dr_bvh_node *nodes; /* the top, growing, then the shared block */
+    dr_bvh *out;
     size_t node_count, node_cap;
     subtree *subtrees;
     size_t subtree_count, subtree_cap;
 } layout;
 
+/* Nodes live in a 64-byte aligned block: room for `count` of them. */
+static int alloc_nodes(durer_scene *s, dr_bvh *b, size_t count)
+{
+    b->block_size = count * sizeof(dr_bvh_node) + 64;
+    b->block = dr_alloc(s, b->block_size);
+    if (!b->block) return 0;
+    b->nodes = (dr_bvh_node *)((char *)b->block + (64 - (uintptr_t)b->block % 64) % 64);
+    return 1;
+}
+
+/* Room for `need` nodes in L's block (all it held kept: a subtree being
+ * built lies past node_count). */
+static durer_status reserve_nodes(layout *L, size_t need)
+{
+    dr_bvh old = *L->out;
+    size_t cap = L->node_cap * 2 > need ? L->node_cap * 2 : need;
+    if (need <= L->node_cap) return DURER_OK;
+    if (!alloc_nodes(L->s, L->out, cap)) {
+        *L->out = old;
+        return DURER_ERROR_OUT_OF_MEMORY;
+    }
+    if (old.block) {
+        memcpy(L->out->nodes, old.nodes, L->node_cap * sizeof *old.nodes);
+        dr_free(L->s, old.block, old.block_size);
+    }
+    L->node_cap = cap;
+    return DURER_OK;
+}
+
+/* Keep only the nodes the tree uses: shrunk in place where the allocator
+ * can, the nodes moved back to 64-byte alignment if the block moved. */
+static void trim_nodes(layout *L)
+{
+    dr_bvh *b = L->out;
+    size_t size = L->node_count * sizeof(dr_bvh_node) + 64, was = (size_t)((char *)b->nodes - (char *)b->block), now;
+    char *block;
+    if (size >= b->block_size) return;
+    block = (char *)dr_try_realloc(L->s, b->block, b->block_size, size);
+    if (!block) return; /* the larger block still holds the tree */
+    now = (64 - (uintptr_t)block % 64) % 64;
+    if (now != was) memmove(block + now, block + was, L->node_count * sizeof(dr_bvh_node));
+    b->block = block;
+    b->block_size = size;
+    b->nodes = (dr_bvh_node *)(block + now);
+}
+
 /* The wide tree over an inner task, depth first, its root at room[0];
  * inner children are numbered as they are found.  room holds
- * subtree_bound nodes, or, with grow set, is grow's node array from
+ * subtree_bound nodes, or, with grow set, is grow's nodes from
  * grow->node_count on, grown as needed (only the builder's own thread
  * allocates).  Sets *count to the number of nodes. */
 static durer_status build_subtree(dr_bvh_builder *bd, layout *grow, dr_bvh_node *room, dr_bvh_task *stack,
@@ -130,10 +179,9 @@ static durer_status build_subtree(dr_bvh_builder *bd, layout *grow, dr_bvh_node 
         kids[0] = stack[--top];
         nk = open_node(bd, kids);
         if (grow) {
-            durer_status st = dr_reserve(grow->s, (void **)&grow->nodes, &grow->node_cap,
-                                         grow->node_count + next + DR_BVH_WIDTH, sizeof *grow->nodes);
+            durer_status st = reserve_nodes(grow, grow->node_count + next + DR_BVH_WIDTH);
             if (st) return st;
-            room = grow->nodes + grow->node_count;
+            room = grow->out->nodes + grow->node_count;
         }
         q = &room[kids[0].node];
         for (k = 0; k < DR_BVH_WIDTH; k++) {
@@ -167,11 +215,11 @@ static durer_status build_top(layout *L, dr_bvh_task *stack)
         durer_status st;
         kids[0] = stack[--top];
         nk = open_node(L->bd, kids);
-        if ((st = dr_reserve(L->s, (void **)&L->nodes, &L->node_cap, L->node_count + DR_BVH_WIDTH, sizeof *L->nodes)) ||
+        if ((st = reserve_nodes(L, L->node_count + DR_BVH_WIDTH)) ||
             (st = dr_reserve(L->s, (void **)&L->subtrees, &L->subtree_cap, L->subtree_count + DR_BVH_WIDTH,
                              sizeof *L->subtrees)))
             return st;
-        q = &L->nodes[kids[0].node];
+        q = &L->out->nodes[kids[0].node];
         for (k = 0; k < DR_BVH_WIDTH; k++) {
             if (k >= nk) {
                 set_empty(q, k);
@@ -197,18 +245,7 @@ static void run_subtree(void *ctx, int i)
 {
     layout *L = (layout *)ctx;
     subtree *t = &L->subtrees[i];
-    build_subtree(L->bd, NULL, L->nodes + t->base, t->stack, &t->task, &t->count); /* a fixed room: cannot fail */
-}
-
-/* Nodes live in a 64-byte aligned block: room for `count` of them.
- * `optional`: a failure is no error (the caller does without). */
-static int alloc_nodes(durer_scene *s, dr_bvh *b, size_t count, int optional)
-{
-    b->block_size = count * sizeof(dr_bvh_node) + 64;
-    b->block = optional ? dr_try_alloc(s, b->block_size) : dr_alloc(s, b->block_size);
-    if (!b->block) return 0;
-    b->nodes = (dr_bvh_node *)((char *)b->block + (64 - (uintptr_t)b->block % 64) % 64);
-    return 1;
+    build_subtree(L->bd, NULL, t->room, t->stack, &t->task, &t->count); /* a fixed room: cannot fail */
 }
 
 /* Subtree t, its nodes at `at` with refs local to it, placed there. */
@@ -239,7 +276,7 @@ static durer_status subtrees_in_turn(layout *L)
         subtree *t = &L->subtrees[i];
         st = build_subtree(L->bd, L, NULL, stack, &t->task, &t->count);
         if (st == DURER_OK) {
-            place_subtree(L->nodes, t, L->node_count);
+            place_subtree(L->out->nodes, t, L->node_count);
             L->node_count += t->count;
         }
     }
@@ -247,43 +284,46 @@ static durer_status subtrees_in_turn(layout *L)
     return st;
 }
 
-/* Threads: each subtree in its own room of one block after the top, then
- * moved down to follow the one before; the same nodes as in turn. */
+/* Threads: each subtree in its own room of one block, then copied after
+ * the one before; the same nodes as in turn. */
 static durer_status subtrees_at_once(layout *L, int threads)
 {
-    size_t i, next, rooms = L->node_count, stacks = 0, stack_size, block_size;
+    size_t i, total = L->node_count, rooms = 0, stacks = 0, stack_size, rooms_size;
     dr_bvh_task *stack;
-    dr_bvh_node *block;
+    dr_bvh_node *room;
+    durer_status st;
     for (i = 0; i < L->subtree_count; i++) {
         size_t items = L->subtrees[i].task.end - L->subtrees[i].task.begin;
-        L->subtrees[i].base = rooms;
         rooms += subtree_bound(items);
         stacks += stack_bound(items);
     }
     stack_size = stacks * sizeof *stack;
-    block_size = rooms * sizeof *block;
+    rooms_size = rooms * sizeof *room;
     stack = (dr_bvh_task *)dr_alloc(L->s, stack_size);
-    block = stack ? (dr_bvh_node *)dr_realloc(L->s, L->nodes, L->node_cap * sizeof *L->nodes, block_size) : NULL;
-    if (!block) {
+    room = stack ? (dr_bvh_node *)dr_alloc(L->s, rooms_size) : NULL;
+    if (!room) {
         if (stack) dr_free(L->s, stack, stack_size);
         return DURER_ERROR_OUT_OF_MEMORY;
     }
-    L->nodes = block;
-    L->node_cap = rooms;
-    for (stacks = 0, i = 0; i < L->subtree_count; i++) {
+    for (rooms = stacks = 0, i = 0; i < L->subtree_count; i++) {
+        size_t items = L->subtrees[i].task.end - L->subtrees[i].task.begin;
+        L->subtrees[i].room = room + rooms;
         L->subtrees[i].stack = stack + stacks;
-        stacks += stack_bound(L->subtrees[i].task.end - L->subtrees[i].task.begin);
+        rooms += subtree_bound(items);
+        stacks += stack_bound(items);
     }
     dr_parallel_for(threads, (int)L->subtree_count, run_subtree, NULL, L);
     dr_free(L->s, stack, stack_size);
-    for (next = L->node_count, i = 0; i < L->subtree_count; i++) {
+    for (i = 0; i < L->subtree_count; i++) total += L->subtrees[i].count;
+    st = reserve_nodes(L, total);
+    for (i = 0; i < L->subtree_count && st == DURER_OK; i++) {
         const subtree *t = &L->subtrees[i];
-        memmove(L->nodes + next, L->nodes + t->base, t->count * sizeof *L->nodes);
-        place_subtree(L->nodes, t, next);
-        next += t->count;
+        memcpy(L->out->nodes + L->node_count, t->room, t->count * sizeof *t->room);
+        place_subtree(L->out->nodes, t, L->node_count);
+        L->node_count += t->count;
     }
-    L->node_count = next;
-    return DURER_OK;
+    dr_free(L->s, room, rooms_size);
+    return st;
 }
 
 /* Lay out the nodes over the builder's items, keeping the leaf order in
@@ -296,7 +336,7 @@ static durer_status lay_out(durer_scene *s, dr_bvh_builder *bd, dr_bvh *out)
     layout L;
     durer_status st;
     if (root->leaf) {
-        if (!alloc_nodes(s, out, 1, 0)) return DURER_ERROR_OUT_OF_MEMORY;
+        if (!alloc_nodes(s, out, 1)) return DURER_ERROR_OUT_OF_MEMORY;
         set_child(out->nodes, 0, &root->bounds, 0, (uint32_t)n);
         for (i = 1; i < DR_BVH_WIDTH; i++) set_empty(out->nodes, (int)i);
         out->node_count = 1;
@@ -305,18 +345,17 @@ static durer_status lay_out(durer_scene *s, dr_bvh_builder *bd, dr_bvh *out)
     memset(&L, 0, sizeof L);
     L.s = s;
     L.bd = bd;
-    stack = (dr_bvh_task *)dr_alloc(s, stack_size);
+    L.out = out;
+    /* a first guess: meshes take about 0.06-0.08 nodes per item */
+    st = reserve_nodes(&L, n / 8 + DR_BVH_WIDTH);
+    stack = st == DURER_OK ? (dr_bvh_task *)dr_alloc(s, stack_size) : NULL;
     st = stack ? build_top(&L, stack) : DURER_ERROR_OUT_OF_MEMORY;
     if (stack) dr_free(s, stack, stack_size);
     if (st == DURER_OK)
         st = n >= DR_BVH_CHUNKED && bd->threads > 1 ? subtrees_at_once(&L, bd->threads) : subtrees_in_turn(&L);
-    if (st == DURER_OK && !alloc_nodes(s, out, L.node_count, 0)) st = DURER_ERROR_OUT_OF_MEMORY;
-    if (st == DURER_OK) {
-        memcpy(out->nodes, L.nodes, L.node_count * sizeof *L.nodes);
-        out->node_count = L.node_count;
-    }
-    if (L.nodes) dr_free(s, L.nodes, L.node_cap * sizeof *L.nodes);
     if (L.subtrees) dr_free(s, L.subtrees, L.subtree_cap * sizeof *L.subtrees);
+    out->node_count = L.node_count;
+    if (st == DURER_OK) trim_nodes(&L);
     return st;
 }
 
