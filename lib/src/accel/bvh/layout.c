@@ -77,12 +77,6 @@ static int open_node(dr_bvh_builder *bd, dr_bvh_task kids[DR_BVH_WIDTH])
     return nk;
 }
 
-/* Nodes a subtree of `items` items can need: every node has two children
- * or more, and one with fewer than DR_BVH_WIDTH has single items only, so
- * with A full nodes and B others, 7A + B < items and B <= 7A + 1: fewer
- * than 4/7 of the items. */
-static size_t subtree_bound(size_t items) { return items / 5 * 3 + 3; }
-
 /* Tasks a depth-first stack holds at once: at most 7 per level and the
  * last node's children, and the pending inner tasks hold 2 items or more
  * each. */
@@ -93,13 +87,16 @@ static size_t stack_bound(size_t items)
 }
 
 /* A subtree under the top: its task, the slot of the top node that points
- * at it, and its node count. */
+ * at it, and its node count.  Built on threads, it has nodes of its own
+ * (own = 1), grown through the scene's allocator called directly (which
+ * must be thread-safe, durer.h), as CSG spans do: only the builder's
+ * thread counts the scene's memory. */
 typedef struct subtree {
     dr_bvh_task task;
     uint32_t parent;
-    int slot;
-    size_t count;
-    dr_bvh_node *room; /* built on threads: subtree_bound nodes of its own */
+    int slot, own, failed;
+    size_t count, cap;
+    dr_bvh_node *nodes;
     dr_bvh_task *stack;
 } subtree;
 
@@ -160,29 +157,40 @@ static void trim_nodes(layout *L)
     b->nodes = (dr_bvh_node *)(block + now);
 }
 
-/* The wide tree over an inner task, depth first, its root at room[0];
- * inner children are numbered as they are found.  room holds
- * subtree_bound nodes, or, with grow set, is grow's nodes from
- * grow->node_count on, grown as needed (only the builder's own thread
- * allocates).  Sets *count to the number of nodes. */
-static durer_status build_subtree(dr_bvh_builder *bd, layout *grow, dr_bvh_node *room, dr_bvh_task *stack,
-                                  const dr_bvh_task *root, size_t *count)
+/* Room for `need` nodes of subtree t from its root on: in its own array,
+ * or after L's nodes so far.  NULL for lack of memory. */
+static dr_bvh_node *subtree_room(layout *L, subtree *t, size_t need)
+{
+    const durer_allocator *a = &L->s->alloc;
+    size_t cap = t->cap * 2 > need ? t->cap * 2 : need;
+    dr_bvh_node *p;
+    if (!t->own) return reserve_nodes(L, L->node_count + need) == DURER_OK ? L->out->nodes + L->node_count : NULL;
+    if (need <= t->cap) return t->nodes;
+    p = (dr_bvh_node *)(t->nodes ? a->realloc(a->user, t->nodes, t->cap * sizeof *p, cap * sizeof *p)
+                                 : a->alloc(a->user, cap * sizeof *p));
+    if (!p) return NULL;
+    t->nodes = p;
+    t->cap = cap;
+    return p;
+}
+
+/* Subtree t's wide tree, depth first, its root its node 0; inner children
+ * are numbered as they are found; t->count nodes.  Refs are local to the
+ * subtree until place_subtree. */
+static durer_status build_subtree(layout *L, subtree *t, dr_bvh_task *stack)
 {
     size_t next = 1;
     int top = 1;
-    stack[0] = *root;
+    stack[0] = t->task;
     stack[0].node = 0;
     while (top > 0) {
         dr_bvh_task kids[DR_BVH_WIDTH];
-        dr_bvh_node *q;
+        dr_bvh_node *room, *q;
         int nk, k;
         kids[0] = stack[--top];
-        nk = open_node(bd, kids);
-        if (grow) {
-            durer_status st = reserve_nodes(grow, grow->node_count + next + DR_BVH_WIDTH);
-            if (st) return st;
-            room = grow->out->nodes + grow->node_count;
-        }
+        nk = open_node(L->bd, kids);
+        room = subtree_room(L, t, next + DR_BVH_WIDTH);
+        if (!room) return DURER_ERROR_OUT_OF_MEMORY;
         q = &room[kids[0].node];
         for (k = 0; k < DR_BVH_WIDTH; k++) {
             if (k >= nk) {
@@ -196,7 +204,7 @@ static durer_status build_subtree(dr_bvh_builder *bd, layout *grow, dr_bvh_node 
             }
         }
     }
-    *count = next;
+    t->count = next;
     return DURER_OK;
 }
 
@@ -245,7 +253,7 @@ static void run_subtree(void *ctx, int i)
 {
     layout *L = (layout *)ctx;
     subtree *t = &L->subtrees[i];
-    build_subtree(L->bd, NULL, t->room, t->stack, &t->task, &t->count); /* a fixed room: cannot fail */
+    t->failed = build_subtree(L, t, t->stack) != DURER_OK;
 }
 
 /* Subtree t, its nodes at `at` with refs local to it, placed there. */
@@ -274,7 +282,8 @@ static durer_status subtrees_in_turn(layout *L)
     if (!stack) return DURER_ERROR_OUT_OF_MEMORY;
     for (i = 0; i < L->subtree_count && st == DURER_OK; i++) {
         subtree *t = &L->subtrees[i];
-        st = build_subtree(L->bd, L, NULL, stack, &t->task, &t->count);
+        t->own = 0;
+        st = build_subtree(L, t, stack);
         if (st == DURER_OK) {
             place_subtree(L->out->nodes, t, L->node_count);
             L->node_count += t->count;
@@ -284,45 +293,44 @@ static durer_status subtrees_in_turn(layout *L)
     return st;
 }
 
-/* Threads: each subtree in its own room of one block, then copied after
- * the one before; the same nodes as in turn. */
+/* Threads: each subtree in its own array, then copied after the one
+ * before; the same nodes as in turn. */
 static durer_status subtrees_at_once(layout *L, int threads)
 {
-    size_t i, total = L->node_count, rooms = 0, stacks = 0, stack_size, rooms_size;
+    const durer_allocator *a = &L->s->alloc;
+    size_t i, total = L->node_count, stacks = 0, stack_size;
     dr_bvh_task *stack;
-    dr_bvh_node *room;
-    durer_status st;
-    for (i = 0; i < L->subtree_count; i++) {
-        size_t items = L->subtrees[i].task.end - L->subtrees[i].task.begin;
-        rooms += subtree_bound(items);
-        stacks += stack_bound(items);
-    }
+    durer_status st = DURER_OK;
+    for (i = 0; i < L->subtree_count; i++)
+        stacks += stack_bound(L->subtrees[i].task.end - L->subtrees[i].task.begin);
     stack_size = stacks * sizeof *stack;
-    rooms_size = rooms * sizeof *room;
     stack = (dr_bvh_task *)dr_alloc(L->s, stack_size);
-    room = stack ? (dr_bvh_node *)dr_alloc(L->s, rooms_size) : NULL;
-    if (!room) {
-        if (stack) dr_free(L->s, stack, stack_size);
-        return DURER_ERROR_OUT_OF_MEMORY;
-    }
-    for (rooms = stacks = 0, i = 0; i < L->subtree_count; i++) {
-        size_t items = L->subtrees[i].task.end - L->subtrees[i].task.begin;
-        L->subtrees[i].room = room + rooms;
-        L->subtrees[i].stack = stack + stacks;
-        rooms += subtree_bound(items);
-        stacks += stack_bound(items);
+    if (!stack) return DURER_ERROR_OUT_OF_MEMORY;
+    for (stacks = 0, i = 0; i < L->subtree_count; i++) {
+        subtree *t = &L->subtrees[i];
+        t->own = 1;
+        t->failed = 0;
+        t->nodes = NULL;
+        t->cap = t->count = 0;
+        t->stack = stack + stacks;
+        stacks += stack_bound(t->task.end - t->task.begin);
     }
     dr_parallel_for(threads, (int)L->subtree_count, run_subtree, NULL, L);
     dr_free(L->s, stack, stack_size);
-    for (i = 0; i < L->subtree_count; i++) total += L->subtrees[i].count;
-    st = reserve_nodes(L, total);
-    for (i = 0; i < L->subtree_count && st == DURER_OK; i++) {
-        const subtree *t = &L->subtrees[i];
-        memcpy(L->out->nodes + L->node_count, t->room, t->count * sizeof *t->room);
-        place_subtree(L->out->nodes, t, L->node_count);
-        L->node_count += t->count;
+    for (i = 0; i < L->subtree_count; i++) {
+        total += L->subtrees[i].count;
+        if (L->subtrees[i].failed) st = dr_error(L->s, DURER_ERROR_OUT_OF_MEMORY, "bvh: out of memory building a subtree");
     }
-    dr_free(L->s, room, rooms_size);
+    if (st == DURER_OK) st = reserve_nodes(L, total);
+    for (i = 0; i < L->subtree_count; i++) {
+        subtree *t = &L->subtrees[i];
+        if (st == DURER_OK) {
+            memcpy(L->out->nodes + L->node_count, t->nodes, t->count * sizeof *t->nodes);
+            place_subtree(L->out->nodes, t, L->node_count);
+            L->node_count += t->count;
+        }
+        if (t->nodes) a->free(a->user, t->nodes, t->cap * sizeof *t->nodes);
+    }
     return st;
 }
 
