@@ -150,34 +150,34 @@ static void workload(const config *c, bench_mesh *m)
         bench_rays_free(&rays);
     }
     for (t = 0; t < 2; t++) {
-        double dv[32], ev[32];
+        /* primary rays two ways against the same packets: durer_render, and
+         * durer_cast_stream of rays made in row order */
+        static const struct {
+            const char *row, *what;
+            double (*run)(const durer_side *, const durer_camera *, int, int);
+        } ways[] = {{"render8", "durer_render vs rtcIntersect8", durer_side_render},
+                    {"stream8", "durer_cast_stream of row-order primary rays vs rtcIntersect8, ray making included",
+                     durer_side_stream}};
         double n = (double)c->coherent_res * c->coherent_res;
-        bench_stat ds, es;
-        int k;
+        size_t w;
         if (!c->threads[t]) continue;
-        durer_side_render(&d, &cam, c->coherent_res, c->threads[t]);
-        embree_render8(e, &cam, c->coherent_res, c->threads[t]);
-        for (k = 0; k < c->runs; k++) {
-            dv[k] = n / durer_side_render(&d, &cam, c->coherent_res, c->threads[t]) / 1e6;
-            ev[k] = n / embree_render8(e, &cam, c->coherent_res, c->threads[t]) / 1e6;
+        for (w = 0; w < sizeof ways / sizeof ways[0]; w++) {
+            double dv[32], ev[32];
+            bench_stat ds, es;
+            int k;
+            ways[w].run(&d, &cam, c->coherent_res, c->threads[t]);
+            embree_render8(e, &cam, c->coherent_res, c->threads[t]);
+            for (k = 0; k < c->runs; k++) {
+                dv[k] = n / ways[w].run(&d, &cam, c->coherent_res, c->threads[t]) / 1e6;
+                ev[k] = n / embree_render8(e, &cam, c->coherent_res, c->threads[t]) / 1e6;
+            }
+            ds = bench_stats(dv, c->runs);
+            es = bench_stats(ev, c->runs);
+            printf("bench %s tris=%lu rays=%s threads=%d durer=%.3f embree=%.3f ratio=%.3f (%s, Mrays/s)\n", m->name,
+                   (unsigned long)m->nt, ways[w].row, c->threads[t], ds.median, es.median, ds.median / es.median,
+                   ways[w].what);
+            csv_row(c, m->name, m->nt, ways[w].row, c->threads[t], ds, es, db, eb, dbpt, ebpt, 1);
         }
-        ds = bench_stats(dv, c->runs);
-        es = bench_stats(ev, c->runs);
-        printf("bench %s tris=%lu rays=render8 threads=%d durer=%.3f embree=%.3f ratio=%.3f "
-               "(durer_render vs rtcIntersect8, Mrays/s)\n",
-               m->name, (unsigned long)m->nt, c->threads[t], ds.median, es.median, ds.median / es.median);
-        csv_row(c, m->name, m->nt, "render8", c->threads[t], ds, es, db, eb, dbpt, ebpt, 1);
-        durer_side_stream(&d, &cam, c->coherent_res, c->threads[t]);
-        for (k = 0; k < c->runs; k++) {
-            dv[k] = n / durer_side_stream(&d, &cam, c->coherent_res, c->threads[t]) / 1e6;
-            ev[k] = n / embree_render8(e, &cam, c->coherent_res, c->threads[t]) / 1e6;
-        }
-        ds = bench_stats(dv, c->runs);
-        es = bench_stats(ev, c->runs);
-        printf("bench %s tris=%lu rays=stream8 threads=%d durer=%.3f embree=%.3f ratio=%.3f "
-               "(durer_cast_stream of row-order primary rays vs rtcIntersect8, ray making included, Mrays/s)\n",
-               m->name, (unsigned long)m->nt, c->threads[t], ds.median, es.median, ds.median / es.median);
-        csv_row(c, m->name, m->nt, "stream8", c->threads[t], ds, es, db, eb, dbpt, ebpt, 1);
     }
     if (c->povray) {
         double pt = povray_trace_time(m, &cam, c->coherent_res, c->out_dir);

@@ -206,8 +206,10 @@ static void test_casts_agree_for_any_thread_count(void **state)
     }
     r.s = 99;
     for (k = 0; k < 300; k++) {
-        durer_ray ray = tray(tv3(rnd_in(&r, -2, 12), rnd_in(&r, -2, 12), rnd_in(&r, 1, 5)),
-                             tv3(rnd_in(&r, -1, 1), rnd_in(&r, -1, 1), rnd_in(&r, -1, -0.05)));
+        /* one draw per statement: argument order is the compiler's */
+        double ox = rnd_in(&r, -2, 12), oy = rnd_in(&r, -2, 12), oz = rnd_in(&r, 1, 5);
+        double tx = rnd_in(&r, 0, 10), ty = rnd_in(&r, 0, 10);
+        durer_ray ray = tray(tv3(ox, oy, oz), tv3(tx - ox, ty - oy, -oz));
         durer_hit h[3];
         int res[3], j;
         memset(h, 0, sizeof h); /* the padding after front_face too */

@@ -11,8 +11,11 @@
 static durer_vec3 random_dir(rng *r)
 {
     durer_vec3 d;
-    do d = tv3(rnd_in(r, -1, 1), rnd_in(r, -1, 1), rnd_in(r, -1, 1));
-    while (d.x * d.x + d.y * d.y + d.z * d.z < 1e-4);
+    do {
+        d.x = rnd_in(r, -1, 1);
+        d.y = rnd_in(r, -1, 1);
+        d.z = rnd_in(r, -1, 1);
+    } while (d.x * d.x + d.y * d.y + d.z * d.z < 1e-4);
     return d;
 }
 
@@ -32,8 +35,8 @@ static durer_ray *make_rays(size_t n, uint64_t seed, double extent)
             *ray = tray(tv3(0.3 * extent, 0.4 * extent, 2.5 * extent),
                         tv3(((double)i + 0.5) / side - 0.5, ((double)j + 0.5) / side - 0.5, -1));
         } else {
-            *ray = tray(tv3(rnd_in(&r, -extent, extent), rnd_in(&r, -extent, extent), rnd_in(&r, -extent, extent)),
-                        random_dir(&r));
+            double x = rnd_in(&r, -extent, extent), y = rnd_in(&r, -extent, extent), z = rnd_in(&r, -extent, extent);
+            *ray = tray(tv3(x, y, z), random_dir(&r)); /* one draw per statement: argument order is the compiler's */
             if (k % 5 == 1) ray->tmin = -INFINITY;
             if (k % 7 == 3) ray->tmax = rnd_in(&r, 0.5, 2 * extent);
         }
