@@ -322,7 +322,10 @@ static void task_merge(build_task *t, const build_task *part)
 /* Lomuto's scheme with the swap always done and the boundary moved by the
  * outcome: [j, i) holds right items, so swapping a right item with
  * items[j] keeps that true, and nothing depends on a branch the geometry
- * would make random.  Returns the boundary. */
+ * would make random.  Both sides' bounds come after, a loop each: grown in
+ * the same loop, through a pointer chosen per item, they made a chain of
+ * stores and loads that cost more than the second pass over cached items.
+ * Returns the boundary. */
 static uint32_t partition_in_place(builder *bd, const build_task *t, const binner *bn, build_task *left,
                                    build_task *right)
 {
@@ -330,16 +333,16 @@ static uint32_t partition_in_place(builder *bd, const build_task *t, const binne
     for (i = t->begin; i < t->end; i++) {
         build_item x = bd->items[i];
         uint32_t id = bd->ids[i];
-        int at[4], goes_left;
+        int at[4];
         bins_of(bn, &x.b, at);
-        goes_left = at[t->s.axis] < t->s.bin;
         bd->items[i] = bd->items[j];
         bd->ids[i] = bd->ids[j];
         bd->items[j] = x;
         bd->ids[j] = id;
-        task_grow(goes_left ? left : right, &x.b);
-        j += (uint32_t)goes_left;
+        j += (uint32_t)(at[t->s.axis] < t->s.bin);
     }
+    for (i = t->begin; i < j; i++) task_grow(left, &bd->items[i].b);
+    for (; i < t->end; i++) task_grow(right, &bd->items[i].b);
     return j;
 }
 
@@ -352,8 +355,6 @@ static void split_chunk(void *ctx, int c)
     builder *bd = p->bd;
     dr_bvh_chunk *ch = &bd->chunks[c];
     uint32_t i, begin = chunk_begin(p->t, c), end = chunk_end(p->t, c), lo = begin, hi = end;
-    task_empty(&ch->left);
-    task_empty(&ch->right);
     for (i = begin; i < end; i++) {
         const build_item *x = &bd->items[i];
         int at[4];
@@ -361,13 +362,15 @@ static void split_chunk(void *ctx, int c)
         if (at[p->t->s.axis] < p->t->s.bin) {
             bd->scratch[lo] = *x;
             bd->scratch_ids[lo++] = bd->ids[i];
-            task_grow(&ch->left, &x->b);
         } else {
             bd->scratch[--hi] = *x;
             bd->scratch_ids[hi] = bd->ids[i];
-            task_grow(&ch->right, &x->b);
         }
     }
+    task_empty(&ch->left);
+    task_empty(&ch->right);
+    for (i = begin; i < lo; i++) task_grow(&ch->left, &bd->scratch[i].b);
+    for (; i < end; i++) task_grow(&ch->right, &bd->scratch[i].b);
     ch->left_count = lo - begin;
 }
 
