@@ -51,15 +51,21 @@ typedef struct durer_side {
     durer_scene *scene;
     double build_s;
     size_t bytes; /* what commit allocated */
+    /* durer_side_stream's buffers, made and touched once, kept for the next call */
+    durer_ray *rays;
+    durer_hit *hits;
+    int *results;
+    size_t cap;
 } durer_side;
 /* The commit builds on `threads` threads (durer_scene_set_build_threads). */
 int durer_side_build(durer_side *d, const bench_mesh *m, int accel, int threads);
 size_t durer_side_trace(const durer_side *d, const bench_rays *rays, size_t begin, size_t end);
-/* Seconds to render the camera at res x res with a depth buffer only. */
-double durer_side_render(const durer_side *d, const durer_camera *cam, int res, int threads);
+/* Seconds to render the camera at res x res with a depth buffer only (d is
+ * not changed; not const so that it fits beside durer_side_stream). */
+double durer_side_render(durer_side *d, const durer_camera *cam, int res, int threads);
 /* Seconds to make the res x res primary rays in row order and answer them
  * with one durer_cast_stream call on `threads` threads. */
-double durer_side_stream(const durer_side *d, const durer_camera *cam, int res, int threads);
+double durer_side_stream(durer_side *d, const durer_camera *cam, int res, int threads);
 void durer_side_free(durer_side *d);
 
 /* embree_peer.c */

@@ -32,7 +32,7 @@ size_t durer_side_trace(const durer_side *d, const bench_rays *rays, size_t begi
     return hits;
 }
 
-double durer_side_render(const durer_side *d, const durer_camera *cam, int res, int threads)
+double durer_side_render(durer_side *d, const durer_camera *cam, int res, int threads)
 {
     durer_render_options opt;
     durer_framebuffer fb;
@@ -50,35 +50,48 @@ double durer_side_render(const durer_side *d, const durer_camera *cam, int res, 
     return t0;
 }
 
-double durer_side_stream(const durer_side *d, const durer_camera *cam, int res, int threads)
+/* The caller's buffers exist already: their making and first touch are not the stream's. */
+static int stream_buffers(durer_side *d, size_t n)
+{
+    if (n <= d->cap) return 0;
+    free(d->rays);
+    free(d->hits);
+    free(d->results);
+    d->rays = (durer_ray *)calloc(n, sizeof *d->rays);
+    d->hits = (durer_hit *)calloc(n, sizeof *d->hits);
+    d->results = (int *)calloc(n, sizeof *d->results);
+    d->cap = d->rays && d->hits && d->results ? n : 0;
+    if (!d->cap) return -1;
+    memset(d->rays, 0, n * sizeof *d->rays);
+    memset(d->hits, 0, n * sizeof *d->hits);
+    memset(d->results, 0, n * sizeof *d->results);
+    return 0;
+}
+
+double durer_side_stream(durer_side *d, const durer_camera *cam, int res, int threads)
 {
     size_t n = (size_t)res * res, k;
-    durer_ray *rays = (durer_ray *)malloc(n * sizeof *rays);
-    durer_hit *hits = (durer_hit *)malloc(n * sizeof *hits);
-    int *results = (int *)malloc(n * sizeof *results);
     durer_stream_options opt;
-    double t0 = -1;
-    if (rays && hits && results) {
-        /* the caller's buffers exist already: their first touch is not the stream's */
-        memset(rays, 0, n * sizeof *rays);
-        memset(hits, 0, n * sizeof *hits);
-        memset(results, 0, n * sizeof *results);
-        durer_stream_options_default(&opt);
-        opt.threads = threads;
-        t0 = bench_now();
-        for (k = 0; k < n; k++)
-            durer_camera_ray(cam, res, res, (double)(k % (size_t)res) + 0.5, (double)(k / (size_t)res) + 0.5, &rays[k]);
-        if (durer_cast_stream(d->scene, rays, n, hits, results, &opt) != DURER_OK) t0 = bench_now() + 1;
-        t0 = bench_now() - t0;
-    }
-    free(rays);
-    free(hits);
-    free(results);
-    return t0;
+    double t0;
+    if (stream_buffers(d, n) != 0) return -1;
+    durer_stream_options_default(&opt);
+    opt.threads = threads;
+    t0 = bench_now();
+    for (k = 0; k < n; k++)
+        durer_camera_ray(cam, res, res, (double)(k % (size_t)res) + 0.5, (double)(k / (size_t)res) + 0.5, &d->rays[k]);
+    if (durer_cast_stream(d->scene, d->rays, n, d->hits, d->results, &opt) != DURER_OK) t0 = bench_now() + 1;
+    return bench_now() - t0;
 }
 
 void durer_side_free(durer_side *d)
 {
+    free(d->rays);
+    free(d->hits);
+    free(d->results);
+    d->rays = NULL;
+    d->hits = NULL;
+    d->results = NULL;
+    d->cap = 0;
     durer_scene_free(d->scene);
     d->scene = NULL;
 }

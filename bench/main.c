@@ -154,7 +154,7 @@ static void workload(const config *c, bench_mesh *m)
          * durer_cast_stream of rays made in row order */
         static const struct {
             const char *row, *what;
-            double (*run)(const durer_side *, const durer_camera *, int, int);
+            double (*run)(durer_side *, const durer_camera *, int, int);
         } ways[] = {{"render8", "durer_render vs rtcIntersect8", durer_side_render},
                     {"stream8", "durer_cast_stream of row-order primary rays vs rtcIntersect8, ray making included",
                      durer_side_stream}};
