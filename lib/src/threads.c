@@ -1,4 +1,5 @@
-/* threads.c -- a minimal fork-join pool for render tiles.  Built without
+/* threads.c -- a minimal fork-join pool (render tiles, BVH build chunks and
+ * subtrees, stream tasks); threads are started per call.  Built without
  * threads (make THREADS=0) it runs every task on the calling thread. */
 #include "threads.h"
 

@@ -1,5 +1,6 @@
 /*
- * threads.h -- a minimal fork-join pool for render tiles.
+ * threads.h -- a minimal fork-join pool: render tiles, BVH build chunks and
+ * subtrees, stream tasks.
  */
 #ifndef DURER_THREADS_H
 #define DURER_THREADS_H
