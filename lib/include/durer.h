@@ -191,9 +191,10 @@ typedef enum durer_box_method { DURER_BOX_ROBUST = 0, DURER_BOX_LECTURE = 1 } du
 #define DURER_BOX_METHOD_COUNT 2
 typedef enum durer_transform_method {
     DURER_TRANSFORM_UNNORMALIZED = 0,
-    DURER_TRANSFORM_NORMALIZED = 1
+    DURER_TRANSFORM_NORMALIZED = 1,
+    DURER_TRANSFORM_WORLD_SPACE = 2 /* the lecture's Option 1: primitives copied into world space (docs/accuracy.md) */
 } durer_transform_method;
-#define DURER_TRANSFORM_METHOD_COUNT 2
+#define DURER_TRANSFORM_METHOD_COUNT 3
 typedef enum durer_precision { DURER_PRECISION_DOUBLE = 0, DURER_PRECISION_FLOAT = 1 } durer_precision;
 #define DURER_PRECISION_COUNT 2
 /* Set an option (before commit). Unknown options or values: INVALID_ARGUMENT. */
@@ -516,6 +517,18 @@ DURER_API durer_color durer_scene_get_ambient(const durer_scene *scene);
  * status for an unknown id or a scene not committed. */
 DURER_API int durer_scene_group_accel(const durer_scene *scene, uint32_t group);
 DURER_API int durer_scene_object_accel(const durer_scene *scene, uint32_t object);
+/* What DURER_TRANSFORM_WORLD_SPACE made at commit (zeros under the other
+ * methods, or when the root draws no instance): the primitives copied into
+ * world space, one per path from the root through instances (a mesh
+ * instanced k times is k copies, each with its own vertices and
+ * structure), the triangles among them, the instances of the root kept in
+ * object space (their subtree holds a CSG object, or a shape whose world
+ * form would over- or underflow), and the bytes of it all, part of
+ * durer_scene_memory.  INVALID_ARGUMENT for NULL, NOT_COMMITTED before commit. */
+typedef struct durer_world_stats {
+    size_t copies, triangles, kept_instances, bytes;
+} durer_world_stats;
+DURER_API durer_status durer_scene_world_stats(const durer_scene *scene, durer_world_stats *out);
 /* What a structure holds: its kind, its own memory, and its shape. */
 typedef struct durer_accel_stats {
     int kind;          /* the durer_accel built (NONE: no structure) */

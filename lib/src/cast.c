@@ -8,6 +8,7 @@
 #include "scene.h"
 #include "shapes/shape.h"
 #include "vec.h"
+#include "world.h"
 
 #include <float.h>
 
@@ -128,12 +129,13 @@ int dr_member_intersect(const durer_scene *s, const durer_member *m, const dr_ra
                         dr_hit *h, int any)
 {
     if (m->kind == DURER_MEMBER_OBJECT) return dr_object_intersect(s, m->id, r, tmin, tmax, h);
+    if ((int)m->kind == DR_MEMBER_WORLD) return dr_world_intersect(s, m->id, r, tmin, tmax, h);
     return instance_intersect(s, m->id, r, tmin, tmax, h, any);
 }
 
 int dr_group_intersect(const durer_scene *s, uint32_t gi, const dr_ray *r, double tmin, double tmax, dr_hit *h, int any)
 {
-    const dr_group *g = &s->groups[gi];
+    const dr_group *g = gi == DURER_ROOT_GROUP ? dr_world_root(s) : &s->groups[gi];
     return dr_accel_ops_of(g->accel_kind)->intersect(s, g, r, tmin, tmax, h, any);
 }
 

@@ -9,7 +9,7 @@
 static const char *const sphere_names[] = {"stable", "textbook"};
 static const char *const triangle_names[] = {"watertight", "moller-trumbore", "plane-edges", "project-2d"};
 static const char *const box_names[] = {"robust", "lecture"};
-static const char *const transform_names[] = {"unnormalized", "normalized"};
+static const char *const transform_names[] = {"unnormalized", "normalized", "world"};
 static const char *const precision_names[] = {"double", "float"};
 
 #define NAMES(list) list, sizeof list / sizeof *list

@@ -6,6 +6,7 @@
 #include "memory.h"
 #include "scene.h"
 #include "shapes/shape.h"
+#include "world.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -86,6 +87,7 @@ void durer_scene_free(durer_scene *s)
     size_t i;
     durer_allocator a;
     if (!s) return;
+    dr_world_release(s);
     for (i = 0; i < s->group_count; i++) {
         dr_group *g = &s->groups[i];
         if (g->accel) dr_accel_ops_of(g->accel_kind)->release(s, g);
@@ -257,6 +259,7 @@ durer_status durer_scene_commit(durer_scene *s)
         g->accel_kind = kind;
         if ((st = dr_accel_ops_of(kind)->build(s, g)) != DURER_OK) return st;
     }
+    if ((st = dr_world_build(s)) != DURER_OK) return st;
     s->committed = 1;
     return DURER_OK;
 }

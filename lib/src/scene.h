@@ -137,6 +137,7 @@ struct durer_scene {
     durer_color background, ambient;
     int has_camera;
     durer_camera camera;
+    struct dr_world *world; /* DURER_TRANSFORM_WORLD_SPACE's copies (world.h), or NULL */
 };
 
 /* Guard of every building call: NULL scene or committed scene. */

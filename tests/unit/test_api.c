@@ -248,7 +248,7 @@ static void test_option_names(void **state)
         {"stable", "textbook", NULL},
         {"watertight", "moller-trumbore", "plane-edges", "project-2d", NULL},
         {"robust", "lecture", NULL},
-        {"unnormalized", "normalized", NULL},
+        {"unnormalized", "normalized", "world", NULL},
         {"double", "float", NULL},
     };
     int option, v;

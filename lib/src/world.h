@@ -1,0 +1,31 @@
+/*
+ * world.h -- the lecture's Option 1 (DURER_TRANSFORM_WORLD_SPACE): at
+ * commit every primitive seen through instances from the root is copied
+ * into world space once per path (world.c), and the root's casts walk a
+ * world group over those copies and the root's own objects instead of
+ * mapping rays through instances.
+ */
+#ifndef DURER_WORLD_H
+#define DURER_WORLD_H
+
+#include "ray.h"
+#include "scene.h"
+
+/* The member kind of the world group's copies (beside DURER_MEMBER_OBJECT
+ * for the root's own objects and DURER_MEMBER_INSTANCE for instances kept
+ * in object space); internal, never seen through the API. */
+#define DR_MEMBER_WORLD 2
+/* At most this many copies: a scene past it is refused at commit with
+ * DURER_ERROR_LIMIT (instances of instances multiply the copies). */
+#define DR_WORLD_MAX_COPIES (1u << 20)
+
+/* Build s->world when the scene's transform method is WORLD_SPACE and the
+ * root draws instances (after every group's structure is built). */
+durer_status dr_world_build(durer_scene *s);
+void dr_world_release(durer_scene *s);
+/* The group the root's casts walk: the world group, or the root itself. */
+const dr_group *dr_world_root(const durer_scene *s);
+/* Copy `copy` of the world group: fills h as dr_object_intersect does, with
+ * the copied object's ids, its innermost instance and a world normal. */
+int dr_world_intersect(const durer_scene *s, uint32_t copy, const dr_ray *r, double tmin, double tmax, dr_hit *h);
+#endif
