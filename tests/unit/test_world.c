@@ -1,0 +1,449 @@
+/* test_world.c -- the lecture's Option 1 (DURER_TRANSFORM_WORLD_SPACE):
+ * transformed primitives copied into world space at commit.  Analytic
+ * answers for a sheared sphere (an ellipsoid), a rotated box, a sheared
+ * plane and a mirrored triangle; the same ids and normals as Option 2 on a
+ * random scene of nested instances; every structure equal to brute force;
+ * no crack on the shared edges of a transformed mesh; the copies' memory;
+ * and the refusal of a graph that would copy too much. */
+#include "testutil.h"
+
+#include "accel_scenes.h"
+
+static void matrix(double m[16], double a, double b, double c, double tx, double d, double e, double f, double ty,
+                   double g, double h, double k, double tz)
+{
+    const double v[16] = {a, b, c, tx, d, e, f, ty, g, h, k, tz, 0, 0, 0, 1};
+    memcpy(m, v, sizeof v);
+}
+
+/* A scene of group 1 (filled by the caller) instanced once from the root
+ * by m, under transform method `method`. */
+static durer_scene *one_instance(int method, uint32_t *group)
+{
+    durer_scene *s = durer_scene_create();
+    assert_non_null(s);
+    assert_int_equal(durer_scene_set_option(s, DURER_OPTION_TRANSFORM_METHOD, method), DURER_OK);
+    assert_int_equal(durer_scene_add_group(s, group), DURER_OK);
+    return s;
+}
+
+static void place(durer_scene *s, uint32_t group, const double m[16])
+{
+    uint32_t inst;
+    assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, group, m, &inst), DURER_OK);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+}
+
+static durer_hit cast(const durer_scene *s, durer_vec3 o, durer_vec3 d)
+{
+    durer_ray r = tray(o, d);
+    durer_hit h;
+    r.tmin = 0;
+    assert_int_equal(durer_cast(s, &r, &h), DURER_HIT);
+    return h;
+}
+
+/* The unit sphere under p = A q + (100, 0, 0), A = [2 1 0; 0 1 0; 0 0 1]
+ * (a shear: an ellipsoid).  The ray y = 0.6, z = 0 along +x meets it where
+ * q = A^-1 (p - t0) = (0.5 (x - 100) - 0.3, 0.6, 0) has |q| = 1: x - 100 =
+ * 2 (0.3 - 0.8) = -1, so t = 109 from x = -10 (q = (-0.8, 0.6, 0)), and the normal is
+ * A^-T q = (-0.4, 1, 0) normalised.  The slide's M Q M^-1 gives another
+ * surface (and t). */
+static void test_sheared_sphere_is_the_ellipsoid(void **state)
+{
+    double m[16];
+    uint32_t g, id;
+    durer_scene *s = one_instance(DURER_TRANSFORM_WORLD_SPACE, &g);
+    durer_hit h;
+    durer_world_stats ws;
+    (void)state;
+    assert_int_equal(durer_scene_add_sphere(s, g, tv3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+    matrix(m, 2, 1, 0, 100, 0, 1, 0, 0, 0, 0, 1, 0);
+    place(s, g, m);
+    h = cast(s, tv3(-10, 0.6, 0), tv3(1, 0, 0));
+    assert_close(h.t, 109, 1e-14, 0);
+    assert_vec_close(h.normal, -0.4 / sqrt(1.16), 1 / sqrt(1.16), 0, 1e-14, 1e-15);
+    assert_int_equal(h.object_id, id);
+    assert_int_equal(h.instance_id, 0);
+    /* from inside (the centre, (100, 0, 0) = q 0): the far side, q = (1, 0, 0) at x = 102 */
+    h = cast(s, tv3(100, 0, 0), tv3(1, 0, 0));
+    assert_close(h.t, 2, 1e-15, 0);
+    assert_vec_close(h.normal, 1 / sqrt(2), -1 / sqrt(2), 0, 1e-15, 1e-15);
+    assert_int_equal(durer_scene_world_stats(s, &ws), DURER_OK);
+    assert_int_equal(ws.copies, 1);
+    assert_int_equal(ws.kept_instances, 0);
+    durer_scene_free(s);
+}
+
+/* The cube [-1, 1]^3 turned 45 degrees about z and stretched 3x along z is
+ * the prism |x| + |y| <= sqrt 2, |z| <= 3.  The ray y = 0.5 along +x from
+ * x = -10 enters at x = 0.5 - sqrt 2, through the face -x + y = sqrt 2. */
+static void test_rotated_box_is_the_prism(void **state)
+{
+    double m[16], c = sqrt(0.5);
+    uint32_t g, id;
+    durer_scene *s = one_instance(DURER_TRANSFORM_WORLD_SPACE, &g);
+    durer_hit h;
+    (void)state;
+    assert_int_equal(durer_scene_add_box(s, g, tv3(-1, -1, -1), tv3(1, 1, 1), DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+    matrix(m, c, -c, 0, 0, c, c, 0, 0, 0, 0, 3, 0);
+    place(s, g, m);
+    h = cast(s, tv3(-10, 0.5, 0), tv3(1, 0, 0));
+    assert_close(h.t, 10.5 - sqrt(2), 1e-15, 0);
+    assert_vec_close(h.normal, -c, c, 0, 1e-15, 1e-15);
+    assert_true(h.front_face);
+    /* down from above: the top face z = 3, normal +z */
+    h = cast(s, tv3(0.1, 0.2, 10), tv3(0, 0, -1));
+    assert_close(h.t, 7, 1e-15, 0);
+    assert_vec_close(h.normal, 0, 0, 1, 0, 1e-15);
+    /* from inside: the exit, through the face x + y = sqrt 2 at x = y = sqrt 0.5 */
+    h = cast(s, tv3(0, 0, 0), tv3(1, 1, 0));
+    assert_close(h.t, c, 1e-15, 0);
+    assert_vec_close(h.normal, c, c, 0, 1e-15, 1e-15);
+    /* beside it: a miss */
+    {
+        durer_ray r = tray(tv3(-10, 1.5, 0), tv3(1, 0, 0));
+        assert_int_equal(durer_cast(s, &r, &h), DURER_MISS);
+    }
+    durer_scene_free(s);
+}
+
+/* The plane y = 0 under the shear y' = x + y is y' - x' = 0: normal
+ * M^-T (0, 1, 0) = (-1, 1, 0) normalised, not M (0, 1, 0) = (0, 1, 0); and
+ * the polygon in it likewise. */
+static void test_sheared_plane_goes_through_the_inverse_transpose(void **state)
+{
+    double m[16];
+    const durer_vec3 square[4] = {{-5, 0, -5}, {5, 0, -5}, {5, 0, 5}, {-5, 0, 5}};
+    int shape;
+    (void)state;
+    for (shape = 0; shape < 2; shape++) {
+        uint32_t g, id;
+        durer_scene *s = one_instance(DURER_TRANSFORM_WORLD_SPACE, &g);
+        durer_hit h;
+        if (shape == 0)
+            assert_int_equal(durer_scene_add_plane(s, g, tv3(0, 1, 0), 0, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+        else assert_int_equal(durer_scene_add_polygon(s, g, square, 4, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+        matrix(m, 1, 0, 0, 0, 1, 1, 0, 0, 0, 0, 1, 0);
+        place(s, g, m);
+        h = cast(s, tv3(2, -5, 1), tv3(0, 1, 0)); /* meets y' = x' = 2 */
+        assert_close(h.t, 7, 1e-15, 0);
+        /* Newell's normal of the square (its vertex order) is -y */
+        assert_vec_close(h.normal, shape ? sqrt(0.5) : -sqrt(0.5), shape ? -sqrt(0.5) : sqrt(0.5), 0, 1e-15, 1e-15);
+        assert_int_equal(h.object_id, id);
+        durer_scene_free(s);
+    }
+}
+
+/* A mirror (x -> -x), scaled by 2 and lifted to z = 5: the triangle's
+ * world vertices wind the other way, but the normal is still M^-T n =
+ * +z, as Option 2 says; u and v are the barycentrics of the same
+ * vertices. */
+static void test_mirrored_triangle_keeps_its_normal(void **state)
+{
+    double m[16];
+    int method;
+    (void)state;
+    for (method = 0; method < DURER_TRANSFORM_METHOD_COUNT; method++) {
+        uint32_t g, id;
+        durer_scene *s = one_instance(method, &g);
+        durer_hit h;
+        assert_int_equal(durer_scene_add_triangle(s, g, tv3(0, 0, 0), tv3(1, 0, 0), tv3(0, 1, 0), DURER_DEFAULT_MATERIAL,
+                                                  &id),
+                         DURER_OK);
+        matrix(m, -2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 5);
+        place(s, g, m);
+        h = cast(s, tv3(-0.5, 0.5, 10), tv3(0, 0, -1));
+        assert_close(h.t, 5, 1e-15, 0);
+        assert_vec_close(h.normal, 0, 0, 1, 0, 1e-15);
+        assert_close(h.u, 0.25, 1e-15, 0);
+        assert_close(h.v, 0.25, 1e-15, 0);
+        assert_true(h.front_face);
+        durer_scene_free(s);
+    }
+}
+
+/* -------------------------------------------------- a random scene */
+
+/* Random invertible affine maps of moderate condition, far from the origin
+ * at times. */
+static void sheared_matrix(rng *r, double m[16], double far)
+{
+    int i;
+    for (i = 0; i < 12; i++) m[i] = rnd_in(r, -1, 1) + (i % 5 == 0 ? 2 : 0);
+    m[3] = rnd_in(r, -far, far);
+    m[7] = rnd_in(r, -far, far);
+    m[11] = rnd_in(r, -far, far);
+    m[12] = m[13] = m[14] = 0;
+    m[15] = 1;
+}
+
+/* Group 1: a sphere, a box, a triangle, a polygon and a small mesh; group
+ * 2: an instance of group 1 and a sphere; the root: instances of both, a
+ * sphere of its own and a plane far below.  Materials tell the copies'
+ * objects apart. */
+static durer_scene *random_scene(int method, int accel, uint64_t seed)
+{
+    durer_scene *s = durer_scene_create();
+    uint32_t g1, g2, id, mat[4];
+    const durer_vec3 quad[4] = {{-1, -1, 0.5}, {1, -1, 0.5}, {1, 1, 0.7}, {-1, 1, 0.7}};
+    double m[16];
+    rng r;
+    int k;
+    r.s = seed;
+    assert_non_null(s);
+    assert_int_equal(durer_scene_set_option(s, DURER_OPTION_TRANSFORM_METHOD, method), DURER_OK);
+    assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, accel), DURER_OK);
+    for (k = 0; k < 4; k++) {
+        durer_material mt;
+        memset(&mt, 0, sizeof mt);
+        mt.diffuse = tcol(0.1 * k, 0.5, 0.5);
+        assert_int_equal(durer_scene_add_material(s, &mt, &mat[k]), DURER_OK);
+    }
+    assert_int_equal(durer_scene_add_group(s, &g1), DURER_OK);
+    assert_int_equal(durer_scene_add_group(s, &g2), DURER_OK);
+    assert_int_equal(durer_scene_add_sphere(s, g1, tv3(0.3, 0, 0), 0.8, mat[0], &id), DURER_OK);
+    assert_int_equal(durer_scene_add_box(s, g1, tv3(1, 1, 1), tv3(2, 1.5, 3), mat[1], &id), DURER_OK);
+    assert_int_equal(durer_scene_add_triangle(s, g1, tv3(-2, 0, 0), tv3(-1, 1, 0), tv3(-2, 1, 1), mat[2], &id),
+                     DURER_OK);
+    assert_int_equal(durer_scene_add_polygon(s, g1, quad, 4, mat[3], &id), DURER_OK);
+    add_height_field(s, g1, 6, 2, 0.3, seed + 1);
+    sheared_matrix(&r, m, 3);
+    assert_int_equal(durer_scene_add_instance(s, g2, g1, m, &id), DURER_OK);
+    assert_int_equal(durer_scene_add_sphere(s, g2, tv3(0, 2, 0), 0.5, mat[1], &id), DURER_OK);
+    for (k = 0; k < 6; k++) {
+        sheared_matrix(&r, m, 20);
+        assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, k % 2 ? g1 : g2, m, &id), DURER_OK);
+    }
+    assert_int_equal(durer_scene_add_sphere(s, DURER_ROOT_GROUP, tv3(0, 0, 0), 2, mat[2], &id), DURER_OK);
+    assert_int_equal(durer_scene_add_plane(s, DURER_ROOT_GROUP, tv3(0.1, 1, 0), -60, mat[3], &id), DURER_OK);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    return s;
+}
+
+static durer_ray random_ray(rng *r)
+{
+    durer_vec3 o = tv3(rnd_in(r, -40, 40), rnd_in(r, -40, 40), rnd_in(r, -40, 40));
+    durer_vec3 at = tv3(rnd_in(r, -25, 25), rnd_in(r, -25, 25), rnd_in(r, -25, 25));
+    return tray(o, tv3(at.x - o.x, at.y - o.y, at.z - o.z));
+}
+
+/* Option 1 and Option 2 on the same rays: the same hit or miss, the same
+ * ids, t and normal to rounding.  A ray that grazes an edge or a silhouette
+ * may be decided either way by the two roundings: at most 1 in 500 differ. */
+static void test_same_ids_and_normals_as_option_2(void **state)
+{
+    durer_scene *world = random_scene(DURER_TRANSFORM_WORLD_SPACE, DURER_ACCEL_AUTO, 7);
+    durer_scene *object = random_scene(DURER_TRANSFORM_UNNORMALIZED, DURER_ACCEL_AUTO, 7);
+    rng r;
+    int k, n = 20000, differ = 0, hits = 0;
+    durer_world_stats ws;
+    (void)state;
+    r.s = 99;
+    for (k = 0; k < n; k++) {
+        durer_ray ray = random_ray(&r);
+        durer_hit a, b;
+        int ha = durer_cast(world, &ray, &a), hb = durer_cast(object, &ray, &b);
+        if (ha != hb || (ha == DURER_HIT && (a.object_id != b.object_id || a.primitive_index != b.primitive_index))) {
+            differ++;
+            continue;
+        }
+        if (ha != DURER_HIT) continue;
+        hits++;
+        assert_int_equal(a.instance_id, b.instance_id);
+        assert_int_equal(a.material_id, b.material_id);
+        assert_close(a.t, b.t, 1e-9, 1e-12);
+        assert_true(a.normal.x * b.normal.x + a.normal.y * b.normal.y + a.normal.z * b.normal.z > 1 - 1e-9);
+        assert_int_equal(a.front_face, b.front_face);
+        assert_close(a.u, b.u, 1e-6, 1e-9);
+        assert_close(a.v, b.v, 1e-6, 1e-9);
+    }
+    assert_true(hits > n / 4);
+    assert_true(differ * 500 <= n);
+    /* 3 instances of g1 (5 objects) and 3 of g2 (g1's 5 again, and a sphere) */
+    assert_int_equal(durer_scene_world_stats(world, &ws), DURER_OK);
+    assert_int_equal(ws.copies, 3 * 5 + 3 * 6);
+    assert_int_equal(ws.triangles, 6 * (1 + 2 * 36));
+    assert_true(ws.bytes > 6 * 49 * 3 * sizeof(double));
+    assert_int_equal(durer_scene_world_stats(object, &ws), DURER_OK);
+    assert_int_equal(ws.copies, 0);
+    assert_int_equal(ws.bytes, 0);
+    durer_scene_free(world);
+    durer_scene_free(object);
+}
+
+/* Under Option 1 every structure gives brute force's answer to the bit. */
+static void test_every_structure_equals_brute_force(void **state)
+{
+    durer_scene *s[ACCEL_STRUCTURES];
+    rng r;
+    int k, a;
+    (void)state;
+    for (a = 0; a < ACCEL_STRUCTURES; a++) s[a] = random_scene(DURER_TRANSFORM_WORLD_SPACE, accel_kind(a), 11);
+    r.s = 5;
+    for (k = 0; k < 5000; k++) {
+        durer_ray ray = random_ray(&r);
+        durer_hit ref, h;
+        int href = durer_cast(s[0], &ray, &ref);
+        for (a = 1; a < ACCEL_STRUCTURES; a++) {
+            int got = durer_cast(s[a], &ray, &h);
+            if (got != href) print_error("%s: ray %d: %d, brute force %d\n", accel_name(a), k, got, href);
+            assert_int_equal(got, href);
+            if (got != DURER_HIT) continue;
+            assert_int_equal(h.object_id, ref.object_id);
+            assert_int_equal(h.primitive_index, ref.primitive_index);
+            assert_int_equal(h.instance_id, ref.instance_id);
+            assert_true(h.t == ref.t);
+            assert_int_equal(durer_occluded(s[a], &ray), DURER_HIT);
+        }
+    }
+    for (a = 0; a < ACCEL_STRUCTURES; a++) durer_scene_free(s[a]);
+}
+
+/* The shared edges of a transformed mesh stay crack-free: each world vertex
+ * is computed once and shared by the triangles around it, so the watertight
+ * test decides an edge the same way for both of its triangles.  Rays are
+ * aimed at points on interior edges of a height field under a shear of
+ * condition about 1e3, far from the origin; every one must hit. */
+static void test_shared_edges_stay_crack_free(void **state)
+{
+    const int n = 24;
+    double m[16];
+    uint32_t g, id;
+    durer_scene *s = one_instance(DURER_TRANSFORM_WORLD_SPACE, &g);
+    durer_object_info info;
+    rng r;
+    int k, cracks = 0, rays = 0;
+    (void)state;
+    id = add_height_field(s, g, n, 10, 0.5, 3);
+    matrix(m, 1000, 999, 0, 1e6, 0, 1, 0, -2e6, 0.5, 0, 1, 3e5);
+    place(s, g, m);
+    assert_int_equal(durer_scene_get_object(s, id, &info), DURER_OK);
+    r.s = 17;
+    for (k = 0; k < (int)info.u.mesh.triangle_count; k++) {
+        const uint32_t *t = info.u.mesh.indices + 3 * k;
+        int e;
+        for (e = 0; e < 3; e++) {
+            durer_vec3 a = info.u.mesh.vertices[t[e]], b = info.u.mesh.vertices[t[(e + 1) % 3]], p, q, o, d;
+            double f = rnd(&r);
+            durer_hit h;
+            durer_ray ray;
+            p = tv3(a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), a.z + f * (b.z - a.z));
+            if (p.x <= 0 || p.x >= 10 || p.y <= 0 || p.y >= 10) continue; /* the border is no shared edge */
+            q = tv3(m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3], m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7],
+                    m[8] * p.x + m[9] * p.y + m[10] * p.z + m[11]);
+            d = tv3(rnd_in(&r, -0.3, 0.3), rnd_in(&r, -0.3, 0.3), -1);
+            o = tv3(q.x - 50 * d.x, q.y - 50 * d.y, q.z - 50 * d.z);
+            ray = tray(o, d);
+            rays++;
+            if (durer_cast(s, &ray, &h) != DURER_HIT) cracks++;
+        }
+    }
+    assert_true(rays > 2000);
+    if (cracks) print_error("%d of %d rays at shared edges fell through\n", cracks, rays);
+    assert_int_equal(cracks, 0);
+    durer_scene_free(s);
+}
+
+/* A mesh instanced k times costs k copies of its vertices and structure. */
+static void test_copies_cost_memory_per_instance(void **state)
+{
+    size_t bytes[2];
+    int i;
+    (void)state;
+    for (i = 0; i < 2; i++) {
+        uint32_t g;
+        durer_scene *s = one_instance(DURER_TRANSFORM_WORLD_SPACE, &g);
+        double m[16];
+        int k;
+        durer_world_stats ws;
+        add_height_field(s, g, 16, 10, 0.5, 3);
+        for (k = 0; k < 8 << (2 * i); k++) {
+            uint32_t inst;
+            matrix(m, 1, 0, 0, 20.0 * k, 0, 1, 0, 0, 0, 0, 1, 0);
+            assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, &inst), DURER_OK);
+        }
+        assert_int_equal(durer_scene_commit(s), DURER_OK);
+        assert_int_equal(durer_scene_world_stats(s, &ws), DURER_OK);
+        assert_int_equal(ws.copies, (size_t)(8 << (2 * i)));
+        assert_int_equal(ws.triangles, (size_t)(8 << (2 * i)) * 2 * 16 * 16);
+        assert_true(ws.bytes >= ws.copies * 17 * 17 * 3 * sizeof(double));
+        assert_true(ws.bytes < durer_scene_memory(s));
+        bytes[i] = ws.bytes;
+        durer_scene_free(s);
+    }
+    assert_true(bytes[1] > 3 * bytes[0]); /* four times the instances */
+}
+
+/* A CSG object under an instance has no world copy yet: that instance is
+ * kept in object space (and still hit), the others are copied. */
+static void test_csg_instances_stay_in_object_space(void **state)
+{
+    durer_scene *s = durer_scene_create();
+    uint32_t g, kids, csg, sph, inst;
+    double m[16];
+    durer_world_stats ws;
+    durer_hit h;
+    (void)state;
+    assert_int_equal(durer_scene_set_option(s, DURER_OPTION_TRANSFORM_METHOD, DURER_TRANSFORM_WORLD_SPACE), DURER_OK);
+    assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
+    assert_int_equal(durer_scene_add_group(s, &kids), DURER_OK);
+    assert_int_equal(durer_scene_add_sphere(s, kids, tv3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, &sph), DURER_OK);
+    assert_int_equal(durer_scene_add_box(s, kids, tv3(0, -2, -2), tv3(2, 2, 2), DURER_DEFAULT_MATERIAL, &sph), DURER_OK);
+    assert_int_equal(durer_scene_add_csg(s, g, DURER_CSG_DIFFERENCE, kids, &csg), DURER_OK);
+    matrix(m, 2, 0, 0, 10, 0, 2, 0, 0, 0, 0, 2, 0);
+    assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, &inst), DURER_OK);
+    assert_int_equal(durer_scene_add_sphere(s, kids + 1, tv3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, &sph),
+                     DURER_ERROR_INVALID_ARGUMENT); /* no such group */
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    assert_int_equal(durer_scene_world_stats(s, &ws), DURER_OK);
+    assert_int_equal(ws.kept_instances, 1);
+    assert_int_equal(ws.copies, 0);
+    h = cast(s, tv3(20, 0, 0), tv3(-1, 0, 0)); /* the left half-sphere, x in 8..10: its flat face at x = 10 is cut */
+    assert_int_equal(h.object_id, csg);
+    assert_int_equal(h.instance_id, inst);
+    assert_close(h.t, 10, 1e-15, 0);
+    durer_scene_free(s);
+}
+
+/* Two instances a level, 21 levels: 2^21 paths, more than the copies
+ * allowed; refused with a message, and nothing leaks. */
+static void test_too_many_copies_are_refused(void **state)
+{
+    durer_scene *s = durer_scene_create();
+    uint32_t g[22], id;
+    double m[16];
+    int k;
+    (void)state;
+    assert_int_equal(durer_scene_set_option(s, DURER_OPTION_TRANSFORM_METHOD, DURER_TRANSFORM_WORLD_SPACE), DURER_OK);
+    g[0] = DURER_ROOT_GROUP;
+    for (k = 1; k < 22; k++) assert_int_equal(durer_scene_add_group(s, &g[k]), DURER_OK);
+    assert_int_equal(durer_scene_add_sphere(s, g[21], tv3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+    tidentity(m);
+    for (k = 0; k < 21; k++) {
+        m[3] = 0.5;
+        assert_int_equal(durer_scene_add_instance(s, g[k], g[k + 1], m, &id), DURER_OK);
+        m[3] = -0.5;
+        assert_int_equal(durer_scene_add_instance(s, g[k], g[k + 1], m, &id), DURER_OK);
+    }
+    assert_int_equal(durer_scene_commit(s), DURER_ERROR_LIMIT);
+    assert_non_null(strstr(durer_scene_error(s), "world-space"));
+    durer_scene_free(s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_sheared_sphere_is_the_ellipsoid),
+        cmocka_unit_test(test_rotated_box_is_the_prism),
+        cmocka_unit_test(test_sheared_plane_goes_through_the_inverse_transpose),
+        cmocka_unit_test(test_mirrored_triangle_keeps_its_normal),
+        cmocka_unit_test(test_same_ids_and_normals_as_option_2),
+        cmocka_unit_test(test_every_structure_equals_brute_force),
+        cmocka_unit_test(test_shared_edges_stay_crack_free),
+        cmocka_unit_test(test_copies_cost_memory_per_instance),
+        cmocka_unit_test(test_csg_instances_stay_in_object_space),
+        cmocka_unit_test(test_too_many_copies_are_refused),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
