@@ -5,9 +5,10 @@
  * random scene of nested instances; every structure equal to brute force;
  * no crack on the shared edges of a transformed mesh; the copies' memory;
  * and the refusal of a graph that would copy too much. */
-#include "testutil.h"
-
 #include "accel_scenes.h"
+#include "parse_helpers.h"
+
+#include <dirent.h>
 
 static void matrix(double m[16], double a, double b, double c, double tx, double d, double e, double f, double ty,
                    double g, double h, double k, double tz)
@@ -431,6 +432,79 @@ static void test_too_many_copies_are_refused(void **state)
     durer_scene_free(s);
 }
 
+/* Hit buffers of a scene file under one transform method. */
+#define VIEW 40
+typedef struct view {
+    double depth[VIEW * VIEW], normal[3 * VIEW * VIEW];
+    uint32_t ids[VIEW * VIEW];
+} view;
+static void render_view(const char *path, int method, view *v)
+{
+    fixture f;
+    durer_camera cam;
+    durer_render_options opt;
+    durer_framebuffer fb;
+    fixture_open(&f);
+    assert_int_equal(durer_scene_load(f.s, path), DURER_OK);
+    assert_int_equal(durer_scene_set_option(f.s, DURER_OPTION_TRANSFORM_METHOD, method), DURER_OK);
+    assert_int_equal(durer_scene_commit(f.s), DURER_OK);
+    assert_int_equal(durer_scene_get_camera(f.s, &cam), DURER_OK);
+    durer_render_options_default(&opt);
+    opt.threads = 1;
+    memset(&fb, 0, sizeof fb);
+    fb.width = fb.height = VIEW;
+    fb.depth = v->depth;
+    fb.normal = v->normal;
+    fb.object_id = v->ids;
+    assert_int_equal(durer_render(f.s, &cam, &opt, &fb), DURER_OK);
+    fixture_close(&f); /* nothing leaks */
+}
+
+/* Every scene of the suite and of the course, under Option 1 and Option 2:
+ * the same object in every pixel (a pixel centre within rounding of a
+ * silhouette could go either way: none did), depth to a relative 1e-9 (the
+ * two roundings differ by a few ulps times the condition number of the
+ * scenes' transforms, at most about 100) and the same normal to 1e-9. */
+static void compare_folder(const char *dir, int *scenes, int *pixels)
+{
+    DIR *d = opendir(test_data(dir));
+    struct dirent *e;
+    static view object, world;
+    assert_non_null(d);
+    while ((e = readdir(d)) != NULL) {
+        char path[512];
+        size_t len = strlen(e->d_name);
+        int k;
+        if (len < 5 || strcmp(e->d_name + len - 4, ".txt") != 0) continue;
+        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+        render_view(path, DURER_TRANSFORM_UNNORMALIZED, &object);
+        render_view(path, DURER_TRANSFORM_WORLD_SPACE, &world);
+        for (k = 0; k < VIEW * VIEW; k++) {
+            const double *a = world.normal + 3 * k, *b = object.normal + 3 * k;
+            if (world.ids[k] != object.ids[k])
+                print_error("%s: pixel %d: object %u under Option 1, %u under Option 2\n", e->d_name, k,
+                            (unsigned)world.ids[k], (unsigned)object.ids[k]);
+            assert_int_equal(world.ids[k], object.ids[k]);
+            if (object.ids[k] == DURER_INVALID_ID) continue;
+            assert_close(world.depth[k], object.depth[k], 1e-9, 0);
+            assert_true(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] > 1 - 1e-9);
+            ++*pixels;
+        }
+        ++*scenes;
+    }
+    closedir(d);
+}
+
+static void test_every_scene_looks_the_same_under_both_options(void **state)
+{
+    int scenes = 0, pixels = 0;
+    (void)state;
+    compare_folder(SCENES_DIR, &scenes, &pixels);
+    compare_folder(COURSE_DIR, &scenes, &pixels);
+    assert_true(scenes >= 67 + 20);
+    assert_true(pixels > scenes * VIEW * VIEW / 4);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -444,6 +518,7 @@ int main(void)
         cmocka_unit_test(test_copies_cost_memory_per_instance),
         cmocka_unit_test(test_csg_instances_stay_in_object_space),
         cmocka_unit_test(test_too_many_copies_are_refused),
+        cmocka_unit_test(test_every_scene_looks_the_same_under_both_options),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
