@@ -198,8 +198,8 @@ static void test_option_ranges(void **state)
         {DURER_OPTION_TRIANGLE_METHOD, DURER_TRIANGLE_PROJECT_2D,
          "durer_scene_set_option: triangle method must be 0..3, got 4"},
         {DURER_OPTION_BOX_METHOD, DURER_BOX_LECTURE, "durer_scene_set_option: box method must be 0..1, got 2"},
-        {DURER_OPTION_TRANSFORM_METHOD, DURER_TRANSFORM_NORMALIZED,
-         "durer_scene_set_option: transform method must be 0..1, got 2"},
+        {DURER_OPTION_TRANSFORM_METHOD, DURER_TRANSFORM_WORLD_SPACE,
+         "durer_scene_set_option: transform method must be 0..2, got 3"},
         {DURER_OPTION_PRECISION, DURER_PRECISION_FLOAT, "durer_scene_set_option: precision must be 0..1, got 2"},
     };
     size_t k;
