@@ -9,6 +9,12 @@
 
 static void mixed_scene(durer_scene *s, uint64_t seed) { build_mixed(s, seed, 150, 1); }
 static void mixed_no_planes(durer_scene *s, uint64_t seed) { build_mixed(s, seed, 60, 0); }
+/* The same under Option 1: the instances' primitives copied into world space. */
+static void mixed_world_space(durer_scene *s, uint64_t seed)
+{
+    assert_int_equal(durer_scene_set_option(s, DURER_OPTION_TRANSFORM_METHOD, DURER_TRANSFORM_WORLD_SPACE), DURER_OK);
+    build_mixed(s, seed, 150, 1);
+}
 
 static durer_vec3 random_dir(rng *r)
 {
@@ -71,6 +77,12 @@ static void test_mixed_scenes_agree(void **state)
 {
     (void)state;
     assert_true(agree_on_seeds(mixed_scene, 1, 4) > 4000); /* the test looks at hits, not only misses */
+}
+
+static void test_world_space_scenes_agree(void **state)
+{
+    (void)state;
+    assert_true(agree_on_seeds(mixed_world_space, 1, 2) > 2000);
 }
 
 static void test_scenes_without_planes_agree(void **state)
@@ -394,6 +406,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_mixed_scenes_agree),
+        cmocka_unit_test(test_world_space_scenes_agree),
         cmocka_unit_test(test_scenes_without_planes_agree),
         cmocka_unit_test(test_rays_from_inside_agree),
         cmocka_unit_test(test_exact_ties_keep_the_first),
