@@ -205,6 +205,18 @@ static void print_instance(const durer_scene *scene, uint32_t id)
            (unsigned long)inst.group, m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8], m[9], m[10], m[11]);
 }
 
+/* Under the world-space transform method (Option 1), what its copies cost:
+ * a mesh instanced k times is k copies. */
+static void print_world_copies(const durer_scene *scene)
+{
+    durer_world_stats w;
+    if (durer_scene_world_stats(scene, &w) != DURER_OK || (w.copies == 0 && w.kept_instances == 0)) return;
+    printf("world-space copies: %lu primitives (%lu triangles), %lu bytes (%.1f KiB) of the memory, %lu instances "
+           "kept in object space\n",
+           (unsigned long)w.copies, (unsigned long)w.triangles, (unsigned long)w.bytes, (double)w.bytes / 1024.0,
+           (unsigned long)w.kept_instances);
+}
+
 int cli_info(int argc, char **argv)
 {
     const char *scene_path;
@@ -224,6 +236,7 @@ int cli_info(int argc, char **argv)
     print_numbered(scene, "instance list", durer_scene_instance_count(scene), print_instance);
     bytes = durer_scene_memory(scene);
     printf("memory: %lu bytes (%.1f KiB)\n", (unsigned long)bytes, (double)bytes / 1024.0);
+    print_world_copies(scene);
     durer_scene_free(scene);
     if (fflush(stdout) != 0 || ferror(stdout)) {
         cli_error("writing stdout failed");
