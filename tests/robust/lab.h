@@ -228,6 +228,7 @@ void lab_f9_transforms(lab *L);
 void lab_f10_csg(lab *L);
 void lab_f11_accelerators(lab *L);
 void lab_f12_polygons(lab *L);
+void lab_f13_world_space(lab *L);
 void lab_speed_accuracy(lab *L);
 /* The speed chart's workload of each primitive (in the family files):
  * one sweep point of the family, timed longer, written to speed_accuracy. */

@@ -34,6 +34,7 @@ static const lab_method box_methods[] = {
 static const lab_method transform_methods[] = {
     {LAB_TRANSFORM, "unnormalized", "double", DURER_OPTION_TRANSFORM_METHOD, DURER_TRANSFORM_UNNORMALIZED, D, 1},
     {LAB_TRANSFORM, "normalized", "double", DURER_OPTION_TRANSFORM_METHOD, DURER_TRANSFORM_NORMALIZED, D, 0},
+    {LAB_TRANSFORM, "world", "double", DURER_OPTION_TRANSFORM_METHOD, DURER_TRANSFORM_WORLD_SPACE, D, 0},
 };
 
 /* Polygons have one kernel; the entry lets them share the sweep code. */

@@ -547,6 +547,23 @@ or_answer or_triangle_affine(const durer_ray *ray, const double m[16], const dur
     });
 }
 
+or_answer or_box_affine(const durer_ray *ray, const double m[16], durer_vec3 lo, durer_vec3 hi)
+{
+    return guarded("affine box", [&] {
+        Affine inv = affine_inverse(affine_of(m));
+        ExactRay world = exact_ray(ray), local = world;
+        local.o = apply_point(inv, world.o);
+        local.d = apply_vector(inv, world.d);
+        or_answer ans = box_exact(local, point_of(lo), point_of(hi));
+        if (ans.hit) { // the face normal +-e_k by the inverse transpose: +-row k of M^-1
+            int k = lowest_axis(ans.axes);
+            double s = (k == 0 ? ans.normal.x : k == 1 ? ans.normal.y : ans.normal.z) > 0 ? 1 : -1;
+            ans.normal = unit_exact(Vector(s * inv.m[k][0], s * inv.m[k][1], s * inv.m[k][2]));
+        }
+        return ans;
+    });
+}
+
 or_answer or_box_pair_csg(const durer_ray *ray, int op, const durer_box *a, const durer_box *b)
 {
     return guarded("csg", [&] {

@@ -45,6 +45,8 @@ or_answer or_polygon(const durer_ray *ray, const durer_vec3 *v, size_t n);
  * object -> world): the exact image of the primitive under m. */
 or_answer or_sphere_affine(const durer_ray *ray, const double m[16], durer_vec3 center, double radius);
 or_answer or_triangle_affine(const durer_ray *ray, const double m[16], const durer_vec3 v[3]);
+/* The box [lo, hi] under m: a parallelepiped, durer's closed-box rule. */
+or_answer or_box_affine(const durer_ray *ray, const double m[16], durer_vec3 lo, durer_vec3 hi);
 
 /* CSG of two boxes a (leaf 0) and b (leaf 1), op a durer_csg_op, as
  * regularised sets of the open boxes: the first boundary after tmin. */
