@@ -61,6 +61,12 @@ void durer_side_free(durer_side *d);
 /* embree_peer.c */
 typedef struct embree_peer embree_peer;
 embree_peer *embree_build(const bench_mesh *m, int robust, double *build_s, size_t *bytes);
+/* n placements of m by the row-major affine matrices xf[16 k ..]: as
+ * Embree instances of one scene (flatten 0), or as n geometries of
+ * transformed copies (flatten 1); build time and bytes of it all (the
+ * vertex buffers included, so that the two compare). */
+embree_peer *embree_build_instances(const bench_mesh *m, const double *xf, size_t n, int flatten, double *build_s,
+                                    size_t *bytes);
 void embree_set_rays(embree_peer *e, const bench_rays *rays); /* converted to float once */
 size_t embree_trace(const embree_peer *e, size_t begin, size_t end);
 /* Seconds for res x res primary rays in 4 x 2 packets through rtcIntersect8. */
@@ -86,5 +92,11 @@ int bench_course(const char *dir, const char *work_dir, int res, int runs, FILE 
  * rendered; and the memory of 1, 1024 and 65536 objects sharing a mesh.
  * Prints a course-style line (no CSV row: it has no peer); 0 when skipped. */
 int bench_instances(const char *dir, const char *work_dir);
+/* world.c: 4096 instances of dir/bunny_200.obj and 64 of bunny_40k.obj
+ * under Option 2 (rays into object space) and Option 1 (copies in world
+ * space): build time, memory and cast speed, and the same-run ratio to
+ * Embree's instancing and to Embree over flattened copies.  Prints a line
+ * per scene and method; 0 when skipped. */
+int bench_world(const char *dir, int quick);
 
 #endif

@@ -62,6 +62,73 @@ embree_peer *embree_build(const bench_mesh *m, int robust, double *build_s, size
     return e;
 }
 
+/* One triangle geometry of m's vertices, each mapped by xf (NULL: as they are). */
+static RTCGeometry mesh_geometry(RTCDevice device, const bench_mesh *m, const double *xf)
+{
+    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    float *v = (float *)rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m->nv);
+    unsigned *idx =
+        (unsigned *)rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m->nt);
+    size_t k;
+    for (k = 0; k < m->nv; k++) {
+        durer_vec3 p = m->v[k];
+        int i;
+        for (i = 0; i < 3; i++)
+            v[3 * k + i] = (float)(xf ? xf[4 * i] * p.x + xf[4 * i + 1] * p.y + xf[4 * i + 2] * p.z + xf[4 * i + 3]
+                                      : (i == 0 ? p.x : i == 1 ? p.y : p.z));
+    }
+    memcpy(idx, m->idx, 3 * m->nt * sizeof *idx);
+    rtcCommitGeometry(g);
+    return g;
+}
+
+embree_peer *embree_build_instances(const bench_mesh *m, const double *xf, size_t n, int flatten, double *build_s,
+                                    size_t *bytes)
+{
+    embree_peer *e = (embree_peer *)calloc(1, sizeof *e);
+    RTCScene child = NULL;
+    size_t k;
+    double t0;
+    if (!e) return NULL;
+    e->device = rtcNewDevice("threads=1");
+    if (!e->device) {
+        free(e);
+        return NULL;
+    }
+    rtcSetDeviceMemoryMonitorFunction(e->device, count_bytes, e);
+    e->scene = rtcNewScene(e->device);
+    t0 = bench_now();
+    if (!flatten) {
+        RTCGeometry g = mesh_geometry(e->device, m, NULL);
+        child = rtcNewScene(e->device);
+        rtcAttachGeometry(child, g);
+        rtcReleaseGeometry(g);
+        rtcCommitScene(child);
+    }
+    for (k = 0; k < n; k++) {
+        RTCGeometry g;
+        if (flatten) {
+            g = mesh_geometry(e->device, m, xf + 16 * k);
+        } else {
+            float f[12];
+            int i;
+            for (i = 0; i < 12; i++) f[i] = (float)xf[16 * k + i];
+            g = rtcNewGeometry(e->device, RTC_GEOMETRY_TYPE_INSTANCE);
+            rtcSetGeometryInstancedScene(g, child);
+            rtcSetGeometryTimeStepCount(g, 1);
+            rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, f);
+            rtcCommitGeometry(g);
+        }
+        rtcAttachGeometry(e->scene, g);
+        rtcReleaseGeometry(g);
+    }
+    rtcCommitScene(e->scene);
+    *build_s = bench_now() - t0;
+    *bytes = e->bytes > 0 ? (size_t)e->bytes : 0;
+    if (child) rtcReleaseScene(child); /* the instances keep it */
+    return e;
+}
+
 void embree_set_rays(embree_peer *e, const bench_rays *rays)
 {
     size_t k;

@@ -304,6 +304,7 @@ int main(int argc, char **argv)
     setvbuf(stdout, NULL, _IOLBF, 0);
     /* first, while this process is small: its child's peak RSS starts from ours */
     if (c.course) bench_instances(c.course_dir, c.out_dir);
+    if (c.course) bench_world(c.course_dir, c.quick);
     if (builtin) {
         static const size_t sizes[] = {1000, 10000, 100000, 1000000};
         static const char *const bunnies[] = {"bunny_1k.obj", "bunny_5k.obj", "bunny_40k.obj"};
