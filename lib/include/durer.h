@@ -189,10 +189,19 @@ typedef enum durer_triangle_method {
 #define DURER_TRIANGLE_METHOD_COUNT 4
 typedef enum durer_box_method { DURER_BOX_ROBUST = 0, DURER_BOX_LECTURE = 1 } durer_box_method;
 #define DURER_BOX_METHOD_COUNT 2
+/* How instances are cast.  UNNORMALIZED and NORMALIZED map each ray into
+ * the instance (the lecture's Option 2; t kept, or the direction
+ * renormalised).  WORLD_SPACE (Option 1) copies, at commit, every primitive
+ * seen through instances into world space, once per path from the root:
+ * vertices through M, planes through M^-T, spheres as the quadric
+ * M^-T Q M^-1, boxes as parallelepipeds; hits report the same ids, and
+ * durer_scene_world_stats what the copies cost.  An instance of the root
+ * whose subtree holds a CSG object stays in object space.  Which is better
+ * where: docs/accuracy.md (F13) and docs/performance.md. */
 typedef enum durer_transform_method {
     DURER_TRANSFORM_UNNORMALIZED = 0,
     DURER_TRANSFORM_NORMALIZED = 1,
-    DURER_TRANSFORM_WORLD_SPACE = 2 /* the lecture's Option 1: primitives copied into world space (docs/accuracy.md) */
+    DURER_TRANSFORM_WORLD_SPACE = 2
 } durer_transform_method;
 #define DURER_TRANSFORM_METHOD_COUNT 3
 typedef enum durer_precision { DURER_PRECISION_DOUBLE = 0, DURER_PRECISION_FLOAT = 1 } durer_precision;
