@@ -58,6 +58,16 @@ size_t durer_side_trace(const durer_side *d, const bench_rays *rays, size_t begi
 double durer_side_render(const durer_side *d, const durer_camera *cam, int res, int threads);
 void durer_side_free(durer_side *d);
 
+/* A range of rays for bench_parallel: durer_cast on d's scene
+ * (durer_side.c), or Embree's rtcIntersect1 on e (embree_peer.c). */
+typedef struct bench_trace_job {
+    const durer_side *d;
+    const struct embree_peer *e;
+    const bench_rays *rays;
+} bench_trace_job;
+size_t bench_trace_durer(void *job, size_t begin, size_t end);
+size_t bench_trace_embree(void *job, size_t begin, size_t end);
+
 /* embree_peer.c */
 typedef struct embree_peer embree_peer;
 embree_peer *embree_build(const bench_mesh *m, int robust, double *build_s, size_t *bytes);

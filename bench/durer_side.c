@@ -31,6 +31,12 @@ size_t durer_side_trace(const durer_side *d, const bench_rays *rays, size_t begi
     return hits;
 }
 
+size_t bench_trace_durer(void *job, size_t begin, size_t end)
+{
+    const bench_trace_job *j = (const bench_trace_job *)job;
+    return durer_side_trace(j->d, j->rays, begin, end);
+}
+
 double durer_side_render(const durer_side *d, const durer_camera *cam, int res, int threads)
 {
     durer_render_options opt;

@@ -23,14 +23,10 @@ static bool count_bytes(void *user, ssize_t bytes, bool post)
     return true;
 }
 
-embree_peer *embree_build(const bench_mesh *m, int robust, double *build_s, size_t *bytes)
+/* A one-thread device counting its bytes, and an empty scene. */
+static embree_peer *peer_new(void)
 {
     embree_peer *e = (embree_peer *)calloc(1, sizeof *e);
-    RTCGeometry g;
-    float *v;
-    unsigned *idx;
-    size_t k;
-    double t0;
     if (!e) return NULL;
     e->device = rtcNewDevice("threads=1");
     if (!e->device) {
@@ -39,18 +35,39 @@ embree_peer *embree_build(const bench_mesh *m, int robust, double *build_s, size
     }
     rtcSetDeviceMemoryMonitorFunction(e->device, count_bytes, e);
     e->scene = rtcNewScene(e->device);
-    if (robust) rtcSetSceneFlags(e->scene, RTC_SCENE_FLAG_ROBUST);
-    g = rtcNewGeometry(e->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    v = (float *)rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m->nv);
-    idx =
+    return e;
+}
+
+/* One triangle geometry of m's vertices, each mapped by xf (NULL: as they are). */
+static RTCGeometry mesh_geometry(RTCDevice device, const bench_mesh *m, const double *xf)
+{
+    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    float *v =
+        (float *)rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m->nv);
+    unsigned *idx =
         (unsigned *)rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m->nt);
+    size_t k;
     for (k = 0; k < m->nv; k++) {
-        v[3 * k] = (float)m->v[k].x;
-        v[3 * k + 1] = (float)m->v[k].y;
-        v[3 * k + 2] = (float)m->v[k].z;
+        durer_vec3 p = m->v[k];
+        const double q[3] = {p.x, p.y, p.z};
+        int i;
+        for (i = 0; i < 3; i++)
+            v[3 * k + i] =
+                (float)(xf ? xf[4 * i] * q[0] + xf[4 * i + 1] * q[1] + xf[4 * i + 2] * q[2] + xf[4 * i + 3] : q[i]);
     }
     memcpy(idx, m->idx, 3 * m->nt * sizeof *idx);
     rtcCommitGeometry(g);
+    return g;
+}
+
+embree_peer *embree_build(const bench_mesh *m, int robust, double *build_s, size_t *bytes)
+{
+    embree_peer *e = peer_new();
+    RTCGeometry g;
+    double t0;
+    if (!e) return NULL;
+    if (robust) rtcSetSceneFlags(e->scene, RTC_SCENE_FLAG_ROBUST);
+    g = mesh_geometry(e->device, m, NULL);
     rtcAttachGeometry(e->scene, g);
     rtcReleaseGeometry(g);
     /* Only the acceleration structure: what the buffers took so far is not counted. */
@@ -62,41 +79,14 @@ embree_peer *embree_build(const bench_mesh *m, int robust, double *build_s, size
     return e;
 }
 
-/* One triangle geometry of m's vertices, each mapped by xf (NULL: as they are). */
-static RTCGeometry mesh_geometry(RTCDevice device, const bench_mesh *m, const double *xf)
-{
-    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    float *v = (float *)rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m->nv);
-    unsigned *idx =
-        (unsigned *)rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m->nt);
-    size_t k;
-    for (k = 0; k < m->nv; k++) {
-        durer_vec3 p = m->v[k];
-        int i;
-        for (i = 0; i < 3; i++)
-            v[3 * k + i] = (float)(xf ? xf[4 * i] * p.x + xf[4 * i + 1] * p.y + xf[4 * i + 2] * p.z + xf[4 * i + 3]
-                                      : (i == 0 ? p.x : i == 1 ? p.y : p.z));
-    }
-    memcpy(idx, m->idx, 3 * m->nt * sizeof *idx);
-    rtcCommitGeometry(g);
-    return g;
-}
-
 embree_peer *embree_build_instances(const bench_mesh *m, const double *xf, size_t n, int flatten, double *build_s,
                                     size_t *bytes)
 {
-    embree_peer *e = (embree_peer *)calloc(1, sizeof *e);
+    embree_peer *e = peer_new();
     RTCScene child = NULL;
     size_t k;
     double t0;
     if (!e) return NULL;
-    e->device = rtcNewDevice("threads=1");
-    if (!e->device) {
-        free(e);
-        return NULL;
-    }
-    rtcSetDeviceMemoryMonitorFunction(e->device, count_bytes, e);
-    e->scene = rtcNewScene(e->device);
     t0 = bench_now();
     if (!flatten) {
         RTCGeometry g = mesh_geometry(e->device, m, NULL);
@@ -177,6 +167,12 @@ size_t embree_trace(const embree_peer *e, size_t begin, size_t end)
         hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
     }
     return hits;
+}
+
+size_t bench_trace_embree(void *job, size_t begin, size_t end)
+{
+    const bench_trace_job *j = (const bench_trace_job *)job;
+    return embree_trace(j->e, begin, end);
 }
 
 typedef struct packet_job {

@@ -24,35 +24,17 @@ typedef struct config {
     FILE *csv;
 } config;
 
-typedef struct trace_job {
-    const durer_side *d;
-    const embree_peer *e;
-    const bench_rays *rays;
-} trace_job;
-
-static size_t run_durer(void *ctx, size_t b, size_t e)
-{
-    const trace_job *j = (const trace_job *)ctx;
-    return durer_side_trace(j->d, j->rays, b, e);
-}
-
-static size_t run_embree(void *ctx, size_t b, size_t e)
-{
-    const trace_job *j = (const trace_job *)ctx;
-    return embree_trace(j->e, b, e);
-}
-
 /* Mrays/s over runs after one warm-up; durer and Embree alternate so that
  * both see the same machine load. */
-static void measure(const config *c, trace_job *j, int threads, bench_stat *durer, bench_stat *embree)
+static void measure(const config *c, bench_trace_job *j, int threads, bench_stat *durer, bench_stat *embree)
 {
     double dv[32], ev[32];
     int k, runs = c->runs;
-    bench_parallel(threads, j->rays->n, run_durer, j, NULL);
-    bench_parallel(threads, j->rays->n, run_embree, j, NULL);
+    bench_parallel(threads, j->rays->n, bench_trace_durer, j, NULL);
+    bench_parallel(threads, j->rays->n, bench_trace_embree, j, NULL);
     for (k = 0; k < runs; k++) {
-        dv[k] = j->rays->n / bench_parallel(threads, j->rays->n, run_durer, j, NULL) / 1e6;
-        ev[k] = j->rays->n / bench_parallel(threads, j->rays->n, run_embree, j, NULL) / 1e6;
+        dv[k] = j->rays->n / bench_parallel(threads, j->rays->n, bench_trace_durer, j, NULL) / 1e6;
+        ev[k] = j->rays->n / bench_parallel(threads, j->rays->n, bench_trace_embree, j, NULL) / 1e6;
     }
     *durer = bench_stats(dv, runs);
     *embree = bench_stats(ev, runs);
@@ -110,7 +92,7 @@ static void workload(const config *c, bench_mesh *m)
            m->name, (unsigned long)m->nt, 1e3 * db, m->nt / db / 1e6, dbpt, 1e3 * eb, m->nt / eb / 1e6, ebpt, eb / db);
     for (kind = 0; kind < 2; kind++) {
         bench_rays rays;
-        trace_job j;
+        bench_trace_job j;
         size_t same, stride;
         double agree;
         if (kind == 0 ? bench_coherent_rays(m, c->coherent_res, &rays)
@@ -200,7 +182,7 @@ static void scaling_chart(const config *c)
         fprintf(dat, "%lu", (unsigned long)m.nt);
         for (k = 0; k < COLUMNS; k++) {
             const int kind = DURER_ACCEL_NONE + k;
-            trace_job j;
+            bench_trace_job j;
             durer_side d;
             embree_peer *e = NULL;
             double v[8], build, best;
@@ -222,9 +204,9 @@ static void scaling_chart(const config *c)
             j.d = &d;
             j.e = e;
             j.rays = &rays;
-            bench_parallel(1, n, k < STRUCTURES ? run_durer : run_embree, &j, NULL);
+            bench_parallel(1, n, k < STRUCTURES ? bench_trace_durer : bench_trace_embree, &j, NULL);
             for (r = 0; r < runs; r++)
-                v[r] = bench_parallel(1, n, k < STRUCTURES ? run_durer : run_embree, &j, NULL) / n;
+                v[r] = bench_parallel(1, n, k < STRUCTURES ? bench_trace_durer : bench_trace_embree, &j, NULL) / n;
             best = bench_stats(v, runs).median;
             ns[k] = 1e9 * best;
             fprintf(dat, " %.2f", ns[k]);

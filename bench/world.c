@@ -104,24 +104,8 @@ static durer_scene *build(const bench_mesh *m, const double *xf, size_t n, int m
     return s;
 }
 
-typedef struct job {
-    const durer_side *d;
-    const embree_peer *e;
-    const bench_rays *rays;
-} job;
-static size_t durer_range(void *ctx, size_t b, size_t e)
-{
-    const job *j = (const job *)ctx;
-    return durer_side_trace(j->d, j->rays, b, e);
-}
-static size_t embree_range(void *ctx, size_t b, size_t e)
-{
-    const job *j = (const job *)ctx;
-    return embree_trace(j->e, b, e);
-}
-
 /* Mrays/s, median of runs, one thread. */
-static double speed(bench_range_fn fn, job *j, const bench_rays *rays, int runs, size_t *hits)
+static double speed(bench_range_fn fn, bench_trace_job *j, const bench_rays *rays, int runs, size_t *hits)
 {
     double t[8];
     int r;
@@ -160,7 +144,7 @@ static void run_field(const char *dir, const field *f, int quick)
     }
     for (method = 0; method < 2; method++) {
         durer_side d;
-        job j;
+        bench_trace_job j;
         memset(&d, 0, sizeof d);
         d.scene = build(&m, xf, n, method ? DURER_TRANSFORM_WORLD_SPACE : DURER_TRANSFORM_UNNORMALIZED,
                         &durer_commit[method]);
@@ -170,12 +154,13 @@ static void run_field(const char *dir, const field *f, int quick)
         }
         durer_bytes[method] = durer_scene_memory(d.scene);
         j.d = &d;
-        for (kind = 0; kind < 2; kind++) durer_mrays[method][kind] = speed(durer_range, &j, &rays[kind], runs, &hits);
+        for (kind = 0; kind < 2; kind++)
+            durer_mrays[method][kind] = speed(bench_trace_durer, &j, &rays[kind], runs, &hits);
         durer_side_free(&d);
     }
     for (method = 0; method < 2; method++) {
         embree_peer *e = embree_build_instances(&m, xf, n, method, &embree_build[method], &embree_bytes[method]);
-        job j;
+        bench_trace_job j;
         if (!e) {
             printf("world %s: Embree could not build it\n", f->name);
             return;
@@ -183,7 +168,7 @@ static void run_field(const char *dir, const field *f, int quick)
         j.e = e;
         for (kind = 0; kind < 2; kind++) {
             embree_set_rays(e, &rays[kind]);
-            embree_mrays[method][kind] = speed(embree_range, &j, &rays[kind], runs, &hits);
+            embree_mrays[method][kind] = speed(bench_trace_embree, &j, &rays[kind], runs, &hits);
         }
         embree_free(e);
     }
@@ -193,7 +178,8 @@ static void run_field(const char *dir, const field *f, int quick)
                1e3 * durer_commit[method], durer_bytes[method] / 1048576.0);
         for (kind = 0; kind < 2; kind++)
             printf(" %s=%.2fMrays/s (embree instanced x%.2f, flattened x%.2f)", kinds[kind], durer_mrays[method][kind],
-                   durer_mrays[method][kind] / embree_mrays[0][kind], durer_mrays[method][kind] / embree_mrays[1][kind]);
+                   durer_mrays[method][kind] / embree_mrays[0][kind],
+                   durer_mrays[method][kind] / embree_mrays[1][kind]);
         printf("\n");
     }
     for (method = 0; method < 2; method++)

@@ -186,18 +186,10 @@ static durer_status make_copy(durer_scene *s, world_copy *c, uint32_t id, const 
         dr_box_grow(&o->bounds, o->u.tri.v2);
         *ok = dr_box_is_finite(&o->bounds);
         break;
-    case DURER_OBJECT_PLANE:
-        *ok = plane_copy(&o->u.plane, &src->u.plane, w);
-        break;
-    case DURER_OBJECT_POLYGON:
-        st = polygon_copy(s, o, &src->u.poly, w, ok);
-        break;
-    case DURER_OBJECT_MESH:
-        st = mesh_copy(s, o, &src->u.mesh, w, ok);
-        break;
-    default: /* CSG: its children's spans are walked in object space */
-        *ok = 0;
-        return DURER_OK;
+    case DURER_OBJECT_PLANE: *ok = plane_copy(&o->u.plane, &src->u.plane, w); break;
+    case DURER_OBJECT_POLYGON: st = polygon_copy(s, o, &src->u.poly, w, ok); break;
+    case DURER_OBJECT_MESH: st = mesh_copy(s, o, &src->u.mesh, w, ok); break;
+    default: /* CSG: its children's spans are walked in object space */ *ok = 0; return DURER_OK;
     }
     *bounds = o->bounds;
     return st;
@@ -367,12 +359,8 @@ int dr_world_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, doubl
     const world_copy *c = &s->world->copies[id];
     int found;
     switch (c->kind) {
-    case COPY_QUADRIC:
-        found = dr_quadric_intersect(&c->u.quadric, r, tmin, tmax, h);
-        break;
-    case COPY_PARALLELEPIPED:
-        found = dr_parallelepiped_intersect(&c->u.box, r, tmin, tmax, h);
-        break;
+    case COPY_QUADRIC: found = dr_quadric_intersect(&c->u.quadric, r, tmin, tmax, h); break;
+    case COPY_PARALLELEPIPED: found = dr_parallelepiped_intersect(&c->u.box, r, tmin, tmax, h); break;
     default:
         found = dr_shape_ops_of(c->u.object.type)->intersect(s, &c->u.object, r, tmin, tmax, h);
         /* the world vertices' cross product is det(M) M^-T n: Option 2's normal, negated under a mirror */

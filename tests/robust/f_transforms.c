@@ -34,16 +34,6 @@ static void build_placed(durer_scene *s, const void *ctx)
 
 static durer_vec3 apply3(const double l[9], durer_vec3 v) { return lab_rotate(l, v); }
 
-static void mul3(const double a[9], const double b[9], double out[9])
-{
-    int i, j, k;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++) {
-            out[3 * i + j] = 0;
-            for (k = 0; k < 3; k++) out[3 * i + j] += a[3 * i + k] * b[3 * k + j];
-        }
-}
-
 static void transpose3(const double a[9], double out[9])
 {
     int i, j;
@@ -58,7 +48,7 @@ static double norm2(const double a[9])
     durer_vec3 v = dr_v3(0.6, 0.7, 0.4);
     int k;
     transpose3(a, at);
-    mul3(at, a, ata);
+    lab_mul3(at, a, ata);
     for (k = 0; k < 200; k++) v = dr_normalize(apply3(ata, v));
     return sqrt(dr_length(apply3(ata, v)));
 }
@@ -84,24 +74,12 @@ static double make_matrix(lab_rng *rng, double k, double m[16])
     double rot[9], rs[9], l[9], inv[9];
     const double scale[9] = {1, 0, 0, 0, 1 / sqrt(k), 0, 0, 0, 1 / k};
     durer_vec3 shift = lab_unit_vector(rng);
-    int i;
     lab_rotation(rng, rot);
-    mul3(rot, scale, rs);
-    mul3(rs, shear, l);
-    for (i = 0; i < 3; i++) {
-        m[4 * i] = l[3 * i], m[4 * i + 1] = l[3 * i + 1], m[4 * i + 2] = l[3 * i + 2];
-        m[4 * i + 3] = dr_axis(shift, i);
-    }
-    m[12] = m[13] = m[14] = 0;
-    m[15] = 1;
+    lab_mul3(rot, scale, rs);
+    lab_mul3(rs, shear, l);
+    lab_affine(l, shift, m);
     inverse3(l, inv);
     return norm2(l) * norm2(inv);
-}
-
-static durer_vec3 map_point(const double m[16], durer_vec3 p)
-{
-    return dr_v3(m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3], m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7],
-                 m[8] * p.x + m[9] * p.y + m[10] * p.z + m[11]);
 }
 
 /* An object-space point in the core: inside the ball of radius 0.9, or in
@@ -133,7 +111,7 @@ static double run_point(lab *L, lab_rng *rng, int sphere, double k, size_t rays,
         p->tri[0] = dr_v3(1, 0, 0), p->tri[1] = dr_v3(0, 1, 0), p->tri[2] = dr_v3(0, 0, 1);
         log_cond += log10(make_matrix(rng, k, p->m));
         for (r = 0; r < rays; r++) {
-            durer_vec3 target = map_point(p->m, core_point(rng, p));
+            durer_vec3 target = lab_map_point(p->m, core_point(rng, p));
             durer_vec3 eye = dr_add(target, dr_scale(lab_unit_vector(rng), 4));
             durer_ray ray = lab_ray(eye, dr_sub(target, eye));
             or_answer want =

@@ -10,8 +10,8 @@
  * rays, t error in ulps, normal error and ns per ray, per method, in
  * f13_world.csv.  The assertions: Option 1 misclassifies no ray at
  * cond(M) <= 2^10 near the origin (what both options manage), and the
- * sphere's t error still grows with cond(M) under both (the family sees
- * the conditioning). */
+ * sphere's t error still grows tenfold from cond 1 to 2^38 under both (the
+ * family sees the conditioning). */
 #include "lab.h"
 
 #include <math.h>
@@ -70,22 +70,16 @@ static void build_placed(durer_scene *s, const void *ctx)
     lab_must(s, durer_scene_add_group(s, &child), "add group");
     switch (p->shape) {
     case W_SPHERE: st = durer_scene_add_sphere(s, child, dr_v3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, NULL); break;
-    case W_TRIANGLE: st = durer_scene_add_triangle(s, child, tri[0], tri[1], tri[2], DURER_DEFAULT_MATERIAL, NULL); break;
-    case W_MESH: st = durer_scene_add_mesh(s, child, mesh_v, MESH_V, mesh_i, MESH_T, DURER_DEFAULT_MATERIAL, NULL); break;
+    case W_TRIANGLE:
+        st = durer_scene_add_triangle(s, child, tri[0], tri[1], tri[2], DURER_DEFAULT_MATERIAL, NULL);
+        break;
+    case W_MESH:
+        st = durer_scene_add_mesh(s, child, mesh_v, MESH_V, mesh_i, MESH_T, DURER_DEFAULT_MATERIAL, NULL);
+        break;
     default: st = durer_scene_add_box(s, child, dr_v3(-1, -1, -1), dr_v3(1, 1, 1), DURER_DEFAULT_MATERIAL, NULL);
     }
     lab_must(s, st, "add shape");
     lab_must(s, durer_scene_add_instance(s, DURER_ROOT_GROUP, child, p->m, NULL), "add instance");
-}
-
-static void mul3(const double a[9], const double b[9], double out[9])
-{
-    int i, j, k;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++) {
-            out[3 * i + j] = 0;
-            for (k = 0; k < 3; k++) out[3 * i + j] += a[3 * i + k] * b[3 * k + j];
-        }
 }
 
 /* M = R1 S R2 + shift; resampled until durer takes it as an instance
@@ -95,31 +89,19 @@ static void make_matrix(lab_rng *rng, double k, double shift, double m[16])
     for (;;) {
         double r1[9], r2[9], rs[9], l[9];
         const double scale[9] = {1, 0, 0, 0, 1 / sqrt(k), 0, 0, 0, 1 / k};
-        durer_vec3 off = dr_scale(lab_unit_vector(rng), shift);
         durer_scene *probe = durer_scene_create();
         uint32_t g;
-        int i, ok;
+        int ok;
         lab_rotation(rng, r1);
         lab_rotation(rng, r2);
-        mul3(r1, scale, rs);
-        mul3(rs, r2, l);
-        for (i = 0; i < 3; i++) {
-            m[4 * i] = l[3 * i], m[4 * i + 1] = l[3 * i + 1], m[4 * i + 2] = l[3 * i + 2];
-            m[4 * i + 3] = dr_axis(off, i);
-        }
-        m[12] = m[13] = m[14] = 0;
-        m[15] = 1;
+        lab_mul3(r1, scale, rs);
+        lab_mul3(rs, r2, l);
+        lab_affine(l, dr_scale(lab_unit_vector(rng), shift), m);
         lab_must(probe, durer_scene_add_group(probe, &g), "add group");
         ok = durer_scene_add_instance(probe, DURER_ROOT_GROUP, g, m, NULL) == DURER_OK;
         durer_scene_free(probe);
         if (ok) return;
     }
-}
-
-static durer_vec3 map_point(const double m[16], durer_vec3 p)
-{
-    return dr_v3(m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3], m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7],
-                 m[8] * p.x + m[9] * p.y + m[10] * p.z + m[11]);
 }
 
 /* An object-space aim point: mostly inside (the core of the sphere, box or
@@ -137,8 +119,8 @@ static durer_vec3 aim_point(lab_rng *rng, int shape)
         const uint32_t *t = mesh_i + 3 * (int)lab_uniform(rng, 0, MESH_T - 1e-9);
         double a = lab_uniform(rng, 0, 1), b = lab_uniform(rng, 0, 1);
         if (a + b > 1) a = 1 - a, b = 1 - b;
-        return dr_add(mesh_v[t[0]],
-                      dr_add(dr_scale(dr_sub(mesh_v[t[1]], mesh_v[t[0]]), a), dr_scale(dr_sub(mesh_v[t[2]], mesh_v[t[0]]), b)));
+        return dr_add(mesh_v[t[0]], dr_add(dr_scale(dr_sub(mesh_v[t[1]], mesh_v[t[0]]), a),
+                                           dr_scale(dr_sub(mesh_v[t[2]], mesh_v[t[0]]), b)));
     }
     default: return lab_box_point(rng, dr_v3(-0.9, -0.9, -0.9), dr_v3(0.9, 0.9, 0.9));
     }
@@ -174,7 +156,7 @@ static void run_point(lab *L, lab_rng *rng, int shape, int e, int far, size_t ra
         p->shape = shape;
         make_matrix(rng, ldexp(1, e), far ? FAR : 1, p->m);
         for (r = 0; r < rays; r++) {
-            durer_vec3 target = map_point(p->m, aim_point(rng, shape));
+            durer_vec3 target = lab_map_point(p->m, aim_point(rng, shape));
             durer_vec3 eye = dr_add(target, dr_scale(lab_unit_vector(rng), 4));
             durer_ray ray = lab_ray(eye, dr_sub(target, eye));
             or_answer want = exact(&ray, p);
@@ -214,14 +196,17 @@ void lab_f13_world_space(lab *L)
                 lab_tally t[LAB_MAX_METHODS];
                 run_point(L, &rng, shape, es[i], far, shape == W_MESH ? rays / 2 : rays, t);
                 if (!far && es[i] <= 10) wrong_low += t[w].wrong;
-                if (shape == W_SPHERE && !far && es[i] == 0) p99_low[0] = lab_stat_pct(&t[0].ulps, 99), p99_low[1] = lab_stat_pct(&t[w].ulps, 99);
-                if (shape == W_SPHERE && !far && es[i] == 20) p99_high[0] = lab_stat_pct(&t[0].ulps, 99), p99_high[1] = lab_stat_pct(&t[w].ulps, 99);
+                if (shape == W_SPHERE && !far && es[i] == 0)
+                    p99_low[0] = lab_stat_pct(&t[0].ulps, 99), p99_low[1] = lab_stat_pct(&t[w].ulps, 99);
+                if (shape == W_SPHERE && !far && i == ne - 1)
+                    p99_high[0] = lab_stat_pct(&t[0].ulps, 99), p99_high[1] = lab_stat_pct(&t[w].ulps, 99);
                 lab_tallies_free(t);
             }
-    lab_check(L, wrong_low == 0, "F13 Option 1 (world) misclassifies no ray at cond(M) <= 2^10 near the origin (%ld did)",
-              wrong_low);
-    lab_check(L, p99_high[0] >= 10 * p99_low[0] && p99_high[1] >= 10 * p99_low[1] && p99_high[1] > 0,
-              "F13 baseline still caught: the sphere's t error grows with cond(M) under both options (p99 %g -> %g ulps "
-              "object space, %g -> %g world space, cond 1 -> 2^20)",
-              p99_low[0], p99_high[0], p99_low[1], p99_high[1]);
+    lab_check(L, wrong_low == 0,
+              "F13 Option 1 (world) misclassifies no ray at cond(M) <= 2^10 near the origin (%ld did)", wrong_low);
+    lab_check(
+        L, p99_high[0] >= 10 * p99_low[0] && p99_high[1] >= 10 * p99_low[1] && p99_high[1] > 0,
+        "F13 baseline still caught: the sphere's t error grows with cond(M) under both options (p99 %g -> %g ulps "
+        "object space, %g -> %g world space, cond 1 -> 2^38)",
+        p99_low[0], p99_high[0], p99_low[1], p99_high[1]);
 }

@@ -75,6 +75,11 @@ durer_vec3 lab_parallelogram(lab_rng *g, durer_vec3 v0, durer_vec3 v1, durer_vec
 /* A random rotation, row-major 3x3. */
 void lab_rotation(lab_rng *g, double r[9]);
 durer_vec3 lab_rotate(const double r[9], durer_vec3 v);
+/* out = a b, row-major 3x3. */
+void lab_mul3(const double a[9], const double b[9], double out[9]);
+/* The affine matrix [l shift; 0 0 0 1] (durer's row-major double[16]). */
+void lab_affine(const double l[9], durer_vec3 shift, double m[16]);
+durer_vec3 lab_map_point(const double m[16], durer_vec3 p);
 /* Any unit vector perpendicular to unit n. */
 durer_vec3 lab_perpendicular(durer_vec3 n);
 /* Two more axes u, w making (u, w, n) orthonormal. */

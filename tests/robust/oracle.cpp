@@ -471,6 +471,16 @@ Vector apply_vector(const Affine &a, const Vector &v)
     return Vector(c[0], c[1], c[2]);
 }
 
+// The ray in the object space of a primitive placed by M, given M^-1: the
+// same exact line, the same t.
+ExactRay local_ray(const Affine &inv, const durer_ray *ray)
+{
+    ExactRay local = exact_ray(ray);
+    local.o = apply_point(inv, local.o);
+    local.d = apply_vector(inv, local.d);
+    return local;
+}
+
 // Report the failure of an exception from CGAL as what it is.
 template <class F> or_answer guarded(const char *what, F f)
 {
@@ -526,9 +536,7 @@ or_answer or_sphere_affine(const durer_ray *ray, const double m[16], durer_vec3 
 {
     return guarded("affine sphere", [&] {
         Affine inv = affine_inverse(affine_of(m));
-        ExactRay world = exact_ray(ray), local = world;
-        local.o = apply_point(inv, world.o);
-        local.d = apply_vector(inv, world.d);
+        ExactRay local = local_ray(inv, ray);
         NormalMap nm; // normals map by the inverse transpose
         nm.identity = false;
         for (int i = 0; i < 3; i++)
@@ -551,9 +559,7 @@ or_answer or_box_affine(const durer_ray *ray, const double m[16], durer_vec3 lo,
 {
     return guarded("affine box", [&] {
         Affine inv = affine_inverse(affine_of(m));
-        ExactRay world = exact_ray(ray), local = world;
-        local.o = apply_point(inv, world.o);
-        local.d = apply_vector(inv, world.d);
+        ExactRay local = local_ray(inv, ray);
         or_answer ans = box_exact(local, point_of(lo), point_of(hi));
         if (ans.hit) { // the face normal +-e_k by the inverse transpose: +-row k of M^-1
             int k = lowest_axis(ans.axes);

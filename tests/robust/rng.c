@@ -80,6 +80,35 @@ durer_vec3 lab_rotate(const double r[9], durer_vec3 v)
                  r[6] * v.x + r[7] * v.y + r[8] * v.z);
 }
 
+void lab_mul3(const double a[9], const double b[9], double out[9])
+{
+    int i, j, k;
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            out[3 * i + j] = 0;
+            for (k = 0; k < 3; k++) out[3 * i + j] += a[3 * i + k] * b[3 * k + j];
+        }
+}
+
+void lab_affine(const double l[9], durer_vec3 shift, double m[16])
+{
+    int i;
+    for (i = 0; i < 3; i++) {
+        m[4 * i] = l[3 * i];
+        m[4 * i + 1] = l[3 * i + 1];
+        m[4 * i + 2] = l[3 * i + 2];
+        m[4 * i + 3] = dr_axis(shift, i);
+    }
+    m[12] = m[13] = m[14] = 0;
+    m[15] = 1;
+}
+
+durer_vec3 lab_map_point(const double m[16], durer_vec3 p)
+{
+    return dr_v3(m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3], m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7],
+                 m[8] * p.x + m[9] * p.y + m[10] * p.z + m[11]);
+}
+
 durer_vec3 lab_perpendicular(durer_vec3 n)
 {
     durer_vec3 a = fabs(n.x) < 0.6 ? dr_v3(1, 0, 0) : dr_v3(0, 1, 0);

@@ -149,9 +149,9 @@ static void test_mirrored_triangle_keeps_its_normal(void **state)
         uint32_t g, id;
         durer_scene *s = one_instance(method, &g);
         durer_hit h;
-        assert_int_equal(durer_scene_add_triangle(s, g, tv3(0, 0, 0), tv3(1, 0, 0), tv3(0, 1, 0), DURER_DEFAULT_MATERIAL,
-                                                  &id),
-                         DURER_OK);
+        assert_int_equal(
+            durer_scene_add_triangle(s, g, tv3(0, 0, 0), tv3(1, 0, 0), tv3(0, 1, 0), DURER_DEFAULT_MATERIAL, &id),
+            DURER_OK);
         matrix(m, -2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 5);
         place(s, g, m);
         h = cast(s, tv3(-0.5, 0.5, 10), tv3(0, 0, -1));
@@ -390,7 +390,8 @@ static void test_csg_instances_stay_in_object_space(void **state)
     assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
     assert_int_equal(durer_scene_add_group(s, &kids), DURER_OK);
     assert_int_equal(durer_scene_add_sphere(s, kids, tv3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, &sph), DURER_OK);
-    assert_int_equal(durer_scene_add_box(s, kids, tv3(0, -2, -2), tv3(2, 2, 2), DURER_DEFAULT_MATERIAL, &sph), DURER_OK);
+    assert_int_equal(durer_scene_add_box(s, kids, tv3(0, -2, -2), tv3(2, 2, 2), DURER_DEFAULT_MATERIAL, &sph),
+                     DURER_OK);
     assert_int_equal(durer_scene_add_csg(s, g, DURER_CSG_DIFFERENCE, kids, &csg), DURER_OK);
     matrix(m, 2, 0, 0, 10, 0, 2, 0, 0, 0, 0, 2, 0);
     assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, &inst), DURER_OK);
