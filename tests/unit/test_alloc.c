@@ -68,9 +68,10 @@ static durer_allocator make_allocator(pool *p)
     return a;
 }
 
-/* Build, commit, cast and render a scene of every kind through `a`.
+/* Build, commit, cast and render a scene of every kind through `a`, under
+ * a transform method (WORLD_SPACE copies the instance's polygon and mesh).
  * Returns the first failing status, or DURER_OK. */
-static durer_status exercise(const durer_allocator *a, pool *p, int check_memory)
+static durer_status exercise(const durer_allocator *a, pool *p, int check_memory, int method)
 {
     static const uint32_t idx[] = {0, 1, 2, 0, 2, 3};
     durer_vec3 v[4];
@@ -91,6 +92,7 @@ static durer_status exercise(const durer_allocator *a, pool *p, int check_memory
     memset(&mat, 0, sizeof mat);
     mat.diffuse = tcol(1, 1, 1);
     if ((st = durer_scene_create_with(a, &s)) != DURER_OK) return st;
+    st = durer_scene_set_option(s, DURER_OPTION_TRANSFORM_METHOD, method);
     for (k = 0; k < 40 && st == DURER_OK; k++) /* enough to grow every array */
         st = durer_scene_add_material(s, &mat, &mid);
     if (!st) st = durer_scene_add_group(s, &g);
@@ -129,24 +131,27 @@ static durer_status exercise(const durer_allocator *a, pool *p, int check_memory
 
 static void test_everything_returned(void **state)
 {
-    pool p;
-    durer_allocator a;
+    int method;
     (void)state;
-    memset(&p, 0, sizeof p);
-    p.fail_at = -1;
-    a = make_allocator(&p);
-    assert_int_equal(exercise(&a, &p, 1), DURER_OK);
-    assert_int_equal(p.live_blocks, 0);
-    assert_int_equal(p.live_bytes, 0);
-    assert_false(p.size_mismatch);
+    for (method = 0; method < DURER_TRANSFORM_METHOD_COUNT; method++) {
+        pool p;
+        durer_allocator a;
+        memset(&p, 0, sizeof p);
+        p.fail_at = -1;
+        a = make_allocator(&p);
+        assert_int_equal(exercise(&a, &p, 1, method), DURER_OK);
+        assert_int_equal(p.live_blocks, 0);
+        assert_int_equal(p.live_bytes, 0);
+        assert_false(p.size_mismatch);
+    }
 }
 
-/* Fail the 1st, 2nd, ... allocation in turn until the whole run succeeds. */
-static void test_failure_at_every_allocation(void **state)
+/* Fail the 1st, 2nd, ... allocation in turn until the whole run succeeds,
+ * under Option 2 (unnormalized) and Option 1 (world space). */
+static void fail_everywhere(int method)
 {
     long k;
     int succeeded = 0;
-    (void)state;
     for (k = 0; k < 10000 && !succeeded; k++) {
         pool p;
         durer_allocator a;
@@ -154,7 +159,7 @@ static void test_failure_at_every_allocation(void **state)
         memset(&p, 0, sizeof p);
         p.fail_at = k;
         a = make_allocator(&p);
-        st = exercise(&a, &p, 0);
+        st = exercise(&a, &p, 0, method);
         assert_true(st == DURER_OK || st == DURER_ERROR_OUT_OF_MEMORY);
         assert_int_equal(p.live_blocks, 0);
         assert_false(p.size_mismatch);
@@ -162,6 +167,13 @@ static void test_failure_at_every_allocation(void **state)
     }
     assert_true(succeeded);
     assert_true(k > 5);
+}
+
+static void test_failure_at_every_allocation(void **state)
+{
+    (void)state;
+    fail_everywhere(DURER_TRANSFORM_UNNORMALIZED);
+    fail_everywhere(DURER_TRANSFORM_WORLD_SPACE);
 }
 
 static void test_bad_allocator(void **state)
