@@ -475,7 +475,8 @@ static void check_render(const durer_scene *s, reader *r)
 }
 
 /* The first byte picks the methods (bits: sphere, triangle x2, box,
- * transform, precision), the rest is the scene and the rays. */
+ * transform, precision, and bit 6 the world-space transform instead), the
+ * rest is the scene and the rays. */
 static void run(const uint8_t *data, size_t size, unsigned methods)
 {
     durer_scene *scenes[ACCELS];
@@ -492,7 +493,8 @@ static void run(const uint8_t *data, size_t size, unsigned methods)
         durer_scene_set_option(scenes[a], DURER_OPTION_SPHERE_METHOD, (int)(methods & 1));
         durer_scene_set_option(scenes[a], DURER_OPTION_TRIANGLE_METHOD, (int)(methods >> 1 & 3));
         durer_scene_set_option(scenes[a], DURER_OPTION_BOX_METHOD, (int)(methods >> 3 & 1));
-        durer_scene_set_option(scenes[a], DURER_OPTION_TRANSFORM_METHOD, (int)(methods >> 4 & 1));
+        durer_scene_set_option(scenes[a], DURER_OPTION_TRANSFORM_METHOD,
+                               methods >> 6 & 1 ? DURER_TRANSFORM_WORLD_SPACE : (int)(methods >> 4 & 1));
         durer_scene_set_option(scenes[a], DURER_OPTION_PRECISION, (int)(methods >> 5 & 1));
         r.i = 1;
         b.s = scenes[a];

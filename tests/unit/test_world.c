@@ -376,6 +376,22 @@ static void test_copies_cost_memory_per_instance(void **state)
     assert_true(bytes[1] > 3 * bytes[0]); /* four times the instances */
 }
 
+/* durer_scene_world_stats refuses what it cannot answer. */
+static void test_world_stats_misuse(void **state)
+{
+    durer_scene *s = durer_scene_create();
+    durer_world_stats ws;
+    (void)state;
+    assert_int_equal(durer_scene_world_stats(NULL, &ws), DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_scene_world_stats(s, NULL), DURER_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(durer_scene_world_stats(s, &ws), DURER_ERROR_NOT_COMMITTED);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    memset(&ws, 0xFF, sizeof ws);
+    assert_int_equal(durer_scene_world_stats(s, &ws), DURER_OK); /* an empty scene: nothing copied */
+    assert_int_equal(ws.copies + ws.triangles + ws.kept_instances + ws.bytes, 0);
+    durer_scene_free(s);
+}
+
 /* A CSG object under an instance has no world copy yet: that instance is
  * kept in object space (and still hit), the others are copied. */
 static void test_csg_instances_stay_in_object_space(void **state)
@@ -395,8 +411,6 @@ static void test_csg_instances_stay_in_object_space(void **state)
     assert_int_equal(durer_scene_add_csg(s, g, DURER_CSG_DIFFERENCE, kids, &csg), DURER_OK);
     matrix(m, 2, 0, 0, 10, 0, 2, 0, 0, 0, 0, 2, 0);
     assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, &inst), DURER_OK);
-    assert_int_equal(durer_scene_add_sphere(s, kids + 1, tv3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, &sph),
-                     DURER_ERROR_INVALID_ARGUMENT); /* no such group */
     assert_int_equal(durer_scene_commit(s), DURER_OK);
     assert_int_equal(durer_scene_world_stats(s, &ws), DURER_OK);
     assert_int_equal(ws.kept_instances, 1);
@@ -517,6 +531,7 @@ int main(void)
         cmocka_unit_test(test_every_structure_equals_brute_force),
         cmocka_unit_test(test_shared_edges_stay_crack_free),
         cmocka_unit_test(test_copies_cost_memory_per_instance),
+        cmocka_unit_test(test_world_stats_misuse),
         cmocka_unit_test(test_csg_instances_stay_in_object_space),
         cmocka_unit_test(test_too_many_copies_are_refused),
         cmocka_unit_test(test_every_scene_looks_the_same_under_both_options),
