@@ -585,7 +585,8 @@ static void run(const uint8_t *data, size_t size, unsigned methods)
 }
 
 /* FUZZ_ALL_METHODS=1 (fuzz/run, replaying tests/regress/geometry) runs each
- * input under all 64 method combinations, whatever its first byte says. */
+ * input under all 96 method combinations, whatever its first byte says
+ * (with bit 6, the world-space transform, bit 4 is moot). */
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -595,6 +596,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         run(data, size, data[0]);
         return 0;
     }
-    for (m = 0; m < 64; m++) run(data, size, m);
+    for (m = 0; m < 128; m++)
+        if (!(m >> 6 & 1) || !(m >> 4 & 1)) run(data, size, m);
     return 0;
 }
