@@ -3,7 +3,8 @@
  * each ray mapped into object space) and Option 1
  * (DURER_TRANSFORM_WORLD_SPACE: a world copy of the mesh per instance, no
  * mapping per ray).  4096 instances of the course's bunny_200 (a 64 x 64
- * field, each turned and scaled) and 64 of bunny_40k (8 x 8): commit time,
+ * field, each turned and scaled), 1024, 256 and 64 of it (where the
+ * copies begin to fit in cache), and 64 of bunny_40k: commit time,
  * durer_scene_memory, and Mrays/s on one thread for camera rays (coherent)
  * and rays across the field (incoherent); against Embree in the same run,
  * with its own instancing and over flattened copies.  Prints one line per
@@ -195,7 +196,11 @@ static void run_field(const char *dir, const field *f, int quick)
 
 int bench_world(const char *dir, int quick)
 {
-    static const field fields[] = {{"bunny_200x4096", "bunny_200.obj", 64}, {"bunny_40kx64", "bunny_40k.obj", 8}};
+    static const field fields[] = {{"bunny_200x4096", "bunny_200.obj", 64},
+                                   {"bunny_200x1024", "bunny_200.obj", 32},
+                                   {"bunny_200x256", "bunny_200.obj", 16},
+                                   {"bunny_200x64", "bunny_200.obj", 8},
+                                   {"bunny_40kx64", "bunny_40k.obj", 8}};
     size_t k;
     for (k = 0; k < sizeof fields / sizeof *fields; k++) run_field(dir, &fields[k], quick);
     return 1;
