@@ -422,6 +422,28 @@ static void test_csg_instances_stay_in_object_space(void **state)
     durer_scene_free(s);
 }
 
+/* A sphere whose world form E would overflow (radius 1e-200: E ~ 1e400)
+ * has no world copy: its instance is kept in object space, and still hit. */
+static void test_unrepresentable_quadric_stays_in_object_space(void **state)
+{
+    double m[16];
+    uint32_t g, id;
+    durer_scene *s = one_instance(DURER_TRANSFORM_WORLD_SPACE, &g);
+    durer_world_stats ws;
+    durer_hit h;
+    (void)state;
+    assert_int_equal(durer_scene_add_sphere(s, g, tv3(0, 0, 0), 1e-200, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+    matrix(m, 2, 0, 0, 1, 0, 2, 0, 0, 0, 0, 2, 0);
+    place(s, g, m);
+    assert_int_equal(durer_scene_world_stats(s, &ws), DURER_OK);
+    assert_int_equal(ws.kept_instances, 1);
+    assert_int_equal(ws.copies, 0);
+    h = cast(s, tv3(1, 0, -1), tv3(0, 0, 1));
+    assert_int_equal(h.object_id, id);
+    assert_close(h.t, 1 - 2e-200, 1e-15, 0);
+    durer_scene_free(s);
+}
+
 /* Two instances a level, 21 levels: 2^21 paths, more than the copies
  * allowed; refused with a message, and nothing leaks. */
 static void test_too_many_copies_are_refused(void **state)
@@ -533,6 +555,7 @@ int main(void)
         cmocka_unit_test(test_copies_cost_memory_per_instance),
         cmocka_unit_test(test_world_stats_misuse),
         cmocka_unit_test(test_csg_instances_stay_in_object_space),
+        cmocka_unit_test(test_unrepresentable_quadric_stays_in_object_space),
         cmocka_unit_test(test_too_many_copies_are_refused),
         cmocka_unit_test(test_every_scene_looks_the_same_under_both_options),
     };
