@@ -211,8 +211,8 @@ static void print_world_copies(const durer_scene *scene)
 {
     durer_world_stats w;
     if (durer_scene_world_stats(scene, &w) != DURER_OK || (w.copies == 0 && w.kept_instances == 0)) return;
-    printf("world-space copies: %lu primitives (%lu triangles), %lu bytes (%.1f KiB) of the memory, %lu instances "
-           "kept in object space\n",
+    printf("world-space copies: %lu primitives (%lu triangles), %lu bytes (%.1f KiB) of the memory; instances kept "
+           "in object space: %lu\n",
            (unsigned long)w.copies, (unsigned long)w.triangles, (unsigned long)w.bytes, (double)w.bytes / 1024.0,
            (unsigned long)w.kept_instances);
 }
