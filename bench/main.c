@@ -25,35 +25,17 @@ typedef struct config {
     FILE *csv;
 } config;
 
-typedef struct trace_job {
-    const durer_side *d;
-    const embree_peer *e;
-    const bench_rays *rays;
-} trace_job;
-
-static size_t run_durer(void *ctx, size_t b, size_t e)
-{
-    const trace_job *j = (const trace_job *)ctx;
-    return durer_side_trace(j->d, j->rays, b, e);
-}
-
-static size_t run_embree(void *ctx, size_t b, size_t e)
-{
-    const trace_job *j = (const trace_job *)ctx;
-    return embree_trace(j->e, b, e);
-}
-
 /* Mrays/s over runs after one warm-up; durer and Embree alternate so that
  * both see the same machine load. */
-static void measure(const config *c, trace_job *j, int threads, bench_stat *durer, bench_stat *embree)
+static void measure(const config *c, bench_trace_job *j, int threads, bench_stat *durer, bench_stat *embree)
 {
     double dv[32], ev[32];
     int k, runs = c->runs;
-    bench_parallel(threads, j->rays->n, run_durer, j, NULL);
-    bench_parallel(threads, j->rays->n, run_embree, j, NULL);
+    bench_parallel(threads, j->rays->n, bench_trace_durer, j, NULL);
+    bench_parallel(threads, j->rays->n, bench_trace_embree, j, NULL);
     for (k = 0; k < runs; k++) {
-        dv[k] = j->rays->n / bench_parallel(threads, j->rays->n, run_durer, j, NULL) / 1e6;
-        ev[k] = j->rays->n / bench_parallel(threads, j->rays->n, run_embree, j, NULL) / 1e6;
+        dv[k] = j->rays->n / bench_parallel(threads, j->rays->n, bench_trace_durer, j, NULL) / 1e6;
+        ev[k] = j->rays->n / bench_parallel(threads, j->rays->n, bench_trace_embree, j, NULL) / 1e6;
     }
     *durer = bench_stats(dv, runs);
     *embree = bench_stats(ev, runs);
@@ -121,7 +103,7 @@ static void workload(const config *c, bench_mesh *m)
            (unsigned long)m->nt, 1e3 * db, 1e3 * db2, db / db2);
     for (kind = 0; kind < 2; kind++) {
         bench_rays rays;
-        trace_job j;
+        bench_trace_job j;
         size_t same, stride;
         double agree;
         if (kind == 0 ? bench_coherent_rays(m, c->coherent_res, &rays)
@@ -222,7 +204,7 @@ static void scaling_chart(const config *c)
         fprintf(dat, "%lu", (unsigned long)m.nt);
         for (k = 0; k < COLUMNS; k++) {
             const int kind = DURER_ACCEL_NONE + k;
-            trace_job j;
+            bench_trace_job j;
             durer_side d;
             embree_peer *e = NULL;
             double v[8], build, best;
@@ -244,9 +226,9 @@ static void scaling_chart(const config *c)
             j.d = &d;
             j.e = e;
             j.rays = &rays;
-            bench_parallel(1, n, k < STRUCTURES ? run_durer : run_embree, &j, NULL);
+            bench_parallel(1, n, k < STRUCTURES ? bench_trace_durer : bench_trace_embree, &j, NULL);
             for (r = 0; r < runs; r++)
-                v[r] = bench_parallel(1, n, k < STRUCTURES ? run_durer : run_embree, &j, NULL) / n;
+                v[r] = bench_parallel(1, n, k < STRUCTURES ? bench_trace_durer : bench_trace_embree, &j, NULL) / n;
             best = bench_stats(v, runs).median;
             ns[k] = 1e9 * best;
             fprintf(dat, " %.2f", ns[k]);
@@ -326,6 +308,7 @@ int main(int argc, char **argv)
     setvbuf(stdout, NULL, _IOLBF, 0);
     /* first, while this process is small: its child's peak RSS starts from ours */
     if (c.course) bench_instances(c.course_dir, c.out_dir);
+    if (c.course) bench_world(c.course_dir, c.quick);
     if (builtin) {
         static const size_t sizes[] = {1000, 10000, 100000, 1000000};
         static const char *const bunnies[] = {"bunny_1k.obj", "bunny_5k.obj", "bunny_40k.obj"};
