@@ -29,12 +29,32 @@ void cli_error(const char *fmt, ...)
     fputc('\n', stderr);
 }
 
+/* The help's widest line of text, after the option column. */
+#define HELP_WIDTH 54
+
+/* One line per option of the library's registry, "KEY=V1|V2|..." with the
+ * default first, under the help column; long lists wrap at a '|'. */
+static void put_method_list(FILE *f)
+{
+    int k, v;
+    for (k = 1; k < DURER_OPTION_COUNT; k++) {
+        const char *name;
+        int used = fprintf(f, "\n%*s%s=", HELP_COLUMN, "", durer_option_name((durer_option)k)) - 1 - HELP_COLUMN;
+        for (v = 0; (name = durer_option_value_name((durer_option)k, v)) != NULL; v++) {
+            int len = (int)strlen(name) + (v > 0);
+            if (v > 0 && used + len > HELP_WIDTH) used = fprintf(f, "|\n%*s  ", HELP_COLUMN, "") - 3 - HELP_COLUMN;
+            else if (v > 0) fputc('|', f);
+            used += fprintf(f, "%s", name) + (v > 0);
+        }
+    }
+}
+
 /* Help text with the lists that come from tables: {accels} ("none, bvh,
- * grid or auto"), {formats} ("png, ppm, pfm or exr") and {extensions}
- * (".png, .ppm, .pfm or .exr"). */
+ * grid or auto"), {formats} ("png, ppm, pfm or exr"), {extensions}
+ * (".png, .ppm, .pfm or .exr") and {methods} (put_method_list). */
 static void put_help(FILE *f, const char *text, size_t n)
 {
-    static const char *const keys[] = {"{accels}", "{formats}", "{extensions}"};
+    static const char *const keys[] = {"{accels}", "{formats}", "{extensions}", "{methods}"};
     const char *end = text + n;
     while (text < end) {
         const char *brace = memchr(text, '{', (size_t)(end - text));
@@ -51,6 +71,7 @@ static void put_help(FILE *f, const char *text, size_t n)
         if (k == 0) fputs(cli_accel_list(list, sizeof list, ", ", " or "), f);
         else if (k == 1) fputs(image_format_list(list, sizeof list, "", ", ", " or ", 0), f);
         else if (k == 2) fputs(image_format_list(list, sizeof list, ".", ", ", " or ", 0), f);
+        else if (k == 3) put_method_list(f);
         else {
             fputc('{', f);
             text++;
@@ -337,28 +358,39 @@ int cli_unexpected(const char *command, const char *arg)
 
 const char *cli_scene_name(const char *path) { return strcmp(path, CLI_STDIN_SCENE) == 0 ? CLI_STDIN_NAME : path; }
 
+int cli_take_method(int key, const char *value, cli_methods *m)
+{
+    char err[1024];
+    if (key == CLI_ACCEL)
+        return cli_parse_accel(value, &m->value[DURER_OPTION_ACCEL]) == 0 ? CLI_EXIT_OK : CLI_EXIT_USAGE;
+    if (cli_method_parse(value, m, err, sizeof err) == 0) return CLI_EXIT_OK;
+    cli_error("%s", err);
+    return CLI_EXIT_USAGE;
+}
+
 typedef struct scene_args {
     const char *command;
     const char *scene;
-    int accel;
+    cli_methods methods;
 } scene_args;
 
 static int take_scene_arg(void *user, int key, const char *const *values)
 {
     scene_args *a = user;
-    if (key == CLI_ACCEL) return cli_parse_accel(values[0], &a->accel) == 0 ? CLI_EXIT_OK : CLI_EXIT_USAGE;
+    if (key == CLI_ACCEL || key == CLI_METHOD) return cli_take_method(key, values[0], &a->methods);
     if (a->scene) return cli_unexpected(a->command, values[0]);
     a->scene = values[0];
     return CLI_EXIT_OK;
 }
 
-int cli_scene_args(const cli_command *command, int argc, char **argv, const char **scene, int *accel, int *done)
+int cli_scene_args(const cli_command *command, int argc, char **argv, const char **scene, cli_methods *methods,
+                   int *done)
 {
     scene_args a;
     int status;
     a.command = command->name;
     a.scene = NULL;
-    a.accel = DURER_ACCEL_AUTO;
+    cli_methods_init(&a.methods);
     status = cli_parse(command, argc, argv, take_scene_arg, &a, done);
     if (status != CLI_EXIT_OK || *done) return status;
     if (!a.scene) {
@@ -366,6 +398,6 @@ int cli_scene_args(const cli_command *command, int argc, char **argv, const char
         return CLI_EXIT_USAGE;
     }
     *scene = a.scene;
-    *accel = a.accel;
+    *methods = a.methods;
     return CLI_EXIT_OK;
 }

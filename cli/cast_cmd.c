@@ -16,11 +16,12 @@
 static const cli_option cast_options[] = {
     {NULL, 0, 0, NULL, "options:", 0},
     CLI_OPTION_ACCEL,
+    CLI_OPTION_METHOD,
     CLI_OPTION_HELP,
 };
 
 static const cli_command cast_command = {"cast",
-                                         "SCENE [--accel KIND] < rays",
+                                         "SCENE [--accel KIND] [--method KEY=VALUE]... < rays",
                                          "Read rays from stdin, one per line:  ox oy oz dx dy dz [tmin tmax]\n"
                                          "(tmin and tmax default to 0 and inf; 'inf' and '-inf' are accepted).\n"
                                          "Blank lines and lines starting with # are skipped.  For each ray print\n"
@@ -199,16 +200,17 @@ static int answer_rays(const durer_scene *scene)
 int cli_cast(int argc, char **argv)
 {
     const char *scene_path;
-    int accel, done, status;
+    cli_methods methods;
+    int done, status;
     durer_scene *scene;
-    status = cli_scene_args(&cast_command, argc, argv, &scene_path, &accel, &done);
+    status = cli_scene_args(&cast_command, argc, argv, &scene_path, &methods, &done);
     if (status != CLI_EXIT_OK || done) return status;
     if (strcmp(scene_path, CLI_STDIN_SCENE) == 0) {
         cli_error("cast: the scene cannot come from standard input ('-'): cast reads its rays from there; "
                   "give the scene's file name");
         return CLI_EXIT_USAGE;
     }
-    status = cli_open_scene(scene_path, accel, &scene);
+    status = cli_open_scene(scene_path, &methods, &scene);
     if (status != CLI_EXIT_OK) return status;
     status = answer_rays(scene);
     durer_scene_free(scene);

@@ -3,6 +3,7 @@
 #define DURER_CLI_H
 
 #include "durer.h"
+#include "methods.h"
 
 #include <stddef.h>
 #include <stdio.h>
@@ -54,12 +55,16 @@ typedef struct cli_option {
 #define CLI_HELP (-1)
 /* The key of --accel in cli_scene_args's commands. */
 #define CLI_ACCEL 1
+/* The key of --method KEY=VALUE (methods.h), in the same commands and render
+ * (above every command's own keys). */
+#define CLI_METHOD 100
 
 /* Table entries more than one command has. */
 /* (clang-format would break a braced initialiser in a macro over lines) */
 /* clang-format off */
 #define CLI_OPTION_ACCEL {"accel", 0, 1, "KIND", "{accels} (default auto)", CLI_ACCEL}
 #define CLI_OPTION_HELP {"help", 'h', 0, NULL, "this help", CLI_HELP}
+#define CLI_OPTION_METHOD {"method", 0, 1, "KEY=VALUE", "a method of the library, repeatable (the first\nvalue of each is the default):{methods}", CLI_METHOD}
 /* clang-format on */
 
 typedef struct cli_command {
@@ -100,10 +105,16 @@ const char *cli_accel_list(char *buf, size_t size, const char *sep, const char *
 /* The message for a stray argument; returns CLI_EXIT_USAGE. */
 int cli_unexpected(const char *command, const char *arg);
 
-/* The arguments of a command that takes SCENE [--accel KIND] [--help]
- * (cast and info): returns an exit code; *done is set when --help was
- * printed.  SCENE may be "-" (the caller refuses it if it must). */
-int cli_scene_args(const cli_command *command, int argc, char **argv, const char **scene, int *accel, int *done);
+/* --accel KIND and --method KEY=VALUE into m: CLI_EXIT_OK, or
+ * CLI_EXIT_USAGE after the message.  The take functions' one case each. */
+int cli_take_method(int key, const char *value, cli_methods *m);
+
+/* The arguments of a command that takes SCENE [--accel KIND] [--method
+ * KEY=VALUE]... [--help] (cast and info): returns an exit code; *done is set
+ * when --help was printed.  SCENE may be "-" (the caller refuses it if it
+ * must). */
+int cli_scene_args(const cli_command *command, int argc, char **argv, const char **scene, cli_methods *methods,
+                   int *done);
 
 /* The scene operand that means standard input, and its name in messages. */
 #define CLI_STDIN_SCENE "-"
@@ -112,9 +123,9 @@ int cli_scene_args(const cli_command *command, int argc, char **argv, const char
 const char *cli_scene_name(const char *path);
 
 /* Load SCENE ("-": all of stdin, named <stdin>, OBJ paths relative to the
- * current folder), set the accelerator, commit (scene_open.c).  Warnings go
+ * current folder), set the methods asked for, commit (scene_open.c).  Warnings go
  * to stderr as "warning: ...".  Returns CLI_EXIT_OK with *out set, or an
  * exit code after printing the error. */
-int cli_open_scene(const char *path, int accel, durer_scene **out);
+int cli_open_scene(const char *path, const cli_methods *methods, durer_scene **out);
 
 #endif

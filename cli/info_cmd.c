@@ -7,17 +7,19 @@
 static const cli_option info_options[] = {
     {NULL, 0, 0, NULL, "options:", 0},
     CLI_OPTION_ACCEL,
+    CLI_OPTION_METHOD,
     CLI_OPTION_HELP,
 };
 
 static const cli_command info_command = {"info",
-                                         "SCENE [--accel KIND]",
+                                         "SCENE [--accel KIND] [--method KEY=VALUE]...",
                                          "Print what SCENE holds (- reads it from standard input): object counts\n"
                                          "by type, world bounds (planes left out), camera, background, materials,\n"
                                          "lights, every object with its id (the ids `durer cast` prints: each\n"
                                          "object statement in file order, a mesh being one object), instances,\n"
                                          "the acceleration structures built (--accel chooses the one over the root\n"
-                                         "group's members), and the memory the scene uses.\n",
+                                         "group's members), the methods in force (--method), and the memory the\n"
+                                         "scene uses.\n",
                                          info_options,
                                          sizeof info_options / sizeof info_options[0],
                                          "\n" CLI_EXIT_HELP};
@@ -46,6 +48,7 @@ static void print_counts(const durer_scene *scene)
 {
     size_t counts[DURER_OBJECT_TYPE_COUNT], triangles = 0, n = durer_scene_object_count(scene), k;
     size_t meshes = 0, shared = 0, sharers = 0, held = 0;
+    char methods[512];
     uint32_t id;
     int first = 1;
     memset(counts, 0, sizeof counts);
@@ -78,6 +81,7 @@ static void print_counts(const durer_scene *scene)
     printf("accel: %s (the root group's)", cli_accel_name(durer_scene_group_accel(scene, DURER_ROOT_GROUP)));
     if (durer_scene_group_accel_stats(scene, DURER_ROOT_GROUP, &st) == DURER_OK) print_accel_shape(&st);
     printf("\n");
+    printf("methods: %s\n", cli_methods_in_force(scene, methods, sizeof methods));
 }
 
 static void print_view(const durer_scene *scene)
@@ -208,12 +212,13 @@ static void print_instance(const durer_scene *scene, uint32_t id)
 int cli_info(int argc, char **argv)
 {
     const char *scene_path;
-    int accel, done, status;
+    cli_methods methods;
+    int done, status;
     durer_scene *scene;
     size_t bytes;
-    status = cli_scene_args(&info_command, argc, argv, &scene_path, &accel, &done);
+    status = cli_scene_args(&info_command, argc, argv, &scene_path, &methods, &done);
     if (status != CLI_EXIT_OK || done) return status;
-    status = cli_open_scene(scene_path, accel, &scene);
+    status = cli_open_scene(scene_path, &methods, &scene);
     if (status != CLI_EXIT_OK) return status;
     printf("scene: %s\n", cli_scene_name(scene_path));
     print_counts(scene);

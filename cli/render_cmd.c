@@ -89,6 +89,7 @@ static const cli_option render_options[] = {
      "clamped x255 with a gAMA 1.0 chunk",
      KEY_SRGB},
     CLI_OPTION_ACCEL,
+    CLI_OPTION_METHOD,
     {"quiet", 0, 0, NULL, "no progress bar and no report", KEY_QUIET},
     CLI_OPTION_HELP,
 };
@@ -132,7 +133,8 @@ typedef struct render_args {
     long width, height; /* height 0: from the camera's aspect */
     long grid;          /* durer_render_options.samples: sqrt of --spp */
     long threads, seed;
-    int jitter, shadows, srgb, quiet, accel;
+    int jitter, shadows, srgb, quiet;
+    cli_methods methods;
     int have_format; /* --format given: format */
     image_format format;
     double t0, t1;
@@ -240,7 +242,8 @@ static int take_render_arg(void *user, int key, const char *const *v)
     case KEY_SPP: return parse_spp(v[0], &a->grid);
     case KEY_SEED: return cli_parse_long("--seed", v[0], 0, 0xFFFFFFFFL, &a->seed);
     case KEY_THREADS: return cli_parse_long("--threads", v[0], 0, MAX_THREADS, &a->threads);
-    case CLI_ACCEL: return cli_parse_accel(v[0], &a->accel) == 0 ? CLI_EXIT_OK : CLI_EXIT_USAGE;
+    case CLI_ACCEL:
+    case CLI_METHOD: return cli_take_method(key, v[0], &a->methods);
     case KEY_JITTER: a->jitter = 1; return CLI_EXIT_OK;
     case KEY_SHADOWS: a->shadows = 1; return CLI_EXIT_OK;
     case KEY_SRGB: a->srgb = 1; return CLI_EXIT_OK;
@@ -557,7 +560,7 @@ static int render_scene(render_args *a)
     render_buffers buffers;
     progress_bar bar;
     durer_status st;
-    int status = cli_open_scene(a->scene, a->accel, &scene);
+    int status = cli_open_scene(a->scene, &a->methods, &scene);
     if (status != CLI_EXIT_OK) return status;
     if (durer_scene_get_camera(scene, &camera) != DURER_OK) {
         cli_error("%s: the scene has no camera", cli_scene_name(a->scene));
@@ -611,7 +614,7 @@ int cli_render(int argc, char **argv)
     memset(&a, 0, sizeof a);
     a.width = DEFAULT_SIDE;
     a.grid = 1;
-    a.accel = DURER_ACCEL_AUTO;
+    cli_methods_init(&a.methods);
     status = parse_args(argc, argv, &a, &done);
     if (status == CLI_EXIT_OK && !done) status = check_outputs(&a);
     if (status == CLI_EXIT_OK && !done) status = render_scene(&a);

@@ -46,7 +46,7 @@ static char *read_stdin(size_t *length)
     return text;
 }
 
-int cli_open_scene(const char *path, int accel, durer_scene **out)
+int cli_open_scene(const char *path, const cli_methods *methods, durer_scene **out)
 {
     durer_scene *scene = durer_scene_create();
     durer_status st;
@@ -69,7 +69,7 @@ int cli_open_scene(const char *path, int accel, durer_scene **out)
     } else {
         st = durer_scene_load(scene, path);
     }
-    if (st == DURER_OK) st = durer_scene_set_option(scene, DURER_OPTION_ACCEL, accel);
+    if (st == DURER_OK) st = cli_methods_apply(scene, methods);
     if (st == DURER_OK) st = durer_scene_commit(scene);
     if (st != DURER_OK) {
         const char *msg = durer_scene_error(scene);
