@@ -2,11 +2,14 @@
 #
 #   $(BUILD)/bin/durer-verify   the translator, runner, diff and report writer
 #   make verify                 every scene in scenes/ and every course scene,
+#                               under every accelerator and method value that
+#                               applies (--all-methods), one row each,
 #                               report in $(VERIFY_REPORT)/index.html, and the
 #                               shadow scenes again with shadows (.../shadows/),
 #                               each report linking the other
-#   make check                  the harness tests (tests/verify/) and a fast
-#                               subset of scenes at 64x64
+#   make check                  the harness tests (tests/verify/), a fast
+#                               subset of scenes at 64x64, and every method on
+#                               a smaller one
 #   make install                also $(PREFIX)/bin/durer-verify and its limits,
 #                               $(PREFIX)/share/durer/thresholds.conf
 # verify/ uses only lib/include/durer.h, libc, libm and libpng; POV-Ray is run
@@ -21,9 +24,10 @@ VERIFY_PNG_LIBS   := $(if $(VERIFY_WITH_PNG),$(shell pkg-config --libs libpng))
 
 VERIFY_SRC     := $(sort $(wildcard verify/*.c))
 VERIFY_LIB_SRC := $(filter-out verify/main.c,$(VERIFY_SRC))
-VERIFY_OBJ     := $(VERIFY_LIB_SRC:%.c=$(BUILD)/obj/%.o)
+# --method KEY=VALUE is parsed by the durer command's own cli/methods.c.
+VERIFY_OBJ     := $(VERIFY_LIB_SRC:%.c=$(BUILD)/obj/%.o) $(BUILD)/obj/cli/methods.o
 VERIFY_BIN     := $(BUILD)/bin/durer-verify
-VERIFY_CFLAGS   = $(WARN) $(OPT) -g -Ilib/include -Iverify -D_POSIX_C_SOURCE=200809L $(VERIFY_PNG_CFLAGS) $(EXTRA_CFLAGS)
+VERIFY_CFLAGS   = $(WARN) $(OPT) -g -Ilib/include -Iverify -Icli -D_POSIX_C_SOURCE=200809L $(VERIFY_PNG_CFLAGS) $(EXTRA_CFLAGS)
 VERIFY_THRESHOLDS := verify/thresholds.conf
 VERIFY_LIBS     = $(VERIFY_PNG_LIBS) $(LIBS_CORE)
 
@@ -54,6 +58,11 @@ VERIFY_CHECK_SCENES := $(sort $(wildcard scenes/*.txt)) \
         scene2_15_crazy_transforms.txt scene3_04_bunny_mesh_1k.txt scene3_09_exponent_variations.txt \
         scene4_02_colored_shadows.txt scene6_13_checkerboard.txt))
 
+# ... every method and accelerator on a few scenes that hold every kind of
+# object the methods act on (spheres, boxes, triangles and meshes,
+# instances) and pixels on shared edges ...
+VERIFY_CHECK_METHOD_SCENES := $(addprefix scenes/,sphere.txt box.txt mesh_instanced.txt edges_on_pixels.txt)
+
 # ... and the shadow pass over durer's lights and the course's shadow
 # assignment (shadow rays start on surfaces: where self-hits would show).
 VERIFY_CHECK_SHADOW_SCENES := $(sort $(wildcard scenes/lights_*.txt $(VERIFY_COURSE)/scene4_0*.txt))
@@ -69,7 +78,7 @@ DEB_PACKAGES += povray libpng-dev
 
 ifeq ($(VERIFY_WITH_PNG),1)
 
-$(BUILD)/obj/verify/%.o: verify/%.c verify/verify.h lib/include/durer.h
+$(BUILD)/obj/verify/%.o: verify/%.c verify/verify.h cli/methods.h lib/include/durer.h
 	@mkdir -p $(dir $@)
 	$(CC) $(VERIFY_CFLAGS) -DVF_THRESHOLDS_FILE='"$(CURDIR)/$(VERIFY_THRESHOLDS)"' -c $< -o $@
 
@@ -80,13 +89,13 @@ $(VERIFY_BIN): $(VERIFY_OBJ) $(BUILD)/obj/verify/main.o $(LIB_A)
 $(VERIFY_TEST_BIN): $(BUILD)/tests/verify/%: tests/verify/%.c tests/unit/testutil.h verify/verify.h \
                     $(VERIFY_OBJ) $(LIB_A) $(VERIFY_BIN)
 	@mkdir -p $(dir $@)
-	$(CC) $(TEST_CPPFLAGS) -Iverify $(VERIFY_PNG_CFLAGS) $(TEST_CFLAGS) $< -o $@ $(VERIFY_OBJ) $(LIB_A) \
+	$(CC) $(TEST_CPPFLAGS) -Iverify -Icli $(VERIFY_PNG_CFLAGS) $(TEST_CFLAGS) $< -o $@ $(VERIFY_OBJ) $(LIB_A) \
 	    $(VERIFY_PNG_LIBS) $(TEST_LIBS) $(EXTRA_LDFLAGS)
 
 $(shell mkdir -p $(VERIFY_INST_DIR) && [ "$$(cat $(VERIFY_INST_STAMP) 2>/dev/null)" = "$(PREFIX)" ] || \
         echo "$(PREFIX)" > $(VERIFY_INST_STAMP))
 
-$(VERIFY_INST_DIR)/main.o: verify/main.c verify/verify.h lib/include/durer.h $(VERIFY_INST_STAMP)
+$(VERIFY_INST_DIR)/main.o: verify/main.c verify/verify.h cli/methods.h lib/include/durer.h $(VERIFY_INST_STAMP)
 	$(CC) $(VERIFY_CFLAGS) -DVF_THRESHOLDS_FILE='"$(VERIFY_SHARE)/thresholds.conf"' -c $< -o $@
 
 $(VERIFY_INST_BIN): $(VERIFY_OBJ) $(VERIFY_INST_DIR)/main.o $(LIB_A)
@@ -97,7 +106,7 @@ all: $(VERIFY_BIN)
 # Both runs, even when the first FAILs; the first non-zero status is make's.
 verify: $(VERIFY_BIN)
 	@sh tools/ensure-packages povray
-	@$(VERIFY_BIN) --size $(VERIFY_SIZE) --report $(VERIFY_REPORT) \
+	@$(VERIFY_BIN) --size $(VERIFY_SIZE) --all-methods --report $(VERIFY_REPORT) \
 	    --link-report $(VERIFY_SHADOW_DIR)/index.html $(VERIFY_SCENES); a=$$?; \
 	$(VERIFY_BIN) --size $(VERIFY_SIZE) --report $(VERIFY_REPORT)/$(VERIFY_SHADOW_DIR) \
 	    --link-report ../index.html --shadows $(VERIFY_SHADOW_SCENES); b=$$?; \
@@ -113,6 +122,7 @@ install-verify: $(VERIFY_INST_BIN)
 
 CHECK_PREREQS += $(VERIFY_BIN) $(VERIFY_TEST_BIN)
 CHECK_SUITES  += $(VERIFY_TEST_BIN) "$(VERIFY_BIN) --size 64x64 $(VERIFY_CHECK_SCENES)" \
+                 "$(VERIFY_BIN) --size 64x64 --all-methods $(VERIFY_CHECK_METHOD_SCENES)" \
                  "$(VERIFY_BIN) --size 64x64 --shadows $(VERIFY_CHECK_SHADOW_SCENES)"
 
 else

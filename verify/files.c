@@ -1,7 +1,8 @@
-/* files.c -- folders for the report and the runs. */
+/* files.c -- folders for the report and the runs, and whole files written at once. */
 #include "verify.h"
 
 #include <errno.h>
+#include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
 
@@ -29,6 +30,30 @@ int vf_make_dirs(const char *dir, char *err, size_t err_size)
     }
     if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
         snprintf(err, err_size, "%s: not a folder", dir);
+        return -1;
+    }
+    return 0;
+}
+
+int vf_write_file(const char *path, const char *text, size_t size, char *err, size_t err_size)
+{
+    char tmp[4200];
+    FILE *f;
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    f = fopen(tmp, "w");
+    if (!f) {
+        snprintf(err, err_size, "%s: %s", tmp, strerror(errno));
+        return -1;
+    }
+    errno = 0;
+    if ((fwrite(text, 1, size, f) != size) | (fclose(f) != 0)) {
+        snprintf(err, err_size, "%s: cannot write: %s", tmp, errno ? strerror(errno) : "write error");
+        remove(tmp);
+        return -1;
+    }
+    if (rename(tmp, path) != 0) {
+        snprintf(err, err_size, "%s: cannot rename to %s: %s", tmp, path, strerror(errno));
+        remove(tmp);
         return -1;
     }
     return 0;

@@ -17,10 +17,12 @@
 #define VF_THRESHOLDS_FILE "verify/thresholds.conf"
 #endif
 
-/* One scene on its way: loaded and started, or failed with a message. */
+/* One row on its way: loaded and started, or failed with a message. */
 typedef struct scene_job {
-    char name[512]; /* what the line and the report call it */
+    char name[640]; /* what the line and the report call it */
+    long order;     /* the row's place in an unsharded run, for --merge-reports */
     durer_scene *scene;
+    vf_run_options opt; /* the run's, with this row's thresholds */
     vf_outcome out;
     int status; /* VF_EXIT_INPUT or _OUTPUT once it cannot go on */
     char err[2048];
@@ -60,15 +62,20 @@ static void scene_name(const vf_args *a, int index, char *out, size_t size)
     snprintf(out, size, "%s%s", mine, a->shadows ? "+shadows" : "");
 }
 
-static void start_scene(scene_job *job, int index, const settings *set)
+static void start_scene(scene_job *job, const vf_row_plan *row, const settings *set)
 {
     const vf_args *a = set->args;
-    const char *path = a->scenes[index];
+    const char *path = a->scenes[row->scene];
     vf_view view;
     durer_status st;
     long height = a->height;
+    char name[512];
     memset(job, 0, sizeof *job);
-    scene_name(a, index, job->name, sizeof job->name);
+    scene_name(a, row->scene, name, sizeof name);
+    snprintf(job->name, sizeof job->name, "%s%s", name, row->suffix);
+    job->order = row->order;
+    job->opt = set->opt;
+    vf_thresholds_for(&set->opt.thresholds, &row->methods, &job->opt.thresholds);
     job->status = VF_EXIT_INPUT;
     job->scene = durer_scene_create();
     if (!job->scene) {
@@ -76,7 +83,7 @@ static void start_scene(scene_job *job, int index, const settings *set)
         return;
     }
     st = durer_scene_load(job->scene, path);
-    if (st == DURER_OK) st = durer_scene_set_option(job->scene, DURER_OPTION_ACCEL, a->accel);
+    if (st == DURER_OK) st = cli_methods_apply(job->scene, &row->methods);
     if (st == DURER_OK) st = durer_scene_commit(job->scene);
     if (st != DURER_OK) {
         const char *msg = durer_scene_error(job->scene);
@@ -96,7 +103,7 @@ static void start_scene(scene_job *job, int index, const settings *set)
     view.width = (int)a->width;
     view.height = (int)height;
     job->status = VF_EXIT_OK;
-    if (vf_run_start(&view, &view, &set->opt, &job->out, job->err, sizeof job->err) != 0) job->status = VF_EXIT_OUTPUT;
+    if (vf_run_start(&view, &view, &job->opt, &job->out, job->err, sizeof job->err) != 0) job->status = VF_EXIT_OUTPUT;
 }
 
 /* Wait for a started scene, print its line; its VF_EXIT_ code. */
@@ -106,11 +113,12 @@ static int finish_scene(scene_job *job, const settings *set)
     const vf_outcome *o = &job->out;
     char line[512], err[1024];
     int status = job->status;
-    if (status == VF_EXIT_OK && vf_run_finish(&set->opt, &job->out, job->err, sizeof job->err) != 0)
+    if (status == VF_EXIT_OK && vf_run_finish(&job->opt, &job->out, job->err, sizeof job->err) != 0)
         status = VF_EXIT_OUTPUT;
     if (status != VF_EXIT_OK) {
         printf("%s error: %s status=FAIL\n", name, job->err);
-        if (set->report && vf_report_add(set->report, name, NULL, NULL, NULL, NULL, job->err, err, sizeof err) != 0) {
+        if (set->report &&
+            vf_report_add(set->report, name, job->order, NULL, NULL, NULL, NULL, job->err, err, sizeof err) != 0) {
             fprintf(stderr, "durer-verify: %s: report: %s\n", name, err);
             status = vf_exit_combine(status, VF_EXIT_OUTPUT);
         }
@@ -122,14 +130,15 @@ static int finish_scene(scene_job *job, const settings *set)
         if (set->args->verbose && !o->result.status_ok) fprintf(stderr, "%s: %s\n", name, o->result.why);
         status = o->result.status_ok ? VF_EXIT_OK : VF_EXIT_FAIL;
         if (set->report &&
-            vf_report_add(set->report, name, &o->durer, &o->pov, &o->result, &o->mapping, NULL, err, sizeof err) != 0) {
+            vf_report_add(set->report, name, job->order, &o->durer, &o->pov, &o->result, &o->mapping, NULL, err,
+                          sizeof err) != 0) {
             fprintf(stderr, "durer-verify: %s: report: %s\n", name, err);
             status = vf_exit_combine(status, VF_EXIT_OUTPUT);
         }
     }
     if (set->opt.keep && o->folder[0]) fprintf(stderr, "%s: kept %s\n", name, o->folder);
     fflush(stdout);
-    vf_outcome_free(&job->out, &set->opt);
+    vf_outcome_free(&job->out, &job->opt);
     durer_scene_free(job->scene);
     return status;
 }
@@ -139,14 +148,24 @@ int main(int argc, char **argv)
     settings set;
     vf_args args;
     char err[1024], line[1024];
-    int i, passed = 0, head = 0, running = 0, jobs, status, exit_code = VF_EXIT_OK;
+    int i, passed = 0, head = 0, running = 0, jobs, status, exit_code = VF_EXIT_OK, row_count = 0;
     scene_job *ring;
+    vf_row_plan *rows = NULL;
     memset(&set, 0, sizeof set);
     status = vf_parse_args(argc, argv, VF_THRESHOLDS_FILE, &args, err, sizeof err);
     if (status != VF_EXIT_OK || args.help) {
         if (args.help && status == VF_EXIT_OK) vf_print_help(stdout, VF_THRESHOLDS_FILE);
         else fprintf(stderr, "durer-verify: %s (see durer-verify --help)\n", err);
         free(args.scenes);
+        return status;
+    }
+    if (args.merge_out) {
+        status = vf_merge_reports(args.merge_out, (const char *const *)args.scenes, args.scene_count, &passed,
+                                  &row_count, err, sizeof err);
+        if (status != VF_EXIT_OK) fprintf(stderr, "durer-verify: %s\n", err);
+        else printf("report: %s/index.html\n%d passed, %d failed\n", args.merge_out, passed, row_count - passed);
+        free(args.scenes);
+        if (status == VF_EXIT_OK && passed < row_count) status = VF_EXIT_FAIL;
         return status;
     }
     set.args = &args;
@@ -162,12 +181,16 @@ int main(int argc, char **argv)
         !(set.report = vf_report_open(args.report_dir, &set.opt.thresholds, args.link_report, err, sizeof err)))
         goto fail;
     ring = calloc((size_t)jobs, sizeof *ring);
+    if (ring && vf_plan_rows(&args, &rows, &row_count, err, sizeof err) != 0) {
+        free(ring);
+        ring = NULL;
+    }
     if (!ring) {
         snprintf(err, sizeof err, "out of memory");
         if (set.report) vf_report_close(set.report, line, sizeof line); /* the first error is the one */
         goto fail;
     }
-    for (i = 0; i < args.scene_count; i++) {
+    for (i = 0; i < row_count; i++) {
         /* Up to `jobs` POV-Ray runs at once; lines come out in order. */
         if (running == jobs) {
             status = finish_scene(&ring[head], &set);
@@ -176,7 +199,7 @@ int main(int argc, char **argv)
             head = (head + 1) % jobs;
             running--;
         }
-        start_scene(&ring[(head + running) % jobs], i, &set);
+        start_scene(&ring[(head + running) % jobs], &rows[i], &set);
         running++;
     }
     for (; running > 0; running--, head = (head + 1) % jobs) {
@@ -185,6 +208,7 @@ int main(int argc, char **argv)
         exit_code = vf_exit_combine(exit_code, status);
     }
     free(ring);
+    free(rows);
     if (set.report) {
         if (vf_report_close(set.report, err, sizeof err) != 0) {
             fprintf(stderr, "durer-verify: report: %s\n", err);
@@ -193,7 +217,7 @@ int main(int argc, char **argv)
             printf("report: %s/index.html\n", args.report_dir);
         }
     }
-    printf("%d passed, %d failed\n", passed, args.scene_count - passed);
+    printf("%d passed, %d failed\n", passed, row_count - passed);
     free(args.scenes);
     if (fflush(stdout) != 0) {
         perror("durer-verify: stdout");

@@ -24,6 +24,10 @@ enum {
     OPT_JOBS,
     OPT_KEEP,
     OPT_VERBOSE,
+    OPT_METHOD,
+    OPT_ALL_METHODS,
+    OPT_SHARD,
+    OPT_MERGE,
     OPT_HELP = 'h'
 };
 
@@ -41,7 +45,15 @@ static const option_spec specs[] = {
      "W divided by the camera's aspect, or W.  Each\n"
      "side at most 4096"},
     {"shadows", OPT_SHADOWS, NULL, "cast shadow rays in both (scenes are named\nNAME+shadows)"},
-    {"accel", OPT_ACCEL, "KIND", "none, bvh, grid or auto (default auto)"},
+    {"accel", OPT_ACCEL, "KIND", NULL /* the registry's values are printed */},
+    {"method", OPT_METHOD, "KEY=VALUE", NULL /* the registry's keys and values are printed */},
+    {"all-methods", OPT_ALL_METHODS, NULL,
+     "each scene also as one row per accelerator and\n"
+     "per method value that applies to it (SCENE+KEY=VALUE)"},
+    {"shard", OPT_SHARD, "K/N", "only scenes K, K+N, K+2N, ... (K from 0), for a\njob array; --merge-reports joins the reports"},
+    {"merge-reports", OPT_MERGE, "OUT",
+     "no rendering: join the reports of the folders\n"
+     "given (the shards') into OUT/index.html"},
     {"report", OPT_REPORT, "DIR", "write DIR/index.html with images and heat-maps\n(DIR is made)"},
     {"link-report", OPT_LINK, "URL", "link another report from this one's top\n(e.g. shadows/index.html)"},
     {"thresholds", OPT_THRESHOLDS, "FILE", NULL /* the default is printed */},
@@ -56,8 +68,11 @@ static const option_spec specs[] = {
 
 void vf_print_help(FILE *f, const char *thresholds)
 {
+    char list[512];
     size_t k;
     fputs("usage: durer-verify SCENE... [options]\n"
+          "\n"
+          "       durer-verify --merge-reports OUT REPORT_DIR...\n"
           "\n"
           "Render each SCENE with durer and with POV-Ray and compare ids, depth,\n"
           "position, normals and images; one line per scene, then \"N passed, N failed\".\n"
@@ -72,6 +87,20 @@ void vf_print_help(FILE *f, const char *thresholds)
                  specs[k].arg ? " " : "", specs[k].arg ? specs[k].arg : "");
         if (specs[k].id == OPT_THRESHOLDS) {
             fprintf(f, "  %-22s limits (default %s)\n", head, thresholds);
+            continue;
+        }
+        if (specs[k].id == OPT_ACCEL) {
+            fprintf(f, "  %-22s %s (default %s)\n", head, cli_method_values(DURER_OPTION_ACCEL, ", ", list, sizeof list),
+                    durer_option_value_name(DURER_OPTION_ACCEL, 0));
+            continue;
+        }
+        if (specs[k].id == OPT_METHOD) {
+            int option;
+            fprintf(f, "  %-22s a method of the library, repeatable (the\n  %-22s first value of each is the default):\n",
+                    head, "");
+            for (option = 1; option < DURER_OPTION_COUNT; option++)
+                fprintf(f, "  %-22s   %s=%s\n", "", durer_option_name((durer_option)option),
+                        cli_method_values((durer_option)option, "|", list, sizeof list));
             continue;
         }
         /* Continuation lines line up under the first. */
@@ -151,21 +180,29 @@ int vf_height_for(long width, double aspect, long *height, char *err, size_t err
     return VF_EXIT_OK;
 }
 
-static int parse_accel(const char *text, int *accel, char *err, size_t err_size)
+/* --accel KIND is --method accel=KIND. */
+static int parse_accel(const char *text, cli_methods *m, char *err, size_t err_size)
 {
-    static const struct {
-        const char *name;
-        int value;
-    } kinds[] = {
-        {"auto", DURER_ACCEL_AUTO}, {"none", DURER_ACCEL_NONE}, {"bvh", DURER_ACCEL_BVH}, {"grid", DURER_ACCEL_GRID}};
-    size_t k;
-    for (k = 0; k < sizeof kinds / sizeof kinds[0]; k++)
-        if (strcmp(text, kinds[k].name) == 0) {
-            *accel = kinds[k].value;
-            return VF_EXIT_OK;
-        }
-    snprintf(err, err_size, "--accel: '%s' is not one of none, bvh, grid, auto", text);
-    return VF_EXIT_USAGE;
+    char arg[256];
+    snprintf(arg, sizeof arg, "%s=%s", durer_option_name(DURER_OPTION_ACCEL), text);
+    return cli_method_parse(arg, m, err, err_size) == 0 ? VF_EXIT_OK : VF_EXIT_USAGE;
+}
+
+int vf_parse_shard(const char *text, long *index, long *count, char *err, size_t err_size)
+{
+    const char *slash = strchr(text, '/');
+    char k[32];
+    size_t n = slash ? (size_t)(slash - text) : 0;
+    int status;
+    if (!slash || n == 0 || n >= sizeof k) {
+        snprintf(err, err_size, "--shard: '%s' is not K/N", text);
+        return VF_EXIT_USAGE;
+    }
+    memcpy(k, text, n);
+    k[n] = '\0';
+    status = parse_long("--shard N", slash + 1, 1, VF_MAX_SHARDS, count, err, err_size);
+    if (status == VF_EXIT_OK) status = parse_long("--shard K", k, 0, *count - 1, index, err, err_size);
+    return status;
 }
 
 int vf_parse_args(int argc, char **argv, const char *thresholds, vf_args *a, char *err, size_t err_size)
@@ -176,7 +213,8 @@ int vf_parse_args(int argc, char **argv, const char *thresholds, vf_args *a, cha
     memset(a, 0, sizeof *a);
     a->width = 96;
     a->jobs = 4;
-    a->accel = DURER_ACCEL_AUTO;
+    cli_methods_init(&a->methods);
+    a->shard_count = 1;
     a->thresholds = thresholds;
     err[0] = 0;
     a->scenes = calloc((size_t)argc + 1, sizeof *a->scenes);
@@ -202,7 +240,13 @@ int vf_parse_args(int argc, char **argv, const char *thresholds, vf_args *a, cha
         case 1: a->scenes[a->scene_count++] = optarg; break;
         case OPT_SIZE: status = vf_parse_size(optarg, &a->width, &a->height, err, err_size); break;
         case OPT_JOBS: status = parse_long("--jobs", optarg, 1, VF_MAX_JOBS, &a->jobs, err, err_size); break;
-        case OPT_ACCEL: status = parse_accel(optarg, &a->accel, err, err_size); break;
+        case OPT_ACCEL: status = parse_accel(optarg, &a->methods, err, err_size); break;
+        case OPT_METHOD:
+            status = cli_method_parse(optarg, &a->methods, err, err_size) == 0 ? VF_EXIT_OK : VF_EXIT_USAGE;
+            break;
+        case OPT_ALL_METHODS: a->all_methods = 1; break;
+        case OPT_SHARD: status = vf_parse_shard(optarg, &a->shard_index, &a->shard_count, err, err_size); break;
+        case OPT_MERGE: a->merge_out = optarg; break;
         case OPT_SHADOWS: a->shadows = 1; break;
         case OPT_KEEP: a->keep = 1; break;
         case OPT_VERBOSE: a->verbose = 1; break;
@@ -230,7 +274,7 @@ int vf_parse_args(int argc, char **argv, const char *thresholds, vf_args *a, cha
     if (status == VF_EXIT_OK)
         while (optind < argc) a->scenes[a->scene_count++] = argv[optind++];
     if (status == VF_EXIT_OK && !a->help && a->scene_count == 0) {
-        snprintf(err, err_size, "no scene given");
+        snprintf(err, err_size, a->merge_out ? "--merge-reports: no report folder given" : "no scene given");
         status = VF_EXIT_USAGE;
     }
     return status;

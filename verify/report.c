@@ -36,6 +36,9 @@ struct vf_report {
     FILE *rows; /* the table's rows, in memory */
     char *rows_text;
     size_t rows_size;
+    FILE *tsv; /* rows.tsv's lines, in memory */
+    char *tsv_text;
+    size_t tsv_size;
     vf_thresholds t;
     int scenes, ok;
     fail_entry *fails;
@@ -97,7 +100,7 @@ static void heat_bytes(const vf_result *r, const double *err, double limit, int 
     }
 }
 
-static void put_escaped(FILE *f, const char *s)
+void vf_put_escaped(FILE *f, const char *s)
 {
     for (; *s; s++) {
         if (*s == '<') fputs("&lt;", f);
@@ -162,8 +165,11 @@ vf_report *vf_report_open(const char *dir, const vf_thresholds *t, const char *l
         return NULL;
     }
     rep->rows = open_memstream(&rep->rows_text, &rep->rows_size);
-    if (!rep->rows) {
+    rep->tsv = rep->rows ? open_memstream(&rep->tsv_text, &rep->tsv_size) : NULL;
+    if (!rep->tsv) {
         snprintf(err, err_size, "open_memstream: %s", strerror(errno));
+        if (rep->rows) fclose(rep->rows);
+        free(rep->rows_text);
         fclose(rep->html);
         remove(rep->tmp_path);
         free(rep);
@@ -202,14 +208,32 @@ static void put_heat_cell(FILE *f, const char *base, const char *what, double li
     put_scale(f, limit, unit, not_thresholded != NULL);
     if (not_thresholded) {
         fputs("<div class=\"why\">not thresholded: ", f);
-        put_escaped(f, not_thresholded);
+        vf_put_escaped(f, not_thresholded);
         fputs("</div>", f);
     }
     fputs("</td>", f);
 }
 
-int vf_report_add(vf_report *rep, const char *name, const vf_image *d, const vf_image *p, const vf_result *r,
-                  const vf_mapping *m, const char *error, char *err, size_t err_size)
+/* rows.tsv's line for the row just added: tabs and newlines in the texts
+ * become blanks, so every line has its five fields. */
+static void put_tsv(vf_report *rep, const char *name, long order, int ok, const char *why)
+{
+    const char *texts[2];
+    int k;
+    texts[0] = name;
+    texts[1] = why;
+    fprintf(rep->tsv, "%ld", order);
+    for (k = 0; k < 2; k++) {
+        const char *c;
+        fputc('\t', rep->tsv);
+        if (k == 1) fprintf(rep->tsv, "%s\t", ok ? "ok" : "FAIL");
+        for (c = texts[k]; *c; c++) fputc(*c == '\t' || *c == '\n' || *c == '\r' ? ' ' : *c, rep->tsv);
+    }
+    fprintf(rep->tsv, "\tindex.html#row-%d\n", rep->scenes);
+}
+
+int vf_report_add(vf_report *rep, const char *name, long order, const vf_image *d, const vf_image *p,
+                  const vf_result *r, const vf_mapping *m, const char *error, char *err, size_t err_size)
 {
     char base[300], line[512], nt[600];
     size_t k, at;
@@ -227,13 +251,14 @@ int vf_report_add(vf_report *rep, const char *name, const vf_image *d, const vf_
     }
     base[at] = 0;
     fprintf(f, "<tr id=\"row-%d\"><td><b>", rep->scenes);
-    put_escaped(f, name);
+    vf_put_escaped(f, name);
     fputs("</b></td>", f);
     if (error) {
         fputs("<td colspan=\"6\" class=\"FAIL\">error: ", f);
-        put_escaped(f, error);
+        vf_put_escaped(f, error);
         fputs("</td></tr>\n", f);
         snprintf(line, sizeof line, "error: %s", error);
+        put_tsv(rep, name, order, 0, line);
         if (add_fail(rep, name, line) != 0) goto oom;
         return 0;
     }
@@ -270,16 +295,17 @@ int vf_report_add(vf_report *rep, const char *name, const vf_image *d, const vf_
     else fprintf(f, "<span class=\"nt\">image PSNR %.1f dB: not thresholded</span>", r->image_psnr);
     fprintf(f, "<br>silhouette px %lu, edge px %lu, disagreeing px %lu<br>%dx%d", (unsigned long)r->silhouette_px,
             (unsigned long)r->edge_px, (unsigned long)r->disagree_px, w, h);
+    put_tsv(rep, name, order, r->status_ok, r->status_ok ? "" : r->why);
     if (!r->status_ok) {
         fputs("<br><b>", f);
-        put_escaped(f, r->why);
+        vf_put_escaped(f, r->why);
         fputs("</b>", f);
         if (add_fail(rep, name, r->why) != 0) goto oom;
     } else {
         rep->ok++;
     }
     fputs("<br><code>", f);
-    put_escaped(f, line);
+    vf_put_escaped(f, line);
     fputs("</code></td></tr>\n", f);
     return rc;
 oom:
@@ -310,18 +336,18 @@ static void put_head(const vf_report *rep)
             rep->scenes, rep->ok, rep->fail_count ? "FAIL" : "ok", rep->fail_count);
     if (rep->link[0]) {
         fputs("<p>See also: <a href=\"", f);
-        put_escaped(f, rep->link);
+        vf_put_escaped(f, rep->link);
         fputs("\">", f);
-        put_escaped(f, rep->link);
+        vf_put_escaped(f, rep->link);
         fputs("</a></p>\n", f);
     }
     if (rep->fail_count) {
         fputs("<h2 class=\"FAIL\">FAIL</h2>\n<ul>\n", f);
         for (k = 0; k < rep->fail_count; k++) {
             fprintf(f, "<li><a href=\"#row-%d\">", rep->fails[k].row);
-            put_escaped(f, rep->fails[k].name);
+            vf_put_escaped(f, rep->fails[k].name);
             fputs("</a>: ", f);
-            put_escaped(f, rep->fails[k].why);
+            vf_put_escaped(f, rep->fails[k].why);
             fputs("</li>\n", f);
         }
         fputs("</ul>\n", f);
@@ -344,12 +370,15 @@ static void put_head(const vf_report *rep)
 
 int vf_report_close(vf_report *rep, char *err, size_t err_size)
 {
+    char tsv_path[4200];
     int rc = 0;
     errno = 0;
-    if (fclose(rep->rows) != 0) {
+    if ((fclose(rep->rows) != 0) | (fclose(rep->tsv) != 0)) {
         snprintf(err, err_size, "the report's rows: %s", strerror(errno));
         rc = -1;
     }
+    snprintf(tsv_path, sizeof tsv_path, "%s/rows.tsv", rep->dir);
+    if (rc == 0) rc = vf_write_file(tsv_path, rep->tsv_text ? rep->tsv_text : "", rep->tsv_size, err, err_size);
     if (rc == 0) {
         put_head(rep);
         if (rep->rows_size) fwrite(rep->rows_text, 1, rep->rows_size, rep->html);
@@ -368,6 +397,7 @@ int vf_report_close(vf_report *rep, char *err, size_t err_size)
     }
     if (rc != 0) remove(rep->tmp_path);
     free(rep->rows_text);
+    free(rep->tsv_text);
     free(rep->fails);
     free(rep);
     return rc;

@@ -21,6 +21,7 @@
 #include <stdio.h>
 
 #include "durer.h"
+#include "methods.h" /* cli/: --method KEY=VALUE, shared with the durer command */
 
 /* ------------------------------------------------------------- passes */
 
@@ -133,6 +134,15 @@ int vf_decode(const vf_frames *frames, const vf_encoding *enc, const vf_view *vi
 
 /* --------------------------------------------------------- thresholds */
 
+/* A limit that holds for the rows run under one method: a line
+ * "KEY=VALUE name value" of thresholds.conf. */
+typedef struct vf_threshold_override {
+    int option, value; /* durer_option, and its value */
+    size_t offset;     /* of the limit in vf_thresholds */
+    double limit;
+} vf_threshold_override;
+#define VF_MAX_OVERRIDES 64
+
 typedef struct vf_thresholds {
     double id_agreement_min;     /* percent of pixels */
     double depth_rel_max;        /* hit position and depth, relative */
@@ -142,11 +152,18 @@ typedef struct vf_thresholds {
     double image_pixel_tol;   /* a colour further off than this is probed */
     double probe_px;          /* edge probe distance, in pixels */
     double depth_scale_floor; /* fraction of the hit box diagonal */
+    vf_threshold_override overrides[VF_MAX_OVERRIDES];
+    int override_count;
 } vf_thresholds;
 
-/* Read "name value" lines ('#' comments).  Every name must be known and
- * every threshold given: the file is the one place they live. */
+/* Read "name value" lines ('#' comments), and "KEY=VALUE name value" lines
+ * for the rows of one method (KEY and VALUE from the option registry).
+ * Every name must be known and every threshold given: the file is the one
+ * place they live. */
 int vf_thresholds_load(const char *path, vf_thresholds *t, char *err, size_t err_size);
+/* The limits for a row run under `methods`: base's, with every override
+ * whose method the row uses. */
+void vf_thresholds_for(const vf_thresholds *base, const cli_methods *methods, vf_thresholds *out);
 
 /* ------------------------------------------------------------ compare */
 
@@ -223,6 +240,12 @@ int vf_png_write(const char *path, int width, int height, const unsigned char *r
 
 /* mkdir -p: 0, or -1 with a message naming the folder and the cause. */
 int vf_make_dirs(const char *dir, char *err, size_t err_size);
+/* Write size bytes of text to path through path.tmp and a rename, so a
+ * reader never sees half a file.  0, or -1 with a message. */
+int vf_write_file(const char *path, const char *text, size_t size, char *err, size_t err_size);
+
+/* Text into HTML: < > & and " escaped. */
+void vf_put_escaped(FILE *f, const char *s);
 
 typedef struct vf_report vf_report;
 /* Make DIR (with parents) and start DIR/index.html.  link_url, when not
@@ -230,12 +253,22 @@ typedef struct vf_report vf_report;
 vf_report *vf_report_open(const char *dir, const vf_thresholds *t, const char *link_url, char *err, size_t err_size);
 /* Add one scene: its images and figures (the PNGs are named after the
  * row number, so scenes of the same file name keep their own), or the
- * error that stopped it.  0, or -1 with a message. */
-int vf_report_add(vf_report *rep, const char *name, const vf_image *durer, const vf_image *pov, const vf_result *r,
+ * error that stopped it.  order is the row's place in an unsharded run
+ * (vf_row_plan), written to DIR/rows.tsv for --merge-reports.  0, or -1
+ * with a message. */
+int vf_report_add(vf_report *rep, const char *name, long order, const vf_image *durer, const vf_image *pov, const vf_result *r,
                   const vf_mapping *m, const char *error, char *err, size_t err_size);
-/* Write index.html (totals and failures first, then the rows) and free.
- * 0, or -1 with a message. */
+/* Write index.html (totals and failures first, then the rows) and
+ * rows.tsv (one line per row: order, name, ok or FAIL, why, the row's
+ * link), and free.  0, or -1 with a message. */
 int vf_report_close(vf_report *rep, char *err, size_t err_size);
+
+/* Join the reports in dirs (each with its rows.tsv) into out/index.html
+ * and out/rows.tsv, rows in their unsharded order, each linking to its
+ * shard's row: the same totals and FAIL list as one unsharded run.  Sets
+ * *passed and *rows; returns a VF_EXIT_ code, with a message. */
+int vf_merge_reports(const char *out, const char *const *dirs, int dir_count, int *passed, int *rows, char *err,
+                     size_t err_size);
 
 /* ------------------------------------------------------------ options */
 
@@ -257,12 +290,40 @@ int vf_exit_combine(int a, int b);
 typedef struct vf_args {
     long width, height; /* height 0: from each camera's aspect */
     long jobs;
-    int accel; /* durer_accel */
+    cli_methods methods; /* --accel and --method: every row's */
+    int all_methods;     /* also a row per method variant that applies */
+    long shard_index, shard_count; /* --shard K/N: scenes K, K+N, ... (0/1: all) */
     int shadows, keep, verbose, help;
     const char *report_dir, *link_report, *thresholds, *povray, *work_dir;
+    const char *merge_out; /* --merge-reports OUT: scenes are the shards' report folders */
     char **scenes; /* into argv, in the order given; free() the array */
     int scene_count;
 } vf_args;
+
+/* "K/N" with 0 <= K < N <= VF_MAX_SHARDS. */
+#define VF_MAX_SHARDS 100000L
+int vf_parse_shard(const char *text, long *index, long *count, char *err, size_t err_size);
+
+/* ---------------------------------------------------------------- rows */
+
+/* One row of a run: a scene under a set of methods. */
+typedef struct vf_row_plan {
+    int scene;           /* index into vf_args.scenes */
+    long order;          /* its place in the unsharded run: scene * VF_MAX_VARIANTS + variant */
+    cli_methods methods; /* the command line's, and the variant's one change */
+    char suffix[96];     /* after the scene's name: "" or "+KEY=VALUE" */
+} vf_row_plan;
+#define VF_MAX_VARIANTS 1000L
+
+/* The rows of a run: each scene of the shard under the command line's
+ * methods, and with --all-methods one more per accelerator and per method
+ * value that applies to what the scene holds (vf_method_applies).  0, or
+ * -1 out of memory; free(*rows). */
+int vf_plan_rows(const vf_args *a, vf_row_plan **rows, int *count, char *err, size_t err_size);
+/* 1 when option can change a pixel of the loaded scene s (sphere methods
+ * need a sphere, transform methods an instance, ...; an option the table
+ * does not know applies to every scene). */
+int vf_method_applies(const durer_scene *s, int option);
 
 /* Parse durer-verify's command line (getopt_long: --opt VALUE, --opt=VALUE,
  * scenes between options, "--" ends the options).  thresholds is the

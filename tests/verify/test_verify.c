@@ -567,7 +567,7 @@ static void test_size_is_as_durer_render(void **state)
     assert_int_equal(a.width, 64);
     assert_int_equal(a.height, 32);
     assert_true(a.shadows);
-    assert_int_equal(a.accel, DURER_ACCEL_GRID);
+    assert_int_equal(a.methods.value[DURER_OPTION_ACCEL], DURER_ACCEL_GRID);
     assert_string_equal(a.thresholds, "default.conf");
     /* Scenes in the order given, between options and after "--". */
     assert_int_equal(a.scene_count, 3);
@@ -603,6 +603,126 @@ static void test_size_is_as_durer_render(void **state)
     assert_int_equal(vf_height_for(4096, 0.5, &h, err, sizeof err), VF_EXIT_INPUT);
 }
 
+/* --method, --accel, --all-methods and --shard on the command line; wrong
+ * ones are refused with what is valid. */
+static void test_method_and_shard_options(void **state)
+{
+    vf_args a;
+    char err[1024];
+    int option;
+    (void)state;
+    assert_int_equal(parse_words("--method triangle=moller-trumbore s.txt --method precision=float --accel none "
+                                 "--all-methods --shard 2/3",
+                                 &a, err, sizeof err),
+                     VF_EXIT_OK);
+    assert_int_equal(a.methods.value[DURER_OPTION_TRIANGLE_METHOD], DURER_TRIANGLE_MOLLER_TRUMBORE);
+    assert_int_equal(a.methods.value[DURER_OPTION_PRECISION], DURER_PRECISION_FLOAT);
+    assert_int_equal(a.methods.value[DURER_OPTION_ACCEL], DURER_ACCEL_NONE);
+    assert_int_equal(a.methods.value[DURER_OPTION_SPHERE_METHOD], CLI_METHOD_DEFAULT);
+    assert_true(a.all_methods);
+    assert_int_equal(a.shard_index, 2);
+    assert_int_equal(a.shard_count, 3);
+    free(a.scenes);
+    /* Unknown keys and values: usage errors that list the valid ones. */
+    assert_int_equal(parse_words("--method colour=red s.txt", &a, err, sizeof err), VF_EXIT_USAGE);
+    for (option = 1; option < DURER_OPTION_COUNT; option++)
+        assert_non_null(strstr(err, durer_option_name((durer_option)option)));
+    free(a.scenes);
+    assert_int_equal(parse_words("--method triangle=fast s.txt", &a, err, sizeof err), VF_EXIT_USAGE);
+    assert_non_null(strstr(err, "watertight, moller-trumbore"));
+    free(a.scenes);
+    assert_int_equal(parse_words("--accel octree s.txt", &a, err, sizeof err), VF_EXIT_USAGE);
+    assert_non_null(strstr(err, "none, bvh, grid"));
+    free(a.scenes);
+    assert_int_equal(parse_words("--shard 3/3 s.txt", &a, err, sizeof err), VF_EXIT_INPUT);
+    free(a.scenes);
+    assert_int_equal(parse_words("--shard 0/0 s.txt", &a, err, sizeof err), VF_EXIT_INPUT);
+    free(a.scenes);
+    assert_int_equal(parse_words("--shard 1 s.txt", &a, err, sizeof err), VF_EXIT_USAGE);
+    assert_non_null(strstr(err, "K/N"));
+    free(a.scenes);
+    assert_int_equal(parse_words("--shard x/2 s.txt", &a, err, sizeof err), VF_EXIT_USAGE);
+    free(a.scenes);
+    assert_int_equal(parse_words("--merge-reports out", &a, err, sizeof err), VF_EXIT_USAGE);
+    assert_non_null(strstr(err, "no report folder"));
+    free(a.scenes);
+}
+
+/* The rows of --all-methods: per scene, its own row first, then one per
+ * non-default value of each option that can change its pixels, and none
+ * for options that cannot (which options apply is written out by hand
+ * from what each scene holds).  Sharding keeps each row's order. */
+static void test_all_methods_rows(void **state)
+{
+    static const struct {
+        const char *scene;
+        const char *applies[6]; /* the option keys with rows */
+    } scenes[] = {
+        {"scenes/sphere.txt", {"accel", "sphere", "precision", NULL}},
+        {"scenes/box.txt", {"accel", "box", NULL}},
+        {"scenes/mesh_instanced.txt", {"accel", "triangle", "transform", "precision", NULL}},
+    };
+    char paths[3][1024], err[256];
+    char *argv[4];
+    vf_args a;
+    vf_row_plan *rows, *shard;
+    int count, shard_count, i, r = 0, k;
+    (void)state;
+    memset(&a, 0, sizeof a);
+    for (i = 0; i < 3; i++) {
+        snprintf(paths[i], sizeof paths[i], "%s/%s", DURER_SOURCE_DIR, scenes[i].scene);
+        argv[i] = paths[i];
+    }
+    a.scenes = argv;
+    a.scene_count = 3;
+    a.shard_count = 1;
+    a.all_methods = 1;
+    cli_methods_init(&a.methods);
+    a.methods.value[DURER_OPTION_BOX_METHOD] = DURER_BOX_LECTURE; /* the command line's: every row has it */
+    assert_int_equal(vf_plan_rows(&a, &rows, &count, err, sizeof err), 0);
+    for (i = 0; i < 3; i++) {
+        int option;
+        assert_true(r < count);
+        assert_int_equal(rows[r].scene, i);
+        assert_string_equal(rows[r].suffix, "");
+        r++;
+        for (option = 1; option < DURER_OPTION_COUNT; option++) {
+            const char *key = durer_option_name((durer_option)option);
+            int applies = 0, value, in_force = option == DURER_OPTION_BOX_METHOD ? DURER_BOX_LECTURE : 0;
+            for (k = 0; scenes[i].applies[k]; k++) applies |= strcmp(scenes[i].applies[k], key) == 0;
+            if (!applies) continue;
+            for (value = 0; durer_option_value_name((durer_option)option, value); value++) {
+                char suffix[96];
+                if (value == in_force) continue;
+                snprintf(suffix, sizeof suffix, "+%s=%s", key, durer_option_value_name((durer_option)option, value));
+                assert_true(r < count);
+                assert_int_equal(rows[r].scene, i);
+                assert_string_equal(rows[r].suffix, suffix);
+                assert_int_equal(rows[r].methods.value[option], value);
+                assert_int_equal(rows[r].methods.value[DURER_OPTION_BOX_METHOD],
+                                 option == DURER_OPTION_BOX_METHOD ? value : DURER_BOX_LECTURE);
+                assert_true(rows[r].order > rows[r - 1].order);
+                r++;
+            }
+        }
+    }
+    assert_int_equal(r, count);
+    /* Shard 1 of 2: the second scene's rows, with their unsharded order. */
+    a.shard_index = 1;
+    a.shard_count = 2;
+    assert_int_equal(vf_plan_rows(&a, &shard, &shard_count, err, sizeof err), 0);
+    for (k = 0, r = 0; r < count; r++)
+        if (rows[r].scene == 1) {
+            assert_true(k < shard_count);
+            assert_int_equal(shard[k].order, rows[r].order);
+            assert_string_equal(shard[k].suffix, rows[r].suffix);
+            k++;
+        }
+    assert_int_equal(k, shard_count);
+    free(rows);
+    free(shard);
+}
+
 /* The smallest non-zero code wins: an error before a FAIL. */
 static void test_exit_precedence(void **state)
 {
@@ -616,6 +736,7 @@ static void test_exit_precedence(void **state)
 }
 
 /* ------------------------------------------------ the built binary */
+
 
 /* A fresh folder for one test, under the build folder. */
 static void temp_dir(char *path, size_t size, const char *name)
@@ -651,6 +772,55 @@ static char *slurp(const char *path)
     text[n] = 0;
     fclose(f);
     return text;
+}
+
+/* "KEY=VALUE name value" lines hold for the rows of that method only. */
+static void test_thresholds_per_method(void **state)
+{
+    static const struct {
+        const char *line, *says;
+    } bad[] = {
+        {"precision=half depth_rel_max 1\n", "double, float"},
+        {"colour=red depth_rel_max 1\n", "the keys are accel"},
+        {"precision=float bogus 1\n", "unknown threshold 'bogus'"},
+        {"precision=float\n", "expected a threshold's name"},
+        {"precision=float depth_rel_max x\n", "expected a number"},
+    };
+    char path[1024], err[512];
+    char *base = slurp(DURER_SOURCE_DIR "/verify/thresholds.conf");
+    vf_thresholds t, row;
+    cli_methods m;
+    FILE *f;
+    size_t k;
+    (void)state;
+    assert_non_null(base);
+    temp_path(path, sizeof path, "methods.conf");
+    f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, "%s\nprecision=float depth_rel_max 0.25\nsphere=stable normal_deg_max 0.5\n", base);
+    assert_int_equal(fclose(f), 0);
+    assert_int_equal(vf_thresholds_load(path, &t, err, sizeof err), 0);
+    cli_methods_init(&m);
+    vf_thresholds_for(&t, &m, &row); /* sphere=stable is the default: in force */
+    assert_true(row.depth_rel_max == t.depth_rel_max);
+    assert_true(row.normal_deg_max == 0.5);
+    m.value[DURER_OPTION_PRECISION] = DURER_PRECISION_FLOAT;
+    m.value[DURER_OPTION_SPHERE_METHOD] = DURER_SPHERE_TEXTBOOK;
+    vf_thresholds_for(&t, &m, &row);
+    assert_true(row.depth_rel_max == 0.25);
+    assert_true(row.normal_deg_max == t.normal_deg_max);
+    assert_true(row.image_psnr_min == t.image_psnr_min);
+    for (k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        f = fopen(path, "w");
+        assert_non_null(f);
+        fprintf(f, "%s%s", base, bad[k].line);
+        assert_int_equal(fclose(f), 0);
+        assert_int_equal(vf_thresholds_load(path, &t, err, sizeof err), -1);
+        if (!strstr(err, bad[k].says)) print_error("'%s': %s\n", bad[k].line, err);
+        assert_non_null(strstr(err, bad[k].says));
+    }
+    free(base);
+    unlink(path);
 }
 
 /* Run durer-verify with `args` in folder dir and check its exit status;
@@ -744,6 +914,108 @@ static void test_exit_codes(void **state)
                   (const char *const[]){"status=FAIL", "0 passed, 1 failed", NULL});
     /* A scene that cannot be loaded beside one that FAILs: input wins. */
     expect_verify(dir, "--size 16 --thresholds impossible.conf s.txt missing.txt", 2, (const char *const[]){NULL});
+    remove_tree(dir);
+}
+
+/* rows.tsv without its last field (the link to the row's page). */
+static char *rows_without_links(const char *path)
+{
+    char *text = slurp(path), *in, *out;
+    assert_non_null(text);
+    for (in = out = text; *in;) {
+        char *nl = strchr(in, '\n'), *tab;
+        if (!nl) nl = in + strlen(in);
+        for (tab = nl; tab > in && tab[-1] != '\t'; tab--) continue;
+        memmove(out, in, (size_t)(tab - in));
+        out += tab - in;
+        *out++ = '\n';
+        in = *nl ? nl + 1 : nl;
+    }
+    *out = 0;
+    return text;
+}
+
+/* The method given reaches durer's scene (float depths miss a double
+ * limit), and the row's own limit from thresholds.conf then holds. */
+static void test_method_reaches_the_run(void **state)
+{
+    char dir[1024], p[1100];
+    FILE *f;
+    (void)state;
+    temp_dir(dir, sizeof dir, "method");
+    snprintf(p, sizeof p, "%s/s.txt", dir);
+    write_sphere(p, "0.8 0.2 0.2");
+    snprintf(p, sizeof p, "%s/tight.conf", dir);
+    f = fopen(p, "w");
+    assert_non_null(f);
+    fprintf(f, "id_agreement_min 99.9\ndepth_rel_max 1e-10\ndepth_rel_max_single 1e-10\ndepth_scale_floor 0.01\n"
+               "normal_deg_max 0.01\nimage_psnr_min 40\nimage_pixel_tol 1e-4\nprobe_px 1e-4\n");
+    assert_int_equal(fclose(f), 0);
+    expect_verify(dir, "--size 16 --thresholds tight.conf s.txt", 0, (const char *const[]){"1 passed", NULL});
+    expect_verify(dir, "--size 16 --thresholds tight.conf --method precision=float --verbose s.txt", 4,
+                  (const char *const[]){"depth error above the limit", NULL});
+    f = fopen(p, "a");
+    assert_non_null(f);
+    fprintf(f, "precision=float depth_rel_max 1e-5\nprecision=float normal_deg_max 0.05\n");
+    assert_int_equal(fclose(f), 0);
+    expect_verify(dir, "--size 16 --thresholds tight.conf --method precision=float s.txt", 0,
+                  (const char *const[]){"1 passed", NULL});
+    /* --all-methods: the float row has its own limit, the others the base's */
+    expect_verify(dir, "--size 16 --thresholds tight.conf --all-methods s.txt", 0,
+                  (const char *const[]){"s.txt+precision=float ", "s.txt+sphere=textbook ", "s.txt+accel=grid ", NULL});
+    remove_tree(dir);
+}
+
+/* Two shards of an --all-methods run, merged, give the unsharded run's
+ * totals, FAIL list and rows; overlapping or missing shards are refused. */
+static void test_shards_merge_to_the_whole(void **state)
+{
+    char dir[1024], p[1100], *full, *merged, *said, *at;
+    FILE *f;
+    (void)state;
+    temp_dir(dir, sizeof dir, "shards");
+    snprintf(p, sizeof p, "%s/a.txt", dir);
+    write_sphere(p, "0.8 0.2 0.2");
+    snprintf(p, sizeof p, "%s/b.txt", dir);
+    write_sphere(p, "0.2 0.2 0.8");
+    snprintf(p, sizeof p, "%s/c.txt", dir);
+    write_sphere(p, "0.2 0.8 0.2");
+    /* Rows under the textbook sphere method FAIL: a FAIL list to compare. */
+    snprintf(p, sizeof p, "%s/t.conf", dir);
+    full = slurp(DURER_SOURCE_DIR "/verify/thresholds.conf");
+    f = fopen(p, "w");
+    assert_non_null(f);
+    fprintf(f, "%s\nsphere=textbook depth_rel_max -1\n", full);
+    assert_int_equal(fclose(f), 0);
+    free(full);
+    run_verify(dir, "--size 16 --all-methods --thresholds t.conf a.txt b.txt c.txt --report whole", 4, &said);
+    at = strstr(said, " passed, ");
+    assert_non_null(at);
+    while (at > said && at[-1] != '\n') at--;
+    expect_verify(dir, "--size 16 --all-methods --thresholds t.conf a.txt b.txt c.txt --shard 0/2 --report s0", 4,
+                  (const char *const[]){"a.txt+sphere=textbook", NULL});
+    expect_verify(dir, "--size 16 --all-methods --thresholds t.conf a.txt b.txt c.txt --shard 1/2 --report s1", 4,
+                  (const char *const[]){"b.txt+sphere=textbook", NULL});
+    expect_verify(dir, "--merge-reports merged s1 s0", 4, (const char *const[]){at, "merged/index.html", NULL});
+    free(said);
+    snprintf(p, sizeof p, "%s/whole/rows.tsv", dir);
+    full = rows_without_links(p);
+    snprintf(p, sizeof p, "%s/merged/rows.tsv", dir);
+    merged = rows_without_links(p);
+    assert_string_equal(merged, full);
+    assert_non_null(strstr(full, "\tc.txt+sphere=textbook\tFAIL\tdepth error above the limit"));
+    free(full);
+    free(merged);
+    /* The merged page lists the FAILs and links each row into its shard. */
+    snprintf(p, sizeof p, "%s/merged/index.html", dir);
+    merged = slurp(p);
+    assert_non_null(merged);
+    assert_non_null(strstr(merged, "3 FAIL"));
+    assert_non_null(strstr(merged, "<a href=\"../s1/index.html#row-"));
+    assert_non_null(strstr(merged, "b.txt+sphere=textbook</a>: depth error above the limit"));
+    free(merged);
+    expect_verify(dir, "--merge-reports m2 s0 s0", 2, (const char *const[]){"must not overlap", NULL});
+    expect_verify(dir, "--merge-reports m3 s0 nowhere", 2, (const char *const[]){"nowhere/rows.tsv", NULL});
     remove_tree(dir);
 }
 
@@ -920,6 +1192,11 @@ int main(void)
         cmocka_unit_test(test_size_is_as_durer_render),
         cmocka_unit_test(test_exit_precedence),
         cmocka_unit_test(test_exit_codes),
+        cmocka_unit_test(test_method_and_shard_options),
+        cmocka_unit_test(test_all_methods_rows),
+        cmocka_unit_test(test_thresholds_per_method),
+        cmocka_unit_test(test_method_reaches_the_run),
+        cmocka_unit_test(test_shards_merge_to_the_whole),
         cmocka_unit_test(test_keep_and_work),
         cmocka_unit_test(test_report_same_names),
         cmocka_unit_test(test_report_top),
