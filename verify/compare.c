@@ -1,7 +1,9 @@
 /* compare.c -- the figures of one scene, from durer's and POV-Ray's buffers.
  *
  * Ids must agree (object, instance, CSG leaf, or both miss); depth,
- * position and normal are compared where they do, the image where they do
+ * position, the geometric normal (never turned toward the ray, so a flipped
+ * winding or a CSG bite facing the wrong way shows) and the side met (the
+ * front-face buffer) are compared where they do, the image where they do
  * or both miss.  A pixel that disagrees is probed: 8 durer rays at probe_px
  * pixels around its centre.  If one of them sees what POV-Ray saw (the same
  * ids; the normal within normal_deg_max; the colour within image_pixel_tol),
@@ -70,6 +72,7 @@ static int probe(const vf_view *view, const vf_thresholds *t, int i, int j, vf_i
         one.ids = samples->ids + k;
         one.position = samples->position + 3 * k;
         one.normal = samples->normal + 3 * k;
+        one.front = samples->front + k;
         one.depth = samples->depth + k;
         one.color = samples->color + 3 * k;
         if (vf_durer_sample(view, i + 0.5 + t->probe_px * cos(a), j + 0.5 + t->probe_px * sin(a), &one) != 0) return -1;
@@ -173,6 +176,7 @@ int vf_compare(const vf_view *view, const vf_image *d, const vf_image *p, const 
                 if (r->position_err[px] > r->position_rel_max) r->position_rel_max = r->position_err[px];
                 if (!(r->edge[px] & EDGE_NORMAL) && r->normal_err[px] > r->normal_deg_max)
                     r->normal_deg_max = r->normal_err[px];
+                if (!(r->edge[px] & EDGE_NORMAL) && d->front[px] != p->front[px]) r->front_px++;
             }
             r->image_err[px] = color_err(d->color + 3 * px, p->color + 3 * px);
             if (r->image_err[px] > t->image_pixel_tol) {
@@ -205,6 +209,7 @@ int vf_compare(const vf_view *view, const vf_image *d, const vf_image *p, const 
     if (r->depth_rel_max > depth_limit) fail_why(r, "depth error above the limit");
     if (r->position_rel_max > depth_limit) fail_why(r, "position error above the limit");
     if (r->normal_deg_max > t->normal_deg_max) fail_why(r, "normal error above normal_deg_max");
+    if (r->front_px) fail_why(r, "pixels where one renderer met the front side and the other the back");
     if (m->lighting_exact && r->image_psnr < t->image_psnr_min) fail_why(r, "image PSNR below image_psnr_min");
     return 0;
 fail:

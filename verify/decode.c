@@ -72,6 +72,11 @@ int vf_decode(const vf_frames *fr, const vf_encoding *enc, const vf_view *view, 
             along += (x - eye[a]) * w[a];
             dist2 += (x - eye[a]) * (x - eye[a]);
         }
+        /* The slope passes saw the normal turned toward the ray; on the
+         * back side (interior_texture) the geometric one is its opposite. */
+        out->front[p] = fr->rgb[VF_PASS_FRONT][3 * p] >= 32768;
+        if (!out->front[p])
+            for (a = 0; a < 3; a++) out->normal[3 * p + a] = -out->normal[3 * p + a];
         /* Depth as durer measures it: along the unit ray from the eye, or
          * from the window plane for orthographic cameras. */
         out->depth[p] = view->camera.kind == DURER_CAMERA_PERSPECTIVE ? sqrt(dist2) : along;

@@ -18,13 +18,14 @@ static uint32_t csg_leaf(const durer_scene *s, const durer_hit *h)
     return h->primitive_index;
 }
 
-/* The normal turned against the ray, as POV-Ray's slope pattern sees it. */
-static void facing_normal(const durer_vec3 *n, const durer_vec3 *d, double out[3])
+/* durer's normal as it is (the geometric one, never turned toward the
+ * ray), and whether the ray meets the side it points to. */
+static void oriented_normal(const durer_vec3 *n, const durer_vec3 *d, double out[3], unsigned char *front)
 {
-    double s = n->x * d->x + n->y * d->y + n->z * d->z > 0 ? -1.0 : 1.0;
-    out[0] = s * n->x;
-    out[1] = s * n->y;
-    out[2] = s * n->z;
+    out[0] = n->x;
+    out[1] = n->y;
+    out[2] = n->z;
+    *front = n->x * d->x + n->y * d->y + n->z * d->z < 0;
 }
 
 static void set_miss(vf_image *im, size_t p)
@@ -32,6 +33,7 @@ static void set_miss(vf_image *im, size_t p)
     im->ids[p].object = im->ids[p].instance = im->ids[p].leaf = DURER_INVALID_ID;
     memset(im->position + 3 * p, 0, 3 * sizeof(double));
     memset(im->normal + 3 * p, 0, 3 * sizeof(double));
+    im->front[p] = 0;
     im->depth[p] = INFINITY;
 }
 
@@ -54,7 +56,7 @@ int vf_durer_sample(const vf_view *v, double px, double py, vf_image *out)
         out->position[0] = hit.point.x;
         out->position[1] = hit.point.y;
         out->position[2] = hit.point.z;
-        facing_normal(&hit.normal, &ray.direction, out->normal);
+        oriented_normal(&hit.normal, &ray.direction, out->normal, out->front);
         out->depth[0] = hit.t;
         if (durer_shade(v->scene, &ray, &hit, v->shadows, &c) != DURER_OK) return -1;
     }
@@ -106,7 +108,7 @@ int vf_durer_render(const vf_view *v, vf_image *out, char *err, size_t err_size)
                 continue;
             }
             /* The framebuffer's ray is the pixel centre's; cast it again for
-             * the instance and the leaf, and turn the normal like POV-Ray. */
+             * the instance, the leaf and the side met. */
             durer_camera_ray(&v->camera, v->width, v->height, i + 0.5, j + 0.5, &ray);
             if (durer_cast(v->scene, &ray, &hit) != DURER_HIT || hit.object_id != object_id[p]) {
                 free(object_id);
@@ -116,7 +118,7 @@ int vf_durer_render(const vf_view *v, vf_image *out, char *err, size_t err_size)
             out->ids[p].object = object_id[p];
             out->ids[p].instance = hit.instance_id;
             out->ids[p].leaf = csg_leaf(v->scene, &hit);
-            facing_normal(&hit.normal, &ray.direction, out->normal + 3 * p);
+            oriented_normal(&hit.normal, &ray.direction, out->normal + 3 * p, out->front + p);
         }
     free(object_id);
     return 0;

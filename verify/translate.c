@@ -100,6 +100,10 @@ static durer_vec3 mat_normal(const double m[16], durer_vec3 n)
     double det = dot(c0, cross(c1, c2));
     return det < 0 ? scale(r, -1) : r;
 }
+static double mat_det(const double m[16])
+{
+    return dot(v3(m[0], m[4], m[8]), cross(v3(m[1], m[5], m[9]), v3(m[2], m[6], m[10])));
+}
 /* Inverse of an affine matrix (3x3 by cofactors); 0 if singular. */
 static int affine_inverse(const double m[16], double inv[16])
 {
@@ -261,6 +265,8 @@ static void put_materials(tr_ctx *c)
           "  #case (4) texture { pigment { VF_N0 } finish { VF_Flat } } #break\n"
           "  #case (5) texture { pigment { VF_N1 } finish { VF_Flat } } #break\n"
           "  #case (6) texture { pigment { VF_N2 } finish { VF_Flat } } #break\n"
+          "  #case (8) texture { pigment { rgb 1 } finish { VF_Flat } }\n"
+          "    interior_texture { pigment { rgb 0 } finish { VF_Flat } } #break\n"
           "  #else texture { M }\n"
           "  #end\n"
           "#end\n",
@@ -395,15 +401,50 @@ static void note_plane(tr_ctx *c, const double w[16], durer_vec3 n, double offse
     }
 }
 
-/* "triangle { a, b, d", left open for what follows. */
-static void put_triangle(FILE *f, durer_vec3 a, durer_vec3 b, durer_vec3 d)
+/* "triangle { ... }" of object-space vertices a, b, d under the world
+ * matrix w, left open for what follows (whose matrix is then the identity).
+ * Flat shapes go to POV-Ray in world coordinates: its interior_texture
+ * picks the wrong side of a transformed triangle, and the front-face pass
+ * needs the right one.  POV-Ray's front side (texture, not interior_texture)
+ * is the one its normal (b - a) x (d - a) turned round points to, the
+ * opposite of durer's winding side, so two vertices are given the other way
+ * round; a mirroring w turns durer's normal (carried by w^-T) the other way
+ * from the world winding, so then they are not. */
+static void put_triangle(FILE *f, const double w[16], durer_vec3 a, durer_vec3 b, durer_vec3 d)
 {
+    int mirrored = mat_det(w) < 0;
     fputs("triangle { ", f);
-    put_vec(f, a);
+    put_vec(f, mat_point(w, a));
     fputs(", ", f);
-    put_vec(f, b);
+    put_vec(f, mat_point(w, mirrored ? b : d));
     fputs(", ", f);
-    put_vec(f, d);
+    put_vec(f, mat_point(w, mirrored ? d : b));
+}
+
+/* "polygon { ... }" of object-space vertices under w, left open.  POV-Ray
+ * takes its normal from the first corner that is not flat, and its front
+ * side is where that normal points: so the list starts at the corner that
+ * turns most with durer's normal (Newell's, carried by w^-T), whatever the
+ * polygon's concave corners. */
+static void put_polygon(FILE *f, const double w[16], const durer_vec3 *v, size_t n)
+{
+    durer_vec3 newell = v3(0, 0, 0);
+    int mirrored = mat_det(w) < 0;
+    size_t k, start = 0;
+    double best = -INFINITY;
+#define CORNER(i) mat_point(w, v[mirrored ? (n - (i) % n) % n : (i) % n])
+    for (k = 0; k < n; k++) newell = add(newell, cross(CORNER(k), CORNER(k + 1)));
+    for (k = 0; k < n; k++) {
+        double turn = dot(cross(sub(CORNER(k + 1), CORNER(k)), sub(CORNER(k + 2), CORNER(k))), newell);
+        if (turn > best) best = turn, start = k;
+    }
+    /* POV-Ray closes a polygon by repeating its first vertex. */
+    fprintf(f, "polygon { %lu", (unsigned long)n + 1);
+    for (k = 0; k <= n; k++) {
+        fputs(", ", f);
+        put_vec(f, CORNER(start + k));
+    }
+#undef CORNER
 }
 
 static int degenerate(durer_vec3 a, durer_vec3 b, durer_vec3 d)
@@ -412,25 +453,29 @@ static int degenerate(durer_vec3 a, durer_vec3 b, durer_vec3 d)
     return n.x == 0 && n.y == 0 && n.z == 0;
 }
 
-/* Meshes are declared once: a union of triangles (double precision) where
- * they are drawn, mesh2 (single precision) where CSG needs a solid. */
+/* A drawn mesh: a union of double-precision triangles in world
+ * coordinates (put_triangle), left open. */
+static void put_mesh(FILE *f, const double w[16], const durer_object_info *o)
+{
+    size_t t;
+    fputs("union {\n", f);
+    for (t = 0; t < o->u.mesh.triangle_count; t++) {
+        const uint32_t *ix = o->u.mesh.indices + 3 * t;
+        const durer_vec3 *v = o->u.mesh.vertices;
+        if (degenerate(v[ix[0]], v[ix[1]], v[ix[2]])) continue; /* never hit, as in durer */
+        put_triangle(f, w, v[ix[0]], v[ix[1]], v[ix[2]]);
+        fputs(" }\n", f);
+    }
+}
+
+/* Meshes that CSG needs as solids are declared once, as mesh2 (single
+ * precision, the only closed mesh POV-Ray has). */
 static void declare_meshes(tr_ctx *c)
 {
     size_t n = durer_scene_object_count(c->s), id, t;
     for (id = 0; id < n; id++) {
         durer_object_info o;
         if (!c->mesh_use[id] || durer_scene_get_object(c->s, (uint32_t)id, &o) != DURER_OK) continue;
-        if (c->mesh_use[id] & 1) {
-            fprintf(c->f, "#declare VF_Mesh%lu = union {\n", (unsigned long)id);
-            for (t = 0; t < o.u.mesh.triangle_count; t++) {
-                const uint32_t *ix = o.u.mesh.indices + 3 * t;
-                const durer_vec3 *v = o.u.mesh.vertices;
-                if (degenerate(v[ix[0]], v[ix[1]], v[ix[2]])) continue; /* never hit, as in durer */
-                put_triangle(c->f, v[ix[0]], v[ix[1]], v[ix[2]]);
-                fputs(" }\n", c->f);
-            }
-            fputs("}\n", c->f);
-        }
         if (c->mesh_use[id] & 2) {
             c->map->single_precision = 1;
             fprintf(c->f, "#declare VF_Solid%lu = mesh2 {\n vertex_vectors { %lu", (unsigned long)id,
@@ -442,7 +487,7 @@ static void declare_meshes(tr_ctx *c)
             fprintf(c->f, " }\n face_indices { %lu", (unsigned long)o.u.mesh.triangle_count);
             for (t = 0; t < o.u.mesh.triangle_count; t++)
                 fprintf(c->f, ",\n  <%lu, %lu, %lu>", (unsigned long)o.u.mesh.indices[3 * t],
-                        (unsigned long)o.u.mesh.indices[3 * t + 1], (unsigned long)o.u.mesh.indices[3 * t + 2]);
+                        (unsigned long)o.u.mesh.indices[3 * t + 2], (unsigned long)o.u.mesh.indices[3 * t + 1]);
             fputs(" }\n inside_vector <0.2718281828, 0.3141592653, 0.9> }\n", c->f);
         }
     }
@@ -496,16 +541,22 @@ static void emit_object(tr_ctx *c, uint32_t id, const double w[16], uint32_t ins
         fputs(", ", f);
         put_vec(f, o.u.box.max);
         break;
-    case DURER_OBJECT_TRIANGLE: put_triangle(f, o.u.triangle.v[0], o.u.triangle.v[1], o.u.triangle.v[2]); break;
-    case DURER_OBJECT_POLYGON:
-        /* POV-Ray closes a polygon by repeating its first vertex. */
-        fprintf(f, "polygon { %lu", (unsigned long)o.u.polygon.count + 1);
-        for (k = 0; k <= o.u.polygon.count; k++) {
-            fputs(", ", f);
-            put_vec(f, o.u.polygon.vertices[k % o.u.polygon.count]);
-        }
+    case DURER_OBJECT_TRIANGLE:
+        put_triangle(f, w, o.u.triangle.v[0], o.u.triangle.v[1], o.u.triangle.v[2]);
+        w = identity;
         break;
-    case DURER_OBJECT_MESH: fprintf(f, "object { VF_%s%lu", in_csg ? "Solid" : "Mesh", (unsigned long)id); break;
+    case DURER_OBJECT_POLYGON:
+        put_polygon(f, w, o.u.polygon.vertices, o.u.polygon.count);
+        w = identity;
+        break;
+    case DURER_OBJECT_MESH:
+        if (in_csg) {
+            fprintf(f, "object { VF_Solid%lu", (unsigned long)id);
+            break;
+        }
+        put_mesh(f, w, &o);
+        w = identity;
+        break;
     case DURER_OBJECT_CSG: {
         static const char *op[3] = {"merge", "intersection", "difference"};
         uint32_t csg_top = in_csg ? top : id;

@@ -26,13 +26,17 @@
 /* ------------------------------------------------------------- passes */
 
 /* The POV-Ray frames of one run, in frame_number order. Position and
- * normal each take a coarse pass and two fine passes (K and K^2). */
+ * normal each take a coarse pass and two fine passes (K and K^2).  The
+ * normal passes see the normal turned toward the ray (POV-Ray's slope
+ * pattern); the front pass (texture white, interior_texture black) says
+ * which side the ray met, which turns it back to the geometric normal. */
 typedef enum vf_pass {
     VF_PASS_ID = 0,
     VF_PASS_POSITION = 1, /* 1, 2, 3: coarse, fine K, fine K^2 */
     VF_PASS_NORMAL = 4,   /* 4, 5, 6 */
     VF_PASS_BEAUTY = 7,
-    VF_PASS_COUNT = 8
+    VF_PASS_FRONT = 8,
+    VF_PASS_COUNT = 9
 } vf_pass;
 #define VF_FINE_LEVELS 3
 #define VF_FINE_K 4096.0
@@ -56,9 +60,11 @@ typedef struct vf_image {
     int width, height;
     vf_ids *ids;
     double *position; /* 3 per pixel, world */
-    double *normal;   /* 3 per pixel, unit, turned to face the viewer */
-    double *depth;    /* distance along the unit camera ray */
-    float *color;     /* 3 per pixel, linear, clamped to [0, 1] */
+    double *normal;   /* 3 per pixel, unit, geometric: not turned toward the ray
+                         (outward for solids, the winding's side for triangles) */
+    unsigned char *front; /* 1 where the ray meets the side the normal points to */
+    double *depth;        /* distance along the unit camera ray */
+    float *color;         /* 3 per pixel, linear, clamped to [0, 1] */
 } vf_image;
 
 int vf_image_alloc(vf_image *im, int width, int height);
@@ -185,7 +191,8 @@ typedef struct vf_result {
     double *image_err;    /* max channel |difference| */
     double id_agreement;  /* percent */
     size_t disagree_px, silhouette_px, edge_px;
-    size_t tie_px; /* ids differ, but both hit the same point with the same normal (a shared edge) */
+    size_t tie_px;   /* ids differ, but both hit the same point with the same normal (a shared edge) */
+    size_t front_px; /* ids agree, but one renderer met the front side and the other the back */
     double depth_rel_max, depth_rel_p99, position_rel_max, normal_deg_max, image_psnr;
     double depth_scale; /* the floor of depth denominators */
     int status_ok;

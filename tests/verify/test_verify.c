@@ -186,6 +186,56 @@ static void test_transform_wrong_way_round_fails(void **state)
     vf_outcome_free(&out, &opt);
 }
 
+/* A triangle and a tetrahedron mesh seen from the front, wound one way for
+ * durer and the other for POV-Ray: the same pixels, the same depths, but
+ * the opposite normals and sides.  A harness that turns normals toward the
+ * ray passes this; comparing them with their orientation must not. */
+static durer_scene *wound_scene(int reversed)
+{
+    static const durer_vec3 tet[4] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    static const uint32_t outward[12] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+    uint32_t idx[12], id, g;
+    durer_scene *s = durer_scene_create();
+    durer_vec3 a = tv3(-2, -1, 0), b = tv3(-0.5, -1, 0), c = tv3(-1.2, 1, 0);
+    double m[16];
+    int k;
+    for (k = 0; k < 12; k++) idx[k] = outward[reversed ? k - k % 3 + (3 - k % 3) % 3 : k];
+    assert_non_null(s);
+    assert_int_equal(durer_scene_add_triangle(s, DURER_ROOT_GROUP, a, reversed ? c : b, reversed ? b : c,
+                                              DURER_DEFAULT_MATERIAL, &id),
+                     DURER_OK);
+    assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
+    assert_int_equal(durer_scene_add_mesh(s, g, tet, 4, idx, 4, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+    translation_then(m, 0.3, -0.4, 0.5, 20, 0);
+    assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, &id), DURER_OK);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    return s;
+}
+
+static void test_flipped_winding_fails(void **state)
+{
+    durer_scene *a = wound_scene(0), *b = wound_scene(1);
+    vf_view va = perspective_view(a), vb = perspective_view(b);
+    vf_run_options opt = run_options();
+    vf_outcome out;
+    (void)state;
+    run_pair(&va, &va, &out); /* the control: the same winding passes */
+    if (!out.result.status_ok) print_error("%s\n", out.result.why);
+    assert_true(out.result.status_ok);
+    assert_int_equal(out.result.front_px, 0);
+    vf_outcome_free(&out, &opt);
+    run_pair(&va, &vb, &out);
+    assert_false(out.result.status_ok);
+    assert_true(out.result.id_agreement >= 99.9); /* the same pixels ... */
+    assert_true(out.result.depth_rel_max <= 1e-6);
+    assert_true(out.result.normal_deg_max > 179); /* ... facing the other way */
+    assert_true(out.result.front_px > 100);
+    assert_non_null(strstr(out.result.why, "front side"));
+    vf_outcome_free(&out, &opt);
+    durer_scene_free(a);
+    durer_scene_free(b);
+}
+
 /* durer's orthographic rays start at t = -inf: a camera inside the scene
  * still sees what is behind its window, and POV-Ray must too. */
 static void test_orthographic_from_inside_passes(void **state)
@@ -217,6 +267,7 @@ static void copy_image(const vf_image *from, vf_image *to)
     memcpy(to->ids, from->ids, n * sizeof *to->ids);
     memcpy(to->position, from->position, 3 * n * sizeof(double));
     memcpy(to->normal, from->normal, 3 * n * sizeof(double));
+    memcpy(to->front, from->front, n);
     memcpy(to->depth, from->depth, n * sizeof(double));
     memcpy(to->color, from->color, 3 * n * sizeof(float));
 }
@@ -1189,6 +1240,7 @@ int main(void)
         cmocka_unit_test(test_orthographic_from_inside_passes),
         cmocka_unit_test(test_radius_off_by_1e3_fails),
         cmocka_unit_test(test_transform_wrong_way_round_fails),
+        cmocka_unit_test(test_flipped_winding_fails),
         cmocka_unit_test(test_size_is_as_durer_render),
         cmocka_unit_test(test_exit_precedence),
         cmocka_unit_test(test_exit_codes),
