@@ -231,6 +231,14 @@ void vf_result_free(vf_result *r)
     r->depth_err = r->position_err = r->normal_err = r->image_err = NULL;
 }
 
+void vf_result_translation(vf_result *r, const char *why)
+{
+    char what[600];
+    snprintf(r->translation, sizeof r->translation, "%s", why);
+    snprintf(what, sizeof what, "translation: %s", why);
+    fail_why(r, what);
+}
+
 void vf_result_line(const vf_result *r, const char *name, char *out, size_t size)
 {
     /* Rounded down, so that 99.999% never reads as 100.00%. */
@@ -240,7 +248,7 @@ void vf_result_line(const vf_result *r, const char *name, char *out, size_t size
     else snprintf(psnr, sizeof psnr, "%.1f", r->image_psnr);
     snprintf(out, size,
              "%s id=%.2f%% depth_rel_max=%.3g depth_rel_p99=%.3g normal_deg_max=%.3g image_psnr=%sdB "
-             "silhouette_px=%lu status=%s",
+             "silhouette_px=%lu %sstatus=%s",
              name, id, r->depth_rel_max, r->depth_rel_p99, r->normal_deg_max, psnr, (unsigned long)r->silhouette_px,
-             r->status_ok ? "ok" : "FAIL");
+             r->translation[0] ? "translation=FAIL " : "", r->status_ok ? "ok" : "FAIL");
 }

@@ -26,6 +26,7 @@ typedef struct scene_job {
     vf_outcome out;
     int status; /* VF_EXIT_INPUT or _OUTPUT once it cannot go on */
     char err[2048];
+    char translation[512]; /* "" or how the file's own reading differs from durer's scene */
 } scene_job;
 
 typedef struct settings {
@@ -62,6 +63,20 @@ static void scene_name(const vf_args *a, int index, char *out, size_t size)
     snprintf(out, size, "%s%s", mine, a->shadows ? "+shadows" : "");
 }
 
+/* The scene file read by verify's own reader against durer's committed
+ * scene (structure.c): any difference fails the row as `translation`. */
+static void check_translation(scene_job *job, const char *path)
+{
+    vf_structure mine, durers;
+    if (vf_structure_of_file(path, &mine, job->translation, sizeof job->translation) != 0) return;
+    if (vf_structure_of_scene(job->scene, &durers, job->translation, sizeof job->translation) == 0) {
+        if (vf_structure_compare(&durers, &mine, job->translation, sizeof job->translation) == 0)
+            job->translation[0] = '\0';
+        vf_structure_free(&durers);
+    }
+    vf_structure_free(&mine);
+}
+
 static void start_scene(scene_job *job, const vf_row_plan *row, const settings *set)
 {
     const vf_args *a = set->args;
@@ -92,6 +107,7 @@ static void start_scene(scene_job *job, const vf_row_plan *row, const settings *
         else snprintf(job->err, sizeof job->err, "%s: %s", path, durer_status_string(st));
         return;
     }
+    check_translation(job, path);
     memset(&view, 0, sizeof view);
     view.scene = job->scene;
     view.shadows = a->shadows;
@@ -123,6 +139,7 @@ static int finish_scene(scene_job *job, const settings *set)
             status = vf_exit_combine(status, VF_EXIT_OUTPUT);
         }
     } else {
+        if (job->translation[0]) vf_result_translation(&job->out.result, job->translation);
         vf_result_line(&o->result, name, line, sizeof line);
         printf("%s\n", line);
         if (set->args->verbose && !o->mapping.lighting_exact)

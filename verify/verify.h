@@ -6,6 +6,8 @@
  *   durer side  (durer_side.c)  durer_render + durer_cast -> vf_image
  *   translate   (translate.c)   the committed scene, read through the public
  *                               introspection API, written as POV-Ray SDL
+ *   structure   (structure.c)   the same scene as one structure, compared
+ *               (reader.c)      with verify's own reading of the file's text
  *   POV-Ray     (povray.c)      one run, the passes as animation frames
  *   decode      (decode.c)      16-bit frames -> vf_image
  *   compare     (compare.c)     figures, per-pixel errors, edge probes
@@ -104,6 +106,54 @@ typedef struct vf_mapping {
  * frame_number) to f.  0, or -1 with a message. */
 int vf_translate(FILE *f, const vf_view *view, const vf_encoding *enc, vf_mapping *mapping, char *err, size_t err_size);
 
+/* ---------------------------------------------------------- structure */
+
+/* What a scene is, as both translations see it: durer's committed scene
+ * through introspection (structure.c), and the scene file's text through
+ * durer-verify's own reader of the course grammar (reader.c, written from
+ * docs/scene-format.md apart from lib/src/parse).  One shape per object id;
+ * every number in world terms of its statement. */
+typedef struct vf_shape {
+    uint32_t object;     /* the object id */
+    int type;            /* durer_object_type */
+    uint32_t material;   /* DURER_DEFAULT_MATERIAL before any MaterialIndex; unused for CSG */
+    uint32_t csg_parent; /* the CSG object it is a child of, or DURER_INVALID_ID */
+    int csg_op;          /* durer_csg_op, for CSG */
+    double world[16];    /* the product of the transforms above it */
+    double *v;           /* sphere c r; plane unit n, offset; box min max; triangle v0 v1 v2;
+                            polygon and mesh vertices, 3 each */
+    size_t count;        /* numbers in v */
+    uint32_t *index;     /* mesh: 3 per triangle */
+    size_t index_count;
+} vf_shape;
+
+typedef struct vf_material_desc {
+    int kind;         /* durer_material_kind */
+    double phong[7];  /* diffuse rgb, specular rgb, exponent */
+    double matrix[16]; /* checker */
+    uint32_t a, b;    /* checker */
+} vf_material_desc;
+
+typedef struct vf_structure {
+    vf_shape *shapes; /* sorted by object id */
+    size_t count, cap;
+    vf_material_desc *materials;
+    size_t material_count, material_cap;
+} vf_structure;
+
+/* From a committed scene's introspection.  0, or -1 with a message. */
+int vf_structure_of_scene(const durer_scene *s, vf_structure *out, char *err, size_t err_size);
+/* From a scene file, read by verify's own reader.  0, or -1 with a message
+ * naming the file and line. */
+int vf_structure_of_file(const char *path, vf_structure *out, char *err, size_t err_size);
+/* 0 when the two are the same (numbers to a relative 1e-12), else -1 with
+ * the first difference said. */
+int vf_structure_compare(const vf_structure *scene, const vf_structure *file, char *why, size_t why_size);
+void vf_structure_free(vf_structure *st);
+/* Room for one more shape (zeroed, world = identity) or material; NULL out of memory. */
+vf_shape *vf_structure_add_shape(vf_structure *st);
+vf_material_desc *vf_structure_add_material(vf_structure *st);
+
 /* ------------------------------------------------------------ POV-Ray */
 
 /* 16-bit RGB frames, 3 samples per pixel, top row first. */
@@ -196,13 +246,17 @@ typedef struct vf_result {
     double depth_rel_max, depth_rel_p99, position_rel_max, normal_deg_max, image_psnr;
     double depth_scale; /* the floor of depth denominators */
     int status_ok;
-    char why[512]; /* the thresholds missed */
+    char why[512];         /* the thresholds missed */
+    char translation[512]; /* "" or how the two translations differ (a FAIL of its own kind) */
 } vf_result;
 
 /* Compare POV-Ray's buffers with durer's; probes cast rays in view. */
 int vf_compare(const vf_view *view, const vf_image *durer, const vf_image *pov, const vf_mapping *mapping,
                const vf_thresholds *t, vf_result *r);
 void vf_result_free(vf_result *r);
+/* The two translations differ (vf_structure_compare's why): FAIL the scene
+ * as `translation`. */
+void vf_result_translation(vf_result *r, const char *why);
 /* The line durer-verify prints for a scene (no newline). */
 void vf_result_line(const vf_result *r, const char *name, char *out, size_t size);
 

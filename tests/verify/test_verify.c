@@ -7,6 +7,7 @@
 #include "testutil.h"
 #include "verify.h"
 
+#include <glob.h>
 #include <png.h>
 #include <stdlib.h>
 #include <sys/stat.h>
@@ -584,6 +585,105 @@ static void test_lighting_that_does_not_map(void **state)
     assert_true(map.lighting_exact);
     translate_lit_sphere(&grey, 0.5, 3, 0, &map);
     assert_true(map.lighting_exact);
+}
+
+/* ------------------------------------------------------- translation */
+
+/* durer's committed scene against verify's own reading of the same file. */
+static int translations_agree(const char *durer_file, const char *reader_file, char *why, size_t why_size)
+{
+    durer_scene *s = durer_scene_create();
+    vf_structure a, b;
+    int rc;
+    assert_int_equal(durer_scene_load(s, durer_file), DURER_OK);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    assert_int_equal(vf_structure_of_scene(s, &a, why, why_size), 0);
+    if (vf_structure_of_file(reader_file, &b, why, why_size) != 0) {
+        vf_structure_free(&a);
+        durer_scene_free(s);
+        return -1;
+    }
+    rc = vf_structure_compare(&a, &b, why, why_size);
+    vf_structure_free(&a);
+    vf_structure_free(&b);
+    durer_scene_free(s);
+    return rc;
+}
+
+/* Every scene of the project and the course reads the same both ways. */
+static void test_every_scene_translates_the_same_both_ways(void **state)
+{
+    glob_t g;
+    size_t k;
+    char why[1024];
+    (void)state;
+    assert_int_equal(glob(DURER_SOURCE_DIR "/scenes/*.txt", 0, NULL, &g), 0);
+    assert_int_equal(glob(DURER_SOURCE_DIR "/scenes/mit6837/scene*.txt", GLOB_APPEND, NULL, &g), 0);
+    assert_true(g.gl_pathc > 90);
+    for (k = 0; k < g.gl_pathc; k++) {
+        int rc = translations_agree(g.gl_pathv[k], g.gl_pathv[k], why, sizeof why);
+        if (rc != 0) print_error("%s: %s\n", g.gl_pathv[k], why);
+        assert_int_equal(rc, 0);
+    }
+    globfree(&g);
+}
+
+/* What a parser bug looks like: durer reads one text, the reader another
+ * that differs in one sign; each must be told, and named. */
+static void test_translations_that_differ_are_told(void **state)
+{
+    static const struct {
+        const char *durer, *file, *says;
+    } cases[] = {
+        {"Transform { XRotate 30 Sphere { center 0 1 0 radius 1 } }",
+         "Transform { XRotate -30 Sphere { center 0 1 0 radius 1 } }", "differ in the transform"},
+        {"Plane { normal 0 2 0 offset -1 }", "Plane { normal 0 2 0 offset 1 }", "(plane): durer's scene and the file differ in the shape"},
+        {"Plane { normal 0 2 0 offset -1 }", "Plane { normal 0 1 0 offset -0.5 }", NULL}, /* the same plane */
+        {"Transform { Rotate { 1 1 0 40 } Translate 1 2 3 Box { min 0 0 0 max 1 1 1 } }",
+         "Transform { Translate 1 2 3 Rotate { 1 1 0 40 } Box { min 0 0 0 max 1 1 1 } }", "differ in the transform"},
+        {"MaterialIndex 1 Triangle { vertex0 0 0 0 vertex1 1 0 0 vertex2 0 1 0 }",
+         "MaterialIndex 0 Triangle { vertex0 0 0 0 vertex1 1 0 0 vertex2 0 1 0 }", "differ in the material"},
+        {"Triangle { vertex0 0 0 0 vertex1 1 0 0 vertex2 0 1 0 }",
+         "Triangle { vertex0 0 0 0 vertex1 0 1 0 vertex2 1 0 0 }", "differ in the shape"},
+        {"CSG { operation difference Sphere { center 0 0 0 radius 1 } Box { min 0 0 0 max 1 1 1 } }",
+         "CSG { operation intersection Sphere { center 0 0 0 radius 1 } Box { min 0 0 0 max 1 1 1 } }",
+         "differ in the CSG operation"},
+        {"Sphere { center 0 0 0 radius 1 }", "Sphere { center 0 0 0 radius 1 } Sphere { center 0 0 0 radius 2 }",
+         "1 objects in durer's scene, 2 in the file"},
+        {"Sphere { center 0 0 0 radius 1 }", "Sphere { centre 0 0 0 radius 1 }", "unexpected 'centre'"},
+    };
+    char a[1024], b[1024], why[1024];
+    size_t k;
+    (void)state;
+    temp_path(a, sizeof a, "durer_reads.txt");
+    temp_path(b, sizeof b, "reader_reads.txt");
+    for (k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        const char *texts[2], *paths[2];
+        int i, n[2], rc;
+        texts[0] = cases[k].durer, texts[1] = cases[k].file;
+        paths[0] = a, paths[1] = b;
+        for (i = 0; i < 2; i++) {
+            FILE *f = fopen(paths[i], "w");
+            assert_non_null(f);
+            /* numObjects counts the statements at the top of the group */
+            n[i] = strstr(texts[i], "} Sphere") ? 2 : 1;
+            fprintf(f, "Materials { numMaterials 2 Material { diffuseColor 1 0 0 } Material { } }\n"
+                       "Group { numObjects %d\n%s\n}\n",
+                    n[i], texts[i]);
+            assert_int_equal(fclose(f), 0);
+        }
+        rc = translations_agree(a, b, why, sizeof why);
+        if (!cases[k].says) {
+            if (rc != 0) print_error("case %lu: %s\n", (unsigned long)k, why);
+            assert_int_equal(rc, 0);
+            continue;
+        }
+        assert_int_equal(rc, -1);
+        if (!strstr(why, cases[k].says)) print_error("case %lu: no '%s' in: %s\n", (unsigned long)k, cases[k].says, why);
+        assert_non_null(strstr(why, cases[k].says));
+    }
+    unlink(a);
+    unlink(b);
 }
 
 /* ------------------------------------------------------ command line */
@@ -1241,6 +1341,8 @@ int main(void)
         cmocka_unit_test(test_radius_off_by_1e3_fails),
         cmocka_unit_test(test_transform_wrong_way_round_fails),
         cmocka_unit_test(test_flipped_winding_fails),
+        cmocka_unit_test(test_every_scene_translates_the_same_both_ways),
+        cmocka_unit_test(test_translations_that_differ_are_told),
         cmocka_unit_test(test_size_is_as_durer_render),
         cmocka_unit_test(test_exit_precedence),
         cmocka_unit_test(test_exit_codes),
