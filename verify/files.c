@@ -39,6 +39,7 @@ int vf_write_file(const char *path, const char *text, size_t size, char *err, si
 {
     char tmp[4200];
     FILE *f;
+    int bad;
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
     f = fopen(tmp, "w");
     if (!f) {
@@ -46,7 +47,9 @@ int vf_write_file(const char *path, const char *text, size_t size, char *err, si
         return -1;
     }
     errno = 0;
-    if ((fwrite(text, 1, size, f) != size) | (fclose(f) != 0)) {
+    bad = fwrite(text, 1, size, f) != size;
+    if (fclose(f) != 0) bad = 1; /* always closed: it also reports what could not be flushed */
+    if (bad) {
         snprintf(err, err_size, "%s: cannot write: %s", tmp, errno ? strerror(errno) : "write error");
         remove(tmp);
         return -1;

@@ -142,19 +142,6 @@ static int skip_block(reader *r)
 
 /* ----------------------------------------------------------- matrices */
 
-static void mat_mul(const double a[16], const double b[16], double out[16])
-{
-    double t[16];
-    int i, j, k;
-    for (i = 0; i < 4; i++)
-        for (j = 0; j < 4; j++) {
-            double s = 0;
-            for (k = 0; k < 4; k++) s += a[4 * i + k] * b[4 * k + j];
-            t[4 * i + j] = s;
-        }
-    memcpy(out, t, sizeof t);
-}
-
 static void mat_identity(double m[16])
 {
     int k;
@@ -206,7 +193,7 @@ static int transform_ops(reader *r, double m[16])
         } else {
             return 0;
         }
-        mat_mul(m, op, m);
+        vf_mat_mul(m, op, m);
     }
 }
 
@@ -441,7 +428,7 @@ static int object(reader *r, const double w[16], uint32_t csg, int depth)
     if (is(r, "Transform")) {
         double m[16], wm[16];
         if (expect(r, "{") != 0 || transform_ops(r, m) != 0) return -1;
-        mat_mul(w, m, wm);
+        vf_mat_mul(w, m, wm);
         if (object(r, wm, csg, depth + 1) != 0) return -1;
         return expect(r, "}");
     }

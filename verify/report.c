@@ -373,7 +373,9 @@ int vf_report_close(vf_report *rep, char *err, size_t err_size)
     char tsv_path[4200];
     int rc = 0;
     errno = 0;
-    if ((fclose(rep->rows) != 0) | (fclose(rep->tsv) != 0)) {
+    if (fclose(rep->rows) != 0) rc = -1;
+    if (fclose(rep->tsv) != 0) rc = -1;
+    if (rc != 0) {
         snprintf(err, err_size, "the report's rows: %s", strerror(errno));
         rc = -1;
     }

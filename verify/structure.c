@@ -56,15 +56,17 @@ void vf_structure_free(vf_structure *st)
     memset(st, 0, sizeof *st);
 }
 
-static void mat_mul(const double a[16], const double b[16], double out[16])
+void vf_mat_mul(const double a[16], const double b[16], double out[16])
 {
+    double t[16];
     int i, j, k;
     for (i = 0; i < 4; i++)
         for (j = 0; j < 4; j++) {
             double s = 0;
             for (k = 0; k < 4; k++) s += a[4 * i + k] * b[4 * k + j];
-            out[4 * i + j] = s;
+            t[4 * i + j] = s;
         }
+    memcpy(out, t, sizeof t);
 }
 
 static int put_vecs(vf_shape *sh, const durer_vec3 *v, size_t n, size_t extra)
@@ -138,7 +140,7 @@ static int walk(const durer_scene *s, vf_structure *st, uint32_t group, const do
             durer_instance_info in;
             double wc[16];
             if (durer_scene_get_instance(s, m.id, &in) != DURER_OK) return -1;
-            mat_mul(w, in.matrix, wc);
+            vf_mat_mul(w, in.matrix, wc);
             if (walk(s, st, in.child, wc, csg, depth + 1) != 0) return -1;
         } else if (add_object(s, st, m.id, w, csg, depth) != 0) {
             return -1;

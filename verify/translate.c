@@ -75,17 +75,6 @@ static durer_vec3 cross(durer_vec3 a, durer_vec3 b)
 }
 static durer_vec3 normalize(durer_vec3 a) { return scale(a, 1.0 / sqrt(dot(a, a))); }
 
-/* out = a b (row-major, column vectors: b acts first). */
-static void mat_mul(const double a[16], const double b[16], double out[16])
-{
-    int i, j, k;
-    for (i = 0; i < 4; i++)
-        for (j = 0; j < 4; j++) {
-            double s = 0;
-            for (k = 0; k < 4; k++) s += a[4 * i + k] * b[4 * k + j];
-            out[4 * i + j] = s;
-        }
-}
 static durer_vec3 mat_point(const double m[16], durer_vec3 p)
 {
     return v3(m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3], m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7],
@@ -576,7 +565,7 @@ static void emit_object(tr_ctx *c, uint32_t id, const double w[16], uint32_t ins
                 durer_instance_info in;
                 double wc[16];
                 durer_scene_get_instance(c->s, m.id, &in);
-                mat_mul(w, in.matrix, wc);
+                vf_mat_mul(w, in.matrix, wc);
                 if (durer_scene_group_size(c->s, in.child) > 1) fputs("merge {\n", f);
                 emit_members(c, in.child, wc, inst, csg_top, 1, depth + 1);
                 if (durer_scene_group_size(c->s, in.child) > 1) fputs("}\n", f);
@@ -610,7 +599,7 @@ static void emit_members(tr_ctx *c, uint32_t group, const double w[16], uint32_t
             durer_instance_info in;
             double wc[16];
             durer_scene_get_instance(c->s, m.id, &in);
-            mat_mul(w, in.matrix, wc);
+            vf_mat_mul(w, in.matrix, wc);
             /* Inside CSG the object is the CSG node, found through the
              * instances above it: durer reports those, not the inner ones. */
             emit_members(c, in.child, wc, in_csg ? inst : m.id, top, in_csg, depth + 1);

@@ -150,6 +150,8 @@ int vf_structure_of_file(const char *path, vf_structure *out, char *err, size_t 
  * the first difference said. */
 int vf_structure_compare(const vf_structure *scene, const vf_structure *file, char *why, size_t why_size);
 void vf_structure_free(vf_structure *st);
+/* out = a b (row-major, column vectors: b acts first); out may be a or b. */
+void vf_mat_mul(const double a[16], const double b[16], double out[16]);
 /* Room for one more shape (zeroed, world = identity) or material; NULL out of memory. */
 vf_shape *vf_structure_add_shape(vf_structure *st);
 vf_material_desc *vf_structure_add_material(vf_structure *st);
