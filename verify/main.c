@@ -27,6 +27,8 @@ typedef struct scene_job {
     int status; /* VF_EXIT_INPUT or _OUTPUT once it cannot go on */
     char err[2048];
     char translation[512]; /* "" or how the file's own reading differs from durer's scene */
+    vf_structure file;     /* that reading, which POV-Ray's SDL is written from */
+    int have_file;
 } scene_job;
 
 typedef struct settings {
@@ -67,14 +69,14 @@ static void scene_name(const vf_args *a, int index, char *out, size_t size)
  * scene (structure.c): any difference fails the row as `translation`. */
 static void check_translation(scene_job *job, const char *path)
 {
-    vf_structure mine, durers;
-    if (vf_structure_of_file(path, &mine, job->translation, sizeof job->translation) != 0) return;
+    vf_structure durers;
+    if (vf_structure_of_file(path, &job->file, job->translation, sizeof job->translation) != 0) return;
+    job->have_file = 1;
     if (vf_structure_of_scene(job->scene, &durers, job->translation, sizeof job->translation) == 0) {
-        if (vf_structure_compare(&durers, &mine, job->translation, sizeof job->translation) == 0)
+        if (vf_structure_compare(&durers, &job->file, job->translation, sizeof job->translation) == 0)
             job->translation[0] = '\0';
         vf_structure_free(&durers);
     }
-    vf_structure_free(&mine);
 }
 
 static void start_scene(scene_job *job, const vf_row_plan *row, const settings *set)
@@ -110,6 +112,7 @@ static void start_scene(scene_job *job, const vf_row_plan *row, const settings *
     check_translation(job, path);
     memset(&view, 0, sizeof view);
     view.scene = job->scene;
+    if (job->have_file) view.file = &job->file;
     view.shadows = a->shadows;
     if (durer_scene_get_camera(job->scene, &view.camera) != DURER_OK) {
         snprintf(job->err, sizeof job->err, "%s: the scene has no camera", path);
@@ -157,6 +160,7 @@ static int finish_scene(scene_job *job, const settings *set)
     fflush(stdout);
     vf_outcome_free(&job->out, &job->opt);
     durer_scene_free(job->scene);
+    if (job->have_file) vf_structure_free(&job->file);
     return status;
 }
 

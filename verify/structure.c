@@ -252,3 +252,81 @@ int vf_structure_compare(const vf_structure *a, const vf_structure *b, char *why
     }
     return 0;
 }
+
+static int by_id(const void *key, const void *shape)
+{
+    uint32_t id = *(const uint32_t *)key;
+    const vf_shape *sh = shape;
+    return id < sh->object ? -1 : id > sh->object;
+}
+
+static durer_vec3 vec_at(const double *v)
+{
+    durer_vec3 r;
+    r.x = v[0];
+    r.y = v[1];
+    r.z = v[2];
+    return r;
+}
+
+int vf_object_from_file(const vf_structure *file, uint32_t id, durer_object_info *o, double world[16],
+                        durer_vec3 **scratch)
+{
+    const vf_shape *sh = bsearch(&id, file->shapes, file->count, sizeof *file->shapes, by_id);
+    size_t k, n;
+    *scratch = NULL;
+    if (!sh || sh->type != (int)o->type) return 0;
+    memcpy(world, sh->world, sizeof sh->world);
+    if (o->type != DURER_OBJECT_CSG) o->material = sh->material;
+    switch (o->type) {
+    case DURER_OBJECT_SPHERE:
+        o->u.sphere.center = vec_at(sh->v);
+        o->u.sphere.radius = sh->v[3];
+        break;
+    case DURER_OBJECT_PLANE:
+        o->u.plane.normal = vec_at(sh->v);
+        o->u.plane.offset = sh->v[3];
+        break;
+    case DURER_OBJECT_BOX:
+        o->u.box.min = vec_at(sh->v);
+        o->u.box.max = vec_at(sh->v + 3);
+        break;
+    case DURER_OBJECT_TRIANGLE:
+        for (k = 0; k < 3; k++) o->u.triangle.v[k] = vec_at(sh->v + 3 * k);
+        break;
+    case DURER_OBJECT_POLYGON:
+    case DURER_OBJECT_MESH:
+        n = sh->count / 3;
+        *scratch = malloc((n ? n : 1) * sizeof **scratch);
+        if (!*scratch) return -1;
+        for (k = 0; k < n; k++) (*scratch)[k] = vec_at(sh->v + 3 * k);
+        if (o->type == DURER_OBJECT_POLYGON) {
+            o->u.polygon.vertices = *scratch;
+            o->u.polygon.count = n;
+        } else {
+            o->u.mesh.vertices = *scratch;
+            o->u.mesh.vertex_count = n;
+            o->u.mesh.indices = sh->index;
+            o->u.mesh.triangle_count = sh->index_count / 3;
+        }
+        break;
+    case DURER_OBJECT_CSG: o->u.csg.op = (durer_csg_op)sh->csg_op; break;
+    }
+    return 1;
+}
+
+void vf_material_from_file(const vf_structure *file, uint32_t k, durer_material_info *mi)
+{
+    const vf_material_desc *m;
+    if (k >= file->material_count || file->materials[k].kind != (int)mi->kind) return;
+    m = &file->materials[k];
+    if (m->kind == DURER_MATERIAL_CHECKER) {
+        memcpy(mi->matrix, m->matrix, sizeof mi->matrix);
+        mi->material_a = m->a;
+        mi->material_b = m->b;
+        return;
+    }
+    mi->phong.diffuse.r = m->phong[0], mi->phong.diffuse.g = m->phong[1], mi->phong.diffuse.b = m->phong[2];
+    mi->phong.specular.r = m->phong[3], mi->phong.specular.g = m->phong[4], mi->phong.specular.b = m->phong[5];
+    mi->phong.exponent = m->phong[6];
+}

@@ -1,5 +1,8 @@
-/* translate.c -- a committed durer scene as POV-Ray 3.7 SDL, read through the
- * public introspection API only (one parser: durer's).
+/* translate.c -- a committed durer scene as POV-Ray 3.7 SDL: its tree and ids
+ * through the public introspection API, and, when the view carries the scene
+ * file as verify's own reader read it (vf_view.file), every object's numbers,
+ * transform and material from that reading, so that durer's parser is not
+ * what POV-Ray is given.
  *
  * Every primitive maps to POV-Ray's analytic one (sphere, box, plane,
  * triangle, polygon; meshes as unions of double-precision triangles, or as
@@ -219,6 +222,7 @@ static void put_materials(tr_ctx *c)
         for (k = 0; k < n; k++) {
             durer_material_info mi;
             durer_scene_get_material(c->s, (uint32_t)k, &mi);
+            if (c->view->file) vf_material_from_file(c->view->file, (uint32_t)k, &mi);
             if (pass == 0 && mi.kind == DURER_MATERIAL_PHONG) {
                 const durer_color *sp = &mi.phong.specular;
                 if (sp->r != sp->g || sp->g != sp->b)
@@ -231,6 +235,10 @@ static void put_materials(tr_ctx *c)
                 double inv[16];
                 durer_scene_get_material(c->s, mi.material_a, &a);
                 durer_scene_get_material(c->s, mi.material_b, &b);
+                if (c->view->file) {
+                    vf_material_from_file(c->view->file, mi.material_a, &a);
+                    vf_material_from_file(c->view->file, mi.material_b, &b);
+                }
                 if (a.kind != DURER_MATERIAL_PHONG || b.kind != DURER_MATERIAL_PHONG)
                     note(c->map, "material %lu: a checker of checkers", (unsigned long)k);
                 /* durer evaluates the cell at q = M p; POV-Ray's pattern at
@@ -464,7 +472,13 @@ static void declare_meshes(tr_ctx *c)
     size_t n = durer_scene_object_count(c->s), id, t;
     for (id = 0; id < n; id++) {
         durer_object_info o;
+        durer_vec3 *scratch = NULL;
+        double ignored[16];
         if (!c->mesh_use[id] || durer_scene_get_object(c->s, (uint32_t)id, &o) != DURER_OK) continue;
+        if (c->view->file && vf_object_from_file(c->view->file, (uint32_t)id, &o, ignored, &scratch) < 0) {
+            fail(c, "out of memory");
+            return;
+        }
         if (c->mesh_use[id] & 2) {
             c->map->single_precision = 1;
             fprintf(c->f, "#declare VF_Solid%lu = mesh2 {\n vertex_vectors { %lu", (unsigned long)id,
@@ -479,6 +493,7 @@ static void declare_meshes(tr_ctx *c)
                         (unsigned long)o.u.mesh.indices[3 * t + 2], (unsigned long)o.u.mesh.indices[3 * t + 1]);
             fputs(" }\n inside_vector <0.2718281828, 0.3141592653, 0.9> }\n", c->f);
         }
+        free(scratch);
     }
 }
 
@@ -508,9 +523,20 @@ static void emit_object(tr_ctx *c, uint32_t id, const double w[16], uint32_t ins
     durer_object_info o;
     uint32_t leaf = in_csg ? id : DURER_INVALID_ID;
     size_t k;
+    double from_file[16];
+    durer_vec3 *scratch = NULL;
     if (durer_scene_get_object(c->s, id, &o) != DURER_OK) {
         fail(c, "object %lu: cannot be read", (unsigned long)id);
         return;
+    }
+    /* The scene file's own numbers, transform and material, when read. */
+    if (c->view->file) {
+        int got = vf_object_from_file(c->view->file, id, &o, from_file, &scratch);
+        if (got < 0) {
+            fail(c, "out of memory");
+            return;
+        }
+        if (got) w = from_file;
     }
     switch (o.type) {
     case DURER_OBJECT_SPHERE:
@@ -576,6 +602,7 @@ static void emit_object(tr_ctx *c, uint32_t id, const double w[16], uint32_t ins
     }
     default: fail(c, "object %lu: unknown type %d", (unsigned long)id, (int)o.type); return;
     }
+    free(scratch);
     put_leaf_tail(c, w, top, inst, leaf, o.material);
 }
 

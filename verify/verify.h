@@ -81,6 +81,10 @@ typedef struct vf_view {
     durer_camera camera;
     int width, height;
     int shadows;
+    /* The scene file as verify's own reader read it (structure.c), or NULL:
+     * the translation then takes every object's numbers, transform and
+     * material from it, and only the tree and the ids from the scene. */
+    const struct vf_structure *file;
 } vf_view;
 
 /* Render the view with durer_render (colour, depth, normal, id, position)
@@ -152,6 +156,15 @@ int vf_structure_compare(const vf_structure *scene, const vf_structure *file, ch
 void vf_structure_free(vf_structure *st);
 /* out = a b (row-major, column vectors: b acts first); out may be a or b. */
 void vf_mat_mul(const double a[16], const double b[16], double out[16]);
+/* Object id's numbers, transform and material as the file says, over what
+ * introspection gave in *o and world: 1 when the file has that object
+ * (polygon and mesh vertices then point into *scratch, free() it after),
+ * 0 when it does not (nothing changed; the structures differ, and the row
+ * FAILs as translation anyway), -1 out of memory. */
+int vf_object_from_file(const vf_structure *file, uint32_t id, durer_object_info *o, double world[16],
+                        durer_vec3 **scratch);
+/* Material k's colours, exponent and checker as the file says, over *mi. */
+void vf_material_from_file(const vf_structure *file, uint32_t k, durer_material_info *mi);
 /* Room for one more shape (zeroed, world = identity) or material; NULL out of memory. */
 vf_shape *vf_structure_add_shape(vf_structure *st);
 vf_material_desc *vf_structure_add_material(vf_structure *st);

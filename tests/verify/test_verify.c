@@ -1170,6 +1170,55 @@ static void test_shards_merge_to_the_whole(void **state)
     remove_tree(dir);
 }
 
+/* POV-Ray is given the file as verify read it, not durer's reading: a
+ * reading with another radius makes the depths differ. */
+static void test_povray_draws_the_files_own_reading(void **state)
+{
+    char a[1024], b[1024], why[256];
+    durer_scene *s = durer_scene_create();
+    vf_structure same, other;
+    vf_run_options opt = run_options();
+    vf_outcome out;
+    vf_view durer_view, pov_view;
+    (void)state;
+    temp_path(a, sizeof a, "radius_1.txt");
+    temp_path(b, sizeof b, "radius_1001.txt");
+    write_sphere(a, "0.8 0.2 0.2");
+    write_sphere(b, "0.8 0.2 0.2");
+    {
+        char *text = slurp(b), *at = strstr(text, "radius 1 ");
+        FILE *f = fopen(b, "w");
+        assert_non_null(at);
+        assert_non_null(f);
+        fprintf(f, "%.*sradius 1.001 %s", (int)(at - text), text, at + 9);
+        assert_int_equal(fclose(f), 0);
+        free(text);
+    }
+    assert_int_equal(durer_scene_load(s, a), DURER_OK);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    assert_int_equal(vf_structure_of_file(a, &same, why, sizeof why), 0);
+    assert_int_equal(vf_structure_of_file(b, &other, why, sizeof why), 0);
+    memset(&durer_view, 0, sizeof durer_view);
+    durer_view.scene = s;
+    durer_view.width = durer_view.height = 24;
+    assert_int_equal(durer_scene_get_camera(s, &durer_view.camera), DURER_OK);
+    pov_view = durer_view;
+    pov_view.file = &same;
+    run_pair(&durer_view, &pov_view, &out);
+    assert_true(out.result.status_ok);
+    vf_outcome_free(&out, &opt);
+    pov_view.file = &other;
+    run_pair(&durer_view, &pov_view, &out);
+    assert_false(out.result.status_ok);
+    assert_true(out.result.depth_rel_max > 1e-5);
+    vf_outcome_free(&out, &opt);
+    vf_structure_free(&same);
+    vf_structure_free(&other);
+    durer_scene_free(s);
+    unlink(a);
+    unlink(b);
+}
+
 /* --work makes its folder with parents; --keep keeps the run and says where. */
 static void test_keep_and_work(void **state)
 {
@@ -1343,6 +1392,7 @@ int main(void)
         cmocka_unit_test(test_flipped_winding_fails),
         cmocka_unit_test(test_every_scene_translates_the_same_both_ways),
         cmocka_unit_test(test_translations_that_differ_are_told),
+        cmocka_unit_test(test_povray_draws_the_files_own_reading),
         cmocka_unit_test(test_size_is_as_durer_render),
         cmocka_unit_test(test_exit_precedence),
         cmocka_unit_test(test_exit_codes),
