@@ -102,6 +102,7 @@ static const cli_option render_options[] = {
      "rounded up to pixels as pbrt does",
      KEY_CROPWINDOW},
     CLI_OPTION_ACCEL,
+    CLI_OPTION_METHOD,
     {"quiet", 0, 0, NULL, "no progress bar and no report", KEY_QUIET},
     CLI_OPTION_HELP,
 };
@@ -150,7 +151,8 @@ typedef struct render_args {
     long width, height; /* height 0: from the camera's aspect */
     long grid;          /* durer_render_options.samples: sqrt of --spp */
     long threads, seed;
-    int jitter, shadows, srgb, quiet, accel;
+    int jitter, shadows, srgb, quiet;
+    cli_methods methods;
     int have_format; /* --format given: format */
     image_format format;
     double t0, t1;
@@ -304,7 +306,8 @@ static int take_render_arg(void *user, int key, const char *const *v)
     case KEY_SPP: return parse_spp(v[0], &a->grid);
     case KEY_SEED: return cli_parse_long("--seed", v[0], 0, 0xFFFFFFFFL, &a->seed);
     case KEY_THREADS: return cli_parse_long("--threads", v[0], 0, MAX_THREADS, &a->threads);
-    case CLI_ACCEL: return cli_parse_accel(v[0], &a->accel) == 0 ? CLI_EXIT_OK : CLI_EXIT_USAGE;
+    case CLI_ACCEL:
+    case CLI_METHOD: return cli_take_method(key, v[0], &a->methods);
     case KEY_JITTER: a->jitter = 1; return CLI_EXIT_OK;
     case KEY_SHADOWS: a->shadows = 1; return CLI_EXIT_OK;
     case KEY_SRGB: a->srgb = 1; return CLI_EXIT_OK;
@@ -437,7 +440,7 @@ typedef struct render_plan {
     int x0, x1, y0, y1;
     int band_lines;
     int tile; /* --pixelbounds or --cropwindow given: the outputs are a tile */
-    char scene_hash[64], options[256]; /* a tile's header attributes */
+    char scene_hash[64], options[512]; /* a tile's header attributes */
 } render_plan;
 
 static int plan_width(const render_plan *p) { return p->x1 - p->x0; }
@@ -695,8 +698,9 @@ static int settle_size(render_args *a, const durer_camera *camera)
 /* The region (--pixelbounds, --cropwindow with pbrt's rounding up, or the
  * whole image), a band's rows, and a tile's header attributes.  An exit
  * code: bounds outside the image are refused input. */
-static int settle_plan(const render_args *a, uint64_t scene_hash, render_plan *p)
+static int settle_plan(const render_args *a, const durer_scene *scene, uint64_t scene_hash, render_plan *p)
 {
+    char methods[256];
     memset(p, 0, sizeof *p);
     p->x1 = (int)a->width;
     p->y1 = (int)a->height;
@@ -726,8 +730,10 @@ static int settle_plan(const render_args *a, uint64_t scene_hash, render_plan *p
     if (p->band_lines < BAND_STEP) p->band_lines = BAND_STEP;
     if (p->band_lines > plan_height(p)) p->band_lines = plan_height(p);
     snprintf(p->scene_hash, sizeof p->scene_hash, "fnv1a64:%016llx", (unsigned long long)scene_hash);
-    snprintf(p->options, sizeof p->options, "durer %s; size %ldx%ld; spp %ld; jitter %d; seed %ld; shadows %d",
-             durer_version(), a->width, a->height, a->grid * a->grid, a->jitter, a->seed, a->shadows);
+    /* The methods change answers, so tiles made with other ones must not merge. */
+    snprintf(p->options, sizeof p->options, "durer %s; size %ldx%ld; spp %ld; jitter %d; seed %ld; shadows %d; %s",
+             durer_version(), a->width, a->height, a->grid * a->grid, a->jitter, a->seed, a->shadows,
+             cli_methods_in_force(scene, methods, sizeof methods));
     return CLI_EXIT_OK;
 }
 
@@ -786,7 +792,7 @@ static int render_scene(render_args *a)
     render_plan plan;
     progress_bar bar;
     uint64_t scene_hash = 0;
-    int status = cli_open_scene_hashed(a->scene, a->accel, &scene, &scene_hash);
+    int status = cli_open_scene_hashed(a->scene, &a->methods, &scene, &scene_hash);
     if (status != CLI_EXIT_OK) return status;
     if (durer_scene_get_camera(scene, &camera) != DURER_OK) {
         cli_error("%s: the scene has no camera", cli_scene_name(a->scene));
@@ -794,7 +800,7 @@ static int render_scene(render_args *a)
         return CLI_EXIT_INPUT;
     }
     status = settle_size(a, &camera);
-    if (status == CLI_EXIT_OK) status = settle_plan(a, scene_hash, &plan);
+    if (status == CLI_EXIT_OK) status = settle_plan(a, scene, scene_hash, &plan);
     if (status != CLI_EXIT_OK) {
         durer_scene_free(scene);
         return status;
@@ -819,7 +825,7 @@ int cli_render(int argc, char **argv)
     memset(&a, 0, sizeof a);
     a.width = DEFAULT_SIDE;
     a.grid = 1;
-    a.accel = DURER_ACCEL_AUTO;
+    cli_methods_init(&a.methods);
     status = parse_args(argc, argv, &a, &done);
     if (status == CLI_EXIT_OK && !done) status = check_outputs(&a);
     if (status == CLI_EXIT_OK && !done) status = render_scene(&a);

@@ -69,12 +69,12 @@ static uint64_t hash_file(const char *path)
     return hash;
 }
 
-int cli_open_scene(const char *path, int accel, durer_scene **out)
+int cli_open_scene(const char *path, const cli_methods *methods, durer_scene **out)
 {
-    return cli_open_scene_hashed(path, accel, out, NULL);
+    return cli_open_scene_hashed(path, methods, out, NULL);
 }
 
-int cli_open_scene_hashed(const char *path, int accel, durer_scene **out, uint64_t *hash)
+int cli_open_scene_hashed(const char *path, const cli_methods *methods, durer_scene **out, uint64_t *hash)
 {
     durer_scene *scene = durer_scene_create();
     durer_status st;
@@ -99,7 +99,7 @@ int cli_open_scene_hashed(const char *path, int accel, durer_scene **out, uint64
         if (hash) *hash = hash_file(path);
         st = durer_scene_load(scene, path);
     }
-    if (st == DURER_OK) st = durer_scene_set_option(scene, DURER_OPTION_ACCEL, accel);
+    if (st == DURER_OK) st = cli_methods_apply(scene, methods);
     if (st == DURER_OK) st = durer_scene_commit(scene);
     if (st != DURER_OK) {
         const char *msg = durer_scene_error(scene);

@@ -282,6 +282,10 @@ static void merge_refuses_bad_tiles(void **state)
     render(SCENE, ARGS("--jitter", "--seed", "6", "--spp", "4"),
            ARGS("--aov", path_in(0, dir, "seed.exr"), "--pixelbounds", tile_bounds[3]));
     expect_refused(dir, 3, path_in(0, dir, "seed.exr"), "other options");
+    /* a method changes answers: a tile cast with another triangle method is another render */
+    render(SCENE, ARGS("--jitter", "--seed", "5", "--spp", "4", "--method", "triangle=moller-trumbore"),
+           ARGS("--aov", path_in(0, dir, "method.exr"), "--pixelbounds", tile_bounds[3]));
+    expect_refused(dir, 3, path_in(0, dir, "method.exr"), "other options");
     render(SCENE, option_sets[2], ARGS("--aov", path_in(0, dir, "whole.exr")));
     expect_refused(dir, 3, path_in(0, dir, "whole.exr"), "not a durer tile");
     /* a tile cut short: by a third, and by its last 10 bytes (the chunk
