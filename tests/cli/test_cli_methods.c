@@ -133,6 +133,25 @@ static void test_info_prints_the_methods_in_force(void **state)
     run_result_free(&r);
 }
 
+/* Under transform=world, info counts the world-space copies: the scene
+ * places octahedron.obj (8 faces) under three Transforms, so 3 copies of
+ * 8 triangles; the default keeps them in object space and prints no copy. */
+static void test_info_counts_world_copies(void **state)
+{
+    run_result r;
+    (void)state;
+    assert_int_equal(run_args(&r, ARGS("info", DURER_SOURCE_DIR "/scenes/mesh_instanced.txt", "--method",
+                                       "transform=world")),
+                     0);
+    if (!strstr(r.out, "world-space copies: 3 primitives (24 triangles)")) print_error("%s\n", r.out);
+    assert_non_null(strstr(r.out, "world-space copies: 3 primitives (24 triangles)"));
+    assert_non_null(strstr(r.out, "instances kept in object space: 0"));
+    run_result_free(&r);
+    assert_int_equal(run_args(&r, ARGS("info", DURER_SOURCE_DIR "/scenes/mesh_instanced.txt")), 0);
+    assert_null(strstr(r.out, "world-space copies"));
+    run_result_free(&r);
+}
+
 /* render takes the option too: the image under a method that changes no
  * pixel of this scene is the default's, byte for byte; a wrong one stops
  * before anything is written. */
@@ -232,7 +251,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_cast_method_reaches_the_scene),
-        cmocka_unit_test(test_info_prints_the_methods_in_force),
+        cmocka_unit_test(test_info_prints_the_methods_in_force), cmocka_unit_test(test_info_counts_world_copies),
         WITH_FOLDER(test_render_takes_methods),
         cmocka_unit_test(test_bad_methods_are_usage_errors),
         cmocka_unit_test(test_help_lists_every_method),
