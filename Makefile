@@ -21,7 +21,8 @@ FP_FLAGS    := -ffp-contract=off $(if $(findstring s390,$(shell $(CC) -dumpmachi
 CFLAGS_LIB   = $(WARN) $(OPT) -g -fPIC -fvisibility=hidden -DDURER_BUILD $(FP_FLAGS) $(EXTRA_CFLAGS)
 LIBS_CORE    = -lm $(if $(filter 1,$(THREADS)),-lpthread,)
 
-LIB_SRC  := $(sort $(wildcard lib/src/*.c lib/src/*/*.c lib/src/*/*/*.c))
+include lib/features.mk
+LIB_SRC  := $(filter-out $(FEATURES_OUT_SRC),$(sort $(wildcard lib/src/*.c lib/src/*/*.c lib/src/*/*/*.c)))
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 LIB_A    := $(BUILD)/lib/libdurer.a
 LIB_SO   := $(BUILD)/lib/libdurer.so

@@ -75,7 +75,7 @@ static int instance_intersect(const durer_scene *s, uint32_t id, const dr_ray *r
     dr_ray local;
     double pow2, len = 1;
     if (!dr_instance_ray(in, r, &local, &pow2)) return 0;
-    if (s->methods.transform == DURER_TRANSFORM_NORMALIZED) {
+    if (DR_METHOD(s->methods.transform, DURER_TRANSFORM_UNNORMALIZED) == DURER_TRANSFORM_NORMALIZED) {
         /* |d| by its largest component first, so that it cannot overflow */
         double m = dr_max_abs3(local.d);
         len = m * dr_length(dr_scale(local.d, 1.0 / m));

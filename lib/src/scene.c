@@ -147,6 +147,9 @@ durer_status durer_scene_set_option(durer_scene *s, durer_option option, int val
     if (value < 0 || value >= options[option].values)
         return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "durer_scene_set_option: %s must be 0..%d, got %d",
                         options[option].name, options[option].values - 1, value);
+    if (!dr_feature_option_built(option, value))
+        return dr_error(s, DURER_ERROR_UNSUPPORTED, "durer_scene_set_option: %s %d is left out of this build",
+                        options[option].name, value);
     s->options[option] = value;
     s->methods.sphere = s->options[DURER_OPTION_SPHERE_METHOD];
     s->methods.triangle = s->options[DURER_OPTION_TRIANGLE_METHOD];

@@ -12,6 +12,7 @@
 #define DURER_SCENE_H
 
 #include "durer.h"
+#include "feature_set.h"
 
 typedef struct dr_sphere {
     durer_vec3 c;

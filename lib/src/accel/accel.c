@@ -15,14 +15,16 @@
  * groups loop over their members, meshes over their triangles. */
 static const struct {
     const char *name;
+    int built; /* in this build (feature_set.h) */
     const dr_accel_ops *group;
     const dr_index_ops *index;
     const dr_mesh_accel_ops *mesh;
 } accels[DURER_ACCEL_COUNT] = {
-    [DURER_ACCEL_AUTO] = {"auto", NULL, NULL, NULL},
-    [DURER_ACCEL_NONE] = {"none", &dr_accel_none_ops, NULL, NULL},
-    [DURER_ACCEL_BVH] = {"bvh", &dr_accel_index_ops, &dr_bvh_index_ops, &dr_mesh_bvh_ops},
-    [DURER_ACCEL_GRID] = {"grid", &dr_accel_index_ops, &dr_grid_index_ops, &dr_mesh_index_ops},
+    [DURER_ACCEL_AUTO] = {"auto", 1, NULL, NULL, NULL},
+    [DURER_ACCEL_NONE] = {"none", 1, &dr_accel_none_ops, NULL, NULL},
+    [DURER_ACCEL_BVH] = {"bvh", 1, &dr_accel_index_ops, &dr_bvh_index_ops, &dr_mesh_bvh_ops},
+    [DURER_ACCEL_GRID] = {"grid", DURER_FEATURE_GRID, &dr_accel_index_ops,
+                          DURER_FEATURE_GRID ? &dr_grid_index_ops : NULL, &dr_mesh_index_ops},
 };
 
 static int is_structure(int kind) { return kind > DURER_ACCEL_AUTO && kind < DURER_ACCEL_COUNT; }
@@ -32,6 +34,8 @@ const dr_accel_ops *dr_accel_ops_of(int kind) { return is_structure(kind) ? acce
 const dr_index_ops *dr_accel_index_of(int kind) { return is_structure(kind) ? accels[kind].index : NULL; }
 
 const dr_mesh_accel_ops *dr_accel_mesh_of(int kind) { return is_structure(kind) ? accels[kind].mesh : NULL; }
+
+int dr_accel_built(int kind) { return kind >= 0 && kind < DURER_ACCEL_COUNT && accels[kind].built; }
 
 const char *durer_accel_name(durer_accel kind)
 {

@@ -42,6 +42,8 @@ extern const dr_mesh_accel_ops dr_mesh_index_ops, dr_mesh_bvh_ops;
 const dr_accel_ops *dr_accel_ops_of(int kind);
 const dr_index_ops *dr_accel_index_of(int kind);
 const dr_mesh_accel_ops *dr_accel_mesh_of(int kind);
+/* 1 if this build holds structure `kind` (lib/features.mk can leave the grid out). */
+int dr_accel_built(int kind);
 /* The automatic choice for a group (documented in docs/performance.md). */
 int dr_accel_choose(const durer_scene *s, const dr_group *g);
 /* A group's structure's bytes and shape (group.c; out zeroed by the caller). */

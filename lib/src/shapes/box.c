@@ -109,7 +109,7 @@ static durer_vec3 slab_normal(const dr_ray *r, int axis, double sign)
 
 static int box_slabs(const durer_scene *s, const dr_aabb *b, const dr_ray *r, slab_range *g)
 {
-    slab_fn slab = s->methods.box == DURER_BOX_LECTURE ? slab_lecture : slab_robust;
+    slab_fn slab = DR_METHOD(s->methods.box, DURER_BOX_ROBUST) == DURER_BOX_LECTURE ? slab_lecture : slab_robust;
     return slabs(slab, r, b->lo, b->hi, g) && g->t0 <= g->t1;
 }
 

@@ -49,7 +49,7 @@ typedef struct dr_shape_ops {
     void (*describe)(const dr_object *o, durer_object_info *info);
 } dr_shape_ops;
 
-#define DR_SHAPE_EXTERN(TYPE, name, public_name) extern const dr_shape_ops dr_##name##_ops;
+#define DR_SHAPE_EXTERN(TYPE, name, public_name, built) extern const dr_shape_ops dr_##name##_ops;
 DR_SHAPES(DR_SHAPE_EXTERN)
 #undef DR_SHAPE_EXTERN
 const dr_shape_ops *dr_shape_ops_of(int type);

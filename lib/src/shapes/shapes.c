@@ -2,7 +2,7 @@
  * it, built from the one list in shape_list.h. */
 #include "shapes/shape.h"
 
-#define DR_SHAPE_COUNT_ONE(TYPE, name, public_name) +1
+#define DR_SHAPE_COUNT_ONE(TYPE, name, public_name, built) +1
 typedef char dr_shape_list_matches_durer_h[(0 DR_SHAPES(DR_SHAPE_COUNT_ONE)) == DURER_OBJECT_TYPE_COUNT ? 1 : -1];
 #undef DR_SHAPE_COUNT_ONE
 
@@ -10,7 +10,7 @@ static const struct {
     const dr_shape_ops *ops;
     const char *name;
 } shapes[DURER_OBJECT_TYPE_COUNT] = {
-#define DR_SHAPE_ROW(TYPE, name, public_name) [DURER_OBJECT_##TYPE] = {&dr_##name##_ops, public_name},
+#define DR_SHAPE_ROW(TYPE, name, public_name, built) [DURER_OBJECT_##TYPE] = {(built) ? &dr_##name##_ops : NULL, public_name},
     DR_SHAPES(DR_SHAPE_ROW)
 #undef DR_SHAPE_ROW
 };

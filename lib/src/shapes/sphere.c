@@ -33,7 +33,7 @@ durer_status dr_sphere_make(durer_scene *s, dr_object *o, durer_vec3 c, double r
 /* Both roots t0 <= t1 of |o + t d - c| = r along the whole line. */
 static int sphere_roots(const durer_scene *s, const dr_sphere *sp, const dr_ray *r, double *t0, double *t1)
 {
-    if (s->methods.precision == DURER_PRECISION_FLOAT) /* sphere_float.c (accuracy lab) */
+    if (DR_PRECISION(s->methods.precision) == DURER_PRECISION_FLOAT) /* sphere_float.c (accuracy lab) */
         return dr_sphere_roots_float(s->methods.sphere, sp, r, t0, t1);
     durer_vec3 f = dr_sub(r->o, sp->c), d = r->d;
     double m = dr_max_abs3(d);
@@ -42,8 +42,9 @@ static int sphere_roots(const durer_scene *s, const dr_sphere *sp, const dr_ray 
         frexp(m, &e);
         d = dr_v3(ldexp(d.x, -e), ldexp(d.y, -e), ldexp(d.z, -e));
     }
-    found = s->methods.sphere == DURER_SPHERE_TEXTBOOK ? roots_textbook(f, d, sp->r, t0, t1)
-                                                       : roots_stable(f, d, sp->r, t0, t1);
+    found = DR_METHOD(s->methods.sphere, DURER_SPHERE_STABLE) == DURER_SPHERE_TEXTBOOK
+                ? roots_textbook(f, d, sp->r, t0, t1)
+                : roots_stable(f, d, sp->r, t0, t1);
     if (found && e) { /* o + t' d 2^-e: t = t' 2^-e */
         *t0 = ldexp(*t0, -e);
         *t1 = ldexp(*t1, -e);

@@ -75,7 +75,8 @@ int dr_triangle_hit(const dr_methods *m, const dr_ray *r, durer_vec3 v0, durer_v
     dr_ray scaled;
     double lo = tmin, hi = tmax, dm = dr_max_abs3(r->d);
     int hit, e = 0;
-    if (m->precision != DURER_PRECISION_FLOAT && m->triangle == DURER_TRIANGLE_WATERTIGHT)
+    if (DR_PRECISION(m->precision) != DURER_PRECISION_FLOAT &&
+        DR_METHOD(m->triangle, DURER_TRIANGLE_WATERTIGHT) == DURER_TRIANGLE_WATERTIGHT)
         return tri_watertight(r, v0, v1, v2, tmin, tmax, t, u, v); /* checks flatness itself */
     if (m->precision != DURER_PRECISION_FLOAT && (dm < 0x1p-500 || dm > 0x1p500)) {
         /* products of d would over- or underflow: solve along d 2^-e (exact), t' = t 2^e */
@@ -85,7 +86,7 @@ int dr_triangle_hit(const dr_methods *m, const dr_ray *r, durer_vec3 v0, durer_v
         lo = ldexp(tmin, e);
         hi = ldexp(tmax, e);
     }
-    if (m->precision == DURER_PRECISION_FLOAT) /* triangle_float.c (accuracy lab) */
+    if (DR_PRECISION(m->precision) == DURER_PRECISION_FLOAT) /* triangle_float.c (accuracy lab) */
         hit = dr_triangle_hit_float(m->triangle, r, v0, v1, v2, tmin, tmax, t, u, v);
     else if (m->triangle == DURER_TRIANGLE_MOLLER_TRUMBORE) hit = tri_moller_trumbore(rs, v0, v1, v2, lo, hi, t, u, v);
     else if (m->triangle == DURER_TRIANGLE_PLANE_EDGES) hit = tri_plane_edges(rs, v0, v1, v2, lo, hi, t, u, v);

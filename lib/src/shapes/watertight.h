@@ -44,8 +44,9 @@ static inline void dr_shear_setup(dr_shear *s, const dr_ray *r)
  * default case in double precision). */
 static inline int dr_watertight_is_method(const dr_methods *m)
 {
-    return m->precision != DURER_PRECISION_FLOAT && m->triangle != DURER_TRIANGLE_MOLLER_TRUMBORE &&
-           m->triangle != DURER_TRIANGLE_PLANE_EDGES && m->triangle != DURER_TRIANGLE_PROJECT_2D;
+    int method = DR_METHOD(m->triangle, DURER_TRIANGLE_WATERTIGHT);
+    return DR_PRECISION(m->precision) != DURER_PRECISION_FLOAT && method != DURER_TRIANGLE_MOLLER_TRUMBORE &&
+           method != DURER_TRIANGLE_PLANE_EDGES && method != DURER_TRIANGLE_PROJECT_2D;
 }
 
 /* a*b - c*d with one rounding (Kahan, via fma): its sign is exact. */

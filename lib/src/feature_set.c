@@ -1,0 +1,157 @@
+/* feature_set.c -- what a build without some features answers (lib/features.mk,
+ * feature_set.h): each left-out feature's public calls stay, and return
+ * DURER_ERROR_UNSUPPORTED with a message where there is a scene to hold
+ * one, so that a program written for the whole library links and learns
+ * at run time what this build lacks.  The option values a build lacks are
+ * refused here too. */
+#include "accel/accel.h"
+#include "memory.h"
+#include "scene.h"
+#include "shapes/float_kernels.h"
+#include "shapes/shape.h"
+
+#include <math.h>
+#include <string.h>
+
+int dr_feature_option_built(int option, int value)
+{
+    switch (option) {
+    case DURER_OPTION_ACCEL: return dr_accel_built(value);
+    case DURER_OPTION_PRECISION: return DURER_FEATURE_FLOAT || value == DURER_PRECISION_DOUBLE;
+    default: return DURER_FEATURE_METHODS || value == 0; /* each method option's default is 0 */
+    }
+}
+
+#define LEFT_OUT(s, call, what) \
+    dr_error(s, DURER_ERROR_UNSUPPORTED, "%s: %s left out of this build (lib/features.mk)", call, what)
+
+#if !DURER_FEATURE_SPHERE
+durer_status dr_sphere_make(durer_scene *s, dr_object *o, durer_vec3 center, double radius)
+{
+    (void)o, (void)center, (void)radius;
+    return LEFT_OUT(s, "durer_scene_add_sphere", "spheres are");
+}
+#endif
+
+#if !DURER_FEATURE_PLANE
+durer_status dr_plane_make(durer_scene *s, dr_object *o, durer_vec3 normal, double offset)
+{
+    (void)o, (void)normal, (void)offset;
+    return LEFT_OUT(s, "durer_scene_add_plane", "planes are");
+}
+#endif
+
+#if !DURER_FEATURE_BOX
+durer_status dr_box_make(durer_scene *s, dr_object *o, durer_vec3 lo, durer_vec3 hi)
+{
+    (void)o, (void)lo, (void)hi;
+    return LEFT_OUT(s, "durer_scene_add_box", "boxes are");
+}
+#endif
+
+#if !DURER_FEATURE_POLYGON
+durer_status dr_polygon_make(durer_scene *s, dr_object *o, const durer_vec3 *v, size_t n)
+{
+    (void)o, (void)v, (void)n;
+    return LEFT_OUT(s, "durer_scene_add_polygon", "polygons are");
+}
+#endif
+
+#if !DURER_FEATURE_CSG
+durer_status dr_csg_make(durer_scene *s, dr_object *o, int op, uint32_t children)
+{
+    (void)o, (void)op, (void)children;
+    return LEFT_OUT(s, "durer_scene_add_csg", "CSG is");
+}
+/* No CSG object can exist, so commit never finishes one. */
+durer_status dr_csg_finish(durer_scene *s, dr_object *o)
+{
+    (void)o;
+    return LEFT_OUT(s, "durer_scene_commit", "CSG is");
+}
+durer_status dr_csg_check_children(durer_scene *s, uint32_t children, size_t first)
+{
+    (void)children, (void)first;
+    return LEFT_OUT(s, "CSG", "CSG is");
+}
+#endif
+
+#if !DURER_FEATURE_FLOAT
+/* Never called: DR_PRECISION is always double and the option refuses float;
+ * these only keep a compiler that does not fold the dispatch linking. */
+int dr_sphere_roots_float(int method, const dr_sphere *sp, const dr_ray *r, double *t0, double *t1)
+{
+    (void)method, (void)sp, (void)r, (void)t0, (void)t1;
+    return 0;
+}
+int dr_triangle_hit_float(int method, const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double tmin,
+                          double tmax, double *t, double *u, double *v)
+{
+    (void)method, (void)r, (void)v0, (void)v1, (void)v2, (void)tmin, (void)tmax, (void)t, (void)u, (void)v;
+    return 0;
+}
+#endif
+
+#if !DURER_FEATURE_PARSER
+durer_status durer_scene_load(durer_scene *s, const char *path)
+{
+    (void)path;
+    return s ? LEFT_OUT(s, "durer_scene_load", "the scene parser is") : DURER_ERROR_UNSUPPORTED;
+}
+durer_status durer_scene_load_memory(durer_scene *s, const char *text, size_t length, const char *name,
+                                     const char *base_dir)
+{
+    (void)text, (void)length, (void)name, (void)base_dir;
+    return s ? LEFT_OUT(s, "durer_scene_load_memory", "the scene parser is") : DURER_ERROR_UNSUPPORTED;
+}
+durer_status durer_scene_load_obj(durer_scene *s, uint32_t group, const char *path, uint32_t material, uint32_t *id)
+{
+    (void)group, (void)path, (void)material, (void)id;
+    return s ? LEFT_OUT(s, "durer_scene_load_obj", "the OBJ parser is") : DURER_ERROR_UNSUPPORTED;
+}
+durer_status durer_scene_load_obj_memory(durer_scene *s, uint32_t group, const char *text, size_t length,
+                                         const char *name, uint32_t material, uint32_t *id)
+{
+    (void)group, (void)text, (void)length, (void)name, (void)material, (void)id;
+    return s ? LEFT_OUT(s, "durer_scene_load_obj_memory", "the OBJ parser is") : DURER_ERROR_UNSUPPORTED;
+}
+#endif
+
+#if !DURER_FEATURE_RENDER
+/* The defaults still, so that a program's set-up code runs unchanged. */
+void durer_render_options_default(durer_render_options *o)
+{
+    if (!o) return;
+    memset(o, 0, sizeof *o);
+    o->samples = 1;
+    o->tmin = NAN;
+    o->tmax = INFINITY;
+}
+durer_status durer_render(const durer_scene *s, const durer_camera *camera, const durer_render_options *options,
+                          durer_framebuffer *fb)
+{
+    (void)s, (void)camera, (void)options, (void)fb;
+    return DURER_ERROR_UNSUPPORTED;
+}
+durer_status durer_shade(const durer_scene *s, const durer_ray *ray, const durer_hit *hit, int shadows,
+                         durer_color *color)
+{
+    (void)s, (void)ray, (void)hit, (void)shadows, (void)color;
+    return DURER_ERROR_UNSUPPORTED;
+}
+durer_status durer_camera_ray(const durer_camera *c, int width, int height, double px, double py, durer_ray *ray)
+{
+    (void)c, (void)width, (void)height, (void)px, (void)py, (void)ray;
+    return DURER_ERROR_UNSUPPORTED;
+}
+durer_status durer_scene_set_camera(durer_scene *s, const durer_camera *c)
+{
+    (void)c;
+    return s ? LEFT_OUT(s, "durer_scene_set_camera", "cameras (render) are") : DURER_ERROR_UNSUPPORTED;
+}
+durer_status durer_scene_get_camera(const durer_scene *s, durer_camera *c)
+{
+    (void)s, (void)c;
+    return DURER_ERROR_UNSUPPORTED;
+}
+#endif

@@ -1,0 +1,52 @@
+/* feature_set.h -- what this build of the library holds.  lib/features.mk
+ * passes DURER_FEATURE_NAME=0 for each feature left out; a compiler that is
+ * told nothing builds everything.  The registries test these (shapes'
+ * shape_list.h, accel.c's table, the method dispatch), and feature_set.c
+ * answers a left-out feature's public calls with DURER_ERROR_UNSUPPORTED. */
+#ifndef DURER_FEATURE_SET_H
+#define DURER_FEATURE_SET_H
+
+#ifndef DURER_FEATURE_CSG
+#define DURER_FEATURE_CSG 1
+#endif
+#ifndef DURER_FEATURE_GRID
+#define DURER_FEATURE_GRID 1
+#endif
+#ifndef DURER_FEATURE_FLOAT /* DURER_PRECISION_FLOAT's kernels */
+#define DURER_FEATURE_FLOAT 1
+#endif
+#ifndef DURER_FEATURE_METHODS /* every method but each option's default */
+#define DURER_FEATURE_METHODS 1
+#endif
+#ifndef DURER_FEATURE_PARSER
+#define DURER_FEATURE_PARSER 1
+#endif
+#ifndef DURER_FEATURE_RENDER /* render, shade, cameras, threads */
+#define DURER_FEATURE_RENDER 1
+#endif
+#ifndef DURER_FEATURE_SPHERE
+#define DURER_FEATURE_SPHERE 1
+#endif
+#ifndef DURER_FEATURE_PLANE
+#define DURER_FEATURE_PLANE 1
+#endif
+#ifndef DURER_FEATURE_BOX
+#define DURER_FEATURE_BOX 1
+#endif
+#ifndef DURER_FEATURE_POLYGON
+#define DURER_FEATURE_POLYGON 1
+#endif
+/* Triangles and meshes are the core. */
+#define DURER_FEATURE_TRIANGLE 1
+#define DURER_FEATURE_MESH 1
+
+/* The scene's method and precision as this build has them: each option's
+ * default when the variants are left out, so that the compiler drops the
+ * others at the dispatch (durer_scene_set_option refuses them). */
+#define DR_METHOD(value, default_value) (DURER_FEATURE_METHODS ? (value) : (default_value))
+#define DR_PRECISION(value) (DURER_FEATURE_FLOAT ? (value) : DURER_PRECISION_DOUBLE)
+
+/* 1 if this build can set `option` to `value` (a value in range). */
+int dr_feature_option_built(int option, int value);
+
+#endif

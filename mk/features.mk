@@ -1,0 +1,6 @@
+# mk/features.mk -- the features a build may leave out (the table:
+# lib/features.mk): the unit tests see the library's DURER_FEATURE_ flags,
+# and make check builds the minimal core (cast mesh bvh) and runs its test
+# (tools/check-features).
+TEST_CPPFLAGS += $(FEATURE_FLAGS)
+CHECK_SUITES += 'sh tools/check-features "$(MAKE)" $(BUILD)'
