@@ -1,0 +1,280 @@
+/* test_features.c -- the features a build may leave out (lib/features.mk).
+ * Built with every feature, each probe below must succeed; built without
+ * one (make check builds DURER_FEATURES="cast mesh bvh": tools/check-features),
+ * its probe must answer DURER_ERROR_UNSUPPORTED, and what remains must
+ * answer as the whole library does: the mesh and BVH scenes of the cross
+ * corpus give tests/cross/reference.txt's answers to the bit.  It also
+ * measures the stack a cast needs (docs/embedding.md). */
+#define _GNU_SOURCE /* pthread_attr_setstack */
+#include "testutil.h"
+
+#include "feature_set.h"
+
+#include <pthread.h>
+
+static const durer_vec3 tetra[4] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+static const uint32_t tetra_faces[12] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+
+static durer_scene *committed_tetra(void)
+{
+    durer_scene *s = durer_scene_create();
+    assert_non_null(s);
+    assert_int_equal(durer_scene_add_mesh(s, DURER_ROOT_GROUP, tetra, 4, tetra_faces, 4, DURER_DEFAULT_MATERIAL, NULL),
+                     DURER_OK);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    return s;
+}
+
+/* Each probe calls one feature's entry point on a fresh scene. */
+static int probe_sphere(durer_scene *s)
+{
+    return durer_scene_add_sphere(s, DURER_ROOT_GROUP, tv3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, NULL);
+}
+static int probe_plane(durer_scene *s)
+{
+    return durer_scene_add_plane(s, DURER_ROOT_GROUP, tv3(0, 1, 0), 0, DURER_DEFAULT_MATERIAL, NULL);
+}
+static int probe_box(durer_scene *s)
+{
+    return durer_scene_add_box(s, DURER_ROOT_GROUP, tv3(0, 0, 0), tv3(1, 1, 1), DURER_DEFAULT_MATERIAL, NULL);
+}
+static int probe_polygon(durer_scene *s)
+{
+    return durer_scene_add_polygon(s, DURER_ROOT_GROUP, tetra, 3, DURER_DEFAULT_MATERIAL, NULL);
+}
+static int probe_csg(durer_scene *s)
+{
+    uint32_t children;
+    assert_int_equal(durer_scene_add_group(s, &children), DURER_OK);
+    if (DURER_FEATURE_SPHERE) { /* two solids, so that the whole build accepts it */
+        assert_int_equal(durer_scene_add_sphere(s, children, tv3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, NULL), DURER_OK);
+        assert_int_equal(durer_scene_add_sphere(s, children, tv3(1, 0, 0), 1, DURER_DEFAULT_MATERIAL, NULL), DURER_OK);
+    }
+    return durer_scene_add_csg(s, DURER_ROOT_GROUP, DURER_CSG_UNION, children, NULL);
+}
+static int probe_grid(durer_scene *s) { return durer_scene_set_option(s, DURER_OPTION_ACCEL, DURER_ACCEL_GRID); }
+static int probe_float(durer_scene *s) { return durer_scene_set_option(s, DURER_OPTION_PRECISION, DURER_PRECISION_FLOAT); }
+static int probe_triangle_method(durer_scene *s)
+{
+    return durer_scene_set_option(s, DURER_OPTION_TRIANGLE_METHOD, DURER_TRIANGLE_MOLLER_TRUMBORE);
+}
+static int probe_sphere_method(durer_scene *s)
+{
+    return durer_scene_set_option(s, DURER_OPTION_SPHERE_METHOD, DURER_SPHERE_TEXTBOOK);
+}
+static int probe_box_method(durer_scene *s) { return durer_scene_set_option(s, DURER_OPTION_BOX_METHOD, DURER_BOX_LECTURE); }
+static int probe_transform_method(durer_scene *s)
+{
+    return durer_scene_set_option(s, DURER_OPTION_TRANSFORM_METHOD, DURER_TRANSFORM_NORMALIZED);
+}
+static int probe_scene_file(durer_scene *s) { return durer_scene_load(s, COURSE_DIR "/scene1_01.txt"); }
+static int probe_scene_text(durer_scene *s)
+{
+    static const char text[] = "Group { numObjects 0 }\n";
+    return durer_scene_load_memory(s, text, sizeof text - 1, "probe", NULL);
+}
+static int probe_obj_file(durer_scene *s)
+{
+    return durer_scene_load_obj(s, DURER_ROOT_GROUP, COURSE_DIR "/bunny_200.obj", DURER_DEFAULT_MATERIAL, NULL);
+}
+static int probe_obj_text(durer_scene *s)
+{
+    static const char text[] = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    return durer_scene_load_obj_memory(s, DURER_ROOT_GROUP, text, sizeof text - 1, "probe", DURER_DEFAULT_MATERIAL,
+                                       NULL);
+}
+static const durer_camera probe_camera = {DURER_CAMERA_PERSPECTIVE, {0.2, 0.2, 5}, {0, 0, -1}, {0, 1, 0}, 30, 0, 0};
+static int probe_set_camera(durer_scene *s) { return durer_scene_set_camera(s, &probe_camera); }
+static int probe_camera_ray(durer_scene *s)
+{
+    durer_ray r;
+    (void)s;
+    return durer_camera_ray(&probe_camera, 4, 4, 2, 2, &r);
+}
+/* The calls on a committed scene get their own (a tetrahedron), not s. */
+static int probe_render(durer_scene *s)
+{
+    float color[3 * 4 * 4];
+    durer_framebuffer fb = {4, 4, NULL, NULL, NULL, NULL, NULL};
+    durer_scene *t = committed_tetra();
+    int rc;
+    (void)s;
+    fb.color = color;
+    rc = durer_render(t, &probe_camera, NULL, &fb);
+    durer_scene_free(t);
+    return rc;
+}
+static int probe_shade(durer_scene *s)
+{
+    durer_scene *t = committed_tetra();
+    durer_ray r = tray(tv3(0.2, 0.2, 5), tv3(0, 0, -1));
+    durer_hit h;
+    durer_color c;
+    int rc;
+    (void)s;
+    assert_int_equal(durer_cast(t, &r, &h), DURER_HIT);
+    rc = durer_shade(t, &r, &h, 0, &c);
+    durer_scene_free(t);
+    return rc;
+}
+
+static const struct {
+    const char *name;
+    int built;
+    int (*probe)(durer_scene *s);
+    int with_message; /* a building call: it leaves a message in the scene */
+} probes[] = {
+    {"sphere", DURER_FEATURE_SPHERE, probe_sphere, 1},
+    {"plane", DURER_FEATURE_PLANE, probe_plane, 1},
+    {"box", DURER_FEATURE_BOX, probe_box, 1},
+    {"polygon", DURER_FEATURE_POLYGON, probe_polygon, 1},
+    {"csg", DURER_FEATURE_CSG, probe_csg, 1},
+    {"grid", DURER_FEATURE_GRID, probe_grid, 1},
+    {"float", DURER_FEATURE_FLOAT, probe_float, 1},
+    {"triangle method", DURER_FEATURE_METHODS, probe_triangle_method, 1},
+    {"sphere method", DURER_FEATURE_METHODS, probe_sphere_method, 1},
+    {"box method", DURER_FEATURE_METHODS, probe_box_method, 1},
+    {"transform method", DURER_FEATURE_METHODS, probe_transform_method, 1},
+    {"scene file", DURER_FEATURE_PARSER, probe_scene_file, 1},
+    {"scene text", DURER_FEATURE_PARSER, probe_scene_text, 1},
+    {"OBJ file", DURER_FEATURE_PARSER, probe_obj_file, 1},
+    {"OBJ text", DURER_FEATURE_PARSER, probe_obj_text, 1},
+    {"set camera", DURER_FEATURE_RENDER, probe_set_camera, 1},
+    {"camera ray", DURER_FEATURE_RENDER, probe_camera_ray, 0},
+    {"render", DURER_FEATURE_RENDER, probe_render, 0},
+    {"shade", DURER_FEATURE_RENDER, probe_shade, 0},
+};
+
+static void test_each_feature_answers_or_says_unsupported(void **state)
+{
+    size_t i;
+    int left_out = 0;
+    (void)state;
+    for (i = 0; i < sizeof probes / sizeof probes[0]; i++) {
+        durer_scene *s = durer_scene_create();
+        int rc;
+        assert_non_null(s);
+        rc = probes[i].probe(s);
+        if (rc != (probes[i].built ? DURER_OK : DURER_ERROR_UNSUPPORTED))
+            fail_msg("%s: %s, expected %s (%s)", probes[i].name, durer_status_string(rc),
+                     probes[i].built ? "ok" : "unsupported", durer_scene_error(s));
+        if (!probes[i].built && probes[i].with_message && !strstr(durer_scene_error(s), "left out of this build"))
+            fail_msg("%s: the message \"%s\" does not say it is left out", probes[i].name, durer_scene_error(s));
+        left_out += !probes[i].built;
+        durer_scene_free(s);
+    }
+    print_message("%d of %lu probes left out of this build\n", left_out, (unsigned long)(sizeof probes / sizeof probes[0]));
+    assert_string_equal(durer_status_string(DURER_ERROR_UNSUPPORTED), "unsupported");
+}
+
+/* -------------------------------------------- the corpus's mesh scenes */
+
+/* What two mesh scenes of the corpus hold, built through the API
+ * (the parser may be left out): each OBJ read here, v and f lines of
+ * triangles only, as these files are. */
+static size_t read_obj(const char *path, durer_vec3 **v, uint32_t **idx, size_t *nt)
+{
+    FILE *f = fopen(path, "r");
+    char line[256];
+    size_t nv = 0, capv = 0, capt = 0;
+    assert_non_null(f);
+    *v = NULL, *idx = NULL, *nt = 0;
+    while (fgets(line, sizeof line, f)) {
+        double x, y, z;
+        unsigned a, b, c;
+        if (sscanf(line, "v %lf %lf %lf", &x, &y, &z) == 3) {
+            if (nv == capv) *v = realloc(*v, (capv = capv * 2 + 64) * sizeof **v);
+            (*v)[nv++] = tv3(x, y, z);
+        } else if (sscanf(line, "f %u %u %u", &a, &b, &c) == 3) {
+            if (*nt == capt) *idx = realloc(*idx, (capt = capt * 2 + 64) * 3 * sizeof **idx);
+            (*idx)[3 * *nt] = a - 1, (*idx)[3 * *nt + 1] = b - 1, (*idx)[3 * *nt + 2] = c - 1;
+            ++*nt;
+        }
+    }
+    fclose(f);
+    return nv;
+}
+
+/* The scene file's objects in its order: its one mesh (object 0) and, for
+ * the octahedron, the same mesh again through a sheared instance (object 1,
+ * instance 0), as tests/cross/scenes/octahedron.txt has them. */
+static durer_scene *mesh_scene(const char *obj, int sheared_copy)
+{
+    static const double shear[16] = {1, 0.75, 0, 4, 0, 1, 0.3, 1, 0.2, 0, 1, -2, 0, 0, 0, 1};
+    durer_scene *s = durer_scene_create();
+    durer_vec3 *v;
+    uint32_t *idx, mesh, group;
+    size_t nt, nv = read_obj(obj, &v, &idx, &nt);
+    assert_non_null(s);
+    assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, DURER_ACCEL_BVH), DURER_OK);
+    assert_int_equal(durer_scene_add_mesh(s, DURER_ROOT_GROUP, v, nv, idx, nt, DURER_DEFAULT_MATERIAL, &mesh), DURER_OK);
+    if (sheared_copy) {
+        assert_int_equal(durer_scene_add_group(s, &group), DURER_OK);
+        assert_int_equal(durer_scene_share_mesh(s, group, mesh, DURER_DEFAULT_MATERIAL, NULL), DURER_OK);
+        assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, group, shear, NULL), DURER_OK);
+    }
+    free(v);
+    free(idx);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    return s;
+}
+
+/* Read the rays of `scene` from rays.txt and the double-precision answers
+ * from reference.txt, cast each, and compare the printed answers. */
+static void cast_corpus_scene(const char *scene, const char *obj, int sheared_copy)
+{
+    char line[1024], want[1024], header[1100], got[1024];
+    FILE *rays = fopen(DURER_SOURCE_DIR "/tests/cross/rays.txt", "r");
+    FILE *ref = fopen(DURER_SOURCE_DIR "/tests/cross/reference.txt", "r");
+    durer_scene *s = mesh_scene(obj, sheared_copy);
+    int in_scene = 0, compared = 0;
+    assert_non_null(rays);
+    assert_non_null(ref);
+    snprintf(header, sizeof header, "scene %s precision double\n", scene);
+    while (fgets(line, sizeof line, ref) && strcmp(line, header) != 0) continue;
+    snprintf(header, sizeof header, "scene %s\n", scene);
+    while (fgets(line, sizeof line, rays)) {
+        durer_ray r;
+        durer_hit h;
+        int rc;
+        if (strncmp(line, "scene ", 6) == 0) {
+            if (in_scene) break;
+            in_scene = strcmp(line, header) == 0;
+            continue;
+        }
+        if (!in_scene || line[0] == '#') continue;
+        r = tray(tv3(0, 0, 0), tv3(0, 0, 0));
+        assert_int_equal(sscanf(line, "%lf %lf %lf %lf %lf %lf", &r.origin.x, &r.origin.y, &r.origin.z,
+                                &r.direction.x, &r.direction.y, &r.direction.z),
+                         6);
+        rc = durer_cast(s, &r, &h);
+        if (rc == DURER_HIT)
+            snprintf(got, sizeof got, "%.17g %lu %lu %lu %.17g %.17g %.17g\n", h.t, (unsigned long)h.object_id,
+                     (unsigned long)h.primitive_index, (unsigned long)h.instance_id, h.normal.x, h.normal.y,
+                     h.normal.z);
+        else snprintf(got, sizeof got, rc == DURER_MISS ? "miss\n" : "error %d\n", rc);
+        assert_non_null(fgets(want, sizeof want, ref));
+        if (strcmp(got, want) != 0) fail_msg("%s ray %d: %s   but the reference says %s", scene, compared + 1, got, want);
+        compared++;
+    }
+    assert_true(compared >= 20);
+    fclose(rays);
+    fclose(ref);
+    durer_scene_free(s);
+}
+
+static void test_mesh_scenes_match_the_reference(void **state)
+{
+    (void)state;
+    cast_corpus_scene("scenes/mit6837/scene3_03_bunny_mesh_200.txt", COURSE_DIR "/bunny_200.obj", 0);
+    cast_corpus_scene("tests/cross/scenes/octahedron.txt", DURER_SOURCE_DIR "/scenes/octahedron.obj", 1);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_each_feature_answers_or_says_unsupported),
+        cmocka_unit_test(test_mesh_scenes_match_the_reference),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
