@@ -22,15 +22,19 @@ void *dr_alloc(durer_scene *s, size_t size)
     return p;
 }
 
-void *dr_calloc(durer_scene *s, size_t count, size_t size)
+void *dr_alloc_array(durer_scene *s, size_t count, size_t size)
 {
-    void *p;
     if (size && count > (size_t)-1 / size) {
         dr_error(s, DURER_ERROR_OUT_OF_MEMORY, "allocation of %lu x %lu bytes overflows", (unsigned long)count,
                  (unsigned long)size);
         return NULL;
     }
-    p = dr_alloc(s, count * size);
+    return dr_alloc(s, count * size);
+}
+
+void *dr_calloc(durer_scene *s, size_t count, size_t size)
+{
+    void *p = dr_alloc_array(s, count, size);
     if (p) memset(p, 0, count * size > 0 ? count * size : 1);
     return p;
 }

@@ -10,6 +10,9 @@
 void *dr_alloc(durer_scene *s, size_t size);                /* NULL on failure (message set) */
 void *dr_try_alloc(durer_scene *s, size_t size);            /* NULL on failure, no message: for what can do without */
 void *dr_calloc(durer_scene *s, size_t count, size_t size); /* zeroed, overflow-checked */
+/* count elements of size bytes, not zeroed; NULL (message set) when count * size
+ * does not fit in size_t, which on 32-bit machines a mesh's triangle count can. */
+void *dr_alloc_array(durer_scene *s, size_t count, size_t size);
 void *dr_realloc(durer_scene *s, void *p, size_t old_size, size_t new_size);
 void dr_free(durer_scene *s, void *p, size_t size);
 durer_allocator dr_default_allocator(void);

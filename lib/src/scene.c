@@ -185,7 +185,7 @@ static durer_status finish_group(durer_scene *s, uint32_t gi)
     g->bounds = dr_box_empty();
     g->magnitude = 0;
     if (g->count) {
-        g->member_bounds = (durer_box *)dr_alloc(s, g->count * sizeof *g->member_bounds);
+        g->member_bounds = (durer_box *)dr_alloc_array(s, g->count, sizeof *g->member_bounds);
         if (!g->member_bounds) return DURER_ERROR_OUT_OF_MEMORY;
     }
     for (k = 0; k < g->count; k++) {

@@ -1,6 +1,7 @@
 /* internals.h -- the one door through which unit tests reach the library's
  * internals (lib/src, on the include path of the unit tests): CSG spans,
- * the slab test's error bound and the grid's cell layout, which the public
+ * the slab test's error bound, the grid's cell layout and the checked
+ * allocation of arrays, which the public
  * API does not show.  Everything else is tested through durer.h alone. */
 #ifndef DURER_TEST_INTERNALS_H
 #define DURER_TEST_INTERNALS_H
@@ -9,6 +10,7 @@
 #include "accel/slab.h"
 #include "bounds.h"
 #include "matrix.h"
+#include "memory.h"
 #include "shapes/shape.h"
 #include "vec.h"
 

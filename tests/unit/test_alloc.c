@@ -1,6 +1,7 @@
 /* The replaceable allocator: every byte a scene takes comes back, the
  * scene's own count matches the allocator's, and an allocator that fails
  * at any point gives a clean error, never a crash or a leak. */
+#include "internals.h"
 #include "testutil.h"
 
 #include <stdlib.h>
@@ -177,12 +178,34 @@ static void test_bad_allocator(void **state)
     durer_scene_free(s);
 }
 
+/* count * size that wraps: SIZE_MAX / 24 + 1 elements of 24 bytes (a mesh's
+ * vertex copy) is 2^N + 8 bytes for a 32- or a 64-bit size_t, so an
+ * unchecked product asks for 8 bytes and the copy overruns them.  The
+ * allocator must not be asked at all. */
+static void test_wrapping_array_size_is_refused(void **state)
+{
+    pool p = {0, 0, 0, -1, 0};
+    durer_allocator a = {p_alloc, p_realloc, p_free, &p};
+    durer_scene *s;
+    long before;
+    (void)state;
+    assert_int_equal(durer_scene_create_with(&a, &s), DURER_OK);
+    before = p.live_blocks;
+    assert_true((size_t)((size_t)-1 / 24 + 1) * 24 == 8);
+    assert_null(dr_alloc_array(s, (size_t)-1 / 24 + 1, 24));
+    assert_non_null(strstr(durer_scene_error(s), "overflows"));
+    assert_int_equal(p.live_blocks, before);
+    durer_scene_free(s);
+    assert_int_equal(p.live_blocks, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_everything_returned),
         cmocka_unit_test(test_failure_at_every_allocation),
         cmocka_unit_test(test_bad_allocator),
+        cmocka_unit_test(test_wrapping_array_size_is_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -37,8 +37,8 @@ static durer_status split_members(durer_scene *s, const dr_group *g, group_accel
     size_t k, nu = 0;
     for (k = 0; k < g->count; k++)
         if (!dr_box_is_finite(&g->member_bounds[k])) nu++;
-    if (nu && !(a->unbounded = (uint32_t *)dr_alloc(s, nu * sizeof *a->unbounded))) return DURER_ERROR_OUT_OF_MEMORY;
-    if (nu < g->count && !(a->bounded = (uint32_t *)dr_alloc(s, (g->count - nu) * sizeof *a->bounded)))
+    if (nu && !(a->unbounded = (uint32_t *)dr_alloc_array(s, nu, sizeof *a->unbounded))) return DURER_ERROR_OUT_OF_MEMORY;
+    if (nu < g->count && !(a->bounded = (uint32_t *)dr_alloc_array(s, g->count - nu, sizeof *a->bounded)))
         return DURER_ERROR_OUT_OF_MEMORY;
     for (k = 0; k < g->count; k++) {
         if (dr_box_is_finite(&g->member_bounds[k])) a->bounded[a->bounded_count++] = (uint32_t)k;
@@ -62,7 +62,7 @@ static durer_status group_build(durer_scene *s, dr_group *g)
     g->accel = a;
     st = split_members(s, g, a);
     if (st == DURER_OK && a->bounded_count > 0) {
-        boxes = (durer_box *)dr_alloc(s, a->bounded_count * sizeof *boxes);
+        boxes = (durer_box *)dr_alloc_array(s, a->bounded_count, sizeof *boxes);
         if (!boxes) st = DURER_ERROR_OUT_OF_MEMORY;
         for (i = 0; st == DURER_OK && i < a->bounded_count; i++) boxes[i] = g->member_bounds[a->bounded[i]];
         if (st == DURER_OK) {

@@ -13,7 +13,7 @@
 /* The bounds of every triangle (NULL when out of memory). */
 static durer_box *triangle_boxes(durer_scene *s, const dr_mesh *m)
 {
-    durer_box *boxes = (durer_box *)dr_alloc(s, m->nt * sizeof *boxes);
+    durer_box *boxes = (durer_box *)dr_alloc_array(s, m->nt, sizeof *boxes);
     size_t k;
     if (!boxes) return NULL;
     for (k = 0; k < m->nt; k++) {

@@ -60,10 +60,10 @@ durer_status dr_mesh_make(durer_scene *s, dr_object *o, const double *v, size_t 
         m->stride = stride;
         m->borrowed = 1;
     } else { /* a copy, three doubles a vertex */
-        double *vc = (double *)dr_alloc(s, 3 * nv * sizeof *vc);
+        double *vc = (double *)dr_alloc_array(s, nv, 3 * sizeof *vc);
         uint32_t *ic;
         if (!vc) return DURER_ERROR_OUT_OF_MEMORY;
-        ic = (uint32_t *)dr_alloc(s, 3 * nt * sizeof *idx);
+        ic = (uint32_t *)dr_alloc_array(s, nt, 3 * sizeof *idx);
         if (!ic) {
             dr_free(s, vc, 3 * nv * sizeof *vc);
             return DURER_ERROR_OUT_OF_MEMORY;
@@ -175,7 +175,7 @@ static durer_status mesh_commit(durer_scene *s, dr_object *o)
     if (m->borrowed && (st = dr_mesh_check_indices(s, m->idx, m->nt, m->nv)) != DURER_OK) return st;
     start = (size_t *)dr_calloc(s, m->nv + 1, sizeof *start);
     if (!start) return DURER_ERROR_OUT_OF_MEMORY;
-    other = (uint32_t *)dr_alloc(s, 3 * m->nt * sizeof *other);
+    other = (uint32_t *)dr_alloc_array(s, m->nt, 3 * sizeof *other);
     if (!other) {
         dr_free(s, start, (m->nv + 1) * sizeof *start);
         return DURER_ERROR_OUT_OF_MEMORY;

@@ -76,7 +76,7 @@ durer_status dr_polygon_make(durer_scene *s, dr_object *o, const durer_vec3 *v, 
                         (unsigned long)DURER_MAX_POLYGON_VERTICES);
     st = polygon_plane(s, v, n, &p, &box);
     if (st != DURER_OK) return st;
-    p.v = (durer_vec3 *)dr_alloc(s, n * sizeof *p.v);
+    p.v = (durer_vec3 *)dr_alloc_array(s, n, sizeof *p.v);
     if (!p.v) return DURER_ERROR_OUT_OF_MEMORY;
     memcpy(p.v, v, n * sizeof *p.v);
     p.n = n;

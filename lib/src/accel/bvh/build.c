@@ -295,7 +295,7 @@ durer_status dr_bvh_builder_init(durer_scene *s, builder *bd, const durer_box *b
     size_t i;
     memset(bd, 0, sizeof *bd);
     if (n > 0x7FFFFFFFu) return dr_error(s, DURER_ERROR_LIMIT, "bvh: more than 2^31 items");
-    bd->items = (build_item *)dr_alloc(s, n * sizeof *bd->items);
+    bd->items = (build_item *)dr_alloc_array(s, n, sizeof *bd->items);
     if (!bd->items) return DURER_ERROR_OUT_OF_MEMORY;
     bd->ids = ids;
     bd->n = n;

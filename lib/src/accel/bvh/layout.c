@@ -94,6 +94,10 @@ static size_t build_nodes(dr_bvh_builder *bd, dr_bvh_node *out, dr_bvh_task *sta
  * `optional`: a failure is no error (the caller does without). */
 static int alloc_nodes(durer_scene *s, dr_bvh *b, size_t count, int optional)
 {
+    if (count > ((size_t)-1 - 64) / sizeof(dr_bvh_node)) { /* wraps on 32-bit size_t */
+        if (!optional) dr_error(s, DURER_ERROR_OUT_OF_MEMORY, "a BVH of %lu nodes overflows", (unsigned long)count);
+        return 0;
+    }
     b->block_size = count * sizeof(dr_bvh_node) + 64;
     b->block = optional ? dr_try_alloc(s, b->block_size) : dr_alloc(s, b->block_size);
     if (!b->block) return 0;
@@ -143,7 +147,7 @@ static durer_status build(durer_scene *s, const durer_box *boxes, const double *
     memset(out, 0, sizeof *out);
     if (n == 0) return DURER_OK;
     if (n > 0x7FFFFFFFu) return dr_error(s, DURER_ERROR_LIMIT, "bvh: more than 2^31 items");
-    out->items = (uint32_t *)dr_alloc(s, n * sizeof *out->items);
+    out->items = (uint32_t *)dr_alloc_array(s, n, sizeof *out->items);
     if (!out->items) return DURER_ERROR_OUT_OF_MEMORY;
     out->item_count = n;
     st = dr_bvh_builder_init(s, &bd, boxes, v, stride, idx, n, max_leaf, out->items);

@@ -14,7 +14,7 @@
 static durer_status fold_items(durer_scene *s, const dr_mesh *m, dr_mesh_bvh *a)
 {
     size_t k;
-    a->tris = (uint32_t *)dr_alloc(s, 4 * m->nt * sizeof *a->tris);
+    a->tris = (uint32_t *)dr_alloc_array(s, m->nt, 4 * sizeof *a->tris);
     if (!a->tris) return DURER_ERROR_OUT_OF_MEMORY;
     for (k = 0; k < m->nt; k++) {
         uint32_t t = a->bvh.items[k];

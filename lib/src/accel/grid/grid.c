@@ -138,7 +138,7 @@ durer_status dr_grid_build(durer_scene *s, const durer_box *boxes, size_t n, dr_
     }
     for (i = 1; i <= g->cells; i++) g->start[i] += g->start[i - 1];
     g->ref_count = total;
-    g->refs = (uint32_t *)dr_alloc(s, (total ? total : 1) * sizeof *g->refs);
+    g->refs = (uint32_t *)dr_alloc_array(s, total ? total : 1, sizeof *g->refs);
     if (!g->refs) {
         dr_grid_release(s, g);
         return DURER_ERROR_OUT_OF_MEMORY;
