@@ -15,21 +15,26 @@
 # give each feature set its own BUILD folder.
 FEATURE_CORE        := cast mesh bvh
 FEATURE_SRC_csg     := lib/src/shapes/csg.c lib/src/shapes/csg_sets.c
-FEATURE_SRC_grid    := lib/src/accel/grid/grid.c
+FEATURE_SRC_grid    := lib/src/accel/grid/grid.c lib/src/accel/mesh_index.c
 FEATURE_SRC_float   := lib/src/shapes/sphere_float.c lib/src/shapes/triangle_float.c
 FEATURE_SRC_methods :=
 FEATURE_SRC_parser  := $(wildcard lib/src/parse/*.c)
-FEATURE_SRC_render  := lib/src/render.c lib/src/shade.c lib/src/camera.c lib/src/threads.c lib/src/accel/bundle.c
+FEATURE_SRC_render  := lib/src/render.c lib/src/shade.c lib/src/camera.c lib/src/lights.c lib/src/threads.c \
+                       lib/src/accel/bundle.c
 FEATURE_SRC_sphere  := lib/src/shapes/sphere.c
 FEATURE_SRC_plane   := lib/src/shapes/plane.c
 FEATURE_SRC_box     := lib/src/shapes/box.c
 FEATURE_SRC_polygon := lib/src/shapes/polygon.c
 FEATURES := csg grid float methods parser render sphere plane box polygon
+# What a feature needs: scene files name cameras and lights.
+FEATURE_NEEDS_parser := render
 
 DURER_FEATURES ?= $(FEATURE_CORE) $(FEATURES)
 FEATURES_UNKNOWN := $(filter-out $(FEATURE_CORE) $(FEATURES),$(DURER_FEATURES))
 $(if $(FEATURES_UNKNOWN),$(error DURER_FEATURES: unknown $(FEATURES_UNKNOWN) (known: $(FEATURE_CORE) $(FEATURES))))
 FEATURES_OUT     := $(filter-out $(DURER_FEATURES),$(FEATURES))
+$(foreach f,$(filter-out $(FEATURES_OUT),$(FEATURES)),$(if $(filter $(FEATURE_NEEDS_$(f)),$(FEATURES_OUT)),\
+    $(error DURER_FEATURES: $(f) needs $(FEATURE_NEEDS_$(f)))))
 FEATURES_OUT_SRC := $(foreach f,$(FEATURES_OUT),$(FEATURE_SRC_$(f)))
 FEATURE_FLAGS    := $(foreach f,$(FEATURES_OUT),-DDURER_FEATURE_$(shell echo $(f) | tr a-z A-Z)=0)
 CPPFLAGS_LIB  += $(FEATURE_FLAGS)

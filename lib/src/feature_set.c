@@ -149,6 +149,17 @@ durer_status durer_scene_set_camera(durer_scene *s, const durer_camera *c)
     (void)c;
     return s ? LEFT_OUT(s, "durer_scene_set_camera", "cameras (render) are") : DURER_ERROR_UNSUPPORTED;
 }
+durer_status durer_scene_add_directional_light(durer_scene *s, durer_vec3 direction, durer_color color, uint32_t *id)
+{
+    (void)direction, (void)color, (void)id;
+    return s ? LEFT_OUT(s, "durer_scene_add_directional_light", "lights (render) are") : DURER_ERROR_UNSUPPORTED;
+}
+durer_status durer_scene_add_point_light(durer_scene *s, durer_vec3 position, durer_color color, double c, double lin,
+                                         double q, uint32_t *id)
+{
+    (void)position, (void)color, (void)c, (void)lin, (void)q, (void)id;
+    return s ? LEFT_OUT(s, "durer_scene_add_point_light", "lights (render) are") : DURER_ERROR_UNSUPPORTED;
+}
 durer_status durer_scene_get_camera(const durer_scene *s, durer_camera *c)
 {
     (void)s, (void)c;

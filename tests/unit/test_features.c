@@ -85,6 +85,14 @@ static int probe_obj_text(durer_scene *s)
 }
 static const durer_camera probe_camera = {DURER_CAMERA_PERSPECTIVE, {0.2, 0.2, 5}, {0, 0, -1}, {0, 1, 0}, 30, 0, 0};
 static int probe_set_camera(durer_scene *s) { return durer_scene_set_camera(s, &probe_camera); }
+static int probe_directional_light(durer_scene *s)
+{
+    return durer_scene_add_directional_light(s, tv3(0, -1, 0), tcol(1, 1, 1), NULL);
+}
+static int probe_point_light(durer_scene *s)
+{
+    return durer_scene_add_point_light(s, tv3(0, 5, 0), tcol(1, 1, 1), 1, 0, 0, NULL);
+}
 static int probe_camera_ray(durer_scene *s)
 {
     durer_ray r;
@@ -140,6 +148,8 @@ static const struct {
     {"OBJ file", DURER_FEATURE_PARSER, probe_obj_file, 1},
     {"OBJ text", DURER_FEATURE_PARSER, probe_obj_text, 1},
     {"set camera", DURER_FEATURE_RENDER, probe_set_camera, 1},
+    {"directional light", DURER_FEATURE_RENDER, probe_directional_light, 1},
+    {"point light", DURER_FEATURE_RENDER, probe_point_light, 1},
     {"camera ray", DURER_FEATURE_RENDER, probe_camera_ray, 0},
     {"render", DURER_FEATURE_RENDER, probe_render, 0},
     {"shade", DURER_FEATURE_RENDER, probe_shade, 0},

@@ -24,7 +24,8 @@ static const struct {
     [DURER_ACCEL_NONE] = {"none", 1, &dr_accel_none_ops, NULL, NULL},
     [DURER_ACCEL_BVH] = {"bvh", 1, &dr_accel_index_ops, &dr_bvh_index_ops, &dr_mesh_bvh_ops},
     [DURER_ACCEL_GRID] = {"grid", DURER_FEATURE_GRID, &dr_accel_index_ops,
-                          DURER_FEATURE_GRID ? &dr_grid_index_ops : NULL, &dr_mesh_index_ops},
+                          DURER_FEATURE_GRID ? &dr_grid_index_ops : NULL,
+                          DURER_FEATURE_GRID ? &dr_mesh_index_ops : NULL},
 };
 
 static int is_structure(int kind) { return kind > DURER_ACCEL_AUTO && kind < DURER_ACCEL_COUNT; }

@@ -150,4 +150,4 @@ static void box_describe(const dr_object *o, durer_object_info *info)
     info->u.box.max = o->u.box.hi;
 }
 
-const dr_shape_ops dr_box_ops = {"box", box_intersect, box_spans, NULL, NULL, box_describe};
+const dr_shape_ops dr_box_ops = {"box", box_intersect, DR_SPANS(box_spans), NULL, NULL, box_describe};

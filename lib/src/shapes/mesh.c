@@ -173,6 +173,7 @@ static durer_status mesh_commit(durer_scene *s, dr_object *o)
     /* The caller's indices may have changed since they were added; the
      * arrays below are indexed by them. */
     if (m->borrowed && (st = dr_mesh_check_indices(s, m->idx, m->nt, m->nv)) != DURER_OK) return st;
+    if (!DURER_FEATURE_CSG) return dr_mesh_accel_build(s, o); /* closedness serves CSG alone */
     start = (size_t *)dr_calloc(s, m->nv + 1, sizeof *start);
     if (!start) return DURER_ERROR_OUT_OF_MEMORY;
     other = (uint32_t *)dr_alloc_array(s, m->nt, 3 * sizeof *other);
@@ -302,4 +303,4 @@ static void mesh_describe(const dr_object *o, durer_object_info *info)
     info->u.mesh.caller_buffers = m->borrowed;
 }
 
-const dr_shape_ops dr_mesh_ops = {"mesh", mesh_intersect, mesh_spans, mesh_commit, mesh_release, mesh_describe};
+const dr_shape_ops dr_mesh_ops = {"mesh", mesh_intersect, DR_SPANS(mesh_spans), mesh_commit, mesh_release, mesh_describe};

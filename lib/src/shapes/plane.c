@@ -68,4 +68,4 @@ static void plane_describe(const dr_object *o, durer_object_info *info)
     info->u.plane.offset = o->u.plane.d;
 }
 
-const dr_shape_ops dr_plane_ops = {"plane", plane_intersect, plane_spans, NULL, NULL, plane_describe};
+const dr_shape_ops dr_plane_ops = {"plane", plane_intersect, DR_SPANS(plane_spans), NULL, NULL, plane_describe};

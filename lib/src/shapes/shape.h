@@ -53,6 +53,9 @@ typedef struct dr_shape_ops {
 DR_SHAPES(DR_SHAPE_EXTERN)
 #undef DR_SHAPE_EXTERN
 const dr_shape_ops *dr_shape_ops_of(int type);
+/* A solid's spans in its ops table: NULL in a build without CSG, their one
+ * user, so that the compiler drops them (lib/features.mk). */
+#define DR_SPANS(spans) (DURER_FEATURE_CSG ? (spans) : NULL)
 
 /* Constructors: validate, fill o->u and o->bounds, or set an error. */
 durer_status dr_sphere_make(durer_scene *s, dr_object *o, durer_vec3 center, double radius);

@@ -115,4 +115,4 @@ static void sphere_describe(const dr_object *o, durer_object_info *info)
     info->u.sphere.radius = o->u.sphere.r;
 }
 
-const dr_shape_ops dr_sphere_ops = {"sphere", sphere_intersect, sphere_spans, NULL, NULL, sphere_describe};
+const dr_shape_ops dr_sphere_ops = {"sphere", sphere_intersect, DR_SPANS(sphere_spans), NULL, NULL, sphere_describe};
