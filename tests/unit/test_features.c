@@ -280,11 +280,144 @@ static void test_mesh_scenes_match_the_reference(void **state)
     cast_corpus_scene("tests/cross/scenes/octahedron.txt", DURER_SOURCE_DIR "/scenes/octahedron.obj", 1);
 }
 
+/* ------------------------------------------------- the stack of a cast */
+
+/* The casts run in a thread on a stack painted with a pattern beforehand;
+ * the deepest byte no longer holding it, from where the thread's function
+ * began, is what the casts took (plus the few bytes of the function). */
+#define STACK_BYTES (4u << 20)
+#define PAINT 0xA5
+
+typedef struct stack_probe {
+    durer_scene *scene;
+    durer_ray ray;
+    unsigned char *stack;
+    uintptr_t entry;
+    int rc;
+} stack_probe;
+
+static void *cast_on_painted_stack(void *arg)
+{
+    stack_probe *p = (stack_probe *)arg;
+    volatile char here = 0;
+    durer_hit h;
+    p->entry = (uintptr_t)&here;
+    p->rc = durer_cast(p->scene, &p->ray, &h);
+    return NULL;
+}
+
+static size_t cast_stack_bytes(durer_scene *s, durer_ray ray)
+{
+    stack_probe p;
+    pthread_attr_t attr;
+    pthread_t t;
+    size_t low = 0;
+    p.scene = s;
+    p.ray = ray;
+    p.stack = (unsigned char *)malloc(STACK_BYTES);
+    assert_non_null(p.stack);
+    memset(p.stack, PAINT, STACK_BYTES);
+    assert_int_equal(pthread_attr_init(&attr), 0);
+    assert_int_equal(pthread_attr_setstack(&attr, p.stack, STACK_BYTES), 0);
+    assert_int_equal(pthread_create(&t, &attr, cast_on_painted_stack, &p), 0);
+    assert_int_equal(pthread_join(t, NULL), 0);
+    pthread_attr_destroy(&attr);
+    assert_int_equal(p.rc, DURER_HIT);
+    while (low < STACK_BYTES && p.stack[low] == PAINT) low++;
+    assert_true(low > 0); /* the casts did not reach the end of the stack */
+    free(p.stack);
+    return (size_t)(p.entry - (uintptr_t)(p.stack + low));
+}
+
+/* A chain of `levels` instances below the root, each group holding the
+ * next instance and 8 far triangles (so that each level walks a BVH of its
+ * own: auto builds one above 8 members; or none with DURER_ACCEL_NONE), and
+ * the tetrahedron at the end. */
+static durer_scene *instance_chain(int levels, int accel)
+{
+    durer_scene *s = durer_scene_create();
+    uint32_t parent = DURER_ROOT_GROUP, child;
+    double identity[16];
+    int k, j;
+    tidentity(identity);
+    assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, accel), DURER_OK);
+    for (k = 0; k < levels; k++) {
+        assert_int_equal(durer_scene_add_group(s, &child), DURER_OK);
+        assert_int_equal(durer_scene_add_instance(s, parent, child, identity, NULL), DURER_OK);
+        for (j = 0; j < 8; j++)
+            assert_int_equal(durer_scene_add_triangle(s, parent, tv3(10 + j, 0, 0), tv3(11 + j, 0, 0),
+                                                      tv3(10 + j, 1, 0), DURER_DEFAULT_MATERIAL, NULL),
+                             DURER_OK);
+        parent = child;
+    }
+    assert_int_equal(durer_scene_add_mesh(s, parent, tetra, 4, tetra_faces, 4, DURER_DEFAULT_MATERIAL, NULL), DURER_OK);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    return s;
+}
+
+/* CSG unions nested `levels` deep, each of a sphere and the next union. */
+static durer_scene *csg_chain(int levels)
+{
+    durer_scene *s = durer_scene_create();
+    uint32_t groups[DURER_MAX_NESTING + 1];
+    int k;
+    assert_true(levels <= DURER_MAX_NESTING);
+    for (k = 0; k < levels; k++) assert_int_equal(durer_scene_add_group(s, &groups[k]), DURER_OK);
+    for (k = levels - 1; k >= 0; k--) {
+        assert_int_equal(durer_scene_add_sphere(s, groups[k], tv3(0.001 * k, 0, 0), 1, DURER_DEFAULT_MATERIAL, NULL),
+                         DURER_OK);
+        if (k == levels - 1)
+            assert_int_equal(durer_scene_add_sphere(s, groups[k], tv3(0, 0.5, 0), 1, DURER_DEFAULT_MATERIAL, NULL),
+                             DURER_OK);
+        else assert_int_equal(durer_scene_add_csg(s, groups[k], DURER_CSG_UNION, groups[k + 1], NULL), DURER_OK);
+    }
+    assert_int_equal(durer_scene_add_csg(s, DURER_ROOT_GROUP, DURER_CSG_UNION, groups[0], NULL), DURER_OK);
+    if (durer_scene_commit(s) != DURER_OK) fail_msg("%s", durer_scene_error(s));
+    return s;
+}
+
+static void test_cast_stack_depth(void **state)
+{
+    durer_ray down = tray(tv3(0.25, 0.25, 4.5), tv3(0, 0, -1));
+    durer_scene *s = mesh_scene(COURSE_DIR "/bunny_200.obj", 0);
+    size_t mesh, one, deepest, looped;
+    (void)state;
+    mesh = cast_stack_bytes(s, tray(tv3(-0.05, 0.1, 2), tv3(0, 0, -1)));
+    durer_scene_free(s);
+    s = instance_chain(1, DURER_ACCEL_AUTO);
+    one = cast_stack_bytes(s, down);
+    durer_scene_free(s);
+    s = instance_chain(DURER_MAX_NESTING, DURER_ACCEL_AUTO);
+    deepest = cast_stack_bytes(s, down);
+    durer_scene_free(s);
+    s = instance_chain(DURER_MAX_NESTING, DURER_ACCEL_NONE);
+    looped = cast_stack_bytes(s, down);
+    durer_scene_free(s);
+    print_message("stack of a cast: %lu bytes into a BVH mesh; %lu through 1 instance, %lu through %d "
+                  "(%lu with no structures)\n",
+                  (unsigned long)mesh, (unsigned long)one, (unsigned long)deepest, DURER_MAX_NESTING,
+                  (unsigned long)looped);
+    assert_true(deepest > one && one > 0 && mesh > 0 && looped < deepest);
+    if (DURER_FEATURE_CSG && DURER_FEATURE_SPHERE) {
+        size_t csg1, csg;
+        s = csg_chain(1);
+        csg1 = cast_stack_bytes(s, down);
+        durer_scene_free(s);
+        s = csg_chain(DURER_MAX_NESTING);
+        csg = cast_stack_bytes(s, down);
+        durer_scene_free(s);
+        print_message("stack of a cast: %lu bytes into 1 CSG union, %lu into %d nested\n", (unsigned long)csg1,
+                      (unsigned long)csg, DURER_MAX_NESTING);
+        assert_true(csg > csg1);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_each_feature_answers_or_says_unsupported),
         cmocka_unit_test(test_mesh_scenes_match_the_reference),
+        cmocka_unit_test(test_cast_stack_depth),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
