@@ -4,3 +4,8 @@
 # (tools/check-features).
 TEST_CPPFLAGS += $(FEATURE_FLAGS)
 CHECK_SUITES += 'sh tools/check-features "$(MAKE)" $(BUILD)'
+
+# make sizes: the .text of the full and the minimal library per target.
+.PHONY: sizes
+sizes:
+	@sh tools/feature-sizes "$(MAKE)" $(BUILD)
