@@ -56,7 +56,8 @@ typedef enum durer_status {
     DURER_ERROR_PARSE = -5,         /* scene or OBJ text that does not parse */
     DURER_ERROR_IO = -6,            /* a file that cannot be opened or read */
     DURER_ERROR_LIMIT = -7,         /* a documented limit exceeded */
-    DURER_ERROR_UNSUPPORTED = -8    /* valid, but not something durer does */
+    DURER_ERROR_UNSUPPORTED = -8    /* valid, but not something durer does, or a feature this
+                                     * build leaves out (DURER_FEATURES, docs/embedding.md) */
 } durer_status;
 
 /* Results of durer_cast and durer_occluded (errors are negative). */

@@ -6,9 +6,8 @@
  * corpus give tests/cross/reference.txt's answers to the bit.  It also
  * measures the stack a cast needs (docs/embedding.md). */
 #define _GNU_SOURCE /* pthread_attr_setstack */
+#include "internals.h"
 #include "testutil.h"
-
-#include "feature_set.h"
 
 #include <pthread.h>
 
