@@ -10,8 +10,6 @@
 #include "shapes/float_kernels.h"
 #include "shapes/shape.h"
 
-#include <math.h>
-#include <string.h>
 
 int dr_feature_option_built(int option, int value)
 {
@@ -118,15 +116,6 @@ durer_status durer_scene_load_obj_memory(durer_scene *s, uint32_t group, const c
 #endif
 
 #if !DURER_FEATURE_RENDER
-/* The defaults still, so that a program's set-up code runs unchanged. */
-void durer_render_options_default(durer_render_options *o)
-{
-    if (!o) return;
-    memset(o, 0, sizeof *o);
-    o->samples = 1;
-    o->tmin = NAN;
-    o->tmax = INFINITY;
-}
 durer_status durer_render(const durer_scene *s, const durer_camera *camera, const durer_render_options *options,
                           durer_framebuffer *fb)
 {

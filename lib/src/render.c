@@ -137,15 +137,6 @@ static void tile_done(void *ctx, int task, int finished, int tasks)
                      finished == tasks ? 1.0 : j->pixels_done / ((double)j->fb->width * j->fb->height));
 }
 
-void durer_render_options_default(durer_render_options *o)
-{
-    if (!o) return;
-    memset(o, 0, sizeof *o);
-    o->samples = 1;
-    o->tmin = NAN;
-    o->tmax = INFINITY;
-}
-
 durer_status durer_render(const durer_scene *s, const durer_camera *camera, const durer_render_options *options,
                           durer_framebuffer *fb)
 {
