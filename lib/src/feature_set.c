@@ -10,7 +10,6 @@
 #include "shapes/float_kernels.h"
 #include "shapes/shape.h"
 
-
 int dr_feature_option_built(int option, int value)
 {
     switch (option) {

@@ -52,7 +52,10 @@ static int probe_csg(durer_scene *s)
     return durer_scene_add_csg(s, DURER_ROOT_GROUP, DURER_CSG_UNION, children, NULL);
 }
 static int probe_grid(durer_scene *s) { return durer_scene_set_option(s, DURER_OPTION_ACCEL, DURER_ACCEL_GRID); }
-static int probe_float(durer_scene *s) { return durer_scene_set_option(s, DURER_OPTION_PRECISION, DURER_PRECISION_FLOAT); }
+static int probe_float(durer_scene *s)
+{
+    return durer_scene_set_option(s, DURER_OPTION_PRECISION, DURER_PRECISION_FLOAT);
+}
 static int probe_triangle_method(durer_scene *s)
 {
     return durer_scene_set_option(s, DURER_OPTION_TRIANGLE_METHOD, DURER_TRIANGLE_MOLLER_TRUMBORE);
@@ -61,12 +64,16 @@ static int probe_sphere_method(durer_scene *s)
 {
     return durer_scene_set_option(s, DURER_OPTION_SPHERE_METHOD, DURER_SPHERE_TEXTBOOK);
 }
-static int probe_box_method(durer_scene *s) { return durer_scene_set_option(s, DURER_OPTION_BOX_METHOD, DURER_BOX_LECTURE); }
+static int probe_box_method(durer_scene *s)
+{
+    return durer_scene_set_option(s, DURER_OPTION_BOX_METHOD, DURER_BOX_LECTURE);
+}
 static int probe_transform_method(durer_scene *s)
 {
     return durer_scene_set_option(s, DURER_OPTION_TRANSFORM_METHOD, DURER_TRANSFORM_NORMALIZED);
 }
-static int probe_scene_file(durer_scene *s) { return durer_scene_load(s, COURSE_DIR "/scene1_01.txt"); }
+/* A scene of a mesh only, so that a build without some primitive loads it. */
+static int probe_scene_file(durer_scene *s) { return durer_scene_load(s, COURSE_DIR "/scene3_03_bunny_mesh_200.txt"); }
 static int probe_scene_text(durer_scene *s)
 {
     static const char text[] = "Group { numObjects 0 }\n";
@@ -172,7 +179,8 @@ static void test_each_feature_answers_or_says_unsupported(void **state)
         left_out += !probes[i].built;
         durer_scene_free(s);
     }
-    print_message("%d of %lu probes left out of this build\n", left_out, (unsigned long)(sizeof probes / sizeof probes[0]));
+    print_message("%d of %lu probes left out of this build\n", left_out,
+                  (unsigned long)(sizeof probes / sizeof probes[0]));
     assert_string_equal(durer_status_string(DURER_ERROR_UNSUPPORTED), "unsupported");
 }
 
@@ -216,7 +224,8 @@ static durer_scene *mesh_scene(const char *obj, int sheared_copy)
     size_t nt, nv = read_obj(obj, &v, &idx, &nt);
     assert_non_null(s);
     assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, DURER_ACCEL_BVH), DURER_OK);
-    assert_int_equal(durer_scene_add_mesh(s, DURER_ROOT_GROUP, v, nv, idx, nt, DURER_DEFAULT_MATERIAL, &mesh), DURER_OK);
+    assert_int_equal(durer_scene_add_mesh(s, DURER_ROOT_GROUP, v, nv, idx, nt, DURER_DEFAULT_MATERIAL, &mesh),
+                     DURER_OK);
     if (sheared_copy) {
         assert_int_equal(durer_scene_add_group(s, &group), DURER_OK);
         assert_int_equal(durer_scene_share_mesh(s, group, mesh, DURER_DEFAULT_MATERIAL, NULL), DURER_OK);
@@ -253,8 +262,8 @@ static void cast_corpus_scene(const char *scene, const char *obj, int sheared_co
         }
         if (!in_scene || line[0] == '#') continue;
         r = tray(tv3(0, 0, 0), tv3(0, 0, 0));
-        assert_int_equal(sscanf(line, "%lf %lf %lf %lf %lf %lf", &r.origin.x, &r.origin.y, &r.origin.z,
-                                &r.direction.x, &r.direction.y, &r.direction.z),
+        assert_int_equal(sscanf(line, "%lf %lf %lf %lf %lf %lf", &r.origin.x, &r.origin.y, &r.origin.z, &r.direction.x,
+                                &r.direction.y, &r.direction.z),
                          6);
         rc = durer_cast(s, &r, &h);
         if (rc == DURER_HIT)
@@ -263,7 +272,8 @@ static void cast_corpus_scene(const char *scene, const char *obj, int sheared_co
                      h.normal.z);
         else snprintf(got, sizeof got, rc == DURER_MISS ? "miss\n" : "error %d\n", rc);
         assert_non_null(fgets(want, sizeof want, ref));
-        if (strcmp(got, want) != 0) fail_msg("%s ray %d: %s   but the reference says %s", scene, compared + 1, got, want);
+        if (strcmp(got, want) != 0)
+            fail_msg("%s ray %d: %s   but the reference says %s", scene, compared + 1, got, want);
         compared++;
     }
     assert_true(compared >= 20);

@@ -37,7 +37,8 @@ static durer_status split_members(durer_scene *s, const dr_group *g, group_accel
     size_t k, nu = 0;
     for (k = 0; k < g->count; k++)
         if (!dr_box_is_finite(&g->member_bounds[k])) nu++;
-    if (nu && !(a->unbounded = (uint32_t *)dr_alloc_array(s, nu, sizeof *a->unbounded))) return DURER_ERROR_OUT_OF_MEMORY;
+    if (nu && !(a->unbounded = (uint32_t *)dr_alloc_array(s, nu, sizeof *a->unbounded)))
+        return DURER_ERROR_OUT_OF_MEMORY;
     if (nu < g->count && !(a->bounded = (uint32_t *)dr_alloc_array(s, g->count - nu, sizeof *a->bounded)))
         return DURER_ERROR_OUT_OF_MEMORY;
     for (k = 0; k < g->count; k++) {

@@ -303,4 +303,5 @@ static void mesh_describe(const dr_object *o, durer_object_info *info)
     info->u.mesh.caller_buffers = m->borrowed;
 }
 
-const dr_shape_ops dr_mesh_ops = {"mesh", mesh_intersect, DR_SPANS(mesh_spans), mesh_commit, mesh_release, mesh_describe};
+const dr_shape_ops dr_mesh_ops = {"mesh",      mesh_intersect, DR_SPANS(mesh_spans),
+                                  mesh_commit, mesh_release,   mesh_describe};

@@ -10,7 +10,8 @@ static const struct {
     const dr_shape_ops *ops;
     const char *name;
 } shapes[DURER_OBJECT_TYPE_COUNT] = {
-#define DR_SHAPE_ROW(TYPE, name, public_name, built) [DURER_OBJECT_##TYPE] = {(built) ? &dr_##name##_ops : NULL, public_name},
+#define DR_SHAPE_ROW(TYPE, name, public_name, built) \
+    [DURER_OBJECT_##TYPE] = {(built) ? &dr_##name##_ops : NULL, public_name},
     DR_SHAPES(DR_SHAPE_ROW)
 #undef DR_SHAPE_ROW
 };
