@@ -149,15 +149,6 @@ static void tile_done(void *ctx, int task, int finished, int tasks)
                      finished == tasks ? 1.0 : j->pixels_done / ((double)(j->x1 - j->x0) * (j->y1 - j->y0)));
 }
 
-void durer_render_options_default(durer_render_options *o)
-{
-    if (!o) return;
-    memset(o, 0, sizeof *o);
-    o->samples = 1;
-    o->tmin = NAN;
-    o->tmax = INFINITY;
-}
-
 /* The options' region, all zero meaning the whole image; -1 if it is
  * empty or leaves the image. */
 static int settle_region(render_job *j, const durer_render_options *o, int width, int height)

@@ -137,6 +137,9 @@ durer_status durer_scene_set_option(durer_scene *s, durer_option option, int val
     if (value < 0 || value >= dr_option_value_count(option))
         return dr_error(s, DURER_ERROR_INVALID_ARGUMENT, "durer_scene_set_option: %s must be 0..%d, got %d",
                         dr_option_label(option), dr_option_value_count(option) - 1, value);
+    if (!dr_feature_option_built(option, value))
+        return dr_error(s, DURER_ERROR_UNSUPPORTED, "durer_scene_set_option: %s %d is left out of this build",
+                        dr_option_label(option), value);
     s->options[option] = value;
     s->methods.sphere = s->options[DURER_OPTION_SPHERE_METHOD];
     s->methods.triangle = s->options[DURER_OPTION_TRIANGLE_METHOD];
@@ -183,7 +186,7 @@ static durer_status finish_group(durer_scene *s, uint32_t gi)
     g->bounds = dr_box_empty();
     g->magnitude = 0;
     if (g->count) {
-        g->member_bounds = (durer_box *)dr_alloc(s, g->count * sizeof *g->member_bounds);
+        g->member_bounds = (durer_box *)dr_alloc_array(s, g->count, sizeof *g->member_bounds);
         if (!g->member_bounds) return DURER_ERROR_OUT_OF_MEMORY;
     }
     for (k = 0; k < g->count; k++) {

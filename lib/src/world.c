@@ -96,7 +96,7 @@ static durer_status polygon_copy(durer_scene *s, dr_object *o, const dr_polygon 
     size_t k;
     *ok = len > 0 && len < INFINITY;
     if (!*ok) return DURER_OK;
-    q.v = (durer_vec3 *)dr_alloc(s, p->n * sizeof *q.v);
+    q.v = (durer_vec3 *)dr_alloc_array(s, p->n, sizeof *q.v);
     if (!q.v) return DURER_ERROR_OUT_OF_MEMORY;
     q.n = p->n;
     o->bounds = dr_box_empty();
@@ -124,7 +124,7 @@ static durer_status mesh_copy(durer_scene *s, dr_object *o, const dr_mesh *src, 
     size_t k;
     durer_status st;
     *ok = 1;
-    v = (double *)dr_alloc(s, 3 * src->nv * sizeof *v);
+    v = (double *)dr_alloc_array(s, 3 * (size_t)src->nv, sizeof *v);
     if (!v) return DURER_ERROR_OUT_OF_MEMORY;
     for (k = 0; k < src->nv; k++) {
         durer_vec3 p = dr_mat_point(w->m, dr_mesh_vertex(src, k));

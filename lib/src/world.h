@@ -8,6 +8,7 @@
 #ifndef DURER_WORLD_H
 #define DURER_WORLD_H
 
+#include "feature_set.h"
 #include "ray.h"
 #include "scene.h"
 
@@ -19,6 +20,7 @@
  * DURER_ERROR_LIMIT (instances of instances multiply the copies). */
 #define DR_WORLD_MAX_COPIES (1u << 20)
 
+#if DURER_FEATURE_METHODS
 /* Build s->world when the scene's transform method is WORLD_SPACE and the
  * root draws instances (after every group's structure is built). */
 durer_status dr_world_build(durer_scene *s);
@@ -28,4 +30,12 @@ const dr_group *dr_world_root(const durer_scene *s);
 /* Copy `copy` of the world group: fills h as dr_object_intersect does, with
  * the copied object's ids, its innermost instance and a world normal. */
 int dr_world_intersect(const durer_scene *s, uint32_t copy, const dr_ray *r, double tmin, double tmax, dr_hit *h);
+#else
+/* Without the method variants (lib/features.mk) WORLD_SPACE cannot be set:
+ * no copies, and the root is the root. */
+#define dr_world_build(s) ((void)(s), DURER_OK)
+#define dr_world_release(s) ((void)(s))
+#define dr_world_root(s) (&(s)->groups[DURER_ROOT_GROUP])
+#define dr_world_intersect(s, copy, r, tmin, tmax, h) ((void)(s), (void)(copy), (void)(r), (void)(tmin), (void)(tmax), (void)(h), 0)
+#endif
 #endif

@@ -60,10 +60,10 @@ durer_status dr_mesh_make(durer_scene *s, dr_object *o, const double *v, size_t 
         m->stride = stride;
         m->borrowed = 1;
     } else { /* a copy, three doubles a vertex */
-        double *vc = (double *)dr_alloc(s, 3 * nv * sizeof *vc);
+        double *vc = (double *)dr_alloc_array(s, nv, 3 * sizeof *vc);
         uint32_t *ic;
         if (!vc) return DURER_ERROR_OUT_OF_MEMORY;
-        ic = (uint32_t *)dr_alloc(s, 3 * nt * sizeof *idx);
+        ic = (uint32_t *)dr_alloc_array(s, nt, 3 * sizeof *idx);
         if (!ic) {
             dr_free(s, vc, 3 * nv * sizeof *vc);
             return DURER_ERROR_OUT_OF_MEMORY;
@@ -173,9 +173,10 @@ static durer_status mesh_commit(durer_scene *s, dr_object *o)
     /* The caller's indices may have changed since they were added; the
      * arrays below are indexed by them. */
     if (m->borrowed && (st = dr_mesh_check_indices(s, m->idx, m->nt, m->nv)) != DURER_OK) return st;
+    if (!DURER_FEATURE_CSG) return dr_mesh_accel_build(s, o); /* closedness serves CSG alone */
     start = (size_t *)dr_calloc(s, m->nv + 1, sizeof *start);
     if (!start) return DURER_ERROR_OUT_OF_MEMORY;
-    other = (uint32_t *)dr_alloc(s, 3 * m->nt * sizeof *other);
+    other = (uint32_t *)dr_alloc_array(s, m->nt, 3 * sizeof *other);
     if (!other) {
         dr_free(s, start, (m->nv + 1) * sizeof *start);
         return DURER_ERROR_OUT_OF_MEMORY;
@@ -302,4 +303,5 @@ static void mesh_describe(const dr_object *o, durer_object_info *info)
     info->u.mesh.caller_buffers = m->borrowed;
 }
 
-const dr_shape_ops dr_mesh_ops = {"mesh", mesh_intersect, mesh_spans, mesh_commit, mesh_release, mesh_describe};
+const dr_shape_ops dr_mesh_ops = {"mesh",      mesh_intersect, DR_SPANS(mesh_spans),
+                                  mesh_commit, mesh_release,   mesh_describe};

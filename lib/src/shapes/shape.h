@@ -49,10 +49,13 @@ typedef struct dr_shape_ops {
     void (*describe)(const dr_object *o, durer_object_info *info);
 } dr_shape_ops;
 
-#define DR_SHAPE_EXTERN(TYPE, name, public_name) extern const dr_shape_ops dr_##name##_ops;
+#define DR_SHAPE_EXTERN(TYPE, name, public_name, built) extern const dr_shape_ops dr_##name##_ops;
 DR_SHAPES(DR_SHAPE_EXTERN)
 #undef DR_SHAPE_EXTERN
 const dr_shape_ops *dr_shape_ops_of(int type);
+/* A solid's spans in its ops table: NULL in a build without CSG, their one
+ * user, so that the compiler drops them (lib/features.mk). */
+#define DR_SPANS(spans) (DURER_FEATURE_CSG ? (spans) : NULL)
 
 /* Constructors: validate, fill o->u and o->bounds, or set an error. */
 durer_status dr_sphere_make(durer_scene *s, dr_object *o, durer_vec3 center, double radius);

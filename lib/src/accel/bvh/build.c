@@ -503,13 +503,13 @@ durer_status dr_bvh_builder_init(durer_scene *s, builder *bd, const durer_box *b
     bd->n = n;
     bd->max_leaf = max_leaf;
     bd->threads = threads > 0 ? threads : 1;
-    bd->items = (build_item *)dr_alloc(s, n * sizeof *bd->items);
+    bd->items = (build_item *)dr_alloc_array(s, n, sizeof *bd->items);
     src.parts = (build_task *)dr_alloc(s, parts_size);
     if (n >= DR_BVH_CHUNKED) {
         bd->chunk_count = chunks;
-        bd->chunks = (dr_bvh_chunk *)dr_alloc(s, chunks * sizeof *bd->chunks);
-        bd->scratch = (build_item *)dr_alloc(s, n * sizeof *bd->scratch);
-        bd->scratch_ids = (uint32_t *)dr_alloc(s, n * sizeof *bd->scratch_ids);
+        bd->chunks = (dr_bvh_chunk *)dr_alloc_array(s, chunks, sizeof *bd->chunks);
+        bd->scratch = (build_item *)dr_alloc_array(s, n, sizeof *bd->scratch);
+        bd->scratch_ids = (uint32_t *)dr_alloc_array(s, n, sizeof *bd->scratch_ids);
     }
     if (!bd->items || !src.parts || (n >= DR_BVH_CHUNKED && (!bd->chunks || !bd->scratch || !bd->scratch_ids))) {
         if (src.parts) dr_free(s, src.parts, parts_size);

@@ -382,7 +382,7 @@ static durer_status build(durer_scene *s, const durer_box *boxes, const double *
     memset(out, 0, sizeof *out);
     if (n == 0) return DURER_OK;
     if (n > 0x7FFFFFFFu) return dr_error(s, DURER_ERROR_LIMIT, "bvh: more than 2^31 items");
-    out->items = (uint32_t *)dr_alloc(s, n * sizeof *out->items);
+    out->items = (uint32_t *)dr_alloc_array(s, n, sizeof *out->items);
     if (!out->items) return DURER_ERROR_OUT_OF_MEMORY;
     out->item_count = n;
     st = dr_bvh_builder_init(s, &bd, boxes, v, stride, idx, n, max_leaf, build_threads(s), out->items);
