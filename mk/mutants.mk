@@ -5,6 +5,7 @@
 #   make mutants                         every patch, every judge
 #   make mutants MUTANTS="tests/mutants/sphere-*.patch"   some of them
 #   make mutants MUTANTS_ARGS=--first    stop at the first judge that catches
+#   make mutants-scores                  the scores of the last run, even one cut short
 #
 # Not part of make check: each mutant rebuilds and runs the suites below.
 # The scratch tree is $(MUTANTS_DIR)/tree with its own build folder there.
@@ -26,7 +27,7 @@ $(BUILD)/tests/mutants/replay_%: fuzz/fuzz_%.c tests/mutants/replay.c $(wildcard
 # what they need built.  The verify judge's POV-Ray runs go through a cache
 # (tools/povray-cache): the same scene.pov gives the same frames.
 MUTANTS_POVRAY = --povray $(CURDIR)/tools/povray-cache
-.PHONY: mutants mutants-judges mutants-print-judges
+.PHONY: mutants mutants-scores mutants-judges mutants-print-judges
 # (a recipe, not prerequisites: verify.mk and robust.mk are read after this file)
 mutants-judges:
 	@$(MAKE) --no-print-directory $(LIB_A) $(UNIT_BIN) $(CLI_BIN) $(CLI_TEST_BIN) $(VERIFY_BIN) $(ROBUST_BIN) \
@@ -45,3 +46,6 @@ mutants-print-judges:
 
 mutants:
 	@sh tools/run-mutants "$(MAKE)" $(MUTANTS_DIR) --jobs $(MUTANTS_JOBS) $(MUTANTS_ARGS) $(MUTANTS)
+
+mutants-scores:
+	@sh tools/run-mutants "$(MAKE)" $(MUTANTS_DIR) --scores
