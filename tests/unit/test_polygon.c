@@ -48,6 +48,26 @@ static const ray_case cw_cases[] = {
     {"clockwise", {1, 1, 5}, {0, 0, -1}, 0, INFINITY, HIT, 5, {0, 0, -1}, {1, 1, 0}, BACK},
 };
 
+/* A diamond whose vertices (1, 0) and (-1, 0) lie on the crossing test's
+ * half-lines y = 0: a vertex on the line must count once (half-open in y),
+ * or points left of it come out (tests/mutants/polygon-crossing-inclusive). */
+static const durer_vec3 diamond[] = {{0, -1, 0}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}};
+static const ray_case diamond_cases[] = {
+    {"right of the centre, on a vertex's line", {0.5, 0, 1}, {0, 0, -1}, 0, INFINITY, HIT, 1, {0, 0, 1}, {0.5, 0, 0},
+     FRONT},
+    {"left of the centre, on a vertex's line", {-0.5, 0, 1}, {0, 0, -1}, 0, INFINITY, HIT, 1, {0, 0, 1},
+     {-0.5, 0, 0}, FRONT},
+    {"past the right vertex", {1.5, 0, 1}, {0, 0, -1}, 0, INFINITY, MISS},
+};
+
+/* In the plane y = 0: Newell's normal is +y, the largest component, so y
+ * is dropped for the inside test (tests/mutants/polygon-drop-axis). */
+static const durer_vec3 floor_square[] = {{0, 0, 0}, {0, 0, 2}, {2, 0, 2}, {2, 0, 0}};
+static const ray_case floor_cases[] = {
+    {"floor", {1, 5, 1}, {0, -1, 0}, 0, INFINITY, HIT, 5, {0, 1, 0}, {1, 0, 1}, FRONT},
+    {"floor, outside", {3, 5, 1}, {0, -1, 0}, 0, INFINITY, MISS},
+};
+
 static durer_scene *polygon_scene(const durer_vec3 *v, size_t n, uint32_t *id)
 {
     durer_scene *s = durer_scene_create();
@@ -83,6 +103,13 @@ static void test_tilted(void **state)
 {
     (void)state;
     RUN(tilted, tilted_cases, "tilted");
+    RUN(floor_square, floor_cases, "floor");
+}
+
+static void test_vertex_on_the_crossing_line(void **state)
+{
+    (void)state;
+    RUN(diamond, diamond_cases, "diamond");
 }
 
 /* A pentagram: its centre is wound twice, so even-odd leaves it out, while
@@ -178,6 +205,7 @@ int main(void)
         cmocka_unit_test(test_concave),
         cmocka_unit_test(test_tilted),
         cmocka_unit_test(test_star_even_odd),
+        cmocka_unit_test(test_vertex_on_the_crossing_line),
         cmocka_unit_test(test_vertices_copied),
         cmocka_unit_test(test_coplanarity_is_relative),
         cmocka_unit_test(test_refuses_bad_polygons),
