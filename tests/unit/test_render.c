@@ -289,6 +289,20 @@ static void test_checker(void **state)
     col = render1(s, &c, 1, 0, 0);
     assert_close(col.r, 1, 0, 0);
     durer_scene_free(s);
+    /* z counts too: the plane z = 0.75, (0.5,0.5,0.75) -> (1,1,1.5): 1+1+1 odd: blue
+     * (tests/mutants/checker-cell-parity: only the plane z = 0.25 above, whose z cell is 0) */
+    s = durer_scene_create();
+    assert_int_equal(durer_scene_add_material(s, &red, &a), DURER_OK);
+    assert_int_equal(durer_scene_add_material(s, &blue, &b), DURER_OK);
+    assert_int_equal(durer_scene_add_checker(s, m, a, b, &chk), DURER_OK);
+    assert_int_equal(durer_scene_add_plane(s, DURER_ROOT_GROUP, tv3(0, 0, 1), 0.75, chk, NULL), DURER_OK);
+    assert_int_equal(durer_scene_set_ambient(s, tcol(1, 1, 1)), DURER_OK);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    c.position = tv3(0.5, 0.5, 5);
+    col = render1(s, &c, 1, 0, 0);
+    assert_close(col.b, 1, 0, 0);
+    assert_close(col.r, 0, 0, 0);
+    durer_scene_free(s);
 }
 
 /* A scene with every primitive kind, for the buffer and thread tests. */
