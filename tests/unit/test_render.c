@@ -258,24 +258,31 @@ static void test_shadows(void **state)
     durer_scene_free(s);
 }
 
-/* Checker cells alternate with floor(x)+floor(y)+floor(z). */
-static void test_checker(void **state)
+/* The plane z = offset under a checker of red and blue cells 0.5 wide. */
+static durer_scene *checker_plane(double offset)
 {
     durer_scene *s = durer_scene_create();
     durer_material red = phong(tcol(1, 0, 0), tcol(0, 0, 0), 1), blue = phong(tcol(0, 0, 1), tcol(0, 0, 0), 1);
-    durer_camera c = ortho(tv3(0.5, 0.5, 5), 1e-6);
     double m[16];
     uint32_t a, b, chk;
-    durer_color col;
-    (void)state;
     tidentity(m);
     m[0] = m[5] = m[10] = 2; /* cells of 0.5 */
     assert_int_equal(durer_scene_add_material(s, &red, &a), DURER_OK);
     assert_int_equal(durer_scene_add_material(s, &blue, &b), DURER_OK);
     assert_int_equal(durer_scene_add_checker(s, m, a, b, &chk), DURER_OK);
-    assert_int_equal(durer_scene_add_plane(s, DURER_ROOT_GROUP, tv3(0, 0, 1), 0.25, chk, NULL), DURER_OK);
+    assert_int_equal(durer_scene_add_plane(s, DURER_ROOT_GROUP, tv3(0, 0, 1), offset, chk, NULL), DURER_OK);
     assert_int_equal(durer_scene_set_ambient(s, tcol(1, 1, 1)), DURER_OK);
     assert_int_equal(durer_scene_commit(s), DURER_OK);
+    return s;
+}
+
+/* Checker cells alternate with floor(x)+floor(y)+floor(z). */
+static void test_checker(void **state)
+{
+    durer_scene *s = checker_plane(0.25);
+    durer_camera c = ortho(tv3(0.5, 0.5, 5), 1e-6);
+    durer_color col;
+    (void)state;
     /* (0.5,0.5,0.25) -> (1,1,0.5): cell 1+1+0 = 2, even: red */
     col = render1(s, &c, 1, 0, 0);
     assert_close(col.r, 1, 0, 0);
@@ -291,13 +298,7 @@ static void test_checker(void **state)
     durer_scene_free(s);
     /* z counts too: the plane z = 0.75, (0.5,0.5,0.75) -> (1,1,1.5): 1+1+1 odd: blue
      * (tests/mutants/checker-cell-parity: only the plane z = 0.25 above, whose z cell is 0) */
-    s = durer_scene_create();
-    assert_int_equal(durer_scene_add_material(s, &red, &a), DURER_OK);
-    assert_int_equal(durer_scene_add_material(s, &blue, &b), DURER_OK);
-    assert_int_equal(durer_scene_add_checker(s, m, a, b, &chk), DURER_OK);
-    assert_int_equal(durer_scene_add_plane(s, DURER_ROOT_GROUP, tv3(0, 0, 1), 0.75, chk, NULL), DURER_OK);
-    assert_int_equal(durer_scene_set_ambient(s, tcol(1, 1, 1)), DURER_OK);
-    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    s = checker_plane(0.75);
     c.position = tv3(0.5, 0.5, 5);
     col = render1(s, &c, 1, 0, 0);
     assert_close(col.b, 1, 0, 0);
