@@ -12,3 +12,8 @@ DEB_PACKAGES  += parallel
 slurm-test: $(CLI_BIN)
 	@sh tools/ensure-packages slurm-wlm munge
 	@sh tools/slurm/test-cluster '$(BUILD)'
+
+.PHONY: ssh-test
+ssh-test: $(CLI_BIN)
+	@sh tools/ensure-packages openssh-server rsync
+	@sh tools/check-ssh-render '$(BUILD)'
