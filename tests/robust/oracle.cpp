@@ -148,9 +148,26 @@ or_answer no_hit()
     return a;
 }
 
+// What the spawn lab needs beyond the rounded answer: the exact t (a
+// rational, or the 400-bit root for spheres) for the exact hit point, and the
+// exact object-space normal (durer's orientation) to map through an affine map.
+struct ExactT {
+    bool big = false; // t is b, not q
+    FT q;
+    Big b;
+    Vector n = CGAL::NULL_VECTOR;
+};
+
+durer_vec3 vec3(double x, double y, double z)
+{
+    durer_vec3 v;
+    v.x = x, v.y = y, v.z = z;
+    return v;
+}
+
 // ------------------------------------------------------------- triangles
 
-or_answer triangle_exact(const ExactRay &ray, const Point &a, const Point &b, const Point &c)
+or_answer triangle_exact(const ExactRay &ray, const Point &a, const Point &b, const Point &c, ExactT *et = nullptr)
 {
     or_answer ans = no_hit();
     Vector n = CGAL::cross_product(b - a, c - a);
@@ -180,6 +197,7 @@ or_answer triangle_exact(const ExactRay &ray, const Point &a, const Point &b, co
     ans.boundary = s0 == CGAL::COPLANAR || s1 == CGAL::COPLANAR || s2 == CGAL::COPLANAR || at_range_end(ray, t);
     ans.t = round_exact(t);
     ans.normal = unit_exact(n);
+    if (et) et->q = t, et->n = n;
     return ans;
 }
 
@@ -195,7 +213,7 @@ struct NormalMap {
 // (tmin, tmax].  With f = o - c, a = d.d, b = f.d and k = f.f - r2 the roots
 // of g(t) = a t^2 + 2 b t + k are (-b -+ sqrt(b^2 - a k)) / a; which root is
 // in range is decided exactly from the signs of g and of the vertex -b/a.
-or_answer sphere_exact(const ExactRay &ray, const Point &c, const FT &r2, const NormalMap &nm)
+or_answer sphere_exact(const ExactRay &ray, const Point &c, const FT &r2, const NormalMap &nm, ExactT *et = nullptr)
 {
     or_answer ans = no_hit();
     Vector f = ray.o - c;
@@ -238,6 +256,10 @@ or_answer sphere_exact(const ExactRay &ray, const Point &c, const FT &r2, const 
         else mpfr_div(t.v, kk.v, q.v, MPFR_RNDN);
     }
     ans.t = round_big(t);
+    if (et) {
+        et->big = true;
+        mpfr_set(et->b.v, t.v, MPFR_RNDN);
+    }
 
     // Normal f + t d in object space, then mapped to world space.
     Big p[3], dt;
@@ -317,7 +339,7 @@ durer_vec3 face_normal(const ExactRay &ray, int axis, bool entering)
     return n;
 }
 
-or_answer box_exact(const ExactRay &ray, const Point &lo, const Point &hi)
+or_answer box_exact(const ExactRay &ray, const Point &lo, const Point &hi, ExactT *et = nullptr)
 {
     or_answer ans = no_hit();
     SlabRange g = slab_range(ray, lo, hi);
@@ -334,6 +356,7 @@ or_answer box_exact(const ExactRay &ray, const Point &lo, const Point &hi)
     ans.t = round_exact(t);
     ans.axes = entering ? g.enter_axes : g.leave_axes;
     ans.normal = face_normal(ray, lowest_axis(ans.axes), entering);
+    if (et) et->q = t, et->n = vector_of(ans.normal);
     return ans;
 }
 
@@ -348,7 +371,7 @@ bool combine(int op, bool a, bool b)
     return a && !b;
 }
 
-or_answer box_pair_csg_exact(const ExactRay &ray, int op, const Point lo[2], const Point hi[2])
+or_answer box_pair_csg_exact(const ExactRay &ray, int op, const Point lo[2], const Point hi[2], ExactT *et = nullptr)
 {
     or_answer ans = no_hit();
     SlabRange g[2] = {slab_range(ray, lo[0], hi[0]), slab_range(ray, lo[1], hi[1])};
@@ -382,6 +405,7 @@ or_answer box_pair_csg_exact(const ExactRay &ray, int op, const Point lo[2], con
     ans.leaf = best->leaf;
     ans.axes = best->axes;
     ans.normal = face_normal(ray, lowest_axis(best->axes), entering);
+    if (et) et->q = best->t, et->n = vector_of(ans.normal);
     return ans;
 }
 
@@ -392,7 +416,7 @@ template <class Traits> CGAL::Bounded_side side_2(const std::vector<Point> &v, c
     return CGAL::bounded_side_2(v.begin(), v.end(), p, Traits());
 }
 
-or_answer polygon_exact(const ExactRay &ray, const std::vector<Point> &v)
+or_answer polygon_exact(const ExactRay &ray, const std::vector<Point> &v, ExactT *et = nullptr)
 {
     or_answer ans = no_hit();
     Vector n = CGAL::NULL_VECTOR; // Newell: the sum of p_i x p_i+1, twice the area vector
@@ -421,6 +445,29 @@ or_answer polygon_exact(const ExactRay &ray, const std::vector<Point> &v)
     ans.boundary = side == CGAL::ON_BOUNDARY || at_range_end(ray, t);
     ans.t = round_exact(t);
     ans.normal = unit_exact(n);
+    if (et) et->q = t, et->n = n;
+    return ans;
+}
+
+// ----------------------------------------------------------------- planes
+
+// The plane n.p = offset (n as durer stores it: the lab gives unit normals,
+// which durer's normalisation leaves exact).
+or_answer plane_exact(const ExactRay &ray, const Vector &n, const FT &offset, ExactT *et = nullptr)
+{
+    or_answer ans = no_hit();
+    FT dn = ray.d * n, above = (ray.o - CGAL::ORIGIN) * n - offset;
+    if (dn == 0) {
+        ans.boundary = above == 0;
+        return ans;
+    }
+    FT t = -above / dn;
+    if (!in_range(ray, t)) return ans;
+    ans.hit = 1;
+    ans.boundary = at_range_end(ray, t);
+    ans.t = round_exact(t);
+    ans.normal = unit_exact(n);
+    if (et) et->q = t, et->n = n;
     return ans;
 }
 
@@ -469,6 +516,119 @@ Vector apply_vector(const Affine &a, const Vector &v)
     FT c[3];
     for (int i = 0; i < 3; i++) c[i] = a.m[i][0] * v.x() + a.m[i][1] * v.y() + a.m[i][2] * v.z();
     return Vector(c[0], c[1], c[2]);
+}
+
+// Normals map by the inverse transpose.
+Vector apply_transpose(const Affine &a, const Vector &n)
+{
+    FT c[3];
+    for (int i = 0; i < 3; i++) c[i] = a.m[0][i] * n.x() + a.m[1][i] * n.y() + a.m[2][i] * n.z();
+    return Vector(c[0], c[1], c[2]);
+}
+
+// ------------------------------------------------- the spawn lab's shapes
+
+// A shape of the spawn families in its object space, and the affine map.
+struct Shape {
+    const or_shape &s;
+    Affine inv; // world -> object (placed only)
+    explicit Shape(const or_shape &shape) : s(shape)
+    {
+        if (s.placed) inv = affine_inverse(affine_of(s.m));
+    }
+    Point v(size_t k) const { return point_of(s.v[k]); }
+    Point local(const Point &p) const { return s.placed ? apply_point(inv, p) : p; }
+    std::vector<Point> polygon() const
+    {
+        std::vector<Point> pts;
+        for (size_t i = 0; i < s.n; i++) pts.push_back(v(i));
+        return pts;
+    }
+};
+
+or_answer shape_cast(const Shape &sh, const ExactRay &world, ExactT &et)
+{
+    ExactRay local = world;
+    NormalMap nm;
+    nm.identity = !sh.s.placed;
+    if (sh.s.placed) {
+        local.o = apply_point(sh.inv, world.o);
+        local.d = apply_vector(sh.inv, world.d);
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) nm.m[i][j] = sh.inv.m[j][i];
+    }
+    or_answer a = no_hit();
+    switch (sh.s.kind) {
+    case OR_SPHERE: {
+        FT r(sh.s.r);
+        return sphere_exact(local, sh.v(0), r * r, nm, &et); // maps its own normal
+    }
+    case OR_TRIANGLE: a = triangle_exact(local, sh.v(0), sh.v(1), sh.v(2), &et); break;
+    case OR_BOX: a = box_exact(local, sh.v(0), sh.v(1), &et); break;
+    case OR_PLANE: a = plane_exact(local, vector_of(sh.s.v[0]), FT(sh.s.r), &et); break;
+    case OR_POLYGON: a = polygon_exact(local, sh.polygon(), &et); break;
+    case OR_CSG_BOXES: {
+        const Point lo[2] = {sh.v(0), sh.v(2)}, hi[2] = {sh.v(1), sh.v(3)};
+        a = box_pair_csg_exact(local, sh.s.op, lo, hi, &et);
+        break;
+    }
+    }
+    if (a.hit == 1 && sh.s.placed) a.normal = unit_exact(apply_transpose(sh.inv, et.n));
+    return a;
+}
+
+// -1 strictly inside the closed box, +1 outside it, 0 on its boundary.
+int box_side(const Point &p, const Point &lo, const Point &hi)
+{
+    bool inside = true;
+    for (int k = 0; k < 3; k++) {
+        if (p[k] < lo[k] || p[k] > hi[k]) return 1;
+        inside = inside && p[k] > lo[k] && p[k] < hi[k];
+    }
+    return inside ? -1 : 0;
+}
+
+int sign_of(const FT &x) { return x > 0 ? 1 : (x < 0 ? -1 : 0); }
+
+Vector newell(const std::vector<Point> &v)
+{
+    Vector n = CGAL::NULL_VECTOR;
+    for (size_t i = 0; i < v.size(); i++)
+        n = n + CGAL::cross_product(v[i] - CGAL::ORIGIN, v[(i + 1) % v.size()] - CGAL::ORIGIN);
+    return n;
+}
+
+int shape_side(const Shape &sh, const Point &world)
+{
+    Point p = sh.local(world);
+    switch (sh.s.kind) {
+    case OR_SPHERE: return sign_of(CGAL::squared_distance(p, sh.v(0)) - FT(sh.s.r) * FT(sh.s.r));
+    case OR_TRIANGLE: return sign_of((p - sh.v(0)) * CGAL::cross_product(sh.v(1) - sh.v(0), sh.v(2) - sh.v(0)));
+    case OR_POLYGON: {
+        std::vector<Point> pts = sh.polygon();
+        return sign_of((p - pts[0]) * newell(pts));
+    }
+    case OR_PLANE: return sign_of((p - CGAL::ORIGIN) * vector_of(sh.s.v[0]) - FT(sh.s.r));
+    case OR_BOX: return box_side(p, sh.v(0), sh.v(1));
+    case OR_CSG_BOXES: {
+        int a = box_side(p, sh.v(0), sh.v(1)), b = box_side(p, sh.v(2), sh.v(3));
+        bool in = combine(sh.s.op, a < 0, b < 0), out = !combine(sh.s.op, a <= 0, b <= 0);
+        if (sh.s.op == DURER_CSG_DIFFERENCE) in = a < 0 && b > 0, out = !(a <= 0 && b >= 0);
+        return in ? -1 : (out ? 1 : 0);
+    }
+    }
+    return 0;
+}
+
+// |x| rounded up to a double, so that a bound b with |x| <= round_up(|x|) <= b
+// holds exactly.
+double round_up_abs(Big &x)
+{
+    Big d(53);
+    mpfr_abs(x.v, x.v, MPFR_RNDN);
+    int inexact = mpfr_set(d.v, x.v, MPFR_RNDU);
+    mpfr_subnormalize(d.v, inexact, MPFR_RNDU);
+    return mpfr_get_d(d.v, MPFR_RNDU);
 }
 
 // Report the failure of an exception from CGAL as what it is.
@@ -553,6 +713,68 @@ or_answer or_box_pair_csg(const durer_ray *ray, int op, const durer_box *a, cons
         const Point lo[2] = {point_of(a->min), point_of(b->min)}, hi[2] = {point_of(a->max), point_of(b->max)};
         return box_pair_csg_exact(exact_ray(ray), op, lo, hi);
     });
+}
+
+or_answer or_shape_cast(const durer_ray *ray, const or_shape *s)
+{
+    return guarded("shape", [&] {
+        Shape sh(*s);
+        ExactT et;
+        return shape_cast(sh, exact_ray(ray), et);
+    });
+}
+
+int or_shape_side(const or_shape *s, durer_vec3 p)
+{
+    try {
+        return shape_side(Shape(*s), point_of(p));
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "oracle: side: %s\n", e.what());
+        std::abort();
+    }
+}
+
+int or_shape_point_error(const durer_ray *ray, const or_shape *s, durer_vec3 point, durer_vec3 *error)
+{
+    or_answer a = guarded("point error", [&] {
+        Shape sh(*s);
+        ExactT et;
+        ExactRay w = exact_ray(ray);
+        or_answer hit = shape_cast(sh, w, et);
+        if (hit.hit != 1) return hit;
+        const double p[3] = {point.x, point.y, point.z};
+        double e[3];
+        for (int i = 0; i < 3; i++) {
+            Big x(1600); // holds o + t d - p with no rounding that matters beside t's 2^-400
+            if (!et.big) { // exact: the rational |o + t d - p| rounded up once
+                FT diff = CGAL::abs(w.o[i] + et.q * w.d[i] - FT(p[i]));
+                Big r(53);
+                int inexact = mpfr_set_q(r.v, mpq_of(CGAL::exact(diff)), MPFR_RNDU);
+                mpfr_subnormalize(r.v, inexact, MPFR_RNDU);
+                e[i] = mpfr_get_d(r.v, MPFR_RNDU);
+            } else { // t is a 400-bit root: o + t d at 1600 bits, then - p
+                Big di(1600), oi(1600);
+                mpfr_set_d(di.v, ray->direction.x, MPFR_RNDN);
+                if (i == 1) mpfr_set_d(di.v, ray->direction.y, MPFR_RNDN);
+                if (i == 2) mpfr_set_d(di.v, ray->direction.z, MPFR_RNDN);
+                mpfr_set_d(oi.v, i == 0 ? ray->origin.x : (i == 1 ? ray->origin.y : ray->origin.z), MPFR_RNDN);
+                mpfr_mul(x.v, et.b.v, di.v, MPFR_RNDN);
+                mpfr_add(x.v, x.v, oi.v, MPFR_RNDN);
+                mpfr_sub_d(x.v, x.v, p[i], MPFR_RNDN);
+                e[i] = round_up_abs(x);
+            }
+        }
+        error->x = e[0], error->y = e[1], error->z = e[2];
+        return hit;
+    });
+    return a.hit == 1;
+}
+
+durer_vec3 or_affine_point(const double m[16], durer_vec3 x, durer_vec3 minus)
+{
+    Affine a = affine_of(m);
+    Point p = apply_point(a, point_of(x));
+    return vec3(round_exact(p.x() - FT(minus.x)), round_exact(p.y() - FT(minus.y)), round_exact(p.z() - FT(minus.z)));
 }
 
 } // extern "C"

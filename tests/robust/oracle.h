@@ -50,6 +50,37 @@ or_answer or_triangle_affine(const durer_ray *ray, const double m[16], const dur
  * regularised sets of the open boxes: the first boundary after tmin. */
 or_answer or_box_pair_csg(const durer_ray *ray, int op, const durer_box *a, const durer_box *b);
 
+/* The spawn families' shapes (F13-F15): one primitive in object space,
+ * placed in the world by the affine map m when `placed` (the exact image, as
+ * or_sphere_affine).  Normals are durer's: outward for solids, the plane's
+ * own, (v1-v0)x(v2-v0) for triangles, Newell's for polygons, mapped by the
+ * exact inverse transpose. */
+typedef enum or_kind { OR_SPHERE, OR_TRIANGLE, OR_BOX, OR_PLANE, OR_POLYGON, OR_CSG_BOXES } or_kind;
+#define OR_MAX_VERTICES 16
+typedef struct or_shape {
+    or_kind kind;
+    int placed;
+    double m[16];
+    /* sphere: v[0] centre; triangle: v[0..2]; box: v[0] min, v[1] max; plane:
+     * v[0] its unit normal; polygon: v[0..n-1]; CSG of boxes a = v[0], v[1]
+     * and b = v[2], v[3] (min, max) */
+    durer_vec3 v[OR_MAX_VERTICES];
+    size_t n;  /* polygon vertices */
+    double r;  /* sphere radius; plane offset (n.p = offset) */
+    int op;    /* CSG: a durer_csg_op */
+} or_shape;
+
+or_answer or_shape_cast(const durer_ray *ray, const or_shape *s);
+/* Where the exact point p is: -1 inside the solid (planar shapes: behind
+ * the normal), 0 on its surface (plane), +1 outside (in front). */
+int or_shape_side(const or_shape *s, durer_vec3 p);
+/* 1 if the exact ray hits s: then *error is |exact hit point - point| per
+ * axis, rounded up (spheres: from the 400-bit root).  0 if it misses. */
+int or_shape_point_error(const durer_ray *ray, const or_shape *s, durer_vec3 point, durer_vec3 *error);
+/* m x - minus, computed exactly and rounded once (to aim at the image of an
+ * object point from a world origin). */
+durer_vec3 or_affine_point(const double m[16], durer_vec3 x, durer_vec3 minus);
+
 #ifdef __cplusplus
 }
 #endif
