@@ -111,7 +111,15 @@ typedef struct durer_hit {
     durer_vec3 normal;        /* unit world-space geometric normal (see below) */
     double u, v;              /* barycentrics of v1 and v2 for triangles; else 0 */
     int front_face;           /* 1 if the ray meets the side the normal points to */
+    durer_vec3 point_error;   /* per-axis bound on |point - a point exactly on the surface| (below) */
 } durer_hit;
+/* point_error: a conservative absolute bound, per axis, on the distance
+ * from `point` to a point exactly on the primitive's surface (pbrt's
+ * pError): the hit refined onto the sphere, the point of the barycentrics
+ * (u, v), the foot on the plane or face, mapped out through every
+ * instance's matrix with its rounding (docs/accuracy.md, "Error bounds").
+ * It bounds where the surface is, not how far along it the exact ray
+ * would have met it.  A miss leaves t = +INFINITY in the hit. */
 /* Normals: outward for closed solids (sphere, box, closed CSG); the plane's
  * own normal for planes; (v1-v0)x(v2-v0) normalised for triangles and mesh
  * triangles; Newell's normal for polygons (follows the vertex order).  They
@@ -338,6 +346,28 @@ DURER_API int durer_cast(const durer_scene *scene, const durer_ray *ray, durer_h
 /* Any hit with tmin < t <= tmax (for shadow rays): DURER_HIT or DURER_MISS,
  * or a negative status as durer_cast. Thread-safe. */
 DURER_API int durer_occluded(const durer_scene *scene, const durer_ray *ray);
+/* Rays that leave a surface (pbrt-v4's SpawnRay protocol): the origin is
+ * the hit's point moved along its normal by dot(|normal|, point_error) to
+ * the side the new ray goes to, each coordinate rounded one ulp further
+ * away, so that it lies surely off the surface; every kernel refuses a t
+ * within its own error bound of tmin, so a spawned ray does not find the
+ * surface it leaves again (docs/accuracy.md, "Spawned rays").  A hit is a
+ * miss (INVALID_ARGUMENT) when its t, point, normal or point_error is not
+ * finite, or its normal is zero: durer_cast leaves t = +INFINITY on a miss.
+ * All three return DURER_OK or INVALID_ARGUMENT (NULL pointers, a miss, a
+ * zero or non-finite direction, a target on the origin).
+ *  - durer_spawn_ray: along `direction` (any non-zero finite length);
+ *    tmin 0, tmax +INFINITY.
+ *  - durer_spawn_ray_to: toward the point `target` (taken as exact):
+ *    direction = target - origin, tmin 0 and tmax 1 - 2^-50, so the ray ends
+ *    strictly before the target whatever the rounding of that difference
+ *    (at most 2^-53 of it per axis).
+ *  - durer_spawn_ray_between: from one surface point to another: the target
+ *    is `to`'s point offset by its own error toward `from`, as the origin,
+ *    then as spawn_ray_to; so neither surface is found again. */
+DURER_API durer_status durer_spawn_ray(const durer_hit *hit, durer_vec3 direction, durer_ray *out);
+DURER_API durer_status durer_spawn_ray_to(const durer_hit *hit, durer_vec3 target, durer_ray *out);
+DURER_API durer_status durer_spawn_ray_between(const durer_hit *from, const durer_hit *to, durer_ray *out);
 /* World-space bounds of every finite object (planes are left out). */
 DURER_API durer_status durer_scene_bounds(const durer_scene *scene, durer_box *bounds);
 

@@ -2,6 +2,7 @@
  * down through instances to the primitive kernels. */
 #include "accel/accel.h"
 #include "bounds.h"
+#include "error_bound.h"
 #include "cast.h"
 #include "matrix.h"
 #include "ray.h"
@@ -120,6 +121,7 @@ static int instance_intersect(const durer_scene *s, uint32_t id, const dr_ray *r
         h->t = t;
     }
     h->n = dr_mat_normal(in->inv, h->n);
+    dr_mat_point_error(in->m, h->p, h->perr, &h->p, &h->perr);
     if (h->instance == DURER_INVALID_ID) h->instance = id;
     return 1;
 }
@@ -158,8 +160,10 @@ int durer_cast(const durer_scene *s, const durer_ray *ray, durer_hit *hit)
     h.u = h.v = 0;
     h.prim = 0;
     /* Kernels take tmin < t < tmax; the API's tmax is inclusive. */
-    if (!dr_group_intersect(s, DURER_ROOT_GROUP, &r, ray->tmin, nextafter(ray->tmax, INFINITY), &h, 0))
+    if (!dr_group_intersect(s, DURER_ROOT_GROUP, &r, ray->tmin, nextafter(ray->tmax, INFINITY), &h, 0)) {
+        hit->t = INFINITY; /* a miss, as durer_spawn_ray tells it */
         return DURER_MISS;
+    }
     dr_hit_publish(ray, &h, hit);
     return DURER_HIT;
 }
@@ -177,6 +181,8 @@ void dr_hit_publish(const durer_ray *ray, const dr_hit *h0, durer_hit *hit)
     hit->u = h.u;
     hit->v = h.v;
     hit->front_face = dr_dot(ray->direction, hit->normal) < 0;
+    /* |point - p| in floating point is within a factor 1 + u of itself */
+    hit->point_error = dr_bound_up3(dr_add(dr_scale(dr_abs3(dr_sub(hit->point, h.p)), 1 + DR_ROUNDOFF), h.perr));
 }
 
 int durer_occluded(const durer_scene *s, const durer_ray *ray)

@@ -43,5 +43,9 @@ typedef struct dr_hit {
     uint32_t object;   /* object id */
     uint32_t instance; /* innermost instance, DURER_INVALID_ID if none */
     uint32_t material;
+    /* A point of the surface in the space of the ray: within perr (per
+     * axis) of a point exactly on it; the published point_error adds
+     * |o + t d - p| (cast.c, dr_hit_publish). */
+    durer_vec3 p, perr;
 } dr_hit;
 #endif

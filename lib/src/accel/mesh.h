@@ -61,11 +61,14 @@ DR_FORCE_INLINE int test_triangle(const mesh_query *q, const uint32_t *tri, uint
 static inline int mesh_hit(const dr_mesh *m, const dr_best *best, dr_hit *h)
 {
     const uint32_t *tri;
+    durer_vec3 v0, v1, v2;
     if (!best->found) return 0;
     *h = best->hit;
     tri = m->idx + 3 * (size_t)best->rank;
-    h->n = dr_triangle_normal(dr_mesh_vertex(m, tri[0]), dr_mesh_vertex(m, tri[1]), dr_mesh_vertex(m, tri[2]));
+    v0 = dr_mesh_vertex(m, tri[0]), v1 = dr_mesh_vertex(m, tri[1]), v2 = dr_mesh_vertex(m, tri[2]);
+    h->n = dr_triangle_normal(v0, v1, v2);
     h->prim = best->rank;
+    dr_triangle_surface(v0, v1, v2, h->u, h->v, &h->p, &h->perr); /* once, for the mesh's closest hit */
     return 1;
 }
 

@@ -2,6 +2,7 @@
  * through the three pairs of planes.  The closed box is the solid; the hit
  * is the slab entered, or the slab left when the origin is inside. */
 #include "memory.h"
+#include "error_bound.h"
 #include "ray.h"
 #include "scene.h"
 #include "shapes/shape.h"
@@ -107,6 +108,20 @@ static durer_vec3 slab_normal(const dr_ray *r, int axis, double sign)
     return dr_v3(axis == 0 ? s : 0, axis == 1 ? s : 0, axis == 2 ? s : 0);
 }
 
+/* The point o + t d with its coordinate on the face's axis set to the
+ * face's plane, lo or hi as the outward normal says: exactly on that face's
+ * plane, and it is p itself (perr 0); the published bound then adds
+ * |o + t d - p|, the distance off the face. */
+static void box_surface(const dr_aabb *b, const dr_ray *r, double t, durer_vec3 n, durer_vec3 *p, durer_vec3 *perr)
+{
+    durer_vec3 q = dr_add(r->o, dr_scale(r->d, t));
+    if (n.x != 0) q.x = n.x < 0 ? b->lo.x : b->hi.x;
+    else if (n.y != 0) q.y = n.y < 0 ? b->lo.y : b->hi.y;
+    else q.z = n.z < 0 ? b->lo.z : b->hi.z;
+    *p = q;
+    *perr = dr_v3(0, 0, 0);
+}
+
 static int box_slabs(const durer_scene *s, const dr_aabb *b, const dr_ray *r, slab_range *g)
 {
     slab_fn slab = s->methods.box == DURER_BOX_LECTURE ? slab_lecture : slab_robust;
@@ -128,6 +143,7 @@ static int box_intersect(const durer_scene *s, const dr_object *o, const dr_ray 
     }
     h->u = h->v = 0;
     h->prim = 0;
+    box_surface(&o->u.box, r, h->t, h->n, &h->p, &h->perr);
     return 1;
 }
 
@@ -141,6 +157,8 @@ static int box_spans(const durer_scene *s, const dr_object *o, const dr_ray *r, 
     span.out.t = g.t1;
     span.out.n = slab_normal(r, g.a1, 1);
     span.in.leaf = span.out.leaf = (uint32_t)(o - s->objects);
+    box_surface(&o->u.box, r, g.t0, span.in.n, &span.in.p, &span.in.perr);
+    box_surface(&o->u.box, r, g.t1, span.out.n, &span.out.p, &span.out.perr);
     return dr_spans_push(out, &span);
 }
 

@@ -14,6 +14,7 @@
 #include "matrix.h"
 #include "cast.h"
 #include "vec.h"
+#include "error_bound.h"
 #include "bounds.h"
 #include "memory.h"
 #include "shapes/csg_sets.h"
@@ -165,6 +166,8 @@ static int member_spans(const durer_scene *s, const durer_member *m, const dr_ra
         for (k = 0; k < out->n; k++) {
             out->v[k].in.n = dr_mat_normal(in->inv, out->v[k].in.n);
             out->v[k].out.n = dr_mat_normal(in->inv, out->v[k].out.n);
+            dr_mat_point_error(in->m, out->v[k].in.p, out->v[k].in.perr, &out->v[k].in.p, &out->v[k].in.perr);
+            dr_mat_point_error(in->m, out->v[k].out.p, out->v[k].out.perr, &out->v[k].out.p, &out->v[k].out.perr);
             out->v[k].in.t /= scale; /* exact: a power of two, and the spans' t are finite or infinite */
             out->v[k].out.t /= scale;
         }
@@ -253,6 +256,8 @@ static int csg_intersect(const durer_scene *s, const dr_object *o, const dr_ray 
         h->n = b->n;
         h->u = h->v = 0;
         h->prim = b->leaf;
+        h->p = b->p; /* the child's bound */
+        h->perr = b->perr;
         h->material = s->objects[b->leaf].material;
     }
     dr_spans_free(&l);

@@ -122,8 +122,10 @@ static int mesh_intersect(const durer_scene *s, const dr_object *o, const dr_ray
     }
     if (found) {
         const uint32_t *tri = m->idx + 3 * best;
-        h->n = dr_triangle_normal(dr_mesh_vertex(m, tri[0]), dr_mesh_vertex(m, tri[1]), dr_mesh_vertex(m, tri[2]));
+        durer_vec3 v0 = dr_mesh_vertex(m, tri[0]), v1 = dr_mesh_vertex(m, tri[1]), v2 = dr_mesh_vertex(m, tri[2]);
+        h->n = dr_triangle_normal(v0, v1, v2);
         h->prim = (uint32_t)best;
+        dr_triangle_surface(v0, v1, v2, h->u, h->v, &h->p, &h->perr);
     }
     return found;
 }
@@ -249,6 +251,7 @@ static int mesh_spans(const durer_scene *s, const dr_object *o, const dr_ray *r,
         cross.in.t = t;
         cross.in.n = dr_triangle_normal(v0, v1, v2);
         cross.in.leaf = leaf;
+        dr_triangle_surface(v0, v1, v2, u, v, &cross.in.p, &cross.in.perr);
         cross.out = cross.in;
         dn = dr_dot(r->d, cross.in.n);
         if (dn == 0) continue; /* in the triangle's plane: no crossing */

@@ -1,6 +1,7 @@
 /* plane.c -- infinite planes n.P = d with a unit normal; for CSG the
  * half-space n.P < d is the solid. */
 #include "bounds.h"
+#include "error_bound.h"
 #include "memory.h"
 #include "ray.h"
 #include "scene.h"
@@ -26,6 +27,19 @@ durer_status dr_plane_make(durer_scene *s, dr_object *o, durer_vec3 n, double of
     return DURER_OK;
 }
 
+/* The foot P* of q = o + t d on the plane n.P = d is q - s n / |n|^2 with
+ * s = n.q - d, so |q - P*| per axis is |s| |n_k| / |n|^2.  s is computed
+ * within gamma(4) (|n| . |q| + |d|) (three products, three sums); n is
+ * unit within a few ulps, so |n|^2 >= (n.n)(1 - gamma(3)).  p is q itself. */
+void dr_plane_surface(durer_vec3 n, double d, const dr_ray *r, double t, durer_vec3 *p, durer_vec3 *perr)
+{
+    durer_vec3 q = dr_add(r->o, dr_scale(r->d, t)), an = dr_abs3(n);
+    double s = dr_dot(n, q) - d, es = dr_gamma(4) * (dr_dot(an, dr_abs3(q)) + fabs(d));
+    double k = (fabs(s) + es) / (dr_dot(n, n) * (1 - dr_gamma(3)));
+    *p = q;
+    *perr = dr_bound_up3(dr_scale(an, k));
+}
+
 static int plane_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax,
                            dr_hit *h)
 {
@@ -39,6 +53,7 @@ static int plane_intersect(const durer_scene *s, const dr_object *o, const dr_ra
     h->n = p->n;
     h->u = h->v = 0;
     h->prim = 0;
+    dr_plane_surface(p->n, p->d, r, t, &h->p, &h->perr);
     return 1;
 }
 
@@ -52,12 +67,15 @@ static int plane_spans(const durer_scene *s, const dr_object *o, const dr_ray *r
     span.in.leaf = span.out.leaf = (uint32_t)(o - s->objects);
     span.in.t = -INFINITY;
     span.out.t = INFINITY;
+    span.in.p = span.out.p = span.in.perr = span.out.perr = dr_v3(INFINITY, INFINITY, INFINITY); /* unbounded ends */
     if (denom == 0) {
         if (!(side < 0)) return 0;
     } else if (denom < 0) {
         span.in.t = -side / denom; /* entering */
+        dr_plane_surface(p->n, p->d, r, span.in.t, &span.in.p, &span.in.perr);
     } else {
         span.out.t = -side / denom; /* leaving */
+        dr_plane_surface(p->n, p->d, r, span.out.t, &span.out.p, &span.out.perr);
     }
     return dr_spans_push(out, &span);
 }

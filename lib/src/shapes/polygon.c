@@ -117,6 +117,7 @@ static int polygon_intersect(const durer_scene *s, const dr_object *o, const dr_
     h->n = p->normal;
     h->u = h->v = 0;
     h->prim = 0;
+    dr_plane_surface(p->normal, p->d, r, t, &h->p, &h->perr);
     return 1;
 }
 

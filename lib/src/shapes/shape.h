@@ -17,6 +17,7 @@ typedef struct dr_boundary {
     double t;
     durer_vec3 n;
     uint32_t leaf;
+    durer_vec3 p, perr; /* the surface point and its bound, as dr_hit's */
 } dr_boundary;
 typedef struct dr_span {
     dr_boundary in, out;
@@ -82,6 +83,12 @@ durer_status dr_csg_check_children(durer_scene *s, uint32_t children, size_t fir
 /* Triangle kernel shared by triangles and meshes, per scene method. */
 int dr_triangle_hit(const dr_methods *m, const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double tmin,
                     double tmax, double *t, double *u, double *v);
+/* The surface points of hits and their bounds (dr_hit's p and perr,
+ * docs/accuracy.md "Error bounds"): the point of the barycentrics of
+ * v1, v2, and the foot on the plane n.P = d of the point o + t d. */
+void dr_triangle_surface(durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double u, double v, durer_vec3 *p,
+                         durer_vec3 *perr);
+void dr_plane_surface(durer_vec3 n, double d, const dr_ray *r, double t, durer_vec3 *p, durer_vec3 *perr);
 /* The geometric normal (v1-v0)x(v2-v0), any length; when rounding has
  * cancelled most of it (one vertex far from the other two), the same vector
  * from the vertex opposite the longest edge. */

@@ -2,6 +2,7 @@
  * hits the far side.  Two ways to find the roots (durer_sphere_method). */
 #include "shapes/shape.h"
 #include "memory.h"
+#include "error_bound.h"
 #include "shapes/float_kernels.h"
 
 durer_status dr_sphere_make(durer_scene *s, dr_object *o, durer_vec3 c, double r)
@@ -76,6 +77,32 @@ static durer_vec3 sphere_normal(const dr_sphere *sp, const dr_ray *r, double t)
     return dr_add(perp, dr_scale(dn, t * dr_length(r->d) <= -fd ? -along : along));
 }
 
+/* The hit refined onto the sphere (pbrt's reprojection): q = (o + t d) - c,
+ * then P* = c + r q / |q| exactly is on the sphere, and q r / |q| is
+ * computed within gamma(5) of itself (q.q, a square root, a division and
+ * a product; q scaled by a power of two first where q.q would over- or
+ * underflow), c + that within one more rounding.  A q of 0 (a sphere
+ * below the rounding of its own centre) falls back on the centre, within r. */
+static void sphere_surface(const dr_sphere *sp, const dr_ray *r, double t, durer_vec3 *p, durer_vec3 *perr)
+{
+    durer_vec3 q = dr_sub(dr_add(r->o, dr_scale(r->d, t)), sp->c), w;
+    double m = dr_max_abs3(q), k;
+    int e = 0;
+    if (!(m > 0) || !isfinite(m)) {
+        *p = sp->c;
+        *perr = dr_bound_up3(dr_v3(sp->r, sp->r, sp->r));
+        return;
+    }
+    if (m < 0x1p-500 || m > 0x1p500) {
+        frexp(m, &e);
+        q = dr_v3(ldexp(q.x, -e), ldexp(q.y, -e), ldexp(q.z, -e));
+    }
+    k = sp->r / sqrt(dr_dot(q, q));
+    w = dr_scale(q, k);
+    *p = dr_add(sp->c, w);
+    *perr = dr_bound_up3(dr_add(dr_scale(dr_abs3(w), dr_gamma(5) * (1 + dr_gamma(1))), dr_scale(dr_abs3(*p), dr_gamma(1))));
+}
+
 static int sphere_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax,
                             dr_hit *h)
 {
@@ -89,6 +116,7 @@ static int sphere_intersect(const durer_scene *s, const dr_object *o, const dr_r
     h->n = sphere_normal(sp, r, t);
     h->u = h->v = 0;
     h->prim = 0;
+    sphere_surface(sp, r, t, &h->p, &h->perr);
     return 1;
 }
 
@@ -105,6 +133,8 @@ static int sphere_spans(const durer_scene *s, const dr_object *o, const dr_ray *
     span.out.t = t1;
     span.out.n = sphere_normal(sp, r, t1);
     span.out.leaf = span.in.leaf;
+    sphere_surface(sp, r, t0, &span.in.p, &span.in.perr);
+    sphere_surface(sp, r, t1, &span.out.p, &span.out.perr);
     return dr_spans_push(out, &span);
 }
 

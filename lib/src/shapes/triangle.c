@@ -1,6 +1,7 @@
 /* triangle.c -- single triangles, and the ray/triangle kernel that meshes
  * share, in four methods (durer_triangle_method). */
 #include "bounds.h"
+#include "error_bound.h"
 #include "memory.h"
 #include "shapes/float_kernels.h"
 #include "shapes/watertight.h"
@@ -136,6 +137,21 @@ durer_vec3 dr_triangle_normal(durer_vec3 v0, durer_vec3 v1, durer_vec3 v2)
     return dr_cross(e3, dr_sub(v0, v1));                                       /* v2v0 longest: from v1 */
 }
 
+/* P* = (1-u-v) v0 + u v1 + v v2 in exact arithmetic lies on the plane of
+ * the triangle (the weights sum to 1 exactly).  b0 = (1-u)-v is within
+ * gamma(2) (1 + |u| + |v|) of 1-u-v, and the sum of three products within
+ * gamma(3) of the sum of their magnitudes. */
+void dr_triangle_surface(durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double u, double v, durer_vec3 *p,
+                         durer_vec3 *perr)
+{
+    double b0 = (1 - u) - v, eb = dr_gamma(2) * (1 + fabs(u) + fabs(v)) * (1 + dr_gamma(1));
+    durer_vec3 a0 = dr_abs3(v0), a1 = dr_abs3(v1), a2 = dr_abs3(v2);
+    *p = dr_add(dr_add(dr_scale(v0, b0), dr_scale(v1, u)), dr_scale(v2, v));
+    *perr = dr_bound_up3(dr_add(dr_scale(dr_add(dr_add(dr_scale(a0, fabs(b0)), dr_scale(a1, fabs(u))), dr_scale(a2, fabs(v))),
+                                         dr_gamma(3)),
+                                dr_scale(a0, eb)));
+}
+
 static int triangle_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax,
                               dr_hit *h)
 {
@@ -143,6 +159,7 @@ static int triangle_intersect(const durer_scene *s, const dr_object *o, const dr
     if (!dr_triangle_hit(&s->methods, r, tr->v0, tr->v1, tr->v2, tmin, tmax, &h->t, &h->u, &h->v)) return 0;
     h->n = dr_triangle_normal(tr->v0, tr->v1, tr->v2);
     h->prim = 0;
+    dr_triangle_surface(tr->v0, tr->v1, tr->v2, h->u, h->v, &h->p, &h->perr);
     return 1;
 }
 
