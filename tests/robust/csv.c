@@ -60,6 +60,15 @@ void lab_row(lab *L, const char *file, const char *variant, const lab_method *m,
     csv_add(csv_file(L, file), key, row);
 }
 
+void lab_csv_row(lab *L, const char *file, const char *head, const char *key, const char *row)
+{
+    lab_csv *f;
+    if (!L->out || L->quick) return;
+    f = csv_file(L, file);
+    f->header = head;
+    csv_add(f, key, row);
+}
+
 /* Each key's rows together, keys in the order they first appeared. */
 static void csv_write(const lab *L, lab_csv *f)
 {
@@ -72,7 +81,7 @@ static void csv_write(const lab *L, lab_csv *f)
         fprintf(stdout, "FAIL lab: cannot write %s\n", path);
         return;
     }
-    fputs(header, out);
+    fputs(f->header ? f->header : header, out);
     for (i = 0; i < f->n; i++) {
         int first = 1;
         for (j = 0; j < i && first; j++) first = strcmp(f->keys[j], f->keys[i]) != 0;

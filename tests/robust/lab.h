@@ -27,6 +27,7 @@
  * written together (one line per method in the charts). */
 typedef struct lab_csv {
     char name[64];
+    const char *header; /* NULL: the families' common header */
     char **rows, **keys; /* a row, and the variant/method it belongs to */
     size_t n, cap;
 } lab_csv;
@@ -214,6 +215,58 @@ durer_vec3 lab_to_float(durer_vec3 v);
 durer_ray lab_ray_to_float(const durer_ray *r);
 durer_ray lab_ray(durer_vec3 origin, durer_vec3 direction);
 
+/* --------------------------------------------------- spawn families */
+
+/* F13-F15 (f_spawn.c, docs/accuracy.md): rays spawned from durer's hits by
+ * durer_spawn_ray, durer_spawn_ray_to and durer_spawn_ray_between, judged
+ * by the oracle, through every structure and both queries. */
+typedef struct spawn_shape {
+    or_shape g;         /* the geometry and its map, as the oracle reads it */
+    int mesh;           /* a triangle added as a one-triangle mesh */
+    int solid;          /* closed: a ray spawned inward must reach the far side */
+    durer_vec3 aim_lo;  /* object-space box the primary rays aim into */
+    durer_vec3 aim_hi;
+    double size;        /* object-space extent: the primary eye is 4 sizes away */
+} spawn_shape;
+
+/* Spawned rays per shape: uniform directions, toward points, shadow pairs. */
+typedef struct spawn_sizes {
+    size_t dirs, points, shadows;
+} spawn_sizes;
+
+typedef struct spawn_tally {
+    long shapes, refused, primary_misses;  /* shapes; the library refused the scene; no primary hit */
+    long spawned, ambiguous, errors;        /* judged rays; durer's and the exact normal disagree on the side; statuses < 0 */
+    long thin;                              /* spawned into a solid thinner than the offset: not judged */
+    long wrong_side;                        /* spawned origin not exactly on the side its direction leaves to */
+    long rehits, leaks, false_misses;       /* own primitive at the spawn point; escaped a solid; other misses */
+    long shadow_tests, lost_shadows;        /* blocker exactly on the segment: must be occluded */
+    long clear_tests, false_shadows;        /* nothing exactly on the segment: must be clear */
+    long hits_checked, bound_violations, exact_points; /* exact hit point inside point +- point_error */
+    long normal_violations; /* ... or, weaker, within dot(|n|, point_error) along the normal */
+    lab_stat ratio;                         /* |point_error| / |real error| (max norms), per hit */
+} spawn_tally;
+
+enum { SPAWN_CAST, SPAWN_OCCLUDED, SPAWN_QUERIES };
+#define SPAWN_STRUCTURES (DURER_ACCEL_COUNT - 1) /* none, bvh, grid: every value but auto */
+
+/* Every structure and query for one shape: t[structure][query]. */
+void spawn_shape_run(lab *L, const spawn_shape *s, lab_rng *rng, const spawn_sizes *n,
+                     spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES]);
+void spawn_tallies_init(spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES]);
+void spawn_tallies_free(spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES]);
+/* CSV rows (spawn.csv) and a note per structure and query; adds to total. */
+void spawn_report(lab *L, const char *family, const char *variant, spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES],
+                  spawn_tally *total);
+/* The family's assertions on its total (the guarantee of issue 14). */
+void spawn_check(lab *L, const char *family, const spawn_tally *total);
+/* A random affine map: rotation, scale 10^U(-s, s) per axis (drawn again
+ * until cond <= 2^39: durer refuses more), translation of length 10^U(0, e). */
+void spawn_transform(lab_rng *rng, double scale_exp10, double translate_exp10, double m[16]);
+
+/* A CSV row of a file with its own header (the spawn families' columns). */
+void lab_csv_row(lab *L, const char *file, const char *header, const char *key, const char *row);
+
 /* ------------------------------------------------------------- families */
 
 void lab_f1_shared_edge(lab *L);
@@ -228,6 +281,9 @@ void lab_f9_transforms(lab *L);
 void lab_f10_csg(lab *L);
 void lab_f11_accelerators(lab *L);
 void lab_f12_polygons(lab *L);
+void lab_f13_spawn_triangles(lab *L);
+void lab_f14_spawn_spheres(lab *L);
+void lab_f15_spawn_solids(lab *L);
 void lab_speed_accuracy(lab *L);
 /* The speed chart's workload of each primitive (in the family files):
  * one sweep point of the family, timed longer, written to speed_accuracy. */

@@ -620,15 +620,14 @@ int shape_side(const Shape &sh, const Point &world)
     return 0;
 }
 
-// |x| rounded up to a double, so that a bound b with |x| <= round_up(|x|) <= b
-// holds exactly.
-double round_up_abs(Big &x)
+// x rounded away from zero to a double, so that |x| <= |rounded| <= b
+// proves |x| <= b exactly.
+double round_away(const Big &x)
 {
     Big d(53);
-    mpfr_abs(x.v, x.v, MPFR_RNDN);
-    int inexact = mpfr_set(d.v, x.v, MPFR_RNDU);
-    mpfr_subnormalize(d.v, inexact, MPFR_RNDU);
-    return mpfr_get_d(d.v, MPFR_RNDU);
+    int inexact = mpfr_set(d.v, x.v, MPFR_RNDA);
+    mpfr_subnormalize(d.v, inexact, MPFR_RNDA);
+    return mpfr_get_d(d.v, MPFR_RNDA);
 }
 
 // Report the failure of an exception from CGAL as what it is.
@@ -746,12 +745,12 @@ int or_shape_point_error(const durer_ray *ray, const or_shape *s, durer_vec3 poi
         double e[3];
         for (int i = 0; i < 3; i++) {
             Big x(1600); // holds o + t d - p with no rounding that matters beside t's 2^-400
-            if (!et.big) { // exact: the rational |o + t d - p| rounded up once
-                FT diff = CGAL::abs(w.o[i] + et.q * w.d[i] - FT(p[i]));
+            if (!et.big) { // exact: the rational o + t d - p rounded away once
+                FT diff = w.o[i] + et.q * w.d[i] - FT(p[i]);
                 Big r(53);
-                int inexact = mpfr_set_q(r.v, mpq_of(CGAL::exact(diff)), MPFR_RNDU);
-                mpfr_subnormalize(r.v, inexact, MPFR_RNDU);
-                e[i] = mpfr_get_d(r.v, MPFR_RNDU);
+                int inexact = mpfr_set_q(r.v, mpq_of(CGAL::exact(diff)), MPFR_RNDA);
+                mpfr_subnormalize(r.v, inexact, MPFR_RNDA);
+                e[i] = mpfr_get_d(r.v, MPFR_RNDA);
             } else { // t is a 400-bit root: o + t d at 1600 bits, then - p
                 Big di(1600), oi(1600);
                 mpfr_set_d(di.v, ray->direction.x, MPFR_RNDN);
@@ -761,7 +760,7 @@ int or_shape_point_error(const durer_ray *ray, const or_shape *s, durer_vec3 poi
                 mpfr_mul(x.v, et.b.v, di.v, MPFR_RNDN);
                 mpfr_add(x.v, x.v, oi.v, MPFR_RNDN);
                 mpfr_sub_d(x.v, x.v, p[i], MPFR_RNDN);
-                e[i] = round_up_abs(x);
+                e[i] = round_away(x);
             }
         }
         error->x = e[0], error->y = e[1], error->z = e[2];

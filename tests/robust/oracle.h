@@ -74,8 +74,9 @@ or_answer or_shape_cast(const durer_ray *ray, const or_shape *s);
 /* Where the exact point p is: -1 inside the solid (planar shapes: behind
  * the normal), 0 on its surface (plane), +1 outside (in front). */
 int or_shape_side(const or_shape *s, durer_vec3 p);
-/* 1 if the exact ray hits s: then *error is |exact hit point - point| per
- * axis, rounded up (spheres: from the 400-bit root).  0 if it misses. */
+/* 1 if the exact ray hits s: then *error is exact hit point - point per
+ * axis, rounded away from zero (spheres: from the 400-bit root), so that
+ * |error| <= b proves the exact |difference| <= b.  0 if it misses. */
 int or_shape_point_error(const durer_ray *ray, const or_shape *s, durer_vec3 point, durer_vec3 *error);
 /* m x - minus, computed exactly and rounded once (to aim at the image of an
  * object point from a world origin). */

@@ -1,0 +1,542 @@
+/* f_spawn.c -- what the spawn families (F13-F15) share: a shape's scene in
+ * each structure, its primary hit, the rays spawned from it, and their
+ * judgement by the oracle (issue 14's guarantee).
+ *
+ * From a primary hit h on the shape P:
+ *   - durer_spawn_ray(h, d) for uniform directions d, and
+ *     durer_spawn_ray_to(h, target) for targets around the hit;
+ *     the side a ray leaves to is sign(d . normal).  A ray whose side differs
+ *     from the exact normal's at the exact point is ambiguous (it runs along
+ *     the tangent plane within rounding) and is not judged.  The others:
+ *       wrong side  the spawned origin is not exactly on that side of P
+ *       re-hit      a hit on P while the exact ray misses P, or closer than
+ *                   half the exact t (the far side of a solid)
+ *       leak        spawned into a closed solid, the ray escapes it
+ *   - shadow pairs: a triangle Q beyond h, its hit hq, and the segments
+ *     durer_spawn_ray_to(h, hq.point) and durer_spawn_ray_between(h, hq);
+ *     with a blocker B across the segment (near h or near hq) that the exact
+ *     segment meets, the segment must be occluded by B (else a lost shadow
+ *     hit); with no blocker and neither P nor Q exactly on the segment, it
+ *     must be clear (else a false shadow: P or Q found at an end).
+ * Every hit durer reports that the oracle also finds (primary, far side,
+ * blocker) is checked: the exact point lies inside point +- point_error. */
+#include "lab.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const durer_vec3 origin0 = {0, 0, 0};
+
+static int sign_of(double x) { return (x > 0) - (x < 0); }
+
+/* ----------------------------------------------------------------- scene */
+
+/* Add the shape to the scene; its object id (what a hit on it reports) in *id. */
+static durer_status add_shape(durer_scene *s, const spawn_shape *sh, uint32_t *id)
+{
+    const or_shape *g = &sh->g;
+    uint32_t group = DURER_ROOT_GROUP, children;
+    durer_status st = DURER_OK;
+    if (g->placed && (st = durer_scene_add_group(s, &group)) != DURER_OK) return st;
+    switch (g->kind) {
+    case OR_SPHERE: st = durer_scene_add_sphere(s, group, g->v[0], g->r, DURER_DEFAULT_MATERIAL, id); break;
+    case OR_TRIANGLE:
+        if (sh->mesh) {
+            static const uint32_t one[3] = {0, 1, 2};
+            st = durer_scene_add_mesh(s, group, g->v, 3, one, 1, DURER_DEFAULT_MATERIAL, id);
+        } else st = durer_scene_add_triangle(s, group, g->v[0], g->v[1], g->v[2], DURER_DEFAULT_MATERIAL, id);
+        break;
+    case OR_BOX: st = durer_scene_add_box(s, group, g->v[0], g->v[1], DURER_DEFAULT_MATERIAL, id); break;
+    case OR_PLANE: st = durer_scene_add_plane(s, group, g->v[0], g->r, DURER_DEFAULT_MATERIAL, id); break;
+    case OR_POLYGON: st = durer_scene_add_polygon(s, group, g->v, g->n, DURER_DEFAULT_MATERIAL, id); break;
+    case OR_CSG_BOXES:
+        if ((st = durer_scene_add_group(s, &children)) != DURER_OK ||
+            (st = durer_scene_add_box(s, children, g->v[0], g->v[1], DURER_DEFAULT_MATERIAL, NULL)) != DURER_OK ||
+            (st = durer_scene_add_box(s, children, g->v[2], g->v[3], DURER_DEFAULT_MATERIAL, NULL)) != DURER_OK)
+            return st;
+        st = durer_scene_add_csg(s, group, (durer_csg_op)g->op, children, id);
+        break;
+    }
+    if (st == DURER_OK && g->placed) st = durer_scene_add_instance(s, DURER_ROOT_GROUP, group, g->m, NULL);
+    return st;
+}
+
+/* The shape, and the triangles extra[0..n-1] (ids in ids[1..n]), in structure
+ * accel; NULL if the library refuses (a map it finds singular, say). */
+static durer_scene *shape_scene(const spawn_shape *sh, int accel, const or_shape *extra, int n, uint32_t ids[3])
+{
+    durer_scene *s = lab_scene(NULL);
+    int k;
+    lab_must(s, durer_scene_set_option(s, DURER_OPTION_ACCEL, accel), "set accel");
+    if (add_shape(s, sh, &ids[0]) != DURER_OK) {
+        durer_scene_free(s);
+        return NULL;
+    }
+    for (k = 0; k < n; k++)
+        if (durer_scene_add_triangle(s, DURER_ROOT_GROUP, extra[k].v[0], extra[k].v[1], extra[k].v[2],
+                                     DURER_DEFAULT_MATERIAL, &ids[k + 1]) != DURER_OK) {
+            durer_scene_free(s);
+            return NULL;
+        }
+    if (durer_scene_commit(s) != DURER_OK) {
+        durer_scene_free(s);
+        return NULL;
+    }
+    return s;
+}
+
+/* ------------------------------------------------------------- judging */
+
+/* Up to this many examples of each kind of failure are printed in hex. */
+#define SHOWN 3
+static long shown_wrong_side, shown_rehit, shown_leak, shown_lost, shown_false, shown_bound;
+
+/* The shape in hex, for a reproducer. */
+static const char *shape_text(const spawn_shape *sh)
+{
+    static char buf[1400];
+    const or_shape *g = &sh->g;
+    size_t k, used;
+    used = (size_t)snprintf(buf, sizeof buf, "shape %d%s r %a op %d v", (int)g->kind, sh->mesh ? " (mesh)" : "",
+                            g->r, g->op);
+    for (k = 0; k < (g->kind == OR_POLYGON ? g->n : 4) && used < sizeof buf; k++)
+        used += (size_t)snprintf(buf + used, sizeof buf - used, " %s", lab_hex(g->v[k]));
+    if (g->placed)
+        for (k = 0; k < 12 && used < sizeof buf; k++)
+            used += (size_t)snprintf(buf + used, sizeof buf - used, "%s%a", k ? " " : " m ", g->m[k]);
+    return buf;
+}
+
+static void show(lab *L, long *count, const char *what, const spawn_shape *sh, const durer_hit *h,
+                 const durer_ray *r, const char *extra)
+{
+    char text[1024];
+    if ((*count)++ >= SHOWN) return;
+    snprintf(text, sizeof text, "%s: hit point %s error %s normal %s; spawned %s%s", what, lab_hex(h->point),
+             lab_hex(h->point_error), lab_hex(h->normal), lab_hex_ray(r), extra ? extra : "");
+    lab_note(L, "%s", text);
+    lab_note(L, "  %s", shape_text(sh));
+    if (L->cases) fprintf(L->cases, "spawn %s; %s\n", text, shape_text(sh));
+}
+
+/* Section 1's check on a hit of ray on g: the exact point in point +- point_error. */
+static void check_bound(lab *L, spawn_tally *t, const spawn_shape *sh, const or_shape *g, const durer_ray *ray,
+                        const durer_hit *h)
+{
+    durer_vec3 delta, real, e = h->point_error, n = h->normal;
+    double bound, err;
+    if (!or_shape_point_error(ray, g, h->point, &delta)) return;
+    real = dr_v3(fabs(delta.x), fabs(delta.y), fabs(delta.z));
+    t->hits_checked++;
+    /* What a spawn's offset dot(|n|, e) must clear: the exact point's
+     * distance from the point along the normal (to rounding, in double). */
+    if (fabs(dr_dot(n, delta)) > fabs(n.x) * e.x + fabs(n.y) * e.y + fabs(n.z) * e.z) t->normal_violations++;
+    if (real.x > e.x || real.y > e.y || real.z > e.z || !dr_finite3(e)) {
+        char extra[160];
+        t->bound_violations++;
+        snprintf(extra, sizeof extra, "; exact point off by %s", lab_hex(real));
+        show(L, &shown_bound, "point_error bound violated", sh, h, ray, extra);
+        return;
+    }
+    bound = dr_max_abs3(h->point_error);
+    err = dr_max_abs3(real);
+    if (err > 0) lab_stat_add(&t->ratio, bound / err);
+    else t->exact_points++;
+}
+
+/* The oracle's view of a spawned ray, kept for the next structure: every
+ * structure gives the same primary hit, hence the same spawned rays. */
+typedef struct judged {
+    durer_ray ray;
+    or_answer want;
+    int origin_side;
+} judged;
+
+/* Whether the solid is too thin along r's line for an inward spawn to land
+ * inside it: the exact chord through the solid is shorter than a few times
+ * the offset (a solid smaller than the spacing of doubles around it has no
+ * double point inside). */
+static int too_thin(const spawn_shape *sh, const durer_hit *h, const durer_ray *r)
+{
+    durer_ray line = *r;
+    or_answer in, out;
+    line.tmin = -INFINITY;
+    line.tmax = INFINITY;
+    in = or_shape_cast(&line, &sh->g);
+    if (in.hit != 1) return 1;
+    line.tmin = in.t;
+    out = or_shape_cast(&line, &sh->g);
+    if (out.hit != 1) return 1;
+    return (out.t - in.t) * dr_max_abs3(r->direction) <= 4 * dr_max_abs3(dr_sub(r->origin, h->point));
+}
+
+/* A ray spawned from h to the side `side` (+1 the normal's, -1 the other),
+ * which the exact normal at the exact point gives as exact_side. */
+static void judge(lab *L, spawn_tally t[SPAWN_QUERIES], const spawn_shape *sh, const durer_scene *s, uint32_t id,
+                  const durer_hit *h, const durer_ray *r, int side, int exact_side, judged *cache)
+{
+    or_answer want;
+    durer_hit got_hit;
+    int got, occ, q, inward_solid = sh->solid && side < 0;
+    if (side == 0 || side != exact_side) {
+        for (q = 0; q < SPAWN_QUERIES; q++) t[q].ambiguous++;
+        return;
+    }
+    if (memcmp(&cache->ray, r, sizeof *r)) {
+        cache->ray = *r;
+        cache->want = or_shape_cast(r, &sh->g);
+        cache->origin_side = or_shape_side(&sh->g, r->origin);
+    }
+    want = cache->want;
+    if (cache->origin_side != side && inward_solid && too_thin(sh, h, r)) {
+        for (q = 0; q < SPAWN_QUERIES; q++) t[q].thin++;
+        return;
+    }
+    if (cache->origin_side != side) {
+        for (q = 0; q < SPAWN_QUERIES; q++) t[q].wrong_side++;
+        show(L, &shown_wrong_side, "spawned origin on the wrong side", sh, h, r, NULL);
+    }
+    got = durer_cast(s, r, &got_hit);
+    occ = durer_occluded(s, r);
+    t[SPAWN_CAST].spawned++;
+    t[SPAWN_OCCLUDED].spawned++;
+    if (got < 0) t[SPAWN_CAST].errors++;
+    else if (got == DURER_HIT && got_hit.object_id == id && (want.hit != 1 || got_hit.t < 0.5 * want.t)) {
+        char extra[96];
+        t[SPAWN_CAST].rehits++;
+        snprintf(extra, sizeof extra, "; durer t %a, exact %s %a", got_hit.t, want.hit == 1 ? "t" : "miss", want.t);
+        show(L, &shown_rehit, "re-hit (cast)", sh, h, r, extra);
+    } else if (got == DURER_HIT) check_bound(L, &t[SPAWN_CAST], sh, &sh->g, r, &got_hit);
+    else if (want.hit == 1 && !want.boundary) {
+        if (inward_solid) {
+            t[SPAWN_CAST].leaks++;
+            show(L, &shown_leak, "leak (cast)", sh, h, r, NULL);
+        } else t[SPAWN_CAST].false_misses++;
+    }
+    if (occ < 0) t[SPAWN_OCCLUDED].errors++;
+    else if (occ == DURER_HIT && want.hit != 1) {
+        t[SPAWN_OCCLUDED].rehits++;
+        show(L, &shown_rehit, "re-hit (occluded)", sh, h, r, NULL);
+    } else if (occ != DURER_HIT && want.hit == 1 && !want.boundary) {
+        if (inward_solid) {
+            t[SPAWN_OCCLUDED].leaks++;
+            show(L, &shown_leak, "leak (occluded)", sh, h, r, NULL);
+        } else t[SPAWN_OCCLUDED].false_misses++;
+    }
+}
+
+/* ------------------------------------------------------------- shadows */
+
+/* A big triangle across the line at p, perpendicular to unit w. */
+static or_shape across(durer_vec3 p, durer_vec3 w, double size)
+{
+    or_shape g;
+    durer_vec3 u, v;
+    memset(&g, 0, sizeof g);
+    g.kind = OR_TRIANGLE;
+    lab_frame(w, &u, &v);
+    g.v[0] = dr_add(p, dr_scale(u, 10 * size));
+    g.v[1] = dr_add(p, dr_add(dr_scale(u, -5 * size), dr_scale(v, 9 * size)));
+    g.v[2] = dr_add(p, dr_add(dr_scale(u, -5 * size), dr_scale(v, -9 * size)));
+    return g;
+}
+
+typedef struct shadow_draw {
+    durer_vec3 w;     /* direction from the hit toward Q */
+    double length;    /* |Q - hit| over the primary ray's length */
+    double gap;       /* the blocker's distance from an end, over |Q - hit| */
+    int near_target;  /* the blocker near Q, else near the hit */
+} shadow_draw;
+
+/* One segment r from h toward hq: occluded by B in scene `full` (ids: P, B,
+ * Q) when the exact segment meets B; clear in scene `clear` (ids: P, Q) when
+ * the exact segment meets neither P nor Q. */
+static void judge_segment(lab *L, spawn_tally t[SPAWN_QUERIES], const spawn_shape *sh, const durer_hit *h,
+                          const durer_ray *r, const or_shape *b, const or_shape *q, const durer_scene *full,
+                          const uint32_t full_ids[3], const durer_scene *clear, const uint32_t clear_ids[3])
+{
+    or_answer want_b = or_shape_cast(r, b), want_p = or_shape_cast(r, &sh->g), want_q = or_shape_cast(r, q);
+    durer_hit got_hit;
+    int got, occ, k;
+    if (want_b.hit == 1 && !want_b.boundary) {
+        for (k = 0; k < SPAWN_QUERIES; k++) t[k].shadow_tests++;
+        got = durer_cast(full, r, &got_hit);
+        occ = durer_occluded(full, r);
+        if (got < 0) t[SPAWN_CAST].errors++;
+        else if (got != DURER_HIT || got_hit.object_id != full_ids[1]) {
+            if (got == DURER_HIT && got_hit.object_id == full_ids[0] && want_p.hit != 1) {
+                t[SPAWN_CAST].rehits++;
+                show(L, &shown_rehit, "re-hit (shadow segment, cast)", sh, h, r, NULL);
+            } else if (want_p.hit != 1 || !(want_p.t < want_b.t)) {
+                t[SPAWN_CAST].lost_shadows++;
+                show(L, &shown_lost, "lost shadow hit (cast)", sh, h, r, NULL);
+            }
+        } else check_bound(L, &t[SPAWN_CAST], sh, b, r, &got_hit);
+        if (occ < 0) t[SPAWN_OCCLUDED].errors++;
+        else if (occ != DURER_HIT) {
+            t[SPAWN_OCCLUDED].lost_shadows++;
+            show(L, &shown_lost, "lost shadow hit (occluded)", sh, h, r, NULL);
+        }
+    }
+    if (want_p.hit != 1 && want_q.hit != 1 && !want_p.boundary && !want_q.boundary) {
+        for (k = 0; k < SPAWN_QUERIES; k++) t[k].clear_tests++;
+        got = durer_cast(clear, r, &got_hit);
+        occ = durer_occluded(clear, r);
+        if (got < 0) t[SPAWN_CAST].errors++;
+        else if (got == DURER_HIT) {
+            char extra[96];
+            t[SPAWN_CAST].false_shadows++;
+            snprintf(extra, sizeof extra, "; found %s at t %a", got_hit.object_id == clear_ids[0] ? "P" : "Q",
+                     got_hit.t);
+            show(L, &shown_false, "false shadow (cast)", sh, h, r, extra);
+        }
+        if (occ < 0) t[SPAWN_OCCLUDED].errors++;
+        else if (occ == DURER_HIT) {
+            t[SPAWN_OCCLUDED].false_shadows++;
+            show(L, &shown_false, "false shadow (occluded)", sh, h, r, NULL);
+        }
+    }
+}
+
+static void shadow_pair(lab *L, spawn_tally t[SPAWN_QUERIES], const spawn_shape *sh, int accel, const durer_hit *h,
+                        double scale, const shadow_draw *d)
+{
+    durer_vec3 w = dr_dot(d->w, h->normal) < 0 ? dr_neg(d->w) : d->w;
+    double len = d->length * scale, at = d->near_target ? len * (1 - d->gap) : len * d->gap, width;
+    or_shape shapes[2];
+    durer_scene *full, *clear;
+    uint32_t full_ids[3], clear_ids[3];
+    durer_ray to_q, rays[2];
+    durer_hit hq;
+    int k;
+    /* B and Q span many ulps of their coordinates, or they would collapse */
+    width = fmax(len, 0x1p-40 * dr_max_abs3(h->point));
+    shapes[0] = across(dr_add(h->point, dr_scale(w, at)), w, width);  /* B */
+    shapes[1] = across(dr_add(h->point, dr_scale(w, len)), w, width); /* Q */
+    full = shape_scene(sh, accel, shapes, 2, full_ids);
+    clear = shape_scene(sh, accel, &shapes[1], 1, clear_ids);
+    if (!full || !clear) { /* B or Q degenerate after all: no pair to judge */
+        durer_scene_free(full);
+        durer_scene_free(clear);
+        return;
+    }
+    /* The target: Q's hit from beyond it, looking back at the hit. */
+    to_q = lab_ray(dr_add(h->point, dr_scale(w, 2 * len)), dr_neg(w));
+    if (durer_cast(clear, &to_q, &hq) == DURER_HIT && hq.object_id == clear_ids[1]) {
+        check_bound(L, &t[SPAWN_CAST], sh, &shapes[1], &to_q, &hq);
+        if (durer_spawn_ray_to(h, hq.point, &rays[0]) != DURER_OK ||
+            durer_spawn_ray_between(h, &hq, &rays[1]) != DURER_OK)
+            t[SPAWN_CAST].errors++;
+        else
+            for (k = 0; k < 2; k++)
+                judge_segment(L, t, sh, h, &rays[k], &shapes[0], &shapes[1], full, full_ids, clear, clear_ids);
+    }
+    durer_scene_free(full);
+    durer_scene_free(clear);
+}
+
+/* ---------------------------------------------------------------- shape */
+
+/* The primary ray: from an eye 4 sizes out in object space toward a point of
+ * the aim box, both mapped exactly (the direction rounded once). */
+static durer_ray primary_ray(lab_rng *rng, const spawn_shape *sh)
+{
+    static const double identity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    const double *m = sh->g.placed ? sh->g.m : identity;
+    durer_vec3 target = lab_box_point(rng, sh->aim_lo, sh->aim_hi);
+    durer_vec3 eye = dr_add(target, dr_scale(lab_unit_vector(rng), 4 * sh->size));
+    durer_vec3 o = or_affine_point(m, eye, origin0);
+    durer_ray r = lab_ray(o, or_affine_point(m, target, o));
+    return r;
+}
+
+void spawn_tallies_init(spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES])
+{
+    memset(t, 0, sizeof(spawn_tally) * SPAWN_STRUCTURES * SPAWN_QUERIES);
+}
+
+void spawn_tallies_free(spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES])
+{
+    int a, q;
+    for (a = 0; a < SPAWN_STRUCTURES; a++)
+        for (q = 0; q < SPAWN_QUERIES; q++) lab_stat_free(&t[a][q].ratio);
+}
+
+void spawn_shape_run(lab *L, const spawn_shape *sh, lab_rng *rng, const spawn_sizes *n,
+                     spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES])
+{
+    durer_vec3 *dirs = (durer_vec3 *)malloc((n->dirs + n->points + 1) * sizeof *dirs);
+    double *dist = (double *)malloc((n->points + 1) * sizeof *dist);
+    shadow_draw *shadows = (shadow_draw *)malloc((n->shadows + 1) * sizeof *shadows);
+    judged *cache = (judged *)calloc(n->dirs + n->points + 1, sizeof *cache);
+    durer_ray primary;
+    or_answer want;
+    size_t k;
+    int a, q, tries;
+    if (!dirs || !dist || !shadows || !cache) lab_fatal("out of memory");
+    for (a = 0; a < SPAWN_STRUCTURES; a++)
+        for (q = 0; q < SPAWN_QUERIES; q++) t[a][q].shapes++;
+    /* A primary ray the oracle says hits, not on an edge or silhouette. */
+    for (tries = 0; tries < 8; tries++) {
+        primary = primary_ray(rng, sh);
+        want = or_shape_cast(&primary, &sh->g);
+        if (want.hit == 1 && !want.boundary) break;
+    }
+    /* The draws, the same for every structure. */
+    for (k = 0; k < n->dirs + n->points; k++) dirs[k] = lab_unit_vector(rng);
+    for (k = 0; k < n->points; k++) dist[k] = lab_log_uniform(rng, -4, 0);
+    for (k = 0; k < n->shadows; k++) {
+        shadows[k].w = lab_unit_vector(rng);
+        shadows[k].length = lab_log_uniform(rng, -2, 0);
+        shadows[k].gap = lab_log_uniform(rng, -15, -1);
+        shadows[k].near_target = (int)(k & 1);
+    }
+    if (want.hit == 1 && !want.boundary)
+        for (a = 0; a < SPAWN_STRUCTURES; a++) {
+            uint32_t ids[3];
+            durer_scene *s = shape_scene(sh, a + 1, NULL, 0, ids);
+            spawn_tally *ta = t[a];
+            durer_hit h;
+            double scale;
+            if (!s) {
+                for (q = 0; q < SPAWN_QUERIES; q++) ta[q].refused++;
+                continue;
+            }
+            if (durer_cast(s, &primary, &h) != DURER_HIT || h.object_id != ids[0]) {
+                for (q = 0; q < SPAWN_QUERIES; q++) ta[q].primary_misses++;
+                durer_scene_free(s);
+                continue;
+            }
+            check_bound(L, &ta[SPAWN_CAST], sh, &sh->g, &primary, &h);
+            scale = dr_length(dr_sub(h.point, primary.origin));
+            for (k = 0; k < n->dirs + n->points; k++) {
+                /* the side: of the direction, or of the target seen from the hit */
+                durer_vec3 away = k < n->dirs ? dirs[k] : dr_scale(dirs[k], scale * dist[k - n->dirs]);
+                durer_ray r;
+                durer_status st;
+                if (k < n->dirs) st = durer_spawn_ray(&h, away, &r);
+                else st = durer_spawn_ray_to(&h, dr_add(h.point, away), &r);
+                if (st != DURER_OK) {
+                    ta[SPAWN_CAST].errors++;
+                    continue;
+                }
+                judge(L, ta, sh, s, ids[0], &h, &r, sign_of(dr_dot(away, h.normal)),
+                      sign_of(dr_dot(away, want.normal)), &cache[k]);
+            }
+            for (k = 0; k < n->shadows; k++) shadow_pair(L, ta, sh, a + 1, &h, scale, &shadows[k]);
+            durer_scene_free(s);
+        }
+    else
+        for (a = 0; a < SPAWN_STRUCTURES; a++)
+            for (q = 0; q < SPAWN_QUERIES; q++) t[a][q].primary_misses++;
+    free(dirs);
+    free(dist);
+    free(shadows);
+    free(cache);
+}
+
+/* -------------------------------------------------------------- reports */
+
+static const char spawn_header[] =
+    "family,variant,structure,query,shapes,refused,primary_misses,spawned,ambiguous,thin,errors,wrong_side,rehits,leaks,"
+    "false_misses,shadow_tests,lost_shadows,clear_tests,false_shadows,hits_checked,bound_violations,normal_violations,"
+    "exact_points,ratio_p50,ratio_max\n";
+
+static void add_tally(spawn_tally *to, spawn_tally *from)
+{
+    size_t k;
+    to->shapes += from->shapes, to->refused += from->refused, to->primary_misses += from->primary_misses;
+    to->spawned += from->spawned, to->ambiguous += from->ambiguous, to->errors += from->errors;
+    to->thin += from->thin;
+    to->wrong_side += from->wrong_side, to->rehits += from->rehits, to->leaks += from->leaks;
+    to->false_misses += from->false_misses, to->shadow_tests += from->shadow_tests;
+    to->lost_shadows += from->lost_shadows, to->clear_tests += from->clear_tests;
+    to->false_shadows += from->false_shadows, to->hits_checked += from->hits_checked;
+    to->bound_violations += from->bound_violations, to->exact_points += from->exact_points;
+    to->normal_violations += from->normal_violations;
+    for (k = 0; k < from->ratio.n; k++) lab_stat_add(&to->ratio, from->ratio.v[k]);
+}
+
+void spawn_report(lab *L, const char *family, const char *variant, spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES],
+                  spawn_tally *total)
+{
+    static const char *const queries[SPAWN_QUERIES] = {"cast", "occluded"};
+    spawn_tally variant_total;
+    int a, q;
+    memset(&variant_total, 0, sizeof variant_total);
+    for (a = 0; a < SPAWN_STRUCTURES; a++)
+        for (q = 0; q < SPAWN_QUERIES; q++) {
+            spawn_tally *x = &t[a][q];
+            const char *structure = durer_accel_name((durer_accel)(a + 1));
+            char row[1024], key[160];
+            snprintf(row, sizeof row,
+                     "%s,%s,%s,%s,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%.6g,%.6g\n",
+                     family, variant, structure, queries[q], x->shapes, x->refused, x->primary_misses, x->spawned,
+                     x->ambiguous, x->thin, x->errors, x->wrong_side, x->rehits, x->leaks, x->false_misses, x->shadow_tests,
+                     x->lost_shadows, x->clear_tests, x->false_shadows, x->hits_checked, x->bound_violations,
+                     x->normal_violations, x->exact_points, lab_stat_pct(&x->ratio, 50), lab_stat_max(&x->ratio));
+            snprintf(key, sizeof key, "%s|%s|%s|%s", family, variant, structure, queries[q]);
+            lab_csv_row(L, "spawn", spawn_header, key, row);
+            add_tally(&variant_total, x);
+        }
+    /* shapes, refusals and primary misses once (the first structure's), the rest summed */
+    lab_note(L,
+             "%s %s (all structures, cast and occluded): %ld spawned, %ld ambiguous, %ld too thin, %ld wrong side, %ld re-hits, "
+             "%ld leaks, %ld/%ld lost shadow hits, %ld/%ld false shadows, %ld errors; point_error: %ld hits, %ld "
+             "outside the box, %ld beyond it along the normal, bound/real error p50 %.3g max %.3g (%ld exact "
+             "points); %ld of %ld shapes without a primary hit, %ld refused",
+             family, variant, variant_total.spawned, variant_total.ambiguous, variant_total.thin, variant_total.wrong_side,
+             variant_total.rehits, variant_total.leaks, variant_total.lost_shadows, variant_total.shadow_tests,
+             variant_total.false_shadows, variant_total.clear_tests, variant_total.errors, variant_total.hits_checked,
+             variant_total.bound_violations, variant_total.normal_violations, lab_stat_pct(&variant_total.ratio, 50),
+             lab_stat_max(&variant_total.ratio), variant_total.exact_points, t[0][0].primary_misses, t[0][0].shapes,
+             t[0][0].refused);
+    add_tally(total, &variant_total);
+    lab_stat_free(&variant_total.ratio);
+    shown_wrong_side = shown_rehit = shown_leak = shown_lost = shown_false = shown_bound = 0; /* again per variant */
+}
+
+void spawn_check(lab *L, const char *family, const spawn_tally *x)
+{
+    lab_check(L, x->spawned > 0 && x->hits_checked > 0 && x->shadow_tests > 0 && x->clear_tests > 0,
+              "%s ran: %ld spawned rays, %ld checked hits, %ld shadow and %ld clear segments", family, x->spawned,
+              x->hits_checked, x->shadow_tests, x->clear_tests);
+    lab_check(L, x->errors == 0, "%s: every spawn and query answered (%ld errors)", family, x->errors);
+    lab_check(L, x->wrong_side == 0, "%s: every spawned origin exactly on the side its ray leaves to (%ld not)",
+              family, x->wrong_side);
+    lab_check(L, x->rehits == 0, "%s: 0 re-hits of the spawning primitive (%ld)", family, x->rehits);
+    lab_check(L, x->leaks == 0, "%s: 0 leaks out of closed solids (%ld)", family, x->leaks);
+    lab_check(L, x->lost_shadows == 0, "%s: 0 lost shadow hits (%ld of %ld)", family, x->lost_shadows,
+              x->shadow_tests);
+    lab_check(L, x->false_shadows == 0, "%s: 0 false shadows at a segment's ends (%ld of %ld)", family,
+              x->false_shadows, x->clear_tests);
+    lab_check(L, x->normal_violations == 0,
+              "%s: every exact hit point within dot(|normal|, point_error) of the point along the normal (%ld of "
+              "%ld not)",
+              family, x->normal_violations, x->hits_checked);
+    lab_check(L, x->bound_violations == 0, "%s: every exact hit point inside point +- point_error (%ld of %ld not)",
+              family, x->bound_violations, x->hits_checked);
+}
+
+/* ------------------------------------------------------------ transforms */
+
+void spawn_transform(lab_rng *rng, double scale_exp10, double translate_exp10, double m[16])
+{
+    double rot[9], scale[3];
+    durer_vec3 shift;
+    int i, j;
+    lab_rotation(rng, rot);
+    do /* durer refuses a condition number above 2^40 (durer_scene_add_instance) */
+        for (j = 0; j < 3; j++) scale[j] = lab_log_uniform(rng, -scale_exp10, scale_exp10);
+    while (fmax(scale[0], fmax(scale[1], scale[2])) > 0x1p39 * fmin(scale[0], fmin(scale[1], scale[2])));
+    shift = lab_unit_vector(rng);
+    shift = dr_scale(shift, lab_log_uniform(rng, 0, translate_exp10));
+    for (i = 0; i < 3; i++) {
+        for (j = 0; j < 3; j++) m[4 * i + j] = rot[3 * i + j] * scale[j];
+        m[4 * i + 3] = dr_axis(shift, i);
+    }
+    m[12] = m[13] = m[14] = 0;
+    m[15] = 1;
+}
