@@ -250,16 +250,27 @@ typedef struct shadow_draw {
     int near_target;  /* the blocker near Q, else near the hit */
 } shadow_draw;
 
+/* Where a shadow segment must find a blocker: up to 1 - 1e-12 of the way
+ * to its target, whatever tmax the spawn chose (so that a tmax cut short is
+ * seen); blockers closer to the target are within its rounding. */
+#define SEGMENT_END (1 - 1e-12)
+
 /* One segment r from h toward hq: occluded by B in scene `full` (ids: P, B,
- * Q) when the exact segment meets B; clear in scene `clear` (ids: P, Q) when
- * the exact segment meets neither P nor Q. */
+ * Q) when the exact segment meets B before SEGMENT_END; clear in scene
+ * `clear` (ids: P, Q) when the exact segment (r's own tmax) meets neither P
+ * nor Q -- for a segment between two hits (`between`), Q found is wrong
+ * whatever the exact answer: neither surface may be found again. */
 static void judge_segment(lab *L, spawn_tally t[SPAWN_QUERIES], const spawn_shape *sh, const durer_hit *h,
-                          const durer_ray *r, const or_shape *b, const or_shape *q, const durer_scene *full,
-                          const uint32_t full_ids[3], const durer_scene *clear, const uint32_t clear_ids[3])
+                          const durer_ray *r, int between, const or_shape *b, const or_shape *q,
+                          const durer_scene *full, const uint32_t full_ids[3], const durer_scene *clear,
+                          const uint32_t clear_ids[3])
 {
-    or_answer want_b = or_shape_cast(r, b), want_p = or_shape_cast(r, &sh->g), want_q = or_shape_cast(r, q);
+    durer_ray whole = *r;
+    or_answer want_b, want_p = or_shape_cast(r, &sh->g), want_q = or_shape_cast(r, q);
     durer_hit got_hit;
     int got, occ, k;
+    whole.tmax = SEGMENT_END;
+    want_b = or_shape_cast(&whole, b);
     if (want_b.hit == 1 && !want_b.boundary) {
         for (k = 0; k < SPAWN_QUERIES; k++) t[k].shadow_tests++;
         got = durer_cast(full, r, &got_hit);
@@ -280,7 +291,7 @@ static void judge_segment(lab *L, spawn_tally t[SPAWN_QUERIES], const spawn_shap
             show(L, &shown_lost, "lost shadow hit (occluded)", sh, h, r, NULL);
         }
     }
-    if (want_p.hit != 1 && want_q.hit != 1 && !want_p.boundary && !want_q.boundary) {
+    if (want_p.hit != 1 && !want_p.boundary && (between || (want_q.hit != 1 && !want_q.boundary))) {
         for (k = 0; k < SPAWN_QUERIES; k++) t[k].clear_tests++;
         got = durer_cast(clear, r, &got_hit);
         occ = durer_occluded(clear, r);
@@ -331,7 +342,7 @@ static void shadow_pair(lab *L, spawn_tally t[SPAWN_QUERIES], const spawn_shape 
             t[SPAWN_CAST].errors++;
         else
             for (k = 0; k < 2; k++)
-                judge_segment(L, t, sh, h, &rays[k], &shapes[0], &shapes[1], full, full_ids, clear, clear_ids);
+                judge_segment(L, t, sh, h, &rays[k], k, &shapes[0], &shapes[1], full, full_ids, clear, clear_ids);
     }
     durer_scene_free(full);
     durer_scene_free(clear);
