@@ -257,16 +257,18 @@ typedef struct shadow_draw {
 
 /* One segment r from h toward hq: occluded by B in scene `full` (ids: P, B,
  * Q) when the exact segment meets B before SEGMENT_END; clear in scene
- * `clear` (ids: P, Q) when the exact segment (r's own tmax) meets neither P
- * nor Q -- for a segment between two hits (`between`), Q found is wrong
- * whatever the exact answer: neither surface may be found again. */
+ * `clear` when the exact segment (r's own tmax) does not meet P.  For a
+ * segment between two hits (`between`) `clear` holds P and Q (ids: P, Q),
+ * and Q found is wrong whatever the exact answer: neither surface may be
+ * found again.  A segment to hq's point (taken as exact, on Q within its
+ * error) may find Q, so its `clear` holds P alone. */
 static void judge_segment(lab *L, spawn_tally t[SPAWN_QUERIES], const spawn_shape *sh, const durer_hit *h,
                           const durer_ray *r, int between, const or_shape *b, const or_shape *q,
                           const durer_scene *full, const uint32_t full_ids[3], const durer_scene *clear,
                           const uint32_t clear_ids[3])
 {
     durer_ray whole = *r;
-    or_answer want_b, want_p = or_shape_cast(r, &sh->g), want_q = or_shape_cast(r, q);
+    or_answer want_b, want_p = or_shape_cast(r, &sh->g);
     durer_hit got_hit;
     int got, occ, k;
     whole.tmax = SEGMENT_END;
@@ -291,16 +293,17 @@ static void judge_segment(lab *L, spawn_tally t[SPAWN_QUERIES], const spawn_shap
             show(L, &shown_lost, "lost shadow hit (occluded)", sh, h, r, NULL);
         }
     }
-    if (want_p.hit != 1 && !want_p.boundary && (between || (want_q.hit != 1 && !want_q.boundary))) {
+    if (want_p.hit != 1 && !want_p.boundary) {
         for (k = 0; k < SPAWN_QUERIES; k++) t[k].clear_tests++;
         got = durer_cast(clear, r, &got_hit);
         occ = durer_occluded(clear, r);
         if (got < 0) t[SPAWN_CAST].errors++;
         else if (got == DURER_HIT) {
-            char extra[96];
+            char extra[320];
             t[SPAWN_CAST].false_shadows++;
-            snprintf(extra, sizeof extra, "; found %s at t %a", got_hit.object_id == clear_ids[0] ? "P" : "Q",
-                     got_hit.t);
+            snprintf(extra, sizeof extra, "; found %s at t %a (%s); Q %s %s %s",
+                     got_hit.object_id == clear_ids[0] ? "P" : "Q", got_hit.t, between ? "between" : "to",
+                     lab_hex(q->v[0]), lab_hex(q->v[1]), lab_hex(q->v[2]));
             show(L, &shown_false, "false shadow (cast)", sh, h, r, extra);
         }
         if (occ < 0) t[SPAWN_OCCLUDED].errors++;
@@ -312,7 +315,7 @@ static void judge_segment(lab *L, spawn_tally t[SPAWN_QUERIES], const spawn_shap
 }
 
 static void shadow_pair(lab *L, spawn_tally t[SPAWN_QUERIES], const spawn_shape *sh, int accel, const durer_hit *h,
-                        double scale, const shadow_draw *d)
+                        double scale, const shadow_draw *d, const durer_scene *alone, const uint32_t alone_ids[3])
 {
     durer_vec3 w = dr_dot(d->w, h->normal) < 0 ? dr_neg(d->w) : d->w;
     double len = d->length * scale, at = d->near_target ? len * (1 - d->gap) : len * d->gap, width;
@@ -342,7 +345,8 @@ static void shadow_pair(lab *L, spawn_tally t[SPAWN_QUERIES], const spawn_shape 
             t[SPAWN_CAST].errors++;
         else
             for (k = 0; k < 2; k++)
-                judge_segment(L, t, sh, h, &rays[k], k, &shapes[0], &shapes[1], full, full_ids, clear, clear_ids);
+                judge_segment(L, t, sh, h, &rays[k], k, &shapes[0], &shapes[1], full, full_ids, k ? clear : alone,
+                              k ? clear_ids : alone_ids);
     }
     durer_scene_free(full);
     durer_scene_free(clear);
@@ -436,7 +440,7 @@ void spawn_shape_run(lab *L, const spawn_shape *sh, lab_rng *rng, const spawn_si
                 judge(L, ta, sh, s, ids[0], &h, &r, sign_of(dr_dot(away, h.normal)),
                       sign_of(dr_dot(away, want.normal)), &cache[k]);
             }
-            for (k = 0; k < n->shadows; k++) shadow_pair(L, ta, sh, a + 1, &h, scale, &shadows[k]);
+            for (k = 0; k < n->shadows; k++) shadow_pair(L, ta, sh, a + 1, &h, scale, &shadows[k], s, ids);
             durer_scene_free(s);
         }
     else
