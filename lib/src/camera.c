@@ -17,6 +17,8 @@ static const char *camera_problem(const durer_camera *c)
     w = dr_normalize(c->direction);
     if (dr_length(c->direction) == 0 || !dr_finite3(w)) return "direction must be non-zero";
     r = dr_cross(w, dr_normalize(c->up));
+    /* |w x up| < 1e-12: up within 1e-12 radians of the view direction, too
+     * close to it for the basis (right = w x up) to mean anything */
     if (dr_length(r) < 1e-12) return "up must be non-zero and not parallel to direction";
     if (c->kind == DURER_CAMERA_PERSPECTIVE && !(c->fov_degrees > 0 && c->fov_degrees < 180))
         return "fov_degrees must be in (0, 180)";

@@ -64,6 +64,28 @@ int dr_object_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, doub
     return 1;
 }
 
+/* How far along the child's ray its origin o' = M^-1 o (computed with the
+ * stored inverse, itself rounded) may lie from the exact M^-1 o, in units
+ * of the child's t: the residual M o' - o (computed, plus its rounding)
+ * mapped back by |M^-1| (the stored inverse's, 2^-9 wider: commit keeps
+ * only inverses with M M^-1 = I to 2^-10), then pbrt's dot(|d'|, e) /
+ * |d'|^2.  A child hit that is not beyond tmin by this much could be the
+ * mapping's rounding (a spawned ray finding its own transformed surface)
+ * and is refused.  Computed once the child reports a hit. */
+double dr_instance_origin_slack(const dr_instance *in, const dr_ray *r, const dr_ray *local)
+{
+    durer_vec3 back, eb, res, eo, ad = dr_abs3(local->d);
+    const double *v = in->inv;
+    double slack;
+    dr_mat_point_error(in->m, local->o, dr_v3(0, 0, 0), &back, &eb);
+    res = dr_add(dr_scale(dr_abs3(dr_sub(back, r->o)), 1 + DR_ROUNDOFF), eb);
+    eo = dr_v3(fabs(v[0]) * res.x + fabs(v[1]) * res.y + fabs(v[2]) * res.z,
+               fabs(v[4]) * res.x + fabs(v[5]) * res.y + fabs(v[6]) * res.z,
+               fabs(v[8]) * res.x + fabs(v[9]) * res.y + fabs(v[10]) * res.z);
+    slack = dr_bound_up(dr_dot(ad, eo) * (1 + 0x1p-9) / dr_dot(local->d, local->d));
+    return slack >= 0 && slack < INFINITY ? slack : 0; /* a direction past what |d'|^2 holds: none */
+}
+
 /* Through an instance: map the ray in, intersect the child group, map the
  * normal back out by M^-T.  With DURER_TRANSFORM_NORMALIZED (the lecture's
  * option 2) the object-space direction is normalised and t rescaled.  The
@@ -84,7 +106,15 @@ static int instance_intersect(const durer_scene *s, uint32_t id, const dr_ray *r
         dr_ray_setup(&local, local.o, dr_scale(local.d, 1.0 / len));
     }
     if (pow2 == 1 && len == 1) {
+        dr_hit first = *h;
         if (!dr_group_intersect(s, in->child, &local, tmin, tmax, h, any)) return 0;
+        if (tmin > -INFINITY) {
+            double slack = dr_instance_origin_slack(in, r, &local);
+            if (!(h->t > tmin + slack)) {
+                *h = first;
+                if (!dr_group_intersect(s, in->child, &local, tmin + slack, tmax, h, any)) return 0;
+            }
+        }
     } else {
         /* Every local t whose world t (rounded) is below tmax is below
          * tmax pow2 len exactly, so below that product rounded up: a hit at
@@ -96,11 +126,21 @@ static int instance_intersect(const durer_scene *s, uint32_t id, const dr_ray *r
          * that (a direction of 1e-308 scaled up by 1e308) would be refused
          * below and hide the hits behind it, which any-hit queries see. */
         double edge = DBL_MAX * pow2 * len, t, local_t;
+        int slack_due = tmin > -INFINITY; /* origin_slack, at the first hit */
         dr_hit first = *h;
         if (lo < -edge) lo = -edge;
         if (hi > edge) hi = edge;
         for (;;) {
             if (!dr_group_intersect(s, in->child, &local, lo, hi, h, any)) return 0;
+            if (slack_due) {
+                double slack = dr_instance_origin_slack(in, r, &local);
+                slack_due = 0;
+                if (!(h->t > lo + slack)) {
+                    *h = first;
+                    lo += slack;
+                    continue;
+                }
+            }
             t = h->t / len / pow2;
             if (t > tmin && t < tmax) break;
             local_t = h->t;

@@ -25,18 +25,15 @@ static const durer_material *material_at(const durer_scene *s, uint32_t id, dure
     return &m->phong;
 }
 
-/* Shadow rays start a little off the surface: a fixed relative offset,
- * scaled by the size of the coordinates (see docs/accuracy.md). */
-static int in_shadow(const durer_scene *s, durer_vec3 p, durer_vec3 n, durer_vec3 l, double dist)
+/* Shadow rays leave the surface by the spawn API (spawn.c): off the hit by
+ * its own error bound, toward a point light (stopping short of it) or
+ * along a directional light's reverse; a hit the API refuses casts none. */
+static int in_shadow(const durer_scene *s, const durer_hit *hit, const durer_light_info *li, durer_vec3 l)
 {
-    double scale = fabs(p.x) > fabs(p.y) ? fabs(p.x) : fabs(p.y);
     durer_ray r;
-    if (fabs(p.z) > scale) scale = fabs(p.z);
-    r.origin = dr_add(p, dr_scale(n, 1e-9 * (1 + scale)));
-    r.direction = l;
-    r.tmin = 0;
-    r.tmax = dist;
-    return durer_occluded(s, &r) == DURER_HIT;
+    durer_status st = li->kind == DURER_LIGHT_DIRECTIONAL ? durer_spawn_ray(hit, l, &r)
+                                                          : durer_spawn_ray_to(hit, li->position, &r);
+    return st == DURER_OK && durer_occluded(s, &r) == DURER_HIT;
 }
 
 durer_color dr_shade(const durer_scene *s, const durer_ray *ray, const durer_hit *hit, int shadows)
@@ -64,7 +61,7 @@ durer_color dr_shade(const durer_scene *s, const durer_ray *ray, const durer_hit
         }
         ndotl = dr_dot(n, l);
         if (ndotl <= 0) continue;
-        if (shadows && in_shadow(s, hit->point, n, l, dist)) continue;
+        if (shadows && in_shadow(s, hit, li, l)) continue;
         if (m->specular.r != 0 || m->specular.g != 0 || m->specular.b != 0) {
             durer_vec3 r = dr_sub(dr_scale(n, 2 * ndotl), l);
             double rv = dr_dot(r, v);

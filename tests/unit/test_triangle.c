@@ -256,7 +256,9 @@ static void test_huge_triangle_normal(void **state)
         assert_int_equal(durer_scene_add_mesh(s, DURER_ROOT_GROUP, v, 3, idx, 1, DURER_DEFAULT_MATERIAL, NULL),
                          DURER_OK);
         assert_int_equal(durer_scene_commit(s), DURER_OK);
-        r.tmin = -4.625;
+        /* no tmin: its t (0) is within every kernel's error bound (the far
+         * vertices make it ~1e283), which refuses it above any finite tmin */
+        r.tmin = -INFINITY;
         if (durer_cast(s, &r, &h) == DURER_HIT) {
             hits++; /* the geometric normal, of the winding */
             assert_close(h.normal.x, (double)(nx / len), 1e-12, 1e-15);

@@ -128,14 +128,19 @@ static int box_slabs(const durer_scene *s, const dr_aabb *b, const dr_ray *r, sl
     return slabs(slab, r, b->lo, b->hi, g) && g->t0 <= g->t1;
 }
 
+/* A slab's t, (lo - o) times 1/d (or over d), is within gamma(3) |t| of
+ * the exact one (its sign is exact): t is surely beyond tmin when beyond it
+ * by that much. */
+static int slab_t_beyond(double t, double tmin) { return t > tmin + dr_gamma(3) * fabs(t); }
+
 static int box_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax, dr_hit *h)
 {
     slab_range g;
     if (!box_slabs(s, &o->u.box, r, &g)) return 0;
-    if (g.t0 > tmin && g.t0 < tmax && g.a0 >= 0) {
+    if (slab_t_beyond(g.t0, tmin) && g.t0 < tmax && g.a0 >= 0) {
         h->t = g.t0;
         h->n = slab_normal(r, g.a0, -1);
-    } else if (g.t1 > tmin && g.t1 < tmax && g.a1 >= 0) {
+    } else if (slab_t_beyond(g.t1, tmin) && g.t1 < tmax && g.a1 >= 0) {
         h->t = g.t1;
         h->n = slab_normal(r, g.a1, 1);
     } else {
@@ -159,6 +164,8 @@ static int box_spans(const durer_scene *s, const dr_object *o, const dr_ray *r, 
     span.in.leaf = span.out.leaf = (uint32_t)(o - s->objects);
     box_surface(&o->u.box, r, g.t0, span.in.n, &span.in.p, &span.in.perr);
     box_surface(&o->u.box, r, g.t1, span.out.n, &span.out.p, &span.out.perr);
+    span.in.terr = dr_gamma(3) * fabs(g.t0);
+    span.out.terr = dr_gamma(3) * fabs(g.t1);
     return dr_spans_push(out, &span);
 }
 

@@ -252,6 +252,7 @@ static int mesh_spans(const durer_scene *s, const dr_object *o, const dr_ray *r,
         cross.in.n = dr_triangle_normal(v0, v1, v2);
         cross.in.leaf = leaf;
         dr_triangle_surface(v0, v1, v2, u, v, &cross.in.p, &cross.in.perr);
+        cross.in.terr = dr_triangle_t_error(r, v0, v1, v2, t);
         cross.out = cross.in;
         dn = dr_dot(r->d, cross.in.n);
         if (dn == 0) continue; /* in the triangle's plane: no crossing */

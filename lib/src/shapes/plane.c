@@ -40,6 +40,20 @@ void dr_plane_surface(durer_vec3 n, double d, const dr_ray *r, double t, durer_v
     *perr = dr_bound_up3(dr_scale(an, k));
 }
 
+double dr_plane_t_error(durer_vec3 n, double d, const dr_ray *r, double t)
+{
+    durer_vec3 an = dr_abs3(n);
+    double den = dr_dot(n, r->d), eden = dr_gamma(3) * dr_dot(an, dr_abs3(r->d));
+    double enum_ = dr_gamma(4) * (fabs(d) + dr_dot(an, dr_abs3(r->o)));
+    if (!(fabs(den) > eden)) return INFINITY;
+    return dr_bound_up((enum_ + fabs(t) * eden) / (fabs(den) - eden) + dr_gamma(1) * fabs(t));
+}
+
+int dr_plane_surely_beyond(durer_vec3 n, double d, const dr_ray *r, double t, double tmin)
+{
+    return !(tmin > -INFINITY) || t > tmin + dr_plane_t_error(n, d, r, t);
+}
+
 static int plane_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax,
                            dr_hit *h)
 {
@@ -48,7 +62,7 @@ static int plane_intersect(const durer_scene *s, const dr_object *o, const dr_ra
     (void)s;
     if (denom == 0) return 0; /* parallel, even when lying in the plane */
     t = (p->d - dr_dot(p->n, r->o)) / denom;
-    if (!(t > tmin && t < tmax)) return 0;
+    if (!(t > tmin && t < tmax) || !dr_plane_surely_beyond(p->n, p->d, r, t, tmin)) return 0;
     h->t = t;
     h->n = p->n;
     h->u = h->v = 0;
@@ -68,13 +82,16 @@ static int plane_spans(const durer_scene *s, const dr_object *o, const dr_ray *r
     span.in.t = -INFINITY;
     span.out.t = INFINITY;
     span.in.p = span.out.p = span.in.perr = span.out.perr = dr_v3(INFINITY, INFINITY, INFINITY); /* unbounded ends */
+    span.in.terr = span.out.terr = 0;
     if (denom == 0) {
         if (!(side < 0)) return 0;
     } else if (denom < 0) {
         span.in.t = -side / denom; /* entering */
+        span.in.terr = dr_plane_t_error(p->n, p->d, r, span.in.t);
         dr_plane_surface(p->n, p->d, r, span.in.t, &span.in.p, &span.in.perr);
     } else {
         span.out.t = -side / denom; /* leaving */
+        span.out.terr = dr_plane_t_error(p->n, p->d, r, span.out.t);
         dr_plane_surface(p->n, p->d, r, span.out.t, &span.out.p, &span.out.perr);
     }
     return dr_spans_push(out, &span);

@@ -110,7 +110,7 @@ static int polygon_intersect(const durer_scene *s, const dr_object *o, const dr_
     (void)s;
     if (denom == 0) return 0;
     t = (p->d - dr_dot(p->normal, r->o)) / denom;
-    if (!(t > tmin && t < tmax)) return 0;
+    if (!(t > tmin && t < tmax) || !dr_plane_surely_beyond(p->normal, p->d, r, t, tmin)) return 0;
     q = dr_add(r->o, dr_scale(r->d, t));
     if (!inside_even_odd(p, dr_axis(q, i), dr_axis(q, j), i, j)) return 0;
     h->t = t;

@@ -18,6 +18,7 @@ typedef struct dr_boundary {
     durer_vec3 n;
     uint32_t leaf;
     durer_vec3 p, perr; /* the surface point and its bound, as dr_hit's */
+    double terr;        /* a bound on |t - the exact crossing's t| (+inf: unknown); CSG refuses t within it of tmin */
 } dr_boundary;
 typedef struct dr_span {
     dr_boundary in, out;
@@ -89,6 +90,15 @@ int dr_triangle_hit(const dr_methods *m, const dr_ray *r, durer_vec3 v0, durer_v
 void dr_triangle_surface(durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double u, double v, durer_vec3 *p,
                          durer_vec3 *perr);
 void dr_plane_surface(durer_vec3 n, double d, const dr_ray *r, double t, durer_vec3 *p, durer_vec3 *perr);
+/* Whether t = (d - n.o) / n.d on the plane n.P = d is surely beyond tmin:
+ * the numerator within gamma(4) (|d| + |n|.|o|), the denominator within
+ * gamma(3) |n|.|d|; a plane too edge-on to tell n.d's sign is uncertain.
+ * Planes and polygons refuse a t it does not pass. */
+int dr_plane_surely_beyond(durer_vec3 n, double d, const dr_ray *r, double t, double tmin);
+/* That bound on |t - t*| itself (+inf when edge-on), and the triangle's
+ * (triangle.c: against its plane, for methods without a bound of their own). */
+double dr_plane_t_error(durer_vec3 n, double d, const dr_ray *r, double t);
+double dr_triangle_t_error(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double t);
 /* The geometric normal (v1-v0)x(v2-v0), any length; when rounding has
  * cancelled most of it (one vertex far from the other two), the same vector
  * from the vertex opposite the longest edge. */

@@ -103,14 +103,48 @@ static void sphere_surface(const dr_sphere *sp, const dr_ray *r, double t, durer
     *perr = dr_bound_up3(dr_add(dr_scale(dr_abs3(w), dr_gamma(5) * (1 + dr_gamma(1))), dr_scale(dr_abs3(*p), dr_gamma(1))));
 }
 
+/* Which roots can lie beyond tmin, decided at the ray's point f = o + tmin d
+ * - c (o itself for tmin 0) by the signs of g = f.f - r^2 (outside: both
+ * roots ahead or both behind; inside: only the exit ahead) and of b = f.d
+ * (approaching or leaving the centre), each compared with its error bound
+ * (f within gamma(3) (|o| + |c| + |tmin d|) per axis, g within gamma(4)
+ * (f.f + r^2) plus f's error through 2 |f|, b within gamma(3) |f|.|d| plus
+ * f's error through |d|): a root nearer tmin than those errors can tell is
+ * refused, so a ray spawned off the sphere does not find it again.
+ * Returns 2 (either root), 1 (only the second), 0 (none). */
+static int roots_ahead(const dr_sphere *sp, const dr_ray *r, double tmin)
+{
+    durer_vec3 d, f, ef, af, ad;
+    double g, eg, b, eb;
+    int e;
+    if (!(tmin > -INFINITY)) return 2;
+    d = dr_unit_pow2(r->d, &e); /* b's sign only: d 2^-e cannot overflow */
+    f = dr_sub(r->o, sp->c);
+    ef = dr_add(dr_add(dr_abs3(r->o), dr_abs3(sp->c)), tmin != 0 ? dr_abs3(dr_scale(r->d, tmin)) : dr_v3(0, 0, 0));
+    if (tmin != 0) f = dr_add(f, dr_scale(r->d, tmin));
+    ef = dr_scale(ef, dr_gamma(3));
+    af = dr_abs3(f), ad = dr_abs3(d);
+    g = dr_dot(f, f) - sp->r * sp->r;
+    eg = dr_gamma(4) * (dr_dot(f, f) + sp->r * sp->r) + 2 * dr_dot(af, ef) * (1 + dr_gamma(2)) + dr_dot(ef, ef) * 2;
+    b = dr_dot(f, d);
+    eb = dr_gamma(3) * dr_dot(af, ad) + dr_dot(ef, ad) * (1 + dr_gamma(2));
+    if (!isfinite(eg) || !isfinite(eb)) return 2; /* beyond what the bounds can say: as computed */
+    eg = dr_bound_up(eg), eb = dr_bound_up(eb);
+    if (g < -eg) return 1;         /* surely inside: only the exit is ahead */
+    if (g > eg) return b > eb ? 0 : 2; /* surely outside: leaving, nothing ahead */
+    return b < -eb ? 1 : 0;        /* on the surface, as far as can be told: only a surely inward ray's exit */
+}
+
 static int sphere_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax,
                             dr_hit *h)
 {
     const dr_sphere *sp = &o->u.sphere;
     double t0, t1, t;
+    int ahead;
     if (!sphere_roots(s, sp, r, &t0, &t1)) return 0;
-    if (t0 > tmin && t0 < tmax) t = t0;
-    else if (t1 > tmin && t1 < tmax) t = t1;
+    ahead = roots_ahead(sp, r, tmin);
+    if (ahead == 2 && t0 > tmin && t0 < tmax) t = t0;
+    else if (ahead >= 1 && t1 > tmin && t1 < tmax) t = t1;
     else return 0;
     h->t = t;
     h->n = sphere_normal(sp, r, t);
@@ -118,6 +152,25 @@ static int sphere_intersect(const durer_scene *s, const dr_object *o, const dr_r
     h->prim = 0;
     sphere_surface(sp, r, t, &h->p, &h->perr);
     return 1;
+}
+
+/* A bound on |t - t*| for a root t of g(t) = |f + t d|^2 - r^2 (f = o - c):
+ * with E >= |g(t)| (the computed value plus its rounding) and g' = 2 d.q
+ * (q = f + t d) known to within eg', g' stays above half its lower bound
+ * L = |g'| - eg' over [t - delta, t + delta] for delta <= L / (4 a), so a
+ * root lies within delta = 2 E / L; beyond that (a tangent ray) it is
+ * unknown (+inf).  Only CSG spans need it (sphere_intersect decides at
+ * tmin, roots_ahead). */
+static double root_error(const dr_sphere *sp, const dr_ray *r, double t)
+{
+    durer_vec3 f = dr_sub(r->o, sp->c), q = dr_add(f, dr_scale(r->d, t)), aq = dr_abs3(q), ad = dr_abs3(r->d);
+    durer_vec3 eq = dr_scale(dr_add(dr_abs3(f), dr_abs3(dr_scale(r->d, t))), dr_gamma(3));
+    double g = dr_dot(q, q) - sp->r * sp->r, a = dr_dot(r->d, r->d) * (1 + dr_gamma(3));
+    double e = fabs(g) + dr_gamma(4) * (dr_dot(q, q) + sp->r * sp->r) + 2 * dr_dot(aq, eq) + dr_dot(eq, eq);
+    double low = 2 * fabs(dr_dot(r->d, q)) - 2 * (dr_gamma(3) * dr_dot(ad, aq) + dr_dot(ad, eq)), delta;
+    if (!(low > 0) || !isfinite(e) || !isfinite(a)) return INFINITY;
+    delta = dr_bound_up(2 * e / low);
+    return delta <= low / (4 * a) ? delta : INFINITY;
 }
 
 /* One span between the roots; a tangent line gives an empty span [t, t]. */
@@ -135,6 +188,8 @@ static int sphere_spans(const durer_scene *s, const dr_object *o, const dr_ray *
     span.out.leaf = span.in.leaf;
     sphere_surface(sp, r, t0, &span.in.p, &span.in.perr);
     sphere_surface(sp, r, t1, &span.out.p, &span.out.perr);
+    span.in.terr = root_error(sp, r, t0);
+    span.out.terr = root_error(sp, r, t1);
     return dr_spans_push(out, &span);
 }
 

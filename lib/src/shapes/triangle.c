@@ -69,6 +69,37 @@ static int tri_watertight(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_v
 #define TM_T(r, t) (t)
 #include "shapes/triangle_methods.h"
 
+/* A bound on |t - t*| for the methods without a bound of their
+ * own (Moller-Trumbore, the plane methods, every float kernel): against
+ * t_p = N.(v0 - o) / N.d of the exact triangle's plane, computed in double
+ * with bounds on its numerator and denominator (N = e1 x e2 from edges each
+ * rounded once: gamma(4) per product; dot products: gamma(4) with the
+ * rounding of v0 - o).  |t - t*| <= |t - t_p| + |t_p - t*|; a plane seen
+ * too edge-on to tell N.d's sign is uncertain too. */
+double dr_triangle_t_error(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double t)
+{
+    durer_vec3 e1, e2, n, en, w, an, aw, ad;
+    double num, den, enum_, eden, tp, et;
+    e1 = dr_sub(v1, v0), e2 = dr_sub(v2, v0), n = dr_cross(e1, e2), w = dr_sub(v0, r->o);
+    en = dr_scale(dr_add(dr_abs3(dr_mul(dr_v3(e1.y, e1.z, e1.x), dr_v3(e2.z, e2.x, e2.y))),
+                         dr_abs3(dr_mul(dr_v3(e1.z, e1.x, e1.y), dr_v3(e2.y, e2.z, e2.x)))),
+                  dr_gamma(4));
+    an = dr_abs3(n), aw = dr_abs3(w), ad = dr_abs3(r->d);
+    num = dr_dot(n, w);
+    den = dr_dot(n, r->d);
+    enum_ = dr_gamma(4) * dr_dot(an, aw) + (1 + dr_gamma(2)) * dr_dot(en, aw);
+    eden = dr_gamma(3) * dr_dot(an, ad) + (1 + dr_gamma(2)) * dr_dot(en, ad);
+    if (!(fabs(den) > eden) || !isfinite(enum_)) return INFINITY;
+    tp = num / den;
+    et = fabs(t - tp) * (1 + dr_gamma(1)) + (enum_ + fabs(tp) * eden) / (fabs(den) - eden) + dr_gamma(1) * fabs(tp);
+    return dr_bound_up(et);
+}
+
+static int surely_beyond(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double t, double tmin)
+{
+    return !(tmin > -INFINITY) || t > tmin + dr_triangle_t_error(r, v0, v1, v2, t);
+}
+
 int dr_triangle_hit(const dr_methods *m, const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double tmin,
                     double tmax, double *t, double *u, double *v)
 {
@@ -95,6 +126,7 @@ int dr_triangle_hit(const dr_methods *m, const dr_ray *r, durer_vec3 v0, durer_v
         *t = ldexp(*t, -e);
         hit = *t > tmin && *t < tmax;
     }
+    if (hit && !surely_beyond(rs, v0, v1, v2, e ? ldexp(*t, e) : *t, lo)) return 0;
     /* Degenerate: never hit (its det may round to non-zero).  And whatever
      * overflowed on the way, a hit has finite barycentrics. */
     return hit && !dr_triangle_flat(v0, v1, v2) && isfinite(*u) && isfinite(*v);

@@ -42,6 +42,9 @@ static void shearf_setup(dr_shearf *s, const dr_ray *r, const dr_rayf *fr)
         ew = (float)((double)bx * ay - (double)by * ax); \
     } while (0)
 #define WT_FLAT(p0, p1, p2) 0
+#define WT_GAMMA(n) dr_gamma_f(n)
+#define WT_ABS fabsf
+#define WT_MAX3(a, b, c) fmaxf(a, fmaxf(b, c))
 #include "shapes/watertight_body.h"
 
 /* Moller-Trumbore and the two plane methods in float, from triangle.c's

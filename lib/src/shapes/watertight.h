@@ -12,6 +12,7 @@
 #include "scene.h"
 #include "shapes/shape.h"
 #include "vec.h"
+#include "error_bound.h"
 
 /* Inlined even where compilers would not (the mesh BVH's leaf loops). */
 #if defined(__GNUC__)
@@ -74,6 +75,9 @@ static inline double dr_exact_sign_det2(double a, double b, double c, double d)
 /* a degenerate triangle's det can round to non-zero; it has no normal */
 #define WT_FLAT(p0, p1, p2) \
     dr_triangle_flat(dr_v3(p0[0], p0[1], p0[2]), dr_v3(p1[0], p1[1], p1[2]), dr_v3(p2[0], p2[1], p2[2]))
+#define WT_GAMMA(n) dr_gamma(n)
+#define WT_ABS fabs
+#define WT_MAX3(a, b, c) fmax(a, fmax(b, c))
 #include "shapes/watertight_body.h"
 
 #endif

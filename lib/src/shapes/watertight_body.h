@@ -10,6 +10,7 @@
  *   WT_EXACT(eu, ev, ew, ax, ay, bx, by, cx, cy)  the fallback when an edge
  *              function rounded to 0: the paper's higher precision
  *   WT_FLAT(p0, p1, p2)  1 for a degenerate triangle (never hit)
+ *   WT_GAMMA(n)  Higham's gamma(n) of WT_REAL (error_bound.h)
  * No include guard; the macros are undefined at the end.
  *
  * Shear and scale so the ray runs along +z from the origin, then three 2D
@@ -18,7 +19,10 @@
  * Rounding is monotonic, so a rounded edge function has the exact sign or
  * is 0; a 0 is recomputed by WT_EXACT, and a value that stays 0 counts as
  * inside.  p0, p1, p2 point at x, y, z of each vertex; a hit has WT_T(t)
- * in (tmin, tmax). */
+ * in (tmin, tmax), and t further than its own error bound beyond tmin
+ * (pbrt-v4's deltaT: the rounding of the translated and sheared vertices,
+ * of the edge functions and of their weighted sum; docs/accuracy.md), so
+ * that a ray spawned off the triangle does not find it again. */
 DR_FORCE_INLINE int WT_NAME(const WT_SHEAR *s, const WT_REAL *p0, const WT_REAL *p1, const WT_REAL *p2, double tmin,
                             double tmax, WT_REAL *t, WT_REAL *u, WT_REAL *v)
 {
@@ -36,6 +40,17 @@ DR_FORCE_INLINE int WT_NAME(const WT_SHEAR *s, const WT_REAL *p0, const WT_REAL 
     tt = (eu * (s->sz * az) + ev * (s->sz * bz) + ew * (s->sz * cz)) / det;
     if (!((int)(WT_T(s, tt) > tmin) & (int)(WT_T(s, tt) < tmax))) return 0;
     if (WT_FLAT(p0, p1, p2)) return 0;
+    {
+        /* pbrt's bound, with the z terms of the x and y shear unscaled (d
+         * has any length here; |sx|, |sy| <= 1) and the scaled z for t */
+        WT_REAL mz = WT_MAX3(WT_ABS(az), WT_ABS(bz), WT_ABS(cz)), mzt = WT_ABS(s->sz) * mz;
+        WT_REAL mx = WT_MAX3(WT_ABS(ax), WT_ABS(bx), WT_ABS(cx)), my = WT_MAX3(WT_ABS(ay), WT_ABS(by), WT_ABS(cy));
+        WT_REAL dx = WT_GAMMA(5) * (mx + mz), dy = WT_GAMMA(5) * (my + mz), dz = WT_GAMMA(3) * mzt;
+        WT_REAL de = 2 * (WT_GAMMA(2) * mx * my + dy * mx + dx * my);
+        WT_REAL me = WT_MAX3(WT_ABS(eu), WT_ABS(ev), WT_ABS(ew));
+        WT_REAL dt = 3 * (WT_GAMMA(3) * me * mzt + de * mzt + dz * me) / WT_ABS(det);
+        if (!(WT_T(s, tt) > tmin + WT_T(s, dt) * (1 + 0x1p-20))) return 0;
+    }
     *t = tt;
     *u = ev / det;
     *v = ew / det;
@@ -48,3 +63,6 @@ DR_FORCE_INLINE int WT_NAME(const WT_SHEAR *s, const WT_REAL *p0, const WT_REAL 
 #undef WT_T
 #undef WT_EXACT
 #undef WT_FLAT
+#undef WT_GAMMA
+#undef WT_ABS
+#undef WT_MAX3

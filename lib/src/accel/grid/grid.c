@@ -51,6 +51,8 @@ static void choose_resolution(dr_grid *g, const durer_box *bounds, size_t n)
         if (ext[k] > largest) largest = ext[k];
     }
     if (largest <= 0) largest = 1;
+    /* A flat axis (a planar scene) is padded to 1e-3 of the largest extent,
+     * so that its cells have a width the walk can step through. */
     for (k = 0; k < 3; k++) {
         double pad = ext[k] < largest * 1e-3 ? (largest * 1e-3 - ext[k]) / 2 : 0;
         g->lo[k] = dr_axis(bounds->min, k) - pad - largest * MARGIN;
