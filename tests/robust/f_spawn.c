@@ -154,22 +154,32 @@ typedef struct judged {
     int origin_side;
 } judged;
 
-/* Whether the solid is too thin along r's line for an inward spawn to land
- * inside it: the exact chord through the solid is shorter than a few times
- * the offset (a solid smaller than the spacing of doubles around it has no
- * double point inside). */
-static int too_thin(const spawn_shape *sh, const durer_hit *h, const durer_ray *r)
+/* Whether the solid is too thin along r to judge an inward spawn: the far
+ * side (from an origin inside), or the whole span the ray crosses first
+ * (from one outside), lies within 4 times the offset of the origin.  The
+ * origin may then have no room inside (a solid smaller than the spacing of
+ * doubles around it has no double point inside), or the far side lies
+ * within the error bound that the kernels refuse.  want: r's exact answer. */
+static int too_thin(const spawn_shape *sh, const durer_hit *h, const durer_ray *r, const or_answer *want,
+                    int origin_side)
 {
-    durer_ray line = *r;
-    or_answer in, out;
-    line.tmin = -INFINITY;
-    line.tmax = INFINITY;
-    in = or_shape_cast(&line, &sh->g);
-    if (in.hit != 1) return 1;
-    line.tmin = in.t;
-    out = or_shape_cast(&line, &sh->g);
-    if (out.hit != 1) return 1;
-    return (out.t - in.t) * dr_max_abs3(r->direction) <= 4 * dr_max_abs3(dr_sub(r->origin, h->point));
+    double reach = 4 * dr_max_abs3(dr_sub(r->origin, h->point)), speed = dr_max_abs3(r->direction);
+    durer_ray beyond = *r;
+    or_answer out;
+    if (want->hit != 1) return 0;
+    if (origin_side < 0) return want->t * speed <= reach;
+    beyond.tmin = nextafter(want->t, INFINITY); /* past the entry, which want->t may round below */
+    out = or_shape_cast(&beyond, &sh->g);
+    return out.hit == 1 && out.t * speed <= reach;
+}
+
+/* The same along the offset itself (from r's origin back through h's
+ * point): an origin put outside a solid thinner than its offset. */
+static int too_thin_along_normal(const spawn_shape *sh, const durer_hit *h, const durer_ray *r)
+{
+    durer_ray back = lab_ray(r->origin, dr_sub(h->point, r->origin));
+    or_answer want = or_shape_cast(&back, &sh->g);
+    return too_thin(sh, h, &back, &want, 1);
 }
 
 /* A ray spawned from h to the side `side` (+1 the normal's, -1 the other),
@@ -190,7 +200,8 @@ static void judge(lab *L, spawn_tally t[SPAWN_QUERIES], const spawn_shape *sh, c
         cache->origin_side = or_shape_side(&sh->g, r->origin);
     }
     want = cache->want;
-    if (cache->origin_side != side && inward_solid && too_thin(sh, h, r)) {
+    if (inward_solid && (too_thin(sh, h, r, &want, cache->origin_side) ||
+                         (cache->origin_side != side && too_thin_along_normal(sh, h, r)))) {
         for (q = 0; q < SPAWN_QUERIES; q++) t[q].thin++;
         return;
     }
@@ -211,8 +222,10 @@ static void judge(lab *L, spawn_tally t[SPAWN_QUERIES], const spawn_shape *sh, c
     } else if (got == DURER_HIT) check_bound(L, &t[SPAWN_CAST], sh, &sh->g, r, &got_hit);
     else if (want.hit == 1 && !want.boundary) {
         if (inward_solid) {
+            char extra[96];
             t[SPAWN_CAST].leaks++;
-            show(L, &shown_leak, "leak (cast)", sh, h, r, NULL);
+            snprintf(extra, sizeof extra, "; far side at exact t %a", want.t);
+            show(L, &shown_leak, "leak (cast)", sh, h, r, extra);
         } else t[SPAWN_CAST].false_misses++;
     }
     if (occ < 0) t[SPAWN_OCCLUDED].errors++;
@@ -250,9 +263,11 @@ typedef struct shadow_draw {
     int near_target;  /* the blocker near Q, else near the hit */
 } shadow_draw;
 
-/* Where a shadow segment must find a blocker: up to 1 - 1e-12 of the way
- * to its target, whatever tmax the spawn chose (so that a tmax cut short is
- * seen); blockers closer to the target are within its rounding. */
+/* Where a shadow segment must find a blocker: from 1e-12 to 1 - 1e-12 of
+ * the way to its target, whatever tmax the spawn chose (so that a tmax cut
+ * short is seen).  Blockers closer to an end are within the kernels'
+ * rounding of t, which is relative to coordinates up to 10 lengths away. */
+#define SEGMENT_START 1e-12
 #define SEGMENT_END (1 - 1e-12)
 
 /* One segment r from h toward hq: occluded by B in scene `full` (ids: P, B,
@@ -271,6 +286,7 @@ static void judge_segment(lab *L, spawn_tally t[SPAWN_QUERIES], const spawn_shap
     or_answer want_b, want_p = or_shape_cast(r, &sh->g);
     durer_hit got_hit;
     int got, occ, k;
+    whole.tmin = SEGMENT_START;
     whole.tmax = SEGMENT_END;
     want_b = or_shape_cast(&whole, b);
     if (want_b.hit == 1 && !want_b.boundary) {
@@ -283,8 +299,11 @@ static void judge_segment(lab *L, spawn_tally t[SPAWN_QUERIES], const spawn_shap
                 t[SPAWN_CAST].rehits++;
                 show(L, &shown_rehit, "re-hit (shadow segment, cast)", sh, h, r, NULL);
             } else if (want_p.hit != 1 || !(want_p.t < want_b.t)) {
+                char extra[96];
                 t[SPAWN_CAST].lost_shadows++;
-                show(L, &shown_lost, "lost shadow hit (cast)", sh, h, r, NULL);
+                snprintf(extra, sizeof extra, "; blocker at exact t %a, durer %s", want_b.t,
+                         got == DURER_HIT ? "hit something else" : "missed");
+                show(L, &shown_lost, "lost shadow hit (cast)", sh, h, r, extra);
             }
         } else check_bound(L, &t[SPAWN_CAST], sh, b, r, &got_hit);
         if (occ < 0) t[SPAWN_OCCLUDED].errors++;
