@@ -27,6 +27,27 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* Spawned rays per shape: uniform directions, toward points, shadow pairs. */
+typedef struct spawn_sizes {
+    size_t dirs, points, shadows;
+} spawn_sizes;
+
+typedef struct spawn_tally {
+    long shapes, refused, primary_misses;  /* shapes; the library refused the scene; no primary hit */
+    long spawned, ambiguous, errors;        /* judged rays; durer's and the exact normal disagree on the side; statuses < 0 */
+    long thin;                              /* spawned into a solid thinner than the offset: not judged */
+    long wrong_side;                        /* spawned origin not exactly on the side its direction leaves to */
+    long rehits, leaks, false_misses;       /* own primitive at the spawn point; escaped a solid; other misses */
+    long shadow_tests, lost_shadows;        /* blocker exactly on the segment: must be occluded */
+    long clear_tests, false_shadows;        /* nothing exactly on the segment: must be clear */
+    long hits_checked, bound_violations, exact_points; /* exact hit point inside point +- point_error */
+    long normal_violations; /* ... or, weaker, within dot(|n|, point_error) along the normal */
+    lab_stat ratio;                         /* |point_error| / |real error| (max norms), per hit */
+} spawn_tally;
+
+enum { SPAWN_CAST, SPAWN_OCCLUDED, SPAWN_QUERIES };
+#define SPAWN_STRUCTURES (DURER_ACCEL_COUNT - 1) /* none, bvh, grid: every value but auto */
+
 static const durer_vec3 origin0 = {0, 0, 0};
 
 static int sign_of(double x) { return (x > 0) - (x < 0); }
@@ -386,20 +407,21 @@ static durer_ray primary_ray(lab_rng *rng, const spawn_shape *sh)
     return r;
 }
 
-void spawn_tallies_init(spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES])
+static void spawn_tallies_init(spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES])
 {
     memset(t, 0, sizeof(spawn_tally) * SPAWN_STRUCTURES * SPAWN_QUERIES);
 }
 
-void spawn_tallies_free(spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES])
+static void spawn_tallies_free(spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES])
 {
     int a, q;
     for (a = 0; a < SPAWN_STRUCTURES; a++)
         for (q = 0; q < SPAWN_QUERIES; q++) lab_stat_free(&t[a][q].ratio);
 }
 
-void spawn_shape_run(lab *L, const spawn_shape *sh, lab_rng *rng, const spawn_sizes *n,
-                     spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES])
+/* Every structure and query for one shape: t[structure][query]. */
+static void spawn_shape_run(lab *L, const spawn_shape *sh, lab_rng *rng, const spawn_sizes *n,
+                            spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES])
 {
     durer_vec3 *dirs = (durer_vec3 *)malloc((n->dirs + n->points + 1) * sizeof *dirs);
     double *dist = (double *)malloc((n->points + 1) * sizeof *dist);
@@ -493,8 +515,9 @@ static void add_tally(spawn_tally *to, spawn_tally *from)
     for (k = 0; k < from->ratio.n; k++) lab_stat_add(&to->ratio, from->ratio.v[k]);
 }
 
-void spawn_report(lab *L, const char *family, const char *variant, spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES],
-                  spawn_tally *total)
+/* CSV rows (spawn.csv) and a note per variant; adds to total. */
+static void spawn_report(lab *L, const char *family, const char *variant,
+                         spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES], spawn_tally *total)
 {
     static const char *const queries[SPAWN_QUERIES] = {"cast", "occluded"};
     spawn_tally variant_total;
@@ -532,7 +555,8 @@ void spawn_report(lab *L, const char *family, const char *variant, spawn_tally t
     shown_wrong_side = shown_rehit = shown_leak = shown_lost = shown_false = shown_bound = 0; /* again per variant */
 }
 
-void spawn_check(lab *L, const char *family, const spawn_tally *x)
+/* The family's assertions on its total (the guarantee of issue 14). */
+static void spawn_check(lab *L, const char *family, const spawn_tally *x)
 {
     lab_check(L, x->spawned > 0 && x->hits_checked > 0 && x->shadow_tests > 0 && x->clear_tests > 0,
               "%s ran: %ld spawned rays, %ld checked hits, %ld shadow and %ld clear segments", family, x->spawned,
@@ -552,6 +576,35 @@ void spawn_check(lab *L, const char *family, const spawn_tally *x)
               family, x->normal_violations, x->hits_checked);
     lab_check(L, x->bound_violations == 0, "%s: every exact hit point inside point +- point_error (%ld of %ld not)",
               family, x->bound_violations, x->hits_checked);
+}
+
+void spawn_family(lab *L, const char *family, const char *const *variants, int nvariants, size_t quick_shapes,
+                  size_t full_shapes, uint64_t seed, spawn_make_fn make)
+{
+    const size_t shapes = LAB_RAYS(L, quick_shapes, full_shapes);
+    spawn_sizes n;
+    spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES], total;
+    lab_rng rng = lab_seed(seed);
+    char name[16];
+    int v;
+    n.dirs = n.points = LAB_RAYS(L, 30, 1000);
+    n.shadows = LAB_RAYS(L, 2, 10);
+    memset(&total, 0, sizeof total);
+    snprintf(name, sizeof name, "%.*s", (int)strcspn(family, " "), family);
+    for (v = 0; v < nvariants; v++) {
+        size_t i;
+        spawn_tallies_init(t);
+        for (i = 0; i < shapes; i++) {
+            spawn_shape sh;
+            memset(&sh, 0, sizeof sh);
+            make(&rng, v, i, &sh);
+            spawn_shape_run(L, &sh, &rng, &n, t);
+        }
+        spawn_report(L, name, variants[v], t, &total);
+        spawn_tallies_free(t);
+    }
+    spawn_check(L, family, &total);
+    lab_stat_free(&total.ratio);
 }
 
 /* ------------------------------------------------------------ transforms */

@@ -7,7 +7,6 @@
 #include "lab.h"
 
 #include <math.h>
-#include <string.h>
 
 enum { BOX, PLANE, POLYGON, CSG, KINDS };
 
@@ -66,37 +65,22 @@ static void make_csg(lab_rng *rng, double s, spawn_shape *sh)
     sh->solid = 1;
 }
 
+/* Variant = kind; a quarter untransformed, the rest under random maps. */
+static void make_solid(lab_rng *rng, int kind, size_t i, spawn_shape *sh)
+{
+    static void (*const make[KINDS])(lab_rng *, double, spawn_shape *) = {make_box, make_plane, make_polygon,
+                                                                          make_csg};
+    double s = lab_log_uniform(rng, -4, 4);
+    make[kind](rng, s, sh);
+    sh->size = s;
+    if (i % 4) {
+        sh->g.placed = 1;
+        spawn_transform(rng, 12, 24, sh->g.m);
+    }
+}
+
 void lab_f15_spawn_solids(lab *L)
 {
     static const char *const variants[KINDS] = {"box", "plane", "polygon", "csg"};
-    static void (*const make[KINDS])(lab_rng *, double, spawn_shape *) = {make_box, make_plane, make_polygon,
-                                                                          make_csg};
-    const size_t shapes = LAB_RAYS(L, 8, 250); /* per kind */
-    spawn_sizes n;
-    spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES], total;
-    lab_rng rng = lab_seed(0xF15);
-    int kind;
-    n.dirs = n.points = LAB_RAYS(L, 30, 1000);
-    n.shadows = LAB_RAYS(L, 2, 10);
-    memset(&total, 0, sizeof total);
-    for (kind = 0; kind < KINDS; kind++) {
-        size_t i;
-        spawn_tallies_init(t);
-        for (i = 0; i < shapes; i++) {
-            spawn_shape sh;
-            double s = lab_log_uniform(&rng, -4, 4);
-            memset(&sh, 0, sizeof sh);
-            make[kind](&rng, s, &sh);
-            sh.size = s;
-            if (i % 4) {
-                sh.g.placed = 1;
-                spawn_transform(&rng, 12, 24, sh.g.m);
-            }
-            spawn_shape_run(L, &sh, &rng, &n, t);
-        }
-        spawn_report(L, "F15", variants[kind], t, &total);
-        spawn_tallies_free(t);
-    }
-    spawn_check(L, "F15 solids", &total);
-    lab_stat_free(&total.ratio);
+    spawn_family(L, "F15 solids", variants, KINDS, 8, 250, 0xF15, make_solid);
 }

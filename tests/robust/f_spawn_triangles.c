@@ -1,13 +1,11 @@
 /* f_spawn_triangles.c -- F13, rays spawned from triangles (issue 14): slivers
  * with coordinates +-10^U(-8, 8) each, as pbrt-v4's Reintersect test draws
  * them, and well-shaped triangles (size 10^U(-3, 3), 10^U(0, 6) from the
- * origin); every other one as a one-triangle mesh.  From each, rays spawned
- * in uniform directions and toward points, and shadow segments
- * (f_spawn.c); the assertions are the guarantee's. */
+ * origin); every other one as a one-triangle mesh.  The rays and judgement
+ * are f_spawn.c's. */
 #include "lab.h"
 
 #include <math.h>
-#include <string.h>
 
 static double signed_log_uniform(lab_rng *rng, double lo, double hi)
 {
@@ -35,38 +33,23 @@ static void well_shaped(lab_rng *rng, spawn_shape *sh)
     for (k = 0; k < 3; k++) sh->g.v[k] = dr_add(centre, lab_rotate(rot, dr_scale(local[k], size)));
 }
 
+/* Variant 0 slivers, 1 well-shaped; aimed at a point well inside. */
+static void make_triangle(lab_rng *rng, int v, size_t i, spawn_shape *sh)
+{
+    double b1 = lab_uniform(rng, 0.05, 0.9), b2 = lab_uniform(rng, 0.05, 0.95 - b1);
+    durer_vec3 e1, e2;
+    sh->g.kind = OR_TRIANGLE;
+    sh->mesh = (int)(i & 1);
+    if (v == 0) sliver(rng, sh);
+    else well_shaped(rng, sh);
+    e1 = dr_sub(sh->g.v[1], sh->g.v[0]);
+    e2 = dr_sub(sh->g.v[2], sh->g.v[0]);
+    sh->aim_lo = sh->aim_hi = dr_add(sh->g.v[0], dr_add(dr_scale(e1, b1), dr_scale(e2, b2)));
+    sh->size = fmax(dr_length(e1), dr_length(e2));
+}
+
 void lab_f13_spawn_triangles(lab *L)
 {
-    static const char *const variants[2] = {"sliver", "well-shaped"};
-    const size_t shapes = LAB_RAYS(L, 12, 500); /* per variant */
-    spawn_sizes n;
-    spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES], total;
-    lab_rng rng = lab_seed(0xF13);
-    int v;
-    n.dirs = n.points = LAB_RAYS(L, 30, 1000);
-    n.shadows = LAB_RAYS(L, 2, 10);
-    memset(&total, 0, sizeof total);
-    for (v = 0; v < 2; v++) {
-        size_t i;
-        spawn_tallies_init(t);
-        for (i = 0; i < shapes; i++) {
-            spawn_shape sh;
-            double b1 = lab_uniform(&rng, 0.05, 0.9), b2 = lab_uniform(&rng, 0.05, 0.95 - b1);
-            durer_vec3 e1, e2;
-            memset(&sh, 0, sizeof sh);
-            sh.g.kind = OR_TRIANGLE;
-            sh.mesh = (int)(i & 1);
-            if (v == 0) sliver(&rng, &sh);
-            else well_shaped(&rng, &sh);
-            e1 = dr_sub(sh.g.v[1], sh.g.v[0]);
-            e2 = dr_sub(sh.g.v[2], sh.g.v[0]);
-            sh.aim_lo = sh.aim_hi = dr_add(sh.g.v[0], dr_add(dr_scale(e1, b1), dr_scale(e2, b2)));
-            sh.size = fmax(dr_length(e1), dr_length(e2));
-            spawn_shape_run(L, &sh, &rng, &n, t);
-        }
-        spawn_report(L, "F13", variants[v], t, &total);
-        spawn_tallies_free(t);
-    }
-    spawn_check(L, "F13 triangles", &total);
-    lab_stat_free(&total.ratio);
+    static const char *const variants[] = {"sliver", "well-shaped"};
+    spawn_family(L, "F13 triangles", variants, 2, 12, 500, 0xF13, make_triangle);
 }

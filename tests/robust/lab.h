@@ -229,37 +229,16 @@ typedef struct spawn_shape {
     double size;        /* object-space extent: the primary eye is 4 sizes away */
 } spawn_shape;
 
-/* Spawned rays per shape: uniform directions, toward points, shadow pairs. */
-typedef struct spawn_sizes {
-    size_t dirs, points, shadows;
-} spawn_sizes;
 
-typedef struct spawn_tally {
-    long shapes, refused, primary_misses;  /* shapes; the library refused the scene; no primary hit */
-    long spawned, ambiguous, errors;        /* judged rays; durer's and the exact normal disagree on the side; statuses < 0 */
-    long thin;                              /* spawned into a solid thinner than the offset: not judged */
-    long wrong_side;                        /* spawned origin not exactly on the side its direction leaves to */
-    long rehits, leaks, false_misses;       /* own primitive at the spawn point; escaped a solid; other misses */
-    long shadow_tests, lost_shadows;        /* blocker exactly on the segment: must be occluded */
-    long clear_tests, false_shadows;        /* nothing exactly on the segment: must be clear */
-    long hits_checked, bound_violations, exact_points; /* exact hit point inside point +- point_error */
-    long normal_violations; /* ... or, weaker, within dot(|n|, point_error) along the normal */
-    lab_stat ratio;                         /* |point_error| / |real error| (max norms), per hit */
-} spawn_tally;
-
-enum { SPAWN_CAST, SPAWN_OCCLUDED, SPAWN_QUERIES };
-#define SPAWN_STRUCTURES (DURER_ACCEL_COUNT - 1) /* none, bvh, grid: every value but auto */
-
-/* Every structure and query for one shape: t[structure][query]. */
-void spawn_shape_run(lab *L, const spawn_shape *s, lab_rng *rng, const spawn_sizes *n,
-                     spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES]);
-void spawn_tallies_init(spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES]);
-void spawn_tallies_free(spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES]);
-/* CSV rows (spawn.csv) and a note per structure and query; adds to total. */
-void spawn_report(lab *L, const char *family, const char *variant, spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES],
-                  spawn_tally *total);
-/* The family's assertions on its total (the guarantee of issue 14). */
-void spawn_check(lab *L, const char *family, const spawn_tally *total);
+/* One shape of variant v (its index i): fills sh (zeroed before). */
+typedef void (*spawn_make_fn)(lab_rng *rng, int v, size_t i, spawn_shape *sh);
+/* A family: for each variant, quick_shapes (make check) or full_shapes
+ * shapes from make, every structure and query; a CSV row (spawn.csv) per
+ * variant, structure and query, a note per variant, and the assertions on
+ * the family's total.  `family` is "F13 triangles": its first word names
+ * the rows. */
+void spawn_family(lab *L, const char *family, const char *const *variants, int nvariants, size_t quick_shapes,
+                  size_t full_shapes, uint64_t seed, spawn_make_fn make);
 /* A random affine map: rotation, scale 10^U(-s, s) per axis (drawn again
  * until cond <= 2^39: durer refuses more), translation of length 10^U(0, e). */
 void spawn_transform(lab_rng *rng, double scale_exp10, double translate_exp10, double m[16]);
