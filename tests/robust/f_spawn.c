@@ -199,7 +199,9 @@ static int too_thin(const spawn_shape *sh, const durer_hit *h, const durer_ray *
 static int too_thin_along_normal(const spawn_shape *sh, const durer_hit *h, const durer_ray *r)
 {
     durer_ray back = lab_ray(r->origin, dr_sub(h->point, r->origin));
-    or_answer want = or_shape_cast(&back, &sh->g);
+    or_answer want;
+    if (dr_max_abs3(back.direction) == 0) return 0; /* not offset at all */
+    want = or_shape_cast(&back, &sh->g);
     return too_thin(sh, h, &back, &want, 1);
 }
 
