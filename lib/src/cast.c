@@ -17,6 +17,7 @@ void dr_ray_setup(dr_ray *r, durer_vec3 o, durer_vec3 d)
     double ax = fabs(d.x), ay = fabs(d.y), az = fabs(d.z), dz;
     r->o = o;
     r->d = d;
+    r->oerr = dr_v3(0, 0, 0);
     r->inv_d = dr_v3(1.0 / d.x, 1.0 / d.y, 1.0 / d.z);
     /* Woop, Benthin & Wald 2013: kz is the dominant axis; swapping kx and ky
      * when d[kz] < 0 keeps the winding of the sheared triangle. */
@@ -32,6 +33,24 @@ void dr_ray_setup(dr_ray *r, durer_vec3 o, durer_vec3 d)
     r->sx = dr_axis(d, r->kx) / dz;
     r->sy = dr_axis(d, r->ky) / dz;
     r->sz = 1.0 / dz;
+}
+
+/* A bound on |o' - M^-1 o*| per axis, where o' = M^-1 o is computed with
+ * the stored (rounded) inverse and o* is the exact origin, within r->oerr
+ * of o: the residual M o' - o (computed, plus its rounding) and r->oerr,
+ * mapped back by |M^-1| (the stored inverse's, 2^-9 wider: commit keeps
+ * only inverses with M M^-1 = I to 2^-10).  The kernels count it in their
+ * refusal of an uncertain t. */
+static durer_vec3 mapped_origin_error(const dr_instance *in, const dr_ray *r, durer_vec3 o)
+{
+    durer_vec3 back, eb, res;
+    const double *v = in->inv;
+    dr_mat_point_error(in->m, o, dr_v3(0, 0, 0), &back, &eb);
+    res = dr_add(dr_add(dr_scale(dr_abs3(dr_sub(back, r->o)), 1 + DR_ROUNDOFF), eb), r->oerr);
+    res = dr_scale(res, 1 + 0x1p-9);
+    return dr_bound_up3(dr_v3(fabs(v[0]) * res.x + fabs(v[1]) * res.y + fabs(v[2]) * res.z,
+                              fabs(v[4]) * res.x + fabs(v[5]) * res.y + fabs(v[6]) * res.z,
+                              fabs(v[8]) * res.x + fabs(v[9]) * res.y + fabs(v[10]) * res.z));
 }
 
 int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double *scale)
@@ -51,6 +70,7 @@ int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double 
         if (!dr_finite3(d) || (d.x == 0 && d.y == 0 && d.z == 0)) return 0;
     }
     dr_ray_setup(out, o, d);
+    out->oerr = mapped_origin_error(in, r, o);
     return 1;
 }
 
@@ -62,28 +82,6 @@ int dr_object_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, doub
     h->instance = DURER_INVALID_ID;
     if (o->type != DURER_OBJECT_CSG) h->material = o->material; /* CSG reports its leaf's */
     return 1;
-}
-
-/* How far along the child's ray its origin o' = M^-1 o (computed with the
- * stored inverse, itself rounded) may lie from the exact M^-1 o, in units
- * of the child's t: the residual M o' - o (computed, plus its rounding)
- * mapped back by |M^-1| (the stored inverse's, 2^-9 wider: commit keeps
- * only inverses with M M^-1 = I to 2^-10), then pbrt's dot(|d'|, e) /
- * |d'|^2.  A child hit that is not beyond tmin by this much could be the
- * mapping's rounding (a spawned ray finding its own transformed surface)
- * and is refused.  Computed once the child reports a hit. */
-double dr_instance_origin_slack(const dr_instance *in, const dr_ray *r, const dr_ray *local)
-{
-    durer_vec3 back, eb, res, eo, ad = dr_abs3(local->d);
-    const double *v = in->inv;
-    double slack;
-    dr_mat_point_error(in->m, local->o, dr_v3(0, 0, 0), &back, &eb);
-    res = dr_add(dr_scale(dr_abs3(dr_sub(back, r->o)), 1 + DR_ROUNDOFF), eb);
-    eo = dr_v3(fabs(v[0]) * res.x + fabs(v[1]) * res.y + fabs(v[2]) * res.z,
-               fabs(v[4]) * res.x + fabs(v[5]) * res.y + fabs(v[6]) * res.z,
-               fabs(v[8]) * res.x + fabs(v[9]) * res.y + fabs(v[10]) * res.z);
-    slack = dr_bound_up(dr_dot(ad, eo) * (1 + 0x1p-9) / dr_dot(local->d, local->d));
-    return slack >= 0 && slack < INFINITY ? slack : 0; /* a direction past what |d'|^2 holds: none */
 }
 
 /* Through an instance: map the ray in, intersect the child group, map the
@@ -103,18 +101,12 @@ static int instance_intersect(const durer_scene *s, uint32_t id, const dr_ray *r
         double m = dr_max_abs3(local.d);
         len = m * dr_length(dr_scale(local.d, 1.0 / m));
         if (!(len > 0 && len < INFINITY)) return 0;
+        durer_vec3 oerr = local.oerr;
         dr_ray_setup(&local, local.o, dr_scale(local.d, 1.0 / len));
+        local.oerr = oerr;
     }
     if (pow2 == 1 && len == 1) {
-        dr_hit first = *h;
         if (!dr_group_intersect(s, in->child, &local, tmin, tmax, h, any)) return 0;
-        if (tmin > -INFINITY) {
-            double slack = dr_instance_origin_slack(in, r, &local);
-            if (!(h->t > tmin + slack)) {
-                *h = first;
-                if (!dr_group_intersect(s, in->child, &local, tmin + slack, tmax, h, any)) return 0;
-            }
-        }
     } else {
         /* Every local t whose world t (rounded) is below tmax is below
          * tmax pow2 len exactly, so below that product rounded up: a hit at
@@ -126,21 +118,11 @@ static int instance_intersect(const durer_scene *s, uint32_t id, const dr_ray *r
          * that (a direction of 1e-308 scaled up by 1e308) would be refused
          * below and hide the hits behind it, which any-hit queries see. */
         double edge = DBL_MAX * pow2 * len, t, local_t;
-        int slack_due = tmin > -INFINITY; /* origin_slack, at the first hit */
         dr_hit first = *h;
         if (lo < -edge) lo = -edge;
         if (hi > edge) hi = edge;
         for (;;) {
             if (!dr_group_intersect(s, in->child, &local, lo, hi, h, any)) return 0;
-            if (slack_due) {
-                double slack = dr_instance_origin_slack(in, r, &local);
-                slack_due = 0;
-                if (!(h->t > lo + slack)) {
-                    *h = first;
-                    lo += slack;
-                    continue;
-                }
-            }
             t = h->t / len / pow2;
             if (t > tmin && t < tmax) break;
             local_t = h->t;

@@ -18,12 +18,10 @@ int dr_object_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, doub
  * its linear part.  *scale is the child's t per parent t: 1, or a power of
  * two when the direction over- or underflowed through M^-1 and was mapped
  * from d 2^-e instead.  0 when no finite ray represents it there (an
- * origin mapped past DBL_MAX): nothing is hit in that child. */
+ * origin mapped past DBL_MAX): nothing is hit in that child.  out->oerr
+ * bounds how far the mapped origin is from the exact one. */
 int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double *scale);
-/* How far, in the child's t, its mapped origin may lie off the exact one
- * (the rounding of M^-1 and of mapping by it): hits within it of tmin are
- * refused. */
-double dr_instance_origin_slack(const dr_instance *in, const dr_ray *r, const dr_ray *local);
+
 /* durer_cast's checks of a ray (DURER_OK or the error) and its output of a
  * hit, shared with bundles. */
 int dr_ray_problem(const durer_scene *s, const durer_ray *ray);

@@ -30,6 +30,7 @@ typedef struct dr_ray {
     durer_vec3 inv_d;  /* 1/d per axis, +-inf for a zero component */
     int kx, ky, kz;    /* watertight triangles: kz is the axis of largest |d| */
     double sx, sy, sz; /* shear constants: sx = d[kx]/d[kz], sy = d[ky]/d[kz], sz = 1/d[kz] */
+    durer_vec3 oerr;   /* per-axis bound on |o - the exact origin|: 0, or the rounding of instances' maps */
 } dr_ray;
 
 void dr_ray_setup(dr_ray *ray, durer_vec3 origin, durer_vec3 direction);

@@ -128,19 +128,28 @@ static int box_slabs(const durer_scene *s, const dr_aabb *b, const dr_ray *r, sl
     return slabs(slab, r, b->lo, b->hi, g) && g->t0 <= g->t1;
 }
 
-/* A slab's t, (lo - o) times 1/d (or over d), is within gamma(3) |t| of
- * the exact one (its sign is exact): t is surely beyond tmin when beyond it
- * by that much. */
-static int slab_t_beyond(double t, double tmin) { return t > tmin + dr_gamma(3) * fabs(t); }
+/* A slab's t on axis k, (lo - o) times 1/d (or over d), is within gamma(3)
+ * |t| of the one of the exact o (its sign is exact), and the origin's own
+ * error moves that by oerr[k] / |d[k]|: t is surely beyond tmin when beyond
+ * it by the sum. */
+static double slab_t_error(const dr_ray *r, int k, double t)
+{
+    double e = dr_axis(r->oerr, k);
+    return dr_gamma(3) * fabs(t) + (e != 0 ? dr_bound_up(e / fabs(dr_axis(r->d, k))) : 0);
+}
+static int slab_t_beyond(const dr_ray *r, int k, double t, double tmin)
+{
+    return k >= 0 && t > tmin + slab_t_error(r, k, t);
+}
 
 static int box_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax, dr_hit *h)
 {
     slab_range g;
     if (!box_slabs(s, &o->u.box, r, &g)) return 0;
-    if (slab_t_beyond(g.t0, tmin) && g.t0 < tmax && g.a0 >= 0) {
+    if (slab_t_beyond(r, g.a0, g.t0, tmin) && g.t0 < tmax) {
         h->t = g.t0;
         h->n = slab_normal(r, g.a0, -1);
-    } else if (slab_t_beyond(g.t1, tmin) && g.t1 < tmax && g.a1 >= 0) {
+    } else if (slab_t_beyond(r, g.a1, g.t1, tmin) && g.t1 < tmax) {
         h->t = g.t1;
         h->n = slab_normal(r, g.a1, 1);
     } else {
@@ -164,8 +173,8 @@ static int box_spans(const durer_scene *s, const dr_object *o, const dr_ray *r, 
     span.in.leaf = span.out.leaf = (uint32_t)(o - s->objects);
     box_surface(&o->u.box, r, g.t0, span.in.n, &span.in.p, &span.in.perr);
     box_surface(&o->u.box, r, g.t1, span.out.n, &span.out.p, &span.out.perr);
-    span.in.terr = dr_gamma(3) * fabs(g.t0);
-    span.out.terr = dr_gamma(3) * fabs(g.t1);
+    span.in.terr = slab_t_error(r, g.a0, g.t0);
+    span.out.terr = slab_t_error(r, g.a1, g.t1);
     return dr_spans_push(out, &span);
 }
 

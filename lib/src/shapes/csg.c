@@ -156,17 +156,16 @@ static int member_spans(const durer_scene *s, const durer_member *m, const dr_ra
     if (m->kind == DURER_MEMBER_INSTANCE) {
         const dr_instance *in = &s->instances[m->id];
         dr_ray local;
-        double scale, slack;
+        double scale;
         size_t k;
         if (!dr_instance_ray(in, r, &local, &scale)) return 0;
         /* The window only skips work: widened, it may hold a little more. */
         if ((st = group_spans(s, DURER_CSG_UNION, in->child, &local, scale == 1 ? t0 : -INFINITY,
                               scale == 1 ? t1 : INFINITY, out)) != 0)
             return st;
-        slack = out->n ? dr_instance_origin_slack(in, r, &local) : 0;
         for (k = 0; k < out->n; k++) {
-            out->v[k].in.terr = (out->v[k].in.terr + slack) / scale;
-            out->v[k].out.terr = (out->v[k].out.terr + slack) / scale;
+            out->v[k].in.terr /= scale;
+            out->v[k].out.terr /= scale;
             out->v[k].in.n = dr_mat_normal(in->inv, out->v[k].in.n);
             out->v[k].out.n = dr_mat_normal(in->inv, out->v[k].out.n);
             dr_mat_point_error(in->m, out->v[k].in.p, out->v[k].in.perr, &out->v[k].in.p, &out->v[k].in.perr);
@@ -240,7 +239,7 @@ static int csg_spans(const durer_scene *s, const dr_object *o, const dr_ray *r, 
 }
 
 /* A boundary surely beyond tmin: by more than its own t's error bound
- * (the child kernel's, plus each instance's origin slack on the way). */
+ * (the child kernel's, which counts the rounding of instances' maps). */
 static int beyond(const dr_boundary *b, double tmin)
 {
     return b->t > tmin && (!(tmin > -INFINITY) || b->t > tmin + b->terr);

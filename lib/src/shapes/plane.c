@@ -44,7 +44,7 @@ double dr_plane_t_error(durer_vec3 n, double d, const dr_ray *r, double t)
 {
     durer_vec3 an = dr_abs3(n);
     double den = dr_dot(n, r->d), eden = dr_gamma(3) * dr_dot(an, dr_abs3(r->d));
-    double enum_ = dr_gamma(4) * (fabs(d) + dr_dot(an, dr_abs3(r->o)));
+    double enum_ = dr_gamma(4) * (fabs(d) + dr_dot(an, dr_abs3(r->o))) + (1 + dr_gamma(2)) * dr_dot(an, r->oerr);
     if (!(fabs(den) > eden)) return INFINITY;
     return dr_bound_up((enum_ + fabs(t) * eden) / (fabs(den) - eden) + dr_gamma(1) * fabs(t));
 }

@@ -91,7 +91,8 @@ void dr_triangle_surface(durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double u, 
                          durer_vec3 *perr);
 void dr_plane_surface(durer_vec3 n, double d, const dr_ray *r, double t, durer_vec3 *p, durer_vec3 *perr);
 /* Whether t = (d - n.o) / n.d on the plane n.P = d is surely beyond tmin:
- * the numerator within gamma(4) (|d| + |n|.|o|), the denominator within
+ * the numerator within gamma(4) (|d| + |n|.|o|) plus |n|.oerr (the origin's
+ * own error, dr_ray), the denominator within
  * gamma(3) |n|.|d|; a plane too edge-on to tell n.d's sign is uncertain.
  * Planes and polygons refuse a t it does not pass. */
 int dr_plane_surely_beyond(durer_vec3 n, double d, const dr_ray *r, double t, double tmin);

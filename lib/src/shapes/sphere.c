@@ -107,7 +107,8 @@ static void sphere_surface(const dr_sphere *sp, const dr_ray *r, double t, durer
  * - c (o itself for tmin 0) by the signs of g = f.f - r^2 (outside: both
  * roots ahead or both behind; inside: only the exit ahead) and of b = f.d
  * (approaching or leaving the centre), each compared with its error bound
- * (f within gamma(3) (|o| + |c| + |tmin d|) per axis, g within gamma(4)
+ * (f within gamma(3) (|o| + |c| + |tmin d|) per axis plus the origin's own
+ * error r->oerr (an instance's map), g within gamma(4)
  * (f.f + r^2) plus f's error through 2 |f|, b within gamma(3) |f|.|d| plus
  * f's error through |d|): a root nearer tmin than those errors can tell is
  * refused, so a ray spawned off the sphere does not find it again.
@@ -122,7 +123,7 @@ static int roots_ahead(const dr_sphere *sp, const dr_ray *r, double tmin)
     f = dr_sub(r->o, sp->c);
     ef = dr_add(dr_add(dr_abs3(r->o), dr_abs3(sp->c)), tmin != 0 ? dr_abs3(dr_scale(r->d, tmin)) : dr_v3(0, 0, 0));
     if (tmin != 0) f = dr_add(f, dr_scale(r->d, tmin));
-    ef = dr_scale(ef, dr_gamma(3));
+    ef = dr_add(dr_scale(ef, dr_gamma(3)), dr_scale(r->oerr, 1 + dr_gamma(3)));
     af = dr_abs3(f), ad = dr_abs3(d);
     g = dr_dot(f, f) - sp->r * sp->r;
     eg = dr_gamma(4) * (dr_dot(f, f) + sp->r * sp->r) + 2 * dr_dot(af, ef) * (1 + dr_gamma(2)) + dr_dot(ef, ef) * 2;
@@ -164,7 +165,8 @@ static int sphere_intersect(const durer_scene *s, const dr_object *o, const dr_r
 static double root_error(const dr_sphere *sp, const dr_ray *r, double t)
 {
     durer_vec3 f = dr_sub(r->o, sp->c), q = dr_add(f, dr_scale(r->d, t)), aq = dr_abs3(q), ad = dr_abs3(r->d);
-    durer_vec3 eq = dr_scale(dr_add(dr_abs3(f), dr_abs3(dr_scale(r->d, t))), dr_gamma(3));
+    durer_vec3 eq = dr_add(dr_scale(dr_add(dr_abs3(f), dr_abs3(dr_scale(r->d, t))), dr_gamma(3)),
+                           dr_scale(r->oerr, 1 + dr_gamma(3)));
     double g = dr_dot(q, q) - sp->r * sp->r, a = dr_dot(r->d, r->d) * (1 + dr_gamma(3));
     double e = fabs(g) + dr_gamma(4) * (dr_dot(q, q) + sp->r * sp->r) + 2 * dr_dot(aq, eq) + dr_dot(eq, eq);
     double low = 2 * fabs(dr_dot(r->d, q)) - 2 * (dr_gamma(3) * dr_dot(ad, aq) + dr_dot(ad, eq)), delta;

@@ -74,7 +74,7 @@ static int tri_watertight(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_v
  * t_p = N.(v0 - o) / N.d of the exact triangle's plane, computed in double
  * with bounds on its numerator and denominator (N = e1 x e2 from edges each
  * rounded once: gamma(4) per product; dot products: gamma(4) with the
- * rounding of v0 - o).  |t - t*| <= |t - t_p| + |t_p - t*|; a plane seen
+ * rounding of v0 - o, and the origin's own error r->oerr).  |t - t*| <= |t - t_p| + |t_p - t*|; a plane seen
  * too edge-on to tell N.d's sign is uncertain too. */
 double dr_triangle_t_error(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double t)
 {
@@ -87,7 +87,7 @@ double dr_triangle_t_error(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_
     an = dr_abs3(n), aw = dr_abs3(w), ad = dr_abs3(r->d);
     num = dr_dot(n, w);
     den = dr_dot(n, r->d);
-    enum_ = dr_gamma(4) * dr_dot(an, aw) + (1 + dr_gamma(2)) * dr_dot(en, aw);
+    enum_ = dr_gamma(4) * dr_dot(an, aw) + (1 + dr_gamma(2)) * (dr_dot(en, aw) + dr_dot(an, r->oerr) + dr_dot(en, r->oerr));
     eden = dr_gamma(3) * dr_dot(an, ad) + (1 + dr_gamma(2)) * dr_dot(en, ad);
     if (!(fabs(den) > eden) || !isfinite(enum_)) return INFINITY;
     tp = num / den;
@@ -113,6 +113,7 @@ int dr_triangle_hit(const dr_methods *m, const dr_ray *r, durer_vec3 v0, durer_v
         /* products of d would over- or underflow: solve along d 2^-e (exact), t' = t 2^e */
         frexp(dm, &e);
         dr_ray_setup(&scaled, r->o, dr_v3(ldexp(r->d.x, -e), ldexp(r->d.y, -e), ldexp(r->d.z, -e)));
+        scaled.oerr = r->oerr;
         rs = &scaled;
         lo = ldexp(tmin, e);
         hi = ldexp(tmax, e);

@@ -13,6 +13,7 @@
 typedef struct dr_shearf {
     int kx, ky, kz, shift;
     float ox, oy, oz, sx, sy, sz;
+    float ex, ey, ez; /* the origin's own error, rounded up */
 } dr_shearf;
 
 static void shearf_setup(dr_shearf *s, const dr_ray *r, const dr_rayf *fr)
@@ -29,6 +30,12 @@ static void shearf_setup(dr_shearf *s, const dr_ray *r, const dr_rayf *fr)
     s->sx = dr_f3_axis(fr->d, r->kx) / dz;
     s->sy = dr_f3_axis(fr->d, r->ky) / dz;
     s->sz = 1.0f / dz;
+    {
+        const double e[3] = {r->oerr.x, r->oerr.y, r->oerr.z};
+        s->ex = (float)(e[r->kx] * (1 + 0x1p-20));
+        s->ey = (float)(e[r->ky] * (1 + 0x1p-20));
+        s->ez = (float)(e[r->kz] * (1 + 0x1p-20));
+    }
 }
 
 #define WT_REAL float

@@ -25,11 +25,13 @@ typedef struct dr_shear {
     int kx, ky, kz;
     double ox, oy, oz; /* the origin's components kx, ky, kz */
     double sx, sy, sz;
+    double ex, ey, ez; /* the origin's own error (dr_ray's oerr) on kx, ky, kz */
 } dr_shear;
 
 static inline void dr_shear_setup(dr_shear *s, const dr_ray *r)
 {
     const double o[3] = {r->o.x, r->o.y, r->o.z}; /* indexed: no branches on k */
+    const double e[3] = {r->oerr.x, r->oerr.y, r->oerr.z};
     s->kx = r->kx;
     s->ky = r->ky;
     s->kz = r->kz;
@@ -39,6 +41,9 @@ static inline void dr_shear_setup(dr_shear *s, const dr_ray *r)
     s->sx = r->sx;
     s->sy = r->sy;
     s->sz = r->sz;
+    s->ex = e[r->kx];
+    s->ey = e[r->ky];
+    s->ez = e[r->kz];
 }
 
 /* Whether dr_triangle_hit runs this test for the scene's methods (its

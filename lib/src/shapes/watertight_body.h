@@ -4,7 +4,8 @@
  * triangle_float.c for float.  Define first:
  *   WT_REAL    the number type
  *   WT_SHEAR   the ray's shear: kx, ky, kz, and ox, oy, oz, sx, sy, sz of
- *              type WT_REAL
+ *              type WT_REAL, and ex, ey, ez: bounds on the origin's own
+ *              error on those axes (an instance's map; usually 0)
  *   WT_NAME    the function's name
  *   WT_T(s, t) a kernel t as a double t along the caller's ray
  *   WT_EXACT(eu, ev, ew, ax, ay, bx, by, cx, cy)  the fallback when an edge
@@ -42,10 +43,13 @@ DR_FORCE_INLINE int WT_NAME(const WT_SHEAR *s, const WT_REAL *p0, const WT_REAL 
     if (WT_FLAT(p0, p1, p2)) return 0;
     {
         /* pbrt's bound, with the z terms of the x and y shear unscaled (d
-         * has any length here; |sx|, |sy| <= 1) and the scaled z for t */
+         * has any length here; |sx|, |sy| <= 1) and the scaled z for t; the
+         * origin's own error adds to the translated coordinates' */
         WT_REAL mz = WT_MAX3(WT_ABS(az), WT_ABS(bz), WT_ABS(cz)), mzt = WT_ABS(s->sz) * mz;
         WT_REAL mx = WT_MAX3(WT_ABS(ax), WT_ABS(bx), WT_ABS(cx)), my = WT_MAX3(WT_ABS(ay), WT_ABS(by), WT_ABS(cy));
-        WT_REAL dx = WT_GAMMA(5) * (mx + mz), dy = WT_GAMMA(5) * (my + mz), dz = WT_GAMMA(3) * mzt;
+        WT_REAL dx = WT_GAMMA(5) * (mx + mz) + (1 + WT_GAMMA(5)) * (s->ex + s->ez);
+        WT_REAL dy = WT_GAMMA(5) * (my + mz) + (1 + WT_GAMMA(5)) * (s->ey + s->ez);
+        WT_REAL dz = WT_GAMMA(3) * mzt + (1 + WT_GAMMA(3)) * WT_ABS(s->sz) * s->ez;
         WT_REAL de = 2 * (WT_GAMMA(2) * mx * my + dy * mx + dx * my);
         WT_REAL me = WT_MAX3(WT_ABS(eu), WT_ABS(ev), WT_ABS(ew));
         WT_REAL dt = 3 * (WT_GAMMA(3) * me * mzt + de * mzt + dz * me) / WT_ABS(det);

@@ -183,6 +183,7 @@ void dr_grid_walk(const dr_grid *g, const dr_ray *ray, double tmin, dr_best *bes
     if (!(m >= 0x1p-500 && m <= 0x1p500 && reach <= m * 0x1p500)) {
         int e;
         dr_ray_setup(&scaled, ray->o, dr_unit_pow2(ray->d, &e));
+        scaled.oerr = ray->oerr;
         r = &scaled;
         to_walk = ldexp(1.0, e);
         tmin *= to_walk;
