@@ -338,8 +338,11 @@ DURER_API durer_status durer_scene_add_csg(durer_scene *scene, uint32_t group, d
 
 /* ----------------------------------------------------------------- queries */
 
-/* The closest hit of `ray` with tmin < t <= tmax.  Returns DURER_HIT (and
- * fills *hit), DURER_MISS, or a negative status: NOT_COMMITTED, or
+/* The closest hit of `ray` with tmin < t <= tmax; with a finite tmin, t must
+ * be beyond it by more than the kernel's own error bound on t (so a ray
+ * spawned off a surface does not find it again; docs/accuracy.md).  Returns
+ * DURER_HIT (and fills *hit), DURER_MISS (t = +INFINITY in *hit), or a
+ * negative status: NOT_COMMITTED, or
  * INVALID_ARGUMENT for NULL pointers, a zero or non-finite direction, a
  * non-finite origin, NaN bounds or tmin > tmax. Thread-safe. */
 DURER_API int durer_cast(const durer_scene *scene, const durer_ray *ray, durer_hit *hit);
