@@ -470,12 +470,13 @@ static void spawn_shape_run(lab *L, const spawn_shape *sh, lab_rng *rng, const s
             check_bound(L, &ta[SPAWN_CAST], sh, &sh->g, &primary, &h);
             scale = dr_length(dr_sub(h.point, primary.origin));
             for (k = 0; k < n->dirs + n->points; k++) {
-                /* the side: of the direction, or of the target seen from the hit */
-                durer_vec3 away = k < n->dirs ? dirs[k] : dr_scale(dirs[k], scale * dist[k - n->dirs]);
+                /* the side: of the direction, or of the (rounded) target seen from the hit */
+                durer_vec3 target = dr_add(h.point, dr_scale(dirs[k], scale * (k < n->dirs ? 1 : dist[k - n->dirs])));
+                durer_vec3 away = k < n->dirs ? dirs[k] : dr_sub(target, h.point);
                 durer_ray r;
                 durer_status st;
                 if (k < n->dirs) st = durer_spawn_ray(&h, away, &r);
-                else st = durer_spawn_ray_to(&h, dr_add(h.point, away), &r);
+                else st = durer_spawn_ray_to(&h, target, &r);
                 if (st != DURER_OK) {
                     ta[SPAWN_CAST].errors++;
                     continue;
