@@ -1,28 +1,30 @@
 /* f_spawn.c -- what the spawn families (F13-F15) share: a shape's scene in
  * each structure, its primary hit, the rays spawned from it, and their
- * judgement by the oracle (issue 14's guarantee).
+ * judgement by the oracle (issue 14's guarantee; docs/accuracy.md F13-F15).
  *
- * From a primary hit h on the shape P:
+ * From a primary hit h on the shape P, through durer_cast and durer_occluded:
  *   - durer_spawn_ray(h, d) for uniform directions d, and
- *     durer_spawn_ray_to(h, target) for targets around the hit;
- *     the side a ray leaves to is sign(d . normal).  A ray whose side differs
- *     from the exact normal's at the exact point is ambiguous (it runs along
- *     the tangent plane within rounding) and is not judged.  The others:
+ *     durer_spawn_ray_to(h, target) for targets around the hit; the side a
+ *     ray leaves to is sign(d . normal), d the direction or target - point.
+ *     Not judged: a side the exact normal at the exact point disagrees with
+ *     (ambiguous), and inward rays into a solid thinner than 4 offsets (too
+ *     thin).  The others count:
  *       wrong side  the spawned origin is not exactly on that side of P
  *       re-hit      a hit on P while the exact ray misses P, or closer than
  *                   half the exact t (the far side of a solid)
  *       leak        spawned into a closed solid, the ray escapes it
  *   - shadow pairs: a triangle Q beyond h, its hit hq, and the segments
- *     durer_spawn_ray_to(h, hq.point) and durer_spawn_ray_between(h, hq);
- *     with a blocker B across the segment (near h or near hq) that the exact
- *     segment meets, the segment must be occluded by B (else a lost shadow
- *     hit); with no blocker and neither P nor Q exactly on the segment, it
- *     must be clear (else a false shadow: P or Q found at an end).
+ *     durer_spawn_ray_to(h, hq.point) and durer_spawn_ray_between(h, hq).
+ *     With a blocker B across the segment, near h or near hq, that the exact
+ *     segment meets between 1e-12 and 1 - 1e-12 of the way: occluded by B,
+ *     else a lost shadow hit.  Without B: P found where the exact segment
+ *     misses it, or Q found by the segment between two hits, is a false
+ *     shadow.
  * Every hit durer reports that the oracle also finds (primary, far side,
- * blocker) is checked: the exact point lies inside point +- point_error. */
+ * blocker, target) is checked: the exact point inside point +- point_error,
+ * and within dot(|n|, point_error) of point along the normal. */
 #include "lab.h"
 
-#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
