@@ -95,6 +95,7 @@ static int instance_intersect(const durer_scene *s, uint32_t id, const dr_ray *r
     const dr_instance *in = &s->instances[id];
     dr_ray local;
     double pow2, len = 1;
+    int want_surface = !any; /* an any-hit query publishes nothing */
     if (!dr_instance_ray(in, r, &local, &pow2)) return 0;
     if (s->methods.transform == DURER_TRANSFORM_NORMALIZED) {
         /* |d| by its largest component first, so that it cannot overflow */
@@ -107,6 +108,7 @@ static int instance_intersect(const durer_scene *s, uint32_t id, const dr_ray *r
     }
     if (pow2 == 1 && len == 1) {
         if (!dr_group_intersect(s, in->child, &local, tmin, tmax, h, any)) return 0;
+        if (want_surface) dr_hit_surface(s, &local, h);
     } else {
         /* Every local t whose world t (rounded) is below tmax is below
          * tmax pow2 len exactly, so below that product rounded up: a hit at
@@ -140,12 +142,22 @@ static int instance_intersect(const durer_scene *s, uint32_t id, const dr_ray *r
                 return 0; /* the closest is past tmax, and so is all else */
             }
         }
+        if (want_surface) dr_hit_surface(s, &local, h); /* with the child's t */
         h->t = t;
     }
     h->n = dr_mat_normal(in->inv, h->n);
-    dr_mat_point_error(in->m, h->p, h->perr, &h->p, &h->perr);
+    if (want_surface) dr_mat_point_error(in->m, h->p, h->perr, &h->p, &h->perr);
     if (h->instance == DURER_INVALID_ID) h->instance = id;
     return 1;
+}
+
+void dr_hit_surface(const durer_scene *s, const dr_ray *r, dr_hit *h)
+{
+    /* an instance's hit has been mapped out with its own already */
+    if (h->instance == DURER_INVALID_ID) {
+        const dr_object *o = &s->objects[h->object];
+        dr_shape_ops_of(o->type)->surface(s, o, r, h);
+    }
 }
 
 int dr_member_intersect(const durer_scene *s, const durer_member *m, const dr_ray *r, double tmin, double tmax,
@@ -186,25 +198,35 @@ int durer_cast(const durer_scene *s, const durer_ray *ray, durer_hit *hit)
         hit->t = INFINITY; /* a miss, as durer_spawn_ray tells it */
         return DURER_MISS;
     }
-    dr_hit_publish(ray, &h, hit);
+    dr_hit_publish(s, &r, ray, &h, 1, hit);
     return DURER_HIT;
 }
 
-void dr_hit_publish(const durer_ray *ray, const dr_hit *h0, durer_hit *hit)
+void dr_hit_publish(const durer_scene *s, const dr_ray *r, const durer_ray *ray, dr_hit *hp, int with_error,
+                    durer_hit *hit)
 {
-    const dr_hit h = *h0;
-    hit->t = h.t;
-    hit->object_id = h.object;
-    hit->primitive_index = h.prim;
-    hit->instance_id = h.instance;
-    hit->material_id = h.material;
-    hit->point = dr_add(ray->origin, dr_scale(ray->direction, h.t));
-    hit->normal = dr_normalize(h.n);
-    hit->u = h.u;
-    hit->v = h.v;
+    const dr_hit *h0 = hp;
+    if (with_error) dr_hit_surface(s, r, hp);
+    hit->t = h0->t;
+    hit->object_id = h0->object;
+    hit->primitive_index = h0->prim;
+    hit->instance_id = h0->instance;
+    hit->material_id = h0->material;
+    hit->point = dr_add(ray->origin, dr_scale(ray->direction, h0->t));
+    hit->normal = dr_normalize(h0->n);
+    hit->u = h0->u;
+    hit->v = h0->v;
     hit->front_face = dr_dot(ray->direction, hit->normal) < 0;
-    /* |point - p| in floating point is within a factor 1 + u of itself */
-    hit->point_error = dr_bound_up3(dr_add(dr_scale(dr_abs3(dr_sub(hit->point, h.p)), 1 + DR_ROUNDOFF), h.perr));
+    /* |point - p| in floating point is within a factor 1 + u of itself;
+     * durer_render without shadows has no use for the bound */
+    if (with_error) {
+        const double k = (1 + DR_ROUNDOFF) * (1 + 0x1p-50), tiny = 0x1p-1074; /* dr_bound_up, folded */
+        hit->point_error.x = (fabs(hit->point.x - h0->p.x) + h0->perr.x) * k + tiny;
+        hit->point_error.y = (fabs(hit->point.y - h0->p.y) + h0->perr.y) * k + tiny;
+        hit->point_error.z = (fabs(hit->point.z - h0->p.z) + h0->perr.z) * k + tiny;
+    } else {
+        hit->point_error = dr_v3(NAN, NAN, NAN);
+    }
 }
 
 int durer_occluded(const durer_scene *s, const durer_ray *ray)

@@ -25,10 +25,16 @@ int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double 
 /* durer_cast's checks of a ray (DURER_OK or the error) and its output of a
  * hit, shared with bundles. */
 int dr_ray_problem(const durer_scene *s, const durer_ray *ray);
-void dr_hit_publish(const durer_ray *ray, const dr_hit *h, durer_hit *hit);
+void dr_hit_publish(const durer_scene *s, const dr_ray *r, const durer_ray *ray, dr_hit *h, int with_error,
+                    durer_hit *hit);
+/* h->p and h->perr of the hit h along r in r's space, from its object's
+ * surface op, unless an instance has set them already. */
+void dr_hit_surface(const durer_scene *s, const dr_ray *r, dr_hit *h);
 /* durer_cast on n <= DR_BUNDLE_MAX rays at once (accel/bundle.c), with the
  * very same results ray by ray; coherent rays (a camera's neighbouring
- * pixels) are traced as one bundle where the scene allows. */
+ * pixels) are traced as one bundle where the scene allows.  with_error 0:
+ * the bundle's hits may leave point_error NaN (durer_render without
+ * shadows, which spawns nothing). */
 #define DR_BUNDLE_MAX 64
-void dr_cast_bundle(const durer_scene *s, const durer_ray *rays, int n, durer_hit *hits, int *results);
+void dr_cast_bundle(const durer_scene *s, const durer_ray *rays, int n, durer_hit *hits, int *results, int with_error);
 #endif

@@ -18,6 +18,19 @@
 static inline double dr_gamma(int n) { return (n * DR_ROUNDOFF) / (1 - n * DR_ROUNDOFF); }
 static inline float dr_gamma_f(int n) { return ((float)n * DR_ROUNDOFF_F) / (1 - (float)n * DR_ROUNDOFF_F); }
 
+/* The largest of three values that are not NaN (no libm call: the hot
+ * loops' bounds). */
+static inline double dr_max3(double a, double b, double c)
+{
+    double m = a > b ? a : b;
+    return m > c ? m : c;
+}
+static inline float dr_max3f(float a, float b, float c)
+{
+    float m = a > b ? a : b;
+    return m > c ? m : c;
+}
+
 static inline durer_vec3 dr_abs3(durer_vec3 a) { return dr_v3(fabs(a.x), fabs(a.y), fabs(a.z)); }
 
 /* A bound computed in floating point is itself rounded (down, possibly):

@@ -46,7 +46,9 @@ typedef struct dr_hit {
     uint32_t material;
     /* A point of the surface in the space of the ray: within perr (per
      * axis) of a point exactly on it; the published point_error adds
-     * |o + t d - p| (cast.c, dr_hit_publish). */
+     * |o + t d - p| (cast.c, dr_hit_publish).  Set by the object's surface
+     * op (shape.h) once the hit is kept, or by CSG; valid once an instance
+     * has mapped the hit out. */
     durer_vec3 p, perr;
 } dr_hit;
 #endif

@@ -116,7 +116,7 @@ static void render_tile(void *ctx, int task)
             int results[BLOCK * BLOCK], n = 0;
             for (y = by; y < by + BLOCK && y < y1; y++)
                 for (x = bx; x < bx + BLOCK && x < x1; x++) camera_ray(j, x + 0.5, y + 0.5, &rays[n++]);
-            dr_cast_bundle(j->s, rays, n, hits, results);
+            dr_cast_bundle(j->s, rays, n, hits, results, j->opt->shadows);
             n = 0;
             for (y = by; y < by + BLOCK && y < y1; y++)
                 for (x = bx; x < bx + BLOCK && x < x1; x++, n++)

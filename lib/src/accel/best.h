@@ -40,6 +40,17 @@ static inline void dr_best_init(dr_best *b, const dr_hit *h, double tmax)
     b->found = 0;
 }
 
+/* The same for a mesh's triangles, whose best keeps only t, u and v
+ * (mesh_hit reads no more): no copy of the caller's hit. */
+static inline void dr_best_init_mesh(dr_best *b, double tmax)
+{
+    b->hit.u = b->hit.v = 0;
+    b->t = tmax;
+    b->pass = tmax;
+    b->rank = 0xFFFFFFFFu;
+    b->found = 0;
+}
+
 /* Record (t, rank) if it beats the best; the caller then fills b->hit. */
 static inline int dr_best_take(dr_best *b, double t, uint32_t rank)
 {

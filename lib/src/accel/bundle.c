@@ -264,25 +264,22 @@ static void walk(bundle *b)
 /* Up to N rays against the lone mesh o; 0 (nothing done) if some ray
  * cannot join the bundle. */
 static int cast_mesh(const durer_scene *s, const dr_object *o, const durer_ray *rays, int n, durer_hit *hits,
-                     int *results)
+                     int *results, int with_error)
 {
     bundle b;
     dr_ray r[N];
-    dr_hit h;
     int i;
     b.a = (const dr_mesh_bvh *)o->u.mesh.accel;
     b.magnitude = o->u.mesh.magnitude;
     b.n = n;
     b.live = 0;
-    h.u = h.v = 0;
-    h.prim = 0;
     for (i = 0; i < n; i++) {
         double tmax = nextafter(rays[i].tmax, INFINITY); /* as durer_cast: the API's tmax is inclusive */
         if (dr_ray_problem(s, &rays[i]) != DURER_OK) return 0;
         dr_ray_setup(&r[i], rays[i].origin, rays[i].direction);
         if (!join(&b, i, &r[i], rays[i].tmin)) return 0;
         query_setup(&b.q[i], s, &o->u.mesh, &r[i], rays[i].tmin);
-        dr_best_init(&b.best[i], &h, tmax);
+        dr_best_init_mesh(&b.best[i], tmax);
         b.tmax[i] = dr_float_above(tmax);
         if (dr_box_meets(&r[i], &o->bounds, o->u.mesh.magnitude, rays[i].tmin, tmax)) b.live |= (uint64_t)1 << i;
     }
@@ -304,16 +301,16 @@ static int cast_mesh(const durer_scene *s, const dr_object *o, const durer_ray *
         hit.object = (uint32_t)(o - s->objects);
         hit.instance = DURER_INVALID_ID;
         hit.material = o->material;
-        dr_hit_publish(&rays[i], &hit, &hits[i]);
+        dr_hit_publish(s, &r[i], &rays[i], &hit, with_error, &hits[i]);
         results[i] = DURER_HIT;
     }
     return 1;
 }
 
-void dr_cast_bundle(const durer_scene *s, const durer_ray *rays, int n, durer_hit *hits, int *results)
+void dr_cast_bundle(const durer_scene *s, const durer_ray *rays, int n, durer_hit *hits, int *results, int with_error)
 {
     const dr_object *o = s && s->committed && n > 1 && n <= N ? lone_mesh(s) : NULL;
     int i;
-    if (o && cast_mesh(s, o, rays, n, hits, results)) return;
+    if (o && cast_mesh(s, o, rays, n, hits, results, with_error)) return;
     for (i = 0; i < n; i++) results[i] = durer_cast(s, &rays[i], &hits[i]);
 }

@@ -80,7 +80,7 @@ static int index_intersect(const durer_scene *s, const dr_object *o, const dr_ra
     dr_best best;
     if (!dr_box_meets(r, &o->bounds, m->magnitude, tmin, tmax)) return 0; /* before any set-up */
     query_setup(&q, s, m, r, tmin);
-    dr_best_init(&best, h, tmax);
+    dr_best_init_mesh(&best, tmax);
     a->ops->walk(a->index, r, tmin, m->magnitude, &best, triangle_item, &q);
     return mesh_hit(m, &best, h);
 }

@@ -57,18 +57,18 @@ DR_FORCE_INLINE int test_triangle(const mesh_query *q, const uint32_t *tri, uint
     return 1;
 }
 
-/* The mesh's hit from the best one found (normal, triangle). */
+/* The mesh's hit from the best one found (t, u, v, normal, triangle); the
+ * rest of *h is the caller's to fill. */
 static inline int mesh_hit(const dr_mesh *m, const dr_best *best, dr_hit *h)
 {
     const uint32_t *tri;
-    durer_vec3 v0, v1, v2;
     if (!best->found) return 0;
-    *h = best->hit;
+    h->t = best->hit.t;
+    h->u = best->hit.u;
+    h->v = best->hit.v;
     tri = m->idx + 3 * (size_t)best->rank;
-    v0 = dr_mesh_vertex(m, tri[0]), v1 = dr_mesh_vertex(m, tri[1]), v2 = dr_mesh_vertex(m, tri[2]);
-    h->n = dr_triangle_normal(v0, v1, v2);
+    h->n = dr_triangle_normal(dr_mesh_vertex(m, tri[0]), dr_mesh_vertex(m, tri[1]), dr_mesh_vertex(m, tri[2]));
     h->prim = best->rank;
-    dr_triangle_surface(v0, v1, v2, h->u, h->v, &h->p, &h->perr); /* once, for the mesh's closest hit */
     return 1;
 }
 

@@ -157,7 +157,6 @@ static int box_intersect(const durer_scene *s, const dr_object *o, const dr_ray 
     }
     h->u = h->v = 0;
     h->prim = 0;
-    box_surface(&o->u.box, r, h->t, h->n, &h->p, &h->perr);
     return 1;
 }
 
@@ -184,4 +183,10 @@ static void box_describe(const dr_object *o, durer_object_info *info)
     info->u.box.max = o->u.box.hi;
 }
 
-const dr_shape_ops dr_box_ops = {"box", box_intersect, box_spans, NULL, NULL, box_describe};
+static void box_hit_surface(const durer_scene *s, const dr_object *o, const dr_ray *r, dr_hit *h)
+{
+    (void)s;
+    box_surface(&o->u.box, r, h->t, h->n, &h->p, &h->perr);
+}
+
+const dr_shape_ops dr_box_ops = {"box", box_intersect, box_spans, NULL, NULL, box_describe, box_hit_surface};

@@ -279,4 +279,10 @@ static void csg_describe(const dr_object *o, durer_object_info *info)
     info->u.csg.children = o->u.csg.children;
 }
 
-const dr_shape_ops dr_csg_ops = {"CSG object", csg_intersect, csg_spans, NULL, NULL, csg_describe};
+/* Its hit's p and perr come with the boundary (csg_intersect). */
+static void csg_hit_surface(const durer_scene *s, const dr_object *o, const dr_ray *r, dr_hit *h)
+{
+    (void)s, (void)o, (void)r, (void)h;
+}
+
+const dr_shape_ops dr_csg_ops = {"CSG object", csg_intersect, csg_spans, NULL, NULL, csg_describe, csg_hit_surface};

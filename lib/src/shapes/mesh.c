@@ -122,10 +122,8 @@ static int mesh_intersect(const durer_scene *s, const dr_object *o, const dr_ray
     }
     if (found) {
         const uint32_t *tri = m->idx + 3 * best;
-        durer_vec3 v0 = dr_mesh_vertex(m, tri[0]), v1 = dr_mesh_vertex(m, tri[1]), v2 = dr_mesh_vertex(m, tri[2]);
-        h->n = dr_triangle_normal(v0, v1, v2);
+        h->n = dr_triangle_normal(dr_mesh_vertex(m, tri[0]), dr_mesh_vertex(m, tri[1]), dr_mesh_vertex(m, tri[2]));
         h->prim = (uint32_t)best;
-        dr_triangle_surface(v0, v1, v2, h->u, h->v, &h->p, &h->perr);
     }
     return found;
 }
@@ -306,4 +304,14 @@ static void mesh_describe(const dr_object *o, durer_object_info *info)
     info->u.mesh.caller_buffers = m->borrowed;
 }
 
-const dr_shape_ops dr_mesh_ops = {"mesh", mesh_intersect, mesh_spans, mesh_commit, mesh_release, mesh_describe};
+static void mesh_hit_surface(const durer_scene *s, const dr_object *o, const dr_ray *r, dr_hit *h)
+{
+    const dr_mesh *m = &o->u.mesh;
+    const uint32_t *tri = m->idx + 3 * (size_t)h->prim;
+    (void)s, (void)r;
+    dr_triangle_surface_at(m->v + m->stride * tri[0], m->v + m->stride * tri[1], m->v + m->stride * tri[2], h->u, h->v,
+                           &h->p, &h->perr);
+}
+
+const dr_shape_ops dr_mesh_ops = {"mesh",        mesh_intersect, mesh_spans, mesh_commit, mesh_release,
+                                  mesh_describe, mesh_hit_surface};

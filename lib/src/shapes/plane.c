@@ -67,7 +67,6 @@ static int plane_intersect(const durer_scene *s, const dr_object *o, const dr_ra
     h->n = p->n;
     h->u = h->v = 0;
     h->prim = 0;
-    dr_plane_surface(p->n, p->d, r, t, &h->p, &h->perr);
     return 1;
 }
 
@@ -103,4 +102,10 @@ static void plane_describe(const dr_object *o, durer_object_info *info)
     info->u.plane.offset = o->u.plane.d;
 }
 
-const dr_shape_ops dr_plane_ops = {"plane", plane_intersect, plane_spans, NULL, NULL, plane_describe};
+static void plane_hit_surface(const durer_scene *s, const dr_object *o, const dr_ray *r, dr_hit *h)
+{
+    (void)s;
+    dr_plane_surface(o->u.plane.n, o->u.plane.d, r, h->t, &h->p, &h->perr);
+}
+
+const dr_shape_ops dr_plane_ops = {"plane", plane_intersect, plane_spans, NULL, NULL, plane_describe, plane_hit_surface};

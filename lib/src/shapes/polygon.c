@@ -117,7 +117,6 @@ static int polygon_intersect(const durer_scene *s, const dr_object *o, const dr_
     h->n = p->normal;
     h->u = h->v = 0;
     h->prim = 0;
-    dr_plane_surface(p->normal, p->d, r, t, &h->p, &h->perr);
     return 1;
 }
 
@@ -134,4 +133,11 @@ static void polygon_describe(const dr_object *o, durer_object_info *info)
     info->u.polygon.count = o->u.poly.n;
 }
 
-const dr_shape_ops dr_polygon_ops = {"polygon", polygon_intersect, NULL, NULL, polygon_release, polygon_describe};
+static void polygon_hit_surface(const durer_scene *s, const dr_object *o, const dr_ray *r, dr_hit *h)
+{
+    (void)s;
+    dr_plane_surface(o->u.poly.normal, o->u.poly.d, r, h->t, &h->p, &h->perr);
+}
+
+const dr_shape_ops dr_polygon_ops = {"polygon",        polygon_intersect, NULL, NULL, polygon_release,
+                                     polygon_describe, polygon_hit_surface};

@@ -49,6 +49,10 @@ typedef struct dr_shape_ops {
     void (*release)(durer_scene *s, dr_object *o);
     /* Fill info->u, the public view of the object's own data. */
     void (*describe)(const dr_object *o, durer_object_info *info);
+    /* h->p and h->perr for a hit this object reported along r (t, n, u, v,
+     * prim as intersect left them), computed once for the hit a cast keeps:
+     * at publish, or before an instance maps the hit out (cast.c). */
+    void (*surface)(const durer_scene *s, const dr_object *o, const dr_ray *r, dr_hit *h);
 } dr_shape_ops;
 
 #define DR_SHAPE_EXTERN(TYPE, name, public_name) extern const dr_shape_ops dr_##name##_ops;
@@ -90,6 +94,9 @@ int dr_triangle_hit(const dr_methods *m, const dr_ray *r, durer_vec3 v0, durer_v
 void dr_triangle_surface(durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double u, double v, durer_vec3 *p,
                          durer_vec3 *perr);
 void dr_plane_surface(durer_vec3 n, double d, const dr_ray *r, double t, durer_vec3 *p, durer_vec3 *perr);
+/* dr_triangle_surface on vertices read as x, y, z doubles (a mesh's). */
+void dr_triangle_surface_at(const double *v0, const double *v1, const double *v2, double u, double v, durer_vec3 *p,
+                            durer_vec3 *perr);
 /* Whether t = (d - n.o) / n.d on the plane n.P = d is surely beyond tmin:
  * the numerator within gamma(4) (|d| + |n|.|o|) plus |n|.oerr (the origin's
  * own error, dr_ray), the denominator within

@@ -151,7 +151,6 @@ static int sphere_intersect(const durer_scene *s, const dr_object *o, const dr_r
     h->n = sphere_normal(sp, r, t);
     h->u = h->v = 0;
     h->prim = 0;
-    sphere_surface(sp, r, t, &h->p, &h->perr);
     return 1;
 }
 
@@ -201,4 +200,11 @@ static void sphere_describe(const dr_object *o, durer_object_info *info)
     info->u.sphere.radius = o->u.sphere.r;
 }
 
-const dr_shape_ops dr_sphere_ops = {"sphere", sphere_intersect, sphere_spans, NULL, NULL, sphere_describe};
+static void sphere_hit_surface(const durer_scene *s, const dr_object *o, const dr_ray *r, dr_hit *h)
+{
+    (void)s;
+    sphere_surface(&o->u.sphere, r, h->t, &h->p, &h->perr);
+}
+
+const dr_shape_ops dr_sphere_ops = {"sphere",        sphere_intersect, sphere_spans,      NULL, NULL,
+                                    sphere_describe, sphere_hit_surface};

@@ -177,12 +177,23 @@ durer_vec3 dr_triangle_normal(durer_vec3 v0, durer_vec3 v1, durer_vec3 v2)
 void dr_triangle_surface(durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double u, double v, durer_vec3 *p,
                          durer_vec3 *perr)
 {
-    double b0 = (1 - u) - v, eb = dr_gamma(2) * (1 + fabs(u) + fabs(v)) * (1 + dr_gamma(1));
-    durer_vec3 a0 = dr_abs3(v0), a1 = dr_abs3(v1), a2 = dr_abs3(v2);
-    *p = dr_add(dr_add(dr_scale(v0, b0), dr_scale(v1, u)), dr_scale(v2, v));
-    *perr = dr_bound_up3(dr_add(dr_scale(dr_add(dr_add(dr_scale(a0, fabs(b0)), dr_scale(a1, fabs(u))), dr_scale(a2, fabs(v))),
-                                         dr_gamma(3)),
-                                dr_scale(a0, eb)));
+    const double a[3] = {v0.x, v0.y, v0.z}, b[3] = {v1.x, v1.y, v1.z}, c[3] = {v2.x, v2.y, v2.z};
+    dr_triangle_surface_at(a, b, c, u, v, p, perr);
+}
+
+void dr_triangle_surface_at(const double *v0, const double *v1, const double *v2, double u, double v, durer_vec3 *p,
+                            durer_vec3 *perr)
+{
+    /* per axis c0 |v0| + c1 |v1| + c2 |v2|, widened as dr_bound_up does */
+    const double g = dr_gamma(3) * (1 + 0x1p-50), tiny = 0x1p-1074;
+    double b0 = (1 - u) - v, eb = dr_gamma(2) * (1 + fabs(u) + fabs(v)) * (1 + dr_gamma(1)) * (1 + 0x1p-50);
+    double c0 = g * fabs(b0) + eb, c1 = g * fabs(u), c2 = g * fabs(v);
+    p->x = b0 * v0[0] + u * v1[0] + v * v2[0];
+    p->y = b0 * v0[1] + u * v1[1] + v * v2[1];
+    p->z = b0 * v0[2] + u * v1[2] + v * v2[2];
+    perr->x = c0 * fabs(v0[0]) + c1 * fabs(v1[0]) + c2 * fabs(v2[0]) + tiny;
+    perr->y = c0 * fabs(v0[1]) + c1 * fabs(v1[1]) + c2 * fabs(v2[1]) + tiny;
+    perr->z = c0 * fabs(v0[2]) + c1 * fabs(v1[2]) + c2 * fabs(v2[2]) + tiny;
 }
 
 static int triangle_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax,
@@ -192,7 +203,6 @@ static int triangle_intersect(const durer_scene *s, const dr_object *o, const dr
     if (!dr_triangle_hit(&s->methods, r, tr->v0, tr->v1, tr->v2, tmin, tmax, &h->t, &h->u, &h->v)) return 0;
     h->n = dr_triangle_normal(tr->v0, tr->v1, tr->v2);
     h->prim = 0;
-    dr_triangle_surface(tr->v0, tr->v1, tr->v2, h->u, h->v, &h->p, &h->perr);
     return 1;
 }
 
@@ -203,4 +213,12 @@ static void triangle_describe(const dr_object *o, durer_object_info *info)
     info->u.triangle.v[2] = o->u.tri.v2;
 }
 
-const dr_shape_ops dr_triangle_ops = {"triangle", triangle_intersect, NULL, NULL, NULL, triangle_describe};
+static void triangle_hit_surface(const durer_scene *s, const dr_object *o, const dr_ray *r, dr_hit *h)
+{
+    const dr_triangle *tr = &o->u.tri;
+    (void)s, (void)r;
+    dr_triangle_surface(tr->v0, tr->v1, tr->v2, h->u, h->v, &h->p, &h->perr);
+}
+
+const dr_shape_ops dr_triangle_ops = {"triangle",        triangle_intersect, NULL, NULL, NULL,
+                                      triangle_describe, triangle_hit_surface};

@@ -82,7 +82,7 @@ static inline double dr_exact_sign_det2(double a, double b, double c, double d)
     dr_triangle_flat(dr_v3(p0[0], p0[1], p0[2]), dr_v3(p1[0], p1[1], p1[2]), dr_v3(p2[0], p2[1], p2[2]))
 #define WT_GAMMA(n) dr_gamma(n)
 #define WT_ABS fabs
-#define WT_MAX3(a, b, c) fmax(a, fmax(b, c))
+#define WT_MAX3(a, b, c) dr_max3(a, b, c)
 #include "shapes/watertight_body.h"
 
 #endif

@@ -52,8 +52,10 @@ DR_FORCE_INLINE int WT_NAME(const WT_SHEAR *s, const WT_REAL *p0, const WT_REAL 
         WT_REAL dz = WT_GAMMA(3) * mzt + (1 + WT_GAMMA(3)) * WT_ABS(s->sz) * s->ez;
         WT_REAL de = 2 * (WT_GAMMA(2) * mx * my + dy * mx + dx * my);
         WT_REAL me = WT_MAX3(WT_ABS(eu), WT_ABS(ev), WT_ABS(ew));
-        WT_REAL dt = 3 * (WT_GAMMA(3) * me * mzt + de * mzt + dz * me) / WT_ABS(det);
-        if (!(WT_T(s, tt) > tmin + WT_T(s, dt) * (1 + 0x1p-20))) return 0;
+        /* t - tmin > bound / |det|, without the division (the 2^-20 covers
+         * the rounding of both sides); tmin -inf passes */
+        WT_REAL bound = 3 * (WT_GAMMA(3) * me * mzt + de * mzt + dz * me);
+        if (!((WT_T(s, tt) - tmin) * WT_ABS(det) > WT_T(s, bound) * (1 + 0x1p-20))) return 0;
     }
     *t = tt;
     *u = ev / det;

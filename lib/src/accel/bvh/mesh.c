@@ -93,7 +93,7 @@ static int mesh_bvh_intersect(const durer_scene *s, const dr_object *o, const dr
     dr_best best;
     if (!dr_box_meets(r, &o->bounds, m->magnitude, tmin, tmax)) return 0; /* before any set-up */
     query_setup(&q, s, m, r, tmin);
-    dr_best_init(&best, h, tmax);
+    dr_best_init_mesh(&best, tmax);
     if (a->avx2) walk_avx2(a, &q, &best);
     else walk(a, &q, &best);
     return mesh_hit(m, &best, h);
