@@ -231,7 +231,9 @@ static int exact_outward_miss(const double t[3], int scale, double r, durer_vec3
     ex_r = ex_mul(k, ex_r);
     for (i = 0; i < 3; i++) {
         ex_int a, c;
-        assert_true(ex_from_double(oo[i], &a) && ex_from_double(t[i], &c) && ex_from_double(ww[i], &wx[i]));
+        assert_true(ex_from_double(oo[i], &a));
+        assert_true(ex_from_double(t[i], &c));
+        assert_true(ex_from_double(ww[i], &wx[i]));
         f[i] = ex_sub(a, c);
     }
     g = ex_sub(ex_add(ex_add(ex_mul(f[0], f[0]), ex_mul(f[1], f[1])), ex_mul(f[2], f[2])), ex_mul(ex_r, ex_r));
