@@ -31,6 +31,17 @@ static inline float dr_max3f(float a, float b, float c)
     return m > c ? m : c;
 }
 
+static inline double dr_min3(double a, double b, double c)
+{
+    double m = a < b ? a : b;
+    return m < c ? m : c;
+}
+static inline float dr_min3f(float a, float b, float c)
+{
+    float m = a < b ? a : b;
+    return m < c ? m : c;
+}
+
 static inline durer_vec3 dr_abs3(durer_vec3 a) { return dr_v3(fabs(a.x), fabs(a.y), fabs(a.z)); }
 
 /* A bound computed in floating point is itself rounded (down, possibly):

@@ -95,9 +95,23 @@ double dr_triangle_t_error(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_
     return dr_bound_up(et);
 }
 
+/* Whether vertex v is surely beyond tmin along the ray: its t along d,
+ * (v - o).d / d.d, within gamma(5) of itself plus the origin's error. */
+static int vertex_beyond(const dr_ray *r, durer_vec3 v, double tmin)
+{
+    durer_vec3 w = dr_sub(v, r->o), ad = dr_abs3(r->d);
+    double dd = dr_dot(r->d, r->d), tv = dr_dot(w, r->d) / dd;
+    double e = (dr_gamma(5) * dr_dot(dr_abs3(w), ad) + (1 + dr_gamma(2)) * dr_dot(r->oerr, ad)) / dd;
+    return isfinite(e) && tv - dr_bound_up(e) > tmin;
+}
+
+/* Every point of the triangle, and so the hit, is beyond tmin when its
+ * vertices are; else t must be beyond tmin by its bound. */
 static int surely_beyond(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double t, double tmin)
 {
-    return !(tmin > -INFINITY) || t > tmin + dr_triangle_t_error(r, v0, v1, v2, t);
+    if (!(tmin > -INFINITY)) return 1;
+    if (vertex_beyond(r, v0, tmin) && vertex_beyond(r, v1, tmin) && vertex_beyond(r, v2, tmin)) return 1;
+    return t > tmin + dr_triangle_t_error(r, v0, v1, v2, t);
 }
 
 int dr_triangle_hit(const dr_methods *m, const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double tmin,

@@ -52,6 +52,7 @@ static void shearf_setup(dr_shearf *s, const dr_ray *r, const dr_rayf *fr)
 #define WT_GAMMA(n) dr_gamma_f(n)
 #define WT_ABS fabsf
 #define WT_MAX3(a, b, c) dr_max3f(a, b, c)
+#define WT_MIN3(a, b, c) dr_min3f(a, b, c)
 #include "shapes/watertight_body.h"
 
 /* Moller-Trumbore and the two plane methods in float, from triangle.c's

@@ -83,6 +83,7 @@ static inline double dr_exact_sign_det2(double a, double b, double c, double d)
 #define WT_GAMMA(n) dr_gamma(n)
 #define WT_ABS fabs
 #define WT_MAX3(a, b, c) dr_max3(a, b, c)
+#define WT_MIN3(a, b, c) dr_min3(a, b, c)
 #include "shapes/watertight_body.h"
 
 #endif

@@ -12,6 +12,7 @@
  *              function rounded to 0: the paper's higher precision
  *   WT_FLAT(p0, p1, p2)  1 for a degenerate triangle (never hit)
  *   WT_GAMMA(n)  Higham's gamma(n) of WT_REAL (error_bound.h)
+ *   WT_ABS, WT_MAX3, WT_MIN3   |x|, and the largest and smallest of three
  * No include guard; the macros are undefined at the end.
  *
  * Shear and scale so the ray runs along +z from the origin, then three 2D
@@ -41,8 +42,12 @@ DR_FORCE_INLINE int WT_NAME(const WT_SHEAR *s, const WT_REAL *p0, const WT_REAL 
     tt = (eu * (s->sz * az) + ev * (s->sz * bz) + ew * (s->sz * cz)) / det;
     if (!((int)(WT_T(s, tt) > tmin) & (int)(WT_T(s, tt) < tmax))) return 0;
     if (WT_FLAT(p0, p1, p2)) return 0;
-    {
-        /* pbrt's bound, with the z terms of the x and y shear unscaled (d
+    if (!(WT_T(s, WT_MIN3(s->sz * az, s->sz * bz, s->sz * cz) -
+                      (WT_GAMMA(3) * WT_ABS(s->sz) * WT_MAX3(WT_ABS(az), WT_ABS(bz), WT_ABS(cz)) +
+                       (1 + WT_GAMMA(3)) * WT_ABS(s->sz) * s->ez)) > tmin)) {
+        /* Not every vertex is surely beyond tmin along the ray (if they
+         * are, so is every point of the triangle, the hit among them: the
+         * common case, which needs no more).  pbrt's bound, with the z terms of the x and y shear unscaled (d
          * has any length here; |sx|, |sy| <= 1) and the scaled z for t; the
          * origin's own error adds to the translated coordinates' */
         WT_REAL mz = WT_MAX3(WT_ABS(az), WT_ABS(bz), WT_ABS(cz)), mzt = WT_ABS(s->sz) * mz;
@@ -72,3 +77,4 @@ DR_FORCE_INLINE int WT_NAME(const WT_SHEAR *s, const WT_REAL *p0, const WT_REAL 
 #undef WT_GAMMA
 #undef WT_ABS
 #undef WT_MAX3
+#undef WT_MIN3
