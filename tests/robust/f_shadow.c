@@ -137,7 +137,12 @@ void lab_f6_self_intersection(lab *L)
         shadow_rays += cast;
         durer_scene_free(s);
     }
-    lab_check(L, acne_tmin0 * 100 >= shadow_rays,
-              "F6 baseline still caught: shadow rays with tmin 0 hit their own surface (%ld of %ld, >= 1%%)",
+    /* Since the kernels refuse a t within their own error bound of tmin
+     * (issue 14), a ray from the hit point itself with tmin 0 finds its
+     * surface only where the rounded point lies beyond the plane by more
+     * than that bound (0.7% of the full sweep, 1.6% of the reduced one,
+     * against about 50% before): still caught, at 0.1%. */
+    lab_check(L, acne_tmin0 * 1000 >= shadow_rays,
+              "F6 baseline still caught: shadow rays with tmin 0 hit their own surface (%ld of %ld, >= 0.1%%)",
               acne_tmin0, shadow_rays);
 }
