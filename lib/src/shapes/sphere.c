@@ -158,9 +158,11 @@ static int sphere_intersect(const durer_scene *s, const dr_object *o, const dr_r
  * with E >= |g(t)| (the computed value plus its rounding) and g' = 2 d.q
  * (q = f + t d) known to within eg', g' stays above half its lower bound
  * L = |g'| - eg' over [t - delta, t + delta] for delta <= L / (4 a), so a
- * root lies within delta = 2 E / L; beyond that (a tangent ray) it is
- * unknown (+inf).  Only CSG spans need it (sphere_intersect decides at
- * tmin, roots_ahead). */
+ * root lies within delta = 2 E / L.  Beyond that (a ray near tangent) the
+ * triangle inequality still bounds it: the exact root's point is on the
+ * sphere and the computed one within |q| of the centre, so |t - t*| |d| <=
+ * |q| + r.  Only CSG spans need it (sphere_intersect decides at tmin,
+ * roots_ahead). */
 static double root_error(const dr_sphere *sp, const dr_ray *r, double t)
 {
     durer_vec3 f = dr_sub(r->o, sp->c), q = dr_add(f, dr_scale(r->d, t)), aq = dr_abs3(q), ad = dr_abs3(r->d);
@@ -169,9 +171,10 @@ static double root_error(const dr_sphere *sp, const dr_ray *r, double t)
     double g = dr_dot(q, q) - sp->r * sp->r, a = dr_dot(r->d, r->d) * (1 + dr_gamma(3));
     double e = fabs(g) + dr_gamma(4) * (dr_dot(q, q) + sp->r * sp->r) + 2 * dr_dot(aq, eq) + dr_dot(eq, eq);
     double low = 2 * fabs(dr_dot(r->d, q)) - 2 * (dr_gamma(3) * dr_dot(ad, aq) + dr_dot(ad, eq)), delta;
-    if (!(low > 0) || !isfinite(e) || !isfinite(a)) return INFINITY;
+    double chord = dr_bound_up((dr_length(dr_add(aq, eq)) + sp->r) * (1 + dr_gamma(4)) / sqrt(dr_dot(r->d, r->d) * (1 - dr_gamma(3))));
+    if (!(low > 0) || !isfinite(e) || !isfinite(a)) return chord;
     delta = dr_bound_up(2 * e / low);
-    return delta <= low / (4 * a) ? delta : INFINITY;
+    return delta <= low / (4 * a) && delta < chord ? delta : chord;
 }
 
 /* One span between the roots; a tangent line gives an empty span [t, t]. */

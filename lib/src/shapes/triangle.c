@@ -76,6 +76,27 @@ static int tri_watertight(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_v
  * rounded once: gamma(4) per product; dot products: gamma(4) with the
  * rounding of v0 - o, and the origin's own error r->oerr).  |t - t*| <= |t - t_p| + |t_p - t*|; a plane seen
  * too edge-on to tell N.d's sign is uncertain too. */
+/* A vertex's t along the ray, (v - o).d / d.d, and a bound on its error
+ * (gamma(5) of the terms, and the origin's own error). */
+static double vertex_t(const dr_ray *r, durer_vec3 v, double *err)
+{
+    durer_vec3 w = dr_sub(v, r->o), ad = dr_abs3(r->d);
+    double dd = dr_dot(r->d, r->d);
+    *err = dr_bound_up((dr_gamma(5) * dr_dot(dr_abs3(w), ad) + (1 + dr_gamma(2)) * dr_dot(r->oerr, ad)) / dd);
+    return dr_dot(w, r->d) / dd;
+}
+
+/* When the plane cannot tell (seen edge-on): the exact hit is a point of
+ * the triangle, so its t lies between the vertices' t; |t - t*| is at most
+ * t's distance to that range's far end. */
+static double vertex_range_error(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double t)
+{
+    double e0, e1, e2, t0 = vertex_t(r, v0, &e0), t1 = vertex_t(r, v1, &e1), t2 = vertex_t(r, v2, &e2);
+    double lo = dr_min3(t0 - e0, t1 - e1, t2 - e2), hi = dr_max3(t0 + e0, t1 + e1, t2 + e2);
+    double far = fmax(fabs(t - lo), fabs(hi - t));
+    return isfinite(far) ? dr_bound_up(far) : INFINITY;
+}
+
 double dr_triangle_t_error(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double t)
 {
     durer_vec3 e1, e2, n, en, w, an, aw, ad;
@@ -89,20 +110,18 @@ double dr_triangle_t_error(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_
     den = dr_dot(n, r->d);
     enum_ = dr_gamma(4) * dr_dot(an, aw) + (1 + dr_gamma(2)) * (dr_dot(en, aw) + dr_dot(an, r->oerr) + dr_dot(en, r->oerr));
     eden = dr_gamma(3) * dr_dot(an, ad) + (1 + dr_gamma(2)) * dr_dot(en, ad);
-    if (!(fabs(den) > eden) || !isfinite(enum_)) return INFINITY;
+    if (!(fabs(den) > eden) || !isfinite(enum_)) return vertex_range_error(r, v0, v1, v2, t);
     tp = num / den;
     et = fabs(t - tp) * (1 + dr_gamma(1)) + (enum_ + fabs(tp) * eden) / (fabs(den) - eden) + dr_gamma(1) * fabs(tp);
-    return dr_bound_up(et);
+    et = dr_bound_up(et);
+    return et < INFINITY ? et : vertex_range_error(r, v0, v1, v2, t);
 }
 
-/* Whether vertex v is surely beyond tmin along the ray: its t along d,
- * (v - o).d / d.d, within gamma(5) of itself plus the origin's error. */
+/* Whether vertex v is surely beyond tmin along the ray. */
 static int vertex_beyond(const dr_ray *r, durer_vec3 v, double tmin)
 {
-    durer_vec3 w = dr_sub(v, r->o), ad = dr_abs3(r->d);
-    double dd = dr_dot(r->d, r->d), tv = dr_dot(w, r->d) / dd;
-    double e = (dr_gamma(5) * dr_dot(dr_abs3(w), ad) + (1 + dr_gamma(2)) * dr_dot(r->oerr, ad)) / dd;
-    return isfinite(e) && tv - dr_bound_up(e) > tmin;
+    double e, tv = vertex_t(r, v, &e);
+    return isfinite(e) && tv - e > tmin;
 }
 
 /* Every point of the triangle, and so the hit, is beyond tmin when its
