@@ -37,17 +37,17 @@ void dr_ray_setup(dr_ray *r, durer_vec3 o, durer_vec3 d)
 
 /* A bound on |o' - M^-1 o*| per axis, where o' = M^-1 o is computed with
  * the stored (rounded) inverse and o* is the exact origin, within r->oerr
- * of o: the residual M o' - o (computed, plus its rounding) and r->oerr,
- * mapped back by |M^-1| (the stored inverse's, 2^-9 wider: commit keeps
- * only inverses with M M^-1 = I to 2^-10).  The kernels count it in their
- * refusal of an uncertain t. */
+ * of o: the residual M o' - o (summed without loss, error_bound.h) and
+ * r->oerr, mapped back by |M^-1| (the stored inverse's, 2^-9 wider: commit
+ * keeps only inverses with M M^-1 = I to 2^-10).  The kernels count it in
+ * their refusal of an uncertain t. */
 static durer_vec3 mapped_origin_error(const dr_instance *in, const dr_ray *r, durer_vec3 o)
 {
-    durer_vec3 back, eb, res;
+    durer_vec3 res;
     const double *v = in->inv;
-    dr_mat_point_error(in->m, o, dr_v3(0, 0, 0), &back, &eb);
-    res = dr_add(dr_add(dr_scale(dr_abs3(dr_sub(back, r->o)), 1 + DR_ROUNDOFF), eb), r->oerr);
-    res = dr_scale(res, 1 + 0x1p-9);
+    res = dr_v3(dr_exact_residual_bound(in->m, o, r->o.x), dr_exact_residual_bound(in->m + 4, o, r->o.y),
+                dr_exact_residual_bound(in->m + 8, o, r->o.z));
+    res = dr_scale(dr_add(res, r->oerr), 1 + 0x1p-9);
     return dr_bound_up3(dr_v3(fabs(v[0]) * res.x + fabs(v[1]) * res.y + fabs(v[2]) * res.z,
                               fabs(v[4]) * res.x + fabs(v[5]) * res.y + fabs(v[6]) * res.z,
                               fabs(v[8]) * res.x + fabs(v[9]) * res.y + fabs(v[10]) * res.z));

@@ -448,6 +448,55 @@ static void test_closed_mesh_no_leak(void **state)
     }
 }
 
+/* Two rays the accuracy lab (F14, F15) found escaping, with the far side's
+ * exact t from its oracle (CGAL, and exact rationals by hand): each origin
+ * is exactly inside, and each structure must find the far side.  A sphere
+ * 4e7 from the world origin, the ray along the inside of its surface: f =
+ * o - c was bounded by |o| + |c| instead of |o - c|.  A box under a map of
+ * scale 1e11 / 3e3 / 1e5 moved 4e19: the mapped origin's residual was
+ * bounded by the rounding of M o' (1.6e4), which mapped back exceeds the
+ * box. */
+static void test_lab_leaks(void **state)
+{
+    const double m[16] = {-0x1.c9857e02dd4b7p+33, -0x1.80d87283d6696p+9,  -0x1.9793dce54a69p+16, -0x1.a3a9d092f2f24p+62,
+                          0x1.58a6fa988203p+36,  0x1.64365b3fbb14ep+11,  -0x1.82fec52609e6bp+14, 0x1.e4ca543145db9p+65,
+                          0x1.044622d944d61p+37, -0x1.ecd56030e94a8p+10, 0x1.3473bb8d86b4p+12,  -0x1.c02c1c3547a94p+65,
+                          0,                     0,                      0,                      1};
+    const durer_vec3 lo = {-0x1.b068b9144fe1ep+3, -0x1.9bdcfcf64429p+3, -0x1.7fb3f18f5ea9ep+4};
+    const durer_ray into_sphere = {{-0x1.e190539d15e71p+23, -0x1.f798cbca3fdb9p+20, 0x1.27066d1c9e0ddp+25},
+                                   {-0x1.47ep-18, 0x1.6ab9p-16, 0x1.01p-18}, 0, INFINITY};
+    const durer_ray into_box = {{-0x1.a3a9d13a2fdb7p+62, 0x1.e4ca54af40d4fp+65, -0x1.c02c1b77012b6p+65},
+                                {0x1.86b9b8ed5af4ap-2, -0x1.06bfe60001843p-1, -0x1.899fce83d7c16p-1}, 0, INFINITY};
+    int a, box;
+    (void)state;
+    for (box = 0; box < 2; box++)
+        for (a = 0; a < DURER_ACCEL_COUNT; a++) {
+            durer_scene *s = durer_scene_create();
+            durer_hit h;
+            uint32_t g = DURER_ROOT_GROUP;
+            assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, a), DURER_OK);
+            if (box) {
+                assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
+                assert_int_equal(durer_scene_add_box(s, g, lo, tv3(-lo.x, -lo.y, -lo.z), DURER_DEFAULT_MATERIAL, NULL),
+                                 DURER_OK);
+                assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, NULL), DURER_OK);
+            } else {
+                assert_int_equal(durer_scene_add_sphere(s, g, tv3(-0x1.e19053a14f266p+23, -0x1.f798cbc823ec9p+20, 0x1.27066d1ae47e5p+25),
+                                                        0x1.0300af35396bcp-6, DURER_DEFAULT_MATERIAL, NULL),
+                                 DURER_OK);
+            }
+            assert_int_equal(durer_scene_commit(s), DURER_OK);
+            assert_int_equal(durer_cast(s, box ? &into_box : &into_sphere, &h), DURER_HIT);
+            assert_int_equal(durer_occluded(s, box ? &into_box : &into_sphere), DURER_HIT);
+            /* the sphere's t to the digits of its chord; the box's mapped
+             * origin is 2.1 units off in y (the rounding of M^-1 o), so its
+             * t only to within the error that moves */
+            if (box) assert_true(h.t > 0.5 * 0x1.66687cdbd7683p+18 && h.t < 2 * 0x1.66687cdbd7683p+18);
+            else assert_true(fabs(h.t - 0x1.9b712b311fbe5p-1) < 1e-9);
+            durer_scene_free(s);
+        }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -459,6 +508,7 @@ int main(void)
         cmocka_unit_test(test_point_error_sphere),
         cmocka_unit_test(test_point_error_flat),
         cmocka_unit_test(test_closed_mesh_no_leak),
+        cmocka_unit_test(test_lab_leaks),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -107,8 +107,10 @@ static void sphere_surface(const dr_sphere *sp, const dr_ray *r, double t, durer
  * - c (o itself for tmin 0) by the signs of g = f.f - r^2 (outside: both
  * roots ahead or both behind; inside: only the exit ahead) and of b = f.d
  * (approaching or leaving the centre), each compared with its error bound
- * (f within gamma(3) (|o| + |c| + |tmin d|) per axis plus the origin's own
- * error r->oerr (an instance's map), g within gamma(4)
+ * (f within gamma(3) (|o - c| + |tmin d|) per axis, gamma(1) |o - c| for
+ * tmin 0 (one subtraction: relative to the difference, not to |o| + |c|,
+ * which far from the world origin dwarfs a small sphere), plus the origin's
+ * own error r->oerr (an instance's map), g within gamma(4)
  * (f.f + r^2) plus f's error through 2 |f|, b within gamma(3) |f|.|d| plus
  * f's error through |d|): a root nearer tmin than those errors can tell is
  * refused, so a ray spawned off the sphere does not find it again.
@@ -121,9 +123,12 @@ static int roots_ahead(const dr_sphere *sp, const dr_ray *r, double tmin)
     if (!(tmin > -INFINITY)) return 2;
     d = dr_unit_pow2(r->d, &e); /* b's sign only: d 2^-e cannot overflow */
     f = dr_sub(r->o, sp->c);
-    ef = dr_add(dr_add(dr_abs3(r->o), dr_abs3(sp->c)), tmin != 0 ? dr_abs3(dr_scale(r->d, tmin)) : dr_v3(0, 0, 0));
-    if (tmin != 0) f = dr_add(f, dr_scale(r->d, tmin));
-    ef = dr_add(dr_scale(ef, dr_gamma(3)), dr_scale(r->oerr, 1 + dr_gamma(3)));
+    ef = dr_scale(dr_abs3(f), dr_gamma(1));
+    if (tmin != 0) {
+        ef = dr_scale(dr_add(dr_abs3(f), dr_abs3(dr_scale(r->d, tmin))), dr_gamma(3));
+        f = dr_add(f, dr_scale(r->d, tmin));
+    }
+    ef = dr_add(ef, dr_scale(r->oerr, 1 + dr_gamma(3)));
     af = dr_abs3(f), ad = dr_abs3(d);
     g = dr_dot(f, f) - sp->r * sp->r;
     eg = dr_gamma(4) * (dr_dot(f, f) + sp->r * sp->r) + 2 * dr_dot(af, ef) * (1 + dr_gamma(2)) + dr_dot(ef, ef) * 2;
@@ -136,6 +141,16 @@ static int roots_ahead(const dr_sphere *sp, const dr_ray *r, double tmin)
     return b < -eb ? 1 : 0;        /* on the surface, as far as can be told: only a surely inward ray's exit */
 }
 
+static double root_error(const dr_sphere *sp, const dr_ray *r, double t);
+
+/* A root roots_ahead could not vouch for is still taken when its own bound
+ * puts it beyond tmin: what is uncertain at tmin is a root near tmin, not
+ * an exit a chord away (a ray spawned along the inside of the surface). */
+static int root_beyond(const dr_sphere *sp, const dr_ray *r, double t, double tmin)
+{
+    return t - root_error(sp, r, t) > tmin;
+}
+
 static int sphere_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax,
                             dr_hit *h)
 {
@@ -144,8 +159,8 @@ static int sphere_intersect(const durer_scene *s, const dr_object *o, const dr_r
     int ahead;
     if (!sphere_roots(s, sp, r, &t0, &t1)) return 0;
     ahead = roots_ahead(sp, r, tmin);
-    if (ahead == 2 && t0 > tmin && t0 < tmax) t = t0;
-    else if (ahead >= 1 && t1 > tmin && t1 < tmax) t = t1;
+    if (t0 > tmin && t0 < tmax && (ahead == 2 || root_beyond(sp, r, t0, tmin))) t = t0;
+    else if (t1 > tmin && t1 < tmax && (ahead >= 1 || root_beyond(sp, r, t1, tmin))) t = t1;
     else return 0;
     h->t = t;
     h->n = sphere_normal(sp, r, t);
@@ -161,8 +176,8 @@ static int sphere_intersect(const durer_scene *s, const dr_object *o, const dr_r
  * root lies within delta = 2 E / L.  Beyond that (a ray near tangent) the
  * triangle inequality still bounds it: the exact root's point is on the
  * sphere and the computed one within |q| of the centre, so |t - t*| |d| <=
- * |q| + r.  Only CSG spans need it (sphere_intersect decides at tmin,
- * roots_ahead). */
+ * |q| + r.  CSG spans carry it; sphere_intersect asks it only for a root
+ * that roots_ahead, deciding at tmin, could not vouch for. */
 static double root_error(const dr_sphere *sp, const dr_ray *r, double t)
 {
     durer_vec3 f = dr_sub(r->o, sp->c), q = dr_add(f, dr_scale(r->d, t)), aq = dr_abs3(q), ad = dr_abs3(r->d);
