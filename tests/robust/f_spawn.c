@@ -21,8 +21,12 @@
  *     misses it, or Q found by the segment between two hits, is a false
  *     shadow.
  * Every hit durer reports that the oracle also finds (primary, far side,
- * blocker, target) is checked: the exact point inside point +- point_error,
- * and within dot(|n|, point_error) of point along the normal. */
+ * blocker, target) is checked: the exact point within dot(|n|, point_error)
+ * of point along the normal (asserted: what an offset must clear).  Whether
+ * it is also inside the box point +- point_error is measured, not asserted:
+ * point_error bounds the distance to a point exactly on the surface (pbrt's
+ * pError), not to the exact ray's hit, which a grazing ray's t error moves
+ * along the surface (docs/accuracy.md). */
 #include "lab.h"
 
 #include <math.h>
@@ -42,9 +46,10 @@ typedef struct spawn_tally {
     long rehits, leaks, false_misses;       /* own primitive at the spawn point; escaped a solid; other misses */
     long shadow_tests, lost_shadows;        /* blocker exactly on the segment: must be occluded */
     long clear_tests, false_shadows;        /* nothing exactly on the segment: must be clear */
-    long hits_checked, bound_violations, exact_points; /* exact hit point inside point +- point_error */
-    long normal_violations; /* ... or, weaker, within dot(|n|, point_error) along the normal */
-    lab_stat ratio;                         /* |point_error| / |real error| (max norms), per hit */
+    long hits_checked, normal_violations, exact_points; /* exact hit point within dot(|n|, point_error) along n */
+    long outside_box;                       /* measured: the exact hit outside point +- point_error (tangentially) */
+    lab_stat ratio;                         /* |point_error| / |real error| (max norms), per hit inside the box */
+    lab_stat excess;                        /* per hit outside: its tangential distance, in ulps of the point */
 } spawn_tally;
 
 enum { SPAWN_CAST, SPAWN_OCCLUDED, SPAWN_QUERIES };
@@ -144,7 +149,8 @@ static void show(lab *L, long *count, const char *what, const spawn_shape *sh, c
     if (L->cases) fprintf(L->cases, "spawn %s; %s\n", text, shape_text(sh));
 }
 
-/* Section 1's check on a hit of ray on g: the exact point in point +- point_error. */
+/* A hit of ray on g against the exact one: along the normal (asserted), and
+ * in the box point +- point_error (measured: how often, and by how much). */
 static void check_bound(lab *L, spawn_tally *t, const spawn_shape *sh, const or_shape *g, const durer_ray *ray,
                         const durer_hit *h)
 {
@@ -155,12 +161,19 @@ static void check_bound(lab *L, spawn_tally *t, const spawn_shape *sh, const or_
     t->hits_checked++;
     /* What a spawn's offset dot(|n|, e) must clear: the exact point's
      * distance from the point along the normal (to rounding, in double). */
-    if (fabs(dr_dot(n, delta)) > fabs(n.x) * e.x + fabs(n.y) * e.y + fabs(n.z) * e.z) t->normal_violations++;
-    if (real.x > e.x || real.y > e.y || real.z > e.z || !dr_finite3(e)) {
+    if (!(fabs(dr_dot(n, delta)) <= fabs(n.x) * e.x + fabs(n.y) * e.y + fabs(n.z) * e.z)) {
         char extra[160];
-        t->bound_violations++;
+        t->normal_violations++;
         snprintf(extra, sizeof extra, "; exact point off by %s", lab_hex(real));
-        show(L, &shown_bound, "point_error bound violated", sh, h, ray, extra);
+        show(L, &shown_bound, "exact point beyond point_error along the normal", sh, h, ray, extra);
+    }
+    if (real.x > e.x || real.y > e.y || real.z > e.z) {
+        t->outside_box++;
+        /* how far along the surface: delta without its normal part, in
+         * units of the spacing of doubles at the point (a box face's bound
+         * is 0 along the face, so a ratio to the bound says nothing) */
+        lab_stat_add(&t->excess, dr_length(dr_sub(delta, dr_scale(n, dr_dot(delta, n)))) /
+                                     (0x1p-52 * fmax(dr_max_abs3(h->point), 0x1p-1022)));
         return;
     }
     bound = dr_max_abs3(h->point_error);
@@ -420,7 +433,10 @@ static void spawn_tallies_free(spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES])
 {
     int a, q;
     for (a = 0; a < SPAWN_STRUCTURES; a++)
-        for (q = 0; q < SPAWN_QUERIES; q++) lab_stat_free(&t[a][q].ratio);
+        for (q = 0; q < SPAWN_QUERIES; q++) {
+            lab_stat_free(&t[a][q].ratio);
+            lab_stat_free(&t[a][q].excess);
+        }
 }
 
 /* Every structure and query for one shape: t[structure][query]. */
@@ -502,8 +518,8 @@ static void spawn_shape_run(lab *L, const spawn_shape *sh, lab_rng *rng, const s
 
 static const char spawn_header[] =
     "family,variant,structure,query,shapes,refused,primary_misses,spawned,ambiguous,thin,errors,wrong_side,rehits,leaks,"
-    "false_misses,shadow_tests,lost_shadows,clear_tests,false_shadows,hits_checked,bound_violations,normal_violations,"
-    "exact_points,ratio_p50,ratio_max\n";
+    "false_misses,shadow_tests,lost_shadows,clear_tests,false_shadows,hits_checked,normal_violations,"
+    "exact_points,ratio_p50,ratio_max,outside_box,outside_ulps_p50,outside_ulps_max\n";
 
 static void add_tally(spawn_tally *to, spawn_tally *from)
 {
@@ -515,9 +531,10 @@ static void add_tally(spawn_tally *to, spawn_tally *from)
     to->false_misses += from->false_misses, to->shadow_tests += from->shadow_tests;
     to->lost_shadows += from->lost_shadows, to->clear_tests += from->clear_tests;
     to->false_shadows += from->false_shadows, to->hits_checked += from->hits_checked;
-    to->bound_violations += from->bound_violations, to->exact_points += from->exact_points;
+    to->outside_box += from->outside_box, to->exact_points += from->exact_points;
     to->normal_violations += from->normal_violations;
     for (k = 0; k < from->ratio.n; k++) lab_stat_add(&to->ratio, from->ratio.v[k]);
+    for (k = 0; k < from->excess.n; k++) lab_stat_add(&to->excess, from->excess.v[k]);
 }
 
 /* CSV rows (spawn.csv) and a note per variant; adds to total. */
@@ -534,11 +551,12 @@ static void spawn_report(lab *L, const char *family, const char *variant,
             const char *structure = durer_accel_name((durer_accel)(a + 1));
             char row[1024], key[160];
             snprintf(row, sizeof row,
-                     "%s,%s,%s,%s,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%.6g,%.6g\n",
+                     "%s,%s,%s,%s,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%.6g,%.6g,%ld,%.6g,%.6g\n",
                      family, variant, structure, queries[q], x->shapes, x->refused, x->primary_misses, x->spawned,
                      x->ambiguous, x->thin, x->errors, x->wrong_side, x->rehits, x->leaks, x->false_misses, x->shadow_tests,
-                     x->lost_shadows, x->clear_tests, x->false_shadows, x->hits_checked, x->bound_violations,
-                     x->normal_violations, x->exact_points, lab_stat_pct(&x->ratio, 50), lab_stat_max(&x->ratio));
+                     x->lost_shadows, x->clear_tests, x->false_shadows, x->hits_checked, x->normal_violations,
+                     x->exact_points, lab_stat_pct(&x->ratio, 50), lab_stat_max(&x->ratio), x->outside_box,
+                     lab_stat_pct(&x->excess, 50), lab_stat_max(&x->excess));
             snprintf(key, sizeof key, "%s|%s|%s|%s", family, variant, structure, queries[q]);
             lab_csv_row(L, "spawn", spawn_header, key, row);
             add_tally(&variant_total, x);
@@ -547,16 +565,17 @@ static void spawn_report(lab *L, const char *family, const char *variant,
     lab_note(L,
              "%s %s (all structures, cast and occluded): %ld spawned, %ld ambiguous, %ld too thin, %ld wrong side, %ld re-hits, "
              "%ld leaks, %ld/%ld lost shadow hits, %ld/%ld false shadows, %ld errors; point_error: %ld hits, %ld "
-             "outside the box, %ld beyond it along the normal, bound/real error p50 %.3g max %.3g (%ld exact "
-             "points); %ld of %ld shapes without a primary hit, %ld refused",
+             "beyond it along the normal, bound/real error p50 %.3g max %.3g (%ld exact points); measured: %ld "
+             "outside the box, tangentially by p50 %.3g max %.3g ulps of the point; %ld of %ld shapes without a primary hit, %ld refused",
              family, variant, variant_total.spawned, variant_total.ambiguous, variant_total.thin, variant_total.wrong_side,
              variant_total.rehits, variant_total.leaks, variant_total.lost_shadows, variant_total.shadow_tests,
              variant_total.false_shadows, variant_total.clear_tests, variant_total.errors, variant_total.hits_checked,
-             variant_total.bound_violations, variant_total.normal_violations, lab_stat_pct(&variant_total.ratio, 50),
-             lab_stat_max(&variant_total.ratio), variant_total.exact_points, t[0][0].primary_misses, t[0][0].shapes,
-             t[0][0].refused);
+             variant_total.normal_violations, lab_stat_pct(&variant_total.ratio, 50), lab_stat_max(&variant_total.ratio),
+             variant_total.exact_points, variant_total.outside_box, lab_stat_pct(&variant_total.excess, 50),
+             lab_stat_max(&variant_total.excess), t[0][0].primary_misses, t[0][0].shapes, t[0][0].refused);
     add_tally(total, &variant_total);
     lab_stat_free(&variant_total.ratio);
+    lab_stat_free(&variant_total.excess);
     shown_wrong_side = shown_rehit = shown_leak = shown_lost = shown_false = shown_bound = 0; /* again per variant */
 }
 
@@ -579,8 +598,6 @@ static void spawn_check(lab *L, const char *family, const spawn_tally *x)
               "%s: every exact hit point within dot(|normal|, point_error) of the point along the normal (%ld of "
               "%ld not)",
               family, x->normal_violations, x->hits_checked);
-    lab_check(L, x->bound_violations == 0, "%s: every exact hit point inside point +- point_error (%ld of %ld not)",
-              family, x->bound_violations, x->hits_checked);
 }
 
 void spawn_family(lab *L, const char *family, const char *const *variants, int nvariants, size_t quick_shapes,
@@ -610,6 +627,7 @@ void spawn_family(lab *L, const char *family, const char *const *variants, int n
     }
     spawn_check(L, family, &total);
     lab_stat_free(&total.ratio);
+    lab_stat_free(&total.excess);
 }
 
 /* ------------------------------------------------------------ transforms */
