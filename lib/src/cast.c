@@ -35,18 +35,31 @@ void dr_ray_setup(dr_ray *r, durer_vec3 o, durer_vec3 d)
     r->sz = 1.0 / dz;
 }
 
+/* A bound on |M o' - o| for one row of M: the computed residual plus the
+ * rounding of M o', gamma(4) (|M| |o'| + |m_t|); or, where the translation
+ * dwarfs |M| |o'| (an instance moved far from the world origin, whose M o'
+ * cancels: that rounding is then far more than the residual), the residual
+ * summed without loss (error_bound.h), which costs more. */
+static double row_residual_bound(const double row[4], durer_vec3 p, double o)
+{
+    double lin = fabs(row[0] * p.x) + fabs(row[1] * p.y) + fabs(row[2] * p.z), t = fabs(row[3]);
+    if (t > 256 * lin) return dr_exact_residual_bound(row, p, o);
+    return dr_bound_up(fabs(row[0] * p.x + row[1] * p.y + row[2] * p.z + row[3] - o) * (1 + DR_ROUNDOFF) +
+                       dr_gamma(4) * (lin + t));
+}
+
 /* A bound on |o' - M^-1 o*| per axis, where o' = M^-1 o is computed with
  * the stored (rounded) inverse and o* is the exact origin, within r->oerr
- * of o: the residual M o' - o (summed without loss, error_bound.h) and
- * r->oerr, mapped back by |M^-1| (the stored inverse's, 2^-9 wider: commit
- * keeps only inverses with M M^-1 = I to 2^-10).  The kernels count it in
- * their refusal of an uncertain t. */
+ * of o: the residual M o' - o (row_residual_bound) and r->oerr, mapped
+ * back by |M^-1| (the stored inverse's, 2^-9 wider: commit keeps only
+ * inverses with M M^-1 = I to 2^-10).  The kernels count it in their
+ * refusal of an uncertain t. */
 static durer_vec3 mapped_origin_error(const dr_instance *in, const dr_ray *r, durer_vec3 o)
 {
     durer_vec3 res;
     const double *v = in->inv;
-    res = dr_v3(dr_exact_residual_bound(in->m, o, r->o.x), dr_exact_residual_bound(in->m + 4, o, r->o.y),
-                dr_exact_residual_bound(in->m + 8, o, r->o.z));
+    res = dr_v3(row_residual_bound(in->m, o, r->o.x), row_residual_bound(in->m + 4, o, r->o.y),
+                row_residual_bound(in->m + 8, o, r->o.z));
     res = dr_scale(dr_add(res, r->oerr), 1 + 0x1p-9);
     return dr_bound_up3(dr_v3(fabs(v[0]) * res.x + fabs(v[1]) * res.y + fabs(v[2]) * res.z,
                               fabs(v[4]) * res.x + fabs(v[5]) * res.y + fabs(v[6]) * res.z,
