@@ -40,6 +40,7 @@ typedef struct spawn_sizes {
 
 typedef struct spawn_tally {
     long shapes, refused, primary_misses;  /* shapes; the library refused the scene; no primary hit */
+    long unresolved;                        /* boxes thinner than the spacing of doubles where they are: not judged */
     long spawned, ambiguous, errors;        /* judged rays; durer's and the exact normal disagree on the side; statuses < 0 */
     long thin;                              /* spawned into a solid thinner than the offset: not judged */
     long wrong_side;                        /* spawned origin not exactly on the side its direction leaves to */
@@ -439,6 +440,29 @@ static void spawn_tallies_free(spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES])
         }
 }
 
+/* Whether a placed box (or either box of a CSG) is thinner, along one of
+ * its edges, than the spacing of doubles at its translation: no double
+ * point may lie inside it, and no ray of doubles resolves its faces (the
+ * full F15 found its last re-hits, leaks, wrong sides and bounds beyond
+ * the normal only on such boxes, 3e-19 to 0.2 of an ulp thick).  The maps
+ * are a rotation times a scale (spawn_transform): a column's length is the
+ * scale of its edge. */
+static int unresolved(const spawn_shape *sh)
+{
+    const or_shape *g = &sh->g;
+    double spacing, thinnest = INFINITY;
+    int boxes = g->kind == OR_BOX ? 1 : g->kind == OR_CSG_BOXES ? 2 : 0, b, j;
+    if (!g->placed || !boxes) return 0;
+    spacing = 0x1p-52 * fmax(fabs(g->m[3]), fmax(fabs(g->m[7]), fabs(g->m[11])));
+    for (b = 0; b < boxes; b++)
+        for (j = 0; j < 3; j++) {
+            double edge = fabs(dr_axis(g->v[2 * b + 1], j) - dr_axis(g->v[2 * b], j));
+            double scale = sqrt(g->m[j] * g->m[j] + g->m[4 + j] * g->m[4 + j] + g->m[8 + j] * g->m[8 + j]);
+            thinnest = fmin(thinnest, edge * scale);
+        }
+    return thinnest < spacing;
+}
+
 /* Every structure and query for one shape: t[structure][query]. */
 static void spawn_shape_run(lab *L, const spawn_shape *sh, lab_rng *rng, const spawn_sizes *n,
                             spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES])
@@ -469,7 +493,10 @@ static void spawn_shape_run(lab *L, const spawn_shape *sh, lab_rng *rng, const s
         shadows[k].gap = lab_log_uniform(rng, -15, -1);
         shadows[k].near_target = (int)(k & 1);
     }
-    if (want.hit == 1 && !want.boundary)
+    if (unresolved(sh))
+        for (a = 0; a < SPAWN_STRUCTURES; a++)
+            for (q = 0; q < SPAWN_QUERIES; q++) t[a][q].unresolved++;
+    else if (want.hit == 1 && !want.boundary)
         for (a = 0; a < SPAWN_STRUCTURES; a++) {
             uint32_t ids[3];
             durer_scene *s = shape_scene(sh, a + 1, NULL, 0, ids);
@@ -517,7 +544,7 @@ static void spawn_shape_run(lab *L, const spawn_shape *sh, lab_rng *rng, const s
 /* -------------------------------------------------------------- reports */
 
 static const char spawn_header[] =
-    "family,variant,structure,query,shapes,refused,primary_misses,spawned,ambiguous,thin,errors,wrong_side,rehits,leaks,"
+    "family,variant,structure,query,shapes,refused,primary_misses,unresolved,spawned,ambiguous,thin,errors,wrong_side,rehits,leaks,"
     "false_misses,shadow_tests,lost_shadows,clear_tests,false_shadows,hits_checked,normal_violations,"
     "exact_points,ratio_p50,ratio_max,outside_box,outside_ulps_p50,outside_ulps_max\n";
 
@@ -525,6 +552,7 @@ static void add_tally(spawn_tally *to, spawn_tally *from)
 {
     size_t k;
     to->shapes += from->shapes, to->refused += from->refused, to->primary_misses += from->primary_misses;
+    to->unresolved += from->unresolved;
     to->spawned += from->spawned, to->ambiguous += from->ambiguous, to->errors += from->errors;
     to->thin += from->thin;
     to->wrong_side += from->wrong_side, to->rehits += from->rehits, to->leaks += from->leaks;
@@ -551,8 +579,8 @@ static void spawn_report(lab *L, const char *family, const char *variant,
             const char *structure = durer_accel_name((durer_accel)(a + 1));
             char row[1024], key[160];
             snprintf(row, sizeof row,
-                     "%s,%s,%s,%s,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%.6g,%.6g,%ld,%.6g,%.6g\n",
-                     family, variant, structure, queries[q], x->shapes, x->refused, x->primary_misses, x->spawned,
+                     "%s,%s,%s,%s,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%.6g,%.6g,%ld,%.6g,%.6g\n",
+                     family, variant, structure, queries[q], x->shapes, x->refused, x->primary_misses, x->unresolved, x->spawned,
                      x->ambiguous, x->thin, x->errors, x->wrong_side, x->rehits, x->leaks, x->false_misses, x->shadow_tests,
                      x->lost_shadows, x->clear_tests, x->false_shadows, x->hits_checked, x->normal_violations,
                      x->exact_points, lab_stat_pct(&x->ratio, 50), lab_stat_max(&x->ratio), x->outside_box,
@@ -566,13 +594,14 @@ static void spawn_report(lab *L, const char *family, const char *variant,
              "%s %s (all structures, cast and occluded): %ld spawned, %ld ambiguous, %ld too thin, %ld wrong side, %ld re-hits, "
              "%ld leaks, %ld/%ld lost shadow hits, %ld/%ld false shadows, %ld errors; point_error: %ld hits, %ld "
              "beyond it along the normal, bound/real error p50 %.3g max %.3g (%ld exact points); measured: %ld "
-             "outside the box, tangentially by p50 %.3g max %.3g ulps of the point; %ld of %ld shapes without a primary hit, %ld refused",
+             "outside the box, tangentially by p50 %.3g max %.3g ulps of the point; %ld of %ld shapes without a primary hit, %ld refused, %ld thinner than an ulp",
              family, variant, variant_total.spawned, variant_total.ambiguous, variant_total.thin, variant_total.wrong_side,
              variant_total.rehits, variant_total.leaks, variant_total.lost_shadows, variant_total.shadow_tests,
              variant_total.false_shadows, variant_total.clear_tests, variant_total.errors, variant_total.hits_checked,
              variant_total.normal_violations, lab_stat_pct(&variant_total.ratio, 50), lab_stat_max(&variant_total.ratio),
              variant_total.exact_points, variant_total.outside_box, lab_stat_pct(&variant_total.excess, 50),
-             lab_stat_max(&variant_total.excess), t[0][0].primary_misses, t[0][0].shapes, t[0][0].refused);
+             lab_stat_max(&variant_total.excess), t[0][0].primary_misses, t[0][0].shapes, t[0][0].refused,
+             t[0][0].unresolved);
     add_tally(total, &variant_total);
     lab_stat_free(&variant_total.ratio);
     lab_stat_free(&variant_total.excess);
