@@ -2,6 +2,7 @@
  * down through instances to the primitive kernels. */
 #include "accel/accel.h"
 #include "bounds.h"
+#include "error_bound.h"
 #include "cast.h"
 #include "matrix.h"
 #include "ray.h"
@@ -17,6 +18,7 @@ void dr_ray_setup(dr_ray *r, durer_vec3 o, durer_vec3 d)
     double ax = fabs(d.x), ay = fabs(d.y), az = fabs(d.z), dz;
     r->o = o;
     r->d = d;
+    r->oerr = dr_v3(0, 0, 0);
     r->inv_d = dr_v3(1.0 / d.x, 1.0 / d.y, 1.0 / d.z);
     /* Woop, Benthin & Wald 2013: kz is the dominant axis; swapping kx and ky
      * when d[kz] < 0 keeps the winding of the sheared triangle. */
@@ -32,6 +34,37 @@ void dr_ray_setup(dr_ray *r, durer_vec3 o, durer_vec3 d)
     r->sx = dr_axis(d, r->kx) / dz;
     r->sy = dr_axis(d, r->ky) / dz;
     r->sz = 1.0 / dz;
+}
+
+/* A bound on |M o' - o| for one row of M: the computed residual plus the
+ * rounding of M o', gamma(4) (|M| |o'| + |m_t|); or, where the translation
+ * dwarfs |M| |o'| (an instance moved far from the world origin, whose M o'
+ * cancels: that rounding is then far more than the residual), the residual
+ * summed without loss (error_bound.h), which costs more. */
+static double row_residual_bound(const double row[4], durer_vec3 p, double o)
+{
+    double lin = fabs(row[0] * p.x) + fabs(row[1] * p.y) + fabs(row[2] * p.z), t = fabs(row[3]);
+    if (t > 256 * lin) return dr_exact_residual_bound(row, p, o);
+    return dr_bound_up(fabs(row[0] * p.x + row[1] * p.y + row[2] * p.z + row[3] - o) * (1 + DR_ROUNDOFF) +
+                       dr_gamma(4) * (lin + t));
+}
+
+/* A bound on |o' - M^-1 o*| per axis, where o' = M^-1 o is computed with
+ * the stored (rounded) inverse and o* is the exact origin, within r->oerr
+ * of o: the residual M o' - o (row_residual_bound) and r->oerr, mapped
+ * back by |M^-1| (the stored inverse's, 2^-9 wider: commit keeps only
+ * inverses with M M^-1 = I to 2^-10).  The kernels count it in their
+ * refusal of an uncertain t. */
+static durer_vec3 mapped_origin_error(const dr_instance *in, const dr_ray *r, durer_vec3 o)
+{
+    durer_vec3 res;
+    const double *v = in->inv;
+    res = dr_v3(row_residual_bound(in->m, o, r->o.x), row_residual_bound(in->m + 4, o, r->o.y),
+                row_residual_bound(in->m + 8, o, r->o.z));
+    res = dr_scale(dr_add(res, r->oerr), 1 + 0x1p-9);
+    return dr_bound_up3(dr_v3(fabs(v[0]) * res.x + fabs(v[1]) * res.y + fabs(v[2]) * res.z,
+                              fabs(v[4]) * res.x + fabs(v[5]) * res.y + fabs(v[6]) * res.z,
+                              fabs(v[8]) * res.x + fabs(v[9]) * res.y + fabs(v[10]) * res.z));
 }
 
 int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double *scale)
@@ -51,6 +84,7 @@ int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double 
         if (!dr_finite3(d) || (d.x == 0 && d.y == 0 && d.z == 0)) return 0;
     }
     dr_ray_setup(out, o, d);
+    out->oerr = mapped_origin_error(in, r, o);
     return 1;
 }
 
@@ -75,16 +109,20 @@ static int instance_intersect(const durer_scene *s, uint32_t id, const dr_ray *r
     const dr_instance *in = &s->instances[id];
     dr_ray local;
     double pow2, len = 1;
+    int want_surface = !any; /* an any-hit query publishes nothing */
     if (!dr_instance_ray(in, r, &local, &pow2)) return 0;
     if (DR_METHOD(s->methods.transform, DURER_TRANSFORM_UNNORMALIZED) == DURER_TRANSFORM_NORMALIZED) {
         /* |d| by its largest component first, so that it cannot overflow */
         double m = dr_max_abs3(local.d);
         len = m * dr_length(dr_scale(local.d, 1.0 / m));
         if (!(len > 0 && len < INFINITY)) return 0;
+        durer_vec3 oerr = local.oerr;
         dr_ray_setup(&local, local.o, dr_scale(local.d, 1.0 / len));
+        local.oerr = oerr;
     }
     if (pow2 == 1 && len == 1) {
         if (!dr_group_intersect(s, in->child, &local, tmin, tmax, h, any)) return 0;
+        if (want_surface) dr_hit_surface(s, &local, h);
     } else {
         /* Every local t whose world t (rounded) is below tmax is below
          * tmax pow2 len exactly, so below that product rounded up: a hit at
@@ -118,11 +156,22 @@ static int instance_intersect(const durer_scene *s, uint32_t id, const dr_ray *r
                 return 0; /* the closest is past tmax, and so is all else */
             }
         }
+        if (want_surface) dr_hit_surface(s, &local, h); /* with the child's t */
         h->t = t;
     }
     h->n = dr_mat_normal(in->inv, h->n);
+    if (want_surface) dr_mat_point_error(in->m, h->p, h->perr, &h->p, &h->perr);
     if (h->instance == DURER_INVALID_ID) h->instance = id;
     return 1;
+}
+
+void dr_hit_surface(const durer_scene *s, const dr_ray *r, dr_hit *h)
+{
+    /* an instance's hit has been mapped out with its own already */
+    if (h->instance == DURER_INVALID_ID) {
+        const dr_object *o = &s->objects[h->object];
+        dr_shape_ops_of(o->type)->surface(s, o, r, h);
+    }
 }
 
 int dr_member_intersect(const durer_scene *s, const durer_member *m, const dr_ray *r, double tmin, double tmax,
@@ -160,25 +209,39 @@ int durer_cast(const durer_scene *s, const durer_ray *ray, durer_hit *hit)
     h.u = h.v = 0;
     h.prim = 0;
     /* Kernels take tmin < t < tmax; the API's tmax is inclusive. */
-    if (!dr_group_intersect(s, DURER_ROOT_GROUP, &r, ray->tmin, nextafter(ray->tmax, INFINITY), &h, 0))
+    if (!dr_group_intersect(s, DURER_ROOT_GROUP, &r, ray->tmin, nextafter(ray->tmax, INFINITY), &h, 0)) {
+        hit->t = INFINITY; /* a miss, as durer_spawn_ray tells it */
         return DURER_MISS;
-    dr_hit_publish(ray, &h, hit);
+    }
+    dr_hit_publish(s, &r, ray, &h, 1, hit);
     return DURER_HIT;
 }
 
-void dr_hit_publish(const durer_ray *ray, const dr_hit *h0, durer_hit *hit)
+void dr_hit_publish(const durer_scene *s, const dr_ray *r, const durer_ray *ray, dr_hit *hp, int with_error,
+                    durer_hit *hit)
 {
-    const dr_hit h = *h0;
-    hit->t = h.t;
-    hit->object_id = h.object;
-    hit->primitive_index = h.prim;
-    hit->instance_id = h.instance;
-    hit->material_id = h.material;
-    hit->point = dr_add(ray->origin, dr_scale(ray->direction, h.t));
-    hit->normal = dr_normalize(h.n);
-    hit->u = h.u;
-    hit->v = h.v;
+    const dr_hit *h0 = hp;
+    if (with_error) dr_hit_surface(s, r, hp);
+    hit->t = h0->t;
+    hit->object_id = h0->object;
+    hit->primitive_index = h0->prim;
+    hit->instance_id = h0->instance;
+    hit->material_id = h0->material;
+    hit->point = dr_add(ray->origin, dr_scale(ray->direction, h0->t));
+    hit->normal = dr_normalize(h0->n);
+    hit->u = h0->u;
+    hit->v = h0->v;
     hit->front_face = dr_dot(ray->direction, hit->normal) < 0;
+    /* |point - p| in floating point is within a factor 1 + u of itself;
+     * durer_render without shadows has no use for the bound */
+    if (with_error) {
+        const double k = (1 + DR_ROUNDOFF) * (1 + 0x1p-50), tiny = 0x1p-1074; /* dr_bound_up, folded */
+        hit->point_error.x = (fabs(hit->point.x - h0->p.x) + h0->perr.x) * k + tiny;
+        hit->point_error.y = (fabs(hit->point.y - h0->p.y) + h0->perr.y) * k + tiny;
+        hit->point_error.z = (fabs(hit->point.z - h0->p.z) + h0->perr.z) * k + tiny;
+    } else {
+        hit->point_error = dr_v3(NAN, NAN, NAN);
+    }
 }
 
 int durer_occluded(const durer_scene *s, const durer_ray *ray)

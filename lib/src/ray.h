@@ -30,6 +30,7 @@ typedef struct dr_ray {
     durer_vec3 inv_d;  /* 1/d per axis, +-inf for a zero component */
     int kx, ky, kz;    /* watertight triangles: kz is the axis of largest |d| */
     double sx, sy, sz; /* shear constants: sx = d[kx]/d[kz], sy = d[ky]/d[kz], sz = 1/d[kz] */
+    durer_vec3 oerr;   /* per-axis bound on |o - the exact origin|: 0, or the rounding of instances' maps */
 } dr_ray;
 
 void dr_ray_setup(dr_ray *ray, durer_vec3 origin, durer_vec3 direction);
@@ -43,5 +44,11 @@ typedef struct dr_hit {
     uint32_t object;   /* object id */
     uint32_t instance; /* innermost instance, DURER_INVALID_ID if none */
     uint32_t material;
+    /* A point of the surface in the space of the ray: within perr (per
+     * axis) of a point exactly on it; the published point_error adds
+     * |o + t d - p| (cast.c, dr_hit_publish).  Set by the object's surface
+     * op (shape.h) once the hit is kept, or by CSG; valid once an instance
+     * has mapped the hit out. */
+    durer_vec3 p, perr;
 } dr_hit;
 #endif

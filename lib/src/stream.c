@@ -128,6 +128,7 @@ static void copy_hit(durer_hit *to, const durer_hit *from)
     to->u = from->u;
     to->v = from->v;
     to->front_face = from->front_face;
+    to->point_error = from->point_error;
 }
 
 static void stream_task(void *ctx, int task)
@@ -143,11 +144,12 @@ static void stream_task(void *ctx, int task)
             continue;
         }
         for (k = 0; k < m; k++) rays[k] = j->rays[j->order[b + k]];
-        dr_cast_bundle(j->s, rays, m, hits, results);
+        dr_cast_bundle(j->s, rays, m, hits, results, 1); /* with point_error, as durer_cast */
         for (k = 0; k < m; k++) {
             uint32_t at = j->order[b + k];
             j->results[at] = results[k];
             if (results[k] == DURER_HIT) copy_hit(&j->hits[at], &hits[k]);
+            else if (results[k] == DURER_MISS) j->hits[at].t = INFINITY; /* as durer_cast tells a miss */
         }
     }
 }

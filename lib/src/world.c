@@ -19,6 +19,8 @@
  * a structure of the scene's kind. */
 #include "accel/accel.h"
 #include "bounds.h"
+#include "cast.h"
+#include "error_bound.h"
 #include "matrix.h"
 #include "memory.h"
 #include "scene.h"
@@ -36,6 +38,7 @@ typedef struct world_copy {
     int mirror;        /* det M < 0: a cross product of world vertices is the negated M^-T normal */
     uint32_t object;   /* the object copied */
     uint32_t instance; /* the innermost instance of its path */
+    dr_instance path;  /* the path's matrices (quadrics and parallelepipeds: their hits' surface) */
     union {
         dr_object object; /* a triangle, polygon, mesh or plane in world space */
         dr_quadric quadric;
@@ -165,6 +168,8 @@ static durer_status make_copy(durer_scene *s, world_copy *c, uint32_t id, const 
     c->instance = w->instance;
     c->mirror = det3(w->m) < 0;
     c->kind = COPY_OBJECT;
+    memcpy(c->path.m, w->m, sizeof c->path.m);
+    memcpy(c->path.inv, w->inv, sizeof c->path.inv);
     *o = *src;
     *ok = 1;
     switch (src->type) {
@@ -354,6 +359,37 @@ const dr_group *dr_world_root(const durer_scene *s)
     return s->world ? &s->world->group : &s->groups[DURER_ROOT_GROUP];
 }
 
+/* A copy's hit point on its surface and the bound (dr_hit.p, perr; see
+ * docs/accuracy.md, "Error bounds and spawned rays").  A triangle, mesh,
+ * polygon or plane copy is its own shape in world space: its surface op
+ * bounds the point against the copy, the surface the kernels meet.  A
+ * quadric or parallelepiped has no surface op of its own: the point is
+ * found as Option 2 finds it, on the original sphere or box through the
+ * path's matrices (the ray mapped in with its error, the bound mapped out
+ * with M's rounding), so it bounds the exact image of the scene's
+ * primitive; the copy's own rounding (E = M^-T Q M^-1) is not in it
+ * (docs/accuracy.md says what that leaves unproven). */
+static void world_surface(const durer_scene *s, const world_copy *c, const dr_ray *r, dr_hit *h)
+{
+    const dr_object *orig = &s->objects[c->object];
+    dr_ray local;
+    dr_hit lh = *h;
+    double scale;
+    if (c->kind == COPY_OBJECT) {
+        dr_shape_ops_of(c->u.object.type)->surface(s, &c->u.object, r, h);
+        return;
+    }
+    if (!dr_instance_ray(&c->path, r, &local, &scale)) {
+        h->p = dr_v3(NAN, NAN, NAN); /* the spawn calls refuse a NaN bound */
+        h->perr = h->p;
+        return;
+    }
+    lh.t = h->t * scale;
+    lh.n = dr_mat_normal(c->path.m, h->n); /* the object-space normal, for the box's face */
+    dr_shape_ops_of(orig->type)->surface(s, orig, &local, &lh);
+    dr_mat_point_error(c->path.m, lh.p, lh.perr, &h->p, &h->perr);
+}
+
 int dr_world_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, double tmin, double tmax, dr_hit *h)
 {
     const world_copy *c = &s->world->copies[id];
@@ -368,8 +404,9 @@ int dr_world_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, doubl
             h->n = dr_neg(h->n);
     }
     if (!found) return 0;
+    world_surface(s, c, r, h);
     h->object = c->object;
-    h->instance = c->instance;
+    h->instance = c->instance; /* set: the cast takes p and perr as mapped out already */
     h->material = s->objects[c->object].material;
     return 1;
 }

@@ -27,6 +27,7 @@
  * written together (one line per method in the charts). */
 typedef struct lab_csv {
     char name[64];
+    const char *header; /* NULL: the families' common header */
     char **rows, **keys; /* a row, and the variant/method it belongs to */
     size_t n, cap;
 } lab_csv;
@@ -220,6 +221,37 @@ durer_vec3 lab_to_float(durer_vec3 v);
 durer_ray lab_ray_to_float(const durer_ray *r);
 durer_ray lab_ray(durer_vec3 origin, durer_vec3 direction);
 
+/* --------------------------------------------------- spawn families */
+
+/* F13-F15 (f_spawn.c, docs/accuracy.md): rays spawned from durer's hits by
+ * durer_spawn_ray, durer_spawn_ray_to and durer_spawn_ray_between, judged
+ * by the oracle, through every structure and both queries. */
+typedef struct spawn_shape {
+    or_shape g;         /* the geometry and its map, as the oracle reads it */
+    int mesh;           /* a triangle added as a one-triangle mesh */
+    int solid;          /* closed: a ray spawned inward must reach the far side */
+    durer_vec3 aim_lo;  /* object-space box the primary rays aim into */
+    durer_vec3 aim_hi;
+    double size;        /* object-space extent: the primary eye is 4 sizes away */
+} spawn_shape;
+
+
+/* One shape of variant v (its index i): fills sh (zeroed before). */
+typedef void (*spawn_make_fn)(lab_rng *rng, int v, size_t i, spawn_shape *sh);
+/* A family: for each variant, quick_shapes (make check) or full_shapes
+ * shapes from make, every structure and query; a CSV row (spawn.csv) per
+ * variant, structure and query, a note per variant, and the assertions on
+ * the family's total.  `family` is "F13 triangles": its first word names
+ * the rows. */
+void spawn_family(lab *L, const char *family, const char *const *variants, int nvariants, size_t quick_shapes,
+                  size_t full_shapes, uint64_t seed, spawn_make_fn make);
+/* A random affine map: rotation, scale 10^U(-s, s) per axis (drawn again
+ * until cond <= 2^39: durer refuses more), translation of length 10^U(0, e). */
+void spawn_transform(lab_rng *rng, double scale_exp10, double translate_exp10, double m[16]);
+
+/* A CSV row of a file with its own header (the spawn families' columns). */
+void lab_csv_row(lab *L, const char *file, const char *header, const char *key, const char *row);
+
 /* ------------------------------------------------------------- families */
 
 void lab_f1_shared_edge(lab *L);
@@ -234,6 +266,9 @@ void lab_f9_transforms(lab *L);
 void lab_f10_csg(lab *L);
 void lab_f11_accelerators(lab *L);
 void lab_f12_polygons(lab *L);
+void lab_f13_spawn_triangles(lab *L);
+void lab_f14_spawn_spheres(lab *L);
+void lab_f15_spawn_solids(lab *L);
 void lab_f16_world_space(lab *L);
 void lab_speed_accuracy(lab *L);
 /* The speed chart's workload of each primitive (in the family files):

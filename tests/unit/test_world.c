@@ -76,6 +76,54 @@ static void test_sheared_sphere_is_the_ellipsoid(void **state)
     durer_scene_free(s);
 }
 
+/* Hits of world-space copies carry a bound too: the ellipsoid's hit at
+ * q = (-0.8, 0.6, 0) above (x = 99, y = 0.6, z = 0) and the prism's entry
+ * lie within point_error of the reported point along the normal, the bound is finite
+ * and small, and rays spawned off them do not find their surface again:
+ * outward (convex solids: never again), inward (the far side, at the t the
+ * analytic solid gives). */
+static void test_copies_carry_error_bounds_and_spawn(void **state)
+{
+    double m[16];
+    uint32_t g, id;
+    int k;
+    (void)state;
+    for (k = 0; k < 2; k++) {
+        durer_scene *s = one_instance(DURER_TRANSFORM_WORLD_SPACE, &g);
+        durer_hit h, far;
+        durer_ray out;
+        durer_vec3 exact;
+        if (k == 0) {
+            assert_int_equal(durer_scene_add_sphere(s, g, tv3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+            matrix(m, 2, 1, 0, 100, 0, 1, 0, 0, 0, 0, 1, 0);
+            exact = tv3(99, 0.6, 0);
+        } else {
+            const double c = sqrt(0.5);
+            assert_int_equal(durer_scene_add_box(s, g, tv3(-1, -1, -1), tv3(1, 1, 1), DURER_DEFAULT_MATERIAL, &id),
+                             DURER_OK);
+            matrix(m, c, -c, 0, 0, c, c, 0, 0, 0, 0, 3, 0);
+            exact = tv3(0.6 - sqrt(2), 0.6, 0); /* entry at y = 0.6: -x + y = sqrt 2 */
+        }
+        place(s, g, m);
+        h = cast(s, tv3(-10, 0.6, 0), tv3(1, 0, 0));
+        assert_true(isfinite(h.point_error.x) && isfinite(h.point_error.y) && isfinite(h.point_error.z));
+        assert_true(h.point_error.x < 1e-12 && h.point_error.y < 1e-12 && h.point_error.z < 1e-12);
+        /* the exact surface point within the bound along the normal (point_error's meaning: docs/accuracy.md) */
+        assert_true(fabs((exact.x - h.point.x) * h.normal.x + (exact.y - h.point.y) * h.normal.y +
+                         (exact.z - h.point.z) * h.normal.z) <=
+                    fabs(h.normal.x) * h.point_error.x + fabs(h.normal.y) * h.point_error.y +
+                        fabs(h.normal.z) * h.point_error.z);
+        /* outward: back along -x, away from a convex solid */
+        assert_int_equal(durer_spawn_ray(&h, tv3(-1, 0.3, 0.1), &out), DURER_OK);
+        assert_int_equal(durer_occluded(s, &out), DURER_MISS);
+        /* inward: along +x to the far side (the ellipsoid's q = (0.8, 0.6, 0) at x = 102.2, the prism's exit x = sqrt 2 - 0.6) */
+        assert_int_equal(durer_spawn_ray(&h, tv3(1, 0, 0), &out), DURER_OK);
+        assert_int_equal(durer_cast(s, &out, &far), DURER_HIT);
+        assert_close(out.origin.x + far.t, k == 0 ? 102.2 : sqrt(2) - 0.6, 1e-12, 1e-12);
+        durer_scene_free(s);
+    }
+}
+
 /* The cube [-1, 1]^3 turned 45 degrees about z and stretched 3x along z is
  * the prism |x| + |y| <= sqrt 2, |z| <= 3.  The ray y = 0.5 along +x from
  * x = -10 enters at x = 0.5 - sqrt 2, through the face -x + y = sqrt 2. */
@@ -547,6 +595,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sheared_sphere_is_the_ellipsoid),
         cmocka_unit_test(test_rotated_box_is_the_prism),
+        cmocka_unit_test(test_copies_carry_error_bounds_and_spawn),
         cmocka_unit_test(test_sheared_plane_goes_through_the_inverse_transpose),
         cmocka_unit_test(test_mirrored_triangle_keeps_its_normal),
         cmocka_unit_test(test_same_ids_and_normals_as_option_2),

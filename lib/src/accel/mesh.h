@@ -57,12 +57,15 @@ DR_FORCE_INLINE int test_triangle(const mesh_query *q, const uint32_t *tri, uint
     return 1;
 }
 
-/* The mesh's hit from the best one found (normal, triangle). */
+/* The mesh's hit from the best one found (t, u, v, normal, triangle); the
+ * rest of *h is the caller's to fill. */
 static inline int mesh_hit(const dr_mesh *m, const dr_best *best, dr_hit *h)
 {
     const uint32_t *tri;
     if (!best->found) return 0;
-    *h = best->hit;
+    h->t = best->hit.t;
+    h->u = best->hit.u;
+    h->v = best->hit.v;
     tri = m->idx + 3 * (size_t)best->rank;
     h->n = dr_triangle_normal(dr_mesh_vertex(m, tri[0]), dr_mesh_vertex(m, tri[1]), dr_mesh_vertex(m, tri[2]));
     h->prim = best->rank;

@@ -2,6 +2,7 @@
  * through the three pairs of planes.  The closed box is the solid; the hit
  * is the slab entered, or the slab left when the origin is inside. */
 #include "memory.h"
+#include "error_bound.h"
 #include "ray.h"
 #include "scene.h"
 #include "shapes/shape.h"
@@ -107,20 +108,48 @@ static durer_vec3 slab_normal(const dr_ray *r, int axis, double sign)
     return dr_v3(axis == 0 ? s : 0, axis == 1 ? s : 0, axis == 2 ? s : 0);
 }
 
+/* The point o + t d with its coordinate on the face's axis set to the
+ * face's plane, lo or hi as the outward normal says: exactly on that face's
+ * plane, and it is p itself (perr 0); the published bound then adds
+ * |o + t d - p|, the distance off the face. */
+static void box_surface(const dr_aabb *b, const dr_ray *r, double t, durer_vec3 n, durer_vec3 *p, durer_vec3 *perr)
+{
+    durer_vec3 q = dr_add(r->o, dr_scale(r->d, t));
+    if (n.x != 0) q.x = n.x < 0 ? b->lo.x : b->hi.x;
+    else if (n.y != 0) q.y = n.y < 0 ? b->lo.y : b->hi.y;
+    else q.z = n.z < 0 ? b->lo.z : b->hi.z;
+    *p = q;
+    *perr = dr_v3(0, 0, 0);
+}
+
 static int box_slabs(const durer_scene *s, const dr_aabb *b, const dr_ray *r, slab_range *g)
 {
     slab_fn slab = DR_METHOD(s->methods.box, DURER_BOX_ROBUST) == DURER_BOX_LECTURE ? slab_lecture : slab_robust;
     return slabs(slab, r, b->lo, b->hi, g) && g->t0 <= g->t1;
 }
 
+/* A slab's t on axis k, (lo - o) times 1/d (or over d), is within gamma(3)
+ * |t| of the one of the exact o (its sign is exact), and the origin's own
+ * error moves that by oerr[k] / |d[k]|: t is surely beyond tmin when beyond
+ * it by the sum. */
+static double slab_t_error(const dr_ray *r, int k, double t)
+{
+    double e = dr_axis(r->oerr, k);
+    return dr_gamma(3) * fabs(t) + (e != 0 ? dr_bound_up(e / fabs(dr_axis(r->d, k))) : 0);
+}
+static int slab_t_beyond(const dr_ray *r, int k, double t, double tmin)
+{
+    return k >= 0 && t > tmin + slab_t_error(r, k, t);
+}
+
 static int box_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax, dr_hit *h)
 {
     slab_range g;
     if (!box_slabs(s, &o->u.box, r, &g)) return 0;
-    if (g.t0 > tmin && g.t0 < tmax && g.a0 >= 0) {
+    if (slab_t_beyond(r, g.a0, g.t0, tmin) && g.t0 < tmax) {
         h->t = g.t0;
         h->n = slab_normal(r, g.a0, -1);
-    } else if (g.t1 > tmin && g.t1 < tmax && g.a1 >= 0) {
+    } else if (slab_t_beyond(r, g.a1, g.t1, tmin) && g.t1 < tmax) {
         h->t = g.t1;
         h->n = slab_normal(r, g.a1, 1);
     } else {
@@ -141,6 +170,10 @@ static int box_spans(const durer_scene *s, const dr_object *o, const dr_ray *r, 
     span.out.t = g.t1;
     span.out.n = slab_normal(r, g.a1, 1);
     span.in.leaf = span.out.leaf = (uint32_t)(o - s->objects);
+    box_surface(&o->u.box, r, g.t0, span.in.n, &span.in.p, &span.in.perr);
+    box_surface(&o->u.box, r, g.t1, span.out.n, &span.out.p, &span.out.perr);
+    span.in.terr = slab_t_error(r, g.a0, g.t0);
+    span.out.terr = slab_t_error(r, g.a1, g.t1);
     return dr_spans_push(out, &span);
 }
 
@@ -150,4 +183,10 @@ static void box_describe(const dr_object *o, durer_object_info *info)
     info->u.box.max = o->u.box.hi;
 }
 
-const dr_shape_ops dr_box_ops = {"box", box_intersect, DR_SPANS(box_spans), NULL, NULL, box_describe};
+static void box_hit_surface(const durer_scene *s, const dr_object *o, const dr_ray *r, dr_hit *h)
+{
+    (void)s;
+    box_surface(&o->u.box, r, h->t, h->n, &h->p, &h->perr);
+}
+
+const dr_shape_ops dr_box_ops = {"box", box_intersect, DR_SPANS(box_spans), NULL, NULL, box_describe, box_hit_surface};

@@ -14,6 +14,7 @@
 #include "matrix.h"
 #include "cast.h"
 #include "vec.h"
+#include "error_bound.h"
 #include "bounds.h"
 #include "memory.h"
 #include "shapes/csg_sets.h"
@@ -163,8 +164,12 @@ static int member_spans(const durer_scene *s, const durer_member *m, const dr_ra
                               scale == 1 ? t1 : INFINITY, out)) != 0)
             return st;
         for (k = 0; k < out->n; k++) {
+            out->v[k].in.terr /= scale;
+            out->v[k].out.terr /= scale;
             out->v[k].in.n = dr_mat_normal(in->inv, out->v[k].in.n);
             out->v[k].out.n = dr_mat_normal(in->inv, out->v[k].out.n);
+            dr_mat_point_error(in->m, out->v[k].in.p, out->v[k].in.perr, &out->v[k].in.p, &out->v[k].in.perr);
+            dr_mat_point_error(in->m, out->v[k].out.p, out->v[k].out.perr, &out->v[k].out.p, &out->v[k].out.perr);
             out->v[k].in.t /= scale; /* exact: a power of two, and the spans' t are finite or infinite */
             out->v[k].out.t /= scale;
         }
@@ -233,6 +238,13 @@ static int csg_spans(const durer_scene *s, const dr_object *o, const dr_ray *r, 
     return group_spans(s, o->u.csg.op, o->u.csg.children, r, -INFINITY, INFINITY, out);
 }
 
+/* A boundary surely beyond tmin: by more than its own t's error bound
+ * (the child kernel's, which counts the rounding of instances' maps). */
+static int beyond(const dr_boundary *b, double tmin)
+{
+    return b->t > tmin && (!(tmin > -INFINITY) || b->t > tmin + b->terr);
+}
+
 /* The first boundary of the result in (tmin, tmax): an entry, or the exit
  * of a span the ray starts inside.  Running out of memory for the spans
  * can only be reported as a miss. */
@@ -244,8 +256,8 @@ static int csg_intersect(const durer_scene *s, const dr_object *o, const dr_ray 
     dr_spans_init(&l, s);
     if (group_spans(s, o->u.csg.op, o->u.csg.children, r, tmin, tmax, &l) == 0) {
         for (k = 0; k < l.n && !b && l.v[k].in.t < tmax; k++) {
-            if (l.v[k].in.t > tmin) b = &l.v[k].in;
-            else if (l.v[k].out.t > tmin && l.v[k].out.t < tmax) b = &l.v[k].out;
+            if (beyond(&l.v[k].in, tmin)) b = &l.v[k].in;
+            else if (beyond(&l.v[k].out, tmin) && l.v[k].out.t < tmax) b = &l.v[k].out;
         }
     }
     if (b) {
@@ -253,6 +265,8 @@ static int csg_intersect(const durer_scene *s, const dr_object *o, const dr_ray 
         h->n = b->n;
         h->u = h->v = 0;
         h->prim = b->leaf;
+        h->p = b->p; /* the child's bound */
+        h->perr = b->perr;
         h->material = s->objects[b->leaf].material;
     }
     dr_spans_free(&l);
@@ -265,4 +279,10 @@ static void csg_describe(const dr_object *o, durer_object_info *info)
     info->u.csg.children = o->u.csg.children;
 }
 
-const dr_shape_ops dr_csg_ops = {"CSG object", csg_intersect, csg_spans, NULL, NULL, csg_describe};
+/* Its hit's p and perr come with the boundary (csg_intersect). */
+static void csg_hit_surface(const durer_scene *s, const dr_object *o, const dr_ray *r, dr_hit *h)
+{
+    (void)s, (void)o, (void)r, (void)h;
+}
+
+const dr_shape_ops dr_csg_ops = {"CSG object", csg_intersect, csg_spans, NULL, NULL, csg_describe, csg_hit_surface};

@@ -250,6 +250,8 @@ static int mesh_spans(const durer_scene *s, const dr_object *o, const dr_ray *r,
         cross.in.t = t;
         cross.in.n = dr_triangle_normal(v0, v1, v2);
         cross.in.leaf = leaf;
+        dr_triangle_surface(v0, v1, v2, u, v, &cross.in.p, &cross.in.perr);
+        cross.in.terr = dr_triangle_t_error(r, v0, v1, v2, t);
         cross.out = cross.in;
         dn = dr_dot(r->d, cross.in.n);
         if (dn == 0) continue; /* in the triangle's plane: no crossing */
@@ -303,5 +305,14 @@ static void mesh_describe(const dr_object *o, durer_object_info *info)
     info->u.mesh.caller_buffers = m->borrowed;
 }
 
-const dr_shape_ops dr_mesh_ops = {"mesh",      mesh_intersect, DR_SPANS(mesh_spans),
-                                  mesh_commit, mesh_release,   mesh_describe};
+static void mesh_hit_surface(const durer_scene *s, const dr_object *o, const dr_ray *r, dr_hit *h)
+{
+    const dr_mesh *m = &o->u.mesh;
+    const uint32_t *tri = m->idx + 3 * (size_t)h->prim;
+    (void)s, (void)r;
+    dr_triangle_surface_at(m->v + m->stride * tri[0], m->v + m->stride * tri[1], m->v + m->stride * tri[2], h->u, h->v,
+                           &h->p, &h->perr);
+}
+
+const dr_shape_ops dr_mesh_ops = {"mesh",        mesh_intersect, DR_SPANS(mesh_spans), mesh_commit, mesh_release,
+                                  mesh_describe, mesh_hit_surface};

@@ -1,6 +1,7 @@
 /* plane.c -- infinite planes n.P = d with a unit normal; for CSG the
  * half-space n.P < d is the solid. */
 #include "bounds.h"
+#include "error_bound.h"
 #include "memory.h"
 #include "ray.h"
 #include "scene.h"
@@ -26,6 +27,33 @@ durer_status dr_plane_make(durer_scene *s, dr_object *o, durer_vec3 n, double of
     return DURER_OK;
 }
 
+/* The foot P* of q = o + t d on the plane n.P = d is q - s n / |n|^2 with
+ * s = n.q - d, so |q - P*| per axis is |s| |n_k| / |n|^2.  s is computed
+ * within gamma(4) (|n| . |q| + |d|) (three products, three sums); n is
+ * unit within a few ulps, so |n|^2 >= (n.n)(1 - gamma(3)).  p is q itself. */
+void dr_plane_surface(durer_vec3 n, double d, const dr_ray *r, double t, durer_vec3 *p, durer_vec3 *perr)
+{
+    durer_vec3 q = dr_add(r->o, dr_scale(r->d, t)), an = dr_abs3(n);
+    double s = dr_dot(n, q) - d, es = dr_gamma(4) * (dr_dot(an, dr_abs3(q)) + fabs(d));
+    double k = (fabs(s) + es) / (dr_dot(n, n) * (1 - dr_gamma(3)));
+    *p = q;
+    *perr = dr_bound_up3(dr_scale(an, k));
+}
+
+double dr_plane_t_error(durer_vec3 n, double d, const dr_ray *r, double t)
+{
+    durer_vec3 an = dr_abs3(n);
+    double den = dr_dot(n, r->d), eden = dr_gamma(3) * dr_dot(an, dr_abs3(r->d));
+    double enum_ = dr_gamma(4) * (fabs(d) + dr_dot(an, dr_abs3(r->o))) + (1 + dr_gamma(2)) * dr_dot(an, r->oerr);
+    if (!(fabs(den) > eden)) return INFINITY;
+    return dr_bound_up((enum_ + fabs(t) * eden) / (fabs(den) - eden) + dr_gamma(1) * fabs(t));
+}
+
+int dr_plane_surely_beyond(durer_vec3 n, double d, const dr_ray *r, double t, double tmin)
+{
+    return !(tmin > -INFINITY) || t > tmin + dr_plane_t_error(n, d, r, t);
+}
+
 static int plane_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax,
                            dr_hit *h)
 {
@@ -34,7 +62,7 @@ static int plane_intersect(const durer_scene *s, const dr_object *o, const dr_ra
     (void)s;
     if (denom == 0) return 0; /* parallel, even when lying in the plane */
     t = (p->d - dr_dot(p->n, r->o)) / denom;
-    if (!(t > tmin && t < tmax)) return 0;
+    if (!(t > tmin && t < tmax) || !dr_plane_surely_beyond(p->n, p->d, r, t, tmin)) return 0;
     h->t = t;
     h->n = p->n;
     h->u = h->v = 0;
@@ -52,12 +80,18 @@ static int plane_spans(const durer_scene *s, const dr_object *o, const dr_ray *r
     span.in.leaf = span.out.leaf = (uint32_t)(o - s->objects);
     span.in.t = -INFINITY;
     span.out.t = INFINITY;
+    span.in.p = span.out.p = span.in.perr = span.out.perr = dr_v3(INFINITY, INFINITY, INFINITY); /* unbounded ends */
+    span.in.terr = span.out.terr = 0;
     if (denom == 0) {
         if (!(side < 0)) return 0;
     } else if (denom < 0) {
         span.in.t = -side / denom; /* entering */
+        span.in.terr = dr_plane_t_error(p->n, p->d, r, span.in.t);
+        dr_plane_surface(p->n, p->d, r, span.in.t, &span.in.p, &span.in.perr);
     } else {
         span.out.t = -side / denom; /* leaving */
+        span.out.terr = dr_plane_t_error(p->n, p->d, r, span.out.t);
+        dr_plane_surface(p->n, p->d, r, span.out.t, &span.out.p, &span.out.perr);
     }
     return dr_spans_push(out, &span);
 }
@@ -68,4 +102,10 @@ static void plane_describe(const dr_object *o, durer_object_info *info)
     info->u.plane.offset = o->u.plane.d;
 }
 
-const dr_shape_ops dr_plane_ops = {"plane", plane_intersect, DR_SPANS(plane_spans), NULL, NULL, plane_describe};
+static void plane_hit_surface(const durer_scene *s, const dr_object *o, const dr_ray *r, dr_hit *h)
+{
+    (void)s;
+    dr_plane_surface(o->u.plane.n, o->u.plane.d, r, h->t, &h->p, &h->perr);
+}
+
+const dr_shape_ops dr_plane_ops = {"plane", plane_intersect, DR_SPANS(plane_spans), NULL, NULL, plane_describe, plane_hit_surface};

@@ -17,6 +17,8 @@ typedef struct dr_boundary {
     double t;
     durer_vec3 n;
     uint32_t leaf;
+    durer_vec3 p, perr; /* the surface point and its bound, as dr_hit's */
+    double terr;        /* a bound on |t - the exact crossing's t| (+inf: unknown); CSG refuses t within it of tmin */
 } dr_boundary;
 typedef struct dr_span {
     dr_boundary in, out;
@@ -47,6 +49,10 @@ typedef struct dr_shape_ops {
     void (*release)(durer_scene *s, dr_object *o);
     /* Fill info->u, the public view of the object's own data. */
     void (*describe)(const dr_object *o, durer_object_info *info);
+    /* h->p and h->perr for a hit this object reported along r (t, n, u, v,
+     * prim as intersect left them), computed once for the hit a cast keeps:
+     * at publish, or before an instance maps the hit out (cast.c). */
+    void (*surface)(const durer_scene *s, const dr_object *o, const dr_ray *r, dr_hit *h);
 } dr_shape_ops;
 
 #define DR_SHAPE_EXTERN(TYPE, name, public_name, built) extern const dr_shape_ops dr_##name##_ops;
@@ -85,6 +91,25 @@ durer_status dr_csg_check_children(durer_scene *s, uint32_t children, size_t fir
 /* Triangle kernel shared by triangles and meshes, per scene method. */
 int dr_triangle_hit(const dr_methods *m, const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double tmin,
                     double tmax, double *t, double *u, double *v);
+/* The surface points of hits and their bounds (dr_hit's p and perr,
+ * docs/accuracy.md "Error bounds"): the point of the barycentrics of
+ * v1, v2, and the foot on the plane n.P = d of the point o + t d. */
+void dr_triangle_surface(durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double u, double v, durer_vec3 *p,
+                         durer_vec3 *perr);
+void dr_plane_surface(durer_vec3 n, double d, const dr_ray *r, double t, durer_vec3 *p, durer_vec3 *perr);
+/* dr_triangle_surface on vertices read as x, y, z doubles (a mesh's). */
+void dr_triangle_surface_at(const double *v0, const double *v1, const double *v2, double u, double v, durer_vec3 *p,
+                            durer_vec3 *perr);
+/* Whether t = (d - n.o) / n.d on the plane n.P = d is surely beyond tmin:
+ * the numerator within gamma(4) (|d| + |n|.|o|) plus |n|.oerr (the origin's
+ * own error, dr_ray), the denominator within
+ * gamma(3) |n|.|d|; a plane too edge-on to tell n.d's sign is uncertain.
+ * Planes and polygons refuse a t it does not pass. */
+int dr_plane_surely_beyond(durer_vec3 n, double d, const dr_ray *r, double t, double tmin);
+/* That bound on |t - t*| itself (+inf when edge-on), and the triangle's
+ * (triangle.c: against its plane, for methods without a bound of their own). */
+double dr_plane_t_error(durer_vec3 n, double d, const dr_ray *r, double t);
+double dr_triangle_t_error(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double t);
 /* The geometric normal (v1-v0)x(v2-v0), any length; when rounding has
  * cancelled most of it (one vertex far from the other two), the same vector
  * from the vertex opposite the longest edge. */

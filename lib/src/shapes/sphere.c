@@ -2,6 +2,7 @@
  * hits the far side.  Two ways to find the roots (durer_sphere_method). */
 #include "shapes/shape.h"
 #include "memory.h"
+#include "error_bound.h"
 #include "shapes/float_kernels.h"
 
 durer_status dr_sphere_make(durer_scene *s, dr_object *o, durer_vec3 c, double r)
@@ -77,20 +78,119 @@ static durer_vec3 sphere_normal(const dr_sphere *sp, const dr_ray *r, double t)
     return dr_add(perp, dr_scale(dn, t * dr_length(r->d) <= -fd ? -along : along));
 }
 
+/* The hit refined onto the sphere (pbrt's reprojection): q = (o + t d) - c,
+ * then P* = c + r q / |q| exactly is on the sphere, and q r / |q| is
+ * computed within gamma(5) of itself (q.q, a square root, a division and
+ * a product; q scaled by a power of two first where q.q would over- or
+ * underflow), c + that within one more rounding.  A q of 0 (a sphere
+ * below the rounding of its own centre) falls back on the centre, within r. */
+static void sphere_surface(const dr_sphere *sp, const dr_ray *r, double t, durer_vec3 *p, durer_vec3 *perr)
+{
+    durer_vec3 q = dr_sub(dr_add(r->o, dr_scale(r->d, t)), sp->c), w;
+    double m = dr_max_abs3(q), k;
+    int e = 0;
+    if (!(m > 0) || !isfinite(m)) {
+        *p = sp->c;
+        *perr = dr_bound_up3(dr_v3(sp->r, sp->r, sp->r));
+        return;
+    }
+    if (m < 0x1p-500 || m > 0x1p500) {
+        frexp(m, &e);
+        q = dr_v3(ldexp(q.x, -e), ldexp(q.y, -e), ldexp(q.z, -e));
+    }
+    k = sp->r / sqrt(dr_dot(q, q));
+    w = dr_scale(q, k);
+    *p = dr_add(sp->c, w);
+    *perr = dr_bound_up3(dr_add(dr_scale(dr_abs3(w), dr_gamma(5) * (1 + dr_gamma(1))), dr_scale(dr_abs3(*p), dr_gamma(1))));
+}
+
+/* Which roots can lie beyond tmin, decided at the ray's point f = o + tmin d
+ * - c (o itself for tmin 0) by the signs of g = f.f - r^2 (outside: both
+ * roots ahead or both behind; inside: only the exit ahead) and of b = f.d
+ * (approaching or leaving the centre), each compared with its error bound
+ * (f within gamma(3) (|o - c| + |tmin d|) per axis, gamma(1) |o - c| for
+ * tmin 0 (one subtraction: relative to the difference, not to |o| + |c|,
+ * which far from the world origin dwarfs a small sphere), plus the origin's
+ * own error r->oerr (an instance's map), g within gamma(4)
+ * (f.f + r^2) plus f's error through 2 |f|, b within gamma(3) |f|.|d| plus
+ * f's error through |d|): a root nearer tmin than those errors can tell is
+ * refused, so a ray spawned off the sphere does not find it again.
+ * Returns 2 (either root), 1 (only the second), 0 (none). */
+static int roots_ahead(const dr_sphere *sp, const dr_ray *r, double tmin)
+{
+    durer_vec3 d, f, ef, af, ad;
+    double g, eg, b, eb;
+    int e;
+    if (!(tmin > -INFINITY)) return 2;
+    d = dr_unit_pow2(r->d, &e); /* b's sign only: d 2^-e cannot overflow */
+    f = dr_sub(r->o, sp->c);
+    ef = dr_scale(dr_abs3(f), dr_gamma(1));
+    if (tmin != 0) {
+        ef = dr_scale(dr_add(dr_abs3(f), dr_abs3(dr_scale(r->d, tmin))), dr_gamma(3));
+        f = dr_add(f, dr_scale(r->d, tmin));
+    }
+    ef = dr_add(ef, dr_scale(r->oerr, 1 + dr_gamma(3)));
+    af = dr_abs3(f), ad = dr_abs3(d);
+    g = dr_dot(f, f) - sp->r * sp->r;
+    eg = dr_gamma(4) * (dr_dot(f, f) + sp->r * sp->r) + 2 * dr_dot(af, ef) * (1 + dr_gamma(2)) + dr_dot(ef, ef) * 2;
+    b = dr_dot(f, d);
+    eb = dr_gamma(3) * dr_dot(af, ad) + dr_dot(ef, ad) * (1 + dr_gamma(2));
+    if (!isfinite(eg) || !isfinite(eb)) return 2; /* beyond what the bounds can say: as computed */
+    eg = dr_bound_up(eg), eb = dr_bound_up(eb);
+    if (g < -eg) return 1;         /* surely inside: only the exit is ahead */
+    if (g > eg) return b > eb ? 0 : 2; /* surely outside: leaving, nothing ahead */
+    return b < -eb ? 1 : 0;        /* on the surface, as far as can be told: only a surely inward ray's exit */
+}
+
+static double root_error(const dr_sphere *sp, const dr_ray *r, double t);
+
+/* A root roots_ahead could not vouch for is still taken when its own bound
+ * puts it beyond tmin: what is uncertain at tmin is a root near tmin, not
+ * an exit a chord away (a ray spawned along the inside of the surface). */
+static int root_beyond(const dr_sphere *sp, const dr_ray *r, double t, double tmin)
+{
+    return t - root_error(sp, r, t) > tmin;
+}
+
 static int sphere_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax,
                             dr_hit *h)
 {
     const dr_sphere *sp = &o->u.sphere;
     double t0, t1, t;
+    int ahead;
     if (!sphere_roots(s, sp, r, &t0, &t1)) return 0;
-    if (t0 > tmin && t0 < tmax) t = t0;
-    else if (t1 > tmin && t1 < tmax) t = t1;
+    ahead = roots_ahead(sp, r, tmin);
+    if (t0 > tmin && t0 < tmax && (ahead == 2 || root_beyond(sp, r, t0, tmin))) t = t0;
+    else if (t1 > tmin && t1 < tmax && (ahead >= 1 || root_beyond(sp, r, t1, tmin))) t = t1;
     else return 0;
     h->t = t;
     h->n = sphere_normal(sp, r, t);
     h->u = h->v = 0;
     h->prim = 0;
     return 1;
+}
+
+/* A bound on |t - t*| for a root t of g(t) = |f + t d|^2 - r^2 (f = o - c):
+ * with E >= |g(t)| (the computed value plus its rounding) and g' = 2 d.q
+ * (q = f + t d) known to within eg', g' stays above half its lower bound
+ * L = |g'| - eg' over [t - delta, t + delta] for delta <= L / (4 a), so a
+ * root lies within delta = 2 E / L.  Beyond that (a ray near tangent) the
+ * triangle inequality still bounds it: the exact root's point is on the
+ * sphere and the computed one within |q| of the centre, so |t - t*| |d| <=
+ * |q| + r.  CSG spans carry it; sphere_intersect asks it only for a root
+ * that roots_ahead, deciding at tmin, could not vouch for. */
+static double root_error(const dr_sphere *sp, const dr_ray *r, double t)
+{
+    durer_vec3 f = dr_sub(r->o, sp->c), q = dr_add(f, dr_scale(r->d, t)), aq = dr_abs3(q), ad = dr_abs3(r->d);
+    durer_vec3 eq = dr_add(dr_scale(dr_add(dr_abs3(f), dr_abs3(dr_scale(r->d, t))), dr_gamma(3)),
+                           dr_scale(r->oerr, 1 + dr_gamma(3)));
+    double g = dr_dot(q, q) - sp->r * sp->r, a = dr_dot(r->d, r->d) * (1 + dr_gamma(3));
+    double e = fabs(g) + dr_gamma(4) * (dr_dot(q, q) + sp->r * sp->r) + 2 * dr_dot(aq, eq) + dr_dot(eq, eq);
+    double low = 2 * fabs(dr_dot(r->d, q)) - 2 * (dr_gamma(3) * dr_dot(ad, aq) + dr_dot(ad, eq)), delta;
+    double chord = dr_bound_up((dr_length(dr_add(aq, eq)) + sp->r) * (1 + dr_gamma(4)) / sqrt(dr_dot(r->d, r->d) * (1 - dr_gamma(3))));
+    if (!(low > 0) || !isfinite(e) || !isfinite(a)) return chord;
+    delta = dr_bound_up(2 * e / low);
+    return delta <= low / (4 * a) && delta < chord ? delta : chord;
 }
 
 /* One span between the roots; a tangent line gives an empty span [t, t]. */
@@ -106,6 +206,10 @@ static int sphere_spans(const durer_scene *s, const dr_object *o, const dr_ray *
     span.out.t = t1;
     span.out.n = sphere_normal(sp, r, t1);
     span.out.leaf = span.in.leaf;
+    sphere_surface(sp, r, t0, &span.in.p, &span.in.perr);
+    sphere_surface(sp, r, t1, &span.out.p, &span.out.perr);
+    span.in.terr = root_error(sp, r, t0);
+    span.out.terr = root_error(sp, r, t1);
     return dr_spans_push(out, &span);
 }
 
@@ -115,4 +219,11 @@ static void sphere_describe(const dr_object *o, durer_object_info *info)
     info->u.sphere.radius = o->u.sphere.r;
 }
 
-const dr_shape_ops dr_sphere_ops = {"sphere", sphere_intersect, DR_SPANS(sphere_spans), NULL, NULL, sphere_describe};
+static void sphere_hit_surface(const durer_scene *s, const dr_object *o, const dr_ray *r, dr_hit *h)
+{
+    (void)s;
+    sphere_surface(&o->u.sphere, r, h->t, &h->p, &h->perr);
+}
+
+const dr_shape_ops dr_sphere_ops = {"sphere",        sphere_intersect, DR_SPANS(sphere_spans), NULL, NULL,
+                                    sphere_describe, sphere_hit_surface};

@@ -1,6 +1,7 @@
 /* triangle.c -- single triangles, and the ray/triangle kernel that meshes
  * share, in four methods (durer_triangle_method). */
 #include "bounds.h"
+#include "error_bound.h"
 #include "memory.h"
 #include "shapes/float_kernels.h"
 #include "shapes/watertight.h"
@@ -68,6 +69,70 @@ static int tri_watertight(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_v
 #define TM_T(r, t) (t)
 #include "shapes/triangle_methods.h"
 
+/* A bound on |t - t*| for the methods without a bound of their
+ * own (Moller-Trumbore, the plane methods, every float kernel): against
+ * t_p = N.(v0 - o) / N.d of the exact triangle's plane, computed in double
+ * with bounds on its numerator and denominator (N = e1 x e2 from edges each
+ * rounded once: gamma(4) per product; dot products: gamma(4) with the
+ * rounding of v0 - o, and the origin's own error r->oerr).  |t - t*| <= |t - t_p| + |t_p - t*|; a plane seen
+ * too edge-on to tell N.d's sign is uncertain too. */
+/* A vertex's t along the ray, (v - o).d / d.d, and a bound on its error
+ * (gamma(5) of the terms, and the origin's own error). */
+static double vertex_t(const dr_ray *r, durer_vec3 v, double *err)
+{
+    durer_vec3 w = dr_sub(v, r->o), ad = dr_abs3(r->d);
+    double dd = dr_dot(r->d, r->d);
+    *err = dr_bound_up((dr_gamma(5) * dr_dot(dr_abs3(w), ad) + (1 + dr_gamma(2)) * dr_dot(r->oerr, ad)) / dd);
+    return dr_dot(w, r->d) / dd;
+}
+
+/* When the plane cannot tell (seen edge-on): the exact hit is a point of
+ * the triangle, so its t lies between the vertices' t; |t - t*| is at most
+ * t's distance to that range's far end. */
+static double vertex_range_error(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double t)
+{
+    double e0, e1, e2, t0 = vertex_t(r, v0, &e0), t1 = vertex_t(r, v1, &e1), t2 = vertex_t(r, v2, &e2);
+    double lo = dr_min3(t0 - e0, t1 - e1, t2 - e2), hi = dr_max3(t0 + e0, t1 + e1, t2 + e2);
+    double far = fmax(fabs(t - lo), fabs(hi - t));
+    return isfinite(far) ? dr_bound_up(far) : INFINITY;
+}
+
+double dr_triangle_t_error(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double t)
+{
+    durer_vec3 e1, e2, n, en, w, an, aw, ad;
+    double num, den, enum_, eden, tp, et;
+    e1 = dr_sub(v1, v0), e2 = dr_sub(v2, v0), n = dr_cross(e1, e2), w = dr_sub(v0, r->o);
+    en = dr_scale(dr_add(dr_abs3(dr_mul(dr_v3(e1.y, e1.z, e1.x), dr_v3(e2.z, e2.x, e2.y))),
+                         dr_abs3(dr_mul(dr_v3(e1.z, e1.x, e1.y), dr_v3(e2.y, e2.z, e2.x)))),
+                  dr_gamma(4));
+    an = dr_abs3(n), aw = dr_abs3(w), ad = dr_abs3(r->d);
+    num = dr_dot(n, w);
+    den = dr_dot(n, r->d);
+    enum_ = dr_gamma(4) * dr_dot(an, aw) + (1 + dr_gamma(2)) * (dr_dot(en, aw) + dr_dot(an, r->oerr) + dr_dot(en, r->oerr));
+    eden = dr_gamma(3) * dr_dot(an, ad) + (1 + dr_gamma(2)) * dr_dot(en, ad);
+    if (!(fabs(den) > eden) || !isfinite(enum_)) return vertex_range_error(r, v0, v1, v2, t);
+    tp = num / den;
+    et = fabs(t - tp) * (1 + dr_gamma(1)) + (enum_ + fabs(tp) * eden) / (fabs(den) - eden) + dr_gamma(1) * fabs(tp);
+    et = dr_bound_up(et);
+    return et < INFINITY ? et : vertex_range_error(r, v0, v1, v2, t);
+}
+
+/* Whether vertex v is surely beyond tmin along the ray. */
+static int vertex_beyond(const dr_ray *r, durer_vec3 v, double tmin)
+{
+    double e, tv = vertex_t(r, v, &e);
+    return isfinite(e) && tv - e > tmin;
+}
+
+/* Every point of the triangle, and so the hit, is beyond tmin when its
+ * vertices are; else t must be beyond tmin by its bound. */
+static int surely_beyond(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double t, double tmin)
+{
+    if (!(tmin > -INFINITY)) return 1;
+    if (vertex_beyond(r, v0, tmin) && vertex_beyond(r, v1, tmin) && vertex_beyond(r, v2, tmin)) return 1;
+    return t > tmin + dr_triangle_t_error(r, v0, v1, v2, t);
+}
+
 int dr_triangle_hit(const dr_methods *m, const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double tmin,
                     double tmax, double *t, double *u, double *v)
 {
@@ -82,6 +147,7 @@ int dr_triangle_hit(const dr_methods *m, const dr_ray *r, durer_vec3 v0, durer_v
         /* products of d would over- or underflow: solve along d 2^-e (exact), t' = t 2^e */
         frexp(dm, &e);
         dr_ray_setup(&scaled, r->o, dr_v3(ldexp(r->d.x, -e), ldexp(r->d.y, -e), ldexp(r->d.z, -e)));
+        scaled.oerr = r->oerr;
         rs = &scaled;
         lo = ldexp(tmin, e);
         hi = ldexp(tmax, e);
@@ -95,6 +161,7 @@ int dr_triangle_hit(const dr_methods *m, const dr_ray *r, durer_vec3 v0, durer_v
         *t = ldexp(*t, -e);
         hit = *t > tmin && *t < tmax;
     }
+    if (hit && !surely_beyond(rs, v0, v1, v2, e ? ldexp(*t, e) : *t, lo)) return 0;
     /* Degenerate: never hit (its det may round to non-zero).  And whatever
      * overflowed on the way, a hit has finite barycentrics. */
     return hit && !dr_triangle_flat(v0, v1, v2) && isfinite(*u) && isfinite(*v);
@@ -137,6 +204,32 @@ durer_vec3 dr_triangle_normal(durer_vec3 v0, durer_vec3 v1, durer_vec3 v2)
     return dr_cross(e3, dr_sub(v0, v1));                                       /* v2v0 longest: from v1 */
 }
 
+/* P* = (1-u-v) v0 + u v1 + v v2 in exact arithmetic lies on the plane of
+ * the triangle (the weights sum to 1 exactly).  b0 = (1-u)-v is within
+ * gamma(2) (1 + |u| + |v|) of 1-u-v, and the sum of three products within
+ * gamma(3) of the sum of their magnitudes. */
+void dr_triangle_surface(durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double u, double v, durer_vec3 *p,
+                         durer_vec3 *perr)
+{
+    const double a[3] = {v0.x, v0.y, v0.z}, b[3] = {v1.x, v1.y, v1.z}, c[3] = {v2.x, v2.y, v2.z};
+    dr_triangle_surface_at(a, b, c, u, v, p, perr);
+}
+
+void dr_triangle_surface_at(const double *v0, const double *v1, const double *v2, double u, double v, durer_vec3 *p,
+                            durer_vec3 *perr)
+{
+    /* per axis c0 |v0| + c1 |v1| + c2 |v2|, widened as dr_bound_up does */
+    const double g = dr_gamma(3) * (1 + 0x1p-50), tiny = 0x1p-1074;
+    double b0 = (1 - u) - v, eb = dr_gamma(2) * (1 + fabs(u) + fabs(v)) * (1 + dr_gamma(1)) * (1 + 0x1p-50);
+    double c0 = g * fabs(b0) + eb, c1 = g * fabs(u), c2 = g * fabs(v);
+    p->x = b0 * v0[0] + u * v1[0] + v * v2[0];
+    p->y = b0 * v0[1] + u * v1[1] + v * v2[1];
+    p->z = b0 * v0[2] + u * v1[2] + v * v2[2];
+    perr->x = c0 * fabs(v0[0]) + c1 * fabs(v1[0]) + c2 * fabs(v2[0]) + tiny;
+    perr->y = c0 * fabs(v0[1]) + c1 * fabs(v1[1]) + c2 * fabs(v2[1]) + tiny;
+    perr->z = c0 * fabs(v0[2]) + c1 * fabs(v1[2]) + c2 * fabs(v2[2]) + tiny;
+}
+
 static int triangle_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax,
                               dr_hit *h)
 {
@@ -154,4 +247,12 @@ static void triangle_describe(const dr_object *o, durer_object_info *info)
     info->u.triangle.v[2] = o->u.tri.v2;
 }
 
-const dr_shape_ops dr_triangle_ops = {"triangle", triangle_intersect, NULL, NULL, NULL, triangle_describe};
+static void triangle_hit_surface(const durer_scene *s, const dr_object *o, const dr_ray *r, dr_hit *h)
+{
+    const dr_triangle *tr = &o->u.tri;
+    (void)s, (void)r;
+    dr_triangle_surface(tr->v0, tr->v1, tr->v2, h->u, h->v, &h->p, &h->perr);
+}
+
+const dr_shape_ops dr_triangle_ops = {"triangle",        triangle_intersect, NULL, NULL, NULL,
+                                      triangle_describe, triangle_hit_surface};

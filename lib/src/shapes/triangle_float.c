@@ -13,6 +13,7 @@
 typedef struct dr_shearf {
     int kx, ky, kz, shift;
     float ox, oy, oz, sx, sy, sz;
+    float ex, ey, ez; /* the origin's own error, rounded up */
 } dr_shearf;
 
 static void shearf_setup(dr_shearf *s, const dr_ray *r, const dr_rayf *fr)
@@ -29,6 +30,12 @@ static void shearf_setup(dr_shearf *s, const dr_ray *r, const dr_rayf *fr)
     s->sx = dr_f3_axis(fr->d, r->kx) / dz;
     s->sy = dr_f3_axis(fr->d, r->ky) / dz;
     s->sz = 1.0f / dz;
+    {
+        const double e[3] = {r->oerr.x, r->oerr.y, r->oerr.z};
+        s->ex = (float)(e[r->kx] * (1 + 0x1p-20));
+        s->ey = (float)(e[r->ky] * (1 + 0x1p-20));
+        s->ez = (float)(e[r->kz] * (1 + 0x1p-20));
+    }
 }
 
 #define WT_REAL float
@@ -42,6 +49,10 @@ static void shearf_setup(dr_shearf *s, const dr_ray *r, const dr_rayf *fr)
         ew = (float)((double)bx * ay - (double)by * ax); \
     } while (0)
 #define WT_FLAT(p0, p1, p2) 0
+#define WT_GAMMA(n) dr_gamma_f(n)
+#define WT_ABS fabsf
+#define WT_MAX3(a, b, c) dr_max3f(a, b, c)
+#define WT_MIN3(a, b, c) dr_min3f(a, b, c)
 #include "shapes/watertight_body.h"
 
 /* Moller-Trumbore and the two plane methods in float, from triangle.c's

@@ -12,6 +12,7 @@
 #include "scene.h"
 #include "shapes/shape.h"
 #include "vec.h"
+#include "error_bound.h"
 
 /* Inlined even where compilers would not (the mesh BVH's leaf loops). */
 #if defined(__GNUC__)
@@ -24,11 +25,13 @@ typedef struct dr_shear {
     int kx, ky, kz;
     double ox, oy, oz; /* the origin's components kx, ky, kz */
     double sx, sy, sz;
+    double ex, ey, ez; /* the origin's own error (dr_ray's oerr) on kx, ky, kz */
 } dr_shear;
 
 static inline void dr_shear_setup(dr_shear *s, const dr_ray *r)
 {
     const double o[3] = {r->o.x, r->o.y, r->o.z}; /* indexed: no branches on k */
+    const double e[3] = {r->oerr.x, r->oerr.y, r->oerr.z};
     s->kx = r->kx;
     s->ky = r->ky;
     s->kz = r->kz;
@@ -38,6 +41,9 @@ static inline void dr_shear_setup(dr_shear *s, const dr_ray *r)
     s->sx = r->sx;
     s->sy = r->sy;
     s->sz = r->sz;
+    s->ex = e[r->kx];
+    s->ey = e[r->ky];
+    s->ez = e[r->kz];
 }
 
 /* Whether dr_triangle_hit runs this test for the scene's methods (its
@@ -75,6 +81,10 @@ static inline double dr_exact_sign_det2(double a, double b, double c, double d)
 /* a degenerate triangle's det can round to non-zero; it has no normal */
 #define WT_FLAT(p0, p1, p2) \
     dr_triangle_flat(dr_v3(p0[0], p0[1], p0[2]), dr_v3(p1[0], p1[1], p1[2]), dr_v3(p2[0], p2[1], p2[2]))
+#define WT_GAMMA(n) dr_gamma(n)
+#define WT_ABS fabs
+#define WT_MAX3(a, b, c) dr_max3(a, b, c)
+#define WT_MIN3(a, b, c) dr_min3(a, b, c)
 #include "shapes/watertight_body.h"
 
 #endif
