@@ -258,6 +258,34 @@ static void test_shadows(void **state)
     durer_scene_free(s);
 }
 
+/* A point light between the lit point and an occluder beyond it: the
+ * shadow ray stops at the light, so the sphere behind casts no shadow and
+ * the origin shades as analytic Phong, 0.08 + 0.8 N.L with N.L = 1/sqrt2;
+ * with the light moved past the sphere the same point is in its shadow. */
+static void test_occluder_behind_point_light(void **state)
+{
+    static const double light_at[2] = {1, 4}, expected_red[2] = {0.08 + 0.8 / 1.4142135623730951, 0.08};
+    int k;
+    (void)state;
+    for (k = 0; k < 2; k++) {
+        durer_scene *s = durer_scene_create();
+        durer_material m = phong(tcol(0.8, 0.8, 0.8), tcol(0, 0, 0), 1);
+        durer_camera c = ortho(tv3(0, 10, 0), 1e-6);
+        uint32_t mat;
+        c.direction = tv3(0, -1, 0);
+        c.up = tv3(0, 0, -1);
+        assert_int_equal(durer_scene_add_material(s, &m, &mat), DURER_OK);
+        assert_int_equal(durer_scene_add_plane(s, DURER_ROOT_GROUP, tv3(0, 1, 0), 0, mat, NULL), DURER_OK);
+        assert_int_equal(durer_scene_add_sphere(s, DURER_ROOT_GROUP, tv3(3, 3, 0), 1, mat, NULL), DURER_OK);
+        assert_int_equal(durer_scene_add_point_light(s, tv3(light_at[k], light_at[k], 0), tcol(1, 1, 1), 1, 0, 0, NULL),
+                         DURER_OK);
+        assert_int_equal(durer_scene_set_ambient(s, tcol(0.1, 0.1, 0.1)), DURER_OK);
+        assert_int_equal(durer_scene_commit(s), DURER_OK);
+        assert_close(render1(s, &c, 1, 0, 1).r, expected_red[k], 1e-6, 0);
+        durer_scene_free(s);
+    }
+}
+
 /* The plane z = offset under a checker of red and blue cells 0.5 wide. */
 static durer_scene *checker_plane(double offset)
 {
@@ -667,6 +695,7 @@ int main(void)
         cmocka_unit_test(test_back_faces),
         cmocka_unit_test(test_supersampling),
         cmocka_unit_test(test_shadows),
+        cmocka_unit_test(test_occluder_behind_point_light),
         cmocka_unit_test(test_checker),
         cmocka_unit_test(test_buffers_match_cast),
         cmocka_unit_test(test_deterministic_threads),
