@@ -2,8 +2,8 @@
  * judge does not trust durer's parser (issue 20).  Written from
  * docs/scene-format.md and the scenes, apart from lib/src/parse: it shares
  * no code with it and reads only what the structure compares (objects,
- * their transforms and materials, the materials); cameras, lights and the
- * background are skipped.  It trusts its input as far as the format says
+ * their transforms and materials, the materials, the lights); cameras and
+ * the background are skipped.  It trusts its input as far as the format says
  * and no further: any surprise is an error naming the file and line. */
 #include "verify.h"
 
@@ -285,6 +285,45 @@ static int materials(reader *r)
     return expect(r, "}");
 }
 
+/* DirectionalLight { direction color } and PointLight { position color
+ * [attenuation c l q] } (default 1 0 0), fields in any order. */
+static int light(reader *r, vf_light_desc *l)
+{
+    int point = is(r, "PointLight"), seen_at = 0, seen_color = 0;
+    double at[3], color[3], att[3] = {1, 0, 0};
+    const char *at_name = point ? "position" : "direction";
+    if (!point && !is(r, "DirectionalLight")) return fail(r, "expected a light, found '%s'", r->tok);
+    if (expect(r, "{") != 0) return -1;
+    for (next(r); !is(r, "}"); next(r)) {
+        if (is(r, at_name) && !seen_at++) {
+            if (numbers(r, at, 3) != 0) return -1;
+        } else if (is(r, "color") && !seen_color++) {
+            if (numbers(r, color, 3) != 0) return -1;
+        } else if (point && is(r, "attenuation")) {
+            if (numbers(r, att, 3) != 0) return -1;
+        } else {
+            return fail(r, "unexpected '%s' in a light", r->tok);
+        }
+    }
+    if (!seen_at || !seen_color) return fail(r, "a light needs %s and color", at_name);
+    vf_light_numbers(l->v, point ? DURER_LIGHT_POINT : DURER_LIGHT_DIRECTIONAL, at, color, att);
+    return 0;
+}
+
+static int lights(reader *r)
+{
+    long n, k;
+    if (expect(r, "{") != 0 || expect(r, "numLights") != 0 || whole(r, &n) != 0) return -1;
+    for (k = 0; k < n; k++) {
+        vf_light_desc *l, made;
+        next(r);
+        if (light(r, &made) != 0) return -1;
+        if (!(l = vf_structure_add_light(r->st))) return fail(r, "out of memory");
+        *l = made;
+    }
+    return expect(r, "}");
+}
+
 /* ------------------------------------------------------------ objects */
 
 /* The named fields of a primitive's block, in any order: each name with
@@ -523,8 +562,8 @@ int vf_structure_of_file(const char *path, vf_structure *out, char *err, size_t 
     for (next(&r); r.tok[0] && !r.failed; next(&r)) {
         if (is(&r, "Materials")) materials(&r);
         else if (is(&r, "Group")) object(&r, w, DURER_INVALID_ID, 0);
-        else if (is(&r, "OrthographicCamera") || is(&r, "PerspectiveCamera") || is(&r, "Background") ||
-                 is(&r, "Lights"))
+        else if (is(&r, "Lights")) lights(&r);
+        else if (is(&r, "OrthographicCamera") || is(&r, "PerspectiveCamera") || is(&r, "Background"))
             skip_block(&r);
         else fail(&r, "unknown keyword '%s' at the top level", r.tok);
     }

@@ -44,6 +44,37 @@ vf_material_desc *vf_structure_add_material(vf_structure *st)
     return m;
 }
 
+vf_light_desc *vf_structure_add_light(vf_structure *st)
+{
+    vf_light_desc *l;
+    if (st->light_count == st->light_cap) {
+        size_t bigger = st->light_cap ? 2 * st->light_cap : 8;
+        vf_light_desc *grown = realloc(st->lights, bigger * sizeof *grown);
+        if (!grown) return NULL;
+        st->lights = grown;
+        st->light_cap = bigger;
+    }
+    l = &st->lights[st->light_count++];
+    memset(l, 0, sizeof *l);
+    return l;
+}
+
+void vf_light_numbers(double d[VF_LIGHT_NUMBERS], int kind, const double dir_or_pos[3], const double color[3],
+                      const double attenuation[3])
+{
+    double len = 1;
+    int k;
+    if (kind == DURER_LIGHT_DIRECTIONAL)
+        len = sqrt(dir_or_pos[0] * dir_or_pos[0] + dir_or_pos[1] * dir_or_pos[1] + dir_or_pos[2] * dir_or_pos[2]);
+    if (!(len > 0)) len = 1;
+    d[0] = kind;
+    for (k = 0; k < 3; k++) {
+        d[1 + k] = dir_or_pos[k] / len;
+        d[4 + k] = color[k];
+        d[7 + k] = kind == DURER_LIGHT_DIRECTIONAL ? 0 : attenuation[k];
+    }
+}
+
 void vf_structure_free(vf_structure *st)
 {
     size_t k;
@@ -53,6 +84,7 @@ void vf_structure_free(vf_structure *st)
     }
     free(st->shapes);
     free(st->materials);
+    free(st->lights);
     memset(st, 0, sizeof *st);
 }
 
@@ -173,6 +205,18 @@ int vf_structure_of_scene(const durer_scene *s, vf_structure *out, char *err, si
             m->b = mi.material_b;
         }
     }
+    for (k = 0; k < durer_scene_light_count(s); k++) {
+        durer_light_info li;
+        vf_light_desc *l = vf_structure_add_light(out);
+        durer_vec3 at;
+        double where[3], color[3], att[3];
+        if (!l || durer_scene_get_light(s, (uint32_t)k, &li) != DURER_OK) goto fail;
+        at = li.kind == DURER_LIGHT_DIRECTIONAL ? li.direction : li.position;
+        where[0] = at.x, where[1] = at.y, where[2] = at.z;
+        color[0] = li.color.r, color[1] = li.color.g, color[2] = li.color.b;
+        att[0] = li.constant, att[1] = li.linear, att[2] = li.quadratic;
+        vf_light_numbers(l->v, (int)li.kind, where, color, att);
+    }
     if (walk(s, out, DURER_ROOT_GROUP, identity, DURER_INVALID_ID, 0) != 0) goto fail;
     qsort(out->shapes, out->count, sizeof *out->shapes, by_object);
     return 0;
@@ -221,6 +265,17 @@ int vf_structure_compare(const vf_structure *a, const vf_structure *b, char *why
             return -1;
         }
     }
+    if (a->light_count != b->light_count) {
+        snprintf(why, why_size, "%lu lights in durer's scene, %lu in the file", (unsigned long)a->light_count,
+                 (unsigned long)b->light_count);
+        return -1;
+    }
+    for (k = 0; k < a->light_count; k++)
+        if ((at = first_difference(a->lights[k].v, b->lights[k].v, VF_LIGHT_NUMBERS)) >= 0) {
+            snprintf(why, why_size, "light %lu differs (number %ld: %.17g, the file's %.17g)", (unsigned long)k, at,
+                     a->lights[k].v[at], b->lights[k].v[at]);
+            return -1;
+        }
     if (a->count != b->count) {
         snprintf(why, why_size, "%lu objects in durer's scene, %lu in the file", (unsigned long)a->count,
                  (unsigned long)b->count);

@@ -138,11 +138,21 @@ typedef struct vf_material_desc {
     uint32_t a, b;    /* checker */
 } vf_material_desc;
 
+/* A light's numbers, so that the translation's lights (taken from durer's
+ * scene) are the file's: kind; unit direction (directional) or position
+ * (point); colour; constant, linear, quadratic attenuation (point). */
+#define VF_LIGHT_NUMBERS 10
+typedef struct vf_light_desc {
+    double v[VF_LIGHT_NUMBERS];
+} vf_light_desc;
+
 typedef struct vf_structure {
     vf_shape *shapes; /* sorted by object id */
     size_t count, cap;
     vf_material_desc *materials;
     size_t material_count, material_cap;
+    vf_light_desc *lights;
+    size_t light_count, light_cap;
 } vf_structure;
 
 /* From a committed scene's introspection.  0, or -1 with a message. */
@@ -154,6 +164,11 @@ int vf_structure_of_file(const char *path, vf_structure *out, char *err, size_t 
  * the first difference said. */
 int vf_structure_compare(const vf_structure *scene, const vf_structure *file, char *why, size_t why_size);
 void vf_structure_free(vf_structure *st);
+/* A new light, zeroed, or NULL out of memory. */
+vf_light_desc *vf_structure_add_light(vf_structure *st);
+/* d[0..9] as vf_light_desc says, from the light's numbers. */
+void vf_light_numbers(double d[VF_LIGHT_NUMBERS], int kind, const double dir_or_pos[3], const double color[3],
+                      const double attenuation[3]);
 /* out = a b (row-major, column vectors: b acts first); out may be a or b. */
 void vf_mat_mul(const double a[16], const double b[16], double out[16]);
 /* Object id's numbers, transform and material as the file says, over what
