@@ -686,6 +686,54 @@ static void test_translations_that_differ_are_told(void **state)
     unlink(b);
 }
 
+/* A light the parser misreads must be told too: the translation takes the
+ * lights from durer's scene, so only the structure sees the file's. */
+static void test_lights_that_differ_are_told(void **state)
+{
+    static const struct {
+        const char *durer, *file, *says;
+    } cases[] = {
+        {"PointLight { position 1 2 3 color 1 1 1 attenuation 1 0.5 0.25 }",
+         "PointLight { position 1 2 3 color 1 1 1 attenuation 0.25 0.5 1 }", "light 0 differs (number 7"},
+        {"PointLight { position 1 2 3 color 1 1 1 }", "PointLight { color 1 1 1 position 1 2 3 attenuation 1 0 0 }",
+         NULL},
+        {"PointLight { position 1 2 3 color 1 1 1 }", "PointLight { position 1 2 -3 color 1 1 1 }",
+         "light 0 differs (number 3"},
+        {"DirectionalLight { direction 0 -2 0 color 1 0.5 0 }", "DirectionalLight { direction 0 -1 0 color 1 0.5 0 }",
+         NULL},
+        {"DirectionalLight { direction 0 -1 0 color 1 0.5 0 }", "PointLight { position 0 -1 0 color 1 0.5 0 }",
+         "light 0 differs (number 0"},
+    };
+    char a[1024], b[1024], why[1024];
+    size_t k;
+    (void)state;
+    temp_path(a, sizeof a, "durer_reads.txt");
+    temp_path(b, sizeof b, "reader_reads.txt");
+    for (k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        const char *texts[2], *paths[2];
+        int i, rc;
+        texts[0] = cases[k].durer, texts[1] = cases[k].file;
+        paths[0] = a, paths[1] = b;
+        for (i = 0; i < 2; i++) {
+            FILE *f = fopen(paths[i], "w");
+            assert_non_null(f);
+            fprintf(f, "Lights { numLights 1 %s }\nGroup { numObjects 1 Sphere { center 0 0 0 radius 1 } }\n", texts[i]);
+            assert_int_equal(fclose(f), 0);
+        }
+        rc = translations_agree(a, b, why, sizeof why);
+        if (!cases[k].says) {
+            if (rc != 0) print_error("case %lu: %s\n", (unsigned long)k, why);
+            assert_int_equal(rc, 0);
+            continue;
+        }
+        assert_int_equal(rc, -1);
+        if (!strstr(why, cases[k].says)) print_error("case %lu: no '%s' in: %s\n", (unsigned long)k, cases[k].says, why);
+        assert_non_null(strstr(why, cases[k].says));
+    }
+    unlink(a);
+    unlink(b);
+}
+
 /* ------------------------------------------------------ command line */
 
 /* vf_parse_args on a command line given as one string of words. */
@@ -1392,6 +1440,7 @@ int main(void)
         cmocka_unit_test(test_flipped_winding_fails),
         cmocka_unit_test(test_every_scene_translates_the_same_both_ways),
         cmocka_unit_test(test_translations_that_differ_are_told),
+        cmocka_unit_test(test_lights_that_differ_are_told),
         cmocka_unit_test(test_povray_draws_the_files_own_reading),
         cmocka_unit_test(test_size_is_as_durer_render),
         cmocka_unit_test(test_exit_precedence),
