@@ -526,6 +526,7 @@ ExactRay local_ray(const Affine &inv, const durer_ray *ray)
     local.o = apply_point(inv, local.o);
     local.d = apply_vector(inv, local.d);
     return local;
+}
 
 // Normals map by the inverse transpose.
 Vector apply_transpose(const Affine &a, const Vector &n)
