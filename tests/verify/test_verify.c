@@ -610,6 +610,22 @@ static int translations_agree(const char *durer_file, const char *reader_file, c
     return rc;
 }
 
+/* Case k: the files a (durer's reading) and b (verify's) agree when says
+ * is NULL, else differ with says in the reason. */
+static void expect_told(size_t k, const char *a, const char *b, const char *says)
+{
+    char why[1024];
+    int rc = translations_agree(a, b, why, sizeof why);
+    if (!says) {
+        if (rc != 0) print_error("case %lu: %s\n", (unsigned long)k, why);
+        assert_int_equal(rc, 0);
+        return;
+    }
+    assert_int_equal(rc, -1);
+    if (!strstr(why, says)) print_error("case %lu: no '%s' in: %s\n", (unsigned long)k, says, why);
+    assert_non_null(strstr(why, says));
+}
+
 /* Every scene of the project and the course reads the same both ways. */
 static void test_every_scene_translates_the_same_both_ways(void **state)
 {
@@ -652,14 +668,14 @@ static void test_translations_that_differ_are_told(void **state)
          "1 objects in durer's scene, 2 in the file"},
         {"Sphere { center 0 0 0 radius 1 }", "Sphere { centre 0 0 0 radius 1 }", "unexpected 'centre'"},
     };
-    char a[1024], b[1024], why[1024];
+    char a[1024], b[1024];
     size_t k;
     (void)state;
     temp_path(a, sizeof a, "durer_reads.txt");
     temp_path(b, sizeof b, "reader_reads.txt");
     for (k = 0; k < sizeof cases / sizeof cases[0]; k++) {
         const char *texts[2], *paths[2];
-        int i, n[2], rc;
+        int i, n[2];
         texts[0] = cases[k].durer, texts[1] = cases[k].file;
         paths[0] = a, paths[1] = b;
         for (i = 0; i < 2; i++) {
@@ -672,15 +688,7 @@ static void test_translations_that_differ_are_told(void **state)
                     n[i], texts[i]);
             assert_int_equal(fclose(f), 0);
         }
-        rc = translations_agree(a, b, why, sizeof why);
-        if (!cases[k].says) {
-            if (rc != 0) print_error("case %lu: %s\n", (unsigned long)k, why);
-            assert_int_equal(rc, 0);
-            continue;
-        }
-        assert_int_equal(rc, -1);
-        if (!strstr(why, cases[k].says)) print_error("case %lu: no '%s' in: %s\n", (unsigned long)k, cases[k].says, why);
-        assert_non_null(strstr(why, cases[k].says));
+        expect_told(k, a, b, cases[k].says);
     }
     unlink(a);
     unlink(b);
@@ -704,14 +712,14 @@ static void test_lights_that_differ_are_told(void **state)
         {"DirectionalLight { direction 0 -1 0 color 1 0.5 0 }", "PointLight { position 0 -1 0 color 1 0.5 0 }",
          "light 0 differs (number 0"},
     };
-    char a[1024], b[1024], why[1024];
+    char a[1024], b[1024];
     size_t k;
     (void)state;
     temp_path(a, sizeof a, "durer_reads.txt");
     temp_path(b, sizeof b, "reader_reads.txt");
     for (k = 0; k < sizeof cases / sizeof cases[0]; k++) {
         const char *texts[2], *paths[2];
-        int i, rc;
+        int i;
         texts[0] = cases[k].durer, texts[1] = cases[k].file;
         paths[0] = a, paths[1] = b;
         for (i = 0; i < 2; i++) {
@@ -720,15 +728,7 @@ static void test_lights_that_differ_are_told(void **state)
             fprintf(f, "Lights { numLights 1 %s }\nGroup { numObjects 1 Sphere { center 0 0 0 radius 1 } }\n", texts[i]);
             assert_int_equal(fclose(f), 0);
         }
-        rc = translations_agree(a, b, why, sizeof why);
-        if (!cases[k].says) {
-            if (rc != 0) print_error("case %lu: %s\n", (unsigned long)k, why);
-            assert_int_equal(rc, 0);
-            continue;
-        }
-        assert_int_equal(rc, -1);
-        if (!strstr(why, cases[k].says)) print_error("case %lu: no '%s' in: %s\n", (unsigned long)k, cases[k].says, why);
-        assert_non_null(strstr(why, cases[k].says));
+        expect_told(k, a, b, cases[k].says);
     }
     unlink(a);
     unlink(b);
