@@ -749,6 +749,18 @@ static int parse_words(const char *line, vf_args *a, char *err, size_t err_size)
     return rc;
 }
 
+/* A command line refused with `code`, its message holding `says` (NULL:
+ * any message). */
+static void expect_args_refused(const char *line, int code, const char *says)
+{
+    vf_args a;
+    char err[1024];
+    assert_int_equal(parse_words(line, &a, err, sizeof err), code);
+    if (says && !strstr(err, says)) print_error("\"%s\": no \"%s\" in: %s\n", line, says, err);
+    if (says) assert_non_null(strstr(err, says));
+    free(a.scenes);
+}
+
 static void test_size_is_as_durer_render(void **state)
 {
     vf_args a;
@@ -775,25 +787,14 @@ static void test_size_is_as_durer_render(void **state)
     assert_string_equal(a.scenes[2], "--c.txt");
     free(a.scenes);
     /* Not a number: usage.  A number beyond a limit: input. */
-    assert_int_equal(parse_words("--size 6x4y s.txt", &a, err, sizeof err), VF_EXIT_USAGE);
-    free(a.scenes);
-    assert_int_equal(parse_words("--size abc s.txt", &a, err, sizeof err), VF_EXIT_USAGE);
-    assert_non_null(strstr(err, "'abc' is not a whole number"));
-    free(a.scenes);
-    assert_int_equal(parse_words("--size 0 s.txt", &a, err, sizeof err), VF_EXIT_INPUT);
-    free(a.scenes);
-    assert_int_equal(parse_words("--size 64x5000 s.txt", &a, err, sizeof err), VF_EXIT_INPUT);
-    free(a.scenes);
-    assert_int_equal(parse_words("--jobs 65 s.txt", &a, err, sizeof err), VF_EXIT_INPUT);
-    free(a.scenes);
-    assert_int_equal(parse_words("--bogus s.txt", &a, err, sizeof err), VF_EXIT_USAGE);
-    assert_non_null(strstr(err, "unknown option '--bogus'"));
-    free(a.scenes);
-    assert_int_equal(parse_words("s.txt --size", &a, err, sizeof err), VF_EXIT_USAGE);
-    assert_non_null(strstr(err, "'--size' needs a value"));
-    free(a.scenes);
-    assert_int_equal(parse_words("--keep", &a, err, sizeof err), VF_EXIT_USAGE); /* no scene */
-    free(a.scenes);
+    expect_args_refused("--size 6x4y s.txt", VF_EXIT_USAGE, NULL);
+    expect_args_refused("--size abc s.txt", VF_EXIT_USAGE, "'abc' is not a whole number");
+    expect_args_refused("--size 0 s.txt", VF_EXIT_INPUT, NULL);
+    expect_args_refused("--size 64x5000 s.txt", VF_EXIT_INPUT, NULL);
+    expect_args_refused("--jobs 65 s.txt", VF_EXIT_INPUT, NULL);
+    expect_args_refused("--bogus s.txt", VF_EXIT_USAGE, "unknown option '--bogus'");
+    expect_args_refused("s.txt --size", VF_EXIT_USAGE, "'--size' needs a value");
+    expect_args_refused("--keep", VF_EXIT_USAGE, NULL); /* no scene */
     /* H = W / aspect, rounded, or W. */
     assert_int_equal(vf_height_for(64, 0, &h, err, sizeof err), VF_EXIT_OK);
     assert_int_equal(h, 64);
@@ -827,24 +828,13 @@ static void test_method_and_shard_options(void **state)
     for (option = 1; option < DURER_OPTION_COUNT; option++)
         assert_non_null(strstr(err, durer_option_name((durer_option)option)));
     free(a.scenes);
-    assert_int_equal(parse_words("--method triangle=fast s.txt", &a, err, sizeof err), VF_EXIT_USAGE);
-    assert_non_null(strstr(err, "watertight, moller-trumbore"));
-    free(a.scenes);
-    assert_int_equal(parse_words("--accel octree s.txt", &a, err, sizeof err), VF_EXIT_USAGE);
-    assert_non_null(strstr(err, "none, bvh, grid"));
-    free(a.scenes);
-    assert_int_equal(parse_words("--shard 3/3 s.txt", &a, err, sizeof err), VF_EXIT_INPUT);
-    free(a.scenes);
-    assert_int_equal(parse_words("--shard 0/0 s.txt", &a, err, sizeof err), VF_EXIT_INPUT);
-    free(a.scenes);
-    assert_int_equal(parse_words("--shard 1 s.txt", &a, err, sizeof err), VF_EXIT_USAGE);
-    assert_non_null(strstr(err, "K/N"));
-    free(a.scenes);
-    assert_int_equal(parse_words("--shard x/2 s.txt", &a, err, sizeof err), VF_EXIT_USAGE);
-    free(a.scenes);
-    assert_int_equal(parse_words("--merge-reports out", &a, err, sizeof err), VF_EXIT_USAGE);
-    assert_non_null(strstr(err, "no report folder"));
-    free(a.scenes);
+    expect_args_refused("--method triangle=fast s.txt", VF_EXIT_USAGE, "watertight, moller-trumbore");
+    expect_args_refused("--accel octree s.txt", VF_EXIT_USAGE, "none, bvh, grid");
+    expect_args_refused("--shard 3/3 s.txt", VF_EXIT_INPUT, NULL);
+    expect_args_refused("--shard 0/0 s.txt", VF_EXIT_INPUT, NULL);
+    expect_args_refused("--shard 1 s.txt", VF_EXIT_USAGE, "K/N");
+    expect_args_refused("--shard x/2 s.txt", VF_EXIT_USAGE, NULL);
+    expect_args_refused("--merge-reports out", VF_EXIT_USAGE, "no report folder");
 }
 
 /* The rows of --all-methods: per scene, its own row first, then one per
