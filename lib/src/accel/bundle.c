@@ -279,6 +279,7 @@ static int cast_mesh(const durer_scene *s, const dr_object *o, const durer_ray *
         dr_ray_setup(&r[i], rays[i].origin, rays[i].direction);
         if (!join(&b, i, &r[i], rays[i].tmin)) return 0;
         query_setup(&b.q[i], s, &o->u.mesh, &r[i], rays[i].tmin);
+        dr_mesh_bvh_filter(&b.q[i], b.a);
         dr_best_init_mesh(&b.best[i], tmax);
         b.tmax[i] = dr_float_above(tmax);
         if (dr_box_meets(&r[i], &o->bounds, o->u.mesh.magnitude, rays[i].tmin, tmax)) b.live |= (uint64_t)1 << i;

@@ -6,6 +6,7 @@
 #define DURER_ACCEL_MESH_H
 
 #include "accel/best.h"
+#include "accel/bvh/leaf_filter.h"
 #include "scene.h"
 #include "shapes/shape.h"
 #include "shapes/watertight.h"
@@ -22,6 +23,7 @@ typedef struct mesh_query {
     double tmin;
     int watertight; /* the default method: inlined below */
     dr_shear sh;
+    dr_leaf_filter filter; /* the mesh BVH's leaves (bvh/mesh.h); off unless set up there */
 } mesh_query;
 
 /* durer_vec3 arrays are read as doubles, three per vertex (stride 3). */
@@ -37,6 +39,7 @@ static inline void query_setup(mesh_query *q, const durer_scene *s, const dr_mes
     q->tmin = tmin;
     q->watertight = dr_watertight_is_method(&s->methods);
     dr_shear_setup(&q->sh, r);
+    q->filter.on = 0;
 }
 
 /* Triangle `number` with vertex indices tri[0..2]; 1 if it became the best. */

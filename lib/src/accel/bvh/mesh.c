@@ -2,7 +2,7 @@
  * (no boxes array), the item map folded into the triangle records, and the
  * default watertight test inlined in the leaf loop (shapes/watertight.h,
  * the very operations of the kernel; other methods go through the shared
- * kernel dr_triangle_hit).  The walk is compiled twice, with AVX2 where
+ * kernel dr_triangle_hit), behind the float leaf filter (leaf_filter.h).  The walk is compiled twice, with AVX2 where
  * the machine has it. */
 #include "accel/accel.h"
 #include "memory.h"
@@ -34,6 +34,7 @@ static void mesh_bvh_release(durer_scene *s, dr_object *o)
     if (!a) return;
     dr_bvh_release(s, &a->bvh);
     if (a->tris) dr_free(s, a->tris, 4 * m->nt * sizeof *a->tris);
+    dr_leaf_floats_release(s, &a->floats);
     dr_free(s, a, sizeof *a);
     m->accel = NULL;
 }
@@ -49,7 +50,8 @@ static durer_status mesh_bvh_build(durer_scene *s, dr_object *o, const dr_index_
     a->avx2 = dr_bvh_avx2();
     st = dr_bvh_build_triangles(s, m->v, m->stride, m->idx, m->nt, MESH_LEAF, &a->bvh);
     if (st == DURER_OK) st = fold_items(s, m, a);
-    a->bytes = dr_bvh_bytes(&a->bvh) + 4 * m->nt * sizeof *a->tris;
+    if (st == DURER_OK) st = dr_leaf_floats_build(s, m->v, m->stride, a->tris, m->nt, &a->floats);
+    a->bytes = dr_bvh_bytes(&a->bvh) + 4 * m->nt * sizeof *a->tris + a->floats.count * sizeof *a->floats.v;
     if (st != DURER_OK) mesh_bvh_release(s, o);
     return st;
 }
@@ -93,6 +95,7 @@ static int mesh_bvh_intersect(const durer_scene *s, const dr_object *o, const dr
     dr_best best;
     if (!dr_box_meets(r, &o->bounds, m->magnitude, tmin, tmax)) return 0; /* before any set-up */
     query_setup(&q, s, m, r, tmin);
+    dr_mesh_bvh_filter(&q, a);
     dr_best_init_mesh(&best, tmax);
     if (a->avx2) walk_avx2(a, &q, &best);
     else walk(a, &q, &best);

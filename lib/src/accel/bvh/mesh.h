@@ -1,6 +1,7 @@
 /* mesh.h -- the BVH's own mesh level (bvh/mesh.c), shared with bundles
  * (bundle.c): each triangle's three vertex indices and its number kept in
- * leaf order (16 bytes), so a leaf reads one run of memory. */
+ * leaf order (16 bytes), so a leaf reads one run of memory, and its float
+ * vertices for the leaf filter (leaf_filter.h, 36 bytes). */
 #ifndef DURER_ACCEL_BVH_MESH_H
 #define DURER_ACCEL_BVH_MESH_H
 
@@ -11,16 +12,30 @@ typedef struct dr_mesh_bvh {
     int avx2; /* walk with AVX2 */
     dr_bvh bvh;
     uint32_t *tris; /* 4 per triangle in leaf order: v0, v1, v2 indices, triangle number */
+    dr_leaf_floats floats;
     size_t bytes;
 } dr_mesh_bvh;
 
+/* The query's leaf filter for this mesh (a ray with the default method). */
+static inline void dr_mesh_bvh_filter(mesh_query *q, const dr_mesh_bvh *a)
+{
+    if (q->watertight) dr_leaf_filter_setup(&q->filter, &a->floats, a->tris, q->r);
+}
+
 /* A leaf's `count` triangles, records tri[0..], one after the other; 1 if
- * the best hit changed. */
+ * the best hit changed.  The filter drops only triangles the kernel misses,
+ * so the kernel sees the others in the same order and the answer is the
+ * same bits. */
 DR_FORCE_INLINE int dr_mesh_bvh_leaf(const mesh_query *q, const uint32_t *tri, uint32_t count, dr_best *best)
 {
-    const uint32_t *end = tri + 4 * (size_t)count;
+    unsigned keep = (1u << count) - 1;
     int better = 0;
-    for (; tri < end; tri += 4) better |= test_triangle(q, tri, tri[3], best);
+    if (q->filter.on) keep = dr_leaf_keep(&q->filter, q->filter.v + 9 * (size_t)((tri - q->filter.tris) >> 2), count);
+    DR_LEAF_FILTER_COUNT(count, keep);
+    for (; keep; keep &= keep - 1) {
+        const uint32_t *t = tri + 4 * dr_lowest_bit(keep);
+        better |= test_triangle(q, t, t[3], best);
+    }
     return better;
 }
 

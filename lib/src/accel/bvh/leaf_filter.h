@@ -1,0 +1,175 @@
+/* leaf_filter.h -- filtered exact leaves (issue 15): a float edge test over
+ * a mesh BVH leaf's triangles at once, with a proven error bound, that
+ * drops only triangles the exact double watertight kernel surely misses
+ * (docs/accuracy.md, "Filtered leaves: why the float filter never drops a
+ * hit").  The rest go to that kernel as before, in the same order, so the
+ * answers are the same bits.
+ *
+ * At build each triangle's vertices, minus the mesh's centre, are stored in
+ * float, 9 per triangle in leaf order (leaf_filter.c).  Per ray the origin
+ * minus the centre and the shear go to float, with the bound's constants.
+ * The test is the watertight one's first half in float: translate, shear,
+ * three 2D edge functions; a triangle is dropped when one of them is surely
+ * positive and another surely negative beyond the bound. */
+#ifndef DURER_ACCEL_BVH_LEAF_FILTER_H
+#define DURER_ACCEL_BVH_LEAF_FILTER_H
+
+#include "accel/bvh/box_ray.h"
+#include "ray.h"
+
+/* A mesh's float vertices for the filter (leaf_filter.c). */
+typedef struct dr_leaf_floats {
+    float *v;        /* 9 per triangle in leaf order (v0, v1, v2; x y z, minus c), then DR_LEAF_PAD zeros */
+    size_t count;    /* floats in v */
+    double c[3];     /* the centre subtracted */
+    double extent;   /* >= every |v - c| component of the mesh; +inf: the filter is off */
+} dr_leaf_floats;
+
+/* Zeros after the last triangle: a leaf's SIMD loads read 4 triangles. */
+#define DR_LEAF_PAD 27
+
+/* The largest extent and ray distance the bound is proven for (float never
+ * overflows below it: docs/accuracy.md). */
+#define DR_LEAF_FILTER_RANGE 0x1p50
+
+/* Measurement builds only (EXTRA_CFLAGS=-DDR_LEAF_FILTER_STATS, one
+ * thread): triangles the leaves met [0] and sent to the kernel [1]; with
+ * -DDR_LEAF_FILTER_OFF too, the filter keeps every triangle (the figures
+ * before it, docs/performance.md). */
+#ifdef DR_LEAF_FILTER_STATS
+extern unsigned long long dr_leaf_filter_stats[2];
+#define DR_LEAF_FILTER_COUNT(count, keep) \
+    (dr_leaf_filter_stats[0] += (count), dr_leaf_filter_stats[1] += (unsigned)dr_popcount4(keep))
+static inline int dr_popcount4(unsigned k) { return (k & 1) + (k >> 1 & 1) + (k >> 2 & 1) + (k >> 3 & 1); }
+#else
+#define DR_LEAF_FILTER_COUNT(count, keep) ((void)0)
+#endif
+
+/* One ray's filter: the origin minus c in float, the shear, the bound's
+ * constants (bound = m (k1 + g m) + k0, m the largest |sheared coordinate|
+ * of the triangle), and where the leaf data starts. */
+typedef struct dr_leaf_filter {
+    int on; /* 0: every triangle goes to the kernel */
+    int kx, ky, kz;
+    float o[3]; /* indexed by axis, unpermuted */
+    float sx, sy, k1, g, k0;
+    const float *v;
+    const uint32_t *tris; /* the first triangle record (leaf order), to find a leaf's index */
+} dr_leaf_filter;
+
+/* Build l over the m triangles `tris` (4 uint32 each, vertex indices first)
+ * of vertices v, `stride` doubles apart.  Fails only for lack of memory. */
+durer_status dr_leaf_floats_build(durer_scene *s, const double *v, size_t stride, const uint32_t *tris, size_t n,
+                                  dr_leaf_floats *l);
+void dr_leaf_floats_release(durer_scene *s, dr_leaf_floats *l);
+
+/* The ray's filter over l; off (f->on = 0) where the bound is not proven:
+ * an extent or ray origin past DR_LEAF_FILTER_RANGE, or not finite. */
+static inline void dr_leaf_filter_setup(dr_leaf_filter *f, const dr_leaf_floats *l, const uint32_t *tris,
+                                        const dr_ray *r)
+{
+    const double o[3] = {r->o.x - l->c[0], r->o.y - l->c[1], r->o.z - l->c[2]};
+    double ro = fabs(o[0]) > fabs(o[1]) ? fabs(o[0]) : fabs(o[1]), range, delta;
+    ro = ro > fabs(o[2]) ? ro : fabs(o[2]);
+    range = (l->extent + ro) * (1 + 0x1p-40); /* >= the exact |P| + |O| (rounded sums) */
+    f->on = range <= DR_LEAF_FILTER_RANGE;
+#ifdef DR_LEAF_FILTER_OFF
+    f->on = 0;
+#endif
+    if (!f->on) return;
+    f->kx = r->kx;
+    f->ky = r->ky;
+    f->kz = r->kz;
+    f->o[0] = (float)o[0];
+    f->o[1] = (float)o[1];
+    f->o[2] = (float)o[2];
+    f->sx = (float)r->sx;
+    f->sy = (float)r->sy;
+    /* A sheared coordinate's float error is at most delta: 9 u R (u =
+     * 2^-24), and 2^-70 for underflow, even flushed to zero (FTZ/DAZ); an
+     * edge function's then at most 4 m delta + 2 delta^2 + 4 u m^2.  The
+     * constants carry slack for their own rounding (docs/accuracy.md). */
+    delta = 9 * 0x1p-24 * range + 0x1p-70;
+    f->k1 = (float)(4.02 * delta);
+    f->g = (float)(4.02 * 0x1p-24);
+    f->k0 = (float)(3 * delta * delta + 0x1p-100);
+    f->v = l->v;
+    f->tris = tris;
+}
+
+/* The portable filter: bit i of the result set when triangle i of the leaf
+ * (i < count) may be hit.  The same operations, one float each, as the SSE
+ * one below, so both make the same decisions. */
+static inline unsigned dr_leaf_keep_portable(const dr_leaf_filter *f, const float *p, uint32_t count)
+{
+    unsigned keep = 0, i;
+    for (i = 0; i < count; i++, p += 9) {
+        float x[3], y[3], e[3], m = 0, bound, hi, lo;
+        int j;
+        for (j = 0; j < 3; j++) {
+            float dz = p[3 * j + f->kz] - f->o[f->kz];
+            float dx = p[3 * j + f->kx] - f->o[f->kx], dy = p[3 * j + f->ky] - f->o[f->ky];
+            float px = f->sx * dz, py = f->sy * dz;
+            x[j] = dx - px;
+            y[j] = dy - py;
+        }
+        for (j = 0; j < 3; j++) {
+            float a = x[(j + 2) % 3] * y[(j + 1) % 3], b = y[(j + 2) % 3] * x[(j + 1) % 3];
+            float ax = fabsf(x[j]), ay = fabsf(y[j]);
+            e[j] = a - b;
+            m = ax > m ? ax : m;
+            m = ay > m ? ay : m;
+        }
+        {
+            float gm = f->g * m, s = f->k1 + gm, ms = m * s;
+            bound = ms + f->k0;
+        }
+        hi = e[0] > e[1] ? e[0] : e[1];
+        hi = e[2] > hi ? e[2] : hi;
+        lo = e[0] < e[1] ? e[0] : e[1];
+        lo = e[2] < lo ? e[2] : lo;
+        keep |= (unsigned)!((hi > bound) & (lo < -bound)) << i;
+    }
+    return keep;
+}
+
+#ifdef DR_BVH_SSE
+/* The same with SSE, the leaf's four triangles side by side (lanes past
+ * count are the next leaf's, or padding, and are masked off). */
+static inline unsigned dr_leaf_keep_sse(const dr_leaf_filter *f, const float *p, uint32_t count)
+{
+    __m128 r0 = _mm_loadu_ps(p), r1 = _mm_loadu_ps(p + 9), r2 = _mm_loadu_ps(p + 18), r3 = _mm_loadu_ps(p + 27);
+    __m128 s0 = _mm_loadu_ps(p + 4), s1 = _mm_loadu_ps(p + 13), s2 = _mm_loadu_ps(p + 22), s3 = _mm_loadu_ps(p + 31);
+    __m128 c[9], x[3], y[3], e[3], m, bound, hi, lo, sx = _mm_set1_ps(f->sx), sy = _mm_set1_ps(f->sy);
+    const __m128 sign = _mm_set1_ps(-0.0f);
+    int j;
+    _MM_TRANSPOSE4_PS(r0, r1, r2, r3); /* v0 x, v0 y, v0 z, v1 x of the four */
+    _MM_TRANSPOSE4_PS(s0, s1, s2, s3); /* v1 y, v1 z, v2 x, v2 y */
+    c[0] = r0, c[1] = r1, c[2] = r2, c[3] = r3, c[4] = s0, c[5] = s1, c[6] = s2, c[7] = s3;
+    c[8] = _mm_setr_ps(p[8], p[17], p[26], p[35]);
+    for (j = 0; j < 3; j++) {
+        __m128 dz = _mm_sub_ps(c[3 * j + f->kz], _mm_set1_ps(f->o[f->kz]));
+        __m128 dx = _mm_sub_ps(c[3 * j + f->kx], _mm_set1_ps(f->o[f->kx]));
+        __m128 dy = _mm_sub_ps(c[3 * j + f->ky], _mm_set1_ps(f->o[f->ky]));
+        x[j] = _mm_sub_ps(dx, _mm_mul_ps(sx, dz));
+        y[j] = _mm_sub_ps(dy, _mm_mul_ps(sy, dz));
+    }
+    m = _mm_setzero_ps();
+    for (j = 0; j < 3; j++) {
+        e[j] = _mm_sub_ps(_mm_mul_ps(x[(j + 2) % 3], y[(j + 1) % 3]), _mm_mul_ps(y[(j + 2) % 3], x[(j + 1) % 3]));
+        m = _mm_max_ps(_mm_andnot_ps(sign, x[j]), m);
+        m = _mm_max_ps(_mm_andnot_ps(sign, y[j]), m);
+    }
+    bound = _mm_add_ps(_mm_mul_ps(m, _mm_add_ps(_mm_set1_ps(f->k1), _mm_mul_ps(_mm_set1_ps(f->g), m))),
+                       _mm_set1_ps(f->k0));
+    hi = _mm_max_ps(_mm_max_ps(e[0], e[1]), e[2]);
+    lo = _mm_min_ps(_mm_min_ps(e[0], e[1]), e[2]);
+    return ~(unsigned)_mm_movemask_ps(_mm_and_ps(_mm_cmpgt_ps(hi, bound), _mm_cmplt_ps(lo, _mm_xor_ps(bound, sign)))) &
+           ((1u << count) - 1);
+}
+#define dr_leaf_keep dr_leaf_keep_sse
+#else
+#define dr_leaf_keep dr_leaf_keep_portable
+#endif
+
+#endif
