@@ -1,12 +1,14 @@
 /* internals.h -- the one door through which unit tests reach the library's
  * internals (lib/src, on the include path of the unit tests): CSG spans,
- * the slab test's error bound, the grid's cell layout, the BVH's nodes, the checked
- * allocation of arrays and which features the build holds, which the public
- * API does not show.  Everything else is tested through durer.h alone. */
+ * the slab test's error bound, the grid's cell layout, the BVH's nodes and
+ * its leaf filter beside the watertight kernel, the checked allocation of
+ * arrays and which features the build holds, which the public API does not
+ * show.  Everything else is tested through durer.h alone. */
 #ifndef DURER_TEST_INTERNALS_H
 #define DURER_TEST_INTERNALS_H
 
 #include "accel/bvh/build.h"
+#include "accel/bvh/leaf_filter.h"
 #include "accel/grid/grid.h"
 #include "accel/slab.h"
 #include "bounds.h"
@@ -14,6 +16,7 @@
 #include "matrix.h"
 #include "memory.h"
 #include "shapes/shape.h"
+#include "shapes/watertight.h"
 #include "vec.h"
 
 #endif

@@ -18,11 +18,12 @@ static void centre(const double *v, size_t stride, const uint32_t *tris, size_t 
 {
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, ext = 0;
     size_t k;
-    int j, a;
+    int j, a, finite = 1;
     for (k = 0; k < 4 * n; k += 4)
         for (j = 0; j < 3; j++)
             for (a = 0; a < 3; a++) {
                 double x = v[stride * tris[k + j] + a];
+                finite &= x - x == 0;
                 lo[a] = x < lo[a] ? x : lo[a];
                 hi[a] = x > hi[a] ? x : hi[a];
             }
@@ -31,7 +32,7 @@ static void centre(const double *v, size_t stride, const uint32_t *tris, size_t 
         ext = fmax(ext, fmax(hi[a] - l->c[a], l->c[a] - lo[a]));
     }
     ext *= 1 + 0x1p-40; /* >= the exact |v - c|, whose differences above rounded */
-    l->extent = ext <= DR_LEAF_FILTER_RANGE ? ext : INFINITY; /* NaN too */
+    l->extent = finite && ext <= DR_LEAF_FILTER_RANGE ? ext : INFINITY; /* NaN too */
 }
 
 durer_status dr_leaf_floats_build(durer_scene *s, const double *v, size_t stride, const uint32_t *tris, size_t n,

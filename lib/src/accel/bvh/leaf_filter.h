@@ -64,15 +64,29 @@ durer_status dr_leaf_floats_build(durer_scene *s, const double *v, size_t stride
 void dr_leaf_floats_release(durer_scene *s, dr_leaf_floats *l);
 
 /* The ray's filter over l; off (f->on = 0) where the bound is not proven:
- * an extent or ray origin past DR_LEAF_FILTER_RANGE, or not finite. */
+ * an extent or ray distance past DR_LEAF_FILTER_RANGE, or not finite.
+ * The origin is first moved along the ray to the point nearest the centre
+ * (o + t0 d): exactly, that leaves every sheared coordinate as it was, so
+ * a far origin costs the float test nothing; the move's own rounding
+ * (sigma) joins the bound. */
 static inline void dr_leaf_filter_setup(dr_leaf_filter *f, const dr_leaf_floats *l, const uint32_t *tris,
                                         const dr_ray *r)
 {
-    const double o[3] = {r->o.x - l->c[0], r->o.y - l->c[1], r->o.z - l->c[2]};
-    double ro = fabs(o[0]) > fabs(o[1]) ? fabs(o[0]) : fabs(o[1]), range, delta;
-    ro = ro > fabs(o[2]) ? ro : fabs(o[2]);
+    const double d[3] = {r->d.x, r->d.y, r->d.z}, c[3] = {r->o.x - l->c[0], r->o.y - l->c[1], r->o.z - l->c[2]};
+    double t0 = -(c[0] * d[0] + c[1] * d[1] + c[2] * d[2]) / (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    double o[3], omax = 0, dmax = 0, ro = 0, range, sigma, delta;
+    int a;
+    if (!(t0 - t0 == 0)) t0 = 0; /* overflow or underflow of |d|^2: no move */
+    for (a = 0; a < 3; a++) {
+        const double p = a == 0 ? r->o.x : a == 1 ? r->o.y : r->o.z;
+        o[a] = (p + t0 * d[a]) - l->c[a];
+        omax = fabs(p) > omax ? fabs(p) : omax;
+        dmax = fabs(t0 * d[a]) > dmax ? fabs(t0 * d[a]) : dmax;
+        ro = fabs(o[a]) > ro ? fabs(o[a]) : ro;
+    }
+    sigma = 0x1p-49 * (omax + dmax);
     range = (l->extent + ro) * (1 + 0x1p-40); /* >= the exact |P| + |O| (rounded sums) */
-    f->on = range <= DR_LEAF_FILTER_RANGE;
+    f->on = range <= DR_LEAF_FILTER_RANGE && sigma <= DR_LEAF_FILTER_RANGE;
 #ifdef DR_LEAF_FILTER_OFF
     f->on = 0;
 #endif
@@ -86,10 +100,11 @@ static inline void dr_leaf_filter_setup(dr_leaf_filter *f, const dr_leaf_floats 
     f->sx = (float)r->sx;
     f->sy = (float)r->sy;
     /* A sheared coordinate's float error is at most delta: 9 u R (u =
-     * 2^-24), and 2^-70 for underflow, even flushed to zero (FTZ/DAZ); an
-     * edge function's then at most 4 m delta + 2 delta^2 + 4 u m^2.  The
-     * constants carry slack for their own rounding (docs/accuracy.md). */
-    delta = 9 * 0x1p-24 * range + 0x1p-70;
+     * 2^-24), sigma, and 2^-70 for underflow, even flushed to zero
+     * (FTZ/DAZ); an edge function's then at most 4 m delta + 2 delta^2 +
+     * 4 u m^2.  The constants carry slack for their own rounding
+     * (docs/accuracy.md). */
+    delta = 9 * 0x1p-24 * range + sigma * (1 + 0x1p-40) + 0x1p-70;
     f->k1 = (float)(4.02 * delta);
     f->g = (float)(4.02 * 0x1p-24);
     f->k0 = (float)(3 * delta * delta + 0x1p-100);
