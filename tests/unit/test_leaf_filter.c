@@ -33,31 +33,6 @@ static durer_vec3 unit_vector(void)
     }
 }
 
-/* The float edge functions of triangle i of the leaf at p, and their bound,
- * as dr_leaf_keep_portable computes them. */
-static void float_edges(const dr_leaf_filter *f, const float *p, float e[3], float *bound)
-{
-    float x[3], y[3], m = 0;
-    int j;
-    for (j = 0; j < 3; j++) {
-        float dz = p[3 * j + f->kz] - f->o[f->kz];
-        float dx = p[3 * j + f->kx] - f->o[f->kx], dy = p[3 * j + f->ky] - f->o[f->ky];
-        float px = f->sx * dz, py = f->sy * dz;
-        x[j] = dx - px;
-        y[j] = dy - py;
-        m = fabsf(x[j]) > m ? fabsf(x[j]) : m;
-        m = fabsf(y[j]) > m ? fabsf(y[j]) : m;
-    }
-    for (j = 0; j < 3; j++) {
-        float a = x[(j + 2) % 3] * y[(j + 1) % 3], b = y[(j + 2) % 3] * x[(j + 1) % 3];
-        e[j] = a - b;
-    }
-    {
-        float gm = f->g * m, s = f->k1 + gm, ms = m * s;
-        *bound = ms + f->k0;
-    }
-}
-
 /* The double kernel's edge functions of the triangle (its sheared
  * coordinates, then the exact-sign products): within 2^-28 of the bound of
  * the exact ones, which is all this test needs. */
@@ -103,9 +78,8 @@ static void check_ray(const double *v, size_t n, durer_vec3 o, durer_vec3 d, tal
         for (i = 0; i < count; i++) {
             const double *p0 = v + 9 * (k + i);
             double tt, u, w, de[3];
-            float fe[3], bound;
+            float fe[3], bound = dr_leaf_edges(&f, p + 9 * i, fe);
             int hit = dr_watertight(&sh, p0, p0 + 3, p0 + 6, -INFINITY, INFINITY, &tt, &u, &w), j;
-            float_edges(&f, p + 9 * i, fe, &bound);
             double_edges(&sh, p0, p0 + 3, p0 + 6, de);
             for (j = 0; j < 3; j++) {
                 double ratio = fabs((double)fe[j] - de[j]) / bound;

@@ -112,33 +112,39 @@ static inline void dr_leaf_filter_setup(dr_leaf_filter *f, const dr_leaf_floats 
     f->tris = tris;
 }
 
+/* The float edge functions e[0..2] of the triangle at p (9 floats) and
+ * their bound, one float operation at a time as the SSE filter below. */
+static inline float dr_leaf_edges(const dr_leaf_filter *f, const float *p, float e[3])
+{
+    float x[3], y[3], m = 0;
+    int j;
+    for (j = 0; j < 3; j++) {
+        float dz = p[3 * j + f->kz] - f->o[f->kz];
+        float dx = p[3 * j + f->kx] - f->o[f->kx], dy = p[3 * j + f->ky] - f->o[f->ky];
+        float px = f->sx * dz, py = f->sy * dz;
+        x[j] = dx - px;
+        y[j] = dy - py;
+    }
+    for (j = 0; j < 3; j++) {
+        float a = x[(j + 2) % 3] * y[(j + 1) % 3], b = y[(j + 2) % 3] * x[(j + 1) % 3];
+        float ax = fabsf(x[j]), ay = fabsf(y[j]);
+        e[j] = a - b;
+        m = ax > m ? ax : m;
+        m = ay > m ? ay : m;
+    }
+    {
+        float gm = f->g * m, s = f->k1 + gm, ms = m * s;
+        return ms + f->k0;
+    }
+}
+
 /* The portable filter: bit i of the result set when triangle i of the leaf
- * (i < count) may be hit.  The same operations, one float each, as the SSE
- * one below, so both make the same decisions. */
+ * (i < count) may be hit; the same decisions as the SSE one. */
 static inline unsigned dr_leaf_keep_portable(const dr_leaf_filter *f, const float *p, uint32_t count)
 {
     unsigned keep = 0, i;
     for (i = 0; i < count; i++, p += 9) {
-        float x[3], y[3], e[3], m = 0, bound, hi, lo;
-        int j;
-        for (j = 0; j < 3; j++) {
-            float dz = p[3 * j + f->kz] - f->o[f->kz];
-            float dx = p[3 * j + f->kx] - f->o[f->kx], dy = p[3 * j + f->ky] - f->o[f->ky];
-            float px = f->sx * dz, py = f->sy * dz;
-            x[j] = dx - px;
-            y[j] = dy - py;
-        }
-        for (j = 0; j < 3; j++) {
-            float a = x[(j + 2) % 3] * y[(j + 1) % 3], b = y[(j + 2) % 3] * x[(j + 1) % 3];
-            float ax = fabsf(x[j]), ay = fabsf(y[j]);
-            e[j] = a - b;
-            m = ax > m ? ax : m;
-            m = ay > m ? ay : m;
-        }
-        {
-            float gm = f->g * m, s = f->k1 + gm, ms = m * s;
-            bound = ms + f->k0;
-        }
+        float e[3], bound = dr_leaf_edges(f, p, e), hi, lo;
         hi = e[0] > e[1] ? e[0] : e[1];
         hi = e[2] > hi ? e[2] : hi;
         lo = e[0] < e[1] ? e[0] : e[1];
