@@ -94,7 +94,7 @@ static const family families[] = {
     {"F7", lab_f7_box_specials},   {"F8", lab_f8_far_from_origin}, {"F9", lab_f9_transforms},
     {"F10", lab_f10_csg},          {"F11", lab_f11_accelerators},  {"F12", lab_f12_polygons},
     {"F13", lab_f13_spawn_triangles}, {"F14", lab_f14_spawn_spheres}, {"F15", lab_f15_spawn_solids},
-    {"F16", lab_f16_world_space},
+    {"F16", lab_f16_world_space},  {"F17", lab_f17_filtered_leaves},
     {"speed", lab_speed_accuracy},
 };
 

@@ -270,6 +270,7 @@ void lab_f13_spawn_triangles(lab *L);
 void lab_f14_spawn_spheres(lab *L);
 void lab_f15_spawn_solids(lab *L);
 void lab_f16_world_space(lab *L);
+void lab_f17_filtered_leaves(lab *L);
 void lab_speed_accuracy(lab *L);
 /* The speed chart's workload of each primitive (in the family files):
  * one sweep point of the family, timed longer, written to speed_accuracy. */
