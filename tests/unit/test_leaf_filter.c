@@ -64,21 +64,21 @@ static void check_ray(const double *v, size_t n, durer_vec3 o, durer_vec3 d, tal
         tris[4 * k] = (uint32_t)(3 * k), tris[4 * k + 1] = (uint32_t)(3 * k + 1), tris[4 * k + 2] = (uint32_t)(3 * k + 2);
         tris[4 * k + 3] = (uint32_t)k;
     }
-    assert_int_equal(dr_leaf_floats_build(s, v, 3, tris, n, &l), DURER_OK);
+    assert_int_equal(dr_leaf_floats_build(s, v, 3, 3 * n, tris, n, &l), DURER_OK);
     memset(&f, 0, sizeof f);
     dr_ray_setup(&r, o, d);
     dr_shear_setup(&sh, &r);
-    dr_leaf_filter_setup(&f, &l, tris, &r);
+    dr_leaf_filter_setup(&f, &l, &r);
     assert_true(f.on);
     for (k = 0; k < n; k += 4) {
         uint32_t count = (uint32_t)(n - k < 4 ? n - k : 4), i;
-        const float *p = l.v + 9 * k;
-        unsigned keep = dr_leaf_keep_portable(&f, p, count);
-        assert_int_equal(dr_leaf_keep(&f, p, count), keep); /* SSE and portable alike */
+        unsigned keep = dr_leaf_keep_portable(&f, tris + 4 * k, count);
+        assert_int_equal(dr_leaf_keep(&f, tris + 4 * k, count), keep); /* SSE and portable alike */
         for (i = 0; i < count; i++) {
             const double *p0 = v + 9 * (k + i);
             double tt, u, w, de[3];
-            float fe[3], bound = dr_leaf_edges(&f, p + 9 * i, fe);
+            const float *const fp[3] = {l.v + 9 * (k + i), l.v + 9 * (k + i) + 3, l.v + 9 * (k + i) + 6};
+            float fe[3], bound = dr_leaf_edges(&f, fp, fe);
             int hit = dr_watertight(&sh, p0, p0 + 3, p0 + 6, -INFINITY, INFINITY, &tt, &u, &w), j;
             double_edges(&sh, p0, p0 + 3, p0 + 6, de);
             for (j = 0; j < 3; j++) {
@@ -232,25 +232,25 @@ static void test_off_past_range(void **state)
     dr_ray r;
     (void)state;
     memset(&f, 0, sizeof f);
-    assert_int_equal(dr_leaf_floats_build(s, v, 3, tris, 1, &l), DURER_OK);
+    assert_int_equal(dr_leaf_floats_build(s, v, 3, 3, tris, 1, &l), DURER_OK);
     dr_ray_setup(&r, dr_v3(0.2, 0x1p51, 3), dr_v3(0, 0, -1)); /* its nearest point to the mesh is as far */
-    dr_leaf_filter_setup(&f, &l, tris, &r);
+    dr_leaf_filter_setup(&f, &l, &r);
     assert_false(f.on);
     dr_ray_setup(&r, dr_v3(0.2, 0.2, 0x1p51), dr_v3(0, 0, -1)); /* moved along the ray: near */
-    dr_leaf_filter_setup(&f, &l, tris, &r);
+    dr_leaf_filter_setup(&f, &l, &r);
     assert_true(f.on);
     dr_ray_setup(&r, dr_v3(0.2, 0.2, 3), dr_v3(0, 0, -1));
-    dr_leaf_filter_setup(&f, &l, tris, &r);
+    dr_leaf_filter_setup(&f, &l, &r);
     assert_true(f.on);
     dr_leaf_floats_release(s, &l);
     v[3] = 0x1p52;
-    assert_int_equal(dr_leaf_floats_build(s, v, 3, tris, 1, &l), DURER_OK);
-    dr_leaf_filter_setup(&f, &l, tris, &r);
+    assert_int_equal(dr_leaf_floats_build(s, v, 3, 3, tris, 1, &l), DURER_OK);
+    dr_leaf_filter_setup(&f, &l, &r);
     assert_false(f.on);
     dr_leaf_floats_release(s, &l);
     v[3] = NAN;
-    assert_int_equal(dr_leaf_floats_build(s, v, 3, tris, 1, &l), DURER_OK);
-    dr_leaf_filter_setup(&f, &l, tris, &r);
+    assert_int_equal(dr_leaf_floats_build(s, v, 3, 3, tris, 1, &l), DURER_OK);
+    dr_leaf_filter_setup(&f, &l, &r);
     assert_false(f.on);
     dr_leaf_floats_release(s, &l);
     durer_scene_free(s);

@@ -1,6 +1,6 @@
 /* leaf_filter.c -- the float vertices of the leaf filter (leaf_filter.h):
- * each triangle's vertices minus the mesh's centre, rounded to float, in
- * leaf order, and the extent the error bound starts from. */
+ * the mesh's vertices minus its centre, rounded to float, and the extent
+ * the error bound starts from. */
 #include "accel/bvh/leaf_filter.h"
 #include "memory.h"
 
@@ -35,21 +35,20 @@ static void centre(const double *v, size_t stride, const uint32_t *tris, size_t 
     l->extent = finite && ext <= DR_LEAF_FILTER_RANGE ? ext : INFINITY; /* NaN too */
 }
 
-durer_status dr_leaf_floats_build(durer_scene *s, const double *v, size_t stride, const uint32_t *tris, size_t n,
-                                  dr_leaf_floats *l)
+durer_status dr_leaf_floats_build(durer_scene *s, const double *v, size_t stride, size_t nv, const uint32_t *tris,
+                                  size_t n, dr_leaf_floats *l)
 {
     size_t k;
-    int j, a;
+    int a;
     memset(l, 0, sizeof *l);
     centre(v, stride, tris, n, l);
     if (l->extent == INFINITY) return DURER_OK; /* off: nothing to store */
-    l->count = 9 * n + DR_LEAF_PAD;
+    l->count = 3 * nv + DR_LEAF_PAD;
     l->v = (float *)dr_alloc_array(s, l->count, sizeof *l->v);
     if (!l->v) return DURER_ERROR_OUT_OF_MEMORY;
-    for (k = 0; k < n; k++)
-        for (j = 0; j < 3; j++)
-            for (a = 0; a < 3; a++) l->v[9 * k + 3 * j + a] = (float)(v[stride * tris[4 * k + j] + a] - l->c[a]);
-    memset(l->v + 9 * n, 0, DR_LEAF_PAD * sizeof *l->v);
+    for (k = 0; k < nv; k++)
+        for (a = 0; a < 3; a++) l->v[3 * k + a] = (float)(v[stride * k + a] - l->c[a]);
+    memset(l->v + 3 * nv, 0, DR_LEAF_PAD * sizeof *l->v);
     return DURER_OK;
 }
 

@@ -5,8 +5,9 @@
  * hit").  The rest go to that kernel as before, in the same order, so the
  * answers are the same bits.
  *
- * At build each triangle's vertices, minus the mesh's centre, are stored in
- * float, 9 per triangle in leaf order (leaf_filter.c).  Per ray the origin
+ * At build the mesh's vertices, minus its centre, are stored in float (12
+ * bytes a vertex, leaf_filter.c); a leaf reads them through its triangle
+ * records' indices.  Per ray the origin
  * minus the centre and the shear go to float, with the bound's constants.
  * The test is the watertight one's first half in float: translate, shear,
  * three 2D edge functions; a triangle is dropped when one of them is surely
@@ -19,14 +20,14 @@
 
 /* A mesh's float vertices for the filter (leaf_filter.c). */
 typedef struct dr_leaf_floats {
-    float *v;        /* 9 per triangle in leaf order (v0, v1, v2; x y z, minus c), then DR_LEAF_PAD zeros */
-    size_t count;    /* floats in v */
-    double c[3];     /* the centre subtracted */
-    double extent;   /* >= every |v - c| component of the mesh; +inf: the filter is off */
+    float *v;      /* x y z of each vertex minus c, then DR_LEAF_PAD zeros */
+    size_t count;  /* floats in v */
+    double c[3];   /* the centre subtracted */
+    double extent; /* >= every |v - c| component of the triangles' vertices; +inf: the filter is off */
 } dr_leaf_floats;
 
-/* Zeros after the last triangle: a leaf's SIMD loads read 4 triangles. */
-#define DR_LEAF_PAD 27
+/* Zeros after the last vertex: the SSE filter loads 4 floats a vertex. */
+#define DR_LEAF_PAD 1
 
 /* The largest extent and ray distance the bound is proven for (float never
  * overflows below it: docs/accuracy.md). */
@@ -53,14 +54,14 @@ typedef struct dr_leaf_filter {
     int kx, ky, kz;
     float o[3]; /* indexed by axis, unpermuted */
     float sx, sy, k1, g, k0;
-    const float *v;
-    const uint32_t *tris; /* the first triangle record (leaf order), to find a leaf's index */
+    const float *v; /* the mesh's float vertices */
 } dr_leaf_filter;
 
-/* Build l over the m triangles `tris` (4 uint32 each, vertex indices first)
- * of vertices v, `stride` doubles apart.  Fails only for lack of memory. */
-durer_status dr_leaf_floats_build(durer_scene *s, const double *v, size_t stride, const uint32_t *tris, size_t n,
-                                  dr_leaf_floats *l);
+/* Build l over the nv vertices v, `stride` doubles apart, of the n
+ * triangles `tris` (4 uint32 each, vertex indices first).  Fails only for
+ * lack of memory. */
+durer_status dr_leaf_floats_build(durer_scene *s, const double *v, size_t stride, size_t nv, const uint32_t *tris,
+                                  size_t n, dr_leaf_floats *l);
 void dr_leaf_floats_release(durer_scene *s, dr_leaf_floats *l);
 
 /* The ray's filter over l; off (f->on = 0) where the bound is not proven:
@@ -69,8 +70,7 @@ void dr_leaf_floats_release(durer_scene *s, dr_leaf_floats *l);
  * (o + t0 d): exactly, that leaves every sheared coordinate as it was, so
  * a far origin costs the float test nothing; the move's own rounding
  * (sigma) joins the bound. */
-static inline void dr_leaf_filter_setup(dr_leaf_filter *f, const dr_leaf_floats *l, const uint32_t *tris,
-                                        const dr_ray *r)
+static inline void dr_leaf_filter_setup(dr_leaf_filter *f, const dr_leaf_floats *l, const dr_ray *r)
 {
     const double d[3] = {r->d.x, r->d.y, r->d.z}, c[3] = {r->o.x - l->c[0], r->o.y - l->c[1], r->o.z - l->c[2]};
     double t0 = -(c[0] * d[0] + c[1] * d[1] + c[2] * d[2]) / (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
@@ -109,18 +109,17 @@ static inline void dr_leaf_filter_setup(dr_leaf_filter *f, const dr_leaf_floats 
     f->g = (float)(4.02 * 0x1p-24);
     f->k0 = (float)(3 * delta * delta + 0x1p-100);
     f->v = l->v;
-    f->tris = tris;
 }
 
-/* The float edge functions e[0..2] of the triangle at p (9 floats) and
- * their bound, one float operation at a time as the SSE filter below. */
-static inline float dr_leaf_edges(const dr_leaf_filter *f, const float *p, float e[3])
+/* The float edge functions e[0..2] of the triangle of float vertices p[0..2]
+ * and their bound, one float operation at a time as the SSE filter below. */
+static inline float dr_leaf_edges(const dr_leaf_filter *f, const float *const p[3], float e[3])
 {
     float x[3], y[3], m = 0;
     int j;
     for (j = 0; j < 3; j++) {
-        float dz = p[3 * j + f->kz] - f->o[f->kz];
-        float dx = p[3 * j + f->kx] - f->o[f->kx], dy = p[3 * j + f->ky] - f->o[f->ky];
+        float dz = p[j][f->kz] - f->o[f->kz];
+        float dx = p[j][f->kx] - f->o[f->kx], dy = p[j][f->ky] - f->o[f->ky];
         float px = f->sx * dz, py = f->sy * dz;
         x[j] = dx - px;
         y[j] = dy - py;
@@ -138,12 +137,14 @@ static inline float dr_leaf_edges(const dr_leaf_filter *f, const float *p, float
     }
 }
 
-/* The portable filter: bit i of the result set when triangle i of the leaf
- * (i < count) may be hit; the same decisions as the SSE one. */
-static inline unsigned dr_leaf_keep_portable(const dr_leaf_filter *f, const float *p, uint32_t count)
+/* The portable filter over a leaf's `count` triangle records tri[0..]
+ * (vertex indices first, 4 uint32 each): bit i set when triangle i may be
+ * hit; the same decisions as the SSE one. */
+static inline unsigned dr_leaf_keep_portable(const dr_leaf_filter *f, const uint32_t *tri, uint32_t count)
 {
     unsigned keep = 0, i;
-    for (i = 0; i < count; i++, p += 9) {
+    for (i = 0; i < count; i++, tri += 4) {
+        const float *const p[3] = {f->v + 3 * (size_t)tri[0], f->v + 3 * (size_t)tri[1], f->v + 3 * (size_t)tri[2]};
         float e[3], bound = dr_leaf_edges(f, p, e), hi, lo;
         hi = e[0] > e[1] ? e[0] : e[1];
         hi = e[2] > hi ? e[2] : hi;
@@ -156,22 +157,24 @@ static inline unsigned dr_leaf_keep_portable(const dr_leaf_filter *f, const floa
 
 #ifdef DR_BVH_SSE
 /* The same with SSE, the leaf's four triangles side by side (lanes past
- * count are the next leaf's, or padding, and are masked off). */
-static inline unsigned dr_leaf_keep_sse(const dr_leaf_filter *f, const float *p, uint32_t count)
+ * count repeat the first triangle and are masked off). */
+static inline unsigned dr_leaf_keep_sse(const dr_leaf_filter *f, const uint32_t *tri, uint32_t count)
 {
-    __m128 r0 = _mm_loadu_ps(p), r1 = _mm_loadu_ps(p + 9), r2 = _mm_loadu_ps(p + 18), r3 = _mm_loadu_ps(p + 27);
-    __m128 s0 = _mm_loadu_ps(p + 4), s1 = _mm_loadu_ps(p + 13), s2 = _mm_loadu_ps(p + 22), s3 = _mm_loadu_ps(p + 31);
-    __m128 c[9], x[3], y[3], e[3], m, bound, hi, lo, sx = _mm_set1_ps(f->sx), sy = _mm_set1_ps(f->sy);
+    const uint32_t *t1 = tri + (count > 1 ? 4 : 0), *t2 = tri + (count > 2 ? 8 : 0), *t3 = tri + (count > 3 ? 12 : 0);
+    __m128 c[3][4], x[3], y[3], e[3], m, bound, hi, lo, sx = _mm_set1_ps(f->sx), sy = _mm_set1_ps(f->sy);
     const __m128 sign = _mm_set1_ps(-0.0f);
     int j;
-    _MM_TRANSPOSE4_PS(r0, r1, r2, r3); /* v0 x, v0 y, v0 z, v1 x of the four */
-    _MM_TRANSPOSE4_PS(s0, s1, s2, s3); /* v1 y, v1 z, v2 x, v2 y */
-    c[0] = r0, c[1] = r1, c[2] = r2, c[3] = r3, c[4] = s0, c[5] = s1, c[6] = s2, c[7] = s3;
-    c[8] = _mm_setr_ps(p[8], p[17], p[26], p[35]);
+    for (j = 0; j < 3; j++) { /* vertex j of the four: x, y, z, and a lane of the next vertex */
+        c[j][0] = _mm_loadu_ps(f->v + 3 * (size_t)tri[j]);
+        c[j][1] = _mm_loadu_ps(f->v + 3 * (size_t)t1[j]);
+        c[j][2] = _mm_loadu_ps(f->v + 3 * (size_t)t2[j]);
+        c[j][3] = _mm_loadu_ps(f->v + 3 * (size_t)t3[j]);
+        _MM_TRANSPOSE4_PS(c[j][0], c[j][1], c[j][2], c[j][3]);
+    }
     for (j = 0; j < 3; j++) {
-        __m128 dz = _mm_sub_ps(c[3 * j + f->kz], _mm_set1_ps(f->o[f->kz]));
-        __m128 dx = _mm_sub_ps(c[3 * j + f->kx], _mm_set1_ps(f->o[f->kx]));
-        __m128 dy = _mm_sub_ps(c[3 * j + f->ky], _mm_set1_ps(f->o[f->ky]));
+        __m128 dz = _mm_sub_ps(c[j][f->kz], _mm_set1_ps(f->o[f->kz]));
+        __m128 dx = _mm_sub_ps(c[j][f->kx], _mm_set1_ps(f->o[f->kx]));
+        __m128 dy = _mm_sub_ps(c[j][f->ky], _mm_set1_ps(f->o[f->ky]));
         x[j] = _mm_sub_ps(dx, _mm_mul_ps(sx, dz));
         y[j] = _mm_sub_ps(dy, _mm_mul_ps(sy, dz));
     }

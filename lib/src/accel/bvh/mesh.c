@@ -50,7 +50,7 @@ static durer_status mesh_bvh_build(durer_scene *s, dr_object *o, const dr_index_
     a->avx2 = dr_bvh_avx2();
     st = dr_bvh_build_triangles(s, m->v, m->stride, m->idx, m->nt, MESH_LEAF, &a->bvh);
     if (st == DURER_OK) st = fold_items(s, m, a);
-    if (st == DURER_OK) st = dr_leaf_floats_build(s, m->v, m->stride, a->tris, m->nt, &a->floats);
+    if (st == DURER_OK) st = dr_leaf_floats_build(s, m->v, m->stride, m->nv, a->tris, m->nt, &a->floats);
     a->bytes = dr_bvh_bytes(&a->bvh) + 4 * m->nt * sizeof *a->tris + a->floats.count * sizeof *a->floats.v;
     if (st != DURER_OK) mesh_bvh_release(s, o);
     return st;
