@@ -18,6 +18,13 @@
 #include "accel/bvh/box_ray.h"
 #include "ray.h"
 
+/* Inlined into each walk, the AVX2 one too (VEX-encoded there). */
+#if defined(__GNUC__)
+#define DR_LEAF_INLINE static inline __attribute__((always_inline))
+#else
+#define DR_LEAF_INLINE static inline
+#endif
+
 /* A mesh's float vertices for the filter (leaf_filter.c). */
 typedef struct dr_leaf_floats {
     float *v;      /* x y z of each vertex minus c, then DR_LEAF_PAD zeros */
@@ -33,10 +40,17 @@ typedef struct dr_leaf_floats {
  * overflows below it: docs/accuracy.md). */
 #define DR_LEAF_FILTER_RANGE 0x1p50
 
+/* The mesh BVH filters its leaves only in builds with -DDR_LEAF_FILTER=1:
+ * measured on bench's workloads it sends 3.5 to 6.6 times fewer triangles
+ * to the double kernel, but costs more instructions than those tests did,
+ * since a ray meets only 1.7 to 6.6 leaf triangles (docs/performance.md,
+ * "Filtered leaves").  The filter itself is built and tested either way. */
+#ifndef DR_LEAF_FILTER
+#define DR_LEAF_FILTER 0
+#endif
+
 /* Measurement builds only (EXTRA_CFLAGS=-DDR_LEAF_FILTER_STATS, one
- * thread): triangles the leaves met [0] and sent to the kernel [1]; with
- * -DDR_LEAF_FILTER_OFF too, the filter keeps every triangle (the figures
- * before it, docs/performance.md). */
+ * thread): triangles the leaves met [0] and sent to the kernel [1]. */
 #ifdef DR_LEAF_FILTER_STATS
 extern unsigned long long dr_leaf_filter_stats[2];
 #define DR_LEAF_FILTER_COUNT(count, keep) \
@@ -87,9 +101,6 @@ static inline void dr_leaf_filter_setup(dr_leaf_filter *f, const dr_leaf_floats 
     sigma = 0x1p-49 * (omax + dmax);
     range = (l->extent + ro) * (1 + 0x1p-40); /* >= the exact |P| + |O| (rounded sums) */
     f->on = range <= DR_LEAF_FILTER_RANGE && sigma <= DR_LEAF_FILTER_RANGE;
-#ifdef DR_LEAF_FILTER_OFF
-    f->on = 0;
-#endif
     if (!f->on) return;
     f->kx = r->kx;
     f->ky = r->ky;
@@ -113,7 +124,7 @@ static inline void dr_leaf_filter_setup(dr_leaf_filter *f, const dr_leaf_floats 
 
 /* The float edge functions e[0..2] of the triangle of float vertices p[0..2]
  * and their bound, one float operation at a time as the SSE filter below. */
-static inline float dr_leaf_edges(const dr_leaf_filter *f, const float *const p[3], float e[3])
+DR_LEAF_INLINE float dr_leaf_edges(const dr_leaf_filter *f, const float *const p[3], float e[3])
 {
     float x[3], y[3], m = 0;
     int j;
@@ -140,7 +151,7 @@ static inline float dr_leaf_edges(const dr_leaf_filter *f, const float *const p[
 /* The portable filter over a leaf's `count` triangle records tri[0..]
  * (vertex indices first, 4 uint32 each): bit i set when triangle i may be
  * hit; the same decisions as the SSE one. */
-static inline unsigned dr_leaf_keep_portable(const dr_leaf_filter *f, const uint32_t *tri, uint32_t count)
+DR_LEAF_INLINE unsigned dr_leaf_keep_portable(const dr_leaf_filter *f, const uint32_t *tri, uint32_t count)
 {
     unsigned keep = 0, i;
     for (i = 0; i < count; i++, tri += 4) {
@@ -158,7 +169,7 @@ static inline unsigned dr_leaf_keep_portable(const dr_leaf_filter *f, const uint
 #ifdef DR_BVH_SSE
 /* The same with SSE, the leaf's four triangles side by side (lanes past
  * count repeat the first triangle and are masked off). */
-static inline unsigned dr_leaf_keep_sse(const dr_leaf_filter *f, const uint32_t *tri, uint32_t count)
+DR_LEAF_INLINE unsigned dr_leaf_keep_sse(const dr_leaf_filter *f, const uint32_t *tri, uint32_t count)
 {
     const uint32_t *t1 = tri + (count > 1 ? 4 : 0), *t2 = tri + (count > 2 ? 8 : 0), *t3 = tri + (count > 3 ? 12 : 0);
     __m128 c[3][4], x[3], y[3], e[3], m, bound, hi, lo, sx = _mm_set1_ps(f->sx), sy = _mm_set1_ps(f->sy);

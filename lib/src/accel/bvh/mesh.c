@@ -2,7 +2,8 @@
  * (no boxes array), the item map folded into the triangle records, and the
  * default watertight test inlined in the leaf loop (shapes/watertight.h,
  * the very operations of the kernel; other methods go through the shared
- * kernel dr_triangle_hit), behind the float leaf filter (leaf_filter.h).  The walk is compiled twice, with AVX2 where
+ * kernel dr_triangle_hit), behind the float leaf filter in builds that
+ * have it (leaf_filter.h).  The walk is compiled twice, with AVX2 where
  * the machine has it. */
 #include "accel/accel.h"
 #include "memory.h"
@@ -50,7 +51,8 @@ static durer_status mesh_bvh_build(durer_scene *s, dr_object *o, const dr_index_
     a->avx2 = dr_bvh_avx2();
     st = dr_bvh_build_triangles(s, m->v, m->stride, m->idx, m->nt, MESH_LEAF, &a->bvh);
     if (st == DURER_OK) st = fold_items(s, m, a);
-    if (st == DURER_OK) st = dr_leaf_floats_build(s, m->v, m->stride, m->nv, a->tris, m->nt, &a->floats);
+    if (st == DURER_OK && DR_LEAF_FILTER)
+        st = dr_leaf_floats_build(s, m->v, m->stride, m->nv, a->tris, m->nt, &a->floats);
     a->bytes = dr_bvh_bytes(&a->bvh) + 4 * m->nt * sizeof *a->tris + a->floats.count * sizeof *a->floats.v;
     if (st != DURER_OK) mesh_bvh_release(s, o);
     return st;

@@ -1,7 +1,8 @@
 /* mesh.h -- the BVH's own mesh level (bvh/mesh.c), shared with bundles
  * (bundle.c): each triangle's three vertex indices and its number kept in
- * leaf order (16 bytes), so a leaf reads one run of memory; and the mesh's
- * vertices in float for the leaf filter (leaf_filter.h, 12 bytes each). */
+ * leaf order (16 bytes), so a leaf reads one run of memory; and, in builds
+ * with the leaf filter, the mesh's vertices in float (leaf_filter.h, 12
+ * bytes each). */
 #ifndef DURER_ACCEL_BVH_MESH_H
 #define DURER_ACCEL_BVH_MESH_H
 
@@ -16,10 +17,13 @@ typedef struct dr_mesh_bvh {
     size_t bytes;
 } dr_mesh_bvh;
 
+/* Leaves of at most 4 triangles: the SSE filter's lanes. */
+typedef char dr_mesh_bvh_leaf_of_four[MESH_LEAF <= 4 ? 1 : -1];
+
 /* The query's leaf filter for this mesh (a ray with the default method). */
 static inline void dr_mesh_bvh_filter(mesh_query *q, const dr_mesh_bvh *a)
 {
-    if (q->watertight) dr_leaf_filter_setup(&q->filter, &a->floats, q->r);
+    if (DR_LEAF_FILTER && q->watertight) dr_leaf_filter_setup(&q->filter, &a->floats, q->r);
 }
 
 /* A leaf's `count` triangles, records tri[0..], one after the other; 1 if
@@ -30,7 +34,7 @@ DR_FORCE_INLINE int dr_mesh_bvh_leaf(const mesh_query *q, const uint32_t *tri, u
 {
     unsigned keep = (1u << count) - 1;
     int better = 0;
-    if (q->filter.on) keep = dr_leaf_keep(&q->filter, tri, count);
+    if (DR_LEAF_FILTER && q->filter.on) keep = dr_leaf_keep(&q->filter, tri, count);
     DR_LEAF_FILTER_COUNT(count, keep);
     for (; keep; keep &= keep - 1) {
         const uint32_t *t = tri + 4 * dr_lowest_bit(keep);
