@@ -6,8 +6,8 @@
  * answers are the same bits.
  *
  * At build the mesh's vertices, minus its centre, are stored in float (12
- * bytes a vertex, leaf_filter.c); a leaf reads them through its triangle
- * records' indices.  Per ray the origin
+ * bytes a vertex); a leaf reads them through its triangle records'
+ * indices.  Per ray the origin
  * minus the centre and the shear go to float, with the bound's constants.
  * The test is the watertight one's first half in float: translate, shear,
  * three 2D edge functions; a triangle is dropped when one of them is surely
@@ -16,7 +16,11 @@
 #define DURER_ACCEL_BVH_LEAF_FILTER_H
 
 #include "accel/bvh/box_ray.h"
+#include "memory.h"
 #include "ray.h"
+
+#include <math.h>
+#include <string.h>
 
 /* Inlined into each walk, the AVX2 one too (VEX-encoded there). */
 #if defined(__GNUC__)
@@ -25,7 +29,7 @@
 #define DR_LEAF_INLINE static inline
 #endif
 
-/* A mesh's float vertices for the filter (leaf_filter.c). */
+/* A mesh's float vertices for the filter (dr_leaf_floats_build). */
 typedef struct dr_leaf_floats {
     float *v;      /* x y z of each vertex minus c, then DR_LEAF_PAD zeros */
     size_t count;  /* floats in v */
@@ -62,7 +66,7 @@ static inline int dr_popcount4(unsigned k) { return (k & 1) + (k >> 1 & 1) + (k 
 
 /* One ray's filter: the origin minus c in float, the shear, the bound's
  * constants (bound = m (k1 + g m) + k0, m the largest |sheared coordinate|
- * of the triangle), and where the leaf data starts. */
+ * of the triangle), and the mesh's float vertices. */
 typedef struct dr_leaf_filter {
     int on; /* 0: every triangle goes to the kernel */
     int kx, ky, kz;
@@ -71,12 +75,58 @@ typedef struct dr_leaf_filter {
     const float *v; /* the mesh's float vertices */
 } dr_leaf_filter;
 
-/* Build l over the nv vertices v, `stride` doubles apart, of the n
- * triangles `tris` (4 uint32 each, vertex indices first).  Fails only for
- * lack of memory. */
-durer_status dr_leaf_floats_build(durer_scene *s, const double *v, size_t stride, size_t nv, const uint32_t *tris,
-                                  size_t n, dr_leaf_floats *l);
-void dr_leaf_floats_release(durer_scene *s, dr_leaf_floats *l);
+/* The build, inline so that builds without the filter hold none of it (the
+ * minimal core's size, docs/embedding.md).  The centre of the box of the triangles' vertices, and the largest
+ * |v - c| component (rounded up); +inf if a vertex is not finite or the
+ * extent is past the proven range, which turns the filter off. */
+static inline void dr_leaf_centre(const double *v, size_t stride, const uint32_t *tris, size_t n, dr_leaf_floats *l)
+{
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, ext = 0;
+    size_t k;
+    int j, a, finite = 1;
+    for (k = 0; k < 4 * n; k += 4)
+        for (j = 0; j < 3; j++)
+            for (a = 0; a < 3; a++) {
+                double x = v[stride * tris[k + j] + a];
+                finite &= x - x == 0;
+                lo[a] = x < lo[a] ? x : lo[a];
+                hi[a] = x > hi[a] ? x : hi[a];
+            }
+    for (a = 0; a < 3; a++) {
+        l->c[a] = lo[a] / 2 + hi[a] / 2; /* no overflow */
+        ext = fmax(ext, fmax(hi[a] - l->c[a], l->c[a] - lo[a]));
+    }
+    ext *= 1 + 0x1p-40; /* >= the exact |v - c|, whose differences above rounded */
+    l->extent = finite && ext <= DR_LEAF_FILTER_RANGE ? ext : INFINITY; /* NaN too */
+}
+
+/* l over the nv vertices v, `stride` doubles apart, of the n triangles
+ * `tris` (4 uint32 each, vertex indices first); fails only for lack of
+ * memory. */
+static inline durer_status dr_leaf_floats_build(durer_scene *s, const double *v, size_t stride, size_t nv,
+                                                const uint32_t *tris, size_t n, dr_leaf_floats *l)
+{
+    size_t k;
+    int a;
+    memset(l, 0, sizeof *l);
+    dr_leaf_centre(v, stride, tris, n, l);
+    if (l->extent == INFINITY) return DURER_OK; /* off: nothing to store */
+    l->count = 3 * nv + DR_LEAF_PAD;
+    l->v = (float *)dr_alloc_array(s, l->count, sizeof *l->v);
+    if (!l->v) return DURER_ERROR_OUT_OF_MEMORY;
+    for (k = 0; k < nv; k++)
+        for (a = 0; a < 3; a++) l->v[3 * k + a] = (float)(v[stride * k + a] - l->c[a]);
+    memset(l->v + 3 * nv, 0, DR_LEAF_PAD * sizeof *l->v);
+    return DURER_OK;
+}
+
+static inline void dr_leaf_floats_release(durer_scene *s, dr_leaf_floats *l)
+{
+    if (l->v) dr_free(s, l->v, l->count * sizeof *l->v);
+    l->v = NULL;
+    l->count = 0;
+}
+
 
 /* The ray's filter over l; off (f->on = 0) where the bound is not proven:
  * an extent or ray distance past DR_LEAF_FILTER_RANGE, or not finite.

@@ -11,6 +11,10 @@
 
 #include <string.h>
 
+#ifdef DR_LEAF_FILTER_STATS
+unsigned long long dr_leaf_filter_stats[2];
+#endif
+
 /* The BVH's item map is folded into tris (vertex indices in leaf order). */
 static durer_status fold_items(durer_scene *s, const dr_mesh *m, dr_mesh_bvh *a)
 {
