@@ -32,14 +32,19 @@ static inline void dr_mesh_bvh_filter(mesh_query *q, const dr_mesh_bvh *a)
  * same bits. */
 DR_FORCE_INLINE int dr_mesh_bvh_leaf(const mesh_query *q, const uint32_t *tri, uint32_t count, dr_best *best)
 {
-    unsigned keep = (1u << count) - 1;
+    const uint32_t *end = tri + 4 * (size_t)count;
     int better = 0;
-    if (DR_LEAF_FILTER && q->filter.on) keep = dr_leaf_keep(&q->filter, tri, count);
-    DR_LEAF_FILTER_COUNT(count, keep);
-    for (; keep; keep &= keep - 1) {
-        const uint32_t *t = tri + 4 * dr_lowest_bit(keep);
-        better |= test_triangle(q, t, t[3], best);
+    if (DR_LEAF_FILTER && q->filter.on) {
+        unsigned keep = dr_leaf_keep(&q->filter, tri, count);
+        DR_LEAF_FILTER_COUNT(count, keep);
+        for (; keep; keep &= keep - 1) {
+            const uint32_t *t = tri + 4 * dr_lowest_bit(keep);
+            better |= test_triangle(q, t, t[3], best);
+        }
+        return better;
     }
+    DR_LEAF_FILTER_COUNT(count, (1u << count) - 1);
+    for (; tri < end; tri += 4) better |= test_triangle(q, tri, tri[3], best);
     return better;
 }
 
