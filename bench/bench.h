@@ -25,6 +25,8 @@ typedef struct bench_rays {
 
 /* workloads.c */
 int bench_height_field(bench_mesh *m, size_t triangles, uint64_t seed);
+/* A thin bumpy tube above a large sparse ground, 386 048 triangles. */
+int bench_uneven_mesh(bench_mesh *m, uint64_t seed);
 int bench_load_obj(bench_mesh *m, const char *path, const char *name);
 void bench_mesh_free(bench_mesh *m);
 durer_box bench_mesh_bounds(const bench_mesh *m);

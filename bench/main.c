@@ -19,7 +19,7 @@ typedef struct config {
     int quick, runs, povray, chart, course, course_res, threads[2];
     int coherent_res;
     size_t incoherent;
-    const char *out_dir, *course_dir;
+    const char *out_dir, *course_dir, *only;
     const char *objs[16];
     int obj_count;
     FILE *csv;
@@ -93,6 +93,7 @@ static void workload(const config *c, bench_mesh *m)
     double db, db2, eb, dbpt, ebpt;
     size_t ebytes = 0;
     int kind, t;
+    if (c->only && !strstr(m->name, c->only)) return;
     median_build(c, m, &d, &e, &db, &db2, &eb, &ebytes);
     dbpt = (double)d.bytes / m->nt;
     ebpt = (double)ebytes / m->nt;
@@ -255,7 +256,8 @@ static int usage(void)
     fprintf(
         stderr,
         "usage: durer-bench [--quick] [--runs N] [--threads 1|2|1,2] [--obj FILE]... [--out DIR]\n"
-        "                   [--course DIR] [--no-povray] [--no-chart] [--no-course] [--course-res N] [--no-builtin]\n");
+        "                   [--course DIR] [--no-povray] [--no-chart] [--no-course] [--course-res N] [--no-builtin]\n"
+        "                   [--only NAME] (only the workloads whose name holds NAME)\n");
     return 2;
 }
 
@@ -283,6 +285,7 @@ int main(int argc, char **argv)
         else if (!strcmp(argv[i], "--no-builtin")) builtin = 0;
         else if (!strcmp(argv[i], "--runs") && i + 1 < argc) c.runs = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--out") && i + 1 < argc) c.out_dir = argv[++i];
+        else if (!strcmp(argv[i], "--only") && i + 1 < argc) c.only = argv[++i];
         else if (!strcmp(argv[i], "--course") && i + 1 < argc) c.course_dir = argv[++i];
         else if (!strcmp(argv[i], "--obj") && i + 1 < argc && c.obj_count < 16) c.objs[c.obj_count++] = argv[++i];
         else if (!strcmp(argv[i], "--threads") && i + 1 < argc) {
@@ -325,6 +328,11 @@ int main(int argc, char **argv)
             snprintf(name, sizeof name, "course_%.*s", (int)(strlen(bunnies[k]) - 4), bunnies[k]);
             if (access(path, R_OK) == 0 && bench_load_obj(&m, path, name) == 0) workload(&c, &m);
             else printf("skip %s (not found)\n", path);
+            bench_mesh_free(&m);
+        }
+        {
+            bench_mesh m;
+            if (bench_uneven_mesh(&m, 1) == 0) workload(&c, &m);
             bench_mesh_free(&m);
         }
         if (!c.quick) {

@@ -53,6 +53,64 @@ int bench_height_field(bench_mesh *m, size_t triangles, uint64_t seed)
     return 0;
 }
 
+/* The uneven mesh (issue 15): a thin bumpy tube (384 x 500 quads, radius
+ * about 0.1, length 10) lying 1 above a large sparse ground (32 x 32 quads
+ * over 60 x 60): 386 048 triangles, most of them long and thin, in a small
+ * part of the bounds, beside large ones spanning it all. */
+int bench_uneven_mesh(bench_mesh *m, uint64_t seed)
+{
+    enum { AROUND = 384, ALONG = 500, GROUND = 32 };
+    const size_t tube_v = (size_t)AROUND * (ALONG + 1);
+    uint64_t s = seed * 0x9E3779B97F4A7C15ull + 5;
+    size_t i, j, k = 0;
+    memset(m, 0, sizeof *m);
+    m->nv = tube_v + (GROUND + 1) * (GROUND + 1);
+    m->nt = 2 * ((size_t)AROUND * ALONG + GROUND * GROUND);
+    m->v = (durer_vec3 *)malloc(m->nv * sizeof *m->v);
+    m->idx = (uint32_t *)malloc(3 * m->nt * sizeof *m->idx);
+    if (!m->v || !m->idx) return -1;
+    for (j = 0; j <= ALONG; j++)
+        for (i = 0; i < AROUND; i++) {
+            double a = 6.283185307179586 * i / AROUND, x = 10.0 * j / ALONG - 5;
+            double r = 0.1 + 0.02 * sin(40 * x) * cos(6 * a) + 0.004 * (next_unit(&s) - 0.5);
+            durer_vec3 *p = &m->v[j * AROUND + i];
+            p->x = x;
+            p->y = r * cos(a);
+            p->z = 1 + r * sin(a);
+        }
+    for (j = 0; j <= GROUND; j++)
+        for (i = 0; i <= GROUND; i++) {
+            durer_vec3 *p = &m->v[tube_v + j * (GROUND + 1) + i];
+            p->x = 60.0 * i / GROUND - 30;
+            p->y = 60.0 * j / GROUND - 30;
+            p->z = 0.05 * (next_unit(&s) - 0.5);
+        }
+    for (j = 0; j < ALONG; j++)
+        for (i = 0; i < AROUND; i++) {
+            uint32_t a = (uint32_t)(j * AROUND + i), b = (uint32_t)(j * AROUND + (i + 1) % AROUND);
+            uint32_t c = a + AROUND, d = b + AROUND;
+            m->idx[k++] = a;
+            m->idx[k++] = b;
+            m->idx[k++] = d;
+            m->idx[k++] = a;
+            m->idx[k++] = d;
+            m->idx[k++] = c;
+        }
+    for (j = 0; j < GROUND; j++)
+        for (i = 0; i < GROUND; i++) {
+            uint32_t a = (uint32_t)(tube_v + j * (GROUND + 1) + i), b = a + 1, c = a + GROUND + 1, d = c + 1;
+            m->idx[k++] = a;
+            m->idx[k++] = b;
+            m->idx[k++] = d;
+            m->idx[k++] = a;
+            m->idx[k++] = d;
+            m->idx[k++] = c;
+        }
+    m->up = 2;
+    snprintf(m->name, sizeof m->name, "uneven_%.0fk", m->nt / 1e3);
+    return 0;
+}
+
 /* Through durer's own OBJ reader, then copied out by introspection. */
 int bench_load_obj(bench_mesh *m, const char *path, const char *name)
 {
