@@ -14,6 +14,7 @@
 #include "accel/bvh/box_ray.h"
 
 #include <math.h>
+#include <string.h>
 
 /* Deepest path a build makes (it falls back to halving past 48 levels), and
  * so the traversal stack size. */
@@ -30,6 +31,8 @@ typedef struct dr_bvh_node {
     uint32_t count[DR_BVH_WIDTH]; /* 0 for an inner child, else its item count */
 } dr_bvh_node;
 #define DR_BVH_EMPTY 0xFFFFFFFFu /* ref of an unused slot (its box is empty) */
+/* The walk orders up to 8 children hit by one sorting network (walk.h). */
+typedef char dr_bvh_width_fits_the_sort[DR_BVH_WIDTH <= 8 ? 1 : -1];
 
 typedef struct dr_bvh {
     dr_bvh_node *nodes; /* node 0 is the root */
@@ -90,13 +93,79 @@ static inline int dr_lowest_bit64(uint64_t m)
 
 static inline int dr_lowest_bit(unsigned m) { return dr_lowest_bit64(m); }
 
+/* Start fetching the cache lines at p: a node the walk will reach soon. */
+static inline void dr_prefetch(const void *p)
+{
+#if defined(__GNUC__)
+    __builtin_prefetch(p);
+#else
+    (void)p;
+#endif
+}
+
+/* Child i of node n onto the stack with its entry t; an inner child's box
+ * rows are fetched meanwhile (its node is popped soon, or skipped
+ * untouched when its t lies beyond the best hit by then). */
 static inline void dr_bvh_push(dr_bvh_walk *w, const dr_bvh_node *n, int i, float t)
 {
     dr_bvh_entry *e = &w->stack[w->top++];
     e->ref = n->ref[i];
     e->count = n->count[i];
     e->t = t;
+    if (!e->count) {
+        const char *child = (const char *)(w->nodes + e->ref);
+        dr_prefetch(child);
+        dr_prefetch(child + 64);
+        dr_prefetch(child + 128);
+    }
 }
+
+/* A sort key of child `slot` entered at t: unsigned order is t's order
+ * (any sign; t is never NaN), ties by slot. */
+static inline uint64_t dr_bvh_key(float t, int slot)
+{
+    uint32_t u;
+    memcpy(&u, &t, sizeof u);
+    u = u >> 31 ? ~u : u | 0x80000000u;
+    return (uint64_t)u << 32 | (unsigned)slot;
+}
+
+/* Compare and exchange, without branches (cmov): a <= b after. */
+#define DR_BVH_CX(a, b)                  \
+    do {                                 \
+        uint64_t lo_ = a < b ? a : b;    \
+        b = a < b ? b : a;               \
+        a = lo_;                         \
+    } while (0)
+
+/* Keys k[0..7] into increasing order: Batcher's network for 4 (5
+ * exchanges) when only k[0..3] hold keys (the rest are UINT64_MAX, so they
+ * stay last), else the 19 of an optimal network for 8. */
+static inline void dr_bvh_sort_keys(uint64_t k[8], int n)
+{
+    DR_BVH_CX(k[0], k[1]);
+    DR_BVH_CX(k[2], k[3]);
+    DR_BVH_CX(k[0], k[2]);
+    DR_BVH_CX(k[1], k[3]);
+    DR_BVH_CX(k[1], k[2]);
+    if (n <= 4) return;
+    DR_BVH_CX(k[4], k[5]);
+    DR_BVH_CX(k[6], k[7]);
+    DR_BVH_CX(k[4], k[6]);
+    DR_BVH_CX(k[5], k[7]);
+    DR_BVH_CX(k[5], k[6]);
+    /* the two sorted halves merged (Batcher's odd-even merge) */
+    DR_BVH_CX(k[0], k[4]);
+    DR_BVH_CX(k[1], k[5]);
+    DR_BVH_CX(k[2], k[6]);
+    DR_BVH_CX(k[3], k[7]);
+    DR_BVH_CX(k[2], k[4]);
+    DR_BVH_CX(k[3], k[5]);
+    DR_BVH_CX(k[1], k[2]);
+    DR_BVH_CX(k[3], k[4]);
+    DR_BVH_CX(k[5], k[6]);
+}
+#undef DR_BVH_CX
 
 /* dr_bvh_next_leaf with the default box test (SSE or portable); mesh
  * BVHs instantiate an AVX2 one too (walk.h). */

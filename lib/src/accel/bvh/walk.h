@@ -5,8 +5,12 @@
 
 /* The next leaf to test ([*first, *first + *count) in leaf order), or 0
  * once no box the ray meets before tmax is left.  Children hit are taken
- * nearest first: the nearest one goes on, the others onto the stack,
- * farthest deepest. */
+ * nearest first: the nearest one goes on, the others onto the stack with
+ * their entry t, farthest deepest, so that an entry beyond the best hit by
+ * the time it is popped is dropped without touching its node.  The common
+ * cases stay short: one child hit needs neither its t nor the stack; three
+ * or more are ordered by a sorting network of keys (no branches on the
+ * distances). */
 DR_WALK_ATTR static inline int DR_WALK_NAME(dr_bvh_walk *w, const dr_box_ray *br, float tmax, uint32_t *first,
                                             uint32_t *count)
 {
@@ -16,15 +20,17 @@ DR_WALK_ATTR static inline int DR_WALK_NAME(dr_bvh_walk *w, const dr_box_ray *br
         while (cur.count == 0) {
             const dr_bvh_node *n = w->nodes + cur.ref;
             float t[DR_BVH_WIDTH];
-            unsigned mask = (unsigned)(br->unbounded ? dr_box_all(n->b, br, t) : DR_WALK_BOX(n->b, br, tmax, t));
-            int i0, i1, base, j, k;
+            uint64_t key[8];
+            unsigned mask;
+            int i0, i1, hit, j;
+            dr_prefetch(n->ref); /* the references' line, wanted as soon as the mask is known */
+            mask = (unsigned)(br->unbounded ? dr_box_all(n->b, br, t) : DR_WALK_BOX(n->b, br, tmax, t));
             if (!mask) break;
             i0 = dr_lowest_bit(mask);
             mask &= mask - 1;
-            if (!mask) { /* one child */
+            if (!mask) { /* one child: cur.t is not read again */
                 cur.ref = n->ref[i0];
                 cur.count = n->count[i0];
-                cur.t = t[i0];
                 continue;
             }
             i1 = dr_lowest_bit(mask);
@@ -34,24 +40,21 @@ DR_WALK_ATTR static inline int DR_WALK_NAME(dr_bvh_walk *w, const dr_box_ray *br
                 dr_bvh_push(w, n, far, t[far]);
                 cur.ref = n->ref[near];
                 cur.count = n->count[near];
-                cur.t = t[near];
                 continue;
             }
-            /* more: push them all, sort them farthest first */
-            base = w->top;
-            dr_bvh_push(w, n, i0, t[i0]);
-            dr_bvh_push(w, n, i1, t[i1]);
-            while (mask) {
+            /* more: their keys sorted, pushed farthest first, the nearest taken */
+            key[0] = dr_bvh_key(t[i0], i0);
+            key[1] = dr_bvh_key(t[i1], i1);
+            for (hit = 2; hit < 8; hit++) key[hit] = UINT64_MAX;
+            for (hit = 2; mask; hit++) {
                 i0 = dr_lowest_bit(mask);
                 mask &= mask - 1;
-                dr_bvh_push(w, n, i0, t[i0]);
+                key[hit] = dr_bvh_key(t[i0], i0);
             }
-            for (j = base + 1; j < w->top; j++) {
-                dr_bvh_entry e = w->stack[j];
-                for (k = j; k > base && w->stack[k - 1].t < e.t; k--) w->stack[k] = w->stack[k - 1];
-                w->stack[k] = e;
-            }
-            cur = w->stack[--w->top];
+            dr_bvh_sort_keys(key, hit);
+            for (j = hit - 1; j > 0; j--) dr_bvh_push(w, n, (int)(key[j] & 7), t[key[j] & 7]);
+            cur.ref = n->ref[key[0] & 7];
+            cur.count = n->count[key[0] & 7];
         }
         if (cur.count) {
             *first = cur.ref;
