@@ -1,0 +1,156 @@
+/* test_bvh_walk.c -- the order of the BVH walk (bvh.h, walk.h), which the
+ * hits never show (every structure equals brute force whatever order leaves
+ * come in) but the work does: the sort keys order as the floats they hold,
+ * the sorting network sorts every input (the 0-1 principle, and random keys
+ * against qsort), a node's children come nearest first, and a pushed child
+ * whose entry lies beyond a lowered tmax is never yielded. */
+#include "accel_scenes.h"
+#include "internals.h"
+
+static int by_value(const void *a, const void *b)
+{
+    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return x < y ? -1 : x > y;
+}
+
+static void test_keys_order_as_floats(void **state)
+{
+    static const float t[] = {-INFINITY, -3e38f, -1, -0x1p-126f, -0x1p-149f, -0.0f, 0.0f, 0x1p-149f,
+                              0x1p-126f, 0.5f,   1,  1.0000001f, 3e38f,      INFINITY};
+    const int n = (int)(sizeof t / sizeof t[0]);
+    int i, j, a, b;
+    (void)state;
+    for (i = 0; i < n; i++)
+        for (j = 0; j < n; j++)
+            for (a = 0; a < 8; a++)
+                for (b = 0; b < 8; b++) {
+                    uint64_t ki = dr_bvh_key(t[i], a), kj = dr_bvh_key(t[j], b);
+                    if (t[i] < t[j]) assert_true(ki < kj);
+                    if (i == j) assert_true((ki < kj) == (a < b));
+                    assert_int_equal((int)(ki & 7), a);
+                }
+}
+
+/* Keys k[0..n-1] padded as the walk pads them, sorted, must be in order
+ * with the padding last. */
+static void check_sorted(const uint64_t *in, int n)
+{
+    uint64_t k[8], want[8];
+    int i;
+    for (i = 0; i < 8; i++) k[i] = want[i] = i < n ? in[i] : UINT64_MAX;
+    qsort(want, (size_t)n, sizeof *want, by_value);
+    dr_bvh_sort_keys(k, n);
+    for (i = 0; i < 8; i++) assert_true(k[i] == want[i]);
+}
+
+static void test_network_sorts(void **state)
+{
+    uint64_t k[8];
+    rng r = {12345};
+    int n, bits, i, round;
+    (void)state;
+    for (n = 2; n <= 8; n++) {
+        for (bits = 0; bits < 1 << n; bits++) { /* every 0-1 input: enough for a network (Knuth 5.3.4) */
+            for (i = 0; i < n; i++) k[i] = (uint64_t)(bits >> i & 1);
+            check_sorted(k, n);
+        }
+        for (round = 0; round < 2000; round++) {
+            for (i = 0; i < n; i++) k[i] = dr_bvh_key((float)rnd_in(&r, -4, 4), i);
+            check_sorted(k, n);
+        }
+    }
+}
+
+/* n unit cubes along x, centres 2, 4, ..., 2n, given in a shuffled order;
+ * one item per leaf, so that they all sit in the root's slots. */
+static void along_x(int n, durer_box *boxes)
+{
+    static const int order[8] = {5, 2, 7, 0, 3, 6, 1, 4};
+    int i, k = 0;
+    for (i = 0; i < 8; i++) {
+        double x;
+        if (order[i] >= n) continue;
+        x = 2.0 * (order[i] + 1);
+        boxes[k].min.x = x - 0.5;
+        boxes[k].max.x = x + 0.5;
+        boxes[k].min.y = boxes[k].min.z = -0.5;
+        boxes[k].max.y = boxes[k].max.z = 0.5;
+        k++;
+    }
+}
+
+/* The walk from origin x = ox along dx (+1 or -1): the centres' x of the
+ * leaves in the order they come; tmax falls to `lowered` after the first. */
+static int walk_order(const dr_bvh *bvh, const durer_box *boxes, double ox, double dx, float lowered, double *xs)
+{
+    durer_vec3 o = {ox, 0.25, 0.125}, d = {dx, 0, 0};
+    dr_ray r;
+    dr_box_ray br;
+    dr_bvh_walk w;
+    uint32_t first, count;
+    float tmax = INFINITY;
+    int k = 0;
+    dr_ray_setup(&r, o, d);
+    dr_box_ray_setup(&br, &r, 0, 20);
+    dr_box_ray_lanes(&br);
+    dr_bvh_walk_init(&w, bvh);
+    while (dr_bvh_next_leaf(&w, &br, tmax, &first, &count)) {
+        assert_int_equal(count, 1);
+        xs[k++] = (boxes[bvh->items[first]].min.x + boxes[bvh->items[first]].max.x) / 2;
+        tmax = lowered;
+    }
+    return k;
+}
+
+static void test_children_nearest_first(void **state)
+{
+    int n;
+    (void)state;
+    for (n = 2; n <= 8; n++) {
+        durer_scene *s = durer_scene_create();
+        durer_box boxes[8];
+        dr_bvh bvh;
+        double xs[8];
+        int i;
+        along_x(n, boxes);
+        assert_int_equal(dr_bvh_build(s, boxes, (size_t)n, 1, &bvh), DURER_OK);
+        assert_int_equal(bvh.node_count, 1); /* all in the root's slots */
+        assert_int_equal(walk_order(&bvh, boxes, 0, 1, INFINITY, xs), n);
+        for (i = 0; i < n; i++) assert_true(xs[i] == 2.0 * (i + 1));
+        assert_int_equal(walk_order(&bvh, boxes, 2.0 * n + 2, -1, INFINITY, xs), n);
+        for (i = 0; i < n; i++) assert_true(xs[i] == 2.0 * (n - i));
+        dr_bvh_release(s, &bvh);
+        durer_scene_free(s);
+    }
+}
+
+/* After the first leaf (entered at t = 1.5) the best hit is at t = 3: the
+ * children waiting on the stack (entered at 3.5 and on) are dropped. */
+static void test_entries_beyond_tmax_dropped(void **state)
+{
+    int n;
+    (void)state;
+    for (n = 2; n <= 8; n++) {
+        durer_scene *s = durer_scene_create();
+        durer_box boxes[8];
+        dr_bvh bvh;
+        double xs[8];
+        along_x(n, boxes);
+        assert_int_equal(dr_bvh_build(s, boxes, (size_t)n, 1, &bvh), DURER_OK);
+        assert_int_equal(walk_order(&bvh, boxes, 0, 1, 3, xs), 1);
+        assert_true(xs[0] == 2);
+        dr_bvh_release(s, &bvh);
+        durer_scene_free(s);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_keys_order_as_floats),
+        cmocka_unit_test(test_network_sorts),
+        cmocka_unit_test(test_children_nearest_first),
+        cmocka_unit_test(test_entries_beyond_tmax_dropped),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
