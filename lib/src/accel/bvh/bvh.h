@@ -65,6 +65,8 @@ typedef struct dr_bvh_entry {
 } dr_bvh_entry;
 typedef struct dr_bvh_walk {
     const dr_bvh_node *nodes;
+    const char *leaf_data; /* item i's data at leaf_data + i * leaf_bytes, fetched early; or NULL */
+    size_t leaf_bytes;
     int top;
     dr_bvh_entry stack[(DR_BVH_WIDTH - 1) * DR_BVH_MAX_DEPTH + DR_BVH_WIDTH];
 } dr_bvh_walk;
@@ -72,6 +74,8 @@ typedef struct dr_bvh_walk {
 static inline void dr_bvh_walk_init(dr_bvh_walk *w, const dr_bvh *bvh)
 {
     w->nodes = bvh->nodes;
+    w->leaf_data = NULL;
+    w->leaf_bytes = 0;
     w->top = 0;
     if (!bvh->node_count) return;
     w->stack[0].ref = 0;
@@ -117,7 +121,17 @@ static inline void dr_bvh_push(dr_bvh_walk *w, const dr_bvh_node *n, int i, floa
         dr_prefetch(child);
         dr_prefetch(child + 64);
         dr_prefetch(child + 128);
+    } else if (w->leaf_data) {
+        dr_prefetch(w->leaf_data + e->ref * w->leaf_bytes);
     }
+}
+
+/* Where the walker's leaves keep their items' data (in leaf order,
+ * `bytes` per item), so that a leaf waiting on the stack is fetched early. */
+static inline void dr_bvh_walk_leaves(dr_bvh_walk *w, const void *data, size_t bytes)
+{
+    w->leaf_data = (const char *)data;
+    w->leaf_bytes = bytes;
 }
 
 /* A sort key of child `slot` entered at t: unsigned order is t's order

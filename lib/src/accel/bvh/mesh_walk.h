@@ -13,6 +13,7 @@ MESH_WALK_ATTR static void MESH_WALK_NAME(const dr_mesh_bvh *a, const mesh_query
     dr_box_ray_setup(&br, q->r, q->tmin, q->m->magnitude);
     MESH_WALK_LANES(&br);
     dr_bvh_walk_init(&w, &a->bvh);
+    dr_bvh_walk_leaves(&w, a->tris, 4 * sizeof *a->tris);
     tmax = dr_box_tmax(&br, best->t);
     while (MESH_WALK_NEXT(&w, &br, tmax, &first, &count)) {
         if (MESH_WALK_LEAF(q, a->tris + 4 * (size_t)first, count, best)) tmax = dr_box_tmax(&br, best->t);
