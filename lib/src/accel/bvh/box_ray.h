@@ -103,37 +103,46 @@ static inline void dr_box_ray_origin(dr_box_ray *br, const dr_ray *r, double mag
     br->unbounded = unbounded;
 }
 
+/* Axis k of the direction part, q being 1/d there (after any scaling):
+ * written without branches on the ray's signs, which are random, and
+ * called once per axis with a constant k, so that it unrolls. */
+static inline void dr_box_ray_axis(dr_box_ray *br, int k, double q)
+{
+    double qn = q * (1 - 0x1p-21);
+    size_t neg = signbit(q) != 0, row = DR_BVH_WIDTH * sizeof(float);
+    float lo = br->olo[k], hi = br->ohi[k];
+    br->rn[k] = ((size_t)k + 3 * neg) * row;
+    br->rf[k] = ((size_t)k + 3 - 3 * neg) * row;
+    br->on[k] = neg ? lo : hi;
+    br->of[k] = neg ? hi : lo;
+    /* |in| <= |1/d| (1 - 2^-22) and |ifar| >= |1/d| (1 + 2^-22) after
+     * rounding to nearest (q is within 2^-53 of 1/d); in must stay
+     * finite unless d is 0 (a huge finite 1/d rounding to inf would
+     * overestimate a near t). */
+    if (fabs(qn) > FLT_MAX && fabs(qn) < INFINITY) qn = copysign(FLT_MAX, qn);
+    br->in[k] = (float)qn;
+    br->ifar[k] = (float)(q * (1 + 0x1p-21));
+}
+
 /* The direction part (after the origin part): scale, rows, and which
  * rounded origin each plane takes. */
 static inline void dr_box_ray_direction(dr_box_ray *br, const dr_ray *r, double tmin)
 {
-    const double dv[3] = {r->d.x, r->d.y, r->d.z}, iv[3] = {r->inv_d.x, r->inv_d.y, r->inv_d.z};
-    double ax = fabs(dv[0]), ay = fabs(dv[1]), az = fabs(dv[2]), m = ax > ay ? ax : ay;
-    int e = 0;
-    size_t k;
+    double ax = fabs(r->d.x), ay = fabs(r->d.y), az = fabs(r->d.z), m = ax > ay ? ax : ay;
     m = m > az ? m : az;
     br->tscale = 1;
     if (m < 0x1p-64 || m > 0x1p64) {
+        int e;
         frexp(m, &e);
         e -= 1; /* |d| 2^-e in [1, 2): 2^e stays finite even for m near DBL_MAX or subnormal */
         br->tscale = ldexp(1.0, e);
-    }
-    /* Written without branches on the ray's signs, which are random. */
-    for (k = 0; k < 3; k++) {
-        double q = e ? 1.0 / ldexp(dv[k], -e) : iv[k], qn = q * (1 - 0x1p-21);
-        size_t neg = signbit(q) != 0, row = DR_BVH_WIDTH * sizeof(float);
-        const float rounded[2] = {br->ohi[k], br->olo[k]};
-        br->rn[k] = (k + 3 * neg) * row;
-        br->rf[k] = (k + 3 - 3 * neg) * row;
-        br->on[k] = rounded[neg];
-        br->of[k] = rounded[1 - neg];
-        /* |in| <= |1/d| (1 - 2^-22) and |ifar| >= |1/d| (1 + 2^-22) after
-         * rounding to nearest (q is within 2^-53 of 1/d); in must stay
-         * finite unless d is 0 (a huge finite 1/d rounding to inf would
-         * overestimate a near t). */
-        if (fabs(qn) > FLT_MAX && fabs(qn) < INFINITY) qn = copysign(FLT_MAX, qn);
-        br->in[k] = (float)qn;
-        br->ifar[k] = (float)(q * (1 + 0x1p-21));
+        dr_box_ray_axis(br, 0, 1.0 / ldexp(r->d.x, -e));
+        dr_box_ray_axis(br, 1, 1.0 / ldexp(r->d.y, -e));
+        dr_box_ray_axis(br, 2, 1.0 / ldexp(r->d.z, -e));
+    } else {
+        dr_box_ray_axis(br, 0, r->inv_d.x);
+        dr_box_ray_axis(br, 1, r->inv_d.y);
+        dr_box_ray_axis(br, 2, r->inv_d.z);
     }
     br->general = !(tmin >= 0);
     br->tmin = dr_float_below(tmin * br->tscale);
