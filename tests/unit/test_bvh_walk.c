@@ -9,14 +9,15 @@
 
 static int by_value(const void *a, const void *b)
 {
-    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    uint32_t x = *(const uint32_t *)a, y = *(const uint32_t *)b;
     return x < y ? -1 : x > y;
 }
 
 static void test_keys_order_as_floats(void **state)
 {
-    static const float t[] = {-INFINITY, -3e38f, -1, -0x1p-126f, -0x1p-149f, -0.0f, 0.0f, 0x1p-149f,
-                              0x1p-126f, 0.5f,   1,  1.0000001f, 3e38f,      INFINITY};
+    /* each more than 8 ulps from the next, so keys must order as they do */
+    static const float t[] = {-INFINITY, -3e38f, -1, -0x1p-126f, -0x1p-146f, 0.0f,       0x1p-146f,
+                              0x1p-126f, 0.5f,   1,  1.000001f,  3e38f,      INFINITY};
     const int n = (int)(sizeof t / sizeof t[0]);
     int i, j, a, b;
     (void)state;
@@ -24,20 +25,23 @@ static void test_keys_order_as_floats(void **state)
         for (j = 0; j < n; j++)
             for (a = 0; a < 8; a++)
                 for (b = 0; b < 8; b++) {
-                    uint64_t ki = dr_bvh_key(t[i], a), kj = dr_bvh_key(t[j], b);
-                    if (t[i] < t[j]) assert_true(ki < kj);
+                    uint32_t ki = dr_bvh_key(t[i], a), kj = dr_bvh_key(t[j], b);
+                    if (i < j) assert_true(ki < kj);
                     if (i == j) assert_true((ki < kj) == (a < b));
                     assert_int_equal((int)(ki & 7), a);
                 }
+    /* within 8 ulps keys tie on t, so the slot decides; -0 and +0 as well */
+    assert_true(dr_bvh_key(1.0000001f, 0) < dr_bvh_key(1, 1));
+    assert_true(dr_bvh_key(0.0f, 0) < dr_bvh_key(-0.0f, 1) || dr_bvh_key(-0.0f, 0) < dr_bvh_key(0.0f, 1));
 }
 
 /* Keys k[0..n-1] padded as the walk pads them, sorted, must be in order
  * with the padding last. */
-static void check_sorted(const uint64_t *in, int n)
+static void check_sorted(const uint32_t *in, int n)
 {
-    uint64_t k[8], want[8];
+    uint32_t k[8], want[8];
     int i;
-    for (i = 0; i < 8; i++) k[i] = want[i] = i < n ? in[i] : UINT64_MAX;
+    for (i = 0; i < 8; i++) k[i] = want[i] = i < n ? in[i] : UINT32_MAX;
     qsort(want, (size_t)n, sizeof *want, by_value);
     dr_bvh_sort_keys(k, n);
     for (i = 0; i < 8; i++) assert_true(k[i] == want[i]);
@@ -45,13 +49,13 @@ static void check_sorted(const uint64_t *in, int n)
 
 static void test_network_sorts(void **state)
 {
-    uint64_t k[8];
+    uint32_t k[8];
     rng r = {12345};
     int n, bits, i, round;
     (void)state;
     for (n = 2; n <= 8; n++) {
         for (bits = 0; bits < 1 << n; bits++) { /* every 0-1 input: enough for a network (Knuth 5.3.4) */
-            for (i = 0; i < n; i++) k[i] = (uint64_t)(bits >> i & 1);
+            for (i = 0; i < n; i++) k[i] = (uint32_t)(bits >> i & 1);
             check_sorted(k, n);
         }
         for (round = 0; round < 2000; round++) {

@@ -134,28 +134,30 @@ static inline void dr_bvh_walk_leaves(dr_bvh_walk *w, const void *data, size_t b
     w->leaf_bytes = bytes;
 }
 
-/* A sort key of child `slot` entered at t: unsigned order is t's order
- * (any sign; t is never NaN), ties by slot. */
-static inline uint64_t dr_bvh_key(float t, int slot)
+/* A sort key of child `slot` entered at t: t's bits made to order as t
+ * does (any sign; t is never NaN), the lowest three replaced by the slot.
+ * So keys order as their t to 8 ulps, closer ties by slot: the order is
+ * only the walk's guess of which subtree ends it first. */
+static inline uint32_t dr_bvh_key(float t, int slot)
 {
     uint32_t u;
     memcpy(&u, &t, sizeof u);
     u = u >> 31 ? ~u : u | 0x80000000u;
-    return (uint64_t)u << 32 | (unsigned)slot;
+    return (u & ~7u) | (unsigned)slot;
 }
 
 /* Compare and exchange, without branches (cmov): a <= b after. */
 #define DR_BVH_CX(a, b)                  \
     do {                                 \
-        uint64_t lo_ = a < b ? a : b;    \
+        uint32_t lo_ = a < b ? a : b;    \
         b = a < b ? b : a;               \
         a = lo_;                         \
     } while (0)
 
 /* Keys k[0..7] into increasing order: Batcher's network for 4 (5
- * exchanges) when only k[0..3] hold keys (the rest are UINT64_MAX, so they
- * stay last), else the 19 of an optimal network for 8. */
-static inline void dr_bvh_sort_keys(uint64_t k[8], int n)
+ * exchanges) when only k[0..3] hold keys (the rest are UINT32_MAX, so they
+ * stay last), else the 19 of Batcher's odd-even merge sort for 8. */
+static inline void dr_bvh_sort_keys(uint32_t k[8], int n)
 {
     DR_BVH_CX(k[0], k[1]);
     DR_BVH_CX(k[2], k[3]);

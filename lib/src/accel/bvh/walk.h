@@ -20,7 +20,7 @@ DR_WALK_ATTR static inline int DR_WALK_NAME(dr_bvh_walk *w, const dr_box_ray *br
         while (cur.count == 0) {
             const dr_bvh_node *n = w->nodes + cur.ref;
             float t[DR_BVH_WIDTH];
-            uint64_t key[8];
+            uint32_t key[8];
             unsigned mask;
             int i0, i1, hit, j;
             dr_prefetch(n->ref); /* the references' line, wanted as soon as the mask is known */
@@ -45,7 +45,7 @@ DR_WALK_ATTR static inline int DR_WALK_NAME(dr_bvh_walk *w, const dr_box_ray *br
             /* more: their keys sorted, pushed farthest first, the nearest taken */
             key[0] = dr_bvh_key(t[i0], i0);
             key[1] = dr_bvh_key(t[i1], i1);
-            for (hit = 2; hit < 8; hit++) key[hit] = UINT64_MAX;
+            for (hit = 2; hit < 8; hit++) key[hit] = UINT32_MAX;
             for (hit = 2; mask; hit++) {
                 i0 = dr_lowest_bit(mask);
                 mask &= mask - 1;
