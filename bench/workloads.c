@@ -16,6 +16,15 @@ static uint64_t next_u64(uint64_t *s)
 }
 static double next_unit(uint64_t *s) { return (double)(next_u64(s) >> 11) * 0x1p-53; }
 
+/* Quad a b (next row: c d) as two triangles a b d, a d c at idx[k..];
+ * returns k past them. */
+static size_t put_quad(uint32_t *idx, size_t k, uint32_t a, uint32_t b, uint32_t c, uint32_t d)
+{
+    const uint32_t t[6] = {a, b, d, a, d, c};
+    memcpy(idx + k, t, sizeof t);
+    return k + 6;
+}
+
 /* n x n quads over the unit square, z = smooth waves plus noise. */
 int bench_height_field(bench_mesh *m, size_t triangles, uint64_t seed)
 {
@@ -38,13 +47,8 @@ int bench_height_field(bench_mesh *m, size_t triangles, uint64_t seed)
         }
     for (j = 0; j < n; j++)
         for (i = 0; i < n; i++) {
-            uint32_t a = (uint32_t)(j * (n + 1) + i), b = a + 1, c = a + (uint32_t)(n + 1), d = c + 1;
-            m->idx[k++] = a;
-            m->idx[k++] = b;
-            m->idx[k++] = d;
-            m->idx[k++] = a;
-            m->idx[k++] = d;
-            m->idx[k++] = c;
+            uint32_t a = (uint32_t)(j * (n + 1) + i);
+            k = put_quad(m->idx, k, a, a + 1, a + (uint32_t)(n + 1), a + (uint32_t)(n + 2));
         }
     m->up = 2;
     if (m->nt >= 1000000) snprintf(m->name, sizeof m->name, "heightfield_%.0fM", m->nt / 1e6);
@@ -88,23 +92,12 @@ int bench_uneven_mesh(bench_mesh *m, uint64_t seed)
     for (j = 0; j < ALONG; j++)
         for (i = 0; i < AROUND; i++) {
             uint32_t a = (uint32_t)(j * AROUND + i), b = (uint32_t)(j * AROUND + (i + 1) % AROUND);
-            uint32_t c = a + AROUND, d = b + AROUND;
-            m->idx[k++] = a;
-            m->idx[k++] = b;
-            m->idx[k++] = d;
-            m->idx[k++] = a;
-            m->idx[k++] = d;
-            m->idx[k++] = c;
+            k = put_quad(m->idx, k, a, b, a + AROUND, b + AROUND);
         }
     for (j = 0; j < GROUND; j++)
         for (i = 0; i < GROUND; i++) {
-            uint32_t a = (uint32_t)(tube_v + j * (GROUND + 1) + i), b = a + 1, c = a + GROUND + 1, d = c + 1;
-            m->idx[k++] = a;
-            m->idx[k++] = b;
-            m->idx[k++] = d;
-            m->idx[k++] = a;
-            m->idx[k++] = d;
-            m->idx[k++] = c;
+            uint32_t a = (uint32_t)(tube_v + j * (GROUND + 1) + i);
+            k = put_quad(m->idx, k, a, a + 1, a + GROUND + 1, a + GROUND + 2);
         }
     m->up = 2;
     snprintf(m->name, sizeof m->name, "uneven_%.0fk", m->nt / 1e3);

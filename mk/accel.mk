@@ -1,7 +1,8 @@
 # mk/accel.mk -- the acceleration benchmark (docs/performance.md).
 #
 #   make bench         every workload (1k..1M-triangle height fields, the
-#                      course bunnies, glmark2's bunny), POV-Ray, the chart
+#                      course bunnies, glmark2's bunny, the uneven mesh),
+#                      POV-Ray, the chart
 #   make bench-quick   the same at small sizes, under a minute
 #   make bench BENCH_ARGS="--obj FILE"   add any OBJ
 #

@@ -106,46 +106,54 @@ static int walk_order(const dr_bvh *bvh, const durer_box *boxes, double ox, doub
     return k;
 }
 
-static void test_children_nearest_first(void **state)
+/* Along the n cubes (2 to 8) from both ends: every one in order. */
+static void nearest_first(int n, const dr_bvh *bvh, const durer_box *boxes)
+{
+    double xs[8];
+    int i;
+    assert_int_equal(bvh->node_count, 1); /* all in the root's slots */
+    assert_int_equal(walk_order(bvh, boxes, 0, 1, INFINITY, xs), n);
+    for (i = 0; i < n; i++) assert_true(xs[i] == 2.0 * (i + 1));
+    assert_int_equal(walk_order(bvh, boxes, 2.0 * n + 2, -1, INFINITY, xs), n);
+    for (i = 0; i < n; i++) assert_true(xs[i] == 2.0 * (n - i));
+}
+
+/* After the first leaf (entered at t = 1.5) the best hit is at t = 3: the
+ * children waiting on the stack (entered at 3.5 and on) are dropped. */
+static void beyond_tmax_dropped(int n, const dr_bvh *bvh, const durer_box *boxes)
+{
+    double xs[8];
+    (void)n;
+    assert_int_equal(walk_order(bvh, boxes, 0, 1, 3, xs), 1);
+    assert_true(xs[0] == 2);
+}
+
+/* check(n, tree, boxes) on the trees over 2 to 8 cubes along x. */
+static void over_cubes(void (*check)(int, const dr_bvh *, const durer_box *))
 {
     int n;
-    (void)state;
     for (n = 2; n <= 8; n++) {
         durer_scene *s = durer_scene_create();
         durer_box boxes[8];
         dr_bvh bvh;
-        double xs[8];
-        int i;
         along_x(n, boxes);
         assert_int_equal(dr_bvh_build(s, boxes, (size_t)n, 1, &bvh), DURER_OK);
-        assert_int_equal(bvh.node_count, 1); /* all in the root's slots */
-        assert_int_equal(walk_order(&bvh, boxes, 0, 1, INFINITY, xs), n);
-        for (i = 0; i < n; i++) assert_true(xs[i] == 2.0 * (i + 1));
-        assert_int_equal(walk_order(&bvh, boxes, 2.0 * n + 2, -1, INFINITY, xs), n);
-        for (i = 0; i < n; i++) assert_true(xs[i] == 2.0 * (n - i));
+        check(n, &bvh, boxes);
         dr_bvh_release(s, &bvh);
         durer_scene_free(s);
     }
 }
 
-/* After the first leaf (entered at t = 1.5) the best hit is at t = 3: the
- * children waiting on the stack (entered at 3.5 and on) are dropped. */
+static void test_children_nearest_first(void **state)
+{
+    (void)state;
+    over_cubes(nearest_first);
+}
+
 static void test_entries_beyond_tmax_dropped(void **state)
 {
-    int n;
     (void)state;
-    for (n = 2; n <= 8; n++) {
-        durer_scene *s = durer_scene_create();
-        durer_box boxes[8];
-        dr_bvh bvh;
-        double xs[8];
-        along_x(n, boxes);
-        assert_int_equal(dr_bvh_build(s, boxes, (size_t)n, 1, &bvh), DURER_OK);
-        assert_int_equal(walk_order(&bvh, boxes, 0, 1, 3, xs), 1);
-        assert_true(xs[0] == 2);
-        dr_bvh_release(s, &bvh);
-        durer_scene_free(s);
-    }
+    over_cubes(beyond_tmax_dropped);
 }
 
 int main(void)
