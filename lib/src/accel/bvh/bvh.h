@@ -107,9 +107,10 @@ static inline void dr_prefetch(const void *p)
 #endif
 }
 
-/* Child i of node n onto the stack with its entry t; an inner child's box
- * rows are fetched meanwhile (its node is popped soon, or skipped
- * untouched when its t lies beyond the best hit by then). */
+/* Child i of node n onto the stack with its entry t; an inner child's
+ * node (its box rows and references, four lines) is fetched meanwhile: it
+ * is popped soon, or skipped untouched when its t lies beyond the best hit
+ * by then. */
 static inline void dr_bvh_push(dr_bvh_walk *w, const dr_bvh_node *n, int i, float t)
 {
     dr_bvh_entry *e = &w->stack[w->top++];
@@ -121,6 +122,7 @@ static inline void dr_bvh_push(dr_bvh_walk *w, const dr_bvh_node *n, int i, floa
         dr_prefetch(child);
         dr_prefetch(child + 64);
         dr_prefetch(child + 128);
+        dr_prefetch(child + 192);
     } else if (w->leaf_data) {
         dr_prefetch(w->leaf_data + e->ref * w->leaf_bytes);
     }
