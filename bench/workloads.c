@@ -16,6 +16,15 @@ static uint64_t next_u64(uint64_t *s)
 }
 static double next_unit(uint64_t *s) { return (double)(next_u64(s) >> 11) * 0x1p-53; }
 
+/* Quad a b (next row: c d) as two triangles a b d, a d c at idx[k..];
+ * returns k past them. */
+static size_t put_quad(uint32_t *idx, size_t k, uint32_t a, uint32_t b, uint32_t c, uint32_t d)
+{
+    const uint32_t t[6] = {a, b, d, a, d, c};
+    memcpy(idx + k, t, sizeof t);
+    return k + 6;
+}
+
 /* n x n quads over the unit square, z = smooth waves plus noise. */
 int bench_height_field(bench_mesh *m, size_t triangles, uint64_t seed)
 {
@@ -38,18 +47,60 @@ int bench_height_field(bench_mesh *m, size_t triangles, uint64_t seed)
         }
     for (j = 0; j < n; j++)
         for (i = 0; i < n; i++) {
-            uint32_t a = (uint32_t)(j * (n + 1) + i), b = a + 1, c = a + (uint32_t)(n + 1), d = c + 1;
-            m->idx[k++] = a;
-            m->idx[k++] = b;
-            m->idx[k++] = d;
-            m->idx[k++] = a;
-            m->idx[k++] = d;
-            m->idx[k++] = c;
+            uint32_t a = (uint32_t)(j * (n + 1) + i);
+            k = put_quad(m->idx, k, a, a + 1, a + (uint32_t)(n + 1), a + (uint32_t)(n + 2));
         }
     m->up = 2;
     if (m->nt >= 1000000) snprintf(m->name, sizeof m->name, "heightfield_%.0fM", m->nt / 1e6);
     else if (m->nt >= 1000) snprintf(m->name, sizeof m->name, "heightfield_%.0fk", m->nt / 1e3);
     else snprintf(m->name, sizeof m->name, "heightfield_%lu", (unsigned long)m->nt);
+    return 0;
+}
+
+/* The uneven mesh (issue 15): a thin bumpy tube (384 x 500 quads, radius
+ * about 0.1, length 10) lying 1 above a large sparse ground (32 x 32 quads
+ * over 60 x 60): 386 048 triangles, most of them long and thin, in a small
+ * part of the bounds, beside large ones spanning it all. */
+int bench_uneven_mesh(bench_mesh *m, uint64_t seed)
+{
+    enum { AROUND = 384, ALONG = 500, GROUND = 32 };
+    const size_t tube_v = (size_t)AROUND * (ALONG + 1);
+    uint64_t s = seed * 0x9E3779B97F4A7C15ull + 5;
+    size_t i, j, k = 0;
+    memset(m, 0, sizeof *m);
+    m->nv = tube_v + (GROUND + 1) * (GROUND + 1);
+    m->nt = 2 * ((size_t)AROUND * ALONG + GROUND * GROUND);
+    m->v = (durer_vec3 *)malloc(m->nv * sizeof *m->v);
+    m->idx = (uint32_t *)malloc(3 * m->nt * sizeof *m->idx);
+    if (!m->v || !m->idx) return -1;
+    for (j = 0; j <= ALONG; j++)
+        for (i = 0; i < AROUND; i++) {
+            double a = 6.283185307179586 * i / AROUND, x = 10.0 * j / ALONG - 5;
+            double r = 0.1 + 0.02 * sin(40 * x) * cos(6 * a) + 0.004 * (next_unit(&s) - 0.5);
+            durer_vec3 *p = &m->v[j * AROUND + i];
+            p->x = x;
+            p->y = r * cos(a);
+            p->z = 1 + r * sin(a);
+        }
+    for (j = 0; j <= GROUND; j++)
+        for (i = 0; i <= GROUND; i++) {
+            durer_vec3 *p = &m->v[tube_v + j * (GROUND + 1) + i];
+            p->x = 60.0 * i / GROUND - 30;
+            p->y = 60.0 * j / GROUND - 30;
+            p->z = 0.05 * (next_unit(&s) - 0.5);
+        }
+    for (j = 0; j < ALONG; j++)
+        for (i = 0; i < AROUND; i++) {
+            uint32_t a = (uint32_t)(j * AROUND + i), b = (uint32_t)(j * AROUND + (i + 1) % AROUND);
+            k = put_quad(m->idx, k, a, b, a + AROUND, b + AROUND);
+        }
+    for (j = 0; j < GROUND; j++)
+        for (i = 0; i < GROUND; i++) {
+            uint32_t a = (uint32_t)(tube_v + j * (GROUND + 1) + i);
+            k = put_quad(m->idx, k, a, a + 1, a + GROUND + 1, a + GROUND + 2);
+        }
+    m->up = 2;
+    snprintf(m->name, sizeof m->name, "uneven_%.0fk", m->nt / 1e3);
     return 0;
 }
 

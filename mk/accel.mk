@@ -1,7 +1,8 @@
 # mk/accel.mk -- the acceleration benchmark (docs/performance.md).
 #
 #   make bench         every workload (1k..1M-triangle height fields, the
-#                      course bunnies, glmark2's bunny), POV-Ray, the chart
+#                      course bunnies, glmark2's bunny, the uneven mesh),
+#                      POV-Ray, the chart
 #   make bench-quick   the same at small sizes, under a minute
 #   make bench BENCH_ARGS="--obj FILE"   add any OBJ
 #
@@ -16,7 +17,7 @@ BENCH_DIR := $(BUILD)/bench
 BENCH_ARGS ?=
 
 # The course scenes reach POV-Ray through durer-verify's translator.
-BENCH_VERIFY := verify/translate.c verify/structure.c cli/methods.c
+BENCH_VERIFY := verify/translate.c verify/structure.c verify/reader.c cli/methods.c
 
 $(BENCH_BIN): $(BENCH_SRC) $(BENCH_VERIFY) bench/bench.h verify/verify.h lib/include/durer.h $(LIB_A)
 	@mkdir -p $(dir $@)
