@@ -16,11 +16,11 @@ BENCH_DIR := $(BUILD)/bench
 BENCH_ARGS ?=
 
 # The course scenes reach POV-Ray through durer-verify's translator.
-BENCH_VERIFY := verify/translate.c
+BENCH_VERIFY := verify/translate.c verify/structure.c verify/reader.c cli/methods.c
 
-$(BENCH_BIN): $(BENCH_SRC) $(BENCH_VERIFY) bench/bench.h verify/verify.h lib/include/durer.h $(LIB_A)
+$(BENCH_BIN): $(BENCH_SRC) $(BENCH_VERIFY) bench/bench.h verify/verify.h cli/methods.h lib/include/durer.h $(LIB_A)
 	@mkdir -p $(dir $@)
-	$(CC) $(WARN) $(OPT) -g -Ilib/include -Iverify -D_POSIX_C_SOURCE=200809L $(BENCH_SRC) $(BENCH_VERIFY) -o $@ \
+	$(CC) $(WARN) $(OPT) -g -Ilib/include -Iverify -Icli -D_POSIX_C_SOURCE=200809L $(BENCH_SRC) $(BENCH_VERIFY) -o $@ \
 	    $(LIB_A) -lembree3 -lm -lpthread $(EXTRA_LDFLAGS)
 
 .PHONY: bench bench-quick bench-deps bench-chart
