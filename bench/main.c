@@ -16,7 +16,7 @@
 #include <unistd.h>
 
 typedef struct config {
-    int quick, runs, povray, chart, course, course_res, threads[2];
+    int quick, runs, povray, chart, course, course_only, course_res, threads[2];
     int coherent_res;
     size_t incoherent;
     const char *out_dir, *course_dir;
@@ -255,7 +255,8 @@ static int usage(void)
     fprintf(
         stderr,
         "usage: durer-bench [--quick] [--runs N] [--threads 1|2|1,2] [--obj FILE]... [--out DIR]\n"
-        "                   [--course DIR] [--no-povray] [--no-chart] [--no-course] [--course-res N] [--no-builtin]\n");
+        "                   [--course DIR] [--no-povray] [--no-chart] [--no-course] [--course-res N] [--no-builtin]\n"
+        "                   [--course-only]\n");
     return 2;
 }
 
@@ -281,6 +282,10 @@ int main(int argc, char **argv)
         else if (!strcmp(argv[i], "--no-course")) c.course = 0;
         else if (!strcmp(argv[i], "--course-res") && i + 1 < argc) c.course_res = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--no-builtin")) builtin = 0;
+        else if (!strcmp(argv[i], "--course-only")) { /* the course scenes against POV-Ray, nothing else */
+            c.course_only = 1;
+            builtin = c.chart = 0;
+        }
         else if (!strcmp(argv[i], "--runs") && i + 1 < argc) c.runs = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--out") && i + 1 < argc) c.out_dir = argv[++i];
         else if (!strcmp(argv[i], "--course") && i + 1 < argc) c.course_dir = argv[++i];
@@ -307,8 +312,8 @@ int main(int argc, char **argv)
                    "embree_bytes_per_tri,agree\n");
     setvbuf(stdout, NULL, _IOLBF, 0);
     /* first, while this process is small: its child's peak RSS starts from ours */
-    if (c.course) bench_instances(c.course_dir, c.out_dir);
-    if (c.course) bench_world(c.course_dir, c.quick);
+    if (c.course && !c.course_only) bench_instances(c.course_dir, c.out_dir);
+    if (c.course && !c.course_only) bench_world(c.course_dir, c.quick);
     if (builtin) {
         static const size_t sizes[] = {1000, 10000, 100000, 1000000};
         static const char *const bunnies[] = {"bunny_1k.obj", "bunny_5k.obj", "bunny_40k.obj"};
