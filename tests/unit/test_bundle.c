@@ -138,12 +138,45 @@ static void test_bunny_views_match(void **state)
     durer_scene_free(s);
 }
 
+/* A root with no structure over every kind of member (spheres, boxes,
+ * triangles, polygons, planes, a mesh, CSG, instances of instances):
+ * bundles cull the members no ray of theirs meets (dr_none_bundle), and
+ * the rest go ray by ray; seen from inside the scene and from outside,
+ * perspective and orthographic, under each transform method. */
+static void test_unstructured_root_matches(void **state)
+{
+    static const int transforms[] = {DURER_TRANSFORM_UNNORMALIZED, DURER_TRANSFORM_WORLD_SPACE};
+    int t;
+    (void)state;
+    for (t = 0; t < 2; t++) {
+        durer_scene *s = durer_scene_create();
+        durer_camera c;
+        assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, DURER_ACCEL_NONE), DURER_OK);
+        assert_int_equal(durer_scene_set_option(s, DURER_OPTION_TRANSFORM_METHOD, transforms[t]), DURER_OK);
+        build_mixed(s, 11, 12, 1);
+        assert_int_equal(durer_scene_commit(s), DURER_OK);
+        assert_int_equal(durer_scene_group_accel(s, DURER_ROOT_GROUP), DURER_ACCEL_NONE);
+        c = look(DURER_CAMERA_PERSPECTIVE, tv3(0.3, 0.2, 30), tv3(0, 0, -1), tv3(0, 1, 0));
+        c.fov_degrees = 45;
+        assert_true(render_matches_cast(s, &c, 61, 53, NAN, INFINITY) > 300);
+        c = look(DURER_CAMERA_PERSPECTIVE, tv3(0.5, -0.5, 0.25), tv3(0.6, 0.7, -0.3), tv3(0, 0, 1));
+        c.fov_degrees = 120; /* from inside, directions of every sign */
+        assert_true(render_matches_cast(s, &c, 48, 48, NAN, INFINITY) > 300);
+        c = look(DURER_CAMERA_ORTHOGRAPHIC, tv3(0, 0, 20), tv3(0.1, -0.2, -1), tv3(0, 1, 0));
+        c.size = 24;
+        assert_true(render_matches_cast(s, &c, 50, 50, NAN, INFINITY) > 300);
+        assert_true(render_matches_cast(s, &c, 50, 50, 15, 25) > 0); /* a t range that cuts the scene */
+        durer_scene_free(s);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_perspective_views_match),
         cmocka_unit_test(test_orthographic_and_clipped_match),
         cmocka_unit_test(test_bunny_views_match),
+        cmocka_unit_test(test_unstructured_root_matches),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -16,6 +16,7 @@
  * durer_cast. */
 #include "cast.h"
 #include "accel/bvh/mesh.h"
+#include "world.h"
 
 #define N DR_BUNDLE_MAX
 
@@ -307,10 +308,41 @@ static int cast_mesh(const durer_scene *s, const dr_object *o, const durer_ray *
     return 1;
 }
 
+/* Up to N rays through the root when it has no structure: durer_cast's
+ * steps, with the loop over the root's members shared (dr_none_bundle);
+ * 0 (nothing done) if some ray is refused. */
+static int cast_group(const durer_scene *s, const dr_group *g, const durer_ray *rays, int n, durer_hit *hits,
+                      int *results, int with_error)
+{
+    dr_ray r[N];
+    dr_hit h[N];
+    double tmin[N], tmax[N];
+    int found[N], i;
+    if (n < 1 || n > N) return 0;
+    for (i = 0; i < n; i++) {
+        if (dr_ray_problem(s, &rays[i]) != DURER_OK) return 0;
+        dr_ray_setup(&r[i], rays[i].origin, rays[i].direction);
+        h[i].u = h[i].v = 0;
+        h[i].prim = 0;
+        tmin[i] = rays[i].tmin;
+        tmax[i] = nextafter(rays[i].tmax, INFINITY); /* as durer_cast: the API's tmax is inclusive */
+    }
+    dr_none_bundle(s, g, n, r, tmin, tmax, h, found);
+    for (i = 0; i < n; i++) {
+        results[i] = found[i] ? DURER_HIT : DURER_MISS;
+        if (found[i]) dr_hit_publish(s, &r[i], &rays[i], &h[i], with_error, &hits[i]);
+        else hits[i].t = INFINITY;
+    }
+    return 1;
+}
+
 void dr_cast_bundle(const durer_scene *s, const durer_ray *rays, int n, durer_hit *hits, int *results, int with_error)
 {
-    const dr_object *o = s && s->committed && n > 1 && n <= N ? lone_mesh(s) : NULL;
-    int i;
+    int bundled = s && s->committed && n > 1 && n <= N, i;
+    const dr_object *o = bundled ? lone_mesh(s) : NULL;
     if (o && cast_mesh(s, o, rays, n, hits, results, with_error)) return;
+    if (bundled && dr_world_root(s)->accel_kind == DURER_ACCEL_NONE &&
+        cast_group(s, dr_world_root(s), rays, n, hits, results, with_error))
+        return;
     for (i = 0; i < n; i++) results[i] = durer_cast(s, &rays[i], &hits[i]);
 }

@@ -47,6 +47,115 @@ static int none_intersect(const durer_scene *s, const dr_group *g, const dr_ray 
     return found;
 }
 
+/* ------------------------------------------------------------- bundles */
+
+/* Bounds, per axis, of a bundle's slab values (dr_slab_ray): its extreme
+ * origins for near and far planes and its extreme 1/d.  Rounding is
+ * monotone, so a box's near value (b - on) 1/d - tiny of every ray is at
+ * least the least of the four products of the bounds of b - on and 1/d
+ * (less tiny), and its far value at most the greatest: when even those
+ * bounds leave [least tmin, greatest tmax] empty, every ray's own test
+ * (dr_slab_meets) culls the box. */
+typedef struct slab_bundle {
+    size_t near[3], far[3]; /* shared by every ray, or `usable` is 0 */
+    double on_lo[3], on_hi[3], of_lo[3], of_hi[3], inv_lo[3], inv_hi[3];
+    int usable;
+} slab_bundle;
+
+static double min2(double a, double b) { return a < b ? a : b; }
+static double max2(double a, double b) { return a > b ? a : b; }
+
+static void slab_bundle_setup(slab_bundle *b, const dr_slab_ray *sr, int n)
+{
+    int i, k;
+    b->usable = 1;
+    for (k = 0; k < 3; k++) {
+        b->near[k] = sr[0].near[k];
+        b->far[k] = sr[0].far[k];
+        b->on_lo[k] = b->on_hi[k] = sr[0].on[k];
+        b->of_lo[k] = b->of_hi[k] = sr[0].of[k];
+        b->inv_lo[k] = b->inv_hi[k] = sr[0].inv[k];
+        for (i = 0; i < n; i++) {
+            /* a NaN slab value (no constraint) leaves the bundle unbounded */
+            if (sr[i].near[k] != b->near[k] || isnan(sr[i].on[k]) || isnan(sr[i].of[k]) || isnan(sr[i].inv[k]))
+                b->usable = 0;
+            b->on_lo[k] = min2(b->on_lo[k], sr[i].on[k]);
+            b->on_hi[k] = max2(b->on_hi[k], sr[i].on[k]);
+            b->of_lo[k] = min2(b->of_lo[k], sr[i].of[k]);
+            b->of_hi[k] = max2(b->of_hi[k], sr[i].of[k]);
+            b->inv_lo[k] = min2(b->inv_lo[k], sr[i].inv[k]);
+            b->inv_hi[k] = max2(b->inv_hi[k], sr[i].inv[k]);
+        }
+    }
+}
+
+/* The least and the greatest of x y over x in [x0, x1], y in [y0, y1],
+ * each product rounded; NaN when a product is. */
+static double least_product(double x0, double x1, double y0, double y1)
+{
+    double a = x0 * y0, b = x0 * y1, c = x1 * y0, d = x1 * y1;
+    if (isnan(a + b + c + d)) return NAN;
+    return min2(min2(a, b), min2(c, d));
+}
+static double greatest_product(double x0, double x1, double y0, double y1)
+{
+    double a = x0 * y0, b = x0 * y1, c = x1 * y0, d = x1 * y1;
+    if (isnan(a + b + c + d)) return NAN;
+    return max2(max2(a, b), max2(c, d));
+}
+
+/* 1 when every ray of the bundle surely misses the box within its own
+ * [tmin, tmax] (within [lo, hi], their least and greatest). */
+static int slab_bundle_misses(const slab_bundle *b, const durer_box *box, double lo, double hi)
+{
+    const double *v = (const double *)(const void *)box;
+    int k;
+    for (k = 0; k < 3; k++) {
+        double a = least_product(v[b->near[k]] - b->on_hi[k], v[b->near[k]] - b->on_lo[k], b->inv_lo[k], b->inv_hi[k]);
+        double c = greatest_product(v[b->far[k]] - b->of_hi[k], v[b->far[k]] - b->of_lo[k], b->inv_lo[k], b->inv_hi[k]);
+        if (!isnan(a)) lo = max2(lo, a - DR_SLAB_TINY);
+        if (!isnan(c)) hi = min2(hi, c + DR_SLAB_TINY);
+    }
+    return !(lo <= hi);
+}
+
+void dr_none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray *r, const double *tmin, double *tmax,
+                    dr_hit *h, int *found)
+{
+    dr_slab_ray sr[DR_BUNDLE_MAX];
+    slab_bundle b;
+    size_t k;
+    double lo = INFINITY, hi = -INFINITY;
+    int i, ready = 0;
+    for (i = 0; i < n; i++) {
+        found[i] = 0;
+        lo = min2(lo, tmin[i]);
+    }
+    for (k = 0; k < g->count; k++) {
+        const durer_member *m = &g->members[k];
+        int boxed = !culls_itself(s, m);
+        if (boxed) {
+            if (!ready) {
+                for (i = 0; i < n; i++) dr_slab_ray_setup(&sr[i], &r[i], g->magnitude);
+                slab_bundle_setup(&b, sr, n);
+                ready = 1;
+            }
+            for (hi = -INFINITY, i = 0; i < n; i++) hi = max2(hi, tmax[i]);
+            if (b.usable && slab_bundle_misses(&b, &g->member_bounds[k], lo, hi)) continue;
+        }
+        for (i = 0; i < n; i++) { /* none_intersect's steps, ray by ray */
+            dr_hit tmp;
+            if (boxed && !dr_slab_meets(&sr[i], &g->member_bounds[k], tmin[i], tmax[i])) continue;
+            tmp = h[i];
+            if (dr_member_intersect(s, m, &r[i], tmin[i], tmax[i], &tmp, 0)) {
+                h[i] = tmp;
+                tmax[i] = tmp.t;
+                found[i] = 1;
+            }
+        }
+    }
+}
+
 static void none_release(durer_scene *s, dr_group *g)
 {
     (void)s;
