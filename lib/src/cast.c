@@ -1,6 +1,7 @@
 /* cast.c -- durer_cast and durer_occluded: the walk from the root group
  * down through instances to the primitive kernels. */
 #include "accel/accel.h"
+#include "accel/best.h"
 #include "bounds.h"
 #include "error_bound.h"
 #include "cast.h"
@@ -209,7 +210,7 @@ int durer_cast(const durer_scene *s, const durer_ray *ray, durer_hit *hit)
     h.u = h.v = 0;
     h.prim = 0;
     /* Kernels take tmin < t < tmax; the API's tmax is inclusive. */
-    if (!dr_group_intersect(s, DURER_ROOT_GROUP, &r, ray->tmin, nextafter(ray->tmax, INFINITY), &h, 0)) {
+    if (!dr_group_intersect(s, DURER_ROOT_GROUP, &r, ray->tmin, dr_next_up(ray->tmax), &h, 0)) {
         hit->t = INFINITY; /* a miss, as durer_spawn_ray tells it */
         return DURER_MISS;
     }
@@ -251,7 +252,7 @@ int durer_occluded(const durer_scene *s, const durer_ray *ray)
     int bad = dr_ray_problem(s, ray);
     if (bad) return bad;
     dr_ray_setup(&r, ray->origin, ray->direction);
-    return dr_group_intersect(s, DURER_ROOT_GROUP, &r, ray->tmin, nextafter(ray->tmax, INFINITY), &h, 1) ? DURER_HIT
+    return dr_group_intersect(s, DURER_ROOT_GROUP, &r, ray->tmin, dr_next_up(ray->tmax), &h, 1) ? DURER_HIT
                                                                                                          : DURER_MISS;
 }
 

@@ -275,7 +275,7 @@ static int cast_mesh(const durer_scene *s, const dr_object *o, const durer_ray *
     b.n = n;
     b.live = 0;
     for (i = 0; i < n; i++) {
-        double tmax = nextafter(rays[i].tmax, INFINITY); /* as durer_cast: the API's tmax is inclusive */
+        double tmax = dr_next_up(rays[i].tmax); /* as durer_cast: the API's tmax is inclusive */
         if (dr_ray_problem(s, &rays[i]) != DURER_OK) return 0;
         dr_ray_setup(&r[i], rays[i].origin, rays[i].direction);
         if (!join(&b, i, &r[i], rays[i].tmin)) return 0;
@@ -325,7 +325,7 @@ static int cast_group(const durer_scene *s, const dr_group *g, const durer_ray *
         h[i].u = h[i].v = 0;
         h[i].prim = 0;
         tmin[i] = rays[i].tmin;
-        tmax[i] = nextafter(rays[i].tmax, INFINITY); /* as durer_cast: the API's tmax is inclusive */
+        tmax[i] = dr_next_up(rays[i].tmax); /* as durer_cast: the API's tmax is inclusive */
     }
     dr_none_bundle(s, g, n, r, tmin, tmax, h, found);
     for (i = 0; i < n; i++) {
