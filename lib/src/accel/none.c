@@ -7,6 +7,7 @@
 #include "cast.h"
 #include "scene.h"
 #include "accel/bvh/box_ray.h"
+#include "vec.h"
 
 static durer_status none_build(durer_scene *s, dr_group *g)
 {
@@ -49,13 +50,15 @@ static int none_intersect(const durer_scene *s, const dr_group *g, const dr_ray 
 
 /* ------------------------------------------------------------- bundles */
 
-/* Bounds, per axis, of a bundle's slab values (dr_slab_ray): its extreme
- * origins for near and far planes and its extreme 1/d.  Rounding is
- * monotone, so a box's near value (b - on) 1/d - tiny of every ray is at
- * least the least of the four products of the bounds of b - on and 1/d
- * (less tiny), and its far value at most the greatest: when even those
- * bounds leave [least tmin, greatest tmax] empty, every ray's own test
- * (dr_slab_meets) culls the box. */
+/* Bounds, per axis, of a bundle's slab values (dr_slab_ray_setup) over
+ * its rays: the near- and far-plane origins o +- slack and 1/d.  They are
+ * made from the rays' own o, slack and 1/d with the set-up's operations,
+ * and rounding is monotone, so every ray's values lie within them; and a
+ * box's near value (b - on) 1/d - tiny of every ray is at least the least
+ * of the four products of the bounds of b - on and of 1/d (less tiny), its
+ * far value at most the greatest.  When even those leave [least tmin,
+ * greatest tmax] empty, every ray's own test (dr_slab_meets) culls the
+ * box, so the rays' own set-ups wait until some box is not culled. */
 typedef struct slab_bundle {
     size_t near[3], far[3]; /* shared by every ray, or `usable` is 0 */
     double on_lo[3], on_hi[3], of_lo[3], of_hi[3], inv_lo[3], inv_hi[3];
@@ -65,26 +68,52 @@ typedef struct slab_bundle {
 static double min2(double a, double b) { return a < b ? a : b; }
 static double max2(double a, double b) { return a > b ? a : b; }
 
-static void slab_bundle_setup(slab_bundle *b, const dr_slab_ray *sr, int n)
+/* The slack dr_slab_ray_setup gives ray r, by the same operations. */
+static double slab_slack(const dr_ray *r, double magnitude)
 {
+    double ax = fabs(r->o.x), ay = fabs(r->o.y), az = fabs(r->o.z), om = ax > ay ? ax : ay;
+    om = om > az ? om : az;
+    return DR_SLAB_SLACK * (om + magnitude) + DBL_MIN;
+}
+
+static void slab_bundle_setup(slab_bundle *b, const dr_ray *r, int n, double magnitude)
+{
+    double s_lo = INFINITY, s_hi = -INFINITY;
     int i, k;
     b->usable = 1;
+    for (i = 0; i < n; i++) {
+        double sl = slab_slack(&r[i], magnitude);
+        s_lo = min2(s_lo, sl);
+        s_hi = max2(s_hi, sl);
+    }
     for (k = 0; k < 3; k++) {
-        b->near[k] = sr[0].near[k];
-        b->far[k] = sr[0].far[k];
-        b->on_lo[k] = b->on_hi[k] = sr[0].on[k];
-        b->of_lo[k] = b->of_hi[k] = sr[0].of[k];
-        b->inv_lo[k] = b->inv_hi[k] = sr[0].inv[k];
+        double o_lo = INFINITY, o_hi = -INFINITY;
+        int neg = signbit(dr_axis(r[0].inv_d, k)) != 0;
+        b->inv_lo[k] = INFINITY;
+        b->inv_hi[k] = -INFINITY;
         for (i = 0; i < n; i++) {
-            /* a NaN slab value (no constraint) leaves the bundle unbounded */
-            if (sr[i].near[k] != b->near[k] || isnan(sr[i].on[k]) || isnan(sr[i].of[k]) || isnan(sr[i].inv[k]))
+            double o = dr_axis(r[i].o, k), inv = dr_axis(r[i].inv_d, k), a = fabs(inv);
+            /* signs unlike ray 0's, or a slab that is no constraint (NaN in the set-up) */
+            if ((signbit(inv) != 0) != neg || !((a >= DBL_MIN && a <= DBL_MAX) || dr_axis(r[i].d, k) == 0))
                 b->usable = 0;
-            b->on_lo[k] = min2(b->on_lo[k], sr[i].on[k]);
-            b->on_hi[k] = max2(b->on_hi[k], sr[i].on[k]);
-            b->of_lo[k] = min2(b->of_lo[k], sr[i].of[k]);
-            b->of_hi[k] = max2(b->of_hi[k], sr[i].of[k]);
-            b->inv_lo[k] = min2(b->inv_lo[k], sr[i].inv[k]);
-            b->inv_hi[k] = max2(b->inv_hi[k], sr[i].inv[k]);
+            o_lo = min2(o_lo, o);
+            o_hi = max2(o_hi, o);
+            b->inv_lo[k] = min2(b->inv_lo[k], inv);
+            b->inv_hi[k] = max2(b->inv_hi[k], inv);
+        }
+        b->near[k] = (size_t)k + 3 * (size_t)neg;
+        b->far[k] = (size_t)k + 3 - 3 * (size_t)neg;
+        /* on = o + slack toward the far side, of = o - it (o + -slack is o - slack exactly) */
+        if (neg) {
+            b->on_lo[k] = o_lo - s_hi;
+            b->on_hi[k] = o_hi - s_lo;
+            b->of_lo[k] = o_lo + s_lo;
+            b->of_hi[k] = o_hi + s_hi;
+        } else {
+            b->on_lo[k] = o_lo + s_lo;
+            b->on_hi[k] = o_hi + s_hi;
+            b->of_lo[k] = o_lo - s_hi;
+            b->of_hi[k] = o_hi - s_lo;
         }
     }
 }
@@ -126,7 +155,7 @@ void dr_none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray
     slab_bundle b;
     size_t k;
     double lo = INFINITY, hi = -INFINITY;
-    int i, ready = 0;
+    int i, ready = 0, bounded = 0;
     for (i = 0; i < n; i++) {
         found[i] = 0;
         lo = min2(lo, tmin[i]);
@@ -135,13 +164,13 @@ void dr_none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray
         const durer_member *m = &g->members[k];
         int boxed = !culls_itself(s, m);
         if (boxed) {
-            if (!ready) {
-                for (i = 0; i < n; i++) dr_slab_ray_setup(&sr[i], &r[i], g->magnitude);
-                slab_bundle_setup(&b, sr, n);
-                ready = 1;
-            }
+            if (!bounded) slab_bundle_setup(&b, r, n, g->magnitude);
+            bounded = 1;
             for (hi = -INFINITY, i = 0; i < n; i++) hi = max2(hi, tmax[i]);
             if (b.usable && slab_bundle_misses(&b, &g->member_bounds[k], lo, hi)) continue;
+            if (!ready)
+                for (i = 0; i < n; i++) dr_slab_ray_setup(&sr[i], &r[i], g->magnitude);
+            ready = 1;
         }
         for (i = 0; i < n; i++) { /* none_intersect's steps, ray by ray */
             dr_hit tmp;
