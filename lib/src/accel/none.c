@@ -7,7 +7,6 @@
 #include "cast.h"
 #include "scene.h"
 #include "accel/bvh/box_ray.h"
-#include "vec.h"
 
 static durer_status none_build(durer_scene *s, dr_group *g)
 {
@@ -76,44 +75,59 @@ static double slab_slack(const dr_ray *r, double magnitude)
     return DR_SLAB_SLACK * (om + magnitude) + DBL_MIN;
 }
 
+/* 1/d of a finite d is never 0 nor NaN; it is infinite for d = 0, and for
+ * a subnormal d, whose slab the set-up makes NaN. */
+static int slab_bundle_axis_usable(const slab_bundle *b, const dr_ray *r, int n, int k)
+{
+    int i;
+    if ((b->inv_lo[k] < 0) != (b->inv_hi[k] < 0)) return 0;            /* signs unlike */
+    if (min2(fabs(b->inv_lo[k]), fabs(b->inv_hi[k])) < DBL_MIN) return 0; /* a NaN slab */
+    if (!isinf(b->inv_lo[k]) && !isinf(b->inv_hi[k])) return 1;
+    for (i = 0; i < n; i++) {
+        double inv = k == 0 ? r[i].inv_d.x : k == 1 ? r[i].inv_d.y : r[i].inv_d.z;
+        double d = k == 0 ? r[i].d.x : k == 1 ? r[i].d.y : r[i].d.z;
+        if (isinf(inv) && d != 0) return 0; /* a NaN slab */
+    }
+    return 1;
+}
+
 static void slab_bundle_setup(slab_bundle *b, const dr_ray *r, int n, double magnitude)
 {
-    double s_lo = INFINITY, s_hi = -INFINITY;
+    double s_lo = INFINITY, s_hi = -INFINITY, o_lo[3], o_hi[3];
     int i, k;
-    b->usable = 1;
+    for (k = 0; k < 3; k++) {
+        o_lo[k] = b->inv_lo[k] = INFINITY;
+        o_hi[k] = b->inv_hi[k] = -INFINITY;
+    }
     for (i = 0; i < n; i++) {
+        const double o[3] = {r[i].o.x, r[i].o.y, r[i].o.z}, inv[3] = {r[i].inv_d.x, r[i].inv_d.y, r[i].inv_d.z};
         double sl = slab_slack(&r[i], magnitude);
         s_lo = min2(s_lo, sl);
         s_hi = max2(s_hi, sl);
-    }
-    for (k = 0; k < 3; k++) {
-        double o_lo = INFINITY, o_hi = -INFINITY;
-        int neg = signbit(dr_axis(r[0].inv_d, k)) != 0;
-        b->inv_lo[k] = INFINITY;
-        b->inv_hi[k] = -INFINITY;
-        for (i = 0; i < n; i++) {
-            double o = dr_axis(r[i].o, k), inv = dr_axis(r[i].inv_d, k), a = fabs(inv);
-            /* signs unlike ray 0's, or a slab that is no constraint (NaN in the set-up) */
-            if ((signbit(inv) != 0) != neg || !((a >= DBL_MIN && a <= DBL_MAX) || dr_axis(r[i].d, k) == 0))
-                b->usable = 0;
-            o_lo = min2(o_lo, o);
-            o_hi = max2(o_hi, o);
-            b->inv_lo[k] = min2(b->inv_lo[k], inv);
-            b->inv_hi[k] = max2(b->inv_hi[k], inv);
+        for (k = 0; k < 3; k++) {
+            o_lo[k] = min2(o_lo[k], o[k]);
+            o_hi[k] = max2(o_hi[k], o[k]);
+            b->inv_lo[k] = min2(b->inv_lo[k], inv[k]);
+            b->inv_hi[k] = max2(b->inv_hi[k], inv[k]);
         }
+    }
+    b->usable = 1;
+    for (k = 0; k < 3; k++) {
+        int neg = b->inv_hi[k] < 0;
+        if (!slab_bundle_axis_usable(b, r, n, k)) b->usable = 0;
         b->near[k] = (size_t)k + 3 * (size_t)neg;
         b->far[k] = (size_t)k + 3 - 3 * (size_t)neg;
         /* on = o + slack toward the far side, of = o - it (o + -slack is o - slack exactly) */
         if (neg) {
-            b->on_lo[k] = o_lo - s_hi;
-            b->on_hi[k] = o_hi - s_lo;
-            b->of_lo[k] = o_lo + s_lo;
-            b->of_hi[k] = o_hi + s_hi;
+            b->on_lo[k] = o_lo[k] - s_hi;
+            b->on_hi[k] = o_hi[k] - s_lo;
+            b->of_lo[k] = o_lo[k] + s_lo;
+            b->of_hi[k] = o_hi[k] + s_hi;
         } else {
-            b->on_lo[k] = o_lo + s_lo;
-            b->on_hi[k] = o_hi + s_hi;
-            b->of_lo[k] = o_lo - s_hi;
-            b->of_hi[k] = o_hi - s_lo;
+            b->on_lo[k] = o_lo[k] + s_lo;
+            b->on_hi[k] = o_hi[k] + s_hi;
+            b->of_lo[k] = o_lo[k] - s_hi;
+            b->of_hi[k] = o_hi[k] - s_lo;
         }
     }
 }
