@@ -70,7 +70,15 @@ static durer_vec3 mapped_origin_error(const dr_instance *in, const dr_ray *r, du
 
 int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double *scale)
 {
-    durer_vec3 o = dr_mat_point(in->inv, r->o), d = dr_mat_vector(in->inv, r->d);
+    return dr_instance_ray_after(in, r, NULL, NULL, out, scale);
+}
+
+int dr_instance_ray_after(const dr_instance *in, const dr_ray *r, const dr_ray *before, const dr_ray *before_out,
+                          dr_ray *out, double *scale)
+{
+    int known = before && before->o.x == r->o.x && before->o.y == r->o.y && before->o.z == r->o.z &&
+                before->oerr.x == r->oerr.x && before->oerr.y == r->oerr.y && before->oerr.z == r->oerr.z;
+    durer_vec3 o = known ? before_out->o : dr_mat_point(in->inv, r->o), d = dr_mat_vector(in->inv, r->d);
     /* Sums of quarters: finite exactly when every component is (NaN and
      * infinity carry through), one test each on the common path. */
     double osum = 0.25 * fabs(o.x) + 0.25 * fabs(o.y) + 0.25 * fabs(o.z);
@@ -85,7 +93,7 @@ int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double 
         if (!dr_finite3(d) || (d.x == 0 && d.y == 0 && d.z == 0)) return 0;
     }
     dr_ray_setup(out, o, d);
-    out->oerr = mapped_origin_error(in, r, o);
+    out->oerr = known ? before_out->oerr : mapped_origin_error(in, r, o);
     return 1;
 }
 
@@ -123,7 +131,8 @@ static int instance_intersect(const durer_scene *s, uint32_t id, const dr_ray *r
     }
     if (pow2 == 1 && len == 1) {
         if (!dr_group_intersect(s, in->child, &local, tmin, tmax, h, any)) return 0;
-        if (want_surface) dr_hit_surface(s, &local, h);
+        dr_instance_hit_out(s, id, &local, h, want_surface);
+        return 1;
     } else {
         /* Every local t whose world t (rounded) is below tmax is below
          * tmax pow2 len exactly, so below that product rounded up: a hit at
@@ -157,13 +166,19 @@ static int instance_intersect(const durer_scene *s, uint32_t id, const dr_ray *r
                 return 0; /* the closest is past tmax, and so is all else */
             }
         }
-        if (want_surface) dr_hit_surface(s, &local, h); /* with the child's t */
+        dr_instance_hit_out(s, id, &local, h, want_surface); /* with the child's t */
         h->t = t;
     }
+    return 1;
+}
+
+void dr_instance_hit_out(const durer_scene *s, uint32_t id, const dr_ray *local, dr_hit *h, int want_surface)
+{
+    const dr_instance *in = &s->instances[id];
+    if (want_surface) dr_hit_surface(s, local, h);
     h->n = dr_mat_normal(in->inv, h->n);
     if (want_surface) dr_mat_point_error(in->m, h->p, h->perr, &h->p, &h->perr);
     if (h->instance == DURER_INVALID_ID) h->instance = id;
-    return 1;
 }
 
 void dr_hit_surface(const durer_scene *s, const dr_ray *r, dr_hit *h)

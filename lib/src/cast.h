@@ -21,6 +21,15 @@ int dr_object_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, doub
  * origin mapped past DBL_MAX): nothing is hit in that child.  out->oerr
  * bounds how far the mapped origin is from the exact one. */
 int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double *scale);
+/* The same, reusing the mapped origin (and its bound) of `before`, mapped
+ * into before_out already, when r's origin and bound are the same (a
+ * camera's rays): the same bits, without mapping them again. */
+int dr_instance_ray_after(const dr_instance *in, const dr_ray *r, const dr_ray *before, const dr_ray *before_out,
+                          dr_ray *out, double *scale);
+/* A hit of instance id's child along local (with the child's t, which is
+ * the parent's) mapped out of the instance: the surface point (when
+ * want_surface), the normal, the instance id. */
+void dr_instance_hit_out(const durer_scene *s, uint32_t id, const dr_ray *local, dr_hit *h, int want_surface);
 
 /* durer_cast's checks of a ray (DURER_OK or the error) and its output of a
  * hit, shared with bundles. */

@@ -7,6 +7,7 @@
 #include "cast.h"
 #include "scene.h"
 #include "accel/bvh/box_ray.h"
+#include "accel/bvh/bvh.h"
 
 static durer_status none_build(durer_scene *s, dr_group *g)
 {
@@ -162,14 +163,75 @@ static int slab_bundle_misses(const slab_bundle *b, const durer_box *box, double
     return !(lo <= hi);
 }
 
-void dr_none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray *r, const double *tmin, double *tmax,
-                    dr_hit *h, int *found)
+/* Instances within instances that a bundle follows into; deeper ones go
+ * ray by ray (each level holds a bundle's rays and hits on the stack). */
+#define BUNDLE_DEPTH 3
+
+static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray *r, const double *tmin,
+                        double *tmax, dr_hit *h, int *found, int depth);
+
+/* Ray i took member m's hit tmp (none_intersect: later members must be
+ * strictly closer). */
+static void take(double *tmax, dr_hit *h, int *found, int i, const dr_hit *tmp)
+{
+    h[i] = *tmp;
+    tmax[i] = tmp->t;
+    found[i] = 1;
+}
+
+/* Instance member m for the rays of mask `rays`: instance_intersect's
+ * steps (cast.c) ray by ray, but the rays whose mapped direction needs no
+ * scaling (all, but for extreme matrices) go on through the child as one
+ * bundle, and rays that share an origin (a camera's) map it once. */
+static void instance_bundle(const durer_scene *s, const durer_member *m, const dr_ray *r, const double *tmin,
+                            double *tmax, dr_hit *h, int *found, uint64_t rays, int depth)
+{
+    const dr_instance *in = &s->instances[m->id];
+    dr_ray local[DR_BUNDLE_MAX];
+    dr_hit tmp[DR_BUNDLE_MAX];
+    double lmin[DR_BUNDLE_MAX], lmax[DR_BUNDLE_MAX];
+    int lfound[DR_BUNDLE_MAX], ray[DR_BUNDLE_MAX], k = 0, j, last = -1;
+    while (rays) {
+        int i = dr_lowest_bit64(rays);
+        double pow2;
+        rays &= rays - 1;
+        if (!dr_instance_ray_after(in, &r[i], last < 0 ? NULL : &r[last], last < 0 ? NULL : &local[k - 1], &local[k],
+                                   &pow2))
+            continue; /* nothing is hit in that child */
+        if (pow2 != 1) {
+            dr_hit one = h[i];
+            if (dr_member_intersect(s, m, &r[i], tmin[i], tmax[i], &one, 0)) take(tmax, h, found, i, &one);
+            continue;
+        }
+        tmp[k] = h[i];
+        lmin[k] = tmin[i];
+        lmax[k] = tmax[i];
+        ray[k] = last = i;
+        k++;
+    }
+    if (k > 1 && in->child != DURER_ROOT_GROUP && s->groups[in->child].accel_kind == DURER_ACCEL_NONE)
+        none_bundle(s, &s->groups[in->child], k, local, lmin, lmax, tmp, lfound, depth + 1);
+    else
+        for (j = 0; j < k; j++) lfound[j] = dr_group_intersect(s, in->child, &local[j], lmin[j], lmax[j], &tmp[j], 0);
+    for (j = 0; j < k; j++)
+        if (lfound[j]) {
+            dr_instance_hit_out(s, m->id, &local[j], &tmp[j], 1);
+            take(tmax, h, found, ray[j], &tmp[j]);
+        }
+}
+
+static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray *r, const double *tmin,
+                        double *tmax, dr_hit *h, int *found, int depth)
 {
     dr_slab_ray sr[DR_BUNDLE_MAX];
     slab_bundle b;
     size_t k;
     double lo = INFINITY, hi = -INFINITY;
     int i, ready = 0, bounded = 0;
+    /* bundles through instances: not under option 2, whose child t is scaled */
+    int into_instances =
+        depth < BUNDLE_DEPTH &&
+        DR_METHOD(s->methods.transform, DURER_TRANSFORM_UNNORMALIZED) != DURER_TRANSFORM_NORMALIZED;
     for (i = 0; i < n; i++) {
         found[i] = 0;
         lo = min2(lo, tmin[i]);
@@ -177,6 +239,7 @@ void dr_none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray
     for (k = 0; k < g->count; k++) {
         const durer_member *m = &g->members[k];
         int boxed = !culls_itself(s, m);
+        uint64_t rays = 0;
         if (boxed) {
             if (!bounded) slab_bundle_setup(&b, r, n, g->magnitude);
             bounded = 1;
@@ -186,17 +249,26 @@ void dr_none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray
                 for (i = 0; i < n; i++) dr_slab_ray_setup(&sr[i], &r[i], g->magnitude);
             ready = 1;
         }
-        for (i = 0; i < n; i++) { /* none_intersect's steps, ray by ray */
+        for (i = 0; i < n; i++) /* none_intersect's steps, ray by ray */
+            if (!boxed || dr_slab_meets(&sr[i], &g->member_bounds[k], tmin[i], tmax[i])) rays |= (uint64_t)1 << i;
+        if (m->kind == DURER_MEMBER_INSTANCE && into_instances) {
+            instance_bundle(s, m, r, tmin, tmax, h, found, rays, depth);
+            continue;
+        }
+        while (rays) {
             dr_hit tmp;
-            if (boxed && !dr_slab_meets(&sr[i], &g->member_bounds[k], tmin[i], tmax[i])) continue;
+            i = dr_lowest_bit64(rays);
+            rays &= rays - 1;
             tmp = h[i];
-            if (dr_member_intersect(s, m, &r[i], tmin[i], tmax[i], &tmp, 0)) {
-                h[i] = tmp;
-                tmax[i] = tmp.t;
-                found[i] = 1;
-            }
+            if (dr_member_intersect(s, m, &r[i], tmin[i], tmax[i], &tmp, 0)) take(tmax, h, found, i, &tmp);
         }
     }
+}
+
+void dr_none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray *r, const double *tmin, double *tmax,
+                    dr_hit *h, int *found)
+{
+    none_bundle(s, g, n, r, tmin, tmax, h, found, 0);
 }
 
 static void none_release(durer_scene *s, dr_group *g)
