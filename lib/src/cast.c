@@ -13,6 +13,7 @@
 #include "world.h"
 
 #include <float.h>
+#include <string.h>
 
 void dr_ray_setup(dr_ray *r, durer_vec3 o, durer_vec3 d)
 {
@@ -73,27 +74,47 @@ int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double 
     return dr_instance_ray_after(in, r, NULL, NULL, out, scale);
 }
 
+/* The same bits (a zero's sign matters: 1/d is then +-inf). */
+static int same_bits3(durer_vec3 a, durer_vec3 b) { return memcmp(&a, &b, sizeof a) == 0; }
+
+void dr_ray_setup_after(dr_ray *r, durer_vec3 o, durer_vec3 d, const dr_ray *before)
+{
+    if (!before || !same_bits3(before->d, d)) {
+        dr_ray_setup(r, o, d);
+        return;
+    }
+    *r = *before; /* all but o and oerr depend on d alone */
+    r->o = o;
+    r->oerr = dr_v3(0, 0, 0);
+}
+
 int dr_instance_ray_after(const dr_instance *in, const dr_ray *r, const dr_ray *before, const dr_ray *before_out,
                           dr_ray *out, double *scale)
 {
-    int known = before && before->o.x == r->o.x && before->o.y == r->o.y && before->o.z == r->o.z &&
-                before->oerr.x == r->oerr.x && before->oerr.y == r->oerr.y && before->oerr.z == r->oerr.z;
-    durer_vec3 o = known ? before_out->o : dr_mat_point(in->inv, r->o), d = dr_mat_vector(in->inv, r->d);
+    int same_o = before && same_bits3(before->o, r->o) && same_bits3(before->oerr, r->oerr);
+    int same_d = before && same_bits3(before->d, r->d);
+    durer_vec3 o = same_o ? before_out->o : dr_mat_point(in->inv, r->o), d;
     /* Sums of quarters: finite exactly when every component is (NaN and
      * infinity carry through), one test each on the common path. */
-    double osum = 0.25 * fabs(o.x) + 0.25 * fabs(o.y) + 0.25 * fabs(o.z);
-    double dsum = 0.25 * fabs(d.x) + 0.25 * fabs(d.y) + 0.25 * fabs(d.z);
+    double osum = 0.25 * fabs(o.x) + 0.25 * fabs(o.y) + 0.25 * fabs(o.z), dsum;
     *scale = 1;
     if (!(osum < INFINITY)) return 0;
-    if (!(dsum < INFINITY && dsum > 0)) {
-        /* o + t d = o + (t 2^e) (d 2^-e), and scaling by 2^-e is exact */
-        int e;
-        d = dr_mat_vector(in->inv, dr_unit_pow2(r->d, &e));
-        *scale = ldexp(1.0, e);
-        if (!dr_finite3(d) || (d.x == 0 && d.y == 0 && d.z == 0)) return 0;
+    if (same_d) {
+        *out = *before_out; /* its direction was mapped with scale 1 */
+        out->o = o;
+    } else {
+        d = dr_mat_vector(in->inv, r->d);
+        dsum = 0.25 * fabs(d.x) + 0.25 * fabs(d.y) + 0.25 * fabs(d.z);
+        if (!(dsum < INFINITY && dsum > 0)) {
+            /* o + t d = o + (t 2^e) (d 2^-e), and scaling by 2^-e is exact */
+            int e;
+            d = dr_mat_vector(in->inv, dr_unit_pow2(r->d, &e));
+            *scale = ldexp(1.0, e);
+            if (!dr_finite3(d) || (d.x == 0 && d.y == 0 && d.z == 0)) return 0;
+        }
+        dr_ray_setup(out, o, d);
     }
-    dr_ray_setup(out, o, d);
-    out->oerr = known ? before_out->oerr : mapped_origin_error(in, r, o);
+    out->oerr = same_o ? before_out->oerr : mapped_origin_error(in, r, o);
     return 1;
 }
 

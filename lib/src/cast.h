@@ -21,9 +21,14 @@ int dr_object_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, doub
  * origin mapped past DBL_MAX): nothing is hit in that child.  out->oerr
  * bounds how far the mapped origin is from the exact one. */
 int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double *scale);
-/* The same, reusing the mapped origin (and its bound) of `before`, mapped
- * into before_out already, when r's origin and bound are the same (a
- * camera's rays): the same bits, without mapping them again. */
+/* The same, reusing what r shares with `before`, mapped into before_out
+ * already with *scale 1: the mapped origin (and its bound) when r's
+ * origin and bound have the same bits (a perspective camera's rays), the
+ * mapped direction and its set-up when r's direction has (an orthographic
+ * camera's).  The very same bits, computed once. */
+/* dr_ray_setup, copying what depends on the direction alone from `before`
+ * (NULL: none) when d has the same bits as its direction. */
+void dr_ray_setup_after(dr_ray *r, durer_vec3 o, durer_vec3 d, const dr_ray *before);
 int dr_instance_ray_after(const dr_instance *in, const dr_ray *r, const dr_ray *before, const dr_ray *before_out,
                           dr_ray *out, double *scale);
 /* A hit of instance id's child along local (with the child's t, which is

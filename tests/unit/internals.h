@@ -1,8 +1,8 @@
 /* internals.h -- the one door through which unit tests reach the library's
  * internals (lib/src, on the include path of the unit tests): CSG spans,
  * the slab test's error bound, the grid's cell layout, the BVH's nodes, the checked
- * allocation of arrays and which features the build holds, which the public
- * API does not show.  Everything else is tested through durer.h alone. */
+ * allocation of arrays and which features the build holds, the ray set-up's
+ * reuse across a bundle (cast.h), which the public API does not show.  Everything else is tested through durer.h alone. */
 #ifndef DURER_TEST_INTERNALS_H
 #define DURER_TEST_INTERNALS_H
 
@@ -10,6 +10,7 @@
 #include "accel/grid/grid.h"
 #include "accel/slab.h"
 #include "bounds.h"
+#include "cast.h"
 #include "feature_set.h"
 #include "matrix.h"
 #include "memory.h"

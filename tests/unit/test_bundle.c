@@ -7,6 +7,7 @@
  * orthographic camera (origins differ), clipped t ranges and tmin < 0
  * (which falls back), and image sizes that leave partial blocks. */
 #include "accel_scenes.h"
+#include "internals.h"
 
 #include <string.h>
 
@@ -170,6 +171,23 @@ static void test_unstructured_root_matches(void **state)
     }
 }
 
+/* A bundle's rays reuse the set-up of the ray before when the direction
+ * is the same, to the bit: a zero of the other sign is another direction
+ * (1/d is -inf, not +inf). */
+static void test_setup_reuse_keeps_zero_signs(void **state)
+{
+    dr_ray a, b;
+    (void)state;
+    dr_ray_setup(&a, tv3(1, 2, 3), tv3(0.0, 0.6, -0.8));
+    dr_ray_setup_after(&b, tv3(4, 5, 6), tv3(0.0, 0.6, -0.8), &a);
+    assert_true(b.o.x == 4 && b.o.y == 5 && b.o.z == 6 && b.oerr.x == 0 && b.oerr.y == 0 && b.oerr.z == 0);
+    assert_true(b.inv_d.x == INFINITY && b.inv_d.y == 1 / 0.6 && b.inv_d.z == 1 / -0.8 && b.kz == 2);
+    dr_ray_setup_after(&b, tv3(4, 5, 6), tv3(-0.0, 0.6, -0.8), &a);
+    assert_true(b.inv_d.x == -INFINITY);
+    dr_ray_setup_after(&b, tv3(4, 5, 6), tv3(0.6, 0.0, -0.8), &a);
+    assert_true(b.inv_d.x == 1 / 0.6 && b.inv_d.y == INFINITY);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -177,6 +195,7 @@ int main(void)
         cmocka_unit_test(test_orthographic_and_clipped_match),
         cmocka_unit_test(test_bunny_views_match),
         cmocka_unit_test(test_unstructured_root_matches),
+        cmocka_unit_test(test_setup_reuse_keeps_zero_signs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -321,7 +321,7 @@ static int cast_group(const durer_scene *s, const dr_group *g, const durer_ray *
     if (n < 1 || n > N) return 0;
     for (i = 0; i < n; i++) {
         if (dr_ray_problem(s, &rays[i]) != DURER_OK) return 0;
-        dr_ray_setup(&r[i], rays[i].origin, rays[i].direction);
+        dr_ray_setup_after(&r[i], rays[i].origin, rays[i].direction, i ? &r[i - 1] : NULL);
         h[i].u = h[i].v = 0;
         h[i].prim = 0;
         tmin[i] = rays[i].tmin;
