@@ -45,20 +45,34 @@ durer_status dr_camera_frame_init(dr_camera_frame *f, const durer_camera *c, int
     return DURER_OK;
 }
 
-void dr_camera_frame_ray(const dr_camera_frame *f, double px, double py, durer_ray *ray)
+/* The ray through u right and v up of the centre (up_v = up scaled by v). */
+static void frame_ray(const dr_camera_frame *f, double u, durer_vec3 up_v, durer_ray *ray)
 {
-    double x = (2 * px * f->inv_w - 1) * f->half_w; /* -half_w at the left edge */
-    double y = (1 - 2 * py * f->inv_h) * f->half_h; /* +half_h at the top edge */
     if (f->kind == DURER_CAMERA_PERSPECTIVE) {
         ray->origin = f->eye;
-        ray->direction = dr_normalize(dr_add(f->w, dr_add(dr_scale(f->right, x), dr_scale(f->up, y))));
+        ray->direction = dr_normalize(dr_add(f->w, dr_add(dr_scale(f->right, u), up_v)));
         ray->tmin = 0;
     } else {
-        ray->origin = dr_add(f->eye, dr_add(dr_scale(f->right, x), dr_scale(f->up, y)));
+        ray->origin = dr_add(f->eye, dr_add(dr_scale(f->right, u), up_v));
         ray->direction = f->w;
         ray->tmin = -INFINITY;
     }
     ray->tmax = INFINITY;
+}
+
+static double frame_u(const dr_camera_frame *f, double px) { return (2 * px * f->inv_w - 1) * f->half_w; } /* -half_w at the left edge */
+static double frame_v(const dr_camera_frame *f, double py) { return (1 - 2 * py * f->inv_h) * f->half_h; } /* +half_h at the top edge */
+
+void dr_camera_frame_ray(const dr_camera_frame *f, double px, double py, durer_ray *ray)
+{
+    frame_ray(f, frame_u(f, px), dr_scale(f->up, frame_v(f, py)), ray);
+}
+
+void dr_camera_frame_row(const dr_camera_frame *f, int x0, int n, int y, durer_ray *rays)
+{
+    durer_vec3 up_v = dr_scale(f->up, frame_v(f, y + 0.5)); /* once for the row */
+    int k;
+    for (k = 0; k < n; k++) frame_ray(f, frame_u(f, (x0 + k) + 0.5), up_v, &rays[k]);
 }
 
 durer_status durer_camera_ray(const durer_camera *c, int width, int height, double px, double py, durer_ray *ray)

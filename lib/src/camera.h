@@ -16,4 +16,6 @@ typedef struct dr_camera_frame {
 } dr_camera_frame;
 durer_status dr_camera_frame_init(dr_camera_frame *f, const durer_camera *c, int width, int height);
 void dr_camera_frame_ray(const dr_camera_frame *f, double px, double py, durer_ray *ray);
+/* The centre rays of pixels x0 .. x0 + n - 1 of row y, as dr_camera_frame_ray's. */
+void dr_camera_frame_row(const dr_camera_frame *f, int x0, int n, int y, durer_ray *rays);
 #endif

@@ -37,11 +37,17 @@ static uint64_t mix64(uint64_t *state)
 }
 static double uniform01(uint64_t *state) { return (double)(mix64(state) >> 11) * (1.0 / 9007199254740992.0); }
 
+/* The options' t range on a camera ray. */
+static void clip_ray(const render_job *j, durer_ray *r)
+{
+    if (!isnan(j->tmin)) r->tmin = j->tmin;
+    r->tmax = j->tmax;
+}
+
 static void camera_ray(const render_job *j, double px, double py, durer_ray *r)
 {
     dr_camera_frame_ray(&j->frame, px, py, r);
-    if (!isnan(j->tmin)) r->tmin = j->tmin;
-    r->tmax = j->tmax;
+    clip_ray(j, r);
 }
 
 static durer_color sample(const render_job *j, const durer_ray *r)
@@ -51,32 +57,32 @@ static durer_color sample(const render_job *j, const durer_ray *r)
     return j->s->background;
 }
 
-/* Pixel (x, y), whose centre ray r was cast already (hit h when `hit`). */
-static void render_pixel(const render_job *j, int x, int y, durer_ray r, const durer_hit *hp, int hit)
+/* Pixel (x, y), whose centre ray was cast already (hit h when `hit`). */
+static void render_pixel(const render_job *j, int x, int y, const durer_ray *centre, const durer_hit *h, int hit)
 {
     const durer_framebuffer *fb = j->fb;
     size_t idx = (size_t)(y - j->y0) * (size_t)(j->x1 - j->x0) + (size_t)(x - j->x0);
-    size_t absolute = (size_t)y * (size_t)fb->width + (size_t)x; /* keys the jitter stream */
-    const durer_hit h = *hp;
-    if (fb->depth) fb->depth[idx] = hit ? h.t : INFINITY;
-    if (fb->object_id) fb->object_id[idx] = hit ? h.object_id : DURER_INVALID_ID;
+    if (fb->depth) fb->depth[idx] = hit ? h->t : INFINITY;
+    if (fb->object_id) fb->object_id[idx] = hit ? h->object_id : DURER_INVALID_ID;
     if (fb->normal) {
-        fb->normal[3 * idx] = hit ? h.normal.x : 0;
-        fb->normal[3 * idx + 1] = hit ? h.normal.y : 0;
-        fb->normal[3 * idx + 2] = hit ? h.normal.z : 0;
+        fb->normal[3 * idx] = hit ? h->normal.x : 0;
+        fb->normal[3 * idx + 1] = hit ? h->normal.y : 0;
+        fb->normal[3 * idx + 2] = hit ? h->normal.z : 0;
     }
     if (fb->position) {
-        fb->position[3 * idx] = hit ? h.point.x : 0;
-        fb->position[3 * idx + 1] = hit ? h.point.y : 0;
-        fb->position[3 * idx + 2] = hit ? h.point.z : 0;
+        fb->position[3 * idx] = hit ? h->point.x : 0;
+        fb->position[3 * idx + 1] = hit ? h->point.y : 0;
+        fb->position[3 * idx + 2] = hit ? h->point.z : 0;
     }
     if (fb->color) {
         durer_color c = {0, 0, 0};
         int n = j->opt->samples, a, b;
         if (n == 1 && !j->opt->jitter) {
-            c = hit ? dr_shade(j->s, &r, &h, j->opt->shadows) : j->s->background;
+            c = hit ? dr_shade(j->s, centre, h, j->opt->shadows) : j->s->background;
         } else {
+            size_t absolute = (size_t)y * (size_t)fb->width + (size_t)x; /* keys the jitter stream */
             uint64_t state = ((uint64_t)j->opt->seed << 32) ^ (uint64_t)absolute;
+            durer_ray r;
             mix64(&state);
             for (b = 0; b < n; b++)
                 for (a = 0; a < n; a++) {
@@ -126,13 +132,16 @@ static void render_tile(void *ctx, int task)
             durer_ray rays[BLOCK * BLOCK];
             durer_hit hits[BLOCK * BLOCK];
             int results[BLOCK * BLOCK], n = 0;
-            for (y = max_int(by, y0); y < by + BLOCK && y < y1; y++)
-                for (x = max_int(bx, x0); x < bx + BLOCK && x < x1; x++) camera_ray(j, x + 0.5, y + 0.5, &rays[n++]);
+            int xa = max_int(bx, x0), xb = min_int(bx + BLOCK, x1), k;
+            for (y = max_int(by, y0); y < by + BLOCK && y < y1; y++) {
+                dr_camera_frame_row(&j->frame, xa, xb - xa, y, rays + n);
+                for (k = n; k < n + xb - xa; k++) clip_ray(j, &rays[k]);
+                n += xb - xa;
+            }
             dr_cast_bundle(j->s, rays, n, hits, results, j->opt->shadows);
             n = 0;
             for (y = max_int(by, y0); y < by + BLOCK && y < y1; y++)
-                for (x = max_int(bx, x0); x < bx + BLOCK && x < x1; x++, n++)
-                    render_pixel(j, x, y, rays[n], &hits[n], results[n] == DURER_HIT);
+                for (x = xa; x < xb; x++, n++) render_pixel(j, x, y, &rays[n], &hits[n], results[n] == DURER_HIT);
         }
 }
 
