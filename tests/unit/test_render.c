@@ -2,6 +2,8 @@
  * supersampling, shadows, checkers, and determinism across threads. */
 #include "testutil.h"
 
+#define SCENES DURER_SOURCE_DIR "/scenes"
+
 #include <stdlib.h>
 
 static durer_camera ortho(durer_vec3 at, double size)
@@ -687,10 +689,72 @@ static void test_region_bounds(void **state)
     durer_scene_free(s);
 }
 
+/* An allocator that counts the calls that take memory. */
+typedef struct counted {
+    int takes;
+} counted;
+static void *counted_alloc(void *user, size_t size)
+{
+    ((counted *)user)->takes++;
+    return malloc(size);
+}
+static void *counted_realloc(void *user, void *p, size_t old_size, size_t new_size)
+{
+    (void)old_size;
+    ((counted *)user)->takes++;
+    return realloc(p, new_size);
+}
+static void counted_free(void *user, void *p, size_t size)
+{
+    (void)user;
+    (void)size;
+    free(p);
+}
+
+/* Casts allocate nothing: no call of the scene's allocator from the first
+ * pixel to the last, with shadows and supersamples, on scenes of CSG
+ * (nested, several spans per ray), instances of instances and meshes. */
+static void test_render_allocates_nothing(void **state)
+{
+    static const char *const files[] = {"csg_nested.txt", "csg_union.txt", "csg_mesh_bite.txt",
+                                        "transform_nested.txt", "mesh_instanced.txt", "demo.txt"};
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof files / sizeof files[0]; i++) {
+        char path[1024];
+        counted c = {0};
+        durer_allocator a = {counted_alloc, counted_realloc, counted_free, NULL};
+        durer_scene *s = NULL;
+        durer_camera cam;
+        durer_framebuffer fb;
+        durer_render_options o;
+        float color[3 * 24 * 20];
+        a.user = &c;
+        snprintf(path, sizeof path, "%s/%s", SCENES, files[i]);
+        assert_int_equal(durer_scene_create_with(&a, &s), DURER_OK);
+        assert_int_equal(durer_scene_load(s, test_data(path)), DURER_OK);
+        assert_int_equal(durer_scene_commit(s), DURER_OK);
+        assert_int_equal(durer_scene_get_camera(s, &cam), DURER_OK);
+        memset(&fb, 0, sizeof fb);
+        fb.width = 24;
+        fb.height = 20;
+        fb.color = color;
+        durer_render_options_default(&o);
+        o.threads = 1;
+        o.shadows = 1;
+        o.samples = 2;
+        c.takes = 0;
+        assert_int_equal(durer_render(s, &cam, &o, &fb), DURER_OK);
+        if (c.takes) fail_msg("%s: %d allocations during the render", files[i], c.takes);
+        durer_scene_free(s);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_phong_directional),
+        cmocka_unit_test(test_render_allocates_nothing),
         cmocka_unit_test(test_phong_point_light),
         cmocka_unit_test(test_back_faces),
         cmocka_unit_test(test_supersampling),
