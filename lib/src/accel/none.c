@@ -163,6 +163,26 @@ static int slab_bundle_misses(const slab_bundle *b, const durer_box *box, double
     return !(lo <= hi);
 }
 
+/* 1 when every ray of the bundle surely meets the box within its own
+ * [tmin, tmax] (within [lo, hi], their greatest tmin and least tmax): the
+ * upper bounds of the near values and the lower bounds of the far values
+ * leave it non-empty, so no ray's own test would cull the box.  (A test
+ * that said so wrongly would cost kernel calls, not answers: the box test
+ * only ever culls what the kernels would not hit.) */
+static int slab_bundle_meets_all(const slab_bundle *b, const durer_box *box, double lo, double hi)
+{
+    const double *v = (const double *)(const void *)box;
+    int k;
+    for (k = 0; k < 3; k++) {
+        double a = greatest_product(v[b->near[k]] - b->on_hi[k], v[b->near[k]] - b->on_lo[k], b->inv_lo[k], b->inv_hi[k]);
+        double c = least_product(v[b->far[k]] - b->of_hi[k], v[b->far[k]] - b->of_lo[k], b->inv_lo[k], b->inv_hi[k]);
+        if (isnan(a) || isnan(c)) return 0;
+        lo = max2(lo, a - DR_SLAB_TINY);
+        hi = min2(hi, c + DR_SLAB_TINY);
+    }
+    return lo <= hi;
+}
+
 /* Instances within instances that a bundle follows into; deeper ones go
  * ray by ray (each level holds a bundle's rays and hits on the stack). */
 #define BUNDLE_DEPTH 3
@@ -226,7 +246,7 @@ static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr
     dr_slab_ray sr[DR_BUNDLE_MAX];
     slab_bundle b;
     size_t k;
-    double lo = INFINITY, hi = -INFINITY;
+    double lo = INFINITY, hi = -INFINITY, tmin_hi = -INFINITY, tmax_lo;
     int i, ready = 0, bounded = 0;
     /* bundles through instances: not under option 2, whose child t is scaled */
     int into_instances =
@@ -235,22 +255,27 @@ static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr
     for (i = 0; i < n; i++) {
         found[i] = 0;
         lo = min2(lo, tmin[i]);
+        tmin_hi = max2(tmin_hi, tmin[i]);
     }
     for (k = 0; k < g->count; k++) {
         const durer_member *m = &g->members[k];
-        int boxed = !culls_itself(s, m);
+        int boxed = !culls_itself(s, m), all = !boxed;
         uint64_t rays = 0;
         if (boxed) {
             if (!bounded) slab_bundle_setup(&b, r, n, g->magnitude);
             bounded = 1;
-            for (hi = -INFINITY, i = 0; i < n; i++) hi = max2(hi, tmax[i]);
+            for (hi = -INFINITY, tmax_lo = INFINITY, i = 0; i < n; i++) {
+                hi = max2(hi, tmax[i]);
+                tmax_lo = min2(tmax_lo, tmax[i]);
+            }
             if (b.usable && slab_bundle_misses(&b, &g->member_bounds[k], lo, hi)) continue;
-            if (!ready)
+            all = b.usable && slab_bundle_meets_all(&b, &g->member_bounds[k], tmin_hi, tmax_lo);
+            if (!all && !ready)
                 for (i = 0; i < n; i++) dr_slab_ray_setup(&sr[i], &r[i], g->magnitude);
-            ready = 1;
+            ready |= !all;
         }
         for (i = 0; i < n; i++) /* none_intersect's steps, ray by ray */
-            if (!boxed || dr_slab_meets(&sr[i], &g->member_bounds[k], tmin[i], tmax[i])) rays |= (uint64_t)1 << i;
+            if (all || dr_slab_meets(&sr[i], &g->member_bounds[k], tmin[i], tmax[i])) rays |= (uint64_t)1 << i;
         if (m->kind == DURER_MEMBER_INSTANCE && into_instances) {
             instance_bundle(s, m, r, tmin, tmax, h, found, rays, depth);
             continue;
