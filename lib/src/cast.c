@@ -229,7 +229,12 @@ int dr_ray_problem(const durer_scene *s, const durer_ray *ray)
 {
     if (!s || !ray) return DURER_ERROR_INVALID_ARGUMENT;
     if (!s->committed) return DURER_ERROR_NOT_COMMITTED;
-    if (!dr_finite3(ray->origin) || !dr_finite3(ray->direction)) return DURER_ERROR_INVALID_ARGUMENT;
+    /* x - x is 0 for every finite x and NaN for the rest: one test for six */
+    if ((ray->origin.x - ray->origin.x) + (ray->origin.y - ray->origin.y) + (ray->origin.z - ray->origin.z) +
+            (ray->direction.x - ray->direction.x) + (ray->direction.y - ray->direction.y) +
+            (ray->direction.z - ray->direction.z) !=
+        0)
+        return DURER_ERROR_INVALID_ARGUMENT;
     if (ray->direction.x == 0 && ray->direction.y == 0 && ray->direction.z == 0) return DURER_ERROR_INVALID_ARGUMENT;
     if (isnan(ray->tmin) || isnan(ray->tmax) || ray->tmin > ray->tmax) return DURER_ERROR_INVALID_ARGUMENT;
     return DURER_OK;
