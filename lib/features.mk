@@ -20,7 +20,7 @@ FEATURE_SRC_float   := lib/src/shapes/sphere_float.c lib/src/shapes/triangle_flo
 FEATURE_SRC_methods := lib/src/world.c lib/src/shapes/quadric.c lib/src/shapes/parallelepiped.c
 FEATURE_SRC_parser  := $(wildcard lib/src/parse/*.c)
 FEATURE_SRC_render  := lib/src/render.c lib/src/shade.c lib/src/camera.c lib/src/lights.c \
-                       lib/src/accel/bundle.c lib/src/stream.c
+                       lib/src/accel/bundle.c lib/src/accel/bundle_none.c lib/src/stream.c
 FEATURE_SRC_sphere  := lib/src/shapes/sphere.c
 FEATURE_SRC_plane   := lib/src/shapes/plane.c
 FEATURE_SRC_box     := lib/src/shapes/box.c

@@ -52,7 +52,7 @@ void dr_hit_surface(const durer_scene *s, const dr_ray *r, dr_hit *h);
 #define DR_BUNDLE_MAX 64
 void dr_cast_bundle(const durer_scene *s, const durer_ray *rays, int n, durer_hit *hits, int *results, int with_error);
 /* n <= DR_BUNDLE_MAX rays r in one space through group g with no
- * structure (none.c), closest hits: found[i] and h[i] are those of
+ * structure (accel/bundle_none.c), closest hits: found[i] and h[i] are those of
  * dr_group_intersect on ray i alone (tmax[i] becomes its hit's t), but a
  * member whose box no ray meets is culled once for the whole bundle. */
 void dr_none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray *r, const double *tmin, double *tmax,

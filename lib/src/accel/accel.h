@@ -34,6 +34,9 @@ typedef struct dr_mesh_accel_ops {
 /* The group levels: a loop over the members (none.c), any index over them
  * (group.c). */
 extern const dr_accel_ops dr_accel_none_ops, dr_accel_index_ops;
+/* 1 when member m tests its own bounds (a mesh with a structure), so that
+ * the loop over members (none.c, bundle_none.c) tests no box for it. */
+int dr_none_culls_itself(const durer_scene *s, const durer_member *m);
 /* The mesh levels: any index over the triangles (mesh.c), and the BVH's
  * own, with the watertight test inlined in its leaves (bvh/mesh.c). */
 extern const dr_mesh_accel_ops dr_mesh_index_ops, dr_mesh_bvh_ops;

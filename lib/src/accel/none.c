@@ -7,7 +7,6 @@
 #include "cast.h"
 #include "scene.h"
 #include "accel/bvh/box_ray.h"
-#include "accel/bvh/bvh.h"
 
 static durer_status none_build(durer_scene *s, dr_group *g)
 {
@@ -18,7 +17,7 @@ static durer_status none_build(durer_scene *s, dr_group *g)
 
 /* A mesh with a structure of its own tests its bounds first, more cheaply
  * and conservatively (dr_mesh_accel_intersect): no second box test. */
-static int culls_itself(const durer_scene *s, const durer_member *m)
+int dr_none_culls_itself(const durer_scene *s, const durer_member *m)
 {
     return m->kind == DURER_MEMBER_OBJECT && s->objects[m->id].type == DURER_OBJECT_MESH &&
            s->objects[m->id].u.mesh.accel != NULL;
@@ -32,7 +31,7 @@ static int none_intersect(const durer_scene *s, const dr_group *g, const dr_ray 
     int found = 0, ready = 0;
     for (k = 0; k < g->count; k++) {
         dr_hit tmp;
-        if (!culls_itself(s, &g->members[k])) {
+        if (!dr_none_culls_itself(s, &g->members[k])) {
             if (!ready) dr_slab_ray_setup(&sr, r, g->magnitude); /* not for a lone mesh */
             ready = 1;
             if (!dr_slab_meets(&sr, &g->member_bounds[k], tmin, tmax)) continue;
@@ -46,254 +45,6 @@ static int none_intersect(const durer_scene *s, const dr_group *g, const dr_ray 
         }
     }
     return found;
-}
-
-/* ------------------------------------------------------------- bundles */
-
-/* Bounds, per axis, of a bundle's slab values (dr_slab_ray_setup) over
- * its rays: the near- and far-plane origins o +- slack and 1/d.  They are
- * made from the rays' own o, slack and 1/d with the set-up's operations,
- * and rounding is monotone, so every ray's values lie within them; and a
- * box's near value (b - on) 1/d - tiny of every ray is at least the least
- * of the four products of the bounds of b - on and of 1/d (less tiny), its
- * far value at most the greatest.  When even those leave [least tmin,
- * greatest tmax] empty, every ray's own test (dr_slab_meets) culls the
- * box, so the rays' own set-ups wait until some box is not culled. */
-typedef struct slab_bundle {
-    size_t near[3], far[3]; /* shared by every ray, or `usable` is 0 */
-    double on_lo[3], on_hi[3], of_lo[3], of_hi[3], inv_lo[3], inv_hi[3];
-    int usable;
-} slab_bundle;
-
-static double min2(double a, double b) { return a < b ? a : b; }
-static double max2(double a, double b) { return a > b ? a : b; }
-
-/* The slack dr_slab_ray_setup gives ray r, by the same operations. */
-static double slab_slack(const dr_ray *r, double magnitude)
-{
-    double ax = fabs(r->o.x), ay = fabs(r->o.y), az = fabs(r->o.z), om = ax > ay ? ax : ay;
-    om = om > az ? om : az;
-    return DR_SLAB_SLACK * (om + magnitude) + DBL_MIN;
-}
-
-/* 1/d of a finite d is never 0 nor NaN; it is infinite for d = 0, and for
- * a subnormal d, whose slab the set-up makes NaN. */
-static int slab_bundle_axis_usable(const slab_bundle *b, const dr_ray *r, int n, int k)
-{
-    int i;
-    if ((b->inv_lo[k] < 0) != (b->inv_hi[k] < 0)) return 0;            /* signs unlike */
-    if (min2(fabs(b->inv_lo[k]), fabs(b->inv_hi[k])) < DBL_MIN) return 0; /* a NaN slab */
-    if (!isinf(b->inv_lo[k]) && !isinf(b->inv_hi[k])) return 1;
-    for (i = 0; i < n; i++) {
-        double inv = k == 0 ? r[i].inv_d.x : k == 1 ? r[i].inv_d.y : r[i].inv_d.z;
-        double d = k == 0 ? r[i].d.x : k == 1 ? r[i].d.y : r[i].d.z;
-        if (isinf(inv) && d != 0) return 0; /* a NaN slab */
-    }
-    return 1;
-}
-
-static void slab_bundle_setup(slab_bundle *b, const dr_ray *r, int n, double magnitude)
-{
-    double s_lo = INFINITY, s_hi = -INFINITY, o_lo[3], o_hi[3];
-    int i, k;
-    for (k = 0; k < 3; k++) {
-        o_lo[k] = b->inv_lo[k] = INFINITY;
-        o_hi[k] = b->inv_hi[k] = -INFINITY;
-    }
-    for (i = 0; i < n; i++) {
-        const double o[3] = {r[i].o.x, r[i].o.y, r[i].o.z}, inv[3] = {r[i].inv_d.x, r[i].inv_d.y, r[i].inv_d.z};
-        double sl = slab_slack(&r[i], magnitude);
-        s_lo = min2(s_lo, sl);
-        s_hi = max2(s_hi, sl);
-        for (k = 0; k < 3; k++) {
-            o_lo[k] = min2(o_lo[k], o[k]);
-            o_hi[k] = max2(o_hi[k], o[k]);
-            b->inv_lo[k] = min2(b->inv_lo[k], inv[k]);
-            b->inv_hi[k] = max2(b->inv_hi[k], inv[k]);
-        }
-    }
-    b->usable = 1;
-    for (k = 0; k < 3; k++) {
-        int neg = b->inv_hi[k] < 0;
-        if (!slab_bundle_axis_usable(b, r, n, k)) b->usable = 0;
-        b->near[k] = (size_t)k + 3 * (size_t)neg;
-        b->far[k] = (size_t)k + 3 - 3 * (size_t)neg;
-        /* on = o + slack toward the far side, of = o - it (o + -slack is o - slack exactly) */
-        if (neg) {
-            b->on_lo[k] = o_lo[k] - s_hi;
-            b->on_hi[k] = o_hi[k] - s_lo;
-            b->of_lo[k] = o_lo[k] + s_lo;
-            b->of_hi[k] = o_hi[k] + s_hi;
-        } else {
-            b->on_lo[k] = o_lo[k] + s_lo;
-            b->on_hi[k] = o_hi[k] + s_hi;
-            b->of_lo[k] = o_lo[k] - s_hi;
-            b->of_hi[k] = o_hi[k] - s_lo;
-        }
-    }
-}
-
-/* The least and the greatest of x y over x in [x0, x1], y in [y0, y1],
- * each product rounded; NaN when a product is. */
-static double least_product(double x0, double x1, double y0, double y1)
-{
-    double a = x0 * y0, b = x0 * y1, c = x1 * y0, d = x1 * y1;
-    if (isnan(a + b + c + d)) return NAN;
-    return min2(min2(a, b), min2(c, d));
-}
-static double greatest_product(double x0, double x1, double y0, double y1)
-{
-    double a = x0 * y0, b = x0 * y1, c = x1 * y0, d = x1 * y1;
-    if (isnan(a + b + c + d)) return NAN;
-    return max2(max2(a, b), max2(c, d));
-}
-
-/* 1 when every ray of the bundle surely misses the box within its own
- * [tmin, tmax] (within [lo, hi], their least and greatest). */
-static int slab_bundle_misses(const slab_bundle *b, const durer_box *box, double lo, double hi)
-{
-    const double *v = (const double *)(const void *)box;
-    int k;
-    for (k = 0; k < 3; k++) {
-        double a = least_product(v[b->near[k]] - b->on_hi[k], v[b->near[k]] - b->on_lo[k], b->inv_lo[k], b->inv_hi[k]);
-        double c = greatest_product(v[b->far[k]] - b->of_hi[k], v[b->far[k]] - b->of_lo[k], b->inv_lo[k], b->inv_hi[k]);
-        if (!isnan(a)) lo = max2(lo, a - DR_SLAB_TINY);
-        if (!isnan(c)) hi = min2(hi, c + DR_SLAB_TINY);
-    }
-    return !(lo <= hi);
-}
-
-/* 1 when every ray of the bundle surely meets the box within its own
- * [tmin, tmax] (within [lo, hi], their greatest tmin and least tmax): the
- * upper bounds of the near values and the lower bounds of the far values
- * leave it non-empty, so no ray's own test would cull the box.  (A test
- * that said so wrongly would cost kernel calls, not answers: the box test
- * only ever culls what the kernels would not hit.) */
-static int slab_bundle_meets_all(const slab_bundle *b, const durer_box *box, double lo, double hi)
-{
-    const double *v = (const double *)(const void *)box;
-    int k;
-    for (k = 0; k < 3; k++) {
-        double a = greatest_product(v[b->near[k]] - b->on_hi[k], v[b->near[k]] - b->on_lo[k], b->inv_lo[k], b->inv_hi[k]);
-        double c = least_product(v[b->far[k]] - b->of_hi[k], v[b->far[k]] - b->of_lo[k], b->inv_lo[k], b->inv_hi[k]);
-        if (isnan(a) || isnan(c)) return 0;
-        lo = max2(lo, a - DR_SLAB_TINY);
-        hi = min2(hi, c + DR_SLAB_TINY);
-    }
-    return lo <= hi;
-}
-
-/* Instances within instances that a bundle follows into; deeper ones go
- * ray by ray (each level holds a bundle's rays and hits on the stack). */
-#define BUNDLE_DEPTH 3
-
-static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray *r, const double *tmin,
-                        double *tmax, dr_hit *h, int *found, int depth);
-
-/* Ray i took member m's hit tmp (none_intersect: later members must be
- * strictly closer). */
-static void take(double *tmax, dr_hit *h, int *found, int i, const dr_hit *tmp)
-{
-    h[i] = *tmp;
-    tmax[i] = tmp->t;
-    found[i] = 1;
-}
-
-/* Instance member m for the rays of mask `rays`: instance_intersect's
- * steps (cast.c) ray by ray, but the rays whose mapped direction needs no
- * scaling (all, but for extreme matrices) go on through the child as one
- * bundle, and rays that share an origin (a camera's) map it once. */
-static void instance_bundle(const durer_scene *s, const durer_member *m, const dr_ray *r, const double *tmin,
-                            double *tmax, dr_hit *h, int *found, uint64_t rays, int depth)
-{
-    const dr_instance *in = &s->instances[m->id];
-    dr_ray local[DR_BUNDLE_MAX];
-    dr_hit tmp[DR_BUNDLE_MAX];
-    double lmin[DR_BUNDLE_MAX], lmax[DR_BUNDLE_MAX];
-    int lfound[DR_BUNDLE_MAX], ray[DR_BUNDLE_MAX], k = 0, j, last = -1;
-    while (rays) {
-        int i = dr_lowest_bit64(rays);
-        double pow2;
-        rays &= rays - 1;
-        if (!dr_instance_ray_after(in, &r[i], last < 0 ? NULL : &r[last], last < 0 ? NULL : &local[k - 1], &local[k],
-                                   &pow2))
-            continue; /* nothing is hit in that child */
-        if (pow2 != 1) {
-            dr_hit one = h[i];
-            if (dr_member_intersect(s, m, &r[i], tmin[i], tmax[i], &one, 0)) take(tmax, h, found, i, &one);
-            continue;
-        }
-        tmp[k] = h[i];
-        lmin[k] = tmin[i];
-        lmax[k] = tmax[i];
-        ray[k] = last = i;
-        k++;
-    }
-    if (k > 1 && in->child != DURER_ROOT_GROUP && s->groups[in->child].accel_kind == DURER_ACCEL_NONE)
-        none_bundle(s, &s->groups[in->child], k, local, lmin, lmax, tmp, lfound, depth + 1);
-    else
-        for (j = 0; j < k; j++) lfound[j] = dr_group_intersect(s, in->child, &local[j], lmin[j], lmax[j], &tmp[j], 0);
-    for (j = 0; j < k; j++)
-        if (lfound[j]) {
-            dr_instance_hit_out(s, m->id, &local[j], &tmp[j], 1);
-            take(tmax, h, found, ray[j], &tmp[j]);
-        }
-}
-
-static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray *r, const double *tmin,
-                        double *tmax, dr_hit *h, int *found, int depth)
-{
-    dr_slab_ray sr[DR_BUNDLE_MAX];
-    slab_bundle b;
-    size_t k;
-    double lo = INFINITY, hi = -INFINITY, tmin_hi = -INFINITY, tmax_lo;
-    int i, ready = 0, bounded = 0;
-    /* bundles through instances: not under option 2, whose child t is scaled */
-    int into_instances =
-        depth < BUNDLE_DEPTH &&
-        DR_METHOD(s->methods.transform, DURER_TRANSFORM_UNNORMALIZED) != DURER_TRANSFORM_NORMALIZED;
-    for (i = 0; i < n; i++) {
-        found[i] = 0;
-        lo = min2(lo, tmin[i]);
-        tmin_hi = max2(tmin_hi, tmin[i]);
-    }
-    for (k = 0; k < g->count; k++) {
-        const durer_member *m = &g->members[k];
-        int boxed = !culls_itself(s, m), all = !boxed;
-        uint64_t rays = 0;
-        if (boxed) {
-            if (!bounded) slab_bundle_setup(&b, r, n, g->magnitude);
-            bounded = 1;
-            for (hi = -INFINITY, tmax_lo = INFINITY, i = 0; i < n; i++) {
-                hi = max2(hi, tmax[i]);
-                tmax_lo = min2(tmax_lo, tmax[i]);
-            }
-            if (b.usable && slab_bundle_misses(&b, &g->member_bounds[k], lo, hi)) continue;
-            all = b.usable && slab_bundle_meets_all(&b, &g->member_bounds[k], tmin_hi, tmax_lo);
-            if (!all && !ready)
-                for (i = 0; i < n; i++) dr_slab_ray_setup(&sr[i], &r[i], g->magnitude);
-            ready |= !all;
-        }
-        for (i = 0; i < n; i++) /* none_intersect's steps, ray by ray */
-            if (all || dr_slab_meets(&sr[i], &g->member_bounds[k], tmin[i], tmax[i])) rays |= (uint64_t)1 << i;
-        if (m->kind == DURER_MEMBER_INSTANCE && into_instances) {
-            instance_bundle(s, m, r, tmin, tmax, h, found, rays, depth);
-            continue;
-        }
-        while (rays) {
-            dr_hit tmp;
-            i = dr_lowest_bit64(rays);
-            rays &= rays - 1;
-            tmp = h[i];
-            if (dr_member_intersect(s, m, &r[i], tmin[i], tmax[i], &tmp, 0)) take(tmax, h, found, i, &tmp);
-        }
-    }
-}
-
-void dr_none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray *r, const double *tmin, double *tmax,
-                    dr_hit *h, int *found)
-{
-    none_bundle(s, g, n, r, tmin, tmax, h, found, 0);
 }
 
 static void none_release(durer_scene *s, dr_group *g)
