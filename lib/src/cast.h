@@ -55,6 +55,14 @@ void dr_cast_bundle(const durer_scene *s, const durer_ray *rays, int n, durer_hi
  * structure (accel/bundle_none.c), closest hits: found[i] and h[i] are those of
  * dr_group_intersect on ray i alone (tmax[i] becomes its hit's t), but a
  * member whose box no ray meets is culled once for the whole bundle. */
+/* A mesh member of a loop over members (an object whose mesh has a BVH),
+ * for the rays of mask `rays` among r: each ray's dr_object_intersect
+ * within (tmin[i], tmax[i]), by one walk of the BVH for them all
+ * (accel/bundle.c); a ray that hits takes the hit in h[i] (tmax[i] its t,
+ * found[i] 1).  0, with nothing done, when they cannot form one bundle
+ * (fewer than 2, mixed signs, tmin < 0, ...). */
+int dr_mesh_bundle(const durer_scene *s, uint32_t id, uint64_t rays, const dr_ray *r, const double *tmin,
+                   double *tmax, dr_hit *h, int *found);
 void dr_none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray *r, const double *tmin, double *tmax,
                     dr_hit *h, int *found);
 #endif

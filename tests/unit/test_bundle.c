@@ -171,6 +171,38 @@ static void test_unstructured_root_matches(void **state)
     }
 }
 
+/* A root of few members (so no structure) whose meshes have BVHs, at the
+ * root and within instances: the bundles walk each mesh's BVH once for
+ * their rays (dr_mesh_bundle). */
+static void test_meshes_in_unstructured_root_match(void **state)
+{
+    durer_scene *s = durer_scene_create();
+    durer_camera c;
+    double m[16] = {0.8, -0.3, 0.1, 1.5, 0.3, 0.9, 0.2, -0.5, -0.1, -0.2, 1.1, 0.4, 0, 0, 0, 1};
+    uint32_t sub, id, mesh;
+    (void)state;
+    mesh = add_height_field(s, DURER_ROOT_GROUP, 16, 2, 0.3, 3);
+    assert_int_equal(durer_scene_add_sphere(s, DURER_ROOT_GROUP, tv3(1, 1, 0.8), 0.3, DURER_DEFAULT_MATERIAL, &id), 0);
+    assert_int_equal(durer_scene_add_group(s, &sub), 0);
+    add_height_field(s, sub, 10, 1, 0.5, 4);
+    assert_int_equal(durer_scene_add_sphere(s, sub, tv3(0.5, 0.5, 0.5), 0.2, DURER_DEFAULT_MATERIAL, &id), 0);
+    assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, sub, m, &id), 0);
+    m[3] = -0.5;
+    assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, sub, m, &id), 0);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    assert_int_equal(durer_scene_group_accel(s, DURER_ROOT_GROUP), DURER_ACCEL_NONE);
+    assert_int_equal(durer_scene_object_accel(s, mesh), DURER_ACCEL_BVH);
+    c = look(DURER_CAMERA_PERSPECTIVE, tv3(1, -2.5, 2.5), tv3(0, 1, -0.9), tv3(0, 0, 1));
+    assert_true(render_matches_cast(s, &c, 57, 47, NAN, INFINITY) > 400);
+    assert_true(render_matches_cast(s, &c, 57, 47, 3.3, 4.0) > 50); /* clipped: some rays lose their hit */
+    c = look(DURER_CAMERA_PERSPECTIVE, tv3(1, 1, 3), tv3(0.05, 0.02, -1), tv3(0, 1, 0));
+    assert_true(render_matches_cast(s, &c, 40, 40, NAN, INFINITY) > 500);
+    c = look(DURER_CAMERA_ORTHOGRAPHIC, tv3(1, 1, 3), tv3(0.1, 0.2, -1), tv3(0, 1, 0));
+    c.size = 3;
+    assert_true(render_matches_cast(s, &c, 40, 40, NAN, INFINITY) > 500);
+    durer_scene_free(s);
+}
+
 /* A bundle's rays reuse the set-up of the ray before when the direction
  * is the same, to the bit: a zero of the other sign is another direction
  * (1/d is -inf, not +inf). */
@@ -196,6 +228,7 @@ int main(void)
         cmocka_unit_test(test_bunny_views_match),
         cmocka_unit_test(test_unstructured_root_matches),
         cmocka_unit_test(test_setup_reuse_keeps_zero_signs),
+        cmocka_unit_test(test_meshes_in_unstructured_root_match),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

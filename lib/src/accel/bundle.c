@@ -262,6 +262,49 @@ static void walk(bundle *b)
     }
 }
 
+/* Rays r[0..n) against mesh o (with a BVH), each within its own (tmin[i],
+ * tmax[i]), as one bundle: b->best[i] is then what mesh_bvh_intersect's own
+ * walk leaves for ray i (a ray failing its bounds test hits nothing, as
+ * there); 0 (nothing done) if some ray cannot join the bundle. */
+static int walk_mesh(const durer_scene *s, const dr_object *o, int n, const dr_ray *const *r, const double *tmin,
+                     const double *tmax, bundle *b)
+{
+    int i;
+    b->a = (const dr_mesh_bvh *)o->u.mesh.accel;
+    b->magnitude = o->u.mesh.magnitude;
+    b->n = n;
+    b->live = 0;
+    for (i = 0; i < n; i++) {
+        if (!join(b, i, r[i], tmin[i])) return 0;
+        query_setup(&b->q[i], s, &o->u.mesh, r[i], tmin[i]);
+        dr_best_init_mesh(&b->best[i], tmax[i]);
+        b->tmax[i] = dr_float_above(tmax[i]);
+        if (dr_box_meets(r[i], &o->bounds, o->u.mesh.magnitude, tmin[i], tmax[i])) b->live |= (uint64_t)1 << i;
+    }
+    for (i = n; i % 4; i++) { /* lanes past n meet nothing */
+        int k;
+        for (k = 0; k < 3; k++) b->on[k][i] = b->of[k][i] = b->in[k][i] = b->ifar[k][i] = 0;
+        b->tmin[i] = INFINITY;
+        b->tmax[i] = -INFINITY;
+    }
+    if (b->live) {
+        bound(b);
+        bound_tmax(b);
+        walk(b);
+    }
+    return 1;
+}
+
+/* dr_object_intersect's steps after its kernel: the hit's ids. */
+static int mesh_object_hit(const durer_scene *s, const dr_object *o, const dr_best *best, dr_hit *h)
+{
+    if (!mesh_hit(&o->u.mesh, best, h)) return 0;
+    h->object = (uint32_t)(o - s->objects);
+    h->instance = DURER_INVALID_ID;
+    h->material = o->material;
+    return 1;
+}
+
 /* Up to N rays against the lone mesh o; 0 (nothing done) if some ray
  * cannot join the bundle. */
 static int cast_mesh(const durer_scene *s, const dr_object *o, const durer_ray *rays, int n, durer_hit *hits,
@@ -269,41 +312,52 @@ static int cast_mesh(const durer_scene *s, const dr_object *o, const durer_ray *
 {
     bundle b;
     dr_ray r[N];
+    const dr_ray *rp[N];
+    double tmin[N], tmax[N];
     int i;
-    b.a = (const dr_mesh_bvh *)o->u.mesh.accel;
-    b.magnitude = o->u.mesh.magnitude;
-    b.n = n;
-    b.live = 0;
+    if (n < 1 || n > N) return 0;
     for (i = 0; i < n; i++) {
-        double tmax = dr_next_up(rays[i].tmax); /* as durer_cast: the API's tmax is inclusive */
         if (dr_ray_problem(s, &rays[i]) != DURER_OK) return 0;
         dr_ray_setup(&r[i], rays[i].origin, rays[i].direction);
-        if (!join(&b, i, &r[i], rays[i].tmin)) return 0;
-        query_setup(&b.q[i], s, &o->u.mesh, &r[i], rays[i].tmin);
-        dr_best_init_mesh(&b.best[i], tmax);
-        b.tmax[i] = dr_float_above(tmax);
-        if (dr_box_meets(&r[i], &o->bounds, o->u.mesh.magnitude, rays[i].tmin, tmax)) b.live |= (uint64_t)1 << i;
+        rp[i] = &r[i];
+        tmin[i] = rays[i].tmin;
+        tmax[i] = dr_next_up(rays[i].tmax); /* as durer_cast: the API's tmax is inclusive */
     }
-    for (i = n; i % 4; i++) { /* lanes past n meet nothing */
-        int k;
-        for (k = 0; k < 3; k++) b.on[k][i] = b.of[k][i] = b.in[k][i] = b.ifar[k][i] = 0;
-        b.tmin[i] = INFINITY;
-        b.tmax[i] = -INFINITY;
-    }
-    if (b.live) {
-        bound(&b);
-        bound_tmax(&b);
-        walk(&b);
-    }
+    if (!walk_mesh(s, o, n, rp, tmin, tmax, &b)) return 0;
     for (i = 0; i < n; i++) {
         dr_hit hit;
         results[i] = DURER_MISS;
-        if (!mesh_hit(&o->u.mesh, &b.best[i], &hit)) continue;
-        hit.object = (uint32_t)(o - s->objects);
-        hit.instance = DURER_INVALID_ID;
-        hit.material = o->material;
+        if (!mesh_object_hit(s, o, &b.best[i], &hit)) continue;
         dr_hit_publish(s, &r[i], &rays[i], &hit, with_error, &hits[i]);
         results[i] = DURER_HIT;
+    }
+    return 1;
+}
+
+int dr_mesh_bundle(const durer_scene *s, uint32_t id, uint64_t rays, const dr_ray *r, const double *tmin,
+                   double *tmax, dr_hit *h, int *found)
+{
+    const dr_object *o = &s->objects[id];
+    bundle b;
+    const dr_ray *rp[N];
+    double lmin[N], lmax[N];
+    int idx[N], n = 0, k;
+    if (o->type != DURER_OBJECT_MESH || o->u.mesh.accel_kind != DURER_ACCEL_BVH || !o->u.mesh.accel) return 0;
+    while (rays) {
+        int i = dr_lowest_bit64(rays);
+        rays &= rays - 1;
+        rp[n] = &r[i];
+        lmin[n] = tmin[i];
+        lmax[n] = tmax[i];
+        idx[n++] = i;
+    }
+    if (n < 2 || !walk_mesh(s, o, n, rp, lmin, lmax, &b)) return 0;
+    for (k = 0; k < n; k++) {
+        dr_hit tmp = h[idx[k]];
+        if (!mesh_object_hit(s, o, &b.best[k], &tmp)) continue;
+        h[idx[k]] = tmp;
+        tmax[idx[k]] = tmp.t;
+        found[idx[k]] = 1;
     }
     return 1;
 }

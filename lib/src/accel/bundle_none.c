@@ -242,6 +242,8 @@ static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr
             instance_bundle(s, m, r, tmin, tmax, h, found, rays, depth);
             continue;
         }
+        if (m->kind == DURER_MEMBER_OBJECT && !boxed && dr_mesh_bundle(s, m->id, rays, r, tmin, tmax, h, found))
+            continue; /* a mesh with a BVH: one walk for the bundle */
         while (rays) {
             dr_hit tmp;
             i = dr_lowest_bit64(rays);
