@@ -110,19 +110,34 @@ static double greatest_product(double x0, double x1, double y0, double y1)
     return max2(max2(a, b), max2(c, d));
 }
 
-/* 1 when every ray of the bundle surely misses the box within its own
- * [tmin, tmax] (within [lo, hi], their least and greatest). */
-static int slab_bundle_misses(const slab_bundle *b, const durer_box *box, double lo, double hi)
+/* The bundle's window on the box within [lo, hi]: `inner` 0, bounds that
+ * hold every ray's own window (the least near value, the greatest far
+ * value; a NaN product is no constraint); `inner` 1, a window within every
+ * ray's (the greatest near value, the least far value; NaN: unknown, 0).
+ * 1 when the window is not empty. */
+static int slab_bundle_window(const slab_bundle *b, const durer_box *box, double lo, double hi, int inner)
 {
     const double *v = (const double *)(const void *)box;
     int k;
     for (k = 0; k < 3; k++) {
-        double a = least_product(v[b->near[k]] - b->on_hi[k], v[b->near[k]] - b->on_lo[k], b->inv_lo[k], b->inv_hi[k]);
-        double c = greatest_product(v[b->far[k]] - b->of_hi[k], v[b->far[k]] - b->of_lo[k], b->inv_lo[k], b->inv_hi[k]);
+        double x0 = v[b->near[k]] - b->on_hi[k], x1 = v[b->near[k]] - b->on_lo[k];
+        double y0 = v[b->far[k]] - b->of_hi[k], y1 = v[b->far[k]] - b->of_lo[k];
+        double a = inner ? greatest_product(x0, x1, b->inv_lo[k], b->inv_hi[k])
+                         : least_product(x0, x1, b->inv_lo[k], b->inv_hi[k]);
+        double c = inner ? least_product(y0, y1, b->inv_lo[k], b->inv_hi[k])
+                         : greatest_product(y0, y1, b->inv_lo[k], b->inv_hi[k]);
+        if (inner && (isnan(a) || isnan(c))) return 0;
         if (!isnan(a)) lo = max2(lo, a - DR_SLAB_TINY);
         if (!isnan(c)) hi = min2(hi, c + DR_SLAB_TINY);
     }
-    return !(lo <= hi);
+    return lo <= hi;
+}
+
+/* 1 when every ray of the bundle surely misses the box within its own
+ * [tmin, tmax] (within [lo, hi], their least and greatest). */
+static int slab_bundle_misses(const slab_bundle *b, const durer_box *box, double lo, double hi)
+{
+    return !slab_bundle_window(b, box, lo, hi, 0);
 }
 
 /* 1 when every ray of the bundle surely meets the box within its own
@@ -133,16 +148,7 @@ static int slab_bundle_misses(const slab_bundle *b, const durer_box *box, double
  * only ever culls what the kernels would not hit.) */
 static int slab_bundle_meets_all(const slab_bundle *b, const durer_box *box, double lo, double hi)
 {
-    const double *v = (const double *)(const void *)box;
-    int k;
-    for (k = 0; k < 3; k++) {
-        double a = greatest_product(v[b->near[k]] - b->on_hi[k], v[b->near[k]] - b->on_lo[k], b->inv_lo[k], b->inv_hi[k]);
-        double c = least_product(v[b->far[k]] - b->of_hi[k], v[b->far[k]] - b->of_lo[k], b->inv_lo[k], b->inv_hi[k]);
-        if (isnan(a) || isnan(c)) return 0;
-        lo = max2(lo, a - DR_SLAB_TINY);
-        hi = min2(hi, c + DR_SLAB_TINY);
-    }
-    return lo <= hi;
+    return slab_bundle_window(b, box, lo, hi, 1);
 }
 
 /* Instances within instances that a bundle follows into; deeper ones go
