@@ -74,25 +74,13 @@ int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double 
     return dr_instance_ray_after(in, r, NULL, NULL, out, scale);
 }
 
-/* The same bits (a zero's sign matters: 1/d is then +-inf). */
-static int same_bits3(durer_vec3 a, durer_vec3 b) { return memcmp(&a, &b, sizeof a) == 0; }
-
-void dr_ray_setup_after(dr_ray *r, durer_vec3 o, durer_vec3 d, const dr_ray *before)
-{
-    if (!before || !same_bits3(before->d, d)) {
-        dr_ray_setup(r, o, d);
-        return;
-    }
-    *r = *before; /* all but o and oerr depend on d alone */
-    r->o = o;
-    r->oerr = dr_v3(0, 0, 0);
-}
+int dr_same_bits3(durer_vec3 a, durer_vec3 b) { return memcmp(&a, &b, sizeof a) == 0; }
 
 int dr_instance_ray_after(const dr_instance *in, const dr_ray *r, const dr_ray *before, const dr_ray *before_out,
                           dr_ray *out, double *scale)
 {
-    int same_o = before && same_bits3(before->o, r->o) && same_bits3(before->oerr, r->oerr);
-    int same_d = before && same_bits3(before->d, r->d);
+    int same_o = before && dr_same_bits3(before->o, r->o) && dr_same_bits3(before->oerr, r->oerr);
+    int same_d = before && dr_same_bits3(before->d, r->d);
     durer_vec3 o = same_o ? before_out->o : dr_mat_point(in->inv, r->o), d;
     /* Sums of quarters: finite exactly when every component is (NaN and
      * infinity carry through), one test each on the common path. */

@@ -26,8 +26,10 @@ int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double 
  * origin and bound have the same bits (a perspective camera's rays), the
  * mapped direction and its set-up when r's direction has (an orthographic
  * camera's).  The very same bits, computed once. */
+/* The same bits (a zero's sign matters: 1/d is then +-inf). */
+int dr_same_bits3(durer_vec3 a, durer_vec3 b);
 /* dr_ray_setup, copying what depends on the direction alone from `before`
- * (NULL: none) when d has the same bits as its direction. */
+ * (NULL: none) when d has the same bits as its direction (accel/bundle.c). */
 void dr_ray_setup_after(dr_ray *r, durer_vec3 o, durer_vec3 d, const dr_ray *before);
 int dr_instance_ray_after(const dr_instance *in, const dr_ray *r, const dr_ray *before, const dr_ray *before_out,
                           dr_ray *out, double *scale);

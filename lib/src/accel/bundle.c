@@ -362,6 +362,17 @@ int dr_mesh_bundle(const durer_scene *s, uint32_t id, uint64_t rays, const dr_ra
     return 1;
 }
 
+void dr_ray_setup_after(dr_ray *r, durer_vec3 o, durer_vec3 d, const dr_ray *before)
+{
+    if (!before || !dr_same_bits3(before->d, d)) {
+        dr_ray_setup(r, o, d);
+        return;
+    }
+    *r = *before; /* all but o and oerr depend on d alone */
+    r->o = o;
+    r->oerr = dr_v3(0, 0, 0);
+}
+
 /* Up to N rays through the root when it has no structure: durer_cast's
  * steps, with the loop over the root's members shared (dr_none_bundle);
  * 0 (nothing done) if some ray is refused. */
