@@ -74,8 +74,6 @@ int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double 
     return dr_instance_ray_after(in, r, NULL, NULL, out, scale);
 }
 
-int dr_same_bits3(durer_vec3 a, durer_vec3 b) { return memcmp(&a, &b, sizeof a) == 0; }
-
 int dr_instance_ray_after(const dr_instance *in, const dr_ray *r, const dr_ray *before, const dr_ray *before_out,
                           dr_ray *out, double *scale)
 {

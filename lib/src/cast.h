@@ -7,6 +7,8 @@
 #include "ray.h"
 #include "scene.h"
 
+#include <string.h>
+
 /* Closest (any = 0) or any (any = 1) hit of a member of group g. */
 int dr_group_intersect(const durer_scene *s, uint32_t g, const dr_ray *r, double tmin, double tmax, dr_hit *h, int any);
 /* One member of a group: an object, or an instance (the ray is mapped in). */
@@ -27,7 +29,7 @@ int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double 
  * mapped direction and its set-up when r's direction has (an orthographic
  * camera's).  The very same bits, computed once. */
 /* The same bits (a zero's sign matters: 1/d is then +-inf). */
-int dr_same_bits3(durer_vec3 a, durer_vec3 b);
+static inline int dr_same_bits3(durer_vec3 a, durer_vec3 b) { return memcmp(&a, &b, sizeof a) == 0; }
 /* dr_ray_setup, copying what depends on the direction alone from `before`
  * (NULL: none) when d has the same bits as its direction (accel/bundle.c). */
 void dr_ray_setup_after(dr_ray *r, durer_vec3 o, durer_vec3 d, const dr_ray *before);
