@@ -57,9 +57,8 @@ static durer_color sample(const render_job *j, const durer_ray *r)
     return j->s->background;
 }
 
-/* Pixel (x, y), whose centre ray was cast already (hit h when `hit`),
- * seen along v (dr_shade_view of the centre ray). */
-static void render_pixel(const render_job *j, int x, int y, durer_vec3 v, const durer_hit *h, int hit)
+/* Pixel (x, y), whose centre ray was cast already (hit h when `hit`). */
+static void render_pixel(const render_job *j, int x, int y, const durer_ray *centre, const durer_hit *h, int hit)
 {
     const durer_framebuffer *fb = j->fb;
     size_t idx = (size_t)(y - j->y0) * (size_t)(j->x1 - j->x0) + (size_t)(x - j->x0);
@@ -79,7 +78,7 @@ static void render_pixel(const render_job *j, int x, int y, durer_vec3 v, const 
         durer_color c = {0, 0, 0};
         int n = j->opt->samples, a, b;
         if (n == 1 && !j->opt->jitter) {
-            c = hit ? dr_shade_seen(j->s, v, h, j->opt->shadows) : j->s->background;
+            c = hit ? dr_shade(j->s, centre, h, j->opt->shadows) : j->s->background;
         } else {
             size_t absolute = (size_t)y * (size_t)fb->width + (size_t)x; /* keys the jitter stream */
             uint64_t state = ((uint64_t)j->opt->seed << 32) ^ (uint64_t)absolute;
@@ -132,7 +131,6 @@ static void render_tile(void *ctx, int task)
         for (bx = block_start(x0); bx < x1; bx += BLOCK) {
             durer_ray rays[BLOCK * BLOCK];
             durer_hit hits[BLOCK * BLOCK];
-            durer_vec3 v = {0, 0, 0};
             int results[BLOCK * BLOCK], n = 0;
             int xa = max_int(bx, x0), xb = min_int(bx + BLOCK, x1), k;
             for (y = max_int(by, y0); y < by + BLOCK && y < y1; y++) {
@@ -143,11 +141,7 @@ static void render_tile(void *ctx, int task)
             dr_cast_bundle(j->s, rays, n, hits, results, j->opt->shadows);
             n = 0;
             for (y = max_int(by, y0); y < by + BLOCK && y < y1; y++)
-                for (x = xa; x < xb; x++, n++) {
-                    /* an orthographic camera's rays share one view vector */
-                    if (n == 0 || !dr_same_bits3(rays[n].direction, rays[n - 1].direction)) v = dr_shade_view(&rays[n]);
-                    render_pixel(j, x, y, v, &hits[n], results[n] == DURER_HIT);
-                }
+                for (x = xa; x < xb; x++, n++) render_pixel(j, x, y, &rays[n], &hits[n], results[n] == DURER_HIT);
         }
 }
 

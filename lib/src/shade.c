@@ -36,17 +36,10 @@ static int in_shadow(const durer_scene *s, const durer_hit *hit, const durer_lig
     return st == DURER_OK && durer_occluded(s, &r) == DURER_HIT;
 }
 
-durer_vec3 dr_shade_view(const durer_ray *ray) { return dr_neg(dr_normalize(ray->direction)); }
-
 durer_color dr_shade(const durer_scene *s, const durer_ray *ray, const durer_hit *hit, int shadows)
 {
-    return dr_shade_seen(s, dr_shade_view(ray), hit, shadows);
-}
-
-durer_color dr_shade_seen(const durer_scene *s, durer_vec3 v, const durer_hit *hit, int shadows)
-{
     const durer_material *m = material_at(s, hit->material_id, hit->point);
-    durer_vec3 n = hit->normal;
+    durer_vec3 n = hit->normal, v = dr_neg(dr_normalize(ray->direction));
     durer_color c;
     size_t i;
     if (dr_dot(n, v) < 0) n = dr_neg(n); /* seen from behind: shade the flipped normal */
