@@ -1,6 +1,7 @@
 /* cast.c -- durer_cast and durer_occluded: the walk from the root group
  * down through instances to the primitive kernels. */
 #include "accel/accel.h"
+#include "accel/best.h"
 #include "bounds.h"
 #include "error_bound.h"
 #include "cast.h"
@@ -12,6 +13,7 @@
 #include "world.h"
 
 #include <float.h>
+#include <string.h>
 
 void dr_ray_setup(dr_ray *r, durer_vec3 o, durer_vec3 d)
 {
@@ -69,22 +71,36 @@ static durer_vec3 mapped_origin_error(const dr_instance *in, const dr_ray *r, du
 
 int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double *scale)
 {
-    durer_vec3 o = dr_mat_point(in->inv, r->o), d = dr_mat_vector(in->inv, r->d);
+    return dr_instance_ray_after(in, r, NULL, NULL, out, scale);
+}
+
+int dr_instance_ray_after(const dr_instance *in, const dr_ray *r, const dr_ray *before, const dr_ray *before_out,
+                          dr_ray *out, double *scale)
+{
+    int same_o = before && dr_same_bits3(before->o, r->o) && dr_same_bits3(before->oerr, r->oerr);
+    int same_d = before && dr_same_bits3(before->d, r->d);
+    durer_vec3 o = same_o ? before_out->o : dr_mat_point(in->inv, r->o), d;
     /* Sums of quarters: finite exactly when every component is (NaN and
      * infinity carry through), one test each on the common path. */
-    double osum = 0.25 * fabs(o.x) + 0.25 * fabs(o.y) + 0.25 * fabs(o.z);
-    double dsum = 0.25 * fabs(d.x) + 0.25 * fabs(d.y) + 0.25 * fabs(d.z);
+    double osum = 0.25 * fabs(o.x) + 0.25 * fabs(o.y) + 0.25 * fabs(o.z), dsum;
     *scale = 1;
     if (!(osum < INFINITY)) return 0;
-    if (!(dsum < INFINITY && dsum > 0)) {
-        /* o + t d = o + (t 2^e) (d 2^-e), and scaling by 2^-e is exact */
-        int e;
-        d = dr_mat_vector(in->inv, dr_unit_pow2(r->d, &e));
-        *scale = ldexp(1.0, e);
-        if (!dr_finite3(d) || (d.x == 0 && d.y == 0 && d.z == 0)) return 0;
+    if (same_d) {
+        *out = *before_out; /* its direction was mapped with scale 1 */
+        out->o = o;
+    } else {
+        d = dr_mat_vector(in->inv, r->d);
+        dsum = 0.25 * fabs(d.x) + 0.25 * fabs(d.y) + 0.25 * fabs(d.z);
+        if (!(dsum < INFINITY && dsum > 0)) {
+            /* o + t d = o + (t 2^e) (d 2^-e), and scaling by 2^-e is exact */
+            int e;
+            d = dr_mat_vector(in->inv, dr_unit_pow2(r->d, &e));
+            *scale = ldexp(1.0, e);
+            if (!dr_finite3(d) || (d.x == 0 && d.y == 0 && d.z == 0)) return 0;
+        }
+        dr_ray_setup(out, o, d);
     }
-    dr_ray_setup(out, o, d);
-    out->oerr = mapped_origin_error(in, r, o);
+    out->oerr = same_o ? before_out->oerr : mapped_origin_error(in, r, o);
     return 1;
 }
 
@@ -122,7 +138,8 @@ static int instance_intersect(const durer_scene *s, uint32_t id, const dr_ray *r
     }
     if (pow2 == 1 && len == 1) {
         if (!dr_group_intersect(s, in->child, &local, tmin, tmax, h, any)) return 0;
-        if (want_surface) dr_hit_surface(s, &local, h);
+        dr_instance_hit_out(s, id, &local, h, want_surface);
+        return 1;
     } else {
         /* Every local t whose world t (rounded) is below tmax is below
          * tmax pow2 len exactly, so below that product rounded up: a hit at
@@ -156,13 +173,19 @@ static int instance_intersect(const durer_scene *s, uint32_t id, const dr_ray *r
                 return 0; /* the closest is past tmax, and so is all else */
             }
         }
-        if (want_surface) dr_hit_surface(s, &local, h); /* with the child's t */
+        dr_instance_hit_out(s, id, &local, h, want_surface); /* with the child's t */
         h->t = t;
     }
+    return 1;
+}
+
+void dr_instance_hit_out(const durer_scene *s, uint32_t id, const dr_ray *local, dr_hit *h, int want_surface)
+{
+    const dr_instance *in = &s->instances[id];
+    if (want_surface) dr_hit_surface(s, local, h);
     h->n = dr_mat_normal(in->inv, h->n);
     if (want_surface) dr_mat_point_error(in->m, h->p, h->perr, &h->p, &h->perr);
     if (h->instance == DURER_INVALID_ID) h->instance = id;
-    return 1;
 }
 
 void dr_hit_surface(const durer_scene *s, const dr_ray *r, dr_hit *h)
@@ -192,7 +215,12 @@ int dr_ray_problem(const durer_scene *s, const durer_ray *ray)
 {
     if (!s || !ray) return DURER_ERROR_INVALID_ARGUMENT;
     if (!s->committed) return DURER_ERROR_NOT_COMMITTED;
-    if (!dr_finite3(ray->origin) || !dr_finite3(ray->direction)) return DURER_ERROR_INVALID_ARGUMENT;
+    /* x - x is 0 for every finite x and NaN for the rest: one test for six */
+    if ((ray->origin.x - ray->origin.x) + (ray->origin.y - ray->origin.y) + (ray->origin.z - ray->origin.z) +
+            (ray->direction.x - ray->direction.x) + (ray->direction.y - ray->direction.y) +
+            (ray->direction.z - ray->direction.z) !=
+        0)
+        return DURER_ERROR_INVALID_ARGUMENT;
     if (ray->direction.x == 0 && ray->direction.y == 0 && ray->direction.z == 0) return DURER_ERROR_INVALID_ARGUMENT;
     if (isnan(ray->tmin) || isnan(ray->tmax) || ray->tmin > ray->tmax) return DURER_ERROR_INVALID_ARGUMENT;
     return DURER_OK;
@@ -209,7 +237,7 @@ int durer_cast(const durer_scene *s, const durer_ray *ray, durer_hit *hit)
     h.u = h.v = 0;
     h.prim = 0;
     /* Kernels take tmin < t < tmax; the API's tmax is inclusive. */
-    if (!dr_group_intersect(s, DURER_ROOT_GROUP, &r, ray->tmin, nextafter(ray->tmax, INFINITY), &h, 0)) {
+    if (!dr_group_intersect(s, DURER_ROOT_GROUP, &r, ray->tmin, dr_next_up(ray->tmax), &h, 0)) {
         hit->t = INFINITY; /* a miss, as durer_spawn_ray tells it */
         return DURER_MISS;
     }
@@ -251,7 +279,7 @@ int durer_occluded(const durer_scene *s, const durer_ray *ray)
     int bad = dr_ray_problem(s, ray);
     if (bad) return bad;
     dr_ray_setup(&r, ray->origin, ray->direction);
-    return dr_group_intersect(s, DURER_ROOT_GROUP, &r, ray->tmin, nextafter(ray->tmax, INFINITY), &h, 1) ? DURER_HIT
+    return dr_group_intersect(s, DURER_ROOT_GROUP, &r, ray->tmin, dr_next_up(ray->tmax), &h, 1) ? DURER_HIT
                                                                                                          : DURER_MISS;
 }
 

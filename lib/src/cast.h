@@ -7,6 +7,8 @@
 #include "ray.h"
 #include "scene.h"
 
+#include <string.h>
+
 /* Closest (any = 0) or any (any = 1) hit of a member of group g. */
 int dr_group_intersect(const durer_scene *s, uint32_t g, const dr_ray *r, double tmin, double tmax, dr_hit *h, int any);
 /* One member of a group: an object, or an instance (the ray is mapped in). */
@@ -21,6 +23,22 @@ int dr_object_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, doub
  * origin mapped past DBL_MAX): nothing is hit in that child.  out->oerr
  * bounds how far the mapped origin is from the exact one. */
 int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double *scale);
+/* The same, reusing what r shares with `before`, mapped into before_out
+ * already with *scale 1: the mapped origin (and its bound) when r's
+ * origin and bound have the same bits (a perspective camera's rays), the
+ * mapped direction and its set-up when r's direction has (an orthographic
+ * camera's).  The very same bits, computed once. */
+/* The same bits (a zero's sign matters: 1/d is then +-inf). */
+static inline int dr_same_bits3(durer_vec3 a, durer_vec3 b) { return memcmp(&a, &b, sizeof a) == 0; }
+/* dr_ray_setup, copying what depends on the direction alone from `before`
+ * (NULL: none) when d has the same bits as its direction (accel/bundle.c). */
+void dr_ray_setup_after(dr_ray *r, durer_vec3 o, durer_vec3 d, const dr_ray *before);
+int dr_instance_ray_after(const dr_instance *in, const dr_ray *r, const dr_ray *before, const dr_ray *before_out,
+                          dr_ray *out, double *scale);
+/* A hit of instance id's child along local (with the child's t, which is
+ * the parent's) mapped out of the instance: the surface point (when
+ * want_surface), the normal, the instance id. */
+void dr_instance_hit_out(const durer_scene *s, uint32_t id, const dr_ray *local, dr_hit *h, int want_surface);
 
 /* durer_cast's checks of a ray (DURER_OK or the error) and its output of a
  * hit, shared with bundles. */
@@ -37,4 +55,18 @@ void dr_hit_surface(const durer_scene *s, const dr_ray *r, dr_hit *h);
  * shadows, which spawns nothing). */
 #define DR_BUNDLE_MAX 64
 void dr_cast_bundle(const durer_scene *s, const durer_ray *rays, int n, durer_hit *hits, int *results, int with_error);
+/* n <= DR_BUNDLE_MAX rays r in one space through group g with no
+ * structure (accel/bundle_none.c), closest hits: found[i] and h[i] are those of
+ * dr_group_intersect on ray i alone (tmax[i] becomes its hit's t), but a
+ * member whose box no ray meets is culled once for the whole bundle. */
+/* A mesh member of a loop over members (an object whose mesh has a BVH),
+ * for the rays of mask `rays` among r: each ray's dr_object_intersect
+ * within (tmin[i], tmax[i]), by one walk of the BVH for them all
+ * (accel/bundle.c); a ray that hits takes the hit in h[i] (tmax[i] its t,
+ * found[i] 1).  0, with nothing done, when they cannot form one bundle
+ * (fewer than 2, mixed signs, tmin < 0, ...). */
+int dr_mesh_bundle(const durer_scene *s, uint32_t id, uint64_t rays, const dr_ray *r, const double *tmin,
+                   double *tmax, dr_hit *h, int *found);
+void dr_none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray *r, const double *tmin, double *tmax,
+                    dr_hit *h, int *found);
 #endif

@@ -7,6 +7,7 @@
  * orthographic camera (origins differ), clipped t ranges and tmin < 0
  * (which falls back), and image sizes that leave partial blocks. */
 #include "accel_scenes.h"
+#include "internals.h"
 
 #include <string.h>
 
@@ -138,12 +139,96 @@ static void test_bunny_views_match(void **state)
     durer_scene_free(s);
 }
 
+/* A root with no structure over every kind of member (spheres, boxes,
+ * triangles, polygons, planes, a mesh, CSG, instances of instances):
+ * bundles cull the members no ray of theirs meets (dr_none_bundle), and
+ * the rest go ray by ray; seen from inside the scene and from outside,
+ * perspective and orthographic, under each transform method. */
+static void test_unstructured_root_matches(void **state)
+{
+    static const int transforms[] = {DURER_TRANSFORM_UNNORMALIZED, DURER_TRANSFORM_WORLD_SPACE};
+    int t;
+    (void)state;
+    for (t = 0; t < 2; t++) {
+        durer_scene *s = durer_scene_create();
+        durer_camera c;
+        assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, DURER_ACCEL_NONE), DURER_OK);
+        assert_int_equal(durer_scene_set_option(s, DURER_OPTION_TRANSFORM_METHOD, transforms[t]), DURER_OK);
+        build_mixed(s, 11, 12, 1);
+        assert_int_equal(durer_scene_commit(s), DURER_OK);
+        assert_int_equal(durer_scene_group_accel(s, DURER_ROOT_GROUP), DURER_ACCEL_NONE);
+        c = look(DURER_CAMERA_PERSPECTIVE, tv3(0.3, 0.2, 30), tv3(0, 0, -1), tv3(0, 1, 0));
+        c.fov_degrees = 45;
+        assert_true(render_matches_cast(s, &c, 61, 53, NAN, INFINITY) > 300);
+        c = look(DURER_CAMERA_PERSPECTIVE, tv3(0.5, -0.5, 0.25), tv3(0.6, 0.7, -0.3), tv3(0, 0, 1));
+        c.fov_degrees = 120; /* from inside, directions of every sign */
+        assert_true(render_matches_cast(s, &c, 48, 48, NAN, INFINITY) > 300);
+        c = look(DURER_CAMERA_ORTHOGRAPHIC, tv3(0, 0, 20), tv3(0.1, -0.2, -1), tv3(0, 1, 0));
+        c.size = 24;
+        assert_true(render_matches_cast(s, &c, 50, 50, NAN, INFINITY) > 300);
+        assert_true(render_matches_cast(s, &c, 50, 50, 15, 25) > 0); /* a t range that cuts the scene */
+        durer_scene_free(s);
+    }
+}
+
+/* A root of few members (so no structure) whose meshes have BVHs, at the
+ * root and within instances: the bundles walk each mesh's BVH once for
+ * their rays (dr_mesh_bundle). */
+static void test_meshes_in_unstructured_root_match(void **state)
+{
+    durer_scene *s = durer_scene_create();
+    durer_camera c;
+    double m[16] = {0.8, -0.3, 0.1, 1.5, 0.3, 0.9, 0.2, -0.5, -0.1, -0.2, 1.1, 0.4, 0, 0, 0, 1};
+    uint32_t sub, id, mesh;
+    (void)state;
+    mesh = add_height_field(s, DURER_ROOT_GROUP, 16, 2, 0.3, 3);
+    assert_int_equal(durer_scene_add_sphere(s, DURER_ROOT_GROUP, tv3(1, 1, 0.8), 0.3, DURER_DEFAULT_MATERIAL, &id), 0);
+    assert_int_equal(durer_scene_add_group(s, &sub), 0);
+    add_height_field(s, sub, 10, 1, 0.5, 4);
+    assert_int_equal(durer_scene_add_sphere(s, sub, tv3(0.5, 0.5, 0.5), 0.2, DURER_DEFAULT_MATERIAL, &id), 0);
+    assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, sub, m, &id), 0);
+    m[3] = -0.5;
+    assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, sub, m, &id), 0);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    assert_int_equal(durer_scene_group_accel(s, DURER_ROOT_GROUP), DURER_ACCEL_NONE);
+    assert_int_equal(durer_scene_object_accel(s, mesh), DURER_ACCEL_BVH);
+    c = look(DURER_CAMERA_PERSPECTIVE, tv3(1, -2.5, 2.5), tv3(0, 1, -0.9), tv3(0, 0, 1));
+    assert_true(render_matches_cast(s, &c, 57, 47, NAN, INFINITY) > 400);
+    assert_true(render_matches_cast(s, &c, 57, 47, 3.3, 4.0) > 50); /* clipped: some rays lose their hit */
+    c = look(DURER_CAMERA_PERSPECTIVE, tv3(1, 1, 3), tv3(0.05, 0.02, -1), tv3(0, 1, 0));
+    assert_true(render_matches_cast(s, &c, 40, 40, NAN, INFINITY) > 500);
+    c = look(DURER_CAMERA_ORTHOGRAPHIC, tv3(1, 1, 3), tv3(0.1, 0.2, -1), tv3(0, 1, 0));
+    c.size = 3;
+    assert_true(render_matches_cast(s, &c, 40, 40, NAN, INFINITY) > 500);
+    durer_scene_free(s);
+}
+
+/* A bundle's rays reuse the set-up of the ray before when the direction
+ * is the same, to the bit: a zero of the other sign is another direction
+ * (1/d is -inf, not +inf). */
+static void test_setup_reuse_keeps_zero_signs(void **state)
+{
+    dr_ray a, b;
+    (void)state;
+    dr_ray_setup(&a, tv3(1, 2, 3), tv3(0.0, 0.6, -0.8));
+    dr_ray_setup_after(&b, tv3(4, 5, 6), tv3(0.0, 0.6, -0.8), &a);
+    assert_true(b.o.x == 4 && b.o.y == 5 && b.o.z == 6 && b.oerr.x == 0 && b.oerr.y == 0 && b.oerr.z == 0);
+    assert_true(b.inv_d.x == INFINITY && b.inv_d.y == 1 / 0.6 && b.inv_d.z == 1 / -0.8 && b.kz == 2);
+    dr_ray_setup_after(&b, tv3(4, 5, 6), tv3(-0.0, 0.6, -0.8), &a);
+    assert_true(b.inv_d.x == -INFINITY);
+    dr_ray_setup_after(&b, tv3(4, 5, 6), tv3(0.6, 0.0, -0.8), &a);
+    assert_true(b.inv_d.x == 1 / 0.6 && b.inv_d.y == INFINITY);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_perspective_views_match),
         cmocka_unit_test(test_orthographic_and_clipped_match),
         cmocka_unit_test(test_bunny_views_match),
+        cmocka_unit_test(test_unstructured_root_matches),
+        cmocka_unit_test(test_setup_reuse_keeps_zero_signs),
+        cmocka_unit_test(test_meshes_in_unstructured_root_match),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

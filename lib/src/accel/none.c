@@ -17,7 +17,7 @@ static durer_status none_build(durer_scene *s, dr_group *g)
 
 /* A mesh with a structure of its own tests its bounds first, more cheaply
  * and conservatively (dr_mesh_accel_intersect): no second box test. */
-static int culls_itself(const durer_scene *s, const durer_member *m)
+int dr_none_culls_itself(const durer_scene *s, const durer_member *m)
 {
     return m->kind == DURER_MEMBER_OBJECT && s->objects[m->id].type == DURER_OBJECT_MESH &&
            s->objects[m->id].u.mesh.accel != NULL;
@@ -31,7 +31,7 @@ static int none_intersect(const durer_scene *s, const dr_group *g, const dr_ray 
     int found = 0, ready = 0;
     for (k = 0; k < g->count; k++) {
         dr_hit tmp;
-        if (!culls_itself(s, &g->members[k])) {
+        if (!dr_none_culls_itself(s, &g->members[k])) {
             if (!ready) dr_slab_ray_setup(&sr, r, g->magnitude); /* not for a lone mesh */
             ready = 1;
             if (!dr_slab_meets(&sr, &g->member_bounds[k], tmin, tmax)) continue;
