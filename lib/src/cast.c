@@ -1,6 +1,7 @@
 /* cast.c -- durer_cast and durer_occluded: the walk from the root group
  * down through instances to the primitive kernels. */
 #include "accel/accel.h"
+#include "accel/best.h"
 #include "bounds.h"
 #include "error_bound.h"
 #include "cast.h"
@@ -208,8 +209,9 @@ int durer_cast(const durer_scene *s, const durer_ray *ray, durer_hit *hit)
     dr_ray_setup(&r, ray->origin, ray->direction);
     h.u = h.v = 0;
     h.prim = 0;
-    /* Kernels take tmin < t < tmax; the API's tmax is inclusive. */
-    if (!dr_group_intersect(s, DURER_ROOT_GROUP, &r, ray->tmin, nextafter(ray->tmax, INFINITY), &h, 0)) {
+    /* Kernels take tmin < t < tmax; the API's tmax is inclusive (dr_next_up:
+     * nextafter without the libm call, a tenth of the cast's own cost). */
+    if (!dr_group_intersect(s, DURER_ROOT_GROUP, &r, ray->tmin, dr_next_up(ray->tmax), &h, 0)) {
         hit->t = INFINITY; /* a miss, as durer_spawn_ray tells it */
         return DURER_MISS;
     }
@@ -251,8 +253,7 @@ int durer_occluded(const durer_scene *s, const durer_ray *ray)
     int bad = dr_ray_problem(s, ray);
     if (bad) return bad;
     dr_ray_setup(&r, ray->origin, ray->direction);
-    return dr_group_intersect(s, DURER_ROOT_GROUP, &r, ray->tmin, nextafter(ray->tmax, INFINITY), &h, 1) ? DURER_HIT
-                                                                                                         : DURER_MISS;
+    return dr_group_intersect(s, DURER_ROOT_GROUP, &r, ray->tmin, dr_next_up(ray->tmax), &h, 1) ? DURER_HIT : DURER_MISS;
 }
 
 durer_status durer_scene_bounds(const durer_scene *s, durer_box *out)

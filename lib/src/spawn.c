@@ -1,6 +1,7 @@
 /* spawn.c -- rays that leave a surface: pbrt-v4's OffsetRayOrigin,
  * SpawnRay and SpawnRayTo on durer_hit's point_error (durer.h,
  * docs/accuracy.md "Spawned rays"). */
+#include "accel/best.h"
 #include "vec.h"
 
 /* A hit that stands for a surface point: a miss (t = +INFINITY), or
@@ -25,8 +26,8 @@ static durer_vec3 offset_origin(const durer_hit *h, durer_vec3 w)
     off[0] = d * n.x, off[1] = d * n.y, off[2] = d * n.z;
     p[0] = h->point.x + off[0], p[1] = h->point.y + off[1], p[2] = h->point.z + off[2];
     for (k = 0; k < 3; k++) {
-        if (off[k] > 0) p[k] = nextafter(p[k], INFINITY);
-        else if (off[k] < 0) p[k] = nextafter(p[k], -INFINITY);
+        if (off[k] > 0) p[k] = dr_next_up(p[k]);
+        else if (off[k] < 0) p[k] = -dr_next_up(-p[k]); /* nextafter(p, -inf) */
     }
     return dr_v3(p[0], p[1], p[2]);
 }

@@ -8,6 +8,7 @@
 #include "ray.h"
 #include "scene.h"
 #include "shapes/shape.h"
+#include "shapes/triangle_surface.h"
 #include "vec.h"
 
 #include <stdlib.h>

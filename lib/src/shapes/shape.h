@@ -58,7 +58,17 @@ typedef struct dr_shape_ops {
 #define DR_SHAPE_EXTERN(TYPE, name, public_name, built) extern const dr_shape_ops dr_##name##_ops;
 DR_SHAPES(DR_SHAPE_EXTERN)
 #undef DR_SHAPE_EXTERN
-const dr_shape_ops *dr_shape_ops_of(int type);
+/* The ops of a type, NULL for one not built or out of range: inline, since
+ * every cast asks (once per object met, and once for the hit it keeps). */
+typedef struct dr_shape_row {
+    const dr_shape_ops *ops;
+    const char *name;
+} dr_shape_row;
+extern const dr_shape_row dr_shapes[DURER_OBJECT_TYPE_COUNT]; /* shapes.c */
+static inline const dr_shape_ops *dr_shape_ops_of(int type)
+{
+    return type >= 0 && type < DURER_OBJECT_TYPE_COUNT ? dr_shapes[type].ops : NULL;
+}
 /* A solid's spans in its ops table: NULL in a build without CSG, their one
  * user, so that the compiler drops them (lib/features.mk). */
 #define DR_SPANS(spans) (DURER_FEATURE_CSG ? (spans) : NULL)
@@ -97,9 +107,8 @@ int dr_triangle_hit(const dr_methods *m, const dr_ray *r, durer_vec3 v0, durer_v
 void dr_triangle_surface(durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double u, double v, durer_vec3 *p,
                          durer_vec3 *perr);
 void dr_plane_surface(durer_vec3 n, double d, const dr_ray *r, double t, durer_vec3 *p, durer_vec3 *perr);
-/* dr_triangle_surface on vertices read as x, y, z doubles (a mesh's). */
-void dr_triangle_surface_at(const double *v0, const double *v1, const double *v2, double u, double v, durer_vec3 *p,
-                            durer_vec3 *perr);
+/* dr_triangle_surface on vertices read as x, y, z doubles (a mesh's):
+ * shapes/triangle_surface.h, inline (it runs once per kept mesh hit). */
 /* Whether t = (d - n.o) / n.d on the plane n.P = d is surely beyond tmin:
  * the numerator within gamma(4) (|d| + |n|.|o|) plus |n|.oerr (the origin's
  * own error, dr_ray), the denominator within

@@ -6,22 +6,14 @@
 typedef char dr_shape_list_matches_durer_h[(0 DR_SHAPES(DR_SHAPE_COUNT_ONE)) == DURER_OBJECT_TYPE_COUNT ? 1 : -1];
 #undef DR_SHAPE_COUNT_ONE
 
-static const struct {
-    const dr_shape_ops *ops;
-    const char *name;
-} shapes[DURER_OBJECT_TYPE_COUNT] = {
+const dr_shape_row dr_shapes[DURER_OBJECT_TYPE_COUNT] = {
 #define DR_SHAPE_ROW(TYPE, name, public_name, built) \
     [DURER_OBJECT_##TYPE] = {(built) ? &dr_##name##_ops : NULL, public_name},
     DR_SHAPES(DR_SHAPE_ROW)
 #undef DR_SHAPE_ROW
 };
 
-const dr_shape_ops *dr_shape_ops_of(int type)
-{
-    return type >= 0 && type < DURER_OBJECT_TYPE_COUNT ? shapes[type].ops : NULL;
-}
-
 const char *durer_object_type_name(durer_object_type type)
 {
-    return (int)type >= 0 && type < DURER_OBJECT_TYPE_COUNT ? shapes[type].name : NULL;
+    return (int)type >= 0 && type < DURER_OBJECT_TYPE_COUNT ? dr_shapes[type].name : NULL;
 }
