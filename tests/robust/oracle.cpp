@@ -26,6 +26,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <vector>
 
 #include "oracle.h"
@@ -538,13 +539,37 @@ Vector apply_transpose(const Affine &a, const Vector &n)
 
 // ------------------------------------------------- the spawn lab's shapes
 
+// The exact inverses of the last few maps the spawn families asked about.
+// Each shape is queried thousands of times in a row (every spawned ray, its
+// side, its point error), and the exact inverse of a map with a translation
+// of 1e24 and scales of 1e+-12 is the oracle's slowest step: computed once
+// per map here, and its entries' exact values (Epeck's lazy numbers cache
+// them) with it.  Keyed by the matrix's bits; the lab is single-threaded.
+const Affine &cached_inverse(const double m[16])
+{
+    struct Entry {
+        double m[16];
+        Affine inv;
+        bool used;
+    };
+    static Entry cache[8];
+    static unsigned next;
+    for (Entry &e : cache)
+        if (e.used && std::memcmp(e.m, m, sizeof e.m) == 0) return e.inv;
+    Entry &e = cache[next++ % 8];
+    std::memcpy(e.m, m, sizeof e.m);
+    e.inv = affine_inverse(affine_of(m));
+    e.used = true;
+    return e.inv;
+}
+
 // A shape of the spawn families in its object space, and the affine map.
 struct Shape {
     const or_shape &s;
     Affine inv; // world -> object (placed only)
     explicit Shape(const or_shape &shape) : s(shape)
     {
-        if (s.placed) inv = affine_inverse(affine_of(s.m));
+        if (s.placed) inv = cached_inverse(s.m);
     }
     Point v(size_t k) const { return point_of(s.v[k]); }
     Point local(const Point &p) const { return s.placed ? apply_point(inv, p) : p; }
