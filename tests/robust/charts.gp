@@ -72,6 +72,8 @@ if (system("test -s " . f10 . " && echo 1") eq "1") {
 
 unset logscale x
 set format x "%g"
+call (here . "/spawn.gp") (dir . "/spawn.csv") (dir . "/spawn_stability.svg")
+set xrange [*:*]
 f2 = dir . "/f2_vertex_fans.csv"
 call (curve) (f2) "translation=0" 16 1.0e-5 (dir."/f2_cracks.svg") "F2 vertex fans at the origin: cracks" "triangles around the vertex" "rays through no triangle" 0
 call (curve) (f2) "translation=1e+06" 16 1.0e-5 (dir."/f2_cracks_far.svg") "F2 vertex fans 1e6 from the origin: cracks" "triangles around the vertex" "rays through no triangle" 0
