@@ -70,16 +70,11 @@ static inline void dr_mat_point_error(const double m[16], durer_vec3 p, durer_ve
     *out = dr_v3(o[0], o[1], o[2]);
     *out_error = dr_bound_up3(dr_v3(oe[0], oe[1], oe[2]));
 }
-/* A bound on |M p - o| per axis, exact M, p and o, for the instance's
- * mapped origin: M p computed plainly rounds by gamma(4) of |m_t|, which
- * far from the world origin is far more than the residual itself (a
- * translation of 1e19 rounds by 1e4, across a box a few units wide in
- * the child's space).  Each row is summed without loss (Ogita, Rump and
- * Oishi's Dot2: products split by fma, sums by TwoSum), within u of the
- * residual plus gamma(6)^2 of the terms' magnitudes; the split is exact
- * but for products below the subnormal range, which 2^-1071 covers.  A
- * sum that overflows gives an infinite bound. */
-static inline double dr_exact_residual_bound(const double row[4], durer_vec3 p, double o)
+/* The residual m_row . (p, 1) - o summed without loss (Ogita, Rump and
+ * Oishi's Dot2: products split by fma, sums by TwoSum): the sum and its
+ * correction, s + c, within u of the exact residual plus gamma(6)^2 of
+ * *magnitude, the terms' magnitudes. */
+static inline double dr_exact_residual(const double row[4], durer_vec3 p, double o, double *magnitude)
 {
     const double x[5] = {row[0], row[1], row[2], row[3], -o}, y[5] = {p.x, p.y, p.z, 1, 1};
     double s = 0, c = 0, mag = 0;
@@ -91,6 +86,20 @@ static inline double dr_exact_residual_bound(const double row[4], durer_vec3 p, 
         c += serr + perr;
         mag += fabs(prod);
     }
-    return dr_bound_up((fabs(s + c) + dr_gamma(6) * dr_gamma(6) * mag) * (1 + dr_gamma(2))) + 0x1p-1071;
+    *magnitude = mag;
+    return s + c;
+}
+/* A bound on |M p - o| per axis, exact M, p and o, for the instance's
+ * mapped origin: M p computed plainly rounds by gamma(4) of |m_t|, which
+ * far from the world origin is far more than the residual itself (a
+ * translation of 1e19 rounds by 1e4, across a box a few units wide in
+ * the child's space).  Each row is summed without loss (dr_exact_residual),
+ * within u of the residual plus gamma(6)^2 of the terms' magnitudes; the split is exact
+ * but for products below the subnormal range, which 2^-1071 covers.  A
+ * sum that overflows gives an infinite bound. */
+static inline double dr_exact_residual_bound(const double row[4], durer_vec3 p, double o)
+{
+    double mag, res = dr_exact_residual(row, p, o, &mag);
+    return dr_bound_up((fabs(res) + dr_gamma(6) * dr_gamma(6) * mag) * (1 + dr_gamma(2))) + 0x1p-1071;
 }
 #endif

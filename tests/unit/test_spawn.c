@@ -497,6 +497,39 @@ static void test_lab_leaks(void **state)
         }
 }
 
+/* The full F15's re-hit: a box 300 ulps thick, 1.4e8 from the world origin
+ * under a scale of about 1e-2, and durer_spawn_ray_to toward a target
+ * within an ulp outside it.  The exact segment misses the box; M^-1 o
+ * cancels 1e13-fold, and the mapped origin, off by 0.5% of the box, found
+ * it at t = 0.996 until o' was refined by the lossless residual (cast.c,
+ * refined_origin). */
+static void test_lab_rehit(void **state)
+{
+    const double m[16] = {0x1.ba6fc4b9133edp-6,  0x1.de217fef8f094p-11, -0x1.767a0c948b761p-2, 0x1.0d0fce04cde4p+27,
+                          -0x1.27cae4cb15422p-9, 0x1.7d31f57c8bcb9p-7,  -0x1.c187174b2929fp-2, 0x1.14ca2023ebc58p+26,
+                          0x1.ab2bca2bfb5d8p-10, 0x1.0591699ca6a99p-10, 0x1.5cf3352e47c63p+2,  -0x1.154fb19844f1bp+27,
+                          0,                     0,                     0,                     1};
+    const durer_vec3 hi = {0x1.a3645bd1d5013p-13, 0x1.8e3dff97715a7p-12, 0x1.d4cc57a37692p-13};
+    const durer_ray to_target = {{0x1.0d0fce04cdfadp+27, 0x1.14ca2023ec178p+26, -0x1.154fb19846ed1p+27},
+                                 {-0x1.8p-23, -0x1.06p-19, -0x1.68p-20}, 0, 0x1.ffffffffffff8p-1};
+    int a;
+    (void)state;
+    for (a = 0; a < DURER_ACCEL_COUNT; a++) {
+        durer_scene *s = durer_scene_create();
+        durer_hit h;
+        uint32_t g;
+        assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, a), DURER_OK);
+        assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
+        assert_int_equal(durer_scene_add_box(s, g, tv3(-hi.x, -hi.y, -hi.z), hi, DURER_DEFAULT_MATERIAL, NULL),
+                         DURER_OK);
+        assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, NULL), DURER_OK);
+        assert_int_equal(durer_scene_commit(s), DURER_OK);
+        assert_int_equal(durer_cast(s, &to_target, &h), DURER_MISS);
+        assert_int_equal(durer_occluded(s, &to_target), DURER_MISS);
+        durer_scene_free(s);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -509,6 +542,7 @@ int main(void)
         cmocka_unit_test(test_point_error_flat),
         cmocka_unit_test(test_closed_mesh_no_leak),
         cmocka_unit_test(test_lab_leaks),
+        cmocka_unit_test(test_lab_rehit),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
