@@ -40,7 +40,7 @@ typedef struct spawn_sizes {
 
 typedef struct spawn_tally {
     long shapes, refused, primary_misses;  /* shapes; the library refused the scene; no primary hit */
-    long unresolved;                        /* boxes thinner than the spacing of doubles where they are: not judged */
+    long unresolved;                        /* boxes thinner than 2 spacings of doubles where they are: not judged */
     long spawned, ambiguous, errors;        /* judged rays; durer's and the exact normal disagree on the side; statuses < 0 */
     long thin;                              /* spawned into a solid thinner than the offset: not judged */
     long wrong_side;                        /* spawned origin not exactly on the side its direction leaves to */
@@ -441,12 +441,19 @@ static void spawn_tallies_free(spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES])
 }
 
 /* Whether a placed box (or either box of a CSG) is thinner, along one of
- * its edges, than the spacing of doubles at its translation: no double
- * point may lie inside it, and no ray of doubles resolves its faces (the
- * full F15 found its last re-hits, leaks, wrong sides and bounds beyond
- * the normal only on such boxes, 3e-19 to 0.2 of an ulp thick).  The maps
- * are a rotation times a scale (spawn_transform): a column's length is the
- * scale of its edge. */
+ * its edges, than UNRESOLVED_SPACINGS spacings of doubles at its
+ * translation.  Below one spacing no double point may lie inside it and no
+ * ray of doubles resolves its faces (the full F15 found its re-hits, leaks,
+ * wrong sides and bounds beyond the normal on such boxes, 3e-19 to 0.5 of
+ * an ulp thick).  Below two, an inward spawn has nowhere to start: the hit
+ * point is rounded by up to half a spacing on each axis, the offset clears
+ * at least that along the normal, and the nudge adds a spacing, so the
+ * origin lands a spacing or more past a face that is less than two from
+ * the other (the full F15's last wrong sides were on a box 1.38 spacings
+ * thick at 6e20; its re-hits and leaks went with o''s refinement, cast.c).
+ * The maps are a rotation times a scale (spawn_transform): a column's
+ * length is the scale of its edge. */
+#define UNRESOLVED_SPACINGS 2
 static int unresolved(const spawn_shape *sh)
 {
     const or_shape *g = &sh->g;
@@ -460,7 +467,7 @@ static int unresolved(const spawn_shape *sh)
             double scale = sqrt(g->m[j] * g->m[j] + g->m[4 + j] * g->m[4 + j] + g->m[8 + j] * g->m[8 + j]);
             thinnest = fmin(thinnest, edge * scale);
         }
-    return thinnest < spacing;
+    return thinnest < UNRESOLVED_SPACINGS * spacing;
 }
 
 /* Every structure and query for one shape: t[structure][query]. */
@@ -594,7 +601,7 @@ static void spawn_report(lab *L, const char *family, const char *variant,
              "%s %s (all structures, cast and occluded): %ld spawned, %ld ambiguous, %ld too thin, %ld wrong side, %ld re-hits, "
              "%ld leaks, %ld/%ld lost shadow hits, %ld/%ld false shadows, %ld errors; point_error: %ld hits, %ld "
              "beyond it along the normal, bound/real error p50 %.3g max %.3g (%ld exact points); measured: %ld "
-             "outside the box, tangentially by p50 %.3g max %.3g ulps of the point; %ld of %ld shapes without a primary hit, %ld refused, %ld thinner than an ulp",
+             "outside the box, tangentially by p50 %.3g max %.3g ulps of the point; %ld of %ld shapes without a primary hit, %ld refused, %ld thinner than 2 ulps",
              family, variant, variant_total.spawned, variant_total.ambiguous, variant_total.thin, variant_total.wrong_side,
              variant_total.rehits, variant_total.leaks, variant_total.lost_shadows, variant_total.shadow_tests,
              variant_total.false_shadows, variant_total.clear_tests, variant_total.errors, variant_total.hits_checked,
