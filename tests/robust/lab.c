@@ -12,14 +12,32 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
+
+/* The watchdog's clock: the process's CPU time where it has one. */
+static timer_t cpu_timer;
+static int cpu_limit;
+
+/* SIGALRM after `seconds` (0: never). */
+static void arm_watchdog(unsigned seconds)
+{
+    struct itimerspec when;
+    if (!cpu_limit) {
+        alarm(seconds);
+        return;
+    }
+    memset(&when, 0, sizeof when);
+    when.it_value.tv_sec = (time_t)seconds;
+    timer_settime(cpu_timer, 0, &when, NULL);
+}
 
 /* The family running, for the watchdog's message (set only by main). */
 static const char *volatile running = "";
 
 static void watchdog(int sig)
 {
-    static const char head[] = "FAIL termination: no answer within the time limit in family ";
+    static const char head[] = "FAIL termination: no answer within the time limit (CPU seconds) in family ";
     static const char tail[] = " (a traversal that never ends?)\nrobust: 0 passed, 1 failed\n";
     (void)sig;
     if (write(1, head, sizeof head - 1) < 0 || write(1, running, strlen(running)) < 0 ||
@@ -140,6 +158,11 @@ int main(int argc, char **argv)
         fprintf(L.cases, "# Misclassified rays, a few per method and sweep point, in hex floats.\n");
     }
     signal(SIGALRM, watchdog);
+    /* The limit is of the lab's own CPU time, not the wall clock: on a
+     * machine shared with other work (the full F14 got an eighth of a core
+     * there), a family that runs gets as far as its time allows, and only
+     * one that never ends is stopped.  alarm() where the clock is missing. */
+    if (timer_create(CLOCK_PROCESS_CPUTIME_ID, NULL, &cpu_timer) == 0) cpu_limit = 1;
     budget = L.quick ? 90 : 900;
     for (k = 0; k < sizeof families / sizeof families[0]; k++) {
         if (!selected(only, families[k].name)) continue;
@@ -147,9 +170,9 @@ int main(int argc, char **argv)
         running = families[k].name;
         printf("---- %s\n", families[k].name);
         fflush(stdout);
-        alarm(budget);
+        arm_watchdog(budget);
         families[k].run(&L);
-        alarm(0);
+        arm_watchdog(0);
     }
     lab_check(&L, L.nan_hits == 0, "no method returned a NaN or infinite t or normal on a hit (%ld did)", L.nan_hits);
     lab_close_files(&L);
