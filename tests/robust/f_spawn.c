@@ -472,7 +472,7 @@ static int unresolved(const spawn_shape *sh)
 
 /* Every structure and query for one shape: t[structure][query]. */
 static void spawn_shape_run(lab *L, const spawn_shape *sh, lab_rng *rng, const spawn_sizes *n,
-                            spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES])
+                            spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES], int counted)
 {
     durer_vec3 *dirs = (durer_vec3 *)malloc((n->dirs + n->points + 1) * sizeof *dirs);
     double *dist = (double *)malloc((n->points + 1) * sizeof *dist);
@@ -500,7 +500,9 @@ static void spawn_shape_run(lab *L, const spawn_shape *sh, lab_rng *rng, const s
         shadows[k].gap = lab_log_uniform(rng, -15, -1);
         shadows[k].near_target = (int)(k & 1);
     }
-    if (unresolved(sh))
+    if (!counted) {
+        /* drawn as in a whole run, not judged (--variants) */
+    } else if (unresolved(sh))
         for (a = 0; a < SPAWN_STRUCTURES; a++)
             for (q = 0; q < SPAWN_QUERIES; q++) t[a][q].unresolved++;
     else if (want.hit == 1 && !want.boundary)
@@ -644,24 +646,26 @@ void spawn_family(lab *L, const char *family, const char *const *variants, int n
     spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES], total;
     lab_rng rng = lab_seed(seed);
     char name[16];
-    int v;
+    int v, any = 0;
     n.dirs = n.points = LAB_RAYS(L, 30, 1000);
     n.shadows = LAB_RAYS(L, 2, 10);
     memset(&total, 0, sizeof total);
     snprintf(name, sizeof name, "%.*s", (int)strcspn(family, " "), family);
     for (v = 0; v < nvariants; v++) {
         size_t i;
+        int counted = lab_selected(L->variants, variants[v]);
         spawn_tallies_init(t);
         for (i = 0; i < shapes; i++) {
             spawn_shape sh;
             memset(&sh, 0, sizeof sh);
             make(&rng, v, i, &sh);
-            spawn_shape_run(L, &sh, &rng, &n, t);
+            spawn_shape_run(L, &sh, &rng, &n, t, counted);
         }
-        spawn_report(L, name, variants[v], t, &total);
+        if (counted) spawn_report(L, name, variants[v], t, &total);
         spawn_tallies_free(t);
+        any += counted;
     }
-    spawn_check(L, family, &total);
+    if (any) spawn_check(L, family, &total);
     lab_stat_free(&total.ratio);
     lab_stat_free(&total.excess);
 }

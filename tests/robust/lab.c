@@ -1,10 +1,11 @@
 /* lab.c -- the accuracy lab's entry point: run the families, count the
  * assertions, write CSV, and stop a family that does not terminate.
  *
- *   lab [--quick] [--out DIR] [--only F1,F5,...]
+ *   lab [--quick] [--out DIR] [--only F1,F5,...] [--variants box,...]
  *
  * --quick is make check's reduced lab (assertions only); without it the full
- * sweeps run and, with --out, write CSV for the charts.  Ends with the line
+ * sweeps run and, with --out, write CSV for the charts.  --variants judges
+ * only those variants of the spawn families (F13-F15).  Ends with the line
  * "robust: N passed, N failed" that tools/run-tests adds up. */
 #include "lab.h"
 
@@ -116,7 +117,7 @@ static const family families[] = {
     {"speed", lab_speed_accuracy},
 };
 
-static int selected(const char *only, const char *name)
+int lab_selected(const char *only, const char *name)
 {
     size_t n = strlen(name);
     const char *p = only;
@@ -141,8 +142,9 @@ int main(int argc, char **argv)
         if (!strcmp(argv[i], "--quick")) L.quick = 1;
         else if (!strcmp(argv[i], "--out") && i + 1 < argc) L.out = argv[++i];
         else if (!strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
+        else if (!strcmp(argv[i], "--variants") && i + 1 < argc) L.variants = argv[++i];
         else {
-            fprintf(stderr, "usage: %s [--quick] [--out DIR] [--only F1,F5,...]\n", argv[0]);
+            fprintf(stderr, "usage: %s [--quick] [--out DIR] [--only F1,F5,...] [--variants box,...]\n", argv[0]);
             return 2;
         }
     }
@@ -165,7 +167,7 @@ int main(int argc, char **argv)
     if (timer_create(CLOCK_PROCESS_CPUTIME_ID, NULL, &cpu_timer) == 0) cpu_limit = 1;
     budget = L.quick ? 90 : 900;
     for (k = 0; k < sizeof families / sizeof families[0]; k++) {
-        if (!selected(only, families[k].name)) continue;
+        if (!lab_selected(only, families[k].name)) continue;
         if (L.quick && !strcmp(families[k].name, "speed")) continue;
         running = families[k].name;
         printf("---- %s\n", families[k].name);

@@ -40,6 +40,11 @@ typedef struct lab {
     double time_budget; /* ns spent timing each cast_all (more for the speed chart) */
     int print_wrong;    /* misclassifications fail an assertion: print each in hex */
     FILE *cases;        /* examples of misclassified rays (cases.txt) */
+    /* --variants a,b: the spawn families judge only these variants (the
+     * others still make their shapes and draws, so that every shape judged
+     * is the one of a whole run, and runs of different variants can go
+     * side by side); NULL: all */
+    const char *variants;
     lab_csv files[LAB_MAX_FILES];
     int nfiles;
 } lab;
@@ -112,6 +117,8 @@ void lab_commit(durer_scene *s);
 void lab_must(durer_scene *s, durer_status st, const char *what);
 /* Stop the lab: print a failure and the summary line, exit 1. */
 void lab_fatal(const char *fmt, ...);
+/* Whether name is an item of the comma-separated list (NULL: every name). */
+int lab_selected(const char *list, const char *name);
 
 /* One primitive to put in a scene (a lab_build_fn context). */
 typedef struct lab_shape {
