@@ -40,18 +40,15 @@ void dr_ray_setup(dr_ray *r, durer_vec3 o, durer_vec3 d)
 /* A bound on |M o' - o| for one row of M: the computed residual plus the
  * rounding of M o', gamma(4) (|M| |o'| + |m_t|); or, where the translation
  * dwarfs |M| |o'| (an instance moved far from the world origin, whose M o'
- * cancels: that rounding is then far more than the residual), the residual
- * summed without loss (error_bound.h), which costs more. */
-static double row_linear(const double row[4], durer_vec3 p)
+ * cancels: that rounding is then far more than the residual; `bit` is then
+ * set in *far), the residual summed without loss (error_bound.h), which costs more. */
+static double row_residual_bound(const double row[4], durer_vec3 p, double o, int *far, int bit)
 {
-    return fabs(row[0] * p.x) + fabs(row[1] * p.y) + fabs(row[2] * p.z);
-}
-static int translation_dwarfs(const double row[4], durer_vec3 p) { return fabs(row[3]) > 256 * row_linear(row, p); }
-
-static double row_residual_bound(const double row[4], durer_vec3 p, double o)
-{
-    double lin = row_linear(row, p), t = fabs(row[3]);
-    if (translation_dwarfs(row, p)) return dr_exact_residual_bound(row, p, o);
+    double lin = fabs(row[0] * p.x) + fabs(row[1] * p.y) + fabs(row[2] * p.z), t = fabs(row[3]);
+    if (t > 256 * lin) {
+        *far |= bit;
+        return dr_exact_residual_bound(row, p, o);
+    }
     return dr_bound_up(fabs(row[0] * p.x + row[1] * p.y + row[2] * p.z + row[3] - o) * (1 + DR_ROUNDOFF) +
                        dr_gamma(4) * (lin + t));
 }
@@ -61,37 +58,36 @@ static double row_residual_bound(const double row[4], durer_vec3 p, double o)
  * of o: the residual M o' - o (row_residual_bound) and r->oerr, mapped
  * back by |M^-1| (the stored inverse's, 2^-9 wider: commit keeps only
  * inverses with M M^-1 = I to 2^-10).  The kernels count it in their
- * refusal of an uncertain t. */
-static durer_vec3 mapped_origin_error(const dr_instance *in, const dr_ray *r, durer_vec3 o)
+ * refusal of an uncertain t.  Bit i of *far is set where row i's
+ * translation dwarfs |M| |o'|. */
+static durer_vec3 mapped_origin_error(const dr_instance *in, const dr_ray *r, durer_vec3 o, int *far)
 {
     durer_vec3 res;
     const double *v = in->inv;
-    res = dr_v3(row_residual_bound(in->m, o, r->o.x), row_residual_bound(in->m + 4, o, r->o.y),
-                row_residual_bound(in->m + 8, o, r->o.z));
+    res = dr_v3(row_residual_bound(in->m, o, r->o.x, far, 1), row_residual_bound(in->m + 4, o, r->o.y, far, 2),
+                row_residual_bound(in->m + 8, o, r->o.z, far, 4));
     res = dr_scale(dr_add(res, r->oerr), 1 + 0x1p-9);
     return dr_bound_up3(dr_v3(fabs(v[0]) * res.x + fabs(v[1]) * res.y + fabs(v[2]) * res.z,
                               fabs(v[4]) * res.x + fabs(v[5]) * res.y + fabs(v[6]) * res.z,
                               fabs(v[8]) * res.x + fabs(v[9]) * res.y + fabs(v[10]) * res.z));
 }
 
-/* o' = M^-1 o refined once where it lost most of its bits: where a row's
- * translation dwarfs |M| |o'| (M^-1 o cancels, a translation of 1e21 down
- * to a box of 1e8) and the rounding of that translation, gamma(3) |m_t|, is
- * more than 2^-40 of the instance's extent (so that o' may be off by a
- * visible fraction of the child: 0.5% of a box in the lab's F15).  The step
- * o' - M^-1 (M o' - o), the residual summed without loss
+/* o' = M^-1 o is refined once where it lost most of its bits: where a
+ * row's translation dwarfs |M| |o'| (M^-1 o cancels, a translation of 1e21
+ * down to a box of 1e8; mapped_origin_error tells) and the rounding of the
+ * translation, gamma(3) |m_t|, is more than 2^-40 of the instance's extent (so that o' may be off
+ * by a visible fraction of the child: 0.5% of a box in the lab's F15).  The
+ * step o' - M^-1 (M o' - o), the residual summed without loss
  * (dr_exact_residual), leaves o' within the stored inverse's error of the
  * exact M^-1 o.  Elsewhere (every scene of the cross corpus) o' is kept as
  * computed, and its answers with it; the bound oerr holds either way. */
-static int needs_refining(const dr_instance *in, durer_vec3 o)
+static int needs_refining(const dr_instance *in, int far)
 {
     durer_vec3 ext = dr_sub(in->bounds.max, in->bounds.min);
     double extent = dr_max3(ext.x, ext.y, ext.z) * 0x1p-40;
     int i;
-    for (i = 0; i < 3; i++) {
-        const double *row = in->m + 4 * i;
-        if (translation_dwarfs(row, o) && dr_gamma(3) * fabs(row[3]) > extent) return 1;
-    }
+    for (i = 0; i < 3; i++)
+        if ((far >> i & 1) && dr_gamma(3) * fabs(in->m[4 * i + 3]) > extent) return 1;
     return 0;
 }
 static durer_vec3 refined_origin(const dr_instance *in, durer_vec3 world, durer_vec3 o)
@@ -100,7 +96,6 @@ static durer_vec3 refined_origin(const dr_instance *in, durer_vec3 world, durer_
     double res[3], mag;
     durer_vec3 step;
     int i;
-    if (!needs_refining(in, o)) return o;
     for (i = 0; i < 3; i++) res[i] = dr_exact_residual(in->m + 4 * i, o, w[i], &mag);
     step = dr_v3(v[0] * res[0] + v[1] * res[1] + v[2] * res[2], v[4] * res[0] + v[5] * res[1] + v[6] * res[2],
                  v[8] * res[0] + v[9] * res[1] + v[10] * res[2]);
@@ -110,6 +105,7 @@ static durer_vec3 refined_origin(const dr_instance *in, durer_vec3 world, durer_
 int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double *scale)
 {
     durer_vec3 o = dr_mat_point(in->inv, r->o), d = dr_mat_vector(in->inv, r->d);
+    int far = 0;
     /* Sums of quarters: finite exactly when every component is (NaN and
      * infinity carry through), one test each on the common path. */
     double osum = 0.25 * fabs(o.x) + 0.25 * fabs(o.y) + 0.25 * fabs(o.z);
@@ -123,9 +119,13 @@ int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double 
         *scale = ldexp(1.0, e);
         if (!dr_finite3(d) || (d.x == 0 && d.y == 0 && d.z == 0)) return 0;
     }
-    o = refined_origin(in, r->o, o);
     dr_ray_setup(out, o, d);
-    out->oerr = mapped_origin_error(in, r, o);
+    out->oerr = mapped_origin_error(in, r, o, &far);
+    if (far && needs_refining(in, far)) { /* rare: once more for the refined o' */
+        o = refined_origin(in, r->o, o);
+        dr_ray_setup(out, o, d);
+        out->oerr = mapped_origin_error(in, r, o, &far);
+    }
     return 1;
 }
 
