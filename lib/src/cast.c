@@ -86,6 +86,7 @@ static int needs_refining(const dr_instance *in, int far)
     durer_vec3 ext = dr_sub(in->bounds.max, in->bounds.min);
     double extent = dr_max3(ext.x, ext.y, ext.z) * 0x1p-40;
     int i;
+    if (!(extent < INFINITY)) extent = 0; /* a plane's: no scale to be small against */
     for (i = 0; i < 3; i++)
         if ((far >> i & 1) && dr_gamma(3) * fabs(in->m[4 * i + 3]) > extent) return 1;
     return 0;

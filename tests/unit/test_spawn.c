@@ -497,37 +497,52 @@ static void test_lab_leaks(void **state)
         }
 }
 
-/* The full F15's re-hit: a box 300 ulps thick, 1.4e8 from the world origin
- * under a scale of about 1e-2, and durer_spawn_ray_to toward a target
- * within an ulp outside it.  The exact segment misses the box; M^-1 o
- * cancels 1e13-fold, and the mapped origin, off by 0.5% of the box, found
- * it at t = 0.996 until o' was refined by the lossless residual (cast.c,
- * refined_origin). */
+/* The full F15's re-hits: durer_spawn_ray_to toward a target within an ulp
+ * outside the shape, under a map that moves it far from the world origin.
+ * The exact segments miss; M^-1 o cancels (1e13-fold for the box) and the
+ * mapped origin, off by 0.5% of the box, found the box at t = 0.996 and the
+ * plane at t = 0.96, until o' was refined by the lossless residual (cast.c,
+ * refined_origin).  A box 300 ulps thick at 1.4e8 under a scale of about
+ * 1e-2, and a plane z = -2e-5 at 1e13 under scales of 1e-2 to 1e4. */
 static void test_lab_rehit(void **state)
 {
-    const double m[16] = {0x1.ba6fc4b9133edp-6,  0x1.de217fef8f094p-11, -0x1.767a0c948b761p-2, 0x1.0d0fce04cde4p+27,
-                          -0x1.27cae4cb15422p-9, 0x1.7d31f57c8bcb9p-7,  -0x1.c187174b2929fp-2, 0x1.14ca2023ebc58p+26,
-                          0x1.ab2bca2bfb5d8p-10, 0x1.0591699ca6a99p-10, 0x1.5cf3352e47c63p+2,  -0x1.154fb19844f1bp+27,
-                          0,                     0,                     0,                     1};
+    const double box_m[16] = {
+        0x1.ba6fc4b9133edp-6,  0x1.de217fef8f094p-11, -0x1.767a0c948b761p-2, 0x1.0d0fce04cde4p+27,
+        -0x1.27cae4cb15422p-9, 0x1.7d31f57c8bcb9p-7,  -0x1.c187174b2929fp-2, 0x1.14ca2023ebc58p+26,
+        0x1.ab2bca2bfb5d8p-10, 0x1.0591699ca6a99p-10, 0x1.5cf3352e47c63p+2,  -0x1.154fb19844f1bp+27,
+        0,                     0,                     0,                     1};
+    const double plane_m[16] = {
+        -0x1.a15fa579ffc56p-6, -0x1.d8b335f127eafp+10, -0x1.065384ea55dfcp+13, 0x1.149bbe4797112p+41,
+        -0x1.49042f0a0f389p-8, 0x1.30b3f244f3d4dp+13,  0x1.42ce45283a1cap+15,  -0x1.700b5936e82p+43,
+        0x1.cb5fb15e89411p-14, 0x1.bf7d40da3da6cp+12,  -0x1.c8ed3d5c42b2bp+15, -0x1.136ff8aeb8be3p+42,
+        0,                     0,                      0,                      1};
     const durer_vec3 hi = {0x1.a3645bd1d5013p-13, 0x1.8e3dff97715a7p-12, 0x1.d4cc57a37692p-13};
-    const durer_ray to_target = {{0x1.0d0fce04cdfadp+27, 0x1.14ca2023ec178p+26, -0x1.154fb19846ed1p+27},
-                                 {-0x1.8p-23, -0x1.06p-19, -0x1.68p-20}, 0, 0x1.ffffffffffff8p-1};
-    int a;
+    const durer_ray to_box = {{0x1.0d0fce04cdfadp+27, 0x1.14ca2023ec178p+26, -0x1.154fb19846ed1p+27},
+                              {-0x1.8p-23, -0x1.06p-19, -0x1.68p-20}, 0, 0x1.ffffffffffff8p-1};
+    const durer_ray to_plane = {{0x1.149bbe47974b6p+41, -0x1.700b5936e869ep+43, -0x1.136ff8aeb8be1p+42},
+                                {-0x1.3p-5, 0x1.4p-6, 0x1.08p-5}, 0, 0x1.ffffffffffff8p-1};
+    int a, plane;
     (void)state;
-    for (a = 0; a < DURER_ACCEL_COUNT; a++) {
-        durer_scene *s = durer_scene_create();
-        durer_hit h;
-        uint32_t g;
-        assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, a), DURER_OK);
-        assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
-        assert_int_equal(durer_scene_add_box(s, g, tv3(-hi.x, -hi.y, -hi.z), hi, DURER_DEFAULT_MATERIAL, NULL),
-                         DURER_OK);
-        assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, NULL), DURER_OK);
-        assert_int_equal(durer_scene_commit(s), DURER_OK);
-        assert_int_equal(durer_cast(s, &to_target, &h), DURER_MISS);
-        assert_int_equal(durer_occluded(s, &to_target), DURER_MISS);
-        durer_scene_free(s);
-    }
+    for (plane = 0; plane < 2; plane++)
+        for (a = 0; a < DURER_ACCEL_COUNT; a++) {
+            durer_scene *s = durer_scene_create();
+            durer_hit h;
+            uint32_t g;
+            assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, a), DURER_OK);
+            assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
+            if (plane)
+                assert_int_equal(durer_scene_add_plane(s, g, tv3(0, 0, 1), -0x1.433cfac6e2025p-16, DURER_DEFAULT_MATERIAL,
+                                                       NULL),
+                                 DURER_OK);
+            else
+                assert_int_equal(
+                    durer_scene_add_box(s, g, tv3(-hi.x, -hi.y, -hi.z), hi, DURER_DEFAULT_MATERIAL, NULL), DURER_OK);
+            assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, plane ? plane_m : box_m, NULL), DURER_OK);
+            assert_int_equal(durer_scene_commit(s), DURER_OK);
+            assert_int_equal(durer_cast(s, plane ? &to_plane : &to_box, &h), DURER_MISS);
+            assert_int_equal(durer_occluded(s, plane ? &to_plane : &to_box), DURER_MISS);
+            durer_scene_free(s);
+        }
 }
 
 int main(void)
