@@ -40,7 +40,7 @@ typedef struct spawn_sizes {
 
 typedef struct spawn_tally {
     long shapes, refused, primary_misses;  /* shapes; the library refused the scene; no primary hit */
-    long unresolved;                        /* boxes thinner than 2 spacings of doubles where they are: not judged */
+    long unresolved;                        /* boxes and spheres thinner than 2 spacings of doubles where they are: not judged */
     long spawned, ambiguous, errors;        /* judged rays; durer's and the exact normal disagree on the side; statuses < 0 */
     long thin;                              /* spawned into a solid thinner than the offset: not judged */
     long wrong_side;                        /* spawned origin not exactly on the side its direction leaves to */
@@ -440,9 +440,11 @@ static void spawn_tallies_free(spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES])
         }
 }
 
-/* Whether a placed box (or either box of a CSG) is thinner, along one of
- * its edges, than UNRESOLVED_SPACINGS spacings of doubles at its
- * translation.  Below one spacing no double point may lie inside it and no
+/* Whether a placed box (or either box of a CSG, or a sphere: an ellipsoid
+ * whose axes are its diameter times the map's scales) is thinner, along one
+ * of its edges or axes, than UNRESOLVED_SPACINGS spacings of doubles at its
+ * translation (the full F14's only wrong-side origins were on a sphere
+ * 6e-10 thick at 1e17, where doubles are 16 apart).  Below one spacing no double point may lie inside it and no
  * ray of doubles resolves its faces (the full F15 found its re-hits, leaks,
  * wrong sides and bounds beyond the normal on such boxes, 3e-19 to 0.5 of
  * an ulp thick).  Below two, an inward spawn has nowhere to start: the hit
@@ -458,12 +460,12 @@ static int unresolved(const spawn_shape *sh)
 {
     const or_shape *g = &sh->g;
     double spacing, thinnest = INFINITY;
-    int boxes = g->kind == OR_BOX ? 1 : g->kind == OR_CSG_BOXES ? 2 : 0, b, j;
+    int sphere = g->kind == OR_SPHERE, boxes = g->kind == OR_BOX ? 1 : g->kind == OR_CSG_BOXES ? 2 : sphere, b, j;
     if (!g->placed || !boxes) return 0;
     spacing = 0x1p-52 * fmax(fabs(g->m[3]), fmax(fabs(g->m[7]), fabs(g->m[11])));
     for (b = 0; b < boxes; b++)
         for (j = 0; j < 3; j++) {
-            double edge = fabs(dr_axis(g->v[2 * b + 1], j) - dr_axis(g->v[2 * b], j));
+            double edge = sphere ? 2 * g->r : fabs(dr_axis(g->v[2 * b + 1], j) - dr_axis(g->v[2 * b], j));
             double scale = sqrt(g->m[j] * g->m[j] + g->m[4 + j] * g->m[4 + j] + g->m[8 + j] * g->m[8 + j]);
             thinnest = fmin(thinnest, edge * scale);
         }
