@@ -47,6 +47,7 @@ typedef struct spawn_tally {
     long rehits, leaks, false_misses;       /* own primitive at the spawn point; escaped a solid; other misses */
     long shadow_tests, lost_shadows;        /* blocker exactly on the segment: must be occluded */
     long clear_tests, false_shadows;        /* nothing exactly on the segment: must be clear */
+    long short_segments;                    /* shadow segments too short for their coordinates: not judged */
     long hits_checked, normal_violations, exact_points; /* exact hit point within dot(|n|, point_error) along n */
     long outside_box;                       /* measured: the exact hit outside point +- point_error (tangentially) */
     lab_stat ratio;                         /* |point_error| / |real error| (max norms), per hit inside the box */
@@ -308,6 +309,15 @@ typedef struct shadow_draw {
  * rounding of t, which is relative to coordinates up to 10 lengths away. */
 #define SEGMENT_START 1e-12
 #define SEGMENT_END (1 - 1e-12)
+/* ... and at least this many spacings of doubles (at the segment's origin)
+ * from either end.  Far from the world origin a segment drawn from the
+ * primary ray's length can span only a few spacings (the full F15's planes
+ * and polygons at 1e18..1e23: 1.3 to 2.9): its hit, blocker and target are
+ * then within rounding of each other, which of B and Q comes first is below
+ * the kernels' t error (relative to the coordinates), and the spawn between
+ * two offset points may have no direction left.  Such a segment is counted
+ * (short_segments), not judged. */
+#define SEGMENT_SPACINGS 64
 
 /* One segment r from h toward hq: occluded by B in scene `full` (ids: P, B,
  * Q) when the exact segment meets B before SEGMENT_END; clear in scene
@@ -322,11 +332,17 @@ static void judge_segment(lab *L, spawn_tally t[SPAWN_QUERIES], const spawn_shap
                           const uint32_t clear_ids[3])
 {
     durer_ray whole = *r;
-    or_answer want_b, want_p = or_shape_cast(r, &sh->g);
+    or_answer want_b, want_p;
     durer_hit got_hit;
     int got, occ, k;
-    whole.tmin = SEGMENT_START;
-    whole.tmax = SEGMENT_END;
+    double margin = SEGMENT_SPACINGS * 0x1p-52 * dr_max_abs3(r->origin) / dr_length(r->direction);
+    if (!(margin < 0.5)) {
+        for (k = 0; k < SPAWN_QUERIES; k++) t[k].short_segments++;
+        return;
+    }
+    want_p = or_shape_cast(r, &sh->g);
+    whole.tmin = fmax(SEGMENT_START, margin);
+    whole.tmax = fmin(SEGMENT_END, 1 - margin);
     want_b = or_shape_cast(&whole, b);
     if (want_b.hit == 1 && !want_b.boundary) {
         for (k = 0; k < SPAWN_QUERIES; k++) t[k].shadow_tests++;
@@ -398,8 +414,11 @@ static void shadow_pair(lab *L, spawn_tally t[SPAWN_QUERIES], const spawn_shape 
     to_q = lab_ray(dr_add(h->point, dr_scale(w, 2 * len)), dr_neg(w));
     if (durer_cast(clear, &to_q, &hq) == DURER_HIT && hq.object_id == clear_ids[1]) {
         check_bound(L, &t[SPAWN_CAST], sh, &shapes[1], &to_q, &hq);
-        if (durer_spawn_ray_to(h, hq.point, &rays[0]) != DURER_OK ||
-            durer_spawn_ray_between(h, &hq, &rays[1]) != DURER_OK)
+        double spacing = 0x1p-52 * dr_max_abs3(h->point);
+        if (dr_max_abs3(dr_sub(hq.point, h->point)) < 2 * SEGMENT_SPACINGS * spacing) {
+            for (k = 0; k < SPAWN_QUERIES; k++) t[k].short_segments += 2; /* both segments */
+        } else if (durer_spawn_ray_to(h, hq.point, &rays[0]) != DURER_OK ||
+                   durer_spawn_ray_between(h, &hq, &rays[1]) != DURER_OK)
             t[SPAWN_CAST].errors++;
         else
             for (k = 0; k < 2; k++)
@@ -557,7 +576,7 @@ static void spawn_shape_run(lab *L, const spawn_shape *sh, lab_rng *rng, const s
 static const char spawn_header[] =
     "family,variant,structure,query,shapes,refused,primary_misses,unresolved,spawned,ambiguous,thin,errors,wrong_side,rehits,leaks,"
     "false_misses,shadow_tests,lost_shadows,clear_tests,false_shadows,hits_checked,normal_violations,"
-    "exact_points,ratio_p50,ratio_max,outside_box,outside_ulps_p50,outside_ulps_max\n";
+    "exact_points,ratio_p50,ratio_max,outside_box,outside_ulps_p50,outside_ulps_max,short_segments\n";
 
 static void add_tally(spawn_tally *to, spawn_tally *from)
 {
@@ -570,6 +589,7 @@ static void add_tally(spawn_tally *to, spawn_tally *from)
     to->false_misses += from->false_misses, to->shadow_tests += from->shadow_tests;
     to->lost_shadows += from->lost_shadows, to->clear_tests += from->clear_tests;
     to->false_shadows += from->false_shadows, to->hits_checked += from->hits_checked;
+    to->short_segments += from->short_segments;
     to->outside_box += from->outside_box, to->exact_points += from->exact_points;
     to->normal_violations += from->normal_violations;
     for (k = 0; k < from->ratio.n; k++) lab_stat_add(&to->ratio, from->ratio.v[k]);
@@ -590,12 +610,12 @@ static void spawn_report(lab *L, const char *family, const char *variant,
             const char *structure = durer_accel_name((durer_accel)(a + 1));
             char row[1024], key[160];
             snprintf(row, sizeof row,
-                     "%s,%s,%s,%s,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%.6g,%.6g,%ld,%.6g,%.6g\n",
+                     "%s,%s,%s,%s,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%.6g,%.6g,%ld,%.6g,%.6g,%ld\n",
                      family, variant, structure, queries[q], x->shapes, x->refused, x->primary_misses, x->unresolved, x->spawned,
                      x->ambiguous, x->thin, x->errors, x->wrong_side, x->rehits, x->leaks, x->false_misses, x->shadow_tests,
                      x->lost_shadows, x->clear_tests, x->false_shadows, x->hits_checked, x->normal_violations,
                      x->exact_points, lab_stat_pct(&x->ratio, 50), lab_stat_max(&x->ratio), x->outside_box,
-                     lab_stat_pct(&x->excess, 50), lab_stat_max(&x->excess));
+                     lab_stat_pct(&x->excess, 50), lab_stat_max(&x->excess), x->short_segments);
             snprintf(key, sizeof key, "%s|%s|%s|%s", family, variant, structure, queries[q]);
             lab_csv_row(L, "spawn", spawn_header, key, row);
             add_tally(&variant_total, x);
@@ -605,14 +625,14 @@ static void spawn_report(lab *L, const char *family, const char *variant,
              "%s %s (all structures, cast and occluded): %ld spawned, %ld ambiguous, %ld too thin, %ld wrong side, %ld re-hits, "
              "%ld leaks, %ld/%ld lost shadow hits, %ld/%ld false shadows, %ld errors; point_error: %ld hits, %ld "
              "beyond it along the normal, bound/real error p50 %.3g max %.3g (%ld exact points); measured: %ld "
-             "outside the box, tangentially by p50 %.3g max %.3g ulps of the point; %ld of %ld shapes without a primary hit, %ld refused, %ld thinner than 2 ulps",
+             "outside the box, tangentially by p50 %.3g max %.3g ulps of the point; %ld of %ld shapes without a primary hit, %ld refused, %ld thinner than 2 ulps; %ld shadow segments too short to judge",
              family, variant, variant_total.spawned, variant_total.ambiguous, variant_total.thin, variant_total.wrong_side,
              variant_total.rehits, variant_total.leaks, variant_total.lost_shadows, variant_total.shadow_tests,
              variant_total.false_shadows, variant_total.clear_tests, variant_total.errors, variant_total.hits_checked,
              variant_total.normal_violations, lab_stat_pct(&variant_total.ratio, 50), lab_stat_max(&variant_total.ratio),
              variant_total.exact_points, variant_total.outside_box, lab_stat_pct(&variant_total.excess, 50),
              lab_stat_max(&variant_total.excess), t[0][0].primary_misses, t[0][0].shapes, t[0][0].refused,
-             t[0][0].unresolved);
+             t[0][0].unresolved, variant_total.short_segments);
     add_tally(total, &variant_total);
     lab_stat_free(&variant_total.ratio);
     lab_stat_free(&variant_total.excess);
