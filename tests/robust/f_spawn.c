@@ -491,6 +491,19 @@ static int unresolved(const spawn_shape *sh)
     return thinnest < UNRESOLVED_SPACINGS * spacing;
 }
 
+/* Whether a target `away` from h's point lies where the spawned origin
+ * does: within the offset dot(|n|, point_error) along the normal and the
+ * one-ulp nudge on each axis (spawn.c).  The full F15's planes and polygons
+ * drew 3 such targets each, at 1e13..1e18 from the world origin. */
+static int at_origin(const durer_hit *h, durer_vec3 away)
+{
+    durer_vec3 n = h->normal, e = h->point_error;
+    double offset = fabs(n.x) * e.x + fabs(n.y) * e.y + fabs(n.z) * e.z;
+    return fabs(away.x) <= offset * fabs(n.x) + 0x1p-51 * fabs(h->point.x) &&
+           fabs(away.y) <= offset * fabs(n.y) + 0x1p-51 * fabs(h->point.y) &&
+           fabs(away.z) <= offset * fabs(n.z) + 0x1p-51 * fabs(h->point.z);
+}
+
 /* Every structure and query for one shape: t[structure][query]. */
 static void spawn_shape_run(lab *L, const spawn_shape *sh, lab_rng *rng, const spawn_sizes *n,
                             spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES], int counted)
@@ -552,6 +565,13 @@ static void spawn_shape_run(lab *L, const spawn_shape *sh, lab_rng *rng, const s
                 durer_status st;
                 if (k < n->dirs) st = durer_spawn_ray(&h, away, &r);
                 else st = durer_spawn_ray_to(&h, target, &r);
+                if (st != DURER_OK && k >= n->dirs && at_origin(&h, away)) {
+                    /* the drawn target is where the spawned origin lands:
+                     * no segment, refused as durer.h says; its side is
+                     * within the hit's error, so it is not judged */
+                    for (q = 0; q < SPAWN_QUERIES; q++) ta[q].ambiguous++;
+                    continue;
+                }
                 if (st != DURER_OK) {
                     ta[SPAWN_CAST].errors++;
                     continue;
