@@ -34,11 +34,11 @@ if (system("test -s " . file . " && echo 1") ne "1") {
     lift(y) = y > 0 ? y : zero_band_y
     set key outside right top vertical
     # each kind a little apart along x, so that zeros do not cover each other
-    plot "< " . rates using ($1 - 0.24):(lift($3)) with points pt 7 ps 1.1 lc rgb "#c0392b" title "re-hits", \
-         "< " . rates using ($1 - 0.12):(lift($4)) with points pt 5 ps 1.0 lc rgb "#2471a3" title "leaks", \
-         "< " . rates using ($1):(lift($5)) with points pt 9 ps 1.2 lc rgb "#7d3c98" title "wrong-side origins", \
-         "< " . rates using ($1 + 0.12):(lift($6)) with points pt 11 ps 1.2 lc rgb "#1e8449" title "lost shadow hits", \
-         "< " . rates using ($1 + 0.24):(lift($7)) with points pt 13 ps 1.1 lc rgb "#b9770e" title "false shadows"
+    plot "< " . rates using ($1 - 0.24):(lift($3)) with points pt 7 ps 0.8 lc rgb "#c0392b" title "re-hits", \
+         "< " . rates using ($1 - 0.12):(lift($4)) with points pt 5 ps 0.75 lc rgb "#2471a3" title "leaks", \
+         "< " . rates using ($1):(lift($5)) with points pt 9 ps 0.9 lc rgb "#7d3c98" title "wrong-side origins", \
+         "< " . rates using ($1 + 0.12):(lift($6)) with points pt 11 ps 0.9 lc rgb "#1e8449" title "lost shadow hits", \
+         "< " . rates using ($1 + 0.24):(lift($7)) with points pt 13 ps 0.8 lc rgb "#b9770e" title "false shadows"
     unset object 1
     unset arrow 1
     set ytics autofreq
