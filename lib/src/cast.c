@@ -41,12 +41,15 @@ void dr_ray_setup(dr_ray *r, durer_vec3 o, durer_vec3 d)
 /* A bound on |M o' - o| for one row of M: the computed residual plus the
  * rounding of M o', gamma(4) (|M| |o'| + |m_t|); or, where the translation
  * dwarfs |M| |o'| (an instance moved far from the world origin, whose M o'
- * cancels: that rounding is then far more than the residual), the residual
- * summed without loss (error_bound.h), which costs more. */
-static double row_residual_bound(const double row[4], durer_vec3 p, double o)
+ * cancels: that rounding is then far more than the residual; `bit` is then
+ * set in *far), the residual summed without loss (error_bound.h), which costs more. */
+static double row_residual_bound(const double row[4], durer_vec3 p, double o, int *far, int bit)
 {
     double lin = fabs(row[0] * p.x) + fabs(row[1] * p.y) + fabs(row[2] * p.z), t = fabs(row[3]);
-    if (t > 256 * lin) return dr_exact_residual_bound(row, p, o);
+    if (t > 256 * lin) {
+        *far |= bit;
+        return dr_exact_residual_bound(row, p, o);
+    }
     return dr_bound_up(fabs(row[0] * p.x + row[1] * p.y + row[2] * p.z + row[3] - o) * (1 + DR_ROUNDOFF) +
                        dr_gamma(4) * (lin + t));
 }
@@ -56,17 +59,49 @@ static double row_residual_bound(const double row[4], durer_vec3 p, double o)
  * of o: the residual M o' - o (row_residual_bound) and r->oerr, mapped
  * back by |M^-1| (the stored inverse's, 2^-9 wider: commit keeps only
  * inverses with M M^-1 = I to 2^-10).  The kernels count it in their
- * refusal of an uncertain t. */
-static durer_vec3 mapped_origin_error(const dr_instance *in, const dr_ray *r, durer_vec3 o)
+ * refusal of an uncertain t.  Bit i of *far is set where row i's
+ * translation dwarfs |M| |o'|. */
+static durer_vec3 mapped_origin_error(const dr_instance *in, const dr_ray *r, durer_vec3 o, int *far)
 {
     durer_vec3 res;
     const double *v = in->inv;
-    res = dr_v3(row_residual_bound(in->m, o, r->o.x), row_residual_bound(in->m + 4, o, r->o.y),
-                row_residual_bound(in->m + 8, o, r->o.z));
+    res = dr_v3(row_residual_bound(in->m, o, r->o.x, far, 1), row_residual_bound(in->m + 4, o, r->o.y, far, 2),
+                row_residual_bound(in->m + 8, o, r->o.z, far, 4));
     res = dr_scale(dr_add(res, r->oerr), 1 + 0x1p-9);
     return dr_bound_up3(dr_v3(fabs(v[0]) * res.x + fabs(v[1]) * res.y + fabs(v[2]) * res.z,
                               fabs(v[4]) * res.x + fabs(v[5]) * res.y + fabs(v[6]) * res.z,
                               fabs(v[8]) * res.x + fabs(v[9]) * res.y + fabs(v[10]) * res.z));
+}
+
+/* o' = M^-1 o is refined once where it lost most of its bits: where a
+ * row's translation dwarfs |M| |o'| (M^-1 o cancels, a translation of 1e21
+ * down to a box of 1e8; mapped_origin_error tells) and the rounding of the
+ * translation, gamma(3) |m_t|, is more than 2^-40 of the instance's extent (so that o' may be off
+ * by a visible fraction of the child: 0.5% of a box in the lab's F15).  The
+ * step o' - M^-1 (M o' - o), the residual summed without loss
+ * (dr_exact_residual), leaves o' within the stored inverse's error of the
+ * exact M^-1 o.  Elsewhere (every scene of the cross corpus) o' is kept as
+ * computed, and its answers with it; the bound oerr holds either way. */
+static int needs_refining(const dr_instance *in, int far)
+{
+    durer_vec3 ext = dr_sub(in->bounds.max, in->bounds.min);
+    double extent = dr_max3(ext.x, ext.y, ext.z) * 0x1p-40;
+    int i;
+    if (!(extent < INFINITY)) extent = 0; /* a plane's: no scale to be small against */
+    for (i = 0; i < 3; i++)
+        if ((far >> i & 1) && dr_gamma(3) * fabs(in->m[4 * i + 3]) > extent) return 1;
+    return 0;
+}
+static durer_vec3 refined_origin(const dr_instance *in, durer_vec3 world, durer_vec3 o)
+{
+    const double *v = in->inv, w[3] = {world.x, world.y, world.z};
+    double res[3], mag;
+    durer_vec3 step;
+    int i;
+    for (i = 0; i < 3; i++) res[i] = dr_exact_residual(in->m + 4 * i, o, w[i], &mag);
+    step = dr_v3(v[0] * res[0] + v[1] * res[1] + v[2] * res[2], v[4] * res[0] + v[5] * res[1] + v[6] * res[2],
+                 v[8] * res[0] + v[9] * res[1] + v[10] * res[2]);
+    return dr_finite3(step) ? dr_sub(o, step) : o;
 }
 
 int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double *scale)
@@ -80,6 +115,7 @@ int dr_instance_ray_after(const dr_instance *in, const dr_ray *r, const dr_ray *
     int same_o = before && dr_same_bits3(before->o, r->o) && dr_same_bits3(before->oerr, r->oerr);
     int same_d = before && dr_same_bits3(before->d, r->d);
     durer_vec3 o = same_o ? before_out->o : dr_mat_point(in->inv, r->o), d;
+    int far = 0;
     /* Sums of quarters: finite exactly when every component is (NaN and
      * infinity carry through), one test each on the common path. */
     double osum = 0.25 * fabs(o.x) + 0.25 * fabs(o.y) + 0.25 * fabs(o.z), dsum;
@@ -100,7 +136,16 @@ int dr_instance_ray_after(const dr_instance *in, const dr_ray *r, const dr_ray *
         }
         dr_ray_setup(out, o, d);
     }
-    out->oerr = same_o ? before_out->oerr : mapped_origin_error(in, r, o);
+    if (same_o) {
+        out->oerr = before_out->oerr; /* o is before_out's, refined if it was */
+        return 1;
+    }
+    out->oerr = mapped_origin_error(in, r, o, &far);
+    if (far && needs_refining(in, far)) { /* rare: once more for the refined o' */
+        o = refined_origin(in, r->o, o);
+        out->o = o; /* dr_ray_setup's other fields depend on d alone */
+        out->oerr = mapped_origin_error(in, r, o, &far);
+    }
     return 1;
 }
 
@@ -236,7 +281,8 @@ int durer_cast(const durer_scene *s, const durer_ray *ray, durer_hit *hit)
     dr_ray_setup(&r, ray->origin, ray->direction);
     h.u = h.v = 0;
     h.prim = 0;
-    /* Kernels take tmin < t < tmax; the API's tmax is inclusive. */
+    /* Kernels take tmin < t < tmax; the API's tmax is inclusive (dr_next_up:
+     * nextafter without the libm call, a tenth of the cast's own cost). */
     if (!dr_group_intersect(s, DURER_ROOT_GROUP, &r, ray->tmin, dr_next_up(ray->tmax), &h, 0)) {
         hit->t = INFINITY; /* a miss, as durer_spawn_ray tells it */
         return DURER_MISS;
@@ -279,8 +325,7 @@ int durer_occluded(const durer_scene *s, const durer_ray *ray)
     int bad = dr_ray_problem(s, ray);
     if (bad) return bad;
     dr_ray_setup(&r, ray->origin, ray->direction);
-    return dr_group_intersect(s, DURER_ROOT_GROUP, &r, ray->tmin, dr_next_up(ray->tmax), &h, 1) ? DURER_HIT
-                                                                                                         : DURER_MISS;
+    return dr_group_intersect(s, DURER_ROOT_GROUP, &r, ray->tmin, dr_next_up(ray->tmax), &h, 1) ? DURER_HIT : DURER_MISS;
 }
 
 durer_status durer_scene_bounds(const durer_scene *s, durer_box *out)

@@ -40,13 +40,14 @@ typedef struct spawn_sizes {
 
 typedef struct spawn_tally {
     long shapes, refused, primary_misses;  /* shapes; the library refused the scene; no primary hit */
-    long unresolved;                        /* boxes thinner than the spacing of doubles where they are: not judged */
+    long unresolved;                        /* boxes and spheres thinner than 2 spacings of doubles where they are: not judged */
     long spawned, ambiguous, errors;        /* judged rays; durer's and the exact normal disagree on the side; statuses < 0 */
     long thin;                              /* spawned into a solid thinner than the offset: not judged */
     long wrong_side;                        /* spawned origin not exactly on the side its direction leaves to */
     long rehits, leaks, false_misses;       /* own primitive at the spawn point; escaped a solid; other misses */
     long shadow_tests, lost_shadows;        /* blocker exactly on the segment: must be occluded */
     long clear_tests, false_shadows;        /* nothing exactly on the segment: must be clear */
+    long short_segments;                    /* shadow segments too short for their coordinates: not judged */
     long hits_checked, normal_violations, exact_points; /* exact hit point within dot(|n|, point_error) along n */
     long outside_box;                       /* measured: the exact hit outside point +- point_error (tangentially) */
     lab_stat ratio;                         /* |point_error| / |real error| (max norms), per hit inside the box */
@@ -308,6 +309,15 @@ typedef struct shadow_draw {
  * rounding of t, which is relative to coordinates up to 10 lengths away. */
 #define SEGMENT_START 1e-12
 #define SEGMENT_END (1 - 1e-12)
+/* ... and at least this many spacings of doubles (at the segment's origin)
+ * from either end.  Far from the world origin a segment drawn from the
+ * primary ray's length can span only a few spacings (the full F15's planes
+ * and polygons at 1e18..1e23: 1.3 to 2.9): its hit, blocker and target are
+ * then within rounding of each other, which of B and Q comes first is below
+ * the kernels' t error (relative to the coordinates), and the spawn between
+ * two offset points may have no direction left.  Such a segment is counted
+ * (short_segments), not judged. */
+#define SEGMENT_SPACINGS 64
 
 /* One segment r from h toward hq: occluded by B in scene `full` (ids: P, B,
  * Q) when the exact segment meets B before SEGMENT_END; clear in scene
@@ -322,11 +332,17 @@ static void judge_segment(lab *L, spawn_tally t[SPAWN_QUERIES], const spawn_shap
                           const uint32_t clear_ids[3])
 {
     durer_ray whole = *r;
-    or_answer want_b, want_p = or_shape_cast(r, &sh->g);
+    or_answer want_b, want_p;
     durer_hit got_hit;
     int got, occ, k;
-    whole.tmin = SEGMENT_START;
-    whole.tmax = SEGMENT_END;
+    double margin = SEGMENT_SPACINGS * 0x1p-52 * dr_max_abs3(r->origin) / dr_length(r->direction);
+    if (!(margin < 0.5)) {
+        for (k = 0; k < SPAWN_QUERIES; k++) t[k].short_segments++;
+        return;
+    }
+    want_p = or_shape_cast(r, &sh->g);
+    whole.tmin = fmax(SEGMENT_START, margin);
+    whole.tmax = fmin(SEGMENT_END, 1 - margin);
     want_b = or_shape_cast(&whole, b);
     if (want_b.hit == 1 && !want_b.boundary) {
         for (k = 0; k < SPAWN_QUERIES; k++) t[k].shadow_tests++;
@@ -398,8 +414,11 @@ static void shadow_pair(lab *L, spawn_tally t[SPAWN_QUERIES], const spawn_shape 
     to_q = lab_ray(dr_add(h->point, dr_scale(w, 2 * len)), dr_neg(w));
     if (durer_cast(clear, &to_q, &hq) == DURER_HIT && hq.object_id == clear_ids[1]) {
         check_bound(L, &t[SPAWN_CAST], sh, &shapes[1], &to_q, &hq);
-        if (durer_spawn_ray_to(h, hq.point, &rays[0]) != DURER_OK ||
-            durer_spawn_ray_between(h, &hq, &rays[1]) != DURER_OK)
+        double spacing = 0x1p-52 * dr_max_abs3(h->point);
+        if (dr_max_abs3(dr_sub(hq.point, h->point)) < 2 * SEGMENT_SPACINGS * spacing) {
+            for (k = 0; k < SPAWN_QUERIES; k++) t[k].short_segments += 2; /* both segments */
+        } else if (durer_spawn_ray_to(h, hq.point, &rays[0]) != DURER_OK ||
+                   durer_spawn_ray_between(h, &hq, &rays[1]) != DURER_OK)
             t[SPAWN_CAST].errors++;
         else
             for (k = 0; k < 2; k++)
@@ -440,32 +459,54 @@ static void spawn_tallies_free(spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES])
         }
 }
 
-/* Whether a placed box (or either box of a CSG) is thinner, along one of
- * its edges, than the spacing of doubles at its translation: no double
- * point may lie inside it, and no ray of doubles resolves its faces (the
- * full F15 found its last re-hits, leaks, wrong sides and bounds beyond
- * the normal only on such boxes, 3e-19 to 0.2 of an ulp thick).  The maps
- * are a rotation times a scale (spawn_transform): a column's length is the
- * scale of its edge. */
+/* Whether a placed box (or either box of a CSG, or a sphere: an ellipsoid
+ * whose axes are its diameter times the map's scales) is thinner, along one
+ * of its edges or axes, than UNRESOLVED_SPACINGS spacings of doubles at its
+ * translation (the full F14's only wrong-side origins were on a sphere
+ * 6e-10 thick at 1e17, where doubles are 16 apart).  Below one spacing no double point may lie inside it and no
+ * ray of doubles resolves its faces (the full F15 found its re-hits, leaks,
+ * wrong sides and bounds beyond the normal on such boxes, 3e-19 to 0.5 of
+ * an ulp thick).  Below two, an inward spawn has nowhere to start: the hit
+ * point is rounded by up to half a spacing on each axis, the offset clears
+ * at least that along the normal, and the nudge adds a spacing, so the
+ * origin lands a spacing or more past a face that is less than two from
+ * the other (the full F15's last wrong sides were on a box 1.38 spacings
+ * thick at 6e20; its re-hits and leaks went with o''s refinement, cast.c).
+ * The maps are a rotation times a scale (spawn_transform): a column's
+ * length is the scale of its edge. */
+#define UNRESOLVED_SPACINGS 2
 static int unresolved(const spawn_shape *sh)
 {
     const or_shape *g = &sh->g;
     double spacing, thinnest = INFINITY;
-    int boxes = g->kind == OR_BOX ? 1 : g->kind == OR_CSG_BOXES ? 2 : 0, b, j;
+    int sphere = g->kind == OR_SPHERE, boxes = g->kind == OR_BOX ? 1 : g->kind == OR_CSG_BOXES ? 2 : sphere, b, j;
     if (!g->placed || !boxes) return 0;
     spacing = 0x1p-52 * fmax(fabs(g->m[3]), fmax(fabs(g->m[7]), fabs(g->m[11])));
     for (b = 0; b < boxes; b++)
         for (j = 0; j < 3; j++) {
-            double edge = fabs(dr_axis(g->v[2 * b + 1], j) - dr_axis(g->v[2 * b], j));
+            double edge = sphere ? 2 * g->r : fabs(dr_axis(g->v[2 * b + 1], j) - dr_axis(g->v[2 * b], j));
             double scale = sqrt(g->m[j] * g->m[j] + g->m[4 + j] * g->m[4 + j] + g->m[8 + j] * g->m[8 + j]);
             thinnest = fmin(thinnest, edge * scale);
         }
-    return thinnest < spacing;
+    return thinnest < UNRESOLVED_SPACINGS * spacing;
+}
+
+/* Whether a target `away` from h's point lies where the spawned origin
+ * does: within the offset dot(|n|, point_error) along the normal and the
+ * one-ulp nudge on each axis (spawn.c).  The full F15's planes and polygons
+ * drew 3 such targets each, at 1e13..1e18 from the world origin. */
+static int at_origin(const durer_hit *h, durer_vec3 away)
+{
+    durer_vec3 n = h->normal, e = h->point_error;
+    double offset = fabs(n.x) * e.x + fabs(n.y) * e.y + fabs(n.z) * e.z;
+    return fabs(away.x) <= offset * fabs(n.x) + 0x1p-51 * fabs(h->point.x) &&
+           fabs(away.y) <= offset * fabs(n.y) + 0x1p-51 * fabs(h->point.y) &&
+           fabs(away.z) <= offset * fabs(n.z) + 0x1p-51 * fabs(h->point.z);
 }
 
 /* Every structure and query for one shape: t[structure][query]. */
 static void spawn_shape_run(lab *L, const spawn_shape *sh, lab_rng *rng, const spawn_sizes *n,
-                            spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES])
+                            spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES], int counted)
 {
     durer_vec3 *dirs = (durer_vec3 *)malloc((n->dirs + n->points + 1) * sizeof *dirs);
     double *dist = (double *)malloc((n->points + 1) * sizeof *dist);
@@ -493,7 +534,9 @@ static void spawn_shape_run(lab *L, const spawn_shape *sh, lab_rng *rng, const s
         shadows[k].gap = lab_log_uniform(rng, -15, -1);
         shadows[k].near_target = (int)(k & 1);
     }
-    if (unresolved(sh))
+    if (!counted) {
+        /* drawn as in a whole run, not judged (--variants) */
+    } else if (unresolved(sh))
         for (a = 0; a < SPAWN_STRUCTURES; a++)
             for (q = 0; q < SPAWN_QUERIES; q++) t[a][q].unresolved++;
     else if (want.hit == 1 && !want.boundary)
@@ -522,6 +565,13 @@ static void spawn_shape_run(lab *L, const spawn_shape *sh, lab_rng *rng, const s
                 durer_status st;
                 if (k < n->dirs) st = durer_spawn_ray(&h, away, &r);
                 else st = durer_spawn_ray_to(&h, target, &r);
+                if (st != DURER_OK && k >= n->dirs && at_origin(&h, away)) {
+                    /* the drawn target is where the spawned origin lands:
+                     * no segment, refused as durer.h says; its side is
+                     * within the hit's error, so it is not judged */
+                    for (q = 0; q < SPAWN_QUERIES; q++) ta[q].ambiguous++;
+                    continue;
+                }
                 if (st != DURER_OK) {
                     ta[SPAWN_CAST].errors++;
                     continue;
@@ -546,7 +596,7 @@ static void spawn_shape_run(lab *L, const spawn_shape *sh, lab_rng *rng, const s
 static const char spawn_header[] =
     "family,variant,structure,query,shapes,refused,primary_misses,unresolved,spawned,ambiguous,thin,errors,wrong_side,rehits,leaks,"
     "false_misses,shadow_tests,lost_shadows,clear_tests,false_shadows,hits_checked,normal_violations,"
-    "exact_points,ratio_p50,ratio_max,outside_box,outside_ulps_p50,outside_ulps_max\n";
+    "exact_points,ratio_p50,ratio_max,outside_box,outside_ulps_p50,outside_ulps_max,short_segments\n";
 
 static void add_tally(spawn_tally *to, spawn_tally *from)
 {
@@ -559,6 +609,7 @@ static void add_tally(spawn_tally *to, spawn_tally *from)
     to->false_misses += from->false_misses, to->shadow_tests += from->shadow_tests;
     to->lost_shadows += from->lost_shadows, to->clear_tests += from->clear_tests;
     to->false_shadows += from->false_shadows, to->hits_checked += from->hits_checked;
+    to->short_segments += from->short_segments;
     to->outside_box += from->outside_box, to->exact_points += from->exact_points;
     to->normal_violations += from->normal_violations;
     for (k = 0; k < from->ratio.n; k++) lab_stat_add(&to->ratio, from->ratio.v[k]);
@@ -579,12 +630,12 @@ static void spawn_report(lab *L, const char *family, const char *variant,
             const char *structure = durer_accel_name((durer_accel)(a + 1));
             char row[1024], key[160];
             snprintf(row, sizeof row,
-                     "%s,%s,%s,%s,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%.6g,%.6g,%ld,%.6g,%.6g\n",
+                     "%s,%s,%s,%s,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%.6g,%.6g,%ld,%.6g,%.6g,%ld\n",
                      family, variant, structure, queries[q], x->shapes, x->refused, x->primary_misses, x->unresolved, x->spawned,
                      x->ambiguous, x->thin, x->errors, x->wrong_side, x->rehits, x->leaks, x->false_misses, x->shadow_tests,
                      x->lost_shadows, x->clear_tests, x->false_shadows, x->hits_checked, x->normal_violations,
                      x->exact_points, lab_stat_pct(&x->ratio, 50), lab_stat_max(&x->ratio), x->outside_box,
-                     lab_stat_pct(&x->excess, 50), lab_stat_max(&x->excess));
+                     lab_stat_pct(&x->excess, 50), lab_stat_max(&x->excess), x->short_segments);
             snprintf(key, sizeof key, "%s|%s|%s|%s", family, variant, structure, queries[q]);
             lab_csv_row(L, "spawn", spawn_header, key, row);
             add_tally(&variant_total, x);
@@ -594,14 +645,14 @@ static void spawn_report(lab *L, const char *family, const char *variant,
              "%s %s (all structures, cast and occluded): %ld spawned, %ld ambiguous, %ld too thin, %ld wrong side, %ld re-hits, "
              "%ld leaks, %ld/%ld lost shadow hits, %ld/%ld false shadows, %ld errors; point_error: %ld hits, %ld "
              "beyond it along the normal, bound/real error p50 %.3g max %.3g (%ld exact points); measured: %ld "
-             "outside the box, tangentially by p50 %.3g max %.3g ulps of the point; %ld of %ld shapes without a primary hit, %ld refused, %ld thinner than an ulp",
+             "outside the box, tangentially by p50 %.3g max %.3g ulps of the point; %ld of %ld shapes without a primary hit, %ld refused, %ld thinner than 2 ulps; %ld shadow segments too short to judge",
              family, variant, variant_total.spawned, variant_total.ambiguous, variant_total.thin, variant_total.wrong_side,
              variant_total.rehits, variant_total.leaks, variant_total.lost_shadows, variant_total.shadow_tests,
              variant_total.false_shadows, variant_total.clear_tests, variant_total.errors, variant_total.hits_checked,
              variant_total.normal_violations, lab_stat_pct(&variant_total.ratio, 50), lab_stat_max(&variant_total.ratio),
              variant_total.exact_points, variant_total.outside_box, lab_stat_pct(&variant_total.excess, 50),
              lab_stat_max(&variant_total.excess), t[0][0].primary_misses, t[0][0].shapes, t[0][0].refused,
-             t[0][0].unresolved);
+             t[0][0].unresolved, variant_total.short_segments);
     add_tally(total, &variant_total);
     lab_stat_free(&variant_total.ratio);
     lab_stat_free(&variant_total.excess);
@@ -637,24 +688,26 @@ void spawn_family(lab *L, const char *family, const char *const *variants, int n
     spawn_tally t[SPAWN_STRUCTURES][SPAWN_QUERIES], total;
     lab_rng rng = lab_seed(seed);
     char name[16];
-    int v;
+    int v, any = 0;
     n.dirs = n.points = LAB_RAYS(L, 30, 1000);
     n.shadows = LAB_RAYS(L, 2, 10);
     memset(&total, 0, sizeof total);
     snprintf(name, sizeof name, "%.*s", (int)strcspn(family, " "), family);
     for (v = 0; v < nvariants; v++) {
         size_t i;
+        int counted = lab_selected(L->variants, variants[v]);
         spawn_tallies_init(t);
         for (i = 0; i < shapes; i++) {
             spawn_shape sh;
             memset(&sh, 0, sizeof sh);
             make(&rng, v, i, &sh);
-            spawn_shape_run(L, &sh, &rng, &n, t);
+            spawn_shape_run(L, &sh, &rng, &n, t, counted);
         }
-        spawn_report(L, name, variants[v], t, &total);
+        if (counted) spawn_report(L, name, variants[v], t, &total);
         spawn_tallies_free(t);
+        any += counted;
     }
-    spawn_check(L, family, &total);
+    if (any) spawn_check(L, family, &total);
     lab_stat_free(&total.ratio);
     lab_stat_free(&total.excess);
 }
