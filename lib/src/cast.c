@@ -94,6 +94,7 @@ int dr_object_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, doub
     if (!dr_shape_ops_of(o->type)->intersect(s, o, r, tmin, tmax, h)) return 0;
     h->object = id;
     h->instance = DURER_INVALID_ID;
+    h->world_copy = DURER_INVALID_ID;
     if (o->type != DURER_OBJECT_CSG) h->material = o->material; /* CSG reports its leaf's */
     return 1;
 }
@@ -167,10 +168,13 @@ static int instance_intersect(const durer_scene *s, uint32_t id, const dr_ray *r
 
 void dr_hit_surface(const durer_scene *s, const dr_ray *r, dr_hit *h)
 {
-    /* an instance's hit has been mapped out with its own already */
+    /* an instance's hit has been mapped out with its own already; a world
+     * copy's is the copy's own (world.c) */
     if (h->instance == DURER_INVALID_ID) {
         const dr_object *o = &s->objects[h->object];
         dr_shape_ops_of(o->type)->surface(s, o, r, h);
+    } else if (h->world_copy != DURER_INVALID_ID) {
+        dr_world_surface(s, r, h);
     }
 }
 

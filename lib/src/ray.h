@@ -44,6 +44,7 @@ typedef struct dr_hit {
     uint32_t object;   /* object id */
     uint32_t instance; /* innermost instance, DURER_INVALID_ID if none */
     uint32_t material;
+    uint32_t world_copy; /* with instance set: the world-space copy that reported it (world.c), its surface not yet found; else DURER_INVALID_ID */
     /* A point of the surface in the space of the ray: within perr (per
      * axis) of a point exactly on it; the published point_error adds
      * |o + t d - p| (cast.c, dr_hit_publish).  Set by the object's surface

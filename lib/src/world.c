@@ -369,8 +369,9 @@ const dr_group *dr_world_root(const durer_scene *s)
  * with M's rounding), so it bounds the exact image of the scene's
  * primitive; the copy's own rounding (E = M^-T Q M^-1) is not in it
  * (docs/accuracy.md says what that leaves unproven). */
-static void world_surface(const durer_scene *s, const world_copy *c, const dr_ray *r, dr_hit *h)
+void dr_world_surface(const durer_scene *s, const dr_ray *r, dr_hit *h)
 {
+    const world_copy *c = &s->world->copies[h->world_copy];
     const dr_object *orig = &s->objects[c->object];
     dr_ray local;
     dr_hit lh = *h;
@@ -385,7 +386,11 @@ static void world_surface(const durer_scene *s, const world_copy *c, const dr_ra
         return;
     }
     lh.t = h->t * scale;
-    lh.n = dr_mat_normal(c->path.m, h->n); /* the object-space normal, for the box's face */
+    lh.n = dr_mat_normal(c->path.m, h->n); /* the object-space normal, for the box's face: */
+    if (c->kind == COPY_PARALLELEPIPED) {    /* M^T (M^-T e_k) is e_k only to rounding */
+        double ax = fabs(lh.n.x), ay = fabs(lh.n.y), az = fabs(lh.n.z);
+        lh.n = ax >= ay && ax >= az ? dr_v3(lh.n.x, 0, 0) : ay >= az ? dr_v3(0, lh.n.y, 0) : dr_v3(0, 0, lh.n.z);
+    }
     dr_shape_ops_of(orig->type)->surface(s, orig, &local, &lh);
     dr_mat_point_error(c->path.m, lh.p, lh.perr, &h->p, &h->perr);
 }
@@ -404,9 +409,9 @@ int dr_world_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, doubl
             h->n = dr_neg(h->n);
     }
     if (!found) return 0;
-    world_surface(s, c, r, h);
     h->object = c->object;
-    h->instance = c->instance; /* set: the cast takes p and perr as mapped out already */
+    h->instance = c->instance;
+    h->world_copy = id; /* its surface is found once the cast keeps it (dr_hit_surface) */
     h->material = s->objects[c->object].material;
     return 1;
 }

@@ -30,6 +30,9 @@ const dr_group *dr_world_root(const durer_scene *s);
 /* Copy `copy` of the world group: fills h as dr_object_intersect does, with
  * the copied object's ids, its innermost instance and a world normal. */
 int dr_world_intersect(const durer_scene *s, uint32_t copy, const dr_ray *r, double tmin, double tmax, dr_hit *h);
+/* h->p and h->perr of a hit of copy h->world_copy along the world ray r,
+ * once the cast keeps it (dr_hit_surface). */
+void dr_world_surface(const durer_scene *s, const dr_ray *r, dr_hit *h);
 #else
 /* Without the method variants (lib/features.mk) WORLD_SPACE cannot be set:
  * no copies, and the root is the root. */
@@ -37,5 +40,6 @@ int dr_world_intersect(const durer_scene *s, uint32_t copy, const dr_ray *r, dou
 #define dr_world_release(s) ((void)(s))
 #define dr_world_root(s) (&(s)->groups[DURER_ROOT_GROUP])
 #define dr_world_intersect(s, copy, r, tmin, tmax, h) ((void)(s), (void)(copy), (void)(r), (void)(tmin), (void)(tmax), (void)(h), 0)
+#define dr_world_surface(s, r, h) ((void)(s), (void)(r), (void)(h))
 #endif
 #endif

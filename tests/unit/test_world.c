@@ -228,13 +228,14 @@ static void sheared_matrix(rng *r, double m[16], double far)
 }
 
 /* Group 1: a sphere, a box, a triangle, a polygon and a small mesh; group
- * 2: an instance of group 1 and a sphere; the root: instances of both, a
- * sphere of its own and a plane far below.  Materials tell the copies'
- * objects apart. */
+ * 2: an instance of group 1 and a sphere; group 3: a CSG object (a box
+ * less a sphere), whose instance stays in object space; the root:
+ * instances of all three, a sphere of its own and a plane far below.
+ * Materials tell the copies' objects apart. */
 static durer_scene *random_scene(int method, int accel, uint64_t seed)
 {
     durer_scene *s = durer_scene_create();
-    uint32_t g1, g2, id, mat[4];
+    uint32_t g1, g2, g3, kids, id, mat[4];
     const durer_vec3 quad[4] = {{-1, -1, 0.5}, {1, -1, 0.5}, {1, 1, 0.7}, {-1, 1, 0.7}};
     double m[16];
     rng r;
@@ -264,6 +265,13 @@ static durer_scene *random_scene(int method, int accel, uint64_t seed)
         sheared_matrix(&r, m, 20);
         assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, k % 2 ? g1 : g2, m, &id), DURER_OK);
     }
+    assert_int_equal(durer_scene_add_group(s, &g3), DURER_OK);
+    assert_int_equal(durer_scene_add_group(s, &kids), DURER_OK);
+    assert_int_equal(durer_scene_add_box(s, kids, tv3(-2, -2, -2), tv3(2, 2, 2), mat[0], &id), DURER_OK);
+    assert_int_equal(durer_scene_add_sphere(s, kids, tv3(1, 1, 1), 1.8, mat[1], &id), DURER_OK);
+    assert_int_equal(durer_scene_add_csg(s, g3, DURER_CSG_DIFFERENCE, kids, &id), DURER_OK);
+    sheared_matrix(&r, m, 20);
+    assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g3, m, &id), DURER_OK);
     assert_int_equal(durer_scene_add_sphere(s, DURER_ROOT_GROUP, tv3(0, 0, 0), 2, mat[2], &id), DURER_OK);
     assert_int_equal(durer_scene_add_plane(s, DURER_ROOT_GROUP, tv3(0.1, 1, 0), -60, mat[3], &id), DURER_OK);
     assert_int_equal(durer_scene_commit(s), DURER_OK);
@@ -277,9 +285,16 @@ static durer_ray random_ray(rng *r)
     return tray(o, tv3(at.x - o.x, at.y - o.y, at.z - o.z));
 }
 
+/* |a.b| for the distance along a normal */
+static double abs_dot(durer_vec3 n, durer_vec3 e) { return fabs(n.x) * e.x + fabs(n.y) * e.y + fabs(n.z) * e.z; }
+
 /* Option 1 and Option 2 on the same rays: the same hit or miss, the same
  * ids, t and normal to rounding.  A ray that grazes an edge or a silhouette
- * may be decided either way by the two roundings: at most 1 in 500 differ. */
+ * may be decided either way by the two roundings: at most 1 in 500 differ.
+ * Each hit's point_error is that of the hit kept (world.c finds a copy's
+ * surface only for it, at publish): small, and the two options' points
+ * agree along the normal within the two bounds (the two surfaces differ
+ * by the rounding of the copies, far below 1e-9). */
 static void test_same_ids_and_normals_as_option_2(void **state)
 {
     durer_scene *world = random_scene(DURER_TRANSFORM_WORLD_SPACE, DURER_ACCEL_AUTO, 7);
@@ -306,12 +321,20 @@ static void test_same_ids_and_normals_as_option_2(void **state)
         assert_int_equal(a.front_face, b.front_face);
         assert_close(a.u, b.u, 1e-6, 1e-9);
         assert_close(a.v, b.v, 1e-6, 1e-9);
+        {
+            durer_vec3 gap = tv3(a.point.x - b.point.x, a.point.y - b.point.y, a.point.z - b.point.z);
+            double size = 1 + fabs(a.point.x) + fabs(a.point.y) + fabs(a.point.z);
+            assert_true(a.point_error.x < 1e-9 * size && a.point_error.y < 1e-9 * size && a.point_error.z < 1e-9 * size);
+            assert_true(fabs(gap.x * a.normal.x + gap.y * a.normal.y + gap.z * a.normal.z) <=
+                        abs_dot(a.normal, a.point_error) + abs_dot(a.normal, b.point_error) + 1e-9 * size);
+        }
     }
     assert_true(hits > n / 4);
     assert_true(differ * 500 <= n);
     /* 3 instances of g1 (5 objects) and 3 of g2 (g1's 5 again, and a sphere) */
     assert_int_equal(durer_scene_world_stats(world, &ws), DURER_OK);
     assert_int_equal(ws.copies, 3 * 5 + 3 * 6);
+    assert_int_equal(ws.kept_instances, 1); /* the CSG object's */
     assert_int_equal(ws.triangles, 6 * (1 + 2 * 36));
     assert_true(ws.bytes > 6 * 49 * 3 * sizeof(double));
     assert_int_equal(durer_scene_world_stats(object, &ws), DURER_OK);
