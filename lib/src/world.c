@@ -38,7 +38,6 @@ typedef struct world_copy {
     int mirror;        /* det M < 0: a cross product of world vertices is the negated M^-T normal */
     uint32_t object;   /* the object copied */
     uint32_t instance; /* the innermost instance of its path */
-    dr_instance path;  /* the path's matrices (quadrics and parallelepipeds: their hits' surface) */
     union {
         dr_object object; /* a triangle, polygon, mesh or plane in world space */
         dr_quadric quadric;
@@ -168,8 +167,6 @@ static durer_status make_copy(durer_scene *s, world_copy *c, uint32_t id, const 
     c->instance = w->instance;
     c->mirror = det3(w->m) < 0;
     c->kind = COPY_OBJECT;
-    memcpy(c->path.m, w->m, sizeof c->path.m);
-    memcpy(c->path.inv, w->inv, sizeof c->path.inv);
     *o = *src;
     *ok = 1;
     switch (src->type) {
@@ -360,39 +357,19 @@ const dr_group *dr_world_root(const durer_scene *s)
 }
 
 /* A copy's hit point on its surface and the bound (dr_hit.p, perr; see
- * docs/accuracy.md, "Error bounds and spawned rays").  A triangle, mesh,
- * polygon or plane copy is its own shape in world space: its surface op
- * bounds the point against the copy, the surface the kernels meet.  A
- * quadric or parallelepiped has no surface op of its own: the point is
- * found as Option 2 finds it, on the original sphere or box through the
- * path's matrices (the ray mapped in with its error, the bound mapped out
- * with M's rounding), so it bounds the exact image of the scene's
- * primitive; the copy's own rounding (E = M^-T Q M^-1) is not in it
- * (docs/accuracy.md says what that leaves unproven). */
+ * docs/accuracy.md, "Error bounds and spawned rays"), found once for the
+ * hit a cast keeps.  Every copy is its own shape in world space, and the
+ * bound is against the copy, the surface its kernel meets and refuses an
+ * uncertain t on: a triangle's, mesh's, polygon's or plane's surface op,
+ * the quadric's reprojection, the parallelepiped's face plane. */
 void dr_world_surface(const durer_scene *s, const dr_ray *r, dr_hit *h)
 {
     const world_copy *c = &s->world->copies[h->world_copy];
-    const dr_object *orig = &s->objects[c->object];
-    dr_ray local;
-    dr_hit lh = *h;
-    double scale;
-    if (c->kind == COPY_OBJECT) {
-        dr_shape_ops_of(c->u.object.type)->surface(s, &c->u.object, r, h);
-        return;
+    switch (c->kind) {
+    case COPY_QUADRIC: dr_quadric_surface(&c->u.quadric, r, h->t, &h->p, &h->perr); break;
+    case COPY_PARALLELEPIPED: dr_parallelepiped_surface(&c->u.box, r, h->t, h->n, &h->p, &h->perr); break;
+    default: dr_shape_ops_of(c->u.object.type)->surface(s, &c->u.object, r, h);
     }
-    if (!dr_instance_ray(&c->path, r, &local, &scale)) {
-        h->p = dr_v3(NAN, NAN, NAN); /* the spawn calls refuse a NaN bound */
-        h->perr = h->p;
-        return;
-    }
-    lh.t = h->t * scale;
-    lh.n = dr_mat_normal(c->path.m, h->n); /* the object-space normal, for the box's face: */
-    if (c->kind == COPY_PARALLELEPIPED) {    /* M^T (M^-T e_k) is e_k only to rounding */
-        double ax = fabs(lh.n.x), ay = fabs(lh.n.y), az = fabs(lh.n.z);
-        lh.n = ax >= ay && ax >= az ? dr_v3(lh.n.x, 0, 0) : ay >= az ? dr_v3(0, lh.n.y, 0) : dr_v3(0, 0, lh.n.z);
-    }
-    dr_shape_ops_of(orig->type)->surface(s, orig, &local, &lh);
-    dr_mat_point_error(c->path.m, lh.p, lh.perr, &h->p, &h->perr);
 }
 
 int dr_world_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, double tmin, double tmax, dr_hit *h)

@@ -6,7 +6,10 @@
  * no crack on the shared edges of a transformed mesh; the copies' memory;
  * and the refusal of a graph that would copy too much. */
 #include "accel_scenes.h"
+#include "exact_sign.h"
+#include "internals.h"
 #include "parse_helpers.h"
+#include "shapes/world_shapes.h"
 
 #include <dirent.h>
 
@@ -540,6 +543,300 @@ static void test_too_many_copies_are_refused(void **state)
     durer_scene_free(s);
 }
 
+/* ------------------------------------ the copies' bounds, exactly */
+
+/* Exact signs on the copies as stored (the surfaces their kernels meet),
+ * by exact_sign.h's integers: 2 when an input is not representable there. */
+static int ex3(durer_vec3 v, ex_int out[3])
+{
+    return ex_from_double(v.x, &out[0]) && ex_from_double(v.y, &out[1]) && ex_from_double(v.z, &out[2]);
+}
+/* sign of (x - c).E (x - c) - level, or with `along`, of along.E (x - c),
+ * at an exact point x */
+static int ex_quadric_at(const dr_quadric *q, const ex_int xi[3], const durer_vec3 *along)
+{
+    ex_int c[3], w[3], a[3], e[6], lv, one, sum;
+    int i, j;
+    const int at[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+    if (!ex3(q->c, c) || !ex_from_double(q->level, &lv) || !ex_from_double(1, &one)) return 2;
+    if (along && !ex3(*along, a)) return 2;
+    for (i = 0; i < 6; i++)
+        if (!ex_from_double(q->e[i], &e[i])) return 2;
+    for (i = 0; i < 3; i++) w[i] = ex_sub(xi[i], c[i]);
+    sum = along ? ex_sub(one, one) : ex_neg(ex_mul(ex_mul(lv, one), one));
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) sum = ex_add(sum, ex_mul(ex_mul(e[at[i][j]], along ? a[i] : w[i]), w[j]));
+    return ex_sign(sum);
+}
+/* sign of row.(x - corner) - level at an exact point x, or with `along`,
+ * of row.x (x a direction) */
+static int ex_slab_at(durer_vec3 row, durer_vec3 corner, double level, const ex_int xi[3], int along)
+{
+    ex_int r[3], c[3], lv, one, sum;
+    int i;
+    if (!ex3(row, r) || !ex3(corner, c) || !ex_from_double(level, &lv) || !ex_from_double(1, &one)) return 2;
+    sum = along ? ex_sub(one, one) : ex_neg(ex_mul(lv, one));
+    for (i = 0; i < 3; i++) sum = ex_add(sum, ex_mul(r[i], along ? xi[i] : ex_sub(xi[i], c[i])));
+    return ex_sign(sum);
+}
+static int ex_quadric(const dr_quadric *q, durer_vec3 x, const durer_vec3 *along)
+{
+    ex_int xi[3];
+    return ex3(x, xi) ? ex_quadric_at(q, xi, along) : 2;
+}
+static int ex_slab(durer_vec3 row, durer_vec3 corner, double level, durer_vec3 x, int along)
+{
+    ex_int xi[3];
+    return ex3(x, xi) ? ex_slab_at(row, corner, level, xi, along) : 2;
+}
+
+/* The stored copy of the lone instance's primitive; which face of it a
+ * parallelepiped hit's normal is (face k, level 0 or extent, outward sign). */
+typedef struct stored {
+    int box;
+    dr_quadric q;
+    dr_parallelepiped p;
+} stored;
+static int face_of(const stored *c, durer_vec3 n, double *level, double *out)
+{
+    int k, best = 0;
+    double score = -1;
+    for (k = 0; k < 3; k++) {
+        durer_vec3 r = c->p.row[k];
+        double v = fabs(n.x * r.x + n.y * r.y + n.z * r.z) / sqrt(r.x * r.x + r.y * r.y + r.z * r.z);
+        if (v > score) score = v, best = k;
+    }
+    k = best;
+    *out = n.x * c->p.row[k].x + n.y * c->p.row[k].y + n.z * c->p.row[k].z > 0 ? 1 : -1;
+    *level = *out > 0 ? c->p.extent[k] : 0;
+    return k;
+}
+/* Signed side of exact x against the hit's surface: > 0 outside (quadric)
+ * or beyond the face's plane (parallelepiped); 2 when not representable. */
+static int side_at(const stored *c, durer_vec3 n, const ex_int x[3])
+{
+    double level, out;
+    int k, sg;
+    if (!c->box) return ex_quadric_at(&c->q, x, NULL);
+    k = face_of(c, n, &level, &out);
+    sg = ex_slab_at(c->p.row[k], c->p.corner, level, x, 0);
+    return sg == 2 ? 2 : (int)out * sg;
+}
+static int side_of(const stored *c, durer_vec3 n, durer_vec3 x)
+{
+    ex_int xi[3];
+    return ex3(x, xi) ? side_at(c, n, xi) : 2;
+}
+/* Whether the line x + t w surely leaves: moving outward in the
+ * quadric's form, or away from the face's plane. */
+static int leaves(const stored *c, durer_vec3 n, durer_vec3 x, durer_vec3 w)
+{
+    double level, out;
+    int k, sg;
+    if (!c->box) return ex_quadric(&c->q, x, &w) > 0 && ex_quadric(&c->q, x, &w) != 2;
+    k = face_of(c, n, &level, &out);
+    sg = ex_slab(c->p.row[k], c->p.corner, level, w, 1);
+    return sg != 2 && out * sg > 0;
+}
+/* Strictly inside the solid (every slab, for the parallelepiped). */
+static int inside(const stored *c, durer_vec3 x)
+{
+    int k;
+    if (!c->box) return ex_quadric(&c->q, x, NULL) < 0;
+    for (k = 0; k < 3; k++)
+        if (ex_slab(c->p.row[k], c->p.corner, 0, x, 0) != 1 || ex_slab(c->p.row[k], c->p.corner, c->p.extent[k], x, 0) != -1)
+            return 0;
+    return 1;
+}
+
+/* point +- point_error holds a point of the stored surface: at the eight
+ * corners of the box (exact sums, not rounded: the box may be narrower
+ * than the spacing of doubles) the surface's function takes both signs,
+ * or is 0. */
+static int box_holds_surface(const stored *c, const durer_hit *h)
+{
+    ex_int p[3], e[3];
+    int k, lo = 0, hi = 0;
+    /* the publish's 2^-1074 and other bounds below 2^-180 taken as 2^-180 (a wider box) */
+    durer_vec3 pe = tv3(fmax(h->point_error.x, 0x1p-180), fmax(h->point_error.y, 0x1p-180), fmax(h->point_error.z, 0x1p-180));
+    if (!ex3(h->point, p) || !ex3(pe, e)) return 2;
+    for (k = 0; k < 8; k++) {
+        ex_int x[3];
+        int i, sg;
+        for (i = 0; i < 3; i++) x[i] = k >> i & 1 ? ex_add(p[i], e[i]) : ex_sub(p[i], e[i]);
+        sg = side_at(c, h->normal, x);
+        if (sg == 2) return 2;
+        lo |= sg <= 0;
+        hi |= sg >= 0;
+    }
+    return lo && hi;
+}
+
+/* The double nearest the surface on its outside, on the grid line through
+ * the hit point along its normal's largest axis (within 64 steps): an
+ * origin closer to the surface than the kernels' rounding can tell. */
+static int hug_outside(const stored *c, const durer_hit *h, durer_vec3 *x)
+{
+    durer_vec3 y = h->point, n = h->normal;
+    int a = fabs(n.x) >= fabs(n.y) && fabs(n.x) >= fabs(n.z) ? 0 : fabs(n.y) >= fabs(n.z) ? 1 : 2, k;
+    double *ya = a == 0 ? &y.x : a == 1 ? &y.y : &y.z, na = a == 0 ? n.x : a == 1 ? n.y : n.z;
+    int sg = side_of(c, n, y);
+    if (sg == 2) return 0;
+    for (k = 0; k < 64; k++) {
+        durer_vec3 prev = y;
+        int s2;
+        *ya = nextafter(*ya, (sg > 0) == (na > 0) ? -INFINITY : INFINITY); /* toward the surface */
+        s2 = side_of(c, n, y);
+        if (s2 == 2) return 0;
+        if (sg > 0 && s2 <= 0) return *x = prev, 1;
+        if (sg <= 0 && s2 > 0) return *x = y, 1;
+    }
+    return 0;
+}
+
+/* L1 S L2 + shift: L1, L2 random_matrix's rotations and scales, S =
+ * diag(1, k^-1/2, k^-1), the whole scaled by 10^U(-1, 1). */
+static void conditioned_matrix(rng *r, double m[16], double k, double shift)
+{
+    double a[16], b[16], t[9], sc = pow(10, rnd_in(r, -1, 1)), sd[3] = {1, 1 / sqrt(k), 1 / k};
+    durer_vec3 u = tv3(rnd_in(r, -1, 1), rnd_in(r, -1, 1), rnd_in(r, -1, 1));
+    double ul = sqrt(u.x * u.x + u.y * u.y + u.z * u.z);
+    int i, j, l;
+    random_matrix(r, a);
+    random_matrix(r, b);
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) t[3 * i + j] = a[4 * i + j] * sd[j];
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            m[4 * i + j] = 0;
+            for (l = 0; l < 3; l++) m[4 * i + j] += t[3 * i + l] * b[4 * l + j];
+            m[4 * i + j] *= sc;
+        }
+    m[3] = shift * u.x / ul, m[7] = shift * u.y / ul, m[11] = shift * u.z / ul;
+    m[12] = m[13] = m[14] = 0;
+    m[15] = 1;
+}
+
+typedef struct bound_counts {
+    int hits, judged, outside_bound, spawned, wrong_side, rehits, leaks, refusals_judged, refusal_rehits;
+} bound_counts;
+
+/* One placed sphere or box under WORLD_SPACE: rays at it, each hit judged
+ * exactly against the stored copy. */
+static void judge_placement(rng *r, int box, bound_counts *n)
+{
+    double m[16], k = pow(2, rnd_in(r, 0, 10)), size = pow(10, rnd_in(r, -2, 2));
+    uint32_t g, id;
+    durer_scene *s = one_instance(DURER_TRANSFORM_WORLD_SPACE, &g);
+    const dr_instance *in;
+    stored c;
+    durer_box wb;
+    int ray;
+    c.box = box;
+    conditioned_matrix(r, m, k, rnd(r) < 0.5 ? 0 : pow(10, rnd_in(r, 0, 9)));
+    if (box) {
+        durer_vec3 hi = tv3(size * rnd_in(r, 0.3, 1), size * rnd_in(r, 0.3, 1), size * rnd_in(r, 0.3, 1));
+        assert_int_equal(durer_scene_add_box(s, g, tv3(-hi.x, -hi.y, -hi.z), hi, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+    } else {
+        assert_int_equal(durer_scene_add_sphere(s, g, tv3(0, 0, 0), size, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+    }
+    if (durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, NULL) != DURER_OK || durer_scene_commit(s) != DURER_OK) {
+        durer_scene_free(s); /* a map durer refuses */
+        return;
+    }
+    in = &s->instances[0];
+    if (box) assert_true(dr_parallelepiped_make(&c.p, &wb, &s->objects[id].u.box, in->m, in->inv));
+    else assert_true(dr_quadric_make(&c.q, &wb, &s->objects[id].u.sphere, in->m, in->inv));
+    for (ray = 0; ray < 12; ray++) {
+        /* at the image of a point of the core, from 4 world sizes away */
+        durer_vec3 q = tv3(rnd_in(r, -0.5, 0.5) * size, rnd_in(r, -0.5, 0.5) * size, rnd_in(r, -0.5, 0.5) * size), aim, d;
+        double len = 4 * (wb.max.x - wb.min.x + wb.max.y - wb.min.y + wb.max.z - wb.min.z);
+        durer_ray pr;
+        durer_hit h;
+        int j;
+        aim = tv3(m[0] * q.x + m[1] * q.y + m[2] * q.z + m[3], m[4] * q.x + m[5] * q.y + m[6] * q.z + m[7],
+                  m[8] * q.x + m[9] * q.y + m[10] * q.z + m[11]);
+        d = tv3(rnd_in(r, -1, 1), rnd_in(r, -1, 1), rnd_in(r, -1, 1));
+        pr = tray(tv3(aim.x - len * d.x, aim.y - len * d.y, aim.z - len * d.z), d);
+        if (durer_cast(s, &pr, &h) != DURER_HIT || h.object_id != id) continue;
+        n->hits++;
+        j = box_holds_surface(&c, &h);
+        if (j == 2) continue; /* not representable in exact_sign.h's integers */
+        n->judged++;
+        if (!j) {
+            print_error("%s: point (%a %a %a) +- (%a %a %a) holds no point of the copy's surface\n",
+                        box ? "box" : "sphere", h.point.x, h.point.y, h.point.z, h.point_error.x, h.point_error.y,
+                        h.point_error.z);
+            n->outside_bound++;
+        }
+        for (j = 0; j < 16; j++) {
+            durer_vec3 w = tv3(rnd_in(r, -1, 1), rnd_in(r, -1, 1), rnd_in(r, -1, 1));
+            double wn = w.x * h.normal.x + w.y * h.normal.y + w.z * h.normal.z;
+            durer_ray sr, raw;
+            durer_hit sh;
+            int side, got;
+            if (wn == 0 || durer_spawn_ray(&h, w, &sr) != DURER_OK) continue;
+            side = side_of(&c, h.normal, sr.origin);
+            if (side == 2) continue;
+            n->spawned++;
+            got = durer_cast(s, &sr, &sh) == DURER_HIT && sh.object_id == id;
+            if (wn > 0) {
+                if (side <= 0) n->wrong_side++;
+                else if (got && leaves(&c, h.normal, sr.origin, w)) n->rehits++;
+            } else if (!inside(&c, sr.origin)) {
+                if (side >= 0) n->wrong_side++;
+            } else if (!got) {
+                n->leaks++;
+            }
+            /* the kernel's own refusal: from the hit point itself (not offset) and
+             * from the double nearest the surface outside it, leaving */
+            for (got = 0; got < 2; got++) {
+                durer_vec3 x = h.point;
+                if (got && !hug_outside(&c, &h, &x)) continue;
+                if (!(wn > 0 && side_of(&c, h.normal, x) == 1 && leaves(&c, h.normal, x, w))) continue;
+                raw = tray(x, w);
+                raw.tmin = 0;
+                n->refusals_judged++;
+                if (durer_cast(s, &raw, &sh) == DURER_HIT && sh.object_id == id) n->refusal_rehits++;
+            }
+        }
+    }
+    durer_scene_free(s);
+}
+
+/* The quadric's and the parallelepiped's point_error and refusal, proven
+ * in docs/accuracy.md, checked in exact arithmetic against the copies as
+ * stored: every point +- point_error holds a point of the copy's surface;
+ * rays spawned off a hit start on the side they leave to, never find the
+ * surface again when they leave it for good, and find the far side when
+ * spawned inside; a ray from the hit point itself (no offset, tmin 0) that
+ * surely leaves is refused by the kernel.  Maps of condition up to about
+ * 2^15, shifts up to 10^9 (exact_sign.h holds coordinates below 2^33). */
+static void test_copies_bounds_hold_exactly(void **state)
+{
+    int box;
+    (void)state;
+    (void)ex_orient; /* exact_sign.h's triangle test: not needed here */
+    for (box = 0; box < 2; box++) {
+        bound_counts n;
+        rng r;
+        int k;
+        memset(&n, 0, sizeof n);
+        r.s = 1234 + box;
+        for (k = 0; k < 100; k++) judge_placement(&r, box, &n);
+        print_message("%s: %d hits, %d judged, %d outside their bound; %d spawned: %d wrong side, %d re-hits, %d "
+                      "leaks; %d unoffset rays that leave, %d re-hits\n",
+                      box ? "parallelepiped" : "quadric", n.hits, n.judged, n.outside_bound, n.spawned, n.wrong_side,
+                      n.rehits, n.leaks, n.refusals_judged, n.refusal_rehits);
+        assert_true(n.judged > 1000 && n.spawned > 10000 && n.refusals_judged > 1000);
+        assert_int_equal(n.outside_bound, 0);
+        assert_int_equal(n.wrong_side, 0);
+        assert_int_equal(n.rehits, 0);
+        assert_int_equal(n.leaks, 0);
+        assert_int_equal(n.refusal_rehits, 0);
+    }
+}
+
 /* Hit buffers of a scene file under one transform method. */
 #define VIEW 40
 typedef struct view {
@@ -619,6 +916,7 @@ int main(void)
         cmocka_unit_test(test_sheared_sphere_is_the_ellipsoid),
         cmocka_unit_test(test_rotated_box_is_the_prism),
         cmocka_unit_test(test_copies_carry_error_bounds_and_spawn),
+        cmocka_unit_test(test_copies_bounds_hold_exactly),
         cmocka_unit_test(test_sheared_plane_goes_through_the_inverse_transpose),
         cmocka_unit_test(test_mirrored_triangle_keeps_its_normal),
         cmocka_unit_test(test_same_ids_and_normals_as_option_2),

@@ -17,6 +17,7 @@
  * rounded, a relative eps times the condition number squared of M in the
  * worst direction, which moves the surface by about that relative amount. */
 #include "bounds.h"
+#include "error_bound.h"
 #include "matrix.h"
 #include "shapes/world_shapes.h"
 #include "vec.h"
@@ -28,6 +29,19 @@ static durer_vec3 form_apply(const double e[6], durer_vec3 v)
     return dr_v3(e[0] * v.x + e[1] * v.y + e[2] * v.z, e[1] * v.x + e[3] * v.y + e[4] * v.z,
                  e[2] * v.x + e[4] * v.y + e[5] * v.z);
 }
+
+/* |E| |v|, for the bounds: E v and then u.(E v) are each within gamma(3)
+ * of the sum of their terms' magnitudes, so u.E v is within gamma(6)
+ * |u|.|E| |v| of itself. */
+static durer_vec3 form_magnitude(const double e[6], durer_vec3 v)
+{
+    const double a[6] = {fabs(e[0]), fabs(e[1]), fabs(e[2]), fabs(e[3]), fabs(e[4]), fabs(e[5])};
+    return form_apply(a, dr_abs3(v));
+}
+
+/* Products below the normal range round by an absolute 2^-1075 each, which
+ * no relative gamma covers: a form's few dozen operations add less than this. */
+#define FORM_UNDERFLOW 0x1p-1066
 
 void dr_quadric_congruence(const double m[16], const double inv[16], const double q[6], double out[6])
 {
@@ -86,13 +100,77 @@ int dr_quadric_make(dr_quadric *q, durer_box *bounds, const dr_sphere *sp, const
     return 1;
 }
 
+/* The refusal of an uncertain root, in the kernel's units (d with its
+ * largest component in [1, 2), t' = t 2^e), as the sphere's (sphere.c):
+ * f is o - c computed, ef its error (gamma(1) |f| and the origin's own).
+ * g(t) = (f + t d).E (f + t d) - level; the bounds of a value u.E v are
+ * gamma(6) |u|.|E| |v| (form_magnitude), and an error e of u adds
+ * (|E| |v|).e. */
+
+/* Which roots can lie beyond tmin, decided at f0 = f + tmin d by the signs
+ * of g(tmin) and of g'(tmin)/2 = d.E f0 against their bounds: 2 (either),
+ * 1 (only the larger), 0 (none); 2 also when a = d.E d is not surely
+ * positive (g is then not surely convex along the line, and nothing is
+ * claimed). */
+static int roots_ahead(const dr_quadric *q, durer_vec3 f, durer_vec3 ef, durer_vec3 d, double tmin)
+{
+    durer_vec3 f0 = f, ef0 = ef, ed = form_apply(q->e, d), md = form_magnitude(q->e, d), mf0;
+    double a = dr_dot(d, ed), ea = dr_gamma(6) * dr_dot(dr_abs3(d), md), g, eg, b, eb;
+    if (!(tmin > -INFINITY)) return 2;
+    if (!(a > dr_bound_up(ea))) return 2;
+    if (tmin != 0) {
+        durer_vec3 td = dr_scale(d, tmin);
+        f0 = dr_add(f, td);
+        ef0 = dr_add(dr_scale(ef, 1 + dr_gamma(2)), dr_scale(dr_add(dr_abs3(f), dr_abs3(td)), dr_gamma(2)));
+    }
+    mf0 = form_magnitude(q->e, f0);
+    g = dr_dot(f0, form_apply(q->e, f0)) - q->level;
+    eg = dr_gamma(7) * (dr_dot(dr_abs3(f0), mf0) + q->level) + 2 * dr_dot(mf0, ef0) * (1 + dr_gamma(3)) +
+         dr_dot(ef0, form_magnitude(q->e, ef0)) * (1 + dr_gamma(6)) + FORM_UNDERFLOW;
+    b = dr_dot(f0, ed);
+    eb = dr_gamma(6) * dr_dot(dr_abs3(f0), md) + dr_dot(md, ef0) * (1 + dr_gamma(3)) + FORM_UNDERFLOW;
+    if (!isfinite(eg) || !isfinite(eb)) return 2; /* beyond what the bounds can say: as computed */
+    eg = dr_bound_up(eg), eb = dr_bound_up(eb);
+    if (g < -eg) return 1;             /* surely inside: only the exit is ahead */
+    if (g > eg) return b > eb ? 0 : 2; /* surely outside: leaving (g convex), nothing ahead */
+    return b < -eb ? 1 : 0;            /* on the surface within error: only a surely inward ray's exit */
+}
+
+/* A bound on |t - t*| for a root t of g, t* an exact root: with G >= |g(t)|
+ * and L <= |g'(t)|, |g'| >= L / 2 over t +- delta while delta <= L / (4 A),
+ * A >= |d.E d|, so a root lies within delta = 2 G / L; +inf beyond that (a
+ * ray near tangent), where sphere.c has the triangle inequality, which
+ * needs the ellipsoid's largest axis that a rounded E does not give. */
+static double root_error(const dr_quadric *q, durer_vec3 f, durer_vec3 ef, durer_vec3 d, double t)
+{
+    durer_vec3 td = dr_scale(d, t), w = dr_add(f, td), mw = form_magnitude(q->e, w), md = form_magnitude(q->e, d);
+    durer_vec3 ew = dr_add(dr_scale(ef, 1 + dr_gamma(2)), dr_scale(dr_add(dr_abs3(f), dr_abs3(td)), dr_gamma(2)));
+    double g = dr_dot(w, form_apply(q->e, w)) - q->level;
+    double eg = fabs(g) + dr_gamma(7) * (dr_dot(dr_abs3(w), mw) + q->level) + 2 * dr_dot(mw, ew) * (1 + dr_gamma(3)) +
+                dr_dot(ew, form_magnitude(q->e, ew)) * (1 + dr_gamma(6)) + FORM_UNDERFLOW;
+    double low = 2 * (fabs(dr_dot(d, form_apply(q->e, w))) - dr_gamma(6) * dr_dot(dr_abs3(d), mw) -
+                      dr_dot(md, ew) * (1 + dr_gamma(3)) - FORM_UNDERFLOW);
+    double a = dr_dot(dr_abs3(d), md) * (1 + dr_gamma(6)), delta;
+    if (!(low > 0) || !isfinite(eg) || !isfinite(a)) return INFINITY;
+    delta = dr_bound_up(dr_bound_up(2 * eg) / low);
+    return delta <= low / (4 * a) ? delta : INFINITY;
+}
+
+/* A root that roots_ahead could not vouch for, taken when its own bound
+ * puts it beyond tmin (an exit a chord away along the inside). */
+static int root_beyond(const dr_quadric *q, durer_vec3 f, durer_vec3 ef, durer_vec3 d, double t, double tmin)
+{
+    return t - root_error(q, f, ef, d, t) > tmin;
+}
+
 int dr_quadric_intersect(const dr_quadric *q, const dr_ray *r, double tmin, double tmax, dr_hit *h)
 {
     int e;
     durer_vec3 d = dr_unit_pow2(r->d, &e); /* t along r->d is t' 2^-e: a and b cannot overflow */
     durer_vec3 f = dr_sub(r->o, q->c), ed = form_apply(q->e, d), g;
-    double a = dr_dot(d, ed), b = dr_dot(f, ed), delta, root, k, x, y, t, half;
-    int far_root;
+    double a = dr_dot(d, ed), b = dr_dot(f, ed), delta, root, k, x, y, t, half, lo;
+    int far_root, ahead = -1;
+    durer_vec3 ef;
     if (!(a > 0)) return 0;
     g = dr_sub(f, dr_scale(d, b / a));
     delta = q->level - dr_dot(g, form_apply(q->e, g));
@@ -111,9 +189,18 @@ int dr_quadric_intersect(const dr_quadric *q, const dr_ray *r, double tmin, doub
     }
     x = ldexp(x, -e);
     y = ldexp(y, -e);
-    far_root = !(x > tmin && x < tmax);
-    t = far_root ? y : x;
-    if (!(t > tmin && t < tmax)) return 0;
+    /* refused within its bound of tmin (decided in the kernel's units, t' = t 2^e) */
+    ef = dr_add(dr_scale(dr_abs3(f), dr_gamma(1)), dr_scale(r->oerr, 1 + dr_gamma(1)));
+    lo = ldexp(tmin, e);
+    far_root = 0;
+    if (x > tmin && x < tmax &&
+        ((ahead = roots_ahead(q, f, ef, d, lo)) == 2 || root_beyond(q, f, ef, d, ldexp(x, e), lo)))
+        t = x;
+    else if (y > tmin && y < tmax &&
+             ((ahead < 0 ? (ahead = roots_ahead(q, f, ef, d, lo)) : ahead) >= 1 ||
+              root_beyond(q, f, ef, d, ldexp(y, e), lo)))
+        t = y, far_root = 1;
+    else return 0;
     /* p - c = g + (t' - t_mid) d with t' - t_mid = -+sqrt(delta / a): the
      * half chord, which does not cancel as f + t' d would far away */
     half = sqrt(delta / a);
@@ -122,4 +209,40 @@ int dr_quadric_intersect(const dr_quadric *q, const dr_ray *r, double tmin, doub
     h->u = h->v = 0;
     h->prim = 0;
     return 1;
+}
+
+/* The hit reprojected onto the quadric (as sphere.c onto the sphere): w =
+ * (o + t d) - c, scaled by 2^-k (exact) to a largest component in
+ * [1/2, 1); P* = c + s w with s = sqrt(level / F), F = w.E w, is exactly on
+ * it.  F is computed within ef = gamma(6) |w|.|E| |w| (plus underflow), so
+ * within a relative eta = ef / (F - ef); s = sqrt(level / F) with its two
+ * roundings within kappa = (eta + 3u) / (1 - eta) of the exact s (sqrt(x)
+ * <= x above 1 and >= x below); the product s w within kappa + u (1 +
+ * kappa) of s* |w|, which is at most |s w| / ((1 - kappa) (1 - u)), and
+ * c + s w one more rounding, gamma(1) |p|.  Where F cannot be told from 0
+ * (kappa >= 1/2: E's rounding is F's size, cond(M) past about 2^25 on
+ * the ellipsoid's thin side) no bound is claimed: perr is +inf, and the
+ * spawn calls refuse the hit. */
+void dr_quadric_surface(const dr_quadric *q, const dr_ray *r, double t, durer_vec3 *p, durer_vec3 *perr)
+{
+    durer_vec3 w = dr_sub(dr_add(r->o, dr_scale(r->d, t)), q->c);
+    double m = dr_max_abs3(w), f, ef, eta, kappa, s;
+    int e;
+    *p = dr_add(r->o, dr_scale(r->d, t));
+    *perr = dr_v3(INFINITY, INFINITY, INFINITY);
+    if (!(m > 0) || !isfinite(m)) return;
+    frexp(m, &e);
+    w = dr_v3(ldexp(w.x, -e), ldexp(w.y, -e), ldexp(w.z, -e));
+    f = dr_dot(w, form_apply(q->e, w));
+    ef = dr_bound_up(dr_gamma(6) * dr_dot(dr_abs3(w), form_magnitude(q->e, w))) + FORM_UNDERFLOW;
+    if (!(f - ef > 0) || !isfinite(ef)) return;
+    eta = dr_bound_up(ef / ((f - ef) * (1 - DR_ROUNDOFF)));
+    kappa = dr_bound_up((eta + 3 * DR_ROUNDOFF) / ((1 - eta) * (1 - DR_ROUNDOFF)));
+    s = sqrt(q->level / f);
+    if (!(kappa < 0.5) || !(s > 0x1p-1000 && s < INFINITY)) return;
+    w = dr_scale(w, s);
+    *p = dr_add(q->c, w);
+    *perr = dr_bound_up3(dr_add(dr_scale(dr_abs3(w), (kappa + DR_ROUNDOFF * (1 + kappa)) /
+                                                        ((1 - kappa) * (1 - DR_ROUNDOFF))),
+                                dr_scale(dr_abs3(*p), dr_gamma(1))));
 }

@@ -34,6 +34,9 @@ int dr_quadric_make(dr_quadric *q, durer_box *bounds, const dr_sphere *sp, const
 /* The smallest root in tmin < t < tmax (an origin inside hits the far
  * side), with the gradient E (p - c) as the outward normal. */
 int dr_quadric_intersect(const dr_quadric *q, const dr_ray *r, double tmin, double tmax, dr_hit *h);
+/* A point near o + t d exactly on the stored quadric and its bound
+ * (dr_hit.p, perr); perr +inf where E's rounding hides the surface. */
+void dr_quadric_surface(const dr_quadric *q, const dr_ray *r, double t, durer_vec3 *p, durer_vec3 *perr);
 
 /* The box lo..hi under M: world point p has box coordinate k
  * row[k].(p - corner) in 0..extent[k], where corner = M lo and row[k] is
@@ -48,4 +51,8 @@ int dr_parallelepiped_make(dr_parallelepiped *p, durer_box *bounds, const dr_aab
 /* The slab test in the box's own frame, measured from the world corner:
  * the entry, or the exit when the origin is inside; normals +-row[k]. */
 int dr_parallelepiped_intersect(const dr_parallelepiped *p, const dr_ray *r, double tmin, double tmax, dr_hit *h);
+/* o + t d and its bound against the plane of the face whose normal n
+ * (+-row[k], as intersect gave it) names. */
+void dr_parallelepiped_surface(const dr_parallelepiped *p, const dr_ray *r, double t, durer_vec3 n, durer_vec3 *pt,
+                               durer_vec3 *perr);
 #endif
