@@ -9,10 +9,14 @@
  * sharing an edge share its transformed endpoints and stay crack-free),
  * polygons and planes with their plane through M^-T, spheres as the
  * quadric M^-T Q M^-1 and boxes as parallelepipeds (shapes/quadric.c,
- * shapes/parallelepiped.c).  A mesh instanced k times costs k vertex
- * arrays and k structures (its indices are shared).  An instance of the
- * root whose subtree cannot be copied (a CSG object, or a shape whose world
- * form over- or underflows) stays an instance, cast in object space.
+ * shapes/parallelepiped.c), CSG objects as copies of their own whose
+ * children are copies by the same rules (an instance among them as the
+ * union of its group's copies), combined by csg.c's span logic.  A mesh
+ * instanced k times costs k vertex arrays and k structures (its indices
+ * are shared).  An instance of the root whose subtree cannot be copied (a
+ * shape whose world form over- or underflows, or a mesh under a mirror in
+ * a CSG object: its world winding would turn its spans inside out) stays
+ * an instance, cast in object space.
  *
  * The root's casts then walk the world group: the root's own objects, the
  * copies and the kept instances, in the order of the root's members, under
@@ -24,6 +28,7 @@
 #include "matrix.h"
 #include "memory.h"
 #include "scene.h"
+#include "shapes/csg_sets.h"
 #include "shapes/shape.h"
 #include "shapes/world_shapes.h"
 #include "vec.h"
@@ -31,7 +36,13 @@
 
 #include <string.h>
 
-enum { COPY_OBJECT, COPY_QUADRIC, COPY_PARALLELEPIPED };
+enum { COPY_OBJECT, COPY_QUADRIC, COPY_PARALLELEPIPED, COPY_CSG };
+
+/* A group being filled: the world group, or a CSG copy's children. */
+typedef struct member_list {
+    dr_group group;
+    size_t members_cap, bounds_cap;
+} member_list;
 
 typedef struct world_copy {
     int kind;
@@ -42,14 +53,17 @@ typedef struct world_copy {
         dr_object object; /* a triangle, polygon, mesh or plane in world space */
         dr_quadric quadric;
         dr_parallelepiped box;
+        struct {
+            int op;           /* a CSG object's, or union for an instance among a CSG's children */
+            member_list kids; /* copies of its children (members DR_MEMBER_WORLD) */
+        } csg;
     } u;
 } world_copy;
 
 typedef struct dr_world {
     world_copy *copies;
     size_t count, cap;
-    dr_group group; /* over the root's objects, the copies and kept instances */
-    size_t members_cap, bounds_cap;
+    member_list root; /* over the root's objects, the copies and kept instances */
     durer_world_stats stats;
 } dr_world;
 
@@ -67,9 +81,17 @@ static double det3(const double m[16])
 
 /* ------------------------------------------------------------ copies */
 
+static void release_list(durer_scene *s, member_list *l)
+{
+    dr_free(s, l->group.members, l->members_cap * sizeof *l->group.members);
+    dr_free(s, l->group.member_bounds, l->bounds_cap * sizeof *l->group.member_bounds);
+    memset(l, 0, sizeof *l);
+}
+
 static void release_copy(durer_scene *s, world_copy *c)
 {
     dr_object *o = &c->u.object;
+    if (c->kind == COPY_CSG) release_list(s, &c->u.csg.kids);
     if (c->kind != COPY_OBJECT) return;
     if (o->type == DURER_OBJECT_POLYGON) dr_free(s, o->u.poly.v, o->u.poly.n * sizeof *o->u.poly.v);
     if (o->type == DURER_OBJECT_MESH) {
@@ -156,13 +178,75 @@ static durer_status mesh_copy(durer_scene *s, dr_object *o, const dr_mesh *src, 
     return st;
 }
 
-/* Copy object id along path w into c; *ok = 0 when it has no world copy. */
-static durer_status make_copy(durer_scene *s, world_copy *c, uint32_t id, const path *w, durer_box *bounds, int *ok)
+static durer_status add_member(durer_scene *s, member_list *l, int kind, uint32_t id, const durer_box *bounds)
+{
+    dr_group *g = &l->group;
+    durer_status st = dr_reserve(s, (void **)&g->members, &l->members_cap, g->count + 1, sizeof *g->members);
+    if (st == DURER_OK)
+        st = dr_reserve(s, (void **)&g->member_bounds, &l->bounds_cap, g->count + 1, sizeof *g->member_bounds);
+    if (st != DURER_OK) return st;
+    g->members[g->count].kind = (durer_member_kind)kind;
+    g->members[g->count].id = id;
+    g->member_bounds[g->count] = *bounds;
+    g->count++;
+    return DURER_OK;
+}
+
+/* A group's bounds and magnitude from its members' (accel/slab.h). */
+static void finish_bounds(dr_group *g)
+{
+    size_t k;
+    g->bounds = dr_box_empty();
+    g->magnitude = 0;
+    for (k = 0; k < g->count; k++) {
+        dr_box_union(&g->bounds, &g->member_bounds[k]);
+        g->magnitude = fmax(g->magnitude, dr_box_magnitude(&g->member_bounds[k]));
+    }
+}
+
+/* A new copy at the end of w->copies (zeroed), its index in *at. */
+static durer_status append_copy(durer_scene *s, dr_world *w, size_t *at)
+{
+    durer_status st = dr_reserve(s, (void **)&w->copies, &w->cap, w->count + 1, sizeof *w->copies);
+    if (st != DURER_OK) return st;
+    memset(&w->copies[w->count], 0, sizeof *w->copies);
+    *at = w->count++;
+    return DURER_OK;
+}
+
+static durer_status flatten(durer_scene *s, dr_world *w, uint32_t gi, const path *p, member_list *into, int in_csg,
+                            int *ok);
+
+#if DURER_FEATURE_CSG
+/* Copy `at` as the CSG op of group gi's members along path p: its kids
+ * copied into a list of its own (w->copies may move meanwhile), stored
+ * even when a kid has no copy, so that release_copy frees it. */
+static durer_status csg_copy(durer_scene *s, dr_world *w, size_t at, int op, uint32_t gi, const path *p,
+                             durer_box *bounds, int *ok)
+{
+    member_list kids;
+    durer_status st;
+    memset(&kids, 0, sizeof kids);
+    st = flatten(s, w, gi, p, &kids, 1, ok);
+    finish_bounds(&kids.group);
+    w->copies[at].kind = COPY_CSG;
+    w->copies[at].u.csg.op = op;
+    w->copies[at].u.csg.kids = kids;
+    if (st == DURER_OK && *ok && kids.group.count == 0) *ok = 0; /* an empty group among a CSG's children */
+    if (st == DURER_OK && *ok) *bounds = dr_csg_bounds(op, &kids.group);
+    return st;
+}
+#endif
+
+/* Copy `at` of object id along path w (in_csg: among a CSG copy's
+ * children); *ok = 0 when it has no world copy. */
+static durer_status make_copy(durer_scene *s, dr_world *wd, size_t at, uint32_t id, const path *w, int in_csg,
+                              durer_box *bounds, int *ok)
 {
     const dr_object *src = &s->objects[id];
+    world_copy *c = &wd->copies[at];
     dr_object *o = &c->u.object;
     durer_status st = DURER_OK;
-    memset(c, 0, sizeof *c);
     c->object = id;
     c->instance = w->instance;
     c->mirror = det3(w->m) < 0;
@@ -190,8 +274,20 @@ static durer_status make_copy(durer_scene *s, world_copy *c, uint32_t id, const 
         break;
     case DURER_OBJECT_PLANE: *ok = plane_copy(&o->u.plane, &src->u.plane, w); break;
     case DURER_OBJECT_POLYGON: st = polygon_copy(s, o, &src->u.poly, w, ok); break;
-    case DURER_OBJECT_MESH: st = mesh_copy(s, o, &src->u.mesh, w, ok); break;
-    default: /* CSG: its children's spans are walked in object space */ *ok = 0; return DURER_OK;
+    case DURER_OBJECT_MESH:
+        if (in_csg && c->mirror) { /* its world winding would turn its spans inside out */
+            *ok = 0;
+            return DURER_OK;
+        }
+        st = mesh_copy(s, o, &src->u.mesh, w, ok);
+        break;
+#if DURER_FEATURE_CSG
+    case DURER_OBJECT_CSG:
+        c->kind = COPY_CSG;
+        memset(&c->u.csg, 0, sizeof c->u.csg);
+        return csg_copy(s, wd, at, src->u.csg.op, src->u.csg.children, w, bounds, ok);
+#endif
+    default: *ok = 0; return DURER_OK;
     }
     *bounds = o->bounds;
     return st;
@@ -199,46 +295,43 @@ static durer_status make_copy(durer_scene *s, world_copy *c, uint32_t id, const 
 
 /* ------------------------------------------------------------ flattening */
 
-static durer_status add_member(durer_scene *s, dr_world *w, int kind, uint32_t id, const durer_box *bounds)
-{
-    dr_group *g = &w->group;
-    durer_status st = dr_reserve(s, (void **)&g->members, &w->members_cap, g->count + 1, sizeof *g->members);
-    if (st == DURER_OK)
-        st = dr_reserve(s, (void **)&g->member_bounds, &w->bounds_cap, g->count + 1, sizeof *g->member_bounds);
-    if (st != DURER_OK) return st;
-    g->members[g->count].kind = (durer_member_kind)kind;
-    g->members[g->count].id = id;
-    g->member_bounds[g->count] = *bounds;
-    g->count++;
-    return DURER_OK;
-}
-
-/* Copies of group gi's members along path p, appended to w->copies;
- * *ok = 0 (and nothing kept) when one of them has no world copy. */
-static durer_status flatten(durer_scene *s, dr_world *w, uint32_t gi, const path *p, int *ok)
+/* Copies of group gi's members along path p, appended to w->copies and
+ * listed in `into` (in_csg: a CSG copy's children, where an instance is
+ * one member, the union of its group); *ok = 0 (and nothing kept) when one
+ * of them has no world copy. */
+static durer_status flatten(durer_scene *s, dr_world *w, uint32_t gi, const path *p, member_list *into, int in_csg,
+                            int *ok)
 {
     const dr_group *g = &s->groups[gi];
     size_t k;
     for (k = 0; k < g->count && *ok; k++) {
         const durer_member *m = &g->members[k];
-        durer_status st;
+        durer_status st = DURER_OK;
+        durer_box bounds;
+        size_t at = 0;
         if (m->kind == DURER_MEMBER_INSTANCE) {
             const dr_instance *in = &s->instances[m->id];
             path q;
             dr_mat_mul(p->m, in->m, q.m);
             dr_mat_mul(in->inv, p->inv, q.inv);
             q.instance = m->id;
-            st = flatten(s, w, in->child, &q, ok);
-        } else {
-            durer_box bounds;
-            st = dr_reserve(s, (void **)&w->copies, &w->cap, w->count + 1, sizeof *w->copies);
-            if (st == DURER_OK) st = make_copy(s, &w->copies[w->count], m->id, p, &bounds, ok);
-            if (st == DURER_OK && *ok) {
-                st = add_member(s, w, DR_MEMBER_WORLD, (uint32_t)w->count, &bounds);
-                if (st != DURER_OK) release_copy(s, &w->copies[w->count]);
-                else w->count++;
+            if (!in_csg) {
+                st = flatten(s, w, in->child, &q, into, 0, ok);
+                if (st != DURER_OK) return st;
+                continue;
             }
+#if DURER_FEATURE_CSG
+            st = append_copy(s, w, &at);
+            if (st == DURER_OK) st = csg_copy(s, w, at, DURER_CSG_UNION, in->child, &q, &bounds, ok);
+#endif
+        } else {
+            st = append_copy(s, w, &at);
+            if (st == DURER_OK) st = make_copy(s, w, at, m->id, p, in_csg, &bounds, ok);
+            /* a primitive that failed holds nothing of its own (its helpers freed it) but the original's
+             * pointers: dropped, never released (a CSG copy's children list is its own: released) */
+            if ((st != DURER_OK || !*ok) && w->copies[at].kind != COPY_CSG) w->count--;
         }
+        if (st == DURER_OK && *ok) st = add_member(s, into, DR_MEMBER_WORLD, (uint32_t)at, &bounds);
         if (st != DURER_OK) return st;
     }
     return DURER_OK;
@@ -249,45 +342,51 @@ static durer_status flatten(durer_scene *s, dr_world *w, uint32_t gi, const path
 static durer_status flatten_instance(durer_scene *s, dr_world *w, uint32_t id, const durer_box *bounds)
 {
     const dr_instance *in = &s->instances[id];
-    size_t first = w->count, members = w->group.count;
+    size_t first = w->count, members = w->root.group.count;
     path p;
     int ok = 1;
     durer_status st;
     memcpy(p.m, in->m, sizeof p.m);
     memcpy(p.inv, in->inv, sizeof p.inv);
     p.instance = id;
-    st = flatten(s, w, in->child, &p, &ok);
+    st = flatten(s, w, in->child, &p, &w->root, 0, &ok);
     if (st == DURER_OK && ok) return DURER_OK;
     while (w->count > first) release_copy(s, &w->copies[--w->count]);
-    w->group.count = members;
+    w->root.group.count = members;
     if (st != DURER_OK) return st;
     w->stats.kept_instances++;
-    return add_member(s, w, DURER_MEMBER_INSTANCE, id, bounds);
+    return add_member(s, &w->root, DURER_MEMBER_INSTANCE, id, bounds);
 }
 
-/* The copies group gi makes per path into it, added to *n; stops once past
- * DR_WORLD_MAX_COPIES, so that a hostile graph (two instances a level,
- * 128 levels) is refused after at most that many steps. */
-static void count_copies(const durer_scene *s, uint32_t gi, size_t *n)
+/* The copies group gi makes per path into it, added to *n (a CSG object
+ * and an instance among its children one each, and their members'); stops
+ * once past DR_WORLD_MAX_COPIES, so that a hostile graph (two instances a
+ * level, 128 levels) is refused after at most that many steps. */
+static void count_copies(const durer_scene *s, uint32_t gi, int in_csg, size_t *n)
 {
     const dr_group *g = &s->groups[gi];
     size_t k;
     for (k = 0; k < g->count && *n <= DR_WORLD_MAX_COPIES; k++) {
         const durer_member *m = &g->members[k];
-        if (m->kind == DURER_MEMBER_INSTANCE) count_copies(s, s->instances[m->id].child, n);
-        else ++*n;
+        if (m->kind == DURER_MEMBER_INSTANCE) {
+            *n += (size_t)in_csg;
+            count_copies(s, s->instances[m->id].child, in_csg, n);
+        } else {
+            ++*n;
+            if (s->objects[m->id].type == DURER_OBJECT_CSG) count_copies(s, s->objects[m->id].u.csg.children, 1, n);
+        }
     }
 }
 
 static durer_status build_world(durer_scene *s, dr_world *w)
 {
     const dr_group *root = &s->groups[DURER_ROOT_GROUP];
-    dr_group *g = &w->group;
+    dr_group *g = &w->root.group;
     size_t k;
     int kind;
     size_t n = 0;
     durer_status st = DURER_OK;
-    count_copies(s, DURER_ROOT_GROUP, &n);
+    count_copies(s, DURER_ROOT_GROUP, 0, &n);
     if (n > DR_WORLD_MAX_COPIES)
         return dr_error(s, DURER_ERROR_LIMIT,
                         "commit: the world-space transform method would copy more than %u primitives (instances "
@@ -296,15 +395,10 @@ static durer_status build_world(durer_scene *s, dr_world *w)
     for (k = 0; k < root->count && st == DURER_OK; k++) {
         const durer_member *m = &root->members[k];
         if (m->kind == DURER_MEMBER_INSTANCE) st = flatten_instance(s, w, m->id, &root->member_bounds[k]);
-        else st = add_member(s, w, DURER_MEMBER_OBJECT, m->id, &root->member_bounds[k]);
+        else st = add_member(s, &w->root, DURER_MEMBER_OBJECT, m->id, &root->member_bounds[k]);
     }
     if (st != DURER_OK) return st;
-    g->bounds = dr_box_empty();
-    g->magnitude = 0;
-    for (k = 0; k < g->count; k++) {
-        dr_box_union(&g->bounds, &g->member_bounds[k]);
-        g->magnitude = fmax(g->magnitude, dr_box_magnitude(&g->member_bounds[k]));
-    }
+    finish_bounds(g);
     for (k = 0; k < w->count; k++)
         if (w->copies[k].kind == COPY_OBJECT && w->copies[k].u.object.type == DURER_OBJECT_MESH)
             w->stats.triangles += w->copies[k].u.object.u.mesh.nt;
@@ -342,18 +436,17 @@ void dr_world_release(durer_scene *s)
     dr_world *w = s->world;
     size_t k;
     if (!w) return;
-    if (w->group.accel) dr_accel_ops_of(w->group.accel_kind)->release(s, &w->group);
+    if (w->root.group.accel) dr_accel_ops_of(w->root.group.accel_kind)->release(s, &w->root.group);
     for (k = 0; k < w->count; k++) release_copy(s, &w->copies[k]);
     dr_free(s, w->copies, w->cap * sizeof *w->copies);
-    dr_free(s, w->group.members, w->members_cap * sizeof *w->group.members);
-    dr_free(s, w->group.member_bounds, w->bounds_cap * sizeof *w->group.member_bounds);
+    release_list(s, &w->root);
     dr_free(s, w, sizeof *w);
     s->world = NULL;
 }
 
 const dr_group *dr_world_root(const durer_scene *s)
 {
-    return s->world ? &s->world->group : &s->groups[DURER_ROOT_GROUP];
+    return s->world ? &s->world->root.group : &s->groups[DURER_ROOT_GROUP];
 }
 
 /* A copy's hit point on its surface and the bound (dr_hit.p, perr; see
@@ -368,6 +461,7 @@ void dr_world_surface(const durer_scene *s, const dr_ray *r, dr_hit *h)
     switch (c->kind) {
     case COPY_QUADRIC: dr_quadric_surface(&c->u.quadric, r, h->t, &h->p, &h->perr); break;
     case COPY_PARALLELEPIPED: dr_parallelepiped_surface(&c->u.box, r, h->t, h->n, &h->p, &h->perr); break;
+    case COPY_CSG: break; /* the boundary's, set by dr_csg_group_hit */
     default: dr_shape_ops_of(c->u.object.type)->surface(s, &c->u.object, r, h);
     }
 }
@@ -379,6 +473,9 @@ int dr_world_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, doubl
     switch (c->kind) {
     case COPY_QUADRIC: found = dr_quadric_intersect(&c->u.quadric, r, tmin, tmax, h); break;
     case COPY_PARALLELEPIPED: found = dr_parallelepiped_intersect(&c->u.box, r, tmin, tmax, h); break;
+#if DURER_FEATURE_CSG
+    case COPY_CSG: found = dr_csg_group_hit(s, c->u.csg.op, &c->u.csg.kids.group, r, tmin, tmax, h); break;
+#endif
     default:
         found = dr_shape_ops_of(c->u.object.type)->intersect(s, &c->u.object, r, tmin, tmax, h);
         /* the world vertices' cross product is det(M) M^-T n: Option 2's normal, negated under a mirror */
@@ -389,9 +486,33 @@ int dr_world_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, doubl
     h->object = c->object;
     h->instance = c->instance;
     h->world_copy = id; /* its surface is found once the cast keeps it (dr_hit_surface) */
-    h->material = s->objects[c->object].material;
+    if (c->kind != COPY_CSG) h->material = s->objects[c->object].material; /* CSG reports its leaf's */
     return 1;
 }
+
+#if DURER_FEATURE_CSG
+int dr_world_spans(const durer_scene *s, uint32_t id, const dr_ray *r, double t0, double t1, dr_span_list *out)
+{
+    const world_copy *c = &s->world->copies[id];
+    dr_span span;
+    size_t k;
+    int st = 0;
+    switch (c->kind) {
+    case COPY_CSG: return dr_csg_group_spans(s, c->u.csg.op, &c->u.csg.kids.group, r, t0, t1, out);
+    case COPY_QUADRIC:
+        if (dr_quadric_span(&c->u.quadric, r, &span)) st = dr_spans_push(out, &span);
+        break;
+    case COPY_PARALLELEPIPED:
+        if (dr_parallelepiped_span(&c->u.box, r, &span)) st = dr_spans_push(out, &span);
+        break;
+    default: st = dr_shape_ops_of(c->u.object.type)->spans(s, &c->u.object, r, out);
+    }
+    if (st != 0) return st;
+    for (k = 0; k < out->n; k++) out->v[k].in.leaf = out->v[k].out.leaf = c->object; /* the copied object's id */
+    dr_spans_canonical(out);
+    return 0;
+}
+#endif
 
 durer_status durer_scene_world_stats(const durer_scene *s, durer_world_stats *out)
 {

@@ -11,6 +11,7 @@
 #include "feature_set.h"
 #include "ray.h"
 #include "scene.h"
+#include "shapes/shape.h"
 
 /* The member kind of the world group's copies (beside DURER_MEMBER_OBJECT
  * for the root's own objects and DURER_MEMBER_INSTANCE for instances kept
@@ -33,6 +34,9 @@ int dr_world_intersect(const durer_scene *s, uint32_t copy, const dr_ray *r, dou
 /* h->p and h->perr of a hit of copy h->world_copy along the world ray r,
  * once the cast keeps it (dr_hit_surface). */
 void dr_world_surface(const durer_scene *s, const dr_ray *r, dr_hit *h);
+/* CSG: copy `copy`'s canonical spans along r (a child of a CSG copy), in
+ * the window [t0, t1] as csg.c's members; 0 or a negative status. */
+int dr_world_spans(const durer_scene *s, uint32_t copy, const dr_ray *r, double t0, double t1, dr_span_list *out);
 #else
 /* Without the method variants (lib/features.mk) WORLD_SPACE cannot be set:
  * no copies, and the root is the root. */
@@ -41,5 +45,6 @@ void dr_world_surface(const durer_scene *s, const dr_ray *r, dr_hit *h);
 #define dr_world_root(s) (&(s)->groups[DURER_ROOT_GROUP])
 #define dr_world_intersect(s, copy, r, tmin, tmax, h) ((void)(s), (void)(copy), (void)(r), (void)(tmin), (void)(tmax), (void)(h), 0)
 #define dr_world_surface(s, r, h) ((void)(s), (void)(r), (void)(h))
+#define dr_world_spans(s, copy, r, t0, t1, out) ((void)(s), (void)(copy), (void)(r), (void)(t0), (void)(t1), (void)(out), 0)
 #endif
 #endif

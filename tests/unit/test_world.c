@@ -232,7 +232,7 @@ static void sheared_matrix(rng *r, double m[16], double far)
 
 /* Group 1: a sphere, a box, a triangle, a polygon and a small mesh; group
  * 2: an instance of group 1 and a sphere; group 3: a CSG object (a box
- * less a sphere), whose instance stays in object space; the root:
+ * less a sphere); the root:
  * instances of all three, a sphere of its own and a plane far below.
  * Materials tell the copies' objects apart. */
 static durer_scene *random_scene(int method, int accel, uint64_t seed)
@@ -336,8 +336,8 @@ static void test_same_ids_and_normals_as_option_2(void **state)
     assert_true(differ * 500 <= n);
     /* 3 instances of g1 (5 objects) and 3 of g2 (g1's 5 again, and a sphere) */
     assert_int_equal(durer_scene_world_stats(world, &ws), DURER_OK);
-    assert_int_equal(ws.copies, 3 * 5 + 3 * 6);
-    assert_int_equal(ws.kept_instances, 1); /* the CSG object's */
+    assert_int_equal(ws.copies, 3 * 5 + 3 * 6 + 3); /* and the CSG object with its two children */
+    assert_int_equal(ws.kept_instances, 0);
     assert_int_equal(ws.triangles, 6 * (1 + 2 * 36));
     assert_true(ws.bytes > 6 * 49 * 3 * sizeof(double));
     assert_int_equal(durer_scene_world_stats(object, &ws), DURER_OK);
@@ -466,12 +466,15 @@ static void test_world_stats_misuse(void **state)
     durer_scene_free(s);
 }
 
-/* A CSG object under an instance has no world copy yet: that instance is
- * kept in object space (and still hit), the others are copied. */
-static void test_csg_instances_stay_in_object_space(void **state)
+/* A CSG object under an instance is copied into world space, its
+ * children by the same rules: the left half of a sphere (radius 1 less
+ * the box x >= 0) scaled by 2 and moved to x = 10 is hit on its cut at x
+ * = 10, on the box (the leaf), with the box's face flipped outward, and
+ * the CSG object's id and instance. */
+static void test_csg_is_copied_into_world_space(void **state)
 {
     durer_scene *s = durer_scene_create();
-    uint32_t g, kids, csg, sph, inst;
+    uint32_t g, kids, csg, sph, box, inst;
     double m[16];
     durer_world_stats ws;
     durer_hit h;
@@ -480,20 +483,142 @@ static void test_csg_instances_stay_in_object_space(void **state)
     assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
     assert_int_equal(durer_scene_add_group(s, &kids), DURER_OK);
     assert_int_equal(durer_scene_add_sphere(s, kids, tv3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, &sph), DURER_OK);
-    assert_int_equal(durer_scene_add_box(s, kids, tv3(0, -2, -2), tv3(2, 2, 2), DURER_DEFAULT_MATERIAL, &sph),
+    assert_int_equal(durer_scene_add_box(s, kids, tv3(0, -2, -2), tv3(2, 2, 2), DURER_DEFAULT_MATERIAL, &box),
                      DURER_OK);
     assert_int_equal(durer_scene_add_csg(s, g, DURER_CSG_DIFFERENCE, kids, &csg), DURER_OK);
     matrix(m, 2, 0, 0, 10, 0, 2, 0, 0, 0, 0, 2, 0);
     assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, &inst), DURER_OK);
     assert_int_equal(durer_scene_commit(s), DURER_OK);
     assert_int_equal(durer_scene_world_stats(s, &ws), DURER_OK);
-    assert_int_equal(ws.kept_instances, 1);
-    assert_int_equal(ws.copies, 0);
-    h = cast(s, tv3(20, 0, 0), tv3(-1, 0, 0)); /* the left half-sphere, x in 8..10: its flat face at x = 10 is cut */
+    assert_int_equal(ws.kept_instances, 0);
+    assert_int_equal(ws.copies, 3);
+    h = cast(s, tv3(20, 0, 0), tv3(-1, 0, 0));
     assert_int_equal(h.object_id, csg);
     assert_int_equal(h.instance_id, inst);
+    assert_int_equal(h.primitive_index, box);
     assert_close(h.t, 10, 1e-15, 0);
+    assert_vec_close(h.normal, 1, 0, 0, 0, 1e-15);
+    /* from the left: the sphere's side at x = 8, normal -x */
+    h = cast(s, tv3(0, 0, 0), tv3(1, 0, 0));
+    assert_int_equal(h.primitive_index, sph);
+    assert_close(h.t, 8, 1e-15, 0);
+    assert_vec_close(h.normal, -1, 0, 0, 0, 1e-15);
     durer_scene_free(s);
+}
+
+/* The cube [-1, 1]^3 as a closed mesh, wound outward. */
+static uint32_t add_cube_mesh(durer_scene *s, uint32_t group, uint32_t material)
+{
+    static const durer_vec3 v[8] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1},
+                                    {-1, -1, 1},  {1, -1, 1},  {1, 1, 1},  {-1, 1, 1}};
+    static const uint32_t t[36] = {0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
+                                   2, 3, 7, 2, 7, 6, 1, 2, 6, 1, 6, 5, 0, 4, 7, 0, 7, 3};
+    uint32_t id;
+    assert_int_equal(durer_scene_add_mesh(s, group, v, 8, t, 12, material, &id), DURER_OK);
+    return id;
+}
+
+/* Nested CSG under instances: group G holds A = box - sphere - (an
+ * instance of H = {sphere, box}) and B = sphere & (C = mesh cube | box),
+ * instanced three times from the root (one a mirror: its mesh has no
+ * world copy inside a CSG, so that instance stays in object space).
+ * Option 1 and Option 2 on the same rays: the same hit or miss (1 in 500
+ * may differ on a silhouette), the same object, leaf, instance and
+ * material, t and normal to rounding, point_error small and the two
+ * points within the two bounds along the normal. */
+static durer_scene *csg_scene(int method, int accel)
+{
+    durer_scene *s = durer_scene_create();
+    uint32_t g, h, ka, kb, kc, id, mat[3];
+    double m[16];
+    rng r;
+    int k;
+    r.s = 31;
+    assert_int_equal(durer_scene_set_option(s, DURER_OPTION_TRANSFORM_METHOD, method), DURER_OK);
+    assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, accel), DURER_OK);
+    for (k = 0; k < 3; k++) {
+        durer_material mt;
+        memset(&mt, 0, sizeof mt);
+        mt.diffuse = tcol(0.2 * k, 0.5, 0.5);
+        assert_int_equal(durer_scene_add_material(s, &mt, &mat[k]), DURER_OK);
+    }
+    assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
+    assert_int_equal(durer_scene_add_group(s, &h), DURER_OK);
+    assert_int_equal(durer_scene_add_group(s, &ka), DURER_OK);
+    assert_int_equal(durer_scene_add_group(s, &kb), DURER_OK);
+    assert_int_equal(durer_scene_add_group(s, &kc), DURER_OK);
+    assert_int_equal(durer_scene_add_sphere(s, h, tv3(-0.6, -0.6, 0), 0.5, mat[1], &id), DURER_OK);
+    assert_int_equal(durer_scene_add_box(s, h, tv3(-0.3, -2, -0.3), tv3(0.3, 2, 0.3), mat[2], &id), DURER_OK);
+    assert_int_equal(durer_scene_add_box(s, ka, tv3(-1, -1, -1), tv3(1, 1, 1), mat[0], &id), DURER_OK);
+    assert_int_equal(durer_scene_add_sphere(s, ka, tv3(0.5, 0.5, 0.5), 0.9, mat[1], &id), DURER_OK);
+    sheared_matrix(&r, m, 0.2);
+    assert_int_equal(durer_scene_add_instance(s, ka, h, m, &id), DURER_OK);
+    assert_int_equal(durer_scene_add_csg(s, g, DURER_CSG_DIFFERENCE, ka, &id), DURER_OK);
+    add_cube_mesh(s, kc, mat[2]);
+    assert_int_equal(durer_scene_add_box(s, kc, tv3(0.5, -0.5, -0.5), tv3(1.8, 0.5, 0.5), mat[0], &id), DURER_OK);
+    assert_int_equal(durer_scene_add_sphere(s, kb, tv3(3, 0, 0), 1.3, mat[1], &id), DURER_OK);
+    tidentity(m);
+    m[3] = 3;
+    assert_int_equal(durer_scene_add_instance(s, kb, kc, m, &id), DURER_OK);
+    assert_int_equal(durer_scene_add_csg(s, g, DURER_CSG_INTERSECTION, kb, &id), DURER_OK);
+    for (k = 0; k < 3; k++) {
+        sheared_matrix(&r, m, 15);
+        if (k == 2) m[0] = -m[0], m[4] = -m[4], m[8] = -m[8]; /* a mirror */
+        assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, &id), DURER_OK);
+    }
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    return s;
+}
+
+static void test_csg_copies_match_option_2(void **state)
+{
+    durer_scene *world = csg_scene(DURER_TRANSFORM_WORLD_SPACE, DURER_ACCEL_AUTO);
+    durer_scene *object = csg_scene(DURER_TRANSFORM_UNNORMALIZED, DURER_ACCEL_AUTO);
+    durer_scene *brute = csg_scene(DURER_TRANSFORM_WORLD_SPACE, DURER_ACCEL_NONE);
+    durer_world_stats ws;
+    rng r;
+    int k, n = 20000, differ = 0, hits = 0;
+    (void)state;
+    assert_int_equal(durer_scene_world_stats(world, &ws), DURER_OK);
+    assert_int_equal(ws.kept_instances, 1); /* the mirror */
+    /* per copied instance: A, its box, sphere and instance (a union of two), B, its sphere and instance (a union
+     * of the mesh and the box) */
+    assert_int_equal(ws.copies, 2 * (1 + 2 + 1 + 2 + 1 + 1 + 1 + 2));
+    r.s = 3;
+    for (k = 0; k < n; k++) {
+        durer_ray ray = random_ray(&r);
+        durer_hit a, b, c;
+        int ha = durer_cast(world, &ray, &a), hb = durer_cast(object, &ray, &b), hc = durer_cast(brute, &ray, &c);
+        assert_int_equal(ha, hc);
+        if (ha == DURER_HIT) {
+            assert_true(a.t == c.t);
+            assert_int_equal(a.object_id, c.object_id);
+            assert_int_equal(a.primitive_index, c.primitive_index);
+        }
+        if (ha != hb || (ha == DURER_HIT && (a.object_id != b.object_id || a.primitive_index != b.primitive_index))) {
+            differ++;
+            continue;
+        }
+        if (ha != DURER_HIT) continue;
+        hits++;
+        assert_int_equal(a.instance_id, b.instance_id);
+        assert_int_equal(a.material_id, b.material_id);
+        assert_close(a.t, b.t, 1e-9, 1e-12);
+        assert_true(a.normal.x * b.normal.x + a.normal.y * b.normal.y + a.normal.z * b.normal.z > 1 - 1e-9);
+        {
+            durer_vec3 gap = tv3(a.point.x - b.point.x, a.point.y - b.point.y, a.point.z - b.point.z);
+            double size = 1 + fabs(a.point.x) + fabs(a.point.y) + fabs(a.point.z);
+            assert_true(a.point_error.x < 1e-9 * size && a.point_error.y < 1e-9 * size && a.point_error.z < 1e-9 * size);
+            assert_true(fabs(gap.x * a.normal.x + gap.y * a.normal.y + gap.z * a.normal.z) <=
+                        abs_dot(a.normal, a.point_error) + abs_dot(a.normal, b.point_error) + 1e-9 * size);
+        }
+    }
+    print_message("%d hits, %d of %d rays differ\n", hits, differ, n);
+    assert_true(hits > n / 20);
+    assert_true(differ * 500 <= n);
+    durer_scene_free(world);
+    durer_scene_free(object);
+    durer_scene_free(brute);
 }
 
 /* A sphere whose world form E would overflow (radius 1e-200: E ~ 1e400)
@@ -924,7 +1049,8 @@ int main(void)
         cmocka_unit_test(test_shared_edges_stay_crack_free),
         cmocka_unit_test(test_copies_cost_memory_per_instance),
         cmocka_unit_test(test_world_stats_misuse),
-        cmocka_unit_test(test_csg_instances_stay_in_object_space),
+        cmocka_unit_test(test_csg_is_copied_into_world_space),
+        cmocka_unit_test(test_csg_copies_match_option_2),
         cmocka_unit_test(test_unrepresentable_quadric_stays_in_object_space),
         cmocka_unit_test(test_too_many_copies_are_refused),
         cmocka_unit_test(test_every_scene_looks_the_same_under_both_options),

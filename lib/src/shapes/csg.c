@@ -19,6 +19,7 @@
 #include "memory.h"
 #include "shapes/csg_sets.h"
 #include "accel/slab.h"
+#include "world.h"
 
 /* ------------------------------------------------------------ validation */
 
@@ -132,17 +133,22 @@ durer_status dr_csg_finish(durer_scene *s, dr_object *o)
                         "commit: CSG object %u: its children group %u has %lu member%s; CSG needs two or more",
                         (unsigned)id, (unsigned)o->u.csg.children, (unsigned long)g->count, g->count == 1 ? "" : "s");
     if ((st = check_group(s, o->u.csg.children, 0, id)) != DURER_OK) return st;
-    switch (o->u.csg.op) {
-    case DURER_CSG_UNION: o->bounds = g->bounds; break;
-    case DURER_CSG_INTERSECTION: o->bounds = overlap_bounds(g); break;
-    default: o->bounds = g->member_bounds[0]; break;
-    }
+    o->bounds = dr_csg_bounds(o->u.csg.op, g);
     return DURER_OK;
+}
+
+durer_box dr_csg_bounds(int op, const dr_group *g)
+{
+    switch (op) {
+    case DURER_CSG_UNION: return g->bounds;
+    case DURER_CSG_INTERSECTION: return overlap_bounds(g);
+    default: return g->member_bounds[0];
+    }
 }
 
 /* ------------------------------------------------------------------ spans */
 
-static int group_spans(const durer_scene *s, int op, uint32_t gi, const dr_ray *r, double t0, double t1,
+static int group_spans(const durer_scene *s, int op, const dr_group *g, const dr_ray *r, double t0, double t1,
                        dr_span_list *out);
 
 /* One member's canonical spans, in the space of r, for a window [t0, t1]
@@ -153,6 +159,7 @@ static int member_spans(const durer_scene *s, const durer_member *m, const dr_ra
     const dr_object *o;
     int st;
     out->n = 0;
+    if ((int)m->kind == DR_MEMBER_WORLD) return dr_world_spans(s, m->id, r, t0, t1, out); /* a copy's, world.c */
     if (m->kind == DURER_MEMBER_INSTANCE) {
         const dr_instance *in = &s->instances[m->id];
         dr_ray local;
@@ -160,7 +167,7 @@ static int member_spans(const durer_scene *s, const durer_member *m, const dr_ra
         size_t k;
         if (!dr_instance_ray(in, r, &local, &scale)) return 0;
         /* The window only skips work: widened, it may hold a little more. */
-        if ((st = group_spans(s, DURER_CSG_UNION, in->child, &local, scale == 1 ? t0 : -INFINITY,
+        if ((st = group_spans(s, DURER_CSG_UNION, &s->groups[in->child], &local, scale == 1 ? t0 : -INFINITY,
                               scale == 1 ? t1 : INFINITY, out)) != 0)
             return st;
         for (k = 0; k < out->n; k++) {
@@ -176,7 +183,7 @@ static int member_spans(const durer_scene *s, const durer_member *m, const dr_ra
         return 0;
     }
     o = &s->objects[m->id];
-    if (o->type == DURER_OBJECT_CSG) return group_spans(s, o->u.csg.op, o->u.csg.children, r, t0, t1, out);
+    if (o->type == DURER_OBJECT_CSG) return group_spans(s, o->u.csg.op, &s->groups[o->u.csg.children], r, t0, t1, out);
     if ((st = dr_shape_ops_of(o->type)->spans(s, o, r, out)) != 0) return st;
     dr_spans_canonical(out);
     return 0;
@@ -203,10 +210,9 @@ static int fold_member(const durer_scene *s, int op, const durer_member *m, cons
  * bounds the ray misses in [t0, t1] is never intersected: it changes nothing
  * there.  Intersection and difference stop once the result is empty and
  * narrow the window to what is left of it. */
-static int group_spans(const durer_scene *s, int op, uint32_t gi, const dr_ray *r, double t0, double t1,
+static int group_spans(const durer_scene *s, int op, const dr_group *g, const dr_ray *r, double t0, double t1,
                        dr_span_list *out)
 {
-    const dr_group *g = &s->groups[gi];
     size_t k;
     out->n = 0;
     for (k = 0; k < g->count; k++) {
@@ -235,7 +241,13 @@ static int group_spans(const durer_scene *s, int op, uint32_t gi, const dr_ray *
 /* The whole line's spans, so that CSG objects nest like any solid. */
 static int csg_spans(const durer_scene *s, const dr_object *o, const dr_ray *r, dr_span_list *out)
 {
-    return group_spans(s, o->u.csg.op, o->u.csg.children, r, -INFINITY, INFINITY, out);
+    return group_spans(s, o->u.csg.op, &s->groups[o->u.csg.children], r, -INFINITY, INFINITY, out);
+}
+
+int dr_csg_group_spans(const durer_scene *s, int op, const dr_group *g, const dr_ray *r, double t0, double t1,
+                       dr_span_list *out)
+{
+    return group_spans(s, op, g, r, t0, t1, out);
 }
 
 /* A boundary surely beyond tmin: by more than its own t's error bound
@@ -248,13 +260,14 @@ static int beyond(const dr_boundary *b, double tmin)
 /* The first boundary of the result in (tmin, tmax): an entry, or the exit
  * of a span the ray starts inside.  Running out of memory for the spans
  * can only be reported as a miss. */
-static int csg_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax, dr_hit *h)
+int dr_csg_group_hit(const durer_scene *s, int op, const dr_group *g, const dr_ray *r, double tmin, double tmax,
+                     dr_hit *h)
 {
     dr_span_list l;
     const dr_boundary *b = NULL;
     size_t k;
     dr_spans_init(&l, s);
-    if (group_spans(s, o->u.csg.op, o->u.csg.children, r, tmin, tmax, &l) == 0) {
+    if (group_spans(s, op, g, r, tmin, tmax, &l) == 0) {
         for (k = 0; k < l.n && !b && l.v[k].in.t < tmax; k++) {
             if (beyond(&l.v[k].in, tmin)) b = &l.v[k].in;
             else if (beyond(&l.v[k].out, tmin) && l.v[k].out.t < tmax) b = &l.v[k].out;
@@ -271,6 +284,11 @@ static int csg_intersect(const durer_scene *s, const dr_object *o, const dr_ray 
     }
     dr_spans_free(&l);
     return b != NULL;
+}
+
+static int csg_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax, dr_hit *h)
+{
+    return dr_csg_group_hit(s, o->u.csg.op, &s->groups[o->u.csg.children], r, tmin, tmax, h);
 }
 
 static void csg_describe(const dr_object *o, durer_object_info *info)

@@ -59,54 +59,83 @@ static int slab_t_beyond(const dr_parallelepiped *p, const dr_ray *r, durer_vec3
     return t - ldexp(slab_t_error(p, r, f, d, k, num, v, ldexp(t, e)), -e) > tmin;
 }
 
-int dr_parallelepiped_intersect(const dr_parallelepiped *p, const dr_ray *r, double tmin, double tmax, dr_hit *h)
+/* Where the line is inside the slabs, t0 <= t1 (world t), on the axes a0
+ * and a1 (-1 while unbounded), with what their bounds need. */
+typedef struct slab_line {
+    int e, a0, a1;   /* t = t' 2^-e */
+    durer_vec3 d, f; /* d 2^-e, o - corner */
+    double t0, t1, n0, n1, v[3]; /* n0, n1: the numerators of t0, t1 (kernel's units); v: row.d */
+} slab_line;
+
+static int slab_range(const dr_parallelepiped *p, const dr_ray *r, slab_line *l)
 {
-    int e, k, a0 = -1, a1 = -1;
-    durer_vec3 d = dr_unit_pow2(r->d, &e), f = dr_sub(r->o, p->corner); /* t = t' 2^-e */
-    double t0 = -INFINITY, t1 = INFINITY, v[3], sign, n0 = 0, n1 = 0; /* n0, n1: the numerators of t0, t1 */
+    int k;
+    l->d = dr_unit_pow2(r->d, &l->e);
+    l->f = dr_sub(r->o, p->corner);
+    l->t0 = -INFINITY, l->t1 = INFINITY, l->a0 = l->a1 = -1, l->n0 = l->n1 = 0;
     for (k = 0; k < 3; k++) {
-        double s = dr_dot(p->row[k], f), tn, tf, nn = -s, nf = p->extent[k] - s;
-        v[k] = dr_dot(p->row[k], d);
-        if (v[k] == 0) {
+        double s = dr_dot(p->row[k], l->f), tn, tf, nn = -s, nf = p->extent[k] - s, v;
+        v = l->v[k] = dr_dot(p->row[k], l->d);
+        if (v == 0) {
             if (!(s >= 0 && s <= p->extent[k])) return 0;
             continue;
         }
-        tn = nn / v[k];
-        tf = nf / v[k];
-        if (v[k] < 0) {
+        tn = nn / v;
+        tf = nf / v;
+        if (v < 0) {
             double x = tn;
             tn = tf;
             tf = x;
             x = nn, nn = nf, nf = x;
         }
-        if (tn > t0) {
-            t0 = tn;
-            a0 = k;
-            n0 = nn;
-        }
-        if (tf < t1) {
-            t1 = tf;
-            a1 = k;
-            n1 = nf;
-        }
+        if (tn > l->t0) l->t0 = tn, l->a0 = k, l->n0 = nn;
+        if (tf < l->t1) l->t1 = tf, l->a1 = k, l->n1 = nf;
     }
-    if (!(t0 <= t1)) return 0;
-    t0 = ldexp(t0, -e);
-    t1 = ldexp(t1, -e);
-    if (a0 >= 0 && t0 > tmin && t0 < tmax && slab_t_beyond(p, r, f, d, e, a0, n0, v[a0], t0, tmin)) {
-        h->t = t0;
-        k = a0;
-        sign = v[k] > 0 ? -1 : 1; /* entering through the face d points into */
-    } else if (a1 >= 0 && t1 > tmin && t1 < tmax && slab_t_beyond(p, r, f, d, e, a1, n1, v[a1], t1, tmin)) {
-        h->t = t1;
-        k = a1;
-        sign = v[k] > 0 ? 1 : -1;
+    if (!(l->t0 <= l->t1)) return 0;
+    l->t0 = ldexp(l->t0, -l->e);
+    l->t1 = ldexp(l->t1, -l->e);
+    return 1;
+}
+
+/* The outward normal of the slab on axis k: entering (sign -1) through
+ * the face d points into, leaving (+1) the other one. */
+static durer_vec3 slab_normal(const dr_parallelepiped *p, const slab_line *l, int k, double sign)
+{
+    return dr_scale(p->row[k], l->v[k] > 0 ? sign : -sign);
+}
+
+int dr_parallelepiped_intersect(const dr_parallelepiped *p, const dr_ray *r, double tmin, double tmax, dr_hit *h)
+{
+    slab_line l;
+    if (!slab_range(p, r, &l)) return 0;
+    if (l.a0 >= 0 && l.t0 > tmin && l.t0 < tmax && slab_t_beyond(p, r, l.f, l.d, l.e, l.a0, l.n0, l.v[l.a0], l.t0, tmin)) {
+        h->t = l.t0;
+        h->n = slab_normal(p, &l, l.a0, -1);
+    } else if (l.a1 >= 0 && l.t1 > tmin && l.t1 < tmax &&
+               slab_t_beyond(p, r, l.f, l.d, l.e, l.a1, l.n1, l.v[l.a1], l.t1, tmin)) {
+        h->t = l.t1;
+        h->n = slab_normal(p, &l, l.a1, 1);
     } else {
         return 0;
     }
-    h->n = dr_scale(p->row[k], sign);
     h->u = h->v = 0;
     h->prim = 0;
+    return 1;
+}
+
+int dr_parallelepiped_span(const dr_parallelepiped *p, const dr_ray *r, dr_span *span)
+{
+    slab_line l;
+    if (!slab_range(p, r, &l) || l.a0 < 0 || l.a1 < 0) return 0;
+    span->in.t = l.t0;
+    span->out.t = l.t1;
+    span->in.n = slab_normal(p, &l, l.a0, -1);
+    span->out.n = slab_normal(p, &l, l.a1, 1);
+    span->in.terr = ldexp(slab_t_error(p, r, l.f, l.d, l.a0, l.n0, l.v[l.a0], ldexp(l.t0, l.e)), -l.e);
+    span->out.terr = ldexp(slab_t_error(p, r, l.f, l.d, l.a1, l.n1, l.v[l.a1], ldexp(l.t1, l.e)), -l.e);
+    span->in.terr = dr_bound_up(span->in.terr), span->out.terr = dr_bound_up(span->out.terr);
+    dr_parallelepiped_surface(p, r, l.t0, span->in.n, &span->in.p, &span->in.perr);
+    dr_parallelepiped_surface(p, r, l.t1, span->out.n, &span->out.p, &span->out.perr);
     return 1;
 }
 

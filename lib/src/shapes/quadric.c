@@ -163,17 +163,23 @@ static int root_beyond(const dr_quadric *q, durer_vec3 f, durer_vec3 ef, durer_v
     return t - root_error(q, f, ef, d, t) > tmin;
 }
 
-int dr_quadric_intersect(const dr_quadric *q, const dr_ray *r, double tmin, double tmax, dr_hit *h)
+/* Both roots of the line, x <= y (world t), and what their bounds and
+ * normals need, in the kernel's units. */
+typedef struct quadric_line {
+    int e;              /* t = t' 2^-e */
+    durer_vec3 d, f, ef; /* d 2^-e, o - c and its error */
+    durer_vec3 g;       /* the point of the line where the form is least */
+    double x, y, half;  /* the roots, and the half chord in t' */
+} quadric_line;
+
+static int quadric_roots(const dr_quadric *q, const dr_ray *r, quadric_line *l)
 {
-    int e;
-    durer_vec3 d = dr_unit_pow2(r->d, &e); /* t along r->d is t' 2^-e: a and b cannot overflow */
-    durer_vec3 f = dr_sub(r->o, q->c), ed = form_apply(q->e, d), g;
-    double a = dr_dot(d, ed), b = dr_dot(f, ed), delta, root, k, x, y, t, half, lo;
-    int far_root, ahead = -1;
-    durer_vec3 ef;
+    durer_vec3 d = dr_unit_pow2(r->d, &l->e); /* t along r->d is t' 2^-e: a and b cannot overflow */
+    durer_vec3 f = dr_sub(r->o, q->c), ed = form_apply(q->e, d);
+    double a = dr_dot(d, ed), b = dr_dot(f, ed), delta, root, k, x, y;
     if (!(a > 0)) return 0;
-    g = dr_sub(f, dr_scale(d, b / a));
-    delta = q->level - dr_dot(g, form_apply(q->e, g));
+    l->g = dr_sub(f, dr_scale(d, b / a));
+    delta = q->level - dr_dot(l->g, form_apply(q->e, l->g));
     if (!(delta >= 0)) return 0; /* a NaN is a miss */
     root = -(b + copysign(sqrt(a * delta), b));
     k = dr_dot(f, form_apply(q->e, f)) - q->level;
@@ -187,25 +193,40 @@ int dr_quadric_intersect(const dr_quadric *q, const dr_ray *r, double tmin, doub
             y = tmp;
         }
     }
-    x = ldexp(x, -e);
-    y = ldexp(y, -e);
-    /* refused within its bound of tmin (decided in the kernel's units, t' = t 2^e) */
-    ef = dr_add(dr_scale(dr_abs3(f), dr_gamma(1)), dr_scale(r->oerr, 1 + dr_gamma(1)));
-    lo = ldexp(tmin, e);
-    far_root = 0;
-    if (x > tmin && x < tmax &&
-        ((ahead = roots_ahead(q, f, ef, d, lo)) == 2 || root_beyond(q, f, ef, d, ldexp(x, e), lo)))
-        t = x;
-    else if (y > tmin && y < tmax &&
-             ((ahead < 0 ? (ahead = roots_ahead(q, f, ef, d, lo)) : ahead) >= 1 ||
-              root_beyond(q, f, ef, d, ldexp(y, e), lo)))
-        t = y, far_root = 1;
-    else return 0;
+    l->x = ldexp(x, -l->e);
+    l->y = ldexp(y, -l->e);
+    l->d = d;
+    l->f = f;
+    l->ef = dr_add(dr_scale(dr_abs3(f), dr_gamma(1)), dr_scale(r->oerr, 1 + dr_gamma(1)));
     /* p - c = g + (t' - t_mid) d with t' - t_mid = -+sqrt(delta / a): the
      * half chord, which does not cancel as f + t' d would far away */
-    half = sqrt(delta / a);
+    l->half = sqrt(delta / a);
+    return 1;
+}
+
+static durer_vec3 quadric_normal(const dr_quadric *q, const quadric_line *l, int far_root)
+{
+    return form_apply(q->e, dr_add(l->g, dr_scale(l->d, far_root ? l->half : -l->half)));
+}
+
+int dr_quadric_intersect(const dr_quadric *q, const dr_ray *r, double tmin, double tmax, dr_hit *h)
+{
+    quadric_line l;
+    double t, lo;
+    int far_root = 0, ahead = -1;
+    if (!quadric_roots(q, r, &l)) return 0;
+    /* refused within its bound of tmin (decided in the kernel's units, t' = t 2^e) */
+    lo = ldexp(tmin, l.e);
+    if (l.x > tmin && l.x < tmax &&
+        ((ahead = roots_ahead(q, l.f, l.ef, l.d, lo)) == 2 || root_beyond(q, l.f, l.ef, l.d, ldexp(l.x, l.e), lo)))
+        t = l.x;
+    else if (l.y > tmin && l.y < tmax &&
+             ((ahead < 0 ? (ahead = roots_ahead(q, l.f, l.ef, l.d, lo)) : ahead) >= 1 ||
+              root_beyond(q, l.f, l.ef, l.d, ldexp(l.y, l.e), lo)))
+        t = l.y, far_root = 1;
+    else return 0;
     h->t = t;
-    h->n = form_apply(q->e, dr_add(g, dr_scale(d, far_root ? half : -half)));
+    h->n = quadric_normal(q, &l, far_root);
     h->u = h->v = 0;
     h->prim = 0;
     return 1;
@@ -245,4 +266,20 @@ void dr_quadric_surface(const dr_quadric *q, const dr_ray *r, double t, durer_ve
     *perr = dr_bound_up3(dr_add(dr_scale(dr_abs3(w), (kappa + DR_ROUNDOFF * (1 + kappa)) /
                                                         ((1 - kappa) * (1 - DR_ROUNDOFF))),
                                 dr_scale(dr_abs3(*p), dr_gamma(1))));
+}
+
+int dr_quadric_span(const dr_quadric *q, const dr_ray *r, dr_span *span)
+{
+    quadric_line l;
+    if (!quadric_roots(q, r, &l)) return 0;
+    span->in.t = l.x;
+    span->out.t = l.y;
+    span->in.n = quadric_normal(q, &l, 0);
+    span->out.n = quadric_normal(q, &l, 1);
+    span->in.terr = ldexp(root_error(q, l.f, l.ef, l.d, ldexp(l.x, l.e)), -l.e);
+    span->out.terr = ldexp(root_error(q, l.f, l.ef, l.d, ldexp(l.y, l.e)), -l.e);
+    span->in.terr = dr_bound_up(span->in.terr), span->out.terr = dr_bound_up(span->out.terr);
+    dr_quadric_surface(q, r, l.x, &span->in.p, &span->in.perr);
+    dr_quadric_surface(q, r, l.y, &span->out.p, &span->out.perr);
+    return 1;
 }

@@ -87,6 +87,17 @@ durer_status dr_csg_finish(durer_scene *s, dr_object *o);
  * instances (meshes are judged at commit); the parser calls it after each
  * child it reads, so that the error has a line. */
 durer_status dr_csg_check_children(durer_scene *s, uint32_t children, size_t first);
+/* The CSG of the members of g by op, for a CSG object's children group or
+ * a world-space copy's (world.c): the canonical spans of the line within
+ * the window [t0, t1], and the first boundary in (tmin, tmax) surely
+ * beyond tmin as the hit (t, n, prim = the leaf, p, perr, its material). */
+int dr_csg_group_spans(const durer_scene *s, int op, const dr_group *g, const dr_ray *r, double t0, double t1,
+                       dr_span_list *out);
+int dr_csg_group_hit(const durer_scene *s, int op, const dr_group *g, const dr_ray *r, double tmin, double tmax,
+                     dr_hit *h);
+/* The bounds op implies from g's members' (g->bounds set): the union's,
+ * the overlap, or the first member's. */
+durer_box dr_csg_bounds(int op, const dr_group *g);
 
 /* Triangle kernel shared by triangles and meshes, per scene method. */
 int dr_triangle_hit(const dr_methods *m, const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double tmin,

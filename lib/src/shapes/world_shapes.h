@@ -11,6 +11,7 @@
 
 #include "ray.h"
 #include "scene.h"
+#include "shapes/shape.h"
 
 /* The quadric (p - c)^T E (p - c) = level: the sphere |q - c0| = r under
  * p = M q, whose 4x4 form M^-T Q M^-1 is kept centred (c = M c0, where its
@@ -37,6 +38,9 @@ int dr_quadric_intersect(const dr_quadric *q, const dr_ray *r, double tmin, doub
 /* A point near o + t d exactly on the stored quadric and its bound
  * (dr_hit.p, perr); perr +inf where E's rounding hides the surface. */
 void dr_quadric_surface(const dr_quadric *q, const dr_ray *r, double t, durer_vec3 *p, durer_vec3 *perr);
+/* CSG: the span between the roots along the whole line (leaf unset), each
+ * boundary with its normal, surface point and t bound; 0 on a miss. */
+int dr_quadric_span(const dr_quadric *q, const dr_ray *r, dr_span *span);
 
 /* The box lo..hi under M: world point p has box coordinate k
  * row[k].(p - corner) in 0..extent[k], where corner = M lo and row[k] is
@@ -55,4 +59,6 @@ int dr_parallelepiped_intersect(const dr_parallelepiped *p, const dr_ray *r, dou
  * (+-row[k], as intersect gave it) names. */
 void dr_parallelepiped_surface(const dr_parallelepiped *p, const dr_ray *r, double t, durer_vec3 n, durer_vec3 *pt,
                                durer_vec3 *perr);
+/* CSG: the span inside the slabs along the whole line, as dr_quadric_span. */
+int dr_parallelepiped_span(const dr_parallelepiped *p, const dr_ray *r, dr_span *span);
 #endif
