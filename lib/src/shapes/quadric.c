@@ -107,27 +107,38 @@ int dr_quadric_make(dr_quadric *q, durer_box *bounds, const dr_sphere *sp, const
  * gamma(6) |u|.|E| |v| (form_magnitude), and an error e of u adds
  * (|E| |v|).e. */
 
-/* Which roots can lie beyond tmin, decided at f0 = f + tmin d by the signs
- * of g(tmin) and of g'(tmin)/2 = d.E f0 against their bounds: 2 (either),
- * 1 (only the larger), 0 (none); 2 also when a = d.E d is not surely
- * positive (g is then not surely convex along the line, and nothing is
- * claimed). */
-static int roots_ahead(const dr_quadric *q, durer_vec3 f, durer_vec3 ef, durer_vec3 d, double tmin)
+/* Both roots of the line, x <= y (world t), and what their bounds and
+ * normals need, in the kernel's units. */
+typedef struct quadric_line {
+    int e;              /* t = t' 2^-e */
+    durer_vec3 d, f, ef; /* d 2^-e, o - c and its error */
+    durer_vec3 g;       /* the point of the line where the form is least */
+    double x, y, half;  /* the roots, and the half chord in t' */
+    double a, b, k;     /* d.E d, f.E d and f.E f - level: g(t') = a t'^2 + 2 b t' + k */
+} quadric_line;
+
+/* Which roots can lie beyond tmin (in t'), decided at f0 = f + tmin d by
+ * the signs of g(tmin) and of g'(tmin)/2 = d.E f0 against their bounds: 2
+ * (either), 1 (only the larger), 0 (none); 2 also when a = d.E d is not
+ * surely positive (g is then not surely convex along the line, and nothing
+ * is claimed).  For tmin 0 (a spawned ray) g and g' are the roots' own k
+ * and b: only their bounds cost. */
+static int roots_ahead(const dr_quadric *q, const quadric_line *l, double tmin)
 {
-    durer_vec3 f0 = f, ef0 = ef, ed = form_apply(q->e, d), md = form_magnitude(q->e, d), mf0;
-    double a = dr_dot(d, ed), ea = dr_gamma(6) * dr_dot(dr_abs3(d), md), g, eg, b, eb;
+    durer_vec3 f0 = l->f, ef0 = l->ef, md = form_magnitude(q->e, l->d), mf0;
+    double g = l->k, b = l->b, eg, eb;
     if (!(tmin > -INFINITY)) return 2;
-    if (!(a > dr_bound_up(ea))) return 2;
+    if (!(l->a > dr_bound_up(dr_gamma(6) * dr_dot(dr_abs3(l->d), md)))) return 2;
     if (tmin != 0) {
-        durer_vec3 td = dr_scale(d, tmin);
-        f0 = dr_add(f, td);
-        ef0 = dr_add(dr_scale(ef, 1 + dr_gamma(2)), dr_scale(dr_add(dr_abs3(f), dr_abs3(td)), dr_gamma(2)));
+        durer_vec3 td = dr_scale(l->d, tmin);
+        f0 = dr_add(l->f, td);
+        ef0 = dr_add(dr_scale(l->ef, 1 + dr_gamma(2)), dr_scale(dr_add(dr_abs3(l->f), dr_abs3(td)), dr_gamma(2)));
+        g = dr_dot(f0, form_apply(q->e, f0)) - q->level;
+        b = dr_dot(f0, form_apply(q->e, l->d));
     }
     mf0 = form_magnitude(q->e, f0);
-    g = dr_dot(f0, form_apply(q->e, f0)) - q->level;
     eg = dr_gamma(7) * (dr_dot(dr_abs3(f0), mf0) + q->level) + 2 * dr_dot(mf0, ef0) * (1 + dr_gamma(3)) +
          dr_dot(ef0, form_magnitude(q->e, ef0)) * (1 + dr_gamma(6)) + FORM_UNDERFLOW;
-    b = dr_dot(f0, ed);
     eb = dr_gamma(6) * dr_dot(dr_abs3(f0), md) + dr_dot(md, ef0) * (1 + dr_gamma(3)) + FORM_UNDERFLOW;
     if (!isfinite(eg) || !isfinite(eb)) return 2; /* beyond what the bounds can say: as computed */
     eg = dr_bound_up(eg), eb = dr_bound_up(eb);
@@ -163,15 +174,6 @@ static int root_beyond(const dr_quadric *q, durer_vec3 f, durer_vec3 ef, durer_v
     return t - root_error(q, f, ef, d, t) > tmin;
 }
 
-/* Both roots of the line, x <= y (world t), and what their bounds and
- * normals need, in the kernel's units. */
-typedef struct quadric_line {
-    int e;              /* t = t' 2^-e */
-    durer_vec3 d, f, ef; /* d 2^-e, o - c and its error */
-    durer_vec3 g;       /* the point of the line where the form is least */
-    double x, y, half;  /* the roots, and the half chord in t' */
-} quadric_line;
-
 static int quadric_roots(const dr_quadric *q, const dr_ray *r, quadric_line *l)
 {
     durer_vec3 d = dr_unit_pow2(r->d, &l->e); /* t along r->d is t' 2^-e: a and b cannot overflow */
@@ -197,6 +199,7 @@ static int quadric_roots(const dr_quadric *q, const dr_ray *r, quadric_line *l)
     l->y = ldexp(y, -l->e);
     l->d = d;
     l->f = f;
+    l->a = a, l->b = b, l->k = k;
     l->ef = dr_add(dr_scale(dr_abs3(f), dr_gamma(1)), dr_scale(r->oerr, 1 + dr_gamma(1)));
     /* p - c = g + (t' - t_mid) d with t' - t_mid = -+sqrt(delta / a): the
      * half chord, which does not cancel as f + t' d would far away */
@@ -216,12 +219,12 @@ int dr_quadric_intersect(const dr_quadric *q, const dr_ray *r, double tmin, doub
     int far_root = 0, ahead = -1;
     if (!quadric_roots(q, r, &l)) return 0;
     /* refused within its bound of tmin (decided in the kernel's units, t' = t 2^e) */
-    lo = ldexp(tmin, l.e);
+    lo = tmin == 0 ? 0 : ldexp(tmin, l.e);
     if (l.x > tmin && l.x < tmax &&
-        ((ahead = roots_ahead(q, l.f, l.ef, l.d, lo)) == 2 || root_beyond(q, l.f, l.ef, l.d, ldexp(l.x, l.e), lo)))
+        ((ahead = roots_ahead(q, &l, lo)) == 2 || root_beyond(q, l.f, l.ef, l.d, ldexp(l.x, l.e), lo)))
         t = l.x;
     else if (l.y > tmin && l.y < tmax &&
-             ((ahead < 0 ? (ahead = roots_ahead(q, l.f, l.ef, l.d, lo)) : ahead) >= 1 ||
+             ((ahead < 0 ? (ahead = roots_ahead(q, &l, lo)) : ahead) >= 1 ||
               root_beyond(q, l.f, l.ef, l.d, ldexp(l.y, l.e), lo)))
         t = l.y, far_root = 1;
     else return 0;
