@@ -230,6 +230,24 @@ static void sheared_matrix(rng *r, double m[16], double far)
     m[15] = 1;
 }
 
+/* A scene under transform method `method` and structure `accel`, with n
+ * materials told apart by their colour. */
+static durer_scene *method_scene(int method, int accel, uint32_t *mat, int n)
+{
+    durer_scene *s = durer_scene_create();
+    int k;
+    assert_non_null(s);
+    assert_int_equal(durer_scene_set_option(s, DURER_OPTION_TRANSFORM_METHOD, method), DURER_OK);
+    assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, accel), DURER_OK);
+    for (k = 0; k < n; k++) {
+        durer_material mt;
+        memset(&mt, 0, sizeof mt);
+        mt.diffuse = tcol(0.1 * k, 0.5, 0.5);
+        assert_int_equal(durer_scene_add_material(s, &mt, &mat[k]), DURER_OK);
+    }
+    return s;
+}
+
 /* Group 1: a sphere, a box, a triangle, a polygon and a small mesh; group
  * 2: an instance of group 1 and a sphere; group 3: a CSG object (a box
  * less a sphere); the root:
@@ -237,22 +255,13 @@ static void sheared_matrix(rng *r, double m[16], double far)
  * Materials tell the copies' objects apart. */
 static durer_scene *random_scene(int method, int accel, uint64_t seed)
 {
-    durer_scene *s = durer_scene_create();
     uint32_t g1, g2, g3, kids, id, mat[4];
+    durer_scene *s = method_scene(method, accel, mat, 4);
     const durer_vec3 quad[4] = {{-1, -1, 0.5}, {1, -1, 0.5}, {1, 1, 0.7}, {-1, 1, 0.7}};
     double m[16];
     rng r;
     int k;
     r.s = seed;
-    assert_non_null(s);
-    assert_int_equal(durer_scene_set_option(s, DURER_OPTION_TRANSFORM_METHOD, method), DURER_OK);
-    assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, accel), DURER_OK);
-    for (k = 0; k < 4; k++) {
-        durer_material mt;
-        memset(&mt, 0, sizeof mt);
-        mt.diffuse = tcol(0.1 * k, 0.5, 0.5);
-        assert_int_equal(durer_scene_add_material(s, &mt, &mat[k]), DURER_OK);
-    }
     assert_int_equal(durer_scene_add_group(s, &g1), DURER_OK);
     assert_int_equal(durer_scene_add_group(s, &g2), DURER_OK);
     assert_int_equal(durer_scene_add_sphere(s, g1, tv3(0.3, 0, 0), 0.8, mat[0], &id), DURER_OK);
@@ -291,47 +300,73 @@ static durer_ray random_ray(rng *r)
 /* |a.b| for the distance along a normal */
 static double abs_dot(durer_vec3 n, durer_vec3 e) { return fabs(n.x) * e.x + fabs(n.y) * e.y + fabs(n.z) * e.z; }
 
+/* Hit a under Option 1 is hit b under Option 2 (same object and
+ * primitive, checked by the caller): the same instance and material, t,
+ * normal and barycentrics to rounding, and a's point_error small and
+ * agreeing with b's point along the normal within the two bounds (the two
+ * surfaces differ by the rounding of the copies, far below 1e-9). */
+static void assert_same_hit(const durer_hit *a, const durer_hit *b)
+{
+    durer_vec3 gap = tv3(a->point.x - b->point.x, a->point.y - b->point.y, a->point.z - b->point.z);
+    double size = 1 + fabs(a->point.x) + fabs(a->point.y) + fabs(a->point.z);
+    assert_int_equal(a->instance_id, b->instance_id);
+    assert_int_equal(a->material_id, b->material_id);
+    assert_close(a->t, b->t, 1e-9, 1e-12);
+    assert_true(a->normal.x * b->normal.x + a->normal.y * b->normal.y + a->normal.z * b->normal.z > 1 - 1e-9);
+    assert_int_equal(a->front_face, b->front_face);
+    assert_close(a->u, b->u, 1e-6, 1e-9);
+    assert_close(a->v, b->v, 1e-6, 1e-9);
+    assert_true(a->point_error.x < 1e-9 * size && a->point_error.y < 1e-9 * size && a->point_error.z < 1e-9 * size);
+    assert_true(fabs(gap.x * a->normal.x + gap.y * a->normal.y + gap.z * a->normal.z) <=
+                abs_dot(a->normal, a->point_error) + abs_dot(a->normal, b->point_error) + 1e-9 * size);
+}
+
+/* n random rays (generator seed) on a scene under Option 1 (world; brute:
+ * the same without a structure, NULL to skip it, which must agree to the
+ * bit) and under Option 2 (object): the rays whose hit or miss, object or
+ * primitive differ are counted in *differ, the hits of both in *hits and
+ * held to assert_same_hit. */
+static void compare_options(const durer_scene *world, const durer_scene *object, const durer_scene *brute,
+                            uint64_t seed, int n, int *hits, int *differ)
+{
+    rng r;
+    int k;
+    r.s = seed;
+    for (k = 0; k < n; k++) {
+        durer_ray ray = random_ray(&r);
+        durer_hit a, b, c;
+        int ha = durer_cast(world, &ray, &a), hb = durer_cast(object, &ray, &b);
+        if (brute) {
+            assert_int_equal(durer_cast(brute, &ray, &c), ha);
+            if (ha == DURER_HIT) {
+                assert_true(a.t == c.t);
+                assert_int_equal(a.object_id, c.object_id);
+                assert_int_equal(a.primitive_index, c.primitive_index);
+            }
+        }
+        if (ha != hb || (ha == DURER_HIT && (a.object_id != b.object_id || a.primitive_index != b.primitive_index))) {
+            ++*differ;
+            continue;
+        }
+        if (ha != DURER_HIT) continue;
+        ++*hits;
+        assert_same_hit(&a, &b);
+    }
+}
+
 /* Option 1 and Option 2 on the same rays: the same hit or miss, the same
  * ids, t and normal to rounding.  A ray that grazes an edge or a silhouette
  * may be decided either way by the two roundings: at most 1 in 500 differ.
  * Each hit's point_error is that of the hit kept (world.c finds a copy's
- * surface only for it, at publish): small, and the two options' points
- * agree along the normal within the two bounds (the two surfaces differ
- * by the rounding of the copies, far below 1e-9). */
+ * surface only for it, at publish; assert_same_hit). */
 static void test_same_ids_and_normals_as_option_2(void **state)
 {
     durer_scene *world = random_scene(DURER_TRANSFORM_WORLD_SPACE, DURER_ACCEL_AUTO, 7);
     durer_scene *object = random_scene(DURER_TRANSFORM_UNNORMALIZED, DURER_ACCEL_AUTO, 7);
-    rng r;
-    int k, n = 20000, differ = 0, hits = 0;
+    int n = 20000, differ = 0, hits = 0;
     durer_world_stats ws;
     (void)state;
-    r.s = 99;
-    for (k = 0; k < n; k++) {
-        durer_ray ray = random_ray(&r);
-        durer_hit a, b;
-        int ha = durer_cast(world, &ray, &a), hb = durer_cast(object, &ray, &b);
-        if (ha != hb || (ha == DURER_HIT && (a.object_id != b.object_id || a.primitive_index != b.primitive_index))) {
-            differ++;
-            continue;
-        }
-        if (ha != DURER_HIT) continue;
-        hits++;
-        assert_int_equal(a.instance_id, b.instance_id);
-        assert_int_equal(a.material_id, b.material_id);
-        assert_close(a.t, b.t, 1e-9, 1e-12);
-        assert_true(a.normal.x * b.normal.x + a.normal.y * b.normal.y + a.normal.z * b.normal.z > 1 - 1e-9);
-        assert_int_equal(a.front_face, b.front_face);
-        assert_close(a.u, b.u, 1e-6, 1e-9);
-        assert_close(a.v, b.v, 1e-6, 1e-9);
-        {
-            durer_vec3 gap = tv3(a.point.x - b.point.x, a.point.y - b.point.y, a.point.z - b.point.z);
-            double size = 1 + fabs(a.point.x) + fabs(a.point.y) + fabs(a.point.z);
-            assert_true(a.point_error.x < 1e-9 * size && a.point_error.y < 1e-9 * size && a.point_error.z < 1e-9 * size);
-            assert_true(fabs(gap.x * a.normal.x + gap.y * a.normal.y + gap.z * a.normal.z) <=
-                        abs_dot(a.normal, a.point_error) + abs_dot(a.normal, b.point_error) + 1e-9 * size);
-        }
-    }
+    compare_options(world, object, NULL, 99, n, &hits, &differ);
     assert_true(hits > n / 4);
     assert_true(differ * 500 <= n);
     /* 3 instances of g1 (5 objects) and 3 of g2 (g1's 5 again, and a sphere) */
@@ -528,20 +563,12 @@ static uint32_t add_cube_mesh(durer_scene *s, uint32_t group, uint32_t material)
  * points within the two bounds along the normal. */
 static durer_scene *csg_scene(int method, int accel)
 {
-    durer_scene *s = durer_scene_create();
     uint32_t g, h, ka, kb, kc, id, mat[3];
+    durer_scene *s = method_scene(method, accel, mat, 3);
     double m[16];
     rng r;
     int k;
     r.s = 31;
-    assert_int_equal(durer_scene_set_option(s, DURER_OPTION_TRANSFORM_METHOD, method), DURER_OK);
-    assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, accel), DURER_OK);
-    for (k = 0; k < 3; k++) {
-        durer_material mt;
-        memset(&mt, 0, sizeof mt);
-        mt.diffuse = tcol(0.2 * k, 0.5, 0.5);
-        assert_int_equal(durer_scene_add_material(s, &mt, &mat[k]), DURER_OK);
-    }
     assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
     assert_int_equal(durer_scene_add_group(s, &h), DURER_OK);
     assert_int_equal(durer_scene_add_group(s, &ka), DURER_OK);
@@ -576,43 +603,14 @@ static void test_csg_copies_match_option_2(void **state)
     durer_scene *object = csg_scene(DURER_TRANSFORM_UNNORMALIZED, DURER_ACCEL_AUTO);
     durer_scene *brute = csg_scene(DURER_TRANSFORM_WORLD_SPACE, DURER_ACCEL_NONE);
     durer_world_stats ws;
-    rng r;
-    int k, n = 20000, differ = 0, hits = 0;
+    int n = 20000, differ = 0, hits = 0;
     (void)state;
     assert_int_equal(durer_scene_world_stats(world, &ws), DURER_OK);
     assert_int_equal(ws.kept_instances, 1); /* the mirror */
     /* per copied instance: A, its box, sphere and instance (a union of two), B, its sphere and instance (a union
      * of the mesh and the box) */
     assert_int_equal(ws.copies, 2 * (1 + 2 + 1 + 2 + 1 + 1 + 1 + 2));
-    r.s = 3;
-    for (k = 0; k < n; k++) {
-        durer_ray ray = random_ray(&r);
-        durer_hit a, b, c;
-        int ha = durer_cast(world, &ray, &a), hb = durer_cast(object, &ray, &b), hc = durer_cast(brute, &ray, &c);
-        assert_int_equal(ha, hc);
-        if (ha == DURER_HIT) {
-            assert_true(a.t == c.t);
-            assert_int_equal(a.object_id, c.object_id);
-            assert_int_equal(a.primitive_index, c.primitive_index);
-        }
-        if (ha != hb || (ha == DURER_HIT && (a.object_id != b.object_id || a.primitive_index != b.primitive_index))) {
-            differ++;
-            continue;
-        }
-        if (ha != DURER_HIT) continue;
-        hits++;
-        assert_int_equal(a.instance_id, b.instance_id);
-        assert_int_equal(a.material_id, b.material_id);
-        assert_close(a.t, b.t, 1e-9, 1e-12);
-        assert_true(a.normal.x * b.normal.x + a.normal.y * b.normal.y + a.normal.z * b.normal.z > 1 - 1e-9);
-        {
-            durer_vec3 gap = tv3(a.point.x - b.point.x, a.point.y - b.point.y, a.point.z - b.point.z);
-            double size = 1 + fabs(a.point.x) + fabs(a.point.y) + fabs(a.point.z);
-            assert_true(a.point_error.x < 1e-9 * size && a.point_error.y < 1e-9 * size && a.point_error.z < 1e-9 * size);
-            assert_true(fabs(gap.x * a.normal.x + gap.y * a.normal.y + gap.z * a.normal.z) <=
-                        abs_dot(a.normal, a.point_error) + abs_dot(a.normal, b.point_error) + 1e-9 * size);
-        }
-    }
+    compare_options(world, object, brute, 3, n, &hits, &differ);
     print_message("%d hits, %d of %d rays differ\n", hits, differ, n);
     assert_true(hits > n / 20);
     assert_true(differ * 500 <= n);
