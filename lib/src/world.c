@@ -325,8 +325,8 @@ static durer_status flatten(durer_scene *s, dr_world *w, uint32_t gi, const path
             if (st == DURER_OK) st = csg_copy(s, w, at, DURER_CSG_UNION, in->child, &q, &bounds, ok);
 #endif
         } else {
-            st = append_copy(s, w, &at);
-            if (st == DURER_OK) st = make_copy(s, w, at, m->id, p, in_csg, &bounds, ok);
+            if ((st = append_copy(s, w, &at)) != DURER_OK) return st;
+            st = make_copy(s, w, at, m->id, p, in_csg, &bounds, ok);
             /* a primitive that failed holds nothing of its own (its helpers freed it) but the original's
              * pointers: dropped, never released (a CSG copy's children list is its own: released) */
             if ((st != DURER_OK || !*ok) && w->copies[at].kind != COPY_CSG) w->count--;
