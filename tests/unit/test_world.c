@@ -232,9 +232,8 @@ static void sheared_matrix(rng *r, double m[16], double far)
 
 /* A scene under transform method `method` and structure `accel`, with n
  * materials told apart by their colour. */
-static durer_scene *method_scene(int method, int accel, uint32_t *mat, int n)
+static void set_methods(durer_scene *s, int method, int accel, uint32_t *mat, int n)
 {
-    durer_scene *s = durer_scene_create();
     int k;
     assert_non_null(s);
     assert_int_equal(durer_scene_set_option(s, DURER_OPTION_TRANSFORM_METHOD, method), DURER_OK);
@@ -245,6 +244,11 @@ static durer_scene *method_scene(int method, int accel, uint32_t *mat, int n)
         mt.diffuse = tcol(0.1 * k, 0.5, 0.5);
         assert_int_equal(durer_scene_add_material(s, &mt, &mat[k]), DURER_OK);
     }
+}
+static durer_scene *method_scene(int method, int accel, uint32_t *mat, int n)
+{
+    durer_scene *s = durer_scene_create();
+    set_methods(s, method, accel, mat, n);
     return s;
 }
 
@@ -561,14 +565,14 @@ static uint32_t add_cube_mesh(durer_scene *s, uint32_t group, uint32_t material)
  * may differ on a silhouette), the same object, leaf, instance and
  * material, t and normal to rounding, point_error small and the two
  * points within the two bounds along the normal. */
-static durer_scene *csg_scene(int method, int accel)
+static void fill_csg_scene(durer_scene *s, int method, int accel)
 {
     uint32_t g, h, ka, kb, kc, id, mat[3];
-    durer_scene *s = method_scene(method, accel, mat, 3);
     double m[16];
     rng r;
     int k;
     r.s = 31;
+    set_methods(s, method, accel, mat, 3);
     assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
     assert_int_equal(durer_scene_add_group(s, &h), DURER_OK);
     assert_int_equal(durer_scene_add_group(s, &ka), DURER_OK);
@@ -593,8 +597,75 @@ static durer_scene *csg_scene(int method, int accel)
         if (k == 2) m[0] = -m[0], m[4] = -m[4], m[8] = -m[8]; /* a mirror */
         assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, &id), DURER_OK);
     }
+}
+static durer_scene *csg_scene(int method, int accel)
+{
+    durer_scene *s = durer_scene_create();
+    fill_csg_scene(s, method, accel);
     assert_int_equal(durer_scene_commit(s), DURER_OK);
     return s;
+}
+
+/* An allocator that fails its allocation number fail_at once armed, and
+ * counts the blocks it has given out and not had back. */
+typedef struct failing {
+    long armed, calls, fail_at, live;
+} failing;
+static void *f_alloc(void *user, size_t size)
+{
+    failing *f = (failing *)user;
+    void *p;
+    if (f->armed && f->calls++ == f->fail_at) return NULL;
+    if ((p = malloc(size)) != NULL) f->live++;
+    return p;
+}
+static void *f_realloc(void *user, void *ptr, size_t old_size, size_t new_size)
+{
+    failing *f = (failing *)user;
+    (void)old_size;
+    if (f->armed && f->calls++ == f->fail_at) return NULL;
+    if (!ptr) f->live++;
+    return realloc(ptr, new_size);
+}
+static void f_free(void *user, void *ptr, size_t size)
+{
+    (void)size;
+    if (ptr) ((failing *)user)->live--;
+    free(ptr);
+}
+
+/* The world copies of the CSG scene under an allocation that fails at
+ * each point of the commit in turn: DURER_ERROR_OUT_OF_MEMORY or success,
+ * every block back at the scene's end, and no crash. */
+static void test_csg_copies_survive_failed_allocations(void **state)
+{
+    long k;
+    int succeeded = 0;
+    (void)state;
+    for (k = 0; k < 20000 && !succeeded; k++) {
+        failing f;
+        durer_allocator a;
+        durer_scene *s;
+        durer_status st;
+        memset(&f, 0, sizeof f);
+        f.fail_at = k;
+        a.alloc = f_alloc, a.realloc = f_realloc, a.free = f_free, a.user = &f;
+        assert_int_equal(durer_scene_create_with(&a, &s), DURER_OK);
+        fill_csg_scene(s, DURER_TRANSFORM_WORLD_SPACE, DURER_ACCEL_AUTO);
+        f.armed = 1;
+        st = durer_scene_commit(s);
+        assert_true(st == DURER_OK || st == DURER_ERROR_OUT_OF_MEMORY);
+        succeeded = st == DURER_OK && f.calls <= k;
+        if (st == DURER_OK) {
+            durer_hit h;
+            durer_ray r = tray(tv3(0, 0, 0), tv3(1, 0.1, 0.2));
+            (void)durer_cast(s, &r, &h);
+        }
+        durer_scene_free(s);
+        assert_int_equal(f.live, 0);
+    }
+    assert_true(succeeded);
+    assert_true(k > 20);
 }
 
 static void test_csg_copies_match_option_2(void **state)
@@ -1049,6 +1120,7 @@ int main(void)
         cmocka_unit_test(test_world_stats_misuse),
         cmocka_unit_test(test_csg_is_copied_into_world_space),
         cmocka_unit_test(test_csg_copies_match_option_2),
+        cmocka_unit_test(test_csg_copies_survive_failed_allocations),
         cmocka_unit_test(test_unrepresentable_quadric_stays_in_object_space),
         cmocka_unit_test(test_too_many_copies_are_refused),
         cmocka_unit_test(test_every_scene_looks_the_same_under_both_options),
