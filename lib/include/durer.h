@@ -203,9 +203,9 @@ typedef enum durer_box_method { DURER_BOX_ROBUST = 0, DURER_BOX_LECTURE = 1 } du
  * renormalised).  WORLD_SPACE (Option 1) copies, at commit, every primitive
  * seen through instances into world space, once per path from the root:
  * vertices through M, planes through M^-T, spheres as the quadric
- * M^-T Q M^-1, boxes as parallelepipeds; hits report the same ids, and
- * durer_scene_world_stats what the copies cost.  An instance of the root
- * whose subtree holds a CSG object stays in object space.  Which is better
+ * M^-T Q M^-1, boxes as parallelepipeds, CSG objects with their children
+ * by the same rules; hits report the same ids, and
+ * durer_scene_world_stats what the copies cost.  Which is better
  * where: docs/accuracy.md (F16) and docs/performance.md. */
 typedef enum durer_transform_method {
     DURER_TRANSFORM_UNNORMALIZED = 0,
@@ -603,9 +603,11 @@ DURER_API int durer_scene_object_accel(const durer_scene *scene, uint32_t object
  * methods, or when the root draws no instance): the primitives copied into
  * world space, one per path from the root through instances (a mesh
  * instanced k times is k copies, each with its own vertices and
- * structure), the triangles among them, the instances of the root kept in
- * object space (their subtree holds a CSG object, or a shape whose world
- * form would over- or underflow), and the bytes of it all, part of
+ * structure; a CSG object and an instance among a CSG object's children
+ * one each besides their members), the triangles among them, the
+ * instances of the root kept in object space (their subtree holds a shape
+ * whose world form would over- or underflow, or a mesh under a mirror
+ * inside a CSG object), and the bytes of it all, part of
  * durer_scene_memory.  INVALID_ARGUMENT for NULL, NOT_COMMITTED before commit. */
 typedef struct durer_world_stats {
     size_t copies, triangles, kept_instances, bytes;
