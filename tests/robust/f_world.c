@@ -1,7 +1,8 @@
 /* f_world.c -- F16, the lecture's two options for a transformed primitive
  * on the same rays: Option 2 (the ray into object space, unnormalized and
  * normalized) and Option 1 (the primitive into world space, "world").  A
- * unit sphere, a triangle, a closed 80-triangle mesh and a box are placed
+ * unit sphere, a triangle, a closed 80-triangle mesh, a box and a CSG
+ * difference of two boxes (the cube less a bar) are placed
  * by M = R1 S R2 + shift, S = diag(1, k^-1/2, k^-1) with k from 1 to 2^38
  * (cond(M) = k: the rotations are orthogonal), near the origin or 2^20 from
  * it.  Rays aim at the image of object-space points, inside the primitive
@@ -20,8 +21,11 @@
 #define GEOMS 4
 #define FAR 0x1p20
 
-enum { W_SPHERE, W_TRIANGLE, W_MESH, W_BOX, W_SHAPES };
-static const char *const shape_names[W_SHAPES] = {"sphere", "triangle", "mesh", "box"};
+enum { W_SPHERE, W_TRIANGLE, W_MESH, W_BOX, W_CSG, W_SHAPES };
+static const char *const shape_names[W_SHAPES] = {"sphere", "triangle", "mesh", "box", "csg"};
+
+/* The CSG: the box [-1, 1]^3 less a bar through its +x side. */
+static const durer_vec3 csg_boxes[4] = {{-1, -1, -1}, {1, 1, 1}, {0, -0.5, -0.5}, {2, 0.5, 0.5}};
 
 /* The mesh: a UV sphere of radius 1, 8 segments and 6 rings, closed. */
 #define SEGS 8
@@ -76,6 +80,14 @@ static void build_placed(durer_scene *s, const void *ctx)
     case W_MESH:
         st = durer_scene_add_mesh(s, child, mesh_v, MESH_V, mesh_i, MESH_T, DURER_DEFAULT_MATERIAL, NULL);
         break;
+    case W_CSG: {
+        uint32_t kids;
+        lab_must(s, durer_scene_add_group(s, &kids), "add group");
+        lab_must(s, durer_scene_add_box(s, kids, csg_boxes[0], csg_boxes[1], DURER_DEFAULT_MATERIAL, NULL), "add box");
+        lab_must(s, durer_scene_add_box(s, kids, csg_boxes[2], csg_boxes[3], DURER_DEFAULT_MATERIAL, NULL), "add box");
+        st = durer_scene_add_csg(s, child, DURER_CSG_DIFFERENCE, kids, NULL);
+        break;
+    }
     default: st = durer_scene_add_box(s, child, dr_v3(-1, -1, -1), dr_v3(1, 1, 1), DURER_DEFAULT_MATERIAL, NULL);
     }
     lab_must(s, st, "add shape");
@@ -139,6 +151,16 @@ static or_answer exact(const durer_ray *ray, const placed *p)
             each[k] = or_triangle_affine(ray, p->m, v);
         }
         return lab_union(each, MESH_T);
+    }
+    case W_CSG: {
+        or_shape c;
+        memset(&c, 0, sizeof c);
+        c.kind = OR_CSG_BOXES;
+        c.placed = 1;
+        memcpy(c.m, p->m, sizeof c.m);
+        memcpy(c.v, csg_boxes, sizeof csg_boxes);
+        c.op = DURER_CSG_DIFFERENCE;
+        return or_shape_cast(ray, &c);
     }
     default: return or_box_affine(ray, p->m, dr_v3(-1, -1, -1), dr_v3(1, 1, 1));
     }
