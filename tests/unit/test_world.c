@@ -1,10 +1,13 @@
 /* test_world.c -- the lecture's Option 1 (DURER_TRANSFORM_WORLD_SPACE):
  * transformed primitives copied into world space at commit.  Analytic
  * answers for a sheared sphere (an ellipsoid), a rotated box, a sheared
- * plane and a mirrored triangle; the same ids and normals as Option 2 on a
- * random scene of nested instances; every structure equal to brute force;
- * no crack on the shared edges of a transformed mesh; the copies' memory;
- * and the refusal of a graph that would copy too much. */
+ * plane, a mirrored triangle and a cut sphere (CSG); the quadric's and the
+ * parallelepiped's point_error and refusal checked in exact arithmetic
+ * against the copies as stored; the same ids, normals and small bounds as
+ * Option 2 on random scenes of nested instances and nested CSG; every
+ * structure equal to brute force; no crack on the shared edges of a
+ * transformed mesh; the copies' memory, and no leak when an allocation
+ * fails; and the refusal of a graph that would copy too much. */
 #include "accel_scenes.h"
 #include "exact_sign.h"
 #include "internals.h"
