@@ -8,6 +8,7 @@
 #include "testutil.h"
 
 #include <stdlib.h>
+#include <string.h>
 
 typedef struct counting {
     long live;   /* bytes allocated and not yet freed */
@@ -39,6 +40,38 @@ static inline void counting_free(void *user, void *ptr, size_t size)
     counting *c = (counting *)user;
     free(ptr);
     c->live -= (long)size;
+}
+
+/* An allocator that fails from the n-th allocation on (n = f->left, set
+ * by failing_allocator and changed at will), counting as above. */
+typedef struct failing {
+    counting count;
+    long left;
+} failing;
+static inline void *failing_alloc(void *user, size_t size)
+{
+    failing *f = (failing *)user;
+    return f->left-- > 0 ? counting_alloc(&f->count, size) : NULL;
+}
+static inline void *failing_realloc(void *user, void *ptr, size_t old_size, size_t new_size)
+{
+    failing *f = (failing *)user;
+    return f->left-- > 0 ? counting_realloc(&f->count, ptr, old_size, new_size) : NULL;
+}
+static inline void failing_free(void *user, void *ptr, size_t size)
+{
+    counting_free(&((failing *)user)->count, ptr, size);
+}
+static inline durer_allocator failing_allocator(failing *f, long n)
+{
+    durer_allocator a;
+    memset(f, 0, sizeof *f);
+    f->left = n;
+    a.alloc = failing_alloc;
+    a.realloc = failing_realloc;
+    a.free = failing_free;
+    a.user = f;
+    return a;
 }
 
 #define MAX_WARNINGS 8

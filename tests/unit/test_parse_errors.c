@@ -378,23 +378,6 @@ static void test_files_and_arguments(void **state)
     fixture_close(&f);
 }
 
-/* An allocator that fails from the n-th allocation on. */
-typedef struct failing {
-    counting count;
-    long left;
-} failing;
-static void *failing_alloc(void *user, size_t size)
-{
-    failing *f = (failing *)user;
-    return f->left-- > 0 ? counting_alloc(&f->count, size) : NULL;
-}
-static void *failing_realloc(void *user, void *ptr, size_t old_size, size_t new_size)
-{
-    failing *f = (failing *)user;
-    return f->left-- > 0 ? counting_realloc(&f->count, ptr, old_size, new_size) : NULL;
-}
-static void failing_free(void *user, void *ptr, size_t size) { counting_free(&((failing *)user)->count, ptr, size); }
-
 /* Out of memory at every allocation of a load: an error, never a crash
  * or a leak; with enough memory the load succeeds. */
 static void test_out_of_memory_anywhere(void **state)
@@ -407,15 +390,9 @@ static void test_out_of_memory_anywhere(void **state)
         long n;
         for (n = 1;; n++) {
             failing f;
-            durer_allocator a;
+            durer_allocator a = failing_allocator(&f, n);
             durer_scene *s;
             durer_status st;
-            memset(&f, 0, sizeof f);
-            f.left = n;
-            a.alloc = failing_alloc;
-            a.realloc = failing_realloc;
-            a.free = failing_free;
-            a.user = &f;
             if (durer_scene_create_with(&a, &s) != DURER_OK) continue;
             st = durer_scene_load(s, test_data(files[k]));
             durer_scene_free(s);

@@ -15,6 +15,7 @@
 #include "shapes/world_shapes.h"
 
 #include <dirent.h>
+#include <limits.h>
 
 static void matrix(double m[16], double a, double b, double c, double tx, double d, double e, double f, double ty,
                    double g, double h, double k, double tz)
@@ -609,36 +610,8 @@ static durer_scene *csg_scene(int method, int accel)
     return s;
 }
 
-/* An allocator that fails its allocation number fail_at once armed, and
- * counts the blocks it has given out and not had back. */
-typedef struct failing {
-    long armed, calls, fail_at, live;
-} failing;
-static void *f_alloc(void *user, size_t size)
-{
-    failing *f = (failing *)user;
-    void *p;
-    if (f->armed && f->calls++ == f->fail_at) return NULL;
-    if ((p = malloc(size)) != NULL) f->live++;
-    return p;
-}
-static void *f_realloc(void *user, void *ptr, size_t old_size, size_t new_size)
-{
-    failing *f = (failing *)user;
-    (void)old_size;
-    if (f->armed && f->calls++ == f->fail_at) return NULL;
-    if (!ptr) f->live++;
-    return realloc(ptr, new_size);
-}
-static void f_free(void *user, void *ptr, size_t size)
-{
-    (void)size;
-    if (ptr) ((failing *)user)->live--;
-    free(ptr);
-}
-
-/* The world copies of the CSG scene under an allocation that fails at
- * each point of the commit in turn: DURER_ERROR_OUT_OF_MEMORY or success,
+/* The world copies of the CSG scene under allocations that fail from each
+ * point of the commit on in turn: DURER_ERROR_OUT_OF_MEMORY or success,
  * every block back at the scene's end, and no crash. */
 static void test_csg_copies_survive_failed_allocations(void **state)
 {
@@ -647,25 +620,22 @@ static void test_csg_copies_survive_failed_allocations(void **state)
     (void)state;
     for (k = 0; k < 20000 && !succeeded; k++) {
         failing f;
-        durer_allocator a;
+        durer_allocator a = failing_allocator(&f, LONG_MAX); /* the scene is built in full */
         durer_scene *s;
         durer_status st;
-        memset(&f, 0, sizeof f);
-        f.fail_at = k;
-        a.alloc = f_alloc, a.realloc = f_realloc, a.free = f_free, a.user = &f;
         assert_int_equal(durer_scene_create_with(&a, &s), DURER_OK);
         fill_csg_scene(s, DURER_TRANSFORM_WORLD_SPACE, DURER_ACCEL_AUTO);
-        f.armed = 1;
+        f.left = k; /* and the commit fails from its k-th allocation on */
         st = durer_scene_commit(s);
         assert_true(st == DURER_OK || st == DURER_ERROR_OUT_OF_MEMORY);
-        succeeded = st == DURER_OK && f.calls <= k;
+        succeeded = st == DURER_OK;
         if (st == DURER_OK) {
             durer_hit h;
             durer_ray r = tray(tv3(0, 0, 0), tv3(1, 0.1, 0.2));
             (void)durer_cast(s, &r, &h);
         }
         durer_scene_free(s);
-        assert_int_equal(f.live, 0);
+        assert_int_equal(f.count.live, 0);
     }
     assert_true(succeeded);
     assert_true(k > 20);
