@@ -11,6 +11,7 @@
 
 #include "ray.h"
 #include "scene.h"
+#include "shapes/shape.h"
 
 /* The quadric (p - c)^T E (p - c) = level: the sphere |q - c0| = r under
  * p = M q, whose 4x4 form M^-T Q M^-1 is kept centred (c = M c0, where its
@@ -34,6 +35,12 @@ int dr_quadric_make(dr_quadric *q, durer_box *bounds, const dr_sphere *sp, const
 /* The smallest root in tmin < t < tmax (an origin inside hits the far
  * side), with the gradient E (p - c) as the outward normal. */
 int dr_quadric_intersect(const dr_quadric *q, const dr_ray *r, double tmin, double tmax, dr_hit *h);
+/* A point near o + t d exactly on the stored quadric and its bound
+ * (dr_hit.p, perr); perr +inf where E's rounding hides the surface. */
+void dr_quadric_surface(const dr_quadric *q, const dr_ray *r, double t, durer_vec3 *p, durer_vec3 *perr);
+/* CSG: the span between the roots along the whole line (leaf unset), each
+ * boundary with its normal, surface point and t bound; 0 on a miss. */
+int dr_quadric_span(const dr_quadric *q, const dr_ray *r, dr_span *span);
 
 /* The box lo..hi under M: world point p has box coordinate k
  * row[k].(p - corner) in 0..extent[k], where corner = M lo and row[k] is
@@ -48,4 +55,10 @@ int dr_parallelepiped_make(dr_parallelepiped *p, durer_box *bounds, const dr_aab
 /* The slab test in the box's own frame, measured from the world corner:
  * the entry, or the exit when the origin is inside; normals +-row[k]. */
 int dr_parallelepiped_intersect(const dr_parallelepiped *p, const dr_ray *r, double tmin, double tmax, dr_hit *h);
+/* o + t d and its bound against the plane of the face whose normal n
+ * (+-row[k], as intersect gave it) names. */
+void dr_parallelepiped_surface(const dr_parallelepiped *p, const dr_ray *r, double t, durer_vec3 n, durer_vec3 *pt,
+                               durer_vec3 *perr);
+/* CSG: the span inside the slabs along the whole line, as dr_quadric_span. */
+int dr_parallelepiped_span(const dr_parallelepiped *p, const dr_ray *r, dr_span *span);
 #endif
