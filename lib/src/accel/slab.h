@@ -28,6 +28,7 @@
 #ifndef DURER_ACCEL_SLAB_H
 #define DURER_ACCEL_SLAB_H
 
+#include "outline.h"
 #include "ray.h"
 
 #include <math.h>
@@ -51,6 +52,10 @@ typedef struct dr_slab_ray {
 typedef char dr_box_is_six_doubles[sizeof(durer_box) == 6 * sizeof(double) ? 1 : -1];
 
 /* `magnitude`: the largest |coordinate| of the boxes this ray will meet. */
+void dr_slab_ray_setup_once(dr_slab_ray *sr, const dr_ray *r, double magnitude); /* -Os: the one copy (outline.h) */
+#if DR_OUTLINED
+#define dr_slab_ray_setup dr_slab_ray_setup_once
+#else
 static inline void dr_slab_ray_setup(dr_slab_ray *sr, const dr_ray *r, double magnitude)
 {
     const double o[3] = {r->o.x, r->o.y, r->o.z}, inv[3] = {r->inv_d.x, r->inv_d.y, r->inv_d.z},
@@ -72,6 +77,7 @@ static inline void dr_slab_ray_setup(dr_slab_ray *sr, const dr_ray *r, double ma
         sr->inv[k] = (a >= DBL_MIN && a <= DBL_MAX) || d[k] == 0 ? inv[k] : NAN;
     }
 }
+#endif
 
 /* The range [*t0, *t1] (widened) of the box within [tmin, tmax], closed;
  * 0 when the ray surely misses it there.  A NaN slab value never wins a

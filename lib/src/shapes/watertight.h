@@ -13,6 +13,7 @@
 #include "shapes/shape.h"
 #include "vec.h"
 #include "error_bound.h"
+#include "outline.h"
 
 /* Inlined even where compilers would not (the mesh BVH's leaf loops). */
 #if defined(__GNUC__)
@@ -28,6 +29,10 @@ typedef struct dr_shear {
     double ex, ey, ez; /* the origin's own error (dr_ray's oerr) on kx, ky, kz */
 } dr_shear;
 
+void dr_shear_setup_once(dr_shear *s, const dr_ray *r); /* -Os: the one copy (outline.h) */
+#if DR_OUTLINED
+#define dr_shear_setup dr_shear_setup_once
+#else
 static inline void dr_shear_setup(dr_shear *s, const dr_ray *r)
 {
     const double o[3] = {r->o.x, r->o.y, r->o.z}; /* indexed: no branches on k */
@@ -45,6 +50,7 @@ static inline void dr_shear_setup(dr_shear *s, const dr_ray *r)
     s->ey = e[r->ky];
     s->ez = e[r->kz];
 }
+#endif
 
 /* Whether dr_triangle_hit runs this test for the scene's methods (its
  * default case in double precision). */
@@ -68,6 +74,11 @@ static inline double dr_exact_sign_det2(double a, double b, double c, double d)
  * edge function is recomputed with its exact sign by
  * dr_exact_sign_det2, one by one; t must lie in (tmin, tmax), and a
  * degenerate triangle is never hit. */
+int dr_watertight_once(const dr_shear *s, const double *p0, const double *p1, const double *p2, double tmin,
+                       double tmax, double *t, double *u, double *v); /* -Os: the one copy (outline.h) */
+#if DR_OUTLINED
+#define dr_watertight dr_watertight_once
+#else
 #define WT_REAL double
 #define WT_SHEAR dr_shear
 #define WT_NAME dr_watertight
@@ -86,5 +97,6 @@ static inline double dr_exact_sign_det2(double a, double b, double c, double d)
 #define WT_MAX3(a, b, c) dr_max3(a, b, c)
 #define WT_MIN3(a, b, c) dr_min3(a, b, c)
 #include "shapes/watertight_body.h"
+#endif
 
 #endif

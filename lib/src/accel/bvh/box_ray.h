@@ -139,11 +139,16 @@ static inline void dr_box_ray_direction(dr_box_ray *br, const dr_ray *r, double 
     br->tmin = dr_float_below(tmin * br->tscale);
 }
 
+void dr_box_ray_setup_once(dr_box_ray *br, const dr_ray *r, double tmin, double magnitude); /* -Os (outline.h) */
+#if DR_OUTLINED
+#define dr_box_ray_setup dr_box_ray_setup_once
+#else
 static inline void dr_box_ray_setup(dr_box_ray *br, const dr_ray *r, double tmin, double magnitude)
 {
     dr_box_ray_origin(br, r, magnitude);
     dr_box_ray_direction(br, r, tmin);
 }
+#endif
 
 /* The best t so far (ray units) as an upper bound in box units. */
 static inline float dr_box_tmax(const dr_box_ray *br, double t) { return dr_float_above(t * br->tscale); }

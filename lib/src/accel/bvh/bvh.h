@@ -100,9 +100,15 @@ static inline void dr_bvh_push(dr_bvh_walk *w, const dr_bvh_node *n, int i, floa
 
 /* dr_bvh_next_leaf with the default box test (SSE or portable); mesh
  * BVHs instantiate an AVX2 one too (walk.h). */
+int dr_bvh_next_leaf_once(dr_bvh_walk *w, const dr_box_ray *br, float tmax, uint32_t *first,
+                          uint32_t *count); /* -Os: the one copy (outline.h) */
+#if DR_OUTLINED
+#define dr_bvh_next_leaf dr_bvh_next_leaf_once
+#else
 #define DR_WALK_NAME dr_bvh_next_leaf
 #define DR_WALK_BOX dr_box_hit
 #define DR_WALK_ATTR
 #include "accel/bvh/walk.h"
+#endif
 
 #endif /* DURER_ACCEL_BVH_H */
