@@ -25,7 +25,11 @@ FEATURE_SRC_sphere  := lib/src/shapes/sphere.c
 FEATURE_SRC_plane   := lib/src/shapes/plane.c
 FEATURE_SRC_box     := lib/src/shapes/box.c
 FEATURE_SRC_polygon := lib/src/shapes/polygon.c
-FEATURES := csg grid float methods parser render sphere plane box polygon
+# threads: the thread pool (threads.c keeps its one-thread loop) and the
+# BVH layout's subtrees built at once; without it every thread count means
+# the calling thread, and the tree is the same.  make THREADS=0 says the same.
+FEATURE_SRC_threads :=
+FEATURES := csg grid float methods parser render sphere plane box polygon threads
 # What a feature needs: scene files name cameras and lights.
 FEATURE_NEEDS_parser := render
 
@@ -33,6 +37,15 @@ DURER_FEATURES ?= $(FEATURE_CORE) $(FEATURES)
 FEATURES_UNKNOWN := $(filter-out $(FEATURE_CORE) $(FEATURES),$(DURER_FEATURES))
 $(if $(FEATURES_UNKNOWN),$(error DURER_FEATURES: unknown $(FEATURES_UNKNOWN) (known: $(FEATURE_CORE) $(FEATURES))))
 FEATURES_OUT     := $(filter-out $(DURER_FEATURES),$(FEATURES))
+# make THREADS=0 leaves threads out, and leaving threads out builds with
+# THREADS=0 (no pthreads: the Makefile's -DDURER_THREADS and -lpthread).
+ifeq ($(THREADS),0)
+FEATURES_OUT     := $(filter-out threads,$(FEATURES_OUT)) threads
+endif
+ifneq ($(filter threads,$(FEATURES_OUT)),)
+$(if $(filter-out 0,$(THREADS)),$(if $(filter command line,$(origin THREADS)),$(error THREADS=$(THREADS) needs the feature threads in DURER_FEATURES)))
+THREADS := 0
+endif
 $(foreach f,$(filter-out $(FEATURES_OUT),$(FEATURES)),$(if $(filter $(FEATURE_NEEDS_$(f)),$(FEATURES_OUT)),\
     $(error DURER_FEATURES: $(f) needs $(FEATURE_NEEDS_$(f)))))
 FEATURES_OUT_SRC := $(foreach f,$(FEATURES_OUT),$(FEATURE_SRC_$(f)))

@@ -36,6 +36,13 @@
 #ifndef DURER_FEATURE_POLYGON
 #define DURER_FEATURE_POLYGON 1
 #endif
+#ifndef DURER_FEATURE_THREADS /* the thread pool; make THREADS=0 (-DDURER_THREADS=0) leaves it out too */
+#if defined(DURER_THREADS) && !DURER_THREADS
+#define DURER_FEATURE_THREADS 0
+#else
+#define DURER_FEATURE_THREADS 1
+#endif
+#endif
 /* Triangles and meshes are the core. */
 #define DURER_FEATURE_TRIANGLE 1
 #define DURER_FEATURE_MESH 1

@@ -1,16 +1,18 @@
 /* threads.c -- a minimal fork-join pool (render tiles, BVH build chunks and
  * subtrees, stream tasks); threads are started per call.  Built without
- * threads (make THREADS=0) it runs every task on the calling thread. */
+ * threads (DURER_FEATURES without threads, or make THREADS=0) it runs every
+ * task on the calling thread. */
+#include "feature_set.h"
 #include "threads.h"
 
-#if DURER_THREADS
+#if DURER_FEATURE_THREADS
 #include <pthread.h>
 #include <unistd.h>
 #endif
 
 int dr_online_cores(void)
 {
-#if DURER_THREADS
+#if DURER_FEATURE_THREADS
     long n = sysconf(_SC_NPROCESSORS_ONLN);
     return n > 0 ? (n > 256 ? 256 : (int)n) : 1;
 #else
@@ -27,7 +29,7 @@ static void run_serial(int tasks, void (*fn)(void *, int), void (*done)(void *, 
     }
 }
 
-#if DURER_THREADS
+#if DURER_FEATURE_THREADS
 typedef struct pool {
     pthread_mutex_t lock;
     int next, finished, tasks;

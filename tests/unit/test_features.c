@@ -9,6 +9,8 @@
 #include "internals.h"
 #include "testutil.h"
 
+#include "threads.h"
+
 #include <pthread.h>
 
 static const durer_vec3 tetra[4] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
@@ -205,6 +207,27 @@ static void test_each_feature_answers_or_says_unsupported(void **state)
     print_message("%d of %lu probes left out of this build\n", left_out,
                   (unsigned long)(sizeof probes / sizeof probes[0]));
     assert_string_equal(durer_status_string(DURER_ERROR_UNSUPPORTED), "unsupported");
+}
+
+/* Threads are how, not what: left out, no call is refused; every thread
+ * count means the calling thread (one online core), and the build and the
+ * cast answer as with threads: the tetrahedron's face x + y + z = 1 at
+ * t = 4 from (0.25, 0.25, 4.5) along -z. */
+static void test_threads_left_out_refuse_nothing(void **state)
+{
+    durer_scene *s = durer_scene_create();
+    durer_ray r = tray(tv3(0.25, 0.25, 4.5), tv3(0, 0, -1));
+    durer_hit h;
+    (void)state;
+    assert_non_null(s);
+    assert_int_equal(durer_scene_set_build_threads(s, 4), DURER_OK);
+    assert_int_equal(durer_scene_add_mesh(s, DURER_ROOT_GROUP, tetra, 4, tetra_faces, 4, DURER_DEFAULT_MATERIAL, NULL),
+                     DURER_OK);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    assert_int_equal(durer_cast(s, &r, &h), DURER_HIT);
+    assert_true(h.t == 4 && h.primitive_index == 3);
+    if (!DURER_FEATURE_THREADS) assert_int_equal(dr_online_cores(), 1);
+    durer_scene_free(s);
 }
 
 /* -------------------------------------------- the corpus's mesh scenes */
@@ -448,6 +471,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_each_feature_answers_or_says_unsupported),
+        cmocka_unit_test(test_threads_left_out_refuse_nothing),
         cmocka_unit_test(test_mesh_scenes_match_the_reference),
         cmocka_unit_test(test_cast_stack_depth),
     };

@@ -164,7 +164,8 @@ static dr_bvh_node *subtree_room(layout *L, subtree *t, size_t need)
     const durer_allocator *a = &L->s->alloc;
     size_t cap = t->cap * 2 > need ? t->cap * 2 : need;
     dr_bvh_node *p;
-    if (!t->own) return reserve_nodes(L, L->node_count + need) == DURER_OK ? L->out->nodes + L->node_count : NULL;
+    if (!DURER_FEATURE_THREADS || !t->own)
+        return reserve_nodes(L, L->node_count + need) == DURER_OK ? L->out->nodes + L->node_count : NULL;
     if (need <= t->cap) return t->nodes;
     p = (dr_bvh_node *)(t->nodes ? a->realloc(a->user, t->nodes, t->cap * sizeof *p, cap * sizeof *p)
                                  : a->alloc(a->user, cap * sizeof *p));
@@ -249,12 +250,15 @@ static durer_status build_top(layout *L, dr_bvh_task *stack)
     return DURER_OK;
 }
 
+#if DURER_FEATURE_THREADS /* lib/features.mk: the subtrees built at once */
 static void run_subtree(void *ctx, int i)
 {
     layout *L = (layout *)ctx;
     subtree *t = &L->subtrees[i];
     t->failed = build_subtree(L, t, t->stack) != DURER_OK;
 }
+
+#endif
 
 /* Subtree t, its nodes at `at` with refs local to it, placed there. */
 static void place_subtree(dr_bvh_node *nodes, const subtree *t, size_t at)
@@ -293,6 +297,7 @@ static durer_status subtrees_in_turn(layout *L)
     return st;
 }
 
+#if DURER_FEATURE_THREADS
 /* Threads: each subtree in its own array, then copied after the one
  * before; the same nodes as in turn. */
 static durer_status subtrees_at_once(layout *L, int threads)
@@ -334,6 +339,8 @@ static durer_status subtrees_at_once(layout *L, int threads)
     return st;
 }
 
+#endif
+
 /* Lay out the nodes over the builder's items, keeping the leaf order in
  * out->items.  A root that is a leaf still gets a node (one child). */
 static durer_status lay_out(durer_scene *s, dr_bvh_builder *bd, dr_bvh *out)
@@ -360,7 +367,11 @@ static durer_status lay_out(durer_scene *s, dr_bvh_builder *bd, dr_bvh *out)
     st = stack ? build_top(&L, stack) : DURER_ERROR_OUT_OF_MEMORY;
     if (stack) dr_free(s, stack, stack_size);
     if (st == DURER_OK)
+#if DURER_FEATURE_THREADS
         st = n >= DR_BVH_CHUNKED && bd->threads > 1 ? subtrees_at_once(&L, bd->threads) : subtrees_in_turn(&L);
+#else
+        st = subtrees_in_turn(&L);
+#endif
     if (L.subtrees) dr_free(s, L.subtrees, L.subtree_cap * sizeof *L.subtrees);
     out->node_count = L.node_count;
     if (st == DURER_OK) trim_nodes(&L);
