@@ -29,9 +29,12 @@ FEATURE_SRC_polygon := lib/src/shapes/polygon.c
 # BVH layout's subtrees built at once; without it every thread count means
 # the calling thread, and the tree is the same.  make THREADS=0 says the same.
 FEATURE_SRC_threads :=
-FEATURES := csg grid float methods parser render sphere plane box polygon threads
-# What a feature needs: scene files name cameras and lights.
+FEATURE_SRC_spawn   := lib/src/spawn.c
+FEATURES := csg grid float methods parser render sphere plane box polygon threads spawn
+# What a feature needs: scene files name cameras and lights; shadow rays
+# are spawned.
 FEATURE_NEEDS_parser := render
+FEATURE_NEEDS_render := spawn
 
 DURER_FEATURES ?= $(FEATURE_CORE) $(FEATURES)
 FEATURES_UNKNOWN := $(filter-out $(FEATURE_CORE) $(FEATURES),$(DURER_FEATURES))

@@ -12,7 +12,7 @@ sizes:
 
 # make features-each: each feature left out alone (with what needs it)
 # builds and passes test_features; a few minutes, so not part of make check.
-feature_dependents = $(foreach g,$(FEATURES),$(if $(filter $(1),$(FEATURE_NEEDS_$(g))),$(g)))
+feature_dependents = $(foreach g,$(FEATURES),$(if $(filter $(1),$(FEATURE_NEEDS_$(g))),$(g) $(call feature_dependents,$(g))))
 .PHONY: features-each
 features-each:
 	@set -e; $(foreach f,$(FEATURES),echo "without $(strip $(f) $(call feature_dependents,$(f))):"; \

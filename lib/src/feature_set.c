@@ -123,6 +123,24 @@ durer_status durer_scene_load_obj_memory(durer_scene *s, uint32_t group, const c
 }
 #endif
 
+#if !DURER_FEATURE_SPAWN
+durer_status durer_spawn_ray(const durer_hit *hit, durer_vec3 direction, durer_ray *out)
+{
+    (void)hit, (void)direction, (void)out;
+    return DURER_ERROR_UNSUPPORTED;
+}
+durer_status durer_spawn_ray_to(const durer_hit *hit, durer_vec3 target, durer_ray *out)
+{
+    (void)hit, (void)target, (void)out;
+    return DURER_ERROR_UNSUPPORTED;
+}
+durer_status durer_spawn_ray_between(const durer_hit *from, const durer_hit *to, durer_ray *out)
+{
+    (void)from, (void)to, (void)out;
+    return DURER_ERROR_UNSUPPORTED;
+}
+#endif
+
 #if !DURER_FEATURE_RENDER
 /* Streams cast through the render's bundles (accel/bundle.c). */
 void durer_stream_options_default(durer_stream_options *o)

@@ -36,6 +36,9 @@
 #ifndef DURER_FEATURE_POLYGON
 #define DURER_FEATURE_POLYGON 1
 #endif
+#ifndef DURER_FEATURE_SPAWN /* durer_spawn_ray, _to, _between */
+#define DURER_FEATURE_SPAWN 1
+#endif
 #ifndef DURER_FEATURE_THREADS /* the thread pool; make THREADS=0 (-DDURER_THREADS=0) leaves it out too */
 #if defined(DURER_THREADS) && !DURER_THREADS
 #define DURER_FEATURE_THREADS 0

@@ -155,6 +155,46 @@ static int probe_world_stats(durer_scene *s)
     return rc;
 }
 
+/* A ray off the tetrahedron's slanted face, straight back up. */
+static int probe_spawn(durer_scene *s)
+{
+    durer_scene *t = committed_tetra();
+    durer_ray r = tray(tv3(0.25, 0.25, 4.5), tv3(0, 0, -1)), off;
+    durer_hit h;
+    int rc;
+    (void)s;
+    assert_int_equal(durer_cast(t, &r, &h), DURER_HIT);
+    rc = durer_spawn_ray(&h, tv3(0, 0, 1), &off);
+    durer_scene_free(t);
+    return rc;
+}
+static int probe_spawn_to(durer_scene *s)
+{
+    durer_scene *t = committed_tetra();
+    durer_ray r = tray(tv3(0.25, 0.25, 4.5), tv3(0, 0, -1)), off;
+    durer_hit h;
+    int rc;
+    (void)s;
+    assert_int_equal(durer_cast(t, &r, &h), DURER_HIT);
+    rc = durer_spawn_ray_to(&h, tv3(0.25, 0.25, 4.5), &off);
+    durer_scene_free(t);
+    return rc;
+}
+/* From the slanted face to the bottom one (z = 0), met from below. */
+static int probe_spawn_between(durer_scene *s)
+{
+    durer_scene *t = committed_tetra();
+    durer_ray down = tray(tv3(0.25, 0.25, 4.5), tv3(0, 0, -1)), up = tray(tv3(0.25, 0.25, -3), tv3(0, 0, 1)), off;
+    durer_hit top, bottom;
+    int rc;
+    (void)s;
+    assert_int_equal(durer_cast(t, &down, &top), DURER_HIT);
+    assert_int_equal(durer_cast(t, &up, &bottom), DURER_HIT);
+    rc = durer_spawn_ray_between(&top, &bottom, &off);
+    durer_scene_free(t);
+    return rc;
+}
+
 static const struct {
     const char *name;
     int built;
@@ -184,6 +224,9 @@ static const struct {
     {"shade", DURER_FEATURE_RENDER, probe_shade, 0},
     {"stream", DURER_FEATURE_RENDER, probe_stream, 0},
     {"world-space stats", DURER_FEATURE_METHODS, probe_world_stats, 0},
+    {"spawn a ray", DURER_FEATURE_SPAWN, probe_spawn, 0},
+    {"spawn a ray to a point", DURER_FEATURE_SPAWN, probe_spawn_to, 0},
+    {"spawn a ray between hits", DURER_FEATURE_SPAWN, probe_spawn_between, 0},
 };
 
 static void test_each_feature_answers_or_says_unsupported(void **state)
