@@ -98,6 +98,15 @@ int dr_triangle_hit_float(int method, const dr_ray *r, durer_vec3 v0, durer_vec3
 }
 #endif
 
+#if !DR_TRIANGLE_T_ERROR_BUILT
+/* Never called: only the methods, float and CSG left out bound a t so. */
+double dr_triangle_t_error(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double t)
+{
+    (void)r, (void)v0, (void)v1, (void)v2, (void)t;
+    return INFINITY;
+}
+#endif
+
 #if !DURER_FEATURE_PARSER
 durer_status durer_scene_load(durer_scene *s, const char *path)
 {

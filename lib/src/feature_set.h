@@ -56,6 +56,14 @@
 #define DR_METHOD(value, default_value) (DURER_FEATURE_METHODS ? (value) : (default_value))
 #define DR_PRECISION(value) (DURER_FEATURE_FLOAT ? (value) : DURER_PRECISION_DOUBLE)
 
+/* Code only some features reach: a triangle's t bounded apart from the
+ * watertight test (the other methods, float, CSG's spans; triangle.c), and
+ * matrix products (the parser's transforms, the world-space method's
+ * paths; matrix.c).  feature_set.c stands in where the compiler does not
+ * drop the calls it cannot reach. */
+#define DR_TRIANGLE_T_ERROR_BUILT (DURER_FEATURE_METHODS || DURER_FEATURE_FLOAT || DURER_FEATURE_CSG)
+#define DR_MAT_MUL_BUILT (DURER_FEATURE_PARSER || DURER_FEATURE_METHODS)
+
 /* 1 if this build can set `option` to `value` (a value in range). */
 int dr_feature_option_built(int option, int value);
 

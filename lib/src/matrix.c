@@ -1,5 +1,6 @@
 /* matrix.c -- affine 4x4 matrices, row-major, acting on column vectors. */
 #include "bounds.h"
+#include "feature_set.h"
 #include "matrix.h"
 #include "vec.h"
 
@@ -9,6 +10,7 @@ void dr_mat_identity(double m[16])
     for (i = 0; i < 16; i++) m[i] = (i % 5 == 0) ? 1.0 : 0.0;
 }
 
+#if DR_MAT_MUL_BUILT /* feature_set.h */
 void dr_mat_mul(const double a[16], const double b[16], double out[16])
 {
     double r[16];
@@ -21,6 +23,7 @@ void dr_mat_mul(const double a[16], const double b[16], double out[16])
         }
     for (i = 0; i < 16; i++) out[i] = r[i];
 }
+#endif
 
 /* max over rows of |a| + |b| + |c|, of the linear part (the infinity norm) */
 static double row_norm(const double m[16])

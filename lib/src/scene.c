@@ -43,6 +43,7 @@ durer_status dr_error(durer_scene *s, durer_status status, const char *fmt, ...)
     return status;
 }
 
+#if DURER_FEATURE_PARSER /* only the parser warns */
 void dr_warning(durer_scene *s, const char *fmt, ...)
 {
     va_list ap;
@@ -50,6 +51,7 @@ void dr_warning(durer_scene *s, const char *fmt, ...)
     report(s, DURER_SEVERITY_WARNING, DURER_OK, fmt, ap);
     va_end(ap);
 }
+#endif
 
 durer_status durer_scene_create_with(const durer_allocator *allocator, durer_scene **out)
 {

@@ -86,6 +86,7 @@ static double vertex_t(const dr_ray *r, durer_vec3 v, double *err)
     return dr_dot(w, r->d) / dd;
 }
 
+#if DR_TRIANGLE_T_ERROR_BUILT /* lib/src/feature_set.h */
 /* When the plane cannot tell (seen edge-on): the exact hit is a point of
  * the triangle, so its t lies between the vertices' t; |t - t*| is at most
  * t's distance to that range's far end. */
@@ -116,6 +117,8 @@ double dr_triangle_t_error(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_
     et = dr_bound_up(et);
     return et < INFINITY ? et : vertex_range_error(r, v0, v1, v2, t);
 }
+
+#endif
 
 /* Whether vertex v is surely beyond tmin along the ray. */
 static int vertex_beyond(const dr_ray *r, durer_vec3 v, double tmin)
