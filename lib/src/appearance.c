@@ -44,6 +44,7 @@ durer_status durer_scene_add_material(durer_scene *s, const durer_material *m, u
     return push_material(s, &info, id);
 }
 
+#if DURER_FEATURE_RENDER /* only shading reads these (lib/features.mk; else feature_set.c) */
 durer_status durer_scene_add_checker(durer_scene *s, const double matrix[16], uint32_t a, uint32_t b, uint32_t *id)
 {
     static const char call[] = "durer_scene_add_checker";
@@ -87,6 +88,8 @@ durer_status durer_scene_set_ambient(durer_scene *s, durer_color c)
     s->ambient = c;
     return DURER_OK;
 }
+
+#endif
 
 durer_color durer_scene_get_background(const durer_scene *s)
 {

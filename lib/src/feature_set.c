@@ -201,6 +201,21 @@ durer_status durer_scene_add_point_light(durer_scene *s, durer_vec3 position, du
     (void)position, (void)color, (void)c, (void)lin, (void)q, (void)id;
     return s ? LEFT_OUT(s, "durer_scene_add_point_light", "lights (render) are") : DURER_ERROR_UNSUPPORTED;
 }
+durer_status durer_scene_add_checker(durer_scene *s, const double matrix[16], uint32_t a, uint32_t b, uint32_t *id)
+{
+    (void)matrix, (void)a, (void)b, (void)id;
+    return s ? LEFT_OUT(s, "durer_scene_add_checker", "checker materials (render) are") : DURER_ERROR_UNSUPPORTED;
+}
+durer_status durer_scene_set_background(durer_scene *s, durer_color c)
+{
+    (void)c;
+    return s ? LEFT_OUT(s, "durer_scene_set_background", "the background (render) is") : DURER_ERROR_UNSUPPORTED;
+}
+durer_status durer_scene_set_ambient(durer_scene *s, durer_color c)
+{
+    (void)c;
+    return s ? LEFT_OUT(s, "durer_scene_set_ambient", "the ambient light (render) is") : DURER_ERROR_UNSUPPORTED;
+}
 durer_status durer_scene_get_camera(const durer_scene *s, durer_camera *c)
 {
     (void)s, (void)c;

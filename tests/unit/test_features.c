@@ -101,6 +101,16 @@ static int probe_point_light(durer_scene *s)
 {
     return durer_scene_add_point_light(s, tv3(0, 5, 0), tcol(1, 1, 1), 1, 0, 0, NULL);
 }
+static int probe_checker(durer_scene *s)
+{
+    static const durer_material red = {{1, 0, 0}, {0, 0, 0}, 0, 0}, white = {{1, 1, 1}, {0, 0, 0}, 0, 0};
+    uint32_t a, b;
+    assert_int_equal(durer_scene_add_material(s, &red, &a), DURER_OK);
+    assert_int_equal(durer_scene_add_material(s, &white, &b), DURER_OK);
+    return durer_scene_add_checker(s, NULL, a, b, NULL);
+}
+static int probe_background(durer_scene *s) { return durer_scene_set_background(s, tcol(0, 0, 1)); }
+static int probe_ambient(durer_scene *s) { return durer_scene_set_ambient(s, tcol(0.1, 0.1, 0.1)); }
 static int probe_camera_ray(durer_scene *s)
 {
     durer_ray r;
@@ -219,6 +229,9 @@ static const struct {
     {"set camera", DURER_FEATURE_RENDER, probe_set_camera, 1},
     {"directional light", DURER_FEATURE_RENDER, probe_directional_light, 1},
     {"point light", DURER_FEATURE_RENDER, probe_point_light, 1},
+    {"checker material", DURER_FEATURE_RENDER, probe_checker, 1},
+    {"background", DURER_FEATURE_RENDER, probe_background, 1},
+    {"ambient light", DURER_FEATURE_RENDER, probe_ambient, 1},
     {"camera ray", DURER_FEATURE_RENDER, probe_camera_ray, 0},
     {"render", DURER_FEATURE_RENDER, probe_render, 0},
     {"shade", DURER_FEATURE_RENDER, probe_shade, 0},
