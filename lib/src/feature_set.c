@@ -31,43 +31,50 @@ durer_status durer_scene_world_stats(const durer_scene *s, durer_world_stats *ou
 }
 #endif
 
+/* A left-out primitive's call answers before looking at its arguments. */
+#define LEFT_OUT_CALL(s, call, what) ((s) ? LEFT_OUT(s, call, what) : DURER_ERROR_UNSUPPORTED)
+
 #if !DURER_FEATURE_SPHERE
-durer_status dr_sphere_make(durer_scene *s, dr_object *o, durer_vec3 center, double radius)
+durer_status durer_scene_add_sphere(durer_scene *s, uint32_t group, durer_vec3 center, double radius, uint32_t material,
+                                    uint32_t *id)
 {
-    (void)o, (void)center, (void)radius;
-    return LEFT_OUT(s, "durer_scene_add_sphere", "spheres are");
+    (void)group, (void)center, (void)radius, (void)material, (void)id;
+    return LEFT_OUT_CALL(s, "durer_scene_add_sphere", "spheres are");
 }
 #endif
 
 #if !DURER_FEATURE_PLANE
-durer_status dr_plane_make(durer_scene *s, dr_object *o, durer_vec3 normal, double offset)
+durer_status durer_scene_add_plane(durer_scene *s, uint32_t group, durer_vec3 normal, double offset, uint32_t material,
+                                   uint32_t *id)
 {
-    (void)o, (void)normal, (void)offset;
-    return LEFT_OUT(s, "durer_scene_add_plane", "planes are");
+    (void)group, (void)normal, (void)offset, (void)material, (void)id;
+    return LEFT_OUT_CALL(s, "durer_scene_add_plane", "planes are");
 }
 #endif
 
 #if !DURER_FEATURE_BOX
-durer_status dr_box_make(durer_scene *s, dr_object *o, durer_vec3 lo, durer_vec3 hi)
+durer_status durer_scene_add_box(durer_scene *s, uint32_t group, durer_vec3 lo, durer_vec3 hi, uint32_t material,
+                                 uint32_t *id)
 {
-    (void)o, (void)lo, (void)hi;
-    return LEFT_OUT(s, "durer_scene_add_box", "boxes are");
+    (void)group, (void)lo, (void)hi, (void)material, (void)id;
+    return LEFT_OUT_CALL(s, "durer_scene_add_box", "boxes are");
 }
 #endif
 
 #if !DURER_FEATURE_POLYGON
-durer_status dr_polygon_make(durer_scene *s, dr_object *o, const durer_vec3 *v, size_t n)
+durer_status durer_scene_add_polygon(durer_scene *s, uint32_t group, const durer_vec3 *v, size_t n, uint32_t material,
+                                     uint32_t *id)
 {
-    (void)o, (void)v, (void)n;
-    return LEFT_OUT(s, "durer_scene_add_polygon", "polygons are");
+    (void)group, (void)v, (void)n, (void)material, (void)id;
+    return LEFT_OUT_CALL(s, "durer_scene_add_polygon", "polygons are");
 }
 #endif
 
 #if !DURER_FEATURE_CSG
-durer_status dr_csg_make(durer_scene *s, dr_object *o, int op, uint32_t children)
+durer_status durer_scene_add_csg(durer_scene *s, uint32_t group, durer_csg_op op, uint32_t children, uint32_t *id)
 {
-    (void)o, (void)op, (void)children;
-    return LEFT_OUT(s, "durer_scene_add_csg", "CSG is");
+    (void)group, (void)op, (void)children, (void)id;
+    return LEFT_OUT_CALL(s, "durer_scene_add_csg", "CSG is");
 }
 /* No CSG object can exist, so commit never finishes one. */
 durer_status dr_csg_finish(durer_scene *s, dr_object *o)
@@ -75,11 +82,13 @@ durer_status dr_csg_finish(durer_scene *s, dr_object *o)
     (void)o;
     return LEFT_OUT(s, "durer_scene_commit", "CSG is");
 }
+#if DURER_FEATURE_PARSER /* its one caller */
 durer_status dr_csg_check_children(durer_scene *s, uint32_t children, size_t first)
 {
     (void)children, (void)first;
     return LEFT_OUT(s, "CSG", "CSG is");
 }
+#endif
 #endif
 
 #if !DURER_FEATURE_FLOAT

@@ -66,6 +66,7 @@ static durer_status finish_object(durer_scene *s, durer_status made, int type, u
     return DURER_OK;
 }
 
+#if DURER_FEATURE_SPHERE /* else feature_set.c */
 durer_status durer_scene_add_sphere(durer_scene *s, uint32_t group, durer_vec3 center, double radius, uint32_t material,
                                     uint32_t *id)
 {
@@ -74,7 +75,9 @@ durer_status durer_scene_add_sphere(durer_scene *s, uint32_t group, durer_vec3 c
     if (st) return st;
     return finish_object(s, dr_sphere_make(s, o, center, radius), DURER_OBJECT_SPHERE, id);
 }
+#endif
 
+#if DURER_FEATURE_PLANE /* else feature_set.c */
 durer_status durer_scene_add_plane(durer_scene *s, uint32_t group, durer_vec3 normal, double offset, uint32_t material,
                                    uint32_t *id)
 {
@@ -83,7 +86,9 @@ durer_status durer_scene_add_plane(durer_scene *s, uint32_t group, durer_vec3 no
     if (st) return st;
     return finish_object(s, dr_plane_make(s, o, normal, offset), DURER_OBJECT_PLANE, id);
 }
+#endif
 
+#if DURER_FEATURE_BOX /* else feature_set.c */
 durer_status durer_scene_add_box(durer_scene *s, uint32_t group, durer_vec3 lo, durer_vec3 hi, uint32_t material,
                                  uint32_t *id)
 {
@@ -92,6 +97,7 @@ durer_status durer_scene_add_box(durer_scene *s, uint32_t group, durer_vec3 lo, 
     if (st) return st;
     return finish_object(s, dr_box_make(s, o, lo, hi), DURER_OBJECT_BOX, id);
 }
+#endif
 
 durer_status durer_scene_add_triangle(durer_scene *s, uint32_t group, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2,
                                       uint32_t material, uint32_t *id)
@@ -102,6 +108,7 @@ durer_status durer_scene_add_triangle(durer_scene *s, uint32_t group, durer_vec3
     return finish_object(s, dr_triangle_make(s, o, v0, v1, v2), DURER_OBJECT_TRIANGLE, id);
 }
 
+#if DURER_FEATURE_POLYGON /* else feature_set.c */
 durer_status durer_scene_add_polygon(durer_scene *s, uint32_t group, const durer_vec3 *v, size_t n, uint32_t material,
                                      uint32_t *id)
 {
@@ -114,6 +121,7 @@ durer_status durer_scene_add_polygon(durer_scene *s, uint32_t group, const durer
                         (unsigned long)n, (unsigned)DURER_MAX_POLYGON_VERTICES);
     return finish_object(s, dr_polygon_make(s, o, v, n), DURER_OBJECT_POLYGON, id);
 }
+#endif
 
 durer_status durer_scene_add_mesh(durer_scene *s, uint32_t group, const durer_vec3 *v, size_t nv, const uint32_t *idx,
                                   size_t nt, uint32_t material, uint32_t *id)
@@ -150,6 +158,7 @@ durer_status durer_scene_share_mesh(durer_scene *s, uint32_t group, uint32_t mes
     return finish_object(s, dr_mesh_share(s, o, mesh), DURER_OBJECT_MESH, id);
 }
 
+#if DURER_FEATURE_CSG /* else feature_set.c */
 durer_status durer_scene_add_csg(durer_scene *s, uint32_t group, durer_csg_op op, uint32_t children, uint32_t *id)
 {
     dr_object *o;
@@ -160,6 +169,7 @@ durer_status durer_scene_add_csg(durer_scene *s, uint32_t group, durer_csg_op op
                         (unsigned)children);
     return finish_object(s, dr_csg_make(s, o, (int)op, children), DURER_OBJECT_CSG, id);
 }
+#endif
 
 durer_status durer_scene_add_group(durer_scene *s, uint32_t *group)
 {
