@@ -46,7 +46,8 @@ ifeq ($(THREADS),0)
 FEATURES_OUT     := $(filter-out threads,$(FEATURES_OUT)) threads
 endif
 ifneq ($(filter threads,$(FEATURES_OUT)),)
-$(if $(filter-out 0,$(THREADS)),$(if $(filter command line,$(origin THREADS)),$(error THREADS=$(THREADS) needs the feature threads in DURER_FEATURES)))
+$(if $(filter-out 0,$(THREADS)),$(if $(filter command line,$(origin THREADS)),\
+    $(error THREADS=$(THREADS) needs the feature threads in DURER_FEATURES)))
 THREADS := 0
 endif
 $(foreach f,$(filter-out $(FEATURES_OUT),$(FEATURES)),$(if $(filter $(FEATURE_NEEDS_$(f)),$(FEATURES_OUT)),\

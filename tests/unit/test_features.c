@@ -165,44 +165,39 @@ static int probe_world_stats(durer_scene *s)
     return rc;
 }
 
-/* A ray off the tetrahedron's slanted face, straight back up. */
-static int probe_spawn(durer_scene *s)
+/* The hit of a ray on the tetrahedron: the spawn calls take hits only. */
+static durer_hit tetra_hit(durer_vec3 origin, durer_vec3 direction)
 {
     durer_scene *t = committed_tetra();
-    durer_ray r = tray(tv3(0.25, 0.25, 4.5), tv3(0, 0, -1)), off;
+    durer_ray r = tray(origin, direction);
     durer_hit h;
-    int rc;
-    (void)s;
     assert_int_equal(durer_cast(t, &r, &h), DURER_HIT);
-    rc = durer_spawn_ray(&h, tv3(0, 0, 1), &off);
     durer_scene_free(t);
-    return rc;
+    return h;
+}
+/* Off the slanted face, straight back up; back to where the ray began; and
+ * from the slanted face to the bottom one (z = 0), met from below. */
+static int probe_spawn(durer_scene *s)
+{
+    durer_hit top = tetra_hit(tv3(0.25, 0.25, 4.5), tv3(0, 0, -1));
+    durer_ray off;
+    (void)s;
+    return durer_spawn_ray(&top, tv3(0, 0, 1), &off);
 }
 static int probe_spawn_to(durer_scene *s)
 {
-    durer_scene *t = committed_tetra();
-    durer_ray r = tray(tv3(0.25, 0.25, 4.5), tv3(0, 0, -1)), off;
-    durer_hit h;
-    int rc;
+    durer_hit top = tetra_hit(tv3(0.25, 0.25, 4.5), tv3(0, 0, -1));
+    durer_ray off;
     (void)s;
-    assert_int_equal(durer_cast(t, &r, &h), DURER_HIT);
-    rc = durer_spawn_ray_to(&h, tv3(0.25, 0.25, 4.5), &off);
-    durer_scene_free(t);
-    return rc;
+    return durer_spawn_ray_to(&top, tv3(0.25, 0.25, 4.5), &off);
 }
-/* From the slanted face to the bottom one (z = 0), met from below. */
 static int probe_spawn_between(durer_scene *s)
 {
-    durer_scene *t = committed_tetra();
-    durer_ray down = tray(tv3(0.25, 0.25, 4.5), tv3(0, 0, -1)), up = tray(tv3(0.25, 0.25, -3), tv3(0, 0, 1)), off;
-    durer_hit top, bottom;
-    int rc;
+    durer_hit top = tetra_hit(tv3(0.25, 0.25, 4.5), tv3(0, 0, -1)),
+              bottom = tetra_hit(tv3(0.25, 0.25, -3), tv3(0, 0, 1));
+    durer_ray off;
     (void)s;
-    assert_int_equal(durer_cast(t, &down, &top), DURER_HIT);
-    assert_int_equal(durer_cast(t, &up, &bottom), DURER_HIT);
-    rc = durer_spawn_ray_between(&top, &bottom, &off);
-    durer_scene_free(t);
-    return rc;
+    return durer_spawn_ray_between(&top, &bottom, &off);
 }
 
 static const struct {
