@@ -32,9 +32,11 @@ FEATURE_SRC_threads :=
 FEATURE_SRC_spawn   := lib/src/spawn.c
 FEATURES := csg grid float methods parser render sphere plane box polygon threads spawn
 # What a feature needs: scene files name cameras and lights; shadow rays
-# are spawned.
-FEATURE_NEEDS_parser := render
-FEATURE_NEEDS_render := spawn
+# are spawned; a polygon bounds its t and its point with the plane's
+# (plane.c: dr_plane_surely_beyond, dr_plane_surface).
+FEATURE_NEEDS_parser  := render
+FEATURE_NEEDS_render  := spawn
+FEATURE_NEEDS_polygon := plane
 
 DURER_FEATURES ?= $(FEATURE_CORE) $(FEATURES)
 FEATURES_UNKNOWN := $(filter-out $(FEATURE_CORE) $(FEATURES),$(DURER_FEATURES))
