@@ -31,43 +31,50 @@ durer_status durer_scene_world_stats(const durer_scene *s, durer_world_stats *ou
 }
 #endif
 
+/* A left-out primitive's call answers before looking at its arguments. */
+#define LEFT_OUT_CALL(s, call, what) ((s) ? LEFT_OUT(s, call, what) : DURER_ERROR_UNSUPPORTED)
+
 #if !DURER_FEATURE_SPHERE
-durer_status dr_sphere_make(durer_scene *s, dr_object *o, durer_vec3 center, double radius)
+durer_status durer_scene_add_sphere(durer_scene *s, uint32_t group, durer_vec3 center, double radius, uint32_t material,
+                                    uint32_t *id)
 {
-    (void)o, (void)center, (void)radius;
-    return LEFT_OUT(s, "durer_scene_add_sphere", "spheres are");
+    (void)group, (void)center, (void)radius, (void)material, (void)id;
+    return LEFT_OUT_CALL(s, "durer_scene_add_sphere", "spheres are");
 }
 #endif
 
 #if !DURER_FEATURE_PLANE
-durer_status dr_plane_make(durer_scene *s, dr_object *o, durer_vec3 normal, double offset)
+durer_status durer_scene_add_plane(durer_scene *s, uint32_t group, durer_vec3 normal, double offset, uint32_t material,
+                                   uint32_t *id)
 {
-    (void)o, (void)normal, (void)offset;
-    return LEFT_OUT(s, "durer_scene_add_plane", "planes are");
+    (void)group, (void)normal, (void)offset, (void)material, (void)id;
+    return LEFT_OUT_CALL(s, "durer_scene_add_plane", "planes are");
 }
 #endif
 
 #if !DURER_FEATURE_BOX
-durer_status dr_box_make(durer_scene *s, dr_object *o, durer_vec3 lo, durer_vec3 hi)
+durer_status durer_scene_add_box(durer_scene *s, uint32_t group, durer_vec3 lo, durer_vec3 hi, uint32_t material,
+                                 uint32_t *id)
 {
-    (void)o, (void)lo, (void)hi;
-    return LEFT_OUT(s, "durer_scene_add_box", "boxes are");
+    (void)group, (void)lo, (void)hi, (void)material, (void)id;
+    return LEFT_OUT_CALL(s, "durer_scene_add_box", "boxes are");
 }
 #endif
 
 #if !DURER_FEATURE_POLYGON
-durer_status dr_polygon_make(durer_scene *s, dr_object *o, const durer_vec3 *v, size_t n)
+durer_status durer_scene_add_polygon(durer_scene *s, uint32_t group, const durer_vec3 *v, size_t n, uint32_t material,
+                                     uint32_t *id)
 {
-    (void)o, (void)v, (void)n;
-    return LEFT_OUT(s, "durer_scene_add_polygon", "polygons are");
+    (void)group, (void)v, (void)n, (void)material, (void)id;
+    return LEFT_OUT_CALL(s, "durer_scene_add_polygon", "polygons are");
 }
 #endif
 
 #if !DURER_FEATURE_CSG
-durer_status dr_csg_make(durer_scene *s, dr_object *o, int op, uint32_t children)
+durer_status durer_scene_add_csg(durer_scene *s, uint32_t group, durer_csg_op op, uint32_t children, uint32_t *id)
 {
-    (void)o, (void)op, (void)children;
-    return LEFT_OUT(s, "durer_scene_add_csg", "CSG is");
+    (void)group, (void)op, (void)children, (void)id;
+    return LEFT_OUT_CALL(s, "durer_scene_add_csg", "CSG is");
 }
 /* No CSG object can exist, so commit never finishes one. */
 durer_status dr_csg_finish(durer_scene *s, dr_object *o)
@@ -75,11 +82,13 @@ durer_status dr_csg_finish(durer_scene *s, dr_object *o)
     (void)o;
     return LEFT_OUT(s, "durer_scene_commit", "CSG is");
 }
+#if DURER_FEATURE_PARSER /* its one caller */
 durer_status dr_csg_check_children(durer_scene *s, uint32_t children, size_t first)
 {
     (void)children, (void)first;
     return LEFT_OUT(s, "CSG", "CSG is");
 }
+#endif
 #endif
 
 #if !DURER_FEATURE_FLOAT
@@ -95,6 +104,15 @@ int dr_triangle_hit_float(int method, const dr_ray *r, durer_vec3 v0, durer_vec3
 {
     (void)method, (void)r, (void)v0, (void)v1, (void)v2, (void)tmin, (void)tmax, (void)t, (void)u, (void)v;
     return 0;
+}
+#endif
+
+#if !DR_TRIANGLE_T_ERROR_BUILT
+/* Never called: only the methods, float and CSG left out bound a t so. */
+double dr_triangle_t_error(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, double t)
+{
+    (void)r, (void)v0, (void)v1, (void)v2, (void)t;
+    return INFINITY;
 }
 #endif
 
@@ -120,6 +138,24 @@ durer_status durer_scene_load_obj_memory(durer_scene *s, uint32_t group, const c
 {
     (void)group, (void)text, (void)length, (void)name, (void)material, (void)id;
     return s ? LEFT_OUT(s, "durer_scene_load_obj_memory", "the OBJ parser is") : DURER_ERROR_UNSUPPORTED;
+}
+#endif
+
+#if !DURER_FEATURE_SPAWN
+durer_status durer_spawn_ray(const durer_hit *hit, durer_vec3 direction, durer_ray *out)
+{
+    (void)hit, (void)direction, (void)out;
+    return DURER_ERROR_UNSUPPORTED;
+}
+durer_status durer_spawn_ray_to(const durer_hit *hit, durer_vec3 target, durer_ray *out)
+{
+    (void)hit, (void)target, (void)out;
+    return DURER_ERROR_UNSUPPORTED;
+}
+durer_status durer_spawn_ray_between(const durer_hit *from, const durer_hit *to, durer_ray *out)
+{
+    (void)from, (void)to, (void)out;
+    return DURER_ERROR_UNSUPPORTED;
 }
 #endif
 
@@ -173,6 +209,21 @@ durer_status durer_scene_add_point_light(durer_scene *s, durer_vec3 position, du
 {
     (void)position, (void)color, (void)c, (void)lin, (void)q, (void)id;
     return s ? LEFT_OUT(s, "durer_scene_add_point_light", "lights (render) are") : DURER_ERROR_UNSUPPORTED;
+}
+durer_status durer_scene_add_checker(durer_scene *s, const double matrix[16], uint32_t a, uint32_t b, uint32_t *id)
+{
+    (void)matrix, (void)a, (void)b, (void)id;
+    return s ? LEFT_OUT(s, "durer_scene_add_checker", "checker materials (render) are") : DURER_ERROR_UNSUPPORTED;
+}
+durer_status durer_scene_set_background(durer_scene *s, durer_color c)
+{
+    (void)c;
+    return s ? LEFT_OUT(s, "durer_scene_set_background", "the background (render) is") : DURER_ERROR_UNSUPPORTED;
+}
+durer_status durer_scene_set_ambient(durer_scene *s, durer_color c)
+{
+    (void)c;
+    return s ? LEFT_OUT(s, "durer_scene_set_ambient", "the ambient light (render) is") : DURER_ERROR_UNSUPPORTED;
 }
 durer_status durer_scene_get_camera(const durer_scene *s, durer_camera *c)
 {

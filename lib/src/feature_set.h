@@ -36,6 +36,16 @@
 #ifndef DURER_FEATURE_POLYGON
 #define DURER_FEATURE_POLYGON 1
 #endif
+#ifndef DURER_FEATURE_SPAWN /* durer_spawn_ray, _to, _between */
+#define DURER_FEATURE_SPAWN 1
+#endif
+#ifndef DURER_FEATURE_THREADS /* the thread pool; make THREADS=0 (-DDURER_THREADS=0) leaves it out too */
+#if defined(DURER_THREADS) && !DURER_THREADS
+#define DURER_FEATURE_THREADS 0
+#else
+#define DURER_FEATURE_THREADS 1
+#endif
+#endif
 /* Triangles and meshes are the core. */
 #define DURER_FEATURE_TRIANGLE 1
 #define DURER_FEATURE_MESH 1
@@ -45,6 +55,14 @@
  * others at the dispatch (durer_scene_set_option refuses them). */
 #define DR_METHOD(value, default_value) (DURER_FEATURE_METHODS ? (value) : (default_value))
 #define DR_PRECISION(value) (DURER_FEATURE_FLOAT ? (value) : DURER_PRECISION_DOUBLE)
+
+/* Code only some features reach: a triangle's t bounded apart from the
+ * watertight test (the other methods, float, CSG's spans; triangle.c), and
+ * matrix products (the parser's transforms, the world-space method's
+ * paths; matrix.c).  feature_set.c stands in where the compiler does not
+ * drop the calls it cannot reach. */
+#define DR_TRIANGLE_T_ERROR_BUILT (DURER_FEATURE_METHODS || DURER_FEATURE_FLOAT || DURER_FEATURE_CSG)
+#define DR_MAT_MUL_BUILT (DURER_FEATURE_PARSER || DURER_FEATURE_METHODS)
 
 /* 1 if this build can set `option` to `value` (a value in range). */
 int dr_feature_option_built(int option, int value);

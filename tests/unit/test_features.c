@@ -9,6 +9,8 @@
 #include "internals.h"
 #include "testutil.h"
 
+#include "threads.h"
+
 #include <pthread.h>
 
 static const durer_vec3 tetra[4] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
@@ -99,6 +101,16 @@ static int probe_point_light(durer_scene *s)
 {
     return durer_scene_add_point_light(s, tv3(0, 5, 0), tcol(1, 1, 1), 1, 0, 0, NULL);
 }
+static int probe_checker(durer_scene *s)
+{
+    static const durer_material red = {{1, 0, 0}, {0, 0, 0}, 0, 0}, white = {{1, 1, 1}, {0, 0, 0}, 0, 0};
+    uint32_t a, b;
+    assert_int_equal(durer_scene_add_material(s, &red, &a), DURER_OK);
+    assert_int_equal(durer_scene_add_material(s, &white, &b), DURER_OK);
+    return durer_scene_add_checker(s, NULL, a, b, NULL);
+}
+static int probe_background(durer_scene *s) { return durer_scene_set_background(s, tcol(0, 0, 1)); }
+static int probe_ambient(durer_scene *s) { return durer_scene_set_ambient(s, tcol(0.1, 0.1, 0.1)); }
 static int probe_camera_ray(durer_scene *s)
 {
     durer_ray r;
@@ -153,6 +165,41 @@ static int probe_world_stats(durer_scene *s)
     return rc;
 }
 
+/* The hit of a ray on the tetrahedron: the spawn calls take hits only. */
+static durer_hit tetra_hit(durer_vec3 origin, durer_vec3 direction)
+{
+    durer_scene *t = committed_tetra();
+    durer_ray r = tray(origin, direction);
+    durer_hit h;
+    assert_int_equal(durer_cast(t, &r, &h), DURER_HIT);
+    durer_scene_free(t);
+    return h;
+}
+/* Off the slanted face, straight back up; back to where the ray began; and
+ * from the slanted face to the bottom one (z = 0), met from below. */
+static int probe_spawn(durer_scene *s)
+{
+    durer_hit top = tetra_hit(tv3(0.25, 0.25, 4.5), tv3(0, 0, -1));
+    durer_ray off;
+    (void)s;
+    return durer_spawn_ray(&top, tv3(0, 0, 1), &off);
+}
+static int probe_spawn_to(durer_scene *s)
+{
+    durer_hit top = tetra_hit(tv3(0.25, 0.25, 4.5), tv3(0, 0, -1));
+    durer_ray off;
+    (void)s;
+    return durer_spawn_ray_to(&top, tv3(0.25, 0.25, 4.5), &off);
+}
+static int probe_spawn_between(durer_scene *s)
+{
+    durer_hit top = tetra_hit(tv3(0.25, 0.25, 4.5), tv3(0, 0, -1)),
+              bottom = tetra_hit(tv3(0.25, 0.25, -3), tv3(0, 0, 1));
+    durer_ray off;
+    (void)s;
+    return durer_spawn_ray_between(&top, &bottom, &off);
+}
+
 static const struct {
     const char *name;
     int built;
@@ -177,11 +224,17 @@ static const struct {
     {"set camera", DURER_FEATURE_RENDER, probe_set_camera, 1},
     {"directional light", DURER_FEATURE_RENDER, probe_directional_light, 1},
     {"point light", DURER_FEATURE_RENDER, probe_point_light, 1},
+    {"checker material", DURER_FEATURE_RENDER, probe_checker, 1},
+    {"background", DURER_FEATURE_RENDER, probe_background, 1},
+    {"ambient light", DURER_FEATURE_RENDER, probe_ambient, 1},
     {"camera ray", DURER_FEATURE_RENDER, probe_camera_ray, 0},
     {"render", DURER_FEATURE_RENDER, probe_render, 0},
     {"shade", DURER_FEATURE_RENDER, probe_shade, 0},
     {"stream", DURER_FEATURE_RENDER, probe_stream, 0},
     {"world-space stats", DURER_FEATURE_METHODS, probe_world_stats, 0},
+    {"spawn a ray", DURER_FEATURE_SPAWN, probe_spawn, 0},
+    {"spawn a ray to a point", DURER_FEATURE_SPAWN, probe_spawn_to, 0},
+    {"spawn a ray between hits", DURER_FEATURE_SPAWN, probe_spawn_between, 0},
 };
 
 static void test_each_feature_answers_or_says_unsupported(void **state)
@@ -205,6 +258,27 @@ static void test_each_feature_answers_or_says_unsupported(void **state)
     print_message("%d of %lu probes left out of this build\n", left_out,
                   (unsigned long)(sizeof probes / sizeof probes[0]));
     assert_string_equal(durer_status_string(DURER_ERROR_UNSUPPORTED), "unsupported");
+}
+
+/* Threads are how, not what: left out, no call is refused; every thread
+ * count means the calling thread (one online core), and the build and the
+ * cast answer as with threads: the tetrahedron's face x + y + z = 1 at
+ * t = 4 from (0.25, 0.25, 4.5) along -z. */
+static void test_threads_left_out_refuse_nothing(void **state)
+{
+    durer_scene *s = durer_scene_create();
+    durer_ray r = tray(tv3(0.25, 0.25, 4.5), tv3(0, 0, -1));
+    durer_hit h;
+    (void)state;
+    assert_non_null(s);
+    assert_int_equal(durer_scene_set_build_threads(s, 4), DURER_OK);
+    assert_int_equal(durer_scene_add_mesh(s, DURER_ROOT_GROUP, tetra, 4, tetra_faces, 4, DURER_DEFAULT_MATERIAL, NULL),
+                     DURER_OK);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    assert_int_equal(durer_cast(s, &r, &h), DURER_HIT);
+    assert_true(h.t == 4 && h.primitive_index == 3);
+    if (!DURER_FEATURE_THREADS) assert_int_equal(dr_online_cores(), 1);
+    durer_scene_free(s);
 }
 
 /* -------------------------------------------- the corpus's mesh scenes */
@@ -448,6 +522,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_each_feature_answers_or_says_unsupported),
+        cmocka_unit_test(test_threads_left_out_refuse_nothing),
         cmocka_unit_test(test_mesh_scenes_match_the_reference),
         cmocka_unit_test(test_cast_stack_depth),
     };
