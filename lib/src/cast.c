@@ -112,8 +112,9 @@ int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double 
 int dr_instance_ray_after(const dr_instance *in, const dr_ray *r, const dr_ray *before, const dr_ray *before_out,
                           dr_ray *out, double *scale)
 {
-    int same_o = before && dr_same_bits3(before->o, r->o) && dr_same_bits3(before->oerr, r->oerr);
-    int same_d = before && dr_same_bits3(before->d, r->d);
+    /* The reuse serves bundles alone (render): without them, no code for it. */
+    int same_o = DURER_FEATURE_RENDER && before && dr_same_bits3(before->o, r->o) && dr_same_bits3(before->oerr, r->oerr);
+    int same_d = DURER_FEATURE_RENDER && before && dr_same_bits3(before->d, r->d);
     durer_vec3 o = same_o ? before_out->o : dr_mat_point(in->inv, r->o), d;
     int far = 0;
     /* Sums of quarters: finite exactly when every component is (NaN and

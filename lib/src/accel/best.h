@@ -8,7 +8,14 @@
 #include <math.h>
 #include <string.h>
 
-/* nextafter(t, +inf) for t not NaN, without the libm call. */
+/* nextafter(t, +inf) for t not NaN, without the libm call (compiled for
+ * size, the call: the same values in less code). */
+#ifdef __OPTIMIZE_SIZE__
+static inline double dr_next_up(double t)
+{
+    return nextafter(t, INFINITY);
+}
+#else
 static inline double dr_next_up(double t)
 {
     uint64_t u;
@@ -19,6 +26,7 @@ static inline double dr_next_up(double t)
     memcpy(&t, &u, sizeof t);
     return t;
 }
+#endif
 
 /* The closest hit so far, and the rule that makes every structure agree
  * with the brute-force loop: a hit replaces the best one when it is closer,

@@ -311,8 +311,13 @@ static void mesh_hit_surface(const durer_scene *s, const dr_object *o, const dr_
     const dr_mesh *m = &o->u.mesh;
     const uint32_t *tri = m->idx + 3 * (size_t)h->prim;
     (void)s, (void)r;
+#ifdef __OPTIMIZE_SIZE__ /* -Os: triangle.c's one copy, the same operations */
+    dr_triangle_surface(dr_mesh_vertex(m, tri[0]), dr_mesh_vertex(m, tri[1]), dr_mesh_vertex(m, tri[2]), h->u, h->v,
+                        &h->p, &h->perr);
+#else
     dr_triangle_surface_at(m->v + m->stride * tri[0], m->v + m->stride * tri[1], m->v + m->stride * tri[2], h->u, h->v,
                            &h->p, &h->perr);
+#endif
 }
 
 const dr_shape_ops dr_mesh_ops = {"mesh",        mesh_intersect, DR_SPANS(mesh_spans), mesh_commit, mesh_release,

@@ -159,6 +159,19 @@ static inline uint32_t dr_bvh_key(float t, int slot)
 /* Keys k[0..7] into increasing order: Batcher's network for 4 (5
  * exchanges) when only k[0..3] hold keys (the rest are UINT32_MAX, so they
  * stay last), else the 19 of Batcher's odd-even merge sort for 8. */
+#ifdef __OPTIMIZE_SIZE__
+/* -Os: the same order in less code, by insertion (the keys are distinct:
+ * each holds its slot). */
+static inline void dr_bvh_sort_keys(uint32_t k[8], int n)
+{
+    int i, j;
+    for (i = 1; i < n; i++) {
+        uint32_t x = k[i];
+        for (j = i; j > 0 && k[j - 1] > x; j--) k[j] = k[j - 1];
+        k[j] = x;
+    }
+}
+#else
 static inline void dr_bvh_sort_keys(uint32_t k[8], int n)
 {
     DR_BVH_CX(k[0], k[1]);
@@ -183,6 +196,7 @@ static inline void dr_bvh_sort_keys(uint32_t k[8], int n)
     DR_BVH_CX(k[3], k[4]);
     DR_BVH_CX(k[5], k[6]);
 }
+#endif
 #undef DR_BVH_CX
 
 /* dr_bvh_next_leaf with the default box test (SSE or portable); mesh
