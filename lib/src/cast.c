@@ -154,10 +154,7 @@ int dr_object_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, doub
 {
     const dr_object *o = &s->objects[id];
     if (!dr_shape_ops_of(o->type)->intersect(s, o, r, tmin, tmax, h)) return 0;
-    h->object = id;
-    h->instance = DURER_INVALID_ID;
-    h->world_copy = DURER_INVALID_ID;
-    if (o->type != DURER_OBJECT_CSG) h->material = o->material; /* CSG reports its leaf's */
+    dr_object_hit_ids(s, id, h);
     return 1;
 }
 

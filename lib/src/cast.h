@@ -16,6 +16,17 @@ int dr_member_intersect(const durer_scene *s, const durer_member *m, const dr_ra
                         dr_hit *h, int any);
 /* One object in its group's space; sets object, material. */
 int dr_object_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, double tmin, double tmax, dr_hit *h);
+/* The ids of a hit object id's kernel found: every path that calls a
+ * kernel directly (dr_object_intersect, the bundles' meshes) sets them
+ * here, so none leaves a field stale (a stale world_copy sent a bundle's
+ * instanced mesh hit to world.c, which a plain scene has not). */
+static inline void dr_object_hit_ids(const durer_scene *s, uint32_t id, dr_hit *h)
+{
+    h->object = id;
+    h->instance = DURER_INVALID_ID;
+    h->world_copy = DURER_INVALID_ID;
+    if (s->objects[id].type != DURER_OBJECT_CSG) h->material = s->objects[id].material; /* CSG reports its leaf's */
+}
 /* Map a ray into an instance's child space: origin by M^-1, direction by
  * its linear part.  *scale is the child's t per parent t: 1, or a power of
  * two when the direction over- or underflowed through M^-1 and was mapped

@@ -171,6 +171,36 @@ static void test_unstructured_root_matches(void **state)
     }
 }
 
+/* A mesh hit that a bundle finds carries every id fresh: the hit it starts
+ * from may hold an earlier hit's fields (the fuzzer found a stale
+ * world_copy sent on to world.c, in a scene that has no world copies). */
+static void test_mesh_bundle_sets_every_id(void **state)
+{
+    durer_scene *s = durer_scene_create();
+    dr_ray r[2];
+    dr_hit h[2];
+    double tmin[2] = {0, 0}, tmax[2] = {INFINITY, INFINITY};
+    int found[2] = {0, 0}, i;
+    uint32_t mesh;
+    (void)state;
+    mesh = add_height_field(s, DURER_ROOT_GROUP, 16, 2, 0.3, 3);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    assert_int_equal(durer_scene_object_accel(s, mesh), DURER_ACCEL_BVH);
+    for (i = 0; i < 2; i++) {
+        dr_ray_setup(&r[i], tv3(0.5 + 0.7 * i, 0.7, 5), tv3(0.01, 0.02, -1));
+        memset(&h[i], 0, sizeof h[i]); /* an earlier hit's: copy 0, instance 0, object 0 */
+        h[i].object = 12345;
+    }
+    assert_int_equal(dr_mesh_bundle(s, mesh, 3, r, tmin, tmax, h, found), 1);
+    for (i = 0; i < 2; i++) {
+        assert_int_equal(found[i], 1);
+        assert_int_equal(h[i].object, mesh);
+        assert_int_equal(h[i].instance, DURER_INVALID_ID);
+        assert_int_equal(h[i].world_copy, DURER_INVALID_ID);
+    }
+    durer_scene_free(s);
+}
+
 /* A root of few members (so no structure) whose meshes have BVHs, at the
  * root and within instances: the bundles walk each mesh's BVH once for
  * their rays (dr_mesh_bundle). */
@@ -228,6 +258,7 @@ int main(void)
         cmocka_unit_test(test_bunny_views_match),
         cmocka_unit_test(test_unstructured_root_matches),
         cmocka_unit_test(test_setup_reuse_keeps_zero_signs),
+        cmocka_unit_test(test_mesh_bundle_sets_every_id),
         cmocka_unit_test(test_meshes_in_unstructured_root_match),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

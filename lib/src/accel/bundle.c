@@ -300,9 +300,7 @@ static int walk_mesh(const durer_scene *s, const dr_object *o, int n, const dr_r
 static int mesh_object_hit(const durer_scene *s, const dr_object *o, const dr_best *best, dr_hit *h)
 {
     if (!mesh_hit(&o->u.mesh, best, h)) return 0;
-    h->object = (uint32_t)(o - s->objects);
-    h->instance = DURER_INVALID_ID;
-    h->material = o->material;
+    dr_object_hit_ids(s, (uint32_t)(o - s->objects), h);
     return 1;
 }
 
