@@ -66,12 +66,20 @@ int vf_run_start(const vf_view *durer_view, const vf_view *pov_view, const vf_ru
 int vf_run_finish(const vf_run_options *opt, vf_outcome *out, char *err, size_t err_size)
 {
     vf_frames frames;
-    int rc = -1;
+    const char *povray = opt->povray ? opt->povray : "povray";
+    int rc = -1, again;
     long pid = out->pid;
     out->pid = 0;
-    if (vf_povray_finish(opt->povray ? opt->povray : "povray", pid, out->folder, out->view.width, out->view.height,
-                         &frames, err, err_size) != 0)
-        goto done;
+    for (again = 0;; again++) {
+        if (vf_povray_finish(povray, pid, out->folder, out->view.width, out->view.height, &frames, err, err_size) == 0)
+            break;
+        /* POV-Ray 3.7 gives up when its worker thread is slow to start, as
+         * on a loaded machine: not the scene's fault, so run it again (twice
+         * at most). */
+        if (again == 2 || !strstr(err, VF_POVRAY_THREAD_TIMEOUT) ||
+            vf_povray_start(povray, out->folder, out->view.width, out->view.height, &pid, err, err_size) != 0)
+            goto done;
+    }
     if (vf_decode(&frames, &out->encoding, &out->view, &out->pov, err, err_size) != 0) goto done;
     if (vf_compare(&out->view, &out->durer, &out->pov, &out->mapping, &opt->thresholds, &out->result) != 0) {
         snprintf(err, err_size, "out of memory");

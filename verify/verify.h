@@ -192,6 +192,10 @@ typedef struct vf_frames {
     uint16_t *rgb[VF_PASS_COUNT];
 } vf_frames;
 
+/* What POV-Ray 3.7 says when its worker thread was slow to start (a
+ * loaded machine); vf_run_finish runs POV-Ray again then. */
+#define VF_POVRAY_THREAD_TIMEOUT "Timed out waiting for worker thread startup"
+
 /* Start POV-Ray on dir/scene.pov (`povray` is the program to run), its log
  * in dir/povray.log; then wait for it and read the frames back.  0, or -1
  * with a message (and the log's tail). */

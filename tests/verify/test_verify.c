@@ -1098,6 +1098,28 @@ static void test_exit_codes(void **state)
     expect_verify(dir, "--size 16 --work file/w s.txt", 3, (const char *const[]){"Not a directory", NULL});
     expect_verify(dir, "--size 16 --povray ./no-povray s.txt", 3,
                   (const char *const[]){"No such file or directory", NULL});
+    /* POV-Ray that times out starting its worker thread (as on a loaded
+     * machine) is run again: once timing out passes, always fails, saying why. */
+    {
+        char p[1100], args[2400];
+        FILE *f;
+        int always;
+        for (always = 0; always < 2; always++) {
+            snprintf(p, sizeof p, "%s/slow-povray%d", dir, always);
+            f = fopen(p, "w");
+            assert_non_null(f);
+            fprintf(f, "#!/bin/sh\nif %s[ ! -e '%s/started%d' ]; then touch '%s/started%d'\n"
+                       "echo 'Timed out waiting for worker thread startup' >&2; exit 1; fi\nexec povray \"$@\"\n",
+                    always ? "true || " : "", dir, always, dir, always);
+            fclose(f);
+            assert_int_equal(chmod(p, 0755), 0);
+            snprintf(args, sizeof args, "--size 16 --povray %s s.txt", p);
+            if (always)
+                expect_verify(dir, args, 3, (const char *const[]){"Timed out waiting for worker thread startup", NULL});
+            else
+                expect_verify(dir, args, 0, (const char *const[]){"1 passed, 0 failed", NULL});
+        }
+    }
     /* Every scene ran, and one FAILed: 4, still as a suite's summary. */
     expect_verify(dir, "--size 16 --thresholds impossible.conf s.txt", 4,
                   (const char *const[]){"status=FAIL", "0 passed, 1 failed", NULL});
