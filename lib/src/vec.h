@@ -24,8 +24,19 @@ static inline durer_vec3 dr_cross(durer_vec3 a, durer_vec3 b)
     return dr_v3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
 }
 static inline double dr_length(durer_vec3 a) { return sqrt(dr_dot(a, a)); }
+/* fmax of two magnitudes (non-negative or NaN: no -0 to order), the NaN
+ * passed over; inline compares where speed counts (the libm call cost more
+ * than the normal's arithmetic), the call where size does (-Os). */
+static inline double dr_max_mag(double a, double b)
+{
+#ifdef __OPTIMIZE_SIZE__
+    return fmax(a, b);
+#else
+    return a >= b || b != b ? a : b;
+#endif
+}
 /* The largest |component| (fmax: a NaN component is passed over). */
-static inline double dr_max_abs3(durer_vec3 a) { return fmax(fabs(a.x), fmax(fabs(a.y), fabs(a.z))); }
+static inline double dr_max_abs3(durer_vec3 a) { return dr_max_mag(fabs(a.x), dr_max_mag(fabs(a.y), fabs(a.z))); }
 /* d 2^-e with its largest |component| in [1, 2), and e: exact, and 2^e is
  * finite for any finite non-zero d (t along d is t' 2^e along d 2^-e). */
 static inline durer_vec3 dr_unit_pow2(durer_vec3 d, int *e)

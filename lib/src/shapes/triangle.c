@@ -174,7 +174,7 @@ int dr_triangle_hit(const dr_methods *m, const dr_ray *r, durer_vec3 v0, durer_v
 durer_vec3 dr_triangle_normal(durer_vec3 v0, durer_vec3 v1, durer_vec3 v2)
 {
     durer_vec3 e1 = dr_sub(v1, v0), e2 = dr_sub(v2, v0), n, e3;
-    double l1, l2, l3, m = fmax(dr_max_abs3(e1), dr_max_abs3(e2));
+    double l1, l2, l3, m = dr_max_mag(dr_max_abs3(e1), dr_max_abs3(e2));
     if (!(m < 0x1p500)) {
         /* Products of edges this long overflow (inf - inf is NaN): work on
          * the vertices and edges scaled by a power of two (exact), which
@@ -187,9 +187,9 @@ durer_vec3 dr_triangle_normal(durer_vec3 v0, durer_vec3 v1, durer_vec3 v2)
             v2 = dr_scale(v2, 0.5);
             e1 = dr_sub(v1, v0);
             e2 = dr_sub(v2, v0);
-            m = fmax(dr_max_abs3(e1), dr_max_abs3(e2));
+            m = dr_max_mag(dr_max_abs3(e1), dr_max_abs3(e2));
         }
-        frexp(fmax(m, dr_max_abs3(dr_sub(v2, v1))), &e);
+        frexp(dr_max_mag(m, dr_max_abs3(dr_sub(v2, v1))), &e);
         k = ldexp(1.0, -e);
         v0 = dr_scale(v0, k);
         v1 = dr_scale(v1, k);
