@@ -51,6 +51,29 @@ typedef struct dr_slab_ray {
 /* durer_box is read as six doubles: min x y z, max x y z. */
 typedef char dr_box_is_six_doubles[sizeof(durer_box) == 6 * sizeof(double) ? 1 : -1];
 
+/* The slack of a ray's box tests: DR_SLAB_SLACK of the largest
+ * |coordinate| of its origin and of the boxes (`magnitude`), and DBL_MIN. */
+static inline double dr_slab_slack(const double o[3], double magnitude)
+{
+    double ax = fabs(o[0]), ay = fabs(o[1]), az = fabs(o[2]), om = ax > ay ? ax : ay;
+    om = om > az ? om : az;
+    return DR_SLAB_SLACK * (om + magnitude) + DBL_MIN;
+}
+
+/* One axis of the set-up: the origin for its near and far planes, and its
+ * 1/d, or NaN where it has too few bits (a subnormal 1/d, or an infinite
+ * one of a d that is not 0); returns 1 when the near plane is the max. */
+static inline size_t dr_slab_axis(double o, double inv, double d, double slack, double *on, double *of, double *q)
+{
+    double toward_far = copysign(slack, inv), a = fabs(inv); /* normal and finite, or the inf of a d that is 0 */
+    /* An origin moved past DBL_MAX is infinite: that slab end is then
+     * infinite (or NaN), no constraint, which is conservative. */
+    *on = o + toward_far;
+    *of = o - toward_far;
+    *q = (a >= DBL_MIN && a <= DBL_MAX) || d == 0 ? inv : NAN;
+    return signbit(inv) != 0;
+}
+
 /* `magnitude`: the largest |coordinate| of the boxes this ray will meet. */
 void dr_slab_ray_setup_once(dr_slab_ray *sr, const dr_ray *r, double magnitude); /* -Os: the one copy (outline.h) */
 #if DR_OUTLINED
@@ -60,24 +83,25 @@ static inline void dr_slab_ray_setup(dr_slab_ray *sr, const dr_ray *r, double ma
 {
     const double o[3] = {r->o.x, r->o.y, r->o.z}, inv[3] = {r->inv_d.x, r->inv_d.y, r->inv_d.z},
                  d[3] = {r->d.x, r->d.y, r->d.z};
-    double ax = fabs(o[0]), ay = fabs(o[1]), az = fabs(o[2]), om = ax > ay ? ax : ay, slack;
+    double slack = dr_slab_slack(o, magnitude);
     size_t k;
-    om = om > az ? om : az;
-    slack = DR_SLAB_SLACK * (om + magnitude) + DBL_MIN;
     for (k = 0; k < 3; k++) {
-        size_t neg = signbit(inv[k]) != 0;
-        double toward_far = copysign(slack, inv[k]);
+        size_t neg = dr_slab_axis(o[k], inv[k], d[k], slack, &sr->on[k], &sr->of[k], &sr->inv[k]);
         sr->near[k] = k + 3 * neg;
         sr->far[k] = k + 3 - 3 * neg;
-        /* An origin moved past DBL_MAX is infinite: that slab end is then
-         * infinite (or NaN), no constraint, which is conservative. */
-        sr->on[k] = o[k] + toward_far;
-        sr->of[k] = o[k] - toward_far;
-        double a = fabs(inv[k]); /* normal and finite, or the inf of a d that is 0 */
-        sr->inv[k] = (a >= DBL_MIN && a <= DBL_MAX) || d[k] == 0 ? inv[k] : NAN;
     }
 }
 #endif
+
+/* One axis of the range: [*tmin, *tmax] narrowed to the slab between the
+ * near plane bn and the far plane bf; 0 when that leaves it empty. */
+static inline int dr_slab_clip(double bn, double bf, double on, double of, double q, double *tmin, double *tmax)
+{
+    double a = (bn - on) * q - DR_SLAB_TINY, c = (bf - of) * q + DR_SLAB_TINY;
+    *tmin = a > *tmin ? a : *tmin;
+    *tmax = c < *tmax ? c : *tmax;
+    return *tmin <= *tmax;
+}
 
 /* The range [*t0, *t1] (widened) of the box within [tmin, tmax], closed;
  * 0 when the ray surely misses it there.  A NaN slab value never wins a
@@ -87,13 +111,8 @@ static inline int dr_slab_range(const dr_slab_ray *sr, const durer_box *box, dou
 {
     const double *b = (const double *)(const void *)box;
     size_t k;
-    for (k = 0; k < 3; k++) {
-        double a = (b[sr->near[k]] - sr->on[k]) * sr->inv[k] - DR_SLAB_TINY;
-        double c = (b[sr->far[k]] - sr->of[k]) * sr->inv[k] + DR_SLAB_TINY;
-        tmin = a > tmin ? a : tmin;
-        tmax = c < tmax ? c : tmax;
-        if (!(tmin <= tmax)) return 0;
-    }
+    for (k = 0; k < 3; k++)
+        if (!dr_slab_clip(b[sr->near[k]], b[sr->far[k]], sr->on[k], sr->of[k], sr->inv[k], &tmin, &tmax)) return 0;
     *t0 = tmin;
     *t1 = tmax;
     return 1;
@@ -105,15 +124,42 @@ static inline int dr_slab_meets(const dr_slab_ray *sr, const durer_box *box, dou
     return dr_slab_range(sr, box, tmin, tmax, &t0, &t1);
 }
 
+/* One axis of one box: dr_slab_axis, then dr_slab_clip. */
+static inline int dr_slab_box_axis(double o, double inv, double d, double lo, double hi, double slack, double *tmin,
+                                   double *tmax)
+{
+    double on, of, q;
+    size_t neg = dr_slab_axis(o, inv, d, slack, &on, &of, &q);
+    return dr_slab_clip(neg ? hi : lo, neg ? lo : hi, on, of, q, tmin, tmax);
+}
+
 /* One box, once; `magnitude` as for dr_slab_ray_setup (at least the box's
- * own largest |coordinate|, dr_box_magnitude). */
+ * own largest |coordinate|, dr_box_magnitude).  At -O2 each axis is set up
+ * as it is met (the same operations as dr_slab_ray_setup and
+ * dr_slab_range, so the same answer), and a miss returns before the other
+ * axes are set up: a mesh's bounds test before its walk. */
 static inline int dr_box_range(const dr_ray *r, const durer_box *b, double magnitude, double tmin, double tmax,
                                double *t0, double *t1)
 {
+#if DR_OUTLINED
     dr_slab_ray sr;
     if (b->min.x > b->max.x || b->min.y > b->max.y || b->min.z > b->max.z) return 0;
     dr_slab_ray_setup(&sr, r, magnitude);
     return dr_slab_range(&sr, b, tmin, tmax, t0, t1);
+#else
+    const double o[3] = {r->o.x, r->o.y, r->o.z};
+    double slack;
+    if (b->min.x > b->max.x || b->min.y > b->max.y || b->min.z > b->max.z) return 0;
+    slack = dr_slab_slack(o, magnitude);
+    /* written out per axis, so that nothing goes through arrays */
+    if (!dr_slab_box_axis(o[0], r->inv_d.x, r->d.x, b->min.x, b->max.x, slack, &tmin, &tmax) ||
+        !dr_slab_box_axis(o[1], r->inv_d.y, r->d.y, b->min.y, b->max.y, slack, &tmin, &tmax) ||
+        !dr_slab_box_axis(o[2], r->inv_d.z, r->d.z, b->min.z, b->max.z, slack, &tmin, &tmax))
+        return 0;
+    *t0 = tmin;
+    *t1 = tmax;
+    return 1;
+#endif
 }
 
 static inline int dr_box_meets(const dr_ray *r, const durer_box *b, double magnitude, double tmin, double tmax)
