@@ -23,7 +23,7 @@ typedef struct dr_accel_ops {
 
 /* What serves a mesh: built once per mesh from its commit hook, over the
  * structure's index; intersect is the mesh's closest hit (fills t, n, u,
- * v, prim). */
+ * v, prim; writes *h only when it returns 1, which none.c counts on). */
 typedef struct dr_mesh_accel_ops {
     durer_status (*build)(durer_scene *s, dr_object *o, const dr_index_ops *index);
     int (*intersect)(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax, dr_hit *h);

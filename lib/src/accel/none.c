@@ -30,19 +30,25 @@ static int none_intersect(const durer_scene *s, const dr_group *g, const dr_ray 
     size_t k;
     int found = 0, ready = 0;
     for (k = 0; k < g->count; k++) {
+        const durer_member *m = &g->members[k];
         dr_hit tmp;
-        if (!dr_none_culls_itself(s, &g->members[k])) {
+        if (dr_none_culls_itself(s, m)) {
+            /* The mesh level straight (what dr_member_intersect reaches
+             * through dr_object_intersect and the shape's op), into h: it
+             * writes h only on a hit (accel.h). */
+            if (!dr_mesh_accel_intersect(s, &s->objects[m->id], r, tmin, tmax, h)) continue;
+            dr_object_hit_ids(s, m->id, h);
+        } else {
             if (!ready) dr_slab_ray_setup(&sr, r, g->magnitude); /* not for a lone mesh */
             ready = 1;
             if (!dr_slab_meets(&sr, &g->member_bounds[k], tmin, tmax)) continue;
-        }
-        tmp = *h;
-        if (dr_member_intersect(s, &g->members[k], r, tmin, tmax, &tmp, any)) {
+            tmp = *h;
+            if (!dr_member_intersect(s, m, r, tmin, tmax, &tmp, any)) continue;
             *h = tmp;
-            tmax = tmp.t; /* later members must be strictly closer: ties keep the first */
-            found = 1;
-            if (any) break;
         }
+        tmax = h->t; /* later members must be strictly closer: ties keep the first */
+        found = 1;
+        if (any) break;
     }
     return found;
 }
