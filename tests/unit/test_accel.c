@@ -269,6 +269,98 @@ static void sparse_scene(durer_scene *s, uint64_t seed)
     if (seed) assert_int_equal(durer_scene_add_sphere(s, 0, tv3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, &id), 0);
 }
 
+/* A root of a few members, so that the automatic rule loops over them
+ * (none.c), most of them meshes with a BVH, which that loop sends to their
+ * mesh level straight: overlapping height fields (one shared, so that its
+ * triangles tie exactly with the first's and the first must win), a mesh
+ * behind a sphere, a mesh of a few triangles (no structure: the loop's own
+ * box test), and an instanced field (the general member path). */
+static void mesh_members_scene(durer_scene *s, uint64_t seed)
+{
+    static const durer_vec3 tri[4] = {{-3, -3, 1.5}, {3, -3, 1.5}, {-3, 3, 1.5}, {3, 3, 1.5}};
+    static const uint32_t two[6] = {0, 1, 2, 1, 3, 2};
+    double m[16] = {0, -1, 0, 12, 1, 0, 0, 0, 0, 0, 1, 0.25, 0, 0, 0, 1};
+    uint32_t first, id, group;
+    first = add_height_field(s, 0, 12, 12, 1, seed);
+    assert_int_equal(durer_scene_add_sphere(s, 0, tv3(4, 4, 2), 1.5, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+    assert_int_equal(durer_scene_share_mesh(s, 0, first, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+    add_height_field(s, 0, 9, 10, 2, seed + 1);
+    assert_int_equal(durer_scene_add_mesh(s, 0, tri, 4, two, 2, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+    assert_int_equal(durer_scene_add_group(s, &group), DURER_OK);
+    add_height_field(s, group, 6, 12, 1, seed + 2);
+    assert_int_equal(durer_scene_add_instance(s, 0, group, m, &id), DURER_OK);
+}
+
+/* Every field of a published hit, to the bit (the sign of a zero too). */
+static void expect_same_hit(const durer_hit *a, const durer_hit *b)
+{
+    assert_memory_equal(&a->t, &b->t, sizeof a->t);
+    assert_memory_equal(&a->point, &b->point, sizeof a->point);
+    assert_memory_equal(&a->normal, &b->normal, sizeof a->normal);
+    assert_memory_equal(&a->point_error, &b->point_error, sizeof a->point_error);
+    assert_memory_equal(&a->u, &b->u, sizeof a->u);
+    assert_memory_equal(&a->v, &b->v, sizeof a->v);
+    assert_int_equal(a->object_id, b->object_id);
+    assert_int_equal(a->primitive_index, b->primitive_index);
+    assert_int_equal(a->instance_id, b->instance_id);
+    assert_int_equal(a->material_id, b->material_id);
+    assert_int_equal(a->front_face, b->front_face);
+}
+
+/* The group loop with its meshes' BVHs (auto) against brute force (none:
+ * every mesh its own loop, every member through dr_member_intersect and a
+ * box test): the very same hits, field by field, and occlusion. */
+static void test_group_loop_meshes_agree(void **state)
+{
+    uint64_t seed;
+    (void)state;
+    for (seed = 0; seed < 3; seed++) {
+        durer_scene *brute = durer_scene_create(), *loop = durer_scene_create();
+        int k, hits = 0, shared = 0;
+        rng r;
+        r.s = seed + 11;
+        assert_int_equal(durer_scene_set_option(brute, DURER_OPTION_ACCEL, DURER_ACCEL_NONE), DURER_OK);
+        mesh_members_scene(brute, seed);
+        mesh_members_scene(loop, seed);
+        assert_int_equal(durer_scene_commit(brute), DURER_OK);
+        assert_int_equal(durer_scene_commit(loop), DURER_OK);
+        assert_int_equal(durer_scene_group_accel(loop, DURER_ROOT_GROUP), DURER_ACCEL_NONE);
+        assert_int_equal(durer_scene_object_accel(loop, 0), DURER_ACCEL_BVH);
+        for (k = 0; k < 4000; k++) {
+            durer_hit hb, hl;
+            durer_ray ray;
+            int rb, rl;
+            if (k % 4 == 0) /* down onto the fields, along the lattice of their vertices (edges, corners) */
+                ray = tray(tv3(rnd_half(&r, -2, 14), rnd_half(&r, -2, 14), 6), lattice_dir(&r));
+            else if (k % 4 == 1) { /* from outside toward the middle */
+                durer_vec3 o = tv3(rnd_in(&r, -30, 30), rnd_in(&r, -30, 30), rnd_in(&r, -30, 30));
+                durer_vec3 p = tv3(rnd_in(&r, -2, 14), rnd_in(&r, -2, 14), rnd_in(&r, -1, 2));
+                ray = tray(o, tv3(p.x - o.x, p.y - o.y, p.z - o.z));
+            } else
+                ray = tray(tv3(rnd_in(&r, -4, 16), rnd_in(&r, -4, 16), rnd_in(&r, -3, 6)), random_dir(&r));
+            if (k % 5 == 3) ray.tmax = rnd_in(&r, 0.5, 12); /* cut short: a mesh beyond tmax is culled */
+            if (k % 7 == 2) ray.tmin = -INFINITY;
+            rb = durer_cast(brute, &ray, &hb);
+            rl = durer_cast(loop, &ray, &hl);
+            assert_int_equal(rl, rb);
+            assert_int_equal(durer_occluded(loop, &ray), rb);
+            if (rb != DURER_HIT) continue;
+            expect_same_hit(&hl, &hb);
+            hits++;
+            shared += hb.object_id == 0; /* the first field: its share (object 2) ties and must lose */
+            if (hb.t < INFINITY) { /* and again with tmax at the hit: found again (tmax is inclusive) */
+                ray.tmax = hb.t;
+                assert_int_equal(durer_cast(loop, &ray, &hl), DURER_HIT);
+                expect_same_hit(&hl, &hb);
+            }
+        }
+        assert_true(hits > 1000);
+        assert_true(shared > 100);
+        durer_scene_free(brute);
+        durer_scene_free(loop);
+    }
+}
+
 static void test_sparse_groups_agree(void **state)
 {
     uint64_t seed;
@@ -414,6 +506,7 @@ int main(void)
         cmocka_unit_test(test_automatic_choice),
         cmocka_unit_test(test_forced_choice),
         cmocka_unit_test(test_sparse_groups_agree),
+        cmocka_unit_test(test_group_loop_meshes_agree),
         cmocka_unit_test(test_overlapping_items_keep_the_grid_small),
         cmocka_unit_test(test_crowded_and_huge_items_agree),
     };
