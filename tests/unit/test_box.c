@@ -137,6 +137,54 @@ static void test_box_range(void **state)
     assert_false(dr_box_range(&r, &b, 3, -INFINITY, INFINITY, &t0, &t1));
 }
 
+/* The one-box test (dr_box_range, set up axis by axis as it goes) against
+ * the loops' set-up once and range (dr_slab_ray_setup, dr_slab_range): the
+ * same answer and the same range bits, on rays at the set-up's edges:
+ * zero components of either sign, origins on the box's planes, 1/d
+ * subnormal (|d| past 2^1022) or infinite (|d| below 2^-1024), every sign,
+ * tmin below 0, and boxes at 0 and far from it. */
+static void test_one_box_range_is_the_loops(void **state)
+{
+    static const double comps[] = {0.0, -0.0, 1, -1, 0.375, -3, 0x1p-1070, -0x1p-1070, 0x1.8p1022, -0x1.8p1022};
+    static const double spots[] = {-5, -1, 0, 1, 2, 7.5, -0x1p-1060};
+    static const double scales[] = {1, 0x1p-40, 0x1p60};
+    const int nc = sizeof comps / sizeof comps[0], ns = sizeof spots / sizeof spots[0];
+    uint64_t state_rng = 99;
+    int k, met = 0, missed = 0;
+    (void)state;
+    for (k = 0; k < 200000; k++) {
+        durer_box b;
+        dr_ray r;
+        dr_slab_ray sr;
+        durer_vec3 o, d;
+        double t0 = 0, t1 = 0, u0 = 0, u1 = 0, tmin, tmax, sc = scales[k % 3], mag;
+        int one, loop;
+        state_rng = state_rng * 6364136223846793005ull + 1442695040888963407ull;
+#define PICK(n, shift) ((int)((state_rng >> (shift)) % (uint64_t)(n)))
+        d = tv3(comps[PICK(nc, 10)], comps[PICK(nc, 15)], comps[PICK(nc, 20)]);
+        if (d.x == 0 && d.y == 0 && d.z == 0) d.z = 1;
+        o = tv3(sc * spots[PICK(ns, 25)], sc * spots[PICK(ns, 30)], sc * spots[PICK(ns, 35)]);
+        b.min = tv3(-sc, 0, -2 * sc);
+        b.max = tv3(sc, 2 * sc, 0);
+        tmin = PICK(3, 40) == 0 ? -INFINITY : PICK(3, 42) == 0 ? -1 : 0;
+        tmax = PICK(2, 44) ? INFINITY : 3;
+        mag = dr_box_magnitude(&b);
+        dr_ray_setup(&r, o, d);
+        dr_slab_ray_setup(&sr, &r, mag);
+        one = dr_box_range(&r, &b, mag, tmin, tmax, &t0, &t1);
+        loop = dr_slab_range(&sr, &b, tmin, tmax, &u0, &u1);
+        if (one != loop || (one && (memcmp(&t0, &u0, sizeof t0) || memcmp(&t1, &u1, sizeof t1)))) {
+            print_error("o (%a, %a, %a) d (%a, %a, %a) tmin %g tmax %g: one box %d [%a, %a], loop %d [%a, %a]\n", o.x,
+                        o.y, o.z, d.x, d.y, d.z, tmin, tmax, one, t0, t1, loop, u0, u1);
+            fail();
+        }
+        met += one;
+        missed += !one;
+#undef PICK
+    }
+    assert_true(met > 10000 && missed > 10000);
+}
+
 static void test_refuses_bad_boxes(void **state)
 {
     durer_scene *s = durer_scene_create();
@@ -170,7 +218,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_cases_every_method),         cmocka_unit_test(test_robust_ieee_cases),
         cmocka_unit_test(test_lecture_flaw_on_slab_plane), cmocka_unit_test(test_box_range),
-        cmocka_unit_test(test_refuses_bad_boxes),          cmocka_unit_test(test_spans),
+        cmocka_unit_test(test_refuses_bad_boxes), cmocka_unit_test(test_one_box_range_is_the_loops),          cmocka_unit_test(test_spans),
     };
     return cmocka_run_group_tests_name("box", tests, NULL, NULL);
 }
