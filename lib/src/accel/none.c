@@ -23,6 +23,22 @@ int dr_none_culls_itself(const durer_scene *s, const durer_member *m)
            s->objects[m->id].u.mesh.accel != NULL;
 }
 
+/* A member mesh with a structure, into h itself: its mesh level writes h
+ * only on a hit (accel.h).  At -O2 that level straight, not through
+ * dr_member_intersect, dr_object_intersect and the shape's op, which reach
+ * it; compiled for size, through dr_object_intersect (the same hit). */
+static int mesh_member_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, double tmin, double tmax,
+                                 dr_hit *h)
+{
+#ifdef __OPTIMIZE_SIZE__
+    return dr_object_intersect(s, id, r, tmin, tmax, h);
+#else
+    if (!dr_mesh_accel_intersect(s, &s->objects[id], r, tmin, tmax, h)) return 0;
+    dr_object_hit_ids(s, id, h);
+    return 1;
+#endif
+}
+
 static int none_intersect(const durer_scene *s, const dr_group *g, const dr_ray *r, double tmin, double tmax, dr_hit *h,
                           int any)
 {
@@ -33,11 +49,7 @@ static int none_intersect(const durer_scene *s, const dr_group *g, const dr_ray 
         const durer_member *m = &g->members[k];
         dr_hit tmp;
         if (dr_none_culls_itself(s, m)) {
-            /* The mesh level straight (what dr_member_intersect reaches
-             * through dr_object_intersect and the shape's op), into h: it
-             * writes h only on a hit (accel.h). */
-            if (!dr_mesh_accel_intersect(s, &s->objects[m->id], r, tmin, tmax, h)) continue;
-            dr_object_hit_ids(s, m->id, h);
+            if (!mesh_member_intersect(s, m->id, r, tmin, tmax, h)) continue;
         } else {
             if (!ready) dr_slab_ray_setup(&sr, r, g->magnitude); /* not for a lone mesh */
             ready = 1;
