@@ -35,7 +35,7 @@ void dr_ray_setup(dr_ray *r, durer_vec3 o, durer_vec3 d)
     }
     r->sx = dr_axis(d, r->kx) / dz;
     r->sy = dr_axis(d, r->ky) / dz;
-    r->sz = 1.0 / dz;
+    r->sz = dr_axis(r->inv_d, r->kz); /* 1.0 / dz, divided once */
 }
 
 /* A bound on |M o' - o| for one row of M: the computed residual plus the
