@@ -27,8 +27,8 @@ int dr_none_culls_itself(const durer_scene *s, const durer_member *m)
  * only on a hit (accel.h).  At -O2 that level straight, not through
  * dr_member_intersect, dr_object_intersect and the shape's op, which reach
  * it; compiled for size, through dr_object_intersect (the same hit). */
-static int mesh_member_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, double tmin, double tmax,
-                                 dr_hit *h)
+static inline int mesh_member_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, double tmin, double tmax,
+                                        dr_hit *h)
 {
 #ifdef __OPTIMIZE_SIZE__
     return dr_object_intersect(s, id, r, tmin, tmax, h);
