@@ -255,7 +255,7 @@ int dr_member_intersect(const durer_scene *s, const durer_member *m, const dr_ra
 int dr_group_intersect(const durer_scene *s, uint32_t gi, const dr_ray *r, double tmin, double tmax, dr_hit *h, int any)
 {
     const dr_group *g = gi == DURER_ROOT_GROUP ? dr_world_root(s) : &s->groups[gi];
-    return dr_accel_ops_of(g->accel_kind)->intersect(s, g, r, tmin, tmax, h, any);
+    return dr_accel_group_intersect(s, g, r, tmin, tmax, h, any);
 }
 
 int dr_ray_problem(const durer_scene *s, const durer_ray *ray)

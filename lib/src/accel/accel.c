@@ -32,6 +32,21 @@ static int is_structure(int kind) { return kind > DURER_ACCEL_AUTO && kind < DUR
 
 const dr_accel_ops *dr_accel_ops_of(int kind) { return is_structure(kind) ? accels[kind].group : &dr_accel_none_ops; }
 
+/* The casts' two dispatches through the table, each one call: no accessor
+ * call before the structure's own. */
+int dr_accel_group_intersect(const durer_scene *s, const dr_group *g, const dr_ray *r, double tmin, double tmax,
+                             dr_hit *h, int any)
+{
+    const dr_accel_ops *ops = is_structure(g->accel_kind) ? accels[g->accel_kind].group : &dr_accel_none_ops;
+    return ops->intersect(s, g, r, tmin, tmax, h, any);
+}
+
+int dr_mesh_accel_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax,
+                            dr_hit *h)
+{
+    return accels[o->u.mesh.accel_kind].mesh->intersect(s, o, r, tmin, tmax, h); /* a mesh with m->accel: built */
+}
+
 const dr_index_ops *dr_accel_index_of(int kind) { return is_structure(kind) ? accels[kind].index : NULL; }
 
 const dr_mesh_accel_ops *dr_accel_mesh_of(int kind) { return is_structure(kind) ? accels[kind].mesh : NULL; }

@@ -43,6 +43,9 @@ extern const dr_mesh_accel_ops dr_mesh_index_ops, dr_mesh_bvh_ops;
 
 /* The table's rows for kind (durer_accel, never AUTO). */
 const dr_accel_ops *dr_accel_ops_of(int kind);
+/* Group g's closest (any = 0) or any hit through its structure's row. */
+int dr_accel_group_intersect(const durer_scene *s, const dr_group *g, const dr_ray *r, double tmin, double tmax,
+                             dr_hit *h, int any);
 const dr_index_ops *dr_accel_index_of(int kind);
 const dr_mesh_accel_ops *dr_accel_mesh_of(int kind);
 /* 1 if this build holds structure `kind` (lib/features.mk can leave the grid out). */
@@ -57,6 +60,8 @@ void dr_group_accel_stats(const dr_group *g, durer_accel_stats *out);
  * own loop) through the table's mesh level.  release is NULL-safe. */
 int dr_mesh_accel_choose(const durer_scene *s, const dr_mesh *m);
 durer_status dr_mesh_accel_build(durer_scene *s, dr_object *o);
+/* The closest hit of a mesh with a structure (m->accel set), through its
+ * row (accel.c, beside the table). */
 int dr_mesh_accel_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax,
                             dr_hit *h);
 void dr_mesh_accel_release(durer_scene *s, dr_object *o);

@@ -34,9 +34,3 @@ void dr_mesh_accel_stats(const dr_mesh *m, durer_accel_stats *out)
 {
     if (m->accel) dr_accel_mesh_of(m->accel_kind)->stats(m, out);
 }
-
-int dr_mesh_accel_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax,
-                            dr_hit *h)
-{
-    return dr_accel_mesh_of(o->u.mesh.accel_kind)->intersect(s, o, r, tmin, tmax, h);
-}
