@@ -269,7 +269,7 @@ int dr_ray_problem(const durer_scene *s, const durer_ray *ray)
         0)
         return DURER_ERROR_INVALID_ARGUMENT;
     if (ray->direction.x == 0 && ray->direction.y == 0 && ray->direction.z == 0) return DURER_ERROR_INVALID_ARGUMENT;
-    if (isnan(ray->tmin) || isnan(ray->tmax) || ray->tmin > ray->tmax) return DURER_ERROR_INVALID_ARGUMENT;
+    if (!(ray->tmin <= ray->tmax)) return DURER_ERROR_INVALID_ARGUMENT; /* a NaN end, or tmin > tmax: one test */
     return DURER_OK;
 }
 
