@@ -269,6 +269,43 @@ static void sparse_scene(durer_scene *s, uint64_t seed)
     if (seed) assert_int_equal(durer_scene_add_sphere(s, 0, tv3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, &id), 0);
 }
 
+/* Ten slivers, a vertex 1e9 away from the two others (1 apart), whose
+ * normal from that vertex, (v1-v0)x(v2-v0), lost its bits to the rounding
+ * of both long edges (some 1e-7 of its direction): dr_triangle_normal
+ * takes it from another vertex, and a mesh hit's inline common case must
+ * leave it to that. */
+static durer_vec3 sliver_vertex(int i, int k)
+{
+    return k == 0 ? tv3(-1e9, -1e9 + 2 * i, 3) : k == 1 ? tv3(0.3 + i, 2 * i, 3.1) : tv3(0.823 + i, 2 * i + 1, 2.9);
+}
+static void add_slivers(durer_scene *s)
+{
+    durer_vec3 v[30];
+    uint32_t idx[30], id;
+    int i;
+    for (i = 0; i < 30; i++) {
+        v[i] = sliver_vertex(i / 3, i % 3);
+        idx[i] = (uint32_t)i;
+    }
+    assert_int_equal(durer_scene_add_mesh(s, 0, v, 30, idx, 10, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+}
+/* A sliver hit's unit normal against (v1-v0)x(v2-v1): a long edge good to
+ * its last bit times the short one, exact (Sterbenz): good to 1e-15. */
+static void expect_sliver_normal(const durer_hit *h)
+{
+    durer_vec3 v0 = sliver_vertex((int)h->primitive_index, 0), v1 = sliver_vertex((int)h->primitive_index, 1),
+               v2 = sliver_vertex((int)h->primitive_index, 2);
+    durer_vec3 a = tv3(v1.x - v0.x, v1.y - v0.y, v1.z - v0.z), b = tv3(v2.x - v1.x, v2.y - v1.y, v2.z - v1.z);
+    durer_vec3 n = tv3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
+    double l = sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
+    if (!(fabs(h->normal.x - n.x / l) < 1e-12 && fabs(h->normal.y - n.y / l) < 1e-12 &&
+          fabs(h->normal.z - n.z / l) < 1e-12)) {
+        print_error("sliver %u: normal (%.17g, %.17g, %.17g), expected (%.17g, %.17g, %.17g)\n", h->primitive_index,
+                    h->normal.x, h->normal.y, h->normal.z, n.x / l, n.y / l, n.z / l);
+        fail();
+    }
+}
+
 /* A root of a few members, so that the automatic rule loops over them
  * (none.c), most of them meshes with a BVH, which that loop sends to their
  * mesh level straight: overlapping height fields (one shared, so that its
@@ -286,6 +323,7 @@ static void mesh_members_scene(durer_scene *s, uint64_t seed)
     assert_int_equal(durer_scene_share_mesh(s, 0, first, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
     add_height_field(s, 0, 9, 10, 2, seed + 1);
     assert_int_equal(durer_scene_add_mesh(s, 0, tri, 4, two, 2, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+    add_slivers(s);
     assert_int_equal(durer_scene_add_group(s, &group), DURER_OK);
     add_height_field(s, group, 6, 12, 1, seed + 2);
     assert_int_equal(durer_scene_add_instance(s, 0, group, m, &id), DURER_OK);
@@ -316,7 +354,7 @@ static void test_group_loop_meshes_agree(void **state)
     (void)state;
     for (seed = 0; seed < 3; seed++) {
         durer_scene *brute = durer_scene_create(), *loop = durer_scene_create();
-        int k, hits = 0, shared = 0;
+        int k, hits = 0, shared = 0, slivers = 0;
         rng r;
         r.s = seed + 11;
         assert_int_equal(durer_scene_set_option(brute, DURER_OPTION_ACCEL, DURER_ACCEL_NONE), DURER_OK);
@@ -348,6 +386,10 @@ static void test_group_loop_meshes_agree(void **state)
             expect_same_hit(&hl, &hb);
             hits++;
             shared += hb.object_id == 0; /* the first field: its share (object 2) ties and must lose */
+            if (hb.object_id == 5) {
+                slivers++;
+                expect_sliver_normal(&hl);
+            }
             if (hb.t < INFINITY) { /* and again with tmax at the hit: found again (tmax is inclusive) */
                 ray.tmax = hb.t;
                 assert_int_equal(durer_cast(loop, &ray, &hl), DURER_HIT);
@@ -356,6 +398,7 @@ static void test_group_loop_meshes_agree(void **state)
         }
         assert_true(hits > 1000);
         assert_true(shared > 100);
+        assert_true(slivers > 20);
         durer_scene_free(brute);
         durer_scene_free(loop);
     }

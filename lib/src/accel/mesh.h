@@ -9,6 +9,7 @@
 #include "accel/bvh/leaf_filter.h"
 #include "scene.h"
 #include "shapes/shape.h"
+#include "shapes/triangle_surface.h"
 #include "shapes/watertight.h"
 
 /* Triangles per leaf, for structures with leaves. */
@@ -70,7 +71,12 @@ static inline int mesh_hit(const dr_mesh *m, const dr_best *best, dr_hit *h)
     h->u = best->hit.u;
     h->v = best->hit.v;
     tri = m->idx + 3 * (size_t)best->rank;
+#ifdef __OPTIMIZE_SIZE__
     h->n = dr_triangle_normal(dr_mesh_vertex(m, tri[0]), dr_mesh_vertex(m, tri[1]), dr_mesh_vertex(m, tri[2]));
+#else
+    if (!dr_triangle_normal_plain(dr_mesh_vertex(m, tri[0]), dr_mesh_vertex(m, tri[1]), dr_mesh_vertex(m, tri[2]), &h->n))
+        h->n = dr_triangle_normal(dr_mesh_vertex(m, tri[0]), dr_mesh_vertex(m, tri[1]), dr_mesh_vertex(m, tri[2]));
+#endif
     h->prim = best->rank;
     return 1;
 }

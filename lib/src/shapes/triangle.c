@@ -173,16 +173,14 @@ int dr_triangle_hit(const dr_methods *m, const dr_ray *r, durer_vec3 v0, durer_v
 
 durer_vec3 dr_triangle_normal(durer_vec3 v0, durer_vec3 v1, durer_vec3 v2)
 {
-    durer_vec3 e1 = dr_sub(v1, v0), e2 = dr_sub(v2, v0), n, e3;
+    durer_vec3 e1, e2, n, e3;
     double l1, l2, l3, m;
 #ifndef __OPTIMIZE_SIZE__
-    /* The sum of the |components| is at least each (a rounded sum of
-     * magnitudes never falls below its terms): below 2^500, so is their
-     * largest m; else m itself decides, as fmax (a NaN passed over). */
-    m = fabs(e1.x) + fabs(e1.y) + fabs(e1.z) + fabs(e2.x) + fabs(e2.y) + fabs(e2.z);
-    if (!(m < 0x1p500))
+    if (dr_triangle_normal_plain(v0, v1, v2, &n)) return n;
 #endif
-        m = dr_max_mag(dr_max_abs3(e1), dr_max_abs3(e2));
+    e1 = dr_sub(v1, v0);
+    e2 = dr_sub(v2, v0);
+    m = dr_max_mag(dr_max_abs3(e1), dr_max_abs3(e2));
     if (!(m < 0x1p500)) {
         /* Products of edges this long overflow (inf - inf is NaN): work on
          * the vertices and edges scaled by a power of two (exact), which

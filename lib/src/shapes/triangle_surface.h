@@ -6,6 +6,21 @@
 #define DURER_TRIANGLE_SURFACE_H
 
 #include "error_bound.h"
+#include "vec.h"
+
+/* The common case of dr_triangle_normal (triangle.c), inline for a mesh's
+ * hit: edges below 2^500 (their magnitudes' sum is, and a rounded sum of
+ * magnitudes never falls below its terms) and the angle at v0 not so
+ * small that (v1-v0)x(v2-v0) lost its bits.  1 with that normal in *n,
+ * the very value dr_triangle_normal returns; 0 where it needs more. */
+static inline int dr_triangle_normal_plain(durer_vec3 v0, durer_vec3 v1, durer_vec3 v2, durer_vec3 *n)
+{
+    durer_vec3 e1 = dr_sub(v1, v0), e2 = dr_sub(v2, v0);
+    double m = fabs(e1.x) + fabs(e1.y) + fabs(e1.z) + fabs(e2.x) + fabs(e2.y) + fabs(e2.z);
+    if (!(m < 0x1p500)) return 0;
+    *n = dr_cross(e1, e2);
+    return dr_dot(*n, *n) > 0x1p-40 * dr_dot(e1, e1) * dr_dot(e2, e2); /* sin of the angle at v0 > 2^-20 */
+}
 
 /* P* = (1-u-v) v0 + u v1 + v v2 in exact arithmetic lies on the plane of
  * the triangle (the weights sum to 1 exactly).  b0 = (1-u)-v is within
