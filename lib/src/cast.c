@@ -15,7 +15,18 @@
 #include <float.h>
 #include <string.h>
 
-void dr_ray_setup(dr_ray *r, durer_vec3 o, durer_vec3 d)
+/* durer_cast's and durer_occluded's set-up and checks of a ray, inline in
+ * them (a call cost a fifth of each), with dr_ray_setup and dr_ray_problem
+ * for the rest; compiled for size, those two are the one copy. */
+#ifdef __OPTIMIZE_SIZE__
+#define ray_setup dr_ray_setup
+#define ray_problem dr_ray_problem
+#define RAY_HELPER
+#else
+#define RAY_HELPER static inline
+#endif
+
+RAY_HELPER void ray_setup(dr_ray *r, durer_vec3 o, durer_vec3 d)
 {
     double ax = fabs(d.x), ay = fabs(d.y), az = fabs(d.z), dz;
     r->o = o;
@@ -37,6 +48,10 @@ void dr_ray_setup(dr_ray *r, durer_vec3 o, durer_vec3 d)
     r->sy = dr_axis(d, r->ky) / dz;
     r->sz = dr_axis(r->inv_d, r->kz); /* 1.0 / dz, divided once */
 }
+
+#ifndef __OPTIMIZE_SIZE__
+void dr_ray_setup(dr_ray *r, durer_vec3 o, durer_vec3 d) { ray_setup(r, o, d); }
+#endif
 
 /* A bound on |M o' - o| for one row of M: the computed residual plus the
  * rounding of M o', gamma(4) (|M| |o'| + |m_t|); or, where the translation
@@ -258,7 +273,7 @@ int dr_group_intersect(const durer_scene *s, uint32_t gi, const dr_ray *r, doubl
     return dr_accel_group_intersect(s, g, r, tmin, tmax, h, any);
 }
 
-int dr_ray_problem(const durer_scene *s, const durer_ray *ray)
+RAY_HELPER int ray_problem(const durer_scene *s, const durer_ray *ray)
 {
     if (!s || !ray) return DURER_ERROR_INVALID_ARGUMENT;
     if (!s->committed) return DURER_ERROR_NOT_COMMITTED;
@@ -273,14 +288,18 @@ int dr_ray_problem(const durer_scene *s, const durer_ray *ray)
     return DURER_OK;
 }
 
+#ifndef __OPTIMIZE_SIZE__
+int dr_ray_problem(const durer_scene *s, const durer_ray *ray) { return ray_problem(s, ray); }
+#endif
+
 int durer_cast(const durer_scene *s, const durer_ray *ray, durer_hit *hit)
 {
     dr_ray r;
     dr_hit h;
-    int bad = dr_ray_problem(s, ray);
+    int bad = ray_problem(s, ray);
     if (bad) return bad;
     if (!hit) return DURER_ERROR_INVALID_ARGUMENT;
-    dr_ray_setup(&r, ray->origin, ray->direction);
+    ray_setup(&r, ray->origin, ray->direction);
     h.u = h.v = 0;
     h.prim = 0;
     /* Kernels take tmin < t < tmax; the API's tmax is inclusive (dr_next_up:
@@ -324,9 +343,9 @@ int durer_occluded(const durer_scene *s, const durer_ray *ray)
 {
     dr_ray r;
     dr_hit h;
-    int bad = dr_ray_problem(s, ray);
+    int bad = ray_problem(s, ray);
     if (bad) return bad;
-    dr_ray_setup(&r, ray->origin, ray->direction);
+    ray_setup(&r, ray->origin, ray->direction);
     return dr_group_intersect(s, DURER_ROOT_GROUP, &r, ray->tmin, dr_next_up(ray->tmax), &h, 1) ? DURER_HIT : DURER_MISS;
 }
 
