@@ -308,6 +308,24 @@ static void test_no_spans(void **state)
     assert_null(dr_shape_ops_of(DURER_OBJECT_TRIANGLE)->spans);
 }
 
+/* dr_max_mag, the normal's and dr_max_abs3's maximum of two magnitudes by
+ * compares: libm's fmax on every pair of magnitudes, NaN, infinity, zero
+ * and subnormals included, to the bit. */
+static void test_max_mag_is_fmax(void **state)
+{
+    static const double mags[] = {0.0, 0x1p-1074, 0x1p-1022, 0.5, 1, 3, 0x1p500, DBL_MAX, INFINITY, NAN};
+    const int n = sizeof mags / sizeof mags[0];
+    int i, j;
+    (void)state;
+    for (i = 0; i < n; i++)
+        for (j = 0; j < n; j++) {
+            double got = dr_max_mag(mags[i], mags[j]), want = fmax(mags[i], mags[j]);
+            assert_memory_equal(&got, &want, sizeof got);
+        }
+    assert_true(dr_max_abs3(tv3(NAN, -2, 1)) == 2);
+    assert_true(dr_max_abs3(tv3(-0.0, NAN, -INFINITY)) == INFINITY);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -320,6 +338,7 @@ int main(void)
         cmocka_unit_test(test_bounds),
         cmocka_unit_test(test_huge_vertex_gives_no_nan),
         cmocka_unit_test(test_huge_triangle_normal),
+        cmocka_unit_test(test_max_mag_is_fmax),
         cmocka_unit_test(test_refuses_bad_triangles),
         cmocka_unit_test(test_no_spans),
     };
