@@ -142,6 +142,17 @@ struct durer_scene {
     struct dr_world *world; /* DURER_TRANSFORM_WORLD_SPACE's copies (world.h), or NULL */
 };
 
+/* An object's id, for an object of s->objects; world.c's copies live in
+ * arrays of their own, where subtracting s->objects would be undefined:
+ * they get DR_NO_ID, and world.c writes the copied object's id itself.  The
+ * comparison is of addresses as integers, defined for any two pointers. */
+#define DR_NO_ID 0xFFFFFFFFu
+static inline uint32_t dr_object_id(const durer_scene *s, const dr_object *o)
+{
+    uintptr_t a = (uintptr_t)(const void *)o, b = (uintptr_t)(const void *)s->objects;
+    return a >= b && a - b < s->object_count * sizeof *o ? (uint32_t)((a - b) / sizeof *o) : DR_NO_ID;
+}
+
 /* Guard of every building call: NULL scene or committed scene. */
 durer_status dr_check_mutable(durer_scene *s, const char *call);
 #endif

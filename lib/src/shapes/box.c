@@ -169,7 +169,7 @@ static int box_spans(const durer_scene *s, const dr_object *o, const dr_ray *r, 
     span.in.n = slab_normal(r, g.a0, -1);
     span.out.t = g.t1;
     span.out.n = slab_normal(r, g.a1, 1);
-    span.in.leaf = span.out.leaf = (uint32_t)(o - s->objects);
+    span.in.leaf = span.out.leaf = dr_object_id(s, o);
     box_surface(&o->u.box, r, g.t0, span.in.n, &span.in.p, &span.in.perr);
     box_surface(&o->u.box, r, g.t1, span.out.n, &span.out.p, &span.out.perr);
     span.in.terr = slab_t_error(r, g.a0, g.t0);

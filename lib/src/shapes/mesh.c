@@ -238,7 +238,7 @@ static int cmp_crossing(const void *a, const void *b)
 static int mesh_spans(const durer_scene *s, const dr_object *o, const dr_ray *r, dr_span_list *out)
 {
     const dr_mesh *m = &o->u.mesh;
-    uint32_t leaf = (uint32_t)(o - s->objects);
+    uint32_t leaf = dr_object_id(s, o);
     size_t base = out->n, n, k, w;
     int inside = 0, last = 0, st;
     dr_span cross;

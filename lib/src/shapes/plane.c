@@ -77,7 +77,7 @@ static int plane_spans(const durer_scene *s, const dr_object *o, const dr_ray *r
     double denom = dr_dot(p->n, r->d), side = dr_dot(p->n, r->o) - p->d;
     dr_span span;
     span.in.n = span.out.n = p->n;
-    span.in.leaf = span.out.leaf = (uint32_t)(o - s->objects);
+    span.in.leaf = span.out.leaf = dr_object_id(s, o);
     span.in.t = -INFINITY;
     span.out.t = INFINITY;
     span.in.p = span.out.p = span.in.perr = span.out.perr = dr_v3(INFINITY, INFINITY, INFINITY); /* unbounded ends */

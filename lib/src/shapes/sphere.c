@@ -202,7 +202,7 @@ static int sphere_spans(const durer_scene *s, const dr_object *o, const dr_ray *
     if (!sphere_roots(s, sp, r, &t0, &t1)) return 0;
     span.in.t = t0;
     span.in.n = sphere_normal(sp, r, t0);
-    span.in.leaf = (uint32_t)(o - s->objects);
+    span.in.leaf = dr_object_id(s, o);
     span.out.t = t1;
     span.out.n = sphere_normal(sp, r, t1);
     span.out.leaf = span.in.leaf;
