@@ -57,11 +57,9 @@ static durer_color sample(const render_job *j, const durer_ray *r)
     return j->s->background;
 }
 
-/* Pixel (x, y), whose centre ray was cast already (hit h when `hit`). */
-static void render_pixel(const render_job *j, int x, int y, const durer_ray *centre, const durer_hit *h, int hit)
+/* The surface buffers (all but colour) at pixel idx: hit h, or a miss. */
+static void put_surface(const durer_framebuffer *fb, size_t idx, const durer_hit *h, int hit)
 {
-    const durer_framebuffer *fb = j->fb;
-    size_t idx = (size_t)(y - j->y0) * (size_t)(j->x1 - j->x0) + (size_t)(x - j->x0);
     if (fb->depth) fb->depth[idx] = hit ? h->t : INFINITY;
     if (fb->object_id) fb->object_id[idx] = hit ? h->object_id : DURER_INVALID_ID;
     if (fb->normal) {
@@ -74,35 +72,32 @@ static void render_pixel(const render_job *j, int x, int y, const durer_ray *cen
         fb->position[3 * idx + 1] = hit ? h->point.y : 0;
         fb->position[3 * idx + 2] = hit ? h->point.z : 0;
     }
-    if (fb->color) {
-        durer_color c = {0, 0, 0};
-        int n = j->opt->samples, a, b;
-        if (n == 1 && !j->opt->jitter) {
-            c = hit ? dr_shade(j->s, centre, h, j->opt->shadows) : j->s->background;
-        } else {
-            size_t absolute = (size_t)y * (size_t)fb->width + (size_t)x; /* keys the jitter stream */
-            uint64_t state = ((uint64_t)j->opt->seed << 32) ^ (uint64_t)absolute;
-            durer_ray r;
-            mix64(&state);
-            for (b = 0; b < n; b++)
-                for (a = 0; a < n; a++) {
-                    double dx = j->opt->jitter ? uniform01(&state) : 0.5;
-                    double dy = j->opt->jitter ? uniform01(&state) : 0.5;
-                    durer_color sc;
-                    camera_ray(j, x + (a + dx) / n, y + (b + dy) / n, &r);
-                    sc = sample(j, &r);
-                    c.r += sc.r;
-                    c.g += sc.g;
-                    c.b += sc.b;
-                }
-            c.r /= (double)n * n;
-            c.g /= (double)n * n;
-            c.b /= (double)n * n;
+}
+
+/* Pixel (x, y)'s colour from its n x n supersamples, jittered or not. */
+static durer_color supersampled(const render_job *j, int x, int y)
+{
+    durer_color c = {0, 0, 0};
+    int n = j->opt->samples, a, b;
+    size_t absolute = (size_t)y * (size_t)j->fb->width + (size_t)x; /* keys the jitter stream */
+    uint64_t state = ((uint64_t)j->opt->seed << 32) ^ (uint64_t)absolute;
+    durer_ray r;
+    mix64(&state);
+    for (b = 0; b < n; b++)
+        for (a = 0; a < n; a++) {
+            double dx = j->opt->jitter ? uniform01(&state) : 0.5;
+            double dy = j->opt->jitter ? uniform01(&state) : 0.5;
+            durer_color sc;
+            camera_ray(j, x + (a + dx) / n, y + (b + dy) / n, &r);
+            sc = sample(j, &r);
+            c.r += sc.r;
+            c.g += sc.g;
+            c.b += sc.b;
         }
-        fb->color[3 * idx] = (float)c.r;
-        fb->color[3 * idx + 1] = (float)c.g;
-        fb->color[3 * idx + 2] = (float)c.b;
-    }
+    c.r /= (double)n * n;
+    c.g /= (double)n * n;
+    c.b /= (double)n * n;
+    return c;
 }
 
 static int max_int(int a, int b) { return a > b ? a : b; }
@@ -124,13 +119,17 @@ static int block_start(int v) { return v - v % BLOCK; }
 static void render_tile(void *ctx, int task)
 {
     const render_job *j = (const render_job *)ctx;
+    const durer_framebuffer *fb = j->fb;
     int x0, y0, x1, y1, x, y, bx, by;
+    int centre_only = j->opt->samples == 1 && !j->opt->jitter;
+    int surfaces = fb->depth || fb->object_id || fb->normal || fb->position;
     tile_rect(j, task, &x0, &y0, &x1, &y1);
     /* Centre rays in blocks of BLOCK x BLOCK pixels, cast as one bundle. */
     for (by = block_start(y0); by < y1; by += BLOCK)
         for (bx = block_start(x0); bx < x1; bx += BLOCK) {
             durer_ray rays[BLOCK * BLOCK];
             durer_hit hits[BLOCK * BLOCK];
+            durer_color colors[BLOCK * BLOCK];
             int results[BLOCK * BLOCK], n = 0;
             int xa = max_int(bx, x0), xb = min_int(bx + BLOCK, x1), k;
             for (y = max_int(by, y0); y < by + BLOCK && y < y1; y++) {
@@ -139,9 +138,21 @@ static void render_tile(void *ctx, int task)
                 n += xb - xa;
             }
             dr_cast_bundle(j->s, rays, n, hits, results, j->opt->shadows);
+            /* one sample per pixel, at its centre: the bundle's hits shaded at once */
+            if (fb->color && centre_only) dr_shade_bundle(j->s, rays, hits, results, n, j->opt->shadows, colors);
             n = 0;
-            for (y = max_int(by, y0); y < by + BLOCK && y < y1; y++)
-                for (x = xa; x < xb; x++, n++) render_pixel(j, x, y, &rays[n], &hits[n], results[n] == DURER_HIT);
+            for (y = max_int(by, y0); y < by + BLOCK && y < y1; y++) {
+                size_t idx = (size_t)(y - j->y0) * (size_t)(j->x1 - j->x0) + (size_t)(xa - j->x0);
+                for (x = xa; x < xb; x++, n++, idx++) {
+                    durer_color c;
+                    if (surfaces) put_surface(fb, idx, &hits[n], results[n] == DURER_HIT);
+                    if (!fb->color) continue;
+                    c = centre_only ? colors[n] : supersampled(j, x, y);
+                    fb->color[3 * idx] = (float)c.r;
+                    fb->color[3 * idx + 1] = (float)c.g;
+                    fb->color[3 * idx + 2] = (float)c.b;
+                }
+            }
         }
 }
 

@@ -9,6 +9,8 @@
 #include "shade.h"
 #include "vec.h"
 
+#include <string.h>
+
 static const durer_material default_material = {{1, 1, 1}, {0, 0, 0}, 0, 1};
 
 /* The Phong material at a point: checkers pick one of their two. */
@@ -36,16 +38,33 @@ static int in_shadow(const durer_scene *s, const durer_hit *hit, const durer_lig
     return st == DURER_OK && durer_occluded(s, &r) == DURER_HIT;
 }
 
-durer_color dr_shade(const durer_scene *s, const durer_ray *ray, const durer_hit *hit, int shadows)
+/* What a hit's shading takes from its material and its ray, apart, so that
+ * a bundle's pixels look each up once (dr_shade_bundle). */
+typedef struct shade_setup {
+    const durer_material *m;
+    durer_color ambient; /* the ambient term */
+    int specular;        /* m has one */
+    durer_vec3 v;        /* -unit ray direction */
+} shade_setup;
+
+static void setup_material(const durer_scene *s, const durer_material *m, shade_setup *u)
 {
-    const durer_material *m = material_at(s, hit->material_id, hit->point);
-    durer_vec3 n = hit->normal, v = dr_neg(dr_normalize(ray->direction));
-    durer_color c;
+    u->m = m;
+    u->ambient.r = m->ambient * s->ambient.r * m->diffuse.r;
+    u->ambient.g = m->ambient * s->ambient.g * m->diffuse.g;
+    u->ambient.b = m->ambient * s->ambient.b * m->diffuse.b;
+    u->specular = m->specular.r != 0 || m->specular.g != 0 || m->specular.b != 0;
+}
+
+static durer_vec3 view_of(const durer_ray *ray) { return dr_neg(dr_normalize(ray->direction)); }
+
+static durer_color shade_lights(const durer_scene *s, const durer_hit *hit, const shade_setup *u, int shadows)
+{
+    const durer_material *m = u->m;
+    durer_vec3 n = hit->normal, v = u->v;
+    durer_color c = u->ambient;
     size_t i;
     if (dr_dot(n, v) < 0) n = dr_neg(n); /* seen from behind: shade the flipped normal */
-    c.r = m->ambient * s->ambient.r * m->diffuse.r;
-    c.g = m->ambient * s->ambient.g * m->diffuse.g;
-    c.b = m->ambient * s->ambient.b * m->diffuse.b;
     for (i = 0; i < s->light_count; i++) {
         const durer_light_info *li = &s->lights[i];
         durer_vec3 l;
@@ -62,7 +81,7 @@ durer_color dr_shade(const durer_scene *s, const durer_ray *ray, const durer_hit
         ndotl = dr_dot(n, l);
         if (ndotl <= 0) continue;
         if (shadows && in_shadow(s, hit, li, l)) continue;
-        if (m->specular.r != 0 || m->specular.g != 0 || m->specular.b != 0) {
+        if (u->specular) {
             durer_vec3 r = dr_sub(dr_scale(n, 2 * ndotl), l);
             double rv = dr_dot(r, v);
             spec = rv > 0 ? pow(rv, m->exponent) : 0;
@@ -72,6 +91,43 @@ durer_color dr_shade(const durer_scene *s, const durer_ray *ray, const durer_hit
         c.b += (m->diffuse.b * ndotl + m->specular.b * spec) * li->color.b * atten;
     }
     return c;
+}
+
+durer_color dr_shade(const durer_scene *s, const durer_ray *ray, const durer_hit *hit, int shadows)
+{
+    shade_setup u;
+    setup_material(s, material_at(s, hit->material_id, hit->point), &u);
+    u.v = view_of(ray);
+    return shade_lights(s, hit, &u, shadows);
+}
+
+/* Each pixel's colour is dr_shade's, by the same operations; a material
+ * (but a checker's, which depends on the point) is set up once for a run
+ * of hits on it, and V once for a run of rays of one direction (an
+ * orthographic camera's; compared by bits, as -0 is not +0). */
+void dr_shade_bundle(const durer_scene *s, const durer_ray *rays, const durer_hit *hits, const int *results, int n,
+                     int shadows, durer_color *out)
+{
+    shade_setup u;
+    uint32_t id = 0;
+    int i, last = -1, cached = 0; /* u holds material id's set-up */
+    for (i = 0; i < n; i++) {
+        const durer_hit *h = &hits[i];
+        if (results[i] != DURER_HIT) {
+            out[i] = s->background;
+            continue;
+        }
+        if (!cached || h->material_id != id) {
+            id = h->material_id;
+            setup_material(s, material_at(s, id, h->point), &u);
+            cached = id == DURER_DEFAULT_MATERIAL || id >= s->material_count ||
+                     s->materials[id].kind != DURER_MATERIAL_CHECKER;
+        }
+        if (last < 0 || memcmp(&rays[i].direction, &rays[last].direction, sizeof rays[i].direction) != 0)
+            u.v = view_of(&rays[i]);
+        last = i;
+        out[i] = shade_lights(s, h, &u, shadows);
+    }
 }
 
 durer_status durer_shade(const durer_scene *s, const durer_ray *ray, const durer_hit *hit, int shadows,
