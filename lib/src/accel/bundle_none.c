@@ -11,6 +11,7 @@
 #include "scene.h"
 #include "accel/slab.h"
 
+#include <string.h>
 
 /* Bounds, per axis, of a bundle's slab values (dr_slab_ray_setup) over
  * its rays: the near- and far-plane origins o +- slack and 1/d.  They are
@@ -54,6 +55,10 @@ static int slab_bundle_axis_usable(const slab_bundle *b, const dr_ray *r, int n,
     return 1;
 }
 
+/* A camera's rays share their origin (a perspective one's) or their
+ * direction (an orthographic one's): a ray's origin, compared by bits with
+ * the previous ray's, joins the bounds only when it differs (the same
+ * bounds: each min and max of a value already taken is that value). */
 static void slab_bundle_setup(slab_bundle *b, const dr_ray *r, int n, double magnitude)
 {
     double s_lo = INFINITY, s_hi = -INFINITY, o_lo[3], o_hi[3];
@@ -63,16 +68,24 @@ static void slab_bundle_setup(slab_bundle *b, const dr_ray *r, int n, double mag
         o_hi[k] = b->inv_hi[k] = -INFINITY;
     }
     for (i = 0; i < n; i++) {
-        const double o[3] = {r[i].o.x, r[i].o.y, r[i].o.z}, inv[3] = {r[i].inv_d.x, r[i].inv_d.y, r[i].inv_d.z};
-        double sl = slab_slack(&r[i], magnitude);
-        s_lo = min2(s_lo, sl);
-        s_hi = max2(s_hi, sl);
-        for (k = 0; k < 3; k++) {
-            o_lo[k] = min2(o_lo[k], o[k]);
-            o_hi[k] = max2(o_hi[k], o[k]);
-            b->inv_lo[k] = min2(b->inv_lo[k], inv[k]);
-            b->inv_hi[k] = max2(b->inv_hi[k], inv[k]);
+        const dr_ray *ri = &r[i];
+        if (i == 0 || memcmp(&ri->o, &r[i - 1].o, sizeof ri->o) != 0) {
+            double sl = slab_slack(ri, magnitude);
+            s_lo = min2(s_lo, sl);
+            s_hi = max2(s_hi, sl);
+            o_lo[0] = min2(o_lo[0], ri->o.x);
+            o_lo[1] = min2(o_lo[1], ri->o.y);
+            o_lo[2] = min2(o_lo[2], ri->o.z);
+            o_hi[0] = max2(o_hi[0], ri->o.x);
+            o_hi[1] = max2(o_hi[1], ri->o.y);
+            o_hi[2] = max2(o_hi[2], ri->o.z);
         }
+        b->inv_lo[0] = min2(b->inv_lo[0], ri->inv_d.x);
+        b->inv_lo[1] = min2(b->inv_lo[1], ri->inv_d.y);
+        b->inv_lo[2] = min2(b->inv_lo[2], ri->inv_d.z);
+        b->inv_hi[0] = max2(b->inv_hi[0], ri->inv_d.x);
+        b->inv_hi[1] = max2(b->inv_hi[1], ri->inv_d.y);
+        b->inv_hi[2] = max2(b->inv_hi[2], ri->inv_d.z);
     }
     b->usable = 1;
     for (k = 0; k < 3; k++) {
@@ -214,8 +227,8 @@ static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr
     dr_slab_ray sr[DR_BUNDLE_MAX];
     slab_bundle b;
     size_t k;
-    double lo = INFINITY, hi = -INFINITY, tmin_hi = -INFINITY, tmax_lo;
-    int i, ready = 0, bounded = 0;
+    double lo = INFINITY, hi = -INFINITY, tmin_hi = -INFINITY, tmax_lo = INFINITY;
+    int i, ready = 0, bounded = 0, stale = 1; /* stale: hi and tmax_lo may be out of date */
     /* bundles through instances: not under option 2, whose child t is scaled */
     int into_instances =
         depth < BUNDLE_DEPTH &&
@@ -232,10 +245,12 @@ static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr
         if (boxed) {
             if (!bounded) slab_bundle_setup(&b, r, n, g->magnitude);
             bounded = 1;
-            for (hi = -INFINITY, tmax_lo = INFINITY, i = 0; i < n; i++) {
-                hi = max2(hi, tmax[i]);
-                tmax_lo = min2(tmax_lo, tmax[i]);
-            }
+            if (stale) /* only a member some ray tested can have moved a tmax */
+                for (hi = -INFINITY, tmax_lo = INFINITY, i = 0; i < n; i++) {
+                    hi = max2(hi, tmax[i]);
+                    tmax_lo = min2(tmax_lo, tmax[i]);
+                }
+            stale = 0;
             if (b.usable && slab_bundle_misses(&b, &g->member_bounds[k], lo, hi)) continue;
             all = b.usable && slab_bundle_meets_all(&b, &g->member_bounds[k], tmin_hi, tmax_lo);
             if (!all && !ready)
@@ -244,6 +259,7 @@ static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr
         }
         for (i = 0; i < n; i++) /* none_intersect's steps, ray by ray */
             if (all || dr_slab_meets(&sr[i], &g->member_bounds[k], tmin[i], tmax[i])) rays |= (uint64_t)1 << i;
+        stale |= rays != 0;
         if (m->kind == DURER_MEMBER_INSTANCE && into_instances) {
             instance_bundle(s, m, r, tmin, tmax, h, found, rays, depth);
             continue;
