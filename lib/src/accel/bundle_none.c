@@ -10,6 +10,7 @@
 #include "cast.h"
 #include "scene.h"
 #include "accel/slab.h"
+#include "shapes/shape.h"
 
 #include <string.h>
 
@@ -164,6 +165,32 @@ static int slab_bundle_meets_all(const slab_bundle *b, const durer_box *box, dou
     return slab_bundle_window(b, box, lo, hi, 1);
 }
 
+/* A sphere member's rays in one call of its bundle kernel, each hit taken
+ * as none_intersect takes it (dr_object_intersect's ids; later members
+ * strictly closer); 0 for another member, or when the kernel declines. */
+static int sphere_bundle(const durer_scene *s, const durer_member *m, uint64_t rays, const dr_ray *r,
+                         const double *tmin, double *tmax, dr_hit *h, int *found)
+{
+#if DURER_FEATURE_SPHERE
+    const dr_object *o = &s->objects[m->id];
+    uint64_t hits;
+    if (m->kind != DURER_MEMBER_OBJECT || o->type != DURER_OBJECT_SPHERE ||
+        !dr_sphere_bundle(s, o, rays, r, tmin, tmax, h, &hits))
+        return 0;
+    while (hits) {
+        int i = dr_lowest_bit64(hits);
+        hits &= hits - 1;
+        dr_object_hit_ids(s, m->id, &h[i]);
+        tmax[i] = h[i].t;
+        found[i] = 1;
+    }
+    return 1;
+#else
+    (void)s, (void)m, (void)rays, (void)r, (void)tmin, (void)tmax, (void)h, (void)found;
+    return 0;
+#endif
+}
+
 /* Instances within instances that a bundle follows into; deeper ones go
  * ray by ray (each level holds a bundle's rays and hits on the stack). */
 #define BUNDLE_DEPTH 3
@@ -266,6 +293,7 @@ static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr
         }
         if (m->kind == DURER_MEMBER_OBJECT && !boxed && dr_mesh_bundle(s, m->id, rays, r, tmin, tmax, h, found))
             continue; /* a mesh with a BVH: one walk for the bundle */
+        if (rays && sphere_bundle(s, m, rays, r, tmin, tmax, h, found)) continue;
         while (rays) {
             dr_hit tmp;
             i = dr_lowest_bit64(rays);

@@ -4,6 +4,9 @@
 #include "memory.h"
 #include "error_bound.h"
 #include "shapes/float_kernels.h"
+#include "accel/bvh/bvh.h" /* dr_lowest_bit64 */
+
+#include <string.h>
 
 durer_status dr_sphere_make(durer_scene *s, dr_object *o, durer_vec3 c, double r)
 {
@@ -116,30 +119,48 @@ static void sphere_surface(const dr_sphere *sp, const dr_ray *r, double t, durer
  * f's error through |d|): a root nearer tmin than those errors can tell is
  * refused, so a ray spawned off the sphere does not find it again.
  * Returns 2 (either root), 1 (only the second), 0 (none). */
-static int roots_ahead(const dr_sphere *sp, const dr_ray *r, double tmin)
+typedef struct ahead_point {
+    durer_vec3 f, ef, af; /* f, its error bound, |f| */
+    double g, eg;         /* g and its bound, before dr_bound_up */
+} ahead_point;
+
+/* roots_ahead's values at the ray's point (tmin > -inf), apart from d's:
+ * rays of one origin, oerr and tmin 0 share them (dr_sphere_bundle). */
+static void ahead_at(const dr_sphere *sp, const dr_ray *r, double tmin, ahead_point *a)
 {
-    durer_vec3 d, f, ef, af, ad;
-    double g, eg, b, eb;
-    int e;
-    if (!(tmin > -INFINITY)) return 2;
-    d = dr_unit_pow2(r->d, &e); /* b's sign only: d 2^-e cannot overflow */
-    f = dr_sub(r->o, sp->c);
-    ef = dr_scale(dr_abs3(f), dr_gamma(1));
+    durer_vec3 f = dr_sub(r->o, sp->c), ef = dr_scale(dr_abs3(f), dr_gamma(1));
     if (tmin != 0) {
         ef = dr_scale(dr_add(dr_abs3(f), dr_abs3(dr_scale(r->d, tmin))), dr_gamma(3));
         f = dr_add(f, dr_scale(r->d, tmin));
     }
     ef = dr_add(ef, dr_scale(r->oerr, 1 + dr_gamma(3)));
-    af = dr_abs3(f), ad = dr_abs3(d);
-    g = dr_dot(f, f) - sp->r * sp->r;
-    eg = dr_gamma(4) * (dr_dot(f, f) + sp->r * sp->r) + 2 * dr_dot(af, ef) * (1 + dr_gamma(2)) + dr_dot(ef, ef) * 2;
-    b = dr_dot(f, d);
-    eb = dr_gamma(3) * dr_dot(af, ad) + dr_dot(ef, ad) * (1 + dr_gamma(2));
+    a->f = f;
+    a->ef = ef;
+    a->af = dr_abs3(f);
+    a->g = dr_dot(f, f) - sp->r * sp->r;
+    a->eg = dr_gamma(4) * (dr_dot(f, f) + sp->r * sp->r) + 2 * dr_dot(a->af, ef) * (1 + dr_gamma(2)) +
+            dr_dot(ef, ef) * 2;
+}
+
+/* roots_ahead's answer from its values at the point and d 2^-e. */
+static int ahead_of(const ahead_point *a, durer_vec3 d)
+{
+    durer_vec3 ad = dr_abs3(d);
+    double eg = a->eg, b = dr_dot(a->f, d), eb = dr_gamma(3) * dr_dot(a->af, ad) + dr_dot(a->ef, ad) * (1 + dr_gamma(2));
     if (!isfinite(eg) || !isfinite(eb)) return 2; /* beyond what the bounds can say: as computed */
     eg = dr_bound_up(eg), eb = dr_bound_up(eb);
-    if (g < -eg) return 1;         /* surely inside: only the exit is ahead */
-    if (g > eg) return b > eb ? 0 : 2; /* surely outside: leaving, nothing ahead */
+    if (a->g < -eg) return 1;         /* surely inside: only the exit is ahead */
+    if (a->g > eg) return b > eb ? 0 : 2; /* surely outside: leaving, nothing ahead */
     return b < -eb ? 1 : 0;        /* on the surface, as far as can be told: only a surely inward ray's exit */
+}
+
+static int roots_ahead(const dr_sphere *sp, const dr_ray *r, double tmin)
+{
+    ahead_point a;
+    int e;
+    if (!(tmin > -INFINITY)) return 2;
+    ahead_at(sp, r, tmin, &a);
+    return ahead_of(&a, dr_unit_pow2(r->d, &e)); /* b's sign only: d 2^-e cannot overflow */
 }
 
 static double root_error(const dr_sphere *sp, const dr_ray *r, double t);
@@ -152,14 +173,12 @@ static int root_beyond(const dr_sphere *sp, const dr_ray *r, double t, double tm
     return t - root_error(sp, r, t) > tmin;
 }
 
-static int sphere_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax,
-                            dr_hit *h)
+/* The hit of roots t0 <= t1 within (tmin, tmax), of which roots_ahead
+ * said `ahead`. */
+static int sphere_hit(const dr_sphere *sp, const dr_ray *r, double tmin, double tmax, double t0, double t1, int ahead,
+                      dr_hit *h)
 {
-    const dr_sphere *sp = &o->u.sphere;
-    double t0, t1, t;
-    int ahead;
-    if (!sphere_roots(s, sp, r, &t0, &t1)) return 0;
-    ahead = roots_ahead(sp, r, tmin);
+    double t;
     if (t0 > tmin && t0 < tmax && (ahead == 2 || root_beyond(sp, r, t0, tmin))) t = t0;
     else if (t1 > tmin && t1 < tmax && (ahead >= 1 || root_beyond(sp, r, t1, tmin))) t = t1;
     else return 0;
@@ -169,6 +188,99 @@ static int sphere_intersect(const durer_scene *s, const dr_object *o, const dr_r
     h->prim = 0;
     return 1;
 }
+
+static int sphere_intersect(const durer_scene *s, const dr_object *o, const dr_ray *r, double tmin, double tmax,
+                            dr_hit *h)
+{
+    const dr_sphere *sp = &o->u.sphere;
+    double t0, t1;
+    if (!sphere_roots(s, sp, r, &t0, &t1)) return 0;
+    return sphere_hit(sp, r, tmin, tmax, t0, t1, roots_ahead(sp, r, tmin), h);
+}
+
+#if DURER_FEATURE_RENDER
+/* dr_unit_pow2's d 2^-e for a bundle's rays: e (frexp's of the largest
+ * |component|, less one) is found again only when that component leaves
+ * the last one's binade [lo, hi), and d is multiplied by 2^-e, a normal
+ * power of two there, which rounds the exact d 2^-e once to nearest, as
+ * ldexp does: the same bits.  Beyond |e| <= 1000, dr_unit_pow2 itself. */
+typedef struct pow2_scale {
+    double lo, hi, scale;
+} pow2_scale;
+
+static durer_vec3 unit_pow2_shared(durer_vec3 d, pow2_scale *p)
+{
+    double m = dr_max_abs3(d);
+    int e;
+    if (!(m >= p->lo && m < p->hi)) {
+        frexp(m, &e);
+        e -= 1;
+        if (e < -1000 || e > 1000) {
+            p->lo = p->hi = 0;
+            return dr_unit_pow2(d, &e);
+        }
+        p->lo = ldexp(1, e);
+        p->hi = ldexp(1, e + 1);
+        p->scale = ldexp(1, -e);
+    }
+    return dr_v3(d.x * p->scale, d.y * p->scale, d.z * p->scale);
+}
+
+static int same_bits(const durer_vec3 *a, const durer_vec3 *b) { return memcmp(a, b, sizeof *a) == 0; }
+
+/* sphere_intersect on each ray of mask `rays` (ray i's hit in h[i], the
+ * rays that hit in *hits), by its operations, so with its answers to the
+ * bit; what rays share is computed once: o - c for rays of one origin, and
+ * roots_ahead's values at the origin (tmin 0) for rays of one origin and
+ * origin error (a perspective camera's).  Rays whose d sphere_roots would
+ * scale go through sphere_intersect; 0 (nothing done) under float
+ * precision, whose roots are sphere_float.c's. */
+int dr_sphere_bundle(const durer_scene *s, const dr_object *o, uint64_t rays, const dr_ray *r, const double *tmin,
+                     const double *tmax, dr_hit *h, uint64_t *hits)
+{
+    const dr_sphere *sp = &o->u.sphere;
+    int textbook = DR_METHOD(s->methods.sphere, DURER_SPHERE_STABLE) == DURER_SPHERE_TEXTBOOK;
+    pow2_scale p2 = {0, 0, 1};
+    ahead_point at;
+    durer_vec3 f, f_of, at_of, at_oerr; /* f is o - c of origin f_of; at is of at_of, at_oerr, tmin 0 */
+    int f_ready = 0, at_ready = 0;
+    if (DR_PRECISION(s->methods.precision) == DURER_PRECISION_FLOAT) return 0;
+    *hits = 0;
+    while (rays) {
+        int i = dr_lowest_bit64(rays), ahead;
+        const dr_ray *ri = &r[i];
+        double m = dr_max_abs3(ri->d), t0, t1;
+        uint64_t bit = (uint64_t)1 << i;
+        rays &= rays - 1;
+        if (m < 0x1p-500 || m > 0x1p500) { /* sphere_roots scales d */
+            if (sphere_intersect(s, o, ri, tmin[i], tmax[i], &h[i])) *hits |= bit;
+            continue;
+        }
+        if (!f_ready || !same_bits(&ri->o, &f_of)) {
+            f = dr_sub(ri->o, sp->c);
+            f_of = ri->o;
+            f_ready = 1;
+        }
+        if (!(textbook ? roots_textbook(f, ri->d, sp->r, &t0, &t1) : roots_stable(f, ri->d, sp->r, &t0, &t1)))
+            continue;
+        if (!(tmin[i] > -INFINITY)) {
+            ahead = 2;
+        } else if (tmin[i] != 0) {
+            ahead = roots_ahead(sp, ri, tmin[i]);
+        } else {
+            if (!at_ready || !same_bits(&ri->o, &at_of) || !same_bits(&ri->oerr, &at_oerr)) {
+                ahead_at(sp, ri, 0, &at);
+                at_of = ri->o;
+                at_oerr = ri->oerr;
+                at_ready = 1;
+            }
+            ahead = ahead_of(&at, unit_pow2_shared(ri->d, &p2));
+        }
+        if (sphere_hit(sp, ri, tmin[i], tmax[i], t0, t1, ahead, &h[i])) *hits |= bit;
+    }
+    return 1;
+}
+#endif
 
 /* A bound on |t - t*| for a root t of g(t) = |f + t d|^2 - r^2 (f = o - c):
  * with E >= |g(t)| (the computed value plus its rounding) and g' = 2 d.q
