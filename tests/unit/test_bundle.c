@@ -250,6 +250,70 @@ static void test_setup_reuse_keeps_zero_signs(void **state)
     assert_true(b.inv_d.x == 1 / 0.6 && b.inv_d.y == INFINITY);
 }
 
+/* The sphere's bundle kernel (dr_sphere_bundle) against its one-ray
+ * kernel, ray by ray, on rays it shares work between: runs of rays from one
+ * origin on the sphere (inward, outward, near tangent; tmin 0, where
+ * roots_ahead decides which roots lie ahead), the same origin with another
+ * origin error, tmin just short of the exit and -inf, directions of any binade and ones
+ * sphere_roots scales (2^+-600). */
+static void test_sphere_bundle_matches_kernel(void **state)
+{
+    static const double radius[3] = {1, 1e-2, 30};
+    static const durer_vec3 centre[3] = {{0, 0, 0}, {1e3, 2, 3}, {-5, 40, 1}};
+    int k, taken = 0, near = 0;
+    (void)state;
+    for (k = 0; k < 3; k++) {
+        durer_scene *s = durer_scene_create();
+        uint32_t id;
+        dr_ray r[DR_BUNDLE_MAX];
+        dr_hit h[DR_BUNDLE_MAX];
+        double tmin[DR_BUNDLE_MAX], tmax[DR_BUNDLE_MAX];
+        uint64_t hits, all = ~(uint64_t)0;
+        int i;
+        assert_int_equal(durer_scene_add_sphere(s, DURER_ROOT_GROUP, centre[k], radius[k], DURER_DEFAULT_MATERIAL, &id),
+                         DURER_OK);
+        assert_int_equal(durer_scene_commit(s), DURER_OK);
+        for (i = 0; i < DR_BUNDLE_MAX; i++) {
+            int o = i / 8, j = i % 8; /* eight origins, eight rays from each */
+            double a = 0.7 * o + 0.3, b = 1.1 * o - 2;
+            durer_vec3 u = tv3(cos(a) * cos(b), sin(a) * cos(b), sin(b)), v = tv3(-sin(a), cos(a), 0), d;
+            durer_vec3 p = tv3(centre[k].x + radius[k] * u.x, centre[k].y + radius[k] * u.y, centre[k].z + radius[k] * u.z);
+            double lean = j < 3 || j == 5 ? -1 : j < 6 ? 1 : 1e-9 * (j == 6 ? 1 : -1); /* in, out, near tangent */
+            d = tv3(v.x + lean * u.x + 0.1 * j, v.y + lean * u.y, v.z + lean * u.z - 0.05 * j);
+            d = tv3(d.x * ldexp(1, (i * 7) % 9 - 4), d.y * ldexp(1, (i * 7) % 9 - 4), d.z * ldexp(1, (i * 7) % 9 - 4));
+            if (i == 13 || i == 42) d = tv3(ldexp(d.x, 600), ldexp(d.y, 600), ldexp(d.z, 600));
+            if (i == 14 || i == 43) d = tv3(ldexp(d.x, -600), ldexp(d.y, -600), ldexp(d.z, -600));
+            dr_ray_setup(&r[i], p, d);
+            if (j % 2) r[i].oerr = tv3(radius[k] * 1e-9, radius[k] * 3e-9, 0); /* one origin, another error */
+            tmin[i] = j == 7 ? -INFINITY : 0;
+            tmax[i] = INFINITY;
+            memset(&h[i], 0, sizeof h[i]);
+            if (j == 5) { /* tmin just short of the exit: roots_ahead decides there */
+                dr_hit exit;
+                assert_true(dr_shape_ops_of(DURER_OBJECT_SPHERE)->intersect(s, &s->objects[id], &r[i], 0, INFINITY, &exit));
+                tmin[i] = exit.t * (1 - 0x1p-50);
+            }
+        }
+        assert_int_equal(dr_sphere_bundle(s, &s->objects[id], all, r, tmin, tmax, h, &hits), 1);
+        for (i = 0; i < DR_BUNDLE_MAX; i++) {
+            dr_hit want;
+            int got = (int)(hits >> i & 1);
+            memset(&want, 0, sizeof want);
+            assert_int_equal(got, s->objects[id].type == DURER_OBJECT_SPHERE &&
+                                      dr_shape_ops_of(DURER_OBJECT_SPHERE)->intersect(s, &s->objects[id], &r[i], tmin[i],
+                                                                                      tmax[i], &want));
+            if (!got) continue;
+            taken++;
+            near += want.t < 1e-6 * radius[k] * radius[k];
+            assert_memory_equal(&h[i].t, &want.t, sizeof want.t);
+            assert_memory_equal(&h[i].n, &want.n, sizeof want.n);
+            assert_true(h[i].u == 0 && h[i].v == 0 && h[i].prim == 0);
+        }
+        durer_scene_free(s);
+    }
+    assert_true(taken > 60 && near > 0); /* hits at the origin's own sphere too */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -260,6 +324,7 @@ int main(void)
         cmocka_unit_test(test_setup_reuse_keeps_zero_signs),
         cmocka_unit_test(test_mesh_bundle_sets_every_id),
         cmocka_unit_test(test_meshes_in_unstructured_root_match),
+        cmocka_unit_test(test_sphere_bundle_matches_kernel),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
