@@ -314,6 +314,69 @@ static void test_sphere_bundle_matches_kernel(void **state)
     assert_true(taken > 60 && near > 0); /* hits at the origin's own sphere too */
 }
 
+/* The plane's bundle kernel (dr_plane_bundle) against its one-ray kernel:
+ * runs of rays from one origin (on the plane, above it, below it), the same
+ * origin with another origin error, tmin 0, just short of the hit and
+ * -inf, rays along the plane (n.d = 0) and nearly so. */
+static void test_plane_bundle_matches_kernel(void **state)
+{
+    static const durer_vec3 normal[2] = {{0, 1, 0}, {0.3, -0.8, 0.5}};
+    static const double offset[2] = {-0.5, 40};
+    int k, taken = 0, near = 0;
+    (void)state;
+    for (k = 0; k < 2; k++) {
+        durer_scene *s = durer_scene_create();
+        uint32_t id;
+        dr_ray r[DR_BUNDLE_MAX];
+        dr_hit h[DR_BUNDLE_MAX];
+        double tmin[DR_BUNDLE_MAX], tmax[DR_BUNDLE_MAX];
+        uint64_t hits;
+        const dr_plane *pl;
+        int i;
+        assert_int_equal(durer_scene_add_plane(s, DURER_ROOT_GROUP, normal[k], offset[k], DURER_DEFAULT_MATERIAL, &id),
+                         DURER_OK);
+        assert_int_equal(durer_scene_commit(s), DURER_OK);
+        pl = &s->objects[id].u.plane;
+        for (i = 0; i < DR_BUNDLE_MAX; i++) {
+            int o = i / 8, j = i % 8; /* eight origins, eight rays from each */
+            double side = o % 3 == 0 ? 0 : o % 3 == 1 ? 2.5 : -1.5; /* on, above, below */
+            durer_vec3 q = tv3(0.7 * o - 2, 0.3 * o, 1.1 * o - 4), p, d;
+            double dist = dr_dot(pl->n, q) - pl->d;
+            p = tv3(q.x + (side - dist) * pl->n.x, q.y + (side - dist) * pl->n.y, q.z + (side - dist) * pl->n.z);
+            d = tv3(0.4 * j - 1.3, 0.2, 0.9 - 0.1 * o);
+            d = dr_sub(d, dr_scale(pl->n, dr_dot(d, pl->n))); /* along the plane, */
+            if (j != 6) d = dr_add(d, dr_scale(pl->n, j == 7 ? 1e-12 : j % 2 ? -0.7 : 0.6)); /* or across it */
+            if (j == 6 && k == 0) d.y = 0; /* exactly along it */
+            dr_ray_setup(&r[i], p, d);
+            if (j % 2) r[i].oerr = tv3(1e-9, 3e-9, 2e-9); /* one origin, another error */
+            tmin[i] = j == 4 ? -INFINITY : 0;
+            tmax[i] = INFINITY;
+            memset(&h[i], 0, sizeof h[i]);
+            if (j == 5 && side != 0) { /* tmin just short of the hit: the error bound decides */
+                dr_hit first;
+                if (dr_shape_ops_of(DURER_OBJECT_PLANE)->intersect(s, &s->objects[id], &r[i], 0, INFINITY, &first))
+                    tmin[i] = first.t * (1 - 0x1p-48);
+            }
+        }
+        assert_int_equal(dr_plane_bundle(s, &s->objects[id], ~(uint64_t)0, r, tmin, tmax, h, &hits), 1);
+        for (i = 0; i < DR_BUNDLE_MAX; i++) {
+            dr_hit want;
+            int got = (int)(hits >> i & 1);
+            memset(&want, 0, sizeof want);
+            assert_int_equal(got, dr_shape_ops_of(DURER_OBJECT_PLANE)->intersect(s, &s->objects[id], &r[i], tmin[i],
+                                                                                  tmax[i], &want));
+            near += !got && tmin[i] > 0;
+            if (!got) continue;
+            taken++;
+            assert_memory_equal(&h[i].t, &want.t, sizeof want.t);
+            assert_memory_equal(&h[i].n, &want.n, sizeof want.n);
+            assert_true(h[i].u == 0 && h[i].v == 0 && h[i].prim == 0);
+        }
+        durer_scene_free(s);
+    }
+    assert_true(taken > 30 && near > 0); /* and hits refused just beyond tmin */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -325,6 +388,7 @@ int main(void)
         cmocka_unit_test(test_mesh_bundle_sets_every_id),
         cmocka_unit_test(test_meshes_in_unstructured_root_match),
         cmocka_unit_test(test_sphere_bundle_matches_kernel),
+        cmocka_unit_test(test_plane_bundle_matches_kernel),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

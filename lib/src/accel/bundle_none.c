@@ -165,18 +165,30 @@ static int slab_bundle_meets_all(const slab_bundle *b, const durer_box *box, dou
     return slab_bundle_window(b, box, lo, hi, 1);
 }
 
-/* A sphere member's rays in one call of its bundle kernel, each hit taken
- * as none_intersect takes it (dr_object_intersect's ids; later members
- * strictly closer); 0 for another member, or when the kernel declines. */
-static int sphere_bundle(const durer_scene *s, const durer_member *m, uint64_t rays, const dr_ray *r,
-                         const double *tmin, double *tmax, dr_hit *h, int *found)
+/* The shapes with a kernel over a bundle's rays (shape.h), each under its
+ * feature. */
+static dr_bundle_kernel bundle_kernel(durer_object_type type)
 {
 #if DURER_FEATURE_SPHERE
-    const dr_object *o = &s->objects[m->id];
+    if (type == DURER_OBJECT_SPHERE) return dr_sphere_bundle;
+#endif
+#if DURER_FEATURE_PLANE
+    if (type == DURER_OBJECT_PLANE) return dr_plane_bundle;
+#endif
+    (void)type;
+    return NULL;
+}
+
+/* An object member's rays in one call of its shape's bundle kernel, each
+ * hit taken as none_intersect takes it (dr_object_intersect's ids; later
+ * members strictly closer); 0 for a member without one, or when the kernel
+ * declines. */
+static int kernel_bundle(const durer_scene *s, const durer_member *m, uint64_t rays, const dr_ray *r,
+                         const double *tmin, double *tmax, dr_hit *h, int *found)
+{
+    dr_bundle_kernel kernel = m->kind == DURER_MEMBER_OBJECT ? bundle_kernel(s->objects[m->id].type) : NULL;
     uint64_t hits;
-    if (m->kind != DURER_MEMBER_OBJECT || o->type != DURER_OBJECT_SPHERE ||
-        !dr_sphere_bundle(s, o, rays, r, tmin, tmax, h, &hits))
-        return 0;
+    if (!kernel || !kernel(s, &s->objects[m->id], rays, r, tmin, tmax, h, &hits)) return 0;
     while (hits) {
         int i = dr_lowest_bit64(hits);
         hits &= hits - 1;
@@ -185,10 +197,6 @@ static int sphere_bundle(const durer_scene *s, const durer_member *m, uint64_t r
         found[i] = 1;
     }
     return 1;
-#else
-    (void)s, (void)m, (void)rays, (void)r, (void)tmin, (void)tmax, (void)h, (void)found;
-    return 0;
-#endif
 }
 
 /* Instances within instances that a bundle follows into; deeper ones go
@@ -293,7 +301,7 @@ static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr
         }
         if (m->kind == DURER_MEMBER_OBJECT && !boxed && dr_mesh_bundle(s, m->id, rays, r, tmin, tmax, h, found))
             continue; /* a mesh with a BVH: one walk for the bundle */
-        if (rays && sphere_bundle(s, m, rays, r, tmin, tmax, h, found)) continue;
+        if (rays && kernel_bundle(s, m, rays, r, tmin, tmax, h, found)) continue;
         while (rays) {
             dr_hit tmp;
             i = dr_lowest_bit64(rays);

@@ -7,6 +7,9 @@
 #include "scene.h"
 #include "shapes/shape.h"
 #include "vec.h"
+#include "accel/bvh/bvh.h" /* dr_lowest_bit64 */
+
+#include <string.h>
 
 durer_status dr_plane_make(durer_scene *s, dr_object *o, durer_vec3 n, double offset)
 {
@@ -40,13 +43,24 @@ void dr_plane_surface(durer_vec3 n, double d, const dr_ray *r, double t, durer_v
     *perr = dr_bound_up3(dr_scale(an, k));
 }
 
+/* dr_plane_t_error's bound on the error of d - n.o, which rays of one
+ * origin and origin error share (dr_plane_bundle). */
+static double numerator_error(durer_vec3 an, double d, const dr_ray *r)
+{
+    return dr_gamma(4) * (fabs(d) + dr_dot(an, dr_abs3(r->o))) + (1 + dr_gamma(2)) * dr_dot(an, r->oerr);
+}
+
+static double t_error(durer_vec3 n, durer_vec3 an, double enum_, const dr_ray *r, double t)
+{
+    double den = dr_dot(n, r->d), eden = dr_gamma(3) * dr_dot(an, dr_abs3(r->d));
+    if (!(fabs(den) > eden)) return INFINITY;
+    return dr_bound_up((enum_ + fabs(t) * eden) / (fabs(den) - eden) + dr_gamma(1) * fabs(t));
+}
+
 double dr_plane_t_error(durer_vec3 n, double d, const dr_ray *r, double t)
 {
     durer_vec3 an = dr_abs3(n);
-    double den = dr_dot(n, r->d), eden = dr_gamma(3) * dr_dot(an, dr_abs3(r->d));
-    double enum_ = dr_gamma(4) * (fabs(d) + dr_dot(an, dr_abs3(r->o))) + (1 + dr_gamma(2)) * dr_dot(an, r->oerr);
-    if (!(fabs(den) > eden)) return INFINITY;
-    return dr_bound_up((enum_ + fabs(t) * eden) / (fabs(den) - eden) + dr_gamma(1) * fabs(t));
+    return t_error(n, an, numerator_error(an, d, r), r, t);
 }
 
 int dr_plane_surely_beyond(durer_vec3 n, double d, const dr_ray *r, double t, double tmin)
@@ -69,6 +83,48 @@ static int plane_intersect(const durer_scene *s, const dr_object *o, const dr_ra
     h->prim = 0;
     return 1;
 }
+
+#if DURER_FEATURE_RENDER
+static int same_bits(const durer_vec3 *a, const durer_vec3 *b) { return memcmp(a, b, sizeof *a) == 0; }
+
+/* plane_intersect on each ray of mask `rays` (ray i's hit in h[i], the
+ * rays that hit in *hits), by its operations, so with its answers to the
+ * bit; d - n.o and its error bound are computed once for rays of one
+ * origin and origin error (a perspective camera's). */
+int dr_plane_bundle(const durer_scene *s, const dr_object *o, uint64_t rays, const dr_ray *r, const double *tmin,
+                    const double *tmax, dr_hit *h, uint64_t *hits)
+{
+    const dr_plane *p = &o->u.plane;
+    durer_vec3 an = dr_abs3(p->n), of, oerr; /* num and enum_ are of origin of, error oerr */
+    double num = 0, enum_ = 0;
+    int ready = 0;
+    (void)s;
+    *hits = 0;
+    while (rays) {
+        int i = dr_lowest_bit64(rays);
+        const dr_ray *ri = &r[i];
+        double denom = dr_dot(p->n, ri->d), t;
+        rays &= rays - 1;
+        if (denom == 0) continue; /* parallel, even when lying in the plane */
+        if (!ready || !same_bits(&ri->o, &of) || !same_bits(&ri->oerr, &oerr)) {
+            num = p->d - dr_dot(p->n, ri->o);
+            enum_ = numerator_error(an, p->d, ri);
+            of = ri->o;
+            oerr = ri->oerr;
+            ready = 1;
+        }
+        t = num / denom;
+        if (!(t > tmin[i] && t < tmax[i])) continue;
+        if (tmin[i] > -INFINITY && !(t > tmin[i] + t_error(p->n, an, enum_, ri, t))) continue; /* dr_plane_surely_beyond */
+        h[i].t = t;
+        h[i].n = p->n;
+        h[i].u = h[i].v = 0;
+        h[i].prim = 0;
+        *hits |= (uint64_t)1 << i;
+    }
+    return 1;
+}
+#endif
 
 /* The half-space n.P < d along the line: a half-line, all of it, or nothing. */
 static int plane_spans(const durer_scene *s, const dr_object *o, const dr_ray *r, dr_span_list *out)

@@ -76,10 +76,16 @@ static inline const dr_shape_ops *dr_shape_ops_of(int type)
 /* Constructors: validate, fill o->u and o->bounds, or set an error. */
 durer_status dr_sphere_make(durer_scene *s, dr_object *o, durer_vec3 center, double radius);
 durer_status dr_plane_make(durer_scene *s, dr_object *o, durer_vec3 normal, double offset);
-/* sphere_intersect on a bundle's rays of mask `rays` (sphere.c, render
- * feature); 0 when it leaves them to sphere_intersect ray by ray. */
+/* A kernel on a bundle's rays of mask `rays`, each ray's answer its
+ * intersect op's to the bit (ray i's hit in h[i], the rays that hit in
+ * *hits): sphere.c's and plane.c's, under the render feature; 0 when it
+ * leaves them to the op ray by ray. */
+typedef int (*dr_bundle_kernel)(const durer_scene *s, const dr_object *o, uint64_t rays, const dr_ray *r,
+                                const double *tmin, const double *tmax, dr_hit *h, uint64_t *hits);
 int dr_sphere_bundle(const durer_scene *s, const dr_object *o, uint64_t rays, const dr_ray *r, const double *tmin,
                      const double *tmax, dr_hit *h, uint64_t *hits);
+int dr_plane_bundle(const durer_scene *s, const dr_object *o, uint64_t rays, const dr_ray *r, const double *tmin,
+                    const double *tmax, dr_hit *h, uint64_t *hits);
 durer_status dr_box_make(durer_scene *s, dr_object *o, durer_vec3 lo, durer_vec3 hi);
 durer_status dr_triangle_make(durer_scene *s, dr_object *o, durer_vec3 v0, durer_vec3 v1, durer_vec3 v2);
 durer_status dr_polygon_make(durer_scene *s, dr_object *o, const durer_vec3 *v, size_t n);
