@@ -110,59 +110,51 @@ static void slab_bundle_setup(slab_bundle *b, const dr_ray *r, int n, double mag
 }
 
 /* The least and the greatest of x y over x in [x0, x1], y in [y0, y1],
- * each product rounded; NaN when a product is. */
-static double least_product(double x0, double x1, double y0, double y1)
+ * each product rounded (the four products once); both NaN when a product
+ * is. */
+static void product_range(double x0, double x1, double y0, double y1, double *least, double *greatest)
 {
     double a = x0 * y0, b = x0 * y1, c = x1 * y0, d = x1 * y1;
-    if (isnan(a + b + c + d)) return NAN;
-    return min2(min2(a, b), min2(c, d));
-}
-static double greatest_product(double x0, double x1, double y0, double y1)
-{
-    double a = x0 * y0, b = x0 * y1, c = x1 * y0, d = x1 * y1;
-    if (isnan(a + b + c + d)) return NAN;
-    return max2(max2(a, b), max2(c, d));
+    if (isnan(a + b + c + d)) {
+        *least = *greatest = NAN;
+        return;
+    }
+    *least = min2(min2(a, b), min2(c, d));
+    *greatest = max2(max2(a, b), max2(c, d));
 }
 
-/* The bundle's window on the box within [lo, hi]: `inner` 0, bounds that
+/* The bundle's two windows on the box, from the same products: the outer
+ * one within [lo, hi] (their least tmin and greatest tmax), bounds that
  * hold every ray's own window (the least near value, the greatest far
- * value; a NaN product is no constraint); `inner` 1, a window within every
- * ray's (the greatest near value, the least far value; NaN: unknown, 0).
- * 1 when the window is not empty. */
-static int slab_bundle_window(const slab_bundle *b, const durer_box *box, double lo, double hi, int inner)
+ * value; a NaN product is no constraint); the inner one within [in_lo,
+ * in_hi] (their greatest tmin and least tmax), a window within every
+ * ray's (the greatest near value, the least far value; NaN: unknown).
+ * 0 when the outer one is empty: every ray's own test (dr_slab_meets)
+ * would cull the box.  2 when the inner one is not: no ray's own test
+ * would cull it (a wrong 2 would cost kernel calls, not answers: the box
+ * test only ever culls what the kernels would not hit).  Else 1. */
+static int slab_bundle_meets(const slab_bundle *b, const durer_box *box, double lo, double hi, double in_lo,
+                             double in_hi)
 {
     const double *v = (const double *)(const void *)box;
+    double near_hi[3], far_lo[3];
     int k;
     for (k = 0; k < 3; k++) {
         double x0 = v[b->near[k]] - b->on_hi[k], x1 = v[b->near[k]] - b->on_lo[k];
         double y0 = v[b->far[k]] - b->of_hi[k], y1 = v[b->far[k]] - b->of_lo[k];
-        double a = inner ? greatest_product(x0, x1, b->inv_lo[k], b->inv_hi[k])
-                         : least_product(x0, x1, b->inv_lo[k], b->inv_hi[k]);
-        double c = inner ? least_product(y0, y1, b->inv_lo[k], b->inv_hi[k])
-                         : greatest_product(y0, y1, b->inv_lo[k], b->inv_hi[k]);
-        if (inner && (isnan(a) || isnan(c))) return 0;
-        if (!isnan(a)) lo = max2(lo, a - DR_SLAB_TINY);
-        if (!isnan(c)) hi = min2(hi, c + DR_SLAB_TINY);
+        double near_lo, far_hi;
+        product_range(x0, x1, b->inv_lo[k], b->inv_hi[k], &near_lo, &near_hi[k]);
+        product_range(y0, y1, b->inv_lo[k], b->inv_hi[k], &far_lo[k], &far_hi);
+        if (!isnan(near_lo)) lo = max2(lo, near_lo - DR_SLAB_TINY);
+        if (!isnan(far_hi)) hi = min2(hi, far_hi + DR_SLAB_TINY);
+        if (!(lo <= hi)) return 0; /* lo only grows, hi only shrinks */
     }
-    return lo <= hi;
-}
-
-/* 1 when every ray of the bundle surely misses the box within its own
- * [tmin, tmax] (within [lo, hi], their least and greatest). */
-static int slab_bundle_misses(const slab_bundle *b, const durer_box *box, double lo, double hi)
-{
-    return !slab_bundle_window(b, box, lo, hi, 0);
-}
-
-/* 1 when every ray of the bundle surely meets the box within its own
- * [tmin, tmax] (within [lo, hi], their greatest tmin and least tmax): the
- * upper bounds of the near values and the lower bounds of the far values
- * leave it non-empty, so no ray's own test would cull the box.  (A test
- * that said so wrongly would cost kernel calls, not answers: the box test
- * only ever culls what the kernels would not hit.) */
-static int slab_bundle_meets_all(const slab_bundle *b, const durer_box *box, double lo, double hi)
-{
-    return slab_bundle_window(b, box, lo, hi, 1);
+    for (k = 0; k < 3; k++) {
+        if (isnan(near_hi[k]) || isnan(far_lo[k])) return 1;
+        in_lo = max2(in_lo, near_hi[k] - DR_SLAB_TINY);
+        in_hi = min2(in_hi, far_lo[k] + DR_SLAB_TINY);
+    }
+    return in_lo <= in_hi ? 2 : 1;
 }
 
 /* The shapes with a kernel over a bundle's rays (shape.h), each under its
@@ -286,8 +278,11 @@ static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr
                     tmax_lo = min2(tmax_lo, tmax[i]);
                 }
             stale = 0;
-            if (b.usable && slab_bundle_misses(&b, &g->member_bounds[k], lo, hi)) continue;
-            all = b.usable && slab_bundle_meets_all(&b, &g->member_bounds[k], tmin_hi, tmax_lo);
+            if (b.usable) {
+                int meets = slab_bundle_meets(&b, &g->member_bounds[k], lo, hi, tmin_hi, tmax_lo);
+                if (!meets) continue;
+                all = meets == 2;
+            }
             if (!all && !ready)
                 for (i = 0; i < n; i++) dr_slab_ray_setup(&sr[i], &r[i], g->magnitude);
             ready |= !all;
