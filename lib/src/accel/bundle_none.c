@@ -287,8 +287,11 @@ static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr
                 for (i = 0; i < n; i++) dr_slab_ray_setup(&sr[i], &r[i], g->magnitude);
             ready |= !all;
         }
-        for (i = 0; i < n; i++) /* none_intersect's steps, ray by ray */
-            if (all || dr_slab_meets(&sr[i], &g->member_bounds[k], tmin[i], tmax[i])) rays |= (uint64_t)1 << i;
+        if (all)
+            rays = n == 64 ? ~(uint64_t)0 : ((uint64_t)1 << n) - 1;
+        else
+            for (i = 0; i < n; i++) /* none_intersect's steps, ray by ray */
+                if (dr_slab_meets(&sr[i], &g->member_bounds[k], tmin[i], tmax[i])) rays |= (uint64_t)1 << i;
         stale |= rays != 0;
         if (m->kind == DURER_MEMBER_INSTANCE && into_instances) {
             instance_bundle(s, m, r, tmin, tmax, h, found, rays, depth);
