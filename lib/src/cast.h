@@ -80,4 +80,7 @@ int dr_mesh_bundle(const durer_scene *s, uint32_t id, uint64_t rays, const dr_ra
                    double *tmax, dr_hit *h, int *found);
 void dr_none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray *r, const double *tmin, double *tmax,
                     dr_hit *h, int *found);
+/* 1 when dr_none_bundle takes group g: one with no structure, or with any
+ * over few members (accel/bundle_none.c). */
+int dr_none_bundle_takes(const dr_group *g);
 #endif

@@ -250,6 +250,70 @@ static void test_setup_reuse_keeps_zero_signs(void **state)
     assert_true(b.inv_d.x == 1 / 0.6 && b.inv_d.y == INFINITY);
 }
 
+/* n spheres side by side (touching and overlapping: ties and near misses
+ * between members), a plane, a box, a triangle and an instance of a group
+ * of a sphere and a mesh: n + 5 members at the root. */
+static void few_members(durer_scene *s, int n)
+{
+    static const uint32_t tri[] = {0, 1, 2, 0, 2, 3};
+    durer_vec3 quad[4];
+    double m[16];
+    uint32_t g;
+    int k;
+    for (k = 0; k < n; k++)
+        assert_int_equal(durer_scene_add_sphere(s, DURER_ROOT_GROUP, tv3(-8 + 1.6 * k, 0.4 * (k % 3), 2), 0.8 + 0.1 * (k % 2),
+                                                DURER_DEFAULT_MATERIAL, NULL),
+                         DURER_OK);
+    assert_int_equal(durer_scene_add_plane(s, DURER_ROOT_GROUP, tv3(0, 1, 0.2), -3, DURER_DEFAULT_MATERIAL, NULL), DURER_OK);
+    assert_int_equal(durer_scene_add_box(s, DURER_ROOT_GROUP, tv3(-2, 2, -1), tv3(1, 4, 1), DURER_DEFAULT_MATERIAL, NULL),
+                     DURER_OK);
+    assert_int_equal(durer_scene_add_triangle(s, DURER_ROOT_GROUP, tv3(3, -2, 0), tv3(7, -2, 0), tv3(5, 3, 1),
+                                              DURER_DEFAULT_MATERIAL, NULL),
+                     DURER_OK);
+    quad[0] = tv3(-1, -1, 0);
+    quad[1] = tv3(1, -1, 0);
+    quad[2] = tv3(1, 1, 0.3);
+    quad[3] = tv3(-1, 1, 0.3);
+    assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
+    assert_int_equal(durer_scene_add_mesh(s, g, quad, 4, tri, 2, DURER_DEFAULT_MATERIAL, NULL), DURER_OK);
+    assert_int_equal(durer_scene_add_sphere(s, g, tv3(0, 0, 0.5), 0.4, DURER_DEFAULT_MATERIAL, NULL), DURER_OK);
+    tidentity(m);
+    m[0] = 2.5;
+    m[1] = 0.4;
+    m[3] = -5;
+    m[7] = 5;
+    m[5] = 1.5;
+    assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, NULL), DURER_OK);
+}
+
+/* A root of few members under a structure (a BVH, a grid, the automatic
+ * rule's choice over nine) is looped over by bundles as if it had none
+ * (dr_none_bundle_takes): every structure answers as the loop does. */
+static void test_structured_root_of_few_matches(void **state)
+{
+    static const int accels[] = {DURER_ACCEL_BVH, DURER_ACCEL_GRID, DURER_ACCEL_AUTO};
+    int a, n;
+    (void)state;
+    for (a = 0; a < 3; a++)
+        for (n = 4; n <= 11; n += 7) {
+            durer_scene *s = durer_scene_create();
+            durer_camera c;
+            assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, accels[a]), DURER_OK);
+            few_members(s, n);
+            assert_int_equal(durer_scene_commit(s), DURER_OK);
+            assert_true(dr_none_bundle_takes(&s->groups[DURER_ROOT_GROUP]));
+            assert_true(accels[a] == DURER_ACCEL_AUTO ||
+                        durer_scene_group_accel(s, DURER_ROOT_GROUP) == accels[a]);
+            c = look(DURER_CAMERA_PERSPECTIVE, tv3(0.3, 0.2, 30), tv3(0, 0, -1), tv3(0, 1, 0));
+            c.fov_degrees = 45;
+            assert_true(render_matches_cast(s, &c, 61, 53, NAN, INFINITY) > 300);
+            c = look(DURER_CAMERA_ORTHOGRAPHIC, tv3(0, 0, 20), tv3(0.1, -0.2, -1), tv3(0, 1, 0));
+            c.size = 24;
+            assert_true(render_matches_cast(s, &c, 50, 50, NAN, INFINITY) > 300);
+            durer_scene_free(s);
+        }
+}
+
 /* The sphere's bundle kernel (dr_sphere_bundle) against its one-ray
  * kernel, ray by ray, on rays it shares work between: runs of rays from one
  * origin on the sphere (inward, outward, near tangent; tmin 0, where
@@ -387,6 +451,7 @@ int main(void)
         cmocka_unit_test(test_setup_reuse_keeps_zero_signs),
         cmocka_unit_test(test_mesh_bundle_sets_every_id),
         cmocka_unit_test(test_meshes_in_unstructured_root_match),
+        cmocka_unit_test(test_structured_root_of_few_matches),
         cmocka_unit_test(test_sphere_bundle_matches_kernel),
         cmocka_unit_test(test_plane_bundle_matches_kernel),
     };

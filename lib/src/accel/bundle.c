@@ -405,7 +405,7 @@ void dr_cast_bundle(const durer_scene *s, const durer_ray *rays, int n, durer_hi
     int bundled = s && s->committed && n > 1 && n <= N, i;
     const dr_object *o = bundled ? lone_mesh(s) : NULL;
     if (o && cast_mesh(s, o, rays, n, hits, results, with_error)) return;
-    if (bundled && dr_world_root(s)->accel_kind == DURER_ACCEL_NONE &&
+    if (bundled && dr_none_bundle_takes(dr_world_root(s)) &&
         cast_group(s, dr_world_root(s), rays, n, hits, results, with_error))
         return;
     for (i = 0; i < n; i++) results[i] = durer_cast(s, &rays[i], &hits[i]);

@@ -237,7 +237,7 @@ static void instance_bundle(const durer_scene *s, const durer_member *m, const d
         ray[k] = last = i;
         k++;
     }
-    if (k > 1 && in->child != DURER_ROOT_GROUP && s->groups[in->child].accel_kind == DURER_ACCEL_NONE)
+    if (k > 1 && in->child != DURER_ROOT_GROUP && dr_none_bundle_takes(&s->groups[in->child]))
         none_bundle(s, &s->groups[in->child], k, local, lmin, lmax, tmp, lfound, depth + 1);
     else
         for (j = 0; j < k; j++) lfound[j] = dr_group_intersect(s, in->child, &local[j], lmin[j], lmax[j], &tmp[j], 0);
@@ -309,6 +309,15 @@ static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr
         }
     }
 }
+
+/* A group of at most this many members is looped over by a bundle whatever
+ * its structure: every structure answers as the loop does, to the bit
+ * (docs/performance.md, "Agreement with brute force, and ties"), and the
+ * loop, culling a member once per bundle, costs less than a walk per ray
+ * over so few (the course's nine spheres of scene3_09 under a BVH). */
+#define BUNDLE_LOOP_MAX 16
+
+int dr_none_bundle_takes(const dr_group *g) { return g->accel_kind == DURER_ACCEL_NONE || g->count <= BUNDLE_LOOP_MAX; }
 
 void dr_none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray *r, const double *tmin, double *tmax,
                     dr_hit *h, int *found)
