@@ -3,7 +3,8 @@
  * the slab test's error bound, the grid's cell layout, the BVH's nodes and
  * its leaf filter beside the watertight kernel, the checked allocation of
  * arrays and which features the build holds, the ray set-up's reuse across
- * a bundle (cast.h), which the public API does not show.  Everything else
+ * a bundle (cast.h), the root a cast walks (world.h), which the public API
+ * does not show.  Everything else
  * is tested through durer.h alone. */
 #ifndef DURER_TEST_INTERNALS_H
 #define DURER_TEST_INTERNALS_H
@@ -20,5 +21,6 @@
 #include "shapes/shape.h"
 #include "shapes/watertight.h"
 #include "vec.h"
+#include "world.h"
 
 #endif

@@ -287,23 +287,27 @@ static void few_members(durer_scene *s, int n)
 }
 
 /* A root of few members under a structure (a BVH, a grid, the automatic
- * rule's choice over nine) is looped over by bundles as if it had none
- * (dr_none_bundle_takes): every structure answers as the loop does. */
+ * rule's choice over nine; and the world-space copies' root) is looped
+ * over by bundles as if it had none (dr_none_bundle_takes): every
+ * structure answers as the loop does. */
 static void test_structured_root_of_few_matches(void **state)
 {
     static const int accels[] = {DURER_ACCEL_BVH, DURER_ACCEL_GRID, DURER_ACCEL_AUTO};
     int a, n;
     (void)state;
-    for (a = 0; a < 3; a++)
+    for (a = 0; a < 6; a++)
         for (n = 4; n <= 11; n += 7) {
             durer_scene *s = durer_scene_create();
             durer_camera c;
-            assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, accels[a]), DURER_OK);
+            assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, accels[a % 3]), DURER_OK);
+            if (a >= 3) /* the world-space copies' root */
+                assert_int_equal(durer_scene_set_option(s, DURER_OPTION_TRANSFORM_METHOD, DURER_TRANSFORM_WORLD_SPACE),
+                                 DURER_OK);
             few_members(s, n);
             assert_int_equal(durer_scene_commit(s), DURER_OK);
-            assert_true(dr_none_bundle_takes(&s->groups[DURER_ROOT_GROUP]));
-            assert_true(accels[a] == DURER_ACCEL_AUTO ||
-                        durer_scene_group_accel(s, DURER_ROOT_GROUP) == accels[a]);
+            assert_true(dr_none_bundle_takes(dr_world_root(s)));
+            assert_true(accels[a % 3] == DURER_ACCEL_AUTO ||
+                        durer_scene_group_accel(s, DURER_ROOT_GROUP) == accels[a % 3]);
             c = look(DURER_CAMERA_PERSPECTIVE, tv3(0.3, 0.2, 30), tv3(0, 0, -1), tv3(0, 1, 0));
             c.fov_degrees = 45;
             assert_true(render_matches_cast(s, &c, 61, 53, NAN, INFINITY) > 300);
