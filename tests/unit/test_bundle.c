@@ -323,36 +323,39 @@ static void test_structured_root_of_few_matches(void **state)
  * origin on the sphere (inward, outward, near tangent; tmin 0, where
  * roots_ahead decides which roots lie ahead), the same origin with another
  * origin error, tmin just short of the exit and -inf, directions of any binade and ones
- * sphere_roots scales (2^+-600). */
+ * sphere_roots scales (2^+-600); the stable roots two rays at a time
+ * (roots_stable2) and alone, and the textbook's. */
 static void test_sphere_bundle_matches_kernel(void **state)
 {
     static const double radius[3] = {1, 1e-2, 30};
     static const durer_vec3 centre[3] = {{0, 0, 0}, {1e3, 2, 3}, {-5, 40, 1}};
     int k, taken = 0, near = 0;
     (void)state;
-    for (k = 0; k < 3; k++) {
+    for (k = 0; k < 6; k++) { /* three spheres, by the stable roots and the textbook's */
         durer_scene *s = durer_scene_create();
         uint32_t id;
         dr_ray r[DR_BUNDLE_MAX];
         dr_hit h[DR_BUNDLE_MAX];
         double tmin[DR_BUNDLE_MAX], tmax[DR_BUNDLE_MAX];
-        uint64_t hits, all = ~(uint64_t)0;
+        uint64_t hits, all = ~(uint64_t)0 >> (k % 2); /* 63 rays: one goes without a pair */
         int i;
-        assert_int_equal(durer_scene_add_sphere(s, DURER_ROOT_GROUP, centre[k], radius[k], DURER_DEFAULT_MATERIAL, &id),
+        if (k >= 3)
+            assert_int_equal(durer_scene_set_option(s, DURER_OPTION_SPHERE_METHOD, DURER_SPHERE_TEXTBOOK), DURER_OK);
+        assert_int_equal(durer_scene_add_sphere(s, DURER_ROOT_GROUP, centre[k % 3], radius[k % 3], DURER_DEFAULT_MATERIAL, &id),
                          DURER_OK);
         assert_int_equal(durer_scene_commit(s), DURER_OK);
         for (i = 0; i < DR_BUNDLE_MAX; i++) {
             int o = i / 8, j = i % 8; /* eight origins, eight rays from each */
             double a = 0.7 * o + 0.3, b = 1.1 * o - 2;
             durer_vec3 u = tv3(cos(a) * cos(b), sin(a) * cos(b), sin(b)), v = tv3(-sin(a), cos(a), 0), d;
-            durer_vec3 p = tv3(centre[k].x + radius[k] * u.x, centre[k].y + radius[k] * u.y, centre[k].z + radius[k] * u.z);
+            durer_vec3 p = tv3(centre[k % 3].x + radius[k % 3] * u.x, centre[k % 3].y + radius[k % 3] * u.y, centre[k % 3].z + radius[k % 3] * u.z);
             double lean = j < 3 || j == 5 ? -1 : j < 6 ? 1 : 1e-9 * (j == 6 ? 1 : -1); /* in, out, near tangent */
             d = tv3(v.x + lean * u.x + 0.1 * j, v.y + lean * u.y, v.z + lean * u.z - 0.05 * j);
             d = tv3(d.x * ldexp(1, (i * 7) % 9 - 4), d.y * ldexp(1, (i * 7) % 9 - 4), d.z * ldexp(1, (i * 7) % 9 - 4));
             if (i == 13 || i == 42) d = tv3(ldexp(d.x, 600), ldexp(d.y, 600), ldexp(d.z, 600));
             if (i == 14 || i == 43) d = tv3(ldexp(d.x, -600), ldexp(d.y, -600), ldexp(d.z, -600));
             dr_ray_setup(&r[i], p, d);
-            if (j % 2) r[i].oerr = tv3(radius[k] * 1e-9, radius[k] * 3e-9, 0); /* one origin, another error */
+            if (j % 2) r[i].oerr = tv3(radius[k % 3] * 1e-9, radius[k % 3] * 3e-9, 0); /* one origin, another error */
             tmin[i] = j == 7 ? -INFINITY : 0;
             tmax[i] = INFINITY;
             memset(&h[i], 0, sizeof h[i]);
@@ -363,7 +366,7 @@ static void test_sphere_bundle_matches_kernel(void **state)
             }
         }
         assert_int_equal(dr_sphere_bundle(s, &s->objects[id], all, r, tmin, tmax, h, &hits), 1);
-        for (i = 0; i < DR_BUNDLE_MAX; i++) {
+        for (i = 0; i < DR_BUNDLE_MAX - (k % 2); i++) {
             dr_hit want;
             int got = (int)(hits >> i & 1);
             memset(&want, 0, sizeof want);
@@ -372,7 +375,7 @@ static void test_sphere_bundle_matches_kernel(void **state)
                                                                                       tmax[i], &want));
             if (!got) continue;
             taken++;
-            near += want.t < 1e-6 * radius[k] * radius[k];
+            near += want.t < 1e-6 * radius[k % 3] * radius[k % 3];
             assert_memory_equal(&h[i].t, &want.t, sizeof want.t);
             assert_memory_equal(&h[i].n, &want.n, sizeof want.n);
             assert_true(h[i].u == 0 && h[i].v == 0 && h[i].prim == 0);

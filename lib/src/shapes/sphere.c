@@ -5,8 +5,12 @@
 #include "error_bound.h"
 #include "shapes/float_kernels.h"
 #include "accel/bvh/bvh.h" /* dr_lowest_bit64 */
+#include "cast.h"            /* DR_BUNDLE_MAX */
 
 #include <string.h>
+#if defined(__SSE2__) && DURER_FEATURE_RENDER
+#include <emmintrin.h>
+#endif
 
 durer_status dr_sphere_make(durer_scene *s, dr_object *o, durer_vec3 c, double r)
 {
@@ -228,11 +232,52 @@ static durer_vec3 unit_pow2_shared(durer_vec3 d, pow2_scale *p)
 
 static int same_bits(const durer_vec3 *a, const durer_vec3 *b) { return memcmp(a, b, sizeof *a) == 0; }
 
+/* roots_stable on two rays (o - c in f[0], f[1]; directions d0, d1) at
+ * once: in each lane its operations in its order, SSE2's double add,
+ * subtract, multiply, divide and square root rounding as the scalar ones
+ * do, copysign and negation by the sign bit, and its comparisons (ordered,
+ * false for NaN), so each lane's roots are roots_stable's bits.  found[k]
+ * 0 for a miss.  Without SSE2, roots_stable itself on each. */
+static void roots_stable2(const durer_vec3 f[2], const durer_vec3 *d0, const durer_vec3 *d1, double radius,
+                          double t0[2], double t1[2], int found[2])
+{
+#if defined(__SSE2__)
+    const __m128d sign = _mm_set1_pd(-0.0), zero = _mm_setzero_pd(), rr = _mm_set1_pd(radius * radius);
+    __m128d fx = _mm_set_pd(f[1].x, f[0].x), fy = _mm_set_pd(f[1].y, f[0].y), fz = _mm_set_pd(f[1].z, f[0].z);
+    __m128d dx = _mm_set_pd(d1->x, d0->x), dy = _mm_set_pd(d1->y, d0->y), dz = _mm_set_pd(d1->z, d0->z);
+    __m128d a = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
+    __m128d len = _mm_sqrt_pd(a);
+    __m128d b = _mm_add_pd(_mm_add_pd(_mm_mul_pd(fx, dx), _mm_mul_pd(fy, dy)), _mm_mul_pd(fz, dz));
+    __m128d inv = _mm_div_pd(_mm_set1_pd(1.0), len);
+    __m128d nx = _mm_mul_pd(dx, inv), ny = _mm_mul_pd(dy, inv), nz = _mm_mul_pd(dz, inv);
+    __m128d fdn = _mm_add_pd(_mm_add_pd(_mm_mul_pd(fx, nx), _mm_mul_pd(fy, ny)), _mm_mul_pd(fz, nz));
+    __m128d px = _mm_sub_pd(fx, _mm_mul_pd(nx, fdn)), py = _mm_sub_pd(fy, _mm_mul_pd(ny, fdn)),
+            pz = _mm_sub_pd(fz, _mm_mul_pd(nz, fdn));
+    __m128d delta = _mm_sub_pd(rr, _mm_add_pd(_mm_add_pd(_mm_mul_pd(px, px), _mm_mul_pd(py, py)), _mm_mul_pd(pz, pz)));
+    __m128d root = _mm_mul_pd(len, _mm_sqrt_pd(delta)); /* NaN in a lane that misses: not kept */
+    __m128d q = _mm_xor_pd(_mm_add_pd(b, _mm_or_pd(_mm_andnot_pd(sign, root), _mm_and_pd(sign, b))), sign);
+    __m128d c = _mm_sub_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(fx, fx), _mm_mul_pd(fy, fy)), _mm_mul_pd(fz, fz)), rr);
+    __m128d x = _mm_div_pd(c, q), y = _mm_div_pd(q, a), lt = _mm_cmplt_pd(x, y), touch = _mm_cmpeq_pd(q, zero);
+    /* x < y ? x : y and x < y ? y : x; q = 0 (the origin touches the sphere): both 0 */
+    __m128d lo = _mm_andnot_pd(touch, _mm_or_pd(_mm_and_pd(lt, x), _mm_andnot_pd(lt, y)));
+    __m128d hi = _mm_andnot_pd(touch, _mm_or_pd(_mm_and_pd(lt, y), _mm_andnot_pd(lt, x)));
+    int mask = _mm_movemask_pd(_mm_cmpge_pd(delta, zero)); /* !(delta >= 0), a NaN too, is a miss */
+    _mm_storeu_pd(t0, lo);
+    _mm_storeu_pd(t1, hi);
+    found[0] = mask & 1;
+    found[1] = mask >> 1 & 1;
+#else
+    found[0] = roots_stable(f[0], *d0, radius, &t0[0], &t1[0]);
+    found[1] = roots_stable(f[1], *d1, radius, &t0[1], &t1[1]);
+#endif
+}
+
 /* sphere_intersect on each ray of mask `rays` (ray i's hit in h[i], the
  * rays that hit in *hits), by its operations, so with its answers to the
- * bit; what rays share is computed once: o - c for rays of one origin, and
- * roots_ahead's values at the origin (tmin 0) for rays of one origin and
- * origin error (a perspective camera's).  Rays whose d sphere_roots would
+ * bit; the roots of two rays at once (roots_stable2), and what rays share
+ * computed once: o - c for rays of one origin, and roots_ahead's values at
+ * the origin (tmin 0) for rays of one origin and origin error (a
+ * perspective camera's).  Rays whose d sphere_roots would
  * scale go through sphere_intersect; 0 (nothing done) under float
  * precision, whose roots are sphere_float.c's. */
 int dr_sphere_bundle(const durer_scene *s, const dr_object *o, uint64_t rays, const dr_ray *r, const double *tmin,
@@ -242,41 +287,49 @@ int dr_sphere_bundle(const durer_scene *s, const dr_object *o, uint64_t rays, co
     int textbook = DR_METHOD(s->methods.sphere, DURER_SPHERE_STABLE) == DURER_SPHERE_TEXTBOOK;
     pow2_scale p2 = {0, 0, 1};
     ahead_point at;
-    durer_vec3 f, f_of, at_of, at_oerr; /* f is o - c of origin f_of; at is of at_of, at_oerr, tmin 0 */
-    int f_ready = 0, at_ready = 0;
+    durer_vec3 f[DR_BUNDLE_MAX], at_of, at_oerr; /* at is of origin at_of, error at_oerr, tmin 0 */
+    int ray[DR_BUNDLE_MAX], n = 0, j, at_ready = 0;
     if (DR_PRECISION(s->methods.precision) == DURER_PRECISION_FLOAT) return 0;
     *hits = 0;
-    while (rays) {
-        int i = dr_lowest_bit64(rays), ahead;
-        const dr_ray *ri = &r[i];
-        double m = dr_max_abs3(ri->d), t0, t1;
-        uint64_t bit = (uint64_t)1 << i;
+    while (rays) { /* o - c of each ray whose d sphere_roots would not scale */
+        int i = dr_lowest_bit64(rays);
+        double m = dr_max_abs3(r[i].d);
         rays &= rays - 1;
-        if (m < 0x1p-500 || m > 0x1p500) { /* sphere_roots scales d */
-            if (sphere_intersect(s, o, ri, tmin[i], tmax[i], &h[i])) *hits |= bit;
+        if (m < 0x1p-500 || m > 0x1p500) {
+            if (sphere_intersect(s, o, &r[i], tmin[i], tmax[i], &h[i])) *hits |= (uint64_t)1 << i;
             continue;
         }
-        if (!f_ready || !same_bits(&ri->o, &f_of)) {
-            f = dr_sub(ri->o, sp->c);
-            f_of = ri->o;
-            f_ready = 1;
-        }
-        if (!(textbook ? roots_textbook(f, ri->d, sp->r, &t0, &t1) : roots_stable(f, ri->d, sp->r, &t0, &t1)))
-            continue;
-        if (!(tmin[i] > -INFINITY)) {
-            ahead = 2;
-        } else if (tmin[i] != 0) {
-            ahead = roots_ahead(sp, ri, tmin[i]);
-        } else {
-            if (!at_ready || !same_bits(&ri->o, &at_of) || !same_bits(&ri->oerr, &at_oerr)) {
-                ahead_at(sp, ri, 0, &at);
-                at_of = ri->o;
-                at_oerr = ri->oerr;
-                at_ready = 1;
+        f[n] = n > 0 && same_bits(&r[i].o, &r[ray[n - 1]].o) ? f[n - 1] : dr_sub(r[i].o, sp->c);
+        ray[n++] = i;
+    }
+    for (j = 0; j < n; j += 2) {
+        double t0[2], t1[2];
+        int found[2], k, pair = j + 1 < n && !textbook;
+        if (pair)
+            roots_stable2(&f[j], &r[ray[j]].d, &r[ray[j + 1]].d, sp->r, t0, t1, found);
+        else
+            for (k = 0; k < 2 && j + k < n; k++)
+                found[k] = textbook ? roots_textbook(f[j + k], r[ray[j + k]].d, sp->r, &t0[k], &t1[k])
+                                    : roots_stable(f[j + k], r[ray[j + k]].d, sp->r, &t0[k], &t1[k]);
+        for (k = 0; k < 2 && j + k < n; k++) {
+            int i = ray[j + k], ahead;
+            const dr_ray *ri = &r[i];
+            if (!found[k]) continue;
+            if (!(tmin[i] > -INFINITY)) {
+                ahead = 2;
+            } else if (tmin[i] != 0) {
+                ahead = roots_ahead(sp, ri, tmin[i]);
+            } else {
+                if (!at_ready || !same_bits(&ri->o, &at_of) || !same_bits(&ri->oerr, &at_oerr)) {
+                    ahead_at(sp, ri, 0, &at);
+                    at_of = ri->o;
+                    at_oerr = ri->oerr;
+                    at_ready = 1;
+                }
+                ahead = ahead_of(&at, unit_pow2_shared(ri->d, &p2));
             }
-            ahead = ahead_of(&at, unit_pow2_shared(ri->d, &p2));
+            if (sphere_hit(sp, ri, tmin[i], tmax[i], t0[k], t1[k], ahead, &h[i])) *hits |= (uint64_t)1 << i;
         }
-        if (sphere_hit(sp, ri, tmin[i], tmax[i], t0, t1, ahead, &h[i])) *hits |= bit;
     }
     return 1;
 }
