@@ -4,12 +4,11 @@
  *            (diffuse (N.L) + specular max(R.V, 0)^exponent) * light,
  * with N the geometric normal turned toward the viewer, R = 2(N.L)N - L and
  * V = -unit ray direction.  Lights behind the surface add nothing. */
+#include "cast.h" /* dr_same_bits3 */
 #include "matrix.h"
 #include "scene.h"
 #include "shade.h"
 #include "vec.h"
-
-#include <string.h>
 
 static const durer_material default_material = {{1, 1, 1}, {0, 0, 0}, 0, 1};
 
@@ -123,7 +122,7 @@ void dr_shade_bundle(const durer_scene *s, const durer_ray *rays, const durer_hi
             cached = id == DURER_DEFAULT_MATERIAL || id >= s->material_count ||
                      s->materials[id].kind != DURER_MATERIAL_CHECKER;
         }
-        if (last < 0 || memcmp(&rays[i].direction, &rays[last].direction, sizeof rays[i].direction) != 0)
+        if (last < 0 || !dr_same_bits3(rays[i].direction, rays[last].direction))
             u.v = view_of(&rays[i]);
         last = i;
         out[i] = shade_lights(s, h, &u, shadows);

@@ -12,8 +12,6 @@
 #include "accel/slab.h"
 #include "shapes/shape.h"
 
-#include <string.h>
-
 /* Bounds, per axis, of a bundle's slab values (dr_slab_ray_setup) over
  * its rays: the near- and far-plane origins o +- slack and 1/d.  They are
  * made from the rays' own o, slack and 1/d with the set-up's operations,
@@ -70,7 +68,7 @@ static void slab_bundle_setup(slab_bundle *b, const dr_ray *r, int n, double mag
     }
     for (i = 0; i < n; i++) {
         const dr_ray *ri = &r[i];
-        if (i == 0 || memcmp(&ri->o, &r[i - 1].o, sizeof ri->o) != 0) {
+        if (i == 0 || !dr_same_bits3(ri->o, r[i - 1].o)) {
             double sl = slab_slack(ri, magnitude);
             s_lo = min2(s_lo, sl);
             s_hi = max2(s_hi, sl);

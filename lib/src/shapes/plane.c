@@ -8,8 +8,7 @@
 #include "shapes/shape.h"
 #include "vec.h"
 #include "accel/bvh/bvh.h" /* dr_lowest_bit64 */
-
-#include <string.h>
+#include "cast.h"            /* dr_same_bits3 */
 
 durer_status dr_plane_make(durer_scene *s, dr_object *o, durer_vec3 n, double offset)
 {
@@ -85,8 +84,6 @@ static int plane_intersect(const durer_scene *s, const dr_object *o, const dr_ra
 }
 
 #if DURER_FEATURE_RENDER
-static int same_bits(const durer_vec3 *a, const durer_vec3 *b) { return memcmp(a, b, sizeof *a) == 0; }
-
 /* plane_intersect on each ray of mask `rays` (ray i's hit in h[i], the
  * rays that hit in *hits), by its operations, so with its answers to the
  * bit; d - n.o and its error bound are computed once for rays of one
@@ -106,7 +103,7 @@ int dr_plane_bundle(const durer_scene *s, const dr_object *o, uint64_t rays, con
         double denom = dr_dot(p->n, ri->d), t;
         rays &= rays - 1;
         if (denom == 0) continue; /* parallel, even when lying in the plane */
-        if (!ready || !same_bits(&ri->o, &of) || !same_bits(&ri->oerr, &oerr)) {
+        if (!ready || !dr_same_bits3(ri->o, of) || !dr_same_bits3(ri->oerr, oerr)) {
             num = p->d - dr_dot(p->n, ri->o);
             enum_ = numerator_error(an, p->d, ri);
             of = ri->o;

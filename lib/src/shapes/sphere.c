@@ -5,9 +5,8 @@
 #include "error_bound.h"
 #include "shapes/float_kernels.h"
 #include "accel/bvh/bvh.h" /* dr_lowest_bit64 */
-#include "cast.h"            /* DR_BUNDLE_MAX */
+#include "cast.h"            /* DR_BUNDLE_MAX, dr_same_bits3 */
 
-#include <string.h>
 #if defined(__SSE2__) && DURER_FEATURE_RENDER
 #include <emmintrin.h>
 #endif
@@ -230,8 +229,6 @@ static durer_vec3 unit_pow2_shared(durer_vec3 d, pow2_scale *p)
     return dr_v3(d.x * p->scale, d.y * p->scale, d.z * p->scale);
 }
 
-static int same_bits(const durer_vec3 *a, const durer_vec3 *b) { return memcmp(a, b, sizeof *a) == 0; }
-
 /* roots_stable on two rays (o - c in f[0], f[1]; directions d0, d1) at
  * once: in each lane its operations in its order, SSE2's double add,
  * subtract, multiply, divide and square root rounding as the scalar ones
@@ -299,7 +296,7 @@ int dr_sphere_bundle(const durer_scene *s, const dr_object *o, uint64_t rays, co
             if (sphere_intersect(s, o, &r[i], tmin[i], tmax[i], &h[i])) *hits |= (uint64_t)1 << i;
             continue;
         }
-        f[n] = n > 0 && same_bits(&r[i].o, &r[ray[n - 1]].o) ? f[n - 1] : dr_sub(r[i].o, sp->c);
+        f[n] = n > 0 && dr_same_bits3(r[i].o, r[ray[n - 1]].o) ? f[n - 1] : dr_sub(r[i].o, sp->c);
         ray[n++] = i;
     }
     for (j = 0; j < n; j += 2) {
@@ -320,7 +317,7 @@ int dr_sphere_bundle(const durer_scene *s, const dr_object *o, uint64_t rays, co
             } else if (tmin[i] != 0) {
                 ahead = roots_ahead(sp, ri, tmin[i]);
             } else {
-                if (!at_ready || !same_bits(&ri->o, &at_of) || !same_bits(&ri->oerr, &at_oerr)) {
+                if (!at_ready || !dr_same_bits3(ri->o, at_of) || !dr_same_bits3(ri->oerr, at_oerr)) {
                     ahead_at(sp, ri, 0, &at);
                     at_of = ri->o;
                     at_oerr = ri->oerr;
