@@ -250,6 +250,204 @@ static void test_setup_reuse_keeps_zero_signs(void **state)
     assert_true(b.inv_d.x == 1 / 0.6 && b.inv_d.y == INFINITY);
 }
 
+/* n spheres side by side (touching and overlapping: ties and near misses
+ * between members), a plane, a box, a triangle and an instance of a group
+ * of a sphere and a mesh: n + 5 members at the root. */
+static void few_members(durer_scene *s, int n)
+{
+    static const uint32_t tri[] = {0, 1, 2, 0, 2, 3};
+    durer_vec3 quad[4];
+    double m[16];
+    uint32_t g;
+    int k;
+    for (k = 0; k < n; k++)
+        assert_int_equal(durer_scene_add_sphere(s, DURER_ROOT_GROUP, tv3(-8 + 1.6 * k, 0.4 * (k % 3), 2), 0.8 + 0.1 * (k % 2),
+                                                DURER_DEFAULT_MATERIAL, NULL),
+                         DURER_OK);
+    assert_int_equal(durer_scene_add_plane(s, DURER_ROOT_GROUP, tv3(0, 1, 0.2), -3, DURER_DEFAULT_MATERIAL, NULL), DURER_OK);
+    assert_int_equal(durer_scene_add_box(s, DURER_ROOT_GROUP, tv3(-2, 2, -1), tv3(1, 4, 1), DURER_DEFAULT_MATERIAL, NULL),
+                     DURER_OK);
+    assert_int_equal(durer_scene_add_triangle(s, DURER_ROOT_GROUP, tv3(3, -2, 0), tv3(7, -2, 0), tv3(5, 3, 1),
+                                              DURER_DEFAULT_MATERIAL, NULL),
+                     DURER_OK);
+    quad[0] = tv3(-1, -1, 0);
+    quad[1] = tv3(1, -1, 0);
+    quad[2] = tv3(1, 1, 0.3);
+    quad[3] = tv3(-1, 1, 0.3);
+    assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
+    assert_int_equal(durer_scene_add_mesh(s, g, quad, 4, tri, 2, DURER_DEFAULT_MATERIAL, NULL), DURER_OK);
+    assert_int_equal(durer_scene_add_sphere(s, g, tv3(0, 0, 0.5), 0.4, DURER_DEFAULT_MATERIAL, NULL), DURER_OK);
+    tidentity(m);
+    m[0] = 2.5;
+    m[1] = 0.4;
+    m[3] = -5;
+    m[7] = 5;
+    m[5] = 1.5;
+    assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, NULL), DURER_OK);
+}
+
+/* A root of few members under a structure (a BVH, a grid, the automatic
+ * rule's choice over nine; and the world-space copies' root) is looped
+ * over by bundles as if it had none (dr_none_bundle_takes): every
+ * structure answers as the loop does. */
+static void test_structured_root_of_few_matches(void **state)
+{
+    static const int accels[] = {DURER_ACCEL_BVH, DURER_ACCEL_GRID, DURER_ACCEL_AUTO};
+    int a, n;
+    (void)state;
+    for (a = 0; a < 6; a++)
+        for (n = 4; n <= 11; n += 7) {
+            durer_scene *s = durer_scene_create();
+            durer_camera c;
+            assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, accels[a % 3]), DURER_OK);
+            if (a >= 3) /* the world-space copies' root */
+                assert_int_equal(durer_scene_set_option(s, DURER_OPTION_TRANSFORM_METHOD, DURER_TRANSFORM_WORLD_SPACE),
+                                 DURER_OK);
+            few_members(s, n);
+            assert_int_equal(durer_scene_commit(s), DURER_OK);
+            assert_true(dr_none_bundle_takes(dr_world_root(s)));
+            assert_true(accels[a % 3] == DURER_ACCEL_AUTO ||
+                        durer_scene_group_accel(s, DURER_ROOT_GROUP) == accels[a % 3]);
+            c = look(DURER_CAMERA_PERSPECTIVE, tv3(0.3, 0.2, 30), tv3(0, 0, -1), tv3(0, 1, 0));
+            c.fov_degrees = 45;
+            assert_true(render_matches_cast(s, &c, 61, 53, NAN, INFINITY) > 300);
+            c = look(DURER_CAMERA_ORTHOGRAPHIC, tv3(0, 0, 20), tv3(0.1, -0.2, -1), tv3(0, 1, 0));
+            c.size = 24;
+            assert_true(render_matches_cast(s, &c, 50, 50, NAN, INFINITY) > 300);
+            durer_scene_free(s);
+        }
+}
+
+/* The sphere's bundle kernel (dr_sphere_bundle) against its one-ray
+ * kernel, ray by ray, on rays it shares work between: runs of rays from one
+ * origin on the sphere (inward, outward, near tangent; tmin 0, where
+ * roots_ahead decides which roots lie ahead), the same origin with another
+ * origin error, tmin just short of the exit and -inf, directions of any binade and ones
+ * sphere_roots scales (2^+-600); the stable roots two rays at a time
+ * (roots_stable2) and alone, and the textbook's. */
+static void test_sphere_bundle_matches_kernel(void **state)
+{
+    static const double radius[3] = {1, 1e-2, 30};
+    static const durer_vec3 centre[3] = {{0, 0, 0}, {1e3, 2, 3}, {-5, 40, 1}};
+    int k, taken = 0, near = 0;
+    (void)state;
+    for (k = 0; k < 6; k++) { /* three spheres, by the stable roots and the textbook's */
+        durer_scene *s = durer_scene_create();
+        uint32_t id;
+        dr_ray r[DR_BUNDLE_MAX];
+        dr_hit h[DR_BUNDLE_MAX];
+        double tmin[DR_BUNDLE_MAX], tmax[DR_BUNDLE_MAX];
+        uint64_t hits, all = ~(uint64_t)0 >> (k % 2); /* 63 rays: one goes without a pair */
+        int i;
+        if (k >= 3)
+            assert_int_equal(durer_scene_set_option(s, DURER_OPTION_SPHERE_METHOD, DURER_SPHERE_TEXTBOOK), DURER_OK);
+        assert_int_equal(durer_scene_add_sphere(s, DURER_ROOT_GROUP, centre[k % 3], radius[k % 3], DURER_DEFAULT_MATERIAL, &id),
+                         DURER_OK);
+        assert_int_equal(durer_scene_commit(s), DURER_OK);
+        for (i = 0; i < DR_BUNDLE_MAX; i++) {
+            int o = i / 8, j = i % 8; /* eight origins, eight rays from each */
+            double a = 0.7 * o + 0.3, b = 1.1 * o - 2;
+            durer_vec3 u = tv3(cos(a) * cos(b), sin(a) * cos(b), sin(b)), v = tv3(-sin(a), cos(a), 0), d;
+            durer_vec3 p = tv3(centre[k % 3].x + radius[k % 3] * u.x, centre[k % 3].y + radius[k % 3] * u.y, centre[k % 3].z + radius[k % 3] * u.z);
+            double lean = j < 3 || j == 5 ? -1 : j < 6 ? 1 : 1e-9 * (j == 6 ? 1 : -1); /* in, out, near tangent */
+            d = tv3(v.x + lean * u.x + 0.1 * j, v.y + lean * u.y, v.z + lean * u.z - 0.05 * j);
+            d = tv3(d.x * ldexp(1, (i * 7) % 9 - 4), d.y * ldexp(1, (i * 7) % 9 - 4), d.z * ldexp(1, (i * 7) % 9 - 4));
+            if (i == 13 || i == 42) d = tv3(ldexp(d.x, 600), ldexp(d.y, 600), ldexp(d.z, 600));
+            if (i == 14 || i == 43) d = tv3(ldexp(d.x, -600), ldexp(d.y, -600), ldexp(d.z, -600));
+            dr_ray_setup(&r[i], p, d);
+            if (j % 2) r[i].oerr = tv3(radius[k % 3] * 1e-9, radius[k % 3] * 3e-9, 0); /* one origin, another error */
+            tmin[i] = j == 7 ? -INFINITY : 0;
+            tmax[i] = INFINITY;
+            memset(&h[i], 0, sizeof h[i]);
+            if (j == 5) { /* tmin just short of the exit: roots_ahead decides there */
+                dr_hit exit;
+                assert_true(dr_shape_ops_of(DURER_OBJECT_SPHERE)->intersect(s, &s->objects[id], &r[i], 0, INFINITY, &exit));
+                tmin[i] = exit.t * (1 - 0x1p-50);
+            }
+        }
+        assert_int_equal(dr_sphere_bundle(s, &s->objects[id], all, r, tmin, tmax, h, &hits), 1);
+        for (i = 0; i < DR_BUNDLE_MAX - (k % 2); i++) {
+            dr_hit want;
+            int got = (int)(hits >> i & 1);
+            memset(&want, 0, sizeof want);
+            assert_int_equal(got, s->objects[id].type == DURER_OBJECT_SPHERE &&
+                                      dr_shape_ops_of(DURER_OBJECT_SPHERE)->intersect(s, &s->objects[id], &r[i], tmin[i],
+                                                                                      tmax[i], &want));
+            if (!got) continue;
+            taken++;
+            near += want.t < 1e-6 * radius[k % 3] * radius[k % 3];
+            assert_memory_equal(&h[i].t, &want.t, sizeof want.t);
+            assert_memory_equal(&h[i].n, &want.n, sizeof want.n);
+            assert_true(h[i].u == 0 && h[i].v == 0 && h[i].prim == 0);
+        }
+        durer_scene_free(s);
+    }
+    assert_true(taken > 60 && near > 0); /* hits at the origin's own sphere too */
+}
+
+/* The plane's bundle kernel (dr_plane_bundle) against its one-ray kernel:
+ * runs of rays from one origin (on the plane, above it, below it), the same
+ * origin with another origin error, tmin 0, just short of the hit and
+ * -inf, rays along the plane (n.d = 0) and nearly so. */
+static void test_plane_bundle_matches_kernel(void **state)
+{
+    static const durer_vec3 normal[2] = {{0, 1, 0}, {0.3, -0.8, 0.5}};
+    static const double offset[2] = {-0.5, 40};
+    int k, taken = 0, near = 0;
+    (void)state;
+    for (k = 0; k < 2; k++) {
+        durer_scene *s = durer_scene_create();
+        uint32_t id;
+        dr_ray r[DR_BUNDLE_MAX];
+        dr_hit h[DR_BUNDLE_MAX];
+        double tmin[DR_BUNDLE_MAX], tmax[DR_BUNDLE_MAX];
+        uint64_t hits;
+        const dr_plane *pl;
+        int i;
+        assert_int_equal(durer_scene_add_plane(s, DURER_ROOT_GROUP, normal[k], offset[k], DURER_DEFAULT_MATERIAL, &id),
+                         DURER_OK);
+        assert_int_equal(durer_scene_commit(s), DURER_OK);
+        pl = &s->objects[id].u.plane;
+        for (i = 0; i < DR_BUNDLE_MAX; i++) {
+            int o = i / 8, j = i % 8; /* eight origins, eight rays from each */
+            double side = o % 3 == 0 ? 0 : o % 3 == 1 ? 2.5 : -1.5; /* on, above, below */
+            durer_vec3 q = tv3(0.7 * o - 2, 0.3 * o, 1.1 * o - 4), p, d;
+            double dist = dr_dot(pl->n, q) - pl->d;
+            p = tv3(q.x + (side - dist) * pl->n.x, q.y + (side - dist) * pl->n.y, q.z + (side - dist) * pl->n.z);
+            d = tv3(0.4 * j - 1.3, 0.2, 0.9 - 0.1 * o);
+            d = dr_sub(d, dr_scale(pl->n, dr_dot(d, pl->n))); /* along the plane, */
+            if (j != 6) d = dr_add(d, dr_scale(pl->n, j == 7 ? 1e-12 : j % 2 ? -0.7 : 0.6)); /* or across it */
+            if (j == 6 && k == 0) d.y = 0; /* exactly along it */
+            dr_ray_setup(&r[i], p, d);
+            if (j % 2) r[i].oerr = tv3(1e-9, 3e-9, 2e-9); /* one origin, another error */
+            tmin[i] = j == 4 ? -INFINITY : 0;
+            tmax[i] = INFINITY;
+            memset(&h[i], 0, sizeof h[i]);
+            if (j == 5 && side != 0) { /* tmin just short of the hit: the error bound decides */
+                dr_hit first;
+                if (dr_shape_ops_of(DURER_OBJECT_PLANE)->intersect(s, &s->objects[id], &r[i], 0, INFINITY, &first))
+                    tmin[i] = first.t * (1 - 0x1p-48);
+            }
+        }
+        assert_int_equal(dr_plane_bundle(s, &s->objects[id], ~(uint64_t)0, r, tmin, tmax, h, &hits), 1);
+        for (i = 0; i < DR_BUNDLE_MAX; i++) {
+            dr_hit want;
+            int got = (int)(hits >> i & 1);
+            memset(&want, 0, sizeof want);
+            assert_int_equal(got, dr_shape_ops_of(DURER_OBJECT_PLANE)->intersect(s, &s->objects[id], &r[i], tmin[i],
+                                                                                  tmax[i], &want));
+            near += !got && tmin[i] > 0;
+            if (!got) continue;
+            taken++;
+            assert_memory_equal(&h[i].t, &want.t, sizeof want.t);
+            assert_memory_equal(&h[i].n, &want.n, sizeof want.n);
+            assert_true(h[i].u == 0 && h[i].v == 0 && h[i].prim == 0);
+        }
+        durer_scene_free(s);
+    }
+    assert_true(taken > 30 && near > 0); /* and hits refused just beyond tmin */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -260,6 +458,9 @@ int main(void)
         cmocka_unit_test(test_setup_reuse_keeps_zero_signs),
         cmocka_unit_test(test_mesh_bundle_sets_every_id),
         cmocka_unit_test(test_meshes_in_unstructured_root_match),
+        cmocka_unit_test(test_structured_root_of_few_matches),
+        cmocka_unit_test(test_sphere_bundle_matches_kernel),
+        cmocka_unit_test(test_plane_bundle_matches_kernel),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -10,7 +10,7 @@
 #include "cast.h"
 #include "scene.h"
 #include "accel/slab.h"
-
+#include "shapes/shape.h"
 
 /* Bounds, per axis, of a bundle's slab values (dr_slab_ray_setup) over
  * its rays: the near- and far-plane origins o +- slack and 1/d.  They are
@@ -54,6 +54,10 @@ static int slab_bundle_axis_usable(const slab_bundle *b, const dr_ray *r, int n,
     return 1;
 }
 
+/* A camera's rays share their origin (a perspective one's) or their
+ * direction (an orthographic one's): a ray's origin, compared by bits with
+ * the previous ray's, joins the bounds only when it differs (the same
+ * bounds: each min and max of a value already taken is that value). */
 static void slab_bundle_setup(slab_bundle *b, const dr_ray *r, int n, double magnitude)
 {
     double s_lo = INFINITY, s_hi = -INFINITY, o_lo[3], o_hi[3];
@@ -63,16 +67,24 @@ static void slab_bundle_setup(slab_bundle *b, const dr_ray *r, int n, double mag
         o_hi[k] = b->inv_hi[k] = -INFINITY;
     }
     for (i = 0; i < n; i++) {
-        const double o[3] = {r[i].o.x, r[i].o.y, r[i].o.z}, inv[3] = {r[i].inv_d.x, r[i].inv_d.y, r[i].inv_d.z};
-        double sl = slab_slack(&r[i], magnitude);
-        s_lo = min2(s_lo, sl);
-        s_hi = max2(s_hi, sl);
-        for (k = 0; k < 3; k++) {
-            o_lo[k] = min2(o_lo[k], o[k]);
-            o_hi[k] = max2(o_hi[k], o[k]);
-            b->inv_lo[k] = min2(b->inv_lo[k], inv[k]);
-            b->inv_hi[k] = max2(b->inv_hi[k], inv[k]);
+        const dr_ray *ri = &r[i];
+        if (i == 0 || !dr_same_bits3(ri->o, r[i - 1].o)) {
+            double sl = slab_slack(ri, magnitude);
+            s_lo = min2(s_lo, sl);
+            s_hi = max2(s_hi, sl);
+            o_lo[0] = min2(o_lo[0], ri->o.x);
+            o_lo[1] = min2(o_lo[1], ri->o.y);
+            o_lo[2] = min2(o_lo[2], ri->o.z);
+            o_hi[0] = max2(o_hi[0], ri->o.x);
+            o_hi[1] = max2(o_hi[1], ri->o.y);
+            o_hi[2] = max2(o_hi[2], ri->o.z);
         }
+        b->inv_lo[0] = min2(b->inv_lo[0], ri->inv_d.x);
+        b->inv_lo[1] = min2(b->inv_lo[1], ri->inv_d.y);
+        b->inv_lo[2] = min2(b->inv_lo[2], ri->inv_d.z);
+        b->inv_hi[0] = max2(b->inv_hi[0], ri->inv_d.x);
+        b->inv_hi[1] = max2(b->inv_hi[1], ri->inv_d.y);
+        b->inv_hi[2] = max2(b->inv_hi[2], ri->inv_d.z);
     }
     b->usable = 1;
     for (k = 0; k < 3; k++) {
@@ -96,59 +108,85 @@ static void slab_bundle_setup(slab_bundle *b, const dr_ray *r, int n, double mag
 }
 
 /* The least and the greatest of x y over x in [x0, x1], y in [y0, y1],
- * each product rounded; NaN when a product is. */
-static double least_product(double x0, double x1, double y0, double y1)
+ * each product rounded (the four products once); both NaN when a product
+ * is. */
+static void product_range(double x0, double x1, double y0, double y1, double *least, double *greatest)
 {
     double a = x0 * y0, b = x0 * y1, c = x1 * y0, d = x1 * y1;
-    if (isnan(a + b + c + d)) return NAN;
-    return min2(min2(a, b), min2(c, d));
-}
-static double greatest_product(double x0, double x1, double y0, double y1)
-{
-    double a = x0 * y0, b = x0 * y1, c = x1 * y0, d = x1 * y1;
-    if (isnan(a + b + c + d)) return NAN;
-    return max2(max2(a, b), max2(c, d));
+    if (isnan(a + b + c + d)) {
+        *least = *greatest = NAN;
+        return;
+    }
+    *least = min2(min2(a, b), min2(c, d));
+    *greatest = max2(max2(a, b), max2(c, d));
 }
 
-/* The bundle's window on the box within [lo, hi]: `inner` 0, bounds that
+/* The bundle's two windows on the box, from the same products: the outer
+ * one within [lo, hi] (their least tmin and greatest tmax), bounds that
  * hold every ray's own window (the least near value, the greatest far
- * value; a NaN product is no constraint); `inner` 1, a window within every
- * ray's (the greatest near value, the least far value; NaN: unknown, 0).
- * 1 when the window is not empty. */
-static int slab_bundle_window(const slab_bundle *b, const durer_box *box, double lo, double hi, int inner)
+ * value; a NaN product is no constraint); the inner one within [in_lo,
+ * in_hi] (their greatest tmin and least tmax), a window within every
+ * ray's (the greatest near value, the least far value; NaN: unknown).
+ * 0 when the outer one is empty: every ray's own test (dr_slab_meets)
+ * would cull the box.  2 when the inner one is not: no ray's own test
+ * would cull it (a wrong 2 would cost kernel calls, not answers: the box
+ * test only ever culls what the kernels would not hit).  Else 1. */
+static int slab_bundle_meets(const slab_bundle *b, const durer_box *box, double lo, double hi, double in_lo,
+                             double in_hi)
 {
     const double *v = (const double *)(const void *)box;
+    double near_hi[3], far_lo[3];
     int k;
     for (k = 0; k < 3; k++) {
         double x0 = v[b->near[k]] - b->on_hi[k], x1 = v[b->near[k]] - b->on_lo[k];
         double y0 = v[b->far[k]] - b->of_hi[k], y1 = v[b->far[k]] - b->of_lo[k];
-        double a = inner ? greatest_product(x0, x1, b->inv_lo[k], b->inv_hi[k])
-                         : least_product(x0, x1, b->inv_lo[k], b->inv_hi[k]);
-        double c = inner ? least_product(y0, y1, b->inv_lo[k], b->inv_hi[k])
-                         : greatest_product(y0, y1, b->inv_lo[k], b->inv_hi[k]);
-        if (inner && (isnan(a) || isnan(c))) return 0;
-        if (!isnan(a)) lo = max2(lo, a - DR_SLAB_TINY);
-        if (!isnan(c)) hi = min2(hi, c + DR_SLAB_TINY);
+        double near_lo, far_hi;
+        product_range(x0, x1, b->inv_lo[k], b->inv_hi[k], &near_lo, &near_hi[k]);
+        product_range(y0, y1, b->inv_lo[k], b->inv_hi[k], &far_lo[k], &far_hi);
+        if (!isnan(near_lo)) lo = max2(lo, near_lo - DR_SLAB_TINY);
+        if (!isnan(far_hi)) hi = min2(hi, far_hi + DR_SLAB_TINY);
+        if (!(lo <= hi)) return 0; /* lo only grows, hi only shrinks */
     }
-    return lo <= hi;
+    for (k = 0; k < 3; k++) {
+        if (isnan(near_hi[k]) || isnan(far_lo[k])) return 1;
+        in_lo = max2(in_lo, near_hi[k] - DR_SLAB_TINY);
+        in_hi = min2(in_hi, far_lo[k] + DR_SLAB_TINY);
+    }
+    return in_lo <= in_hi ? 2 : 1;
 }
 
-/* 1 when every ray of the bundle surely misses the box within its own
- * [tmin, tmax] (within [lo, hi], their least and greatest). */
-static int slab_bundle_misses(const slab_bundle *b, const durer_box *box, double lo, double hi)
+/* The shapes with a kernel over a bundle's rays (shape.h), each under its
+ * feature. */
+static dr_bundle_kernel bundle_kernel(durer_object_type type)
 {
-    return !slab_bundle_window(b, box, lo, hi, 0);
+#if DURER_FEATURE_SPHERE
+    if (type == DURER_OBJECT_SPHERE) return dr_sphere_bundle;
+#endif
+#if DURER_FEATURE_PLANE
+    if (type == DURER_OBJECT_PLANE) return dr_plane_bundle;
+#endif
+    (void)type;
+    return NULL;
 }
 
-/* 1 when every ray of the bundle surely meets the box within its own
- * [tmin, tmax] (within [lo, hi], their greatest tmin and least tmax): the
- * upper bounds of the near values and the lower bounds of the far values
- * leave it non-empty, so no ray's own test would cull the box.  (A test
- * that said so wrongly would cost kernel calls, not answers: the box test
- * only ever culls what the kernels would not hit.) */
-static int slab_bundle_meets_all(const slab_bundle *b, const durer_box *box, double lo, double hi)
+/* An object member's rays in one call of its shape's bundle kernel, each
+ * hit taken as none_intersect takes it (dr_object_intersect's ids; later
+ * members strictly closer); 0 for a member without one, or when the kernel
+ * declines. */
+static int kernel_bundle(const durer_scene *s, const durer_member *m, uint64_t rays, const dr_ray *r,
+                         const double *tmin, double *tmax, dr_hit *h, int *found)
 {
-    return slab_bundle_window(b, box, lo, hi, 1);
+    dr_bundle_kernel kernel = m->kind == DURER_MEMBER_OBJECT ? bundle_kernel(s->objects[m->id].type) : NULL;
+    uint64_t hits;
+    if (!kernel || !kernel(s, &s->objects[m->id], rays, r, tmin, tmax, h, &hits)) return 0;
+    while (hits) {
+        int i = dr_lowest_bit64(hits);
+        hits &= hits - 1;
+        dr_object_hit_ids(s, m->id, &h[i]);
+        tmax[i] = h[i].t;
+        found[i] = 1;
+    }
+    return 1;
 }
 
 /* Instances within instances that a bundle follows into; deeper ones go
@@ -197,7 +235,7 @@ static void instance_bundle(const durer_scene *s, const durer_member *m, const d
         ray[k] = last = i;
         k++;
     }
-    if (k > 1 && in->child != DURER_ROOT_GROUP && s->groups[in->child].accel_kind == DURER_ACCEL_NONE)
+    if (k > 1 && in->child != DURER_ROOT_GROUP && dr_none_bundle_takes(&s->groups[in->child]))
         none_bundle(s, &s->groups[in->child], k, local, lmin, lmax, tmp, lfound, depth + 1);
     else
         for (j = 0; j < k; j++) lfound[j] = dr_group_intersect(s, in->child, &local[j], lmin[j], lmax[j], &tmp[j], 0);
@@ -214,8 +252,8 @@ static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr
     dr_slab_ray sr[DR_BUNDLE_MAX];
     slab_bundle b;
     size_t k;
-    double lo = INFINITY, hi = -INFINITY, tmin_hi = -INFINITY, tmax_lo;
-    int i, ready = 0, bounded = 0;
+    double lo = INFINITY, hi = -INFINITY, tmin_hi = -INFINITY, tmax_lo = INFINITY;
+    int i, ready = 0, bounded = 0, stale = 1; /* stale: hi and tmax_lo may be out of date */
     /* bundles through instances: not under option 2, whose child t is scaled */
     int into_instances =
         depth < BUNDLE_DEPTH &&
@@ -232,24 +270,34 @@ static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr
         if (boxed) {
             if (!bounded) slab_bundle_setup(&b, r, n, g->magnitude);
             bounded = 1;
-            for (hi = -INFINITY, tmax_lo = INFINITY, i = 0; i < n; i++) {
-                hi = max2(hi, tmax[i]);
-                tmax_lo = min2(tmax_lo, tmax[i]);
+            if (stale) /* only a member some ray tested can have moved a tmax */
+                for (hi = -INFINITY, tmax_lo = INFINITY, i = 0; i < n; i++) {
+                    hi = max2(hi, tmax[i]);
+                    tmax_lo = min2(tmax_lo, tmax[i]);
+                }
+            stale = 0;
+            if (b.usable) {
+                int meets = slab_bundle_meets(&b, &g->member_bounds[k], lo, hi, tmin_hi, tmax_lo);
+                if (!meets) continue;
+                all = meets == 2;
             }
-            if (b.usable && slab_bundle_misses(&b, &g->member_bounds[k], lo, hi)) continue;
-            all = b.usable && slab_bundle_meets_all(&b, &g->member_bounds[k], tmin_hi, tmax_lo);
             if (!all && !ready)
                 for (i = 0; i < n; i++) dr_slab_ray_setup(&sr[i], &r[i], g->magnitude);
             ready |= !all;
         }
-        for (i = 0; i < n; i++) /* none_intersect's steps, ray by ray */
-            if (all || dr_slab_meets(&sr[i], &g->member_bounds[k], tmin[i], tmax[i])) rays |= (uint64_t)1 << i;
+        if (all)
+            rays = n == 64 ? ~(uint64_t)0 : ((uint64_t)1 << n) - 1;
+        else
+            for (i = 0; i < n; i++) /* none_intersect's steps, ray by ray */
+                if (dr_slab_meets(&sr[i], &g->member_bounds[k], tmin[i], tmax[i])) rays |= (uint64_t)1 << i;
+        stale |= rays != 0;
         if (m->kind == DURER_MEMBER_INSTANCE && into_instances) {
             instance_bundle(s, m, r, tmin, tmax, h, found, rays, depth);
             continue;
         }
         if (m->kind == DURER_MEMBER_OBJECT && !boxed && dr_mesh_bundle(s, m->id, rays, r, tmin, tmax, h, found))
             continue; /* a mesh with a BVH: one walk for the bundle */
+        if (rays && kernel_bundle(s, m, rays, r, tmin, tmax, h, found)) continue;
         while (rays) {
             dr_hit tmp;
             i = dr_lowest_bit64(rays);
@@ -259,6 +307,15 @@ static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr
         }
     }
 }
+
+/* A group of at most this many members is looped over by a bundle whatever
+ * its structure: every structure answers as the loop does, to the bit
+ * (docs/performance.md, "Agreement with brute force, and ties"), and the
+ * loop, culling a member once per bundle, costs less than a walk per ray
+ * over so few (the course's nine spheres of scene3_09 under a BVH). */
+#define BUNDLE_LOOP_MAX 16
+
+int dr_none_bundle_takes(const dr_group *g) { return g->accel_kind == DURER_ACCEL_NONE || g->count <= BUNDLE_LOOP_MAX; }
 
 void dr_none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray *r, const double *tmin, double *tmax,
                     dr_hit *h, int *found)
