@@ -27,6 +27,10 @@ static void bvh_walk(const void *index, const dr_ray *r, double tmin, double mag
     dr_bvh_walk w;
     uint32_t first, count, i;
     if (!bvh->node_count) return;
+    if (bvh->item_count == 1) { /* one item (a group of one mesh): the walk could only cull it, at the cost of a set-up */
+        fn(ctx, bvh->items[0], best);
+        return;
+    }
     dr_box_ray_setup(&br, r, tmin, magnitude);
     dr_box_ray_lanes(&br);
     dr_bvh_walk_init(&w, bvh);
