@@ -48,6 +48,7 @@ static void shearf_setup(dr_shearf *s, const dr_ray *r, const dr_rayf *fr)
         ev = (float)((double)ax * cy - (double)ay * cx); \
         ew = (float)((double)bx * ay - (double)by * ax); \
     } while (0)
+#define WT_EXACT_ZEROS_ONLY 0 /* all three recomputed: a strict sign is not final */
 #define WT_FLAT(p0, p1, p2) 0
 #define WT_GAMMA(n) dr_gamma_f(n)
 #define WT_ABS fabsf

@@ -89,6 +89,11 @@ int dr_watertight_once(const dr_shear *s, const double *p0, const double *p1, co
         if (ev == 0) ev = dr_exact_sign_det2(ax, cy, ay, cx); \
         if (ew == 0) ew = dr_exact_sign_det2(bx, ay, by, ax); \
     } while (0)
+#ifdef __OPTIMIZE_SIZE__
+#define WT_EXACT_ZEROS_ONLY 0 /* -Os: one sign test, less code (the same answers) */
+#else
+#define WT_EXACT_ZEROS_ONLY 1
+#endif
 /* a degenerate triangle's det can round to non-zero; it has no normal */
 #define WT_FLAT(p0, p1, p2) \
     dr_triangle_flat(dr_v3(p0[0], p0[1], p0[2]), dr_v3(p1[0], p1[1], p1[2]), dr_v3(p2[0], p2[1], p2[2]))

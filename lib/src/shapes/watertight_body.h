@@ -10,6 +10,8 @@
  *   WT_T(s, t) a kernel t as a double t along the caller's ray
  *   WT_EXACT(eu, ev, ew, ax, ay, bx, by, cx, cy)  the fallback when an edge
  *              function rounded to 0: the paper's higher precision
+ *   WT_EXACT_ZEROS_ONLY  1 if WT_EXACT changes only the zero ones (so a
+ *              strict sign is final), 0 if it recomputes all three
  *   WT_FLAT(p0, p1, p2)  1 for a degenerate triangle (never hit)
  *   WT_GAMMA(n)  Higham's gamma(n) of WT_REAL (error_bound.h)
  *   WT_ABS, WT_MAX3, WT_MIN3   |x|, and the largest and smallest of three
@@ -34,9 +36,17 @@ DR_FORCE_INLINE int WT_NAME(const WT_SHEAR *s, const WT_REAL *p0, const WT_REAL 
     WT_REAL cx = (p2[s->kx] - s->ox) - s->sx * cz, cy = (p2[s->ky] - s->oy) - s->sy * cz;
     WT_REAL eu = cx * by - cy * bx, ev = ax * cy - ay * cx, ew = bx * ay - by * ax, det, tt;
     /* The tests below combine comparisons with | and & rather than || and
-     * &&: one branch each, which matters where outcomes are random. */
-    if ((eu == 0) | (ev == 0) | (ew == 0)) WT_EXACT(eu, ev, ew, ax, ay, bx, by, cx, cy);
-    if (((eu < 0) | (ev < 0) | (ew < 0)) & ((eu > 0) | (ev > 0) | (ew > 0))) return 0;
+     * &&: one branch each, which matters where outcomes are random.  Where
+     * WT_EXACT changes only the zeros, strict signs of opposite sense are a
+     * miss whatever the zeros become: most misses leave before the zero test. */
+#define WT_MIXED(eu, ev, ew) (((eu < 0) | (ev < 0) | (ew < 0)) & ((eu > 0) | (ev > 0) | (ew > 0)))
+    if (WT_EXACT_ZEROS_ONLY && WT_MIXED(eu, ev, ew)) return 0;
+    if ((eu == 0) | (ev == 0) | (ew == 0)) {
+        WT_EXACT(eu, ev, ew, ax, ay, bx, by, cx, cy);
+        if (WT_EXACT_ZEROS_ONLY && WT_MIXED(eu, ev, ew)) return 0;
+    }
+    if (!WT_EXACT_ZEROS_ONLY && WT_MIXED(eu, ev, ew)) return 0;
+#undef WT_MIXED
     det = eu + ev + ew;
     if (det == 0) return 0;
     tt = (eu * (s->sz * az) + ev * (s->sz * bz) + ew * (s->sz * cz)) / det;
@@ -73,6 +83,7 @@ DR_FORCE_INLINE int WT_NAME(const WT_SHEAR *s, const WT_REAL *p0, const WT_REAL 
 #undef WT_NAME
 #undef WT_T
 #undef WT_EXACT
+#undef WT_EXACT_ZEROS_ONLY
 #undef WT_FLAT
 #undef WT_GAMMA
 #undef WT_ABS
