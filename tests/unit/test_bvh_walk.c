@@ -3,7 +3,9 @@
  * come in) but the work does: the sort keys order as the floats they hold,
  * the sorting network sorts every input (the 0-1 principle, and random keys
  * against qsort), a node's children come nearest first, and a pushed child
- * whose entry lies beyond a lowered tmax is never yielded. */
+ * whose entry lies beyond a lowered tmax is never yielded; and the AVX2
+ * set-up of a ray's box test gives the scalar one's values to the bit
+ * (those the AVX2 walk reads). */
 #include "accel_scenes.h"
 #include "internals.h"
 
@@ -156,6 +158,71 @@ static void test_entries_beyond_tmax_dropped(void **state)
     over_cubes(beyond_tmax_dropped);
 }
 
+#ifdef DR_BVH_AVX2
+/* A component of an awkward kind: zeros of both signs, tiny and huge (past
+ * the set-up's 2^+-64 scaling and past FLT_MAX), or an ordinary one. */
+static double awkward(uint64_t *seed)
+{
+    static const double kinds[] = {0.0, -0.0, 1e-300, 1e-70, 1e-30, 1e-8, 1, 1e8, 1e30, 1e39, 1e70, 1e300};
+    double x;
+    *seed = *seed * 6364136223846793005ull + 1442695040888963407ull;
+    x = kinds[(*seed >> 33) % (sizeof kinds / sizeof *kinds)] * (double)((*seed >> 11 & 0xFFFFF) + 1) / 0x1p19;
+    return *seed >> 60 & 1 ? -x : x;
+}
+
+static void setup_avx2_is_avx2(dr_box_ray *br, const dr_ray *r, double tmin, double magnitude)
+    __attribute__((target("avx2")));
+static void setup_avx2_is_avx2(dr_box_ray *br, const dr_ray *r, double tmin, double magnitude)
+{
+    dr_box_ray_setup_avx2(br, r, tmin, magnitude);
+}
+static void setup_scalar_avx2(dr_box_ray *br, const dr_ray *r, double tmin, double magnitude)
+    __attribute__((target("avx2")));
+static void setup_scalar_avx2(dr_box_ray *br, const dr_ray *r, double tmin, double magnitude)
+{
+    dr_box_ray_setup(br, r, tmin, magnitude);
+    dr_box_ray_lanes_avx2(br);
+}
+#endif
+
+static void test_avx2_setup_equals_scalar(void **state)
+{
+#ifdef DR_BVH_AVX2
+    static const double tmins[] = {0, 1e-9, 5, -1, -INFINITY};
+    static const double magnitudes[] = {0, 1, 1e12};
+    uint64_t seed = 5;
+    int n, k;
+    (void)state;
+    if (!dr_bvh_avx2()) skip();
+    for (n = 0; n < 200000; n++) {
+        durer_vec3 o, d;
+        dr_ray r;
+        dr_box_ray a, b;
+        double tmin = tmins[n % 5], magnitude = magnitudes[n / 5 % 3];
+        o.x = awkward(&seed), o.y = awkward(&seed), o.z = awkward(&seed);
+        if (n % 2) o.x = o.y = o.z = 0.5; /* ordinary origins too */
+        d.x = awkward(&seed), d.y = awkward(&seed), d.z = awkward(&seed);
+        if (d.x == 0 && d.y == 0 && d.z == 0) d.z = 1;
+        dr_ray_setup(&r, o, d);
+        memset(&a, 0x55, sizeof a);
+        memset(&b, 0x55, sizeof b);
+        setup_scalar_avx2(&a, &r, tmin, magnitude);
+        setup_avx2_is_avx2(&b, &r, tmin, magnitude);
+        /* what the AVX2 walk reads */
+        assert_memory_equal(a.rn, b.rn, sizeof a.rn);
+        assert_memory_equal(a.rf, b.rf, sizeof a.rf);
+        assert_memory_equal(&a.tmin, &b.tmin, sizeof a.tmin);
+        assert_memory_equal(&a.tscale, &b.tscale, sizeof a.tscale);
+        assert_int_equal(a.general, b.general);
+        assert_int_equal(a.unbounded, b.unbounded);
+        for (k = 0; k < 4; k++) assert_memory_equal(a.v8[k], b.v8[k], sizeof a.v8[k]);
+    }
+#else
+    (void)state;
+    skip();
+#endif
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -163,6 +230,7 @@ int main(void)
         cmocka_unit_test(test_network_sorts),
         cmocka_unit_test(test_children_nearest_first),
         cmocka_unit_test(test_entries_beyond_tmax_dropped),
+        cmocka_unit_test(test_avx2_setup_equals_scalar),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

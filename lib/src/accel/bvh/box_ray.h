@@ -256,6 +256,13 @@ static inline int dr_box_hit(const float (*b)[DR_BVH_WIDTH], const dr_box_ray *b
 }
 #endif
 
+/* The set-up and the lanes of the default box test at once. */
+static inline void dr_box_ray_setup_lanes(dr_box_ray *br, const dr_ray *r, double tmin, double magnitude)
+{
+    dr_box_ray_setup(br, r, tmin, magnitude);
+    dr_box_ray_lanes(br);
+}
+
 #ifdef DR_BVH_AVX2
 DR_AVX2 static inline void dr_box_ray_lanes_avx2(dr_box_ray *br)
 {
@@ -266,6 +273,75 @@ DR_AVX2 static inline void dr_box_ray_lanes_avx2(dr_box_ray *br)
         br->v8[2][k] = _mm256_set1_ps(br->in[k]);
         br->v8[3][k] = _mm256_set1_ps(br->ifar[k]);
     }
+}
+
+/* dr_float_below on four doubles: the same operations (min_pd(y, FLT_MAX)
+ * is y < FLT_MAX ? y : FLT_MAX, NaN giving FLT_MAX), rounded to nearest. */
+DR_AVX2 static inline __m128 dr_float_below_avx2(__m256d x)
+{
+    const __m256d sign = _mm256_set1_pd(-0.0);
+    __m256d y = _mm256_sub_pd(x, _mm256_add_pd(_mm256_mul_pd(_mm256_andnot_pd(sign, x), _mm256_set1_pd(0x1p-23)),
+                                               _mm256_set1_pd(0x1p-130)));
+    return _mm256_cvtpd_ps(_mm256_min_pd(y, _mm256_set1_pd(FLT_MAX)));
+}
+
+/* Four floats in the low half of eight, the rest zero (so no lane is left
+ * undefined, even for valgrind). */
+DR_AVX2 static inline __m256 dr_widen_avx2(__m128 x) { return _mm256_insertf128_ps(_mm256_setzero_ps(), x, 0); }
+
+/* dr_box_ray_setup and dr_box_ray_lanes_avx2 at once, for what the AVX2
+ * walk reads (v8, rn, rf, tmin, tscale, general, unbounded; not the scalar
+ * olo .. ifar): the three axes side by side in double lanes, the same
+ * operations, so the same values.  Directions past 2^+-64, which need
+ * scaling, take the scalar set-up. */
+DR_AVX2 static inline void dr_box_ray_setup_avx2(dr_box_ray *br, const dr_ray *r, double tmin, double magnitude)
+{
+    const __m256d sign = _mm256_set1_pd(-0.0), fmax = _mm256_set1_pd(FLT_MAX);
+    const size_t row = DR_BVH_WIDTH * sizeof(float);
+    double ax = fabs(r->d.x), ay = fabs(r->d.y), az = fabs(r->d.z), m = ax > ay ? ax : ay, om, slack;
+    __m256d o, q, qn, big;
+    __m256 lo, hi, qs, v;
+    int neg;
+    m = m > az ? m : az;
+    if (m < 0x1p-64 || m > 0x1p64) {
+        dr_box_ray_setup(br, r, tmin, magnitude);
+        dr_box_ray_lanes_avx2(br);
+        return;
+    }
+    ax = fabs(r->o.x), ay = fabs(r->o.y), az = fabs(r->o.z); /* dr_box_ray_origin's slack */
+    om = ax > ay ? ax : ay;
+    om = om > az ? om : az;
+    slack = DR_SLAB_SLACK * (om + magnitude);
+    o = _mm256_set_pd(0, r->o.z, r->o.y, r->o.x);
+    lo = dr_widen_avx2(dr_float_below_avx2(_mm256_sub_pd(o, _mm256_set1_pd(slack))));
+    hi = dr_widen_avx2(dr_float_below_avx2(_mm256_xor_pd(_mm256_add_pd(o, _mm256_set1_pd(slack)), sign)));
+    hi = _mm256_xor_ps(hi, _mm256_set1_ps(-0.0f)); /* dr_float_above */
+    br->unbounded = (_mm256_movemask_ps(_mm256_and_ps(_mm256_cmp_ps(hi, _mm256_set1_ps(INFINITY), _CMP_LT_OQ),
+                                                      _mm256_cmp_ps(lo, _mm256_set1_ps(-INFINITY), _CMP_GT_OQ))) &
+                     7) != 7;
+    /* dr_box_ray_axis on each axis: the planes' rows and origins by the sign of 1/d */
+    q = _mm256_set_pd(0, r->inv_d.z, r->inv_d.y, r->inv_d.x);
+    neg = _mm256_movemask_pd(q);
+    br->rn[0] = (size_t)(0 + 3 * (neg & 1)) * row;
+    br->rn[1] = (size_t)(1 + 3 * (neg >> 1 & 1)) * row;
+    br->rn[2] = (size_t)(2 + 3 * (neg >> 2 & 1)) * row;
+    br->rf[0] = (size_t)(3 - 3 * (neg & 1)) * row;
+    br->rf[1] = (size_t)(4 - 3 * (neg >> 1 & 1)) * row;
+    br->rf[2] = (size_t)(5 - 3 * (neg >> 2 & 1)) * row;
+    qn = _mm256_mul_pd(q, _mm256_set1_pd(1 - 0x1p-21));
+    big = _mm256_andnot_pd(sign, qn);
+    big = _mm256_and_pd(_mm256_cmp_pd(big, fmax, _CMP_GT_OQ), _mm256_cmp_pd(big, _mm256_set1_pd(INFINITY), _CMP_LT_OQ));
+    qn = _mm256_blendv_pd(qn, _mm256_or_pd(_mm256_and_pd(qn, sign), fmax), big); /* copysign(FLT_MAX, qn) */
+    qs = dr_widen_avx2(_mm256_cvtpd_ps(q)); /* 1/d in float keeps its sign, which blendv reads */
+#define DR_LANES(i, x)                                                               v = (x);                                                                         br->v8[i][0] = _mm256_permutevar8x32_ps(v, _mm256_set1_epi32(0));                br->v8[i][1] = _mm256_permutevar8x32_ps(v, _mm256_set1_epi32(1));                br->v8[i][2] = _mm256_permutevar8x32_ps(v, _mm256_set1_epi32(2))
+    DR_LANES(0, _mm256_blendv_ps(hi, lo, qs)); /* on */
+    DR_LANES(1, _mm256_blendv_ps(lo, hi, qs)); /* of */
+    DR_LANES(2, dr_widen_avx2(_mm256_cvtpd_ps(qn))); /* in */
+    DR_LANES(3, dr_widen_avx2(_mm256_cvtpd_ps(_mm256_mul_pd(q, _mm256_set1_pd(1 + 0x1p-21))))); /* ifar */
+#undef DR_LANES
+    br->tscale = 1;
+    br->general = !(tmin >= 0);
+    br->tmin = dr_float_below(tmin);
 }
 
 /* The same on eight lanes at a time (same operations, same mask). */

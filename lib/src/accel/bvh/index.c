@@ -31,8 +31,7 @@ static void bvh_walk(const void *index, const dr_ray *r, double tmin, double mag
         fn(ctx, bvh->items[0], best);
         return;
     }
-    dr_box_ray_setup(&br, r, tmin, magnitude);
-    dr_box_ray_lanes(&br);
+    dr_box_ray_setup_lanes(&br, r, tmin, magnitude);
     dr_bvh_walk_init(&w, bvh);
     while (dr_bvh_next_leaf(&w, &br, dr_box_tmax(&br, best->t), &first, &count))
         for (i = first; i < first + count; i++)

@@ -74,7 +74,7 @@ static void mesh_bvh_stats(const dr_mesh *m, durer_accel_stats *out)
 #define MESH_WALK_NAME walk
 #define MESH_WALK_NEXT dr_bvh_next_leaf
 #define MESH_WALK_ATTR
-#define MESH_WALK_LANES dr_box_ray_lanes
+#define MESH_WALK_SETUP dr_box_ray_setup_lanes
 #define MESH_WALK_LEAF dr_mesh_bvh_leaf
 #include "accel/bvh/mesh_walk.h"
 #ifdef DR_BVH_AVX2
@@ -85,7 +85,7 @@ static void mesh_bvh_stats(const dr_mesh *m, durer_accel_stats *out)
 #define MESH_WALK_NAME walk_avx2
 #define MESH_WALK_NEXT dr_bvh_next_leaf_avx2
 #define MESH_WALK_ATTR DR_AVX2
-#define MESH_WALK_LANES dr_box_ray_lanes_avx2
+#define MESH_WALK_SETUP dr_box_ray_setup_avx2
 #define MESH_WALK_LEAF dr_mesh_bvh_leaf
 #include "accel/bvh/mesh_walk.h"
 #else

@@ -1,7 +1,7 @@
 /* mesh_walk.h -- the walk of a mesh BVH as a template, included by
  * bvh/mesh.c once per instruction set: MESH_WALK_NAME visits the leaves
  * MESH_WALK_NEXT yields and tests their triangles with MESH_WALK_LEAF,
- * with MESH_WALK_ATTR on the function; MESH_WALK_LANES prepares the ray for
+ * with MESH_WALK_ATTR on the function; MESH_WALK_SETUP prepares the ray for
  * that walk's box test.  No include guard. */
 
 MESH_WALK_ATTR static void MESH_WALK_NAME(const dr_mesh_bvh *a, const mesh_query *q, dr_best *best)
@@ -10,8 +10,7 @@ MESH_WALK_ATTR static void MESH_WALK_NAME(const dr_mesh_bvh *a, const mesh_query
     dr_bvh_walk w;
     uint32_t first, count;
     float tmax;
-    dr_box_ray_setup(&br, q->r, q->tmin, q->m->magnitude);
-    MESH_WALK_LANES(&br);
+    MESH_WALK_SETUP(&br, q->r, q->tmin, q->m->magnitude);
     dr_bvh_walk_init(&w, &a->bvh);
     dr_bvh_walk_leaves(&w, a->tris, 4 * sizeof *a->tris);
     tmax = dr_box_tmax(&br, best->t);
@@ -23,5 +22,5 @@ MESH_WALK_ATTR static void MESH_WALK_NAME(const dr_mesh_bvh *a, const mesh_query
 #undef MESH_WALK_NAME
 #undef MESH_WALK_NEXT
 #undef MESH_WALK_ATTR
-#undef MESH_WALK_LANES
+#undef MESH_WALK_SETUP
 #undef MESH_WALK_LEAF
