@@ -344,16 +344,18 @@ DR_AVX2 static inline void dr_box_ray_setup_avx2(dr_box_ray *br, const dr_ray *r
     br->tmin = dr_float_below(tmin);
 }
 
-/* The same on eight lanes at a time (same operations, same mask). */
-DR_AVX2 static inline int dr_box_hit_avx2(const float (*b)[DR_BVH_WIDTH], const dr_box_ray *br, float tmax,
-                                          float *tnear)
+/* The same on eight lanes at a time (same operations, same mask), with
+ * `general` for br->general: 0 in the walk of plain rays (dr_box_ray_plain),
+ * so that the branch goes. */
+DR_AVX2 static inline int dr_box_hit8(const float (*b)[DR_BVH_WIDTH], const dr_box_ray *br, float tmax, float *tnear,
+                                      int general)
 {
     const __m256 w = _mm256_set1_ps(DR_BOX_WIDEN), one = _mm256_set1_ps(1), tiny = _mm256_set1_ps(0x1p-126f);
     const __m256 sign = _mm256_set1_ps(-0.0f), zero = _mm256_setzero_ps();
     int c, mask = 0;
     for (c = 0; c < DR_BVH_WIDTH; c += 8) {
-        __m256 tn = _mm256_set1_ps(br->general ? -INFINITY : br->tmin);
-        __m256 tf = _mm256_set1_ps(br->general ? INFINITY : tmax);
+        __m256 tn = _mm256_set1_ps(general ? -INFINITY : br->tmin);
+        __m256 tf = _mm256_set1_ps(general ? INFINITY : tmax);
 #define DR_SLABS(k)                                                                                              \
     tn = _mm256_max_ps(                                                                                          \
         _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(DR_ROW(b, br->rn[k]) + c), br->v8[0][k]), br->v8[2][k]), tn); \
@@ -363,7 +365,7 @@ DR_AVX2 static inline int dr_box_hit_avx2(const float (*b)[DR_BVH_WIDTH], const 
         DR_SLABS(1);
         DR_SLABS(2);
 #undef DR_SLABS
-        if (br->general) {
+        if (general) {
             __m256 pn = _mm256_cmp_ps(tn, zero, _CMP_GT_OQ), pf = _mm256_cmp_ps(tf, zero, _CMP_GT_OQ);
             __m256 fn = _mm256_sub_ps(one, _mm256_or_ps(w, _mm256_andnot_ps(pn, sign)));
             __m256 ff = _mm256_add_ps(one, _mm256_or_ps(w, _mm256_andnot_ps(pf, sign)));
@@ -375,7 +377,21 @@ DR_AVX2 static inline int dr_box_hit_avx2(const float (*b)[DR_BVH_WIDTH], const 
     }
     return mask;
 }
+DR_AVX2 static inline int dr_box_hit_avx2(const float (*b)[DR_BVH_WIDTH], const dr_box_ray *br, float tmax,
+                                          float *tnear)
+{
+    return dr_box_hit8(b, br, tmax, tnear, br->general);
+}
+DR_AVX2 static inline int dr_box_hit_avx2_plain(const float (*b)[DR_BVH_WIDTH], const dr_box_ray *br, float tmax,
+                                                float *tnear)
+{
+    return dr_box_hit8(b, br, tmax, tnear, 0);
+}
 #endif
+
+/* A ray with tmin >= 0 and an origin within FLT_MAX, as nearly all are: its
+ * walk may skip both special cases (walk.h's DR_WALK_PLAIN). */
+static inline int dr_box_ray_plain(const dr_box_ray *br) { return !br->general & !br->unbounded; }
 
 /* Whether to take the AVX2 walk on this machine (decided once per BVH). */
 static inline int dr_bvh_avx2(void)

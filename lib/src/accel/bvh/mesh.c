@@ -4,7 +4,8 @@
  * the very operations of the kernel; other methods go through the shared
  * kernel dr_triangle_hit), behind the float leaf filter in builds that
  * have it (leaf_filter.h).  The walk is compiled twice, with AVX2 where
- * the machine has it. */
+ * the machine has it (and there once more for plain rays: box_ray.h's
+ * dr_box_ray_plain). */
 #include "accel/accel.h"
 #include "memory.h"
 #include "accel/bvh/mesh.h"
@@ -82,8 +83,14 @@ static void mesh_bvh_stats(const dr_mesh *m, durer_accel_stats *out)
 #define DR_WALK_BOX dr_box_hit_avx2
 #define DR_WALK_ATTR DR_AVX2
 #include "accel/bvh/walk.h"
+#define DR_WALK_NAME dr_bvh_next_leaf_avx2_plain
+#define DR_WALK_BOX dr_box_hit_avx2_plain
+#define DR_WALK_ATTR DR_AVX2
+#define DR_WALK_PLAIN 1
+#include "accel/bvh/walk.h"
 #define MESH_WALK_NAME walk_avx2
 #define MESH_WALK_NEXT dr_bvh_next_leaf_avx2
+#define MESH_WALK_NEXT_PLAIN dr_bvh_next_leaf_avx2_plain
 #define MESH_WALK_ATTR DR_AVX2
 #define MESH_WALK_SETUP dr_box_ray_setup_avx2
 #define MESH_WALK_LEAF dr_mesh_bvh_leaf

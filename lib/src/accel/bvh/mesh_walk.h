@@ -1,6 +1,7 @@
 /* mesh_walk.h -- the walk of a mesh BVH as a template, included by
  * bvh/mesh.c once per instruction set: MESH_WALK_NAME visits the leaves
- * MESH_WALK_NEXT yields and tests their triangles with MESH_WALK_LEAF,
+ * MESH_WALK_NEXT yields (or MESH_WALK_NEXT_PLAIN, if defined, for plain
+ * rays: dr_box_ray_plain) and tests their triangles with MESH_WALK_LEAF,
  * with MESH_WALK_ATTR on the function; MESH_WALK_SETUP prepares the ray for
  * that walk's box test.  No include guard. */
 
@@ -14,13 +15,23 @@ MESH_WALK_ATTR static void MESH_WALK_NAME(const dr_mesh_bvh *a, const mesh_query
     dr_bvh_walk_init(&w, &a->bvh);
     dr_bvh_walk_leaves(&w, a->tris, 4 * sizeof *a->tris);
     tmax = dr_box_tmax(&br, best->t);
-    while (MESH_WALK_NEXT(&w, &br, tmax, &first, &count)) {
-        if (MESH_WALK_LEAF(q, a->tris + 4 * (size_t)first, count, best)) tmax = dr_box_tmax(&br, best->t);
+#define MESH_WALK_LOOP(next)                                                                                \
+    while (next(&w, &br, tmax, &first, &count)) {                                                           \
+        if (MESH_WALK_LEAF(q, a->tris + 4 * (size_t)first, count, best)) tmax = dr_box_tmax(&br, best->t); \
     }
+#ifdef MESH_WALK_NEXT_PLAIN
+    if (dr_box_ray_plain(&br)) {
+        MESH_WALK_LOOP(MESH_WALK_NEXT_PLAIN)
+        return;
+    }
+#endif
+    MESH_WALK_LOOP(MESH_WALK_NEXT)
+#undef MESH_WALK_LOOP
 }
 
 #undef MESH_WALK_NAME
 #undef MESH_WALK_NEXT
+#undef MESH_WALK_NEXT_PLAIN
 #undef MESH_WALK_ATTR
 #undef MESH_WALK_SETUP
 #undef MESH_WALK_LEAF

@@ -1,7 +1,12 @@
 /* walk.h -- the BVH walk as a template: each inclusion defines one
  * leaf iterator, DR_WALK_NAME, testing nodes with DR_WALK_BOX and compiled
  * with DR_WALK_ATTR (empty, or an instruction-set target), so that the
- * AVX2 build of the walk inlines its own box test.  No include guard. */
+ * AVX2 build of the walk inlines its own box test; DR_WALK_PLAIN 1 (else 0)
+ * makes one for plain rays only (dr_box_ray_plain), without the unbounded
+ * origin's case.  No include guard. */
+#ifndef DR_WALK_PLAIN
+#define DR_WALK_PLAIN 0
+#endif
 
 /* The next leaf to test ([*first, *first + *count) in leaf order), or 0
  * once no box the ray meets before tmax is left.  Children hit are taken
@@ -24,7 +29,7 @@ DR_WALK_ATTR static inline int DR_WALK_NAME(dr_bvh_walk *w, const dr_box_ray *br
             unsigned mask;
             int i0, i1, hit, j;
             dr_prefetch(n->ref); /* the references' line, wanted as soon as the mask is known */
-            mask = (unsigned)(br->unbounded ? dr_box_all(n->b, br, t) : DR_WALK_BOX(n->b, br, tmax, t));
+            mask = (unsigned)(!DR_WALK_PLAIN && br->unbounded ? dr_box_all(n->b, br, t) : DR_WALK_BOX(n->b, br, tmax, t));
             if (!mask) break;
             i0 = dr_lowest_bit(mask);
             mask &= mask - 1;
@@ -68,3 +73,4 @@ DR_WALK_ATTR static inline int DR_WALK_NAME(dr_bvh_walk *w, const dr_box_ray *br
 #undef DR_WALK_NAME
 #undef DR_WALK_BOX
 #undef DR_WALK_ATTR
+#undef DR_WALK_PLAIN
