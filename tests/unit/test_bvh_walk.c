@@ -176,6 +176,8 @@ static void setup_avx2_is_avx2(dr_box_ray *br, const dr_ray *r, double tmin, dou
 {
     dr_box_ray_setup_avx2(br, r, tmin, magnitude);
 }
+static void keys_avx2(const float *t, uint32_t *keys) __attribute__((target("avx2")));
+static void keys_avx2(const float *t, uint32_t *keys) { dr_box_keys_avx2(t, keys); }
 static void setup_scalar_avx2(dr_box_ray *br, const dr_ray *r, double tmin, double magnitude)
     __attribute__((target("avx2")));
 static void setup_scalar_avx2(dr_box_ray *br, const dr_ray *r, double tmin, double magnitude)
@@ -223,6 +225,34 @@ static void test_avx2_setup_equals_scalar(void **state)
 #endif
 }
 
+/* The AVX2 walk's eight keys at once are dr_bvh_key's, lane by lane. */
+static void test_avx2_keys_equal_scalar(void **state)
+{
+#ifdef DR_BVH_AVX2
+    static const float special[] = {0.0f, -0.0f, INFINITY, -INFINITY, 0x1p-149f, -0x1p-149f, FLT_MAX, -FLT_MAX};
+    uint64_t seed = 9;
+    int n, i;
+    (void)state;
+    if (!dr_bvh_avx2()) skip();
+    for (n = 0; n < 100000; n++) {
+        float t[8];
+        uint32_t keys[8];
+        for (i = 0; i < 8; i++) {
+            uint32_t u;
+            seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+            u = (uint32_t)(seed >> 32);
+            memcpy(&t[i], &u, sizeof u);
+            if (t[i] != t[i]) t[i] = special[u % 8]; /* never NaN */
+        }
+        keys_avx2(t, keys);
+        for (i = 0; i < 8; i++) assert_int_equal(keys[i], dr_bvh_key(t[i], i));
+    }
+#else
+    (void)state;
+    skip();
+#endif
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -231,6 +261,7 @@ int main(void)
         cmocka_unit_test(test_children_nearest_first),
         cmocka_unit_test(test_entries_beyond_tmax_dropped),
         cmocka_unit_test(test_avx2_setup_equals_scalar),
+        cmocka_unit_test(test_avx2_keys_equal_scalar),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

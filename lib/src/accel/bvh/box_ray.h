@@ -389,6 +389,16 @@ DR_AVX2 static inline int dr_box_hit_avx2_plain(const float (*b)[DR_BVH_WIDTH], 
 }
 #endif
 
+/* The eight children's sort keys from their entry t at once (bvh.h's
+ * dr_bvh_key in each lane: the same bits). */
+DR_AVX2 static inline void dr_box_keys_avx2(const float *tnear, uint32_t *keys)
+{
+    __m256i u = _mm256_castps_si256(_mm256_loadu_ps(tnear));
+    __m256i flip = _mm256_or_si256(_mm256_srai_epi32(u, 31), _mm256_set1_epi32((int)0x80000000u));
+    u = _mm256_and_si256(_mm256_xor_si256(u, flip), _mm256_set1_epi32(~7));
+    _mm256_storeu_si256((__m256i *)(void *)keys, _mm256_or_si256(u, _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+}
+
 /* A ray with tmin >= 0 and an origin within FLT_MAX, as nearly all are: its
  * walk may skip both special cases (walk.h's DR_WALK_PLAIN). */
 static inline int dr_box_ray_plain(const dr_box_ray *br) { return !br->general & !br->unbounded; }
