@@ -387,7 +387,6 @@ DR_AVX2 static inline int dr_box_hit_avx2_plain(const float (*b)[DR_BVH_WIDTH], 
 {
     return dr_box_hit8(b, br, tmax, tnear, 0);
 }
-#endif
 
 /* The eight children's sort keys from their entry t at once (bvh.h's
  * dr_bvh_key in each lane: the same bits). */
@@ -398,6 +397,7 @@ DR_AVX2 static inline void dr_box_keys_avx2(const float *tnear, uint32_t *keys)
     u = _mm256_and_si256(_mm256_xor_si256(u, flip), _mm256_set1_epi32(~7));
     _mm256_storeu_si256((__m256i *)(void *)keys, _mm256_or_si256(u, _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
 }
+#endif
 
 /* A ray with tmin >= 0 and an origin within FLT_MAX, as nearly all are: its
  * walk may skip both special cases (walk.h's DR_WALK_PLAIN). */
