@@ -27,10 +27,12 @@ static void bvh_walk(const void *index, const dr_ray *r, double tmin, double mag
     dr_bvh_walk w;
     uint32_t first, count, i;
     if (!bvh->node_count) return;
+#ifndef __OPTIMIZE_SIZE__ /* -Os: the minimal core's few bytes (docs/embedding.md); the walk gives the same answer */
     if (bvh->item_count == 1) { /* one item (a group of one mesh): the walk could only cull it, at the cost of a set-up */
         fn(ctx, bvh->items[0], best);
         return;
     }
+#endif
     dr_box_ray_setup_lanes(&br, r, tmin, magnitude);
     dr_bvh_walk_init(&w, bvh);
     while (dr_bvh_next_leaf(&w, &br, dr_box_tmax(&br, best->t), &first, &count))
