@@ -280,8 +280,8 @@ DR_AVX2 static inline void dr_box_ray_lanes_avx2(dr_box_ray *br)
 DR_AVX2 static inline __m128 dr_float_below_avx2(__m256d x)
 {
     const __m256d sign = _mm256_set1_pd(-0.0);
-    __m256d y = _mm256_sub_pd(x, _mm256_add_pd(_mm256_mul_pd(_mm256_andnot_pd(sign, x), _mm256_set1_pd(0x1p-23)),
-                                               _mm256_set1_pd(0x1p-130)));
+    __m256d y = _mm256_sub_pd(
+        x, _mm256_add_pd(_mm256_mul_pd(_mm256_andnot_pd(sign, x), _mm256_set1_pd(0x1p-23)), _mm256_set1_pd(0x1p-130)));
     return _mm256_cvtpd_ps(_mm256_min_pd(y, _mm256_set1_pd(FLT_MAX)));
 }
 
@@ -333,10 +333,14 @@ DR_AVX2 static inline void dr_box_ray_setup_avx2(dr_box_ray *br, const dr_ray *r
     big = _mm256_and_pd(_mm256_cmp_pd(big, fmax, _CMP_GT_OQ), _mm256_cmp_pd(big, _mm256_set1_pd(INFINITY), _CMP_LT_OQ));
     qn = _mm256_blendv_pd(qn, _mm256_or_pd(_mm256_and_pd(qn, sign), fmax), big); /* copysign(FLT_MAX, qn) */
     qs = dr_widen_avx2(_mm256_cvtpd_ps(q)); /* 1/d in float keeps its sign, which blendv reads */
-#define DR_LANES(i, x)                                                               v = (x);                                                                         br->v8[i][0] = _mm256_permutevar8x32_ps(v, _mm256_set1_epi32(0));                br->v8[i][1] = _mm256_permutevar8x32_ps(v, _mm256_set1_epi32(1));                br->v8[i][2] = _mm256_permutevar8x32_ps(v, _mm256_set1_epi32(2))
-    DR_LANES(0, _mm256_blendv_ps(hi, lo, qs)); /* on */
-    DR_LANES(1, _mm256_blendv_ps(lo, hi, qs)); /* of */
-    DR_LANES(2, dr_widen_avx2(_mm256_cvtpd_ps(qn))); /* in */
+#define DR_LANES(i, x)                                                \
+    v = (x);                                                          \
+    br->v8[i][0] = _mm256_permutevar8x32_ps(v, _mm256_set1_epi32(0)); \
+    br->v8[i][1] = _mm256_permutevar8x32_ps(v, _mm256_set1_epi32(1)); \
+    br->v8[i][2] = _mm256_permutevar8x32_ps(v, _mm256_set1_epi32(2))
+    DR_LANES(0, _mm256_blendv_ps(hi, lo, qs));                                                  /* on */
+    DR_LANES(1, _mm256_blendv_ps(lo, hi, qs));                                                  /* of */
+    DR_LANES(2, dr_widen_avx2(_mm256_cvtpd_ps(qn)));                                            /* in */
     DR_LANES(3, dr_widen_avx2(_mm256_cvtpd_ps(_mm256_mul_pd(q, _mm256_set1_pd(1 + 0x1p-21))))); /* ifar */
 #undef DR_LANES
     br->tscale = 1;

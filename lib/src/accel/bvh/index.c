@@ -28,7 +28,8 @@ static void bvh_walk(const void *index, const dr_ray *r, double tmin, double mag
     uint32_t first, count, i;
     if (!bvh->node_count) return;
 #ifndef __OPTIMIZE_SIZE__ /* -Os: the minimal core's few bytes (docs/embedding.md); the walk gives the same answer */
-    if (bvh->item_count == 1) { /* one item (a group of one mesh): the walk could only cull it, at the cost of a set-up */
+    /* one item (a group of one mesh): the walk could only cull it, at the cost of a set-up */
+    if (bvh->item_count == 1) {
         fn(ctx, bvh->items[0], best);
         return;
     }

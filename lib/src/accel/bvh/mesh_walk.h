@@ -15,8 +15,8 @@ MESH_WALK_ATTR static void MESH_WALK_NAME(const dr_mesh_bvh *a, const mesh_query
     dr_bvh_walk_init(&w, &a->bvh);
     dr_bvh_walk_leaves(&w, a->tris, 4 * sizeof *a->tris);
     tmax = dr_box_tmax(&br, best->t);
-#define MESH_WALK_LOOP(next)                                                                                \
-    while (next(&w, &br, tmax, &first, &count)) {                                                           \
+#define MESH_WALK_LOOP(next)                                                                               \
+    while (next(&w, &br, tmax, &first, &count)) {                                                          \
         if (MESH_WALK_LEAF(q, a->tris + 4 * (size_t)first, count, best)) tmax = dr_box_tmax(&br, best->t); \
     }
 #ifdef MESH_WALK_NEXT_PLAIN

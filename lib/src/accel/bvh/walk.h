@@ -33,7 +33,8 @@ DR_WALK_ATTR static inline int DR_WALK_NAME(dr_bvh_walk *w, const dr_box_ray *br
             unsigned mask;
             int i0, i1, hit, j;
             dr_prefetch(n->ref); /* the references' line, wanted as soon as the mask is known */
-            mask = (unsigned)(!DR_WALK_PLAIN && br->unbounded ? dr_box_all(n->b, br, t) : DR_WALK_BOX(n->b, br, tmax, t));
+            mask =
+                (unsigned)(!DR_WALK_PLAIN && br->unbounded ? dr_box_all(n->b, br, t) : DR_WALK_BOX(n->b, br, tmax, t));
             if (!mask) break;
             i0 = dr_lowest_bit(mask);
             mask &= mask - 1;
