@@ -19,13 +19,32 @@ static durer_status bvh_build(durer_scene *s, const durer_box *boxes, size_t n, 
     return st;
 }
 
+/* The walk in a function of its own (noinline: the compiler would inline it),
+ * so that a one-item index does not set up its frame: the stack, 32-byte
+ * aligned for the ray's lanes. */
+#if defined(__GNUC__) && !defined(__OPTIMIZE_SIZE__)
+#define BVH_WALK_APART __attribute__((noinline))
+#else
+#define BVH_WALK_APART
+#endif
+
+BVH_WALK_APART static void walk_items(const dr_bvh *bvh, const dr_ray *r, double tmin, double magnitude, dr_best *best,
+                                      dr_item_fn fn, void *ctx)
+{
+    dr_box_ray br;
+    dr_bvh_walk w;
+    uint32_t first, count, i;
+    dr_box_ray_setup_lanes(&br, r, tmin, magnitude);
+    dr_bvh_walk_init(&w, bvh);
+    while (dr_bvh_next_leaf(&w, &br, dr_box_tmax(&br, best->t), &first, &count))
+        for (i = first; i < first + count; i++)
+            if (fn(ctx, bvh->items[i], best)) return;
+}
+
 static void bvh_walk(const void *index, const dr_ray *r, double tmin, double magnitude, dr_best *best, dr_item_fn fn,
                      void *ctx)
 {
     const dr_bvh *bvh = (const dr_bvh *)index;
-    dr_box_ray br;
-    dr_bvh_walk w;
-    uint32_t first, count, i;
     if (!bvh->node_count) return;
 #ifndef __OPTIMIZE_SIZE__ /* -Os: the minimal core's few bytes (docs/embedding.md); the walk gives the same answer */
     /* one item (a group of one mesh): the walk could only cull it, at the cost of a set-up */
@@ -34,11 +53,7 @@ static void bvh_walk(const void *index, const dr_ray *r, double tmin, double mag
         return;
     }
 #endif
-    dr_box_ray_setup_lanes(&br, r, tmin, magnitude);
-    dr_bvh_walk_init(&w, bvh);
-    while (dr_bvh_next_leaf(&w, &br, dr_box_tmax(&br, best->t), &first, &count))
-        for (i = first; i < first + count; i++)
-            if (fn(ctx, bvh->items[i], best)) return;
+    walk_items(bvh, r, tmin, magnitude, best, fn, ctx);
 }
 
 static void bvh_stats(const void *index, durer_accel_stats *out)
