@@ -22,8 +22,7 @@
 
 typedef struct bundle {
     const dr_mesh_bvh *a;
-    int n;
-    uint64_t live; /* rays that meet the mesh's bounds */
+    int n, avx2;
     size_t rn[3], rf[3];
     /* every ray's box test values (dr_box_ray), one array per value */
     float on[3][N], of[3][N], in[3][N], ifar[3][N], tmin[N], tmax[N];
@@ -81,7 +80,7 @@ static int join(bundle *b, int i, const dr_ray *r, double tmin)
 static float fmin2(float a, float b) { return a < b ? a : b; }
 static float fmax2(float a, float b) { return a > b ? a : b; }
 
-/* The bundle's bounds over its live rays.  Near planes: the origin
+/* The bundle's bounds over its rays.  Near planes: the origin
  * farthest along the direction (the smallest plane - origin), far planes
  * the nearest; which 1/d bounds a product depends on the sign of
  * plane - origin, so both extremes are kept. */
@@ -95,7 +94,6 @@ static void bound(bundle *b)
         b->in_lo[k] = b->if_lo[k] = INFINITY;
         b->in_hi[k] = b->if_hi[k] = -INFINITY;
         for (i = 0; i < b->n; i++) {
-            if (!(b->live >> i & 1)) continue;
             b->bon[k] = pos ? fmax2(b->bon[k], b->on[k][i]) : fmin2(b->bon[k], b->on[k][i]);
             b->bof[k] = pos ? fmin2(b->bof[k], b->of[k][i]) : fmax2(b->bof[k], b->of[k][i]);
             b->in_lo[k] = fmin2(b->in_lo[k], b->in[k][i]);
@@ -105,16 +103,14 @@ static void bound(bundle *b)
         }
     }
     b->btmin = INFINITY;
-    for (i = 0; i < b->n; i++)
-        if (b->live >> i & 1) b->btmin = fmin2(b->btmin, b->tmin[i]);
+    for (i = 0; i < b->n; i++) b->btmin = fmin2(b->btmin, b->tmin[i]);
 }
 
 static void bound_tmax(bundle *b)
 {
     int i;
     b->btmax = -INFINITY;
-    for (i = 0; i < b->n; i++)
-        if (b->live >> i & 1) b->btmax = fmax2(b->btmax, b->tmax[i]);
+    for (i = 0; i < b->n; i++) b->btmax = fmax2(b->btmax, b->tmax[i]);
 }
 
 /* The bundle against a node's children: the mask of children some ray may
@@ -166,8 +162,34 @@ static uint64_t rays_meeting(const bundle *b, const dr_bvh_node *n, uint32_t slo
         }
         mask |= (uint64_t)_mm_movemask_ps(_mm_cmple_ps(tn, tf)) << i;
     }
-    return mask & b->live;
+    return mask;
 }
+
+#ifdef DR_BVH_AVX2
+/* The same, eight rays at a time. */
+DR_AVX2 static uint64_t rays_meeting_avx2(const bundle *b, const dr_bvh_node *n, uint32_t slot)
+{
+    __m256 near[3], far[3];
+    uint64_t mask = 0;
+    int i, k;
+    for (k = 0; k < 3; k++) {
+        near[k] = _mm256_set1_ps(DR_ROW(n->b, b->rn[k])[slot]);
+        far[k] = _mm256_set1_ps(DR_ROW(n->b, b->rf[k])[slot]);
+    }
+    for (i = 0; i < b->n; i += 8) {
+        __m256 tn = _mm256_loadu_ps(b->tmin + i), tf = _mm256_loadu_ps(b->tmax + i);
+        for (k = 0; k < 3; k++) {
+            tn = _mm256_max_ps(
+                _mm256_mul_ps(_mm256_sub_ps(near[k], _mm256_loadu_ps(b->on[k] + i)), _mm256_loadu_ps(b->in[k] + i)), tn);
+            tf = _mm256_min_ps(
+                _mm256_mul_ps(_mm256_sub_ps(far[k], _mm256_loadu_ps(b->of[k] + i)), _mm256_loadu_ps(b->ifar[k] + i)),
+                tf);
+        }
+        mask |= (uint64_t)_mm256_movemask_ps(_mm256_cmp_ps(tn, tf, _CMP_LE_OQ)) << i;
+    }
+    return mask;
+}
+#endif
 #else
 static unsigned bundle_hit(const bundle *b, const dr_bvh_node *n, float *tnear)
 {
@@ -205,13 +227,17 @@ static uint64_t rays_meeting(const bundle *b, const dr_bvh_node *n, uint32_t slo
         }
         mask |= (uint64_t)(tn <= tf) << i;
     }
-    return mask & b->live;
+    return mask;
 }
 #endif
 
 static void test_leaf(bundle *b, const dr_bvh_node *n, uint32_t slot, uint32_t first, uint32_t count)
 {
+#ifdef DR_BVH_AVX2
+    uint64_t rays = b->avx2 ? rays_meeting_avx2(b, n, slot) : rays_meeting(b, n, slot), better = 0;
+#else
     uint64_t rays = rays_meeting(b, n, slot), better = 0;
+#endif
     const uint32_t *tri = b->a->tris + 4 * (size_t)first;
     while (rays) {
         int i = dr_lowest_bit64(rays);
@@ -264,8 +290,10 @@ static void walk(bundle *b)
 
 /* Rays r[0..n) against mesh o (with a BVH), each within its own (tmin[i],
  * tmax[i]), as one bundle: b->best[i] is then what mesh_bvh_intersect's own
- * walk leaves for ray i (a ray failing its bounds test hits nothing, as
- * there); 0 (nothing done) if some ray cannot join the bundle. */
+ * walk leaves for ray i; 0 (nothing done) if some ray cannot join the
+ * bundle.  A ray failing the mesh's bounds test hits nothing, as there:
+ * that test is made only for rays that found a hit, since a walk's hits
+ * are each ray's own and the bundle's bounds change only the work. */
 static int walk_mesh(const durer_scene *s, const dr_object *o, int n, const dr_ray *const *r, const double *tmin,
                      const double *tmax, bundle *b)
 {
@@ -273,26 +301,26 @@ static int walk_mesh(const durer_scene *s, const dr_object *o, int n, const dr_r
     b->a = (const dr_mesh_bvh *)o->u.mesh.accel;
     b->magnitude = o->u.mesh.magnitude;
     b->n = n;
-    b->live = 0;
+    b->avx2 = b->a->avx2;
     for (i = 0; i < n; i++) {
         if (!join(b, i, r[i], tmin[i])) return 0;
         query_setup(&b->q[i], s, &o->u.mesh, r[i], tmin[i]);
         dr_mesh_bvh_filter(&b->q[i], b->a);
         dr_best_init_mesh(&b->best[i], tmax[i]);
         b->tmax[i] = dr_float_above(tmax[i]);
-        if (dr_box_meets(r[i], &o->bounds, o->u.mesh.magnitude, tmin[i], tmax[i])) b->live |= (uint64_t)1 << i;
     }
-    for (i = n; i % 4; i++) { /* lanes past n meet nothing */
+    for (i = n; i % 8; i++) { /* lanes past n meet nothing */
         int k;
         for (k = 0; k < 3; k++) b->on[k][i] = b->of[k][i] = b->in[k][i] = b->ifar[k][i] = 0;
         b->tmin[i] = INFINITY;
         b->tmax[i] = -INFINITY;
     }
-    if (b->live) {
-        bound(b);
-        bound_tmax(b);
-        walk(b);
-    }
+    bound(b);
+    bound_tmax(b);
+    walk(b);
+    for (i = 0; i < n; i++)
+        if (b->best[i].found && !dr_box_meets(r[i], &o->bounds, o->u.mesh.magnitude, tmin[i], tmax[i]))
+            b->best[i].found = 0;
     return 1;
 }
 
