@@ -23,6 +23,7 @@
 typedef struct bundle {
     const dr_mesh_bvh *a;
     int n, avx2;
+    uint64_t all; /* the mask of rays 0 .. n: lanes past n never meet anything */
     size_t rn[3], rf[3];
     /* every ray's box test values (dr_box_ray), one array per value */
     float on[3][N], of[3][N], in[3][N], ifar[3][N], tmin[N], tmax[N];
@@ -162,7 +163,7 @@ static uint64_t rays_meeting(const bundle *b, const dr_bvh_node *n, uint32_t slo
         }
         mask |= (uint64_t)_mm_movemask_ps(_mm_cmple_ps(tn, tf)) << i;
     }
-    return mask;
+    return mask & b->all;
 }
 
 #ifdef DR_BVH_AVX2
@@ -187,7 +188,7 @@ DR_AVX2 static uint64_t rays_meeting_avx2(const bundle *b, const dr_bvh_node *n,
         }
         mask |= (uint64_t)_mm256_movemask_ps(_mm256_cmp_ps(tn, tf, _CMP_LE_OQ)) << i;
     }
-    return mask;
+    return mask & b->all;
 }
 #endif
 #else
@@ -227,7 +228,7 @@ static uint64_t rays_meeting(const bundle *b, const dr_bvh_node *n, uint32_t slo
         }
         mask |= (uint64_t)(tn <= tf) << i;
     }
-    return mask;
+    return mask & b->all;
 }
 #endif
 
@@ -302,6 +303,7 @@ static int walk_mesh(const durer_scene *s, const dr_object *o, int n, const dr_r
     b->magnitude = o->u.mesh.magnitude;
     b->n = n;
     b->avx2 = b->a->avx2;
+    b->all = n < 64 ? ((uint64_t)1 << n) - 1 : ~(uint64_t)0;
     for (i = 0; i < n; i++) {
         if (!join(b, i, r[i], tmin[i])) return 0;
         query_setup(&b->q[i], s, &o->u.mesh, r[i], tmin[i]);
