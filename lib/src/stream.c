@@ -1,25 +1,28 @@
 /* stream.c -- durer_cast_stream and durer_occluded_stream: rays in any
  * order, sorted into coherent runs, cast in bundles over threads.
  *
- * Rays are taken in blocks of BLOCK.  Each ray gets a key: its direction's
- * octant, then the Morton code of its origin (quantised in the block's
- * origin bounds) and of its direction (over its largest component); an
- * LSD radix sort, stable, orders the block by key.  Consecutive runs of
- * BUNDLE rays in that order then go to dr_cast_bundle (accel/bundle.c),
- * which gives every ray durer_cast's answer whether or not the run can be
- * one bundle, so the order only changes speed, never an answer. */
+ * Rays are taken in blocks of DR_STREAM_BLOCK.  Each ray gets a key: its
+ * direction's octant, then a Morton code.  A camera's block (one origin)
+ * takes the Morton code of where each direction meets a plane across the
+ * block's mean direction, in the frame of the grid the rays make there
+ * and in cells of about one ray (grid_plan), so that each block of 4 x 4
+ * cells is about 4 x 4 pixels.  Any other block takes the Morton code of
+ * its origin and of its direction (over its largest component), each over
+ * the axes that vary in the block and quantised in its bounds.  An LSD
+ * radix sort, stable, orders the block by key, one pass per byte the keys
+ * use.  Runs of up to DR_STREAM_BUNDLE rays in that order, each within one
+ * block of cells under a grid plan, then go to dr_cast_bundle
+ * (accel/bundle.c), which gives every ray durer_cast's answer whether or
+ * not the run can be one bundle, so the order only changes speed, never an
+ * answer. */
 #include "cast.h"
+#include "stream.h"
 #include "threads.h"
 
 #include <math.h>
 #include <string.h>
 
-enum {
-    BLOCK = 65536,     /* rays sorted together */
-    BUNDLE = 16,       /* rays per bundle (<= DR_BUNDLE_MAX) */
-    TASK = 64 * BUNDLE /* rays per thread task */
-};
-#define KEY_BITS 48 /* octant 3, origin 3 x 8, direction 3 x 7 */
+enum { TASK = 64 * DR_STREAM_BUNDLE }; /* rays per thread task */
 
 void durer_stream_options_default(durer_stream_options *o)
 {
@@ -37,60 +40,240 @@ static uint64_t spread3(uint32_t v)
     return x;
 }
 
-/* x in [lo, lo + 1 / scale] to 0 .. 2^bits - 1 (anything else clamped). */
-static uint32_t quantise(double x, double lo, double scale, int bits)
+/* The 16 low bits of v spread to every other bit. */
+static uint64_t spread2(uint32_t v)
 {
-    double q = (x - lo) * scale * (double)(1u << bits);
+    uint64_t x = v & 0xFFFFu;
+    x = (x | x << 8) & 0x00FF00FFull;
+    x = (x | x << 4) & 0x0F0F0F0Full;
+    x = (x | x << 2) & 0x33333333ull;
+    x = (x | x << 1) & 0x55555555ull;
+    return x;
+}
+
+/* x to 0 .. 2^bits - 1 (clamped; NaN to 0). */
+static uint32_t cell(double x, int bits)
+{
     uint32_t top = (1u << bits) - 1;
-    if (!(q > 0)) return 0; /* and NaN */
-    return q >= top ? top : (uint32_t)q;
+    if (!(x > 0)) return 0;
+    return x >= top ? top : (uint32_t)x;
 }
 
 static int finite3(durer_vec3 v) { return isfinite(v.x) && isfinite(v.y) && isfinite(v.z); }
 
-static uint64_t ray_key(const durer_ray *r, const double lo[3], const double scale[3])
+static uint64_t octant(durer_vec3 d)
 {
-    durer_vec3 d = r->direction;
-    double m = fmax(fabs(d.x), fmax(fabs(d.y), fabs(d.z)));
-    uint64_t octant = (uint64_t)(signbit(d.x) != 0) << 2 | (uint64_t)(signbit(d.y) != 0) << 1 | (signbit(d.z) != 0);
-    uint64_t origin = 0, dir = 0;
-    if (!finite3(r->origin) || !finite3(d) || !(m > 0)) return 0; /* a bad ray: durer_cast says so */
-    origin = spread3(quantise(r->origin.x, lo[0], scale[0], 8)) << 2 |
-             spread3(quantise(r->origin.y, lo[1], scale[1], 8)) << 1 | spread3(quantise(r->origin.z, lo[2], scale[2], 8));
-    dir = spread3(quantise(d.x / m, -1, 0.5, 7)) << 2 | spread3(quantise(d.y / m, -1, 0.5, 7)) << 1 |
-          spread3(quantise(d.z / m, -1, 0.5, 7));
-    return octant << 45 | origin << 21 | dir;
+    return (uint64_t)(signbit(d.x) != 0) << 2 | (uint64_t)(signbit(d.y) != 0) << 1 | (signbit(d.z) != 0);
 }
 
-/* The order of rays[0 .. n) by key: order[] (of the two buffers, the one
- * returned). */
-static uint32_t *sort_block(const durer_ray *rays, uint32_t n, uint64_t *keys[2], uint32_t *order[2])
+/* The six coordinates a ray is sorted by: its origin, and its direction
+ * over its largest |component|; 0 for a bad ray (durer_cast says so,
+ * wherever it goes). */
+static int ray_point(const durer_ray *r, double c[6])
 {
-    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, scale[3];
+    durer_vec3 d = r->direction;
+    double ax = fabs(d.x), ay = fabs(d.y), az = fabs(d.z), m = ax > ay ? ax : ay, inv;
+    m = m > az ? m : az;
+    if (!finite3(r->origin) || !finite3(d) || !(m > 0)) return 0;
+    inv = 1 / m;
+    c[0] = r->origin.x;
+    c[1] = r->origin.y;
+    c[2] = r->origin.z;
+    c[3] = d.x * inv;
+    c[4] = d.y * inv;
+    c[5] = d.z * inv;
+    return 1;
+}
+
+/* How a block's rays become keys.  Either a camera's grid (grid_plan), or
+ * per group (origin, direction) the axes that vary over the block, one
+ * scale for them all (so that cells are cubes), and the bits per axis;
+ * axes that do not vary take no bits. */
+typedef struct key_plan {
+    double lo[6], scale[2];
+    int axis[2][3], axes[2], bits[2], octant_shift;
+    int grid;
+    double frame[3][3]; /* the grid's plane: the mean direction, then two axes across it */
+    double at[2], to[2][2]; /* its corner, and the map of a point to its cells */
+} key_plan;
+
+/* Where direction d meets the plane of plan p (1 unit along the block's
+ * mean direction), in the plane's axes; 0 if it points away. */
+static int plane_point(durer_vec3 d, const key_plan *p, float out[2])
+{
+    const double(*f)[3] = p->frame;
+    double along = d.x * f[0][0] + d.y * f[0][1] + d.z * f[0][2];
+    if (!(along > 0) || !(along < INFINITY)) return 0;
+    out[0] = (float)((d.x * f[1][0] + d.y * f[1][1] + d.z * f[1][2]) / along);
+    out[1] = (float)((d.x * f[2][0] + d.y * f[2][1] + d.z * f[2][2]) / along);
+    return isfinite(out[0]) && isfinite(out[1]);
+}
+
+/* Of the plane points pts[0 .. n) (NaN: none), the one farthest from x,
+ * or (when y) from the line through x and y. */
+static void farthest(float (*pts)[2], uint32_t n, const float x[2], const float *y, float out[2])
+{
+    float best = -1;
     uint32_t i;
-    int k, pass, from = 0;
     for (i = 0; i < n; i++) {
-        const durer_vec3 o = rays[i].origin;
-        double c[3];
-        if (!finite3(o)) continue;
-        c[0] = o.x;
-        c[1] = o.y;
-        c[2] = o.z;
-        for (k = 0; k < 3; k++) {
-            lo[k] = c[k] < lo[k] ? c[k] : lo[k];
-            hi[k] = c[k] > hi[k] ? c[k] : hi[k];
+        float dx = pts[i][0] - x[0], dy = pts[i][1] - x[1];
+        float far = y ? fabsf(dx * (y[1] - x[1]) - dy * (y[0] - x[0])) : dx * dx + dy * dy;
+        if (far > best) { /* never a NaN */
+            best = far;
+            out[0] = pts[i][0];
+            out[1] = pts[i][1];
         }
     }
-    for (k = 0; k < 3; k++) scale[k] = hi[k] > lo[k] && isfinite(hi[k] - lo[k]) ? 1 / (hi[k] - lo[k]) : 0;
+}
+
+/* A camera's rays (one origin) meet a plane across their mean direction
+ * in a grid, most often turned against any fixed axes, where a Morton code
+ * over fixed axes makes runs of 16 that sprawl.  So the grid's own frame:
+ * corners a (farthest from the centre), c (farthest from a) and b
+ * (farthest from the diagonal), edges b - a and c - b, and cells of one
+ * ray's share of the area, so that 16 rays in Morton order are about 4 x 4
+ * pixels.  pts: room for n points.  0 (the axes' plan stays) when that
+ * fails: the points on a line, say. */
+static int grid_plan(const durer_ray *rays, uint32_t n, const double mean[3], float (*pts)[2], key_plan *p)
+{
+    double (*f)[3] = p->frame, len = sqrt(mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2]);
+    double e1[2], e2[2], det, pitch, s1, s2, cells;
+    float a[2] = {0, 0}, b[2] = {0, 0}, c[2] = {0, 0}, centre[2] = {0, 0};
+    uint32_t i;
+    int k, least = 0, bits = 1;
+    if (!(len > 0) || !(len < INFINITY)) return 0;
+    for (k = 0; k < 3; k++) {
+        f[0][k] = mean[k] / len;
+        least = fabs(f[0][k]) < fabs(f[0][least]) ? k : least;
+    }
+    for (k = 0; k < 3; k++) f[1][k] = (k == least) - f[0][least] * f[0][k]; /* the axis least along it, across */
+    len = sqrt(f[1][0] * f[1][0] + f[1][1] * f[1][1] + f[1][2] * f[1][2]);
+    for (k = 0; k < 3; k++) f[1][k] /= len;
+    for (k = 0; k < 3; k++) f[2][k] = f[0][(k + 1) % 3] * f[1][(k + 2) % 3] - f[0][(k + 2) % 3] * f[1][(k + 1) % 3];
+    for (i = 0; i < n; i++)
+        if (!finite3(rays[i].direction) || !plane_point(rays[i].direction, p, pts[i])) pts[i][0] = pts[i][1] = NAN;
+    farthest(pts, n, centre, NULL, a);
+    farthest(pts, n, a, NULL, c);
+    farthest(pts, n, a, c, b);
+    e1[0] = (double)b[0] - a[0];
+    e1[1] = (double)b[1] - a[1];
+    e2[0] = (double)c[0] - b[0];
+    e2[1] = (double)c[1] - b[1];
+    det = e1[0] * e2[1] - e1[1] * e2[0];
+    pitch = sqrt(fabs(det) / n);
+    s1 = sqrt(e1[0] * e1[0] + e1[1] * e1[1]) / pitch / det;
+    s2 = sqrt(e2[0] * e2[0] + e2[1] * e2[1]) / pitch / det;
+    cells = fabs(s1 > s2 ? s1 : s2) * fabs(det); /* the longer edge, in cells */
+    if (!(pitch > 0) || !(cells < 65535)) return 0; /* (and NaN) a line, or a grid too thin */
+    while ((double)(1u << bits) < cells + 2) bits++;
+    p->grid = 1;
+    p->at[0] = a[0];
+    p->at[1] = a[1];
+    p->to[0][0] = s1 * e2[1];
+    p->to[0][1] = -s1 * e2[0];
+    p->to[1][0] = -s2 * e1[1];
+    p->to[1][1] = s2 * e1[0];
+    p->bits[1] = bits;
+    p->octant_shift = 2 * bits;
+    return 1;
+}
+
+static void plan_keys(const durer_ray *rays, uint32_t n, float (*pts)[2], key_plan *p)
+{
+    /* bits per axis, by how many vary (within spread2's and spread3's 16 and 10) */
+    static const int budget[2][4] = {{0, 10, 10, 8}, {0, 10, 10, 9}};
+    double hi[6], c[6], mean[3] = {0, 0, 0};
+    uint32_t i;
+    int k, g, shift = 0;
+    for (k = 0; k < 6; k++) {
+        p->lo[k] = INFINITY;
+        hi[k] = -INFINITY;
+    }
+    for (i = 0; i < n; i++)
+        if (ray_point(&rays[i], c))
+            for (k = 0; k < 6; k++) {
+                p->lo[k] = c[k] < p->lo[k] ? c[k] : p->lo[k];
+                hi[k] = c[k] > hi[k] ? c[k] : hi[k];
+                if (k >= 3) mean[k - 3] += c[k]; /* over the largest component: a unit vector within sqrt 3 */
+            }
+    for (g = 1; g >= 0; g--) { /* the direction in the low bits, the origin above */
+        double extent = 0;
+        p->axes[g] = 0;
+        for (k = 3 * g; k < 3 * g + 3; k++) {
+            double e = hi[k] - p->lo[k];
+            if (!(e > 0) || !isfinite(e)) continue;
+            p->axis[g][p->axes[g]++] = k;
+            extent = e > extent ? e : extent;
+        }
+        p->scale[g] = p->axes[g] ? 1 / extent : 0;
+        p->bits[g] = budget[g][p->axes[g]];
+        if (!(p->scale[g] < INFINITY)) p->axes[g] = 0; /* an extent so small that 1 / it overflows: one cell */
+        shift += p->axes[g] * p->bits[g];
+    }
+    p->octant_shift = shift; /* at most 3 x 8 + 3 x 9 = 51 bits below the octant */
+    p->grid = 0;
+    if (!p->axes[0] && p->axes[1] >= 2) grid_plan(rays, n, mean, pts, p);
+}
+
+/* The Morton code of group g's varying axes of point c. */
+static uint64_t morton(const key_plan *p, int g, const double c[6])
+{
+    uint32_t q[3] = {0, 0, 0};
+    int k;
+    for (k = 0; k < p->axes[g]; k++) {
+        int a = p->axis[g][k];
+        q[k] = cell((c[a] - p->lo[a]) * p->scale[g] * (double)(1u << p->bits[g]), p->bits[g]);
+    }
+    switch (p->axes[g]) {
+    case 3: return spread3(q[0]) << 2 | spread3(q[1]) << 1 | spread3(q[2]);
+    case 2: return spread2(q[0]) << 1 | spread2(q[1]);
+    case 1: return q[0];
+    default: return 0;
+    }
+}
+
+/* Ray i's key; under a grid plan, pt is its plane point (NaN: none). */
+static uint64_t ray_key(const durer_ray *r, const key_plan *p, const float pt[2])
+{
+    double c[6];
+    if (p->grid) {
+        double x = pt[0] - p->at[0], y = pt[1] - p->at[1];
+        if (pt[0] != pt[0]) return (uint64_t)1 << 63; /* bad, or away from the plane: last */
+        return octant(r->direction) << p->octant_shift | spread2(cell(p->to[0][0] * x + p->to[0][1] * y, p->bits[1])) << 1 |
+               spread2(cell(p->to[1][0] * x + p->to[1][1] * y, p->bits[1]));
+    }
+    if (!ray_point(r, c)) return 0;
+    return octant(r->direction) << p->octant_shift | morton(p, 0, c) << (p->axes[1] * p->bits[1]) | morton(p, 1, c);
+}
+
+size_t dr_stream_bytes(uint32_t n) { return n * (2 * sizeof(uint64_t) + 2 * sizeof(uint32_t) + 2 * sizeof(float)); }
+
+/* An LSD radix sort, stable, of the keys (the two buffers of each of keys
+ * and order: the one where they end), one pass per byte in use. */
+dr_stream_order dr_stream_sort(const durer_ray *rays, uint32_t n, void *memory)
+{
+    uint64_t *keys[2];
+    uint32_t *order[2], i;
+    float(*pts)[2];
+    key_plan plan;
+    dr_stream_order o;
+    int pass, from = 0;
+    keys[0] = (uint64_t *)memory;
+    keys[1] = keys[0] + n;
+    order[0] = (uint32_t *)(keys[1] + n);
+    order[1] = order[0] + n;
+    pts = (float(*)[2])(void *)(order[1] + n);
+    plan_keys(rays, n, pts, &plan);
     for (i = 0; i < n; i++) {
-        keys[0][i] = ray_key(&rays[i], lo, scale);
+        keys[0][i] = ray_key(&rays[i], &plan, pts[i]);
         order[0][i] = i;
     }
-    for (pass = 0; pass < KEY_BITS / 8; pass++) {
+    for (pass = 0; pass < 8; pass++) { /* the bytes in use: a digit all keys share moves nothing */
         uint32_t count[256] = {0}, at = 0;
         int shift = 8 * pass, to = 1 - from, b;
+        if (pass < 7 && 8 * pass >= plan.octant_shift + 3) continue; /* beyond the keys' bits (the top one is a grid's last) */
         for (i = 0; i < n; i++) count[keys[from][i] >> shift & 255]++;
-        if (count[keys[from][0] >> shift & 255] == n) continue; /* one digit: nothing moves */
+        if (count[keys[from][0] >> shift & 255] == n) continue;
         for (b = 0; b < 256; b++) {
             uint32_t c = count[b];
             count[b] = at;
@@ -103,13 +286,26 @@ static uint32_t *sort_block(const durer_ray *rays, uint32_t n, uint64_t *keys[2]
         }
         from = to;
     }
-    return order[from];
+    o.ray = order[from];
+    o.key = keys[from];
+    o.cells = plan.grid ? ~(uint64_t)15 : 0;
+    return o;
+}
+
+/* A bundle ends with its block of cells (under a grid plan: about 4 x 4
+ * pixels), or at DR_STREAM_BUNDLE rays. */
+int dr_stream_bundle(const dr_stream_order *o, uint32_t at, uint32_t end)
+{
+    int m = (int)(end - at < DR_STREAM_BUNDLE ? end - at : DR_STREAM_BUNDLE), k;
+    for (k = 1; k < m; k++)
+        if ((o->key[at + k] ^ o->key[at]) & o->cells) return k;
+    return m;
 }
 
 typedef struct stream_job {
     const durer_scene *s;
     const durer_ray *rays; /* the block's */
-    const uint32_t *order;
+    dr_stream_order order;
     uint32_t n;
     durer_hit *hits; /* NULL: occlusion */
     int *results;
@@ -135,18 +331,21 @@ static void stream_task(void *ctx, int task)
 {
     const stream_job *j = (const stream_job *)ctx;
     uint32_t begin = (uint32_t)task * TASK, end = begin + TASK < j->n ? begin + TASK : j->n, b, i;
-    for (b = begin; b < end; b += BUNDLE) {
-        durer_ray rays[BUNDLE];
-        durer_hit hits[BUNDLE];
-        int results[BUNDLE], m = (int)(end - b < BUNDLE ? end - b : BUNDLE), k;
+    int m;
+    const uint32_t *order = j->order.ray;
+    for (b = begin; b < end; b += (uint32_t)m) {
+        durer_ray rays[DR_STREAM_BUNDLE];
+        durer_hit hits[DR_STREAM_BUNDLE];
+        int results[DR_STREAM_BUNDLE], k;
+        m = dr_stream_bundle(&j->order, b, end);
         if (!j->hits) {
-            for (i = b; i < b + (uint32_t)m; i++) j->results[j->order[i]] = durer_occluded(j->s, &j->rays[j->order[i]]);
+            for (i = b; i < b + (uint32_t)m; i++) j->results[order[i]] = durer_occluded(j->s, &j->rays[order[i]]);
             continue;
         }
-        for (k = 0; k < m; k++) rays[k] = j->rays[j->order[b + k]];
+        for (k = 0; k < m; k++) rays[k] = j->rays[order[b + k]];
         dr_cast_bundle(j->s, rays, m, hits, results, 1); /* with point_error, as durer_cast */
         for (k = 0; k < m; k++) {
-            uint32_t at = j->order[b + k];
+            uint32_t at = order[b + k];
             j->results[at] = results[k];
             if (results[k] == DURER_HIT) copy_hit(&j->hits[at], &hits[k]);
             else if (results[k] == DURER_MISS) j->hits[at].t = INFINITY; /* as durer_cast tells a miss */
@@ -159,9 +358,7 @@ static durer_status stream(const durer_scene *s, const durer_ray *rays, size_t n
 {
     const durer_allocator *a;
     durer_stream_options defaults;
-    uint64_t *keys[2];
-    uint32_t *order[2];
-    size_t block = n < BLOCK ? n : BLOCK, size, done;
+    size_t block = n < DR_STREAM_BLOCK ? n : DR_STREAM_BLOCK, size, done;
     void *memory;
     int threads;
     if (!s) return DURER_ERROR_INVALID_ARGUMENT;
@@ -177,19 +374,15 @@ static durer_status stream(const durer_scene *s, const durer_ray *rays, size_t n
     /* The scene is const here: its allocator is called directly, as CSG
      * spans do (shapes/spans.c), and the scene's count is left alone. */
     a = &s->alloc;
-    size = block * 2 * (sizeof(uint64_t) + sizeof(uint32_t));
+    size = dr_stream_bytes((uint32_t)block);
     memory = a->alloc(a->user, size);
     if (!memory) return DURER_ERROR_OUT_OF_MEMORY;
-    keys[0] = (uint64_t *)memory;
-    keys[1] = keys[0] + block;
-    order[0] = (uint32_t *)(keys[1] + block);
-    order[1] = order[0] + block;
     for (done = 0; done < n; done += block) {
         stream_job j;
         uint32_t m = (uint32_t)(n - done < block ? n - done : block);
         j.s = s;
         j.rays = rays + done;
-        j.order = sort_block(j.rays, m, keys, order);
+        j.order = dr_stream_sort(j.rays, m, memory);
         j.n = m;
         j.hits = hits ? hits + done : NULL;
         j.results = results + done;

@@ -3,8 +3,8 @@
  * the slab test's error bound, the grid's cell layout, the BVH's nodes and
  * its leaf filter beside the watertight kernel, the checked allocation of
  * arrays and which features the build holds, the ray set-up's reuse across
- * a bundle (cast.h), which the public API does not show.  Everything else
- * is tested through durer.h alone. */
+ * a bundle (cast.h), the stream's bundles (stream.h), which the public API
+ * does not show.  Everything else is tested through durer.h alone. */
 #ifndef DURER_TEST_INTERNALS_H
 #define DURER_TEST_INTERNALS_H
 
@@ -19,6 +19,7 @@
 #include "memory.h"
 #include "shapes/shape.h"
 #include "shapes/watertight.h"
+#include "stream.h"
 #include "vec.h"
 
 #endif

@@ -5,6 +5,7 @@
  * shuffled, with bad rays among them, on one and on three threads, and a
  * stream longer than one sorted block.  Plus the calls' bad arguments. */
 #include "accel_scenes.h"
+#include "internals.h"
 
 #define UNTOUCHED 0xA5 /* the byte every hit starts as */
 
@@ -125,6 +126,111 @@ static void test_streams_equal_casts_on_a_lone_mesh(void **state)
     free(rays);
 }
 
+/* A camera's rays, one eye, turned against the axes and wide (the
+ * direction's largest component changes over the image), shuffled, with
+ * rays pointing away from the rest, bad ones, and clipped ones among them:
+ * the stream's grid plan (stream.c) sorts them; 300 x 240 rays span two
+ * blocks. */
+static void test_streams_equal_casts_from_one_eye(void **state)
+{
+    durer_scene *s = durer_scene_create();
+    const size_t w = 300, h = 240, n = w * h;
+    durer_ray *rays = (durer_ray *)malloc(n * sizeof *rays);
+    durer_camera cam;
+    rng r;
+    size_t k;
+    (void)state;
+    assert_non_null(rays);
+    r.s = 11;
+    add_height_field(s, DURER_ROOT_GROUP, 60, 1, 0.2, 4);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    memset(&cam, 0, sizeof cam);
+    cam.kind = DURER_CAMERA_PERSPECTIVE;
+    cam.position = tv3(0.5, -0.4, 0.8);
+    cam.direction = tv3(0, 0.9, -0.8);
+    cam.up = tv3(0.4, 0.1, 1);
+    cam.fov_degrees = 70;
+    cam.aspect = (double)w / (double)h;
+    for (k = 0; k < n; k++) {
+        assert_int_equal(durer_camera_ray(&cam, (int)w, (int)h, (double)(k % w) + 0.5, (double)(k / w) + 0.5, &rays[k]),
+                         DURER_OK);
+        if (k % 101 == 7) rays[k].direction = tv3(-rays[k].direction.x, -rays[k].direction.y, -rays[k].direction.z);
+        if (k % 211 == 3) rays[k].direction = tv3(0, 0, 0);
+        if (k % 223 == 5) rays[k].direction.x = NAN;
+        if (k % 7 == 2) rays[k].tmax = 0.5;
+    }
+    for (k = n; k > 1; k--) {
+        size_t j = (size_t)(rnd(&r) * (double)k);
+        durer_ray t = rays[k - 1];
+        rays[k - 1] = rays[j < k ? j : k - 1];
+        rays[j < k ? j : k - 1] = t;
+    }
+    assert_true(expect_stream_agrees(s, rays, n, 2) > n / 8);
+    assert_true(expect_stream_agrees(s, rays, 5000, 1) > 5000 / 8);
+    durer_scene_free(s);
+    free(rays);
+}
+
+/* The stream's bundles of a camera's rays, shuffled, turned against the
+ * axes and wide: each about 4 x 4 pixels.  Over all bundles, rays per
+ * bundle and the pixels of each bundle's bounding rectangle per ray: the
+ * grid plan makes 14.9 and 1.02; fixed runs of 16 make 16 and 3.0 on its
+ * keys, 5.1 on a Morton code over the axes (the order before it). */
+static void test_stream_bundles_are_squares_of_pixels(void **state)
+{
+    enum { W = 256, H = 256, N = W * H };
+    durer_ray *rays = (durer_ray *)malloc(N * sizeof *rays);
+    uint32_t *pixel = (uint32_t *)malloc(N * sizeof *pixel), at, bundles = 0;
+    void *memory = malloc(dr_stream_bytes(N));
+    durer_camera cam;
+    dr_stream_order o;
+    double area = 0;
+    rng r;
+    uint32_t k;
+    (void)state;
+    assert_non_null(rays);
+    assert_non_null(pixel);
+    assert_non_null(memory);
+    r.s = 5;
+    for (k = 0; k < N; k++) pixel[k] = k;
+    for (k = N; k > 1; k--) {
+        uint32_t j = (uint32_t)(rnd(&r) * k), t = pixel[k - 1];
+        j = j < k ? j : k - 1;
+        pixel[k - 1] = pixel[j];
+        pixel[j] = t;
+    }
+    memset(&cam, 0, sizeof cam);
+    cam.kind = DURER_CAMERA_PERSPECTIVE;
+    cam.position = tv3(0.5, -0.4, 0.8);
+    cam.direction = tv3(0, 0.9, -0.8);
+    cam.up = tv3(0.4, 0.1, 1);
+    cam.fov_degrees = 100;
+    cam.aspect = 1;
+    for (k = 0; k < N; k++)
+        assert_int_equal(durer_camera_ray(&cam, W, H, pixel[k] % W + 0.5, pixel[k] / W + 0.5, &rays[k]), DURER_OK);
+    o = dr_stream_sort(rays, N, memory);
+    for (at = 0; at < N; bundles++) {
+        int m = dr_stream_bundle(&o, at, N), i;
+        uint32_t x0 = W, x1 = 0, y0 = H, y1 = 0;
+        assert_true(m >= 1 && m <= DR_STREAM_BUNDLE);
+        for (i = 0; i < m; i++) {
+            uint32_t p = pixel[o.ray[at + (uint32_t)i]], x = p % W, y = p / W;
+            x0 = x < x0 ? x : x0;
+            x1 = x > x1 ? x : x1;
+            y0 = y < y0 ? y : y0;
+            y1 = y > y1 ? y : y1;
+        }
+        area += (double)(x1 - x0 + 1) * (y1 - y0 + 1);
+        at += (uint32_t)m;
+    }
+    print_message("%.2f rays per bundle, %.2f pixels per ray\n", (double)N / bundles, area / N);
+    assert_true((double)N / bundles >= 12);
+    assert_true(area / N <= 1.3);
+    free(memory);
+    free(pixel);
+    free(rays);
+}
+
 static void test_stream_bad_arguments(void **state)
 {
     durer_scene *s = durer_scene_create(), *open = durer_scene_create();
@@ -170,6 +276,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_streams_equal_casts_on_every_structure),
         cmocka_unit_test(test_streams_equal_casts_on_a_lone_mesh),
+        cmocka_unit_test(test_streams_equal_casts_from_one_eye),
+        cmocka_unit_test(test_stream_bundles_are_squares_of_pixels),
         cmocka_unit_test(test_stream_bad_arguments),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
