@@ -94,7 +94,7 @@ typedef struct key_plan {
     int axis[2][3], axes[2], bits[2], octant_shift;
     int grid;
     double frame[3][3]; /* the grid's plane: the mean direction, then two axes across it */
-    double at[2], to[2][2]; /* its corner, and the map of a point to its cells */
+    double to[3][3];    /* the projective map of a point there to its cells */
 } key_plan;
 
 /* Where direction d meets the plane of plan p (1 unit along the block's
@@ -110,35 +110,54 @@ static int plane_point(durer_vec3 d, const key_plan *p, float out[2])
 }
 
 /* Of the plane points pts[0 .. n) (NaN: none), the one farthest from x,
- * or (when y) from the line through x and y. */
-static void farthest(float (*pts)[2], uint32_t n, const float x[2], const float *y, float out[2])
+ * or (when y) farthest on side `side` (+-1) of the line from x to y; its
+ * distance (squared, or times |y - x|), -1 if none. */
+static float farthest(float (*pts)[2], uint32_t n, const float x[2], const float *y, float side, float out[2])
 {
     float best = -1;
     uint32_t i;
     for (i = 0; i < n; i++) {
         float dx = pts[i][0] - x[0], dy = pts[i][1] - x[1];
-        float far = y ? fabsf(dx * (y[1] - x[1]) - dy * (y[0] - x[0])) : dx * dx + dy * dy;
+        float far = y ? side * (dx * (y[1] - x[1]) - dy * (y[0] - x[0])) : dx * dx + dy * dy;
         if (far > best) { /* never a NaN */
             best = far;
             out[0] = pts[i][0];
             out[1] = pts[i][1];
         }
     }
+    return best;
+}
+
+/* Which side of the line from x to y z is on (the sign), as farthest. */
+static float across(const float x[2], const float y[2], const float z[2])
+{
+    return (z[0] - x[0]) * (y[1] - x[1]) - (z[1] - x[1]) * (y[0] - x[0]);
+}
+
+/* The distance of x from y. */
+static double apart(const float x[2], const float y[2])
+{
+    double dx = (double)x[0] - y[0], dy = (double)x[1] - y[1];
+    return sqrt(dx * dx + dy * dy);
 }
 
 /* A camera's rays (one origin) meet a plane across their mean direction
- * in a grid, most often turned against any fixed axes, where a Morton code
- * over fixed axes makes runs of 16 that sprawl.  So the grid's own frame:
- * corners a (farthest from the centre), c (farthest from a) and b
- * (farthest from the diagonal), edges b - a and c - b, and cells of one
- * ray's share of the area, so that 16 rays in Morton order are about 4 x 4
- * pixels.  pts: room for n points.  0 (the axes' plan stays) when that
- * fails: the points on a line, say. */
+ * in a grid, most often turned against any fixed axes and in perspective
+ * (a block of rows is a trapezoid), where a Morton code over fixed axes
+ * makes runs of 16 that sprawl.  So the grid's own coordinates: its four
+ * corners q, and the projective map of the quadrilateral they make onto
+ * a rectangle of cells of about one ray each, so that 16 rays in Morton
+ * order are about 4 x 4 pixels.  Corner a is the point farthest from the
+ * centre, c the farthest from a, b and d the farthest from the line a-c
+ * on either side.  a-c is a diagonal when b and d are both well off it,
+ * else an edge (a long strip's long edge is longer than its diagonals).
+ * Returns 0 (the axes' plan stays) when that fails:
+ * the points on a line, say. */
 static int grid_plan(const durer_ray *rays, uint32_t n, const double mean[3], float (*pts)[2], key_plan *p)
 {
     double (*f)[3] = p->frame, len = sqrt(mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2]);
-    double e1[2], e2[2], det, pitch, s1, s2, cells;
-    float a[2] = {0, 0}, b[2] = {0, 0}, c[2] = {0, 0}, centre[2] = {0, 0};
+    double m[9], x[4], y[4], dx1, dx2, dx3, dy1, dy2, dy3, det, area, pitch, wu, wv, du, dv;
+    float q[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}}, centre[2] = {0, 0}, bd, dd;
     uint32_t i;
     int k, least = 0, bits = 1;
     if (!(len > 0) || !(len < INFINITY)) return 0;
@@ -152,27 +171,77 @@ static int grid_plan(const durer_ray *rays, uint32_t n, const double mean[3], fl
     for (k = 0; k < 3; k++) f[2][k] = f[0][(k + 1) % 3] * f[1][(k + 2) % 3] - f[0][(k + 2) % 3] * f[1][(k + 1) % 3];
     for (i = 0; i < n; i++)
         if (!finite3(rays[i].direction) || !plane_point(rays[i].direction, p, pts[i])) pts[i][0] = pts[i][1] = NAN;
-    farthest(pts, n, centre, NULL, a);
-    farthest(pts, n, a, NULL, c);
-    farthest(pts, n, a, c, b);
-    e1[0] = (double)b[0] - a[0];
-    e1[1] = (double)b[1] - a[1];
-    e2[0] = (double)c[0] - b[0];
-    e2[1] = (double)c[1] - b[1];
-    det = e1[0] * e2[1] - e1[1] * e2[0];
-    pitch = sqrt(fabs(det) / n);
-    s1 = sqrt(e1[0] * e1[0] + e1[1] * e1[1]) / pitch / det;
-    s2 = sqrt(e2[0] * e2[0] + e2[1] * e2[1]) / pitch / det;
-    cells = fabs(s1 > s2 ? s1 : s2) * fabs(det); /* the longer edge, in cells */
-    if (!(pitch > 0) || !(cells < 65535)) return 0; /* (and NaN) a line, or a grid too thin */
-    while ((double)(1u << bits) < cells + 2) bits++;
+    /* the corners in their order around: q[0] = a, then b, c, d or c, b, e */
+    if (farthest(pts, n, centre, NULL, 0, q[0]) < 0) return 0;
+    farthest(pts, n, q[0], NULL, 0, q[2]);
+    bd = farthest(pts, n, q[0], q[2], 1, q[1]);
+    dd = farthest(pts, n, q[0], q[2], -1, q[3]);
+    if (dd > bd) {
+        float t = bd;
+        bd = dd;
+        dd = t;
+        for (k = 0; k < 2; k++) t = q[1][k], q[1][k] = q[3][k], q[3][k] = t;
+    }
+    if (!(4 * dd > bd)) {
+        /* a-c an edge: b is a corner of the far edge, and its other corner
+         * e lies beyond the diagonal from b: beyond c-b (from a) when b is
+         * next to a, else beyond a-b (from c), where then nothing is */
+        float b[2], e1[2] = {0, 0}, e2[2] = {0, 0}, d1, d2;
+        b[0] = q[1][0], b[1] = q[1][1];
+        d1 = farthest(pts, n, q[2], b, across(q[2], b, q[0]) > 0 ? -1 : 1, e1);
+        d2 = farthest(pts, n, q[0], b, across(q[0], b, q[2]) > 0 ? -1 : 1, e2);
+        q[1][0] = q[2][0], q[1][1] = q[2][1]; /* a, c, then e and b, or b and e */
+        if (d1 > d2) {
+            q[2][0] = e1[0], q[2][1] = e1[1];
+            q[3][0] = b[0], q[3][1] = b[1];
+        } else {
+            q[2][0] = b[0], q[2][1] = b[1];
+            q[3][0] = e2[0], q[3][1] = e2[1];
+        }
+    }
+    /* the unit square onto q (Heckbert's), then its inverse (the adjugate) */
+    for (k = 0; k < 4; k++) x[k] = q[k][0], y[k] = q[k][1];
+    dx1 = x[1] - x[2], dx2 = x[3] - x[2], dx3 = x[0] - x[1] + x[2] - x[3];
+    dy1 = y[1] - y[2], dy2 = y[3] - y[2], dy3 = y[0] - y[1] + y[2] - y[3];
+    det = dx1 * dy2 - dx2 * dy1;
+    m[6] = (dx3 * dy2 - dx2 * dy3) / det;
+    m[7] = (dx1 * dy3 - dx3 * dy1) / det;
+    m[0] = x[1] - x[0] + m[6] * x[1], m[1] = x[3] - x[0] + m[7] * x[3], m[2] = x[0];
+    m[3] = y[1] - y[0] + m[6] * y[1], m[4] = y[3] - y[0] + m[7] * y[3], m[5] = y[0];
+    m[8] = 1;
+    p->to[0][0] = m[4] * m[8] - m[5] * m[7], p->to[0][1] = m[2] * m[7] - m[1] * m[8], p->to[0][2] = m[1] * m[5] - m[2] * m[4];
+    p->to[1][0] = m[5] * m[6] - m[3] * m[8], p->to[1][1] = m[0] * m[8] - m[2] * m[6], p->to[1][2] = m[2] * m[3] - m[0] * m[5];
+    p->to[2][0] = m[3] * m[7] - m[4] * m[6], p->to[2][1] = m[1] * m[6] - m[0] * m[7], p->to[2][2] = m[0] * m[4] - m[1] * m[3];
+    /* cells: a lattice's own steps (the smallest u and v off the first
+     * column and row) when they make about n cells, else the rectangle of
+     * the mean edges in cells of one ray's share of the area */
+    du = dv = INFINITY;
+    for (i = 0; i < n; i++) {
+        double(*t)[3] = p->to;
+        double w = t[2][0] * pts[i][0] + t[2][1] * pts[i][1] + t[2][2], u, v;
+        if (pts[i][0] != pts[i][0]) continue;
+        u = (t[0][0] * pts[i][0] + t[0][1] * pts[i][1] + t[0][2]) / w;
+        v = (t[1][0] * pts[i][0] + t[1][1] * pts[i][1] + t[1][2]) / w;
+        du = u > 0x1p-20 && u < du ? u : du;
+        dv = v > 0x1p-20 && v < dv ? v : dv;
+    }
+    wu = 1 / du;
+    wv = 1 / dv;
+    if (!((wu + 1) * (wv + 1) < 2.0 * n && (wu + 1) * (wv + 1) > 0.5 * n)) {
+        area = fabs((x[0] - x[2]) * (y[1] - y[3]) - (x[1] - x[3]) * (y[0] - y[2])) / 2;
+        pitch = sqrt(area / n);
+        wu = (apart(q[0], q[1]) + apart(q[3], q[2])) / 2 / pitch;
+        wv = (apart(q[0], q[3]) + apart(q[1], q[2])) / 2 / pitch;
+    }
+    for (k = 0; k < 3; k++) { /* and half a cell on: a lattice point in the middle of its cell */
+        p->to[0][k] = p->to[0][k] * wu + p->to[2][k] / 2;
+        p->to[1][k] = p->to[1][k] * wv + p->to[2][k] / 2;
+    }
+    for (k = 0; k < 9; k++)
+        if (!isfinite(p->to[k / 3][k % 3])) return 0;
+    if (!(wu < 65535 && wv < 65535)) return 0; /* (and NaN) a line, or a grid too thin */
+    while ((double)(1u << bits) < (wu > wv ? wu : wv) + 2) bits++;
     p->grid = 1;
-    p->at[0] = a[0];
-    p->at[1] = a[1];
-    p->to[0][0] = s1 * e2[1];
-    p->to[0][1] = -s1 * e2[0];
-    p->to[1][0] = -s2 * e1[1];
-    p->to[1][1] = s2 * e1[0];
     p->bits[1] = bits;
     p->octant_shift = 2 * bits;
     return 1;
@@ -237,10 +306,13 @@ static uint64_t ray_key(const durer_ray *r, const key_plan *p, const float pt[2]
 {
     double c[6];
     if (p->grid) {
-        double x = pt[0] - p->at[0], y = pt[1] - p->at[1];
+        const double(*m)[3] = p->to;
+        double w;
         if (pt[0] != pt[0]) return (uint64_t)1 << 63; /* bad, or away from the plane: last */
-        return octant(r->direction) << p->octant_shift | spread2(cell(p->to[0][0] * x + p->to[0][1] * y, p->bits[1])) << 1 |
-               spread2(cell(p->to[1][0] * x + p->to[1][1] * y, p->bits[1]));
+        w = m[2][0] * pt[0] + m[2][1] * pt[1] + m[2][2];
+        return octant(r->direction) << p->octant_shift |
+               spread2(cell((m[0][0] * pt[0] + m[0][1] * pt[1] + m[0][2]) / w, p->bits[1])) << 1 |
+               spread2(cell((m[1][0] * pt[0] + m[1][1] * pt[1] + m[1][2]) / w, p->bits[1]));
     }
     if (!ray_point(r, c)) return 0;
     return octant(r->direction) << p->octant_shift | morton(p, 0, c) << (p->axes[1] * p->bits[1]) | morton(p, 1, c);

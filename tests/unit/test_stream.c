@@ -171,29 +171,26 @@ static void test_streams_equal_casts_from_one_eye(void **state)
     free(rays);
 }
 
-/* The stream's bundles of a camera's rays, shuffled, turned against the
- * axes and wide: each about 4 x 4 pixels.  Over all bundles, rays per
- * bundle and the pixels of each bundle's bounding rectangle per ray: the
- * grid plan makes 14.9 and 1.02; fixed runs of 16 make 16 and 3.0 on its
- * keys, 5.1 on a Morton code over the axes (the order before it). */
-static void test_stream_bundles_are_squares_of_pixels(void **state)
+/* Rows [0, rows) of a w x h camera's rays, turned against the axes and
+ * wide, shuffled, in the stream's bundles (one sorted block): the rays per
+ * bundle, and the pixels of each bundle's bounding rectangle per ray. */
+static void bundle_shape(uint32_t w, uint32_t h, uint32_t rows, double *rays_per_bundle, double *pixels_per_ray)
 {
-    enum { W = 256, H = 256, N = W * H };
-    durer_ray *rays = (durer_ray *)malloc(N * sizeof *rays);
-    uint32_t *pixel = (uint32_t *)malloc(N * sizeof *pixel), at, bundles = 0;
-    void *memory = malloc(dr_stream_bytes(N));
+    const uint32_t n = w * rows;
+    durer_ray *rays = (durer_ray *)malloc(n * sizeof *rays);
+    uint32_t *pixel = (uint32_t *)malloc(n * sizeof *pixel), at, bundles = 0, k;
+    void *memory = malloc(dr_stream_bytes(n));
     durer_camera cam;
     dr_stream_order o;
     double area = 0;
     rng r;
-    uint32_t k;
-    (void)state;
+    assert_true(n <= DR_STREAM_BLOCK);
     assert_non_null(rays);
     assert_non_null(pixel);
     assert_non_null(memory);
     r.s = 5;
-    for (k = 0; k < N; k++) pixel[k] = k;
-    for (k = N; k > 1; k--) {
+    for (k = 0; k < n; k++) pixel[k] = k;
+    for (k = n; k > 1; k--) {
         uint32_t j = (uint32_t)(rnd(&r) * k), t = pixel[k - 1];
         j = j < k ? j : k - 1;
         pixel[k - 1] = pixel[j];
@@ -205,16 +202,17 @@ static void test_stream_bundles_are_squares_of_pixels(void **state)
     cam.direction = tv3(0, 0.9, -0.8);
     cam.up = tv3(0.4, 0.1, 1);
     cam.fov_degrees = 100;
-    cam.aspect = 1;
-    for (k = 0; k < N; k++)
-        assert_int_equal(durer_camera_ray(&cam, W, H, pixel[k] % W + 0.5, pixel[k] / W + 0.5, &rays[k]), DURER_OK);
-    o = dr_stream_sort(rays, N, memory);
-    for (at = 0; at < N; bundles++) {
-        int m = dr_stream_bundle(&o, at, N), i;
-        uint32_t x0 = W, x1 = 0, y0 = H, y1 = 0;
+    cam.aspect = (double)w / (double)h;
+    for (k = 0; k < n; k++)
+        assert_int_equal(durer_camera_ray(&cam, (int)w, (int)h, pixel[k] % w + 0.5, pixel[k] / w + 0.5, &rays[k]),
+                         DURER_OK);
+    o = dr_stream_sort(rays, n, memory);
+    for (at = 0; at < n; bundles++) {
+        int m = dr_stream_bundle(&o, at, n), i;
+        uint32_t x0 = w, x1 = 0, y0 = rows, y1 = 0;
         assert_true(m >= 1 && m <= DR_STREAM_BUNDLE);
         for (i = 0; i < m; i++) {
-            uint32_t p = pixel[o.ray[at + (uint32_t)i]], x = p % W, y = p / W;
+            uint32_t p = pixel[o.ray[at + (uint32_t)i]], x = p % w, y = p / w;
             x0 = x < x0 ? x : x0;
             x1 = x > x1 ? x : x1;
             y0 = y < y0 ? y : y0;
@@ -223,12 +221,32 @@ static void test_stream_bundles_are_squares_of_pixels(void **state)
         area += (double)(x1 - x0 + 1) * (y1 - y0 + 1);
         at += (uint32_t)m;
     }
-    print_message("%.2f rays per bundle, %.2f pixels per ray\n", (double)N / bundles, area / N);
-    assert_true((double)N / bundles >= 12);
-    assert_true(area / N <= 1.3);
+    *rays_per_bundle = (double)n / bundles;
+    *pixels_per_ray = area / n;
+    print_message("%u x %u, rows 0-%u: %.2f rays per bundle, %.2f pixels per ray\n", w, h, rows - 1, *rays_per_bundle,
+                  *pixels_per_ray);
     free(memory);
     free(pixel);
     free(rays);
+}
+
+/* The stream's bundles of a camera's rays are each about 4 x 4 pixels:
+ * a whole square image, and a strip of a wide one's rows (in perspective
+ * its long edges are longer than its diagonals).  The grid plan makes 15.4
+ * rays per bundle and 1.01 pixels per ray, and 15.8 and 1.00; fixed runs
+ * of 16 make 3.0 pixels per ray on its keys, 5.1 on a Morton code over the
+ * axes (the order before it); a strip's edge taken for a diagonal, 27. */
+static void test_stream_bundles_are_squares_of_pixels(void **state)
+{
+    static const uint32_t shapes[][3] = {{256, 256, 256}, {1024, 1024, 64}};
+    size_t k;
+    (void)state;
+    for (k = 0; k < sizeof shapes / sizeof shapes[0]; k++) {
+        double per_bundle, per_ray;
+        bundle_shape(shapes[k][0], shapes[k][1], shapes[k][2], &per_bundle, &per_ray);
+        assert_true(per_bundle >= 12);
+        assert_true(per_ray <= 1.3);
+    }
 }
 
 static void test_stream_bad_arguments(void **state)
