@@ -126,6 +126,38 @@ static void test_streams_equal_casts_on_a_lone_mesh(void **state)
     free(rays);
 }
 
+/* 0 .. n - 1 in a random order. */
+static uint32_t *shuffled(uint32_t n, uint64_t seed)
+{
+    uint32_t *p = (uint32_t *)malloc(n * sizeof *p), k;
+    rng r;
+    assert_non_null(p);
+    r.s = seed;
+    for (k = 0; k < n; k++) p[k] = k;
+    for (k = n; k > 1; k--) {
+        uint32_t j = (uint32_t)(rnd(&r) * k), t = p[k - 1];
+        j = j < k ? j : k - 1;
+        p[k - 1] = p[j];
+        p[j] = t;
+    }
+    return p;
+}
+
+/* A camera above the height field's unit square, turned against the axes
+ * (its direction's largest component changes over a wide view). */
+static durer_camera turned_camera(double fov_degrees, double aspect)
+{
+    durer_camera cam;
+    memset(&cam, 0, sizeof cam);
+    cam.kind = DURER_CAMERA_PERSPECTIVE;
+    cam.position = tv3(0.5, -0.4, 0.8);
+    cam.direction = tv3(0, 0.9, -0.8);
+    cam.up = tv3(0.4, 0.1, 1);
+    cam.fov_degrees = fov_degrees;
+    cam.aspect = aspect;
+    return cam;
+}
+
 /* A camera's rays, one eye, turned against the axes and wide (the
  * direction's largest component changes over the image), shuffled, with
  * rays pointing away from the rest, bad ones, and clipped ones among them:
@@ -134,40 +166,26 @@ static void test_streams_equal_casts_on_a_lone_mesh(void **state)
 static void test_streams_equal_casts_from_one_eye(void **state)
 {
     durer_scene *s = durer_scene_create();
-    const size_t w = 300, h = 240, n = w * h;
+    const uint32_t w = 300, h = 240, n = w * h;
     durer_ray *rays = (durer_ray *)malloc(n * sizeof *rays);
-    durer_camera cam;
-    rng r;
-    size_t k;
+    uint32_t *pixel = shuffled(n, 11), k;
+    durer_camera cam = turned_camera(70, (double)w / (double)h);
     (void)state;
     assert_non_null(rays);
-    r.s = 11;
     add_height_field(s, DURER_ROOT_GROUP, 60, 1, 0.2, 4);
     assert_int_equal(durer_scene_commit(s), DURER_OK);
-    memset(&cam, 0, sizeof cam);
-    cam.kind = DURER_CAMERA_PERSPECTIVE;
-    cam.position = tv3(0.5, -0.4, 0.8);
-    cam.direction = tv3(0, 0.9, -0.8);
-    cam.up = tv3(0.4, 0.1, 1);
-    cam.fov_degrees = 70;
-    cam.aspect = (double)w / (double)h;
     for (k = 0; k < n; k++) {
-        assert_int_equal(durer_camera_ray(&cam, (int)w, (int)h, (double)(k % w) + 0.5, (double)(k / w) + 0.5, &rays[k]),
+        assert_int_equal(durer_camera_ray(&cam, (int)w, (int)h, pixel[k] % w + 0.5, pixel[k] / w + 0.5, &rays[k]),
                          DURER_OK);
         if (k % 101 == 7) rays[k].direction = tv3(-rays[k].direction.x, -rays[k].direction.y, -rays[k].direction.z);
         if (k % 211 == 3) rays[k].direction = tv3(0, 0, 0);
         if (k % 223 == 5) rays[k].direction.x = NAN;
         if (k % 7 == 2) rays[k].tmax = 0.5;
     }
-    for (k = n; k > 1; k--) {
-        size_t j = (size_t)(rnd(&r) * (double)k);
-        durer_ray t = rays[k - 1];
-        rays[k - 1] = rays[j < k ? j : k - 1];
-        rays[j < k ? j : k - 1] = t;
-    }
     assert_true(expect_stream_agrees(s, rays, n, 2) > n / 8);
     assert_true(expect_stream_agrees(s, rays, 5000, 1) > 5000 / 8);
     durer_scene_free(s);
+    free(pixel);
     free(rays);
 }
 
@@ -178,31 +196,14 @@ static void bundle_shape(uint32_t w, uint32_t h, uint32_t rows, double *rays_per
 {
     const uint32_t n = w * rows;
     durer_ray *rays = (durer_ray *)malloc(n * sizeof *rays);
-    uint32_t *pixel = (uint32_t *)malloc(n * sizeof *pixel), at, bundles = 0, k;
+    uint32_t *pixel = shuffled(n, 5), at, bundles = 0, k;
     void *memory = malloc(dr_stream_bytes(n));
-    durer_camera cam;
+    durer_camera cam = turned_camera(100, (double)w / (double)h);
     dr_stream_order o;
     double area = 0;
-    rng r;
     assert_true(n <= DR_STREAM_BLOCK);
     assert_non_null(rays);
-    assert_non_null(pixel);
     assert_non_null(memory);
-    r.s = 5;
-    for (k = 0; k < n; k++) pixel[k] = k;
-    for (k = n; k > 1; k--) {
-        uint32_t j = (uint32_t)(rnd(&r) * k), t = pixel[k - 1];
-        j = j < k ? j : k - 1;
-        pixel[k - 1] = pixel[j];
-        pixel[j] = t;
-    }
-    memset(&cam, 0, sizeof cam);
-    cam.kind = DURER_CAMERA_PERSPECTIVE;
-    cam.position = tv3(0.5, -0.4, 0.8);
-    cam.direction = tv3(0, 0.9, -0.8);
-    cam.up = tv3(0.4, 0.1, 1);
-    cam.fov_degrees = 100;
-    cam.aspect = (double)w / (double)h;
     for (k = 0; k < n; k++)
         assert_int_equal(durer_camera_ray(&cam, (int)w, (int)h, pixel[k] % w + 0.5, pixel[k] / w + 0.5, &rays[k]),
                          DURER_OK);
