@@ -258,13 +258,14 @@ static void plan_keys(const durer_ray *rays, uint32_t n, float (*pts)[2], key_pl
         p->lo[k] = INFINITY;
         hi[k] = -INFINITY;
     }
-    for (i = 0; i < n; i++)
-        if (ray_point(&rays[i], c))
-            for (k = 0; k < 6; k++) {
-                p->lo[k] = c[k] < p->lo[k] ? c[k] : p->lo[k];
-                hi[k] = c[k] > hi[k] ? c[k] : hi[k];
-                if (k >= 3) mean[k - 3] += c[k]; /* over the largest component: a unit vector within sqrt 3 */
-            }
+    for (i = 0; i < n; i++) {
+        if (!ray_point(&rays[i], c)) continue;
+        for (k = 0; k < 6; k++) {
+            p->lo[k] = c[k] < p->lo[k] ? c[k] : p->lo[k];
+            hi[k] = c[k] > hi[k] ? c[k] : hi[k];
+        }
+        for (k = 0; k < 3; k++) mean[k] += c[3 + k]; /* over the largest component: a unit vector within sqrt 3 */
+    }
     for (g = 1; g >= 0; g--) { /* the direction in the low bits, the origin above */
         double extent = 0;
         p->axes[g] = 0;
@@ -308,7 +309,7 @@ static uint64_t ray_key(const durer_ray *r, const key_plan *p, const float pt[2]
     if (p->grid) {
         const double(*m)[3] = p->to;
         double w;
-        if (pt[0] != pt[0]) return (uint64_t)1 << 63; /* bad, or away from the plane: last */
+        if (pt[0] != pt[0]) return (uint64_t)8 << p->octant_shift; /* bad, or away from the plane: last */
         w = m[2][0] * pt[0] + m[2][1] * pt[1] + m[2][2];
         return octant(r->direction) << p->octant_shift |
                spread2(cell((m[0][0] * pt[0] + m[0][1] * pt[1] + m[0][2]) / w, p->bits[1])) << 1 |
@@ -340,10 +341,9 @@ dr_stream_order dr_stream_sort(const durer_ray *rays, uint32_t n, void *memory)
         keys[0][i] = ray_key(&rays[i], &plan, pts[i]);
         order[0][i] = i;
     }
-    for (pass = 0; pass < 8; pass++) { /* the bytes in use: a digit all keys share moves nothing */
+    for (pass = 0; 8 * pass < plan.octant_shift + 4; pass++) { /* the bytes in use: octant, and a grid's last bit */
         uint32_t count[256] = {0}, at = 0;
         int shift = 8 * pass, to = 1 - from, b;
-        if (pass < 7 && 8 * pass >= plan.octant_shift + 3) continue; /* beyond the keys' bits (the top one is a grid's last) */
         for (i = 0; i < n; i++) count[keys[from][i] >> shift & 255]++;
         if (count[keys[from][0] >> shift & 255] == n) continue;
         for (b = 0; b < 256; b++) {
