@@ -59,7 +59,8 @@ static uint32_t cell(double x, int bits)
     return x >= top ? top : (uint32_t)x;
 }
 
-static int finite3(durer_vec3 v) { return isfinite(v.x) && isfinite(v.y) && isfinite(v.z); }
+/* x - x is 0 exactly when x is finite (NaN for inf and NaN): no branches. */
+static int finite3(durer_vec3 v) { return (v.x - v.x == 0) & (v.y - v.y == 0) & (v.z - v.z == 0); }
 
 static uint64_t octant(durer_vec3 d)
 {
@@ -114,17 +115,19 @@ static int plane_point(durer_vec3 d, const key_plan *p, float out[2])
  * distance (squared, or times |y - x|), -1 if none. */
 static float farthest(float (*pts)[2], uint32_t n, const float x[2], const float *y, float side, float out[2])
 {
-    float best = -1;
-    uint32_t i;
-    for (i = 0; i < n; i++) {
-        float dx = pts[i][0] - x[0], dy = pts[i][1] - x[1];
-        float far = y ? side * (dx * (y[1] - x[1]) - dy * (y[0] - x[0])) : dx * dx + dy * dy;
-        if (far > best) { /* never a NaN */
-            best = far;
-            out[0] = pts[i][0];
-            out[1] = pts[i][1];
+    float best = -1, nx = y ? side * (y[1] - x[1]) : 0, ny = y ? side * (y[0] - x[0]) : 0;
+    uint32_t i, at = n;
+    if (y)
+        for (i = 0; i < n; i++) {
+            float far = (pts[i][0] - x[0]) * nx - (pts[i][1] - x[1]) * ny;
+            if (far > best) best = far, at = i; /* never a NaN */
         }
-    }
+    else
+        for (i = 0; i < n; i++) {
+            float dx = pts[i][0] - x[0], dy = pts[i][1] - x[1], far = dx * dx + dy * dy;
+            if (far > best) best = far, at = i;
+        }
+    if (at < n) out[0] = pts[at][0], out[1] = pts[at][1];
     return best;
 }
 
@@ -141,25 +144,104 @@ static double apart(const float x[2], const float y[2])
     return sqrt(dx * dx + dy * dy);
 }
 
+/* The projective map of quadrilateral q (corners in order around) onto
+ * the unit square: the square onto q (Heckbert's), inverted (its
+ * adjugate), to[row][column]. */
+static void square_map(float q[4][2], double to[3][3])
+{
+    double m[9], x[4], y[4], dx1, dx2, dx3, dy1, dy2, dy3, det;
+    int k;
+    for (k = 0; k < 4; k++) x[k] = q[k][0], y[k] = q[k][1];
+    dx1 = x[1] - x[2], dx2 = x[3] - x[2], dx3 = x[0] - x[1] + x[2] - x[3];
+    dy1 = y[1] - y[2], dy2 = y[3] - y[2], dy3 = y[0] - y[1] + y[2] - y[3];
+    det = dx1 * dy2 - dx2 * dy1;
+    m[6] = (dx3 * dy2 - dx2 * dy3) / det;
+    m[7] = (dx1 * dy3 - dx3 * dy1) / det;
+    m[0] = x[1] - x[0] + m[6] * x[1], m[1] = x[3] - x[0] + m[7] * x[3], m[2] = x[0];
+    m[3] = y[1] - y[0] + m[6] * y[1], m[4] = y[3] - y[0] + m[7] * y[3], m[5] = y[0];
+    m[8] = 1;
+    to[0][0] = m[4] * m[8] - m[5] * m[7], to[0][1] = m[2] * m[7] - m[1] * m[8], to[0][2] = m[1] * m[5] - m[2] * m[4];
+    to[1][0] = m[5] * m[6] - m[3] * m[8], to[1][1] = m[0] * m[8] - m[2] * m[6], to[1][2] = m[2] * m[3] - m[0] * m[5];
+    to[2][0] = m[3] * m[7] - m[4] * m[6], to[2][1] = m[1] * m[6] - m[0] * m[7], to[2][2] = m[0] * m[4] - m[1] * m[3];
+}
+
+/* Whether map `to` takes every plane point into the unit square (within
+ * 1/1000); then the smallest u and v above 0 (a lattice's steps). */
+static int inside(float (*pts)[2], uint32_t n, double to[3][3], double *du, double *dv)
+{
+    uint32_t i;
+    int k;
+    for (k = 0; k < 9; k++)
+        if (!isfinite(to[k / 3][k % 3])) return 0;
+    *du = *dv = INFINITY;
+    for (i = 0; i < n; i++) {
+        double w = to[2][0] * pts[i][0] + to[2][1] * pts[i][1] + to[2][2], u, v;
+        if (pts[i][0] != pts[i][0]) continue;
+        u = (to[0][0] * pts[i][0] + to[0][1] * pts[i][1] + to[0][2]) / w;
+        v = (to[1][0] * pts[i][0] + to[1][1] * pts[i][1] + to[1][2]) / w;
+        if (!(u > -1e-3 && u < 1 + 1e-3 && v > -1e-3 && v < 1 + 1e-3)) return 0;
+        *du = u > 0x1p-20 && u < *du ? u : *du;
+        *dv = v > 0x1p-20 && v < *dv ? v : *dv;
+    }
+    return 1;
+}
+
+/* The corners of the points' quadrilateral in their order around, taking
+ * a-c (a farthest from the centre, c farthest from a) as its diagonal,
+ * with b and d the farthest from it on either side; or (edge) as an edge,
+ * b then a corner of the far edge, whose other corner e lies beyond the
+ * diagonal from b: beyond c-b (from a) when b is next to a, else beyond
+ * a-b (from c), where then nothing is.  0 if there are no points. */
+static int corners(float (*pts)[2], uint32_t n, int edge, float q[4][2])
+{
+    float centre[2] = {0, 0}, b[2], e1[2] = {0, 0}, e2[2] = {0, 0}, side = 1, far, best = -INFINITY;
+    uint32_t i;
+    if (farthest(pts, n, centre, NULL, 0, q[0]) < 0) return 0;
+    farthest(pts, n, q[0], NULL, 0, q[2]);
+    if (farthest(pts, n, q[0], q[2], -1, q[3]) > farthest(pts, n, q[0], q[2], 1, q[1])) /* b on the farther side */
+        side = -1, farthest(pts, n, q[0], q[2], -1, q[1]), farthest(pts, n, q[0], q[2], 1, q[3]);
+    if (!edge) return 1;
+    /* the far edge may run along a-c (a strip of rows): b then its end
+     * farthest along a-c, of the points as far from a-c to 1/10000 */
+    far = side * across(q[0], q[2], q[1]);
+    b[0] = q[1][0], b[1] = q[1][1];
+    for (i = 0; i < n; i++) {
+        float along = (pts[i][0] - q[0][0]) * (q[2][0] - q[0][0]) + (pts[i][1] - q[0][1]) * (q[2][1] - q[0][1]);
+        if (side * across(q[0], q[2], pts[i]) >= far * (1 - 1e-4f) && along > best) { /* (never a NaN) */
+            best = along;
+            b[0] = pts[i][0], b[1] = pts[i][1];
+        }
+    }
+    q[1][0] = q[2][0], q[1][1] = q[2][1]; /* a, c, then e and b, or b and e */
+    if (farthest(pts, n, q[1], b, across(q[1], b, q[0]) > 0 ? -1 : 1, e1) >
+        farthest(pts, n, q[0], b, across(q[0], b, q[1]) > 0 ? -1 : 1, e2)) {
+        q[2][0] = e1[0], q[2][1] = e1[1];
+        q[3][0] = b[0], q[3][1] = b[1];
+    } else {
+        q[2][0] = b[0], q[2][1] = b[1];
+        q[3][0] = e2[0], q[3][1] = e2[1];
+    }
+    return 1;
+}
+
 /* A camera's rays (one origin) meet a plane across their mean direction
  * in a grid, most often turned against any fixed axes and in perspective
  * (a block of rows is a trapezoid), where a Morton code over fixed axes
  * makes runs of 16 that sprawl.  So the grid's own coordinates: its four
- * corners q, and the projective map of the quadrilateral they make onto
- * a rectangle of cells of about one ray each, so that 16 rays in Morton
- * order are about 4 x 4 pixels.  Corner a is the point farthest from the
- * centre, c the farthest from a, b and d the farthest from the line a-c
- * on either side.  a-c is a diagonal when b and d are both well off it,
- * else an edge (a long strip's long edge is longer than its diagonals).
- * Returns 0 (the axes' plan stays) when that fails:
- * the points on a line, say. */
+ * corners (as a diagonal, else as an edge: a long strip's long edge is
+ * longer than its diagonals; the one that holds every point), and the
+ * projective map of the quadrilateral they make onto a rectangle of cells,
+ * the lattice's own steps when they make about n cells, else of one ray's
+ * share of the area each, so that 16 rays in Morton order are about 4 x 4
+ * pixels.  Returns 0 (the axes' plan stays) when that fails: the points on
+ * a line, say. */
 static int grid_plan(const durer_ray *rays, uint32_t n, const double mean[3], float (*pts)[2], key_plan *p)
 {
     double (*f)[3] = p->frame, len = sqrt(mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2]);
-    double m[9], x[4], y[4], dx1, dx2, dx3, dy1, dy2, dy3, det, area, pitch, wu, wv, du, dv;
-    float q[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}}, centre[2] = {0, 0}, bd, dd;
+    double wu = 0, wv = 0, du, dv;
+    float q[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};
     uint32_t i;
-    int k, least = 0, bits = 1;
+    int k, least = 0, edge;
     if (!(len > 0) || !(len < INFINITY)) return 0;
     for (k = 0; k < 3; k++) {
         f[0][k] = mean[k] / len;
@@ -171,79 +253,32 @@ static int grid_plan(const durer_ray *rays, uint32_t n, const double mean[3], fl
     for (k = 0; k < 3; k++) f[2][k] = f[0][(k + 1) % 3] * f[1][(k + 2) % 3] - f[0][(k + 2) % 3] * f[1][(k + 1) % 3];
     for (i = 0; i < n; i++)
         if (!finite3(rays[i].direction) || !plane_point(rays[i].direction, p, pts[i])) pts[i][0] = pts[i][1] = NAN;
-    /* the corners in their order around: q[0] = a, then b, c, d or c, b, e */
-    if (farthest(pts, n, centre, NULL, 0, q[0]) < 0) return 0;
-    farthest(pts, n, q[0], NULL, 0, q[2]);
-    bd = farthest(pts, n, q[0], q[2], 1, q[1]);
-    dd = farthest(pts, n, q[0], q[2], -1, q[3]);
-    if (dd > bd) {
-        float t = bd;
-        bd = dd;
-        dd = t;
-        for (k = 0; k < 2; k++) t = q[1][k], q[1][k] = q[3][k], q[3][k] = t;
-    }
-    if (!(4 * dd > bd)) {
-        /* a-c an edge: b is a corner of the far edge, and its other corner
-         * e lies beyond the diagonal from b: beyond c-b (from a) when b is
-         * next to a, else beyond a-b (from c), where then nothing is */
-        float b[2], e1[2] = {0, 0}, e2[2] = {0, 0}, d1, d2;
-        b[0] = q[1][0], b[1] = q[1][1];
-        d1 = farthest(pts, n, q[2], b, across(q[2], b, q[0]) > 0 ? -1 : 1, e1);
-        d2 = farthest(pts, n, q[0], b, across(q[0], b, q[2]) > 0 ? -1 : 1, e2);
-        q[1][0] = q[2][0], q[1][1] = q[2][1]; /* a, c, then e and b, or b and e */
-        if (d1 > d2) {
-            q[2][0] = e1[0], q[2][1] = e1[1];
-            q[3][0] = b[0], q[3][1] = b[1];
-        } else {
-            q[2][0] = b[0], q[2][1] = b[1];
-            q[3][0] = e2[0], q[3][1] = e2[1];
-        }
-    }
-    /* the unit square onto q (Heckbert's), then its inverse (the adjugate) */
-    for (k = 0; k < 4; k++) x[k] = q[k][0], y[k] = q[k][1];
-    dx1 = x[1] - x[2], dx2 = x[3] - x[2], dx3 = x[0] - x[1] + x[2] - x[3];
-    dy1 = y[1] - y[2], dy2 = y[3] - y[2], dy3 = y[0] - y[1] + y[2] - y[3];
-    det = dx1 * dy2 - dx2 * dy1;
-    m[6] = (dx3 * dy2 - dx2 * dy3) / det;
-    m[7] = (dx1 * dy3 - dx3 * dy1) / det;
-    m[0] = x[1] - x[0] + m[6] * x[1], m[1] = x[3] - x[0] + m[7] * x[3], m[2] = x[0];
-    m[3] = y[1] - y[0] + m[6] * y[1], m[4] = y[3] - y[0] + m[7] * y[3], m[5] = y[0];
-    m[8] = 1;
-    p->to[0][0] = m[4] * m[8] - m[5] * m[7], p->to[0][1] = m[2] * m[7] - m[1] * m[8], p->to[0][2] = m[1] * m[5] - m[2] * m[4];
-    p->to[1][0] = m[5] * m[6] - m[3] * m[8], p->to[1][1] = m[0] * m[8] - m[2] * m[6], p->to[1][2] = m[2] * m[3] - m[0] * m[5];
-    p->to[2][0] = m[3] * m[7] - m[4] * m[6], p->to[2][1] = m[1] * m[6] - m[0] * m[7], p->to[2][2] = m[0] * m[4] - m[1] * m[3];
-    /* cells: a lattice's own steps (the smallest u and v off the first
-     * column and row) when they make about n cells, else the rectangle of
-     * the mean edges in cells of one ray's share of the area */
-    du = dv = INFINITY;
-    for (i = 0; i < n; i++) {
-        double(*t)[3] = p->to;
-        double w = t[2][0] * pts[i][0] + t[2][1] * pts[i][1] + t[2][2], u, v;
-        if (pts[i][0] != pts[i][0]) continue;
-        u = (t[0][0] * pts[i][0] + t[0][1] * pts[i][1] + t[0][2]) / w;
-        v = (t[1][0] * pts[i][0] + t[1][1] * pts[i][1] + t[1][2]) / w;
-        du = u > 0x1p-20 && u < du ? u : du;
-        dv = v > 0x1p-20 && v < dv ? v : dv;
+    for (edge = 0;; edge++) {
+        if (edge > 1 || !corners(pts, n, edge, q)) return 0;
+        square_map(q, p->to);
+        if (inside(pts, n, p->to, &du, &dv)) break;
     }
     wu = 1 / du;
     wv = 1 / dv;
     if (!((wu + 1) * (wv + 1) < 2.0 * n && (wu + 1) * (wv + 1) > 0.5 * n)) {
-        area = fabs((x[0] - x[2]) * (y[1] - y[3]) - (x[1] - x[3]) * (y[0] - y[2])) / 2;
-        pitch = sqrt(area / n);
+        double x[4], y[4], pitch;
+        for (k = 0; k < 4; k++) x[k] = q[k][0], y[k] = q[k][1];
+        pitch = sqrt(fabs((x[0] - x[2]) * (y[1] - y[3]) - (x[1] - x[3]) * (y[0] - y[2])) / 2 / n);
         wu = (apart(q[0], q[1]) + apart(q[3], q[2])) / 2 / pitch;
         wv = (apart(q[0], q[3]) + apart(q[1], q[2])) / 2 / pitch;
     }
+    if (!(wu < 65535 && wv < 65535)) return 0; /* (and NaN) a grid too thin */
     for (k = 0; k < 3; k++) { /* and half a cell on: a lattice point in the middle of its cell */
         p->to[0][k] = p->to[0][k] * wu + p->to[2][k] / 2;
         p->to[1][k] = p->to[1][k] * wv + p->to[2][k] / 2;
     }
-    for (k = 0; k < 9; k++)
-        if (!isfinite(p->to[k / 3][k % 3])) return 0;
-    if (!(wu < 65535 && wv < 65535)) return 0; /* (and NaN) a line, or a grid too thin */
-    while ((double)(1u << bits) < (wu > wv ? wu : wv) + 2) bits++;
+    for (k = 0; k < 2; k++) {
+        double cells = (k ? wv : wu) + 2;
+        p->bits[k] = 1;
+        while ((double)(1u << p->bits[k]) < cells) p->bits[k]++;
+    }
     p->grid = 1;
-    p->bits[1] = bits;
-    p->octant_shift = 2 * bits;
+    p->octant_shift = p->bits[0] + p->bits[1];
     return 1;
 }
 
@@ -252,8 +287,21 @@ static void plan_keys(const durer_ray *rays, uint32_t n, float (*pts)[2], key_pl
     /* bits per axis, by how many vary (within spread2's and spread3's 16 and 10) */
     static const int budget[2][4] = {{0, 10, 10, 8}, {0, 10, 10, 9}};
     double hi[6], c[6], mean[3] = {0, 0, 0};
+    const durer_ray *first = NULL;
     uint32_t i;
-    int k, g, shift = 0;
+    int k, g, shift = 0, one_origin = 1;
+    /* one origin (bits alike): a camera's, the grid plan */
+    for (i = 0; i < n; i++) {
+        durer_vec3 o = rays[i].origin, d = rays[i].direction;
+        if (!finite3(o) || !finite3(d)) continue;
+        first = first ? first : &rays[i];
+        one_origin &= !memcmp(&o, &first->origin, sizeof o);
+        mean[0] += d.x;
+        mean[1] += d.y;
+        mean[2] += d.z;
+    }
+    p->grid = 0;
+    if (first && one_origin && grid_plan(rays, n, mean, pts, p)) return;
     for (k = 0; k < 6; k++) {
         p->lo[k] = INFINITY;
         hi[k] = -INFINITY;
@@ -264,7 +312,6 @@ static void plan_keys(const durer_ray *rays, uint32_t n, float (*pts)[2], key_pl
             p->lo[k] = c[k] < p->lo[k] ? c[k] : p->lo[k];
             hi[k] = c[k] > hi[k] ? c[k] : hi[k];
         }
-        for (k = 0; k < 3; k++) mean[k] += c[3 + k]; /* over the largest component: a unit vector within sqrt 3 */
     }
     for (g = 1; g >= 0; g--) { /* the direction in the low bits, the origin above */
         double extent = 0;
@@ -281,8 +328,6 @@ static void plan_keys(const durer_ray *rays, uint32_t n, float (*pts)[2], key_pl
         shift += p->axes[g] * p->bits[g];
     }
     p->octant_shift = shift; /* at most 3 x 8 + 3 x 9 = 51 bits below the octant */
-    p->grid = 0;
-    if (!p->axes[0] && p->axes[1] >= 2) grid_plan(rays, n, mean, pts, p);
 }
 
 /* The Morton code of group g's varying axes of point c. */
@@ -306,14 +351,19 @@ static uint64_t morton(const key_plan *p, int g, const double c[6])
 static uint64_t ray_key(const durer_ray *r, const key_plan *p, const float pt[2])
 {
     double c[6];
-    if (p->grid) {
+    if (p->grid) { /* cells u, v: a Morton code of their low bits, the longer one's others above */
         const double(*m)[3] = p->to;
         double w;
+        uint32_t u, v, low;
+        int both;
         if (pt[0] != pt[0]) return (uint64_t)8 << p->octant_shift; /* bad, or away from the plane: last */
         w = m[2][0] * pt[0] + m[2][1] * pt[1] + m[2][2];
-        return octant(r->direction) << p->octant_shift |
-               spread2(cell((m[0][0] * pt[0] + m[0][1] * pt[1] + m[0][2]) / w, p->bits[1])) << 1 |
-               spread2(cell((m[1][0] * pt[0] + m[1][1] * pt[1] + m[1][2]) / w, p->bits[1]));
+        u = cell((m[0][0] * pt[0] + m[0][1] * pt[1] + m[0][2]) / w, p->bits[0]);
+        v = cell((m[1][0] * pt[0] + m[1][1] * pt[1] + m[1][2]) / w, p->bits[1]);
+        both = p->bits[0] < p->bits[1] ? p->bits[0] : p->bits[1];
+        low = (1u << both) - 1;
+        return octant(r->direction) << p->octant_shift | (uint64_t)(u >> both | v >> both) << (2 * both) |
+               spread2(u & low) << 1 | spread2(v & low);
     }
     if (!ray_point(r, c)) return 0;
     return octant(r->direction) << p->octant_shift | morton(p, 0, c) << (p->axes[1] * p->bits[1]) | morton(p, 1, c);
