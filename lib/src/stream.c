@@ -103,10 +103,11 @@ typedef struct key_plan {
 static int plane_point(durer_vec3 d, const key_plan *p, float out[2])
 {
     const double(*f)[3] = p->frame;
-    double along = d.x * f[0][0] + d.y * f[0][1] + d.z * f[0][2];
+    double along = d.x * f[0][0] + d.y * f[0][1] + d.z * f[0][2], inv;
     if (!(along > 0) || !(along < INFINITY)) return 0;
-    out[0] = (float)((d.x * f[1][0] + d.y * f[1][1] + d.z * f[1][2]) / along);
-    out[1] = (float)((d.x * f[2][0] + d.y * f[2][1] + d.z * f[2][2]) / along);
+    inv = 1 / along;
+    out[0] = (float)((d.x * f[1][0] + d.y * f[1][1] + d.z * f[1][2]) * inv);
+    out[1] = (float)((d.x * f[2][0] + d.y * f[2][1] + d.z * f[2][2]) * inv);
     return isfinite(out[0]) && isfinite(out[1]);
 }
 
@@ -175,10 +176,10 @@ static int inside(float (*pts)[2], uint32_t n, double to[3][3], double *du, doub
         if (!isfinite(to[k / 3][k % 3])) return 0;
     *du = *dv = INFINITY;
     for (i = 0; i < n; i++) {
-        double w = to[2][0] * pts[i][0] + to[2][1] * pts[i][1] + to[2][2], u, v;
+        double w = 1 / (to[2][0] * pts[i][0] + to[2][1] * pts[i][1] + to[2][2]), u, v;
         if (pts[i][0] != pts[i][0]) continue;
-        u = (to[0][0] * pts[i][0] + to[0][1] * pts[i][1] + to[0][2]) / w;
-        v = (to[1][0] * pts[i][0] + to[1][1] * pts[i][1] + to[1][2]) / w;
+        u = (to[0][0] * pts[i][0] + to[0][1] * pts[i][1] + to[0][2]) * w;
+        v = (to[1][0] * pts[i][0] + to[1][1] * pts[i][1] + to[1][2]) * w;
         if (!(u > -1e-3 && u < 1 + 1e-3 && v > -1e-3 && v < 1 + 1e-3)) return 0;
         *du = u > 0x1p-20 && u < *du ? u : *du;
         *dv = v > 0x1p-20 && v < *dv ? v : *dv;
@@ -188,22 +189,28 @@ static int inside(float (*pts)[2], uint32_t n, double to[3][3], double *du, doub
 
 /* The corners of the points' quadrilateral in their order around, taking
  * a-c (a farthest from the centre, c farthest from a) as its diagonal,
- * with b and d the farthest from it on either side; or (edge) as an edge,
- * b then a corner of the far edge, whose other corner e lies beyond the
- * diagonal from b: beyond c-b (from a) when b is next to a, else beyond
- * a-b (from c), where then nothing is.  0 if there are no points. */
-static int corners(float (*pts)[2], uint32_t n, int edge, float q[4][2])
+ * with b (on side *side of it) and d the farthest from it on either side;
+ * 0 if there are no points. */
+static int diagonal_corners(float (*pts)[2], uint32_t n, float q[4][2], float *side)
 {
-    float centre[2] = {0, 0}, b[2], e1[2] = {0, 0}, e2[2] = {0, 0}, side = 1, far, best = -INFINITY;
-    uint32_t i;
+    float centre[2] = {0, 0};
     if (farthest(pts, n, centre, NULL, 0, q[0]) < 0) return 0;
     farthest(pts, n, q[0], NULL, 0, q[2]);
+    *side = 1;
     if (farthest(pts, n, q[0], q[2], -1, q[3]) > farthest(pts, n, q[0], q[2], 1, q[1])) /* b on the farther side */
-        side = -1, farthest(pts, n, q[0], q[2], -1, q[1]), farthest(pts, n, q[0], q[2], 1, q[3]);
-    if (!edge) return 1;
-    /* the far edge may run along a-c (a strip of rows): b then its end
-     * farthest along a-c, of the points as far from a-c to 1/10000 */
-    far = side * across(q[0], q[2], q[1]);
+        *side = -1, farthest(pts, n, q[0], q[2], -1, q[1]), farthest(pts, n, q[0], q[2], 1, q[3]);
+    return 1;
+}
+
+/* Those corners read again with a-c as an edge: b is on the far edge,
+ * which may run along a-c (a strip of rows), so b becomes its end farthest
+ * along a-c of the points as far from a-c (to 1/10000); the far edge's
+ * other corner e lies beyond the diagonal from b: beyond c-b (from a) when
+ * b is next to a, else beyond a-b (from c), where then nothing is. */
+static void edge_corners(float (*pts)[2], uint32_t n, float q[4][2], float side)
+{
+    float b[2], e1[2] = {0, 0}, e2[2] = {0, 0}, far = side * across(q[0], q[2], q[1]), best = -INFINITY;
+    uint32_t i;
     b[0] = q[1][0], b[1] = q[1][1];
     for (i = 0; i < n; i++) {
         float along = (pts[i][0] - q[0][0]) * (q[2][0] - q[0][0]) + (pts[i][1] - q[0][1]) * (q[2][1] - q[0][1]);
@@ -221,7 +228,6 @@ static int corners(float (*pts)[2], uint32_t n, int edge, float q[4][2])
         q[2][0] = b[0], q[2][1] = b[1];
         q[3][0] = e2[0], q[3][1] = e2[1];
     }
-    return 1;
 }
 
 /* A camera's rays (one origin) meet a plane across their mean direction
@@ -239,9 +245,9 @@ static int grid_plan(const durer_ray *rays, uint32_t n, const double mean[3], fl
 {
     double (*f)[3] = p->frame, len = sqrt(mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2]);
     double wu = 0, wv = 0, du, dv;
-    float q[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};
+    float q[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}}, diagonal[4][2], side;
     uint32_t i;
-    int k, least = 0, edge;
+    int k, least = 0;
     if (!(len > 0) || !(len < INFINITY)) return 0;
     for (k = 0; k < 3; k++) {
         f[0][k] = mean[k] / len;
@@ -253,10 +259,16 @@ static int grid_plan(const durer_ray *rays, uint32_t n, const double mean[3], fl
     for (k = 0; k < 3; k++) f[2][k] = f[0][(k + 1) % 3] * f[1][(k + 2) % 3] - f[0][(k + 2) % 3] * f[1][(k + 1) % 3];
     for (i = 0; i < n; i++)
         if (!finite3(rays[i].direction) || !plane_point(rays[i].direction, p, pts[i])) pts[i][0] = pts[i][1] = NAN;
-    for (edge = 0;; edge++) {
-        if (edge > 1 || !corners(pts, n, edge, q)) return 0;
+    /* a-c as a diagonal, unless d is near it: then as an edge first */
+    if (!diagonal_corners(pts, n, q, &side)) return 0;
+    memcpy(diagonal, q, sizeof q);
+    if (!(4 * fabsf(across(q[0], q[2], q[3])) > fabsf(across(q[0], q[2], q[1])))) edge_corners(pts, n, q, side);
+    square_map(q, p->to);
+    if (!inside(pts, n, p->to, &du, &dv)) {
+        if (memcmp(diagonal, q, sizeof q)) memcpy(q, diagonal, sizeof q);
+        else edge_corners(pts, n, q, side);
         square_map(q, p->to);
-        if (inside(pts, n, p->to, &du, &dv)) break;
+        if (!inside(pts, n, p->to, &du, &dv)) return 0;
     }
     wu = 1 / du;
     wv = 1 / dv;
@@ -357,9 +369,9 @@ static uint64_t ray_key(const durer_ray *r, const key_plan *p, const float pt[2]
         uint32_t u, v, low;
         int both;
         if (pt[0] != pt[0]) return (uint64_t)8 << p->octant_shift; /* bad, or away from the plane: last */
-        w = m[2][0] * pt[0] + m[2][1] * pt[1] + m[2][2];
-        u = cell((m[0][0] * pt[0] + m[0][1] * pt[1] + m[0][2]) / w, p->bits[0]);
-        v = cell((m[1][0] * pt[0] + m[1][1] * pt[1] + m[1][2]) / w, p->bits[1]);
+        w = 1 / (m[2][0] * pt[0] + m[2][1] * pt[1] + m[2][2]);
+        u = cell((m[0][0] * pt[0] + m[0][1] * pt[1] + m[0][2]) * w, p->bits[0]);
+        v = cell((m[1][0] * pt[0] + m[1][1] * pt[1] + m[1][2]) * w, p->bits[1]);
         both = p->bits[0] < p->bits[1] ? p->bits[0] : p->bits[1];
         low = (1u << both) - 1;
         return octant(r->direction) << p->octant_shift | (uint64_t)(u >> both | v >> both) << (2 * both) |
