@@ -258,7 +258,7 @@ static int grid_plan(const durer_ray *rays, uint32_t n, const double mean[3], fl
     for (k = 0; k < 3; k++) f[1][k] /= len;
     for (k = 0; k < 3; k++) f[2][k] = f[0][(k + 1) % 3] * f[1][(k + 2) % 3] - f[0][(k + 2) % 3] * f[1][(k + 1) % 3];
     for (i = 0; i < n; i++)
-        if (!finite3(rays[i].direction) || !plane_point(rays[i].direction, p, pts[i])) pts[i][0] = pts[i][1] = NAN;
+        if (!plane_point(rays[i].direction, p, pts[i])) pts[i][0] = pts[i][1] = NAN; /* (a direction not finite too) */
     /* a-c as a diagonal, unless d is near it: then as an edge first */
     if (!diagonal_corners(pts, n, q, &side)) return 0;
     memcpy(diagonal, q, sizeof q);
