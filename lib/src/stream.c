@@ -246,7 +246,7 @@ static int grid_plan(const durer_ray *rays, uint32_t n, const double mean[3], fl
     double (*f)[3] = p->frame, len = sqrt(mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2]);
     double wu = 0, wv = 0, du, dv;
     float q[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}}, diagonal[4][2], side;
-    uint32_t i;
+    uint32_t i, away;
     int k, least = 0;
     if (!(len > 0) || !(len < INFINITY)) return 0;
     for (k = 0; k < 3; k++) {
@@ -257,8 +257,9 @@ static int grid_plan(const durer_ray *rays, uint32_t n, const double mean[3], fl
     len = sqrt(f[1][0] * f[1][0] + f[1][1] * f[1][1] + f[1][2] * f[1][2]);
     for (k = 0; k < 3; k++) f[1][k] /= len;
     for (k = 0; k < 3; k++) f[2][k] = f[0][(k + 1) % 3] * f[1][(k + 2) % 3] - f[0][(k + 2) % 3] * f[1][(k + 1) % 3];
-    for (i = 0; i < n; i++)
-        if (!plane_point(rays[i].direction, p, pts[i])) pts[i][0] = pts[i][1] = NAN; /* (a direction not finite too) */
+    for (i = 0, away = 0; i < n; i++)
+        if (!plane_point(rays[i].direction, p, pts[i])) pts[i][0] = pts[i][1] = NAN, away++; /* (or not finite) */
+    if (away > n / 64) return 0; /* not a camera's: rays all round, say; the axes sort those better */
     /* a-c as a diagonal, unless d is near it: then as an edge first */
     if (!diagonal_corners(pts, n, q, &side)) return 0;
     memcpy(diagonal, q, sizeof q);

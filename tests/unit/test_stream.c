@@ -177,7 +177,7 @@ static void test_streams_equal_casts_from_one_eye(void **state)
     for (k = 0; k < n; k++) {
         assert_int_equal(durer_camera_ray(&cam, (int)w, (int)h, pixel[k] % w + 0.5, pixel[k] / w + 0.5, &rays[k]),
                          DURER_OK);
-        if (k % 101 == 7) rays[k].direction = tv3(-rays[k].direction.x, -rays[k].direction.y, -rays[k].direction.z);
+        if (k % 307 == 7) rays[k].direction = tv3(-rays[k].direction.x, -rays[k].direction.y, -rays[k].direction.z);
         if (k % 211 == 3) rays[k].direction = tv3(0, 0, 0);
         if (k % 223 == 5) rays[k].direction.x = NAN;
         if (k % 7 == 2) rays[k].tmax = 0.5;
