@@ -100,6 +100,17 @@ static void test_perspective_views_match(void **state)
     durer_scene_free(s);
 }
 
+/* A flat field: every leaf box is flat (z from 0 to 0) and every hit lies on
+ * its planes, where the bundle's and each ray's box tests must keep it. */
+static void test_flat_field_matches(void **state)
+{
+    durer_scene *s = field_scene(24, 0);
+    durer_camera c = look(DURER_CAMERA_PERSPECTIVE, tv3(0.3, 0.2, 0.9), tv3(0.3, 0.4, -0.8), tv3(0, 0, 1));
+    (void)state;
+    assert_true(render_matches_cast(s, &c, 64, 48, NAN, INFINITY) > 1500);
+    durer_scene_free(s);
+}
+
 static void test_orthographic_and_clipped_match(void **state)
 {
     durer_scene *s = field_scene(30, 0.3);
@@ -254,6 +265,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_perspective_views_match),
+        cmocka_unit_test(test_flat_field_matches),
         cmocka_unit_test(test_orthographic_and_clipped_match),
         cmocka_unit_test(test_bunny_views_match),
         cmocka_unit_test(test_unstructured_root_matches),

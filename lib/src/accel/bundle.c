@@ -78,6 +78,64 @@ static int join(bundle *b, int i, const dr_ray *r, double tmin)
     return 1;
 }
 
+#ifdef DR_BVH_AVX2
+/* join for rays i .. i + 3 at once, when they share ray 0's origin (bits
+ * alike; join has taken ray 0): dr_box_ray_direction's and
+ * dr_float_below's IEEE operations on 1/d and tmin, per lane, so the same
+ * values; 0 if some ray cannot join (a scaled direction, tmin < 0, signs
+ * unlike ray 0's), as join. */
+DR_AVX2 static int join4_avx2(bundle *b, int i, const dr_ray *const *r, const double *tmin)
+{
+    const __m256d narrow = _mm256_set1_pd(1 - 0x1p-21), wide = _mm256_set1_pd(1 + 0x1p-21);
+    const __m256d fmax = _mm256_set1_pd(FLT_MAX), inf = _mm256_set1_pd(INFINITY), sign = _mm256_set1_pd(-0.0);
+    __m256d t = _mm256_loadu_pd(tmin + i), m = _mm256_setzero_pd(), y;
+    int k;
+    for (k = 0; k < 3; k++) {
+        const double *q0 = &r[i]->inv_d.x + k, *q1 = &r[i + 1]->inv_d.x + k, *q2 = &r[i + 2]->inv_d.x + k,
+                     *q3 = &r[i + 3]->inv_d.x + k;
+        const double *d0 = &r[i]->d.x + k, *d1 = &r[i + 1]->d.x + k, *d2 = &r[i + 2]->d.x + k, *d3 = &r[i + 3]->d.x + k;
+        __m256d q = _mm256_set_pd(*q3, *q2, *q1, *q0), qn = _mm256_mul_pd(q, narrow), aq = _mm256_andnot_pd(sign, qn);
+        __m256d big = _mm256_and_pd(_mm256_cmp_pd(aq, fmax, _CMP_GT_OQ), _mm256_cmp_pd(aq, inf, _CMP_LT_OQ));
+        int neg = _mm256_movemask_pd(q);
+        if (neg != (b->rn[k] >= 3 * DR_BVH_WIDTH * sizeof(float) ? 15 : 0)) return 0; /* signs unlike ray 0's */
+        m = _mm256_max_pd(m, _mm256_andnot_pd(sign, _mm256_set_pd(*d3, *d2, *d1, *d0)));
+        qn = _mm256_blendv_pd(qn, _mm256_or_pd(fmax, _mm256_and_pd(sign, qn)), big);
+        _mm_storeu_ps(b->in[k] + i, _mm256_cvtpd_ps(qn));
+        _mm_storeu_ps(b->ifar[k] + i, _mm256_cvtpd_ps(_mm256_mul_pd(q, wide)));
+        _mm_storeu_ps(b->on[k] + i, _mm_set1_ps(b->on[k][0]));
+        _mm_storeu_ps(b->of[k] + i, _mm_set1_ps(b->of[k][0]));
+    }
+    /* no scaling (|d| within 2^+-64) and tmin >= 0, else join refuses */
+    if (_mm256_movemask_pd(_mm256_or_pd(_mm256_cmp_pd(m, _mm256_set1_pd(0x1p-64), _CMP_LT_OQ),
+                                        _mm256_cmp_pd(m, _mm256_set1_pd(0x1p64), _CMP_GT_OQ))) |
+        _mm256_movemask_pd(_mm256_cmp_pd(t, _mm256_setzero_pd(), _CMP_NGE_UQ)))
+        return 0;
+    y = _mm256_sub_pd(t, _mm256_add_pd(_mm256_mul_pd(_mm256_andnot_pd(sign, t), _mm256_set1_pd(0x1p-23)),
+                                       _mm256_set1_pd(0x1p-130)));
+    _mm_storeu_ps(b->tmin + i, _mm256_cvtpd_ps(_mm256_blendv_pd(fmax, y, _mm256_cmp_pd(y, fmax, _CMP_LT_OQ))));
+    return 1;
+}
+#endif
+
+/* Every ray's values (join); 0 if some ray cannot join. */
+static int join_all(bundle *b, int n, const dr_ray *const *r, const double *tmin)
+{
+    int i = 0;
+    if (!join(b, 0, r[0], tmin[0])) return 0;
+#ifdef DR_BVH_AVX2
+    if (b->avx2) {
+        int same = 1;
+        for (i = 1; i < n; i++) same &= dr_same_bits3(r[i]->o, r[0]->o);
+        for (i = 1; same && i + 4 <= n; i += 4)
+            if (!join4_avx2(b, i, r, tmin)) return 0;
+        if (!same) i = 1;
+    }
+#endif
+    for (i = i ? i : 1; i < n; i++)
+        if (!join(b, i, r[i], tmin[i])) return 0;
+    return 1;
+}
+
 static float fmin2(float a, float b) { return a < b ? a : b; }
 static float fmax2(float a, float b) { return a > b ? a : b; }
 
@@ -304,8 +362,8 @@ static int walk_mesh(const durer_scene *s, const dr_object *o, int n, const dr_r
     b->n = n;
     b->avx2 = b->a->avx2;
     b->all = n < 64 ? ((uint64_t)1 << n) - 1 : ~(uint64_t)0;
+    if (!join_all(b, n, r, tmin)) return 0;
     for (i = 0; i < n; i++) {
-        if (!join(b, i, r[i], tmin[i])) return 0;
         query_setup(&b->q[i], s, &o->u.mesh, r[i], tmin[i]);
         dr_mesh_bvh_filter(&b->q[i], b->a);
         dr_best_init_mesh(&b->best[i], tmax[i]);
