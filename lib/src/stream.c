@@ -1,25 +1,28 @@
 /* stream.c -- durer_cast_stream and durer_occluded_stream: rays in any
  * order, sorted into coherent runs, cast in bundles over threads.
  *
- * Rays are taken in blocks of BLOCK.  Each ray gets a key: its direction's
- * octant, then the Morton code of its origin (quantised in the block's
- * origin bounds) and of its direction (over its largest component); an
- * LSD radix sort, stable, orders the block by key.  Consecutive runs of
- * BUNDLE rays in that order then go to dr_cast_bundle (accel/bundle.c),
- * which gives every ray durer_cast's answer whether or not the run can be
- * one bundle, so the order only changes speed, never an answer. */
+ * Rays are taken in blocks of DR_STREAM_BLOCK.  Each ray gets a key: its
+ * direction's octant, then a Morton code.  A camera's block (one origin)
+ * takes the Morton code of where each direction meets a plane across the
+ * block's mean direction, in the frame of the grid the rays make there
+ * and in cells of about one ray (grid_plan), so that each block of 4 x 4
+ * cells is about 4 x 4 pixels.  Any other block takes the Morton code of
+ * its origin and of its direction (over its largest component), each over
+ * the axes that vary in the block and quantised in its bounds.  An LSD
+ * radix sort, stable, orders the block by key, one pass per byte the keys
+ * use.  Runs of up to DR_STREAM_BUNDLE rays in that order, each within one
+ * block of cells under a grid plan, then go to dr_cast_bundle
+ * (accel/bundle.c), which gives every ray durer_cast's answer whether or
+ * not the run can be one bundle, so the order only changes speed, never an
+ * answer. */
 #include "cast.h"
+#include "stream.h"
 #include "threads.h"
 
 #include <math.h>
 #include <string.h>
 
-enum {
-    BLOCK = 65536,     /* rays sorted together */
-    BUNDLE = 16,       /* rays per bundle (<= DR_BUNDLE_MAX) */
-    TASK = 64 * BUNDLE /* rays per thread task */
-};
-#define KEY_BITS 48 /* octant 3, origin 3 x 8, direction 3 x 7 */
+enum { TASK = 64 * DR_STREAM_BUNDLE }; /* rays per thread task */
 
 void durer_stream_options_default(durer_stream_options *o)
 {
@@ -37,60 +40,375 @@ static uint64_t spread3(uint32_t v)
     return x;
 }
 
-/* x in [lo, lo + 1 / scale] to 0 .. 2^bits - 1 (anything else clamped). */
-static uint32_t quantise(double x, double lo, double scale, int bits)
+/* The 16 low bits of v spread to every other bit. */
+static uint64_t spread2(uint32_t v)
 {
-    double q = (x - lo) * scale * (double)(1u << bits);
-    uint32_t top = (1u << bits) - 1;
-    if (!(q > 0)) return 0; /* and NaN */
-    return q >= top ? top : (uint32_t)q;
+    uint64_t x = v & 0xFFFFu;
+    x = (x | x << 8) & 0x00FF00FFull;
+    x = (x | x << 4) & 0x0F0F0F0Full;
+    x = (x | x << 2) & 0x33333333ull;
+    x = (x | x << 1) & 0x55555555ull;
+    return x;
 }
 
-static int finite3(durer_vec3 v) { return isfinite(v.x) && isfinite(v.y) && isfinite(v.z); }
+/* x to 0 .. 2^bits - 1 (clamped; NaN to 0). */
+static uint32_t cell(double x, int bits)
+{
+    uint32_t top = (1u << bits) - 1;
+    if (!(x > 0)) return 0;
+    return x >= top ? top : (uint32_t)x;
+}
 
-static uint64_t ray_key(const durer_ray *r, const double lo[3], const double scale[3])
+/* x - x is 0 exactly when x is finite (NaN for inf and NaN): no branches. */
+static int finite3(durer_vec3 v) { return (v.x - v.x == 0) & (v.y - v.y == 0) & (v.z - v.z == 0); }
+
+static uint64_t octant(durer_vec3 d)
+{
+    return (uint64_t)(signbit(d.x) != 0) << 2 | (uint64_t)(signbit(d.y) != 0) << 1 | (signbit(d.z) != 0);
+}
+
+/* The six coordinates a ray is sorted by: its origin, and its direction
+ * over its largest |component|; 0 for a bad ray (durer_cast says so,
+ * wherever it goes). */
+static int ray_point(const durer_ray *r, double c[6])
 {
     durer_vec3 d = r->direction;
-    double m = fmax(fabs(d.x), fmax(fabs(d.y), fabs(d.z)));
-    uint64_t octant = (uint64_t)(signbit(d.x) != 0) << 2 | (uint64_t)(signbit(d.y) != 0) << 1 | (signbit(d.z) != 0);
-    uint64_t origin = 0, dir = 0;
-    if (!finite3(r->origin) || !finite3(d) || !(m > 0)) return 0; /* a bad ray: durer_cast says so */
-    origin = spread3(quantise(r->origin.x, lo[0], scale[0], 8)) << 2 |
-             spread3(quantise(r->origin.y, lo[1], scale[1], 8)) << 1 | spread3(quantise(r->origin.z, lo[2], scale[2], 8));
-    dir = spread3(quantise(d.x / m, -1, 0.5, 7)) << 2 | spread3(quantise(d.y / m, -1, 0.5, 7)) << 1 |
-          spread3(quantise(d.z / m, -1, 0.5, 7));
-    return octant << 45 | origin << 21 | dir;
+    double ax = fabs(d.x), ay = fabs(d.y), az = fabs(d.z), m = ax > ay ? ax : ay, inv;
+    m = m > az ? m : az;
+    if (!finite3(r->origin) || !finite3(d) || !(m > 0)) return 0;
+    inv = 1 / m;
+    c[0] = r->origin.x;
+    c[1] = r->origin.y;
+    c[2] = r->origin.z;
+    c[3] = d.x * inv;
+    c[4] = d.y * inv;
+    c[5] = d.z * inv;
+    return 1;
 }
 
-/* The order of rays[0 .. n) by key: order[] (of the two buffers, the one
- * returned). */
-static uint32_t *sort_block(const durer_ray *rays, uint32_t n, uint64_t *keys[2], uint32_t *order[2])
+/* How a block's rays become keys.  Either a camera's grid (grid_plan), or
+ * per group (origin, direction) the axes that vary over the block, one
+ * scale for them all (so that cells are cubes), and the bits per axis;
+ * axes that do not vary take no bits. */
+typedef struct key_plan {
+    double lo[6], scale[2];
+    int axis[2][3], axes[2], bits[2], octant_shift;
+    int grid;
+    double frame[3][3]; /* the grid's plane: the mean direction, then two axes across it */
+    double to[3][3];    /* the projective map of a point there to its cells */
+} key_plan;
+
+/* Where direction d meets the plane of plan p (1 unit along the block's
+ * mean direction), in the plane's axes; 0 if it points away. */
+static int plane_point(durer_vec3 d, const key_plan *p, float out[2])
 {
-    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, scale[3];
+    const double(*f)[3] = p->frame;
+    double along = d.x * f[0][0] + d.y * f[0][1] + d.z * f[0][2], inv;
+    if (!(along > 0) || !(along < INFINITY)) return 0;
+    inv = 1 / along;
+    out[0] = (float)((d.x * f[1][0] + d.y * f[1][1] + d.z * f[1][2]) * inv);
+    out[1] = (float)((d.x * f[2][0] + d.y * f[2][1] + d.z * f[2][2]) * inv);
+    return isfinite(out[0]) && isfinite(out[1]);
+}
+
+/* Of the plane points pts[0 .. n) (NaN: none), the one farthest from x,
+ * or (when y) farthest on side `side` (+-1) of the line from x to y; its
+ * distance (squared, or times |y - x|), -1 if none. */
+static float farthest(float (*pts)[2], uint32_t n, const float x[2], const float *y, float side, float out[2])
+{
+    float best = -1, nx = y ? side * (y[1] - x[1]) : 0, ny = y ? side * (y[0] - x[0]) : 0;
+    uint32_t i, at = n;
+    if (y)
+        for (i = 0; i < n; i++) {
+            float far = (pts[i][0] - x[0]) * nx - (pts[i][1] - x[1]) * ny;
+            if (far > best) best = far, at = i; /* never a NaN */
+        }
+    else
+        for (i = 0; i < n; i++) {
+            float dx = pts[i][0] - x[0], dy = pts[i][1] - x[1], far = dx * dx + dy * dy;
+            if (far > best) best = far, at = i;
+        }
+    if (at < n) out[0] = pts[at][0], out[1] = pts[at][1];
+    return best;
+}
+
+/* Which side of the line from x to y z is on (the sign), as farthest. */
+static float across(const float x[2], const float y[2], const float z[2])
+{
+    return (z[0] - x[0]) * (y[1] - x[1]) - (z[1] - x[1]) * (y[0] - x[0]);
+}
+
+/* The distance of x from y. */
+static double apart(const float x[2], const float y[2])
+{
+    double dx = (double)x[0] - y[0], dy = (double)x[1] - y[1];
+    return sqrt(dx * dx + dy * dy);
+}
+
+/* The projective map of quadrilateral q (corners in order around) onto
+ * the unit square: the square onto q (Heckbert's), inverted (its
+ * adjugate), to[row][column]. */
+static void square_map(float q[4][2], double to[3][3])
+{
+    double m[9], x[4], y[4], dx1, dx2, dx3, dy1, dy2, dy3, det;
+    int k;
+    for (k = 0; k < 4; k++) x[k] = q[k][0], y[k] = q[k][1];
+    dx1 = x[1] - x[2], dx2 = x[3] - x[2], dx3 = x[0] - x[1] + x[2] - x[3];
+    dy1 = y[1] - y[2], dy2 = y[3] - y[2], dy3 = y[0] - y[1] + y[2] - y[3];
+    det = dx1 * dy2 - dx2 * dy1;
+    m[6] = (dx3 * dy2 - dx2 * dy3) / det;
+    m[7] = (dx1 * dy3 - dx3 * dy1) / det;
+    m[0] = x[1] - x[0] + m[6] * x[1], m[1] = x[3] - x[0] + m[7] * x[3], m[2] = x[0];
+    m[3] = y[1] - y[0] + m[6] * y[1], m[4] = y[3] - y[0] + m[7] * y[3], m[5] = y[0];
+    m[8] = 1;
+    to[0][0] = m[4] * m[8] - m[5] * m[7], to[0][1] = m[2] * m[7] - m[1] * m[8], to[0][2] = m[1] * m[5] - m[2] * m[4];
+    to[1][0] = m[5] * m[6] - m[3] * m[8], to[1][1] = m[0] * m[8] - m[2] * m[6], to[1][2] = m[2] * m[3] - m[0] * m[5];
+    to[2][0] = m[3] * m[7] - m[4] * m[6], to[2][1] = m[1] * m[6] - m[0] * m[7], to[2][2] = m[0] * m[4] - m[1] * m[3];
+}
+
+/* Whether map `to` takes every plane point into the unit square (within
+ * 1/1000); then the smallest u and v above 0 (a lattice's steps). */
+static int inside(float (*pts)[2], uint32_t n, double to[3][3], double *du, double *dv)
+{
     uint32_t i;
-    int k, pass, from = 0;
+    int k;
+    for (k = 0; k < 9; k++)
+        if (!isfinite(to[k / 3][k % 3])) return 0;
+    *du = *dv = INFINITY;
     for (i = 0; i < n; i++) {
-        const durer_vec3 o = rays[i].origin;
-        double c[3];
-        if (!finite3(o)) continue;
-        c[0] = o.x;
-        c[1] = o.y;
-        c[2] = o.z;
-        for (k = 0; k < 3; k++) {
-            lo[k] = c[k] < lo[k] ? c[k] : lo[k];
+        double w = 1 / (to[2][0] * pts[i][0] + to[2][1] * pts[i][1] + to[2][2]), u, v;
+        if (pts[i][0] != pts[i][0]) continue;
+        u = (to[0][0] * pts[i][0] + to[0][1] * pts[i][1] + to[0][2]) * w;
+        v = (to[1][0] * pts[i][0] + to[1][1] * pts[i][1] + to[1][2]) * w;
+        if (!(u > -1e-3 && u < 1 + 1e-3 && v > -1e-3 && v < 1 + 1e-3)) return 0;
+        *du = u > 0x1p-20 && u < *du ? u : *du;
+        *dv = v > 0x1p-20 && v < *dv ? v : *dv;
+    }
+    return 1;
+}
+
+/* The corners of the points' quadrilateral in their order around, taking
+ * a-c (a farthest from the centre, c farthest from a) as its diagonal,
+ * with b (on side *side of it) and d the farthest from it on either side;
+ * 0 if there are no points. */
+static int diagonal_corners(float (*pts)[2], uint32_t n, float q[4][2], float *side)
+{
+    float centre[2] = {0, 0};
+    if (farthest(pts, n, centre, NULL, 0, q[0]) < 0) return 0;
+    farthest(pts, n, q[0], NULL, 0, q[2]);
+    *side = 1;
+    if (farthest(pts, n, q[0], q[2], -1, q[3]) > farthest(pts, n, q[0], q[2], 1, q[1])) /* b on the farther side */
+        *side = -1, farthest(pts, n, q[0], q[2], -1, q[1]), farthest(pts, n, q[0], q[2], 1, q[3]);
+    return 1;
+}
+
+/* Those corners read again with a-c as an edge: b is on the far edge,
+ * which may run along a-c (a strip of rows), so b becomes its end farthest
+ * along a-c of the points as far from a-c (to 1/10000); the far edge's
+ * other corner e lies beyond the diagonal from b: beyond c-b (from a) when
+ * b is next to a, else beyond a-b (from c), where then nothing is. */
+static void edge_corners(float (*pts)[2], uint32_t n, float q[4][2], float side)
+{
+    float b[2], e1[2] = {0, 0}, e2[2] = {0, 0}, far = side * across(q[0], q[2], q[1]), best = -INFINITY;
+    uint32_t i;
+    b[0] = q[1][0], b[1] = q[1][1];
+    for (i = 0; i < n; i++) {
+        float along = (pts[i][0] - q[0][0]) * (q[2][0] - q[0][0]) + (pts[i][1] - q[0][1]) * (q[2][1] - q[0][1]);
+        if (side * across(q[0], q[2], pts[i]) >= far * (1 - 1e-4f) && along > best) { /* (never a NaN) */
+            best = along;
+            b[0] = pts[i][0], b[1] = pts[i][1];
+        }
+    }
+    q[1][0] = q[2][0], q[1][1] = q[2][1]; /* a, c, then e and b, or b and e */
+    if (farthest(pts, n, q[1], b, across(q[1], b, q[0]) > 0 ? -1 : 1, e1) >
+        farthest(pts, n, q[0], b, across(q[0], b, q[1]) > 0 ? -1 : 1, e2)) {
+        q[2][0] = e1[0], q[2][1] = e1[1];
+        q[3][0] = b[0], q[3][1] = b[1];
+    } else {
+        q[2][0] = b[0], q[2][1] = b[1];
+        q[3][0] = e2[0], q[3][1] = e2[1];
+    }
+}
+
+/* A camera's rays (one origin) meet a plane across their mean direction
+ * in a grid, most often turned against any fixed axes and in perspective
+ * (a block of rows is a trapezoid), where a Morton code over fixed axes
+ * makes runs of 16 that sprawl.  So the grid's own coordinates: its four
+ * corners (as a diagonal, else as an edge: a long strip's long edge is
+ * longer than its diagonals; the one that holds every point), and the
+ * projective map of the quadrilateral they make onto a rectangle of cells,
+ * the lattice's own steps when they make about n cells, else of one ray's
+ * share of the area each, so that 16 rays in Morton order are about 4 x 4
+ * pixels.  Returns 0 (the axes' plan stays) when that fails: the points on
+ * a line, say. */
+static int grid_plan(const durer_ray *rays, uint32_t n, const double mean[3], float (*pts)[2], key_plan *p)
+{
+    double (*f)[3] = p->frame, len = sqrt(mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2]);
+    double wu = 0, wv = 0, du, dv;
+    float q[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}}, diagonal[4][2], side;
+    uint32_t i, away;
+    int k, least = 0;
+    if (!(len > 0) || !(len < INFINITY)) return 0;
+    for (k = 0; k < 3; k++) {
+        f[0][k] = mean[k] / len;
+        least = fabs(f[0][k]) < fabs(f[0][least]) ? k : least;
+    }
+    for (k = 0; k < 3; k++) f[1][k] = (k == least) - f[0][least] * f[0][k]; /* the axis least along it, across */
+    len = sqrt(f[1][0] * f[1][0] + f[1][1] * f[1][1] + f[1][2] * f[1][2]);
+    for (k = 0; k < 3; k++) f[1][k] /= len;
+    for (k = 0; k < 3; k++) f[2][k] = f[0][(k + 1) % 3] * f[1][(k + 2) % 3] - f[0][(k + 2) % 3] * f[1][(k + 1) % 3];
+    for (i = 0, away = 0; i < n; i++)
+        if (!plane_point(rays[i].direction, p, pts[i])) pts[i][0] = pts[i][1] = NAN, away++; /* (or not finite) */
+    if (away > n / 64) return 0; /* not a camera's: rays all round, say; the axes sort those better */
+    /* a-c as a diagonal, unless d is near it: then as an edge first */
+    if (!diagonal_corners(pts, n, q, &side)) return 0;
+    memcpy(diagonal, q, sizeof q);
+    if (!(4 * fabsf(across(q[0], q[2], q[3])) > fabsf(across(q[0], q[2], q[1])))) edge_corners(pts, n, q, side);
+    square_map(q, p->to);
+    if (!inside(pts, n, p->to, &du, &dv)) {
+        if (memcmp(diagonal, q, sizeof q)) memcpy(q, diagonal, sizeof q);
+        else edge_corners(pts, n, q, side);
+        square_map(q, p->to);
+        if (!inside(pts, n, p->to, &du, &dv)) return 0;
+    }
+    wu = 1 / du;
+    wv = 1 / dv;
+    if (!((wu + 1) * (wv + 1) < 2.0 * n && (wu + 1) * (wv + 1) > 0.5 * n)) {
+        double x[4], y[4], pitch;
+        for (k = 0; k < 4; k++) x[k] = q[k][0], y[k] = q[k][1];
+        pitch = sqrt(fabs((x[0] - x[2]) * (y[1] - y[3]) - (x[1] - x[3]) * (y[0] - y[2])) / 2 / n);
+        wu = (apart(q[0], q[1]) + apart(q[3], q[2])) / 2 / pitch;
+        wv = (apart(q[0], q[3]) + apart(q[1], q[2])) / 2 / pitch;
+    }
+    if (!(wu < 65535 && wv < 65535)) return 0; /* (and NaN) a grid too thin */
+    for (k = 0; k < 3; k++) { /* and half a cell on: a lattice point in the middle of its cell */
+        p->to[0][k] = p->to[0][k] * wu + p->to[2][k] / 2;
+        p->to[1][k] = p->to[1][k] * wv + p->to[2][k] / 2;
+    }
+    for (k = 0; k < 2; k++) {
+        double cells = (k ? wv : wu) + 2;
+        p->bits[k] = 1;
+        while ((double)(1u << p->bits[k]) < cells) p->bits[k]++;
+    }
+    p->grid = 1;
+    p->octant_shift = p->bits[0] + p->bits[1];
+    return 1;
+}
+
+static void plan_keys(const durer_ray *rays, uint32_t n, float (*pts)[2], key_plan *p)
+{
+    /* bits per axis, by how many vary (within spread2's and spread3's 16 and 10) */
+    static const int budget[2][4] = {{0, 10, 10, 8}, {0, 10, 10, 9}};
+    double hi[6], c[6], mean[3] = {0, 0, 0};
+    const durer_ray *first = NULL;
+    uint32_t i;
+    int k, g, shift = 0, one_origin = 1;
+    /* one origin (bits alike): a camera's, the grid plan */
+    for (i = 0; i < n; i++) {
+        durer_vec3 o = rays[i].origin, d = rays[i].direction;
+        if (!finite3(o) || !finite3(d)) continue;
+        first = first ? first : &rays[i];
+        one_origin &= !memcmp(&o, &first->origin, sizeof o);
+        mean[0] += d.x;
+        mean[1] += d.y;
+        mean[2] += d.z;
+    }
+    p->grid = 0;
+    if (first && one_origin && grid_plan(rays, n, mean, pts, p)) return;
+    for (k = 0; k < 6; k++) {
+        p->lo[k] = INFINITY;
+        hi[k] = -INFINITY;
+    }
+    for (i = 0; i < n; i++) {
+        if (!ray_point(&rays[i], c)) continue;
+        for (k = 0; k < 6; k++) {
+            p->lo[k] = c[k] < p->lo[k] ? c[k] : p->lo[k];
             hi[k] = c[k] > hi[k] ? c[k] : hi[k];
         }
     }
-    for (k = 0; k < 3; k++) scale[k] = hi[k] > lo[k] && isfinite(hi[k] - lo[k]) ? 1 / (hi[k] - lo[k]) : 0;
+    for (g = 1; g >= 0; g--) { /* the direction in the low bits, the origin above */
+        double extent = 0;
+        p->axes[g] = 0;
+        for (k = 3 * g; k < 3 * g + 3; k++) {
+            double e = hi[k] - p->lo[k];
+            if (!(e > 0) || !isfinite(e)) continue;
+            p->axis[g][p->axes[g]++] = k;
+            extent = e > extent ? e : extent;
+        }
+        p->scale[g] = p->axes[g] ? 1 / extent : 0;
+        p->bits[g] = budget[g][p->axes[g]];
+        if (!(p->scale[g] < INFINITY)) p->axes[g] = 0; /* an extent so small that 1 / it overflows: one cell */
+        shift += p->axes[g] * p->bits[g];
+    }
+    p->octant_shift = shift; /* at most 3 x 8 + 3 x 9 = 51 bits below the octant */
+}
+
+/* The Morton code of group g's varying axes of point c. */
+static uint64_t morton(const key_plan *p, int g, const double c[6])
+{
+    uint32_t q[3] = {0, 0, 0};
+    int k;
+    for (k = 0; k < p->axes[g]; k++) {
+        int a = p->axis[g][k];
+        q[k] = cell((c[a] - p->lo[a]) * p->scale[g] * (double)(1u << p->bits[g]), p->bits[g]);
+    }
+    switch (p->axes[g]) {
+    case 3: return spread3(q[0]) << 2 | spread3(q[1]) << 1 | spread3(q[2]);
+    case 2: return spread2(q[0]) << 1 | spread2(q[1]);
+    case 1: return q[0];
+    default: return 0;
+    }
+}
+
+/* Ray i's key; under a grid plan, pt is its plane point (NaN: none). */
+static uint64_t ray_key(const durer_ray *r, const key_plan *p, const float pt[2])
+{
+    double c[6];
+    if (p->grid) { /* cells u, v: a Morton code of their low bits, the longer one's others above */
+        const double(*m)[3] = p->to;
+        double w;
+        uint32_t u, v, low;
+        int both;
+        if (pt[0] != pt[0]) return (uint64_t)8 << p->octant_shift; /* bad, or away from the plane: last */
+        w = 1 / (m[2][0] * pt[0] + m[2][1] * pt[1] + m[2][2]);
+        u = cell((m[0][0] * pt[0] + m[0][1] * pt[1] + m[0][2]) * w, p->bits[0]);
+        v = cell((m[1][0] * pt[0] + m[1][1] * pt[1] + m[1][2]) * w, p->bits[1]);
+        both = p->bits[0] < p->bits[1] ? p->bits[0] : p->bits[1];
+        low = (1u << both) - 1;
+        return octant(r->direction) << p->octant_shift | (uint64_t)(u >> both | v >> both) << (2 * both) |
+               spread2(u & low) << 1 | spread2(v & low);
+    }
+    if (!ray_point(r, c)) return 0;
+    return octant(r->direction) << p->octant_shift | morton(p, 0, c) << (p->axes[1] * p->bits[1]) | morton(p, 1, c);
+}
+
+size_t dr_stream_bytes(uint32_t n) { return n * (2 * sizeof(uint64_t) + 2 * sizeof(uint32_t) + 2 * sizeof(float)); }
+
+/* An LSD radix sort, stable, of the keys (the two buffers of each of keys
+ * and order: the one where they end), one pass per byte in use. */
+dr_stream_order dr_stream_sort(const durer_ray *rays, uint32_t n, void *memory)
+{
+    uint64_t *keys[2];
+    uint32_t *order[2], i;
+    float(*pts)[2];
+    key_plan plan;
+    dr_stream_order o;
+    int pass, from = 0;
+    keys[0] = (uint64_t *)memory;
+    keys[1] = keys[0] + n;
+    order[0] = (uint32_t *)(keys[1] + n);
+    order[1] = order[0] + n;
+    pts = (float(*)[2])(void *)(order[1] + n);
+    plan_keys(rays, n, pts, &plan);
     for (i = 0; i < n; i++) {
-        keys[0][i] = ray_key(&rays[i], lo, scale);
+        keys[0][i] = ray_key(&rays[i], &plan, pts[i]);
         order[0][i] = i;
     }
-    for (pass = 0; pass < KEY_BITS / 8; pass++) {
+    for (pass = 0; 8 * pass < plan.octant_shift + 4; pass++) { /* the bytes in use: octant, and a grid's last bit */
         uint32_t count[256] = {0}, at = 0;
         int shift = 8 * pass, to = 1 - from, b;
         for (i = 0; i < n; i++) count[keys[from][i] >> shift & 255]++;
-        if (count[keys[from][0] >> shift & 255] == n) continue; /* one digit: nothing moves */
+        if (count[keys[from][0] >> shift & 255] == n) continue;
         for (b = 0; b < 256; b++) {
             uint32_t c = count[b];
             count[b] = at;
@@ -103,13 +421,26 @@ static uint32_t *sort_block(const durer_ray *rays, uint32_t n, uint64_t *keys[2]
         }
         from = to;
     }
-    return order[from];
+    o.ray = order[from];
+    o.key = keys[from];
+    o.cells = plan.grid ? ~(uint64_t)15 : 0;
+    return o;
+}
+
+/* A bundle ends with its block of cells (under a grid plan: about 4 x 4
+ * pixels), or at DR_STREAM_BUNDLE rays. */
+int dr_stream_bundle(const dr_stream_order *o, uint32_t at, uint32_t end)
+{
+    int m = (int)(end - at < DR_STREAM_BUNDLE ? end - at : DR_STREAM_BUNDLE), k;
+    for (k = 1; k < m; k++)
+        if ((o->key[at + k] ^ o->key[at]) & o->cells) return k;
+    return m;
 }
 
 typedef struct stream_job {
     const durer_scene *s;
     const durer_ray *rays; /* the block's */
-    const uint32_t *order;
+    dr_stream_order order;
     uint32_t n;
     durer_hit *hits; /* NULL: occlusion */
     int *results;
@@ -135,18 +466,21 @@ static void stream_task(void *ctx, int task)
 {
     const stream_job *j = (const stream_job *)ctx;
     uint32_t begin = (uint32_t)task * TASK, end = begin + TASK < j->n ? begin + TASK : j->n, b, i;
-    for (b = begin; b < end; b += BUNDLE) {
-        durer_ray rays[BUNDLE];
-        durer_hit hits[BUNDLE];
-        int results[BUNDLE], m = (int)(end - b < BUNDLE ? end - b : BUNDLE), k;
+    int m;
+    const uint32_t *order = j->order.ray;
+    for (b = begin; b < end; b += (uint32_t)m) {
+        durer_ray rays[DR_STREAM_BUNDLE];
+        durer_hit hits[DR_STREAM_BUNDLE];
+        int results[DR_STREAM_BUNDLE], k;
+        m = dr_stream_bundle(&j->order, b, end);
         if (!j->hits) {
-            for (i = b; i < b + (uint32_t)m; i++) j->results[j->order[i]] = durer_occluded(j->s, &j->rays[j->order[i]]);
+            for (i = b; i < b + (uint32_t)m; i++) j->results[order[i]] = durer_occluded(j->s, &j->rays[order[i]]);
             continue;
         }
-        for (k = 0; k < m; k++) rays[k] = j->rays[j->order[b + k]];
+        for (k = 0; k < m; k++) rays[k] = j->rays[order[b + k]];
         dr_cast_bundle(j->s, rays, m, hits, results, 1); /* with point_error, as durer_cast */
         for (k = 0; k < m; k++) {
-            uint32_t at = j->order[b + k];
+            uint32_t at = order[b + k];
             j->results[at] = results[k];
             if (results[k] == DURER_HIT) copy_hit(&j->hits[at], &hits[k]);
             else if (results[k] == DURER_MISS) j->hits[at].t = INFINITY; /* as durer_cast tells a miss */
@@ -159,9 +493,7 @@ static durer_status stream(const durer_scene *s, const durer_ray *rays, size_t n
 {
     const durer_allocator *a;
     durer_stream_options defaults;
-    uint64_t *keys[2];
-    uint32_t *order[2];
-    size_t block = n < BLOCK ? n : BLOCK, size, done;
+    size_t block = n < DR_STREAM_BLOCK ? n : DR_STREAM_BLOCK, size, done;
     void *memory;
     int threads;
     if (!s) return DURER_ERROR_INVALID_ARGUMENT;
@@ -177,19 +509,15 @@ static durer_status stream(const durer_scene *s, const durer_ray *rays, size_t n
     /* The scene is const here: its allocator is called directly, as CSG
      * spans do (shapes/spans.c), and the scene's count is left alone. */
     a = &s->alloc;
-    size = block * 2 * (sizeof(uint64_t) + sizeof(uint32_t));
+    size = dr_stream_bytes((uint32_t)block);
     memory = a->alloc(a->user, size);
     if (!memory) return DURER_ERROR_OUT_OF_MEMORY;
-    keys[0] = (uint64_t *)memory;
-    keys[1] = keys[0] + block;
-    order[0] = (uint32_t *)(keys[1] + block);
-    order[1] = order[0] + block;
     for (done = 0; done < n; done += block) {
         stream_job j;
         uint32_t m = (uint32_t)(n - done < block ? n - done : block);
         j.s = s;
         j.rays = rays + done;
-        j.order = sort_block(j.rays, m, keys, order);
+        j.order = dr_stream_sort(j.rays, m, memory);
         j.n = m;
         j.hits = hits ? hits + done : NULL;
         j.results = results + done;

@@ -5,6 +5,7 @@
  * shuffled, with bad rays among them, on one and on three threads, and a
  * stream longer than one sorted block.  Plus the calls' bad arguments. */
 #include "accel_scenes.h"
+#include "internals.h"
 
 #define UNTOUCHED 0xA5 /* the byte every hit starts as */
 
@@ -125,6 +126,130 @@ static void test_streams_equal_casts_on_a_lone_mesh(void **state)
     free(rays);
 }
 
+/* 0 .. n - 1 in a random order. */
+static uint32_t *shuffled(uint32_t n, uint64_t seed)
+{
+    uint32_t *p = (uint32_t *)malloc(n * sizeof *p), k;
+    rng r;
+    assert_non_null(p);
+    r.s = seed;
+    for (k = 0; k < n; k++) p[k] = k;
+    for (k = n; k > 1; k--) {
+        uint32_t j = (uint32_t)(rnd(&r) * k), t = p[k - 1];
+        j = j < k ? j : k - 1;
+        p[k - 1] = p[j];
+        p[j] = t;
+    }
+    return p;
+}
+
+/* A camera above the height field's unit square, turned against the axes
+ * (its direction's largest component changes over a wide view). */
+static durer_camera turned_camera(double fov_degrees, double aspect)
+{
+    durer_camera cam;
+    memset(&cam, 0, sizeof cam);
+    cam.kind = DURER_CAMERA_PERSPECTIVE;
+    cam.position = tv3(0.5, -0.4, 0.8);
+    cam.direction = tv3(0, 0.9, -0.8);
+    cam.up = tv3(0.4, 0.1, 1);
+    cam.fov_degrees = fov_degrees;
+    cam.aspect = aspect;
+    return cam;
+}
+
+/* A camera's rays, one eye, turned against the axes and wide (the
+ * direction's largest component changes over the image), shuffled, with
+ * rays pointing away from the rest, bad ones, and clipped ones among them:
+ * the stream's grid plan (stream.c) sorts them; 300 x 240 rays span two
+ * blocks. */
+static void test_streams_equal_casts_from_one_eye(void **state)
+{
+    durer_scene *s = durer_scene_create();
+    const uint32_t w = 300, h = 240, n = w * h;
+    durer_ray *rays = (durer_ray *)malloc(n * sizeof *rays);
+    uint32_t *pixel = shuffled(n, 11), k;
+    durer_camera cam = turned_camera(70, (double)w / (double)h);
+    (void)state;
+    assert_non_null(rays);
+    add_height_field(s, DURER_ROOT_GROUP, 60, 1, 0.2, 4);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    for (k = 0; k < n; k++) {
+        assert_int_equal(durer_camera_ray(&cam, (int)w, (int)h, pixel[k] % w + 0.5, pixel[k] / w + 0.5, &rays[k]),
+                         DURER_OK);
+        if (k % 307 == 7) rays[k].direction = tv3(-rays[k].direction.x, -rays[k].direction.y, -rays[k].direction.z);
+        if (k % 211 == 3) rays[k].direction = tv3(0, 0, 0);
+        if (k % 223 == 5) rays[k].direction.x = NAN;
+        if (k % 7 == 2) rays[k].tmax = 0.5;
+    }
+    assert_true(expect_stream_agrees(s, rays, n, 2) > n / 8);
+    assert_true(expect_stream_agrees(s, rays, 5000, 1) > 5000 / 8);
+    durer_scene_free(s);
+    free(pixel);
+    free(rays);
+}
+
+/* Rows [0, rows) of a w x h camera's rays, turned against the axes and
+ * wide, shuffled, in the stream's bundles (one sorted block): the rays per
+ * bundle, and the pixels of each bundle's bounding rectangle per ray. */
+static void bundle_shape(uint32_t w, uint32_t h, uint32_t rows, double *rays_per_bundle, double *pixels_per_ray)
+{
+    const uint32_t n = w * rows;
+    durer_ray *rays = (durer_ray *)malloc(n * sizeof *rays);
+    uint32_t *pixel = shuffled(n, 5), at, bundles = 0, k;
+    void *memory = malloc(dr_stream_bytes(n));
+    durer_camera cam = turned_camera(100, (double)w / (double)h);
+    dr_stream_order o;
+    double area = 0;
+    assert_true(n <= DR_STREAM_BLOCK);
+    assert_non_null(rays);
+    assert_non_null(memory);
+    for (k = 0; k < n; k++)
+        assert_int_equal(durer_camera_ray(&cam, (int)w, (int)h, pixel[k] % w + 0.5, pixel[k] / w + 0.5, &rays[k]),
+                         DURER_OK);
+    o = dr_stream_sort(rays, n, memory);
+    for (at = 0; at < n; bundles++) {
+        int m = dr_stream_bundle(&o, at, n), i;
+        uint32_t x0 = w, x1 = 0, y0 = rows, y1 = 0;
+        assert_true(m >= 1 && m <= DR_STREAM_BUNDLE);
+        for (i = 0; i < m; i++) {
+            uint32_t p = pixel[o.ray[at + (uint32_t)i]], x = p % w, y = p / w;
+            x0 = x < x0 ? x : x0;
+            x1 = x > x1 ? x : x1;
+            y0 = y < y0 ? y : y0;
+            y1 = y > y1 ? y : y1;
+        }
+        area += (double)(x1 - x0 + 1) * (y1 - y0 + 1);
+        at += (uint32_t)m;
+    }
+    *rays_per_bundle = (double)n / bundles;
+    *pixels_per_ray = area / n;
+    print_message("%u x %u, rows 0-%u: %.2f rays per bundle, %.2f pixels per ray\n", w, h, rows - 1, *rays_per_bundle,
+                  *pixels_per_ray);
+    free(memory);
+    free(pixel);
+    free(rays);
+}
+
+/* The stream's bundles of a camera's rays are each about 4 x 4 pixels:
+ * a whole square image, and a strip of a wide one's rows (in perspective
+ * its long edges are longer than its diagonals).  The grid plan makes 15.4
+ * rays per bundle and 1.01 pixels per ray, and 15.8 and 1.00; fixed runs
+ * of 16 make 3.0 pixels per ray on its keys, 5.1 on a Morton code over the
+ * axes (the order before it); a strip's edge taken for a diagonal, 27. */
+static void test_stream_bundles_are_squares_of_pixels(void **state)
+{
+    static const uint32_t shapes[][3] = {{256, 256, 256}, {1024, 1024, 64}};
+    size_t k;
+    (void)state;
+    for (k = 0; k < sizeof shapes / sizeof shapes[0]; k++) {
+        double per_bundle, per_ray;
+        bundle_shape(shapes[k][0], shapes[k][1], shapes[k][2], &per_bundle, &per_ray);
+        assert_true(per_bundle >= 12);
+        assert_true(per_ray <= 1.3);
+    }
+}
+
 static void test_stream_bad_arguments(void **state)
 {
     durer_scene *s = durer_scene_create(), *open = durer_scene_create();
@@ -170,6 +295,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_streams_equal_casts_on_every_structure),
         cmocka_unit_test(test_streams_equal_casts_on_a_lone_mesh),
+        cmocka_unit_test(test_streams_equal_casts_from_one_eye),
+        cmocka_unit_test(test_stream_bundles_are_squares_of_pixels),
         cmocka_unit_test(test_stream_bad_arguments),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

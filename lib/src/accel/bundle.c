@@ -22,8 +22,8 @@
 
 typedef struct bundle {
     const dr_mesh_bvh *a;
-    int n;
-    uint64_t live; /* rays that meet the mesh's bounds */
+    int n, avx2;
+    uint64_t all; /* the mask of rays 0 .. n: lanes past n never meet anything */
     size_t rn[3], rf[3];
     /* every ray's box test values (dr_box_ray), one array per value */
     float on[3][N], of[3][N], in[3][N], ifar[3][N], tmin[N], tmax[N];
@@ -78,10 +78,68 @@ static int join(bundle *b, int i, const dr_ray *r, double tmin)
     return 1;
 }
 
+#ifdef DR_BVH_AVX2
+/* join for rays i .. i + 3 at once, when they share ray 0's origin (bits
+ * alike; join has taken ray 0): dr_box_ray_direction's and
+ * dr_float_below's IEEE operations on 1/d and tmin, per lane, so the same
+ * values; 0 if some ray cannot join (a scaled direction, tmin < 0, signs
+ * unlike ray 0's), as join. */
+DR_AVX2 static int join4_avx2(bundle *b, int i, const dr_ray *const *r, const double *tmin)
+{
+    const __m256d narrow = _mm256_set1_pd(1 - 0x1p-21), wide = _mm256_set1_pd(1 + 0x1p-21);
+    const __m256d fmax = _mm256_set1_pd(FLT_MAX), inf = _mm256_set1_pd(INFINITY), sign = _mm256_set1_pd(-0.0);
+    __m256d t = _mm256_loadu_pd(tmin + i), m = _mm256_setzero_pd(), y;
+    int k;
+    for (k = 0; k < 3; k++) {
+        const double *q0 = &r[i]->inv_d.x + k, *q1 = &r[i + 1]->inv_d.x + k, *q2 = &r[i + 2]->inv_d.x + k,
+                     *q3 = &r[i + 3]->inv_d.x + k;
+        const double *d0 = &r[i]->d.x + k, *d1 = &r[i + 1]->d.x + k, *d2 = &r[i + 2]->d.x + k, *d3 = &r[i + 3]->d.x + k;
+        __m256d q = _mm256_set_pd(*q3, *q2, *q1, *q0), qn = _mm256_mul_pd(q, narrow), aq = _mm256_andnot_pd(sign, qn);
+        __m256d big = _mm256_and_pd(_mm256_cmp_pd(aq, fmax, _CMP_GT_OQ), _mm256_cmp_pd(aq, inf, _CMP_LT_OQ));
+        int neg = _mm256_movemask_pd(q);
+        if (neg != (b->rn[k] >= 3 * DR_BVH_WIDTH * sizeof(float) ? 15 : 0)) return 0; /* signs unlike ray 0's */
+        m = _mm256_max_pd(m, _mm256_andnot_pd(sign, _mm256_set_pd(*d3, *d2, *d1, *d0)));
+        qn = _mm256_blendv_pd(qn, _mm256_or_pd(fmax, _mm256_and_pd(sign, qn)), big);
+        _mm_storeu_ps(b->in[k] + i, _mm256_cvtpd_ps(qn));
+        _mm_storeu_ps(b->ifar[k] + i, _mm256_cvtpd_ps(_mm256_mul_pd(q, wide)));
+        _mm_storeu_ps(b->on[k] + i, _mm_set1_ps(b->on[k][0]));
+        _mm_storeu_ps(b->of[k] + i, _mm_set1_ps(b->of[k][0]));
+    }
+    /* no scaling (|d| within 2^+-64) and tmin >= 0, else join refuses */
+    if (_mm256_movemask_pd(_mm256_or_pd(_mm256_cmp_pd(m, _mm256_set1_pd(0x1p-64), _CMP_LT_OQ),
+                                        _mm256_cmp_pd(m, _mm256_set1_pd(0x1p64), _CMP_GT_OQ))) |
+        _mm256_movemask_pd(_mm256_cmp_pd(t, _mm256_setzero_pd(), _CMP_NGE_UQ)))
+        return 0;
+    y = _mm256_sub_pd(t, _mm256_add_pd(_mm256_mul_pd(_mm256_andnot_pd(sign, t), _mm256_set1_pd(0x1p-23)),
+                                       _mm256_set1_pd(0x1p-130)));
+    _mm_storeu_ps(b->tmin + i, _mm256_cvtpd_ps(_mm256_blendv_pd(fmax, y, _mm256_cmp_pd(y, fmax, _CMP_LT_OQ))));
+    return 1;
+}
+#endif
+
+/* Every ray's values (join); 0 if some ray cannot join. */
+static int join_all(bundle *b, int n, const dr_ray *const *r, const double *tmin)
+{
+    int i = 0;
+    if (!join(b, 0, r[0], tmin[0])) return 0;
+#ifdef DR_BVH_AVX2
+    if (b->avx2) {
+        int same = 1;
+        for (i = 1; i < n; i++) same &= dr_same_bits3(r[i]->o, r[0]->o);
+        for (i = 1; same && i + 4 <= n; i += 4)
+            if (!join4_avx2(b, i, r, tmin)) return 0;
+        if (!same) i = 1;
+    }
+#endif
+    for (i = i ? i : 1; i < n; i++)
+        if (!join(b, i, r[i], tmin[i])) return 0;
+    return 1;
+}
+
 static float fmin2(float a, float b) { return a < b ? a : b; }
 static float fmax2(float a, float b) { return a > b ? a : b; }
 
-/* The bundle's bounds over its live rays.  Near planes: the origin
+/* The bundle's bounds over its rays.  Near planes: the origin
  * farthest along the direction (the smallest plane - origin), far planes
  * the nearest; which 1/d bounds a product depends on the sign of
  * plane - origin, so both extremes are kept. */
@@ -95,7 +153,6 @@ static void bound(bundle *b)
         b->in_lo[k] = b->if_lo[k] = INFINITY;
         b->in_hi[k] = b->if_hi[k] = -INFINITY;
         for (i = 0; i < b->n; i++) {
-            if (!(b->live >> i & 1)) continue;
             b->bon[k] = pos ? fmax2(b->bon[k], b->on[k][i]) : fmin2(b->bon[k], b->on[k][i]);
             b->bof[k] = pos ? fmin2(b->bof[k], b->of[k][i]) : fmax2(b->bof[k], b->of[k][i]);
             b->in_lo[k] = fmin2(b->in_lo[k], b->in[k][i]);
@@ -105,16 +162,14 @@ static void bound(bundle *b)
         }
     }
     b->btmin = INFINITY;
-    for (i = 0; i < b->n; i++)
-        if (b->live >> i & 1) b->btmin = fmin2(b->btmin, b->tmin[i]);
+    for (i = 0; i < b->n; i++) b->btmin = fmin2(b->btmin, b->tmin[i]);
 }
 
 static void bound_tmax(bundle *b)
 {
     int i;
     b->btmax = -INFINITY;
-    for (i = 0; i < b->n; i++)
-        if (b->live >> i & 1) b->btmax = fmax2(b->btmax, b->tmax[i]);
+    for (i = 0; i < b->n; i++) b->btmax = fmax2(b->btmax, b->tmax[i]);
 }
 
 /* The bundle against a node's children: the mask of children some ray may
@@ -166,8 +221,34 @@ static uint64_t rays_meeting(const bundle *b, const dr_bvh_node *n, uint32_t slo
         }
         mask |= (uint64_t)_mm_movemask_ps(_mm_cmple_ps(tn, tf)) << i;
     }
-    return mask & b->live;
+    return mask & b->all;
 }
+
+#ifdef DR_BVH_AVX2
+/* The same, eight rays at a time. */
+DR_AVX2 static uint64_t rays_meeting_avx2(const bundle *b, const dr_bvh_node *n, uint32_t slot)
+{
+    __m256 near[3], far[3];
+    uint64_t mask = 0;
+    int i, k;
+    for (k = 0; k < 3; k++) {
+        near[k] = _mm256_set1_ps(DR_ROW(n->b, b->rn[k])[slot]);
+        far[k] = _mm256_set1_ps(DR_ROW(n->b, b->rf[k])[slot]);
+    }
+    for (i = 0; i < b->n; i += 8) {
+        __m256 tn = _mm256_loadu_ps(b->tmin + i), tf = _mm256_loadu_ps(b->tmax + i);
+        for (k = 0; k < 3; k++) {
+            tn = _mm256_max_ps(
+                _mm256_mul_ps(_mm256_sub_ps(near[k], _mm256_loadu_ps(b->on[k] + i)), _mm256_loadu_ps(b->in[k] + i)), tn);
+            tf = _mm256_min_ps(
+                _mm256_mul_ps(_mm256_sub_ps(far[k], _mm256_loadu_ps(b->of[k] + i)), _mm256_loadu_ps(b->ifar[k] + i)),
+                tf);
+        }
+        mask |= (uint64_t)_mm256_movemask_ps(_mm256_cmp_ps(tn, tf, _CMP_LE_OQ)) << i;
+    }
+    return mask & b->all;
+}
+#endif
 #else
 static unsigned bundle_hit(const bundle *b, const dr_bvh_node *n, float *tnear)
 {
@@ -205,13 +286,17 @@ static uint64_t rays_meeting(const bundle *b, const dr_bvh_node *n, uint32_t slo
         }
         mask |= (uint64_t)(tn <= tf) << i;
     }
-    return mask & b->live;
+    return mask & b->all;
 }
 #endif
 
 static void test_leaf(bundle *b, const dr_bvh_node *n, uint32_t slot, uint32_t first, uint32_t count)
 {
+#ifdef DR_BVH_AVX2
+    uint64_t rays = b->avx2 ? rays_meeting_avx2(b, n, slot) : rays_meeting(b, n, slot), better = 0;
+#else
     uint64_t rays = rays_meeting(b, n, slot), better = 0;
+#endif
     const uint32_t *tri = b->a->tris + 4 * (size_t)first;
     while (rays) {
         int i = dr_lowest_bit64(rays);
@@ -264,8 +349,10 @@ static void walk(bundle *b)
 
 /* Rays r[0..n) against mesh o (with a BVH), each within its own (tmin[i],
  * tmax[i]), as one bundle: b->best[i] is then what mesh_bvh_intersect's own
- * walk leaves for ray i (a ray failing its bounds test hits nothing, as
- * there); 0 (nothing done) if some ray cannot join the bundle. */
+ * walk leaves for ray i; 0 (nothing done) if some ray cannot join the
+ * bundle.  A ray failing the mesh's bounds test hits nothing, as there:
+ * that test is made only for rays that found a hit, since a walk's hits
+ * are each ray's own and the bundle's bounds change only the work. */
 static int walk_mesh(const durer_scene *s, const dr_object *o, int n, const dr_ray *const *r, const double *tmin,
                      const double *tmax, bundle *b)
 {
@@ -273,26 +360,27 @@ static int walk_mesh(const durer_scene *s, const dr_object *o, int n, const dr_r
     b->a = (const dr_mesh_bvh *)o->u.mesh.accel;
     b->magnitude = o->u.mesh.magnitude;
     b->n = n;
-    b->live = 0;
+    b->avx2 = b->a->avx2;
+    b->all = n < 64 ? ((uint64_t)1 << n) - 1 : ~(uint64_t)0;
+    if (!join_all(b, n, r, tmin)) return 0;
     for (i = 0; i < n; i++) {
-        if (!join(b, i, r[i], tmin[i])) return 0;
         query_setup(&b->q[i], s, &o->u.mesh, r[i], tmin[i]);
         dr_mesh_bvh_filter(&b->q[i], b->a);
         dr_best_init_mesh(&b->best[i], tmax[i]);
         b->tmax[i] = dr_float_above(tmax[i]);
-        if (dr_box_meets(r[i], &o->bounds, o->u.mesh.magnitude, tmin[i], tmax[i])) b->live |= (uint64_t)1 << i;
     }
-    for (i = n; i % 4; i++) { /* lanes past n meet nothing */
+    for (i = n; i % 8; i++) { /* lanes past n meet nothing */
         int k;
         for (k = 0; k < 3; k++) b->on[k][i] = b->of[k][i] = b->in[k][i] = b->ifar[k][i] = 0;
         b->tmin[i] = INFINITY;
         b->tmax[i] = -INFINITY;
     }
-    if (b->live) {
-        bound(b);
-        bound_tmax(b);
-        walk(b);
-    }
+    bound(b);
+    bound_tmax(b);
+    walk(b);
+    for (i = 0; i < n; i++)
+        if (b->best[i].found && !dr_box_meets(r[i], &o->bounds, o->u.mesh.magnitude, tmin[i], tmax[i]))
+            b->best[i].found = 0;
     return 1;
 }
 
