@@ -164,6 +164,33 @@ static void bins_empty(bin bins[3][BINS], int nb)
         }
 }
 
+#ifdef DR_BVH_SSE
+static void bin_grow(bin *b, __m128 lo, __m128 hi)
+{
+    b->count++;
+    _mm_storeu_ps(b->b.lo, _mm_min_ps(lo, _mm_loadu_ps(b->b.lo)));
+    _mm_storeu_ps(b->b.hi, _mm_max_ps(hi, _mm_loadu_ps(b->b.hi)));
+}
+
+/* bins_of and fbox_grow, item by item, with the binner and the item's box
+ * held in registers: through pointers the compiler reloaded both after
+ * every bin's store (they might alias), 70 instructions an item; 45 now. */
+static void bin_items(const builder *bd, const binner *bn, uint32_t begin, uint32_t end, bin bins[3][BINS])
+{
+    const build_item *items = bd->items;
+    const __m128 cmin = _mm_loadu_ps(bn->cmin), scale = _mm_loadu_ps(bn->scale), top = _mm_set1_ps(bn->top),
+                 zero = _mm_setzero_ps();
+    uint32_t i;
+    for (i = begin; i < end; i++) {
+        __m128 lo = _mm_loadu_ps(items[i].b.lo), hi = _mm_loadu_ps(items[i].b.hi);
+        __m128 f = _mm_mul_ps(_mm_sub_ps(_mm_add_ps(lo, hi), cmin), scale);
+        __m128i at = _mm_cvttps_epi32(_mm_max_ps(_mm_min_ps(f, top), zero));
+        bin_grow(&bins[0][_mm_cvtsi128_si32(at)], lo, hi);
+        bin_grow(&bins[1][_mm_extract_epi16(at, 2)], lo, hi);
+        bin_grow(&bins[2][_mm_extract_epi16(at, 4)], lo, hi);
+    }
+}
+#else
 static void bin_items(const builder *bd, const binner *bn, uint32_t begin, uint32_t end, bin bins[3][BINS])
 {
     uint32_t i;
@@ -178,6 +205,7 @@ static void bin_items(const builder *bd, const binner *bn, uint32_t begin, uint3
         }
     }
 }
+#endif
 
 /* A chunked pass over task t: chunk c is items [t->begin + c * DR_BVH_CHUNK, ...). */
 typedef struct chunk_pass {
@@ -254,6 +282,36 @@ static split pair_split(const builder *bd, const build_task *t, const binner *bn
     return best;
 }
 
+/* The SAH sweep's running box, in registers under SSE (through memory,
+ * each grow stored the box and each area loaded it back); the same
+ * operations as fbox_grow and dr_fbox_half_area. */
+#ifdef DR_BVH_SSE
+typedef struct sweep_box {
+    __m128 lo, hi;
+} sweep_box;
+static void sweep_empty(sweep_box *a)
+{
+    a->lo = _mm_set1_ps(FLT_MAX);
+    a->hi = _mm_set1_ps(-FLT_MAX);
+}
+static void sweep_grow(sweep_box *a, const fbox *p)
+{
+    a->lo = _mm_min_ps(_mm_loadu_ps(p->lo), a->lo);
+    a->hi = _mm_max_ps(_mm_loadu_ps(p->hi), a->hi);
+}
+static float sweep_area(const sweep_box *a)
+{
+    __m128 d = _mm_sub_ps(a->hi, a->lo);
+    float dx = _mm_cvtss_f32(d), dy = _mm_cvtss_f32(_mm_shuffle_ps(d, d, 1)), dz = _mm_cvtss_f32(_mm_shuffle_ps(d, d, 2));
+    return dx * dy + dy * dz + dz * dx;
+}
+#else
+typedef fbox sweep_box;
+#define sweep_empty fbox_empty
+#define sweep_grow fbox_grow
+#define sweep_area dr_fbox_half_area
+#endif
+
 static split best_split(builder *bd, const build_task *t)
 {
     bin bins[3][BINS];
@@ -271,23 +329,23 @@ static split best_split(builder *bd, const build_task *t)
     for (k = 0; k < 3; k++) {
         float right_area[BINS];
         uint32_t right_count[BINS], n = 0;
-        fbox acc;
+        sweep_box acc;
         if (bn.scale[k] == 0) continue;
-        fbox_empty(&acc);
+        sweep_empty(&acc);
         for (b = nb - 1; b > 0; b--) {
-            fbox_grow(&acc, &bins[k][b].b);
+            sweep_grow(&acc, &bins[k][b].b);
             n += bins[k][b].count;
-            right_area[b] = dr_fbox_half_area(&acc);
+            right_area[b] = sweep_area(&acc);
             right_count[b] = n;
         }
-        fbox_empty(&acc);
+        sweep_empty(&acc);
         n = 0;
         for (b = 1; b < nb; b++) {
             float raw;
-            fbox_grow(&acc, &bins[k][b - 1].b);
+            sweep_grow(&acc, &bins[k][b - 1].b);
             n += bins[k][b - 1].count;
             if (n == 0 || right_count[b] == 0) continue;
-            raw = dr_fbox_half_area(&acc) * (float)n + right_area[b] * (float)right_count[b];
+            raw = sweep_area(&acc) * (float)n + right_area[b] * (float)right_count[b];
             if (raw < raw_best) {
                 raw_best = raw;
                 best.axis = k;
@@ -319,6 +377,28 @@ static void task_merge(build_task *t, const build_task *part)
     fbox_grow(&t->centroids, &part->centroids);
 }
 
+/* Whether box b goes left of t's split: its bin on the split's axis, as
+ * bins_of gives it, is below s.bin exactly when the unclamped position is
+ * (clamping to [0, nb - 1] and truncating keep that order, and a NaN,
+ * which bins_of puts in the last bin, compares false), so one axis in
+ * scalar float, the same operations as bins_of's lane, decides it. */
+typedef struct side_test {
+    int axis;
+    float cmin, scale, bin;
+} side_test;
+
+static side_test side_test_of(const binner *bn, const split *s)
+{
+    side_test st;
+    st.axis = s->axis;
+    st.cmin = bn->cmin[s->axis];
+    st.scale = bn->scale[s->axis];
+    st.bin = (float)s->bin;
+    return st;
+}
+
+static int goes_left(side_test st, const fbox *b) { return (b->lo[st.axis] + b->hi[st.axis] - st.cmin) * st.scale < st.bin; }
+
 /* Lomuto's scheme with the swap always done and the boundary moved by the
  * outcome: [j, i) holds right items, so swapping a right item with
  * items[j] keeps that true, and nothing depends on a branch the geometry
@@ -329,20 +409,29 @@ static void task_merge(build_task *t, const build_task *part)
 static uint32_t partition_in_place(builder *bd, const build_task *t, const binner *bn, build_task *left,
                                    build_task *right)
 {
-    uint32_t i, j = t->begin;
+    build_item *items = bd->items;
+    uint32_t *ids = bd->ids, i, j = t->begin;
+    const side_test st = side_test_of(bn, &t->s);
     for (i = t->begin; i < t->end; i++) {
-        build_item x = bd->items[i];
-        uint32_t id = bd->ids[i];
-        int at[4];
-        bins_of(bn, &x.b, at);
-        bd->items[i] = bd->items[j];
-        bd->ids[i] = bd->ids[j];
-        bd->items[j] = x;
-        bd->ids[j] = id;
-        j += (uint32_t)(at[t->s.axis] < t->s.bin);
+        uint32_t id = ids[i];
+        int left_side = goes_left(st, &items[i].b);
+#ifdef DR_BVH_SSE /* the boxes moved in registers: a struct copy went through the stack */
+        __m128 lo = _mm_loadu_ps(items[i].b.lo), hi = _mm_loadu_ps(items[i].b.hi);
+        _mm_storeu_ps(items[i].b.lo, _mm_loadu_ps(items[j].b.lo));
+        _mm_storeu_ps(items[i].b.hi, _mm_loadu_ps(items[j].b.hi));
+        _mm_storeu_ps(items[j].b.lo, lo);
+        _mm_storeu_ps(items[j].b.hi, hi);
+#else
+        build_item x = items[i];
+        items[i] = items[j];
+        items[j] = x;
+#endif
+        ids[i] = ids[j];
+        ids[j] = id;
+        j += (uint32_t)left_side;
     }
-    for (i = t->begin; i < j; i++) task_grow(left, &bd->items[i].b);
-    for (; i < t->end; i++) task_grow(right, &bd->items[i].b);
+    for (i = t->begin; i < j; i++) task_grow(left, &items[i].b);
+    for (; i < t->end; i++) task_grow(right, &items[i].b);
     return j;
 }
 
@@ -355,11 +444,10 @@ static void split_chunk(void *ctx, int c)
     builder *bd = p->bd;
     dr_bvh_chunk *ch = &bd->chunks[c];
     uint32_t i, begin = chunk_begin(p->t, c), end = chunk_end(p->t, c), lo = begin, hi = end;
+    const side_test st = side_test_of(&p->bn, &p->t->s);
     for (i = begin; i < end; i++) {
         const build_item *x = &bd->items[i];
-        int at[4];
-        bins_of(&p->bn, &x->b, at);
-        if (at[p->t->s.axis] < p->t->s.bin) {
+        if (goes_left(st, &x->b)) {
             bd->scratch[lo] = *x;
             bd->scratch_ids[lo++] = bd->ids[i];
         } else {
