@@ -32,6 +32,9 @@ typedef dr_bvh_task build_task;
 typedef dr_bvh_item build_item;
 typedef dr_bvh_builder builder;
 
+/* The buffer that holds t's boxes (chunked partitions alternate them). */
+static build_item *items_of(const builder *bd, const build_task *t) { return t->in_scratch ? bd->scratch : bd->items; }
+
 /* --------------------------------------------------------------- boxes */
 
 #ifdef DR_BVH_SSE
@@ -175,9 +178,8 @@ static void bin_grow(bin *b, __m128 lo, __m128 hi)
 /* bins_of and fbox_grow, item by item, with the binner and the item's box
  * held in registers: through pointers the compiler reloaded both after
  * every bin's store (they might alias), 70 instructions an item; 45 now. */
-static void bin_items(const builder *bd, const binner *bn, uint32_t begin, uint32_t end, bin bins[3][BINS])
+static void bin_items(const build_item *items, const binner *bn, uint32_t begin, uint32_t end, bin bins[3][BINS])
 {
-    const build_item *items = bd->items;
     const __m128 cmin = _mm_loadu_ps(bn->cmin), scale = _mm_loadu_ps(bn->scale), top = _mm_set1_ps(bn->top),
                  zero = _mm_setzero_ps();
     uint32_t i;
@@ -191,12 +193,12 @@ static void bin_items(const builder *bd, const binner *bn, uint32_t begin, uint3
     }
 }
 #else
-static void bin_items(const builder *bd, const binner *bn, uint32_t begin, uint32_t end, bin bins[3][BINS])
+static void bin_items(const build_item *items, const binner *bn, uint32_t begin, uint32_t end, bin bins[3][BINS])
 {
     uint32_t i;
     int k;
     for (i = begin; i < end; i++) {
-        const fbox *ib = &bd->items[i].b;
+        const fbox *ib = &items[i].b;
         int at[4];
         bins_of(bn, ib, at);
         for (k = 0; k < 3; k++) {
@@ -227,7 +229,7 @@ static void bin_chunk(void *ctx, int c)
 {
     const chunk_pass *p = (const chunk_pass *)ctx;
     bins_empty(p->bd->chunks[c].bins, p->nb);
-    bin_items(p->bd, &p->bn, chunk_begin(p->t, c), chunk_end(p->t, c), p->bd->chunks[c].bins);
+    bin_items(items_of(p->bd, p->t), &p->bn, chunk_begin(p->t, c), chunk_end(p->t, c), p->bd->chunks[c].bins);
 }
 
 /* The bins of t: one pass, or chunks over threads merged in order. */
@@ -235,7 +237,7 @@ static void bin_task(builder *bd, const build_task *t, const binner *bn, int nb,
 {
     bins_empty(bins, nb);
     if (t->end - t->begin < DR_BVH_CHUNKED) {
-        bin_items(bd, bn, t->begin, t->end, bins);
+        bin_items(items_of(bd, t), bn, t->begin, t->end, bins);
     } else {
         chunk_pass p;
         int c, k, b, n = chunks_of(t);
@@ -260,7 +262,7 @@ static void bin_task(builder *bd, const build_task *t, const binner *bn, int nb,
  * commits 2-6% cheaper (instructions). */
 static split pair_split(const builder *bd, const build_task *t, const binner *bn, float node_area)
 {
-    const fbox *a = &bd->items[t->begin].b, *b = &bd->items[t->begin + 1].b;
+    const fbox *a = &items_of(bd, t)[t->begin].b, *b = &items_of(bd, t)[t->begin + 1].b;
     split best;
     int at_a[4], at_b[4], k;
     best.axis = -1;
@@ -409,7 +411,7 @@ static int goes_left(side_test st, const fbox *b) { return (b->lo[st.axis] + b->
 static uint32_t partition_in_place(builder *bd, const build_task *t, const binner *bn, build_task *left,
                                    build_task *right)
 {
-    build_item *items = bd->items;
+    build_item *items = items_of(bd, t);
     uint32_t *ids = bd->ids, i, j = t->begin;
     const side_test st = side_test_of(bn, &t->s);
     for (i = t->begin; i < t->end; i++) {
@@ -435,44 +437,51 @@ static uint32_t partition_in_place(builder *bd, const build_task *t, const binne
     return j;
 }
 
-/* A chunked partition, first pass: each chunk's items go to the same
- * range of scratch, left ones from its start up and right ones from its
- * end down. */
-static void split_chunk(void *ctx, int c)
+/* A chunked partition moves the boxes from the task's buffer to the other
+ * one, each straight to its place (so the children live there; the two
+ * buffers take turns down the top), and the ids to the same places of
+ * scratch_ids, then back into ids (ids stay in the caller's array).  Each
+ * chunk's left items keep their order, its right ones are reversed.
+ * First pass: how many of each chunk's items go left. */
+static void count_chunk(void *ctx, int c)
 {
     const chunk_pass *p = (const chunk_pass *)ctx;
-    builder *bd = p->bd;
-    dr_bvh_chunk *ch = &bd->chunks[c];
-    uint32_t i, begin = chunk_begin(p->t, c), end = chunk_end(p->t, c), lo = begin, hi = end;
+    const build_item *from = items_of(p->bd, p->t);
     const side_test st = side_test_of(&p->bn, &p->t->s);
-    for (i = begin; i < end; i++) {
-        const build_item *x = &bd->items[i];
-        if (goes_left(st, &x->b)) {
-            bd->scratch[lo] = *x;
-            bd->scratch_ids[lo++] = bd->ids[i];
-        } else {
-            bd->scratch[--hi] = *x;
-            bd->scratch_ids[hi] = bd->ids[i];
-        }
-    }
-    task_empty(&ch->left);
-    task_empty(&ch->right);
-    for (i = begin; i < lo; i++) task_grow(&ch->left, &bd->scratch[i].b);
-    for (; i < end; i++) task_grow(&ch->right, &bd->scratch[i].b);
-    ch->left_count = lo - begin;
+    uint32_t i, end = chunk_end(p->t, c), n = 0;
+    for (i = chunk_begin(p->t, c); i < end; i++) n += (uint32_t)goes_left(st, &from[i].b);
+    p->bd->chunks[c].left_count = n;
 }
 
-/* Second pass: each chunk's two runs back to their places in items. */
+/* Second pass: each item to its place in the other buffer, and its id to
+ * the same place of scratch_ids; the chunk's share of both sides' bounds. */
 static void place_chunk(void *ctx, int c)
 {
     const chunk_pass *p = (const chunk_pass *)ctx;
     builder *bd = p->bd;
-    const dr_bvh_chunk *ch = &bd->chunks[c];
-    uint32_t begin = chunk_begin(p->t, c), end = chunk_end(p->t, c), nl = ch->left_count;
-    memcpy(bd->items + ch->left_to, bd->scratch + begin, nl * sizeof *bd->items);
-    memcpy(bd->ids + ch->left_to, bd->scratch_ids + begin, nl * sizeof *bd->ids);
-    memcpy(bd->items + ch->right_to, bd->scratch + begin + nl, (end - begin - nl) * sizeof *bd->items);
-    memcpy(bd->ids + ch->right_to, bd->scratch_ids + begin + nl, (end - begin - nl) * sizeof *bd->ids);
+    dr_bvh_chunk *ch = &bd->chunks[c];
+    const build_item *from = items_of(bd, p->t);
+    build_item *to = from == bd->items ? bd->scratch : bd->items;
+    const side_test st = side_test_of(&p->bn, &p->t->s);
+    uint32_t i, begin = chunk_begin(p->t, c), end = chunk_end(p->t, c), lo = ch->left_to,
+                right_end = ch->right_to + (end - begin - ch->left_count), hi = right_end;
+    for (i = begin; i < end; i++) {
+        uint32_t at = goes_left(st, &from[i].b) ? lo++ : --hi;
+        to[at] = from[i];
+        bd->scratch_ids[at] = bd->ids[i];
+    }
+    task_empty(&ch->left);
+    task_empty(&ch->right);
+    for (i = ch->left_to; i < lo; i++) task_grow(&ch->left, &to[i].b);
+    for (i = ch->right_to; i < right_end; i++) task_grow(&ch->right, &to[i].b);
+}
+
+/* Third pass: the ids back into ids, chunk by chunk. */
+static void ids_back(void *ctx, int c)
+{
+    const chunk_pass *p = (const chunk_pass *)ctx;
+    uint32_t begin = chunk_begin(p->t, c);
+    memcpy(p->bd->ids + begin, p->bd->scratch_ids + begin, (chunk_end(p->t, c) - begin) * sizeof *p->bd->ids);
 }
 
 static uint32_t partition_chunked(builder *bd, const build_task *t, const binner *bn, build_task *left,
@@ -485,19 +494,23 @@ static uint32_t partition_chunked(builder *bd, const build_task *t, const binner
     p.t = t;
     p.bn = *bn;
     p.nb = 0;
-    dr_parallel_for(bd->threads, n, split_chunk, NULL, &p);
+    dr_parallel_for(bd->threads, n, count_chunk, NULL, &p);
     for (c = 0; c < n; c++) to_right += bd->chunks[c].left_count;
     for (c = 0; c < n; c++) {
         dr_bvh_chunk *ch = &bd->chunks[c];
         uint32_t nl = ch->left_count, size = chunk_end(t, c) - chunk_begin(t, c);
-        task_merge(left, &ch->left);
-        task_merge(right, &ch->right);
         ch->left_to = to_left;
         ch->right_to = to_right;
         to_left += nl;
         to_right += size - nl;
     }
     dr_parallel_for(bd->threads, n, place_chunk, NULL, &p);
+    dr_parallel_for(bd->threads, n, ids_back, NULL, &p);
+    for (c = 0; c < n; c++) {
+        task_merge(left, &bd->chunks[c].left);
+        task_merge(right, &bd->chunks[c].right);
+    }
+    left->in_scratch = right->in_scratch = !t->in_scratch;
     return to_left;
 }
 
@@ -509,15 +522,17 @@ static void partition(builder *bd, const build_task *task, build_task *left, bui
     uint32_t i, j;
     task_empty(left);
     task_empty(right);
+    left->in_scratch = right->in_scratch = t->in_scratch; /* a chunked partition moves them */
     if (t->s.axis >= 0) {
         binner bn;
         binner_init(&bn, &t->centroids, bins_for(t->end - t->begin));
         j = t->end - t->begin < DR_BVH_CHUNKED ? partition_in_place(bd, t, &bn, left, right)
                                                  : partition_chunked(bd, t, &bn, left, right);
     } else {
+        const build_item *items = items_of(bd, t);
         j = t->begin + (t->end - t->begin) / 2;
-        for (i = t->begin; i < j; i++) task_grow(left, &bd->items[i].b);
-        for (; i < t->end; i++) task_grow(right, &bd->items[i].b);
+        for (i = t->begin; i < j; i++) task_grow(left, &items[i].b);
+        for (; i < t->end; i++) task_grow(right, &items[i].b);
     }
     left->begin = t->begin;
     left->end = right->begin = j;
@@ -615,6 +630,7 @@ durer_status dr_bvh_builder_init(durer_scene *s, builder *bd, const durer_box *b
     dr_free(s, src.parts, parts_size);
     bd->root.begin = 0;
     bd->root.end = (uint32_t)n;
+    bd->root.in_scratch = 0;
     bd->root.depth = 0;
     decide(bd, &bd->root);
     return DURER_OK;

@@ -41,6 +41,7 @@ typedef struct dr_bvh_task {
     uint32_t node, begin, end, depth;
     dr_bvh_split s;
     int leaf;
+    int in_scratch; /* its boxes are in the builder's scratch, not its items */
 } dr_bvh_task;
 
 typedef struct dr_bvh_item {
@@ -55,8 +56,9 @@ typedef struct dr_bvh_builder {
     size_t n;
     int max_leaf, threads;
     dr_bvh_task root; /* all items, decided */
-    /* Only when n >= DR_BVH_CHUNKED: where chunked partitions put items
-     * before they go back, and each chunk's results. */
+    /* Only when n >= DR_BVH_CHUNKED: the second buffer of boxes (a chunked
+     * partition moves a task's boxes from one to the other), where its ids
+     * wait before they go back, and each chunk's results. */
     dr_bvh_item *scratch;
     uint32_t *scratch_ids;
     dr_bvh_chunk *chunks;
