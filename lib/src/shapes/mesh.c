@@ -152,14 +152,23 @@ static void sort_u32(uint32_t *a, size_t n)
     }
 }
 
-/* Every undirected edge on exactly two triangles, in O(n): edges are
+/* Edge a-b into its lower vertex's bucket, filled from the bucket's end. */
+static void put_edge(size_t *start, uint32_t *other, uint32_t a, uint32_t b)
+{
+    uint32_t lo = a < b ? a : b, hi = a < b ? b : a;
+    other[--start[lo]] = hi;
+}
+
+/* Every undirected edge on exactly two triangles, in O(n), each triangle's
+ * three edges written out (a loop over them with (e + 1) % 3 cost twice as
+ * many instructions): edges are
  * bucketed by their lower vertex (a counting sort), and each bucket, the
  * higher ends, is sorted and must consist of pairs.  Triangles that repeat
  * a vertex have no surface and are left out. */
 static durer_status mesh_commit(durer_scene *s, dr_object *o)
 {
     dr_mesh *m = &o->u.mesh;
-    size_t *start, k, e, total = 0;
+    size_t *start, k, total = 0;
     uint32_t *other;
     int closed = 1;
     durer_status st;
@@ -184,11 +193,11 @@ static durer_status mesh_commit(durer_scene *s, dr_object *o)
     }
     for (k = 0; k < m->nt; k++) {
         const uint32_t *t = m->idx + 3 * k;
-        if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) continue;
-        for (e = 0; e < 3; e++) {
-            uint32_t a = t[e], b = t[(e + 1) % 3];
-            start[a < b ? a : b]++;
-        }
+        const uint32_t a = t[0], b = t[1], c = t[2];
+        if (a == b || b == c || c == a) continue;
+        start[a < b ? a : b]++;
+        start[b < c ? b : c]++;
+        start[c < a ? c : a]++;
         total += 3;
     }
     /* start[v] = end of v's bucket; filling backwards leaves it at the start. */
@@ -196,12 +205,11 @@ static durer_status mesh_commit(durer_scene *s, dr_object *o)
     start[m->nv] = total;
     for (k = 0; k < m->nt; k++) {
         const uint32_t *t = m->idx + 3 * k;
-        if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) continue;
-        for (e = 0; e < 3; e++) {
-            uint32_t a = t[e], b = t[(e + 1) % 3];
-            if (a < b) other[--start[a]] = b;
-            else other[--start[b]] = a;
-        }
+        const uint32_t a = t[0], b = t[1], c = t[2];
+        if (a == b || b == c || c == a) continue;
+        put_edge(start, other, a, b);
+        put_edge(start, other, b, c);
+        put_edge(start, other, c, a);
     }
     for (k = 0; k < m->nv && closed; k++) {
         uint32_t *bucket = other + start[k];
