@@ -33,7 +33,7 @@ typedef dr_bvh_item build_item;
 typedef dr_bvh_builder builder;
 
 /* The buffer that holds t's boxes (chunked partitions alternate them). */
-static build_item *items_of(const builder *bd, const build_task *t) { return t->in_scratch ? bd->scratch : bd->items; }
+static build_item *items_of(const builder *bd, const build_task *t) { return bd->boxes[t->buffer]; }
 
 /* --------------------------------------------------------------- boxes */
 
@@ -214,7 +214,7 @@ typedef struct chunk_pass {
     builder *bd;
     const build_task *t;
     binner bn;
-    int nb;
+    int nb, place; /* bins per axis; sort_chunk's pass */
 } chunk_pass;
 
 static uint32_t chunk_begin(const build_task *t, int c) { return t->begin + (uint32_t)c * DR_BVH_CHUNK; }
@@ -245,6 +245,7 @@ static void bin_task(builder *bd, const build_task *t, const binner *bn, int nb,
         p.t = t;
         p.bn = *bn;
         p.nb = nb;
+        p.place = 0;
         dr_parallel_for(bd->threads, n, bin_chunk, NULL, &p);
         for (c = 0; c < n; c++)
             for (k = 0; k < 3; k++)
@@ -383,8 +384,10 @@ static void task_merge(build_task *t, const build_task *part)
  * bins_of gives it, is below s.bin exactly when the unclamped position is
  * (clamping to [0, nb - 1] and truncating keep that order, and a NaN,
  * which bins_of puts in the last bin, compares false), so one axis in
- * scalar float, the same operations as bins_of's lane, decides it. */
+ * scalar float, the same operations as bins_of's lane, decides it.
+ * Compiled for size, bins_of itself decides (the same answer, less code). */
 typedef struct side_test {
+    const binner *bn;
     int axis;
     float cmin, scale, bin;
 } side_test;
@@ -392,6 +395,7 @@ typedef struct side_test {
 static side_test side_test_of(const binner *bn, const split *s)
 {
     side_test st;
+    st.bn = bn;
     st.axis = s->axis;
     st.cmin = bn->cmin[s->axis];
     st.scale = bn->scale[s->axis];
@@ -399,7 +403,19 @@ static side_test side_test_of(const binner *bn, const split *s)
     return st;
 }
 
-static int goes_left(side_test st, const fbox *b) { return (b->lo[st.axis] + b->hi[st.axis] - st.cmin) * st.scale < st.bin; }
+#ifdef __OPTIMIZE_SIZE__
+static int goes_left(const side_test *st, const fbox *b)
+{
+    int at[4];
+    bins_of(st->bn, b, at);
+    return at[st->axis] < (int)st->bin;
+}
+#else
+static int goes_left(const side_test *st, const fbox *b)
+{
+    return (b->lo[st->axis] + b->hi[st->axis] - st->cmin) * st->scale < st->bin;
+}
+#endif
 
 /* Lomuto's scheme with the swap always done and the boundary moved by the
  * outcome: [j, i) holds right items, so swapping a right item with
@@ -416,7 +432,7 @@ static uint32_t partition_in_place(builder *bd, const build_task *t, const binne
     const side_test st = side_test_of(bn, &t->s);
     for (i = t->begin; i < t->end; i++) {
         uint32_t id = ids[i];
-        int left_side = goes_left(st, &items[i].b);
+        int left_side = goes_left(&st, &items[i].b);
 #ifdef DR_BVH_SSE /* the boxes moved in registers: a struct copy went through the stack */
         __m128 lo = _mm_loadu_ps(items[i].b.lo), hi = _mm_loadu_ps(items[i].b.hi);
         _mm_storeu_ps(items[i].b.lo, _mm_loadu_ps(items[j].b.lo));
@@ -441,34 +457,39 @@ static uint32_t partition_in_place(builder *bd, const build_task *t, const binne
  * one, each straight to its place (so the children live there; the two
  * buffers take turns down the top), and the ids to the same places of
  * scratch_ids, then back into ids (ids stay in the caller's array).  Each
- * chunk's left items keep their order, its right ones are reversed.
- * First pass: how many of each chunk's items go left. */
-static void count_chunk(void *ctx, int c)
-{
-    const chunk_pass *p = (const chunk_pass *)ctx;
-    const build_item *from = items_of(p->bd, p->t);
-    const side_test st = side_test_of(&p->bn, &p->t->s);
-    uint32_t i, end = chunk_end(p->t, c), n = 0;
-    for (i = chunk_begin(p->t, c); i < end; i++) n += (uint32_t)goes_left(st, &from[i].b);
-    p->bd->chunks[c].left_count = n;
-}
-
-/* Second pass: each item to its place in the other buffer, and its id to
- * the same place of scratch_ids; the chunk's share of both sides' bounds. */
-static void place_chunk(void *ctx, int c)
+ * chunk's left items keep their order, its right ones are reversed.  Two
+ * passes of one function (one copy of the side test in the minimal core):
+ * how many of each chunk's items go left, then each item to its place in
+ * the other buffer and its id to the same place of scratch_ids, and the
+ * chunk's share of both sides' bounds. */
+static void sort_chunk(void *ctx, int c)
 {
     const chunk_pass *p = (const chunk_pass *)ctx;
     builder *bd = p->bd;
     dr_bvh_chunk *ch = &bd->chunks[c];
     const build_item *from = items_of(bd, p->t);
-    build_item *to = from == bd->items ? bd->scratch : bd->items;
+    build_item *to = bd->boxes[!p->t->buffer];
     const side_test st = side_test_of(&p->bn, &p->t->s);
-    uint32_t i, begin = chunk_begin(p->t, c), end = chunk_end(p->t, c), lo = ch->left_to,
-                right_end = ch->right_to + (end - begin - ch->left_count), hi = right_end;
+    uint32_t i, begin = chunk_begin(p->t, c), end = chunk_end(p->t, c), lo = 0, right_end = 0, hi, n = 0;
+    if (p->place) {
+        lo = ch->left_to;
+        right_end = ch->right_to + (end - begin - ch->left_count);
+    }
+    hi = right_end;
     for (i = begin; i < end; i++) {
-        uint32_t at = goes_left(st, &from[i].b) ? lo++ : --hi;
+        int left_side = goes_left(&st, &from[i].b);
+        uint32_t at;
+        if (!p->place) {
+            n += (uint32_t)left_side;
+            continue;
+        }
+        at = left_side ? lo++ : --hi;
         to[at] = from[i];
         bd->scratch_ids[at] = bd->ids[i];
+    }
+    if (!p->place) {
+        ch->left_count = n;
+        return;
     }
     task_empty(&ch->left);
     task_empty(&ch->right);
@@ -493,8 +514,8 @@ static uint32_t partition_chunked(builder *bd, const build_task *t, const binner
     p.bd = bd;
     p.t = t;
     p.bn = *bn;
-    p.nb = 0;
-    dr_parallel_for(bd->threads, n, count_chunk, NULL, &p);
+    p.nb = p.place = 0;
+    dr_parallel_for(bd->threads, n, sort_chunk, NULL, &p);
     for (c = 0; c < n; c++) to_right += bd->chunks[c].left_count;
     for (c = 0; c < n; c++) {
         dr_bvh_chunk *ch = &bd->chunks[c];
@@ -504,13 +525,14 @@ static uint32_t partition_chunked(builder *bd, const build_task *t, const binner
         to_left += nl;
         to_right += size - nl;
     }
-    dr_parallel_for(bd->threads, n, place_chunk, NULL, &p);
+    p.place = 1;
+    dr_parallel_for(bd->threads, n, sort_chunk, NULL, &p);
     dr_parallel_for(bd->threads, n, ids_back, NULL, &p);
     for (c = 0; c < n; c++) {
         task_merge(left, &bd->chunks[c].left);
         task_merge(right, &bd->chunks[c].right);
     }
-    left->in_scratch = right->in_scratch = !t->in_scratch;
+    left->buffer = right->buffer = !t->buffer;
     return to_left;
 }
 
@@ -522,7 +544,7 @@ static void partition(builder *bd, const build_task *task, build_task *left, bui
     uint32_t i, j;
     task_empty(left);
     task_empty(right);
-    left->in_scratch = right->in_scratch = t->in_scratch; /* a chunked partition moves them */
+    left->buffer = right->buffer = t->buffer; /* a chunked partition moves them */
     if (t->s.axis >= 0) {
         binner bn;
         binner_init(&bn, &t->centroids, bins_for(t->end - t->begin));
@@ -583,15 +605,15 @@ static void make_items(void *ctx, int c)
     task_empty(part);
     for (i = begin; i < end; i++) {
         if (src->boxes) {
-            fbox_outward(&bd->items[i].b, src->boxes[i].min, src->boxes[i].max);
+            fbox_outward(&bd->boxes[0][i].b, src->boxes[i].min, src->boxes[i].max);
         } else {
             const uint32_t *t = src->idx + 3 * i;
             durer_vec3 a = dr_vertex_at(src->v, src->stride, t[0]), b = dr_vertex_at(src->v, src->stride, t[1]),
                        c3 = dr_vertex_at(src->v, src->stride, t[2]);
-            fbox_outward(&bd->items[i].b, dr_vmin(a, dr_vmin(b, c3)), dr_vmax(a, dr_vmax(b, c3)));
+            fbox_outward(&bd->boxes[0][i].b, dr_vmin(a, dr_vmin(b, c3)), dr_vmax(a, dr_vmax(b, c3)));
         }
         bd->ids[i] = (uint32_t)i;
-        task_grow(part, &bd->items[i].b);
+        task_grow(part, &bd->boxes[0][i].b);
     }
 }
 
@@ -606,15 +628,15 @@ durer_status dr_bvh_builder_init(durer_scene *s, builder *bd, const durer_box *b
     bd->n = n;
     bd->max_leaf = max_leaf;
     bd->threads = threads > 0 ? threads : 1;
-    bd->items = (build_item *)dr_alloc_array(s, n, sizeof *bd->items);
+    bd->boxes[0] = (build_item *)dr_alloc_array(s, n, sizeof *bd->boxes[0]);
     src.parts = (build_task *)dr_alloc(s, parts_size);
     if (n >= DR_BVH_CHUNKED) {
         bd->chunk_count = chunks;
         bd->chunks = (dr_bvh_chunk *)dr_alloc_array(s, chunks, sizeof *bd->chunks);
-        bd->scratch = (build_item *)dr_alloc_array(s, n, sizeof *bd->scratch);
+        bd->boxes[1] = (build_item *)dr_alloc_array(s, n, sizeof *bd->boxes[1]);
         bd->scratch_ids = (uint32_t *)dr_alloc_array(s, n, sizeof *bd->scratch_ids);
     }
-    if (!bd->items || !src.parts || (n >= DR_BVH_CHUNKED && (!bd->chunks || !bd->scratch || !bd->scratch_ids))) {
+    if (!bd->boxes[0] || !src.parts || (n >= DR_BVH_CHUNKED && (!bd->chunks || !bd->boxes[1] || !bd->scratch_ids))) {
         if (src.parts) dr_free(s, src.parts, parts_size);
         dr_bvh_builder_free(s, bd);
         return DURER_ERROR_OUT_OF_MEMORY;
@@ -630,7 +652,7 @@ durer_status dr_bvh_builder_init(durer_scene *s, builder *bd, const durer_box *b
     dr_free(s, src.parts, parts_size);
     bd->root.begin = 0;
     bd->root.end = (uint32_t)n;
-    bd->root.in_scratch = 0;
+    bd->root.buffer = 0;
     bd->root.depth = 0;
     decide(bd, &bd->root);
     return DURER_OK;
@@ -638,12 +660,12 @@ durer_status dr_bvh_builder_init(durer_scene *s, builder *bd, const durer_box *b
 
 void dr_bvh_builder_free(durer_scene *s, builder *bd)
 {
-    if (bd->items) dr_free(s, bd->items, bd->n * sizeof *bd->items);
+    if (bd->boxes[0]) dr_free(s, bd->boxes[0], bd->n * sizeof *bd->boxes[0]);
     if (bd->chunks) dr_free(s, bd->chunks, bd->chunk_count * sizeof *bd->chunks);
-    if (bd->scratch) dr_free(s, bd->scratch, bd->n * sizeof *bd->scratch);
+    if (bd->boxes[1]) dr_free(s, bd->boxes[1], bd->n * sizeof *bd->boxes[1]);
     if (bd->scratch_ids) dr_free(s, bd->scratch_ids, bd->n * sizeof *bd->scratch_ids);
-    bd->items = NULL;
+    bd->boxes[0] = NULL;
     bd->chunks = NULL;
-    bd->scratch = NULL;
+    bd->boxes[1] = NULL;
     bd->scratch_ids = NULL;
 }

@@ -41,7 +41,7 @@ typedef struct dr_bvh_task {
     uint32_t node, begin, end, depth;
     dr_bvh_split s;
     int leaf;
-    int in_scratch; /* its boxes are in the builder's scratch, not its items */
+    int buffer; /* which of the builder's two box buffers holds its items */
 } dr_bvh_task;
 
 typedef struct dr_bvh_item {
@@ -51,15 +51,14 @@ typedef struct dr_bvh_item {
 typedef struct dr_bvh_chunk dr_bvh_chunk; /* one chunk's bins or partition (build.c) */
 
 typedef struct dr_bvh_builder {
-    dr_bvh_item *items;
+    dr_bvh_item *boxes[2]; /* [1] only when n >= DR_BVH_CHUNKED */
     uint32_t *ids; /* the caller's; moves along with items */
     size_t n;
     int max_leaf, threads;
     dr_bvh_task root; /* all items, decided */
-    /* Only when n >= DR_BVH_CHUNKED: the second buffer of boxes (a chunked
-     * partition moves a task's boxes from one to the other), where its ids
-     * wait before they go back, and each chunk's results. */
-    dr_bvh_item *scratch;
+    /* Only when n >= DR_BVH_CHUNKED (a chunked partition moves a task's
+     * boxes from one buffer to the other): where its ids wait before they
+     * go back, and each chunk's results. */
     uint32_t *scratch_ids;
     dr_bvh_chunk *chunks;
     size_t chunk_count;
