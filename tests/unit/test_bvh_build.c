@@ -3,8 +3,9 @@
  * byte for byte (meshes and box sets both below and above the size where
  * tasks are split in chunks over threads), every tree holds each item once
  * in a leaf whose box holds the item's box, and committed scenes built on
- * different thread counts cast brute force's answers.  Plus the option's
- * bad values. */
+ * different thread counts cast brute force's answers; and each split of a
+ * large task, in place or chunked over threads, parts its items exactly by
+ * the split's bin.  Plus the option's bad values. */
 #include "accel_scenes.h"
 #include "internals.h"
 
@@ -160,25 +161,178 @@ static void test_mesh_trees_equal_for_any_thread_count(void **state)
     }
 }
 
-/* Boxes, as the group level builds over members: random sizes, many
+/* n boxes, as the group level builds over members: random sizes, many
  * crowded together and many equal (so some tasks halve by count). */
+static durer_box *random_boxes(size_t n, uint64_t seed)
+{
+    durer_box *boxes = (durer_box *)malloc(n * sizeof *boxes);
+    rng r;
+    size_t i;
+    assert_non_null(boxes);
+    r.s = seed;
+    for (i = 0; i < n; i++) {
+        double size = rnd(&r) < 0.1 ? rnd_in(&r, 1, 50) : rnd_in(&r, 0, 0.1);
+        durer_vec3 c = i % 5 == 0 ? tv3(1, 2, 3) : tv3(rnd_in(&r, -100, 100), rnd_in(&r, -10, 10), rnd(&r));
+        boxes[i].min = tv3(c.x - size, c.y - size, c.z - size);
+        boxes[i].max = tv3(c.x + size, c.y + 2 * size, c.z + size);
+    }
+    return boxes;
+}
+
+
+/* Boxes, as the group level builds over members. */
 static void test_box_trees_equal_for_any_thread_count(void **state)
 {
     static const size_t counts[] = {1, 9, 5000, 3 * DR_BVH_CHUNKED / 2};
-    size_t k, i;
+    size_t k;
     (void)state;
     for (k = 0; k < sizeof counts / sizeof counts[0]; k++) {
-        durer_box *boxes = (durer_box *)malloc(counts[k] * sizeof *boxes);
-        rng r;
-        assert_non_null(boxes);
-        r.s = 77 + k;
-        for (i = 0; i < counts[k]; i++) {
-            double size = rnd(&r) < 0.1 ? rnd_in(&r, 1, 50) : rnd_in(&r, 0, 0.1);
-            durer_vec3 c = i % 5 == 0 ? tv3(1, 2, 3) : tv3(rnd_in(&r, -100, 100), rnd_in(&r, -10, 10), rnd(&r));
-            boxes[i].min = tv3(c.x - size, c.y - size, c.z - size);
-            boxes[i].max = tv3(c.x + size, c.y + 2 * size, c.z + size);
-        }
+        durer_box *boxes = random_boxes(counts[k], 77 + k);
         expect_same_trees(boxes, NULL, counts[k], 1);
+        free(boxes);
+    }
+}
+
+#ifndef DR_BVH_BINS
+#define DR_BVH_BINS 8 /* build.c's */
+#endif
+
+/* The bin of box b on axis a in task t's binning (Wald 2007, as
+ * docs/performance.md states it): the doubled centroid's offset from the
+ * task's least one, scaled so that the extent spans just under nb bins,
+ * clamped to [0, nb - 1] and truncated. */
+static int bin_of(const dr_bvh_task *t, const dr_fbox *b, int a, int nb)
+{
+    float scale = (float)nb * (1.0f - FLT_EPSILON) / (t->centroids.hi[a] - t->centroids.lo[a]);
+    float f = (b->lo[a] + b->hi[a] - t->centroids.lo[a]) * scale;
+    return f >= (float)(nb - 1) ? nb - 1 : f > 0 ? (int)f : 0;
+}
+
+/* Child c of split task t (items [begin, end) of bd's buffer c->buffer):
+ * each item's box is its own (ids[i]'s, rounded outward), on the split's
+ * side of the bin, and the child's bounds and centroid bounds are its
+ * items' exactly. */
+static void expect_child(const dr_bvh_builder *bd, const durer_box *boxes, const dr_bvh_task *t,
+                         const dr_bvh_task *c, int left)
+{
+    dr_fbox bounds, centroids;
+    uint32_t i;
+    int k;
+    for (k = 0; k < 3; k++) {
+        bounds.lo[k] = centroids.lo[k] = FLT_MAX;
+        bounds.hi[k] = centroids.hi[k] = -FLT_MAX;
+    }
+    for (i = c->begin; i < c->end; i++) {
+        const dr_fbox *b = &bd->boxes[c->buffer][i].b;
+        const durer_box *d = &boxes[bd->ids[i]];
+        const double lo[3] = {d->min.x, d->min.y, d->min.z}, hi[3] = {d->max.x, d->max.y, d->max.z};
+        for (k = 0; k < 3; k++) {
+            assert_true(b->lo[k] == dr_float_below(lo[k]) && b->hi[k] == dr_float_above(hi[k]));
+            bounds.lo[k] = fminf(bounds.lo[k], b->lo[k]);
+            bounds.hi[k] = fmaxf(bounds.hi[k], b->hi[k]);
+            centroids.lo[k] = fminf(centroids.lo[k], b->lo[k] + b->hi[k]);
+            centroids.hi[k] = fmaxf(centroids.hi[k], b->lo[k] + b->hi[k]);
+        }
+        assert_int_equal(bin_of(t, b, t->s.axis, DR_BVH_BINS) < t->s.bin, left);
+    }
+    for (k = 0; k < 3; k++) {
+        assert_true(c->bounds.lo[k] == bounds.lo[k] && c->bounds.hi[k] == bounds.hi[k]);
+        assert_true(c->centroids.lo[k] == centroids.lo[k] && c->centroids.hi[k] == centroids.hi[k]);
+    }
+}
+
+static float half_area(const dr_fbox *b)
+{
+    float dx = b->hi[0] - b->lo[0], dy = b->hi[1] - b->lo[1], dz = b->hi[2] - b->lo[2];
+    return dx * dy + dy * dz + dz * dx;
+}
+
+/* Task t's split is the SAH's best over every bin boundary of every axis
+ * (the first of equal costs), each side's box the union of its items'
+ * boxes: brute force, no bins. */
+static void expect_best_split(const dr_bvh_builder *bd, const dr_bvh_task *t)
+{
+    const dr_bvh_item *items = bd->boxes[t->buffer];
+    float best = FLT_MAX;
+    int axis = -1, bin = 0, k, b, j;
+    for (k = 0; k < 3; k++) {
+        if (!(t->centroids.hi[k] > t->centroids.lo[k])) continue;
+        for (b = 1; b < DR_BVH_BINS; b++) {
+            dr_fbox side[2];
+            uint32_t n[2] = {0, 0}, i;
+            float raw;
+            for (j = 0; j < 2; j++) {
+                int c;
+                for (c = 0; c < 3; c++) {
+                    side[j].lo[c] = FLT_MAX;
+                    side[j].hi[c] = -FLT_MAX;
+                }
+            }
+            for (i = t->begin; i < t->end; i++) {
+                const dr_fbox *x = &items[i].b;
+                int right = bin_of(t, x, k, DR_BVH_BINS) >= b, c;
+                n[right]++;
+                for (c = 0; c < 3; c++) {
+                    side[right].lo[c] = fminf(side[right].lo[c], x->lo[c]);
+                    side[right].hi[c] = fmaxf(side[right].hi[c], x->hi[c]);
+                }
+            }
+            if (n[0] == 0 || n[1] == 0) continue;
+            raw = half_area(&side[0]) * (float)n[0] + half_area(&side[1]) * (float)n[1];
+            if (raw < best) {
+                best = raw;
+                axis = k;
+                bin = b;
+            }
+        }
+    }
+    assert_int_equal(t->s.axis, axis);
+    assert_int_equal(t->s.bin, bin);
+}
+
+/* Splits of large tasks, in place and chunked (whose children move to the
+ * builder's other buffer, and back at the next chunked level), down the
+ * larger child: each is the SAH's best (brute force), keeps the task's
+ * items, a permutation of its ids, and parts them exactly by its bin. */
+static void test_splits_follow_the_bins(void **state)
+{
+    static const size_t counts[] = {5000, 5 * DR_BVH_CHUNKED / 2};
+    size_t k;
+    (void)state;
+    for (k = 0; k < sizeof counts / sizeof counts[0]; k++) {
+        durer_box *boxes = random_boxes(counts[k], 5 + k);
+        uint32_t *ids = (uint32_t *)malloc(counts[k] * sizeof *ids);
+        unsigned char *seen = (unsigned char *)calloc(counts[k], 1);
+        durer_scene *s = durer_scene_create();
+        dr_bvh_builder bd;
+        dr_bvh_task t, left, right;
+        int level, chunked = 0;
+        assert_non_null(ids);
+        assert_non_null(seen);
+        assert_int_equal(dr_bvh_builder_init(s, &bd, boxes, NULL, 0, NULL, counts[k], 1, 2, ids), DURER_OK);
+        t = bd.root;
+        for (level = 0; level < 6 && t.s.axis >= 0 && t.end - t.begin >= DR_BVH_BINS; level++) {
+            uint32_t i;
+            chunked += t.end - t.begin >= DR_BVH_CHUNKED;
+            expect_best_split(&bd, &t);
+            dr_bvh_split_task(&bd, &t, &left, &right);
+            assert_true(left.begin == t.begin && left.end == right.begin && right.end == t.end);
+            assert_true(left.begin < left.end && right.begin < right.end);
+            assert_int_equal(left.buffer, right.buffer);
+            for (i = t.begin; i < t.end; i++) {
+                assert_true(ids[i] < counts[k] && seen[ids[i]] == level);
+                seen[ids[i]]++;
+            }
+            expect_child(&bd, boxes, &t, &left, 1);
+            expect_child(&bd, boxes, &t, &right, 0);
+            t = left.end - left.begin >= right.end - right.begin ? left : right;
+        }
+        assert_true(level >= 3);
+        if (counts[k] >= DR_BVH_CHUNKED) assert_true(chunked >= 2); /* there and back */
+        dr_bvh_builder_free(s, &bd);
+        durer_scene_free(s);
+        free(seen);
+        free(ids);
         free(boxes);
     }
 }
@@ -244,6 +398,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_mesh_trees_equal_for_any_thread_count),
         cmocka_unit_test(test_box_trees_equal_for_any_thread_count),
+        cmocka_unit_test(test_splits_follow_the_bins),
         cmocka_unit_test(test_casts_agree_for_any_thread_count),
         cmocka_unit_test(test_bad_thread_counts),
     };
