@@ -9,6 +9,7 @@
 #include "scene.h"
 #include "shapes/shape.h"
 #include "shapes/triangle_surface.h"
+#include "threads.h"
 #include "vec.h"
 
 #include <stdlib.h>
@@ -161,36 +162,14 @@ static void put_edge(size_t *start, uint32_t *other, uint32_t a, uint32_t b)
 
 /* Every undirected edge on exactly two triangles, in O(n), each triangle's
  * three edges written out (a loop over them with (e + 1) % 3 cost twice as
- * many instructions): edges are
- * bucketed by their lower vertex (a counting sort), and each bucket, the
+ * many instructions): edges are bucketed by their lower vertex (a counting
+ * sort into start, nv + 1 zeros, and other, 3 nt), and each bucket, the
  * higher ends, is sorted and must consist of pairs.  Triangles that repeat
  * a vertex have no surface and are left out. */
-static durer_status mesh_commit(durer_scene *s, dr_object *o)
+static int edges_closed(const dr_mesh *m, size_t *start, uint32_t *other)
 {
-    dr_mesh *m = &o->u.mesh;
-    size_t *start, k, total = 0;
-    uint32_t *other;
+    size_t k, total = 0;
     int closed = 1;
-    durer_status st;
-    if (m->owner != (uint32_t)(o - s->objects)) { /* the owner, an earlier object, has built it */
-        const dr_mesh *p = &s->objects[m->owner].u.mesh;
-        m->accel = p->accel;
-        m->accel_kind = p->accel_kind;
-        m->closed = p->closed;
-        return DURER_OK;
-    }
-    m->closed = 0;
-    /* The caller's indices may have changed since they were added; the
-     * arrays below are indexed by them. */
-    if (m->borrowed && (st = dr_mesh_check_indices(s, m->idx, m->nt, m->nv)) != DURER_OK) return st;
-    if (!DURER_FEATURE_CSG) return dr_mesh_accel_build(s, o); /* closedness serves CSG alone */
-    start = (size_t *)dr_calloc(s, m->nv + 1, sizeof *start);
-    if (!start) return DURER_ERROR_OUT_OF_MEMORY;
-    other = (uint32_t *)dr_alloc_array(s, m->nt, 3 * sizeof *other);
-    if (!other) {
-        dr_free(s, start, (m->nv + 1) * sizeof *start);
-        return DURER_ERROR_OUT_OF_MEMORY;
-    }
     for (k = 0; k < m->nt; k++) {
         const uint32_t *t = m->idx + 3 * k;
         const uint32_t a = t[0], b = t[1], c = t[2];
@@ -218,10 +197,61 @@ static durer_status mesh_commit(durer_scene *s, dr_object *o)
         for (i = 0; i < n && closed; i += 2)
             closed = i + 1 < n && bucket[i] == bucket[i + 1] && (i + 2 >= n || bucket[i + 2] != bucket[i]);
     }
-    m->closed = closed && total > 0;
-    dr_free(s, other, 3 * m->nt * sizeof *other);
-    dr_free(s, start, (m->nv + 1) * sizeof *start);
-    return dr_mesh_accel_build(s, o);
+    return closed && total > 0;
+}
+
+/* The commit's two independent parts: the closedness check (no allocation,
+ * its arrays made before) and the structure's build, which alone uses the
+ * scene's allocator and error. */
+typedef struct commit_parts {
+    durer_scene *s;
+    dr_object *o;
+    size_t *start;
+    uint32_t *other;
+    int closed;
+    durer_status st;
+} commit_parts;
+
+static void commit_part(void *ctx, int part)
+{
+    commit_parts *c = (commit_parts *)ctx;
+    if (part == 0) c->closed = edges_closed(&c->o->u.mesh, c->start, c->other);
+    else c->st = dr_mesh_accel_build(c->s, c->o);
+}
+
+/* Closedness (for CSG) and the structure, side by side on two of the
+ * build's threads: the check was the serial part of a threaded commit. */
+static durer_status mesh_commit(durer_scene *s, dr_object *o)
+{
+    dr_mesh *m = &o->u.mesh;
+    commit_parts c;
+    durer_status st;
+    if (m->owner != (uint32_t)(o - s->objects)) { /* the owner, an earlier object, has built it */
+        const dr_mesh *p = &s->objects[m->owner].u.mesh;
+        m->accel = p->accel;
+        m->accel_kind = p->accel_kind;
+        m->closed = p->closed;
+        return DURER_OK;
+    }
+    m->closed = 0;
+    /* The caller's indices may have changed since they were added; the
+     * arrays below are indexed by them. */
+    if (m->borrowed && (st = dr_mesh_check_indices(s, m->idx, m->nt, m->nv)) != DURER_OK) return st;
+    if (!DURER_FEATURE_CSG) return dr_mesh_accel_build(s, o); /* closedness serves CSG alone */
+    c.s = s;
+    c.o = o;
+    c.start = (size_t *)dr_calloc(s, m->nv + 1, sizeof *c.start);
+    if (!c.start) return DURER_ERROR_OUT_OF_MEMORY;
+    c.other = (uint32_t *)dr_alloc_array(s, m->nt, 3 * sizeof *c.other);
+    if (!c.other) {
+        dr_free(s, c.start, (m->nv + 1) * sizeof *c.start);
+        return DURER_ERROR_OUT_OF_MEMORY;
+    }
+    dr_parallel_for((s->build_threads ? s->build_threads : dr_online_cores()) > 1 ? 2 : 1, 2, commit_part, NULL, &c);
+    m->closed = c.closed;
+    dr_free(s, c.other, 3 * m->nt * sizeof *c.other);
+    dr_free(s, c.start, (m->nv + 1) * sizeof *c.start);
+    return c.st;
 }
 
 /* ----------------------------------------------------------------- spans */
