@@ -374,6 +374,32 @@ static void task_grow(build_task *t, const fbox *b)
     fbox_grow_centroid(&t->centroids, b);
 }
 
+/* task_grow over items [begin, end): under SSE the four boxes stay in
+ * registers (grown through the task's memory, each item's grow waited for
+ * the last one's stores). */
+static void task_grow_run(build_task *t, const build_item *items, uint32_t begin, uint32_t end)
+{
+#ifdef DR_BVH_SSE
+    __m128 blo = _mm_loadu_ps(t->bounds.lo), bhi = _mm_loadu_ps(t->bounds.hi), clo = _mm_loadu_ps(t->centroids.lo),
+           chi = _mm_loadu_ps(t->centroids.hi);
+    uint32_t i;
+    for (i = begin; i < end; i++) {
+        __m128 lo = _mm_loadu_ps(items[i].b.lo), hi = _mm_loadu_ps(items[i].b.hi), c = _mm_add_ps(lo, hi);
+        blo = _mm_min_ps(lo, blo);
+        bhi = _mm_max_ps(hi, bhi);
+        clo = _mm_min_ps(c, clo);
+        chi = _mm_max_ps(c, chi);
+    }
+    _mm_storeu_ps(t->bounds.lo, blo);
+    _mm_storeu_ps(t->bounds.hi, bhi);
+    _mm_storeu_ps(t->centroids.lo, clo);
+    _mm_storeu_ps(t->centroids.hi, chi);
+#else
+    uint32_t i;
+    for (i = begin; i < end; i++) task_grow(t, &items[i].b);
+#endif
+}
+
 static void task_merge(build_task *t, const build_task *part)
 {
     fbox_grow(&t->bounds, &part->bounds);
@@ -448,8 +474,8 @@ static uint32_t partition_in_place(builder *bd, const build_task *t, const binne
         ids[j] = id;
         j += (uint32_t)left_side;
     }
-    for (i = t->begin; i < j; i++) task_grow(left, &items[i].b);
-    for (; i < t->end; i++) task_grow(right, &items[i].b);
+    task_grow_run(left, items, t->begin, j);
+    task_grow_run(right, items, j, t->end);
     return j;
 }
 
@@ -493,8 +519,8 @@ static void sort_chunk(void *ctx, int c)
     }
     task_empty(&ch->left);
     task_empty(&ch->right);
-    for (i = ch->left_to; i < lo; i++) task_grow(&ch->left, &to[i].b);
-    for (i = ch->right_to; i < right_end; i++) task_grow(&ch->right, &to[i].b);
+    task_grow_run(&ch->left, to, ch->left_to, lo);
+    task_grow_run(&ch->right, to, ch->right_to, right_end);
 }
 
 /* Third pass: the ids back into ids, chunk by chunk. */
@@ -541,7 +567,7 @@ static uint32_t partition_chunked(builder *bd, const build_task *t, const binner
 static void partition(builder *bd, const build_task *task, build_task *left, build_task *right)
 {
     const build_task copy = *task, *t = &copy; /* left may be task itself */
-    uint32_t i, j;
+    uint32_t j;
     task_empty(left);
     task_empty(right);
     left->buffer = right->buffer = t->buffer; /* a chunked partition moves them */
@@ -553,8 +579,8 @@ static void partition(builder *bd, const build_task *task, build_task *left, bui
     } else {
         const build_item *items = items_of(bd, t);
         j = t->begin + (t->end - t->begin) / 2;
-        for (i = t->begin; i < j; i++) task_grow(left, &items[i].b);
-        for (; i < t->end; i++) task_grow(right, &items[i].b);
+        task_grow_run(left, items, t->begin, j);
+        task_grow_run(right, items, j, t->end);
     }
     left->begin = t->begin;
     left->end = right->begin = j;
