@@ -48,13 +48,6 @@ static void fbox_grow(fbox *b, const fbox *p)
     _mm_storeu_ps(b->lo, _mm_min_ps(_mm_loadu_ps(p->lo), _mm_loadu_ps(b->lo)));
     _mm_storeu_ps(b->hi, _mm_max_ps(_mm_loadu_ps(p->hi), _mm_loadu_ps(b->hi)));
 }
-/* Grow b by the point lo + hi of box p (a doubled centroid). */
-static void fbox_grow_centroid(fbox *b, const fbox *p)
-{
-    __m128 c = _mm_add_ps(_mm_loadu_ps(p->lo), _mm_loadu_ps(p->hi));
-    _mm_storeu_ps(b->lo, _mm_min_ps(c, _mm_loadu_ps(b->lo)));
-    _mm_storeu_ps(b->hi, _mm_max_ps(c, _mm_loadu_ps(b->hi)));
-}
 #else
 static void fbox_empty(fbox *b)
 {
@@ -72,6 +65,7 @@ static void fbox_grow(fbox *b, const fbox *p)
         b->hi[k] = p->hi[k] > b->hi[k] ? p->hi[k] : b->hi[k];
     }
 }
+/* Grow b by the point lo + hi of box p (a doubled centroid). */
 static void fbox_grow_centroid(fbox *b, const fbox *p)
 {
     int k;
@@ -368,15 +362,9 @@ static void task_empty(build_task *t)
     fbox_empty(&t->centroids);
 }
 
-static void task_grow(build_task *t, const fbox *b)
-{
-    fbox_grow(&t->bounds, b);
-    fbox_grow_centroid(&t->centroids, b);
-}
-
-/* task_grow over items [begin, end): under SSE the four boxes stay in
- * registers (grown through the task's memory, each item's grow waited for
- * the last one's stores). */
+/* Grow t's bounds and centroid bounds by items [begin, end): under SSE the
+ * four boxes stay in registers (grown through the task's memory, each
+ * item's grow waited for the last one's stores). */
 static void task_grow_run(build_task *t, const build_item *items, uint32_t begin, uint32_t end)
 {
 #ifdef DR_BVH_SSE
@@ -396,7 +384,10 @@ static void task_grow_run(build_task *t, const build_item *items, uint32_t begin
     _mm_storeu_ps(t->centroids.hi, chi);
 #else
     uint32_t i;
-    for (i = begin; i < end; i++) task_grow(t, &items[i].b);
+    for (i = begin; i < end; i++) {
+        fbox_grow(&t->bounds, &items[i].b);
+        fbox_grow_centroid(&t->centroids, &items[i].b);
+    }
 #endif
 }
 
@@ -639,8 +630,8 @@ static void make_items(void *ctx, int c)
             fbox_outward(&bd->boxes[0][i].b, dr_vmin(a, dr_vmin(b, c3)), dr_vmax(a, dr_vmax(b, c3)));
         }
         bd->ids[i] = (uint32_t)i;
-        task_grow(part, &bd->boxes[0][i].b);
     }
+    task_grow_run(part, bd->boxes[0], (uint32_t)begin, (uint32_t)end); /* the chunk is still in cache */
 }
 
 durer_status dr_bvh_builder_init(durer_scene *s, builder *bd, const durer_box *boxes, const double *v, size_t stride,
