@@ -171,7 +171,8 @@ static void bin_grow(bin *b, __m128 lo, __m128 hi)
 
 /* bins_of and fbox_grow, item by item, with the binner and the item's box
  * held in registers: through pointers the compiler reloaded both after
- * every bin's store (they might alias), 70 instructions an item; 45 now. */
+ * every bin's store (they might alias), about 66 instructions an item; 52
+ * now (callgrind, a 1M-triangle commit). */
 static void bin_items(const build_item *items, const binner *bn, uint32_t begin, uint32_t end, bin bins[3][BINS])
 {
     const __m128 cmin = _mm_loadu_ps(bn->cmin), scale = _mm_loadu_ps(bn->scale), top = _mm_set1_ps(bn->top),

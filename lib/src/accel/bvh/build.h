@@ -2,8 +2,9 @@
  * splits over items (Wald 2007), handed out one task at a time.  A layout
  * (layout.c: the wide nodes traversal walks) asks for the root task, then
  * splits the tasks it chooses; the builder never sees a node.  Items move
- * in place as tasks split, so a leaf is a run [begin, end) of the final
- * item order, ids[] holding each item's index in the caller's array.
+ * as tasks split (in place, or a chunked task's to the other of two box
+ * buffers), so a leaf is a run [begin, end) of the final item order, ids[]
+ * holding each item's index in the caller's array.
  *
  * Boxes are held as four floats (x, y, z and a zero) so that growing one is
  * a min and a max of four lanes, which compilers vectorise.
