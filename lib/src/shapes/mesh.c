@@ -9,6 +9,7 @@
 #include "scene.h"
 #include "shapes/shape.h"
 #include "shapes/triangle_surface.h"
+#include "threads.h"
 #include "vec.h"
 
 #include <stdlib.h>
@@ -152,16 +153,78 @@ static void sort_u32(uint32_t *a, size_t n)
     }
 }
 
-/* Every undirected edge on exactly two triangles, in O(n): edges are
- * bucketed by their lower vertex (a counting sort), and each bucket, the
+/* Edge a-b into its lower vertex's bucket, filled from the bucket's end. */
+static void put_edge(size_t *start, uint32_t *other, uint32_t a, uint32_t b)
+{
+    uint32_t lo = a < b ? a : b, hi = a < b ? b : a;
+    other[--start[lo]] = hi;
+}
+
+/* Every undirected edge on exactly two triangles, in O(n), each triangle's
+ * three edges written out (a loop over them with (e + 1) % 3 cost twice as
+ * many instructions): edges are bucketed by their lower vertex (a counting
+ * sort into start, nv + 1 zeros, and other, 3 nt), and each bucket, the
  * higher ends, is sorted and must consist of pairs.  Triangles that repeat
  * a vertex have no surface and are left out. */
+static int edges_closed(const dr_mesh *m, size_t *start, uint32_t *other)
+{
+    size_t k, total = 0;
+    int closed = 1;
+    for (k = 0; k < m->nt; k++) {
+        const uint32_t *t = m->idx + 3 * k;
+        const uint32_t a = t[0], b = t[1], c = t[2];
+        if (a == b || b == c || c == a) continue;
+        start[a < b ? a : b]++;
+        start[b < c ? b : c]++;
+        start[c < a ? c : a]++;
+        total += 3;
+    }
+    /* start[v] = end of v's bucket; filling backwards leaves it at the start. */
+    for (k = 1; k <= m->nv; k++) start[k] += start[k - 1];
+    start[m->nv] = total;
+    for (k = 0; k < m->nt; k++) {
+        const uint32_t *t = m->idx + 3 * k;
+        const uint32_t a = t[0], b = t[1], c = t[2];
+        if (a == b || b == c || c == a) continue;
+        put_edge(start, other, a, b);
+        put_edge(start, other, b, c);
+        put_edge(start, other, c, a);
+    }
+    for (k = 0; k < m->nv && closed; k++) {
+        uint32_t *bucket = other + start[k];
+        size_t n = start[k + 1] - start[k], i;
+        sort_u32(bucket, n);
+        for (i = 0; i < n && closed; i += 2)
+            closed = i + 1 < n && bucket[i] == bucket[i + 1] && (i + 2 >= n || bucket[i + 2] != bucket[i]);
+    }
+    return closed && total > 0;
+}
+
+/* The commit's two independent parts: the closedness check (no allocation,
+ * its arrays made before) and the structure's build, which alone uses the
+ * scene's allocator and error. */
+typedef struct commit_parts {
+    durer_scene *s;
+    dr_object *o;
+    size_t *start;
+    uint32_t *other;
+    int closed;
+    durer_status st;
+} commit_parts;
+
+static void commit_part(void *ctx, int part)
+{
+    commit_parts *c = (commit_parts *)ctx;
+    if (part == 0) c->closed = edges_closed(&c->o->u.mesh, c->start, c->other);
+    else c->st = dr_mesh_accel_build(c->s, c->o);
+}
+
+/* Closedness (for CSG) and the structure, side by side on two of the
+ * build's threads: the check was the serial part of a threaded commit. */
 static durer_status mesh_commit(durer_scene *s, dr_object *o)
 {
     dr_mesh *m = &o->u.mesh;
-    size_t *start, k, e, total = 0;
-    uint32_t *other;
-    int closed = 1;
+    commit_parts c;
     durer_status st;
     if (m->owner != (uint32_t)(o - s->objects)) { /* the owner, an earlier object, has built it */
         const dr_mesh *p = &s->objects[m->owner].u.mesh;
@@ -175,45 +238,20 @@ static durer_status mesh_commit(durer_scene *s, dr_object *o)
      * arrays below are indexed by them. */
     if (m->borrowed && (st = dr_mesh_check_indices(s, m->idx, m->nt, m->nv)) != DURER_OK) return st;
     if (!DURER_FEATURE_CSG) return dr_mesh_accel_build(s, o); /* closedness serves CSG alone */
-    start = (size_t *)dr_calloc(s, m->nv + 1, sizeof *start);
-    if (!start) return DURER_ERROR_OUT_OF_MEMORY;
-    other = (uint32_t *)dr_alloc_array(s, m->nt, 3 * sizeof *other);
-    if (!other) {
-        dr_free(s, start, (m->nv + 1) * sizeof *start);
+    c.s = s;
+    c.o = o;
+    c.start = (size_t *)dr_calloc(s, m->nv + 1, sizeof *c.start);
+    if (!c.start) return DURER_ERROR_OUT_OF_MEMORY;
+    c.other = (uint32_t *)dr_alloc_array(s, m->nt, 3 * sizeof *c.other);
+    if (!c.other) {
+        dr_free(s, c.start, (m->nv + 1) * sizeof *c.start);
         return DURER_ERROR_OUT_OF_MEMORY;
     }
-    for (k = 0; k < m->nt; k++) {
-        const uint32_t *t = m->idx + 3 * k;
-        if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) continue;
-        for (e = 0; e < 3; e++) {
-            uint32_t a = t[e], b = t[(e + 1) % 3];
-            start[a < b ? a : b]++;
-        }
-        total += 3;
-    }
-    /* start[v] = end of v's bucket; filling backwards leaves it at the start. */
-    for (k = 1; k <= m->nv; k++) start[k] += start[k - 1];
-    start[m->nv] = total;
-    for (k = 0; k < m->nt; k++) {
-        const uint32_t *t = m->idx + 3 * k;
-        if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) continue;
-        for (e = 0; e < 3; e++) {
-            uint32_t a = t[e], b = t[(e + 1) % 3];
-            if (a < b) other[--start[a]] = b;
-            else other[--start[b]] = a;
-        }
-    }
-    for (k = 0; k < m->nv && closed; k++) {
-        uint32_t *bucket = other + start[k];
-        size_t n = start[k + 1] - start[k], i;
-        sort_u32(bucket, n);
-        for (i = 0; i < n && closed; i += 2)
-            closed = i + 1 < n && bucket[i] == bucket[i + 1] && (i + 2 >= n || bucket[i + 2] != bucket[i]);
-    }
-    m->closed = closed && total > 0;
-    dr_free(s, other, 3 * m->nt * sizeof *other);
-    dr_free(s, start, (m->nv + 1) * sizeof *start);
-    return dr_mesh_accel_build(s, o);
+    dr_parallel_for((s->build_threads ? s->build_threads : dr_online_cores()) > 1 ? 2 : 1, 2, commit_part, NULL, &c);
+    m->closed = c.closed;
+    dr_free(s, c.other, 3 * m->nt * sizeof *c.other);
+    dr_free(s, c.start, (m->nv + 1) * sizeof *c.start);
+    return c.st;
 }
 
 /* ----------------------------------------------------------------- spans */

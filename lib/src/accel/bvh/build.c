@@ -32,6 +32,9 @@ typedef dr_bvh_task build_task;
 typedef dr_bvh_item build_item;
 typedef dr_bvh_builder builder;
 
+/* The buffer that holds t's boxes (chunked partitions alternate them). */
+static build_item *items_of(const builder *bd, const build_task *t) { return bd->boxes[t->buffer]; }
+
 /* --------------------------------------------------------------- boxes */
 
 #ifdef DR_BVH_SSE
@@ -44,13 +47,6 @@ static void fbox_grow(fbox *b, const fbox *p)
 {
     _mm_storeu_ps(b->lo, _mm_min_ps(_mm_loadu_ps(p->lo), _mm_loadu_ps(b->lo)));
     _mm_storeu_ps(b->hi, _mm_max_ps(_mm_loadu_ps(p->hi), _mm_loadu_ps(b->hi)));
-}
-/* Grow b by the point lo + hi of box p (a doubled centroid). */
-static void fbox_grow_centroid(fbox *b, const fbox *p)
-{
-    __m128 c = _mm_add_ps(_mm_loadu_ps(p->lo), _mm_loadu_ps(p->hi));
-    _mm_storeu_ps(b->lo, _mm_min_ps(c, _mm_loadu_ps(b->lo)));
-    _mm_storeu_ps(b->hi, _mm_max_ps(c, _mm_loadu_ps(b->hi)));
 }
 #else
 static void fbox_empty(fbox *b)
@@ -69,6 +65,7 @@ static void fbox_grow(fbox *b, const fbox *p)
         b->hi[k] = p->hi[k] > b->hi[k] ? p->hi[k] : b->hi[k];
     }
 }
+/* Grow b by the point lo + hi of box p (a doubled centroid). */
 static void fbox_grow_centroid(fbox *b, const fbox *p)
 {
     int k;
@@ -164,12 +161,39 @@ static void bins_empty(bin bins[3][BINS], int nb)
         }
 }
 
-static void bin_items(const builder *bd, const binner *bn, uint32_t begin, uint32_t end, bin bins[3][BINS])
+#ifdef DR_BVH_SSE
+static void bin_grow(bin *b, __m128 lo, __m128 hi)
+{
+    b->count++;
+    _mm_storeu_ps(b->b.lo, _mm_min_ps(lo, _mm_loadu_ps(b->b.lo)));
+    _mm_storeu_ps(b->b.hi, _mm_max_ps(hi, _mm_loadu_ps(b->b.hi)));
+}
+
+/* bins_of and fbox_grow, item by item, with the binner and the item's box
+ * held in registers: through pointers the compiler reloaded both after
+ * every bin's store (they might alias), about 66 instructions an item; 52
+ * now (callgrind, a 1M-triangle commit). */
+static void bin_items(const build_item *items, const binner *bn, uint32_t begin, uint32_t end, bin bins[3][BINS])
+{
+    const __m128 cmin = _mm_loadu_ps(bn->cmin), scale = _mm_loadu_ps(bn->scale), top = _mm_set1_ps(bn->top),
+                 zero = _mm_setzero_ps();
+    uint32_t i;
+    for (i = begin; i < end; i++) {
+        __m128 lo = _mm_loadu_ps(items[i].b.lo), hi = _mm_loadu_ps(items[i].b.hi);
+        __m128 f = _mm_mul_ps(_mm_sub_ps(_mm_add_ps(lo, hi), cmin), scale);
+        __m128i at = _mm_cvttps_epi32(_mm_max_ps(_mm_min_ps(f, top), zero));
+        bin_grow(&bins[0][_mm_cvtsi128_si32(at)], lo, hi);
+        bin_grow(&bins[1][_mm_extract_epi16(at, 2)], lo, hi);
+        bin_grow(&bins[2][_mm_extract_epi16(at, 4)], lo, hi);
+    }
+}
+#else
+static void bin_items(const build_item *items, const binner *bn, uint32_t begin, uint32_t end, bin bins[3][BINS])
 {
     uint32_t i;
     int k;
     for (i = begin; i < end; i++) {
-        const fbox *ib = &bd->items[i].b;
+        const fbox *ib = &items[i].b;
         int at[4];
         bins_of(bn, ib, at);
         for (k = 0; k < 3; k++) {
@@ -178,13 +202,14 @@ static void bin_items(const builder *bd, const binner *bn, uint32_t begin, uint3
         }
     }
 }
+#endif
 
 /* A chunked pass over task t: chunk c is items [t->begin + c * DR_BVH_CHUNK, ...). */
 typedef struct chunk_pass {
     builder *bd;
     const build_task *t;
     binner bn;
-    int nb;
+    int nb, place; /* bins per axis; sort_chunk's pass */
 } chunk_pass;
 
 static uint32_t chunk_begin(const build_task *t, int c) { return t->begin + (uint32_t)c * DR_BVH_CHUNK; }
@@ -199,7 +224,7 @@ static void bin_chunk(void *ctx, int c)
 {
     const chunk_pass *p = (const chunk_pass *)ctx;
     bins_empty(p->bd->chunks[c].bins, p->nb);
-    bin_items(p->bd, &p->bn, chunk_begin(p->t, c), chunk_end(p->t, c), p->bd->chunks[c].bins);
+    bin_items(items_of(p->bd, p->t), &p->bn, chunk_begin(p->t, c), chunk_end(p->t, c), p->bd->chunks[c].bins);
 }
 
 /* The bins of t: one pass, or chunks over threads merged in order. */
@@ -207,7 +232,7 @@ static void bin_task(builder *bd, const build_task *t, const binner *bn, int nb,
 {
     bins_empty(bins, nb);
     if (t->end - t->begin < DR_BVH_CHUNKED) {
-        bin_items(bd, bn, t->begin, t->end, bins);
+        bin_items(items_of(bd, t), bn, t->begin, t->end, bins);
     } else {
         chunk_pass p;
         int c, k, b, n = chunks_of(t);
@@ -215,6 +240,7 @@ static void bin_task(builder *bd, const build_task *t, const binner *bn, int nb,
         p.t = t;
         p.bn = *bn;
         p.nb = nb;
+        p.place = 0;
         dr_parallel_for(bd->threads, n, bin_chunk, NULL, &p);
         for (c = 0; c < n; c++)
             for (k = 0; k < 3; k++)
@@ -232,7 +258,7 @@ static void bin_task(builder *bd, const build_task *t, const binner *bn, int nb,
  * commits 2-6% cheaper (instructions). */
 static split pair_split(const builder *bd, const build_task *t, const binner *bn, float node_area)
 {
-    const fbox *a = &bd->items[t->begin].b, *b = &bd->items[t->begin + 1].b;
+    const fbox *a = &items_of(bd, t)[t->begin].b, *b = &items_of(bd, t)[t->begin + 1].b;
     split best;
     int at_a[4], at_b[4], k;
     best.axis = -1;
@@ -254,6 +280,36 @@ static split pair_split(const builder *bd, const build_task *t, const binner *bn
     return best;
 }
 
+/* The SAH sweep's running box, in registers under SSE (through memory,
+ * each grow stored the box and each area loaded it back); the same
+ * operations as fbox_grow and dr_fbox_half_area. */
+#ifdef DR_BVH_SSE
+typedef struct sweep_box {
+    __m128 lo, hi;
+} sweep_box;
+static void sweep_empty(sweep_box *a)
+{
+    a->lo = _mm_set1_ps(FLT_MAX);
+    a->hi = _mm_set1_ps(-FLT_MAX);
+}
+static void sweep_grow(sweep_box *a, const fbox *p)
+{
+    a->lo = _mm_min_ps(_mm_loadu_ps(p->lo), a->lo);
+    a->hi = _mm_max_ps(_mm_loadu_ps(p->hi), a->hi);
+}
+static float sweep_area(const sweep_box *a)
+{
+    __m128 d = _mm_sub_ps(a->hi, a->lo);
+    float dx = _mm_cvtss_f32(d), dy = _mm_cvtss_f32(_mm_shuffle_ps(d, d, 1)), dz = _mm_cvtss_f32(_mm_shuffle_ps(d, d, 2));
+    return dx * dy + dy * dz + dz * dx;
+}
+#else
+typedef fbox sweep_box;
+#define sweep_empty fbox_empty
+#define sweep_grow fbox_grow
+#define sweep_area dr_fbox_half_area
+#endif
+
 static split best_split(builder *bd, const build_task *t)
 {
     bin bins[3][BINS];
@@ -271,23 +327,23 @@ static split best_split(builder *bd, const build_task *t)
     for (k = 0; k < 3; k++) {
         float right_area[BINS];
         uint32_t right_count[BINS], n = 0;
-        fbox acc;
+        sweep_box acc;
         if (bn.scale[k] == 0) continue;
-        fbox_empty(&acc);
+        sweep_empty(&acc);
         for (b = nb - 1; b > 0; b--) {
-            fbox_grow(&acc, &bins[k][b].b);
+            sweep_grow(&acc, &bins[k][b].b);
             n += bins[k][b].count;
-            right_area[b] = dr_fbox_half_area(&acc);
+            right_area[b] = sweep_area(&acc);
             right_count[b] = n;
         }
-        fbox_empty(&acc);
+        sweep_empty(&acc);
         n = 0;
         for (b = 1; b < nb; b++) {
             float raw;
-            fbox_grow(&acc, &bins[k][b - 1].b);
+            sweep_grow(&acc, &bins[k][b - 1].b);
             n += bins[k][b - 1].count;
             if (n == 0 || right_count[b] == 0) continue;
-            raw = dr_fbox_half_area(&acc) * (float)n + right_area[b] * (float)right_count[b];
+            raw = sweep_area(&acc) * (float)n + right_area[b] * (float)right_count[b];
             if (raw < raw_best) {
                 raw_best = raw;
                 best.axis = k;
@@ -307,10 +363,33 @@ static void task_empty(build_task *t)
     fbox_empty(&t->centroids);
 }
 
-static void task_grow(build_task *t, const fbox *b)
+/* Grow t's bounds and centroid bounds by items [begin, end): under SSE the
+ * four boxes stay in registers (grown through the task's memory, each
+ * item's grow waited for the last one's stores). */
+static void task_grow_run(build_task *t, const build_item *items, uint32_t begin, uint32_t end)
 {
-    fbox_grow(&t->bounds, b);
-    fbox_grow_centroid(&t->centroids, b);
+#ifdef DR_BVH_SSE
+    __m128 blo = _mm_loadu_ps(t->bounds.lo), bhi = _mm_loadu_ps(t->bounds.hi), clo = _mm_loadu_ps(t->centroids.lo),
+           chi = _mm_loadu_ps(t->centroids.hi);
+    uint32_t i;
+    for (i = begin; i < end; i++) {
+        __m128 lo = _mm_loadu_ps(items[i].b.lo), hi = _mm_loadu_ps(items[i].b.hi), c = _mm_add_ps(lo, hi);
+        blo = _mm_min_ps(lo, blo);
+        bhi = _mm_max_ps(hi, bhi);
+        clo = _mm_min_ps(c, clo);
+        chi = _mm_max_ps(c, chi);
+    }
+    _mm_storeu_ps(t->bounds.lo, blo);
+    _mm_storeu_ps(t->bounds.hi, bhi);
+    _mm_storeu_ps(t->centroids.lo, clo);
+    _mm_storeu_ps(t->centroids.hi, chi);
+#else
+    uint32_t i;
+    for (i = begin; i < end; i++) {
+        fbox_grow(&t->bounds, &items[i].b);
+        fbox_grow_centroid(&t->centroids, &items[i].b);
+    }
+#endif
 }
 
 static void task_merge(build_task *t, const build_task *part)
@@ -318,6 +397,43 @@ static void task_merge(build_task *t, const build_task *part)
     fbox_grow(&t->bounds, &part->bounds);
     fbox_grow(&t->centroids, &part->centroids);
 }
+
+/* Whether box b goes left of t's split: its bin on the split's axis, as
+ * bins_of gives it, is below s.bin exactly when the unclamped position is
+ * (clamping to [0, nb - 1] and truncating keep that order, and a NaN,
+ * which bins_of puts in the last bin, compares false), so one axis in
+ * scalar float, the same operations as bins_of's lane, decides it.
+ * Compiled for size, bins_of itself decides (the same answer, less code). */
+typedef struct side_test {
+    const binner *bn;
+    int axis;
+    float cmin, scale, bin;
+} side_test;
+
+static side_test side_test_of(const binner *bn, const split *s)
+{
+    side_test st;
+    st.bn = bn;
+    st.axis = s->axis;
+    st.cmin = bn->cmin[s->axis];
+    st.scale = bn->scale[s->axis];
+    st.bin = (float)s->bin;
+    return st;
+}
+
+#ifdef __OPTIMIZE_SIZE__
+static int goes_left(const side_test *st, const fbox *b)
+{
+    int at[4];
+    bins_of(st->bn, b, at);
+    return at[st->axis] < (int)st->bin;
+}
+#else
+static int goes_left(const side_test *st, const fbox *b)
+{
+    return (b->lo[st->axis] + b->hi[st->axis] - st->cmin) * st->scale < st->bin;
+}
+#endif
 
 /* Lomuto's scheme with the swap always done and the boundary moved by the
  * outcome: [j, i) holds right items, so swapping a right item with
@@ -329,62 +445,82 @@ static void task_merge(build_task *t, const build_task *part)
 static uint32_t partition_in_place(builder *bd, const build_task *t, const binner *bn, build_task *left,
                                    build_task *right)
 {
-    uint32_t i, j = t->begin;
+    build_item *items = items_of(bd, t);
+    uint32_t *ids = bd->ids, i, j = t->begin;
+    const side_test st = side_test_of(bn, &t->s);
     for (i = t->begin; i < t->end; i++) {
-        build_item x = bd->items[i];
-        uint32_t id = bd->ids[i];
-        int at[4];
-        bins_of(bn, &x.b, at);
-        bd->items[i] = bd->items[j];
-        bd->ids[i] = bd->ids[j];
-        bd->items[j] = x;
-        bd->ids[j] = id;
-        j += (uint32_t)(at[t->s.axis] < t->s.bin);
+        uint32_t id = ids[i];
+        int left_side = goes_left(&st, &items[i].b);
+#ifdef DR_BVH_SSE /* the boxes moved in registers: a struct copy went through the stack */
+        __m128 lo = _mm_loadu_ps(items[i].b.lo), hi = _mm_loadu_ps(items[i].b.hi);
+        _mm_storeu_ps(items[i].b.lo, _mm_loadu_ps(items[j].b.lo));
+        _mm_storeu_ps(items[i].b.hi, _mm_loadu_ps(items[j].b.hi));
+        _mm_storeu_ps(items[j].b.lo, lo);
+        _mm_storeu_ps(items[j].b.hi, hi);
+#else
+        build_item x = items[i];
+        items[i] = items[j];
+        items[j] = x;
+#endif
+        ids[i] = ids[j];
+        ids[j] = id;
+        j += (uint32_t)left_side;
     }
-    for (i = t->begin; i < j; i++) task_grow(left, &bd->items[i].b);
-    for (; i < t->end; i++) task_grow(right, &bd->items[i].b);
+    task_grow_run(left, items, t->begin, j);
+    task_grow_run(right, items, j, t->end);
     return j;
 }
 
-/* A chunked partition, first pass: each chunk's items go to the same
- * range of scratch, left ones from its start up and right ones from its
- * end down. */
-static void split_chunk(void *ctx, int c)
+/* A chunked partition moves the boxes from the task's buffer to the other
+ * one, each straight to its place (so the children live there; the two
+ * buffers take turns down the top), and the ids to the same places of
+ * scratch_ids, then back into ids (ids stay in the caller's array).  Each
+ * chunk's left items keep their order, its right ones are reversed.  Two
+ * passes of one function (one copy of the side test in the minimal core):
+ * how many of each chunk's items go left, then each item to its place in
+ * the other buffer and its id to the same place of scratch_ids, and the
+ * chunk's share of both sides' bounds. */
+static void sort_chunk(void *ctx, int c)
 {
     const chunk_pass *p = (const chunk_pass *)ctx;
     builder *bd = p->bd;
     dr_bvh_chunk *ch = &bd->chunks[c];
-    uint32_t i, begin = chunk_begin(p->t, c), end = chunk_end(p->t, c), lo = begin, hi = end;
+    const build_item *from = items_of(bd, p->t);
+    build_item *to = bd->boxes[!p->t->buffer];
+    const side_test st = side_test_of(&p->bn, &p->t->s);
+    uint32_t i, begin = chunk_begin(p->t, c), end = chunk_end(p->t, c), lo = 0, right_end = 0, hi, n = 0;
+    if (p->place) {
+        lo = ch->left_to;
+        right_end = ch->right_to + (end - begin - ch->left_count);
+    }
+    hi = right_end;
     for (i = begin; i < end; i++) {
-        const build_item *x = &bd->items[i];
-        int at[4];
-        bins_of(&p->bn, &x->b, at);
-        if (at[p->t->s.axis] < p->t->s.bin) {
-            bd->scratch[lo] = *x;
-            bd->scratch_ids[lo++] = bd->ids[i];
-        } else {
-            bd->scratch[--hi] = *x;
-            bd->scratch_ids[hi] = bd->ids[i];
+        int left_side = goes_left(&st, &from[i].b);
+        uint32_t at;
+        if (!p->place) {
+            n += (uint32_t)left_side;
+            continue;
         }
+        at = left_side ? lo++ : --hi;
+        to[at] = from[i];
+        bd->scratch_ids[at] = bd->ids[i];
+    }
+    if (!p->place) {
+        ch->left_count = n;
+        return;
     }
     task_empty(&ch->left);
     task_empty(&ch->right);
-    for (i = begin; i < lo; i++) task_grow(&ch->left, &bd->scratch[i].b);
-    for (; i < end; i++) task_grow(&ch->right, &bd->scratch[i].b);
-    ch->left_count = lo - begin;
+    task_grow_run(&ch->left, to, ch->left_to, lo);
+    task_grow_run(&ch->right, to, ch->right_to, right_end);
 }
 
-/* Second pass: each chunk's two runs back to their places in items. */
-static void place_chunk(void *ctx, int c)
+/* Third pass: the ids back into ids, chunk by chunk. */
+static void ids_back(void *ctx, int c)
 {
     const chunk_pass *p = (const chunk_pass *)ctx;
-    builder *bd = p->bd;
-    const dr_bvh_chunk *ch = &bd->chunks[c];
-    uint32_t begin = chunk_begin(p->t, c), end = chunk_end(p->t, c), nl = ch->left_count;
-    memcpy(bd->items + ch->left_to, bd->scratch + begin, nl * sizeof *bd->items);
-    memcpy(bd->ids + ch->left_to, bd->scratch_ids + begin, nl * sizeof *bd->ids);
-    memcpy(bd->items + ch->right_to, bd->scratch + begin + nl, (end - begin - nl) * sizeof *bd->items);
-    memcpy(bd->ids + ch->right_to, bd->scratch_ids + begin + nl, (end - begin - nl) * sizeof *bd->ids);
+    uint32_t begin = chunk_begin(p->t, c);
+    memcpy(p->bd->ids + begin, p->bd->scratch_ids + begin, (chunk_end(p->t, c) - begin) * sizeof *p->bd->ids);
 }
 
 static uint32_t partition_chunked(builder *bd, const build_task *t, const binner *bn, build_task *left,
@@ -396,20 +532,25 @@ static uint32_t partition_chunked(builder *bd, const build_task *t, const binner
     p.bd = bd;
     p.t = t;
     p.bn = *bn;
-    p.nb = 0;
-    dr_parallel_for(bd->threads, n, split_chunk, NULL, &p);
+    p.nb = p.place = 0;
+    dr_parallel_for(bd->threads, n, sort_chunk, NULL, &p);
     for (c = 0; c < n; c++) to_right += bd->chunks[c].left_count;
     for (c = 0; c < n; c++) {
         dr_bvh_chunk *ch = &bd->chunks[c];
         uint32_t nl = ch->left_count, size = chunk_end(t, c) - chunk_begin(t, c);
-        task_merge(left, &ch->left);
-        task_merge(right, &ch->right);
         ch->left_to = to_left;
         ch->right_to = to_right;
         to_left += nl;
         to_right += size - nl;
     }
-    dr_parallel_for(bd->threads, n, place_chunk, NULL, &p);
+    p.place = 1;
+    dr_parallel_for(bd->threads, n, sort_chunk, NULL, &p);
+    dr_parallel_for(bd->threads, n, ids_back, NULL, &p);
+    for (c = 0; c < n; c++) {
+        task_merge(left, &bd->chunks[c].left);
+        task_merge(right, &bd->chunks[c].right);
+    }
+    left->buffer = right->buffer = !t->buffer;
     return to_left;
 }
 
@@ -418,18 +559,20 @@ static uint32_t partition_chunked(builder *bd, const build_task *t, const binner
 static void partition(builder *bd, const build_task *task, build_task *left, build_task *right)
 {
     const build_task copy = *task, *t = &copy; /* left may be task itself */
-    uint32_t i, j;
+    uint32_t j;
     task_empty(left);
     task_empty(right);
+    left->buffer = right->buffer = t->buffer; /* a chunked partition moves them */
     if (t->s.axis >= 0) {
         binner bn;
         binner_init(&bn, &t->centroids, bins_for(t->end - t->begin));
         j = t->end - t->begin < DR_BVH_CHUNKED ? partition_in_place(bd, t, &bn, left, right)
                                                  : partition_chunked(bd, t, &bn, left, right);
     } else {
+        const build_item *items = items_of(bd, t);
         j = t->begin + (t->end - t->begin) / 2;
-        for (i = t->begin; i < j; i++) task_grow(left, &bd->items[i].b);
-        for (; i < t->end; i++) task_grow(right, &bd->items[i].b);
+        task_grow_run(left, items, t->begin, j);
+        task_grow_run(right, items, j, t->end);
     }
     left->begin = t->begin;
     left->end = right->begin = j;
@@ -480,16 +623,16 @@ static void make_items(void *ctx, int c)
     task_empty(part);
     for (i = begin; i < end; i++) {
         if (src->boxes) {
-            fbox_outward(&bd->items[i].b, src->boxes[i].min, src->boxes[i].max);
+            fbox_outward(&bd->boxes[0][i].b, src->boxes[i].min, src->boxes[i].max);
         } else {
             const uint32_t *t = src->idx + 3 * i;
             durer_vec3 a = dr_vertex_at(src->v, src->stride, t[0]), b = dr_vertex_at(src->v, src->stride, t[1]),
                        c3 = dr_vertex_at(src->v, src->stride, t[2]);
-            fbox_outward(&bd->items[i].b, dr_vmin(a, dr_vmin(b, c3)), dr_vmax(a, dr_vmax(b, c3)));
+            fbox_outward(&bd->boxes[0][i].b, dr_vmin(a, dr_vmin(b, c3)), dr_vmax(a, dr_vmax(b, c3)));
         }
         bd->ids[i] = (uint32_t)i;
-        task_grow(part, &bd->items[i].b);
     }
+    task_grow_run(part, bd->boxes[0], (uint32_t)begin, (uint32_t)end); /* the chunk is still in cache */
 }
 
 durer_status dr_bvh_builder_init(durer_scene *s, builder *bd, const durer_box *boxes, const double *v, size_t stride,
@@ -503,15 +646,15 @@ durer_status dr_bvh_builder_init(durer_scene *s, builder *bd, const durer_box *b
     bd->n = n;
     bd->max_leaf = max_leaf;
     bd->threads = threads > 0 ? threads : 1;
-    bd->items = (build_item *)dr_alloc_array(s, n, sizeof *bd->items);
+    bd->boxes[0] = (build_item *)dr_alloc_array(s, n, sizeof *bd->boxes[0]);
     src.parts = (build_task *)dr_alloc(s, parts_size);
     if (n >= DR_BVH_CHUNKED) {
         bd->chunk_count = chunks;
         bd->chunks = (dr_bvh_chunk *)dr_alloc_array(s, chunks, sizeof *bd->chunks);
-        bd->scratch = (build_item *)dr_alloc_array(s, n, sizeof *bd->scratch);
+        bd->boxes[1] = (build_item *)dr_alloc_array(s, n, sizeof *bd->boxes[1]);
         bd->scratch_ids = (uint32_t *)dr_alloc_array(s, n, sizeof *bd->scratch_ids);
     }
-    if (!bd->items || !src.parts || (n >= DR_BVH_CHUNKED && (!bd->chunks || !bd->scratch || !bd->scratch_ids))) {
+    if (!bd->boxes[0] || !src.parts || (n >= DR_BVH_CHUNKED && (!bd->chunks || !bd->boxes[1] || !bd->scratch_ids))) {
         if (src.parts) dr_free(s, src.parts, parts_size);
         dr_bvh_builder_free(s, bd);
         return DURER_ERROR_OUT_OF_MEMORY;
@@ -527,6 +670,7 @@ durer_status dr_bvh_builder_init(durer_scene *s, builder *bd, const durer_box *b
     dr_free(s, src.parts, parts_size);
     bd->root.begin = 0;
     bd->root.end = (uint32_t)n;
+    bd->root.buffer = 0;
     bd->root.depth = 0;
     decide(bd, &bd->root);
     return DURER_OK;
@@ -534,12 +678,12 @@ durer_status dr_bvh_builder_init(durer_scene *s, builder *bd, const durer_box *b
 
 void dr_bvh_builder_free(durer_scene *s, builder *bd)
 {
-    if (bd->items) dr_free(s, bd->items, bd->n * sizeof *bd->items);
+    if (bd->boxes[0]) dr_free(s, bd->boxes[0], bd->n * sizeof *bd->boxes[0]);
     if (bd->chunks) dr_free(s, bd->chunks, bd->chunk_count * sizeof *bd->chunks);
-    if (bd->scratch) dr_free(s, bd->scratch, bd->n * sizeof *bd->scratch);
+    if (bd->boxes[1]) dr_free(s, bd->boxes[1], bd->n * sizeof *bd->boxes[1]);
     if (bd->scratch_ids) dr_free(s, bd->scratch_ids, bd->n * sizeof *bd->scratch_ids);
-    bd->items = NULL;
+    bd->boxes[0] = NULL;
     bd->chunks = NULL;
-    bd->scratch = NULL;
+    bd->boxes[1] = NULL;
     bd->scratch_ids = NULL;
 }

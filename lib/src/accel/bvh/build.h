@@ -2,8 +2,9 @@
  * splits over items (Wald 2007), handed out one task at a time.  A layout
  * (layout.c: the wide nodes traversal walks) asks for the root task, then
  * splits the tasks it chooses; the builder never sees a node.  Items move
- * in place as tasks split, so a leaf is a run [begin, end) of the final
- * item order, ids[] holding each item's index in the caller's array.
+ * as tasks split (in place, or a chunked task's to the other of two box
+ * buffers), so a leaf is a run [begin, end) of the final item order, ids[]
+ * holding each item's index in the caller's array.
  *
  * Boxes are held as four floats (x, y, z and a zero) so that growing one is
  * a min and a max of four lanes, which compilers vectorise.
@@ -41,6 +42,7 @@ typedef struct dr_bvh_task {
     uint32_t node, begin, end, depth;
     dr_bvh_split s;
     int leaf;
+    int buffer; /* which of the builder's two box buffers holds its items */
 } dr_bvh_task;
 
 typedef struct dr_bvh_item {
@@ -50,14 +52,14 @@ typedef struct dr_bvh_item {
 typedef struct dr_bvh_chunk dr_bvh_chunk; /* one chunk's bins or partition (build.c) */
 
 typedef struct dr_bvh_builder {
-    dr_bvh_item *items;
+    dr_bvh_item *boxes[2]; /* [1] only when n >= DR_BVH_CHUNKED */
     uint32_t *ids; /* the caller's; moves along with items */
     size_t n;
     int max_leaf, threads;
     dr_bvh_task root; /* all items, decided */
-    /* Only when n >= DR_BVH_CHUNKED: where chunked partitions put items
-     * before they go back, and each chunk's results. */
-    dr_bvh_item *scratch;
+    /* Only when n >= DR_BVH_CHUNKED (a chunked partition moves a task's
+     * boxes from one buffer to the other): where its ids wait before they
+     * go back, and each chunk's results. */
     uint32_t *scratch_ids;
     dr_bvh_chunk *chunks;
     size_t chunk_count;
