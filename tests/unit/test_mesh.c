@@ -103,6 +103,77 @@ static void test_degenerate_triangles_never_hit(void **state)
     }
 }
 
+/* The hit's normal is its own triangle's (v1-v0)x(v2-v0), whatever
+ * triangles the cast tried before or after it (the watertight test hands
+ * its flat check's normal on to the hit): a stack of tilted triangles,
+ * wound either way, and exact ties of a triangle with its flipped copy,
+ * where the lower index wins.  The expectation is worked out here: each
+ * plane's height over the ray's (x, y), and the normal from the vertices. */
+#define STACK 12
+static void test_normal_is_the_hit_triangles(void **state)
+{
+    static const int accels[] = {DURER_ACCEL_AUTO, DURER_ACCEL_NONE, DURER_ACCEL_BVH, DURER_ACCEL_GRID};
+    static const double corner[3][2] = {{-4, -4}, {4, -4}, {-4, 4}};
+    durer_vec3 v[3 * (STACK + 4)];
+    uint32_t idx[3 * (STACK + 4)];
+    double z0[STACK + 4], a[STACK + 4], b[STACK + 4];
+    const double x = 0.25, y = -0.5;
+    size_t k, j, n = STACK + 4, ac;
+    (void)state;
+    for (k = 0; k < n; k++) {
+        /* 0 and STACK + 3: flat at z = 9, wound apart; STACK, STACK + 1: flat at z = 1 */
+        int top = k == 0 || k == STACK + 3, bottom = k == STACK || k == STACK + 1;
+        int flip = top ? k != 0 : bottom ? k == STACK + 1 : (int)(k % 2);
+        z0[k] = top ? 9 : bottom ? 1 : 2 + 0.5 * (double)((5 * k) % STACK);
+        a[k] = top || bottom ? 0 : 0.125 * (double)((int)(k % 3) - 1);
+        b[k] = top || bottom ? 0 : 0.0625 * (double)((int)(k % 5) - 2);
+        for (j = 0; j < 3; j++) {
+            const double *c = corner[flip && j ? 3 - j : j];
+            v[3 * k + j] = tv3(c[0], c[1], z0[k] + a[k] * c[0] + b[k] * c[1]);
+            idx[3 * k + j] = (uint32_t)(3 * k + j);
+        }
+    }
+    for (ac = 0; ac < sizeof accels / sizeof accels[0]; ac++) {
+        durer_scene *s = scene_with(DURER_OPTION_ACCEL, accels[ac]);
+        int dir;
+        assert_int_equal(durer_scene_add_mesh(s, DURER_ROOT_GROUP, v, 3 * n, idx, n, DURER_DEFAULT_MATERIAL, NULL),
+                         DURER_OK);
+        assert_int_equal(durer_scene_commit(s), DURER_OK);
+        for (dir = -1; dir <= 1; dir += 2) {
+            double tmin;
+            for (tmin = 0; tmin < 12; tmin += 0.75) {
+                durer_ray r = tray(tv3(x, y, dir > 0 ? -1 : 11), tv3(0, 0, dir));
+                durer_hit h;
+                r.tmin = tmin;
+                size_t best = n;
+                double tbest = INFINITY, len;
+                durer_vec3 e1, e2, want;
+                for (k = 0; k < n; k++) {
+                    double t = dir * (z0[k] + a[k] * x + b[k] * y - r.origin.z);
+                    if (t > tmin && t < tbest) tbest = t, best = k;
+                }
+                if (best == n) {
+                    assert_int_equal(durer_cast(s, &r, &h), DURER_MISS);
+                    continue;
+                }
+                assert_int_equal(durer_cast(s, &r, &h), DURER_HIT);
+                assert_int_equal(h.primitive_index, best);
+                assert_close(h.t, tbest, 1e-14, 0);
+                e1 = tv3(v[3 * best + 1].x - v[3 * best].x, v[3 * best + 1].y - v[3 * best].y,
+                         v[3 * best + 1].z - v[3 * best].z);
+                e2 = tv3(v[3 * best + 2].x - v[3 * best].x, v[3 * best + 2].y - v[3 * best].y,
+                         v[3 * best + 2].z - v[3 * best].z);
+                want = tv3(e1.y * e2.z - e1.z * e2.y, e1.z * e2.x - e1.x * e2.z, e1.x * e2.y - e1.y * e2.x);
+                len = sqrt(want.x * want.x + want.y * want.y + want.z * want.z);
+                assert_close(h.normal.x, want.x / len, 1e-15, 1e-15);
+                assert_close(h.normal.y, want.y / len, 1e-15, 1e-15);
+                assert_close(h.normal.z, want.z / len, 1e-15, 1e-15);
+            }
+        }
+        durer_scene_free(s);
+    }
+}
+
 /* The mesh keeps copies; its bounds are those of the vertices it uses. */
 static void test_copies_and_bounds(void **state)
 {
@@ -281,6 +352,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_cube_every_method),
         cmocka_unit_test(test_degenerate_triangles_never_hit),
+        cmocka_unit_test(test_normal_is_the_hit_triangles),
         cmocka_unit_test(test_copies_and_bounds),
         cmocka_unit_test(test_closedness),
         cmocka_unit_test(test_spans),

@@ -47,10 +47,13 @@ static inline void query_setup(mesh_query *q, const durer_scene *s, const dr_mes
 DR_FORCE_INLINE int test_triangle(const mesh_query *q, const uint32_t *tri, uint32_t number, dr_best *best)
 {
     double t, u, w;
+#ifndef __OPTIMIZE_SIZE__
+    durer_vec3 n;
+#endif
     int hit;
     if (q->watertight)
         hit = dr_watertight(&q->sh, q->v + q->stride * tri[0], q->v + q->stride * tri[1], q->v + q->stride * tri[2],
-                            q->tmin, best->pass, &t, &u, &w);
+                            q->tmin, best->pass, &t, &u, &w DR_WT_NORMAL(&n));
     else
         hit = dr_triangle_hit(q->methods, q->r, dr_mesh_vertex(q->m, tri[0]), dr_mesh_vertex(q->m, tri[1]),
                               dr_mesh_vertex(q->m, tri[2]), q->tmin, best->pass, &t, &u, &w);
@@ -58,12 +61,17 @@ DR_FORCE_INLINE int test_triangle(const mesh_query *q, const uint32_t *tri, uint
     best->hit.t = t;
     best->hit.u = u;
     best->hit.v = w;
+#ifndef __OPTIMIZE_SIZE__
+    if (q->watertight) best->hit.n = n; /* the flat check's: mesh_hit_normal need not compute it again */
+#endif
     return 1;
 }
 
 /* The mesh's hit from the best one found (t, u, v, normal, triangle); the
- * rest of *h is the caller's to fill. */
-static inline int mesh_hit(const dr_mesh *m, const dr_best *best, dr_hit *h)
+ * rest of *h is the caller's to fill.  The normal is best->hit.n where
+ * `known` (test_triangle's watertight test left it there, at -O2), else
+ * computed here. */
+static inline int mesh_hit_normal(const dr_mesh *m, const dr_best *best, int known, dr_hit *h)
 {
     const uint32_t *tri;
     if (!best->found) return 0;
@@ -72,13 +80,18 @@ static inline int mesh_hit(const dr_mesh *m, const dr_best *best, dr_hit *h)
     h->v = best->hit.v;
     tri = m->idx + 3 * (size_t)best->rank;
 #ifdef __OPTIMIZE_SIZE__
+    (void)known;
     h->n = dr_triangle_normal(dr_mesh_vertex(m, tri[0]), dr_mesh_vertex(m, tri[1]), dr_mesh_vertex(m, tri[2]));
 #else
-    if (!dr_triangle_normal_plain(dr_mesh_vertex(m, tri[0]), dr_mesh_vertex(m, tri[1]), dr_mesh_vertex(m, tri[2]), &h->n))
+    if (known) h->n = best->hit.n;
+    else if (!dr_triangle_normal_plain(dr_mesh_vertex(m, tri[0]), dr_mesh_vertex(m, tri[1]), dr_mesh_vertex(m, tri[2]), &h->n))
         h->n = dr_triangle_normal(dr_mesh_vertex(m, tri[0]), dr_mesh_vertex(m, tri[1]), dr_mesh_vertex(m, tri[2]));
 #endif
     h->prim = best->rank;
     return 1;
 }
+
+/* The same where the normal is not known (another kernel found the hit). */
+static inline int mesh_hit(const dr_mesh *m, const dr_best *best, dr_hit *h) { return mesh_hit_normal(m, best, 0, h); }
 
 #endif

@@ -78,7 +78,7 @@ static int index_intersect(const durer_scene *s, const dr_object *o, const dr_ra
     query_setup(&q, s, m, r, tmin);
     dr_best_init_mesh(&best, tmax);
     a->ops->walk(a->index, r, tmin, m->magnitude, &best, triangle_item, &q);
-    return mesh_hit(m, &best, h);
+    return mesh_hit_normal(m, &best, q.watertight, h);
 }
 
 const dr_mesh_accel_ops dr_mesh_index_ops = {index_build, index_intersect, index_stats, index_release};

@@ -46,8 +46,11 @@ static int tri_watertight(const dr_ray *r, durer_vec3 v0, durer_vec3 v1, durer_v
 {
     const double p0[3] = {v0.x, v0.y, v0.z}, p1[3] = {v1.x, v1.y, v1.z}, p2[3] = {v2.x, v2.y, v2.z};
     dr_shear sh;
+#ifndef __OPTIMIZE_SIZE__
+    durer_vec3 n; /* unused: triangle_intersect computes its own */
+#endif
     dr_shear_setup(&sh, r);
-    return dr_watertight(&sh, p0, p1, p2, tmin, tmax, t, u, v);
+    return dr_watertight(&sh, p0, p1, p2, tmin, tmax, t, u, v DR_WT_NORMAL(&n));
 }
 
 /* Moller-Trumbore and the two plane methods in double

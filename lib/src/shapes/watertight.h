@@ -14,6 +14,7 @@
 #include "vec.h"
 #include "error_bound.h"
 #include "outline.h"
+#include "shapes/triangle_surface.h"
 
 /* Inlined even where compilers would not (the mesh BVH's leaf loops). */
 #if defined(__GNUC__)
@@ -76,6 +77,14 @@ static inline double dr_exact_sign_det2(double a, double b, double c, double d)
  * degenerate triangle is never hit. */
 int dr_watertight_once(const dr_shear *s, const double *p0, const double *p1, const double *p2, double tmin,
                        double tmax, double *t, double *u, double *v); /* -Os: the one copy (outline.h) */
+/* The last argument at -O2: where a hit leaves the triangle's normal,
+ * dr_triangle_normal(p0, p1, p2); none at -Os:
+ * dr_watertight(..., t, u, v DR_WT_NORMAL(&n)). */
+#ifdef __OPTIMIZE_SIZE__
+#define DR_WT_NORMAL(n)
+#else
+#define DR_WT_NORMAL(n) , n
+#endif
 #if DR_OUTLINED
 #define dr_watertight dr_watertight_once
 #else
@@ -94,9 +103,24 @@ int dr_watertight_once(const dr_shear *s, const double *p0, const double *p1, co
 #else
 #define WT_EXACT_ZEROS_ONLY 1
 #endif
-/* a degenerate triangle's det can round to non-zero; it has no normal */
+/* a degenerate triangle's det can round to non-zero; it has no normal.
+ * At -O2 the check hands out the normal it found, dr_triangle_normal's
+ * value, in *n (a mesh's hit needs it: not computed twice); -Os keeps the
+ * one small form. */
+#ifdef __OPTIMIZE_SIZE__
 #define WT_FLAT(p0, p1, p2) \
     dr_triangle_flat(dr_v3(p0[0], p0[1], p0[2]), dr_v3(p1[0], p1[1], p1[2]), dr_v3(p2[0], p2[1], p2[2]))
+#else
+#define WT_NORMAL_PARAM , durer_vec3 *n
+#define WT_FLAT(p0, p1, p2) dr_watertight_flat(p0, p1, p2, n)
+static inline int dr_watertight_flat(const double *p0, const double *p1, const double *p2, durer_vec3 *n)
+{
+    durer_vec3 v0 = dr_v3(p0[0], p0[1], p0[2]), v1 = dr_v3(p1[0], p1[1], p1[2]), v2 = dr_v3(p2[0], p2[1], p2[2]);
+    if (dr_triangle_normal_plain(v0, v1, v2, n)) return 0; /* its length is > 0 */
+    *n = dr_triangle_normal(v0, v1, v2);
+    return n->x == 0 && n->y == 0 && n->z == 0;
+}
+#endif
 #define WT_GAMMA(n) dr_gamma(n)
 #define WT_ABS fabs
 #define WT_MAX3(a, b, c) dr_max3(a, b, c)

@@ -13,6 +13,8 @@
  *   WT_EXACT_ZEROS_ONLY  1 if WT_EXACT changes only the zero ones (so a
  *              strict sign is final), 0 if it recomputes all three
  *   WT_FLAT(p0, p1, p2)  1 for a degenerate triangle (never hit)
+ *   WT_NORMAL_PARAM  optional: more parameters (with their leading comma)
+ *              that WT_FLAT may use, e.g. to hand out the normal it found
  *   WT_GAMMA(n)  Higham's gamma(n) of WT_REAL (error_bound.h)
  *   WT_ABS, WT_MAX3, WT_MIN3   |x|, and the largest and smallest of three
  * No include guard; the macros are undefined at the end.
@@ -27,8 +29,11 @@
  * (pbrt-v4's deltaT: the rounding of the translated and sheared vertices,
  * of the edge functions and of their weighted sum; docs/accuracy.md), so
  * that a ray spawned off the triangle does not find it again. */
+#ifndef WT_NORMAL_PARAM
+#define WT_NORMAL_PARAM
+#endif
 DR_FORCE_INLINE int WT_NAME(const WT_SHEAR *s, const WT_REAL *p0, const WT_REAL *p1, const WT_REAL *p2, double tmin,
-                            double tmax, WT_REAL *t, WT_REAL *u, WT_REAL *v)
+                            double tmax, WT_REAL *t, WT_REAL *u, WT_REAL *v WT_NORMAL_PARAM)
 {
     WT_REAL az = p0[s->kz] - s->oz, bz = p1[s->kz] - s->oz, cz = p2[s->kz] - s->oz;
     WT_REAL ax = (p0[s->kx] - s->ox) - s->sx * az, ay = (p0[s->ky] - s->oy) - s->sy * az;
@@ -85,6 +90,7 @@ DR_FORCE_INLINE int WT_NAME(const WT_SHEAR *s, const WT_REAL *p0, const WT_REAL 
 #undef WT_EXACT
 #undef WT_EXACT_ZEROS_ONLY
 #undef WT_FLAT
+#undef WT_NORMAL_PARAM
 #undef WT_GAMMA
 #undef WT_ABS
 #undef WT_MAX3

@@ -114,7 +114,7 @@ static int mesh_bvh_intersect(const durer_scene *s, const dr_object *o, const dr
     dr_best_init_mesh(&best, tmax);
     if (a->avx2) walk_avx2(a, &q, &best);
     else walk(a, &q, &best);
-    return mesh_hit(m, &best, h);
+    return mesh_hit_normal(m, &best, q.watertight, h);
 }
 
 const dr_mesh_accel_ops dr_mesh_bvh_ops = {mesh_bvh_build, mesh_bvh_intersect, mesh_bvh_stats, mesh_bvh_release};
