@@ -77,9 +77,11 @@ static void check_ray(const double *v, size_t n, durer_vec3 o, durer_vec3 d, tal
         for (i = 0; i < count; i++) {
             const double *p0 = v + 9 * (k + i);
             double tt, u, w, de[3];
+            durer_vec3 nrm; /* the hit's normal (-O2): not checked here */
             const float *const fp[3] = {l.v + 9 * (k + i), l.v + 9 * (k + i) + 3, l.v + 9 * (k + i) + 6};
             float fe[3], bound = dr_leaf_edges(&f, fp, fe);
-            int hit = dr_watertight(&sh, p0, p0 + 3, p0 + 6, -INFINITY, INFINITY, &tt, &u, &w), j;
+            int hit = dr_watertight(&sh, p0, p0 + 3, p0 + 6, -INFINITY, INFINITY, &tt, &u, &w DR_WT_NORMAL(&nrm)), j;
+            (void)nrm;
             double_edges(&sh, p0, p0 + 3, p0 + 6, de);
             for (j = 0; j < 3; j++) {
                 double ratio = fabs((double)fe[j] - de[j]) / bound;
