@@ -113,7 +113,7 @@ int dr_watertight_once(const dr_shear *s, const double *p0, const double *p1, co
 #else
 #define WT_NORMAL_PARAM , durer_vec3 *n
 #define WT_FLAT(p0, p1, p2) dr_watertight_flat(p0, p1, p2, n)
-static inline int dr_watertight_flat(const double *p0, const double *p1, const double *p2, durer_vec3 *n)
+DR_FORCE_INLINE int dr_watertight_flat(const double *p0, const double *p1, const double *p2, durer_vec3 *n)
 {
     durer_vec3 v0 = dr_v3(p0[0], p0[1], p0[2]), v1 = dr_v3(p1[0], p1[1], p1[2]), v2 = dr_v3(p2[0], p2[1], p2[2]);
     if (dr_triangle_normal_plain(v0, v1, v2, n)) return 0; /* its length is > 0 */
