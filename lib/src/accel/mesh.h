@@ -84,7 +84,8 @@ static inline int mesh_hit_normal(const dr_mesh *m, const dr_best *best, int kno
     h->n = dr_triangle_normal(dr_mesh_vertex(m, tri[0]), dr_mesh_vertex(m, tri[1]), dr_mesh_vertex(m, tri[2]));
 #else
     if (known) h->n = best->hit.n;
-    else if (!dr_triangle_normal_plain(dr_mesh_vertex(m, tri[0]), dr_mesh_vertex(m, tri[1]), dr_mesh_vertex(m, tri[2]), &h->n))
+    else if (!dr_triangle_normal_plain(dr_mesh_vertex(m, tri[0]), dr_mesh_vertex(m, tri[1]), dr_mesh_vertex(m, tri[2]),
+                                       &h->n))
         h->n = dr_triangle_normal(dr_mesh_vertex(m, tri[0]), dr_mesh_vertex(m, tri[1]), dr_mesh_vertex(m, tri[2]));
 #endif
     h->prim = best->rank;
