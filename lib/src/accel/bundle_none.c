@@ -189,8 +189,10 @@ static int kernel_bundle(const durer_scene *s, const durer_member *m, uint64_t r
     return 1;
 }
 
-/* Instances within instances that a bundle follows into; deeper ones go
- * ray by ray (each level holds a bundle's rays and hits on the stack). */
+/* Instances within instances whose child groups a bundle walks as bundles
+ * again; deeper ones are mapped in for the rays of the bundle still (which
+ * takes no frame of its own), their children then walked ray by ray (each
+ * level holds a bundle's rays and hits on the stack). */
 #define BUNDLE_DEPTH 3
 
 static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray *r, const double *tmin,
@@ -235,7 +237,7 @@ static void instance_bundle(const durer_scene *s, const durer_member *m, const d
         ray[k] = last = i;
         k++;
     }
-    if (k > 1 && in->child != DURER_ROOT_GROUP && dr_none_bundle_takes(&s->groups[in->child]))
+    if (k > 1 && depth < BUNDLE_DEPTH && in->child != DURER_ROOT_GROUP && dr_none_bundle_takes(&s->groups[in->child]))
         none_bundle(s, &s->groups[in->child], k, local, lmin, lmax, tmp, lfound, depth + 1);
     else
         for (j = 0; j < k; j++) lfound[j] = dr_group_intersect(s, in->child, &local[j], lmin[j], lmax[j], &tmp[j], 0);
@@ -255,9 +257,7 @@ static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr
     double lo = INFINITY, hi = -INFINITY, tmin_hi = -INFINITY, tmax_lo = INFINITY;
     int i, ready = 0, bounded = 0, stale = 1; /* stale: hi and tmax_lo may be out of date */
     /* bundles through instances: not under option 2, whose child t is scaled */
-    int into_instances =
-        depth < BUNDLE_DEPTH &&
-        DR_METHOD(s->methods.transform, DURER_TRANSFORM_UNNORMALIZED) != DURER_TRANSFORM_NORMALIZED;
+    int into_instances = DR_METHOD(s->methods.transform, DURER_TRANSFORM_UNNORMALIZED) != DURER_TRANSFORM_NORMALIZED;
     for (i = 0; i < n; i++) {
         found[i] = 0;
         lo = min2(lo, tmin[i]);
