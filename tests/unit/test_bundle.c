@@ -318,6 +318,65 @@ static void test_structured_root_of_few_matches(void **state)
         }
 }
 
+/* Instances nested six deep, past the depth to which bundles walk the
+ * children as bundles (bundle_none.c): each level a group of a box, a
+ * sphere and the next level's instance (rotated, scaled, moved), the last
+ * a mesh.  The deepest levels are still mapped in for a bundle's rays
+ * together (their origins or directions shared), their children walked ray
+ * by ray; every pixel is durer_cast's, perspective and orthographic. */
+static void test_deep_instances_match(void **state)
+{
+    static const uint32_t tri[] = {0, 1, 2, 0, 2, 3};
+    durer_vec3 quad[4];
+    uint32_t g[7];
+    uint32_t mesh;
+    int k, x, y, deepest = 0;
+    durer_scene *s = durer_scene_create();
+    durer_camera c;
+    (void)state;
+    assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, DURER_ACCEL_NONE), DURER_OK);
+    g[0] = DURER_ROOT_GROUP;
+    for (k = 1; k < 7; k++) assert_int_equal(durer_scene_add_group(s, &g[k]), DURER_OK);
+    quad[0] = tv3(-3, -3, 0);
+    quad[1] = tv3(3, -3, 0);
+    quad[2] = tv3(3, 3, 0.9);
+    quad[3] = tv3(-3, 3, 0.9);
+    assert_int_equal(durer_scene_add_mesh(s, g[6], quad, 4, tri, 2, DURER_DEFAULT_MATERIAL, &mesh), DURER_OK);
+    for (k = 0; k < 6; k++) {
+        double m[16], a = 0.3 + 0.2 * k;
+        tidentity(m);
+        m[0] = 0.9 * cos(a);
+        m[1] = -0.9 * sin(a);
+        m[4] = 0.9 * sin(a);
+        m[5] = 0.9 * cos(a);
+        m[10] = 1.1;
+        m[3] = 0.4;
+        m[7] = -0.3;
+        m[11] = 0.2;
+        assert_int_equal(durer_scene_add_box(s, g[k], tv3(2, -3, -1), tv3(3, -2, 0), DURER_DEFAULT_MATERIAL, NULL),
+                         DURER_OK);
+        assert_int_equal(durer_scene_add_sphere(s, g[k], tv3(-2.5, 2, 0), 0.6, DURER_DEFAULT_MATERIAL, NULL), DURER_OK);
+        assert_int_equal(durer_scene_add_instance(s, g[k], g[k + 1], m, NULL), DURER_OK);
+    }
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    c = look(DURER_CAMERA_PERSPECTIVE, tv3(0.3, 0.2, 9), tv3(0, 0, -1), tv3(0, 1, 0));
+    c.fov_degrees = 60;
+    for (y = 0; y < 53; y++) /* the deepest level is seen */
+        for (x = 0; x < 61; x++) {
+            durer_ray r;
+            durer_hit h;
+            assert_int_equal(durer_camera_ray(&c, 61, 53, x + 0.5, y + 0.5, &r), DURER_OK);
+            deepest += durer_cast(s, &r, &h) == DURER_HIT && h.object_id == mesh;
+        }
+    print_message("deep: %d\n", deepest);
+    assert_true(deepest > 100);
+    assert_true(render_matches_cast(s, &c, 61, 53, NAN, INFINITY) > 500);
+    c = look(DURER_CAMERA_ORTHOGRAPHIC, tv3(0, 0, 20), tv3(0.1, -0.2, -1), tv3(0, 1, 0));
+    c.size = 12;
+    assert_true(render_matches_cast(s, &c, 50, 50, NAN, INFINITY) > 300);
+    durer_scene_free(s);
+}
+
 /* The sphere's bundle kernel (dr_sphere_bundle) against its one-ray
  * kernel, ray by ray, on rays it shares work between: runs of rays from one
  * origin on the sphere (inward, outward, near tangent; tmin 0, where
@@ -459,6 +518,7 @@ int main(void)
         cmocka_unit_test(test_mesh_bundle_sets_every_id),
         cmocka_unit_test(test_meshes_in_unstructured_root_match),
         cmocka_unit_test(test_structured_root_of_few_matches),
+        cmocka_unit_test(test_deep_instances_match),
         cmocka_unit_test(test_sphere_bundle_matches_kernel),
         cmocka_unit_test(test_plane_bundle_matches_kernel),
     };
