@@ -57,23 +57,23 @@ void dr_ray_setup(dr_ray *r, durer_vec3 o, durer_vec3 d) { ray_setup(r, o, d); }
  * rounding of M o', gamma(4) (|M| |o'| + |m_t|); or, where the translation
  * dwarfs |M| |o'| (an instance moved far from the world origin, whose M o'
  * cancels: that rounding is then far more than the residual; `bit` is then
- * set in *far), the residual summed without loss (error_bound.h), which costs more. */
-/* The far path apart (noinline: the compiler would inline it, and then not
- * the common path into mapped_origin_error). */
+ * set in *far), the residual summed without loss (error_bound.h), which costs more.
+ * The common path is inlined (an orthographic camera's rays each map their
+ * own origin), the far one kept apart (noinline: the compiler would inline
+ * it, and then not the common path); under -Os, one function as before. */
 #if defined(__GNUC__) && !defined(__OPTIMIZE_SIZE__)
-#define FAR_ROW_APART __attribute__((noinline))
-#else
-#define FAR_ROW_APART
-#endif
-static FAR_ROW_APART double far_row_bound(const double row[4], const durer_vec3 *p, double o)
+static __attribute__((noinline)) double far_row_bound(const double row[4], durer_vec3 p, double o)
 {
-    return dr_exact_residual_bound(row, *p, o);
+    return dr_exact_residual_bound(row, p, o);
 }
-/* The common path, small enough to inline: an orthographic camera's rays
- * each map their own origin.  p by address, not copied. */
-static inline double row_residual_bound(const double row[4], const durer_vec3 *p, double o, int *far, int bit)
+#define ROW_INLINE inline
+#else
+#define far_row_bound dr_exact_residual_bound
+#define ROW_INLINE
+#endif
+static ROW_INLINE double row_residual_bound(const double row[4], durer_vec3 p, double o, int *far, int bit)
 {
-    double a = row[0] * p->x, b = row[1] * p->y, c = row[2] * p->z, lin = fabs(a) + fabs(b) + fabs(c),
+    double a = row[0] * p.x, b = row[1] * p.y, c = row[2] * p.z, lin = fabs(a) + fabs(b) + fabs(c),
            t = fabs(row[3]);
     if (t > 256 * lin) {
         *far |= bit;
@@ -93,8 +93,8 @@ static durer_vec3 mapped_origin_error(const dr_instance *in, const dr_ray *r, du
 {
     durer_vec3 res;
     const double *v = in->inv;
-    res = dr_v3(row_residual_bound(in->m, &o, r->o.x, far, 1), row_residual_bound(in->m + 4, &o, r->o.y, far, 2),
-                row_residual_bound(in->m + 8, &o, r->o.z, far, 4));
+    res = dr_v3(row_residual_bound(in->m, o, r->o.x, far, 1), row_residual_bound(in->m + 4, o, r->o.y, far, 2),
+                row_residual_bound(in->m + 8, o, r->o.z, far, 4));
     res = dr_scale(dr_add(res, r->oerr), 1 + 0x1p-9);
     return dr_bound_up3(dr_v3(fabs(v[0]) * res.x + fabs(v[1]) * res.y + fabs(v[2]) * res.z,
                               fabs(v[4]) * res.x + fabs(v[5]) * res.y + fabs(v[6]) * res.z,
