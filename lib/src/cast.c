@@ -57,16 +57,29 @@ void dr_ray_setup(dr_ray *r, durer_vec3 o, durer_vec3 d) { ray_setup(r, o, d); }
  * rounding of M o', gamma(4) (|M| |o'| + |m_t|); or, where the translation
  * dwarfs |M| |o'| (an instance moved far from the world origin, whose M o'
  * cancels: that rounding is then far more than the residual; `bit` is then
- * set in *far), the residual summed without loss (error_bound.h), which costs more. */
-static double row_residual_bound(const double row[4], durer_vec3 p, double o, int *far, int bit)
+ * set in *far), the residual summed without loss (error_bound.h), which costs more.
+ * The common path is inlined (an orthographic camera's rays each map their
+ * own origin), the far one kept apart (noinline: the compiler would inline
+ * it, and then not the common path); under -Os, one function as before. */
+#if defined(__GNUC__) && !defined(__OPTIMIZE_SIZE__)
+static __attribute__((noinline)) double far_row_bound(const double row[4], durer_vec3 p, double o)
 {
-    double lin = fabs(row[0] * p.x) + fabs(row[1] * p.y) + fabs(row[2] * p.z), t = fabs(row[3]);
+    return dr_exact_residual_bound(row, p, o);
+}
+#define ROW_INLINE inline
+#else
+#define far_row_bound dr_exact_residual_bound
+#define ROW_INLINE
+#endif
+static ROW_INLINE double row_residual_bound(const double row[4], durer_vec3 p, double o, int *far, int bit)
+{
+    double a = row[0] * p.x, b = row[1] * p.y, c = row[2] * p.z, lin = fabs(a) + fabs(b) + fabs(c),
+           t = fabs(row[3]);
     if (t > 256 * lin) {
         *far |= bit;
-        return dr_exact_residual_bound(row, p, o);
+        return far_row_bound(row, p, o);
     }
-    return dr_bound_up(fabs(row[0] * p.x + row[1] * p.y + row[2] * p.z + row[3] - o) * (1 + DR_ROUNDOFF) +
-                       dr_gamma(4) * (lin + t));
+    return dr_bound_up(fabs(a + b + c + row[3] - o) * (1 + DR_ROUNDOFF) + dr_gamma(4) * (lin + t));
 }
 
 /* A bound on |o' - M^-1 o*| per axis, where o' = M^-1 o is computed with
