@@ -59,8 +59,9 @@ typedef struct durer_side {
     int *results;
     size_t cap;
 } durer_side;
-/* The commit builds on `threads` threads (durer_scene_set_build_threads). */
-int durer_side_build(durer_side *d, const bench_mesh *m, int accel, int threads);
+/* The commit builds on `threads` threads (durer_scene_set_build_threads),
+ * BVHs of `quality` (DURER_OPTION_BVH_QUALITY). */
+int durer_side_build(durer_side *d, const bench_mesh *m, int accel, int threads, int quality);
 size_t durer_side_trace(const durer_side *d, const bench_rays *rays, size_t begin, size_t end);
 /* Seconds to render the camera at res x res with a depth buffer only (d is
  * not changed; not const so that it fits beside durer_side_stream). */

@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-int durer_side_build(durer_side *d, const bench_mesh *m, int accel, int threads)
+int durer_side_build(durer_side *d, const bench_mesh *m, int accel, int threads, int quality)
 {
     uint32_t id;
     size_t before;
@@ -12,6 +12,7 @@ int durer_side_build(durer_side *d, const bench_mesh *m, int accel, int threads)
     memset(d, 0, sizeof *d);
     d->scene = durer_scene_create();
     if (!d->scene || durer_scene_set_option(d->scene, DURER_OPTION_ACCEL, accel) != DURER_OK ||
+        durer_scene_set_option(d->scene, DURER_OPTION_BVH_QUALITY, quality) != DURER_OK ||
         durer_scene_set_build_threads(d->scene, threads) != DURER_OK ||
         durer_scene_add_mesh(d->scene, DURER_ROOT_GROUP, m->v, m->nv, m->idx, m->nt, DURER_DEFAULT_MATERIAL, &id) !=
             DURER_OK)

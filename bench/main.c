@@ -18,6 +18,7 @@
 typedef struct config {
     int quick, runs, povray, chart, course, course_only, course_res, threads[2];
     int coherent_res;
+    int bvh_quality; /* --bvh-quality: DURER_OPTION_BVH_QUALITY of every durer scene */
     size_t incoherent;
     const char *out_dir, *course_dir, *only;
     const char *objs[16];
@@ -63,13 +64,13 @@ static void median_build(const config *c, const bench_mesh *m, durer_side *d, em
             durer_side_free(d);
             embree_free(*e);
         }
-        if (durer_side_build(d, m, DURER_ACCEL_AUTO, 2) != 0) {
+        if (durer_side_build(d, m, DURER_ACCEL_AUTO, 2, c->bvh_quality) != 0) {
             fprintf(stderr, "durer-bench: %s: %s\n", m->name, durer_scene_error(d->scene));
             exit(1);
         }
         dv2[k] = d->build_s;
         durer_side_free(d);
-        if (durer_side_build(d, m, DURER_ACCEL_AUTO, 1) != 0) {
+        if (durer_side_build(d, m, DURER_ACCEL_AUTO, 1, c->bvh_quality) != 0) {
             fprintf(stderr, "durer-bench: %s: %s\n", m->name, durer_scene_error(d->scene));
             exit(1);
         }
@@ -213,7 +214,7 @@ static void scaling_chart(const config *c)
             int r, runs = 3;
             memset(&d, 0, sizeof d);
             if (k < STRUCTURES) {
-                durer_side_build(&d, &m, kind, 1);
+                durer_side_build(&d, &m, kind, 1, c->bvh_quality);
                 if (kind == DURER_ACCEL_NONE) { /* O(N) per ray: fewer rays */
                     size_t limit = (size_t)(4e7 / (double)m.nt);
                     if (limit < 64) limit = 64;
@@ -257,7 +258,8 @@ static int usage(void)
         stderr,
         "usage: durer-bench [--quick] [--runs N] [--threads 1|2|1,2] [--obj FILE]... [--out DIR]\n"
         "                   [--course DIR] [--no-povray] [--no-chart] [--no-course] [--course-res N] [--no-builtin]\n"
-        "                   [--only NAME] (only the workloads whose name holds NAME) [--course-only]\n");
+        "                   [--only NAME] (only the workloads whose name holds NAME) [--course-only]\n"
+        "                   [--bvh-quality default|high] (DURER_OPTION_BVH_QUALITY)\n");
     return 2;
 }
 
@@ -289,6 +291,12 @@ int main(int argc, char **argv)
         }
         else if (!strcmp(argv[i], "--runs") && i + 1 < argc) c.runs = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--out") && i + 1 < argc) c.out_dir = argv[++i];
+        else if (!strcmp(argv[i], "--bvh-quality") && i + 1 < argc) {
+            const char *v = argv[++i];
+            for (c.bvh_quality = 0; durer_option_value_name(DURER_OPTION_BVH_QUALITY, c.bvh_quality); c.bvh_quality++)
+                if (!strcmp(v, durer_option_value_name(DURER_OPTION_BVH_QUALITY, c.bvh_quality))) break;
+            if (!durer_option_value_name(DURER_OPTION_BVH_QUALITY, c.bvh_quality)) return usage();
+        }
         else if (!strcmp(argv[i], "--only") && i + 1 < argc) c.only = argv[++i];
         else if (!strcmp(argv[i], "--course") && i + 1 < argc) c.course_dir = argv[++i];
         else if (!strcmp(argv[i], "--obj") && i + 1 < argc && c.obj_count < 16) c.objs[c.obj_count++] = argv[++i];

@@ -171,12 +171,13 @@ typedef enum durer_option {
     DURER_OPTION_TRIANGLE_METHOD = 3,  /* durer_triangle_method */
     DURER_OPTION_BOX_METHOD = 4,       /* durer_box_method */
     DURER_OPTION_TRANSFORM_METHOD = 5, /* durer_transform_method */
-    DURER_OPTION_PRECISION = 6         /* durer_precision */
+    DURER_OPTION_PRECISION = 6,        /* durer_precision */
+    DURER_OPTION_BVH_QUALITY = 7       /* durer_bvh_quality */
 } durer_option;
 /* How many values each enum has: they are 0 .. COUNT - 1 (options 1 ..
  * COUNT - 1), and durer_scene_set_option refuses any other.  Macros, not
  * enumerators, so that a switch over an enum need not name them. */
-#define DURER_OPTION_COUNT 7
+#define DURER_OPTION_COUNT 8
 typedef enum durer_accel {
     DURER_ACCEL_AUTO = 0,
     DURER_ACCEL_NONE = 1,
@@ -215,12 +216,21 @@ typedef enum durer_transform_method {
 #define DURER_TRANSFORM_METHOD_COUNT 3
 typedef enum durer_precision { DURER_PRECISION_DOUBLE = 0, DURER_PRECISION_FLOAT = 1 } durer_precision;
 #define DURER_PRECISION_COUNT 2
+/* How the commit builds BVHs (every BVH of the scene: meshes' and groups').
+ * DEFAULT: binned SAH, 8 bins per axis.  HIGH: 32 bins, for meshes with
+ * long thin triangles (their boxes overlap less); builds cost more
+ * (docs/performance.md, "Build quality").  Answers are the same bits
+ * either way: only the tree differs.  A build without the methods feature
+ * (lib/features.mk) has DEFAULT only. */
+typedef enum durer_bvh_quality { DURER_BVH_QUALITY_DEFAULT = 0, DURER_BVH_QUALITY_HIGH = 1 } durer_bvh_quality;
+#define DURER_BVH_QUALITY_COUNT 2
 /* Set an option (before commit). Unknown options or values: INVALID_ARGUMENT. */
 DURER_API durer_status durer_scene_set_option(durer_scene *scene, durer_option option, int value);
 /* Read an option's current value (its default if never set); -1 if unknown. */
 DURER_API int durer_scene_get_option(const durer_scene *scene, durer_option option);
 /* An option's key as the CLI (--method KEY=VALUE) and the docs spell it:
- * "accel", "sphere", "triangle", "box", "transform", "precision"; NULL for
+ * "accel", "sphere", "triangle", "box", "transform", "precision",
+ * "bvh-quality"; NULL for
  * an unknown option.  Loop option = 1 .. DURER_OPTION_COUNT - 1. */
 DURER_API const char *durer_option_name(durer_option option);
 /* The name of one of an option's values ("watertight", "moller-trumbore",

@@ -11,6 +11,7 @@ static const char *const triangle_names[] = {"watertight", "moller-trumbore", "p
 static const char *const box_names[] = {"robust", "lecture"};
 static const char *const transform_names[] = {"unnormalized", "normalized", "world"};
 static const char *const precision_names[] = {"double", "float"};
+static const char *const bvh_quality_names[] = {"default", "high"};
 
 #define NAMES(list) list, sizeof list / sizeof *list
 static const struct {
@@ -25,6 +26,7 @@ static const struct {
     [DURER_OPTION_BOX_METHOD] = {"box", "box method", NAMES(box_names)},
     [DURER_OPTION_TRANSFORM_METHOD] = {"transform", "transform method", NAMES(transform_names)},
     [DURER_OPTION_PRECISION] = {"precision", "precision", NAMES(precision_names)},
+    [DURER_OPTION_BVH_QUALITY] = {"bvh-quality", "bvh quality", NAMES(bvh_quality_names)},
 };
 #undef NAMES
 
@@ -34,7 +36,8 @@ typedef char dr_option_names_match_durer_h[SAME(sphere_names, DURER_SPHERE_METHO
                                                    SAME(triangle_names, DURER_TRIANGLE_METHOD_COUNT) &&
                                                    SAME(box_names, DURER_BOX_METHOD_COUNT) &&
                                                    SAME(transform_names, DURER_TRANSFORM_METHOD_COUNT) &&
-                                                   SAME(precision_names, DURER_PRECISION_COUNT)
+                                                   SAME(precision_names, DURER_PRECISION_COUNT) &&
+                                                   SAME(bvh_quality_names, DURER_BVH_QUALITY_COUNT)
                                                ? 1
                                                : -1];
 #undef SAME

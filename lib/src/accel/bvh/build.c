@@ -11,6 +11,7 @@
 #include "accel/bvh/build.h"
 #include "scene.h"
 #include "threads.h"
+#include "feature_set.h"
 
 #include <float.h>
 #include <string.h>
@@ -18,7 +19,12 @@
 #ifndef DR_BVH_BINS
 #define DR_BVH_BINS 8 /* Embree takes 32: see docs/performance.md for what 32 did here */
 #endif
-#define BINS DR_BVH_BINS
+/* DURER_BVH_QUALITY_HIGH's bins per axis (docs/performance.md: on the
+ * uneven mesh they part the long thin triangles' boxes better).  A build
+ * without the methods feature refuses HIGH, so its bins stay a constant
+ * and its arrays as small as they were. */
+#define HIGH_BINS (DURER_FEATURE_METHODS ? 32 : DR_BVH_BINS)
+#define BINS (HIGH_BINS > DR_BVH_BINS ? HIGH_BINS : DR_BVH_BINS) /* the arrays' room */
 /* SAH costs relative to one item test. */
 #define COST_NODE 3.0f
 #define COST_ITEM 1.2f
@@ -109,8 +115,13 @@ struct dr_bvh_chunk {
     uint32_t left_to, right_to; /* where its two runs go in items */
 };
 
-/* Bins per axis: fewer for small nodes, where the sweep would dominate. */
-static int bins_for(uint32_t count) { return count >= BINS ? BINS : (count < 4 ? 4 : (int)count); }
+/* Bins per axis: the builder's count (bd->bins), fewer for small nodes,
+ * where the sweep would dominate. */
+static int bins_for(const builder *bd, uint32_t count)
+{
+    int most = DR_METHOD(bd->bins, DR_BVH_BINS);
+    return count >= (uint32_t)most ? most : (count < 4 ? 4 : (int)count);
+}
 
 /* The bin of each axis for a (doubled) centroid: (c - cmin) * scale,
  * clamped in float to [0, nb - 1] (a NaN, from boxes reaching FLT_MAX,
@@ -316,7 +327,7 @@ static split best_split(builder *bd, const build_task *t)
     binner bn;
     split best;
     uint32_t count = t->end - t->begin;
-    int k, b, nb = bins_for(count);
+    int k, b, nb = bins_for(bd, count);
     float node_area = dr_fbox_half_area(&t->bounds), raw_best = FLT_MAX;
     best.axis = -1;
     best.bin = 0;
@@ -565,7 +576,7 @@ static void partition(builder *bd, const build_task *task, build_task *left, bui
     left->buffer = right->buffer = t->buffer; /* a chunked partition moves them */
     if (t->s.axis >= 0) {
         binner bn;
-        binner_init(&bn, &t->centroids, bins_for(t->end - t->begin));
+        binner_init(&bn, &t->centroids, bins_for(bd, t->end - t->begin));
         j = t->end - t->begin < DR_BVH_CHUNKED ? partition_in_place(bd, t, &bn, left, right)
                                                  : partition_chunked(bd, t, &bn, left, right);
     } else {
@@ -646,6 +657,7 @@ durer_status dr_bvh_builder_init(durer_scene *s, builder *bd, const durer_box *b
     bd->n = n;
     bd->max_leaf = max_leaf;
     bd->threads = threads > 0 ? threads : 1;
+    bd->bins = s->options[DURER_OPTION_BVH_QUALITY] == DURER_BVH_QUALITY_HIGH ? HIGH_BINS : DR_BVH_BINS;
     bd->boxes[0] = (build_item *)dr_alloc_array(s, n, sizeof *bd->boxes[0]);
     src.parts = (build_task *)dr_alloc(s, parts_size);
     if (n >= DR_BVH_CHUNKED) {

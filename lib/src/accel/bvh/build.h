@@ -56,6 +56,7 @@ typedef struct dr_bvh_builder {
     uint32_t *ids; /* the caller's; moves along with items */
     size_t n;
     int max_leaf, threads;
+    int bins; /* per axis at most: by the scene's DURER_OPTION_BVH_QUALITY */
     dr_bvh_task root; /* all items, decided */
     /* Only when n >= DR_BVH_CHUNKED (a chunked partition moves a task's
      * boxes from one buffer to the other): where its ids wait before they
@@ -66,7 +67,8 @@ typedef struct dr_bvh_builder {
 } dr_bvh_builder;
 
 /* Items from n double boxes (boxes) or n triangles (v, stride, idx), rounded
- * outward to floats; ids[i] = i; the root task decided.  Uses up to
+ * outward to floats; ids[i] = i; the root task decided; binned as the
+ * scene's DURER_OPTION_BVH_QUALITY says (8 bins, or 32 for HIGH).  Uses up to
  * `threads` threads (>= 1) here and in every chunked task.  Fails only for
  * lack of memory or past 2^31 items. */
 durer_status dr_bvh_builder_init(durer_scene *s, dr_bvh_builder *bd, const durer_box *boxes, const double *v,
