@@ -24,10 +24,20 @@ static inline double rnd_in(rng *r, double lo, double hi) { return lo + (hi - lo
 static inline double rnd_half(rng *r, int lo, int hi) { return 0.5 * (2 * lo + (int)(rnd(r) * (2 * (hi - lo) + 1))); }
 
 /* Every structure, in durer_accel order from NONE (brute force: the
- * reference the others must equal). */
-#define ACCEL_STRUCTURES (DURER_ACCEL_COUNT - DURER_ACCEL_NONE)
-#define accel_kind(k) ((durer_accel)(DURER_ACCEL_NONE + (k)))
-#define accel_name(k) durer_accel_name(accel_kind(k))
+ * reference the others must equal), then the BVH built at
+ * DURER_BVH_QUALITY_HIGH. */
+#define ACCEL_KINDS (DURER_ACCEL_COUNT - DURER_ACCEL_NONE)
+#define ACCEL_STRUCTURES (ACCEL_KINDS + 1)
+#define accel_kind(k) ((durer_accel)((k) < ACCEL_KINDS ? DURER_ACCEL_NONE + (k) : DURER_ACCEL_BVH))
+#define accel_quality(k) ((k) < ACCEL_KINDS ? DURER_BVH_QUALITY_DEFAULT : DURER_BVH_QUALITY_HIGH)
+#define accel_name(k) ((k) < ACCEL_KINDS ? durer_accel_name(accel_kind(k)) : "bvh (bvh-quality=high)")
+
+/* Structure k's options on scene s. */
+static inline void set_structure(durer_scene *s, int k)
+{
+    assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, accel_kind(k)), DURER_OK);
+    assert_int_equal(durer_scene_set_option(s, DURER_OPTION_BVH_QUALITY, accel_quality(k)), DURER_OK);
+}
 
 /* An n x n noisy height field over [0, size]^2 in z, 2 n^2 triangles. */
 static inline uint32_t add_height_field(durer_scene *s, uint32_t group, int n, double size, double noise, uint64_t seed)
@@ -168,7 +178,7 @@ static inline void build_all(durer_scene *sc[ACCEL_STRUCTURES], scene_fn fn, uin
     for (k = 0; k < ACCEL_STRUCTURES; k++) {
         sc[k] = durer_scene_create();
         assert_non_null(sc[k]);
-        assert_int_equal(durer_scene_set_option(sc[k], DURER_OPTION_ACCEL, accel_kind(k)), DURER_OK);
+        set_structure(sc[k], k);
         fn(sc[k], seed);
         assert_int_equal(durer_scene_commit(sc[k]), DURER_OK);
     }

@@ -245,7 +245,7 @@ static void test_forced_choice(void **state)
     for (k = 1; k < ACCEL_STRUCTURES; k++) {
         durer_scene *s = durer_scene_create();
         uint32_t id;
-        assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, accel_kind(k)), 0);
+        set_structure(s, k);
         id = add_height_field(s, 0, 4, 1, 0.1, 3);
         assert_int_equal(durer_scene_commit(s), DURER_OK);
         assert_int_equal(durer_scene_group_accel(s, 0), accel_kind(k));

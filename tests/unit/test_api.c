@@ -201,6 +201,7 @@ static void test_option_ranges(void **state)
         {DURER_OPTION_TRANSFORM_METHOD, DURER_TRANSFORM_WORLD_SPACE,
          "durer_scene_set_option: transform method must be 0..2, got 3"},
         {DURER_OPTION_PRECISION, DURER_PRECISION_FLOAT, "durer_scene_set_option: precision must be 0..1, got 2"},
+        {DURER_OPTION_BVH_QUALITY, DURER_BVH_QUALITY_HIGH, "durer_scene_set_option: bvh quality must be 0..1, got 2"},
     };
     size_t k;
     (void)state;
@@ -241,7 +242,8 @@ static void test_names(void **state)
  * durer_scene_set_option while the one past the end is refused. */
 static void test_option_names(void **state)
 {
-    static const char *const keys[] = {NULL, "accel", "sphere", "triangle", "box", "transform", "precision"};
+    static const char *const keys[] = {NULL,        "accel",     "sphere",    "triangle",
+                                       "box",       "transform", "precision", "bvh-quality"};
     static const char *const values[][5] = {
         {NULL},
         {"auto", "none", "bvh", "grid", NULL},
@@ -250,10 +252,11 @@ static void test_option_names(void **state)
         {"robust", "lecture", NULL},
         {"unnormalized", "normalized", "world", NULL},
         {"double", "float", NULL},
+        {"default", "high", NULL},
     };
     int option, v;
     (void)state;
-    assert_int_equal(DURER_OPTION_COUNT, 7);
+    assert_int_equal(DURER_OPTION_COUNT, 8);
     assert_null(durer_option_name((durer_option)0));
     assert_null(durer_option_name((durer_option)DURER_OPTION_COUNT));
     for (option = 1; option < DURER_OPTION_COUNT; option++) {

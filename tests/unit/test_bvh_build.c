@@ -123,8 +123,9 @@ static void expect_sound(const dr_bvh *t, const durer_box *boxes, const field *f
     free(reached);
 }
 
-/* Builds on every thread count equal the one-thread build, byte for byte. */
-static void expect_same_trees(const durer_box *boxes, const field *f, size_t n, int max_leaf)
+/* Builds on every thread count equal the one-thread build, byte for byte,
+ * at the given DURER_OPTION_BVH_QUALITY. */
+static void expect_same_trees(const durer_box *boxes, const field *f, size_t n, int max_leaf, int quality)
 {
     dr_bvh trees[THREAD_COUNTS];
     durer_scene *s[THREAD_COUNTS];
@@ -133,6 +134,7 @@ static void expect_same_trees(const durer_box *boxes, const field *f, size_t n, 
         s[k] = durer_scene_create();
         assert_non_null(s[k]);
         assert_int_equal(durer_scene_set_build_threads(s[k], thread_counts[k]), DURER_OK);
+        assert_int_equal(durer_scene_set_option(s[k], DURER_OPTION_BVH_QUALITY, quality), DURER_OK);
         if (boxes) assert_int_equal(dr_bvh_build(s[k], boxes, n, max_leaf, &trees[k]), DURER_OK);
         else assert_int_equal(dr_bvh_build_triangles(s[k], f->v, 3, f->idx, n, max_leaf, &trees[k]), DURER_OK);
     }
@@ -153,12 +155,14 @@ static void test_mesh_trees_equal_for_any_thread_count(void **state)
 {
     static const int sides[] = {3, 40, 120, 330}; /* 18 .. 217800 triangles: the last is chunked */
     size_t k;
+    int quality;
     (void)state;
-    for (k = 0; k < sizeof sides / sizeof sides[0]; k++) {
-        field f = make_field(sides[k], k + 1);
-        expect_same_trees(NULL, &f, f.nt, 4);
-        free_field(&f);
-    }
+    for (quality = 0; quality < DURER_BVH_QUALITY_COUNT; quality++)
+        for (k = 0; k < sizeof sides / sizeof sides[0]; k++) {
+            field f = make_field(sides[k], k + 1);
+            expect_same_trees(NULL, &f, f.nt, 4, quality);
+            free_field(&f);
+        }
 }
 
 /* n boxes, as the group level builds over members: random sizes, many
@@ -188,7 +192,7 @@ static void test_box_trees_equal_for_any_thread_count(void **state)
     (void)state;
     for (k = 0; k < sizeof counts / sizeof counts[0]; k++) {
         durer_box *boxes = random_boxes(counts[k], 77 + k);
-        expect_same_trees(boxes, NULL, counts[k], 1);
+        expect_same_trees(boxes, NULL, counts[k], 1, DURER_BVH_QUALITY_DEFAULT);
         free(boxes);
     }
 }
@@ -196,6 +200,9 @@ static void test_box_trees_equal_for_any_thread_count(void **state)
 #ifndef DR_BVH_BINS
 #define DR_BVH_BINS 8 /* build.c's */
 #endif
+#define HIGH_BINS 32 /* DURER_BVH_QUALITY_HIGH's, as durer.h states it */
+
+static int bins_of_quality(int quality) { return quality == DURER_BVH_QUALITY_HIGH ? HIGH_BINS : DR_BVH_BINS; }
 
 /* The bin of box b on axis a in task t's binning (Wald 2007, as
  * docs/performance.md states it): the doubled centroid's offset from the
@@ -213,7 +220,7 @@ static int bin_of(const dr_bvh_task *t, const dr_fbox *b, int a, int nb)
  * side of the bin, and the child's bounds and centroid bounds are its
  * items' exactly. */
 static void expect_child(const dr_bvh_builder *bd, const durer_box *boxes, const dr_bvh_task *t,
-                         const dr_bvh_task *c, int left)
+                         const dr_bvh_task *c, int left, int nb)
 {
     dr_fbox bounds, centroids;
     uint32_t i;
@@ -233,7 +240,7 @@ static void expect_child(const dr_bvh_builder *bd, const durer_box *boxes, const
             centroids.lo[k] = fminf(centroids.lo[k], b->lo[k] + b->hi[k]);
             centroids.hi[k] = fmaxf(centroids.hi[k], b->lo[k] + b->hi[k]);
         }
-        assert_int_equal(bin_of(t, b, t->s.axis, DR_BVH_BINS) < t->s.bin, left);
+        assert_int_equal(bin_of(t, b, t->s.axis, nb) < t->s.bin, left);
     }
     for (k = 0; k < 3; k++) {
         assert_true(c->bounds.lo[k] == bounds.lo[k] && c->bounds.hi[k] == bounds.hi[k]);
@@ -247,17 +254,17 @@ static float half_area(const dr_fbox *b)
     return dx * dy + dy * dz + dz * dx;
 }
 
-/* Task t's split is the SAH's best over every bin boundary of every axis
- * (the first of equal costs), each side's box the union of its items'
+/* Task t's split is the SAH's best over every boundary of nb bins of every
+ * axis (the first of equal costs), each side's box the union of its items'
  * boxes: brute force, no bins. */
-static void expect_best_split(const dr_bvh_builder *bd, const dr_bvh_task *t)
+static void expect_best_split(const dr_bvh_builder *bd, const dr_bvh_task *t, int nb)
 {
     const dr_bvh_item *items = bd->boxes[t->buffer];
     float best = FLT_MAX;
     int axis = -1, bin = 0, k, b, j;
     for (k = 0; k < 3; k++) {
         if (!(t->centroids.hi[k] > t->centroids.lo[k])) continue;
-        for (b = 1; b < DR_BVH_BINS; b++) {
+        for (b = 1; b < nb; b++) {
             dr_fbox side[2];
             uint32_t n[2] = {0, 0}, i;
             float raw;
@@ -270,7 +277,7 @@ static void expect_best_split(const dr_bvh_builder *bd, const dr_bvh_task *t)
             }
             for (i = t->begin; i < t->end; i++) {
                 const dr_fbox *x = &items[i].b;
-                int right = bin_of(t, x, k, DR_BVH_BINS) >= b, c;
+                int right = bin_of(t, x, k, nb) >= b, c;
                 n[right]++;
                 for (c = 0; c < 3; c++) {
                     side[right].lo[c] = fminf(side[right].lo[c], x->lo[c]);
@@ -292,14 +299,17 @@ static void expect_best_split(const dr_bvh_builder *bd, const dr_bvh_task *t)
 
 /* Splits of large tasks, in place and chunked (whose children move to the
  * builder's other buffer, and back at the next chunked level), down the
- * larger child: each is the SAH's best (brute force), keeps the task's
- * items, a permutation of its ids, and parts them exactly by its bin. */
+ * larger child: each is the SAH's best over its quality's bins (brute
+ * force), keeps the task's items, a permutation of its ids, and parts them
+ * exactly by its bin; both qualities. */
 static void test_splits_follow_the_bins(void **state)
 {
     static const size_t counts[] = {5000, 5 * DR_BVH_CHUNKED / 2};
-    size_t k;
+    size_t q;
     (void)state;
-    for (k = 0; k < sizeof counts / sizeof counts[0]; k++) {
+    for (q = 0; q < 2 * sizeof counts / sizeof counts[0]; q++) {
+        size_t k = q % (sizeof counts / sizeof counts[0]);
+        int quality = (int)(q / (sizeof counts / sizeof counts[0])), nb = bins_of_quality(quality);
         durer_box *boxes = random_boxes(counts[k], 5 + k);
         uint32_t *ids = (uint32_t *)malloc(counts[k] * sizeof *ids);
         unsigned char *seen = (unsigned char *)calloc(counts[k], 1);
@@ -309,12 +319,13 @@ static void test_splits_follow_the_bins(void **state)
         int level, chunked = 0;
         assert_non_null(ids);
         assert_non_null(seen);
+        assert_int_equal(durer_scene_set_option(s, DURER_OPTION_BVH_QUALITY, quality), DURER_OK);
         assert_int_equal(dr_bvh_builder_init(s, &bd, boxes, NULL, 0, NULL, counts[k], 1, 2, ids), DURER_OK);
         t = bd.root;
-        for (level = 0; level < 6 && t.s.axis >= 0 && t.end - t.begin >= DR_BVH_BINS; level++) {
+        for (level = 0; level < 6 && t.s.axis >= 0 && t.end - t.begin >= (uint32_t)nb; level++) {
             uint32_t i;
             chunked += t.end - t.begin >= DR_BVH_CHUNKED;
-            expect_best_split(&bd, &t);
+            expect_best_split(&bd, &t, nb);
             dr_bvh_split_task(&bd, &t, &left, &right);
             assert_true(left.begin == t.begin && left.end == right.begin && right.end == t.end);
             assert_true(left.begin < left.end && right.begin < right.end);
@@ -323,8 +334,8 @@ static void test_splits_follow_the_bins(void **state)
                 assert_true(ids[i] < counts[k] && seen[ids[i]] == level);
                 seen[ids[i]]++;
             }
-            expect_child(&bd, boxes, &t, &left, 1);
-            expect_child(&bd, boxes, &t, &right, 0);
+            expect_child(&bd, boxes, &t, &left, 1, nb);
+            expect_child(&bd, boxes, &t, &right, 0, nb);
             t = left.end - left.begin >= right.end - right.begin ? left : right;
         }
         assert_true(level >= 3);
@@ -334,6 +345,45 @@ static void test_splits_follow_the_bins(void **state)
         free(seen);
         free(ids);
         free(boxes);
+    }
+}
+
+/* What 32 bins part and 8 cannot: 20 small cubes at x = 0, 2 slabs thin in x
+ * but 200 wide in y and z at x = 0.05 L, one small cube at x = L, every
+ * centroid at y = z = 0 (so x alone is binned).  8 bins put the cubes and
+ * the slabs in bin 0, and the best split leaves the far cube alone: left
+ * 22 items.  32 bins put the slabs in bin 1 (0.05 x 32 = 1.6), and parting
+ * the 20 cubes from the slabs costs far less (SAH: 20 small boxes plus 3 in
+ * the slabs' box, 3 x (200 x 200 + 2 x 200 L), against 22 in the slabs'
+ * box, 22 x 200 x 200): left 20. */
+static void test_high_quality_parts_what_8_bins_cannot(void **state)
+{
+    enum { CUBES = 20, SLABS = 2, N = CUBES + SLABS + 1 };
+    const double far = 10;
+    durer_box boxes[N];
+    uint32_t ids[N];
+    int quality, i;
+    (void)state;
+    for (i = 0; i < N; i++) {
+        int slab = i >= CUBES && i < CUBES + SLABS;
+        double x = i < CUBES ? 0 : slab ? 0.05 * far : far, half_x = slab ? 0.001 : 0.01, half_yz = slab ? 100 : 0.01;
+        boxes[i].min = tv3(x - half_x, -half_yz, -half_yz);
+        boxes[i].max = tv3(x + half_x, half_yz, half_yz);
+    }
+    for (quality = 0; quality < DURER_BVH_QUALITY_COUNT; quality++) {
+        durer_scene *s = durer_scene_create();
+        dr_bvh_builder bd;
+        dr_bvh_task left, right;
+        assert_non_null(s);
+        assert_int_equal(durer_scene_set_option(s, DURER_OPTION_BVH_QUALITY, quality), DURER_OK);
+        assert_int_equal(dr_bvh_builder_init(s, &bd, boxes, NULL, 0, NULL, N, 1, 1, ids), DURER_OK);
+        assert_int_equal(bd.root.s.axis, 0);
+        dr_bvh_split_task(&bd, &bd.root, &left, &right);
+        assert_int_equal(left.end - left.begin, quality == DURER_BVH_QUALITY_HIGH ? CUBES : CUBES + SLABS);
+        for (i = (int)left.begin; i < (int)left.end; i++)
+            assert_true(quality == DURER_BVH_QUALITY_HIGH ? ids[i] < CUBES : ids[i] < CUBES + SLABS);
+        dr_bvh_builder_free(s, &bd);
+        durer_scene_free(s);
     }
 }
 
@@ -399,6 +449,7 @@ int main(void)
         cmocka_unit_test(test_mesh_trees_equal_for_any_thread_count),
         cmocka_unit_test(test_box_trees_equal_for_any_thread_count),
         cmocka_unit_test(test_splits_follow_the_bins),
+        cmocka_unit_test(test_high_quality_parts_what_8_bins_cannot),
         cmocka_unit_test(test_casts_agree_for_any_thread_count),
         cmocka_unit_test(test_bad_thread_counts),
     };

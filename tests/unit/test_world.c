@@ -393,17 +393,17 @@ static void test_same_ids_and_normals_as_option_2(void **state)
 /* Under Option 1 every structure gives brute force's answer to the bit. */
 static void test_every_structure_equals_brute_force(void **state)
 {
-    durer_scene *s[ACCEL_STRUCTURES];
+    durer_scene *s[ACCEL_KINDS]; /* random_scene sets the kind only */
     rng r;
     int k, a;
     (void)state;
-    for (a = 0; a < ACCEL_STRUCTURES; a++) s[a] = random_scene(DURER_TRANSFORM_WORLD_SPACE, accel_kind(a), 11);
+    for (a = 0; a < ACCEL_KINDS; a++) s[a] = random_scene(DURER_TRANSFORM_WORLD_SPACE, accel_kind(a), 11);
     r.s = 5;
     for (k = 0; k < 5000; k++) {
         durer_ray ray = random_ray(&r);
         durer_hit ref, h;
         int href = durer_cast(s[0], &ray, &ref);
-        for (a = 1; a < ACCEL_STRUCTURES; a++) {
+        for (a = 1; a < ACCEL_KINDS; a++) {
             int got = durer_cast(s[a], &ray, &h);
             if (got != href) print_error("%s: ray %d: %d, brute force %d\n", accel_name(a), k, got, href);
             assert_int_equal(got, href);
@@ -415,7 +415,7 @@ static void test_every_structure_equals_brute_force(void **state)
             assert_int_equal(durer_occluded(s[a], &ray), DURER_HIT);
         }
     }
-    for (a = 0; a < ACCEL_STRUCTURES; a++) durer_scene_free(s[a]);
+    for (a = 0; a < ACCEL_KINDS; a++) durer_scene_free(s[a]);
 }
 
 /* The shared edges of a transformed mesh stay crack-free: each world vertex
