@@ -26,7 +26,7 @@ static const struct {
     [DURER_OPTION_BOX_METHOD] = {"box", "box method", NAMES(box_names)},
     [DURER_OPTION_TRANSFORM_METHOD] = {"transform", "transform method", NAMES(transform_names)},
     [DURER_OPTION_PRECISION] = {"precision", "precision", NAMES(precision_names)},
-    [DURER_OPTION_BVH_QUALITY] = {"bvh-quality", "bvh quality", NAMES(bvh_quality_names)},
+    [DURER_OPTION_BVH_QUALITY] = {"bvh-quality", "bvh-quality", NAMES(bvh_quality_names)}, /* one string */
 };
 #undef NAMES
 

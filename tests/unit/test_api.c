@@ -201,7 +201,7 @@ static void test_option_ranges(void **state)
         {DURER_OPTION_TRANSFORM_METHOD, DURER_TRANSFORM_WORLD_SPACE,
          "durer_scene_set_option: transform method must be 0..2, got 3"},
         {DURER_OPTION_PRECISION, DURER_PRECISION_FLOAT, "durer_scene_set_option: precision must be 0..1, got 2"},
-        {DURER_OPTION_BVH_QUALITY, DURER_BVH_QUALITY_HIGH, "durer_scene_set_option: bvh quality must be 0..1, got 2"},
+        {DURER_OPTION_BVH_QUALITY, DURER_BVH_QUALITY_HIGH, "durer_scene_set_option: bvh-quality must be 0..1, got 2"},
     };
     size_t k;
     (void)state;

@@ -657,7 +657,8 @@ durer_status dr_bvh_builder_init(durer_scene *s, builder *bd, const durer_box *b
     bd->n = n;
     bd->max_leaf = max_leaf;
     bd->threads = threads > 0 ? threads : 1;
-    bd->bins = s->options[DURER_OPTION_BVH_QUALITY] == DURER_BVH_QUALITY_HIGH ? HIGH_BINS : DR_BVH_BINS;
+    if (DURER_FEATURE_METHODS) /* else bins_for's count is DR_BVH_BINS, a constant */
+        bd->bins = s->options[DURER_OPTION_BVH_QUALITY] == DURER_BVH_QUALITY_HIGH ? HIGH_BINS : DR_BVH_BINS;
     bd->boxes[0] = (build_item *)dr_alloc_array(s, n, sizeof *bd->boxes[0]);
     src.parts = (build_task *)dr_alloc(s, parts_size);
     if (n >= DR_BVH_CHUNKED) {
