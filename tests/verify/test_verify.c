@@ -849,7 +849,7 @@ static void test_all_methods_rows(void **state)
     } scenes[] = {
         {"scenes/sphere.txt", {"accel", "sphere", "precision", NULL}},
         {"scenes/box.txt", {"accel", "box", NULL}},
-        {"scenes/mesh_instanced.txt", {"accel", "triangle", "transform", "precision", NULL}},
+        {"scenes/mesh_instanced.txt", {"accel", "triangle", "transform", "precision", "bvh-quality", NULL}},
     };
     char paths[3][1024], err[256];
     char *argv[4];
