@@ -217,11 +217,11 @@ typedef enum durer_transform_method {
 typedef enum durer_precision { DURER_PRECISION_DOUBLE = 0, DURER_PRECISION_FLOAT = 1 } durer_precision;
 #define DURER_PRECISION_COUNT 2
 /* How the commit builds BVHs (every BVH of the scene: meshes' and groups').
- * DEFAULT: binned SAH, 8 bins per axis.  HIGH: 32 bins, for meshes with
- * long thin triangles (their boxes overlap less); builds cost more
- * (docs/performance.md, "Build quality").  Answers are the same bits
- * either way: only the tree differs.  A build without the methods feature
- * (lib/features.mk) has DEFAULT only. */
+ * DEFAULT: binned SAH, 8 bins per axis.  HIGH: 32 bins, a slightly better
+ * tree for a dearer build (measured: 1-2% fewer nodes a ray for 11-15% more
+ * commit instructions, docs/performance.md "Build quality on the uneven
+ * mesh").  Answers are the same bits either way: only the tree differs.  A
+ * build without the methods feature (lib/features.mk) has DEFAULT only. */
 typedef enum durer_bvh_quality { DURER_BVH_QUALITY_DEFAULT = 0, DURER_BVH_QUALITY_HIGH = 1 } durer_bvh_quality;
 #define DURER_BVH_QUALITY_COUNT 2
 /* Set an option (before commit). Unknown options or values: INVALID_ARGUMENT. */
@@ -230,8 +230,8 @@ DURER_API durer_status durer_scene_set_option(durer_scene *scene, durer_option o
 DURER_API int durer_scene_get_option(const durer_scene *scene, durer_option option);
 /* An option's key as the CLI (--method KEY=VALUE) and the docs spell it:
  * "accel", "sphere", "triangle", "box", "transform", "precision",
- * "bvh-quality"; NULL for
- * an unknown option.  Loop option = 1 .. DURER_OPTION_COUNT - 1. */
+ * "bvh-quality"; NULL for an unknown option.  Loop option = 1 ..
+ * DURER_OPTION_COUNT - 1. */
 DURER_API const char *durer_option_name(durer_option option);
 /* The name of one of an option's values ("watertight", "moller-trumbore",
  * "normalized", "float", "bvh", ...); NULL when `value` is out of range, so

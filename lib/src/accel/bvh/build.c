@@ -19,10 +19,10 @@
 #ifndef DR_BVH_BINS
 #define DR_BVH_BINS 8 /* Embree takes 32: see docs/performance.md for what 32 did here */
 #endif
-/* DURER_BVH_QUALITY_HIGH's bins per axis (docs/performance.md: on the
- * uneven mesh they part the long thin triangles' boxes better).  A build
- * without the methods feature refuses HIGH, so its bins stay a constant
- * and its arrays as small as they were. */
+/* DURER_BVH_QUALITY_HIGH's bins per axis (docs/performance.md, "Build
+ * quality on the uneven mesh": 1-2% fewer nodes a ray for 11-15% more
+ * commit).  A build without the methods feature refuses HIGH, so its bins
+ * stay a constant and its arrays as small as they were. */
 #define HIGH_BINS (DURER_FEATURE_METHODS ? 32 : DR_BVH_BINS)
 #define BINS (HIGH_BINS > DR_BVH_BINS ? HIGH_BINS : DR_BVH_BINS) /* the arrays' room */
 /* SAH costs relative to one item test. */
