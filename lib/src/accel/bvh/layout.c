@@ -87,15 +87,17 @@ static size_t stack_bound(size_t items)
 }
 
 /* A subtree under the top: its task, the slot of the top node that points
- * at it, and its node count.  Built on threads, it has nodes of its own
- * (own = 1), grown through the scene's allocator called directly (which
- * must be thread-safe, durer.h), as CSG spans do: only the builder's
- * thread counts the scene's memory. */
+ * at it, and its node count.  Built on threads (own = 1), it starts in a
+ * room of the tree's block at `at` (room_nodes of its items), and only if
+ * it outgrows that room moves to nodes of its own (in_block = 0), grown
+ * through the scene's allocator called directly (which must be
+ * thread-safe, durer.h), as CSG spans do: only the builder's thread counts
+ * the scene's memory. */
 typedef struct subtree {
     dr_bvh_task task;
     uint32_t parent;
-    int slot, own, failed;
-    size_t count, cap;
+    int slot, own, in_block, failed;
+    size_t count, cap, at;
     dr_bvh_node *nodes;
     dr_bvh_task *stack;
 } subtree;
@@ -167,9 +169,15 @@ static dr_bvh_node *subtree_room(layout *L, subtree *t, size_t need)
     if (!DURER_FEATURE_THREADS || !t->own)
         return reserve_nodes(L, L->node_count + need) == DURER_OK ? L->out->nodes + L->node_count : NULL;
     if (need <= t->cap) return t->nodes;
-    p = (dr_bvh_node *)(t->nodes ? a->realloc(a->user, t->nodes, t->cap * sizeof *p, cap * sizeof *p)
-                                 : a->alloc(a->user, cap * sizeof *p));
+    if (t->in_block) { /* out of its room: on into an array of its own */
+        p = (dr_bvh_node *)a->alloc(a->user, cap * sizeof *p);
+        if (p) memcpy(p, t->nodes, t->cap * sizeof *p);
+    } else {
+        p = (dr_bvh_node *)(t->nodes ? a->realloc(a->user, t->nodes, t->cap * sizeof *p, cap * sizeof *p)
+                                     : a->alloc(a->user, cap * sizeof *p));
+    }
     if (!p) return NULL;
+    t->in_block = 0;
     t->nodes = p;
     t->cap = cap;
     return p;
@@ -298,27 +306,54 @@ static durer_status subtrees_in_turn(layout *L)
 }
 
 #if DURER_FEATURE_THREADS
-/* Threads: each subtree in its own array, then copied after the one
- * before; the same nodes as in turn. */
+/* A subtree's room in the tree's block: a little more than its nodes
+ * usually take (meshes with leaves of 4 make 0.06-0.08 nodes an item,
+ * groups' leaves of 1 about 1/7), so that few outgrow it.  Only a first
+ * guess: rooms of the bound, 4/7 of the items, were so sparse that huge
+ * pages zeroed 70% more memory than the tree uses. */
+static size_t room_nodes(const layout *L, const subtree *t)
+{
+    return (t->task.end - t->task.begin) / (2 * (size_t)L->bd->max_leaf + 2) + DR_BVH_WIDTH;
+}
+
+/* Subtree t (built at t->at, or in its own array) moved to `at`. */
+static void move_subtree(dr_bvh_node *nodes, const subtree *t, size_t at)
+{
+    memmove(nodes + at, t->in_block ? nodes + t->at : t->nodes, t->count * sizeof *nodes);
+    place_subtree(nodes, t, at);
+}
+
+/* Threads: each subtree in its room of the block (touched once, under the
+ * block's huge-page advice, not in fresh 4 KB pages of arrays grown by
+ * doubling), then moved down after the one before: the same nodes as in
+ * turn.  Rooms moved down in order never overwrite one still to move; the
+ * subtrees that outgrew theirs push the rest up, so those are moved from
+ * the last, and the arrays of their own copied in at the end. */
 static durer_status subtrees_at_once(layout *L, int threads)
 {
     const durer_allocator *a = &L->s->alloc;
-    size_t i, total = L->node_count, stacks = 0, stack_size;
+    size_t i, total = L->node_count, rooms = L->node_count, stacks = 0, stack_size;
     dr_bvh_task *stack;
     durer_status st = DURER_OK;
-    for (i = 0; i < L->subtree_count; i++)
+    for (i = 0; i < L->subtree_count; i++) {
         stacks += stack_bound(L->subtrees[i].task.end - L->subtrees[i].task.begin);
+        rooms += room_nodes(L, &L->subtrees[i]);
+    }
     stack_size = stacks * sizeof *stack;
+    if ((st = reserve_nodes(L, rooms))) return st;
     stack = (dr_bvh_task *)dr_alloc(L->s, stack_size);
     if (!stack) return DURER_ERROR_OUT_OF_MEMORY;
-    for (stacks = 0, i = 0; i < L->subtree_count; i++) {
+    for (stacks = 0, rooms = L->node_count, i = 0; i < L->subtree_count; i++) {
         subtree *t = &L->subtrees[i];
-        t->own = 1;
+        t->own = t->in_block = 1;
         t->failed = 0;
-        t->nodes = NULL;
-        t->cap = t->count = 0;
+        t->at = rooms;
+        t->nodes = L->out->nodes + rooms;
+        t->cap = room_nodes(L, t);
+        t->count = 0;
         t->stack = stack + stacks;
         stacks += stack_bound(t->task.end - t->task.begin);
+        rooms += t->cap;
     }
     dr_parallel_for(threads, (int)L->subtree_count, run_subtree, NULL, L);
     dr_free(L->s, stack, stack_size);
@@ -327,14 +362,21 @@ static durer_status subtrees_at_once(layout *L, int threads)
         if (L->subtrees[i].failed) st = dr_error(L->s, DURER_ERROR_OUT_OF_MEMORY, "bvh: out of memory building a subtree");
     }
     if (st == DURER_OK) st = reserve_nodes(L, total);
+    if (st == DURER_OK) {
+        size_t at;
+        for (at = L->node_count, i = 0; i < L->subtree_count; at += L->subtrees[i++].count)
+            if (L->subtrees[i].in_block && at <= L->subtrees[i].at) move_subtree(L->out->nodes, &L->subtrees[i], at);
+        for (at = total, i = L->subtree_count; i-- > 0;) {
+            at -= L->subtrees[i].count;
+            if (L->subtrees[i].in_block && at > L->subtrees[i].at) move_subtree(L->out->nodes, &L->subtrees[i], at);
+        }
+        for (at = L->node_count, i = 0; i < L->subtree_count; at += L->subtrees[i++].count)
+            if (!L->subtrees[i].in_block) move_subtree(L->out->nodes, &L->subtrees[i], at);
+        L->node_count = total;
+    }
     for (i = 0; i < L->subtree_count; i++) {
         subtree *t = &L->subtrees[i];
-        if (st == DURER_OK) {
-            memcpy(L->out->nodes + L->node_count, t->nodes, t->count * sizeof *t->nodes);
-            place_subtree(L->out->nodes, t, L->node_count);
-            L->node_count += t->count;
-        }
-        if (t->nodes) a->free(a->user, t->nodes, t->cap * sizeof *t->nodes);
+        if (!t->in_block) a->free(a->user, t->nodes, t->cap * sizeof *t->nodes);
     }
     return st;
 }
