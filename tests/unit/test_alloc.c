@@ -1,9 +1,11 @@
 /* The replaceable allocator: every byte a scene takes comes back, the
  * scene's own count matches the allocator's, and an allocator that fails
  * at any point gives a clean error, never a crash or a leak. */
+#include "accel_scenes.h"
 #include "internals.h"
 #include "testutil.h"
 
+#include <pthread.h>
 #include <stdlib.h>
 
 typedef struct pool {
@@ -12,7 +14,13 @@ typedef struct pool {
     long calls;
     long fail_at; /* the call that fails (-1: never) */
     int size_mismatch;
+    pthread_mutex_t *lock; /* set when builds on threads call at once */
 } pool;
+
+static void pool_lock(pool *p, int on)
+{
+    if (p->lock) (void)(on ? pthread_mutex_lock(p->lock) : pthread_mutex_unlock(p->lock));
+}
 
 /* A header before each block records its size so that the sizes the
  * library passes back to realloc and free can be checked. */
@@ -26,36 +34,42 @@ typedef union header {
 static void *p_alloc(void *user, size_t size)
 {
     pool *p = (pool *)user;
-    header *h;
-    if (p->fail_at >= 0 && p->calls++ == p->fail_at) return NULL;
-    h = (header *)malloc(sizeof *h + size);
-    if (!h) return NULL;
-    h->size = size;
-    p->live_blocks++;
-    p->live_bytes += size;
-    return h + 1;
+    header *h = NULL;
+    pool_lock(p, 1);
+    if (!(p->fail_at >= 0 && p->calls++ == p->fail_at)) h = (header *)malloc(sizeof *h + size);
+    if (h) {
+        h->size = size;
+        p->live_blocks++;
+        p->live_bytes += size;
+    }
+    pool_lock(p, 0);
+    return h ? h + 1 : NULL;
 }
 
 static void *p_realloc(void *user, void *ptr, size_t old_size, size_t new_size)
 {
     pool *p = (pool *)user;
-    header *h = (header *)ptr - 1, *n;
+    header *h = (header *)ptr - 1, *n = NULL;
+    pool_lock(p, 1);
     if (h->size != old_size) p->size_mismatch = 1;
-    if (p->fail_at >= 0 && p->calls++ == p->fail_at) return NULL;
-    n = (header *)realloc(h, sizeof *n + new_size);
-    if (!n) return NULL;
-    n->size = new_size;
-    p->live_bytes += new_size - old_size;
-    return n + 1;
+    if (!(p->fail_at >= 0 && p->calls++ == p->fail_at)) n = (header *)realloc(h, sizeof *n + new_size);
+    if (n) {
+        n->size = new_size;
+        p->live_bytes += new_size - old_size;
+    }
+    pool_lock(p, 0);
+    return n ? n + 1 : NULL;
 }
 
 static void p_free(void *user, void *ptr, size_t size)
 {
     pool *p = (pool *)user;
     header *h = (header *)ptr - 1;
+    pool_lock(p, 1);
     if (h->size != size) p->size_mismatch = 1;
     p->live_blocks--;
     p->live_bytes -= size;
+    pool_lock(p, 0);
     free(h);
 }
 
@@ -177,6 +191,57 @@ static void test_failure_at_every_allocation(void **state)
     fail_everywhere(DURER_TRANSFORM_WORLD_SPACE);
 }
 
+/* A BVH build on 2 threads over enough boxes for subtrees built at once
+ * (some outgrowing their rooms in the node block: leaves of one box, many
+ * boxes equal), failed at every allocation in turn, the subtrees' own
+ * included: a clean error and nothing kept.  Which call a thread makes
+ * first varies, so each run is checked, not the order. */
+static void test_failure_at_every_allocation_on_threads(void **state)
+{
+    size_t n = 3 * DR_BVH_CHUNKED / 2, i;
+    durer_box *boxes = (durer_box *)malloc(n * sizeof *boxes);
+    pthread_mutex_t lock = PTHREAD_MUTEX_INITIALIZER;
+    rng r;
+    long k;
+    int succeeded = 0;
+    (void)state;
+    assert_non_null(boxes);
+    r.s = 99;
+    for (i = 0; i < n; i++) {
+        double size = rnd_in(&r, 0, 0.1);
+        durer_vec3 c = i % 5 == 0 ? tv3(1, 2, 3) : tv3(rnd_in(&r, -100, 100), rnd_in(&r, -10, 10), rnd(&r));
+        boxes[i].min = tv3(c.x - size, c.y - size, c.z - size);
+        boxes[i].max = tv3(c.x + size, c.y + size, c.z + size);
+    }
+    for (k = 0; k < 10000 && !succeeded; k++) {
+        pool p;
+        durer_allocator a;
+        durer_scene *s;
+        dr_bvh tree;
+        durer_status st;
+        memset(&p, 0, sizeof p);
+        p.fail_at = -1;
+        p.lock = &lock;
+        a = make_allocator(&p);
+        assert_int_equal(durer_scene_create_with(&a, &s), DURER_OK);
+        assert_int_equal(durer_scene_set_build_threads(s, 2), DURER_OK);
+        p.calls = 0;
+        p.fail_at = k;
+        st = dr_bvh_build(s, boxes, n, 1, &tree);
+        assert_true(st == DURER_OK || st == DURER_ERROR_OUT_OF_MEMORY);
+        if (st == DURER_OK) dr_bvh_release(s, &tree);
+        else assert_non_null(strstr(durer_scene_error(s), "memory"));
+        succeeded = st == DURER_OK && p.calls <= k;
+        durer_scene_free(s);
+        assert_int_equal(p.live_blocks, 0);
+        assert_int_equal(p.live_bytes, 0);
+        assert_false(p.size_mismatch);
+    }
+    assert_true(succeeded);
+    assert_true(k > 5);
+    free(boxes);
+}
+
 static void test_bad_allocator(void **state)
 {
     durer_allocator a;
@@ -196,7 +261,7 @@ static void test_bad_allocator(void **state)
  * allocator must not be asked at all. */
 static void test_wrapping_array_size_is_refused(void **state)
 {
-    pool p = {0, 0, 0, -1, 0};
+    pool p = {0, 0, 0, -1, 0, NULL};
     durer_allocator a = {p_alloc, p_realloc, p_free, &p};
     durer_scene *s;
     long before;
@@ -216,6 +281,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_everything_returned),
         cmocka_unit_test(test_failure_at_every_allocation),
+        cmocka_unit_test(test_failure_at_every_allocation_on_threads),
         cmocka_unit_test(test_bad_allocator),
         cmocka_unit_test(test_wrapping_array_size_is_refused),
     };
