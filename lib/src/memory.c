@@ -92,9 +92,16 @@ durer_status dr_reserve(durer_scene *s, void **array, size_t *cap, size_t need, 
 
 /* Large blocks (a BVH build's items, nodes, a mesh's arrays) ask Linux for
  * transparent huge pages where it gives them on request: first touching a
- * 1M-triangle build's memory 4 KB at a time took a third of its time on a
- * virtual machine.  Only advice: nothing changes if it is refused. */
-#define HUGE_BLOCK ((size_t)4 << 20)
+ * commit's memory 4 KB at a time took half the CPU time of a 100k-triangle
+ * commit on a virtual machine (1 MB, not 4 MB, and up: 50 ms down to 25).
+ * A new large block starts on a huge page and is rounded up to whole ones:
+ * malloc's blocks start 16 bytes into a page, so up to 2 MB at each end of
+ * one (3000 4 KB faults in a 1M commit) could not be huge.  Compiled for
+ * size, only the advice.  Nothing changes if it is refused. */
+#ifndef HUGE_BLOCK /* -D for measuring the trade-off */
+#define HUGE_BLOCK ((size_t)1 << 20)
+#endif
+#define HUGE_PAGE ((size_t)2 << 20)
 static void *advise_huge(void *p, size_t size)
 {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
@@ -114,6 +121,13 @@ static void *advise_huge(void *p, size_t size)
 static void *std_alloc(void *user, size_t size)
 {
     (void)user;
+#if defined(__linux__) && defined(MADV_HUGEPAGE) && !defined(__OPTIMIZE_SIZE__)
+    if (size >= HUGE_BLOCK && size <= (size_t)-1 - HUGE_PAGE) {
+        void *p;
+        size = (size + HUGE_PAGE - 1) / HUGE_PAGE * HUGE_PAGE;
+        return posix_memalign(&p, HUGE_PAGE, size) == 0 ? advise_huge(p, size) : NULL;
+    }
+#endif
     return advise_huge(malloc(size), size);
 }
 static void *std_realloc(void *user, void *p, size_t old_size, size_t new_size)
