@@ -10,6 +10,7 @@
 #include "shapes/shape.h"
 #include "shapes/triangle_surface.h"
 #include "threads.h"
+#include "accel/bvh/build.h" /* DR_BVH_CHUNKED: where the build goes on threads */
 #include "vec.h"
 
 #include <stdlib.h>
@@ -247,7 +248,11 @@ static durer_status mesh_commit(durer_scene *s, dr_object *o)
         dr_free(s, c.start, (m->nv + 1) * sizeof *c.start);
         return DURER_ERROR_OUT_OF_MEMORY;
     }
-    dr_parallel_for((s->build_threads ? s->build_threads : dr_online_cores()) > 1 ? 2 : 1, 2, commit_part, NULL, &c);
+    /* Beside the build only where the build itself goes on threads: below
+     * that, starting a thread costs more than the check (1k triangles: 0.36
+     * ms of CPU on two threads against 0.16 on one). */
+    dr_parallel_for(m->nt >= DR_BVH_CHUNKED && (s->build_threads ? s->build_threads : dr_online_cores()) > 1 ? 2 : 1,
+                    2, commit_part, NULL, &c);
     m->closed = c.closed;
     dr_free(s, c.other, 3 * m->nt * sizeof *c.other);
     dr_free(s, c.start, (m->nv + 1) * sizeof *c.start);
