@@ -240,8 +240,9 @@ DURER_API const char *durer_option_value_name(durer_option option, int value);
 /* Threads the commit builds BVHs with (before commit): 0 = online cores
  * (the default), 1 = the calling thread only, at most
  * DURER_MAX_BUILD_THREADS; others: INVALID_ARGUMENT.  The structures built
- * are the same, to the byte, for any count.  With 2 or more, a mesh's
- * closedness check (for CSG) runs on one thread more beside its build. */
+ * are the same, to the byte, for any count.  With 2 or more, a mesh of
+ * 65536 triangles or more has its closedness check (for CSG) run on one
+ * thread more beside its build. */
 #define DURER_MAX_BUILD_THREADS 256
 DURER_API durer_status durer_scene_set_build_threads(durer_scene *scene, int threads);
 
