@@ -11,9 +11,12 @@
  * the rays that meet it test its triangles with their own exact test,
  * keeping their own best hit (dr_best_take: the result does not depend on
  * the order leaves come in).  Subtrees are skipped once their entry lies
- * beyond every ray's best t.  Anything else (several members, instances,
- * directions of mixed signs, tmin < 0) goes ray by ray through
- * durer_cast. */
+ * beyond every ray's best t.  Rays with tmin < 0 (an orthographic
+ * camera's -inf) join a bundle of their own kind: their tests, the
+ * bundle's too, widen both ends as dr_box_hit's general case does, and
+ * widening is monotone, so the bundle's bounds still hold every ray's.
+ * Anything else (several members, instances, directions of mixed signs,
+ * tmin < 0 beside tmin >= 0) goes ray by ray through durer_cast. */
 #include "cast.h"
 #include "accel/bvh/mesh.h"
 #include "world.h"
@@ -23,6 +26,7 @@
 typedef struct bundle {
     const dr_mesh_bvh *a;
     int n, avx2;
+    int general; /* the rays' tmin < 0 (dr_box_ray's general): all alike */
     uint64_t all; /* the mask of rays 0 .. n: lanes past n never meet anything */
     size_t rn[3], rf[3];
     /* every ray's box test values (dr_box_ray), one array per value */
@@ -52,8 +56,8 @@ static const dr_object *lone_mesh(const durer_scene *s)
     return o->type == DURER_OBJECT_MESH && o->u.mesh.accel_kind == DURER_ACCEL_BVH ? o : NULL;
 }
 
-/* Ray i's values; 0 if it cannot join (scaled direction, tmin < 0, an
- * origin past FLT_MAX, or signs unlike ray 0's). */
+/* Ray i's values; 0 if it cannot join (scaled direction, an origin past
+ * FLT_MAX, or signs or a tmin < 0 unlike ray 0's). */
 static int join(bundle *b, int i, const dr_ray *r, double tmin)
 {
     dr_box_ray *br = &b->ray;
@@ -64,7 +68,8 @@ static int join(bundle *b, int i, const dr_ray *r, double tmin)
         b->origin = r->o;
     }
     dr_box_ray_direction(br, r, tmin);
-    if (br->tscale != 1 || br->general || br->unbounded) return 0;
+    if (br->tscale != 1 || br->unbounded || (i > 0 && br->general != b->general)) return 0;
+    b->general = br->general;
     for (k = 0; k < 3; k++) {
         if (i > 0 && (br->rn[k] != b->rn[k])) return 0;
         b->rn[k] = br->rn[k];
@@ -82,8 +87,8 @@ static int join(bundle *b, int i, const dr_ray *r, double tmin)
 /* join for rays i .. i + 3 at once, when they share ray 0's origin (bits
  * alike; join has taken ray 0): dr_box_ray_direction's and
  * dr_float_below's IEEE operations on 1/d and tmin, per lane, so the same
- * values; 0 if some ray cannot join (a scaled direction, tmin < 0, signs
- * unlike ray 0's), as join. */
+ * values; 0 if some ray cannot join (a scaled direction, signs or a
+ * tmin < 0 unlike ray 0's), as join. */
 DR_AVX2 static int join4_avx2(bundle *b, int i, const dr_ray *const *r, const double *tmin)
 {
     const __m256d narrow = _mm256_set1_pd(1 - 0x1p-21), wide = _mm256_set1_pd(1 + 0x1p-21);
@@ -105,10 +110,10 @@ DR_AVX2 static int join4_avx2(bundle *b, int i, const dr_ray *const *r, const do
         _mm_storeu_ps(b->on[k] + i, _mm_set1_ps(b->on[k][0]));
         _mm_storeu_ps(b->of[k] + i, _mm_set1_ps(b->of[k][0]));
     }
-    /* no scaling (|d| within 2^+-64) and tmin >= 0, else join refuses */
+    /* no scaling (|d| within 2^+-64) and tmin < 0 (general) as ray 0's, else join refuses */
     if (_mm256_movemask_pd(_mm256_or_pd(_mm256_cmp_pd(m, _mm256_set1_pd(0x1p-64), _CMP_LT_OQ),
-                                        _mm256_cmp_pd(m, _mm256_set1_pd(0x1p64), _CMP_GT_OQ))) |
-        _mm256_movemask_pd(_mm256_cmp_pd(t, _mm256_setzero_pd(), _CMP_NGE_UQ)))
+                                        _mm256_cmp_pd(m, _mm256_set1_pd(0x1p64), _CMP_GT_OQ))) ||
+        _mm256_movemask_pd(_mm256_cmp_pd(t, _mm256_setzero_pd(), _CMP_NGE_UQ)) != (b->general ? 15 : 0))
         return 0;
     y = _mm256_sub_pd(t, _mm256_add_pd(_mm256_mul_pd(_mm256_andnot_pd(sign, t), _mm256_set1_pd(0x1p-23)),
                                        _mm256_set1_pd(0x1p-130)));
@@ -174,15 +179,29 @@ static void bound_tmax(bundle *b)
 
 /* The bundle against a node's children: the mask of children some ray may
  * meet, and the bundle's entry t of each (a NaN product is no constraint,
- * as in dr_box_hit).  The SSE and the plain loops do the same operations. */
+ * as in dr_box_hit).  Rays with tmin < 0 (b->general) widen both ends of
+ * their slabs before the t range, as dr_box_hit does; the bundle widens its
+ * bounds of them alike, which keeps them bounds (the widening is monotone).
+ * The SSE and the plain loops do the same operations. */
 #ifdef DR_BVH_SSE
+/* dr_box_hit's widening (box_ray.h) on four lanes, then the t range. */
+static inline void widen4(__m128 *tn, __m128 *tf, __m128 tmin, __m128 tmax)
+{
+    const __m128 w = _mm_set1_ps(DR_BOX_WIDEN), one = _mm_set1_ps(1), tiny = _mm_set1_ps(0x1p-126f);
+    const __m128 sign = _mm_set1_ps(-0.0f), zero = _mm_setzero_ps();
+    __m128 fn = _mm_sub_ps(one, _mm_or_ps(w, _mm_andnot_ps(_mm_cmpgt_ps(*tn, zero), sign)));
+    __m128 ff = _mm_add_ps(one, _mm_or_ps(w, _mm_andnot_ps(_mm_cmpgt_ps(*tf, zero), sign)));
+    *tn = _mm_max_ps(_mm_sub_ps(_mm_mul_ps(*tn, fn), tiny), tmin);
+    *tf = _mm_min_ps(_mm_add_ps(_mm_mul_ps(*tf, ff), tiny), tmax);
+}
+
 static unsigned bundle_hit(const bundle *b, const dr_bvh_node *n, float *tnear)
 {
     const __m128 zero = _mm_setzero_ps();
     unsigned mask = 0;
     int c, k;
     for (c = 0; c < DR_BVH_WIDTH; c += 4) {
-        __m128 tn = _mm_set1_ps(b->btmin), tf = _mm_set1_ps(b->btmax);
+        __m128 tn = _mm_set1_ps(b->general ? -INFINITY : b->btmin), tf = _mm_set1_ps(b->general ? INFINITY : b->btmax);
         for (k = 0; k < 3; k++) {
             __m128 x = _mm_sub_ps(_mm_load_ps(DR_ROW(n->b, b->rn[k]) + c), _mm_set1_ps(b->bon[k]));
             __m128 y = _mm_sub_ps(_mm_load_ps(DR_ROW(n->b, b->rf[k]) + c), _mm_set1_ps(b->bof[k]));
@@ -194,6 +213,7 @@ static unsigned bundle_hit(const bundle *b, const dr_bvh_node *n, float *tnear)
             tn = _mm_max_ps(_mm_mul_ps(x, ix), tn);
             tf = _mm_min_ps(_mm_mul_ps(y, iy), tf);
         }
+        if (b->general) widen4(&tn, &tf, _mm_set1_ps(b->btmin), _mm_set1_ps(b->btmax));
         _mm_storeu_ps(tnear + c, tn);
         mask |= (unsigned)_mm_movemask_ps(_mm_cmple_ps(tn, tf)) << c;
     }
@@ -212,19 +232,32 @@ static uint64_t rays_meeting(const bundle *b, const dr_bvh_node *n, uint32_t slo
         far[k] = _mm_set1_ps(DR_ROW(n->b, b->rf[k])[slot]);
     }
     for (i = 0; i < b->n; i += 4) {
-        __m128 tn = _mm_loadu_ps(b->tmin + i), tf = _mm_loadu_ps(b->tmax + i);
+        __m128 tmin = _mm_loadu_ps(b->tmin + i), tmax = _mm_loadu_ps(b->tmax + i);
+        __m128 tn = b->general ? _mm_set1_ps(-INFINITY) : tmin, tf = b->general ? _mm_set1_ps(INFINITY) : tmax;
         for (k = 0; k < 3; k++) {
             tn =
                 _mm_max_ps(_mm_mul_ps(_mm_sub_ps(near[k], _mm_loadu_ps(b->on[k] + i)), _mm_loadu_ps(b->in[k] + i)), tn);
             tf = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(far[k], _mm_loadu_ps(b->of[k] + i)), _mm_loadu_ps(b->ifar[k] + i)),
                             tf);
         }
+        if (b->general) widen4(&tn, &tf, tmin, tmax);
         mask |= (uint64_t)_mm_movemask_ps(_mm_cmple_ps(tn, tf)) << i;
     }
     return mask & b->all;
 }
 
 #ifdef DR_BVH_AVX2
+/* widen4 on eight lanes (dr_box_hit8's operations). */
+DR_AVX2 static inline void widen8(__m256 *tn, __m256 *tf, __m256 tmin, __m256 tmax)
+{
+    const __m256 w = _mm256_set1_ps(DR_BOX_WIDEN), one = _mm256_set1_ps(1), tiny = _mm256_set1_ps(0x1p-126f);
+    const __m256 sign = _mm256_set1_ps(-0.0f), zero = _mm256_setzero_ps();
+    __m256 fn = _mm256_sub_ps(one, _mm256_or_ps(w, _mm256_andnot_ps(_mm256_cmp_ps(*tn, zero, _CMP_GT_OQ), sign)));
+    __m256 ff = _mm256_add_ps(one, _mm256_or_ps(w, _mm256_andnot_ps(_mm256_cmp_ps(*tf, zero, _CMP_GT_OQ), sign)));
+    *tn = _mm256_max_ps(_mm256_sub_ps(_mm256_mul_ps(*tn, fn), tiny), tmin);
+    *tf = _mm256_min_ps(_mm256_add_ps(_mm256_mul_ps(*tf, ff), tiny), tmax);
+}
+
 /* The same, eight rays at a time. */
 DR_AVX2 static uint64_t rays_meeting_avx2(const bundle *b, const dr_bvh_node *n, uint32_t slot)
 {
@@ -236,7 +269,8 @@ DR_AVX2 static uint64_t rays_meeting_avx2(const bundle *b, const dr_bvh_node *n,
         far[k] = _mm256_set1_ps(DR_ROW(n->b, b->rf[k])[slot]);
     }
     for (i = 0; i < b->n; i += 8) {
-        __m256 tn = _mm256_loadu_ps(b->tmin + i), tf = _mm256_loadu_ps(b->tmax + i);
+        __m256 tmin = _mm256_loadu_ps(b->tmin + i), tmax = _mm256_loadu_ps(b->tmax + i);
+        __m256 tn = b->general ? _mm256_set1_ps(-INFINITY) : tmin, tf = b->general ? _mm256_set1_ps(INFINITY) : tmax;
         for (k = 0; k < 3; k++) {
             tn = _mm256_max_ps(
                 _mm256_mul_ps(_mm256_sub_ps(near[k], _mm256_loadu_ps(b->on[k] + i)), _mm256_loadu_ps(b->in[k] + i)), tn);
@@ -244,24 +278,33 @@ DR_AVX2 static uint64_t rays_meeting_avx2(const bundle *b, const dr_bvh_node *n,
                 _mm256_mul_ps(_mm256_sub_ps(far[k], _mm256_loadu_ps(b->of[k] + i)), _mm256_loadu_ps(b->ifar[k] + i)),
                 tf);
         }
+        if (b->general) widen8(&tn, &tf, tmin, tmax);
         mask |= (uint64_t)_mm256_movemask_ps(_mm256_cmp_ps(tn, tf, _CMP_LE_OQ)) << i;
     }
     return mask & b->all;
 }
 #endif
 #else
+/* dr_box_hit's widening (box_ray.h), then the t range. */
+static void widen(float *tn, float *tf, float tmin, float tmax)
+{
+    *tn = fmax2(dr_widen_down(*tn), tmin);
+    *tf = fmin2(dr_widen_up(*tf), tmax);
+}
+
 static unsigned bundle_hit(const bundle *b, const dr_bvh_node *n, float *tnear)
 {
     unsigned mask = 0;
     int c, k;
     for (c = 0; c < DR_BVH_WIDTH; c++) {
-        float tn = b->btmin, tf = b->btmax;
+        float tn = b->general ? -INFINITY : b->btmin, tf = b->general ? INFINITY : b->btmax;
         for (k = 0; k < 3; k++) {
             float x = DR_ROW(n->b, b->rn[k])[c] - b->bon[k], y = DR_ROW(n->b, b->rf[k])[c] - b->bof[k];
             float a = x * (x >= 0 ? b->in_lo[k] : b->in_hi[k]), f = y * (y >= 0 ? b->if_hi[k] : b->if_lo[k]);
             tn = a > tn ? a : tn;
             tf = f < tf ? f : tf;
         }
+        if (b->general) widen(&tn, &tf, b->btmin, b->btmax);
         tnear[c] = tn;
         mask |= (unsigned)(tn <= tf) << c;
     }
@@ -278,12 +321,13 @@ static uint64_t rays_meeting(const bundle *b, const dr_bvh_node *n, uint32_t slo
         far[k] = DR_ROW(n->b, b->rf[k])[slot];
     }
     for (i = 0; i < b->n; i++) {
-        float tn = b->tmin[i], tf = b->tmax[i];
+        float tn = b->general ? -INFINITY : b->tmin[i], tf = b->general ? INFINITY : b->tmax[i];
         for (k = 0; k < 3; k++) {
             float a = (near[k] - b->on[k][i]) * b->in[k][i], f = (far[k] - b->of[k][i]) * b->ifar[k][i];
             tn = a > tn ? a : tn;
             tf = f < tf ? f : tf;
         }
+        if (b->general) widen(&tn, &tf, b->tmin[i], b->tmax[i]);
         mask |= (uint64_t)(tn <= tf) << i;
     }
     return mask & b->all;
@@ -384,10 +428,11 @@ static int walk_mesh(const durer_scene *s, const dr_object *o, int n, const dr_r
     return 1;
 }
 
-/* dr_object_intersect's steps after its kernel: the hit's ids. */
-static int mesh_object_hit(const durer_scene *s, const dr_object *o, const dr_best *best, dr_hit *h)
+/* dr_object_intersect's steps after its kernel: the hit's ids.  The normal
+ * is the leaves' own where the watertight test left it (`known`). */
+static int mesh_object_hit(const durer_scene *s, const dr_object *o, const dr_best *best, int known, dr_hit *h)
 {
-    if (!mesh_hit(&o->u.mesh, best, h)) return 0;
+    if (!mesh_hit_normal(&o->u.mesh, best, known, h)) return 0;
     dr_object_hit_ids(s, (uint32_t)(o - s->objects), h);
     return 1;
 }
@@ -414,7 +459,7 @@ static int cast_mesh(const durer_scene *s, const dr_object *o, const durer_ray *
     for (i = 0; i < n; i++) {
         dr_hit hit;
         results[i] = DURER_MISS;
-        if (!mesh_object_hit(s, o, &b.best[i], &hit)) continue;
+        if (!mesh_object_hit(s, o, &b.best[i], b.q[i].watertight, &hit)) continue;
         dr_hit_publish(s, &r[i], &rays[i], &hit, with_error, &hits[i]);
         results[i] = DURER_HIT;
     }
@@ -441,7 +486,7 @@ int dr_mesh_bundle(const durer_scene *s, uint32_t id, uint64_t rays, const dr_ra
     if (n < 2 || !walk_mesh(s, o, n, rp, lmin, lmax, &b)) return 0;
     for (k = 0; k < n; k++) {
         dr_hit tmp = h[idx[k]];
-        if (!mesh_object_hit(s, o, &b.best[k], &tmp)) continue;
+        if (!mesh_object_hit(s, o, &b.best[k], b.q[k].watertight, &tmp)) continue;
         h[idx[k]] = tmp;
         tmax[idx[k]] = tmp.t;
         found[idx[k]] = 1;
