@@ -5,7 +5,7 @@
  * whose directions share their signs, bundles straddling a sign change
  * (which fall back), axis-aligned views (zero direction components), an
  * orthographic camera (origins differ), clipped t ranges and tmin < 0
- * (which falls back), and image sizes that leave partial blocks. */
+ * (bundles of their own), and image sizes that leave partial blocks. */
 #include "accel_scenes.h"
 #include "internals.h"
 
@@ -518,6 +518,151 @@ static void test_plane_bundle_matches_kernel(void **state)
     assert_true(taken > 30 && near > 0); /* and hits refused just beyond tmin */
 }
 
+/* A closed cube [-1, 1]^3 of 12 triangles (two a face, split along a
+ * diagonal), as the course's instanced cubes. */
+static uint32_t add_cube(durer_scene *s, uint32_t group)
+{
+    static const uint32_t tri[36] = {0, 1, 3, 0, 3, 2, 4, 6, 7, 4, 7, 5, 0, 4, 5, 0, 5, 1,
+                                     2, 3, 7, 2, 7, 6, 0, 2, 6, 0, 6, 4, 1, 5, 7, 1, 7, 3};
+    durer_vec3 v[8];
+    uint32_t id, k;
+    for (k = 0; k < 8; k++) v[k] = tv3(k & 4 ? 1 : -1, k & 2 ? 1 : -1, k & 1 ? 1 : -1);
+    assert_int_equal(durer_scene_add_mesh(s, group, v, 8, tri, 12, DURER_DEFAULT_MATERIAL, &id), DURER_OK);
+    return id;
+}
+
+/* Rays r[0..n) (each its own tmin, tmax inf) through dr_mesh_bundle on the
+ * scene's mesh `mesh`: it must take them as one bundle (`bundled`) or leave
+ * them, and every ray's hit must be durer_cast's on the same ray. */
+static void mesh_bundle_matches_cast(durer_scene *s, uint32_t mesh, const durer_ray *rays, int n, int bundled)
+{
+    dr_ray r[DR_BUNDLE_MAX];
+    dr_hit h[DR_BUNDLE_MAX];
+    double tmin[DR_BUNDLE_MAX], tmax[DR_BUNDLE_MAX];
+    int found[DR_BUNDLE_MAX], i, took;
+    memset(h, 0, sizeof h);
+    for (i = 0; i < n; i++) {
+        dr_ray_setup(&r[i], rays[i].origin, rays[i].direction);
+        tmin[i] = rays[i].tmin;
+        tmax[i] = INFINITY;
+        found[i] = 0;
+    }
+    took = dr_mesh_bundle(s, mesh, n < 64 ? ((uint64_t)1 << n) - 1 : ~(uint64_t)0, r, tmin, tmax, h, found);
+    if (bundled) assert_int_equal(took, 1);
+    if (!took) return;
+    for (i = 0; i < n; i++) {
+        durer_ray q = rays[i];
+        durer_hit hit;
+        int got;
+        q.tmax = INFINITY;
+        got = durer_cast(s, &q, &hit) == DURER_HIT;
+        if (got != found[i] || (got && (h[i].t != hit.t || h[i].prim != hit.primitive_index)))
+            fail_msg("ray %d (tmin %g): bundle %d t %.17g, cast %d t %.17g", i, q.tmin, found[i], h[i].t, got, hit.t);
+    }
+}
+
+/* Rays with tmin < 0 (an orthographic camera's -inf) walk a mesh's BVH as
+ * one bundle, each with dr_box_hit's widened test: a flat field (flat leaf
+ * boxes, every hit on their planes) seen from above, from below (the field
+ * behind the origins: every hit at t < 0) and through its own plane; a cube
+ * seen from inside and from behind, along an axis with pixels on its edges
+ * and face diagonals, and tilted; per-ray tmin < 0 cutting the cube, rays
+ * of one origin (joined four at a time under AVX2), and a bundle that mixes
+ * tmin 0 and -inf. */
+static void test_orthographic_mesh_bundles_match(void **state)
+{
+    durer_scene *s = field_scene(24, 0), *cube = durer_scene_create();
+    durer_camera c = look(DURER_CAMERA_ORTHOGRAPHIC, tv3(0.5, 0.5, 2), tv3(0.2, 0.1, -1), tv3(0, 1, 0));
+    durer_ray rays[DR_BUNDLE_MAX];
+    uint32_t mesh;
+    int i;
+    (void)state;
+    c.size = 1.1;
+    assert_true(render_matches_cast(s, &c, 48, 48, NAN, INFINITY) > 1000);
+    c.position = tv3(0.5, 0.5, -2); /* the field behind every origin */
+    assert_true(render_matches_cast(s, &c, 48, 48, -INFINITY, INFINITY) > 1000);
+    c.position = tv3(0.5, 0.5, 0);
+    assert_true(render_matches_cast(s, &c, 48, 48, -INFINITY, INFINITY) > 1800);
+    for (i = 0; i < 16; i++) { /* ray by ray, tmin < 0 unlike ray by ray */
+        assert_int_equal(durer_camera_ray(&c, 48, 48, 20 + i % 4 + 0.5, 20 + i / 4 + 0.5, &rays[i]), DURER_OK);
+        rays[i].origin.z = -1 - 0.1 * i;
+        rays[i].tmin = -INFINITY;
+    }
+    mesh_bundle_matches_cast(s, 0, rays, 16, 1);
+    durer_scene_free(s);
+    s = field_scene(24, 0.3);
+    c.position = tv3(0.5, 0.5, 0.02); /* origins in the noisy field */
+    assert_true(render_matches_cast(s, &c, 48, 48, NAN, INFINITY) > 1800);
+    assert_true(render_matches_cast(s, &c, 48, 48, -0.05, INFINITY) > 1400);
+    durer_scene_free(s);
+
+    mesh = add_cube(cube, DURER_ROOT_GROUP);
+    assert_int_equal(durer_scene_commit(cube), DURER_OK);
+    assert_int_equal(durer_scene_object_accel(cube, mesh), DURER_ACCEL_BVH);
+    /* 33 pixels over 4.125: centres at x, y = 0, +-1 (edges), and x = y (diagonals) */
+    c = look(DURER_CAMERA_ORTHOGRAPHIC, tv3(0, 0, 0), tv3(0, 0, -1), tv3(0, 1, 0));
+    c.size = 4.125;
+    assert_true(render_matches_cast(cube, &c, 33, 33, NAN, INFINITY) > 280);
+    c.position = tv3(0, 0, -3); /* the cube behind the origins */
+    assert_true(render_matches_cast(cube, &c, 33, 33, NAN, INFINITY) > 280);
+    c = look(DURER_CAMERA_ORTHOGRAPHIC, tv3(0.1, 0.2, 0.3), tv3(0.3, -0.4, -1), tv3(0, 1, 0));
+    c.size = 4;
+    assert_true(render_matches_cast(cube, &c, 40, 40, NAN, INFINITY) > 600);
+    assert_true(render_matches_cast(cube, &c, 40, 40, -0.5, INFINITY) > 600);
+    for (i = 0; i < 16; i++) { /* tmin < 0 of every ray its own: some cut off the near face */
+        rays[i].origin = tv3(-0.6 + 0.08 * i, 0.3, 0.2);
+        rays[i].direction = tv3(0.1, 0.05, -1);
+        rays[i].tmin = -0.4 - 0.1 * i;
+    }
+    mesh_bundle_matches_cast(cube, mesh, rays, 16, 1);
+    for (i = 0; i < 16; i++) { /* one origin, on an edge: the AVX2 join */
+        rays[i].origin = tv3(1, 1, 0.25);
+        rays[i].direction = tv3(0.1 + 0.05 * i, 0.2, -1);
+        rays[i].tmin = i == 7 ? -1.5 : -INFINITY;
+    }
+    mesh_bundle_matches_cast(cube, mesh, rays, 16, 1);
+    for (i = 0; i < 16; i++) rays[i].tmin = i % 5 ? -INFINITY : 0; /* mixed: joined or left, never wrong */
+    mesh_bundle_matches_cast(cube, mesh, rays, 16, 0);
+    rays[0].tmin = -INFINITY;
+    mesh_bundle_matches_cast(cube, mesh, rays, 16, 0);
+    durer_scene_free(cube);
+}
+
+/* The course's marble and wood cubes (scene6_15, 6_16): instances of a
+ * 12-triangle cube under a root with no structure, seen by an orthographic
+ * camera, whose bundles reach each cube's BVH through dr_mesh_bundle. */
+static void test_orthographic_instanced_cubes_match(void **state)
+{
+    durer_scene *s = durer_scene_create();
+    durer_camera c;
+    uint32_t g, mesh;
+    int k;
+    (void)state;
+    assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
+    mesh = add_cube(s, g);
+    for (k = 0; k < 4; k++) {
+        double m[16], a = 0.4 + 0.7 * k;
+        tidentity(m);
+        m[0] = 0.6 * cos(a);
+        m[2] = 0.6 * sin(a);
+        m[5] = 0.6;
+        m[8] = -0.6 * sin(a);
+        m[10] = 0.6 * cos(a);
+        m[3] = k & 1 ? 0.8 : -0.8;
+        m[7] = k & 2 ? 0.8 : -0.8;
+        assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, NULL), DURER_OK);
+    }
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    assert_int_equal(durer_scene_object_accel(s, mesh), DURER_ACCEL_BVH);
+    c = look(DURER_CAMERA_ORTHOGRAPHIC, tv3(0, 0, 10), tv3(0, 0, -1), tv3(0, 1, 0));
+    c.size = 3.3;
+    assert_true(render_matches_cast(s, &c, 56, 56, NAN, INFINITY) > 1000);
+    c = look(DURER_CAMERA_ORTHOGRAPHIC, tv3(0, 0, 0), tv3(0.3, 0.2, -1), tv3(0, 1, 0));
+    c.size = 3.3; /* origins inside the cubes */
+    assert_true(render_matches_cast(s, &c, 56, 56, NAN, INFINITY) > 1000);
+    durer_scene_free(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -533,6 +678,8 @@ int main(void)
         cmocka_unit_test(test_deep_instances_match),
         cmocka_unit_test(test_sphere_bundle_matches_kernel),
         cmocka_unit_test(test_plane_bundle_matches_kernel),
+        cmocka_unit_test(test_orthographic_mesh_bundles_match),
+        cmocka_unit_test(test_orthographic_instanced_cubes_match),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -37,6 +37,9 @@ typedef struct bundle {
     dr_best best[N];
     dr_box_ray ray;    /* the last ray's set-up */
     durer_vec3 origin; /* and the origin it was rounded from */
+    durer_vec3 dir;    /* the direction and tmin of ray `dir_at`, the last one set up in full */
+    double dir_tmin;
+    int dir_at;
     double magnitude;  /* the mesh's (slab.h) */
 } bundle;
 
@@ -67,6 +70,22 @@ static int join(bundle *b, int i, const dr_ray *r, double tmin)
         dr_box_ray_origin(br, r, b->magnitude);
         b->origin = r->o;
     }
+    if (i > 0 && tmin == b->dir_tmin && dr_same_bits3(r->d, b->dir)) {
+        /* an orthographic camera's rays share their direction and tmin:
+         * ray dir_at's 1/d and tmin, the origin taken as dr_box_ray_axis does */
+        for (k = 0; k < 3; k++) {
+            int neg = b->rn[k] >= 3 * DR_BVH_WIDTH * sizeof(float);
+            b->on[k][i] = neg ? br->olo[k] : br->ohi[k];
+            b->of[k][i] = neg ? br->ohi[k] : br->olo[k];
+            b->in[k][i] = b->in[k][b->dir_at];
+            b->ifar[k][i] = b->ifar[k][b->dir_at];
+        }
+        b->tmin[i] = b->tmin[b->dir_at];
+        return !br->unbounded;
+    }
+    b->dir = r->d;
+    b->dir_tmin = tmin;
+    b->dir_at = i;
     dr_box_ray_direction(br, r, tmin);
     if (br->tscale != 1 || br->unbounded || (i > 0 && br->general != b->general)) return 0;
     b->general = br->general;
@@ -450,7 +469,7 @@ static int cast_mesh(const durer_scene *s, const dr_object *o, const durer_ray *
     if (n < 1 || n > N) return 0;
     for (i = 0; i < n; i++) {
         if (dr_ray_problem(s, &rays[i]) != DURER_OK) return 0;
-        dr_ray_setup(&r[i], rays[i].origin, rays[i].direction);
+        dr_ray_setup_after(&r[i], rays[i].origin, rays[i].direction, i ? &r[i - 1] : NULL);
         rp[i] = &r[i];
         tmin[i] = rays[i].tmin;
         tmax[i] = dr_next_up(rays[i].tmax); /* as durer_cast: the API's tmax is inclusive */
