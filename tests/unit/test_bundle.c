@@ -589,6 +589,18 @@ static void test_orthographic_mesh_bundles_match(void **state)
         rays[i].tmin = -INFINITY;
     }
     mesh_bundle_matches_cast(s, 0, rays, 16, 1);
+    rays[15].tmin = 0; /* mixed: joined or left, never wrong */
+    mesh_bundle_matches_cast(s, 0, rays, 16, 0);
+    for (i = 0; i < 16; i++) { /* the same from one origin (the AVX2 join) */
+        rays[i].origin = tv3(0.4, 0.45, -1);
+        rays[i].direction = tv3(0.02 * i, 0.01 * (i % 4), -1);
+        rays[i].tmin = i ? -INFINITY : 0;
+    }
+    mesh_bundle_matches_cast(s, 0, rays, 13, 0); /* rays 1 .. 12 four at a time */
+    mesh_bundle_matches_cast(s, 0, rays, 16, 0);
+    for (i = 0; i < 16; i++) rays[i].tmin = -INFINITY;
+    rays[13].direction = rays[0].direction; /* past the four-at-a-time join: ray 0's set-up, not ray 12's */
+    mesh_bundle_matches_cast(s, 0, rays, 16, 1);
     durer_scene_free(s);
     s = field_scene(24, 0.3);
     c.position = tv3(0.5, 0.5, 0.02); /* origins in the noisy field */
