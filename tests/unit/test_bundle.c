@@ -601,6 +601,11 @@ static void test_orthographic_mesh_bundles_match(void **state)
     for (i = 0; i < 16; i++) rays[i].tmin = -INFINITY;
     rays[13].direction = rays[0].direction; /* past the four-at-a-time join: ray 0's set-up, not ray 12's */
     mesh_bundle_matches_cast(s, 0, rays, 16, 1);
+    for (i = 0; i < 16; i++) { /* by turns a ray of the last direction, then one of the last origin */
+        rays[i].origin = tv3(0.1 + 0.05 * ((i + 1) / 2), 0.3 + 0.02 * ((i + 1) / 2), -1);
+        rays[i].direction = tv3(0.02 * (i / 2), 0.03 * (i / 2), -1);
+    }
+    mesh_bundle_matches_cast(s, 0, rays, 16, 1);
     durer_scene_free(s);
     s = field_scene(24, 0.3);
     c.position = tv3(0.5, 0.5, 0.02); /* origins in the noisy field */

@@ -59,18 +59,48 @@ static const dr_object *lone_mesh(const durer_scene *s)
     return o->type == DURER_OBJECT_MESH && o->u.mesh.accel_kind == DURER_ACCEL_BVH ? o : NULL;
 }
 
+#ifdef DR_BVH_AVX2
+/* join's shared-direction case with the origin rounded in lanes
+ * (dr_box_origin_avx2: dr_box_ray_origin's operations, so its values). */
+DR_AVX2 static int join_origin_avx2(bundle *b, int i, const dr_ray *r)
+{
+    dr_box_ray *br = &b->ray;
+    __m256 lo, hi;
+    float l[8], h[8];
+    int k;
+    br->unbounded = dr_box_origin_avx2(r, b->magnitude, &lo, &hi);
+    _mm256_storeu_ps(l, lo);
+    _mm256_storeu_ps(h, hi);
+    b->origin = r->o;
+    for (k = 0; k < 3; k++) {
+        int neg = b->rn[k] >= 3 * DR_BVH_WIDTH * sizeof(float);
+        br->olo[k] = l[k];
+        br->ohi[k] = h[k];
+        b->on[k][i] = neg ? l[k] : h[k];
+        b->of[k][i] = neg ? h[k] : l[k];
+        b->in[k][i] = b->in[k][b->dir_at];
+        b->ifar[k][i] = b->ifar[k][b->dir_at];
+    }
+    b->tmin[i] = b->tmin[b->dir_at];
+    return !br->unbounded;
+}
+#endif
+
 /* Ray i's values; 0 if it cannot join (scaled direction, an origin past
  * FLT_MAX, or signs or a tmin < 0 unlike ray 0's). */
 static int join(bundle *b, int i, const dr_ray *r, double tmin)
 {
     dr_box_ray *br = &b->ray;
-    int k;
+    int k, shared = i > 0 && tmin == b->dir_tmin && dr_same_bits3(r->d, b->dir);
+#ifdef DR_BVH_AVX2
+    if (shared && b->avx2) return join_origin_avx2(b, i, r);
+#endif
     /* a camera's rays share their origin: round it only when it changes */
     if (i == 0 || r->o.x != b->origin.x || r->o.y != b->origin.y || r->o.z != b->origin.z) {
         dr_box_ray_origin(br, r, b->magnitude);
         b->origin = r->o;
     }
-    if (i > 0 && tmin == b->dir_tmin && dr_same_bits3(r->d, b->dir)) {
+    if (shared) {
         /* an orthographic camera's rays share their direction and tmin:
          * ray dir_at's 1/d and tmin, the origin taken as dr_box_ray_axis does */
         for (k = 0; k < 3; k++) {

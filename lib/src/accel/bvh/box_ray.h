@@ -289,6 +289,23 @@ DR_AVX2 static inline __m128 dr_float_below_avx2(__m256d x)
  * undefined, even for valgrind). */
 DR_AVX2 static inline __m256 dr_widen_avx2(__m128 x) { return _mm256_insertf128_ps(_mm256_setzero_ps(), x, 0); }
 
+/* dr_box_ray_origin in lanes, x y z in the low three: the origin rounded
+ * down (*lo) and up (*hi), the same operations; whether it is unbounded. */
+DR_AVX2 static inline int dr_box_origin_avx2(const dr_ray *r, double magnitude, __m256 *lo, __m256 *hi)
+{
+    const __m256d sign = _mm256_set1_pd(-0.0);
+    double ax = fabs(r->o.x), ay = fabs(r->o.y), az = fabs(r->o.z), om = ax > ay ? ax : ay, slack;
+    __m256d o = _mm256_set_pd(0, r->o.z, r->o.y, r->o.x);
+    om = om > az ? om : az;
+    slack = DR_SLAB_SLACK * (om + magnitude);
+    *lo = dr_widen_avx2(dr_float_below_avx2(_mm256_sub_pd(o, _mm256_set1_pd(slack))));
+    *hi = dr_widen_avx2(dr_float_below_avx2(_mm256_xor_pd(_mm256_add_pd(o, _mm256_set1_pd(slack)), sign)));
+    *hi = _mm256_xor_ps(*hi, _mm256_set1_ps(-0.0f)); /* dr_float_above */
+    return (_mm256_movemask_ps(_mm256_and_ps(_mm256_cmp_ps(*hi, _mm256_set1_ps(INFINITY), _CMP_LT_OQ),
+                                             _mm256_cmp_ps(*lo, _mm256_set1_ps(-INFINITY), _CMP_GT_OQ))) &
+            7) != 7;
+}
+
 /* dr_box_ray_setup and dr_box_ray_lanes_avx2 at once, for what the AVX2
  * walk reads (v8, rn, rf, tmin, tscale, general, unbounded; not the scalar
  * olo .. ifar): the three axes side by side in double lanes, the same
@@ -298,8 +315,8 @@ DR_AVX2 static inline void dr_box_ray_setup_avx2(dr_box_ray *br, const dr_ray *r
 {
     const __m256d sign = _mm256_set1_pd(-0.0), fmax = _mm256_set1_pd(FLT_MAX);
     const size_t row = DR_BVH_WIDTH * sizeof(float);
-    double ax = fabs(r->d.x), ay = fabs(r->d.y), az = fabs(r->d.z), m = ax > ay ? ax : ay, om, slack;
-    __m256d o, q, qn, big;
+    double ax = fabs(r->d.x), ay = fabs(r->d.y), az = fabs(r->d.z), m = ax > ay ? ax : ay;
+    __m256d q, qn, big;
     __m256 lo, hi, qs, v;
     int neg;
     m = m > az ? m : az;
@@ -308,17 +325,7 @@ DR_AVX2 static inline void dr_box_ray_setup_avx2(dr_box_ray *br, const dr_ray *r
         dr_box_ray_lanes_avx2(br);
         return;
     }
-    ax = fabs(r->o.x), ay = fabs(r->o.y), az = fabs(r->o.z); /* dr_box_ray_origin's slack */
-    om = ax > ay ? ax : ay;
-    om = om > az ? om : az;
-    slack = DR_SLAB_SLACK * (om + magnitude);
-    o = _mm256_set_pd(0, r->o.z, r->o.y, r->o.x);
-    lo = dr_widen_avx2(dr_float_below_avx2(_mm256_sub_pd(o, _mm256_set1_pd(slack))));
-    hi = dr_widen_avx2(dr_float_below_avx2(_mm256_xor_pd(_mm256_add_pd(o, _mm256_set1_pd(slack)), sign)));
-    hi = _mm256_xor_ps(hi, _mm256_set1_ps(-0.0f)); /* dr_float_above */
-    br->unbounded = (_mm256_movemask_ps(_mm256_and_ps(_mm256_cmp_ps(hi, _mm256_set1_ps(INFINITY), _CMP_LT_OQ),
-                                                      _mm256_cmp_ps(lo, _mm256_set1_ps(-INFINITY), _CMP_GT_OQ))) &
-                     7) != 7;
+    br->unbounded = dr_box_origin_avx2(r, magnitude, &lo, &hi);
     /* dr_box_ray_axis on each axis: the planes' rows and origins by the sign of 1/d */
     q = _mm256_set_pd(0, r->inv_d.z, r->inv_d.y, r->inv_d.x);
     neg = _mm256_movemask_pd(q);
