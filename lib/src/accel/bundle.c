@@ -499,7 +499,7 @@ static int cast_mesh(const durer_scene *s, const dr_object *o, const durer_ray *
     if (n < 1 || n > N) return 0;
     for (i = 0; i < n; i++) {
         if (dr_ray_problem(s, &rays[i]) != DURER_OK) return 0;
-        dr_ray_setup_after(&r[i], rays[i].origin, rays[i].direction, i ? &r[i - 1] : NULL);
+        dr_ray_setup(&r[i], rays[i].origin, rays[i].direction);
         rp[i] = &r[i];
         tmin[i] = rays[i].tmin;
         tmax[i] = dr_next_up(rays[i].tmax); /* as durer_cast: the API's tmax is inclusive */
