@@ -33,9 +33,8 @@ static double max2(double a, double b) { return a > b ? a : b; }
 /* The slack dr_slab_ray_setup gives ray r, by the same operations. */
 static double slab_slack(const dr_ray *r, double magnitude)
 {
-    double ax = fabs(r->o.x), ay = fabs(r->o.y), az = fabs(r->o.z), om = ax > ay ? ax : ay;
-    om = om > az ? om : az;
-    return DR_SLAB_SLACK * (om + magnitude) + DBL_MIN;
+    const double o[3] = {r->o.x, r->o.y, r->o.z};
+    return dr_slab_slack(o, magnitude); /* the rays' own set-up's, slab.h */
 }
 
 /* 1/d of a finite d is never 0 nor NaN; it is infinite for d = 0, and for
