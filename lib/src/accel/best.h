@@ -48,8 +48,9 @@ static inline void dr_best_init(dr_best *b, const dr_hit *h, double tmax)
     b->found = 0;
 }
 
-/* The same for a mesh's triangles, whose best keeps only t, u and v
- * (mesh_hit reads no more): no copy of the caller's hit. */
+/* The same for a mesh's triangles, whose best keeps only t, u, v and the
+ * watertight test's normal (mesh_hit_normal reads no more): no copy of the
+ * caller's hit. */
 static inline void dr_best_init_mesh(dr_best *b, double tmax)
 {
     b->hit.u = b->hit.v = 0;

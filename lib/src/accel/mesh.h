@@ -92,7 +92,4 @@ static inline int mesh_hit_normal(const dr_mesh *m, const dr_best *best, int kno
     return 1;
 }
 
-/* The same where the normal is not known (another kernel found the hit). */
-static inline int mesh_hit(const dr_mesh *m, const dr_best *best, dr_hit *h) { return mesh_hit_normal(m, best, 0, h); }
-
 #endif
