@@ -233,17 +233,6 @@ static void bound_tmax(bundle *b)
  * bounds of them alike, which keeps them bounds (the widening is monotone).
  * The SSE and the plain loops do the same operations. */
 #ifdef DR_BVH_SSE
-/* dr_box_hit's widening (box_ray.h) on four lanes, then the t range. */
-static inline void widen4(__m128 *tn, __m128 *tf, __m128 tmin, __m128 tmax)
-{
-    const __m128 w = _mm_set1_ps(DR_BOX_WIDEN), one = _mm_set1_ps(1), tiny = _mm_set1_ps(0x1p-126f);
-    const __m128 sign = _mm_set1_ps(-0.0f), zero = _mm_setzero_ps();
-    __m128 fn = _mm_sub_ps(one, _mm_or_ps(w, _mm_andnot_ps(_mm_cmpgt_ps(*tn, zero), sign)));
-    __m128 ff = _mm_add_ps(one, _mm_or_ps(w, _mm_andnot_ps(_mm_cmpgt_ps(*tf, zero), sign)));
-    *tn = _mm_max_ps(_mm_sub_ps(_mm_mul_ps(*tn, fn), tiny), tmin);
-    *tf = _mm_min_ps(_mm_add_ps(_mm_mul_ps(*tf, ff), tiny), tmax);
-}
-
 static unsigned bundle_hit(const bundle *b, const dr_bvh_node *n, float *tnear)
 {
     const __m128 zero = _mm_setzero_ps();
@@ -262,7 +251,7 @@ static unsigned bundle_hit(const bundle *b, const dr_bvh_node *n, float *tnear)
             tn = _mm_max_ps(_mm_mul_ps(x, ix), tn);
             tf = _mm_min_ps(_mm_mul_ps(y, iy), tf);
         }
-        if (b->general) widen4(&tn, &tf, _mm_set1_ps(b->btmin), _mm_set1_ps(b->btmax));
+        if (b->general) dr_widen_range4(&tn, &tf, _mm_set1_ps(b->btmin), _mm_set1_ps(b->btmax));
         _mm_storeu_ps(tnear + c, tn);
         mask |= (unsigned)_mm_movemask_ps(_mm_cmple_ps(tn, tf)) << c;
     }
@@ -289,24 +278,13 @@ static uint64_t rays_meeting(const bundle *b, const dr_bvh_node *n, uint32_t slo
             tf = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(far[k], _mm_loadu_ps(b->of[k] + i)), _mm_loadu_ps(b->ifar[k] + i)),
                             tf);
         }
-        if (b->general) widen4(&tn, &tf, tmin, tmax);
+        if (b->general) dr_widen_range4(&tn, &tf, tmin, tmax);
         mask |= (uint64_t)_mm_movemask_ps(_mm_cmple_ps(tn, tf)) << i;
     }
     return mask & b->all;
 }
 
 #ifdef DR_BVH_AVX2
-/* widen4 on eight lanes (dr_box_hit8's operations). */
-DR_AVX2 static inline void widen8(__m256 *tn, __m256 *tf, __m256 tmin, __m256 tmax)
-{
-    const __m256 w = _mm256_set1_ps(DR_BOX_WIDEN), one = _mm256_set1_ps(1), tiny = _mm256_set1_ps(0x1p-126f);
-    const __m256 sign = _mm256_set1_ps(-0.0f), zero = _mm256_setzero_ps();
-    __m256 fn = _mm256_sub_ps(one, _mm256_or_ps(w, _mm256_andnot_ps(_mm256_cmp_ps(*tn, zero, _CMP_GT_OQ), sign)));
-    __m256 ff = _mm256_add_ps(one, _mm256_or_ps(w, _mm256_andnot_ps(_mm256_cmp_ps(*tf, zero, _CMP_GT_OQ), sign)));
-    *tn = _mm256_max_ps(_mm256_sub_ps(_mm256_mul_ps(*tn, fn), tiny), tmin);
-    *tf = _mm256_min_ps(_mm256_add_ps(_mm256_mul_ps(*tf, ff), tiny), tmax);
-}
-
 /* The same, eight rays at a time. */
 DR_AVX2 static uint64_t rays_meeting_avx2(const bundle *b, const dr_bvh_node *n, uint32_t slot)
 {
@@ -327,20 +305,13 @@ DR_AVX2 static uint64_t rays_meeting_avx2(const bundle *b, const dr_bvh_node *n,
                 _mm256_mul_ps(_mm256_sub_ps(far[k], _mm256_loadu_ps(b->of[k] + i)), _mm256_loadu_ps(b->ifar[k] + i)),
                 tf);
         }
-        if (b->general) widen8(&tn, &tf, tmin, tmax);
+        if (b->general) dr_widen_range8(&tn, &tf, tmin, tmax);
         mask |= (uint64_t)_mm256_movemask_ps(_mm256_cmp_ps(tn, tf, _CMP_LE_OQ)) << i;
     }
     return mask & b->all;
 }
 #endif
 #else
-/* dr_box_hit's widening (box_ray.h), then the t range. */
-static void widen(float *tn, float *tf, float tmin, float tmax)
-{
-    *tn = fmax2(dr_widen_down(*tn), tmin);
-    *tf = fmin2(dr_widen_up(*tf), tmax);
-}
-
 static unsigned bundle_hit(const bundle *b, const dr_bvh_node *n, float *tnear)
 {
     unsigned mask = 0;
@@ -353,7 +324,7 @@ static unsigned bundle_hit(const bundle *b, const dr_bvh_node *n, float *tnear)
             tn = a > tn ? a : tn;
             tf = f < tf ? f : tf;
         }
-        if (b->general) widen(&tn, &tf, b->btmin, b->btmax);
+        if (b->general) dr_widen_range(&tn, &tf, b->btmin, b->btmax);
         tnear[c] = tn;
         mask |= (unsigned)(tn <= tf) << c;
     }
@@ -376,7 +347,7 @@ static uint64_t rays_meeting(const bundle *b, const dr_bvh_node *n, uint32_t slo
             tn = a > tn ? a : tn;
             tf = f < tf ? f : tf;
         }
-        if (b->general) widen(&tn, &tf, b->tmin[i], b->tmax[i]);
+        if (b->general) dr_widen_range(&tn, &tf, b->tmin[i], b->tmax[i]);
         mask |= (uint64_t)(tn <= tf) << i;
     }
     return mask & b->all;

@@ -166,6 +166,14 @@ static inline float dr_box_tmax(const dr_box_ray *br, double t) { return dr_floa
  * stay infinite), then step one FLT_MIN past any subnormal rounding. */
 static inline float dr_widen_down(float t) { return t * (t > 0 ? 1 - DR_BOX_WIDEN : 1 + DR_BOX_WIDEN) - 0x1p-126f; }
 static inline float dr_widen_up(float t) { return t * (t > 0 ? 1 + DR_BOX_WIDEN : 1 - DR_BOX_WIDEN) + 0x1p-126f; }
+/* Both ends widened, then the t range [tmin, tmax]: the portable form of
+ * the node tests' tmin < 0 case (dr_widen_range4 in lanes), bundles' too. */
+static inline void dr_widen_range(float *tn, float *tf, float tmin, float tmax)
+{
+    float n = dr_widen_down(*tn), f = dr_widen_up(*tf);
+    *tn = n > tmin ? n : tmin;
+    *tf = f < tmax ? f : tmax;
+}
 
 /* --------------------------------------------------- the node test */
 
@@ -202,10 +210,21 @@ static inline void dr_box_ray_lanes(dr_box_ray *br)
     }
 }
 
-static inline int dr_box_hit(const float (*b)[DR_BVH_WIDTH], const dr_box_ray *br, float tmax, float *tnear)
+/* The tmin < 0 widening (dr_widen_down, dr_widen_up) on four lanes, then
+ * the t range [tmin, tmax]: factor 1 - w for t > 0, 1 + w otherwise (and
+ * the mirror for tf).  Bundles (bundle.c) widen with it too. */
+static inline void dr_widen_range4(__m128 *tn, __m128 *tf, __m128 tmin, __m128 tmax)
 {
     const __m128 w = _mm_set1_ps(DR_BOX_WIDEN), one = _mm_set1_ps(1), tiny = _mm_set1_ps(0x1p-126f);
     const __m128 sign = _mm_set1_ps(-0.0f), zero = _mm_setzero_ps();
+    __m128 fn = _mm_sub_ps(one, _mm_or_ps(w, _mm_andnot_ps(_mm_cmpgt_ps(*tn, zero), sign)));
+    __m128 ff = _mm_add_ps(one, _mm_or_ps(w, _mm_andnot_ps(_mm_cmpgt_ps(*tf, zero), sign)));
+    *tn = _mm_max_ps(_mm_sub_ps(_mm_mul_ps(*tn, fn), tiny), tmin);
+    *tf = _mm_min_ps(_mm_add_ps(_mm_mul_ps(*tf, ff), tiny), tmax);
+}
+
+static inline int dr_box_hit(const float (*b)[DR_BVH_WIDTH], const dr_box_ray *br, float tmax, float *tnear)
+{
     int c, mask = 0;
     for (c = 0; c < DR_BVH_WIDTH; c += 4) {
         __m128 tn = _mm_set1_ps(br->general ? -INFINITY : br->tmin), tf = _mm_set1_ps(br->general ? INFINITY : tmax);
@@ -216,14 +235,7 @@ static inline int dr_box_hit(const float (*b)[DR_BVH_WIDTH], const dr_box_ray *b
         DR_SLABS(1);
         DR_SLABS(2);
 #undef DR_SLABS
-        if (br->general) {
-            /* factor 1 - w for t > 0, 1 + w otherwise (and the mirror for tf) */
-            __m128 pn = _mm_cmpgt_ps(tn, zero), pf = _mm_cmpgt_ps(tf, zero);
-            __m128 fn = _mm_sub_ps(one, _mm_or_ps(w, _mm_andnot_ps(pn, sign)));
-            __m128 ff = _mm_add_ps(one, _mm_or_ps(w, _mm_andnot_ps(pf, sign)));
-            tn = _mm_max_ps(_mm_sub_ps(_mm_mul_ps(tn, fn), tiny), _mm_set1_ps(br->tmin));
-            tf = _mm_min_ps(_mm_add_ps(_mm_mul_ps(tf, ff), tiny), _mm_set1_ps(tmax));
-        }
+        if (br->general) dr_widen_range4(&tn, &tf, _mm_set1_ps(br->tmin), _mm_set1_ps(tmax));
         _mm_storeu_ps(tnear + c, tn);
         mask |= _mm_movemask_ps(_mm_cmple_ps(tn, tf)) << c;
     }
@@ -243,12 +255,7 @@ static inline int dr_box_hit(const float (*b)[DR_BVH_WIDTH], const dr_box_ray *b
             tn = a > tn ? a : tn; /* a NaN a leaves tn */
             tf = c < tf ? c : tf;
         }
-        if (br->general) {
-            tn = dr_widen_down(tn);
-            tf = dr_widen_up(tf);
-            tn = tn > br->tmin ? tn : br->tmin;
-            tf = tf < tmax ? tf : tmax;
-        }
+        if (br->general) dr_widen_range(&tn, &tf, br->tmin, tmax);
         tnear[i] = tn;
         mask |= (tn <= tf) << i;
     }
@@ -355,14 +362,23 @@ DR_AVX2 static inline void dr_box_ray_setup_avx2(dr_box_ray *br, const dr_ray *r
     br->tmin = dr_float_below(tmin);
 }
 
+/* dr_widen_range4 on eight lanes (the same operations). */
+DR_AVX2 static inline void dr_widen_range8(__m256 *tn, __m256 *tf, __m256 tmin, __m256 tmax)
+{
+    const __m256 w = _mm256_set1_ps(DR_BOX_WIDEN), one = _mm256_set1_ps(1), tiny = _mm256_set1_ps(0x1p-126f);
+    const __m256 sign = _mm256_set1_ps(-0.0f), zero = _mm256_setzero_ps();
+    __m256 fn = _mm256_sub_ps(one, _mm256_or_ps(w, _mm256_andnot_ps(_mm256_cmp_ps(*tn, zero, _CMP_GT_OQ), sign)));
+    __m256 ff = _mm256_add_ps(one, _mm256_or_ps(w, _mm256_andnot_ps(_mm256_cmp_ps(*tf, zero, _CMP_GT_OQ), sign)));
+    *tn = _mm256_max_ps(_mm256_sub_ps(_mm256_mul_ps(*tn, fn), tiny), tmin);
+    *tf = _mm256_min_ps(_mm256_add_ps(_mm256_mul_ps(*tf, ff), tiny), tmax);
+}
+
 /* The same on eight lanes at a time (same operations, same mask), with
  * `general` for br->general: 0 in the walk of plain rays (dr_box_ray_plain),
  * so that the branch goes. */
 DR_AVX2 static inline int dr_box_hit8(const float (*b)[DR_BVH_WIDTH], const dr_box_ray *br, float tmax, float *tnear,
                                       int general)
 {
-    const __m256 w = _mm256_set1_ps(DR_BOX_WIDEN), one = _mm256_set1_ps(1), tiny = _mm256_set1_ps(0x1p-126f);
-    const __m256 sign = _mm256_set1_ps(-0.0f), zero = _mm256_setzero_ps();
     int c, mask = 0;
     for (c = 0; c < DR_BVH_WIDTH; c += 8) {
         __m256 tn = _mm256_set1_ps(general ? -INFINITY : br->tmin);
@@ -376,13 +392,7 @@ DR_AVX2 static inline int dr_box_hit8(const float (*b)[DR_BVH_WIDTH], const dr_b
         DR_SLABS(1);
         DR_SLABS(2);
 #undef DR_SLABS
-        if (general) {
-            __m256 pn = _mm256_cmp_ps(tn, zero, _CMP_GT_OQ), pf = _mm256_cmp_ps(tf, zero, _CMP_GT_OQ);
-            __m256 fn = _mm256_sub_ps(one, _mm256_or_ps(w, _mm256_andnot_ps(pn, sign)));
-            __m256 ff = _mm256_add_ps(one, _mm256_or_ps(w, _mm256_andnot_ps(pf, sign)));
-            tn = _mm256_max_ps(_mm256_sub_ps(_mm256_mul_ps(tn, fn), tiny), _mm256_set1_ps(br->tmin));
-            tf = _mm256_min_ps(_mm256_add_ps(_mm256_mul_ps(tf, ff), tiny), _mm256_set1_ps(tmax));
-        }
+        if (general) dr_widen_range8(&tn, &tf, _mm256_set1_ps(br->tmin), _mm256_set1_ps(tmax));
         _mm256_storeu_ps(tnear + c, tn);
         mask |= _mm256_movemask_ps(_mm256_cmp_ps(tn, tf, _CMP_LE_OQ)) << c;
     }
