@@ -30,17 +30,29 @@ typedef struct mesh_query {
 /* durer_vec3 arrays are read as doubles, three per vertex (stride 3). */
 typedef char dr_vec3_is_three_doubles[sizeof(durer_vec3) == 3 * sizeof(double) ? 1 : -1];
 
-static inline void query_setup(mesh_query *q, const durer_scene *s, const dr_mesh *m, const dr_ray *r, double tmin)
+/* The query in two steps: what a walk's box tests read (the mesh, the ray,
+ * tmin), then the rest for the triangles (the method, the shear): the mesh
+ * BVH does the second only at the first leaf a ray reaches (bvh/mesh.c), so
+ * a ray that misses the mesh pays for its box tests alone. */
+static inline void query_ray(mesh_query *q, const dr_mesh *m, const dr_ray *r, double tmin)
 {
-    q->methods = &s->methods;
     q->m = m;
-    q->v = m->v;
-    q->stride = m->stride;
     q->r = r;
     q->tmin = tmin;
+}
+static inline void query_triangles(mesh_query *q, const durer_scene *s)
+{
+    q->methods = &s->methods;
+    q->v = q->m->v;
+    q->stride = q->m->stride;
     q->watertight = dr_watertight_is_method(&s->methods);
-    dr_shear_setup(&q->sh, r);
+    dr_shear_setup(&q->sh, q->r);
     q->filter.on = 0;
+}
+static inline void query_setup(mesh_query *q, const durer_scene *s, const dr_mesh *m, const dr_ray *r, double tmin)
+{
+    query_ray(q, m, r, tmin);
+    query_triangles(q, s);
 }
 
 /* Triangle `number` with vertex indices tri[0..2]; 1 if it became the best. */

@@ -9,6 +9,7 @@
 #include "accel/accel.h"
 #include "memory.h"
 #include "accel/bvh/mesh.h"
+#include "accel/slab_avx2.h"
 
 #include <string.h>
 
@@ -76,6 +77,7 @@ static void mesh_bvh_stats(const dr_mesh *m, durer_accel_stats *out)
 #define MESH_WALK_NEXT dr_bvh_next_leaf
 #define MESH_WALK_ATTR
 #define MESH_WALK_SETUP dr_box_ray_setup_lanes
+#define MESH_WALK_MEETS dr_box_meets
 #define MESH_WALK_LEAF dr_mesh_bvh_leaf
 #include "accel/bvh/mesh_walk.h"
 #ifdef DR_BVH_AVX2
@@ -95,6 +97,7 @@ static void mesh_bvh_stats(const dr_mesh *m, durer_accel_stats *out)
 #define MESH_WALK_NEXT_PLAIN dr_bvh_next_leaf_avx2_plain
 #define MESH_WALK_ATTR DR_AVX2
 #define MESH_WALK_SETUP dr_box_ray_setup_avx2
+#define MESH_WALK_MEETS dr_box_meets_avx2
 #define MESH_WALK_LEAF dr_mesh_bvh_leaf
 #include "accel/bvh/mesh_walk.h"
 #else
@@ -108,12 +111,11 @@ static int mesh_bvh_intersect(const durer_scene *s, const dr_object *o, const dr
     const dr_mesh_bvh *a = (const dr_mesh_bvh *)m->accel;
     mesh_query q;
     dr_best best;
-    if (!dr_box_meets(r, &o->bounds, m->magnitude, tmin, tmax)) return 0; /* before any set-up */
-    query_setup(&q, s, m, r, tmin);
-    dr_mesh_bvh_filter(&q, a);
+    query_ray(&q, m, r, tmin);
     dr_best_init_mesh(&best, tmax);
-    if (a->avx2) walk_avx2(a, &q, &best);
-    else walk(a, &q, &best);
+    if (a->avx2) walk_avx2(s, o, a, &q, &best);
+    else walk(s, o, a, &q, &best);
+    if (!best.found) return 0; /* then the query's triangle part may not be set up */
     return mesh_hit_normal(m, &best, q.watertight, h);
 }
 
