@@ -13,6 +13,7 @@
 #include "accel/bvh/leaf_filter.h"
 #include "accel/grid/grid.h"
 #include "accel/slab.h"
+#include "accel/slab_avx2.h"
 #include "bounds.h"
 #include "cast.h"
 #include "feature_set.h"

@@ -404,6 +404,97 @@ static void test_group_loop_meshes_agree(void **state)
     }
 }
 
+/* A lone mesh's BVH level (its bounds test in lanes, then the walk, the
+ * query's triangle part at the first leaf: bvh/mesh.c) against brute force
+ * (none: the root's box test, the mesh's own loop) on rays at that level's
+ * edges: grazing the mesh's box (through a point a few ulps in or out of a
+ * face, parallel to it or across an edge), tmax around the box's entry,
+ * tmin below 0 or past the first hit, and long rays low over the field that
+ * pass many boxes before their first leaf; for each triangle method and
+ * precision, the very same hits field by field. */
+static durer_vec3 box_edge_point(rng *r, const durer_box *b, int face, int ulps)
+{
+    double p[3], lo[3] = {b->min.x, b->min.y, b->min.z}, hi[3] = {b->max.x, b->max.y, b->max.z};
+    int a = face % 3, k;
+    for (k = 0; k < 3; k++) p[k] = rnd_in(r, lo[k], hi[k]);
+    p[a] = face < 3 ? lo[a] : hi[a];
+    for (k = 0; k < (ulps < 0 ? -ulps : ulps); k++) /* out of the box for ulps > 0 */
+        p[a] = nextafter(p[a], (ulps > 0) == (face < 3) ? -INFINITY : INFINITY);
+    return tv3(p[0], p[1], p[2]);
+}
+static void test_mesh_box_edges_agree(void **state)
+{
+    static const struct { int option, value; } methods[] = {
+        {DURER_OPTION_TRIANGLE_METHOD, DURER_TRIANGLE_WATERTIGHT},
+        {DURER_OPTION_TRIANGLE_METHOD, DURER_TRIANGLE_MOLLER_TRUMBORE},
+        {DURER_OPTION_PRECISION, DURER_PRECISION_FLOAT},
+    };
+    size_t m;
+    (void)state;
+    for (m = 0; m < sizeof methods / sizeof methods[0]; m++) {
+        durer_scene *brute = durer_scene_create(), *bvh = durer_scene_create();
+        durer_box b;
+        int k, hits = 0, misses = 0;
+        rng r;
+        r.s = 31 + m;
+        assert_int_equal(durer_scene_set_option(brute, DURER_OPTION_ACCEL, DURER_ACCEL_NONE), DURER_OK);
+        assert_int_equal(durer_scene_set_option(brute, methods[m].option, methods[m].value), DURER_OK);
+        assert_int_equal(durer_scene_set_option(bvh, methods[m].option, methods[m].value), DURER_OK);
+        add_height_field(brute, 0, 12, 12, 1, 5);
+        add_height_field(bvh, 0, 12, 12, 1, 5);
+        assert_int_equal(durer_scene_commit(brute), DURER_OK);
+        assert_int_equal(durer_scene_commit(bvh), DURER_OK);
+        assert_int_equal(durer_scene_object_accel(bvh, 0), DURER_ACCEL_BVH);
+        assert_int_equal(durer_scene_bounds(bvh, &b), DURER_OK);
+        for (k = 0; k < 6000; k++) {
+            durer_hit hb, hv;
+            durer_ray ray;
+            int rb, rv, face = k % 6;
+            if (k % 5 < 2) { /* through a point a few ulps in or out of a face: along it, or from afar */
+                durer_vec3 p = box_edge_point(&r, &b, face, (int)(rnd(&r) * 7) - 3), d = random_dir(&r);
+                if (k % 5 == 0) ((double *)&d)[face % 3] = 0; /* parallel to the face */
+                ray = tray(tv3(p.x - 30 * d.x, p.y - 30 * d.y, p.z - 30 * d.z), d);
+            } else if (k % 5 == 2) { /* down onto the field, tmax about the box's entry */
+                durer_vec3 o = tv3(rnd_in(&r, -1, 13), rnd_in(&r, -1, 13), 6);
+                durer_vec3 d = tv3(rnd_in(&r, -0.3, 0.3), rnd_in(&r, -0.3, 0.3), -1);
+                double entry = (o.z - b.max.z) / -d.z;
+                ray = tray(o, d);
+                ray.tmax = entry * (1 + (rnd(&r) - 0.5) * 4e-9);
+                if (k % 3 == 0) ray.tmax = entry + (rnd(&r) - 0.5) * 0.5; /* or past the first leaves */
+            } else if (k % 5 == 3) { /* low over the field from far: many boxes before the first leaf */
+                ray = tray(tv3(-40, rnd_in(&r, 0, 12), rnd_in(&r, 0.3, 0.6)),
+                           tv3(1, rnd_in(&r, -0.05, 0.05), rnd_in(&r, -0.01, 0.002)));
+            } else { /* from inside the box or behind it, tmin below 0 or past a hit */
+                durer_vec3 o = tv3(rnd_in(&r, -2, 14), rnd_in(&r, -2, 14), rnd_in(&r, -0.6, 0.6));
+                ray = tray(o, random_dir(&r));
+                ray.tmin = k % 3 == 0 ? -INFINITY : k % 3 == 1 ? -rnd_in(&r, 0, 20) : rnd_in(&r, 0, 3);
+            }
+            rb = durer_cast(brute, &ray, &hb);
+            rv = durer_cast(bvh, &ray, &hv);
+            assert_int_equal(rv, rb);
+            assert_int_equal(durer_occluded(bvh, &ray), rb);
+            if (rb != DURER_HIT) {
+                misses++;
+                continue;
+            }
+            expect_same_hit(&hv, &hb);
+            hits++;
+            ray.tmax = hb.t; /* found again with tmax at the hit, and not below it */
+            assert_int_equal(durer_cast(bvh, &ray, &hv), DURER_HIT);
+            expect_same_hit(&hv, &hb);
+            ray.tmax = nextafter(hb.t, -INFINITY);
+            if (ray.tmax >= ray.tmin) {
+                rb = durer_cast(brute, &ray, &hb);
+                assert_int_equal(durer_cast(bvh, &ray, &hv), rb);
+                if (rb == DURER_HIT) expect_same_hit(&hv, &hb);
+            }
+        }
+        assert_true(hits > 1500 && misses > 1500);
+        durer_scene_free(brute);
+        durer_scene_free(bvh);
+    }
+}
+
 static void test_sparse_groups_agree(void **state)
 {
     uint64_t seed;
@@ -550,6 +641,7 @@ int main(void)
         cmocka_unit_test(test_forced_choice),
         cmocka_unit_test(test_sparse_groups_agree),
         cmocka_unit_test(test_group_loop_meshes_agree),
+        cmocka_unit_test(test_mesh_box_edges_agree),
         cmocka_unit_test(test_overlapping_items_keep_the_grid_small),
         cmocka_unit_test(test_crowded_and_huge_items_agree),
     };

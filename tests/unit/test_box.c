@@ -142,22 +142,25 @@ static void test_box_range(void **state)
  * same answer and the same range bits, on rays at the set-up's edges:
  * zero components of either sign, origins on the box's planes, 1/d
  * subnormal (|d| past 2^1022) or infinite (|d| below 2^-1024), every sign,
- * tmin below 0, and boxes at 0 and far from it. */
+ * tmin below 0, and boxes at 0 and far from it (and a few empty); and the
+ * mesh BVH's form in AVX2 lanes (slab_avx2.h), where the machine has it. */
 static void test_one_box_range_is_the_loops(void **state)
 {
-    static const double comps[] = {0.0, -0.0, 1, -1, 0.375, -3, 0x1p-1070, -0x1p-1070, 0x1.8p1022, -0x1.8p1022};
+    static const double comps[] = {0.0, -0.0, 1, -1, 0.375, -3, 0x1p-1070, -0x1p-1070, 0x1.8p1022, -0x1.8p1022,
+                                   0x1p60, -0x1p60};
     static const double spots[] = {-5, -1, 0, 1, 2, 7.5, -0x1p-1060};
-    static const double scales[] = {1, 0x1p-40, 0x1p60};
+    static const double scales[] = {1, 0x1p-40, 0x1p60, 0x1p-1060}; /* the last: subnormal slab products */
     const int nc = sizeof comps / sizeof comps[0], ns = sizeof spots / sizeof spots[0];
     uint64_t state_rng = 99;
-    int k, met = 0, missed = 0;
+    int k, met = 0, missed = 0, avx2 = dr_bvh_avx2();
     (void)state;
+    (void)avx2;
     for (k = 0; k < 200000; k++) {
         durer_box b;
         dr_ray r;
         dr_slab_ray sr;
         durer_vec3 o, d;
-        double t0 = 0, t1 = 0, u0 = 0, u1 = 0, tmin, tmax, sc = scales[k % 3], mag;
+        double t0 = 0, t1 = 0, u0 = 0, u1 = 0, tmin, tmax, sc = scales[k % 4], mag;
         int one, loop;
         state_rng = state_rng * 6364136223846793005ull + 1442695040888963407ull;
 #define PICK(n, shift) ((int)((state_rng >> (shift)) % (uint64_t)(n)))
@@ -166,13 +169,25 @@ static void test_one_box_range_is_the_loops(void **state)
         o = tv3(sc * spots[PICK(ns, 25)], sc * spots[PICK(ns, 30)], sc * spots[PICK(ns, 35)]);
         b.min = tv3(-sc, 0, -2 * sc);
         b.max = tv3(sc, 2 * sc, 0);
-        tmin = PICK(3, 40) == 0 ? -INFINITY : PICK(3, 42) == 0 ? -1 : 0;
+        if (k % 997 == 0) b.max.y = -1; /* empty: the one-box forms refuse it, the loops' range does not */
+        tmin = PICK(3, 40) == 0 ? -INFINITY : PICK(3, 42) == 0 ? -1 : PICK(2, 46) ? 0 : 0x1p-1071;
         tmax = PICK(2, 44) ? INFINITY : 3;
         mag = dr_box_magnitude(&b);
         dr_ray_setup(&r, o, d);
         dr_slab_ray_setup(&sr, &r, mag);
         one = dr_box_range(&r, &b, mag, tmin, tmax, &t0, &t1);
         loop = dr_slab_range(&sr, &b, tmin, tmax, &u0, &u1);
+#ifdef DR_BVH_AVX2
+        if (avx2 && dr_box_meets_avx2(&r, &b, mag, tmin, tmax) != one) { /* the mesh BVH's lanes: the same answer */
+            print_error("o (%a, %a, %a) d (%a, %a, %a) tmin %g tmax %g: one box %d, its lanes not\n", o.x, o.y, o.z,
+                        d.x, d.y, d.z, tmin, tmax, one);
+            fail();
+        }
+#endif
+        if (b.max.y < b.min.y) {
+            assert_false(one);
+            continue;
+        }
         if (one != loop || (one && (memcmp(&t0, &u0, sizeof t0) || memcmp(&t1, &u1, sizeof t1)))) {
             print_error("o (%a, %a, %a) d (%a, %a, %a) tmin %g tmax %g: one box %d [%a, %a], loop %d [%a, %a]\n", o.x,
                         o.y, o.z, d.x, d.y, d.z, tmin, tmax, one, t0, t1, loop, u0, u1);
