@@ -286,6 +286,26 @@ int dr_group_intersect(const durer_scene *s, uint32_t gi, const dr_ray *r, doubl
     return dr_accel_group_intersect(s, g, r, tmin, tmax, h, any);
 }
 
+/* The root's hit for durer_cast and durer_occluded.  A root that is one
+ * mesh with a structure (dr_lone_mesh) goes to its mesh level straight,
+ * which the loop over its members (none.c) would reach through three calls
+ * more: the same call, the same ids.  Compiled for size, the loop. */
+static inline int root_intersect(const durer_scene *s, const dr_ray *r, double tmin, double tmax, dr_hit *h, int any)
+{
+#ifndef __OPTIMIZE_SIZE__
+    const dr_group *g = dr_world_root(s);
+    const dr_object *o = dr_lone_mesh(s, g);
+    if (o) {
+        if (!dr_mesh_accel_intersect(s, o, r, tmin, tmax, h)) return 0;
+        dr_object_hit_ids(s, g->members[0].id, h);
+        return 1;
+    }
+    return dr_accel_group_intersect(s, g, r, tmin, tmax, h, any);
+#else
+    return dr_group_intersect(s, DURER_ROOT_GROUP, r, tmin, tmax, h, any);
+#endif
+}
+
 RAY_HELPER int ray_problem(const durer_scene *s, const durer_ray *ray)
 {
     if (!s || !ray) return DURER_ERROR_INVALID_ARGUMENT;
@@ -317,7 +337,7 @@ int durer_cast(const durer_scene *s, const durer_ray *ray, durer_hit *hit)
     h.prim = 0;
     /* Kernels take tmin < t < tmax; the API's tmax is inclusive (dr_next_up:
      * nextafter without the libm call, a tenth of the cast's own cost). */
-    if (!dr_group_intersect(s, DURER_ROOT_GROUP, &r, ray->tmin, dr_next_up(ray->tmax), &h, 0)) {
+    if (!root_intersect(s, &r, ray->tmin, dr_next_up(ray->tmax), &h, 0)) {
         hit->t = INFINITY; /* a miss, as durer_spawn_ray tells it */
         return DURER_MISS;
     }
@@ -359,7 +379,7 @@ int durer_occluded(const durer_scene *s, const durer_ray *ray)
     int bad = ray_problem(s, ray);
     if (bad) return bad;
     ray_setup(&r, ray->origin, ray->direction);
-    return dr_group_intersect(s, DURER_ROOT_GROUP, &r, ray->tmin, dr_next_up(ray->tmax), &h, 1) ? DURER_HIT : DURER_MISS;
+    return root_intersect(s, &r, ray->tmin, dr_next_up(ray->tmax), &h, 1) ? DURER_HIT : DURER_MISS;
 }
 
 durer_status durer_scene_bounds(const durer_scene *s, durer_box *out)

@@ -411,7 +411,8 @@ static void test_group_loop_meshes_agree(void **state)
  * face, parallel to it or across an edge), tmax around the box's entry,
  * tmin below 0 or past the first hit, and long rays low over the field that
  * pass many boxes before their first leaf; for each triangle method and
- * precision, the very same hits field by field. */
+ * precision, and in world space, the very same hits field by field.  The
+ * root is one mesh there, so casts take cast.c's lone-mesh path. */
 static durer_vec3 box_edge_point(rng *r, const durer_box *b, int face, int ulps)
 {
     double p[3], lo[3] = {b->min.x, b->min.y, b->min.z}, hi[3] = {b->max.x, b->max.y, b->max.z};
@@ -428,6 +429,7 @@ static void test_mesh_box_edges_agree(void **state)
         {DURER_OPTION_TRIANGLE_METHOD, DURER_TRIANGLE_WATERTIGHT},
         {DURER_OPTION_TRIANGLE_METHOD, DURER_TRIANGLE_MOLLER_TRUMBORE},
         {DURER_OPTION_PRECISION, DURER_PRECISION_FLOAT},
+        {DURER_OPTION_TRANSFORM_METHOD, DURER_TRANSFORM_WORLD_SPACE}, /* the root a cast walks is the world's */
     };
     size_t m;
     (void)state;

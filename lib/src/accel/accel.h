@@ -36,7 +36,21 @@ typedef struct dr_mesh_accel_ops {
 extern const dr_accel_ops dr_accel_none_ops, dr_accel_index_ops;
 /* 1 when member m tests its own bounds (a mesh with a structure), so that
  * the loop over members (none.c, bundle_none.c) tests no box for it. */
-int dr_none_culls_itself(const durer_scene *s, const durer_member *m);
+static inline int dr_none_culls_itself(const durer_scene *s, const durer_member *m)
+{
+    return m->kind == DURER_MEMBER_OBJECT && s->objects[m->id].type == DURER_OBJECT_MESH &&
+           s->objects[m->id].u.mesh.accel != NULL;
+}
+/* The mesh, with a structure, that is all group g holds when g has no
+ * structure of its own (the automatic choice for a lone mesh), else NULL:
+ * the loop over g's members (none.c) would send every ray straight to that
+ * mesh's level, so a cast may go there itself (cast.c). */
+static inline const dr_object *dr_lone_mesh(const durer_scene *s, const dr_group *g)
+{
+    return g->accel_kind == DURER_ACCEL_NONE && g->count == 1 && dr_none_culls_itself(s, g->members)
+               ? &s->objects[g->members[0].id]
+               : NULL;
+}
 /* The mesh levels: any index over the triangles (mesh.c), and the BVH's
  * own, with the watertight test inlined in its leaves (bvh/mesh.c). */
 extern const dr_mesh_accel_ops dr_mesh_index_ops, dr_mesh_bvh_ops;

@@ -15,14 +15,6 @@ static durer_status none_build(durer_scene *s, dr_group *g)
     return DURER_OK;
 }
 
-/* A mesh with a structure of its own tests its bounds first, more cheaply
- * and conservatively (dr_mesh_accel_intersect): no second box test. */
-int dr_none_culls_itself(const durer_scene *s, const durer_member *m)
-{
-    return m->kind == DURER_MEMBER_OBJECT && s->objects[m->id].type == DURER_OBJECT_MESH &&
-           s->objects[m->id].u.mesh.accel != NULL;
-}
-
 /* A member mesh with a structure, into h itself: its mesh level writes h
  * only on a hit (accel.h).  At -O2 that level straight, not through
  * dr_member_intersect, dr_object_intersect and the shape's op, which reach
