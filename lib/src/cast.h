@@ -78,6 +78,14 @@ void dr_cast_bundle(const durer_scene *s, const durer_ray *rays, int n, durer_hi
  * (fewer than 2, mixed signs, tmin < 0, ...). */
 int dr_mesh_bundle(const durer_scene *s, uint32_t id, uint64_t rays, const dr_ray *r, const double *tmin,
                    double *tmax, dr_hit *h, int *found);
+/* For the tests of the margins (tests/unit/test_margins.c): rays r[0..n)
+ * within [tmin[i], tmax[i]] joined as the bundle walk joins them, for boxes
+ * of `magnitude` (slab.h), against one node's children: the bundle's mask
+ * and entry t of each (*mask, tnear), and per child the rays that meet it by
+ * their own test (rays[c]); 0 when they cannot form one bundle. */
+struct dr_bvh_node;
+int dr_bundle_node_probe(const dr_ray *const *r, int n, const double *tmin, const double *tmax, double magnitude,
+                         const struct dr_bvh_node *node, unsigned *mask, float *tnear, uint64_t *rays);
 void dr_none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray *r, const double *tmin, double *tmax,
                     dr_hit *h, int *found);
 /* 1 when dr_none_bundle takes group g: one with no structure, or with any

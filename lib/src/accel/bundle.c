@@ -354,13 +354,18 @@ static uint64_t rays_meeting(const bundle *b, const dr_bvh_node *n, uint32_t slo
 }
 #endif
 
-static void test_leaf(bundle *b, const dr_bvh_node *n, uint32_t slot, uint32_t first, uint32_t count)
+/* The live rays that meet child `slot` of node n, by the machine's test. */
+static uint64_t leaf_rays(const bundle *b, const dr_bvh_node *n, uint32_t slot)
 {
 #ifdef DR_BVH_AVX2
-    uint64_t rays = b->avx2 ? rays_meeting_avx2(b, n, slot) : rays_meeting(b, n, slot), better = 0;
-#else
-    uint64_t rays = rays_meeting(b, n, slot), better = 0;
+    if (b->avx2) return rays_meeting_avx2(b, n, slot);
 #endif
+    return rays_meeting(b, n, slot);
+}
+
+static void test_leaf(bundle *b, const dr_bvh_node *n, uint32_t slot, uint32_t first, uint32_t count)
+{
+    uint64_t rays = leaf_rays(b, n, slot), better = 0;
     const uint32_t *tri = b->a->tris + 4 * (size_t)first;
     while (rays) {
         int i = dr_lowest_bit64(rays);
@@ -417,22 +422,15 @@ static void walk(bundle *b)
  * bundle.  A ray failing the mesh's bounds test hits nothing, as there:
  * that test is made only for rays that found a hit, since a walk's hits
  * are each ray's own and the bundle's bounds change only the work. */
-static int walk_mesh(const durer_scene *s, const dr_object *o, int n, const dr_ray *const *r, const double *tmin,
-                     const double *tmax, bundle *b)
+/* Rays r[0..n) joined (b->magnitude and b->avx2 set), their t ranges
+ * and the bundle's bounds of them; 0 if some ray cannot join. */
+static int bundle_setup(bundle *b, int n, const dr_ray *const *r, const double *tmin, const double *tmax)
 {
     int i;
-    b->a = (const dr_mesh_bvh *)o->u.mesh.accel;
-    b->magnitude = o->u.mesh.magnitude;
     b->n = n;
-    b->avx2 = b->a->avx2;
     b->all = n < 64 ? ((uint64_t)1 << n) - 1 : ~(uint64_t)0;
     if (!join_all(b, n, r, tmin)) return 0;
-    for (i = 0; i < n; i++) {
-        query_setup(&b->q[i], s, &o->u.mesh, r[i], tmin[i]);
-        dr_mesh_bvh_filter(&b->q[i], b->a);
-        dr_best_init_mesh(&b->best[i], tmax[i]);
-        b->tmax[i] = dr_float_above(tmax[i]);
-    }
+    for (i = 0; i < n; i++) b->tmax[i] = dr_float_above(tmax[i]);
     for (i = n; i % 8; i++) { /* lanes past n meet nothing */
         int k;
         for (k = 0; k < 3; k++) b->on[k][i] = b->of[k][i] = b->in[k][i] = b->ifar[k][i] = 0;
@@ -441,10 +439,39 @@ static int walk_mesh(const durer_scene *s, const dr_object *o, int n, const dr_r
     }
     bound(b);
     bound_tmax(b);
+    return 1;
+}
+
+static int walk_mesh(const durer_scene *s, const dr_object *o, int n, const dr_ray *const *r, const double *tmin,
+                     const double *tmax, bundle *b)
+{
+    int i;
+    b->a = (const dr_mesh_bvh *)o->u.mesh.accel;
+    b->magnitude = o->u.mesh.magnitude;
+    b->avx2 = b->a->avx2;
+    if (!bundle_setup(b, n, r, tmin, tmax)) return 0;
+    for (i = 0; i < n; i++) {
+        query_setup(&b->q[i], s, &o->u.mesh, r[i], tmin[i]);
+        dr_mesh_bvh_filter(&b->q[i], b->a);
+        dr_best_init_mesh(&b->best[i], tmax[i]);
+    }
     walk(b);
     for (i = 0; i < n; i++)
         if (b->best[i].found && !dr_box_meets(r[i], &o->bounds, o->u.mesh.magnitude, tmin[i], tmax[i]))
             b->best[i].found = 0;
+    return 1;
+}
+
+int dr_bundle_node_probe(const dr_ray *const *r, int n, const double *tmin, const double *tmax, double magnitude,
+                         const dr_bvh_node *node, unsigned *mask, float *tnear, uint64_t *rays)
+{
+    bundle b;
+    uint32_t c;
+    b.magnitude = magnitude;
+    b.avx2 = dr_bvh_avx2();
+    if (n < 1 || n > N || !bundle_setup(&b, n, r, tmin, tmax)) return 0;
+    *mask = bundle_hit(&b, node, tnear);
+    for (c = 0; c < DR_BVH_WIDTH; c++) rays[c] = leaf_rays(&b, node, c);
     return 1;
 }
 
