@@ -367,29 +367,42 @@ DR_AVX2 static int hit_avx2(const dr_bvh_node *n, const dr_box_ray *br, float tm
 }
 #endif
 
+static void child_box(const dr_bvh_node *n, int c, float lo[3], float hi[3])
+{
+    int k;
+    for (k = 0; k < 3; k++) lo[k] = n->b[k][c], hi[k] = n->b[k + 3][c];
+}
+
+/* Which used children the ray meets exactly (-1: undecided), counted. */
+static void exact_children(const dr_bvh_node *n, const int *used, const double o[3], const double d[3], double tmin,
+                           double tmax, int *meets, long *met, long *unknown)
+{
+    int c;
+    for (c = 0; c < DR_BVH_WIDTH; c++) {
+        float lo[3], hi[3];
+        child_box(n, c, lo, hi);
+        meets[c] = used[c] ? exact_meets(o, d, lo, hi, tmin, tmax) : 0;
+        *unknown += meets[c] < 0;
+        *met += meets[c] > 0;
+    }
+}
+
 /* A node's test as the walk makes it (walk.h): every used child the ray
  * meets exactly is in the mask, with an entry t at most the exact one; an
  * unused slot never is. */
-static void check_node(const dr_bvh_node *n, const int *used, unsigned mask, const float *tnear, double tscale,
-                       const double o[3], const double d[3], double tmin, double tmax, long *met, long *unknown)
+static void check_node(const dr_bvh_node *n, const int *used, const int *meets, unsigned mask, const float *tnear,
+                       double tscale, const double o[3], const double d[3], double tmin, double tmax)
 {
     int c, e;
     frexp(tscale, &e);
     for (c = 0; c < DR_BVH_WIDTH; c++) {
         float lo[3], hi[3];
-        int k, meets, entry;
-        if (!used[c]) {
-            assert_false(mask >> c & 1);
-            continue;
-        }
-        for (k = 0; k < 3; k++) lo[k] = n->b[k][c], hi[k] = n->b[k + 3][c];
-        meets = exact_meets(o, d, lo, hi, tmin, tmax);
-        if (meets < 0) ++*unknown;
-        if (meets <= 0) continue;
-        ++*met;
+        if (!used[c]) assert_false(mask >> c & 1);
+        if (meets[c] <= 0) continue;
         if (!(mask >> c & 1)) fail_msg("child %d met exactly but culled (tmin %.17g, tmax %.17g)", c, tmin, tmax);
-        entry = at_most_entry(o, d, lo, hi, tmin, ldexp((double)tnear[c], 1 - e));
-        if (entry == 0) fail_msg("child %d: entry %.9g above the exact one", c, (double)tnear[c]);
+        child_box(n, c, lo, hi);
+        if (at_most_entry(o, d, lo, hi, tmin, ldexp((double)tnear[c], 1 - e)) == 0)
+            fail_msg("child %d: entry %.9g above the exact one", c, (double)tnear[c]);
     }
 }
 
@@ -454,7 +467,7 @@ static void test_box_ray_never_culls_a_met_box(void **state)
         one_ray r1;
         dr_ray r;
         dr_box_ray br;
-        int used[DR_BVH_WIDTH], k, general = below(&seed, 4) == 0;
+        int used[DR_BVH_WIDTH], meets[DR_BVH_WIDTH], k, general = below(&seed, 4) == 0;
         unsigned mask;
         float tnear[DR_BVH_WIDTH], tmaxf;
         double magnitude;
@@ -488,8 +501,9 @@ static void test_box_ray_never_culls_a_met_box(void **state)
             frexp(br.tscale, &e);
             assert_true(ldexp((double)tmaxf, 1 - e) >= r1.tmax); /* rounded up */
         }
+        exact_children(n, used, r1.o, r1.d, r1.tmin, r1.tmax, meets, &met, &unknown);
         mask = (unsigned)(br.unbounded ? dr_box_all(n->b, &br, tnear) : dr_box_hit(n->b, &br, tmaxf, tnear));
-        check_node(n, used, mask, tnear, br.tscale, r1.o, r1.d, r1.tmin, r1.tmax, &met, &unknown);
+        check_node(n, used, meets, mask, tnear, br.tscale, r1.o, r1.d, r1.tmin, r1.tmax);
 #ifdef DR_BVH_AVX2
         if (dr_bvh_avx2()) {
             dr_box_ray b8;
@@ -500,10 +514,10 @@ static void test_box_ray_never_culls_a_met_box(void **state)
             tmaxf = dr_box_tmax(&b8, r1.tmax);
             if (b8.unbounded) mask = (unsigned)dr_box_all(n->b, &b8, tnear);
             else mask = (unsigned)hit_avx2(n, &b8, tmaxf, tnear, 0);
-            check_node(n, used, mask, tnear, b8.tscale, r1.o, r1.d, r1.tmin, r1.tmax, &met, &unknown);
+            check_node(n, used, meets, mask, tnear, b8.tscale, r1.o, r1.d, r1.tmin, r1.tmax);
             if (dr_box_ray_plain(&b8)) {
                 mask = (unsigned)hit_avx2(n, &b8, tmaxf, tnear, 1);
-                check_node(n, used, mask, tnear, b8.tscale, r1.o, r1.d, r1.tmin, r1.tmax, &met, &unknown);
+                check_node(n, used, meets, mask, tnear, b8.tscale, r1.o, r1.d, r1.tmin, r1.tmax);
             }
         }
 #endif
@@ -584,12 +598,11 @@ static void test_bundle_never_culls_a_met_box(void **state)
         bundles++;
         for (c = 0; c < DR_BVH_WIDTH; c++) {
             float lo[3], hi[3];
-            int k;
             if (!used[c]) {
                 assert_false(mask >> c & 1);
                 continue;
             }
-            for (k = 0; k < 3; k++) lo[k] = n->b[k][c], hi[k] = n->b[k + 3][c];
+            child_box(n, c, lo, hi);
             for (i = 0; i < b.n; i++) {
                 int meets = exact_meets(b.o[i], b.d[i], lo, hi, b.tmin[i], b.tmax[i]);
                 if (meets < 0) unknown++;
