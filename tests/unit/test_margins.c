@@ -778,7 +778,7 @@ static int oerr_holds(const double *m, const double o[3], const double e[3], con
 static void test_instance_origin_bound_holds(void **state)
 {
     uint64_t seed = 3;
-    long checked = 0, undecided = 0, refused = 0;
+    long checked = 0, undecided = 0, refused = 0, far = 0;
     int n;
     (void)state;
     for (n = 0; n < 100000; n++) {
@@ -813,6 +813,9 @@ static void test_instance_origin_bound_holds(void **state)
         }
         op[0] = out.o.x, op[1] = out.o.y, op[2] = out.o.z;
         oerr[0] = out.oerr.x, oerr[1] = out.oerr.y, oerr[2] = out.oerr.z;
+        for (i = 0; i < 3; i++) /* rows past cast.c's switch to the lossless residual */
+            far += fabs(in.m[4 * i + 3]) >
+                   256 * (fabs(in.m[4 * i] * op[0]) + fabs(in.m[4 * i + 1] * op[1]) + fabs(in.m[4 * i + 2] * op[2]));
         holds = oerr_holds(in.m, o, e, op, oerr, &axis);
         if (holds < 0) {
             undecided++;
@@ -823,8 +826,10 @@ static void test_instance_origin_bound_holds(void **state)
             fail_msg("case %d: axis %d: o' %.17g, oerr %.17g too small (o %.17g %.17g %.17g, t %.17g %.17g %.17g)", n,
                      axis, op[axis], oerr[axis], o[0], o[1], o[2], in.m[3], in.m[7], in.m[11]);
     }
-    print_message("instances: %ld checked, %ld undecided, %ld refused\n", checked, undecided, refused);
+    print_message("instances: %ld checked (%ld rows past the switch), %ld undecided, %ld refused\n", checked, far,
+                  undecided, refused);
     assert_true(checked > 80000); /* the rest: inverses the commit refuses */
+    assert_true(far > checked / 10 && far < 2 * checked); /* both sides of the switch */
     assert_true(undecided < 1000);
 }
 
