@@ -105,6 +105,19 @@ static void ee_abs(ee *e)
     if (ee_sign(e) < 0) ee_neg(e);
 }
 
+/* r = e f, each component of f scaling e (r may be neither). */
+static void ee_mul(const ee *e, const ee *f, ee *r)
+{
+    ee part, sum;
+    int j;
+    r->n = 0;
+    for (j = 0; j < f->n; j++) {
+        ee_scale(e, f->c[j], &part);
+        ee_add(r, &part, &sum);
+        ee_copy(&sum, r);
+    }
+}
+
 /* r = a + b, r = a - b of doubles; r = a b (exact when ee_prod_exact). */
 static void ee_sum2(double a, double b, ee *r)
 {

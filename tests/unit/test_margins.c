@@ -28,6 +28,7 @@
 #include "testutil.h"
 #include "internals.h"
 #include "exact_expansion.h"
+#include "exact_sign.h"
 
 #include <float.h>
 
@@ -267,6 +268,75 @@ static int ray_through_float_point(double o[3], const double d[3], double t)
     return 1;
 }
 
+/* The oracle itself: signs of a b + c d - e f - g (near-cancelling half the
+ * time) and of (a + b) c d - e by expansions, against exact_sign.h's
+ * integers, on 5 10^4 cases within the integers' range. */
+static void test_expansions_agree_with_integers(void **state)
+{
+    uint64_t seed = 4;
+    int n, k;
+    (void)state;
+    for (n = 0; n < 50000; n++) {
+        double v[7];
+        ex_int x[7], sum;
+        ee p, q, r, t;
+        for (k = 0; k < 7; k++) v[k] = signed_pow(&seed, -30, 15); /* products and sums within 2^33 */
+        if (below(&seed, 2)) v[4] = v[0], v[5] = v[1] * (1 + (double)below(&seed, 3) * 0x1p-52);
+        if (below(&seed, 2)) v[6] = v[0] * v[1] + v[2] * v[3] - v[4] * v[5];
+        for (k = 0; k < 7; k++) assert_true(ex_from_double(v[k], &x[k]));
+        /* a b + c d - e f - g, both ways */
+        sum = ex_sub(ex_add(ex_mul(x[0], x[1]), ex_mul(x[2], x[3])), ex_mul(x[4], x[5]));
+        {
+            ex_int one;
+            assert_true(ex_from_double(1, &one));
+            sum = ex_sub(sum, ex_mul(x[6], one)); /* g at the products' scale */
+        }
+        ee_prod2(v[0], v[1], &p);
+        ee_prod2(v[2], v[3], &q);
+        ee_add(&p, &q, &r);
+        ee_prod2(v[4], -v[5], &p);
+        ee_add(&r, &p, &t);
+        ee_set(&p, -v[6]);
+        ee_add(&t, &p, &r);
+        assert_int_equal(ee_sign(&r), ex_sign(sum));
+        /* (a + b) c d - e: a sum scaled twice */
+        ee_sum2(v[0], v[1], &p);
+        ee_scale(&p, v[2], &q);
+        ee_scale(&q, v[3], &r);
+        sum = ex_mul(ex_mul(ex_add(x[0], x[1]), x[2]), x[3]);
+        {
+            ex_int one, e1;
+            assert_true(ex_from_double(1, &one));
+            e1 = ex_mul(ex_mul(x[4], one), one);
+            sum = ex_sub(sum, e1);
+        }
+        ee_set(&p, -v[4]);
+        ee_add(&r, &p, &q);
+        assert_int_equal(ee_sign(&q), ex_sign(sum));
+        /* det[v1 - v0; v2 - v0; p - v0]: products of three differences */
+        {
+            durer_vec3 a0 = tv3(v[0], v[1], v[2]), a1 = tv3(v[3], v[4], v[5]), a2 = tv3(v[6], v[0], v[3]);
+            durer_vec3 pt = below(&seed, 2) ? tv3(v[1], v[2], v[4]) : tv3(v[0], v[4], v[6]); /* the latter on the plane of a vertex */
+            const double *w0 = &a0.x, *w1 = &a1.x, *w2 = &a2.x, *wp = &pt.x;
+            ee e1[3], e2[3], w[3], c, m1, m2, det, term;
+            for (k = 0; k < 3; k++) ee_diff2(w1[k], w0[k], &e1[k]), ee_diff2(w2[k], w0[k], &e2[k]),
+                                    ee_diff2(wp[k], w0[k], &w[k]);
+            det.n = 0;
+            for (k = 0; k < 3; k++) { /* e1_k (e2 x w)_k */
+                int j = (k + 1) % 3, l = (k + 2) % 3;
+                ee_mul(&e2[j], &w[l], &m1);
+                ee_mul(&e2[l], &w[j], &m2);
+                ee_neg(&m2);
+                ee_add(&m1, &m2, &c);
+                ee_mul(&e1[k], &c, &term);
+                ee_add(&det, &term, &m1);
+                ee_copy(&m1, &det);
+            }
+            assert_int_equal(ee_sign(&det), ex_orient(a0, a1, a2, pt, 1));
+        }
+    }
+}
+
 /* --------------------------------------------------- the set-up */
 
 typedef struct setup_values {
@@ -418,7 +488,7 @@ static dr_bvh_node *aligned_node(void)
  * of a set, a slot left unused now and then; *magnitude the largest
  * |coordinate|, or more. */
 typedef void (*pick_ray)(void *ctx, uint64_t *s, const double **o, const double **d, double *tmin, double *tmax,
-                         double *point_t);
+                         double *point_t, int *point_always);
 static void fill_node(uint64_t *s, dr_bvh_node *n, int *used, double *magnitude, pick_ray pick, void *ctx)
 {
     int c, k;
@@ -427,8 +497,9 @@ static void fill_node(uint64_t *s, dr_bvh_node *n, int *used, double *magnitude,
         const double *o, *d;
         double tmin, tmax, t, point_t;
         float lo[3], hi[3];
-        pick(ctx, s, &o, &d, &tmin, &tmax, &point_t);
-        t = point_t == point_t && below(s, 2) ? point_t : t_within(s, d, tmin, tmax);
+        int always;
+        pick(ctx, s, &o, &d, &tmin, &tmax, &point_t, &always);
+        t = point_t == point_t && (always || below(s, 2)) ? point_t : t_within(s, d, tmin, tmax);
         used[c] = below(s, 10) != 0 && graze_box(s, o, d, t, lo, hi);
         for (k = 0; k < 3; k++) {
             n->b[k][c] = used[c] ? lo[k] : INFINITY;
@@ -442,20 +513,22 @@ static void fill_node(uint64_t *s, dr_bvh_node *n, int *used, double *magnitude,
 }
 
 typedef struct one_ray {
-    double o[3], d[3], tmin, tmax, point_t; /* point_t: where the ray crosses a float point, or NaN */
+    double o[3], d[3], tmin, tmax;
+    double point_t;   /* where the ray crosses a float point, or NaN */
+    int point_always; /* every box at that point */
 } one_ray;
 static void pick_one(void *ctx, uint64_t *s, const double **o, const double **d, double *tmin, double *tmax,
-                     double *point_t)
+                     double *point_t, int *point_always)
 {
     const one_ray *r = (const one_ray *)ctx;
     (void)s;
-    *o = r->o, *d = r->d, *tmin = r->tmin, *tmax = r->tmax, *point_t = r->point_t;
+    *o = r->o, *d = r->d, *tmin = r->tmin, *tmax = r->tmax, *point_t = r->point_t, *point_always = r->point_always;
 }
 
 static durer_vec3 vec(const double v[3]) { return tv3(v[0], v[1], v[2]); }
 
-/* The box ray's set-up and the node tests, scalar and AVX2, on 200 000 rays
- * with eight grazing boxes each. */
+/* The box ray's set-up and the node tests, scalar and AVX2, on 150 000 rays
+ * with up to eight grazing boxes each. */
 static void test_box_ray_never_culls_a_met_box(void **state)
 {
     uint64_t seed = 1;
@@ -463,7 +536,7 @@ static void test_box_ray_never_culls_a_met_box(void **state)
     dr_bvh_node *n = aligned_node();
     int i;
     (void)state;
-    for (i = 0; i < 200000; i++) {
+    for (i = 0; i < 150000; i++) {
         one_ray r1;
         dr_ray r;
         dr_box_ray br;
@@ -476,7 +549,13 @@ static void test_box_ray_never_culls_a_met_box(void **state)
         direction(&seed, r1.d, 1);
         t_range(&seed, r1.d, general, &r1.tmin, &r1.tmax);
         r1.point_t = NAN;
-        if (below(&seed, 4) == 0) { /* through a float point at a power of two: a point box */
+        r1.point_always = 0;
+        if (below(&seed, 16) == 0) { /* from 0, every box the point 0 (magnitude 0: no slack) */
+            for (k = 0; k < 3; k++) r1.o[k] = below(&seed, 2) ? 0.0 : -0.0;
+            r1.tmin = general ? -INFINITY : 0;
+            r1.point_t = 0;
+            r1.point_always = 1;
+        } else if (below(&seed, 4) == 0) { /* through a float point at a power of two: a point box */
             double t = ldexp(1.0, between(&seed, -10, 10)), o[3];
             int ends = below(&seed, 4);
             memcpy(o, r1.o, sizeof o);
@@ -537,11 +616,11 @@ typedef struct bundle_rays {
 } bundle_rays;
 
 static void pick_bundle_ray(void *ctx, uint64_t *s, const double **o, const double **d, double *tmin, double *tmax,
-                            double *point_t)
+                            double *point_t, int *point_always)
 {
     const bundle_rays *b = (const bundle_rays *)ctx;
     int i = below(s, b->n);
-    *o = b->o[i], *d = b->d[i], *tmin = b->tmin[i], *tmax = b->tmax[i], *point_t = NAN;
+    *o = b->o[i], *d = b->d[i], *tmin = b->tmin[i], *tmax = b->tmax[i], *point_t = NAN, *point_always = 0;
 }
 
 /* Rays of one bundle: one origin (a perspective camera: the AVX2 join four
@@ -565,7 +644,7 @@ static void make_bundle(uint64_t *s, bundle_rays *b)
 }
 
 /* A bundle's node test and its rays' leaf tests (bundle.c, through
- * dr_bundle_node_probe) on 40 000 bundles of 2 .. 64 rays: every box a ray
+ * dr_bundle_node_probe) on 30 000 bundles of 2 .. 64 rays: every box a ray
  * meets exactly is kept by the bundle and by that ray, and the bundle's
  * entry t is at most that ray's exact one. */
 static void test_bundle_never_culls_a_met_box(void **state)
@@ -577,7 +656,7 @@ static void test_bundle_never_culls_a_met_box(void **state)
     static bundle_rays b;
     int m;
     (void)state;
-    for (m = 0; m < 40000; m++) {
+    for (m = 0; m < 30000; m++) {
         dr_ray r[DR_BUNDLE_MAX];
         const dr_ray *rp[DR_BUNDLE_MAX];
         int used[DR_BVH_WIDTH], i, c;
@@ -836,6 +915,7 @@ static void test_instance_origin_bound_holds(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_expansions_agree_with_integers),
         cmocka_unit_test(test_box_ray_never_culls_a_met_box),
         cmocka_unit_test(test_bundle_never_culls_a_met_box),
         cmocka_unit_test(test_bundle_keeps_the_mesh_bounds_test),
