@@ -49,9 +49,11 @@ static double mantissa(uint64_t *s)
     if (kind == 0) return 1;
     return kind == 1 ? (double)(float)m < 2 ? (double)(float)m : 1 : m;
 }
+/* (Each draw in a statement of its own: the order of a call's arguments
+ * is unspecified, and every compiler must see the same cases.) */
 static double signed_pow(uint64_t *s, int lo, int hi)
 {
-    double x = ldexp(mantissa(s), between(s, lo, hi));
+    double m = mantissa(s), x = ldexp(m, between(s, lo, hi));
     return below(s, 2) ? -x : x;
 }
 
@@ -79,7 +81,10 @@ static void direction(uint64_t *s, double d[3], int scaled)
         int z = below(s, 8);
         d[k] = z == 0 ? 0.0 : z == 1 ? -0.0 : signed_pow(s, e - 8, e);
     }
-    if (d[0] == 0 && d[1] == 0 && d[2] == 0) d[below(s, 3)] = signed_pow(s, e - 8, e);
+    if (d[0] == 0 && d[1] == 0 && d[2] == 0) {
+        k = below(s, 3);
+        d[k] = signed_pow(s, e - 8, e);
+    }
 }
 
 static double max_abs3(const double v[3])
@@ -91,7 +96,8 @@ static double max_abs3(const double v[3])
 /* A ray parameter: a travel of 2^-40 .. 2^40 units past `from`. */
 static double travel(uint64_t *s, const double d[3], double from)
 {
-    return from + ldexp(mantissa(s), between(s, -40, 40)) / max_abs3(d);
+    double m = mantissa(s);
+    return from + ldexp(m, between(s, -40, 40)) / max_abs3(d);
 }
 
 /* tmin and tmax: tmin >= 0 (0, or a travel), or < 0 for `general` rays
@@ -259,8 +265,11 @@ static int ray_through_float_point(double o[3], const double d[3], double t)
 {
     int k;
     for (k = 0; k < 3; k++) {
-        float p = (float)(o[k] + t * d[k]);
+        double near = o[k] + t * d[k];
+        float p;
         ee x;
+        if (!(fabs(near) <= FLT_MAX)) return 0; /* (a float conversion out of range is undefined) */
+        p = (float)near;
         if (!(fabs(p) <= FLT_MAX)) return 0;
         o[k] = (double)p - t * d[k];
         if (!ray_point(o[k], d[k], t, &x) || ee_vs_double(&x, p) != 0) return 0;
@@ -545,7 +554,10 @@ static void test_box_ray_never_culls_a_met_box(void **state)
         float tnear[DR_BVH_WIDTH], tmaxf;
         double magnitude;
         for (k = 0; k < 3; k++) r1.o[k] = origin_component(&seed);
-        if (below(&seed, 200) == 0) r1.o[below(&seed, 3)] = signed_pow(&seed, 128, 130); /* past FLT_MAX */
+        if (below(&seed, 200) == 0) { /* past FLT_MAX */
+            k = below(&seed, 3);
+            r1.o[k] = signed_pow(&seed, 128, 130);
+        }
         direction(&seed, r1.d, 1);
         t_range(&seed, r1.d, general, &r1.tmin, &r1.tmax);
         r1.point_t = NAN;
@@ -635,7 +647,8 @@ static void make_bundle(uint64_t *s, bundle_rays *b)
     direction(s, d0, 0);
     for (i = 0; i < b->n; i++) {
         for (k = 0; k < 3; k++) {
-            b->o[i][k] = kind == 0 || i == 0 ? o0[k] : o0[k] + ldexp(((double)below(s, 2001) - 1000) / 1000, between(s, -30, 0)) * (fabs(o0[k]) + 1);
+            double step = ((double)below(s, 2001) - 1000) / 1000;
+            b->o[i][k] = kind == 0 || i == 0 ? o0[k] : o0[k] + ldexp(step, between(s, -30, 0)) * (fabs(o0[k]) + 1);
             b->d[i][k] = kind == 1 || i == 0 || d0[k] == 0 ? d0[k] : d0[k] * (1 + ((double)below(s, 2001) - 1000) / 4000);
         }
         if (i == 0 || !same_t) t_range(s, b->d[i], general, &b->tmin[i], &b->tmax[i]);
@@ -770,8 +783,14 @@ static void instance_matrix(uint64_t *s, double m[16])
     int i, j, k, kind = below(s, 5), big = between(s, -60, 60);
     rotation(s, r1);
     rotation(s, r2);
-    for (k = 0; k < 3; k++) sc[k] = ldexp(mantissa(s), kind == 1 ? between(s, -40, 40) : big);
-    if (kind == 2) sc[below(s, 3)] *= ldexp(1.0, -between(s, 10, 40));
+    for (k = 0; k < 3; k++) {
+        double m = mantissa(s);
+        sc[k] = ldexp(m, kind == 1 ? between(s, -40, 40) : big);
+    }
+    if (kind == 2) {
+        k = below(s, 3);
+        sc[k] *= ldexp(1.0, -between(s, 10, 40));
+    }
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) {
             a[3 * i + j] = 0;
