@@ -416,12 +416,6 @@ static void walk(bundle *b)
     }
 }
 
-/* Rays r[0..n) against mesh o (with a BVH), each within its own (tmin[i],
- * tmax[i]), as one bundle: b->best[i] is then what mesh_bvh_intersect's own
- * walk leaves for ray i; 0 (nothing done) if some ray cannot join the
- * bundle.  A ray failing the mesh's bounds test hits nothing, as there:
- * that test is made only for rays that found a hit, since a walk's hits
- * are each ray's own and the bundle's bounds change only the work. */
 /* Rays r[0..n) joined (b->magnitude and b->avx2 set), their t ranges
  * and the bundle's bounds of them; 0 if some ray cannot join. */
 static int bundle_setup(bundle *b, int n, const dr_ray *const *r, const double *tmin, const double *tmax)
@@ -442,6 +436,14 @@ static int bundle_setup(bundle *b, int n, const dr_ray *const *r, const double *
     return 1;
 }
 
+/* Rays r[0..n) against mesh o (with a BVH), each within its own (tmin[i],
+ * tmax[i]), as one bundle: b->best[i] is then what mesh_bvh_intersect's own
+ * walk leaves for ray i; 0 (nothing done) if some ray cannot join the
+ * bundle.  A ray failing the mesh's bounds test hits nothing, as there:
+ * that test is made only for rays that found a hit, since a walk's hits
+ * are each ray's own and the bundle's bounds change only the work.  It
+ * matters for float kernels, which see the vertices rounded to float, up
+ * to half a float ulp outside the double bounds (test_margins.c). */
 static int walk_mesh(const durer_scene *s, const dr_object *o, int n, const dr_ray *const *r, const double *tmin,
                      const double *tmax, bundle *b)
 {
