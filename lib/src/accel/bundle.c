@@ -182,6 +182,10 @@ static int join_all(bundle *b, int n, const dr_ray *const *r, const double *tmin
         for (i = 1; i < n; i++) same &= dr_same_bits3(r[i]->o, r[0]->o);
         for (i = 1; same && i + 4 <= n; i += 4)
             if (!join4_avx2(b, i, r, tmin)) return 0;
+        if (same && i < n && n >= 5) { /* the last four again, not the rest one by one */
+            if (!join4_avx2(b, n - 4, r, tmin)) return 0;
+            i = n;
+        }
         if (!same) i = 1;
     }
 #endif
@@ -190,40 +194,71 @@ static int join_all(bundle *b, int n, const dr_ray *const *r, const double *tmin
     return 1;
 }
 
-static float fmin2(float a, float b) { return a < b ? a : b; }
-static float fmax2(float a, float b) { return a > b ? a : b; }
-
 /* The bundle's bounds over its rays.  Near planes: the origin
  * farthest along the direction (the smallest plane - origin), far planes
  * the nearest; which 1/d bounds a product depends on the sign of
- * plane - origin, so both extremes are kept. */
+ * plane - origin, so both extremes are kept.  The lanes past n hold ray
+ * 0's values (walk_mesh), so whole groups of lanes are taken; min and max
+ * in any order give the same values (none is a NaN). */
+#ifdef DR_BVH_SSE
+static float lanes_min(__m128 v)
+{
+    v = _mm_min_ps(v, _mm_movehl_ps(v, v));
+    return _mm_cvtss_f32(_mm_min_ss(v, _mm_shuffle_ps(v, v, 1)));
+}
+
+static float lanes_max(__m128 v)
+{
+    v = _mm_max_ps(v, _mm_movehl_ps(v, v));
+    return _mm_cvtss_f32(_mm_max_ss(v, _mm_shuffle_ps(v, v, 1)));
+}
+
+/* The smallest and the largest of x[0 .. n), n rounded up to 4. */
+static void extremes(const float *x, int n, float *lo, float *hi)
+{
+    __m128 l = _mm_loadu_ps(x), h = l;
+    int i;
+    for (i = 4; i < n; i += 4) {
+        __m128 v = _mm_loadu_ps(x + i);
+        l = _mm_min_ps(l, v);
+        h = _mm_max_ps(h, v);
+    }
+    *lo = lanes_min(l);
+    *hi = lanes_max(h);
+}
+#else
+static void extremes(const float *x, int n, float *lo, float *hi)
+{
+    int i;
+    *lo = *hi = x[0];
+    for (i = 1; i < n; i++) {
+        *lo = x[i] < *lo ? x[i] : *lo;
+        *hi = x[i] > *hi ? x[i] : *hi;
+    }
+}
+#endif
+
 static void bound(bundle *b)
 {
-    int i, k;
+    float unused;
+    int k;
     for (k = 0; k < 3; k++) {
         int pos = b->rn[k] < 3 * DR_BVH_WIDTH * sizeof(float); /* the near plane is lo: d > 0 */
-        b->bon[k] = pos ? -INFINITY : INFINITY;
-        b->bof[k] = pos ? INFINITY : -INFINITY;
-        b->in_lo[k] = b->if_lo[k] = INFINITY;
-        b->in_hi[k] = b->if_hi[k] = -INFINITY;
-        for (i = 0; i < b->n; i++) {
-            b->bon[k] = pos ? fmax2(b->bon[k], b->on[k][i]) : fmin2(b->bon[k], b->on[k][i]);
-            b->bof[k] = pos ? fmin2(b->bof[k], b->of[k][i]) : fmax2(b->bof[k], b->of[k][i]);
-            b->in_lo[k] = fmin2(b->in_lo[k], b->in[k][i]);
-            b->in_hi[k] = fmax2(b->in_hi[k], b->in[k][i]);
-            b->if_lo[k] = fmin2(b->if_lo[k], b->ifar[k][i]);
-            b->if_hi[k] = fmax2(b->if_hi[k], b->ifar[k][i]);
-        }
+        float on_lo, on_hi, of_lo, of_hi;
+        extremes(b->on[k], b->n, &on_lo, &on_hi);
+        extremes(b->of[k], b->n, &of_lo, &of_hi);
+        b->bon[k] = pos ? on_hi : on_lo;
+        b->bof[k] = pos ? of_lo : of_hi;
+        extremes(b->in[k], b->n, &b->in_lo[k], &b->in_hi[k]);
+        extremes(b->ifar[k], b->n, &b->if_lo[k], &b->if_hi[k]);
     }
-    b->btmin = INFINITY;
-    for (i = 0; i < b->n; i++) b->btmin = fmin2(b->btmin, b->tmin[i]);
+    extremes(b->tmin, b->n, &b->btmin, &unused);
 }
 
 static void bound_tmax(bundle *b)
 {
-    int i;
-    b->btmax = -INFINITY;
-    for (i = 0; i < b->n; i++) b->btmax = fmax2(b->btmax, b->tmax[i]);
+    float unused;
+    extremes(b->tmax, b->n, &unused, &b->btmax);
 }
 
 /* The bundle against a node's children: the mask of children some ray may
@@ -411,6 +446,46 @@ static void walk(bundle *b)
     }
 }
 
+#ifdef DR_BVH_AVX2
+/* dr_box_meets (slab.h: dr_slab_slack, dr_slab_axis, dr_slab_clip) for
+ * rays r[i .. i + 4) against box bx, in double lanes: the same operations
+ * (max_pd(a, t) is a > t ? a : t, NaN a giving t; min_pd alike), so the
+ * same answers; the mask of the rays that meet it.  A lane's range, once
+ * empty, stays empty (tmin only grows, tmax only shrinks), so testing every
+ * axis answers as the scalar test's early return does. */
+DR_AVX2 static unsigned meets_bounds_avx2(const dr_ray *const *r, int i, const durer_box *bx, double magnitude,
+                                          const double *tmin, const double *tmax)
+{
+    const __m256d sign = _mm256_set1_pd(-0.0), tiny = _mm256_set1_pd(DR_SLAB_TINY);
+    const double *lo = &bx->min.x, *hi = &bx->max.x;
+    __m256d t0 = _mm256_loadu_pd(tmin + i), t1 = _mm256_loadu_pd(tmax + i), om = _mm256_setzero_pd(), slack;
+    int k;
+    if (bx->min.x > bx->max.x || bx->min.y > bx->max.y || bx->min.z > bx->max.z) return 0;
+    for (k = 0; k < 3; k++) /* (ax > ay ? ax : ay, then the same with az: max_pd, as |o| is never NaN) */
+        om = _mm256_max_pd(om, _mm256_andnot_pd(sign, _mm256_set_pd((&r[i + 3]->o.x)[k], (&r[i + 2]->o.x)[k],
+                                                                      (&r[i + 1]->o.x)[k], (&r[i]->o.x)[k])));
+    slack = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(DR_SLAB_SLACK), _mm256_add_pd(om, _mm256_set1_pd(magnitude))),
+                          _mm256_set1_pd(DBL_MIN));
+    for (k = 0; k < 3; k++) {
+        __m256d o = _mm256_set_pd((&r[i + 3]->o.x)[k], (&r[i + 2]->o.x)[k], (&r[i + 1]->o.x)[k], (&r[i]->o.x)[k]);
+        __m256d q = _mm256_set_pd((&r[i + 3]->inv_d.x)[k], (&r[i + 2]->inv_d.x)[k], (&r[i + 1]->inv_d.x)[k],
+                                  (&r[i]->inv_d.x)[k]);
+        __m256d d = _mm256_set_pd((&r[i + 3]->d.x)[k], (&r[i + 2]->d.x)[k], (&r[i + 1]->d.x)[k], (&r[i]->d.x)[k]);
+        __m256d far = _mm256_or_pd(slack, _mm256_and_pd(sign, q)), a = _mm256_andnot_pd(sign, q); /* copysign */
+        __m256d on = _mm256_add_pd(o, far), of = _mm256_sub_pd(o, far);
+        __m256d usable = _mm256_or_pd(_mm256_and_pd(_mm256_cmp_pd(a, _mm256_set1_pd(DBL_MIN), _CMP_GE_OQ),
+                                                    _mm256_cmp_pd(a, _mm256_set1_pd(DBL_MAX), _CMP_LE_OQ)),
+                                      _mm256_cmp_pd(d, _mm256_setzero_pd(), _CMP_EQ_OQ));
+        __m256d bn = _mm256_blendv_pd(_mm256_set1_pd(lo[k]), _mm256_set1_pd(hi[k]), q); /* by the sign of 1/d */
+        __m256d bf = _mm256_blendv_pd(_mm256_set1_pd(hi[k]), _mm256_set1_pd(lo[k]), q);
+        q = _mm256_blendv_pd(_mm256_set1_pd(NAN), q, usable);
+        t0 = _mm256_max_pd(_mm256_sub_pd(_mm256_mul_pd(_mm256_sub_pd(bn, on), q), tiny), t0);
+        t1 = _mm256_min_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(bf, of), q), tiny), t1);
+    }
+    return (unsigned)_mm256_movemask_pd(_mm256_cmp_pd(t0, t1, _CMP_LE_OQ));
+}
+#endif
+
 /* Rays r[0..n) against mesh o (with a BVH), each within its own (tmin[i],
  * tmax[i]), as one bundle: b->best[i] is then what mesh_bvh_intersect's own
  * walk leaves for ray i; 0 (nothing done) if some ray cannot join the
@@ -433,16 +508,32 @@ static int walk_mesh(const durer_scene *s, const dr_object *o, int n, const dr_r
         dr_best_init_mesh(&b->best[i], tmax[i]);
         b->tmax[i] = dr_float_above(tmax[i]);
     }
-    for (i = n; i % 8; i++) { /* lanes past n meet nothing */
+    for (i = n; i % 8; i++) { /* lanes past n meet nothing (and leave the bounds as they are) */
         int k;
-        for (k = 0; k < 3; k++) b->on[k][i] = b->of[k][i] = b->in[k][i] = b->ifar[k][i] = 0;
+        for (k = 0; k < 3; k++) {
+            b->on[k][i] = b->on[k][0];
+            b->of[k][i] = b->of[k][0];
+            b->in[k][i] = b->in[k][0];
+            b->ifar[k][i] = b->ifar[k][0];
+        }
         b->tmin[i] = INFINITY;
         b->tmax[i] = -INFINITY;
     }
     bound(b);
     bound_tmax(b);
     walk(b);
-    for (i = 0; i < n; i++)
+    i = 0;
+#ifdef DR_BVH_AVX2
+    for (; b->avx2 && i + 4 <= n; i += 4) {
+        unsigned found = (unsigned)(b->best[i].found | b->best[i + 1].found << 1 | b->best[i + 2].found << 2 |
+                                    b->best[i + 3].found << 3),
+                 out;
+        if (!found) continue;
+        out = found & ~meets_bounds_avx2(r, i, &o->bounds, o->u.mesh.magnitude, tmin, tmax);
+        for (; out; out &= out - 1) b->best[i + dr_lowest_bit(out)].found = 0;
+    }
+#endif
+    for (; i < n; i++)
         if (b->best[i].found && !dr_box_meets(r[i], &o->bounds, o->u.mesh.magnitude, tmin[i], tmax[i]))
             b->best[i].found = 0;
     return 1;
