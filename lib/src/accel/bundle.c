@@ -35,6 +35,10 @@ typedef struct bundle {
     float bon[3], bof[3], in_lo[3], in_hi[3], if_lo[3], if_hi[3], btmin, btmax;
     mesh_query q[N];
     dr_best best[N];
+    /* the watertight test's shear of every ray (q[i].sh), one array per
+     * value, where all share kx, ky, kz (`lanes`): leaf_avx2 */
+    int lanes;
+    double sox[N], soy[N], soz[N], ssx[N], ssy[N];
     dr_box_ray ray;    /* the last ray's set-up */
     durer_vec3 origin; /* and the origin it was rounded from */
     durer_vec3 dir;    /* the direction and tmin of ray `dir_at`, the last one set up in full */
@@ -389,6 +393,65 @@ static uint64_t rays_meeting(const bundle *b, const dr_bvh_node *n, uint32_t slo
 }
 #endif
 
+#ifdef DR_BVH_AVX2
+/* A leaf's triangles against the rays in mask `rays` that share kx, ky, kz,
+ * each triangle against four rays at a time: the watertight test's first
+ * steps (watertight_body.h: the sheared vertices, then the three edge
+ * functions) in double lanes, the very operations, so the very values.
+ * Strict signs of both senses are a miss whatever the test does next, so
+ * only the other rays run the whole test (test_triangle), each on the
+ * leaf's triangles in order, as dr_mesh_bvh_leaf would; the mask of the
+ * rays whose best changed. */
+DR_AVX2 static uint64_t leaf_avx2(bundle *b, uint64_t rays, const uint32_t *tri, uint32_t count)
+{
+    const mesh_query *q0 = &b->q[dr_lowest_bit64(rays)];
+    const int kx = q0->sh.kx, ky = q0->sh.ky, kz = q0->sh.kz;
+    const __m256d zero = _mm256_setzero_pd();
+    uint64_t better = 0;
+    uint32_t t;
+    for (t = 0; t < count; t++, tri += 4) {
+        const double *p0 = q0->v + q0->stride * tri[0], *p1 = q0->v + q0->stride * tri[1],
+                     *p2 = q0->v + q0->stride * tri[2];
+        const __m256d p0x = _mm256_set1_pd(p0[kx]), p0y = _mm256_set1_pd(p0[ky]), p0z = _mm256_set1_pd(p0[kz]);
+        const __m256d p1x = _mm256_set1_pd(p1[kx]), p1y = _mm256_set1_pd(p1[ky]), p1z = _mm256_set1_pd(p1[kz]);
+        const __m256d p2x = _mm256_set1_pd(p2[kx]), p2y = _mm256_set1_pd(p2[ky]), p2z = _mm256_set1_pd(p2[kz]);
+        int i;
+        for (i = 0; i < b->n; i += 4) {
+            __m256d ox, oy, oz, sx, sy, az, bz, cz, ax, ay, bx, by, cx, cy, eu, ev, ew, neg, pos;
+            uint64_t take = rays >> i & 15;
+            if (!take) continue;
+            ox = _mm256_loadu_pd(b->sox + i);
+            oy = _mm256_loadu_pd(b->soy + i);
+            oz = _mm256_loadu_pd(b->soz + i);
+            sx = _mm256_loadu_pd(b->ssx + i);
+            sy = _mm256_loadu_pd(b->ssy + i);
+            az = _mm256_sub_pd(p0z, oz);
+            bz = _mm256_sub_pd(p1z, oz);
+            cz = _mm256_sub_pd(p2z, oz);
+            ax = _mm256_sub_pd(_mm256_sub_pd(p0x, ox), _mm256_mul_pd(sx, az));
+            ay = _mm256_sub_pd(_mm256_sub_pd(p0y, oy), _mm256_mul_pd(sy, az));
+            bx = _mm256_sub_pd(_mm256_sub_pd(p1x, ox), _mm256_mul_pd(sx, bz));
+            by = _mm256_sub_pd(_mm256_sub_pd(p1y, oy), _mm256_mul_pd(sy, bz));
+            cx = _mm256_sub_pd(_mm256_sub_pd(p2x, ox), _mm256_mul_pd(sx, cz));
+            cy = _mm256_sub_pd(_mm256_sub_pd(p2y, oy), _mm256_mul_pd(sy, cz));
+            eu = _mm256_sub_pd(_mm256_mul_pd(cx, by), _mm256_mul_pd(cy, bx));
+            ev = _mm256_sub_pd(_mm256_mul_pd(ax, cy), _mm256_mul_pd(ay, cx));
+            ew = _mm256_sub_pd(_mm256_mul_pd(bx, ay), _mm256_mul_pd(by, ax));
+            neg = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(eu, zero, _CMP_LT_OQ), _mm256_cmp_pd(ev, zero, _CMP_LT_OQ)),
+                               _mm256_cmp_pd(ew, zero, _CMP_LT_OQ));
+            pos = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(eu, zero, _CMP_GT_OQ), _mm256_cmp_pd(ev, zero, _CMP_GT_OQ)),
+                               _mm256_cmp_pd(ew, zero, _CMP_GT_OQ));
+            take &= ~(uint64_t)_mm256_movemask_pd(_mm256_and_pd(neg, pos));
+            for (; take; take &= take - 1) {
+                int r = i + dr_lowest_bit64(take);
+                if (test_triangle(&b->q[r], tri, tri[3], &b->best[r])) better |= (uint64_t)1 << r;
+            }
+        }
+    }
+    return better;
+}
+#endif
+
 static void test_leaf(bundle *b, const dr_bvh_node *n, uint32_t slot, uint32_t first, uint32_t count)
 {
 #ifdef DR_BVH_AVX2
@@ -397,6 +460,18 @@ static void test_leaf(bundle *b, const dr_bvh_node *n, uint32_t slot, uint32_t f
     uint64_t rays = rays_meeting(b, n, slot), better = 0;
 #endif
     const uint32_t *tri = b->a->tris + 4 * (size_t)first;
+#ifdef DR_BVH_AVX2
+    if (b->lanes && rays & (rays - 1)) { /* two rays or more */
+        uint64_t changed = leaf_avx2(b, rays, tri, count);
+        if (!changed) return;
+        for (; changed; changed &= changed - 1) {
+            int i = dr_lowest_bit64(changed);
+            b->tmax[i] = dr_float_above(b->best[i].t);
+        }
+        bound_tmax(b);
+        return;
+    }
+#endif
     while (rays) {
         int i = dr_lowest_bit64(rays);
         rays &= rays - 1;
@@ -502,11 +577,19 @@ static int walk_mesh(const durer_scene *s, const dr_object *o, int n, const dr_r
     b->avx2 = b->a->avx2;
     b->all = n < 64 ? ((uint64_t)1 << n) - 1 : ~(uint64_t)0;
     if (!join_all(b, n, r, tmin)) return 0;
+    b->lanes = b->avx2 != 0;
     for (i = 0; i < n; i++) {
+        const dr_shear *sh = &b->q[i].sh;
         query_setup(&b->q[i], s, &o->u.mesh, r[i], tmin[i]);
         dr_mesh_bvh_filter(&b->q[i], b->a);
         dr_best_init_mesh(&b->best[i], tmax[i]);
         b->tmax[i] = dr_float_above(tmax[i]);
+        b->lanes &= b->q[i].watertight & (sh->kx == b->q[0].sh.kx) & (sh->ky == b->q[0].sh.ky);
+        b->sox[i] = sh->ox;
+        b->soy[i] = sh->oy;
+        b->soz[i] = sh->oz;
+        b->ssx[i] = sh->sx;
+        b->ssy[i] = sh->sy;
     }
     for (i = n; i % 8; i++) { /* lanes past n meet nothing (and leave the bounds as they are) */
         int k;
@@ -518,6 +601,7 @@ static int walk_mesh(const durer_scene *s, const dr_object *o, int n, const dr_r
         }
         b->tmin[i] = INFINITY;
         b->tmax[i] = -INFINITY;
+        b->sox[i] = b->soy[i] = b->soz[i] = b->ssx[i] = b->ssy[i] = 0;
     }
     bound(b);
     bound_tmax(b);
