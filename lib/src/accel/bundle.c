@@ -632,6 +632,77 @@ static int mesh_object_hit(const durer_scene *s, const dr_object *o, const dr_be
     return 1;
 }
 
+#ifdef DR_BVH_AVX2
+/* dr_ray_problem's tests (cast.c) and dr_ray_setup for rays[0 .. 4), in
+ * double lanes: the same tests and the same operations (1/d, the shear's
+ * two quotients), so the same values; 0 (nothing written) if some ray has
+ * a problem or the four do not share kx, ky, kz: the caller then takes
+ * them one by one. */
+DR_AVX2 static int setup4_avx2(const durer_ray *rays, dr_ray *r)
+{
+    const __m256d sign = _mm256_set1_pd(-0.0), zero = _mm256_setzero_pd();
+    __m256d d[3], inv[3], a[3], finite = zero, bad, gxy, gxz, gyz;
+    double q[3][4], sx[4], sy[4];
+    int k, j, kx, ky, kz, at0, at1;
+    for (k = 0; k < 3; k++) {
+        __m256d o = _mm256_set_pd((&rays[3].origin.x)[k], (&rays[2].origin.x)[k], (&rays[1].origin.x)[k],
+                                  (&rays[0].origin.x)[k]);
+        d[k] = _mm256_set_pd((&rays[3].direction.x)[k], (&rays[2].direction.x)[k], (&rays[1].direction.x)[k],
+                             (&rays[0].direction.x)[k]);
+        a[k] = _mm256_andnot_pd(sign, d[k]);
+        /* x - x is 0 for every finite x, NaN for the rest */
+        finite = _mm256_add_pd(_mm256_add_pd(finite, _mm256_sub_pd(o, o)), _mm256_sub_pd(d[k], d[k]));
+    }
+    bad = _mm256_or_pd(_mm256_cmp_pd(finite, zero, _CMP_NEQ_UQ),
+                       _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(d[0], zero, _CMP_EQ_OQ),
+                                                   _mm256_cmp_pd(d[1], zero, _CMP_EQ_OQ)),
+                                     _mm256_cmp_pd(d[2], zero, _CMP_EQ_OQ)));
+    bad = _mm256_or_pd(bad, _mm256_cmp_pd(_mm256_set_pd(rays[3].tmin, rays[2].tmin, rays[1].tmin, rays[0].tmin),
+                                          _mm256_set_pd(rays[3].tmax, rays[2].tmax, rays[1].tmax, rays[0].tmax),
+                                          _CMP_NLE_UQ));
+    if (_mm256_movemask_pd(bad)) return 0;
+    /* kz = ax > ay ? (ax > az ? 0 : 2) : (ay > az ? 1 : 2), alike in every lane */
+    gxy = _mm256_cmp_pd(a[0], a[1], _CMP_GT_OQ);
+    gxz = _mm256_cmp_pd(a[0], a[2], _CMP_GT_OQ);
+    gyz = _mm256_cmp_pd(a[1], a[2], _CMP_GT_OQ);
+    at0 = _mm256_movemask_pd(_mm256_and_pd(gxy, gxz));
+    at1 = _mm256_movemask_pd(_mm256_andnot_pd(gxy, gyz));
+    if (at0 == 15) kz = 0;
+    else if (at1 == 15) kz = 1;
+    else if (!(at0 | at1)) kz = 2;
+    else return 0;
+    kx = (kz + 1) % 3;
+    ky = (kx + 1) % 3;
+    j = _mm256_movemask_pd(d[kz]);
+    if (j == 15) { /* d[kz] < 0 (not -0: |d[kz]| is the largest, so not 0) */
+        int t = kx;
+        kx = ky;
+        ky = t;
+    } else if (j) {
+        return 0;
+    }
+    for (k = 0; k < 3; k++) {
+        inv[k] = _mm256_div_pd(_mm256_set1_pd(1.0), d[k]);
+        _mm256_storeu_pd(q[k], inv[k]);
+    }
+    _mm256_storeu_pd(sx, _mm256_div_pd(d[kx], d[kz]));
+    _mm256_storeu_pd(sy, _mm256_div_pd(d[ky], d[kz]));
+    for (j = 0; j < 4; j++) {
+        r[j].o = rays[j].origin;
+        r[j].d = rays[j].direction;
+        r[j].oerr = dr_v3(0, 0, 0);
+        r[j].inv_d = dr_v3(q[0][j], q[1][j], q[2][j]);
+        r[j].kx = kx;
+        r[j].ky = ky;
+        r[j].kz = kz;
+        r[j].sx = sx[j];
+        r[j].sy = sy[j];
+        r[j].sz = q[kz][j];
+    }
+    return 1;
+}
+#endif
+
 /* Up to N rays against the lone mesh o; 0 (nothing done) if some ray
  * cannot join the bundle. */
 static int cast_mesh(const durer_scene *s, const dr_object *o, const durer_ray *rays, int n, durer_hit *hits,
@@ -644,6 +715,19 @@ static int cast_mesh(const durer_scene *s, const dr_object *o, const durer_ray *
     int i;
     if (n < 1 || n > N) return 0;
     for (i = 0; i < n; i++) {
+#ifdef DR_BVH_AVX2
+        if (i % 4 == 0 && i + 4 <= n && ((const dr_mesh_bvh *)o->u.mesh.accel)->avx2 &&
+            setup4_avx2(rays + i, r + i)) {
+            int j;
+            for (j = i; j < i + 4; j++) {
+                rp[j] = &r[j];
+                tmin[j] = rays[j].tmin;
+                tmax[j] = dr_next_up(rays[j].tmax);
+            }
+            i += 3;
+            continue;
+        }
+#endif
         if (dr_ray_problem(s, &rays[i]) != DURER_OK) return 0;
         dr_ray_setup(&r[i], rays[i].origin, rays[i].direction);
         rp[i] = &r[i];
