@@ -324,27 +324,53 @@ static uint64_t rays_meeting(const bundle *b, const dr_bvh_node *n, uint32_t slo
 }
 
 #ifdef DR_BVH_AVX2
-/* The same, eight rays at a time. */
+/* bundle_hit on all eight children at once (the same operations). */
+DR_AVX2 static unsigned bundle_hit_avx2(const bundle *b, const dr_bvh_node *n, float *tnear)
+{
+    const __m256 zero = _mm256_setzero_ps();
+    __m256 tn = _mm256_set1_ps(b->general ? -INFINITY : b->btmin), tf = _mm256_set1_ps(b->general ? INFINITY : b->btmax);
+#define DR_BUNDLE_AXIS(k)                                                                                             \
+    do {                                                                                                              \
+        __m256 x = _mm256_sub_ps(_mm256_load_ps(DR_ROW(n->b, b->rn[k])), _mm256_set1_ps(b->bon[k]));                  \
+        __m256 y = _mm256_sub_ps(_mm256_load_ps(DR_ROW(n->b, b->rf[k])), _mm256_set1_ps(b->bof[k]));                  \
+        __m256 ix = _mm256_blendv_ps(_mm256_set1_ps(b->in_hi[k]), _mm256_set1_ps(b->in_lo[k]),                        \
+                                     _mm256_cmp_ps(x, zero, _CMP_GE_OQ));                                             \
+        __m256 iy = _mm256_blendv_ps(_mm256_set1_ps(b->if_lo[k]), _mm256_set1_ps(b->if_hi[k]),                        \
+                                     _mm256_cmp_ps(y, zero, _CMP_GE_OQ));                                             \
+        tn = _mm256_max_ps(_mm256_mul_ps(x, ix), tn);                                                                 \
+        tf = _mm256_min_ps(_mm256_mul_ps(y, iy), tf);                                                                 \
+    } while (0)
+    DR_BUNDLE_AXIS(0);
+    DR_BUNDLE_AXIS(1);
+    DR_BUNDLE_AXIS(2);
+#undef DR_BUNDLE_AXIS
+    if (b->general) dr_widen_range8(&tn, &tf, _mm256_set1_ps(b->btmin), _mm256_set1_ps(b->btmax));
+    _mm256_storeu_ps(tnear, tn);
+    return (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(tn, tf, _CMP_LE_OQ));
+}
+
+/* The same, eight rays at a time, the axes written out (kept in registers). */
 DR_AVX2 static uint64_t rays_meeting_avx2(const bundle *b, const dr_bvh_node *n, uint32_t slot)
 {
-    __m256 near[3], far[3];
+    const __m256 n0 = _mm256_set1_ps(DR_ROW(n->b, b->rn[0])[slot]), f0 = _mm256_set1_ps(DR_ROW(n->b, b->rf[0])[slot]);
+    const __m256 n1 = _mm256_set1_ps(DR_ROW(n->b, b->rn[1])[slot]), f1 = _mm256_set1_ps(DR_ROW(n->b, b->rf[1])[slot]);
+    const __m256 n2 = _mm256_set1_ps(DR_ROW(n->b, b->rn[2])[slot]), f2 = _mm256_set1_ps(DR_ROW(n->b, b->rf[2])[slot]);
+    const int general = b->general;
     uint64_t mask = 0;
-    int i, k;
-    for (k = 0; k < 3; k++) {
-        near[k] = _mm256_set1_ps(DR_ROW(n->b, b->rn[k])[slot]);
-        far[k] = _mm256_set1_ps(DR_ROW(n->b, b->rf[k])[slot]);
-    }
+    int i;
     for (i = 0; i < b->n; i += 8) {
         __m256 tmin = _mm256_loadu_ps(b->tmin + i), tmax = _mm256_loadu_ps(b->tmax + i);
-        __m256 tn = b->general ? _mm256_set1_ps(-INFINITY) : tmin, tf = b->general ? _mm256_set1_ps(INFINITY) : tmax;
-        for (k = 0; k < 3; k++) {
-            tn = _mm256_max_ps(
-                _mm256_mul_ps(_mm256_sub_ps(near[k], _mm256_loadu_ps(b->on[k] + i)), _mm256_loadu_ps(b->in[k] + i)), tn);
-            tf = _mm256_min_ps(
-                _mm256_mul_ps(_mm256_sub_ps(far[k], _mm256_loadu_ps(b->of[k] + i)), _mm256_loadu_ps(b->ifar[k] + i)),
-                tf);
-        }
-        if (b->general) dr_widen_range8(&tn, &tf, tmin, tmax);
+        __m256 tn = general ? _mm256_set1_ps(-INFINITY) : tmin, tf = general ? _mm256_set1_ps(INFINITY) : tmax;
+#define DR_RAYS_AXIS(k, near, far)                                                                                   \
+    tn = _mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(near, _mm256_loadu_ps(b->on[k] + i)), _mm256_loadu_ps(b->in[k] + i)), \
+                       tn);                                                                                          \
+    tf = _mm256_min_ps(                                                                                              \
+        _mm256_mul_ps(_mm256_sub_ps(far, _mm256_loadu_ps(b->of[k] + i)), _mm256_loadu_ps(b->ifar[k] + i)), tf)
+        DR_RAYS_AXIS(0, n0, f0);
+        DR_RAYS_AXIS(1, n1, f1);
+        DR_RAYS_AXIS(2, n2, f2);
+#undef DR_RAYS_AXIS
+        if (general) dr_widen_range8(&tn, &tf, tmin, tmax);
         mask |= (uint64_t)_mm256_movemask_ps(_mm256_cmp_ps(tn, tf, _CMP_LE_OQ)) << i;
     }
     return mask & b->all;
@@ -502,7 +528,11 @@ static void walk(bundle *b)
             continue;
         }
         n = nodes + cur.ref;
+#ifdef DR_BVH_AVX2
+        mask = b->avx2 ? bundle_hit_avx2(b, n, t) : bundle_hit(b, n, t);
+#else
         mask = bundle_hit(b, n, t);
+#endif
         base = top;
         while (mask) {
             int c = dr_lowest_bit(mask);
