@@ -138,7 +138,7 @@ static int join(bundle *b, int i, const dr_ray *r, double tmin)
 
 #ifdef DR_BVH_AVX2
 /* join for rays i .. i + 3 at once, when they share ray 0's origin (bits
- * alike; join has taken ray 0): dr_box_ray_direction's and
+ * alike; its rounding, signs and tmin < 0 taken, join_all): dr_box_ray_direction's and
  * dr_float_below's IEEE operations on 1/d and tmin, per lane, so the same
  * values; 0 if some ray cannot join (a scaled direction, signs or a
  * tmin < 0 unlike ray 0's), as join. */
@@ -178,22 +178,35 @@ DR_AVX2 static int join4_avx2(bundle *b, int i, const dr_ray *const *r, const do
 /* Every ray's values (join); 0 if some ray cannot join. */
 static int join_all(bundle *b, int n, const dr_ray *const *r, const double *tmin)
 {
-    int i = 0;
-    if (!join(b, 0, r[0], tmin[0])) return 0;
+    int i;
 #ifdef DR_BVH_AVX2
-    if (b->avx2) {
-        int same = 1;
+    if (b->avx2 && n >= 4) {
+        int same = 1, k;
         for (i = 1; i < n; i++) same &= dr_same_bits3(r[i]->o, r[0]->o);
-        for (i = 1; same && i + 4 <= n; i += 4)
-            if (!join4_avx2(b, i, r, tmin)) return 0;
-        if (same && i < n && n >= 5) { /* the last four again, not the rest one by one */
-            if (!join4_avx2(b, n - 4, r, tmin)) return 0;
-            i = n;
+        if (same) {
+            /* one origin: rounded once; then every ray's direction part
+             * four at a time, ray 0's too (join4_avx2 checks the signs and
+             * the tmin < 0 against ray 0's, taken here as
+             * dr_box_ray_direction takes them) */
+            dr_box_ray *br = &b->ray;
+            dr_box_ray_origin(br, r[0], b->magnitude);
+            if (br->unbounded) return 0;
+            b->origin = r[0]->o;
+            b->general = !(tmin[0] >= 0);
+            for (k = 0; k < 3; k++) {
+                size_t neg = signbit((&r[0]->inv_d.x)[k]) != 0, row = DR_BVH_WIDTH * sizeof(float);
+                b->rn[k] = ((size_t)k + 3 * neg) * row;
+                b->rf[k] = ((size_t)k + 3 - 3 * neg) * row;
+                b->on[k][0] = neg ? br->olo[k] : br->ohi[k];
+                b->of[k][0] = neg ? br->ohi[k] : br->olo[k];
+            }
+            for (i = 0; i + 4 <= n; i += 4)
+                if (!join4_avx2(b, i, r, tmin)) return 0;
+            return i == n || join4_avx2(b, n - 4, r, tmin); /* the last four again, not the rest one by one */
         }
-        if (!same) i = 1;
     }
 #endif
-    for (i = i ? i : 1; i < n; i++)
+    for (i = 0; i < n; i++)
         if (!join(b, i, r[i], tmin[i])) return 0;
     return 1;
 }
