@@ -552,6 +552,16 @@ static void walk(bundle *b)
             mask &= mask - 1;
             stack[top].ref = n->ref[c];
             stack[top].count = n->count[c];
+#if defined(__GNUC__)
+            /* the child's boxes (an inner node) or triangle records (a leaf)
+             * while the nearer ones are walked: at 1M triangles they miss */
+            if (n->count[c]) __builtin_prefetch(b->a->tris + 4 * (size_t)n->ref[c]);
+            else {
+                __builtin_prefetch(nodes + n->ref[c]);
+                __builtin_prefetch((const char *)(nodes + n->ref[c]) + 64);
+                __builtin_prefetch((const char *)(nodes + n->ref[c]) + 128);
+            }
+#endif
             stack[top].node = cur.ref;
             stack[top].slot = (uint32_t)c;
             stack[top++].t = t[c];
