@@ -189,6 +189,39 @@ static void test_streams_equal_casts_from_one_eye(void **state)
     free(rays);
 }
 
+/* A camera's rays in row order, so that the bad ones sit among good
+ * neighbours of one origin in every bundle (the rays set up four at a
+ * time): a tmin past tmax, a NaN tmin or tmax, a NaN direction, each that
+ * ray's status, as durer_cast says, and its bundle's other rays their own
+ * answers. */
+static void test_bad_rays_among_a_cameras_keep_their_status(void **state)
+{
+    durer_scene *s = durer_scene_create();
+    const uint32_t w = 64, h = 48, n = w * h;
+    durer_ray *rays = (durer_ray *)malloc(n * sizeof *rays);
+    durer_camera cam = turned_camera(60, (double)w / (double)h);
+    uint32_t k, bad = 0;
+    (void)state;
+    assert_non_null(rays);
+    add_height_field(s, DURER_ROOT_GROUP, 40, 1, 0.2, 4);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    for (k = 0; k < n; k++) {
+        assert_int_equal(durer_camera_ray(&cam, (int)w, (int)h, k % w + 0.5, k / w + 0.5, &rays[k]), DURER_OK);
+        if (k % 29 == 6) rays[k].tmin = 1, rays[k].tmax = 0.5;
+        if (k % 31 == 1) rays[k].tmin = NAN;
+        if (k % 37 == 2) rays[k].tmax = NAN;
+        if (k % 41 == 3) rays[k].direction.y = NAN;
+    }
+    for (k = 0; k < n; k++) {
+        durer_hit one;
+        bad += durer_cast(s, &rays[k], &one) == DURER_ERROR_INVALID_ARGUMENT;
+    }
+    assert_true(bad > n / 12);
+    assert_true(expect_stream_agrees(s, rays, n, 1) > n / 4);
+    durer_scene_free(s);
+    free(rays);
+}
+
 /* Rows [0, rows) of a w x h camera's rays, turned against the axes and
  * wide, shuffled, in the stream's bundles (one sorted block): the rays per
  * bundle, and the pixels of each bundle's bounding rectangle per ray. */
@@ -296,6 +329,7 @@ int main(void)
         cmocka_unit_test(test_streams_equal_casts_on_every_structure),
         cmocka_unit_test(test_streams_equal_casts_on_a_lone_mesh),
         cmocka_unit_test(test_streams_equal_casts_from_one_eye),
+        cmocka_unit_test(test_bad_rays_among_a_cameras_keep_their_status),
         cmocka_unit_test(test_stream_bundles_are_squares_of_pixels),
         cmocka_unit_test(test_stream_bad_arguments),
     };
