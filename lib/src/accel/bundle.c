@@ -629,21 +629,9 @@ static int walk_mesh(const durer_scene *s, const dr_object *o, int n, const dr_r
     b->n = n;
     b->avx2 = b->a->avx2;
     b->all = n < 64 ? ((uint64_t)1 << n) - 1 : ~(uint64_t)0;
+    float t[DR_BVH_WIDTH];
     if (!join_all(b, n, r, tmin)) return 0;
-    b->lanes = b->avx2 != 0;
-    for (i = 0; i < n; i++) {
-        const dr_shear *sh = &b->q[i].sh;
-        query_setup(&b->q[i], s, &o->u.mesh, r[i], tmin[i]);
-        dr_mesh_bvh_filter(&b->q[i], b->a);
-        dr_best_init_mesh(&b->best[i], tmax[i]);
-        b->tmax[i] = dr_float_above(tmax[i]);
-        b->lanes &= b->q[i].watertight & (sh->kx == b->q[0].sh.kx) & (sh->ky == b->q[0].sh.ky);
-        b->sox[i] = sh->ox;
-        b->soy[i] = sh->oy;
-        b->soz[i] = sh->oz;
-        b->ssx[i] = sh->sx;
-        b->ssy[i] = sh->sy;
-    }
+    for (i = 0; i < n; i++) b->tmax[i] = dr_float_above(tmax[i]);
     for (i = n; i % 8; i++) { /* lanes past n meet nothing (and leave the bounds as they are) */
         int k;
         for (k = 0; k < 3; k++) {
@@ -658,6 +646,28 @@ static int walk_mesh(const durer_scene *s, const dr_object *o, int n, const dr_r
     }
     bound(b);
     bound_tmax(b);
+    /* a bundle that misses the root's children (the sky) hits nothing: no rays' queries */
+#ifdef DR_BVH_AVX2
+    if (!(b->avx2 ? bundle_hit_avx2(b, b->a->bvh.nodes, t) : bundle_hit(b, b->a->bvh.nodes, t))) {
+#else
+    if (!bundle_hit(b, b->a->bvh.nodes, t)) {
+#endif
+        for (i = 0; i < n; i++) b->best[i].found = b->q[i].watertight = 0;
+        return 1;
+    }
+    b->lanes = b->avx2 != 0;
+    for (i = 0; i < n; i++) {
+        const dr_shear *sh = &b->q[i].sh;
+        query_setup(&b->q[i], s, &o->u.mesh, r[i], tmin[i]);
+        dr_mesh_bvh_filter(&b->q[i], b->a);
+        dr_best_init_mesh(&b->best[i], tmax[i]);
+        b->lanes &= b->q[i].watertight & (sh->kx == b->q[0].sh.kx) & (sh->ky == b->q[0].sh.ky);
+        b->sox[i] = sh->ox;
+        b->soy[i] = sh->oy;
+        b->soz[i] = sh->oz;
+        b->ssx[i] = sh->sx;
+        b->ssy[i] = sh->sy;
+    }
     walk(b);
     i = 0;
 #ifdef DR_BVH_AVX2
