@@ -10,8 +10,11 @@
  * ray still in the bundle against the leaf's box with its own values, and
  * the rays that meet it test its triangles with their own exact test,
  * keeping their own best hit (dr_best_take: the result does not depend on
- * the order leaves come in).  Subtrees are skipped once their entry lies
- * beyond every ray's best t.  Rays with tmin < 0 (an orthographic
+ * the order leaves come in); under AVX2 the test's first steps run four
+ * rays at a time first, the same operations, and drop the triangles a ray
+ * surely misses (leaf_avx2).  Subtrees are skipped once their entry lies
+ * beyond every ray's best t, and a bundle that meets none of the root's
+ * children sets up no ray's query.  Rays with tmin < 0 (an orthographic
  * camera's -inf) join a bundle of their own kind: their tests, the
  * bundle's too, widen both ends as dr_box_hit's general case does, and
  * widening is monotone, so the bundle's bounds still hold every ray's.
