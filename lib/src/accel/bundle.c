@@ -626,13 +626,13 @@ DR_AVX2 static unsigned meets_bounds_avx2(const dr_ray *const *r, int i, const d
 static int walk_mesh(const durer_scene *s, const dr_object *o, int n, const dr_ray *const *r, const double *tmin,
                      const double *tmax, bundle *b)
 {
+    float t[DR_BVH_WIDTH];
     int i;
     b->a = (const dr_mesh_bvh *)o->u.mesh.accel;
     b->magnitude = o->u.mesh.magnitude;
     b->n = n;
     b->avx2 = b->a->avx2;
     b->all = n < 64 ? ((uint64_t)1 << n) - 1 : ~(uint64_t)0;
-    float t[DR_BVH_WIDTH];
     if (!join_all(b, n, r, tmin)) return 0;
     for (i = 0; i < n; i++) b->tmax[i] = dr_float_above(tmax[i]);
     for (i = n; i % 8; i++) { /* lanes past n meet nothing (and leave the bounds as they are) */
