@@ -23,6 +23,7 @@
 #include <string.h>
 
 enum { TASK = 64 * DR_STREAM_BUNDLE }; /* rays per thread task */
+enum { RADIX_BITS = 11 };              /* the radix sort's digit, for large blocks */
 
 void durer_stream_options_default(durer_stream_options *o)
 {
@@ -132,6 +133,25 @@ static float farthest(float (*pts)[2], uint32_t n, const float x[2], const float
     return best;
 }
 
+/* farthest on both sides of the line from x to y in one pass (side -1's
+ * value of a point is exactly the negated side +1 one: IEEE products and
+ * differences are symmetric under negation), the same points and values. */
+static void farthest_sides(float (*pts)[2], uint32_t n, const float x[2], const float y[2], float minus[2],
+                           float plus[2], float *far_minus, float *far_plus)
+{
+    float best_minus = -1, best_plus = -1, nx = y[1] - x[1], ny = y[0] - x[0];
+    uint32_t i, at_minus = n, at_plus = n;
+    for (i = 0; i < n; i++) {
+        float far = (pts[i][0] - x[0]) * nx - (pts[i][1] - x[1]) * ny;
+        if (far > best_plus) best_plus = far, at_plus = i; /* never a NaN */
+        if (-far > best_minus) best_minus = -far, at_minus = i;
+    }
+    if (at_minus < n) minus[0] = pts[at_minus][0], minus[1] = pts[at_minus][1];
+    if (at_plus < n) plus[0] = pts[at_plus][0], plus[1] = pts[at_plus][1];
+    *far_minus = best_minus;
+    *far_plus = best_plus;
+}
+
 /* Which side of the line from x to y z is on (the sign), as farthest. */
 static float across(const float x[2], const float y[2], const float z[2])
 {
@@ -193,12 +213,21 @@ static int inside(float (*pts)[2], uint32_t n, double to[3][3], double *du, doub
  * 0 if there are no points. */
 static int diagonal_corners(float (*pts)[2], uint32_t n, float q[4][2], float *side)
 {
-    float centre[2] = {0, 0};
+    float centre[2] = {0, 0}, minus[2] = {0, 0}, plus[2] = {0, 0}, far_minus, far_plus;
+    int has_minus, has_plus;
     if (farthest(pts, n, centre, NULL, 0, q[0]) < 0) return 0;
     farthest(pts, n, q[0], NULL, 0, q[2]);
+    farthest_sides(pts, n, q[0], q[2], minus, plus, &far_minus, &far_plus);
+    has_minus = far_minus > -1; /* (farthest leaves its output alone when no point is farther than -1) */
+    has_plus = far_plus > -1;
     *side = 1;
-    if (farthest(pts, n, q[0], q[2], -1, q[3]) > farthest(pts, n, q[0], q[2], 1, q[1])) /* b on the farther side */
-        *side = -1, farthest(pts, n, q[0], q[2], -1, q[1]), farthest(pts, n, q[0], q[2], 1, q[3]);
+    if (has_minus) q[3][0] = minus[0], q[3][1] = minus[1];
+    if (has_plus) q[1][0] = plus[0], q[1][1] = plus[1];
+    if (far_minus > far_plus) { /* b on the farther side */
+        *side = -1;
+        if (has_minus) q[1][0] = minus[0], q[1][1] = minus[1];
+        if (has_plus) q[3][0] = plus[0], q[3][1] = plus[1];
+    }
     return 1;
 }
 
@@ -393,7 +422,7 @@ dr_stream_order dr_stream_sort(const durer_ray *rays, uint32_t n, void *memory)
     float(*pts)[2];
     key_plan plan;
     dr_stream_order o;
-    int pass, from = 0;
+    int shift, digit, from = 0;
     keys[0] = (uint64_t *)memory;
     keys[1] = keys[0] + n;
     order[0] = (uint32_t *)(keys[1] + n);
@@ -404,18 +433,23 @@ dr_stream_order dr_stream_sort(const durer_ray *rays, uint32_t n, void *memory)
         keys[0][i] = ray_key(&rays[i], &plan, pts[i]);
         order[0][i] = i;
     }
-    for (pass = 0; 8 * pass < plan.octant_shift + 4; pass++) { /* the bytes in use: octant, and a grid's last bit */
-        uint32_t count[256] = {0}, at = 0;
-        int shift = 8 * pass, to = 1 - from, b;
-        for (i = 0; i < n; i++) count[keys[from][i] >> shift & 255]++;
-        if (count[keys[from][0] >> shift & 255] == n) continue;
-        for (b = 0; b < 256; b++) {
+    /* digits of 11 bits for large blocks (a camera's 2^22 keys in two
+     * passes, not three), of 8 for small ones (whose passes the 2048 counts
+     * would outweigh); a stable LSD sort orders alike for any digit */
+    digit = n >= 4096 ? RADIX_BITS : 8;
+    for (shift = 0; shift < plan.octant_shift + 4; shift += digit) { /* the bits in use: octant, and a grid's last bit */
+        uint32_t count[1u << RADIX_BITS], at = 0, mask = (1u << digit) - 1, b;
+        int to = 1 - from;
+        memset(count, 0, (mask + 1) * sizeof *count);
+        for (i = 0; i < n; i++) count[keys[from][i] >> shift & mask]++;
+        if (count[keys[from][0] >> shift & mask] == n) continue;
+        for (b = 0; b <= mask; b++) {
             uint32_t c = count[b];
             count[b] = at;
             at += c;
         }
         for (i = 0; i < n; i++) {
-            uint32_t j = count[keys[from][i] >> shift & 255]++;
+            uint32_t j = count[keys[from][i] >> shift & mask]++;
             keys[to][j] = keys[from][i];
             order[to][j] = order[from][i];
         }
