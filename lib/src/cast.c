@@ -137,34 +137,46 @@ int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double 
     return dr_instance_ray_after(in, r, NULL, NULL, out, scale);
 }
 
+/* The direction half of the map: out's fields that depend on d alone
+ * (before_out's when same_d: mapped with scale 1), with origin o. */
+static inline int instance_direction(const dr_instance *in, const dr_ray *r, durer_vec3 o, int same_d,
+                                     const dr_ray *before_out, dr_ray *out, double *scale)
+{
+    durer_vec3 d;
+    double dsum;
+    *scale = 1;
+    if (same_d) {
+        *out = *before_out; /* its direction was mapped with scale 1 */
+        out->o = o;
+        return 1;
+    }
+    d = dr_mat_vector(in->inv, r->d);
+    dsum = 0.25 * fabs(d.x) + 0.25 * fabs(d.y) + 0.25 * fabs(d.z);
+    if (!(dsum < INFINITY && dsum > 0)) {
+        /* o + t d = o + (t 2^e) (d 2^-e), and scaling by 2^-e is exact */
+        int e;
+        d = dr_mat_vector(in->inv, dr_unit_pow2(r->d, &e));
+        *scale = ldexp(1.0, e);
+        if (!dr_finite3(d) || (d.x == 0 && d.y == 0 && d.z == 0)) return 0;
+    }
+    dr_ray_setup(out, o, d);
+    return 1;
+}
+
 int dr_instance_ray_after(const dr_instance *in, const dr_ray *r, const dr_ray *before, const dr_ray *before_out,
                           dr_ray *out, double *scale)
 {
     /* The reuse serves bundles alone (render): without them, no code for it. */
     int same_o = DURER_FEATURE_RENDER && before && dr_same_bits3(before->o, r->o) && dr_same_bits3(before->oerr, r->oerr);
     int same_d = DURER_FEATURE_RENDER && before && dr_same_bits3(before->d, r->d);
-    durer_vec3 o = same_o ? before_out->o : dr_mat_point(in->inv, r->o), d;
+    durer_vec3 o = same_o ? before_out->o : dr_mat_point(in->inv, r->o);
     int far = 0;
     /* Sums of quarters: finite exactly when every component is (NaN and
      * infinity carry through), one test each on the common path. */
-    double osum = 0.25 * fabs(o.x) + 0.25 * fabs(o.y) + 0.25 * fabs(o.z), dsum;
+    double osum = 0.25 * fabs(o.x) + 0.25 * fabs(o.y) + 0.25 * fabs(o.z);
     *scale = 1;
     if (!(osum < INFINITY)) return 0;
-    if (same_d) {
-        *out = *before_out; /* its direction was mapped with scale 1 */
-        out->o = o;
-    } else {
-        d = dr_mat_vector(in->inv, r->d);
-        dsum = 0.25 * fabs(d.x) + 0.25 * fabs(d.y) + 0.25 * fabs(d.z);
-        if (!(dsum < INFINITY && dsum > 0)) {
-            /* o + t d = o + (t 2^e) (d 2^-e), and scaling by 2^-e is exact */
-            int e;
-            d = dr_mat_vector(in->inv, dr_unit_pow2(r->d, &e));
-            *scale = ldexp(1.0, e);
-            if (!dr_finite3(d) || (d.x == 0 && d.y == 0 && d.z == 0)) return 0;
-        }
-        dr_ray_setup(out, o, d);
-    }
+    if (!instance_direction(in, r, o, same_d, before_out, out, scale)) return 0;
     if (same_o) {
         out->oerr = before_out->oerr; /* o is before_out's, refined if it was */
         return 1;
@@ -177,6 +189,133 @@ int dr_instance_ray_after(const dr_instance *in, const dr_ray *r, const dr_ray *
     }
     return 1;
 }
+
+#if DURER_FEATURE_RENDER
+/* A bundle's origins mapped four at a time: AVX2's double lanes, each
+ * lane taking dr_mat_point's and mapped_origin_error's operations in
+ * their order (no FMA: the target adds AVX2 alone, and the build turns
+ * contraction off), absolute values by the sign bit, comparisons ordered
+ * (false for NaN) as the scalar ones, so each lane's o' and bound are the
+ * scalar bits.  A lane whose row is far (row_residual_bound's other path)
+ * is left to the scalar map.  Compiled by function and chosen at run time,
+ * so the library still runs on any x86-64. */
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__OPTIMIZE_SIZE__) && !defined(DR_ACCEL_PORTABLE)
+#include <immintrin.h>
+#define ORIGIN_LANES 4
+#define LANES_FN __attribute__((target("avx2"), always_inline)) static inline
+
+LANES_FN __m256d lanes_abs(__m256d x) { return _mm256_andnot_pd(_mm256_set1_pd(-0.0), x); }
+/* m0 x + m1 y + m2 z, left to right */
+LANES_FN __m256d lanes_row(const double *m, __m256d x, __m256d y, __m256d z)
+{
+    return _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(m[0]), x), _mm256_mul_pd(_mm256_set1_pd(m[1]), y)),
+                         _mm256_mul_pd(_mm256_set1_pd(m[2]), z));
+}
+LANES_FN __m256d lanes_bound_up(__m256d b)
+{
+    return _mm256_add_pd(_mm256_mul_pd(b, _mm256_set1_pd(1 + 0x1p-50)), _mm256_set1_pd(0x1p-1074));
+}
+/* row_residual_bound's common path; *far gets the lanes of its other one */
+LANES_FN __m256d lanes_residual_bound(const double row[4], __m256d px, __m256d py, __m256d pz, __m256d o, int *far)
+{
+    __m256d a = _mm256_mul_pd(_mm256_set1_pd(row[0]), px), b = _mm256_mul_pd(_mm256_set1_pd(row[1]), py),
+            c = _mm256_mul_pd(_mm256_set1_pd(row[2]), pz);
+    __m256d lin = _mm256_add_pd(_mm256_add_pd(lanes_abs(a), lanes_abs(b)), lanes_abs(c));
+    __m256d t = _mm256_set1_pd(fabs(row[3]));
+    __m256d res = _mm256_sub_pd(_mm256_add_pd(_mm256_add_pd(_mm256_add_pd(a, b), c), _mm256_set1_pd(row[3])), o);
+    *far |= _mm256_movemask_pd(_mm256_cmp_pd(t, _mm256_mul_pd(_mm256_set1_pd(256), lin), _CMP_GT_OQ));
+    return lanes_bound_up(_mm256_add_pd(_mm256_mul_pd(lanes_abs(res), _mm256_set1_pd(1 + DR_ROUNDOFF)),
+                                        _mm256_mul_pd(_mm256_set1_pd(dr_gamma(4)), _mm256_add_pd(lin, t))));
+}
+/* |v[a]| res_x + |v[a + 1]| res_y + |v[a + 2]| res_z, bounded up */
+LANES_FN __m256d lanes_error_row(const double *v, __m256d rx, __m256d ry, __m256d rz)
+{
+    return lanes_bound_up(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(fabs(v[0])), rx),
+                                                      _mm256_mul_pd(_mm256_set1_pd(fabs(v[1])), ry)),
+                                        _mm256_mul_pd(_mm256_set1_pd(fabs(v[2])), rz)));
+}
+/* Four rays' o' (o[axis][lane]) and their bounds (err), with lane masks
+ * *finite (osum finite) and *far (some row far). */
+__attribute__((target("avx2"))) static void map_origins4(const dr_instance *in, const dr_ray *const q[ORIGIN_LANES],
+                                                         double o[3][ORIGIN_LANES], double err[3][ORIGIN_LANES],
+                                                         int *finite, int *far)
+{
+    const double *v = in->inv, *m = in->m;
+    const __m256d quarter = _mm256_set1_pd(0.25), grow = _mm256_set1_pd(1 + 0x1p-9);
+    __m256d ox = _mm256_set_pd(q[3]->o.x, q[2]->o.x, q[1]->o.x, q[0]->o.x);
+    __m256d oy = _mm256_set_pd(q[3]->o.y, q[2]->o.y, q[1]->o.y, q[0]->o.y);
+    __m256d oz = _mm256_set_pd(q[3]->o.z, q[2]->o.z, q[1]->o.z, q[0]->o.z);
+    __m256d px = _mm256_add_pd(lanes_row(v, ox, oy, oz), _mm256_set1_pd(v[3]));
+    __m256d py = _mm256_add_pd(lanes_row(v + 4, ox, oy, oz), _mm256_set1_pd(v[7]));
+    __m256d pz = _mm256_add_pd(lanes_row(v + 8, ox, oy, oz), _mm256_set1_pd(v[11]));
+    __m256d osum = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(quarter, lanes_abs(px)), _mm256_mul_pd(quarter, lanes_abs(py))),
+                                 _mm256_mul_pd(quarter, lanes_abs(pz)));
+    __m256d rx, ry, rz;
+    *far = 0;
+    *finite = _mm256_movemask_pd(_mm256_cmp_pd(osum, _mm256_set1_pd(INFINITY), _CMP_LT_OQ));
+    rx = lanes_residual_bound(m, px, py, pz, ox, far);
+    ry = lanes_residual_bound(m + 4, px, py, pz, oy, far);
+    rz = lanes_residual_bound(m + 8, px, py, pz, oz, far);
+    rx = _mm256_mul_pd(_mm256_add_pd(rx, _mm256_set_pd(q[3]->oerr.x, q[2]->oerr.x, q[1]->oerr.x, q[0]->oerr.x)), grow);
+    ry = _mm256_mul_pd(_mm256_add_pd(ry, _mm256_set_pd(q[3]->oerr.y, q[2]->oerr.y, q[1]->oerr.y, q[0]->oerr.y)), grow);
+    rz = _mm256_mul_pd(_mm256_add_pd(rz, _mm256_set_pd(q[3]->oerr.z, q[2]->oerr.z, q[1]->oerr.z, q[0]->oerr.z)), grow);
+    _mm256_storeu_pd(o[0], px);
+    _mm256_storeu_pd(o[1], py);
+    _mm256_storeu_pd(o[2], pz);
+    _mm256_storeu_pd(err[0], lanes_error_row(v, rx, ry, rz));
+    _mm256_storeu_pd(err[1], lanes_error_row(v + 4, rx, ry, rz));
+    _mm256_storeu_pd(err[2], lanes_error_row(v + 8, rx, ry, rz));
+}
+#endif
+
+/* Each ray idx[j] mapped as dr_instance_ray_after maps it after the last
+ * ray kept (the same bits: both maps are functions of the ray alone):
+ * out[0..k) are the rays mapped with scale 1, of r[kept[0..k)], in order;
+ * the rays that need a scale are in *scaled, to be taken ray by ray; the
+ * rest meet nothing in the child.  Returns k.  Rays of distinct origins
+ * (an orthographic camera's) map them in lanes; rays of one (a
+ * perspective camera's) map it once, ray by ray. */
+int dr_instance_rays(const dr_instance *in, const dr_ray *r, const int *idx, int n, dr_ray *out, int *kept,
+                     uint64_t *scaled)
+{
+    int k = 0, j = 0, m;
+    *scaled = 0;
+#ifdef ORIGIN_LANES
+    if (n >= ORIGIN_LANES && !dr_same_bits3(r[idx[0]].o, r[idx[1]].o) && __builtin_cpu_supports("avx2"))
+        for (; j + ORIGIN_LANES <= n; j += ORIGIN_LANES) {
+            const dr_ray *q[ORIGIN_LANES] = {&r[idx[j]], &r[idx[j + 1]], &r[idx[j + 2]], &r[idx[j + 3]]};
+            double o[3][ORIGIN_LANES], err[3][ORIGIN_LANES], pow2;
+            int finite, far;
+            map_origins4(in, q, o, err, &finite, &far);
+            for (m = 0; m < ORIGIN_LANES; m++) {
+                const dr_ray *ri = q[m], *before = k ? &r[kept[k - 1]] : NULL;
+                int i = idx[j + m];
+                if (far >> m & 1) { /* row_residual_bound's other path: the scalar map */
+                    if (!dr_instance_ray_after(in, ri, before, k ? &out[k - 1] : NULL, &out[k], &pow2)) continue;
+                } else {
+                    if (!(finite >> m & 1) ||
+                        !instance_direction(in, ri, dr_v3(o[0][m], o[1][m], o[2][m]),
+                                            before && dr_same_bits3(before->d, ri->d), k ? &out[k - 1] : NULL, &out[k],
+                                            &pow2))
+                        continue;
+                    out[k].oerr = dr_v3(err[0][m], err[1][m], err[2][m]);
+                }
+                if (pow2 != 1) *scaled |= (uint64_t)1 << i;
+                else kept[k++] = i;
+            }
+        }
+#endif
+    for (; j < n; j++) {
+        int i = idx[j];
+        double pow2;
+        if (!dr_instance_ray_after(in, &r[i], k ? &r[kept[k - 1]] : NULL, k ? &out[k - 1] : NULL, &out[k], &pow2))
+            continue;
+        if (pow2 != 1) *scaled |= (uint64_t)1 << i;
+        else kept[k++] = i;
+    }
+    return k;
+}
+#endif
 
 int dr_object_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, double tmin, double tmax, dr_hit *h)
 {

@@ -46,6 +46,13 @@ static inline int dr_same_bits3(durer_vec3 a, durer_vec3 b) { return memcmp(&a, 
 void dr_ray_setup_after(dr_ray *r, durer_vec3 o, durer_vec3 d, const dr_ray *before);
 int dr_instance_ray_after(const dr_instance *in, const dr_ray *r, const dr_ray *before, const dr_ray *before_out,
                           dr_ray *out, double *scale);
+/* dr_instance_ray_after over a bundle's rays r[idx[0..n)], n <=
+ * DR_BUNDLE_MAX, each after the last one kept (render only): the rays
+ * mapped with scale 1 in out[0..k), of r[kept[0..k)], k returned; those
+ * that need a scale in the mask *scaled; the rest hit nothing there.  The
+ * very same bits as the ray-by-ray map.  kept may be idx itself. */
+int dr_instance_rays(const dr_instance *in, const dr_ray *r, const int *idx, int n, dr_ray *out, int *kept,
+                     uint64_t *scaled);
 /* A hit of instance id's child along local (with the child's t, which is
  * the parent's) mapped out of the instance: the surface point (when
  * want_surface), the normal, the instance id. */

@@ -217,24 +217,23 @@ static void instance_bundle(const durer_scene *s, const durer_member *m, const d
     dr_ray local[DR_BUNDLE_MAX];
     dr_hit tmp[DR_BUNDLE_MAX];
     double lmin[DR_BUNDLE_MAX], lmax[DR_BUNDLE_MAX];
-    int lfound[DR_BUNDLE_MAX], ray[DR_BUNDLE_MAX], k = 0, j, last = -1;
+    int lfound[DR_BUNDLE_MAX], ray[DR_BUNDLE_MAX], k = 0, j;
+    uint64_t scaled;
     while (rays) {
-        int i = dr_lowest_bit64(rays);
-        double pow2;
+        ray[k++] = dr_lowest_bit64(rays);
         rays &= rays - 1;
-        if (!dr_instance_ray_after(in, &r[i], last < 0 ? NULL : &r[last], last < 0 ? NULL : &local[k - 1], &local[k],
-                                   &pow2))
-            continue; /* nothing is hit in that child */
-        if (pow2 != 1) {
-            dr_hit one = h[i];
-            if (dr_member_intersect(s, m, &r[i], tmin[i], tmax[i], &one, 0)) take(tmax, h, found, i, &one);
-            continue;
-        }
-        tmp[k] = h[i];
-        lmin[k] = tmin[i];
-        lmax[k] = tmax[i];
-        ray[k] = last = i;
-        k++;
+    }
+    k = dr_instance_rays(in, r, ray, k, local, ray, &scaled); /* ray[j] becomes local[j]'s */
+    while (scaled) { /* ray by ray (extreme matrices) */
+        int i = dr_lowest_bit64(scaled);
+        dr_hit one = h[i];
+        scaled &= scaled - 1;
+        if (dr_member_intersect(s, m, &r[i], tmin[i], tmax[i], &one, 0)) take(tmax, h, found, i, &one);
+    }
+    for (j = 0; j < k; j++) {
+        tmp[j] = h[ray[j]];
+        lmin[j] = tmin[ray[j]];
+        lmax[j] = tmax[ray[j]];
     }
     if (k > 1 && depth < BUNDLE_DEPTH && in->child != DURER_ROOT_GROUP && dr_none_bundle_takes(&s->groups[in->child]))
         none_bundle(s, &s->groups[in->child], k, local, lmin, lmax, tmp, lfound, depth + 1);

@@ -1,0 +1,195 @@
+/* test_instance_lanes.c -- a bundle's rays mapped into an instance at once
+ * (dr_instance_rays: origins in AVX2 lanes where the machine has them) are
+ * each ray's own scalar map, dr_instance_ray, to the bit: o', the origin's
+ * bound, the direction's set-up; the rays it keeps, those it leaves to a
+ * scale, those it drops.  The rays sit at the lanes' edges: far
+ * translations (the scalar bound's other path) beside near ones in one
+ * group of four, origins mapped past DBL_MAX, directions that need a
+ * scale, origin bounds of nested instances, signed zeros, shared origins
+ * and directions, counts that leave a tail. */
+#include "testutil.h"
+#include "internals.h"
+
+#define N DR_BUNDLE_MAX
+
+static int same_bits(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
+static int same_vec(durer_vec3 a, durer_vec3 b) { return same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.z, b.z); }
+
+/* every field of the set-up ray, by bits */
+static void assert_same_ray(const dr_ray *a, const dr_ray *b, int i)
+{
+    int same = same_vec(a->o, b->o) && same_vec(a->d, b->d) && same_vec(a->inv_d, b->inv_d) && a->kx == b->kx &&
+               a->ky == b->ky && a->kz == b->kz && same_bits(a->sx, b->sx) && same_bits(a->sy, b->sy) &&
+               same_bits(a->sz, b->sz) && same_vec(a->oerr, b->oerr);
+    if (!same)
+        print_error("ray %d: o' (%.17g %.17g %.17g) vs (%.17g %.17g %.17g), oerr (%.17g %.17g %.17g) vs (%.17g %.17g "
+                    "%.17g)\n",
+                    i, a->o.x, a->o.y, a->o.z, b->o.x, b->o.y, b->o.z, a->oerr.x, a->oerr.y, a->oerr.z, b->oerr.x,
+                    b->oerr.y, b->oerr.z);
+    assert_true(same);
+}
+
+/* An instance of matrix m over the unit box (needs_refining's extent). */
+static void make_instance(dr_instance *in, const double m[16])
+{
+    durer_box unit;
+    memset(in, 0, sizeof *in);
+    memcpy(in->m, m, sizeof in->m);
+    assert_true(dr_mat_inverse(m, in->inv));
+    unit.min = tv3(-1, -1, -1);
+    unit.max = tv3(1, 1, 1);
+    in->bounds = dr_mat_box(m, unit);
+}
+
+/* dr_instance_rays on r[0..n) against dr_instance_ray ray by ray. */
+static int check_rays(const dr_instance *in, const dr_ray *r, int n)
+{
+    dr_ray out[N], one;
+    int idx[N], kept[N], k, i, j = 0, mapped = 0;
+    uint64_t scaled;
+    for (i = 0; i < n; i++) idx[i] = i;
+    k = dr_instance_rays(in, r, idx, n, out, kept, &scaled);
+    for (i = 0; i < n; i++) {
+        double pow2;
+        int ok = dr_instance_ray(in, &r[i], &one, &pow2);
+        int is_scaled = (int)(scaled >> i & 1), is_kept = j < k && kept[j] == i;
+        assert_int_equal(is_scaled, ok && pow2 != 1);
+        assert_int_equal(is_kept, ok && pow2 == 1);
+        if (is_kept) assert_same_ray(&out[j++], &one, i);
+        mapped += is_kept;
+    }
+    assert_int_equal(j, k);
+    return mapped;
+}
+
+static void matrix(double m[16], double angle, double sx, double sy, double sz, double tx, double ty, double tz)
+{
+    double c = cos(angle), s = sin(angle);
+    memset(m, 0, 16 * sizeof *m);
+    m[0] = c * sx, m[1] = -s * sy, m[3] = tx;
+    m[4] = s * sx, m[5] = c * sy, m[7] = ty;
+    m[10] = sz, m[11] = tz;
+    m[15] = 1;
+}
+
+/* A camera's 8 x 8 rays, orthographic (one direction, a grid of origins)
+ * or perspective (one origin), with the origin bound oerr. */
+static void grid(dr_ray *r, int ortho, durer_vec3 centre, double step, durer_vec3 oerr)
+{
+    int i;
+    for (i = 0; i < N; i++) {
+        double u = (i % 8 - 3.5) * step, v = (i / 8 - 3.5) * step;
+        durer_vec3 o = ortho ? tv3(centre.x + u, centre.y + v, centre.z) : centre;
+        durer_vec3 d = ortho ? tv3(0, 0, -1) : tv3(u, v, -1);
+        dr_ray_setup(&r[i], o, d);
+        r[i].oerr = oerr;
+    }
+}
+
+static void test_camera_rays(void **state)
+{
+    static const double translate[] = {0, 3, -250, 1e6, 1e21};
+    dr_ray r[N];
+    double m[16];
+    size_t t;
+    int ortho, n;
+    (void)state;
+    for (t = 0; t < sizeof translate / sizeof *translate; t++)
+        for (ortho = 0; ortho < 2; ortho++) {
+            dr_instance in;
+            matrix(m, 0.7, 0.5, 2, 1, translate[t], -translate[t] / 3, 1);
+            make_instance(&in, m);
+            grid(r, ortho, tv3(translate[t], 0, 10), 0.01, tv3(0, 0, 0));
+            for (n = 1; n <= N; n++) assert_int_equal(check_rays(&in, r, n), n);
+            grid(r, ortho, tv3(1, 2, 10), 0.37, tv3(1e-15, 3e-16, 0x1p-1074)); /* inside an instance */
+            for (n = 1; n <= N; n++) assert_int_equal(check_rays(&in, r, n), n);
+        }
+}
+
+/* Far and near rows side by side in each group of four: a translation of
+ * 1000 with origins near it (M o' cancels: far) and far from it (near). */
+static void test_far_lanes(void **state)
+{
+    dr_ray r[N];
+    double m[16];
+    dr_instance in;
+    int i;
+    (void)state;
+    matrix(m, 0.3, 1, 1, 1, 1000, 1000, 0);
+    make_instance(&in, m);
+    for (i = 0; i < N; i++) {
+        double x = i % 3 == 0 ? -1e6 - i : 1000 + 1e-3 * i;
+        dr_ray_setup(&r[i], tv3(x, 1000 - 1e-3 * i, 5), tv3(0, 0, -1));
+    }
+    assert_int_equal(check_rays(&in, r, N), N);
+    matrix(m, 0, 1, 1, 1, 0, 0, 0); /* exact rows: bounds of the smallest subnormal */
+    make_instance(&in, m);
+    for (i = 0; i < N; i++) dr_ray_setup(&r[i], tv3(0, i, i % 2 ? -0.0 : 0.0), tv3(0, 0, -1));
+    assert_int_equal(check_rays(&in, r, N), N);
+    matrix(m, 0, 1e-6, 1e-6, 1e-6, 1e21, 0, 0); /* refined origins (needs_refining) */
+    make_instance(&in, m);
+    for (i = 0; i < N; i++) dr_ray_setup(&r[i], tv3(1e21 + (i % 2 ? 0 : 1e8 * i), 1e-6 * i, 5), tv3(0, 0, -1));
+    assert_int_equal(check_rays(&in, r, N), N);
+}
+
+/* Origins mapped past DBL_MAX (dropped) and directions that need a scale,
+ * mixed in each group of four; signed zeros in the directions. */
+static void test_dropped_and_scaled(void **state)
+{
+    dr_ray r[N];
+    double m[16];
+    dr_instance in;
+    int i, mapped;
+    (void)state;
+    matrix(m, 0, 1e-100, 1e-100, 1e-100, 0, 0, 0);
+    make_instance(&in, m);
+    for (i = 0; i < N; i++) {
+        durer_vec3 o = tv3(i % 4 == 1 ? 1e250 : 0.5 + i, i % 5 == 2 ? -1e251 : 0.25, 1);
+        durer_vec3 d = i % 7 == 3 ? tv3(1e250, 0, -1) : tv3(i % 2 ? -0.0 : 0.0, 0, -1);
+        dr_ray_setup(&r[i], o, d);
+    }
+    mapped = check_rays(&in, r, N);
+    assert_true(mapped > 0 && mapped < N);
+}
+
+/* Random instances and orthographic bundles, origins of every magnitude:
+ * a lane's roundings differ from the scalar ones somewhere among them
+ * when any operation or its order differs. */
+static double uniform(uint64_t *state)
+{
+    *state = *state * 6364136223846793005ull + 1442695040888963407ull;
+    return (double)(*state >> 11) * 0x1p-53;
+}
+static void test_random_bundles(void **state)
+{
+    uint64_t seed = 15;
+    int b, i;
+    (void)state;
+    for (b = 0; b < 400; b++) {
+        dr_ray r[N];
+        double m[16], mag = pow(10, 12 * uniform(&seed) - 4);
+        dr_instance in;
+        durer_vec3 d = tv3(uniform(&seed) - 0.5, uniform(&seed) - 0.5, -1);
+        matrix(m, 6.3 * uniform(&seed), 0.1 + 3 * uniform(&seed), 0.1 + 3 * uniform(&seed), 0.1 + 3 * uniform(&seed),
+               mag * (uniform(&seed) - 0.5), mag * (uniform(&seed) - 0.5), mag * (uniform(&seed) - 0.5));
+        m[2] = uniform(&seed) - 0.5; /* a shear, so that every entry counts */
+        m[8] = uniform(&seed) - 0.5;
+        make_instance(&in, m);
+        for (i = 0; i < N; i++) {
+            dr_ray_setup(&r[i], tv3(mag * (uniform(&seed) - 0.5), mag * (uniform(&seed) - 0.5), mag * uniform(&seed)), d);
+            if (b % 2) r[i].oerr = tv3(mag * 1e-16 * uniform(&seed), mag * 1e-16 * uniform(&seed), 0);
+        }
+        assert_int_equal(check_rays(&in, r, N), N);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_camera_rays),
+        cmocka_unit_test(test_far_lanes),
+        cmocka_unit_test(test_dropped_and_scaled),
+        cmocka_unit_test(test_random_bundles),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
