@@ -139,8 +139,13 @@ int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double 
 
 /* The direction half of the map: out's fields that depend on d alone
  * (before_out's when same_d: mapped with scale 1), with origin o. */
-static inline int instance_direction(const dr_instance *in, const dr_ray *r, durer_vec3 o, int same_d,
-                                     const dr_ray *before_out, dr_ray *out, double *scale)
+#if defined(__GNUC__) && !defined(__OPTIMIZE_SIZE__)
+#define DIRECTION_INLINE __attribute__((always_inline)) static inline /* a call cost a tenth of the map */
+#else
+#define DIRECTION_INLINE static inline
+#endif
+DIRECTION_INLINE int instance_direction(const dr_instance *in, const dr_ray *r, durer_vec3 o, int same_d,
+                                        const dr_ray *before_out, dr_ray *out, double *scale)
 {
     durer_vec3 d;
     double dsum;
@@ -266,6 +271,115 @@ __attribute__((target("avx2"))) static void map_origins4(const dr_instance *in, 
     _mm256_storeu_pd(err[1], lanes_error_row(v + 4, rx, ry, rz));
     _mm256_storeu_pd(err[2], lanes_error_row(v + 8, rx, ry, rz));
 }
+
+/* Four rays' mapped directions and dr_ray_setup's fields of them, each
+ * lane by dr_mat_vector's and dr_ray_setup's operations: the axis of
+ * largest |d| by its comparisons, the others after it (swapped where d
+ * points down that axis), picked by blends; the mask of the lanes whose
+ * direction needs no scale (dsum finite and above 0) is returned. */
+typedef struct direction_lanes {
+    double d[3][ORIGIN_LANES], inv[3][ORIGIN_LANES], sx[ORIGIN_LANES], sy[ORIGIN_LANES], sz[ORIGIN_LANES];
+    int kz0, kz1, swap; /* lane masks: kz 0, kz 1 (else 2), kx and ky swapped */
+} direction_lanes;
+
+__attribute__((target("avx2"))) static int map_directions4(const dr_instance *in, const dr_ray *const q[ORIGIN_LANES],
+                                                           direction_lanes *out)
+{
+    const double *v = in->inv;
+    const __m256d quarter = _mm256_set1_pd(0.25), one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();
+    __m256d dx = _mm256_set_pd(q[3]->d.x, q[2]->d.x, q[1]->d.x, q[0]->d.x);
+    __m256d dy = _mm256_set_pd(q[3]->d.y, q[2]->d.y, q[1]->d.y, q[0]->d.y);
+    __m256d dz = _mm256_set_pd(q[3]->d.z, q[2]->d.z, q[1]->d.z, q[0]->d.z);
+    __m256d px = lanes_row(v, dx, dy, dz), py = lanes_row(v + 4, dx, dy, dz), pz = lanes_row(v + 8, dx, dy, dz);
+    __m256d ax = lanes_abs(px), ay = lanes_abs(py), az = lanes_abs(pz);
+    __m256d dsum = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(quarter, ax), _mm256_mul_pd(quarter, ay)),
+                                 _mm256_mul_pd(quarter, az));
+    __m256d ok = _mm256_and_pd(_mm256_cmp_pd(dsum, _mm256_set1_pd(INFINITY), _CMP_LT_OQ),
+                               _mm256_cmp_pd(dsum, zero, _CMP_GT_OQ));
+    __m256d ix = _mm256_div_pd(one, px), iy = _mm256_div_pd(one, py), iz = _mm256_div_pd(one, pz);
+    /* kz = ax > ay ? (ax > az ? 0 : 2) : (ay > az ? 1 : 2) */
+    __m256d gxy = _mm256_cmp_pd(ax, ay, _CMP_GT_OQ);
+    __m256d kz0 = _mm256_and_pd(gxy, _mm256_cmp_pd(ax, az, _CMP_GT_OQ));
+    __m256d kz1 = _mm256_andnot_pd(gxy, _mm256_cmp_pd(ay, az, _CMP_GT_OQ));
+    /* d[kz], d[kx], d[ky] with kx = kz + 1, ky = kz + 2 (mod 3) */
+    __m256d along = _mm256_blendv_pd(_mm256_blendv_pd(pz, py, kz1), px, kz0);
+    __m256d nx = _mm256_blendv_pd(_mm256_blendv_pd(px, pz, kz1), py, kz0);
+    __m256d ny = _mm256_blendv_pd(_mm256_blendv_pd(py, px, kz1), pz, kz0);
+    __m256d swap = _mm256_cmp_pd(along, zero, _CMP_LT_OQ);
+    _mm256_storeu_pd(out->d[0], px);
+    _mm256_storeu_pd(out->d[1], py);
+    _mm256_storeu_pd(out->d[2], pz);
+    _mm256_storeu_pd(out->inv[0], ix);
+    _mm256_storeu_pd(out->inv[1], iy);
+    _mm256_storeu_pd(out->inv[2], iz);
+    _mm256_storeu_pd(out->sx, _mm256_div_pd(_mm256_blendv_pd(nx, ny, swap), along));
+    _mm256_storeu_pd(out->sy, _mm256_div_pd(_mm256_blendv_pd(ny, nx, swap), along));
+    _mm256_storeu_pd(out->sz, _mm256_blendv_pd(_mm256_blendv_pd(iz, iy, kz1), ix, kz0));
+    out->kz0 = _mm256_movemask_pd(kz0);
+    out->kz1 = _mm256_movemask_pd(kz1);
+    out->swap = _mm256_movemask_pd(swap);
+    return _mm256_movemask_pd(ok);
+}
+
+/* Lane m of l as ray *out's set-up, about origin o with bound oerr. */
+static void direction_from_lanes(const direction_lanes *l, int m, durer_vec3 o, durer_vec3 oerr, dr_ray *out)
+{
+    int kz = l->kz0 >> m & 1 ? 0 : l->kz1 >> m & 1 ? 1 : 2, kx = (kz + 1) % 3, ky = (kx + 1) % 3;
+    out->o = o;
+    out->d = dr_v3(l->d[0][m], l->d[1][m], l->d[2][m]);
+    out->inv_d = dr_v3(l->inv[0][m], l->inv[1][m], l->inv[2][m]);
+    out->kz = kz;
+    out->kx = l->swap >> m & 1 ? ky : kx;
+    out->ky = l->swap >> m & 1 ? kx : ky;
+    out->sx = l->sx[m];
+    out->sy = l->sy[m];
+    out->sz = l->sz[m];
+    out->oerr = oerr;
+}
+#endif
+
+/* Ray i mapped after the last ray kept (dr_instance_rays' ray-by-ray step). */
+static void instance_ray_step(const dr_instance *in, const dr_ray *r, int i, dr_ray *out, int *kept, uint64_t *scaled,
+                              int *k)
+{
+    double pow2;
+    if (!dr_instance_ray_after(in, &r[i], *k ? &r[kept[*k - 1]] : NULL, *k ? &out[*k - 1] : NULL, &out[*k], &pow2))
+        return;
+    if (pow2 != 1) *scaled |= (uint64_t)1 << i;
+    else kept[(*k)++] = i;
+}
+
+#ifdef ORIGIN_LANES
+/* dr_instance_rays over distinct origins, four at a time from *j while
+ * four are left (an orthographic camera's). */
+static void origin_lanes_map(const dr_instance *in, const dr_ray *r, const int *idx, int n, dr_ray *out, int *kept,
+                             uint64_t *scaled, int *jp, int *kp)
+{
+    int j, k = *kp, m;
+    for (j = *jp; j + ORIGIN_LANES <= n; j += ORIGIN_LANES) {
+        const dr_ray *q[ORIGIN_LANES] = {&r[idx[j]], &r[idx[j + 1]], &r[idx[j + 2]], &r[idx[j + 3]]};
+        double o[3][ORIGIN_LANES], err[3][ORIGIN_LANES], pow2;
+        int finite, far;
+        map_origins4(in, q, o, err, &finite, &far);
+        for (m = 0; m < ORIGIN_LANES; m++) {
+            const dr_ray *ri = q[m], *before = k ? &r[kept[k - 1]] : NULL;
+            int i = idx[j + m];
+            if (far >> m & 1) { /* row_residual_bound's other path: the scalar map */
+                instance_ray_step(in, r, i, out, kept, scaled, &k);
+                continue;
+            }
+            if (!(finite >> m & 1) || !instance_direction(in, ri, dr_v3(o[0][m], o[1][m], o[2][m]),
+                                                          before && dr_same_bits3(before->d, ri->d),
+                                                          k ? &out[k - 1] : NULL, &out[k], &pow2))
+                continue;
+            out[k].oerr = dr_v3(err[0][m], err[1][m], err[2][m]);
+            if (pow2 != 1) *scaled |= (uint64_t)1 << i;
+            else kept[k++] = i;
+        }
+    }
+    *jp = j;
+    *kp = k;
+}
 #endif
 
 /* Each ray idx[j] mapped as dr_instance_ray_after maps it after the last
@@ -274,45 +388,35 @@ __attribute__((target("avx2"))) static void map_origins4(const dr_instance *in, 
  * the rays that need a scale are in *scaled, to be taken ray by ray; the
  * rest meet nothing in the child.  Returns k.  Rays of distinct origins
  * (an orthographic camera's) map them in lanes; rays of one (a
- * perspective camera's) map it once, ray by ray. */
+ * perspective camera's) map it once, and their directions in lanes. */
 int dr_instance_rays(const dr_instance *in, const dr_ray *r, const int *idx, int n, dr_ray *out, int *kept,
                      uint64_t *scaled)
 {
     int k = 0, j = 0, m;
     *scaled = 0;
 #ifdef ORIGIN_LANES
-    if (n >= ORIGIN_LANES && !dr_same_bits3(r[idx[0]].o, r[idx[1]].o) && __builtin_cpu_supports("avx2"))
-        for (; j + ORIGIN_LANES <= n; j += ORIGIN_LANES) {
-            const dr_ray *q[ORIGIN_LANES] = {&r[idx[j]], &r[idx[j + 1]], &r[idx[j + 2]], &r[idx[j + 3]]};
-            double o[3][ORIGIN_LANES], err[3][ORIGIN_LANES], pow2;
-            int finite, far;
-            map_origins4(in, q, o, err, &finite, &far);
-            for (m = 0; m < ORIGIN_LANES; m++) {
-                const dr_ray *ri = q[m], *before = k ? &r[kept[k - 1]] : NULL;
-                int i = idx[j + m];
-                if (far >> m & 1) { /* row_residual_bound's other path: the scalar map */
-                    if (!dr_instance_ray_after(in, ri, before, k ? &out[k - 1] : NULL, &out[k], &pow2)) continue;
-                } else {
-                    if (!(finite >> m & 1) ||
-                        !instance_direction(in, ri, dr_v3(o[0][m], o[1][m], o[2][m]),
-                                            before && dr_same_bits3(before->d, ri->d), k ? &out[k - 1] : NULL, &out[k],
-                                            &pow2))
-                        continue;
-                    out[k].oerr = dr_v3(err[0][m], err[1][m], err[2][m]);
-                }
-                if (pow2 != 1) *scaled |= (uint64_t)1 << i;
-                else kept[k++] = i;
+    if (n >= ORIGIN_LANES && __builtin_cpu_supports("avx2")) {
+        if (!dr_same_bits3(r[idx[0]].o, r[idx[1]].o)) {
+            origin_lanes_map(in, r, idx, n, out, kept, scaled, &j, &k);
+        } else { /* one origin: mapped once, by the first ray kept; the directions in lanes */
+            for (; j < n && !k; j++) instance_ray_step(in, r, idx[j], out, kept, scaled, &k);
+            for (; k && j + ORIGIN_LANES <= n; j += ORIGIN_LANES) {
+                const dr_ray *q[ORIGIN_LANES] = {&r[idx[j]], &r[idx[j + 1]], &r[idx[j + 2]], &r[idx[j + 3]]};
+                const dr_ray *first = &r[kept[0]];
+                direction_lanes l;
+                int ok = map_directions4(in, q, &l);
+                for (m = 0; m < ORIGIN_LANES; m++)
+                    if (ok >> m & 1 && dr_same_bits3(q[m]->o, first->o) && dr_same_bits3(q[m]->oerr, first->oerr)) {
+                        direction_from_lanes(&l, m, out[0].o, out[0].oerr, &out[k]);
+                        kept[k++] = idx[j + m];
+                    } else {
+                        instance_ray_step(in, r, idx[j + m], out, kept, scaled, &k);
+                    }
             }
         }
-#endif
-    for (; j < n; j++) {
-        int i = idx[j];
-        double pow2;
-        if (!dr_instance_ray_after(in, &r[i], k ? &r[kept[k - 1]] : NULL, k ? &out[k - 1] : NULL, &out[k], &pow2))
-            continue;
-        if (pow2 != 1) *scaled |= (uint64_t)1 << i;
-        else kept[k++] = i;
     }
+#endif
+    for (; j < n; j++) instance_ray_step(in, r, idx[j], out, kept, scaled, &k);
     return k;
 }
 #endif

@@ -152,6 +152,38 @@ static void test_dropped_and_scaled(void **state)
     assert_true(mapped > 0 && mapped < N);
 }
 
+/* One origin, directions at dr_ray_setup's edges: ties between the
+ * largest components (which axis is kz), each axis pointing down (kx and
+ * ky swapped), zero components of either sign (1/d infinite), directions
+ * that need a scale or vanish in the child, and rays of another origin
+ * among them. */
+static void test_direction_lanes(void **state)
+{
+    static const double c[] = {1, -1, 0.5, -0.5, 0, -0.0, 1e250, 3, -3, 1e-250};
+    const int nc = (int)(sizeof c / sizeof *c);
+    dr_ray r[N];
+    double m[16];
+    int rotation, i, mapped;
+    (void)state;
+    for (rotation = 0; rotation < 4; rotation++) {
+        dr_instance in;
+        if (rotation == 2) matrix(m, 0, 1e-100, 1e-100, 1e-100, 0, 0, 0); /* 1e250 needs a scale */
+        else if (rotation == 3) matrix(m, 0, 1e100, 1e100, 1e100, 0, 0, 0); /* 1e-250 vanishes */
+        else matrix(m, rotation * 0.25 * 3.141592653589793, 1, 1, 1, 2, 3, 4); /* 45 degrees: ties stay ties or not */
+        make_instance(&in, m);
+        for (i = 0; i < N; i++) {
+            int a = i % nc, b = (i / nc + i) % nc, e = (i / 3) % nc;
+            durer_vec3 d = tv3(c[a], c[b], c[e]);
+            if (d.x == 0 && d.y == 0 && d.z == 0) d.z = -1;
+            if (i % 16 == 5) d = tv3(1e-250, -1e-250, 1e-250);
+            dr_ray_setup(&r[i], tv3(0.5, -0.25, i % 13 == 12 ? 9 : 8), d); /* another origin now and then */
+            r[i].oerr = tv3(1e-17, 0, 2e-17);
+        }
+        mapped = check_rays(&in, r, N);
+        assert_true(mapped > N / 2);
+    }
+}
+
 /* Random instances and orthographic bundles, origins of every magnitude:
  * a lane's roundings differ from the scalar ones somewhere among them
  * when any operation or its order differs. */
@@ -176,7 +208,12 @@ static void test_random_bundles(void **state)
         m[8] = uniform(&seed) - 0.5;
         make_instance(&in, m);
         for (i = 0; i < N; i++) {
-            dr_ray_setup(&r[i], tv3(mag * (uniform(&seed) - 0.5), mag * (uniform(&seed) - 0.5), mag * uniform(&seed)), d);
+            durer_vec3 o = tv3(mag * (uniform(&seed) - 0.5), mag * (uniform(&seed) - 0.5), mag * uniform(&seed));
+            if (b % 3 == 2) { /* a perspective camera's: one origin, a direction each */
+                o = tv3(mag, -mag, 0.5 * mag);
+                d = tv3(uniform(&seed) - 0.5, uniform(&seed) - 0.5, uniform(&seed) - 0.5);
+            }
+            dr_ray_setup(&r[i], o, d);
             if (b % 2) r[i].oerr = tv3(mag * 1e-16 * uniform(&seed), mag * 1e-16 * uniform(&seed), 0);
         }
         assert_int_equal(check_rays(&in, r, N), N);
@@ -190,6 +227,7 @@ int main(void)
         cmocka_unit_test(test_far_lanes),
         cmocka_unit_test(test_dropped_and_scaled),
         cmocka_unit_test(test_random_bundles),
+        cmocka_unit_test(test_direction_lanes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -46,9 +46,9 @@ static int slab_bundle_axis_usable(const slab_bundle *b, const dr_ray *r, int n,
     if (min2(fabs(b->inv_lo[k]), fabs(b->inv_hi[k])) < DBL_MIN) return 0; /* a NaN slab */
     if (!isinf(b->inv_lo[k]) && !isinf(b->inv_hi[k])) return 1;
     for (i = 0; i < n; i++) {
-        double inv = k == 0 ? r[i].inv_d.x : k == 1 ? r[i].inv_d.y : r[i].inv_d.z;
-        double d = k == 0 ? r[i].d.x : k == 1 ? r[i].d.y : r[i].d.z;
-        if (isinf(inv) && d != 0) return 0; /* a NaN slab */
+        /* axis k by index, as slab_bundle_meets reads a box */
+        const double *inv = (const double *)(const void *)&r[i].inv_d, *d = (const double *)(const void *)&r[i].d;
+        if (isinf(inv[k]) && d[k] != 0) return 0; /* a NaN slab */
     }
     return 1;
 }
