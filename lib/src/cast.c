@@ -503,6 +503,61 @@ void dr_instance_hit_out(const durer_scene *s, uint32_t id, const dr_ray *local,
     if (h->instance == DURER_INVALID_ID) h->instance = id;
 }
 
+#if DURER_FEATURE_RENDER
+#ifdef ORIGIN_LANES
+/* dr_mat_point_error on four hits' p and perr, each lane by its
+ * operations in their order (the same bits). */
+__attribute__((target("avx2"))) static void point_error4(const double m[16], dr_hit *const q[ORIGIN_LANES])
+{
+    const __m256d g = _mm256_set1_pd(dr_gamma(4)), kk = _mm256_set1_pd(1 + dr_gamma(4));
+    __m256d px = _mm256_set_pd(q[3]->p.x, q[2]->p.x, q[1]->p.x, q[0]->p.x);
+    __m256d py = _mm256_set_pd(q[3]->p.y, q[2]->p.y, q[1]->p.y, q[0]->p.y);
+    __m256d pz = _mm256_set_pd(q[3]->p.z, q[2]->p.z, q[1]->p.z, q[0]->p.z);
+    __m256d ex = _mm256_set_pd(q[3]->perr.x, q[2]->perr.x, q[1]->perr.x, q[0]->perr.x);
+    __m256d ey = _mm256_set_pd(q[3]->perr.y, q[2]->perr.y, q[1]->perr.y, q[0]->perr.y);
+    __m256d ez = _mm256_set_pd(q[3]->perr.z, q[2]->perr.z, q[1]->perr.z, q[0]->perr.z);
+    __m256d ax = lanes_abs(px), ay = lanes_abs(py), az = lanes_abs(pz);
+    double o[3][ORIGIN_LANES], oe[3][ORIGIN_LANES];
+    int i, l;
+    for (i = 0; i < 3; i++) {
+        const double *r = m + 4 * i, am[4] = {fabs(r[0]), fabs(r[1]), fabs(r[2]), fabs(r[3])};
+        __m256d mag = _mm256_add_pd(lanes_row(am, ax, ay, az), _mm256_set1_pd(am[3]));
+        _mm256_storeu_pd(o[i], _mm256_add_pd(lanes_row(r, px, py, pz), _mm256_set1_pd(r[3])));
+        _mm256_storeu_pd(oe[i], lanes_bound_up(_mm256_add_pd(_mm256_mul_pd(g, mag),
+                                                             _mm256_mul_pd(kk, lanes_row(am, ex, ey, ez)))));
+    }
+    for (l = 0; l < ORIGIN_LANES; l++) {
+        q[l]->p = dr_v3(o[0][l], o[1][l], o[2][l]);
+        q[l]->perr = dr_v3(oe[0][l], oe[1][l], oe[2][l]);
+    }
+}
+#endif
+
+void dr_instance_hits_out(const durer_scene *s, uint32_t id, const dr_ray *local, dr_hit *h, const int *found, int n)
+{
+    int j;
+#ifdef ORIGIN_LANES
+    if (n >= ORIGIN_LANES && __builtin_cpu_supports("avx2")) {
+        const dr_instance *in = &s->instances[id];
+        dr_hit *q[DR_BUNDLE_MAX];
+        int k = 0, c;
+        for (j = 0; j < n; j++) /* dr_instance_hit_out's steps but the point's map */
+            if (found[j]) {
+                dr_hit_surface(s, &local[j], &h[j]);
+                h[j].n = dr_mat_normal(in->inv, h[j].n);
+                if (h[j].instance == DURER_INVALID_ID) h[j].instance = id;
+                q[k++] = &h[j];
+            }
+        for (c = 0; c + ORIGIN_LANES <= k; c += ORIGIN_LANES) point_error4(in->m, q + c);
+        for (; c < k; c++) dr_mat_point_error(in->m, q[c]->p, q[c]->perr, &q[c]->p, &q[c]->perr);
+        return;
+    }
+#endif
+    for (j = 0; j < n; j++)
+        if (found[j]) dr_instance_hit_out(s, id, &local[j], &h[j], 1);
+}
+#endif
+
 void dr_hit_surface(const durer_scene *s, const dr_ray *r, dr_hit *h)
 {
     /* an instance's hit has been mapped out with its own already; a world

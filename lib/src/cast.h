@@ -58,6 +58,10 @@ int dr_instance_rays(const dr_instance *in, const dr_ray *r, const int *idx, int
  * want_surface), the normal, the instance id. */
 void dr_instance_hit_out(const durer_scene *s, uint32_t id, const dr_ray *local, dr_hit *h, int want_surface);
 
+/* dr_instance_hit_out (want_surface 1) on each hit h[j] with found[j] of
+ * n, local[j] its ray (render only): the very same bits, the points'
+ * maps four at a time where the machine has AVX2. */
+void dr_instance_hits_out(const durer_scene *s, uint32_t id, const dr_ray *local, dr_hit *h, const int *found, int n);
 /* durer_cast's checks of a ray (DURER_OK or the error) and its output of a
  * hit, shared with bundles. */
 int dr_ray_problem(const durer_scene *s, const durer_ray *ray);

@@ -220,6 +220,58 @@ static void test_random_bundles(void **state)
     }
 }
 
+/* A bundle's hits mapped out of an instance at once (dr_instance_hits_out)
+ * against dr_instance_hit_out hit by hit: a sphere's hits, whose surface
+ * point the sphere finds, and hits mapped out of an inner instance already,
+ * whose points and bounds are of every magnitude, signed zeros and
+ * subnormals among them; some rays found nothing. */
+static void test_hits_out(void **state)
+{
+    durer_scene *s = durer_scene_create();
+    uint32_t g, sphere, inst;
+    double m[16];
+    uint64_t seed = 37;
+    int b, j;
+    (void)state;
+    matrix(m, 0.4, 0.5, 2, 1.5, 3, -2, 1);
+    m[2] = 0.3;
+    assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
+    assert_int_equal(durer_scene_add_sphere(s, g, tv3(0, 0, 0), 1, DURER_DEFAULT_MATERIAL, &sphere), DURER_OK);
+    assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, &inst), DURER_OK);
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    for (b = 0; b < 200; b++) {
+        dr_ray local[N];
+        dr_hit h[N], want[N];
+        int found[N], n = 1 + b % N;
+        double mag = pow(2, 200 * uniform(&seed) - 100);
+        for (j = 0; j < n; j++) {
+            dr_ray world;
+            double pow2;
+            memset(&h[j], 0, sizeof h[j]);
+            dr_ray_setup(&world, tv3(3 + 0.01 * j, -2, 10), tv3(0, 0, -1));
+            assert_true(dr_instance_ray(&s->instances[inst], &world, &local[j], &pow2));
+            h[j].t = 9 + 0.1 * uniform(&seed);
+            h[j].n = tv3(uniform(&seed) - 0.5, uniform(&seed) - 0.5, uniform(&seed) - 0.5);
+            h[j].object = sphere;
+            h[j].world_copy = DURER_INVALID_ID;
+            h[j].instance = b % 2 ? DURER_INVALID_ID : 7; /* else mapped out of an inner one, 7 */
+            h[j].p = tv3(mag * (uniform(&seed) - 0.5), j % 5 == 1 ? -0.0 : mag * uniform(&seed), j % 7 == 2 ? 0x1p-1070 : -mag);
+            h[j].perr = tv3(mag * 1e-16 * uniform(&seed), j % 3 ? 0 : 0x1p-1074, mag * 1e-15);
+            found[j] = j % 6 != 4;
+            want[j] = h[j];
+            if (found[j]) dr_instance_hit_out(s, inst, &local[j], &want[j], 1);
+        }
+        dr_instance_hits_out(s, inst, local, h, found, n);
+        for (j = 0; j < n; j++) {
+            assert_true(same_vec(h[j].p, want[j].p));
+            assert_true(same_vec(h[j].perr, want[j].perr));
+            assert_true(same_vec(h[j].n, want[j].n));
+            assert_int_equal(h[j].instance, want[j].instance);
+        }
+    }
+    durer_scene_free(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -228,6 +280,7 @@ int main(void)
         cmocka_unit_test(test_dropped_and_scaled),
         cmocka_unit_test(test_random_bundles),
         cmocka_unit_test(test_direction_lanes),
+        cmocka_unit_test(test_hits_out),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

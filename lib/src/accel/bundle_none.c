@@ -239,11 +239,9 @@ static void instance_bundle(const durer_scene *s, const durer_member *m, const d
         none_bundle(s, &s->groups[in->child], k, local, lmin, lmax, tmp, lfound, depth + 1);
     else
         for (j = 0; j < k; j++) lfound[j] = dr_group_intersect(s, in->child, &local[j], lmin[j], lmax[j], &tmp[j], 0);
+    dr_instance_hits_out(s, m->id, local, tmp, lfound, k);
     for (j = 0; j < k; j++)
-        if (lfound[j]) {
-            dr_instance_hit_out(s, m->id, &local[j], &tmp[j], 1);
-            take(tmax, h, found, ray[j], &tmp[j]);
-        }
+        if (lfound[j]) take(tmax, h, found, ray[j], &tmp[j]);
 }
 
 static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray *r, const double *tmin,
