@@ -5,6 +5,7 @@
 #include "bounds.h"
 #include "error_bound.h"
 #include "cast.h"
+#include "lanes.h"
 #include "matrix.h"
 #include "ray.h"
 #include "scene.h"
@@ -196,65 +197,46 @@ int dr_instance_ray_after(const dr_instance *in, const dr_ray *r, const dr_ray *
 }
 
 #if DURER_FEATURE_RENDER
-/* A bundle's origins mapped four at a time: AVX2's double lanes, each
- * lane taking dr_mat_point's and mapped_origin_error's operations in
- * their order (no FMA: the target adds AVX2 alone, and the build turns
- * contraction off), absolute values by the sign bit, comparisons ordered
- * (false for NaN) as the scalar ones, so each lane's o' and bound are the
- * scalar bits.  A lane whose row is far (row_residual_bound's other path)
- * is left to the scalar map.  Compiled by function and chosen at run time,
- * so the library still runs on any x86-64. */
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__OPTIMIZE_SIZE__) && !defined(DR_ACCEL_PORTABLE)
-#include <immintrin.h>
-#define ORIGIN_LANES 4
-#define LANES_FN __attribute__((target("avx2"), always_inline)) static inline
-
-LANES_FN __m256d lanes_abs(__m256d x) { return _mm256_andnot_pd(_mm256_set1_pd(-0.0), x); }
-/* m0 x + m1 y + m2 z, left to right */
-LANES_FN __m256d lanes_row(const double *m, __m256d x, __m256d y, __m256d z)
-{
-    return _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(m[0]), x), _mm256_mul_pd(_mm256_set1_pd(m[1]), y)),
-                         _mm256_mul_pd(_mm256_set1_pd(m[2]), z));
-}
-LANES_FN __m256d lanes_bound_up(__m256d b)
-{
-    return _mm256_add_pd(_mm256_mul_pd(b, _mm256_set1_pd(1 + 0x1p-50)), _mm256_set1_pd(0x1p-1074));
-}
+/* A bundle's origins mapped four at a time in AVX2 lanes (lanes.h): each
+ * lane dr_mat_point's and mapped_origin_error's operations, so the scalar
+ * bits.  A lane whose row is far (row_residual_bound's other path) is left
+ * to the scalar map. */
+#ifdef DR_LANES
 /* row_residual_bound's common path; *far gets the lanes of its other one */
-LANES_FN __m256d lanes_residual_bound(const double row[4], __m256d px, __m256d py, __m256d pz, __m256d o, int *far)
+DR_LANES_FN __m256d lanes_residual_bound(const double row[4], __m256d px, __m256d py, __m256d pz, __m256d o, int *far)
 {
     __m256d a = _mm256_mul_pd(_mm256_set1_pd(row[0]), px), b = _mm256_mul_pd(_mm256_set1_pd(row[1]), py),
             c = _mm256_mul_pd(_mm256_set1_pd(row[2]), pz);
-    __m256d lin = _mm256_add_pd(_mm256_add_pd(lanes_abs(a), lanes_abs(b)), lanes_abs(c));
+    __m256d lin = _mm256_add_pd(_mm256_add_pd(dr_lanes_abs(a), dr_lanes_abs(b)), dr_lanes_abs(c));
     __m256d t = _mm256_set1_pd(fabs(row[3]));
     __m256d res = _mm256_sub_pd(_mm256_add_pd(_mm256_add_pd(_mm256_add_pd(a, b), c), _mm256_set1_pd(row[3])), o);
     *far |= _mm256_movemask_pd(_mm256_cmp_pd(t, _mm256_mul_pd(_mm256_set1_pd(256), lin), _CMP_GT_OQ));
-    return lanes_bound_up(_mm256_add_pd(_mm256_mul_pd(lanes_abs(res), _mm256_set1_pd(1 + DR_ROUNDOFF)),
-                                        _mm256_mul_pd(_mm256_set1_pd(dr_gamma(4)), _mm256_add_pd(lin, t))));
+    return dr_lanes_bound_up(_mm256_add_pd(_mm256_mul_pd(dr_lanes_abs(res), _mm256_set1_pd(1 + DR_ROUNDOFF)),
+                                           _mm256_mul_pd(_mm256_set1_pd(dr_gamma(4)), _mm256_add_pd(lin, t))));
 }
 /* |v[a]| res_x + |v[a + 1]| res_y + |v[a + 2]| res_z, bounded up */
-LANES_FN __m256d lanes_error_row(const double *v, __m256d rx, __m256d ry, __m256d rz)
+DR_LANES_FN __m256d lanes_error_row(const double *v, __m256d rx, __m256d ry, __m256d rz)
 {
-    return lanes_bound_up(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(fabs(v[0])), rx),
-                                                      _mm256_mul_pd(_mm256_set1_pd(fabs(v[1])), ry)),
-                                        _mm256_mul_pd(_mm256_set1_pd(fabs(v[2])), rz)));
+    return dr_lanes_bound_up(_mm256_add_pd(
+        _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(fabs(v[0])), rx), _mm256_mul_pd(_mm256_set1_pd(fabs(v[1])), ry)),
+        _mm256_mul_pd(_mm256_set1_pd(fabs(v[2])), rz)));
 }
 /* Four rays' o' (o[axis][lane]) and their bounds (err), with lane masks
  * *finite (osum finite) and *far (some row far). */
-__attribute__((target("avx2"))) static void map_origins4(const dr_instance *in, const dr_ray *const q[ORIGIN_LANES],
-                                                         double o[3][ORIGIN_LANES], double err[3][ORIGIN_LANES],
-                                                         int *finite, int *far)
+DR_LANES_TARGET static void map_origins4(const dr_instance *in, const dr_ray *const q[DR_LANES], double o[3][DR_LANES],
+                                         double err[3][DR_LANES], int *finite, int *far)
 {
     const double *v = in->inv, *m = in->m;
     const __m256d quarter = _mm256_set1_pd(0.25), grow = _mm256_set1_pd(1 + 0x1p-9);
     __m256d ox = _mm256_set_pd(q[3]->o.x, q[2]->o.x, q[1]->o.x, q[0]->o.x);
     __m256d oy = _mm256_set_pd(q[3]->o.y, q[2]->o.y, q[1]->o.y, q[0]->o.y);
     __m256d oz = _mm256_set_pd(q[3]->o.z, q[2]->o.z, q[1]->o.z, q[0]->o.z);
-    __m256d px = _mm256_add_pd(lanes_row(v, ox, oy, oz), _mm256_set1_pd(v[3]));
-    __m256d py = _mm256_add_pd(lanes_row(v + 4, ox, oy, oz), _mm256_set1_pd(v[7]));
-    __m256d pz = _mm256_add_pd(lanes_row(v + 8, ox, oy, oz), _mm256_set1_pd(v[11]));
-    __m256d osum = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(quarter, lanes_abs(px)), _mm256_mul_pd(quarter, lanes_abs(py))),
-                                 _mm256_mul_pd(quarter, lanes_abs(pz)));
+    __m256d px = _mm256_add_pd(dr_lanes_row(v, ox, oy, oz), _mm256_set1_pd(v[3]));
+    __m256d py = _mm256_add_pd(dr_lanes_row(v + 4, ox, oy, oz), _mm256_set1_pd(v[7]));
+    __m256d pz = _mm256_add_pd(dr_lanes_row(v + 8, ox, oy, oz), _mm256_set1_pd(v[11]));
+    __m256d osum =
+        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(quarter, dr_lanes_abs(px)), _mm256_mul_pd(quarter, dr_lanes_abs(py))),
+                      _mm256_mul_pd(quarter, dr_lanes_abs(pz)));
     __m256d rx, ry, rz;
     *far = 0;
     *finite = _mm256_movemask_pd(_mm256_cmp_pd(osum, _mm256_set1_pd(INFINITY), _CMP_LT_OQ));
@@ -278,24 +260,24 @@ __attribute__((target("avx2"))) static void map_origins4(const dr_instance *in, 
  * points down that axis), picked by blends; the mask of the lanes whose
  * direction needs no scale (dsum finite and above 0) is returned. */
 typedef struct direction_lanes {
-    double d[3][ORIGIN_LANES], inv[3][ORIGIN_LANES], sx[ORIGIN_LANES], sy[ORIGIN_LANES], sz[ORIGIN_LANES];
+    double d[3][DR_LANES], inv[3][DR_LANES], sx[DR_LANES], sy[DR_LANES], sz[DR_LANES];
     int kz0, kz1, swap; /* lane masks: kz 0, kz 1 (else 2), kx and ky swapped */
 } direction_lanes;
 
-__attribute__((target("avx2"))) static int map_directions4(const dr_instance *in, const dr_ray *const q[ORIGIN_LANES],
-                                                           direction_lanes *out)
+DR_LANES_TARGET static int map_directions4(const dr_instance *in, const dr_ray *const q[DR_LANES], direction_lanes *out)
 {
     const double *v = in->inv;
     const __m256d quarter = _mm256_set1_pd(0.25), one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();
     __m256d dx = _mm256_set_pd(q[3]->d.x, q[2]->d.x, q[1]->d.x, q[0]->d.x);
     __m256d dy = _mm256_set_pd(q[3]->d.y, q[2]->d.y, q[1]->d.y, q[0]->d.y);
     __m256d dz = _mm256_set_pd(q[3]->d.z, q[2]->d.z, q[1]->d.z, q[0]->d.z);
-    __m256d px = lanes_row(v, dx, dy, dz), py = lanes_row(v + 4, dx, dy, dz), pz = lanes_row(v + 8, dx, dy, dz);
-    __m256d ax = lanes_abs(px), ay = lanes_abs(py), az = lanes_abs(pz);
+    __m256d px = dr_lanes_row(v, dx, dy, dz), py = dr_lanes_row(v + 4, dx, dy, dz),
+            pz = dr_lanes_row(v + 8, dx, dy, dz);
+    __m256d ax = dr_lanes_abs(px), ay = dr_lanes_abs(py), az = dr_lanes_abs(pz);
     __m256d dsum = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(quarter, ax), _mm256_mul_pd(quarter, ay)),
                                  _mm256_mul_pd(quarter, az));
-    __m256d ok = _mm256_and_pd(_mm256_cmp_pd(dsum, _mm256_set1_pd(INFINITY), _CMP_LT_OQ),
-                               _mm256_cmp_pd(dsum, zero, _CMP_GT_OQ));
+    __m256d ok =
+        _mm256_and_pd(_mm256_cmp_pd(dsum, _mm256_set1_pd(INFINITY), _CMP_LT_OQ), _mm256_cmp_pd(dsum, zero, _CMP_GT_OQ));
     __m256d ix = _mm256_div_pd(one, px), iy = _mm256_div_pd(one, py), iz = _mm256_div_pd(one, pz);
     /* kz = ax > ay ? (ax > az ? 0 : 2) : (ay > az ? 1 : 2) */
     __m256d gxy = _mm256_cmp_pd(ax, ay, _CMP_GT_OQ);
@@ -349,28 +331,28 @@ static void instance_ray_step(const dr_instance *in, const dr_ray *r, int i, dr_
     else kept[(*k)++] = i;
 }
 
-#ifdef ORIGIN_LANES
+#ifdef DR_LANES
 /* dr_instance_rays over distinct origins, four at a time from *j while
  * four are left (an orthographic camera's). */
 static void origin_lanes_map(const dr_instance *in, const dr_ray *r, const int *idx, int n, dr_ray *out, int *kept,
                              uint64_t *scaled, int *jp, int *kp)
 {
     int j, k = *kp, m;
-    for (j = *jp; j + ORIGIN_LANES <= n; j += ORIGIN_LANES) {
-        const dr_ray *q[ORIGIN_LANES] = {&r[idx[j]], &r[idx[j + 1]], &r[idx[j + 2]], &r[idx[j + 3]]};
-        double o[3][ORIGIN_LANES], err[3][ORIGIN_LANES], pow2;
+    for (j = *jp; j + DR_LANES <= n; j += DR_LANES) {
+        const dr_ray *q[DR_LANES] = {&r[idx[j]], &r[idx[j + 1]], &r[idx[j + 2]], &r[idx[j + 3]]};
+        double o[3][DR_LANES], err[3][DR_LANES], pow2;
         int finite, far;
         map_origins4(in, q, o, err, &finite, &far);
-        for (m = 0; m < ORIGIN_LANES; m++) {
+        for (m = 0; m < DR_LANES; m++) {
             const dr_ray *ri = q[m], *before = k ? &r[kept[k - 1]] : NULL;
             int i = idx[j + m];
             if (far >> m & 1) { /* row_residual_bound's other path: the scalar map */
                 instance_ray_step(in, r, i, out, kept, scaled, &k);
                 continue;
             }
-            if (!(finite >> m & 1) || !instance_direction(in, ri, dr_v3(o[0][m], o[1][m], o[2][m]),
-                                                          before && dr_same_bits3(before->d, ri->d),
-                                                          k ? &out[k - 1] : NULL, &out[k], &pow2))
+            if (!(finite >> m & 1) ||
+                !instance_direction(in, ri, dr_v3(o[0][m], o[1][m], o[2][m]), before && dr_same_bits3(before->d, ri->d),
+                                    k ? &out[k - 1] : NULL, &out[k], &pow2))
                 continue;
             out[k].oerr = dr_v3(err[0][m], err[1][m], err[2][m]);
             if (pow2 != 1) *scaled |= (uint64_t)1 << i;
@@ -394,18 +376,18 @@ int dr_instance_rays(const dr_instance *in, const dr_ray *r, const int *idx, int
 {
     int k = 0, j = 0, m;
     *scaled = 0;
-#ifdef ORIGIN_LANES
-    if (n >= ORIGIN_LANES && __builtin_cpu_supports("avx2")) {
+#ifdef DR_LANES
+    if (n >= DR_LANES && dr_lanes_here()) {
         if (!dr_same_bits3(r[idx[0]].o, r[idx[1]].o)) {
             origin_lanes_map(in, r, idx, n, out, kept, scaled, &j, &k);
         } else { /* one origin: mapped once, by the first ray kept; the directions in lanes */
             for (; j < n && !k; j++) instance_ray_step(in, r, idx[j], out, kept, scaled, &k);
-            for (; k && j + ORIGIN_LANES <= n; j += ORIGIN_LANES) {
-                const dr_ray *q[ORIGIN_LANES] = {&r[idx[j]], &r[idx[j + 1]], &r[idx[j + 2]], &r[idx[j + 3]]};
+            for (; k && j + DR_LANES <= n; j += DR_LANES) {
+                const dr_ray *q[DR_LANES] = {&r[idx[j]], &r[idx[j + 1]], &r[idx[j + 2]], &r[idx[j + 3]]};
                 const dr_ray *first = &r[kept[0]];
                 direction_lanes l;
                 int ok = map_directions4(in, q, &l);
-                for (m = 0; m < ORIGIN_LANES; m++)
+                for (m = 0; m < DR_LANES; m++)
                     if (ok >> m & 1 && dr_same_bits3(q[m]->o, first->o) && dr_same_bits3(q[m]->oerr, first->oerr)) {
                         direction_from_lanes(&l, m, out[0].o, out[0].oerr, &out[k]);
                         kept[k++] = idx[j + m];
@@ -504,10 +486,10 @@ void dr_instance_hit_out(const durer_scene *s, uint32_t id, const dr_ray *local,
 }
 
 #if DURER_FEATURE_RENDER
-#ifdef ORIGIN_LANES
+#ifdef DR_LANES
 /* dr_mat_point_error on four hits' p and perr, each lane by its
  * operations in their order (the same bits). */
-__attribute__((target("avx2"))) static void point_error4(const double m[16], dr_hit *const q[ORIGIN_LANES])
+DR_LANES_TARGET static void point_error4(const double m[16], dr_hit *const q[DR_LANES])
 {
     const __m256d g = _mm256_set1_pd(dr_gamma(4)), kk = _mm256_set1_pd(1 + dr_gamma(4));
     __m256d px = _mm256_set_pd(q[3]->p.x, q[2]->p.x, q[1]->p.x, q[0]->p.x);
@@ -516,17 +498,17 @@ __attribute__((target("avx2"))) static void point_error4(const double m[16], dr_
     __m256d ex = _mm256_set_pd(q[3]->perr.x, q[2]->perr.x, q[1]->perr.x, q[0]->perr.x);
     __m256d ey = _mm256_set_pd(q[3]->perr.y, q[2]->perr.y, q[1]->perr.y, q[0]->perr.y);
     __m256d ez = _mm256_set_pd(q[3]->perr.z, q[2]->perr.z, q[1]->perr.z, q[0]->perr.z);
-    __m256d ax = lanes_abs(px), ay = lanes_abs(py), az = lanes_abs(pz);
-    double o[3][ORIGIN_LANES], oe[3][ORIGIN_LANES];
+    __m256d ax = dr_lanes_abs(px), ay = dr_lanes_abs(py), az = dr_lanes_abs(pz);
+    double o[3][DR_LANES], oe[3][DR_LANES];
     int i, l;
     for (i = 0; i < 3; i++) {
         const double *r = m + 4 * i, am[4] = {fabs(r[0]), fabs(r[1]), fabs(r[2]), fabs(r[3])};
-        __m256d mag = _mm256_add_pd(lanes_row(am, ax, ay, az), _mm256_set1_pd(am[3]));
-        _mm256_storeu_pd(o[i], _mm256_add_pd(lanes_row(r, px, py, pz), _mm256_set1_pd(r[3])));
-        _mm256_storeu_pd(oe[i], lanes_bound_up(_mm256_add_pd(_mm256_mul_pd(g, mag),
-                                                             _mm256_mul_pd(kk, lanes_row(am, ex, ey, ez)))));
+        __m256d mag = _mm256_add_pd(dr_lanes_row(am, ax, ay, az), _mm256_set1_pd(am[3]));
+        _mm256_storeu_pd(o[i], _mm256_add_pd(dr_lanes_row(r, px, py, pz), _mm256_set1_pd(r[3])));
+        _mm256_storeu_pd(oe[i], dr_lanes_bound_up(_mm256_add_pd(_mm256_mul_pd(g, mag),
+                                                                _mm256_mul_pd(kk, dr_lanes_row(am, ex, ey, ez)))));
     }
-    for (l = 0; l < ORIGIN_LANES; l++) {
+    for (l = 0; l < DR_LANES; l++) {
         q[l]->p = dr_v3(o[0][l], o[1][l], o[2][l]);
         q[l]->perr = dr_v3(oe[0][l], oe[1][l], oe[2][l]);
     }
@@ -536,8 +518,8 @@ __attribute__((target("avx2"))) static void point_error4(const double m[16], dr_
 void dr_instance_hits_out(const durer_scene *s, uint32_t id, const dr_ray *local, dr_hit *h, const int *found, int n)
 {
     int j;
-#ifdef ORIGIN_LANES
-    if (n >= ORIGIN_LANES && __builtin_cpu_supports("avx2")) {
+#ifdef DR_LANES
+    if (n >= DR_LANES && dr_lanes_here()) {
         const dr_instance *in = &s->instances[id];
         dr_hit *q[DR_BUNDLE_MAX];
         int k = 0, c;
@@ -548,7 +530,7 @@ void dr_instance_hits_out(const durer_scene *s, uint32_t id, const dr_ray *local
                 if (h[j].instance == DURER_INVALID_ID) h[j].instance = id;
                 q[k++] = &h[j];
             }
-        for (c = 0; c + ORIGIN_LANES <= k; c += ORIGIN_LANES) point_error4(in->m, q + c);
+        for (c = 0; c + DR_LANES <= k; c += DR_LANES) point_error4(in->m, q + c);
         for (; c < k; c++) dr_mat_point_error(in->m, q[c]->p, q[c]->perr, &q[c]->p, &q[c]->perr);
         return;
     }

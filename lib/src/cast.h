@@ -91,6 +91,22 @@ int dr_mesh_bundle(const durer_scene *s, uint32_t id, uint64_t rays, const dr_ra
                    double *tmax, dr_hit *h, int *found);
 void dr_none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray *r, const double *tmin, double *tmax,
                     dr_hit *h, int *found);
+/* A bundle's slab set-ups (dr_slab_ray_setup, accel/slab.h) side by side,
+ * axis by axis, four rays at a time where the machine has AVX2 (lanes.h),
+ * and dr_slab_meets over them four at a time (accel/bundle_none.c). */
+struct dr_slab_ray;
+typedef struct dr_slab_lanes {
+    double on[3][DR_BUNDLE_MAX], of[3][DR_BUNDLE_MAX], inv[3][DR_BUNDLE_MAX];
+    double neg[3][DR_BUNDLE_MAX]; /* the sign bit set where the near plane is the box's max */
+    int lanes;                    /* rays [0, lanes) set up here, the rest in sr */
+} dr_slab_lanes;
+/* dr_slab_ray_setup of rays r[0..n) with `magnitude`: into l four at a
+ * time, the rest (all, without AVX2) into sr[i]. */
+void dr_slab_lanes_setup(dr_slab_lanes *l, const dr_ray *r, int n, double magnitude, struct dr_slab_ray *sr);
+/* The mask of the rays i < n for which dr_slab_meets(ray i's set-up, box,
+ * tmin[i], tmax[i]) holds, to the bit. */
+uint64_t dr_slab_lanes_meet(const dr_slab_lanes *l, const struct dr_slab_ray *sr, int n, const durer_box *box,
+                            const double *tmin, const double *tmax);
 /* 1 when dr_none_bundle takes group g: one with no structure, or with any
  * over few members (accel/bundle_none.c). */
 int dr_none_bundle_takes(const dr_group *g);

@@ -1,4 +1,5 @@
-/* test_instance_lanes.c -- a bundle's rays mapped into an instance at once
+/* test_instance_lanes.c -- the render's AVX2 lanes (lanes.h) against the
+ * scalar code they stand for, bit by bit.  A bundle's rays mapped into an instance at once
  * (dr_instance_rays: origins in AVX2 lanes where the machine has them) are
  * each ray's own scalar map, dr_instance_ray, to the bit: o', the origin's
  * bound, the direction's set-up; the rays it keeps, those it leaves to a
@@ -13,7 +14,10 @@
 #define N DR_BUNDLE_MAX
 
 static int same_bits(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
-static int same_vec(durer_vec3 a, durer_vec3 b) { return same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.z, b.z); }
+static int same_vec(durer_vec3 a, durer_vec3 b)
+{
+    return same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.z, b.z);
+}
 
 /* every field of the set-up ray, by bits */
 static void assert_same_ray(const dr_ray *a, const dr_ray *b, int i)
@@ -167,8 +171,8 @@ static void test_direction_lanes(void **state)
     (void)state;
     for (rotation = 0; rotation < 4; rotation++) {
         dr_instance in;
-        if (rotation == 2) matrix(m, 0, 1e-100, 1e-100, 1e-100, 0, 0, 0); /* 1e250 needs a scale */
-        else if (rotation == 3) matrix(m, 0, 1e100, 1e100, 1e100, 0, 0, 0); /* 1e-250 vanishes */
+        if (rotation == 2) matrix(m, 0, 1e-100, 1e-100, 1e-100, 0, 0, 0);      /* 1e250 needs a scale */
+        else if (rotation == 3) matrix(m, 0, 1e100, 1e100, 1e100, 0, 0, 0);    /* 1e-250 vanishes */
         else matrix(m, rotation * 0.25 * 3.141592653589793, 1, 1, 1, 2, 3, 4); /* 45 degrees: ties stay ties or not */
         make_instance(&in, m);
         for (i = 0; i < N; i++) {
@@ -255,7 +259,8 @@ static void test_hits_out(void **state)
             h[j].object = sphere;
             h[j].world_copy = DURER_INVALID_ID;
             h[j].instance = b % 2 ? DURER_INVALID_ID : 7; /* else mapped out of an inner one, 7 */
-            h[j].p = tv3(mag * (uniform(&seed) - 0.5), j % 5 == 1 ? -0.0 : mag * uniform(&seed), j % 7 == 2 ? 0x1p-1070 : -mag);
+            h[j].p = tv3(mag * (uniform(&seed) - 0.5), j % 5 == 1 ? -0.0 : mag * uniform(&seed),
+                         j % 7 == 2 ? 0x1p-1070 : -mag);
             h[j].perr = tv3(mag * 1e-16 * uniform(&seed), j % 3 ? 0 : 0x1p-1074, mag * 1e-15);
             found[j] = j % 6 != 4;
             want[j] = h[j];
@@ -272,15 +277,102 @@ static void test_hits_out(void **state)
     durer_scene_free(s);
 }
 
+/* A bundle's box tests four rays at a time (dr_slab_lanes_meet) against
+ * each ray's own dr_slab_ray_setup and dr_slab_meets: directions with zero
+ * components of either sign, subnormal and huge ones (a NaN slab), origins
+ * of every magnitude, tmin of -inf, and boxes flat, empty, infinite. */
+static void test_slab_lanes(void **state)
+{
+    static const double special[] = {0, -0.0, 0x1p-1060, -0x1p-1030, 0x1p1023, 1e-300, -1, 0.5};
+    uint64_t seed = 5;
+    int b, i, k;
+    (void)state;
+    for (b = 0; b < 3000; b++) {
+        dr_ray r[N];
+        dr_slab_ray sr[N], one;
+        dr_slab_lanes lanes;
+        double tmin[N], tmax[N], mag = pow(10, 40 * uniform(&seed) - 20), magnitude = mag * 4 * uniform(&seed);
+        durer_box box;
+        int n = 1 + (int)(uniform(&seed) * N);
+        uint64_t got, want = 0;
+        double *lo = (double *)(void *)&box.min, *hi = (double *)(void *)&box.max;
+        for (k = 0; k < 3; k++) {
+            double c = mag * (uniform(&seed) - 0.5), w = b % 5 == 1 && k == 2 ? 0 : mag * uniform(&seed);
+            lo[k] = c - w;
+            hi[k] = c + w;
+        }
+        if (b % 11 == 3) box.min.y = INFINITY, box.max.y = -INFINITY; /* empty */
+        if (b % 13 == 4) box.min.x = -INFINITY, box.max.x = INFINITY; /* a plane's */
+        for (i = 0; i < n; i++) {
+            durer_vec3 o =
+                tv3(mag * (uniform(&seed) - 0.5), mag * (uniform(&seed) - 0.5), mag * (uniform(&seed) - 0.5));
+            durer_vec3 d = tv3(uniform(&seed) - 0.5, uniform(&seed) - 0.5, uniform(&seed) - 0.5);
+            if (b % 3 == 0) d.x = special[(b + i) % 8];
+            if (b % 4 == 1) d.y = special[(b / 4 + i) % 8];
+            if (d.x == 0 && d.y == 0 && d.z == 0) d.z = 1;
+            dr_ray_setup(&r[i], o, d);
+            tmin[i] = b % 7 == 2 ? -INFINITY : mag * (uniform(&seed) - 0.2);
+            tmax[i] = b % 9 == 5 ? INFINITY : tmin[i] + mag * 3 * uniform(&seed);
+        }
+        dr_slab_lanes_setup(&lanes, r, n, magnitude, sr);
+        got = dr_slab_lanes_meet(&lanes, sr, n, &box, tmin, tmax);
+        for (i = 0; i < n; i++) {
+            dr_slab_ray_setup(&one, &r[i], magnitude);
+            if (dr_slab_meets(&one, &box, tmin[i], tmax[i])) want |= (uint64_t)1 << i;
+        }
+        if (got != want)
+            print_error("bundle %d: %llx, not %llx\n", b, (unsigned long long)got, (unsigned long long)want);
+        assert_true(got == want);
+    }
+    { /* rays from the world origin with no range (tmin = tmax = 0) and no magnitude, their slack DBL_MIN
+       * alone, at boxes touching it within that slack and the tiny widening: met or not by a hair */
+        static const double edge[] = {DBL_MIN, 2 * DBL_MIN, -DBL_MIN, 0x1p-1070, 0, -0x1p-1073, 1e-300, 3 * DBL_MIN};
+        dr_ray r[N];
+        dr_slab_ray sr[N], one;
+        dr_slab_lanes lanes;
+        double tmin[N], tmax[N];
+        uint64_t want = 0, got;
+        durer_box box;
+        int e;
+        for (e = 0; e < 8; e++) {
+            box.min = tv3(edge[e], -1, -1);
+            box.max = tv3(1, 1, 1);
+            want = 0;
+            for (i = 0; i < N; i++) {
+                dr_ray_setup(&r[i], tv3(0, 0, i % 2 ? -0.0 : 0.0), tv3(1 + i % 3, 1, i % 4 ? 1 : -1));
+                tmin[i] = tmax[i] = 0;
+                dr_slab_ray_setup(&one, &r[i], 0);
+                if (dr_slab_meets(&one, &box, tmin[i], tmax[i])) want |= (uint64_t)1 << i;
+            }
+            dr_slab_lanes_setup(&lanes, r, N, 0, sr);
+            got = dr_slab_lanes_meet(&lanes, sr, N, &box, tmin, tmax);
+            assert_true(got == want);
+        }
+        /* origins 1000 out along y or z, a box beyond x = 0 by half their slack (2^-30 of 1000): met
+         * only through the slack of the largest |o| */
+        box.min = tv3(0x1p-31 * 1000, -3000, -3000);
+        box.max = tv3(1, 3000, 3000);
+        want = 0;
+        for (i = 0; i < N; i++) {
+            dr_ray_setup(&r[i], i % 2 ? tv3(0, 1000, 1) : tv3(0, -1, -1000), tv3(1, 0.001, 0.001));
+            tmin[i] = tmax[i] = 0;
+            dr_slab_ray_setup(&one, &r[i], 0);
+            if (dr_slab_meets(&one, &box, tmin[i], tmax[i])) want |= (uint64_t)1 << i;
+        }
+        assert_true(want == ~(uint64_t)0);
+        dr_slab_lanes_setup(&lanes, r, N, 0, sr);
+        got = dr_slab_lanes_meet(&lanes, sr, N, &box, tmin, tmax);
+        assert_true(got == want);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_camera_rays),
-        cmocka_unit_test(test_far_lanes),
-        cmocka_unit_test(test_dropped_and_scaled),
-        cmocka_unit_test(test_random_bundles),
-        cmocka_unit_test(test_direction_lanes),
-        cmocka_unit_test(test_hits_out),
+        cmocka_unit_test(test_camera_rays),        cmocka_unit_test(test_far_lanes),
+        cmocka_unit_test(test_dropped_and_scaled), cmocka_unit_test(test_random_bundles),
+        cmocka_unit_test(test_direction_lanes),    cmocka_unit_test(test_hits_out),
+        cmocka_unit_test(test_slab_lanes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -8,6 +8,7 @@
 #include "accel/accel.h"
 #include "accel/bvh/bvh.h"
 #include "cast.h"
+#include "lanes.h"
 #include "scene.h"
 #include "accel/slab.h"
 #include "shapes/shape.h"
@@ -154,6 +155,98 @@ static int slab_bundle_meets(const slab_bundle *b, const durer_box *box, double 
     return in_lo <= in_hi ? 2 : 1;
 }
 
+#ifdef DR_LANES
+/* dr_slab_ray_setup on rays r[i..i+4), each lane by its operations: the
+ * slack of the largest |o| (dr_slab_slack), then per axis dr_slab_axis's
+ * o +- copysign(slack, 1/d) and its 1/d or NaN; the near plane's side by
+ * 1/d's sign bit. */
+DR_LANES_TARGET static void slab_setup4(dr_slab_lanes *l, const dr_ray *r, int i, double magnitude)
+{
+    const __m256d sign = _mm256_set1_pd(-0.0), zero = _mm256_setzero_pd();
+    const dr_ray *q0 = &r[i], *q1 = &r[i + 1], *q2 = &r[i + 2], *q3 = &r[i + 3];
+    __m256d o[3], inv[3], d[3], om, slack;
+    int k;
+    o[0] = _mm256_set_pd(q3->o.x, q2->o.x, q1->o.x, q0->o.x);
+    o[1] = _mm256_set_pd(q3->o.y, q2->o.y, q1->o.y, q0->o.y);
+    o[2] = _mm256_set_pd(q3->o.z, q2->o.z, q1->o.z, q0->o.z);
+    inv[0] = _mm256_set_pd(q3->inv_d.x, q2->inv_d.x, q1->inv_d.x, q0->inv_d.x);
+    inv[1] = _mm256_set_pd(q3->inv_d.y, q2->inv_d.y, q1->inv_d.y, q0->inv_d.y);
+    inv[2] = _mm256_set_pd(q3->inv_d.z, q2->inv_d.z, q1->inv_d.z, q0->inv_d.z);
+    d[0] = _mm256_set_pd(q3->d.x, q2->d.x, q1->d.x, q0->d.x);
+    d[1] = _mm256_set_pd(q3->d.y, q2->d.y, q1->d.y, q0->d.y);
+    d[2] = _mm256_set_pd(q3->d.z, q2->d.z, q1->d.z, q0->d.z);
+    {
+        __m256d ax = dr_lanes_abs(o[0]), ay = dr_lanes_abs(o[1]), az = dr_lanes_abs(o[2]);
+        om = _mm256_blendv_pd(ay, ax, _mm256_cmp_pd(ax, ay, _CMP_GT_OQ)); /* ax > ay ? ax : ay */
+        om = _mm256_blendv_pd(az, om, _mm256_cmp_pd(om, az, _CMP_GT_OQ));
+    }
+    slack = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(DR_SLAB_SLACK), _mm256_add_pd(om, _mm256_set1_pd(magnitude))),
+                          _mm256_set1_pd(DBL_MIN));
+    for (k = 0; k < 3; k++) {
+        __m256d far = _mm256_or_pd(_mm256_andnot_pd(sign, slack), _mm256_and_pd(sign, inv[k])); /* copysign */
+        __m256d a = dr_lanes_abs(inv[k]);
+        __m256d keep = _mm256_or_pd(_mm256_and_pd(_mm256_cmp_pd(a, _mm256_set1_pd(DBL_MIN), _CMP_GE_OQ),
+                                                  _mm256_cmp_pd(a, _mm256_set1_pd(DBL_MAX), _CMP_LE_OQ)),
+                                    _mm256_cmp_pd(d[k], zero, _CMP_EQ_OQ));
+        _mm256_storeu_pd(l->on[k] + i, _mm256_add_pd(o[k], far));
+        _mm256_storeu_pd(l->of[k] + i, _mm256_sub_pd(o[k], far));
+        _mm256_storeu_pd(l->inv[k] + i, _mm256_blendv_pd(_mm256_set1_pd(NAN), inv[k], keep));
+        _mm256_storeu_pd(l->neg[k] + i, _mm256_and_pd(sign, inv[k]));
+    }
+}
+#endif
+
+void dr_slab_lanes_setup(dr_slab_lanes *l, const dr_ray *r, int n, double magnitude, dr_slab_ray *sr)
+{
+    int i = 0;
+    l->lanes = 0;
+#ifdef DR_LANES
+    if (n >= DR_LANES && dr_lanes_here())
+        for (; i + DR_LANES <= n; i += DR_LANES) slab_setup4(l, r, i, magnitude);
+    l->lanes = i;
+#endif
+    for (; i < n; i++) dr_slab_ray_setup(&sr[i], &r[i], magnitude);
+}
+
+#ifdef DR_LANES
+/* dr_slab_clip on each lane, every axis: past a miss tmin only grows and
+ * tmax only shrinks (a NaN value never wins), so the last test is the
+ * scalar loop's answer, which returns at its first missing axis. */
+DR_LANES_TARGET static int slab_meets4(const dr_slab_lanes *l, int i, const double *b, const double *tmin,
+                                       const double *tmax)
+{
+    const __m256d tiny = _mm256_set1_pd(DR_SLAB_TINY);
+    __m256d t0 = _mm256_loadu_pd(tmin + i), t1 = _mm256_loadu_pd(tmax + i);
+    int k;
+    for (k = 0; k < 3; k++) {
+        __m256d neg = _mm256_loadu_pd(l->neg[k] + i); /* blendv reads the sign bit */
+        __m256d lo = _mm256_set1_pd(b[k]), hi = _mm256_set1_pd(b[k + 3]), q = _mm256_loadu_pd(l->inv[k] + i);
+        __m256d bn = _mm256_blendv_pd(lo, hi, neg), bf = _mm256_blendv_pd(hi, lo, neg);
+        __m256d a = _mm256_sub_pd(_mm256_mul_pd(_mm256_sub_pd(bn, _mm256_loadu_pd(l->on[k] + i)), q), tiny);
+        __m256d c = _mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(bf, _mm256_loadu_pd(l->of[k] + i)), q), tiny);
+        t0 = _mm256_blendv_pd(t0, a, _mm256_cmp_pd(a, t0, _CMP_GT_OQ));
+        t1 = _mm256_blendv_pd(t1, c, _mm256_cmp_pd(c, t1, _CMP_LT_OQ));
+    }
+    return _mm256_movemask_pd(_mm256_cmp_pd(t0, t1, _CMP_LE_OQ));
+}
+#endif
+
+uint64_t dr_slab_lanes_meet(const dr_slab_lanes *l, const dr_slab_ray *sr, int n, const durer_box *box,
+                            const double *tmin, const double *tmax)
+{
+    uint64_t rays = 0;
+    int i = 0;
+#ifdef DR_LANES
+    for (; i < l->lanes && i < n; i += DR_LANES)
+        rays |= (uint64_t)slab_meets4(l, i, (const double *)(const void *)box, tmin, tmax) << i;
+#else
+    (void)l;
+#endif
+    for (; i < n; i++) /* none_intersect's steps, ray by ray */
+        if (dr_slab_meets(&sr[i], box, tmin[i], tmax[i])) rays |= (uint64_t)1 << i;
+    return rays;
+}
+
 /* The shapes with a kernel over a bundle's rays (shape.h), each under its
  * feature. */
 static dr_bundle_kernel bundle_kernel(durer_object_type type)
@@ -224,7 +317,7 @@ static void instance_bundle(const durer_scene *s, const durer_member *m, const d
         rays &= rays - 1;
     }
     k = dr_instance_rays(in, r, ray, k, local, ray, &scaled); /* ray[j] becomes local[j]'s */
-    while (scaled) { /* ray by ray (extreme matrices) */
+    while (scaled) {                                          /* ray by ray (extreme matrices) */
         int i = dr_lowest_bit64(scaled);
         dr_hit one = h[i];
         scaled &= scaled - 1;
@@ -248,6 +341,7 @@ static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr
                         double *tmax, dr_hit *h, int *found, int depth)
 {
     dr_slab_ray sr[DR_BUNDLE_MAX];
+    dr_slab_lanes lanes;
     slab_bundle b;
     size_t k;
     double lo = INFINITY, hi = -INFINITY, tmin_hi = -INFINITY, tmax_lo = INFINITY;
@@ -277,15 +371,13 @@ static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr
                 if (!meets) continue;
                 all = meets == 2;
             }
-            if (!all && !ready)
-                for (i = 0; i < n; i++) dr_slab_ray_setup(&sr[i], &r[i], g->magnitude);
+            if (!all && !ready) dr_slab_lanes_setup(&lanes, r, n, g->magnitude, sr);
             ready |= !all;
         }
         if (all)
             rays = n == 64 ? ~(uint64_t)0 : ((uint64_t)1 << n) - 1;
         else
-            for (i = 0; i < n; i++) /* none_intersect's steps, ray by ray */
-                if (dr_slab_meets(&sr[i], &g->member_bounds[k], tmin[i], tmax[i])) rays |= (uint64_t)1 << i;
+            rays = dr_slab_lanes_meet(&lanes, sr, n, &g->member_bounds[k], tmin, tmax);
         stale |= rays != 0;
         if (m->kind == DURER_MEMBER_INSTANCE && into_instances) {
             instance_bundle(s, m, r, tmin, tmax, h, found, rays, depth);
