@@ -366,13 +366,61 @@ static void test_slab_lanes(void **state)
     }
 }
 
+/* Bundles of scattered rays (origins and directions apart, neither
+ * camera's) through a root with no structure, its members culled by the
+ * bundle's bounds (bundle_none.c, the rays' extent taken in lanes) and
+ * followed into instances: every ray's answer is durer_cast's, to the
+ * bit. */
+static void test_scattered_bundles(void **state)
+{
+    durer_scene *s = durer_scene_create();
+    uint32_t g, k;
+    double m[16];
+    uint64_t seed = 99;
+    int b, i;
+    (void)state;
+    assert_int_equal(durer_scene_set_option(s, DURER_OPTION_ACCEL, DURER_ACCEL_NONE), DURER_OK);
+    assert_int_equal(durer_scene_add_group(s, &g), DURER_OK);
+    assert_int_equal(durer_scene_add_sphere(s, g, tv3(0, 0, 0), 0.5, DURER_DEFAULT_MATERIAL, NULL), DURER_OK);
+    for (k = 0; k < 6; k++) {
+        assert_int_equal(durer_scene_add_sphere(s, DURER_ROOT_GROUP, tv3(3.0 * k - 7, k % 2 ? 2 : -2, -1), 0.7,
+                                                DURER_DEFAULT_MATERIAL, NULL),
+                         DURER_OK);
+        matrix(m, 0.5 * k, 1 + 0.2 * k, 0.6, 1, 3.0 * k - 7.5, k % 2 ? -2 : 2, 0.5);
+        assert_int_equal(durer_scene_add_instance(s, DURER_ROOT_GROUP, g, m, NULL), DURER_OK);
+    }
+    assert_int_equal(durer_scene_commit(s), DURER_OK);
+    for (b = 0; b < 400; b++) {
+        durer_ray rays[16];
+        durer_hit hits[16], one;
+        int results[16], n = 4 + b % 13;
+        durer_vec3 o = tv3(20 * (uniform(&seed) - 0.5), 8 * (uniform(&seed) - 0.5), 10);
+        for (i = 0; i < n; i++) {
+            rays[i] = tray(tv3(o.x + 2 * uniform(&seed), o.y + 2 * uniform(&seed), o.z + uniform(&seed)),
+                           tv3(uniform(&seed) - 0.5, uniform(&seed) - 0.5, -1 - uniform(&seed)));
+            rays[i].tmax = b % 4 ? INFINITY : 9 + 3 * uniform(&seed);
+        }
+        dr_cast_bundle(s, rays, n, hits, results, 1);
+        for (i = 0; i < n; i++) {
+            int want = durer_cast(s, &rays[i], &one);
+            assert_int_equal(results[i], want);
+            if (want != DURER_HIT) continue;
+            assert_true(same_bits(hits[i].t, one.t) && same_vec(hits[i].normal, one.normal) &&
+                        same_vec(hits[i].point_error, one.point_error));
+            assert_int_equal(hits[i].object_id, one.object_id);
+            assert_int_equal(hits[i].instance_id, one.instance_id);
+        }
+    }
+    durer_scene_free(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_camera_rays),        cmocka_unit_test(test_far_lanes),
         cmocka_unit_test(test_dropped_and_scaled), cmocka_unit_test(test_random_bundles),
         cmocka_unit_test(test_direction_lanes),    cmocka_unit_test(test_hits_out),
-        cmocka_unit_test(test_slab_lanes),
+        cmocka_unit_test(test_slab_lanes),         cmocka_unit_test(test_scattered_bundles),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
