@@ -107,6 +107,11 @@ void dr_slab_lanes_setup(dr_slab_lanes *l, const dr_ray *r, int n, double magnit
  * tmin[i], tmax[i]) holds, to the bit. */
 uint64_t dr_slab_lanes_meet(const dr_slab_lanes *l, const struct dr_slab_ray *sr, int n, const durer_box *box,
                             const double *tmin, const double *tmax);
+/* The extent of rays r[0..n) for a bundle's box bounds (bundle_none.c):
+ * least and greatest origin (3 + 3), slack (1 + 1) and 1/d (3 + 3) in
+ * out[14]; in lanes (lanes != 0, n >= 4, AVX2), which then return the axes
+ * of a NaN slab, else ray by ray (-1). */
+int dr_slab_extent(const dr_ray *r, int n, double magnitude, int lanes, double *out);
 /* 1 when dr_none_bundle takes group g: one with no structure, or with any
  * over few members (accel/bundle_none.c). */
 int dr_none_bundle_takes(const dr_group *g);

@@ -366,6 +366,49 @@ static void test_slab_lanes(void **state)
     }
 }
 
+/* A bundle's extent for its box bounds in lanes against ray by ray: the
+ * same values (a zero origin's sign aside, which the bounds never show:
+ * compared by value there), and the axes of a NaN slab.  Origins of every
+ * magnitude, zero and signed-zero ones among them, directions with zero,
+ * subnormal and huge components. */
+static void test_slab_extent(void **state)
+{
+    static const double special[] = {0, -0.0, 0x1p-1060, -0x1p-1030, 0x1p1023, 1e-300, -1, 0.5};
+    uint64_t seed = 77;
+    int b, i, k;
+    (void)state;
+    for (b = 0; b < 3000; b++) {
+        dr_ray r[N];
+        double lanes[14], rays[14], mag = pow(10, 40 * uniform(&seed) - 20), magnitude = mag * 4 * uniform(&seed);
+        int n = 4 + (int)(uniform(&seed) * (N - 4)), nan_axes, want = 0;
+        for (i = 0; i < n; i++) {
+            durer_vec3 o =
+                tv3(mag * (uniform(&seed) - 0.5), mag * (uniform(&seed) - 0.5), mag * (uniform(&seed) - 0.5));
+            durer_vec3 d = tv3(uniform(&seed) - 0.5, uniform(&seed) - 0.5, uniform(&seed) - 0.5);
+            if (b % 3 == 0) d.x = special[(b + i) % 8];
+            if (b % 4 == 1) d.z = special[(b / 4 + i) % 8];
+            if (b % 5 == 2) o.y = i % 2 ? -0.0 : 0.0;
+            if (b % 7 == 3 && i % 3) o = r[i - 1].o; /* runs of one origin */
+            if (d.x == 0 && d.y == 0 && d.z == 0) d.z = 1;
+            dr_ray_setup(&r[i], o, d);
+            for (k = 0; k < 3; k++) {
+                const double *inv = (const double *)(const void *)&r[i].inv_d,
+                             *dd = (const double *)(const void *)&r[i].d;
+                if (isinf(inv[k]) && dd[k] != 0) want |= 1 << k;
+            }
+        }
+        nan_axes = dr_slab_extent(r, n, magnitude, 1, lanes);
+        assert_int_equal(dr_slab_extent(r, n, magnitude, 0, rays), -1);
+        if (nan_axes >= 0) assert_int_equal(nan_axes, want); /* -1: no AVX2 here */
+        for (k = 0; k < 14; k++) {
+            int origin = k < 6;
+            if (!(origin ? lanes[k] == rays[k] : same_bits(lanes[k], rays[k])))
+                print_error("bundle %d value %d: %.17g, not %.17g\n", b, k, lanes[k], rays[k]);
+            assert_true(origin ? lanes[k] == rays[k] : same_bits(lanes[k], rays[k]));
+        }
+    }
+}
+
 /* Bundles of scattered rays (origins and directions apart, neither
  * camera's) through a root with no structure, its members culled by the
  * bundle's bounds (bundle_none.c, the rays' extent taken in lanes) and
@@ -421,6 +464,7 @@ int main(void)
         cmocka_unit_test(test_dropped_and_scaled), cmocka_unit_test(test_random_bundles),
         cmocka_unit_test(test_direction_lanes),    cmocka_unit_test(test_hits_out),
         cmocka_unit_test(test_slab_lanes),         cmocka_unit_test(test_scattered_bundles),
+        cmocka_unit_test(test_slab_extent),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

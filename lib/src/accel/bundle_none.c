@@ -13,6 +13,8 @@
 #include "accel/slab.h"
 #include "shapes/shape.h"
 
+#include <stddef.h>
+
 /* Bounds, per axis, of a bundle's slab values (dr_slab_ray_setup) over
  * its rays: the near- and far-plane origins o +- slack and 1/d.  They are
  * made from the rays' own o, slack and 1/d with the set-up's operations,
@@ -44,7 +46,7 @@ static double slab_slack(const dr_ray *r, double magnitude)
 static int slab_bundle_axis_usable(const slab_bundle *b, const dr_ray *r, int n, int k, int nan_axes)
 {
     int i;
-    if ((b->inv_lo[k] < 0) != (b->inv_hi[k] < 0)) return 0;            /* signs unlike */
+    if ((b->inv_lo[k] < 0) != (b->inv_hi[k] < 0)) return 0;               /* signs unlike */
     if (min2(fabs(b->inv_lo[k]), fabs(b->inv_hi[k])) < DBL_MIN) return 0; /* a NaN slab */
     if (!isinf(b->inv_lo[k]) && !isinf(b->inv_hi[k])) return 1;
     if (nan_axes >= 0) return !(nan_axes >> k & 1);
@@ -61,70 +63,54 @@ static int slab_bundle_axis_usable(const slab_bundle *b, const dr_ray *r, int n,
 typedef struct slab_extent {
     double o_lo[3], o_hi[3], s_lo, s_hi, inv_lo[3], inv_hi[3];
 } slab_extent;
+typedef char dr_slab_extent_is_14_doubles[sizeof(slab_extent) == 14 * sizeof(double) ? 1 : -1];
 
 #ifdef DR_LANES
-/* The extent over rays r[0..n - n % 4) four at a time, each ray's slack
- * by dr_slab_slack's operations; returns the axes of a NaN slab (an
- * infinite 1/d of a d that is not 0).  The least and greatest of values
- * taken in another order than the rays' are the same values (none is NaN:
- * origins and 1/d of rays checked or mapped finite), but for the sign of
- * a zero origin, which only ever meets o + s or o - s with s >= DBL_MIN,
- * the same either way; maxpd and minpd are max2 and min2 lane by lane. */
-DR_LANES_TARGET static int slab_extent4(const dr_ray *r, int n, double magnitude, slab_extent *e)
+/* The extent over rays r[0..n), each ray's origin, direction and 1/d read
+ * as they lie (o x y z, d x y z, 1/d x y z: lanes 0-2 of loads at o, d and
+ * 1/d), so that lane k of the least and greatest is axis k's; returns the
+ * axes of a NaN slab (an infinite 1/d of a d that is not 0).  The least
+ * and greatest of values taken in another order than the rays' are the
+ * same values (none is NaN: origins and 1/d of rays checked or mapped
+ * finite), but for the sign of a zero origin, which only ever meets o + s
+ * or o - s with s >= DBL_MIN, the same either way (minpd and maxpd are
+ * min2 and max2).  The slack is monotone in the largest |o| (each of its
+ * roundings is), so its least and greatest are those of the least and
+ * greatest largest |o|. */
+typedef char dr_ray_starts_with_o_d_inv[offsetof(dr_ray, d) == 3 * sizeof(double) &&
+                                                offsetof(dr_ray, inv_d) == 6 * sizeof(double) &&
+                                                offsetof(dr_ray, kx) == 9 * sizeof(double)
+                                            ? 1
+                                            : -1];
+DR_LANES_TARGET static int slab_extent_lanes(const dr_ray *r, int n, double magnitude, slab_extent *e)
 {
     const __m256d inf = _mm256_set1_pd(INFINITY), zero = _mm256_setzero_pd();
-    __m256d olo[3], ohi[3], ilo[3], ihi[3], slo = inf, shi = _mm256_set1_pd(-INFINITY);
-    int i, k, l, nan_axes = 0;
-    double t[4];
-    for (k = 0; k < 3; k++) {
-        olo[k] = ilo[k] = inf;
-        ohi[k] = ihi[k] = _mm256_set1_pd(-INFINITY);
+    __m256d olo = inf, ohi = _mm256_set1_pd(-INFINITY), ilo = inf, ihi = _mm256_set1_pd(-INFINITY), nan_slab = zero;
+    double om_lo = INFINITY, om_hi = -INFINITY, lo[4], hi[4];
+    int i, k;
+    for (i = 0; i < n; i++) {
+        const double *v = (const double *)(const void *)&r[i]; /* o, d, inv_d: nine doubles */
+        __m256d o = _mm256_loadu_pd(v), d = _mm256_loadu_pd(v + 3), inv = _mm256_loadu_pd(v + 6);
+        double ax = fabs(v[0]), ay = fabs(v[1]), az = fabs(v[2]), om = ax > ay ? ax : ay;
+        om = om > az ? om : az; /* dr_slab_slack's */
+        om_lo = min2(om_lo, om);
+        om_hi = max2(om_hi, om);
+        olo = _mm256_min_pd(olo, o);
+        ohi = _mm256_max_pd(ohi, o);
+        ilo = _mm256_min_pd(ilo, inv);
+        ihi = _mm256_max_pd(ihi, inv);
+        nan_slab = _mm256_or_pd(nan_slab, _mm256_and_pd(_mm256_cmp_pd(dr_lanes_abs(inv), inf, _CMP_EQ_OQ),
+                                                        _mm256_cmp_pd(d, zero, _CMP_NEQ_OQ)));
     }
-    for (i = 0; i + DR_LANES <= n; i += DR_LANES) {
-        const dr_ray *q0 = &r[i], *q1 = &r[i + 1], *q2 = &r[i + 2], *q3 = &r[i + 3];
-        __m256d o[3], inv[3], d[3], om, ax, ay, az, sl;
-        o[0] = _mm256_set_pd(q3->o.x, q2->o.x, q1->o.x, q0->o.x);
-        o[1] = _mm256_set_pd(q3->o.y, q2->o.y, q1->o.y, q0->o.y);
-        o[2] = _mm256_set_pd(q3->o.z, q2->o.z, q1->o.z, q0->o.z);
-        inv[0] = _mm256_set_pd(q3->inv_d.x, q2->inv_d.x, q1->inv_d.x, q0->inv_d.x);
-        inv[1] = _mm256_set_pd(q3->inv_d.y, q2->inv_d.y, q1->inv_d.y, q0->inv_d.y);
-        inv[2] = _mm256_set_pd(q3->inv_d.z, q2->inv_d.z, q1->inv_d.z, q0->inv_d.z);
-        d[0] = _mm256_set_pd(q3->d.x, q2->d.x, q1->d.x, q0->d.x);
-        d[1] = _mm256_set_pd(q3->d.y, q2->d.y, q1->d.y, q0->d.y);
-        d[2] = _mm256_set_pd(q3->d.z, q2->d.z, q1->d.z, q0->d.z);
-        ax = dr_lanes_abs(o[0]), ay = dr_lanes_abs(o[1]), az = dr_lanes_abs(o[2]);
-        om = _mm256_blendv_pd(ay, ax, _mm256_cmp_pd(ax, ay, _CMP_GT_OQ));
-        om = _mm256_blendv_pd(az, om, _mm256_cmp_pd(om, az, _CMP_GT_OQ));
-        sl = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(DR_SLAB_SLACK), _mm256_add_pd(om, _mm256_set1_pd(magnitude))),
-                           _mm256_set1_pd(DBL_MIN));
-        slo = _mm256_min_pd(slo, sl);
-        shi = _mm256_max_pd(shi, sl);
-        for (k = 0; k < 3; k++) {
-            olo[k] = _mm256_min_pd(olo[k], o[k]);
-            ohi[k] = _mm256_max_pd(ohi[k], o[k]);
-            ilo[k] = _mm256_min_pd(ilo[k], inv[k]);
-            ihi[k] = _mm256_max_pd(ihi[k], inv[k]);
-            if (_mm256_movemask_pd(_mm256_and_pd(_mm256_cmp_pd(dr_lanes_abs(inv[k]), inf, _CMP_EQ_OQ),
-                                                 _mm256_cmp_pd(d[k], zero, _CMP_NEQ_OQ))))
-                nan_axes |= 1 << k;
-        }
-    }
-#define SLAB_FOLD(v, out, f) (_mm256_storeu_pd(t, v), out = f(f(t[0], t[1]), f(t[2], t[3])))
-    SLAB_FOLD(slo, e->s_lo, min2);
-    SLAB_FOLD(shi, e->s_hi, max2);
-    for (k = 0; k < 3; k++) {
-        SLAB_FOLD(olo[k], e->o_lo[k], min2);
-        SLAB_FOLD(ohi[k], e->o_hi[k], max2);
-        SLAB_FOLD(ilo[k], e->inv_lo[k], min2);
-        SLAB_FOLD(ihi[k], e->inv_hi[k], max2);
-    }
-#undef SLAB_FOLD
-    for (l = i; l < n; l++) /* the rest: their NaN slabs too */
-        for (k = 0; k < 3; k++) {
-            const double *inv = (const double *)(const void *)&r[l].inv_d, *d = (const double *)(const void *)&r[l].d;
-            if (isinf(inv[k]) && d[k] != 0) nan_axes |= 1 << k;
-        }
-    return nan_axes;
+    _mm256_storeu_pd(lo, olo);
+    _mm256_storeu_pd(hi, ohi);
+    for (k = 0; k < 3; k++) e->o_lo[k] = lo[k], e->o_hi[k] = hi[k];
+    _mm256_storeu_pd(lo, ilo);
+    _mm256_storeu_pd(hi, ihi);
+    for (k = 0; k < 3; k++) e->inv_lo[k] = lo[k], e->inv_hi[k] = hi[k];
+    e->s_lo = DR_SLAB_SLACK * (om_lo + magnitude) + DBL_MIN;
+    e->s_hi = DR_SLAB_SLACK * (om_hi + magnitude) + DBL_MIN;
+    return _mm256_movemask_pd(nan_slab) & 7;
 }
 #endif
 
@@ -132,43 +118,52 @@ DR_LANES_TARGET static int slab_extent4(const dr_ray *r, int n, double magnitude
  * direction (an orthographic one's): a ray's origin, compared by bits with
  * the previous ray's, joins the bounds only when it differs (the same
  * bounds: each min and max of a value already taken is that value). */
-static void slab_bundle_setup(slab_bundle *b, const dr_ray *r, int n, double magnitude)
+int dr_slab_extent(const dr_ray *r, int n, double magnitude, int lanes, double *out)
 {
-    slab_extent e;
+    slab_extent *e = (slab_extent *)(void *)out;
     int i = 0, k, nan_axes = -1;
-    e.s_lo = INFINITY;
-    e.s_hi = -INFINITY;
+    e->s_lo = INFINITY;
+    e->s_hi = -INFINITY;
     for (k = 0; k < 3; k++) {
-        e.o_lo[k] = e.inv_lo[k] = INFINITY;
-        e.o_hi[k] = e.inv_hi[k] = -INFINITY;
+        e->o_lo[k] = e->inv_lo[k] = INFINITY;
+        e->o_hi[k] = e->inv_hi[k] = -INFINITY;
     }
 #ifdef DR_LANES
-    /* rays of one origin (a perspective camera's) skip it ray by ray instead */
-    if (n >= DR_LANES && !dr_same_bits3(r[0].o, r[1].o) && dr_lanes_here()) {
-        nan_axes = slab_extent4(r, n, magnitude, &e);
-        i = n - n % DR_LANES;
+    if (lanes && dr_lanes_here()) {
+        nan_axes = slab_extent_lanes(r, n, magnitude, e);
+        i = n;
     }
+#else
+    (void)lanes;
 #endif
     for (; i < n; i++) {
         const dr_ray *ri = &r[i];
         if (i == 0 || !dr_same_bits3(ri->o, r[i - 1].o)) {
             double sl = slab_slack(ri, magnitude);
-            e.s_lo = min2(e.s_lo, sl);
-            e.s_hi = max2(e.s_hi, sl);
-            e.o_lo[0] = min2(e.o_lo[0], ri->o.x);
-            e.o_lo[1] = min2(e.o_lo[1], ri->o.y);
-            e.o_lo[2] = min2(e.o_lo[2], ri->o.z);
-            e.o_hi[0] = max2(e.o_hi[0], ri->o.x);
-            e.o_hi[1] = max2(e.o_hi[1], ri->o.y);
-            e.o_hi[2] = max2(e.o_hi[2], ri->o.z);
+            e->s_lo = min2(e->s_lo, sl);
+            e->s_hi = max2(e->s_hi, sl);
+            e->o_lo[0] = min2(e->o_lo[0], ri->o.x);
+            e->o_lo[1] = min2(e->o_lo[1], ri->o.y);
+            e->o_lo[2] = min2(e->o_lo[2], ri->o.z);
+            e->o_hi[0] = max2(e->o_hi[0], ri->o.x);
+            e->o_hi[1] = max2(e->o_hi[1], ri->o.y);
+            e->o_hi[2] = max2(e->o_hi[2], ri->o.z);
         }
-        e.inv_lo[0] = min2(e.inv_lo[0], ri->inv_d.x);
-        e.inv_lo[1] = min2(e.inv_lo[1], ri->inv_d.y);
-        e.inv_lo[2] = min2(e.inv_lo[2], ri->inv_d.z);
-        e.inv_hi[0] = max2(e.inv_hi[0], ri->inv_d.x);
-        e.inv_hi[1] = max2(e.inv_hi[1], ri->inv_d.y);
-        e.inv_hi[2] = max2(e.inv_hi[2], ri->inv_d.z);
+        e->inv_lo[0] = min2(e->inv_lo[0], ri->inv_d.x);
+        e->inv_lo[1] = min2(e->inv_lo[1], ri->inv_d.y);
+        e->inv_lo[2] = min2(e->inv_lo[2], ri->inv_d.z);
+        e->inv_hi[0] = max2(e->inv_hi[0], ri->inv_d.x);
+        e->inv_hi[1] = max2(e->inv_hi[1], ri->inv_d.y);
+        e->inv_hi[2] = max2(e->inv_hi[2], ri->inv_d.z);
     }
+    return nan_axes;
+}
+
+static void slab_bundle_setup(slab_bundle *b, const dr_ray *r, int n, double magnitude)
+{
+    slab_extent e;
+    /* rays of one origin (a perspective camera's) skip it ray by ray instead */
+    int k, nan_axes = dr_slab_extent(r, n, magnitude, n >= 4 && !dr_same_bits3(r[0].o, r[1].o), (double *)(void *)&e);
     for (k = 0; k < 3; k++) {
         b->inv_lo[k] = e.inv_lo[k];
         b->inv_hi[k] = e.inv_hi[k];
