@@ -277,13 +277,33 @@ static void test_hits_out(void **state)
     durer_scene_free(s);
 }
 
-/* A bundle's box tests four rays at a time (dr_slab_lanes_meet) against
- * each ray's own dr_slab_ray_setup and dr_slab_meets: directions with zero
- * components of either sign, subnormal and huge ones (a NaN slab), origins
- * of every magnitude, tmin of -inf, and boxes flat, empty, infinite. */
-static void test_slab_lanes(void **state)
+/* Ray i of bundle b for the box tests: origin within mag of the world's,
+ * direction random but for zero components of either sign, subnormal and
+ * huge ones on x (one bundle in three) and on y or z (one in four); zero
+ * and signed-zero origins on y (one in five), runs of one origin (one in
+ * seven). */
+static void box_test_ray(dr_ray *r, int i, int b, double mag, uint64_t *seed)
 {
     static const double special[] = {0, -0.0, 0x1p-1060, -0x1p-1030, 0x1p1023, 1e-300, -1, 0.5};
+    durer_vec3 o = tv3(mag * (uniform(seed) - 0.5), mag * (uniform(seed) - 0.5), mag * (uniform(seed) - 0.5));
+    durer_vec3 d = tv3(uniform(seed) - 0.5, uniform(seed) - 0.5, uniform(seed) - 0.5);
+    if (b % 3 == 0) d.x = special[(b + i) % 8];
+    if (b % 4 == 1) {
+        if (b % 8 == 1) d.y = special[(b / 4 + i) % 8];
+        else d.z = special[(b / 4 + i) % 8];
+    }
+    if (b % 5 == 2) o.y = i % 2 ? -0.0 : 0.0;
+    if (b % 7 == 3 && i % 3) o = r[i - 1].o;
+    if (d.x == 0 && d.y == 0 && d.z == 0) d.z = 1;
+    dr_ray_setup(&r[i], o, d);
+}
+
+/* A bundle's box tests four rays at a time (dr_slab_lanes_meet) against
+ * each ray's own dr_slab_ray_setup and dr_slab_meets: box_test_ray's rays
+ * (a NaN slab among them), origins of every magnitude, tmin of -inf, and
+ * boxes flat, empty, infinite. */
+static void test_slab_lanes(void **state)
+{
     uint64_t seed = 5;
     int b, i, k;
     (void)state;
@@ -304,13 +324,7 @@ static void test_slab_lanes(void **state)
         if (b % 11 == 3) box.min.y = INFINITY, box.max.y = -INFINITY; /* empty */
         if (b % 13 == 4) box.min.x = -INFINITY, box.max.x = INFINITY; /* a plane's */
         for (i = 0; i < n; i++) {
-            durer_vec3 o =
-                tv3(mag * (uniform(&seed) - 0.5), mag * (uniform(&seed) - 0.5), mag * (uniform(&seed) - 0.5));
-            durer_vec3 d = tv3(uniform(&seed) - 0.5, uniform(&seed) - 0.5, uniform(&seed) - 0.5);
-            if (b % 3 == 0) d.x = special[(b + i) % 8];
-            if (b % 4 == 1) d.y = special[(b / 4 + i) % 8];
-            if (d.x == 0 && d.y == 0 && d.z == 0) d.z = 1;
-            dr_ray_setup(&r[i], o, d);
+            box_test_ray(r, i, b, mag, &seed);
             tmin[i] = b % 7 == 2 ? -INFINITY : mag * (uniform(&seed) - 0.2);
             tmax[i] = b % 9 == 5 ? INFINITY : tmin[i] + mag * 3 * uniform(&seed);
         }
@@ -368,12 +382,10 @@ static void test_slab_lanes(void **state)
 
 /* A bundle's extent for its box bounds in lanes against ray by ray: the
  * same values (a zero origin's sign aside, which the bounds never show:
- * compared by value there), and the axes of a NaN slab.  Origins of every
- * magnitude, zero and signed-zero ones among them, directions with zero,
- * subnormal and huge components. */
+ * compared by value there), and the axes of a NaN slab; box_test_ray's
+ * rays, origins of every magnitude. */
 static void test_slab_extent(void **state)
 {
-    static const double special[] = {0, -0.0, 0x1p-1060, -0x1p-1030, 0x1p1023, 1e-300, -1, 0.5};
     uint64_t seed = 77;
     int b, i, k;
     (void)state;
@@ -382,15 +394,7 @@ static void test_slab_extent(void **state)
         double lanes[14], rays[14], mag = pow(10, 40 * uniform(&seed) - 20), magnitude = mag * 4 * uniform(&seed);
         int n = 4 + (int)(uniform(&seed) * (N - 4)), nan_axes, want = 0;
         for (i = 0; i < n; i++) {
-            durer_vec3 o =
-                tv3(mag * (uniform(&seed) - 0.5), mag * (uniform(&seed) - 0.5), mag * (uniform(&seed) - 0.5));
-            durer_vec3 d = tv3(uniform(&seed) - 0.5, uniform(&seed) - 0.5, uniform(&seed) - 0.5);
-            if (b % 3 == 0) d.x = special[(b + i) % 8];
-            if (b % 4 == 1) d.z = special[(b / 4 + i) % 8];
-            if (b % 5 == 2) o.y = i % 2 ? -0.0 : 0.0;
-            if (b % 7 == 3 && i % 3) o = r[i - 1].o; /* runs of one origin */
-            if (d.x == 0 && d.y == 0 && d.z == 0) d.z = 1;
-            dr_ray_setup(&r[i], o, d);
+            box_test_ray(r, i, b, mag, &seed);
             for (k = 0; k < 3; k++) {
                 const double *inv = (const double *)(const void *)&r[i].inv_d,
                              *dd = (const double *)(const void *)&r[i].d;
