@@ -374,10 +374,11 @@ static void origin_lanes_map(const dr_instance *in, const dr_ray *r, const int *
 int dr_instance_rays(const dr_instance *in, const dr_ray *r, const int *idx, int n, dr_ray *out, int *kept,
                      uint64_t *scaled)
 {
-    int k = 0, j = 0, m;
+    int k = 0, j = 0;
     *scaled = 0;
 #ifdef DR_LANES
     if (n >= DR_LANES && dr_lanes_here()) {
+        int m;
         if (!dr_same_bits3(r[idx[0]].o, r[idx[1]].o)) {
             origin_lanes_map(in, r, idx, n, out, kept, scaled, &j, &k);
         } else { /* one origin: mapped once, by the first ray kept; the directions in lanes */
