@@ -5,6 +5,7 @@
 #include "bounds.h"
 #include "error_bound.h"
 #include "cast.h"
+#include "lanes.h"
 #include "matrix.h"
 #include "ray.h"
 #include "scene.h"
@@ -137,34 +138,51 @@ int dr_instance_ray(const dr_instance *in, const dr_ray *r, dr_ray *out, double 
     return dr_instance_ray_after(in, r, NULL, NULL, out, scale);
 }
 
+/* The direction half of the map: out's fields that depend on d alone
+ * (before_out's when same_d: mapped with scale 1), with origin o. */
+#if defined(__GNUC__) && !defined(__OPTIMIZE_SIZE__)
+#define DIRECTION_INLINE __attribute__((always_inline)) static inline /* a call cost a tenth of the map */
+#else
+#define DIRECTION_INLINE static inline
+#endif
+DIRECTION_INLINE int instance_direction(const dr_instance *in, const dr_ray *r, durer_vec3 o, int same_d,
+                                        const dr_ray *before_out, dr_ray *out, double *scale)
+{
+    durer_vec3 d;
+    double dsum;
+    *scale = 1;
+    if (same_d) {
+        *out = *before_out; /* its direction was mapped with scale 1 */
+        out->o = o;
+        return 1;
+    }
+    d = dr_mat_vector(in->inv, r->d);
+    dsum = 0.25 * fabs(d.x) + 0.25 * fabs(d.y) + 0.25 * fabs(d.z);
+    if (!(dsum < INFINITY && dsum > 0)) {
+        /* o + t d = o + (t 2^e) (d 2^-e), and scaling by 2^-e is exact */
+        int e;
+        d = dr_mat_vector(in->inv, dr_unit_pow2(r->d, &e));
+        *scale = ldexp(1.0, e);
+        if (!dr_finite3(d) || (d.x == 0 && d.y == 0 && d.z == 0)) return 0;
+    }
+    dr_ray_setup(out, o, d);
+    return 1;
+}
+
 int dr_instance_ray_after(const dr_instance *in, const dr_ray *r, const dr_ray *before, const dr_ray *before_out,
                           dr_ray *out, double *scale)
 {
     /* The reuse serves bundles alone (render): without them, no code for it. */
     int same_o = DURER_FEATURE_RENDER && before && dr_same_bits3(before->o, r->o) && dr_same_bits3(before->oerr, r->oerr);
     int same_d = DURER_FEATURE_RENDER && before && dr_same_bits3(before->d, r->d);
-    durer_vec3 o = same_o ? before_out->o : dr_mat_point(in->inv, r->o), d;
+    durer_vec3 o = same_o ? before_out->o : dr_mat_point(in->inv, r->o);
     int far = 0;
     /* Sums of quarters: finite exactly when every component is (NaN and
      * infinity carry through), one test each on the common path. */
-    double osum = 0.25 * fabs(o.x) + 0.25 * fabs(o.y) + 0.25 * fabs(o.z), dsum;
+    double osum = 0.25 * fabs(o.x) + 0.25 * fabs(o.y) + 0.25 * fabs(o.z);
     *scale = 1;
     if (!(osum < INFINITY)) return 0;
-    if (same_d) {
-        *out = *before_out; /* its direction was mapped with scale 1 */
-        out->o = o;
-    } else {
-        d = dr_mat_vector(in->inv, r->d);
-        dsum = 0.25 * fabs(d.x) + 0.25 * fabs(d.y) + 0.25 * fabs(d.z);
-        if (!(dsum < INFINITY && dsum > 0)) {
-            /* o + t d = o + (t 2^e) (d 2^-e), and scaling by 2^-e is exact */
-            int e;
-            d = dr_mat_vector(in->inv, dr_unit_pow2(r->d, &e));
-            *scale = ldexp(1.0, e);
-            if (!dr_finite3(d) || (d.x == 0 && d.y == 0 && d.z == 0)) return 0;
-        }
-        dr_ray_setup(out, o, d);
-    }
+    if (!instance_direction(in, r, o, same_d, before_out, out, scale)) return 0;
     if (same_o) {
         out->oerr = before_out->oerr; /* o is before_out's, refined if it was */
         return 1;
@@ -177,6 +195,214 @@ int dr_instance_ray_after(const dr_instance *in, const dr_ray *r, const dr_ray *
     }
     return 1;
 }
+
+#if DURER_FEATURE_RENDER
+/* A bundle's origins mapped four at a time in AVX2 lanes (lanes.h): each
+ * lane dr_mat_point's and mapped_origin_error's operations, so the scalar
+ * bits.  A lane whose row is far (row_residual_bound's other path) is left
+ * to the scalar map. */
+#ifdef DR_LANES
+/* row_residual_bound's common path; *far gets the lanes of its other one */
+DR_LANES_FN __m256d lanes_residual_bound(const double row[4], __m256d px, __m256d py, __m256d pz, __m256d o, int *far)
+{
+    __m256d a = _mm256_mul_pd(_mm256_set1_pd(row[0]), px), b = _mm256_mul_pd(_mm256_set1_pd(row[1]), py),
+            c = _mm256_mul_pd(_mm256_set1_pd(row[2]), pz);
+    __m256d lin = _mm256_add_pd(_mm256_add_pd(dr_lanes_abs(a), dr_lanes_abs(b)), dr_lanes_abs(c));
+    __m256d t = _mm256_set1_pd(fabs(row[3]));
+    __m256d res = _mm256_sub_pd(_mm256_add_pd(_mm256_add_pd(_mm256_add_pd(a, b), c), _mm256_set1_pd(row[3])), o);
+    *far |= _mm256_movemask_pd(_mm256_cmp_pd(t, _mm256_mul_pd(_mm256_set1_pd(256), lin), _CMP_GT_OQ));
+    return dr_lanes_bound_up(_mm256_add_pd(_mm256_mul_pd(dr_lanes_abs(res), _mm256_set1_pd(1 + DR_ROUNDOFF)),
+                                           _mm256_mul_pd(_mm256_set1_pd(dr_gamma(4)), _mm256_add_pd(lin, t))));
+}
+/* |v[a]| res_x + |v[a + 1]| res_y + |v[a + 2]| res_z, bounded up */
+DR_LANES_FN __m256d lanes_error_row(const double *v, __m256d rx, __m256d ry, __m256d rz)
+{
+    return dr_lanes_bound_up(_mm256_add_pd(
+        _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(fabs(v[0])), rx), _mm256_mul_pd(_mm256_set1_pd(fabs(v[1])), ry)),
+        _mm256_mul_pd(_mm256_set1_pd(fabs(v[2])), rz)));
+}
+/* Four rays' o' (o[axis][lane]) and their bounds (err), with lane masks
+ * *finite (osum finite) and *far (some row far). */
+DR_LANES_TARGET static void map_origins4(const dr_instance *in, const dr_ray *const q[DR_LANES], double o[3][DR_LANES],
+                                         double err[3][DR_LANES], int *finite, int *far)
+{
+    const double *v = in->inv, *m = in->m;
+    const __m256d quarter = _mm256_set1_pd(0.25), grow = _mm256_set1_pd(1 + 0x1p-9);
+    __m256d ox = _mm256_set_pd(q[3]->o.x, q[2]->o.x, q[1]->o.x, q[0]->o.x);
+    __m256d oy = _mm256_set_pd(q[3]->o.y, q[2]->o.y, q[1]->o.y, q[0]->o.y);
+    __m256d oz = _mm256_set_pd(q[3]->o.z, q[2]->o.z, q[1]->o.z, q[0]->o.z);
+    __m256d px = _mm256_add_pd(dr_lanes_row(v, ox, oy, oz), _mm256_set1_pd(v[3]));
+    __m256d py = _mm256_add_pd(dr_lanes_row(v + 4, ox, oy, oz), _mm256_set1_pd(v[7]));
+    __m256d pz = _mm256_add_pd(dr_lanes_row(v + 8, ox, oy, oz), _mm256_set1_pd(v[11]));
+    __m256d osum =
+        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(quarter, dr_lanes_abs(px)), _mm256_mul_pd(quarter, dr_lanes_abs(py))),
+                      _mm256_mul_pd(quarter, dr_lanes_abs(pz)));
+    __m256d rx, ry, rz;
+    *far = 0;
+    *finite = _mm256_movemask_pd(_mm256_cmp_pd(osum, _mm256_set1_pd(INFINITY), _CMP_LT_OQ));
+    rx = lanes_residual_bound(m, px, py, pz, ox, far);
+    ry = lanes_residual_bound(m + 4, px, py, pz, oy, far);
+    rz = lanes_residual_bound(m + 8, px, py, pz, oz, far);
+    rx = _mm256_mul_pd(_mm256_add_pd(rx, _mm256_set_pd(q[3]->oerr.x, q[2]->oerr.x, q[1]->oerr.x, q[0]->oerr.x)), grow);
+    ry = _mm256_mul_pd(_mm256_add_pd(ry, _mm256_set_pd(q[3]->oerr.y, q[2]->oerr.y, q[1]->oerr.y, q[0]->oerr.y)), grow);
+    rz = _mm256_mul_pd(_mm256_add_pd(rz, _mm256_set_pd(q[3]->oerr.z, q[2]->oerr.z, q[1]->oerr.z, q[0]->oerr.z)), grow);
+    _mm256_storeu_pd(o[0], px);
+    _mm256_storeu_pd(o[1], py);
+    _mm256_storeu_pd(o[2], pz);
+    _mm256_storeu_pd(err[0], lanes_error_row(v, rx, ry, rz));
+    _mm256_storeu_pd(err[1], lanes_error_row(v + 4, rx, ry, rz));
+    _mm256_storeu_pd(err[2], lanes_error_row(v + 8, rx, ry, rz));
+}
+
+/* Four rays' mapped directions and dr_ray_setup's fields of them, each
+ * lane by dr_mat_vector's and dr_ray_setup's operations: the axis of
+ * largest |d| by its comparisons, the others after it (swapped where d
+ * points down that axis), picked by blends; the mask of the lanes whose
+ * direction needs no scale (dsum finite and above 0) is returned. */
+typedef struct direction_lanes {
+    double d[3][DR_LANES], inv[3][DR_LANES], sx[DR_LANES], sy[DR_LANES], sz[DR_LANES];
+    int kz0, kz1, swap; /* lane masks: kz 0, kz 1 (else 2), kx and ky swapped */
+} direction_lanes;
+
+DR_LANES_TARGET static int map_directions4(const dr_instance *in, const dr_ray *const q[DR_LANES], direction_lanes *out)
+{
+    const double *v = in->inv;
+    const __m256d quarter = _mm256_set1_pd(0.25), one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();
+    __m256d dx = _mm256_set_pd(q[3]->d.x, q[2]->d.x, q[1]->d.x, q[0]->d.x);
+    __m256d dy = _mm256_set_pd(q[3]->d.y, q[2]->d.y, q[1]->d.y, q[0]->d.y);
+    __m256d dz = _mm256_set_pd(q[3]->d.z, q[2]->d.z, q[1]->d.z, q[0]->d.z);
+    __m256d px = dr_lanes_row(v, dx, dy, dz), py = dr_lanes_row(v + 4, dx, dy, dz),
+            pz = dr_lanes_row(v + 8, dx, dy, dz);
+    __m256d ax = dr_lanes_abs(px), ay = dr_lanes_abs(py), az = dr_lanes_abs(pz);
+    __m256d dsum = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(quarter, ax), _mm256_mul_pd(quarter, ay)),
+                                 _mm256_mul_pd(quarter, az));
+    __m256d ok =
+        _mm256_and_pd(_mm256_cmp_pd(dsum, _mm256_set1_pd(INFINITY), _CMP_LT_OQ), _mm256_cmp_pd(dsum, zero, _CMP_GT_OQ));
+    __m256d ix = _mm256_div_pd(one, px), iy = _mm256_div_pd(one, py), iz = _mm256_div_pd(one, pz);
+    /* kz = ax > ay ? (ax > az ? 0 : 2) : (ay > az ? 1 : 2) */
+    __m256d gxy = _mm256_cmp_pd(ax, ay, _CMP_GT_OQ);
+    __m256d kz0 = _mm256_and_pd(gxy, _mm256_cmp_pd(ax, az, _CMP_GT_OQ));
+    __m256d kz1 = _mm256_andnot_pd(gxy, _mm256_cmp_pd(ay, az, _CMP_GT_OQ));
+    /* d[kz], d[kx], d[ky] with kx = kz + 1, ky = kz + 2 (mod 3) */
+    __m256d along = _mm256_blendv_pd(_mm256_blendv_pd(pz, py, kz1), px, kz0);
+    __m256d nx = _mm256_blendv_pd(_mm256_blendv_pd(px, pz, kz1), py, kz0);
+    __m256d ny = _mm256_blendv_pd(_mm256_blendv_pd(py, px, kz1), pz, kz0);
+    __m256d swap = _mm256_cmp_pd(along, zero, _CMP_LT_OQ);
+    _mm256_storeu_pd(out->d[0], px);
+    _mm256_storeu_pd(out->d[1], py);
+    _mm256_storeu_pd(out->d[2], pz);
+    _mm256_storeu_pd(out->inv[0], ix);
+    _mm256_storeu_pd(out->inv[1], iy);
+    _mm256_storeu_pd(out->inv[2], iz);
+    _mm256_storeu_pd(out->sx, _mm256_div_pd(_mm256_blendv_pd(nx, ny, swap), along));
+    _mm256_storeu_pd(out->sy, _mm256_div_pd(_mm256_blendv_pd(ny, nx, swap), along));
+    _mm256_storeu_pd(out->sz, _mm256_blendv_pd(_mm256_blendv_pd(iz, iy, kz1), ix, kz0));
+    out->kz0 = _mm256_movemask_pd(kz0);
+    out->kz1 = _mm256_movemask_pd(kz1);
+    out->swap = _mm256_movemask_pd(swap);
+    return _mm256_movemask_pd(ok);
+}
+
+/* Lane m of l as ray *out's set-up, about origin o with bound oerr. */
+static void direction_from_lanes(const direction_lanes *l, int m, durer_vec3 o, durer_vec3 oerr, dr_ray *out)
+{
+    int kz = l->kz0 >> m & 1 ? 0 : l->kz1 >> m & 1 ? 1 : 2, kx = (kz + 1) % 3, ky = (kx + 1) % 3;
+    out->o = o;
+    out->d = dr_v3(l->d[0][m], l->d[1][m], l->d[2][m]);
+    out->inv_d = dr_v3(l->inv[0][m], l->inv[1][m], l->inv[2][m]);
+    out->kz = kz;
+    out->kx = l->swap >> m & 1 ? ky : kx;
+    out->ky = l->swap >> m & 1 ? kx : ky;
+    out->sx = l->sx[m];
+    out->sy = l->sy[m];
+    out->sz = l->sz[m];
+    out->oerr = oerr;
+}
+#endif
+
+/* Ray i mapped after the last ray kept (dr_instance_rays' ray-by-ray step). */
+static void instance_ray_step(const dr_instance *in, const dr_ray *r, int i, dr_ray *out, int *kept, uint64_t *scaled,
+                              int *k)
+{
+    double pow2;
+    if (!dr_instance_ray_after(in, &r[i], *k ? &r[kept[*k - 1]] : NULL, *k ? &out[*k - 1] : NULL, &out[*k], &pow2))
+        return;
+    if (pow2 != 1) *scaled |= (uint64_t)1 << i;
+    else kept[(*k)++] = i;
+}
+
+#ifdef DR_LANES
+/* dr_instance_rays over distinct origins, four at a time from *j while
+ * four are left (an orthographic camera's). */
+static void origin_lanes_map(const dr_instance *in, const dr_ray *r, const int *idx, int n, dr_ray *out, int *kept,
+                             uint64_t *scaled, int *jp, int *kp)
+{
+    int j, k = *kp, m;
+    for (j = *jp; j + DR_LANES <= n; j += DR_LANES) {
+        const dr_ray *q[DR_LANES] = {&r[idx[j]], &r[idx[j + 1]], &r[idx[j + 2]], &r[idx[j + 3]]};
+        double o[3][DR_LANES], err[3][DR_LANES], pow2;
+        int finite, far;
+        map_origins4(in, q, o, err, &finite, &far);
+        for (m = 0; m < DR_LANES; m++) {
+            const dr_ray *ri = q[m], *before = k ? &r[kept[k - 1]] : NULL;
+            int i = idx[j + m];
+            if (far >> m & 1) { /* row_residual_bound's other path: the scalar map */
+                instance_ray_step(in, r, i, out, kept, scaled, &k);
+                continue;
+            }
+            if (!(finite >> m & 1) ||
+                !instance_direction(in, ri, dr_v3(o[0][m], o[1][m], o[2][m]), before && dr_same_bits3(before->d, ri->d),
+                                    k ? &out[k - 1] : NULL, &out[k], &pow2))
+                continue;
+            out[k].oerr = dr_v3(err[0][m], err[1][m], err[2][m]);
+            if (pow2 != 1) *scaled |= (uint64_t)1 << i;
+            else kept[k++] = i;
+        }
+    }
+    *jp = j;
+    *kp = k;
+}
+#endif
+
+/* Each ray idx[j] mapped as dr_instance_ray_after maps it after the last
+ * ray kept (the same bits: both maps are functions of the ray alone):
+ * out[0..k) are the rays mapped with scale 1, of r[kept[0..k)], in order;
+ * the rays that need a scale are in *scaled, to be taken ray by ray; the
+ * rest meet nothing in the child.  Returns k.  Rays of distinct origins
+ * (an orthographic camera's) map them in lanes; rays of one (a
+ * perspective camera's) map it once, and their directions in lanes. */
+int dr_instance_rays(const dr_instance *in, const dr_ray *r, const int *idx, int n, dr_ray *out, int *kept,
+                     uint64_t *scaled)
+{
+    int k = 0, j = 0;
+    *scaled = 0;
+#ifdef DR_LANES
+    if (n >= DR_LANES && dr_lanes_here()) {
+        int m;
+        if (!dr_same_bits3(r[idx[0]].o, r[idx[1]].o)) {
+            origin_lanes_map(in, r, idx, n, out, kept, scaled, &j, &k);
+        } else { /* one origin: mapped once, by the first ray kept; the directions in lanes */
+            for (; j < n && !k; j++) instance_ray_step(in, r, idx[j], out, kept, scaled, &k);
+            for (; k && j + DR_LANES <= n; j += DR_LANES) {
+                const dr_ray *q[DR_LANES] = {&r[idx[j]], &r[idx[j + 1]], &r[idx[j + 2]], &r[idx[j + 3]]};
+                const dr_ray *first = &r[kept[0]];
+                direction_lanes l;
+                int ok = map_directions4(in, q, &l);
+                for (m = 0; m < DR_LANES; m++)
+                    if (ok >> m & 1 && dr_same_bits3(q[m]->o, first->o) && dr_same_bits3(q[m]->oerr, first->oerr)) {
+                        direction_from_lanes(&l, m, out[0].o, out[0].oerr, &out[k]);
+                        kept[k++] = idx[j + m];
+                    } else {
+                        instance_ray_step(in, r, idx[j + m], out, kept, scaled, &k);
+                    }
+            }
+        }
+    }
+#endif
+    for (; j < n; j++) instance_ray_step(in, r, idx[j], out, kept, scaled, &k);
+    return k;
+}
+#endif
 
 int dr_object_intersect(const durer_scene *s, uint32_t id, const dr_ray *r, double tmin, double tmax, dr_hit *h)
 {
@@ -259,6 +485,61 @@ void dr_instance_hit_out(const durer_scene *s, uint32_t id, const dr_ray *local,
     if (want_surface) dr_mat_point_error(in->m, h->p, h->perr, &h->p, &h->perr);
     if (h->instance == DURER_INVALID_ID) h->instance = id;
 }
+
+#if DURER_FEATURE_RENDER
+#ifdef DR_LANES
+/* dr_mat_point_error on four hits' p and perr, each lane by its
+ * operations in their order (the same bits). */
+DR_LANES_TARGET static void point_error4(const double m[16], dr_hit *const q[DR_LANES])
+{
+    const __m256d g = _mm256_set1_pd(dr_gamma(4)), kk = _mm256_set1_pd(1 + dr_gamma(4));
+    __m256d px = _mm256_set_pd(q[3]->p.x, q[2]->p.x, q[1]->p.x, q[0]->p.x);
+    __m256d py = _mm256_set_pd(q[3]->p.y, q[2]->p.y, q[1]->p.y, q[0]->p.y);
+    __m256d pz = _mm256_set_pd(q[3]->p.z, q[2]->p.z, q[1]->p.z, q[0]->p.z);
+    __m256d ex = _mm256_set_pd(q[3]->perr.x, q[2]->perr.x, q[1]->perr.x, q[0]->perr.x);
+    __m256d ey = _mm256_set_pd(q[3]->perr.y, q[2]->perr.y, q[1]->perr.y, q[0]->perr.y);
+    __m256d ez = _mm256_set_pd(q[3]->perr.z, q[2]->perr.z, q[1]->perr.z, q[0]->perr.z);
+    __m256d ax = dr_lanes_abs(px), ay = dr_lanes_abs(py), az = dr_lanes_abs(pz);
+    double o[3][DR_LANES], oe[3][DR_LANES];
+    int i, l;
+    for (i = 0; i < 3; i++) {
+        const double *r = m + 4 * i, am[4] = {fabs(r[0]), fabs(r[1]), fabs(r[2]), fabs(r[3])};
+        __m256d mag = _mm256_add_pd(dr_lanes_row(am, ax, ay, az), _mm256_set1_pd(am[3]));
+        _mm256_storeu_pd(o[i], _mm256_add_pd(dr_lanes_row(r, px, py, pz), _mm256_set1_pd(r[3])));
+        _mm256_storeu_pd(oe[i], dr_lanes_bound_up(_mm256_add_pd(_mm256_mul_pd(g, mag),
+                                                                _mm256_mul_pd(kk, dr_lanes_row(am, ex, ey, ez)))));
+    }
+    for (l = 0; l < DR_LANES; l++) {
+        q[l]->p = dr_v3(o[0][l], o[1][l], o[2][l]);
+        q[l]->perr = dr_v3(oe[0][l], oe[1][l], oe[2][l]);
+    }
+}
+#endif
+
+void dr_instance_hits_out(const durer_scene *s, uint32_t id, const dr_ray *local, dr_hit *h, const int *found, int n)
+{
+    int j;
+#ifdef DR_LANES
+    if (n >= DR_LANES && dr_lanes_here()) {
+        const dr_instance *in = &s->instances[id];
+        dr_hit *q[DR_BUNDLE_MAX];
+        int k = 0, c;
+        for (j = 0; j < n; j++) /* dr_instance_hit_out's steps but the point's map */
+            if (found[j]) {
+                dr_hit_surface(s, &local[j], &h[j]);
+                h[j].n = dr_mat_normal(in->inv, h[j].n);
+                if (h[j].instance == DURER_INVALID_ID) h[j].instance = id;
+                q[k++] = &h[j];
+            }
+        for (c = 0; c + DR_LANES <= k; c += DR_LANES) point_error4(in->m, q + c);
+        for (; c < k; c++) dr_mat_point_error(in->m, q[c]->p, q[c]->perr, &q[c]->p, &q[c]->perr);
+        return;
+    }
+#endif
+    for (j = 0; j < n; j++)
+        if (found[j]) dr_instance_hit_out(s, id, &local[j], &h[j], 1);
+}
+#endif
 
 void dr_hit_surface(const durer_scene *s, const dr_ray *r, dr_hit *h)
 {

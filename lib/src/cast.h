@@ -46,11 +46,22 @@ static inline int dr_same_bits3(durer_vec3 a, durer_vec3 b) { return memcmp(&a, 
 void dr_ray_setup_after(dr_ray *r, durer_vec3 o, durer_vec3 d, const dr_ray *before);
 int dr_instance_ray_after(const dr_instance *in, const dr_ray *r, const dr_ray *before, const dr_ray *before_out,
                           dr_ray *out, double *scale);
+/* dr_instance_ray_after over a bundle's rays r[idx[0..n)], n <=
+ * DR_BUNDLE_MAX, each after the last one kept (render only): the rays
+ * mapped with scale 1 in out[0..k), of r[kept[0..k)], k returned; those
+ * that need a scale in the mask *scaled; the rest hit nothing there.  The
+ * very same bits as the ray-by-ray map.  kept may be idx itself. */
+int dr_instance_rays(const dr_instance *in, const dr_ray *r, const int *idx, int n, dr_ray *out, int *kept,
+                     uint64_t *scaled);
 /* A hit of instance id's child along local (with the child's t, which is
  * the parent's) mapped out of the instance: the surface point (when
  * want_surface), the normal, the instance id. */
 void dr_instance_hit_out(const durer_scene *s, uint32_t id, const dr_ray *local, dr_hit *h, int want_surface);
 
+/* dr_instance_hit_out (want_surface 1) on each hit h[j] with found[j] of
+ * n, local[j] its ray (render only): the very same bits, the points'
+ * maps four at a time where the machine has AVX2. */
+void dr_instance_hits_out(const durer_scene *s, uint32_t id, const dr_ray *local, dr_hit *h, const int *found, int n);
 /* durer_cast's checks of a ray (DURER_OK or the error) and its output of a
  * hit, shared with bundles. */
 int dr_ray_problem(const durer_scene *s, const durer_ray *ray);
@@ -88,6 +99,27 @@ int dr_bundle_node_probe(const dr_ray *const *r, int n, const double *tmin, cons
                          const struct dr_bvh_node *node, unsigned *mask, float *tnear, uint64_t *rays);
 void dr_none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray *r, const double *tmin, double *tmax,
                     dr_hit *h, int *found);
+/* A bundle's slab set-ups (dr_slab_ray_setup, accel/slab.h) side by side,
+ * axis by axis, four rays at a time where the machine has AVX2 (lanes.h),
+ * and dr_slab_meets over them four at a time (accel/bundle_none.c). */
+struct dr_slab_ray;
+typedef struct dr_slab_lanes {
+    double on[3][DR_BUNDLE_MAX], of[3][DR_BUNDLE_MAX], inv[3][DR_BUNDLE_MAX];
+    double neg[3][DR_BUNDLE_MAX]; /* the sign bit set where the near plane is the box's max */
+    int lanes;                    /* rays [0, lanes) set up here, the rest in sr */
+} dr_slab_lanes;
+/* dr_slab_ray_setup of rays r[0..n) with `magnitude`: into l four at a
+ * time, the rest (all, without AVX2) into sr[i]. */
+void dr_slab_lanes_setup(dr_slab_lanes *l, const dr_ray *r, int n, double magnitude, struct dr_slab_ray *sr);
+/* The mask of the rays i < n for which dr_slab_meets(ray i's set-up, box,
+ * tmin[i], tmax[i]) holds, to the bit. */
+uint64_t dr_slab_lanes_meet(const dr_slab_lanes *l, const struct dr_slab_ray *sr, int n, const durer_box *box,
+                            const double *tmin, const double *tmax);
+/* The extent of rays r[0..n) for a bundle's box bounds (bundle_none.c):
+ * least and greatest origin (3 + 3), slack (1 + 1) and 1/d (3 + 3) in
+ * out[14]; in lanes (lanes != 0, n >= 4, AVX2), which then return the axes
+ * of a NaN slab, else ray by ray (-1). */
+int dr_slab_extent(const dr_ray *r, int n, double magnitude, int lanes, double *out);
 /* 1 when dr_none_bundle takes group g: one with no structure, or with any
  * over few members (accel/bundle_none.c). */
 int dr_none_bundle_takes(const dr_group *g);
