@@ -97,8 +97,13 @@ int dr_mesh_bundle(const durer_scene *s, uint32_t id, uint64_t rays, const dr_ra
 struct dr_bvh_node;
 int dr_bundle_node_probe(const dr_ray *const *r, int n, const double *tmin, const double *tmax, double magnitude,
                          const struct dr_bvh_node *node, unsigned *mask, float *tnear, uint64_t *rays);
+/* Rays r[0..n) through group g (dr_none_bundle_takes) as one bundle, each
+ * within (tmin[i], tmax[i]): found[i] and h[i] as dr_group_intersect's
+ * (accel/bundle_none.c).  want_surface 0 (dr_hit_publish's with_error 0,
+ * which reads neither) leaves out the surface points and their bounds of
+ * hits through instances. */
 void dr_none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray *r, const double *tmin, double *tmax,
-                    dr_hit *h, int *found);
+                    dr_hit *h, int *found, int want_surface);
 /* A bundle's slab set-ups (dr_slab_ray_setup, accel/slab.h) side by side,
  * axis by axis, four rays at a time where the machine has AVX2 (lanes.h),
  * and dr_slab_meets over them four at a time (accel/bundle_none.c). */

@@ -899,7 +899,7 @@ static int cast_group(const durer_scene *s, const dr_group *g, const durer_ray *
         tmin[i] = rays[i].tmin;
         tmax[i] = dr_next_up(rays[i].tmax); /* as durer_cast: the API's tmax is inclusive */
     }
-    dr_none_bundle(s, g, n, r, tmin, tmax, h, found);
+    dr_none_bundle(s, g, n, r, tmin, tmax, h, found, with_error); /* surfaces only where published */
     for (i = 0; i < n; i++) {
         results[i] = found[i] ? DURER_HIT : DURER_MISS;
         if (found[i]) dr_hit_publish(s, &r[i], &rays[i], &h[i], with_error, &hits[i]);

@@ -370,7 +370,7 @@ static int kernel_bundle(const durer_scene *s, const durer_member *m, uint64_t r
 #define BUNDLE_DEPTH 3
 
 static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray *r, const double *tmin,
-                        double *tmax, dr_hit *h, int *found, int depth);
+                        double *tmax, dr_hit *h, int *found, int depth, int want_surface);
 
 /* Ray i took member m's hit tmp (none_intersect: later members must be
  * strictly closer). */
@@ -384,9 +384,11 @@ static void take(double *tmax, dr_hit *h, int *found, int i, const dr_hit *tmp)
 /* Instance member m for the rays of mask `rays`: instance_intersect's
  * steps (cast.c) ray by ray, but the rays whose mapped direction needs no
  * scaling (all, but for extreme matrices) go on through the child as one
- * bundle, and rays that share an origin (a camera's) map it once. */
+ * bundle, and rays that share an origin (a camera's) map it once.  The
+ * hits' surface points and their bounds are mapped out only when wanted
+ * (dr_hit_publish's with_error: a render without shadows reads neither). */
 static void instance_bundle(const durer_scene *s, const durer_member *m, const dr_ray *r, const double *tmin,
-                            double *tmax, dr_hit *h, int *found, uint64_t rays, int depth)
+                            double *tmax, dr_hit *h, int *found, uint64_t rays, int depth, int want_surface)
 {
     const dr_instance *in = &s->instances[m->id];
     dr_ray local[DR_BUNDLE_MAX];
@@ -411,16 +413,19 @@ static void instance_bundle(const durer_scene *s, const durer_member *m, const d
         lmax[j] = tmax[ray[j]];
     }
     if (k > 1 && depth < BUNDLE_DEPTH && in->child != DURER_ROOT_GROUP && dr_none_bundle_takes(&s->groups[in->child]))
-        none_bundle(s, &s->groups[in->child], k, local, lmin, lmax, tmp, lfound, depth + 1);
+        none_bundle(s, &s->groups[in->child], k, local, lmin, lmax, tmp, lfound, depth + 1, want_surface);
     else
         for (j = 0; j < k; j++) lfound[j] = dr_group_intersect(s, in->child, &local[j], lmin[j], lmax[j], &tmp[j], 0);
-    dr_instance_hits_out(s, m->id, local, tmp, lfound, k);
+    if (want_surface) dr_instance_hits_out(s, m->id, local, tmp, lfound, k);
+    else
+        for (j = 0; j < k; j++)
+            if (lfound[j]) dr_instance_hit_out(s, m->id, &local[j], &tmp[j], 0); /* the normal and the ids */
     for (j = 0; j < k; j++)
         if (lfound[j]) take(tmax, h, found, ray[j], &tmp[j]);
 }
 
 static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray *r, const double *tmin,
-                        double *tmax, dr_hit *h, int *found, int depth)
+                        double *tmax, dr_hit *h, int *found, int depth, int want_surface)
 {
     dr_slab_ray sr[DR_BUNDLE_MAX];
     dr_slab_lanes lanes;
@@ -462,7 +467,7 @@ static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr
             rays = dr_slab_lanes_meet(&lanes, sr, n, &g->member_bounds[k], tmin, tmax);
         stale |= rays != 0;
         if (m->kind == DURER_MEMBER_INSTANCE && into_instances) {
-            instance_bundle(s, m, r, tmin, tmax, h, found, rays, depth);
+            instance_bundle(s, m, r, tmin, tmax, h, found, rays, depth, want_surface);
             continue;
         }
         if (m->kind == DURER_MEMBER_OBJECT && !boxed && dr_mesh_bundle(s, m->id, rays, r, tmin, tmax, h, found))
@@ -488,7 +493,7 @@ static void none_bundle(const durer_scene *s, const dr_group *g, int n, const dr
 int dr_none_bundle_takes(const dr_group *g) { return g->accel_kind == DURER_ACCEL_NONE || g->count <= BUNDLE_LOOP_MAX; }
 
 void dr_none_bundle(const durer_scene *s, const dr_group *g, int n, const dr_ray *r, const double *tmin, double *tmax,
-                    dr_hit *h, int *found)
+                    dr_hit *h, int *found, int want_surface)
 {
-    none_bundle(s, g, n, r, tmin, tmax, h, found, 0);
+    none_bundle(s, g, n, r, tmin, tmax, h, found, 0, want_surface);
 }
