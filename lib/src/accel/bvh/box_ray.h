@@ -78,7 +78,7 @@ typedef struct dr_box_ray {
     __m128 v4[4][3]; /* on, of, in, ifar in four lanes (dr_box_ray_lanes) */
 #endif
 #ifdef DR_BVH_AVX2
-    __m256 v8[4][3]; /* the same in eight lanes (dr_box_ray_lanes_avx2) */
+    __m256 v8[4][3]; /* on, of, -in, -ifar in eight lanes (dr_box_ray_lanes_avx2, dr_box_hit8) */
 #endif
 } dr_box_ray;
 
@@ -277,8 +277,8 @@ DR_AVX2 static inline void dr_box_ray_lanes_avx2(dr_box_ray *br)
     for (k = 0; k < 3; k++) {
         br->v8[0][k] = _mm256_set1_ps(br->on[k]);
         br->v8[1][k] = _mm256_set1_ps(br->of[k]);
-        br->v8[2][k] = _mm256_set1_ps(br->in[k]);
-        br->v8[3][k] = _mm256_set1_ps(br->ifar[k]);
+        br->v8[2][k] = _mm256_set1_ps(-br->in[k]); /* negated: dr_box_hit8 */
+        br->v8[3][k] = _mm256_set1_ps(-br->ifar[k]);
     }
 }
 
@@ -352,10 +352,11 @@ DR_AVX2 static inline void dr_box_ray_setup_avx2(dr_box_ray *br, const dr_ray *r
     br->v8[i][0] = _mm256_permutevar8x32_ps(v, _mm256_set1_epi32(0)); \
     br->v8[i][1] = _mm256_permutevar8x32_ps(v, _mm256_set1_epi32(1)); \
     br->v8[i][2] = _mm256_permutevar8x32_ps(v, _mm256_set1_epi32(2))
-    DR_LANES(0, _mm256_blendv_ps(hi, lo, qs));                                                  /* on */
-    DR_LANES(1, _mm256_blendv_ps(lo, hi, qs));                                                  /* of */
-    DR_LANES(2, dr_widen_avx2(_mm256_cvtpd_ps(qn)));                                            /* in */
-    DR_LANES(3, dr_widen_avx2(_mm256_cvtpd_ps(_mm256_mul_pd(q, _mm256_set1_pd(1 + 0x1p-21))))); /* ifar */
+    DR_LANES(0, _mm256_blendv_ps(hi, lo, qs));                            /* on */
+    DR_LANES(1, _mm256_blendv_ps(lo, hi, qs));                            /* of */
+    DR_LANES(2, dr_widen_avx2(_mm256_cvtpd_ps(_mm256_xor_pd(qn, sign)))); /* -in */
+    DR_LANES(3, dr_widen_avx2(
+                    _mm256_cvtpd_ps(_mm256_xor_pd(_mm256_mul_pd(q, _mm256_set1_pd(1 + 0x1p-21)), sign)))); /* -ifar */
 #undef DR_LANES
     br->tscale = 1;
     br->general = !(tmin >= 0);
@@ -373,9 +374,12 @@ DR_AVX2 static inline void dr_widen_range8(__m256 *tn, __m256 *tf, __m256 tmin, 
     *tf = _mm256_min_ps(_mm256_add_ps(_mm256_mul_ps(*tf, ff), tiny), tmax);
 }
 
-/* The same on eight lanes at a time (same operations, same mask), with
- * `general` for br->general: 0 in the walk of plain rays (dr_box_ray_plain),
- * so that the branch goes. */
+/* The same on eight lanes at a time, with `general` for br->general: 0 in
+ * the walk of plain rays (dr_box_ray_plain), so that the branch goes.  Each
+ * slab value is (origin - plane) * -inverse: rounding is symmetric, so it is
+ * (plane - origin) * inverse to the bit but for a zero's sign, and so the
+ * same mask and entry t (by value); the node's row is then the memory
+ * operand of the subtraction, with no load of its own. */
 DR_AVX2 static inline int dr_box_hit8(const float (*b)[DR_BVH_WIDTH], const dr_box_ray *br, float tmax, float *tnear,
                                       int general)
 {
@@ -385,9 +389,9 @@ DR_AVX2 static inline int dr_box_hit8(const float (*b)[DR_BVH_WIDTH], const dr_b
         __m256 tf = _mm256_set1_ps(general ? INFINITY : tmax);
 #define DR_SLABS(k)                                                                                              \
     tn = _mm256_max_ps(                                                                                          \
-        _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(DR_ROW(b, br->rn[k]) + c), br->v8[0][k]), br->v8[2][k]), tn); \
+        _mm256_mul_ps(_mm256_sub_ps(br->v8[0][k], _mm256_load_ps(DR_ROW(b, br->rn[k]) + c)), br->v8[2][k]), tn); \
     tf = _mm256_min_ps(                                                                                          \
-        _mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(DR_ROW(b, br->rf[k]) + c), br->v8[1][k]), br->v8[3][k]), tf)
+        _mm256_mul_ps(_mm256_sub_ps(br->v8[1][k], _mm256_load_ps(DR_ROW(b, br->rf[k]) + c)), br->v8[3][k]), tf)
         DR_SLABS(0); /* a NaN slab value leaves tn, tf */
         DR_SLABS(1);
         DR_SLABS(2);
@@ -409,14 +413,38 @@ DR_AVX2 static inline int dr_box_hit_avx2_plain(const float (*b)[DR_BVH_WIDTH], 
     return dr_box_hit8(b, br, tmax, tnear, 0);
 }
 
-/* The eight children's sort keys from their entry t at once (bvh.h's
- * dr_bvh_key in each lane: the same bits). */
-DR_AVX2 static inline void dr_box_keys_avx2(const float *tnear, uint32_t *keys)
+/* One exchange stage of a sorting network on eight keys: each lane meets
+ * the lane `partner` puts there and keeps the larger where `take_max` has
+ * its bit, else the smaller. */
+#define DR_SORT8_STAGE(v, partner, take_max) \
+    _mm256_blend_epi32(_mm256_min_epu32(v, partner), _mm256_max_epu32(v, partner), take_max)
+
+/* Eight keys into increasing order in one register: Batcher's bitonic
+ * network (24 instructions, no branch and no memory), stage (k, j) pairing
+ * lane i with i ^ j, the larger going up where i & j differs from i & k. */
+DR_AVX2 static inline __m256i dr_sort8_avx2(__m256i v)
 {
+    v = DR_SORT8_STAGE(v, _mm256_shuffle_epi32(v, 0xB1), 0x66);      /* k 2, j 1 */
+    v = DR_SORT8_STAGE(v, _mm256_shuffle_epi32(v, 0x4E), 0x3C);      /* k 4, j 2 */
+    v = DR_SORT8_STAGE(v, _mm256_shuffle_epi32(v, 0xB1), 0x5A);      /* k 4, j 1 */
+    v = DR_SORT8_STAGE(v, _mm256_permute2x128_si256(v, v, 1), 0xF0); /* k 8, j 4 */
+    v = DR_SORT8_STAGE(v, _mm256_shuffle_epi32(v, 0x4E), 0xCC);      /* k 8, j 2 */
+    return DR_SORT8_STAGE(v, _mm256_shuffle_epi32(v, 0xB1), 0xAA);   /* k 8, j 1 */
+}
+#undef DR_SORT8_STAGE
+
+/* The sort keys (bvh.h's dr_bvh_key in each lane: the same bits) of the
+ * children in `mask`, from their entry t, in increasing order, UINT32_MAX
+ * after them: dr_bvh_sort_keys's result, made in registers. */
+DR_AVX2 static inline void dr_box_keys_avx2(const float *tnear, unsigned mask, uint32_t *keys)
+{
+    const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     __m256i u = _mm256_castps_si256(_mm256_loadu_ps(tnear));
     __m256i flip = _mm256_or_si256(_mm256_srai_epi32(u, 31), _mm256_set1_epi32((int)0x80000000u));
-    u = _mm256_and_si256(_mm256_xor_si256(u, flip), _mm256_set1_epi32(~7));
-    _mm256_storeu_si256((__m256i *)(void *)keys, _mm256_or_si256(u, _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+    const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    __m256i missed = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32((int)mask), bit), _mm256_setzero_si256());
+    u = _mm256_or_si256(_mm256_and_si256(_mm256_xor_si256(u, flip), _mm256_set1_epi32(~7)), lanes);
+    _mm256_storeu_si256((__m256i *)(void *)keys, dr_sort8_avx2(_mm256_or_si256(u, missed)));
 }
 #endif
 

@@ -97,6 +97,18 @@ static inline int dr_lowest_bit64(uint64_t m)
 
 static inline int dr_lowest_bit(unsigned m) { return dr_lowest_bit64(m); }
 
+/* The number of bits set in m. */
+static inline int dr_bit_count(unsigned m)
+{
+#if defined(__GNUC__)
+    return __builtin_popcount(m);
+#else
+    int n = 0;
+    for (; m; m &= m - 1) n++;
+    return n;
+#endif
+}
+
 /* Start fetching the cache lines at p: a node the walk will reach soon. */
 static inline void dr_prefetch(const void *p)
 {

@@ -3,8 +3,9 @@
  * with DR_WALK_ATTR (empty, or an instruction-set target), so that the
  * AVX2 build of the walk inlines its own box test; DR_WALK_PLAIN 1 (else 0)
  * makes one for plain rays only (dr_box_ray_plain), without the unbounded
- * origin's case; DR_WALK_KEYS(t, keys), if defined, makes all the sort
- * keys of a node at once (dr_bvh_key's bits).  No include guard. */
+ * origin's case; DR_WALK_KEYS(t, mask, keys), if defined, makes the sort
+ * keys of the children in mask sorted at once (dr_bvh_key's bits, in
+ * dr_bvh_sort_keys's order).  No include guard. */
 #ifndef DR_WALK_PLAIN
 #define DR_WALK_PLAIN 0
 #endif
@@ -27,9 +28,6 @@ DR_WALK_ATTR static inline int DR_WALK_NAME(dr_bvh_walk *w, const dr_box_ray *br
             const dr_bvh_node *n = w->nodes + cur.ref;
             float t[DR_BVH_WIDTH];
             uint32_t key[8];
-#ifdef DR_WALK_KEYS
-            uint32_t lane[8];
-#endif
             unsigned mask;
             int i0, i1, hit, j;
             dr_prefetch(n->ref); /* the references' line, wanted as soon as the mask is known */
@@ -54,21 +52,20 @@ DR_WALK_ATTR static inline int DR_WALK_NAME(dr_bvh_walk *w, const dr_box_ray *br
             }
             /* more: their keys sorted, pushed farthest first, the nearest taken */
 #ifdef DR_WALK_KEYS
-            DR_WALK_KEYS(t, lane); /* every lane's key at once */
-#define DR_WALK_KEY(i) lane[i]
+            mask |= 1u << i0 | 1u << i1;
+            hit = dr_bit_count(mask);
+            DR_WALK_KEYS(t, mask, key);
 #else
-#define DR_WALK_KEY(i) dr_bvh_key(t[i], i)
-#endif
-            key[0] = DR_WALK_KEY(i0);
-            key[1] = DR_WALK_KEY(i1);
+            key[0] = dr_bvh_key(t[i0], i0);
+            key[1] = dr_bvh_key(t[i1], i1);
             for (hit = 2; hit < 8; hit++) key[hit] = UINT32_MAX;
             for (hit = 2; mask; hit++) {
                 i0 = dr_lowest_bit(mask);
                 mask &= mask - 1;
-                key[hit] = DR_WALK_KEY(i0);
+                key[hit] = dr_bvh_key(t[i0], i0);
             }
-#undef DR_WALK_KEY
             dr_bvh_sort_keys(key, hit);
+#endif
             for (j = hit - 1; j > 0; j--) dr_bvh_push(w, n, (int)(key[j] & 7), t[key[j] & 7]);
             cur.ref = n->ref[key[0] & 7];
             cur.count = n->count[key[0] & 7];
