@@ -16,6 +16,12 @@ static int by_value(const void *a, const void *b)
     return x < y ? -1 : x > y;
 }
 
+static int by_signed_value(const void *a, const void *b)
+{
+    int32_t x = *(const int32_t *)a, y = *(const int32_t *)b;
+    return x < y ? -1 : x > y;
+}
+
 static void test_keys_order_as_floats(void **state)
 {
     /* each more than 8 ulps from the next, so keys must order as they do */
@@ -267,7 +273,8 @@ static void test_avx2_setup_equals_scalar(void **state)
 }
 
 /* The AVX2 walk's keys of the children hit, sorted in registers, are
- * dr_bvh_key's of those lanes in qsort's order, UINT32_MAX after them. */
+ * dr_bvh_key's of those lanes in qsort's order (their top bit flipped),
+ * INT32_MAX after them. */
 static void test_avx2_keys_equal_scalar(void **state)
 {
 #ifdef DR_BVH_AVX2
@@ -288,12 +295,12 @@ static void test_avx2_keys_equal_scalar(void **state)
             if (t[i] != t[i]) t[i] = special[u % 8]; /* never NaN */
             if (n % 3 == 0) t[i] = special[u % 8];   /* ties of t, so the slot decides */
         }
-        for (i = 0; i < 8; i++) want[i] = UINT32_MAX;
+        for (i = 0; i < 8; i++) want[i] = INT32_MAX ^ 0x80000000u;
         for (i = hit = 0; i < 8; i++)
             if (mask >> i & 1) want[hit++] = dr_bvh_key(t[i], i);
         qsort(want, (size_t)hit, sizeof *want, by_value);
         keys_avx2(t, mask, keys);
-        for (i = 0; i < 8; i++) assert_int_equal(keys[i], want[i]);
+        for (i = 0; i < 8; i++) assert_int_equal(keys[i] ^ 0x80000000u, want[i]);
     }
 #else
     (void)state;
@@ -301,8 +308,9 @@ static void test_avx2_keys_equal_scalar(void **state)
 #endif
 }
 
-/* The bitonic network in registers sorts every input of eight: each 0-1
- * input (enough for a network, Knuth 5.3.4) and random ones, against qsort. */
+/* The bitonic network in registers sorts every input of eight (as signed
+ * integers): each 0-1 input (enough for a network, Knuth 5.3.4) and random
+ * ones, against qsort. */
 static void test_avx2_network_sorts(void **state)
 {
 #ifdef DR_BVH_AVX2
@@ -316,7 +324,7 @@ static void test_avx2_network_sorts(void **state)
             seed = seed * 6364136223846793005ull + 1442695040888963407ull;
             k[i] = want[i] = bits < 256 ? (uint32_t)(bits >> i & 1) : (uint32_t)(seed >> (bits % 2 ? 32 : 61));
         }
-        qsort(want, 8, sizeof *want, by_value);
+        qsort(want, 8, sizeof *want, by_signed_value);
         sort8_avx2(k);
         for (i = 0; i < 8; i++) assert_int_equal(k[i], want[i]);
     }

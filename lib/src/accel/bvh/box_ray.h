@@ -320,10 +320,19 @@ DR_AVX2 static inline int dr_box_origin_avx2(const dr_ray *r, double magnitude, 
  * scaling, take the scalar set-up. */
 DR_AVX2 static inline void dr_box_ray_setup_avx2(dr_box_ray *br, const dr_ray *r, double tmin, double magnitude)
 {
+    /* dr_box_ray_axis's rows by the signs (bit k: axis k's 1/d is negative),
+     * read from a table rather than worked out axis by axis */
+#define DR_ROW_OF(k, neg) (((size_t)(k) + ((neg) ? 3 : 0)) * DR_BVH_WIDTH * sizeof(float))
+#define DR_ROWS(s)                                                          \
+    {{DR_ROW_OF(0, (s) & 1), DR_ROW_OF(1, (s) & 2), DR_ROW_OF(2, (s) & 4)}, \
+     {DR_ROW_OF(0, !((s) & 1)), DR_ROW_OF(1, !((s) & 2)), DR_ROW_OF(2, !((s) & 4))}}
+    static const size_t rows[8][2][3] = {DR_ROWS(0), DR_ROWS(1), DR_ROWS(2), DR_ROWS(3),
+                                         DR_ROWS(4), DR_ROWS(5), DR_ROWS(6), DR_ROWS(7)};
+#undef DR_ROWS
+#undef DR_ROW_OF
     const __m256d sign = _mm256_set1_pd(-0.0), fmax = _mm256_set1_pd(FLT_MAX);
-    const size_t row = DR_BVH_WIDTH * sizeof(float);
     double ax = fabs(r->d.x), ay = fabs(r->d.y), az = fabs(r->d.z), m = ax > ay ? ax : ay;
-    __m256d q, qn, big;
+    __m256d q, qn, qf, big;
     __m256 lo, hi, qs, v;
     int neg;
     m = m > az ? m : az;
@@ -335,13 +344,9 @@ DR_AVX2 static inline void dr_box_ray_setup_avx2(dr_box_ray *br, const dr_ray *r
     br->unbounded = dr_box_origin_avx2(r, magnitude, &lo, &hi);
     /* dr_box_ray_axis on each axis: the planes' rows and origins by the sign of 1/d */
     q = _mm256_set_pd(0, r->inv_d.z, r->inv_d.y, r->inv_d.x);
-    neg = _mm256_movemask_pd(q);
-    br->rn[0] = (size_t)(0 + 3 * (neg & 1)) * row;
-    br->rn[1] = (size_t)(1 + 3 * (neg >> 1 & 1)) * row;
-    br->rn[2] = (size_t)(2 + 3 * (neg >> 2 & 1)) * row;
-    br->rf[0] = (size_t)(3 - 3 * (neg & 1)) * row;
-    br->rf[1] = (size_t)(4 - 3 * (neg >> 1 & 1)) * row;
-    br->rf[2] = (size_t)(5 - 3 * (neg >> 2 & 1)) * row;
+    neg = _mm256_movemask_pd(q) & 7;
+    memcpy(br->rn, rows[neg][0], sizeof br->rn);
+    memcpy(br->rf, rows[neg][1], sizeof br->rf);
     qn = _mm256_mul_pd(q, _mm256_set1_pd(1 - 0x1p-21));
     big = _mm256_andnot_pd(sign, qn);
     big = _mm256_and_pd(_mm256_cmp_pd(big, fmax, _CMP_GT_OQ), _mm256_cmp_pd(big, _mm256_set1_pd(INFINITY), _CMP_LT_OQ));
@@ -352,11 +357,11 @@ DR_AVX2 static inline void dr_box_ray_setup_avx2(dr_box_ray *br, const dr_ray *r
     br->v8[i][0] = _mm256_permutevar8x32_ps(v, _mm256_set1_epi32(0)); \
     br->v8[i][1] = _mm256_permutevar8x32_ps(v, _mm256_set1_epi32(1)); \
     br->v8[i][2] = _mm256_permutevar8x32_ps(v, _mm256_set1_epi32(2))
+    qf = _mm256_mul_pd(q, _mm256_set1_pd(1 + 0x1p-21));
     DR_LANES(0, _mm256_blendv_ps(hi, lo, qs));                            /* on */
     DR_LANES(1, _mm256_blendv_ps(lo, hi, qs));                            /* of */
     DR_LANES(2, dr_widen_avx2(_mm256_cvtpd_ps(_mm256_xor_pd(qn, sign)))); /* -in */
-    DR_LANES(3, dr_widen_avx2(
-                    _mm256_cvtpd_ps(_mm256_xor_pd(_mm256_mul_pd(q, _mm256_set1_pd(1 + 0x1p-21)), sign)))); /* -ifar */
+    DR_LANES(3, dr_widen_avx2(_mm256_cvtpd_ps(_mm256_xor_pd(qf, sign)))); /* -ifar */
 #undef DR_LANES
     br->tscale = 1;
     br->general = !(tmin >= 0);
@@ -417,11 +422,12 @@ DR_AVX2 static inline int dr_box_hit_avx2_plain(const float (*b)[DR_BVH_WIDTH], 
  * the lane `partner` puts there and keeps the larger where `take_max` has
  * its bit, else the smaller. */
 #define DR_SORT8_STAGE(v, partner, take_max) \
-    _mm256_blend_epi32(_mm256_min_epu32(v, partner), _mm256_max_epu32(v, partner), take_max)
+    _mm256_blend_epi32(_mm256_min_epi32(v, partner), _mm256_max_epi32(v, partner), take_max)
 
-/* Eight keys into increasing order in one register: Batcher's bitonic
- * network (24 instructions, no branch and no memory), stage (k, j) pairing
- * lane i with i ^ j, the larger going up where i & j differs from i & k. */
+/* Eight signed keys into increasing order in one register: Batcher's
+ * bitonic network (24 instructions, no branch and no memory), stage (k, j)
+ * pairing lane i with i ^ j, the larger going up where i & j differs from
+ * i & k. */
 DR_AVX2 static inline __m256i dr_sort8_avx2(__m256i v)
 {
     v = DR_SORT8_STAGE(v, _mm256_shuffle_epi32(v, 0xB1), 0x66);      /* k 2, j 1 */
@@ -433,18 +439,20 @@ DR_AVX2 static inline __m256i dr_sort8_avx2(__m256i v)
 }
 #undef DR_SORT8_STAGE
 
-/* The sort keys (bvh.h's dr_bvh_key in each lane: the same bits) of the
- * children in `mask`, from their entry t, in increasing order, UINT32_MAX
- * after them: dr_bvh_sort_keys's result, made in registers. */
+/* The sort keys of the children in `mask`, from their entry t, in
+ * increasing order, INT32_MAX after them: dr_bvh_sort_keys's result over
+ * dr_bvh_key's, made in registers, each with its top bit flipped (so that
+ * keys order as signed integers: t's bits, not its sign, turned over for
+ * t < 0).  Shifts, not masks, so that no constant is kept in a register. */
 DR_AVX2 static inline void dr_box_keys_avx2(const float *tnear, unsigned mask, uint32_t *keys)
 {
-    const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
     __m256i u = _mm256_castps_si256(_mm256_loadu_ps(tnear));
-    __m256i flip = _mm256_or_si256(_mm256_srai_epi32(u, 31), _mm256_set1_epi32((int)0x80000000u));
-    const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
     __m256i missed = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32((int)mask), bit), _mm256_setzero_si256());
-    u = _mm256_or_si256(_mm256_and_si256(_mm256_xor_si256(u, flip), _mm256_set1_epi32(~7)), lanes);
-    _mm256_storeu_si256((__m256i *)(void *)keys, dr_sort8_avx2(_mm256_or_si256(u, missed)));
+    u = _mm256_xor_si256(u, _mm256_srli_epi32(_mm256_srai_epi32(u, 31), 1));
+    u = _mm256_or_si256(_mm256_slli_epi32(_mm256_srli_epi32(u, 3), 3), lanes);
+    u = _mm256_or_si256(_mm256_andnot_si256(missed, u), _mm256_srli_epi32(missed, 1)); /* INT32_MAX where missed */
+    _mm256_storeu_si256((__m256i *)(void *)keys, dr_sort8_avx2(u));
 }
 #endif
 

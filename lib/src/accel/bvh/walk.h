@@ -4,8 +4,8 @@
  * AVX2 build of the walk inlines its own box test; DR_WALK_PLAIN 1 (else 0)
  * makes one for plain rays only (dr_box_ray_plain), without the unbounded
  * origin's case; DR_WALK_KEYS(t, mask, keys), if defined, makes the sort
- * keys of the children in mask sorted at once (dr_bvh_key's bits, in
- * dr_bvh_sort_keys's order).  No include guard. */
+ * keys of the children in mask sorted at once (in dr_bvh_sort_keys's order,
+ * the low three bits of each its slot).  No include guard. */
 #ifndef DR_WALK_PLAIN
 #define DR_WALK_PLAIN 0
 #endif
