@@ -16,12 +16,6 @@ static int by_value(const void *a, const void *b)
     return x < y ? -1 : x > y;
 }
 
-static int by_signed_value(const void *a, const void *b)
-{
-    int32_t x = *(const int32_t *)a, y = *(const int32_t *)b;
-    return x < y ? -1 : x > y;
-}
-
 static void test_keys_order_as_floats(void **state)
 {
     /* each more than 8 ulps from the next, so keys must order as they do */
@@ -212,6 +206,28 @@ static double awkward(uint64_t *seed)
     return *seed >> 60 & 1 ? -x : x;
 }
 
+/* A box bound of an awkward kind, or +-inf (an unused slot's). */
+static float awkward_bound(uint64_t *seed)
+{
+    *seed = *seed * 6364136223846793005ull + 1442695040888963407ull;
+    switch (*seed >> 58) {
+    case 0: return INFINITY;
+    case 1: return -INFINITY;
+    case 2: return 0.5f; /* on an ordinary origin's planes */
+    case 3: return 0.0f;
+    default: {
+        double x = awkward(seed);
+        return fabs(x) < FLT_MAX ? (float)x : (float)(x > 0 ? 1e30 : -1e30);
+    }
+    }
+}
+
+static int by_signed_value(const void *a, const void *b)
+{
+    int32_t x = *(const int32_t *)a, y = *(const int32_t *)b;
+    return x < y ? -1 : x > y;
+}
+
 static void keys_avx2(const float *t, unsigned mask, uint32_t *keys) __attribute__((target("avx2")));
 static void keys_avx2(const float *t, unsigned mask, uint32_t *keys) { dr_box_keys_avx2(t, mask, keys); }
 static void sort8_avx2(uint32_t *k) __attribute__((target("avx2")));
@@ -334,22 +350,6 @@ static void test_avx2_network_sorts(void **state)
 #endif
 }
 
-/* A box bound of an awkward kind, or +-inf (an unused slot's). */
-static float awkward_bound(uint64_t *seed)
-{
-    *seed = *seed * 6364136223846793005ull + 1442695040888963407ull;
-    switch (*seed >> 58) {
-    case 0: return INFINITY;
-    case 1: return -INFINITY;
-    case 2: return 0.5f; /* on an ordinary origin's planes */
-    case 3: return 0.0f;
-    default: {
-        double x = awkward(seed);
-        return fabs(x) < FLT_MAX ? (float)x : (float)(x > 0 ? 1e30 : -1e30);
-    }
-    }
-}
-
 /* The AVX2 node test (origin - plane times the negated inverse) gives the
  * SSE one's mask and entry t (by value: a zero's sign may differ), on
  * random nodes and awkward rays, plain and general. */
@@ -359,7 +359,7 @@ static void test_avx2_box_hit_equals_scalar(void **state)
     static const double tmins[] = {0, 1e-9, 5, -1, -INFINITY};
     static const float tmaxs[] = {INFINITY, 1e30f, 3, 0.25f, 0};
     uint64_t seed = 11;
-    int n, i, k;
+    int n, i, k, hits = 0;
     (void)state;
     if (!dr_bvh_avx2()) skip();
     for (n = 0; n < 100000; n++) {
@@ -385,6 +385,7 @@ static void test_avx2_box_hit_equals_scalar(void **state)
         setup_avx2(&v, &r, tmin, 1);
         ma = dr_box_hit(b, &a, tmax, ta);
         mb = box_hit8(b, &v, tmax, tb, v.general);
+        hits += ma != 0;
         assert_int_equal(ma, mb);
         for (i = 0; i < DR_BVH_WIDTH; i++) assert_true(ta[i] == tb[i]);
         if (!v.general) { /* the plain walk's form */
@@ -393,6 +394,7 @@ static void test_avx2_box_hit_equals_scalar(void **state)
             for (i = 0; i < DR_BVH_WIDTH; i++) assert_true(ta[i] == tb[i]);
         }
     }
+    assert_true(hits > n / 10); /* hits enough to tell */
 #else
     (void)state;
     skip();
