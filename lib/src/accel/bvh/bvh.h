@@ -67,7 +67,7 @@ typedef struct dr_bvh_walk {
     const dr_bvh_node *nodes;
     const char *leaf_data; /* item i's data at leaf_data + i * leaf_bytes, fetched early; or NULL */
     size_t leaf_bytes;
-    int top;
+    dr_bvh_entry *top; /* the next free entry of stack (so a walk is never copied) */
     dr_bvh_entry stack[(DR_BVH_WIDTH - 1) * DR_BVH_MAX_DEPTH + DR_BVH_WIDTH];
 } dr_bvh_walk;
 
@@ -76,12 +76,12 @@ static inline void dr_bvh_walk_init(dr_bvh_walk *w, const dr_bvh *bvh)
     w->nodes = bvh->nodes;
     w->leaf_data = NULL;
     w->leaf_bytes = 0;
-    w->top = 0;
+    w->top = w->stack;
     if (!bvh->node_count) return;
     w->stack[0].ref = 0;
     w->stack[0].count = 0;
     w->stack[0].t = -INFINITY;
-    w->top = 1;
+    w->top = w->stack + 1;
 }
 
 static inline int dr_lowest_bit64(uint64_t m)
@@ -125,7 +125,7 @@ static inline void dr_prefetch(const void *p)
  * by then. */
 static inline void dr_bvh_push(dr_bvh_walk *w, const dr_bvh_node *n, int i, float t)
 {
-    dr_bvh_entry *e = &w->stack[w->top++];
+    dr_bvh_entry *e = w->top++;
     e->ref = n->ref[i];
     e->count = n->count[i];
     e->t = t;

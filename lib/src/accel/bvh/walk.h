@@ -21,8 +21,8 @@
 DR_WALK_ATTR static inline int DR_WALK_NAME(dr_bvh_walk *w, const dr_box_ray *br, float tmax, uint32_t *first,
                                             uint32_t *count)
 {
-    while (w->top > 0) {
-        dr_bvh_entry cur = w->stack[--w->top];
+    while (w->top > w->stack) {
+        dr_bvh_entry cur = *--w->top;
         if (cur.t > tmax) continue;
         while (cur.count == 0) {
             const dr_bvh_node *n = w->nodes + cur.ref;
