@@ -76,12 +76,10 @@ static inline void dr_bvh_walk_init(dr_bvh_walk *w, const dr_bvh *bvh)
     w->nodes = bvh->nodes;
     w->leaf_data = NULL;
     w->leaf_bytes = 0;
-    w->top = w->stack;
-    if (!bvh->node_count) return;
-    w->stack[0].ref = 0;
+    w->stack[0].ref = 0; /* the root, if there is one */
     w->stack[0].count = 0;
     w->stack[0].t = -INFINITY;
-    w->top = w->stack + 1;
+    w->top = w->stack + (bvh->node_count != 0);
 }
 
 static inline int dr_lowest_bit64(uint64_t m)
