@@ -394,17 +394,17 @@ DR_AVX2 static inline void dr_widen_range8(__m256 *tn, __m256 *tf, __m256 tmin, 
 DR_AVX2 static inline int dr_box_hit8(const float (*b)[DR_BVH_WIDTH], const dr_box_ray *br, float tmax, float *tnear,
                                       int general)
 {
-    const __m256(*inv)[3] = br->v8 + 2;
+    const dr_box_ray *mem = br;
     int c, mask = 0;
-    DR_OPAQUE(inv); /* the inverses read by the multiplications, the origins kept in registers */
+    DR_OPAQUE(mem); /* the inverses and rows read from memory at each use, the origins kept in registers */
     for (c = 0; c < DR_BVH_WIDTH; c += 8) {
         __m256 tn = _mm256_set1_ps(general ? -INFINITY : br->tmin);
         __m256 tf = _mm256_set1_ps(general ? INFINITY : tmax);
-#define DR_SLABS(k)                                                                                            \
-    tn = _mm256_max_ps(                                                                                        \
-        _mm256_mul_ps(_mm256_sub_ps(br->v8[0][k], _mm256_load_ps(DR_ROW(b, br->rn[k]) + c)), inv[0][k]), tn); \
-    tf = _mm256_min_ps(                                                                                        \
-        _mm256_mul_ps(_mm256_sub_ps(br->v8[1][k], _mm256_load_ps(DR_ROW(b, br->rf[k]) + c)), inv[1][k]), tf)
+#define DR_SLABS(k)                                                                                                 \
+    tn = _mm256_max_ps(                                                                                             \
+        _mm256_mul_ps(_mm256_sub_ps(br->v8[0][k], _mm256_load_ps(DR_ROW(b, mem->rn[k]) + c)), mem->v8[2][k]), tn); \
+    tf = _mm256_min_ps(                                                                                             \
+        _mm256_mul_ps(_mm256_sub_ps(br->v8[1][k], _mm256_load_ps(DR_ROW(b, mem->rf[k]) + c)), mem->v8[3][k]), tf)
         DR_SLABS(0); /* a NaN slab value leaves tn, tf */
         DR_SLABS(1);
         DR_SLABS(2);
