@@ -21,6 +21,8 @@ void dr_box_ray_setup_once(dr_box_ray *br, const dr_ray *r, double tmin, double 
     dr_box_ray_setup(br, r, tmin, magnitude);
 }
 
+void dr_bvh_walk_init_once(dr_bvh_walk *w, const dr_bvh *bvh) { dr_bvh_walk_init(w, bvh); }
+
 int dr_bvh_next_leaf_once(dr_bvh_walk *w, const dr_box_ray *br, float tmax, uint32_t *first, uint32_t *count)
 {
     return dr_bvh_next_leaf(w, br, tmax, first, count);

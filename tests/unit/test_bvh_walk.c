@@ -87,20 +87,21 @@ static void along_x(int n, durer_box *boxes)
 }
 
 /* The walks to test: the default one, and the AVX2 ones of mesh BVHs
- * (bvh/mesh.c: keys sorted in registers; for plain rays, and any ray). */
+ * (bvh/mesh.c: three or more children sorted in registers and pushed at
+ * once; for plain rays, and any ray). */
 typedef int (*next_leaf_fn)(dr_bvh_walk *, const dr_box_ray *, float, uint32_t *, uint32_t *);
 typedef void (*box_setup_fn)(dr_box_ray *, const dr_ray *, double, double);
 #ifdef DR_BVH_AVX2
 #define DR_WALK_NAME next_leaf_avx2
 #define DR_WALK_BOX dr_box_hit_avx2
 #define DR_WALK_ATTR DR_AVX2
-#define DR_WALK_KEYS dr_box_keys_avx2
+#define DR_WALK_PUSH_SORTED dr_bvh_push_sorted_avx2
 #include "accel/bvh/walk.h"
 #define DR_WALK_NAME next_leaf_avx2_plain
 #define DR_WALK_BOX dr_box_hit_avx2_plain
 #define DR_WALK_ATTR DR_AVX2
 #define DR_WALK_PLAIN 1
-#define DR_WALK_KEYS dr_box_keys_avx2
+#define DR_WALK_PUSH_SORTED dr_bvh_push_sorted_avx2
 #include "accel/bvh/walk.h"
 DR_AVX2 static void setup_avx2(dr_box_ray *br, const dr_ray *r, double tmin, double magnitude)
 {
@@ -222,14 +223,17 @@ static float awkward_bound(uint64_t *seed)
     }
 }
 
-static int by_signed_value(const void *a, const void *b)
+static int by_signed_value_down(const void *a, const void *b)
 {
     int32_t x = *(const int32_t *)a, y = *(const int32_t *)b;
-    return x < y ? -1 : x > y;
+    return x > y ? -1 : x < y;
 }
 
 static void keys_avx2(const float *t, unsigned mask, uint32_t *keys) __attribute__((target("avx2")));
-static void keys_avx2(const float *t, unsigned mask, uint32_t *keys) { dr_box_keys_avx2(t, mask, keys); }
+static void keys_avx2(const float *t, unsigned mask, uint32_t *keys)
+{
+    _mm256_storeu_si256((__m256i *)(void *)keys, dr_box_keys_avx2(t, mask));
+}
 static void sort8_avx2(uint32_t *k) __attribute__((target("avx2")));
 static void sort8_avx2(uint32_t *k)
 {
@@ -289,8 +293,8 @@ static void test_avx2_setup_equals_scalar(void **state)
 }
 
 /* The AVX2 walk's keys of the children hit, sorted in registers, are
- * dr_bvh_key's of those lanes in qsort's order (their top bit flipped),
- * INT32_MAX after them. */
+ * dr_bvh_key's of those lanes (their top bit flipped) in qsort's order
+ * reversed, farthest first, INT32_MIN after them. */
 static void test_avx2_keys_equal_scalar(void **state)
 {
 #ifdef DR_BVH_AVX2
@@ -311,12 +315,12 @@ static void test_avx2_keys_equal_scalar(void **state)
             if (t[i] != t[i]) t[i] = special[u % 8]; /* never NaN */
             if (n % 3 == 0) t[i] = special[u % 8];   /* ties of t, so the slot decides */
         }
-        for (i = 0; i < 8; i++) want[i] = INT32_MAX ^ 0x80000000u;
         for (i = hit = 0; i < 8; i++)
             if (mask >> i & 1) want[hit++] = dr_bvh_key(t[i], i);
         qsort(want, (size_t)hit, sizeof *want, by_value);
         keys_avx2(t, mask, keys);
-        for (i = 0; i < 8; i++) assert_int_equal(keys[i] ^ 0x80000000u, want[i]);
+        for (i = 0; i < hit; i++) assert_int_equal(keys[i] ^ 0x80000000u, want[hit - 1 - i]);
+        for (; i < 8; i++) assert_int_equal(keys[i], 0x80000000u);
     }
 #else
     (void)state;
@@ -325,8 +329,8 @@ static void test_avx2_keys_equal_scalar(void **state)
 }
 
 /* The bitonic network in registers sorts every input of eight (as signed
- * integers): each 0-1 input (enough for a network, Knuth 5.3.4) and random
- * ones, against qsort. */
+ * integers, decreasing): each 0-1 input (enough for a network, Knuth 5.3.4)
+ * and random ones, against qsort. */
 static void test_avx2_network_sorts(void **state)
 {
 #ifdef DR_BVH_AVX2
@@ -340,7 +344,7 @@ static void test_avx2_network_sorts(void **state)
             seed = seed * 6364136223846793005ull + 1442695040888963407ull;
             k[i] = want[i] = bits < 256 ? (uint32_t)(bits >> i & 1) : (uint32_t)(seed >> (bits % 2 ? 32 : 61));
         }
-        qsort(want, 8, sizeof *want, by_signed_value);
+        qsort(want, 8, sizeof *want, by_signed_value_down);
         sort8_avx2(k);
         for (i = 0; i < 8; i++) assert_int_equal(k[i], want[i]);
     }

@@ -427,14 +427,14 @@ DR_AVX2 static inline int dr_box_hit_avx2_plain(const float (*b)[DR_BVH_WIDTH], 
 }
 
 /* One exchange stage of a sorting network on eight keys: each lane meets
- * the lane `partner` puts there and keeps the larger where `take_max` has
- * its bit, else the smaller. */
-#define DR_SORT8_STAGE(v, partner, take_max) \
-    _mm256_blend_epi32(_mm256_min_epi32(v, partner), _mm256_max_epi32(v, partner), take_max)
+ * the lane `partner` puts there and keeps the smaller where `take_min` has
+ * its bit, else the larger. */
+#define DR_SORT8_STAGE(v, partner, take_min) \
+    _mm256_blend_epi32(_mm256_max_epi32(v, partner), _mm256_min_epi32(v, partner), take_min)
 
-/* Eight signed keys into increasing order in one register: Batcher's
+/* Eight signed keys into decreasing order in one register: Batcher's
  * bitonic network (24 instructions, no branch and no memory), stage (k, j)
- * pairing lane i with i ^ j, the larger going up where i & j differs from
+ * pairing lane i with i ^ j, the smaller going up where i & j differs from
  * i & k. */
 DR_AVX2 static inline __m256i dr_sort8_avx2(__m256i v)
 {
@@ -448,19 +448,20 @@ DR_AVX2 static inline __m256i dr_sort8_avx2(__m256i v)
 #undef DR_SORT8_STAGE
 
 /* The sort keys of the children in `mask`, from their entry t, in
- * increasing order, INT32_MAX after them: dr_bvh_sort_keys's result over
- * dr_bvh_key's, made in registers, each with its top bit flipped (so that
- * keys order as signed integers: t's bits, not its sign, turned over for
- * t < 0).  Shifts, not masks, so that no constant is kept in a register. */
-DR_AVX2 static inline void dr_box_keys_avx2(const float *tnear, unsigned mask, uint32_t *keys)
+ * decreasing order, INT32_MIN after them: dr_bvh_key's, farthest first,
+ * made in registers, each with its top bit flipped (so that keys order as
+ * signed integers: t's bits, not its sign, turned over for t < 0); the low
+ * three bits of each its slot.  Shifts, not masks, so that no constant is
+ * kept in a register. */
+DR_AVX2 static inline __m256i dr_box_keys_avx2(const float *tnear, unsigned mask)
 {
     const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
     __m256i u = _mm256_castps_si256(_mm256_loadu_ps(tnear));
     __m256i missed = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32((int)mask), bit), _mm256_setzero_si256());
     u = _mm256_xor_si256(u, _mm256_srli_epi32(_mm256_srai_epi32(u, 31), 1));
     u = _mm256_or_si256(_mm256_slli_epi32(_mm256_srli_epi32(u, 3), 3), lanes);
-    u = _mm256_or_si256(_mm256_andnot_si256(missed, u), _mm256_srli_epi32(missed, 1)); /* INT32_MAX where missed */
-    _mm256_storeu_si256((__m256i *)(void *)keys, dr_sort8_avx2(u));
+    u = _mm256_or_si256(_mm256_andnot_si256(missed, u), _mm256_slli_epi32(missed, 31)); /* INT32_MIN where missed */
+    return dr_sort8_avx2(u);
 }
 #endif
 

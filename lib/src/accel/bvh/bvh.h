@@ -58,29 +58,36 @@ size_t dr_bvh_bytes(const dr_bvh *b);
 
 /* An iterator over the leaves a ray meets, nearest child first: callers
  * test each leaf's items and lower tmax (box units, dr_box_tmax) as hits
- * are found, so that subtrees entered beyond it are skipped. */
-typedef struct dr_bvh_entry {
-    uint32_t ref, count;
-    float t;
-} dr_bvh_entry;
+ * are found, so that subtrees entered beyond it are skipped.  Its stack
+ * holds each entry's ref and count (a node's, above) and entry t field by
+ * field, so that the AVX2 walk pushes a node's children with one store per
+ * field (dr_bvh_push_sorted_avx2), of all eight lanes: hence the room past
+ * the deepest top. */
+#define DR_BVH_STACK ((DR_BVH_WIDTH - 1) * DR_BVH_MAX_DEPTH + DR_BVH_WIDTH)
 typedef struct dr_bvh_walk {
     const dr_bvh_node *nodes;
     const char *leaf_data; /* item i's data at leaf_data + i * leaf_bytes, fetched early; or NULL */
     size_t leaf_bytes;
-    dr_bvh_entry *top; /* the next free entry of stack (so a walk is never copied) */
-    dr_bvh_entry stack[(DR_BVH_WIDTH - 1) * DR_BVH_MAX_DEPTH + DR_BVH_WIDTH];
+    size_t top; /* entries on the stack */
+    uint32_t ref[DR_BVH_STACK + DR_BVH_WIDTH], count[DR_BVH_STACK + DR_BVH_WIDTH];
+    float t[DR_BVH_STACK + DR_BVH_WIDTH];
 } dr_bvh_walk;
 
+void dr_bvh_walk_init_once(dr_bvh_walk *w, const dr_bvh *bvh); /* -Os: the one copy (outline.h) */
+#if DR_OUTLINED
+#define dr_bvh_walk_init dr_bvh_walk_init_once
+#else
 static inline void dr_bvh_walk_init(dr_bvh_walk *w, const dr_bvh *bvh)
 {
     w->nodes = bvh->nodes;
     w->leaf_data = NULL;
     w->leaf_bytes = 0;
-    w->stack[0].ref = 0; /* the root, if there is one */
-    w->stack[0].count = 0;
-    w->stack[0].t = -INFINITY;
-    w->top = w->stack + (bvh->node_count != 0);
+    w->ref[0] = 0; /* the root, if there is one */
+    w->count[0] = 0;
+    w->t[0] = -INFINITY;
+    w->top = bvh->node_count != 0;
 }
+#endif
 
 static inline int dr_lowest_bit64(uint64_t m)
 {
@@ -117,25 +124,30 @@ static inline void dr_prefetch(const void *p)
 #endif
 }
 
-/* Child i of node n onto the stack with its entry t; an inner child's
- * node (its box rows and references, four lines) is fetched meanwhile: it
- * is popped soon, or skipped untouched when its t lies beyond the best hit
- * by then. */
-static inline void dr_bvh_push(dr_bvh_walk *w, const dr_bvh_node *n, int i, float t)
+/* Fetch what an entry just pushed names: an inner child's node (its box
+ * rows and references, four lines), popped soon or skipped untouched when
+ * its t lies beyond the best hit by then; or a leaf's items' data. */
+static inline void dr_bvh_fetch(const dr_bvh_walk *w, uint32_t ref, uint32_t count)
 {
-    dr_bvh_entry *e = w->top++;
-    e->ref = n->ref[i];
-    e->count = n->count[i];
-    e->t = t;
-    if (!e->count) {
-        const char *child = (const char *)(w->nodes + e->ref);
+    if (!count) {
+        const char *child = (const char *)(w->nodes + ref);
         dr_prefetch(child);
         dr_prefetch(child + 64);
         dr_prefetch(child + 128);
         dr_prefetch(child + 192);
     } else if (w->leaf_data) {
-        dr_prefetch(w->leaf_data + e->ref * w->leaf_bytes);
+        dr_prefetch(w->leaf_data + ref * w->leaf_bytes);
     }
+}
+
+/* Child i of node n onto the stack with its entry t, fetched meanwhile. */
+static inline void dr_bvh_push(dr_bvh_walk *w, const dr_bvh_node *n, int i, float t)
+{
+    size_t k = w->top++;
+    w->ref[k] = n->ref[i];
+    w->count[k] = n->count[i];
+    w->t[k] = t;
+    dr_bvh_fetch(w, w->ref[k], w->count[k]);
 }
 
 /* Where the walker's leaves keep their items' data (in leaf order,
@@ -208,6 +220,27 @@ static inline void dr_bvh_sort_keys(uint32_t k[8], int n)
 }
 #endif
 #undef DR_BVH_CX
+
+#ifdef DR_BVH_AVX2
+/* The children in mask (three or more) of node n, entered at t: all but
+ * the nearest pushed, the farthest deepest, each field in one store of the
+ * eight lanes in the order of their keys (dr_box_keys_avx2, decreasing; the
+ * lanes past the last child pushed land in the stack's room past its top),
+ * and fetched; the nearest is left just past the new top for the walk. */
+DR_AVX2 static inline void dr_bvh_push_sorted_avx2(dr_bvh_walk *w, const dr_bvh_node *n, const float *t,
+                                                   unsigned mask)
+{
+    __m256i slot = dr_box_keys_avx2(t, mask); /* the permutes read a key's low three bits only: its slot */
+    size_t top = w->top, end = top + (size_t)dr_bit_count(mask) - 1, k;
+    const __m256i *refs = (const __m256i *)(const void *)n->ref, *counts = (const __m256i *)(const void *)n->count;
+    _mm256_storeu_si256((__m256i *)(void *)(w->ref + top), _mm256_permutevar8x32_epi32(_mm256_loadu_si256(refs), slot));
+    _mm256_storeu_si256((__m256i *)(void *)(w->count + top),
+                        _mm256_permutevar8x32_epi32(_mm256_loadu_si256(counts), slot));
+    _mm256_storeu_ps(w->t + top, _mm256_permutevar8x32_ps(_mm256_loadu_ps(t), slot));
+    for (k = top; k < end; k++) dr_bvh_fetch(w, w->ref[k], w->count[k]);
+    w->top = end;
+}
+#endif
 
 /* dr_bvh_next_leaf with the default box test (SSE or portable); mesh
  * BVHs instantiate an AVX2 one too (walk.h). */

@@ -82,13 +82,13 @@ static void mesh_bvh_stats(const dr_mesh *m, durer_accel_stats *out)
 #define DR_WALK_NAME dr_bvh_next_leaf_avx2
 #define DR_WALK_BOX dr_box_hit_avx2
 #define DR_WALK_ATTR DR_AVX2
-#define DR_WALK_KEYS dr_box_keys_avx2
+#define DR_WALK_PUSH_SORTED dr_bvh_push_sorted_avx2
 #include "accel/bvh/walk.h"
 #define DR_WALK_NAME dr_bvh_next_leaf_avx2_plain
 #define DR_WALK_BOX dr_box_hit_avx2_plain
 #define DR_WALK_ATTR DR_AVX2
 #define DR_WALK_PLAIN 1
-#define DR_WALK_KEYS dr_box_keys_avx2
+#define DR_WALK_PUSH_SORTED dr_bvh_push_sorted_avx2
 #include "accel/bvh/walk.h"
 #define MESH_WALK_NAME walk_avx2
 #define MESH_WALK_NEXT dr_bvh_next_leaf_avx2
