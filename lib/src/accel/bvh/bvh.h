@@ -126,7 +126,12 @@ static inline void dr_prefetch(const void *p)
 
 /* Fetch what an entry just pushed names: an inner child's node (its box
  * rows and references, four lines), popped soon or skipped untouched when
- * its t lies beyond the best hit by then; or a leaf's items' data. */
+ * its t lies beyond the best hit by then; or a leaf's items' data.  Always
+ * inlined: GCC takes a function of prefetches alone for one without side
+ * effects, and drops its calls. */
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
 static inline void dr_bvh_fetch(const dr_bvh_walk *w, uint32_t ref, uint32_t count)
 {
     if (!count) {
