@@ -232,7 +232,7 @@ static inline void dr_bvh_sort_keys(uint32_t k[8], int n)
  * eight lanes in the order of their keys (dr_box_keys_avx2, decreasing; the
  * lanes past the last child pushed land in the stack's room past its top),
  * and fetched; the nearest is left just past the new top for the walk. */
-DR_AVX2 static inline void dr_bvh_push_sorted_avx2(dr_bvh_walk *w, const dr_bvh_node *n, const float *t,
+DR_AVX2 __attribute__((always_inline)) static inline void dr_bvh_push_sorted_avx2(dr_bvh_walk *w, const dr_bvh_node *n, const float *t,
                                                    unsigned mask)
 {
     __m256i slot = dr_box_keys_avx2(t, mask); /* the permutes read a key's low three bits only: its slot */
