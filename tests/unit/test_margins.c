@@ -426,7 +426,7 @@ DR_AVX2 static void setup_avx2(dr_box_ray *br, const dr_ray *r, double tmin, dou
 {
     dr_box_ray_setup_avx2(br, r, tmin, magnitude);
 }
-/* What the AVX2 walk reads of its set-up: the lanes, rows, tmin. */
+/* What the AVX2 walk reads of its set-up: the lanes (1/d negated), rows, tmin. */
 DR_AVX2 static setup_values avx2_values(const dr_box_ray *br)
 {
     setup_values v = scalar_values(br);
@@ -435,8 +435,8 @@ DR_AVX2 static setup_values avx2_values(const dr_box_ray *br)
     for (k = 0; k < 3; k++) {
         _mm256_storeu_ps(lane, br->v8[0][k]), v.on[k] = lane[0];
         _mm256_storeu_ps(lane, br->v8[1][k]), v.of[k] = lane[0];
-        _mm256_storeu_ps(lane, br->v8[2][k]), v.in[k] = lane[0];
-        _mm256_storeu_ps(lane, br->v8[3][k]), v.ifar[k] = lane[0];
+        _mm256_storeu_ps(lane, br->v8[2][k]), v.in[k] = -lane[0]; /* the lanes hold -in, -ifar (dr_box_hit8) */
+        _mm256_storeu_ps(lane, br->v8[3][k]), v.ifar[k] = -lane[0];
     }
     return v;
 }
