@@ -1,5 +1,6 @@
 /* camera.c -- which ray each image point gets (see durer_camera in durer.h). */
 #include "camera.h"
+#include "lanes.h"
 #include "memory.h"
 #include "scene.h"
 #include "vec.h"
@@ -68,11 +69,72 @@ void dr_camera_frame_ray(const dr_camera_frame *f, double px, double py, durer_r
     frame_ray(f, frame_u(f, px), dr_scale(f->up, frame_v(f, py)), ray);
 }
 
+#ifdef DR_LANES
+/* A row's rays four at a time in AVX2 lanes (lanes.h), each lane frame_u's
+ * and frame_ray's operations in their order, dr_normalize's common path
+ * (sqrt, one 1/l, a product) included, so the scalar bits; a lane whose
+ * length is outside (2^-500, 2^500), or NaN, is left to frame_ray, whose
+ * dr_normalize scales it first.  The rays made, a multiple of four. */
+DR_LANES_TARGET static int frame_row_lanes(const dr_camera_frame *f, int x0, int n, durer_vec3 up_v, durer_ray *rays)
+{
+    const __m256d two = _mm256_set1_pd(2), one = _mm256_set1_pd(1), step = _mm256_set_pd(3, 2, 1, 0);
+    const __m256d inv_w = _mm256_set1_pd(f->inv_w), half_w = _mm256_set1_pd(f->half_w);
+    const int perspective = f->kind == DURER_CAMERA_PERSPECTIVE;
+    int k, m;
+    for (k = 0; k + DR_LANES <= n; k += DR_LANES) {
+        /* (x0 + k + m) + 0.5 exactly, as the scalar loop's px */
+        __m256d px = _mm256_add_pd(_mm256_set1_pd((x0 + k) + 0.5), step);
+        __m256d u = _mm256_mul_pd(_mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(two, px), inv_w), one), half_w);
+        __m256d sx = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(f->right.x), u), _mm256_set1_pd(up_v.x));
+        __m256d sy = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(f->right.y), u), _mm256_set1_pd(up_v.y));
+        __m256d sz = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(f->right.z), u), _mm256_set1_pd(up_v.z));
+        double x[DR_LANES], y[DR_LANES], z[DR_LANES];
+        durer_ray *r = rays + k;
+        if (perspective) {
+            __m256d dx = _mm256_add_pd(_mm256_set1_pd(f->w.x), sx), dy = _mm256_add_pd(_mm256_set1_pd(f->w.y), sy),
+                    dz = _mm256_add_pd(_mm256_set1_pd(f->w.z), sz);
+            __m256d l = _mm256_sqrt_pd(
+                _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz)));
+            __m256d inv = _mm256_div_pd(one, l);
+            int common = _mm256_movemask_pd(_mm256_and_pd(_mm256_cmp_pd(l, _mm256_set1_pd(0x1p-500), _CMP_GT_OQ),
+                                                          _mm256_cmp_pd(l, _mm256_set1_pd(0x1p500), _CMP_LT_OQ)));
+            _mm256_storeu_pd(x, _mm256_mul_pd(dx, inv));
+            _mm256_storeu_pd(y, _mm256_mul_pd(dy, inv));
+            _mm256_storeu_pd(z, _mm256_mul_pd(dz, inv));
+            for (m = 0; m < DR_LANES; m++) {
+                if (!(common >> m & 1)) {
+                    frame_ray(f, frame_u(f, (x0 + k + m) + 0.5), up_v, &r[m]);
+                    continue;
+                }
+                r[m].origin = f->eye;
+                r[m].direction = dr_v3(x[m], y[m], z[m]);
+                r[m].tmin = 0;
+                r[m].tmax = INFINITY;
+            }
+        } else {
+            _mm256_storeu_pd(x, _mm256_add_pd(_mm256_set1_pd(f->eye.x), sx));
+            _mm256_storeu_pd(y, _mm256_add_pd(_mm256_set1_pd(f->eye.y), sy));
+            _mm256_storeu_pd(z, _mm256_add_pd(_mm256_set1_pd(f->eye.z), sz));
+            for (m = 0; m < DR_LANES; m++) {
+                r[m].origin = dr_v3(x[m], y[m], z[m]);
+                r[m].direction = f->w;
+                r[m].tmin = -INFINITY;
+                r[m].tmax = INFINITY;
+            }
+        }
+    }
+    return k;
+}
+#endif
+
 void dr_camera_frame_row(const dr_camera_frame *f, int x0, int n, int y, durer_ray *rays)
 {
     durer_vec3 up_v = dr_scale(f->up, frame_v(f, y + 0.5)); /* once for the row */
-    int k;
-    for (k = 0; k < n; k++) frame_ray(f, frame_u(f, (x0 + k) + 0.5), up_v, &rays[k]);
+    int k = 0;
+#ifdef DR_LANES
+    if (n >= DR_LANES && dr_lanes_here()) k = frame_row_lanes(f, x0, n, up_v, rays);
+#endif
+    for (; k < n; k++) frame_ray(f, frame_u(f, (x0 + k) + 0.5), up_v, &rays[k]);
 }
 
 durer_status durer_camera_ray(const durer_camera *c, int width, int height, double px, double py, durer_ray *ray)
