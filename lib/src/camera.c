@@ -5,6 +5,7 @@
 #include "scene.h"
 #include "vec.h"
 
+#include <stddef.h>
 #include <string.h>
 
 #define DR_PI 3.14159265358979323846
@@ -70,60 +71,71 @@ void dr_camera_frame_ray(const dr_camera_frame *f, double px, double py, durer_r
 }
 
 #ifdef DR_LANES
-/* A row's rays four at a time in AVX2 lanes (lanes.h), each lane frame_u's
- * and frame_ray's operations in their order, dr_normalize's common path
- * (sqrt, one 1/l, a product) included, so the scalar bits; a lane whose
- * length is outside (2^-500, 2^500), or NaN, is left to frame_ray, whose
- * dr_normalize scales it first.  The rays made, a multiple of four. */
-DR_LANES_TARGET static int frame_row_lanes(const dr_camera_frame *f, int x0, int n, durer_vec3 up_v, durer_ray *rays)
+/* The rays' stores below write a ray's doubles in pairs, (origin.z,
+ * direction.x) among them: a ray must be its eight doubles in order. */
+typedef char dr_ray_is_eight_doubles[sizeof(durer_ray) == 8 * sizeof(double) &&
+                                             offsetof(durer_ray, direction) == 3 * sizeof(double)
+                                         ? 1
+                                         : -1];
+/* Lane m's pair of lo (lanes 0 and 2, from an unpacklo) and hi (1 and 3). */
+DR_LANES_FN __m128d lane_pair(__m256d lo, __m256d hi, int m)
 {
-    const __m256d two = _mm256_set1_pd(2), one = _mm256_set1_pd(1), step = _mm256_set_pd(3, 2, 1, 0);
-    const __m256d inv_w = _mm256_set1_pd(f->inv_w), half_w = _mm256_set1_pd(f->half_w);
-    const int perspective = f->kind == DURER_CAMERA_PERSPECTIVE;
-    int k, m;
-    for (k = 0; k + DR_LANES <= n; k += DR_LANES) {
-        /* (x0 + k + m) + 0.5 exactly, as the scalar loop's px */
-        __m256d px = _mm256_add_pd(_mm256_set1_pd((x0 + k) + 0.5), step);
-        __m256d u = _mm256_mul_pd(_mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(two, px), inv_w), one), half_w);
-        __m256d sx = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(f->right.x), u), _mm256_set1_pd(up_v.x));
-        __m256d sy = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(f->right.y), u), _mm256_set1_pd(up_v.y));
-        __m256d sz = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(f->right.z), u), _mm256_set1_pd(up_v.z));
-        double x[DR_LANES], y[DR_LANES], z[DR_LANES];
-        durer_ray *r = rays + k;
-        if (perspective) {
-            __m256d dx = _mm256_add_pd(_mm256_set1_pd(f->w.x), sx), dy = _mm256_add_pd(_mm256_set1_pd(f->w.y), sy),
-                    dz = _mm256_add_pd(_mm256_set1_pd(f->w.z), sz);
-            __m256d l = _mm256_sqrt_pd(
-                _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz)));
-            __m256d inv = _mm256_div_pd(one, l);
-            int common = _mm256_movemask_pd(_mm256_and_pd(_mm256_cmp_pd(l, _mm256_set1_pd(0x1p-500), _CMP_GT_OQ),
-                                                          _mm256_cmp_pd(l, _mm256_set1_pd(0x1p500), _CMP_LT_OQ)));
-            _mm256_storeu_pd(x, _mm256_mul_pd(dx, inv));
-            _mm256_storeu_pd(y, _mm256_mul_pd(dy, inv));
-            _mm256_storeu_pd(z, _mm256_mul_pd(dz, inv));
-            for (m = 0; m < DR_LANES; m++) {
-                if (!(common >> m & 1)) {
-                    frame_ray(f, frame_u(f, (x0 + k + m) + 0.5), up_v, &r[m]);
-                    continue;
-                }
-                r[m].origin = f->eye;
-                r[m].direction = dr_v3(x[m], y[m], z[m]);
-                r[m].tmin = 0;
-                r[m].tmax = INFINITY;
-            }
-        } else {
-            _mm256_storeu_pd(x, _mm256_add_pd(_mm256_set1_pd(f->eye.x), sx));
-            _mm256_storeu_pd(y, _mm256_add_pd(_mm256_set1_pd(f->eye.y), sy));
-            _mm256_storeu_pd(z, _mm256_add_pd(_mm256_set1_pd(f->eye.z), sz));
-            for (m = 0; m < DR_LANES; m++) {
-                r[m].origin = dr_v3(x[m], y[m], z[m]);
-                r[m].direction = f->w;
-                r[m].tmin = -INFINITY;
-                r[m].tmax = INFINITY;
-            }
-        }
+    __m256d v = m & 1 ? hi : lo;
+    return m < 2 ? _mm256_castpd256_pd128(v) : _mm256_extractf128_pd(v, 1);
+}
+/* Ray m of four from its four pairs: two shared, two the lanes' */
+DR_LANES_FN void store_ray(durer_ray *r, __m128d origin_xy, __m128d zx, __m128d direction_yz, __m128d t)
+{
+    _mm_storeu_pd(&r->origin.x, origin_xy);
+    _mm_storeu_pd(&r->origin.z, zx); /* origin.z, direction.x */
+    _mm_storeu_pd(&r->direction.y, direction_yz);
+    _mm_storeu_pd(&r->tmin, t);
+}
+/* Four rays of a row, pixels x .. x + 3, in AVX2 lanes (lanes.h): each lane
+ * frame_u's and frame_ray's operations in their order, dr_normalize's
+ * common path (sqrt, one 1/l, a product) included, so the scalar bits.
+ * Returns the mask of the lanes made; a perspective lane whose length is
+ * outside (2^-500, 2^500), or NaN, is left to frame_ray, whose dr_normalize
+ * scales it first. */
+DR_LANES_TARGET static int frame_rays4(const dr_camera_frame *f, int x, durer_vec3 up_v, durer_ray *r)
+{
+    /* (x + m) + 0.5 exactly, as the scalar loop's px */
+    __m256d px = _mm256_add_pd(_mm256_set1_pd(x + 0.5), _mm256_set_pd(3, 2, 1, 0));
+    __m256d u = _mm256_mul_pd(
+        _mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(2), px), _mm256_set1_pd(f->inv_w)), _mm256_set1_pd(1)),
+        _mm256_set1_pd(f->half_w));
+    __m256d sx = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(f->right.x), u), _mm256_set1_pd(up_v.x));
+    __m256d sy = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(f->right.y), u), _mm256_set1_pd(up_v.y));
+    __m256d sz = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(f->right.z), u), _mm256_set1_pd(up_v.z));
+    int made = 15, m;
+    if (f->kind == DURER_CAMERA_PERSPECTIVE) {
+        __m256d dx = _mm256_add_pd(_mm256_set1_pd(f->w.x), sx), dy = _mm256_add_pd(_mm256_set1_pd(f->w.y), sy),
+                dz = _mm256_add_pd(_mm256_set1_pd(f->w.z), sz);
+        __m256d l = _mm256_sqrt_pd(
+            _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz)));
+        __m256d inv = _mm256_div_pd(_mm256_set1_pd(1), l), eye_z = _mm256_set1_pd(f->eye.z), zx_lo, zx_hi, yz_lo, yz_hi;
+        __m128d eye_xy = _mm_set_pd(f->eye.y, f->eye.x), t = _mm_set_pd(INFINITY, 0);
+        made = _mm256_movemask_pd(_mm256_and_pd(_mm256_cmp_pd(l, _mm256_set1_pd(0x1p-500), _CMP_GT_OQ),
+                                                _mm256_cmp_pd(l, _mm256_set1_pd(0x1p500), _CMP_LT_OQ)));
+        dx = _mm256_mul_pd(dx, inv);
+        dy = _mm256_mul_pd(dy, inv);
+        dz = _mm256_mul_pd(dz, inv);
+        zx_lo = _mm256_unpacklo_pd(eye_z, dx);
+        zx_hi = _mm256_unpackhi_pd(eye_z, dx);
+        yz_lo = _mm256_unpacklo_pd(dy, dz);
+        yz_hi = _mm256_unpackhi_pd(dy, dz);
+        for (m = 0; m < DR_LANES; m++)
+            store_ray(&r[m], eye_xy, lane_pair(zx_lo, zx_hi, m), lane_pair(yz_lo, yz_hi, m), t);
+    } else {
+        __m256d ox = _mm256_add_pd(_mm256_set1_pd(f->eye.x), sx), oy = _mm256_add_pd(_mm256_set1_pd(f->eye.y), sy),
+                oz = _mm256_add_pd(_mm256_set1_pd(f->eye.z), sz), w_x = _mm256_set1_pd(f->w.x);
+        __m256d xy_lo = _mm256_unpacklo_pd(ox, oy), xy_hi = _mm256_unpackhi_pd(ox, oy);
+        __m256d zx_lo = _mm256_unpacklo_pd(oz, w_x), zx_hi = _mm256_unpackhi_pd(oz, w_x);
+        __m128d w_yz = _mm_set_pd(f->w.z, f->w.y), t = _mm_set_pd(INFINITY, -INFINITY);
+        for (m = 0; m < DR_LANES; m++)
+            store_ray(&r[m], lane_pair(xy_lo, xy_hi, m), lane_pair(zx_lo, zx_hi, m), w_yz, t);
     }
-    return k;
+    return made;
 }
 #endif
 
@@ -132,7 +144,12 @@ void dr_camera_frame_row(const dr_camera_frame *f, int x0, int n, int y, durer_r
     durer_vec3 up_v = dr_scale(f->up, frame_v(f, y + 0.5)); /* once for the row */
     int k = 0;
 #ifdef DR_LANES
-    if (n >= DR_LANES && dr_lanes_here()) k = frame_row_lanes(f, x0, n, up_v, rays);
+    if (n >= DR_LANES && dr_lanes_here())
+        for (; k + DR_LANES <= n; k += DR_LANES) {
+            int made = frame_rays4(f, x0 + k, up_v, rays + k), m;
+            for (m = 0; made != 15 && m < DR_LANES; m++)
+                if (!(made >> m & 1)) frame_ray(f, frame_u(f, (x0 + k + m) + 0.5), up_v, &rays[k + m]);
+        }
 #endif
     for (; k < n; k++) frame_ray(f, frame_u(f, (x0 + k) + 0.5), up_v, &rays[k]);
 }
