@@ -65,6 +65,17 @@ typedef struct slab_extent {
 } slab_extent;
 typedef char dr_slab_extent_is_14_doubles[sizeof(slab_extent) == 14 * sizeof(double) ? 1 : -1];
 
+/* [lo, hi] grown, axis by axis, to hold v (min2 and max2). */
+static void extend3(double lo[3], double hi[3], durer_vec3 v)
+{
+    lo[0] = min2(lo[0], v.x);
+    lo[1] = min2(lo[1], v.y);
+    lo[2] = min2(lo[2], v.z);
+    hi[0] = max2(hi[0], v.x);
+    hi[1] = max2(hi[1], v.y);
+    hi[2] = max2(hi[2], v.z);
+}
+
 #ifdef DR_LANES
 /* The extent over rays r[0..n), each ray's origin, direction and 1/d read
  * as they lie (o x y z, d x y z, 1/d x y z: lanes 0-2 of loads at o, d and
@@ -142,19 +153,9 @@ int dr_slab_extent(const dr_ray *r, int n, double magnitude, int lanes, double *
             double sl = slab_slack(ri, magnitude);
             e->s_lo = min2(e->s_lo, sl);
             e->s_hi = max2(e->s_hi, sl);
-            e->o_lo[0] = min2(e->o_lo[0], ri->o.x);
-            e->o_lo[1] = min2(e->o_lo[1], ri->o.y);
-            e->o_lo[2] = min2(e->o_lo[2], ri->o.z);
-            e->o_hi[0] = max2(e->o_hi[0], ri->o.x);
-            e->o_hi[1] = max2(e->o_hi[1], ri->o.y);
-            e->o_hi[2] = max2(e->o_hi[2], ri->o.z);
+            extend3(e->o_lo, e->o_hi, ri->o);
         }
-        e->inv_lo[0] = min2(e->inv_lo[0], ri->inv_d.x);
-        e->inv_lo[1] = min2(e->inv_lo[1], ri->inv_d.y);
-        e->inv_lo[2] = min2(e->inv_lo[2], ri->inv_d.z);
-        e->inv_hi[0] = max2(e->inv_hi[0], ri->inv_d.x);
-        e->inv_hi[1] = max2(e->inv_hi[1], ri->inv_d.y);
-        e->inv_hi[2] = max2(e->inv_hi[2], ri->inv_d.z);
+        extend3(e->inv_lo, e->inv_hi, ri->inv_d);
     }
     return nan_axes;
 }
